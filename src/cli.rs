@@ -1,0 +1,1 @@
+//! The command line (clap): subcommands, flags and their help text.

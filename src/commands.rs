@@ -1,0 +1,1 @@
+//! One `run` per subcommand: load, validate, compute, write.

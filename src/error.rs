@@ -1,0 +1,61 @@
+//! The library's error type and the exit codes of the command-line contract
+//! (interface.md: 1 input, 2 I/O or internal, 3 `check` deviation).
+
+use std::path::{Path, PathBuf};
+
+/// Everything that can go wrong in capsize, sorted by who must act.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The input is wrong: a ship file, a key, a value or a flag. The message names it.
+    #[error("{0}")]
+    Input(String),
+    /// Reading or writing a file failed.
+    #[error("{action} `{path}`: {source}", path = path.display())]
+    Io {
+        /// What was being done ("cannot write", "cannot read").
+        action: &'static str,
+        /// The file concerned.
+        path: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A failure inside capsize that is not the user's input (a bug or a resource limit).
+    #[error("internal error: {0}")]
+    Internal(String),
+    /// The run was interrupted (SIGINT or SIGTERM) before it finished; nothing was written.
+    #[error("interrupted; no output was written")]
+    Interrupted,
+    /// `capsize check` found deviations beyond the tolerance.
+    #[error("{0}")]
+    Deviation(String),
+}
+
+/// Shorthand used throughout the library.
+pub type Result<T> = std::result::Result<T, Error>;
+
+impl Error {
+    /// The process exit code for this error (interface.md, "Exit codes").
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Error::Input(_) => 1,
+            Error::Io { .. } | Error::Internal(_) | Error::Interrupted => 2,
+            Error::Deviation(_) => 3,
+        }
+    }
+
+    /// An I/O error on `path`.
+    pub fn io(action: &'static str, path: &Path, source: std::io::Error) -> Self {
+        Error::Io {
+            action,
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+}
+
+/// Build an [`Error::Input`] from a format string.
+#[macro_export]
+macro_rules! input_err {
+    ($($arg:tt)*) => { $crate::error::Error::Input(format!($($arg)*)) };
+}

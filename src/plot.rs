@@ -1,0 +1,1 @@
+//! PNG pictures (plotters, bitmap backend, embedded DejaVu Sans font: no system fonts needed).

@@ -1,0 +1,14 @@
+//! The ship file as written: serde structs that mirror the TOML of interface.md exactly, with
+//! `deny_unknown_fields` everywhere. Units live in the key names; conversion happens in `ship`.
+//!
+//! OWNER NOTE (skeleton): to be filled in.
+
+use serde::{Deserialize, Serialize};
+
+/// The whole ship file.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShipFile {
+    /// `name`.
+    pub name: String,
+}
