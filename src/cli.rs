@@ -1,1 +1,283 @@
-//! The command line (clap): subcommands, flags and their help text.
+//! The command line (clap): subcommands, flags and their help text. Parsing of flag values that
+//! need more than clap's types (grids, height lists) lives here too, with input-error messages
+//! that name the flag.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// How much wave does this ship survive?
+///
+/// capsize reads a ship file (hull, GZ table, bilge keels), builds the nonlinear roll model,
+/// computes safe basins of the roll equation in regular beam waves for each wave height, and
+/// compares them with the "IMO minimum ship" whose righting lever just meets the IMO 2008 IS Code
+/// criteria (Hasanudin & Chen 2015). Start with `capsize assess ships/coaster45.toml`.
+///
+/// Exit codes: 0 success, 1 wrong input (the message names the file, key or flag),
+/// 2 I/O or internal failure, 3 `check` found a deviation.
+#[derive(Debug, Parser)]
+#[command(name = "capsize", version, about, long_about, propagate_version = true)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands of interface.md.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// The whole method: criteria, both GZ polynomials, the roll model, safe basins for every wave
+    /// height (real and IMO minimum ship), survivability curves and pictures, in an output directory.
+    Assess(AssessArgs),
+    /// IMO 2008 IS Code Part A 2.2 criteria table for the real ship.
+    Criteria(CriteriaArgs),
+    /// The resolved roll model: inertia, GZ fits, damping components, B1/B2, excitation.
+    Coefficients(CoefficientsArgs),
+    /// One safe basin as a CSV grid (1 safe, 0 capsized) and its area.
+    Basin(BasinArgs),
+    /// Survivability for every combination of values of one or more ship-file keys.
+    Sweep(SweepArgs),
+    /// Recompute a survivability CSV and fail (exit 3) on any deviation beyond the tolerance.
+    Check(CheckArgs),
+}
+
+/// Flags shared by the commands that compute basins.
+#[derive(Debug, Clone, Args, Default)]
+pub struct RunFlags {
+    /// Worker threads for the basin grid (default: all cores). Results do not depend on it.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// No progress display on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Basin grid, `N` (N x N cells) or `N1xN2` (roll x rate); overrides `basin.grid`.
+    #[arg(long, value_name = "N|N1xN2")]
+    pub grid: Option<String>,
+    /// Simulated time per trajectory, s; overrides `basin.duration_s`.
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+    /// RK4 time step, s; overrides `basin.time_step_s`.
+    #[arg(long, value_name = "S")]
+    pub time_step: Option<f64>,
+}
+
+/// `capsize assess`.
+#[derive(Debug, Args)]
+pub struct AssessArgs {
+    /// Ship file (TOML, see the README).
+    pub ship: PathBuf,
+    /// Output directory (default: capsize-out/<file stem>).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Wave heights, `start:stop:step` or a list `0,0.5,1` (m); overrides `waves.heights_m`.
+    #[arg(long, value_name = "SPEC")]
+    pub heights: Option<String>,
+    /// Print summary.json to stdout instead of the short human summary.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub run: RunFlags,
+}
+
+/// `capsize criteria`.
+#[derive(Debug, Args)]
+pub struct CriteriaArgs {
+    /// Ship file.
+    pub ship: PathBuf,
+    /// JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `capsize coefficients`.
+#[derive(Debug, Args)]
+pub struct CoefficientsArgs {
+    /// Ship file.
+    pub ship: PathBuf,
+    /// JSON instead of a report.
+    #[arg(long)]
+    pub json: bool,
+    /// Also evaluate the Ikeda components at this roll amplitude (deg).
+    #[arg(long, value_name = "DEG")]
+    pub roll_amplitude_deg: Option<f64>,
+    /// Also evaluate the Ikeda components at this roll frequency (rad/s; default omega_n).
+    #[arg(long, value_name = "RAD_S")]
+    pub frequency_rad_s: Option<f64>,
+}
+
+/// Which ship of the method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ShipChoice {
+    /// The real ship.
+    Real,
+    /// The IMO minimum ship.
+    Imo,
+}
+
+/// `capsize basin`.
+#[derive(Debug, Args)]
+pub struct BasinArgs {
+    /// Ship file.
+    pub ship: PathBuf,
+    /// Wave height H, m.
+    #[arg(long, value_name = "H")]
+    pub height: f64,
+    /// Which ship.
+    #[arg(long = "ship", value_enum, default_value_t = ShipChoice::Real)]
+    pub ship_kind: ShipChoice,
+    /// Write the grid CSV here (one row per rate, top row = highest rate; 1 safe, 0 capsized).
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub run: RunFlags,
+}
+
+/// `capsize sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Ship file.
+    pub ship: PathBuf,
+    /// `KEY=V1,V2,...` or `KEY=start:stop:step`, KEY a numeric ship-file key by dotted path
+    /// (e.g. `bilge_keel.breadth_ratio=0,0.02,0.04`). Several give the cartesian product.
+    #[arg(long = "set", value_name = "KEY=VALUES", required = true)]
+    pub set: Vec<String>,
+    /// Output directory (default: capsize-out/<file stem>-sweep).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Wave heights, `start:stop:step` or a list (m); overrides `waves.heights_m`.
+    #[arg(long, value_name = "SPEC")]
+    pub heights: Option<String>,
+    /// JSON on stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub run: RunFlags,
+}
+
+/// `capsize check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// Ship file.
+    pub ship: PathBuf,
+    /// A survivability.csv written by `capsize assess` (its summary.json beside it, if present,
+    /// supplies the grid and settings).
+    #[arg(long, value_name = "FILE")]
+    pub baseline: PathBuf,
+    /// Allowed deviation, percentage points (areas are compared as percentages of the IMO area).
+    #[arg(long, value_name = "PCT", default_value_t = 0.0)]
+    pub tolerance: f64,
+    /// JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub run: RunFlags,
+}
+
+/// Parse `--grid`: `N` or `N1xN2`.
+pub fn parse_grid(s: &str) -> crate::Result<[usize; 2]> {
+    let bad = || {
+        crate::input_err!("`--grid` must be `N` or `N1xN2` with whole numbers >= 2; found `{s}`")
+    };
+    let parts: Vec<&str> = s.split(['x', 'X']).collect();
+    let nums: Vec<usize> = parts
+        .iter()
+        .map(|p| p.trim().parse::<usize>().map_err(|_| bad()))
+        .collect::<crate::Result<_>>()?;
+    let grid = match nums.as_slice() {
+        [n] => [*n, *n],
+        [a, b] => [*a, *b],
+        _ => return Err(bad()),
+    };
+    if grid[0] < 2 || grid[1] < 2 {
+        return Err(bad());
+    }
+    Ok(grid)
+}
+
+/// Parse a list of numbers `a,b,c` or a range `start:stop:step` (stop included).
+pub fn parse_values(flag: &str, s: &str) -> crate::Result<Vec<f64>> {
+    let num = |t: &str| -> crate::Result<f64> {
+        let v: f64 = t.trim().parse().map_err(|_| {
+            crate::input_err!("`{flag}`: `{}` is not a number (in `{s}`)", t.trim())
+        })?;
+        if !v.is_finite() {
+            return Err(crate::input_err!(
+                "`{flag}`: `{}` is not finite (in `{s}`)",
+                t.trim()
+            ));
+        }
+        Ok(v)
+    };
+    if s.contains(':') {
+        let p: Vec<&str> = s.split(':').collect();
+        let [a, b, c] = p.as_slice() else {
+            return Err(crate::input_err!(
+                "`{flag}` range must be `start:stop:step`; found `{s}`"
+            ));
+        };
+        let (start, stop, step) = (num(a)?, num(b)?, num(c)?);
+        if step <= 0.0 || stop < start {
+            return Err(crate::input_err!(
+                "`{flag}` range `{s}` needs step > 0 and stop >= start"
+            ));
+        }
+        let n = ((stop - start) / step + 1e-9).floor() as usize;
+        if n > 100_000 {
+            return Err(crate::input_err!(
+                "`{flag}` range `{s}` has {n} values; at most 100000"
+            ));
+        }
+        Ok((0..=n).map(|i| start + i as f64 * step).collect())
+    } else {
+        let v: Vec<f64> = s.split(',').map(num).collect::<crate::Result<_>>()?;
+        if v.is_empty() {
+            return Err(crate::input_err!("`{flag}` is empty"));
+        }
+        Ok(v)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grids_parse() {
+        assert_eq!(parse_grid("100").unwrap(), [100, 100]);
+        assert_eq!(parse_grid("40x30").unwrap(), [40, 30]);
+        assert!(parse_grid("1").is_err());
+        assert!(parse_grid("4x").is_err());
+        assert!(
+            parse_grid("axb")
+                .unwrap_err()
+                .to_string()
+                .contains("`--grid`")
+        );
+    }
+
+    #[test]
+    fn value_lists_and_ranges_parse() {
+        assert_eq!(
+            parse_values("--heights", "0,0.5,1").unwrap(),
+            vec![0.0, 0.5, 1.0]
+        );
+        // 0:2.5:0.25 has 11 values, stop included (interface.md default heights).
+        let r = parse_values("--heights", "0:2.5:0.25").unwrap();
+        assert_eq!(r.len(), 11);
+        assert!((r[10] - 2.5).abs() < 1e-12);
+        assert!(parse_values("--heights", "0:1:0").is_err());
+        assert!(
+            parse_values("--heights", "0,x")
+                .unwrap_err()
+                .to_string()
+                .contains("`x`")
+        );
+    }
+}

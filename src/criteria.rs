@@ -56,3 +56,35 @@ impl Criterion {
         Criterion::ALL.into_iter().find(|c| c.id() == id)
     }
 }
+
+use crate::gz::GzCurve;
+use crate::ship::GzInput;
+
+/// stub
+#[derive(Debug, Clone, Serialize)]
+pub struct CriterionResult {
+    /// pass
+    pub pass: Option<bool>,
+}
+/// stub
+#[derive(Debug, Clone, Serialize)]
+pub struct CriteriaReport {
+    /// results
+    pub results: Vec<CriterionResult>,
+    /// all
+    pub all_pass: bool,
+}
+impl CriteriaReport {
+    /// stub
+    pub fn to_table(&self) -> String {
+        unimplemented!("skeleton")
+    }
+    /// stub
+    pub fn to_csv(&self) -> String {
+        unimplemented!("skeleton")
+    }
+}
+/// stub
+pub fn check(_gz: &GzInput, _curve: &GzCurve, _gm: f64, _flooding: Option<f64>) -> CriteriaReport {
+    unimplemented!("skeleton")
+}

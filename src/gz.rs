@@ -6,9 +6,9 @@
 
 use serde::Serialize;
 
+use crate::Result;
 use crate::criteria::Criterion;
 use crate::ship::GzInput;
-use crate::Result;
 
 /// GZ(phi) = c1 phi + c3 phi^3 + ... (GZ in m, phi in rad). `coefficients[i]` is c_(2i+1).
 #[derive(Debug, Clone, PartialEq, Serialize)]

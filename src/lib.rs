@@ -4,11 +4,12 @@
 //! ship file ([`shipfile`]) -> validated ship in SI units ([`ship`]) -> GZ curves ([`gz`]) and
 //! criteria ([`criteria`]) -> roll model ([`model`], with damping from [`ikeda`]) -> safe basins
 //! ([`basin`]) -> survivability ([`survival`]) -> files ([`output`], [`plot`]).
-//! The commands of the CLI live in [`commands`]; `src/main.rs` only parses and reports.
+//! [`assessment`] runs the whole method for one ship. The commands of the CLI live in [`commands`]; `src/main.rs` only parses and reports.
 //!
 //! The method is Hasanudin & Chen (2015), "Modification of the Intact Stability Criteria to
 //! Assess the Ship Survivability from Capsizing"; see `../shared/method.md` for every formula.
 
+pub mod assessment;
 pub mod basin;
 pub mod cli;
 pub mod commands;

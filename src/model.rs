@@ -1,3 +1,589 @@
 //! The roll model: a validated ship turned into the coefficients of the roll equation
 //! (method.md sections 1 and 3): displacement, inertia, GZ curves of both ships, damping, wave
 //! excitation. One serialisable object feeds `capsize coefficients` and `summary.json`.
+
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+
+use serde::Serialize;
+
+use crate::basin::Equation;
+use crate::gz::{self, GzCurve};
+use crate::ikeda::{self, DampingSplit, IkedaDamping, IkedaHull};
+use crate::ship::Ship;
+use crate::{G, Result};
+
+/// Kinematic viscosity of sea water used by the Ikeda friction term, m^2/s
+/// (reference/ikeda-simplified.md, KVC of NLRD.f).
+pub const KINEMATIC_VISCOSITY: f64 = 1.14e-6;
+
+/// Midship coefficient assumed when the ship file gives none (typical of a cargo ship; inside
+/// the Ikeda range 0.90..0.99).
+pub const DEFAULT_MIDSHIP_COEFFICIENT: f64 = 0.98;
+
+/// A value and where it came from.
+#[derive(Debug, Clone, Serialize)]
+pub struct Sourced {
+    /// The value, in SI units.
+    pub value: f64,
+    /// Its unit.
+    pub unit: &'static str,
+    /// "given in the ship file" or the formula that estimated it.
+    pub source: String,
+}
+
+impl Sourced {
+    fn new(value: f64, unit: &'static str, source: impl Into<String>) -> Self {
+        Sourced {
+            value,
+            unit,
+            source: source.into(),
+        }
+    }
+}
+
+/// Which of the two ships of the method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Which {
+    /// The real ship, with its own GZ curve.
+    Real,
+    /// The IMO minimum ship: the real ship's hull, inertia, damping and excitation with the
+    /// criteria polynomial as its righting lever.
+    Imo,
+}
+
+impl Which {
+    /// "real" or "imo".
+    pub fn id(self) -> &'static str {
+        match self {
+            Which::Real => "real",
+            Which::Imo => "imo",
+        }
+    }
+}
+
+/// One ship's restoring side of the roll equation.
+#[derive(Debug, Clone, Serialize)]
+pub struct RestoringModel {
+    /// The GZ curve (polynomial, phi_v, fit quality).
+    pub gz: GzCurve,
+    /// Natural frequency sqrt(W c1 / I), rad/s.
+    pub omega_n: f64,
+    /// Natural period 2 pi / omega_n, s.
+    pub period_n: f64,
+}
+
+/// Damping as used in the time domain, with the Ikeda estimate behind it.
+#[derive(Debug, Clone, Serialize)]
+pub struct DampingModel {
+    /// B1, N m s/rad.
+    pub b1: Sourced,
+    /// B2, N m s^2/rad^2.
+    pub b2: Sourced,
+    /// Reference roll amplitude of the two-amplitude split, rad.
+    pub reference_amplitude: f64,
+    /// Frequency at which the Ikeda components were evaluated, rad/s (the real ship's omega_n).
+    pub frequency: f64,
+    /// Equivalent linear damping at the reference amplitude and frequency, N m s/rad.
+    pub equivalent_linear: f64,
+    /// Damping ratio B_eq / (2 I omega_n) of the real ship at the reference amplitude.
+    pub damping_ratio: f64,
+    /// Which Ikeda components are included.
+    pub components_included: String,
+    /// The Ikeda evaluation and split (absent when both B1 and B2 are given).
+    pub ikeda: Option<DampingSplit>,
+}
+
+/// Regular-wave roll excitation (method.md 3.3).
+#[derive(Debug, Clone, Serialize)]
+pub struct Excitation {
+    /// Wave period, s.
+    pub wave_period: Sourced,
+    /// Wave frequency omega = 2 pi / T, rad/s.
+    pub wave_frequency: f64,
+    /// Deep-water wave number k = omega^2 / g, rad/m.
+    pub wave_number: f64,
+    /// Wave length 2 pi / k, m.
+    pub wave_length: f64,
+    /// Heading, rad (pi/2 = beam seas).
+    pub heading: f64,
+    /// Encounter frequency omega - k U cos(mu), rad/s: the forcing frequency of the roll equation.
+    pub encounter_frequency: f64,
+    /// Effective wave slope coefficient r = 0.73 + 0.6 (KG - d)/d.
+    pub effective_slope_coefficient: f64,
+    /// M0 per metre of wave height, N m/m.
+    pub moment_per_height: Sourced,
+}
+
+/// The complete, resolved roll model of a ship.
+#[derive(Debug, Clone, Serialize)]
+pub struct RollModel {
+    /// Ship name.
+    pub ship_name: String,
+    /// Displacement mass, kg.
+    pub displacement: f64,
+    /// Weight W = Delta g, N.
+    pub weight: f64,
+    /// GM used for the real ship, m.
+    pub gm: f64,
+    /// I44 + A44, kg m^2.
+    pub inertia: Sourced,
+    /// Virtual radius of gyration k' = sqrt(I / Delta), m.
+    pub radius_of_gyration: f64,
+    /// Moulded breadth B, m (k'/B is how the radius of gyration is usually quoted).
+    pub breadth: f64,
+    /// The real ship's restoring model.
+    pub real: RestoringModel,
+    /// The IMO minimum ship's restoring model.
+    pub imo: RestoringModel,
+    /// Criteria ids that define the IMO minimum polynomial.
+    pub imo_criteria: Vec<String>,
+    /// Damping.
+    pub damping: DampingModel,
+    /// Excitation.
+    pub excitation: Excitation,
+    /// Everything outside a formula's validity or otherwise worth a look.
+    pub warnings: Vec<String>,
+}
+
+/// IMO weather-criterion roll period coefficient C = 0.373 + 0.023 B/d - 0.043 Lwl/100
+/// (IS Code 2008 Part A 2.3.4; method.md 3.1).
+pub fn imo_period_coefficient(breadth: f64, draft: f64, lwl: f64) -> f64 {
+    0.373 + 0.023 * (breadth / draft) - 0.043 * (lwl / 100.0)
+}
+
+/// Virtual radius of gyration k' = C B sqrt(g) / pi, from T = 2 C B / sqrt(GM) (method.md 3.1).
+pub fn imo_radius_of_gyration(breadth: f64, draft: f64, lwl: f64) -> f64 {
+    imo_period_coefficient(breadth, draft, lwl) * breadth * G.sqrt() / PI
+}
+
+/// Effective wave slope coefficient r = 0.73 + 0.6 (KG - d)/d (method.md 3.3).
+pub fn effective_slope_coefficient(kg: f64, draft: f64) -> f64 {
+    0.73 + 0.6 * (kg - draft) / draft
+}
+
+impl RollModel {
+    /// Resolve every coefficient of the roll equation for `ship` (method.md section 3).
+    pub fn build(ship: &Ship) -> Result<RollModel> {
+        let hull = &ship.hull;
+        let mut warnings = Vec::new();
+        let displacement = hull.displacement;
+        let weight = displacement * G;
+
+        let real_gz = gz::real_ship_curve(&ship.gz, hull.gm)?;
+        let imo_gz = gz::imo_minimum_curve(&ship.imo.criteria)?;
+
+        let inertia = match (ship.roll.inertia, ship.roll.radius_of_gyration) {
+            (Some(i), _) => {
+                Sourced::new(i, "kg m^2", "given in the ship file (`roll.inertia_kg_m2`)")
+            }
+            (None, Some(k)) => Sourced::new(
+                displacement * k * k,
+                "kg m^2",
+                format!(
+                    "Delta k'^2 with k' = {k:.4} m given in the ship file (`roll.radius_of_gyration_m`)"
+                ),
+            ),
+            (None, None) => {
+                let c = imo_period_coefficient(hull.breadth, hull.draft, hull.lwl);
+                let k = imo_radius_of_gyration(hull.breadth, hull.draft, hull.lwl);
+                Sourced::new(
+                    displacement * k * k,
+                    "kg m^2",
+                    format!(
+                        "IMO roll period formula (IS Code 2008 A 2.3.4): C = 0.373 + 0.023 B/d - 0.043 Lwl/100 = {c:.4}, k' = C B sqrt(g)/pi = {k:.4} m, I = Delta k'^2"
+                    ),
+                )
+            }
+        };
+        let radius_of_gyration = (inertia.value / displacement).sqrt();
+
+        let restoring = |gz: GzCurve| {
+            let c1 = gz.polynomial.coefficients[0];
+            let omega_n = (weight * c1 / inertia.value).sqrt();
+            RestoringModel {
+                gz,
+                omega_n,
+                period_n: 2.0 * PI / omega_n,
+            }
+        };
+        let real = restoring(real_gz);
+        let imo = restoring(imo_gz);
+
+        let damping = resolve_damping(ship, &inertia, real.omega_n, &mut warnings);
+        let excitation = resolve_excitation(ship, weight, real.period_n, &mut warnings)?;
+
+        Ok(RollModel {
+            ship_name: ship.name.clone(),
+            displacement,
+            weight,
+            gm: hull.gm,
+            inertia,
+            radius_of_gyration,
+            breadth: hull.breadth,
+            real,
+            imo,
+            imo_criteria: ship
+                .imo
+                .criteria
+                .iter()
+                .map(|c| c.id().to_string())
+                .collect(),
+            damping,
+            excitation,
+            warnings,
+        })
+    }
+
+    /// The restoring model of `which` ship.
+    pub fn restoring(&self, which: Which) -> &RestoringModel {
+        match which {
+            Which::Real => &self.real,
+            Which::Imo => &self.imo,
+        }
+    }
+
+    /// The roll equation of `which` ship in regular beam waves of height `height` (m).
+    pub fn equation(&self, which: Which, height: f64) -> Equation {
+        let restoring = self.restoring(which);
+        Equation {
+            inertia: self.inertia.value,
+            b1: self.damping.b1.value,
+            b2: self.damping.b2.value,
+            weight: self.weight,
+            gz: restoring.gz.polynomial.clone(),
+            phi_v: restoring.gz.phi_v,
+            m0: self.excitation.moment_per_height.value * height,
+            omega: self.excitation.encounter_frequency,
+        }
+    }
+
+    /// Evaluate the Ikeda components at a chosen amplitude (rad) and frequency (rad/s), for
+    /// comparison with another damping tool.
+    pub fn ikeda_at(ship: &Ship, amplitude: f64, omega: f64) -> IkedaDamping {
+        ikeda::damping(&ikeda_hull(ship), amplitude, omega)
+    }
+
+    /// A readable, unit-labelled report of the model (the `coefficients` command).
+    pub fn to_text(&self) -> String {
+        let mut s = String::new();
+        let deg = 180.0 / PI;
+        let _ = writeln!(s, "Roll model of {}", self.ship_name);
+        let _ = writeln!(
+            s,
+            "  equation: (I44 + A44) phi'' + B1 phi' + B2 phi'|phi'| + W GZ(phi) = M0 cos(omega_e t), phase 0 at t = 0; SI units, angles in rad"
+        );
+        let _ = writeln!(s, "\nMass and inertia");
+        let _ = writeln!(
+            s,
+            "  displacement            {:>14.1} t",
+            self.displacement / 1000.0
+        );
+        let _ = writeln!(
+            s,
+            "  weight W = Delta g      {:>14.5e} N   (g = {G})",
+            self.weight
+        );
+        let _ = writeln!(s, "  GM                      {:>14.4} m", self.gm);
+        let _ = writeln!(
+            s,
+            "  I44 + A44               {:>14.5e} kg m^2   {}",
+            self.inertia.value, self.inertia.source
+        );
+        let _ = writeln!(
+            s,
+            "  virtual radius k'       {:>14.4} m   (= {:.3} B)",
+            self.radius_of_gyration,
+            self.radius_of_gyration / self.breadth
+        );
+        for (label, r) in [("real ship", &self.real), ("IMO minimum ship", &self.imo)] {
+            let _ = writeln!(s, "\nGZ curve, {label}: {}", r.gz.source);
+            let coeffs: Vec<String> =
+                r.gz.polynomial
+                    .coefficients
+                    .iter()
+                    .enumerate()
+                    .map(|(i, c)| format!("c{} = {c:.7}", 2 * i + 1))
+                    .collect();
+            let _ = writeln!(s, "  GZ(phi) [m, phi in rad]: {}", coeffs.join(", "));
+            let _ = writeln!(
+                s,
+                "  phi_v                   {:>14.5} rad ({:.2} deg)",
+                r.gz.phi_v,
+                r.gz.phi_v * deg
+            );
+            if let (Some(rms), Some(max)) = (r.gz.rms_residual, r.gz.max_residual) {
+                let _ = writeln!(
+                    s,
+                    "  fit residual            {rms:>14.4} m RMS, {max:.4} m max"
+                );
+            }
+            if let Some(cond) = r.gz.condition_number {
+                let _ = writeln!(s, "  criteria matrix cond.   {cond:>14.4e}");
+            }
+            let _ = writeln!(
+                s,
+                "  omega_n                 {:>14.5} rad/s   T_n = {:.4} s",
+                r.omega_n, r.period_n
+            );
+        }
+        let d = &self.damping;
+        let _ = writeln!(s, "\nDamping ({})", d.components_included);
+        if let Some(split) = &d.ikeda {
+            let _ = writeln!(
+                s,
+                "  simplified Ikeda at omega = {:.5} rad/s (omega^ = {:.4}), two amplitudes:",
+                d.frequency, split.at_full.frequency_hat
+            );
+            let _ = writeln!(
+                s,
+                "  {:<12} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12}",
+                "phi_a [deg]", "B_F", "B_W", "B_E", "B_BK", "B_L", "total"
+            );
+            for at in [&split.at_half, &split.at_full] {
+                let n = &at.nondimensional;
+                let _ = writeln!(
+                    s,
+                    "  {:<12.2} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e}   (nondimensional B44^)",
+                    at.roll_amplitude * deg,
+                    n.friction,
+                    n.wave,
+                    n.eddy,
+                    n.bilge_keel,
+                    n.lift,
+                    n.total()
+                );
+                let m = &at.dimensional;
+                let _ = writeln!(
+                    s,
+                    "  {:<12} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e}   (N m s/rad)",
+                    "",
+                    m.friction,
+                    m.wave,
+                    m.eddy,
+                    m.bilge_keel,
+                    m.lift,
+                    m.total()
+                );
+            }
+        }
+        let _ = writeln!(
+            s,
+            "  B1                      {:>14.5e} N m s/rad   {}",
+            d.b1.value, d.b1.source
+        );
+        let _ = writeln!(
+            s,
+            "  B2                      {:>14.5e} N m s^2/rad^2   {}",
+            d.b2.value, d.b2.source
+        );
+        let _ = writeln!(
+            s,
+            "  B_eq at {:.1} deg        {:>14.5e} N m s/rad   damping ratio {:.4}",
+            d.reference_amplitude * deg,
+            d.equivalent_linear,
+            d.damping_ratio
+        );
+        let e = &self.excitation;
+        let _ = writeln!(s, "\nWave excitation (regular waves, effective wave slope)");
+        let _ = writeln!(
+            s,
+            "  wave period             {:>14.4} s   {}",
+            e.wave_period.value, e.wave_period.source
+        );
+        let _ = writeln!(
+            s,
+            "  wave frequency          {:>14.5} rad/s   k = {:.5} rad/m, lambda = {:.2} m",
+            e.wave_frequency, e.wave_number, e.wave_length
+        );
+        let _ = writeln!(
+            s,
+            "  heading                 {:>14.2} deg (90 = beam seas)   encounter omega_e = {:.5} rad/s",
+            e.heading * deg,
+            e.encounter_frequency
+        );
+        let _ = writeln!(
+            s,
+            "  r                       {:>14.4}",
+            e.effective_slope_coefficient
+        );
+        let _ = writeln!(
+            s,
+            "  M0 per metre of H       {:>14.5e} N m/m   {}",
+            e.moment_per_height.value, e.moment_per_height.source
+        );
+        if self.warnings.is_empty() {
+            let _ = writeln!(s, "\nWarnings: none");
+        } else {
+            let _ = writeln!(s, "\nWarnings:");
+            for w in &self.warnings {
+                let _ = writeln!(s, "  - {w}");
+            }
+        }
+        s
+    }
+}
+
+/// The Ikeda hull description of `ship` (OG = d - KG, positive downward).
+pub fn ikeda_hull(ship: &Ship) -> IkedaHull {
+    let h = &ship.hull;
+    IkedaHull {
+        lpp: h.lpp,
+        breadth: h.breadth,
+        draft: h.draft,
+        block_coefficient: h.block_coefficient,
+        midship_coefficient: h.midship_coefficient.unwrap_or(DEFAULT_MIDSHIP_COEFFICIENT),
+        og: h.draft - h.kg,
+        bilge_keel: ship.bilge_keel.map(|b| (b.length_ratio, b.breadth_ratio)),
+        speed: h.speed,
+        water_density: h.water_density,
+        kinematic_viscosity: KINEMATIC_VISCOSITY,
+    }
+}
+
+fn resolve_damping(
+    ship: &Ship,
+    inertia: &Sourced,
+    omega_n: f64,
+    warnings: &mut Vec<String>,
+) -> DampingModel {
+    let amplitude = ship.roll.damping_amplitude;
+    let needs_ikeda = ship.roll.linear_damping.is_none() || ship.roll.quadratic_damping.is_none();
+    let split = needs_ikeda.then(|| ikeda::split(&ikeda_hull(ship), amplitude, omega_n));
+    let mut components = String::from("simplified Ikeda: friction, wave, eddy");
+    if ship.bilge_keel.is_some() {
+        components.push_str(", bilge keel");
+    }
+    if ship.hull.speed > 0.0 {
+        components.push_str(", hull lift (forward speed)");
+    }
+    if let Some(split) = &split {
+        if ship.hull.midship_coefficient.is_none() {
+            warnings.push(format!(
+                "`hull.midship_coefficient` not given; the Ikeda damping assumes CM = {DEFAULT_MIDSHIP_COEFFICIENT}"
+            ));
+        }
+        for w in split.at_half.warnings.iter().chain(&split.at_full.warnings) {
+            let text = format!(
+                "ikeda: {} = {:.4} outside the validity range [{}, {}]: {}",
+                w.parameter, w.value, w.range[0], w.range[1], w.action
+            );
+            if !warnings.contains(&text) {
+                warnings.push(text);
+            }
+        }
+        if !split.note.is_empty() && split.note.contains("negative") {
+            warnings.push(format!("ikeda: {}", split.note));
+        }
+    }
+    let amp_deg = amplitude * 180.0 / PI;
+    let b1 = match (ship.roll.linear_damping, &split) {
+        (Some(b1), _) => Sourced::new(
+            b1,
+            "N m s/rad",
+            "given in the ship file (`roll.linear_damping`)",
+        ),
+        (None, Some(s)) => Sourced::new(
+            s.b1,
+            "N m s/rad",
+            format!(
+                "simplified Ikeda, two-amplitude split at {:.2} and {:.2} deg",
+                amp_deg / 2.0,
+                amp_deg
+            ),
+        ),
+        (None, None) => unreachable!("the split is computed whenever a damping value is missing"),
+    };
+    let b2 = match (ship.roll.quadratic_damping, &split) {
+        (Some(b2), _) => Sourced::new(
+            b2,
+            "N m s^2/rad^2",
+            "given in the ship file (`roll.quadratic_damping`)",
+        ),
+        (None, Some(s)) => Sourced::new(
+            s.b2,
+            "N m s^2/rad^2",
+            format!(
+                "simplified Ikeda, two-amplitude split at {:.2} and {:.2} deg",
+                amp_deg / 2.0,
+                amp_deg
+            ),
+        ),
+        (None, None) => unreachable!("the split is computed whenever a damping value is missing"),
+    };
+    if !needs_ikeda {
+        components = "given in the ship file (B1 and B2)".to_string();
+    }
+    let equivalent_linear = ikeda::equivalent_linear(b1.value, b2.value, omega_n, amplitude);
+    DampingModel {
+        damping_ratio: equivalent_linear / (2.0 * inertia.value * omega_n),
+        b1,
+        b2,
+        reference_amplitude: amplitude,
+        frequency: omega_n,
+        equivalent_linear,
+        components_included: components,
+        ikeda: split,
+    }
+}
+
+fn resolve_excitation(
+    ship: &Ship,
+    weight: f64,
+    natural_period: f64,
+    warnings: &mut Vec<String>,
+) -> Result<Excitation> {
+    let hull = &ship.hull;
+    let waves = &ship.waves;
+    let wave_period = match waves.period {
+        Some(t) => Sourced::new(t, "s", "given in the ship file (`waves.period_s`)"),
+        None => Sourced::new(
+            natural_period,
+            "s",
+            "the real ship's natural roll period (resonance, method.md 3.3)",
+        ),
+    };
+    let wave_frequency = 2.0 * PI / wave_period.value;
+    let wave_number = wave_frequency * wave_frequency / G;
+    let heading = waves.heading;
+    let encounter_frequency = wave_frequency - wave_number * hull.speed * heading.cos();
+    if encounter_frequency <= 0.0 {
+        return Err(crate::input_err!(
+            "`waves.heading_deg` = {:.1} with `hull.speed_kn` = {:.2} gives an encounter frequency of {encounter_frequency:.4} rad/s; following seas faster than the waves are not supported (the encounter frequency must be > 0)",
+            heading.to_degrees(),
+            hull.speed * 3600.0 / 1852.0
+        ));
+    }
+    let r = effective_slope_coefficient(hull.kg, hull.draft);
+    if !(0.0..=1.5).contains(&r) {
+        warnings.push(format!(
+            "effective wave slope coefficient r = {r:.3} is outside its usual range 0..1.5 (KG = {:.3} m, d = {:.3} m)",
+            hull.kg, hull.draft
+        ));
+    }
+    let moment_per_height = match waves.excitation_per_height {
+        Some(m) => Sourced::new(
+            m,
+            "N m/m",
+            "given in the ship file (`waves.excitation_per_height`)",
+        ),
+        None => Sourced::new(
+            weight * hull.gm * r * wave_number * 0.5 * heading.sin(),
+            "N m/m",
+            format!(
+                "M0 = W GM r k (H/2) sin mu with r = {r:.4}, k = {wave_number:.5} rad/m (long-wave Froude-Krylov, method.md 3.3)"
+            ),
+        ),
+    };
+    Ok(Excitation {
+        wave_period,
+        wave_frequency,
+        wave_number,
+        wave_length: 2.0 * PI / wave_number,
+        heading,
+        encounter_frequency,
+        effective_slope_coefficient: r,
+        moment_per_height,
+    })
+}

@@ -1,2 +1,197 @@
 //! Writing results: every file is built in memory and written atomically (temporary file in the
-//! same directory, flush, sync, rename), so a failed run leaves earlier results whole.
+//! same directory, flush, sync, rename), so a failed or interrupted run leaves earlier results
+//! whole. Also owns the interrupt flag (SIGINT/SIGTERM) and the progress display on stderr.
+
+use std::fs;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use crate::{Error, Result};
+
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// Mark the run as interrupted (called from the signal handler).
+pub fn request_interrupt() {
+    INTERRUPTED.store(true, Ordering::SeqCst);
+}
+
+/// `Err(Error::Interrupted)` once SIGINT or SIGTERM has arrived. Long computations call this
+/// between units of work, and always before writing any file.
+pub fn check_interrupt() -> Result<()> {
+    if INTERRUPTED.load(Ordering::SeqCst) {
+        Err(Error::Interrupted)
+    } else {
+        Ok(())
+    }
+}
+
+/// Write `bytes` to `path` atomically: a temporary file beside it, flushed and synced, then
+/// renamed over the target. On any failure the temporary file is removed and `path` is untouched.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = path.file_name().ok_or_else(|| {
+        Error::Internal(format!("output path `{}` has no file name", path.display()))
+    })?;
+    let tmp = dir.join(format!(
+        ".{}.tmp-{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let result = (|| {
+        let mut f = fs::File::create(&tmp).map_err(|e| Error::io("cannot create", &tmp, e))?;
+        f.write_all(bytes)
+            .map_err(|e| Error::io("cannot write", &tmp, e))?;
+        f.flush().map_err(|e| Error::io("cannot write", &tmp, e))?;
+        f.sync_all()
+            .map_err(|e| Error::io("cannot sync", &tmp, e))?;
+        drop(f);
+        fs::rename(&tmp, path).map_err(|e| Error::io("cannot rename into", path, e))
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// A set of files to be written together: everything is computed first, then written in one
+/// quick pass, so an interrupt during the computation writes nothing.
+#[derive(Debug, Default)]
+pub struct OutputSet {
+    files: Vec<(PathBuf, Vec<u8>)>,
+}
+
+impl OutputSet {
+    /// An empty set.
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// Queue a file.
+    pub fn add(&mut self, path: PathBuf, bytes: Vec<u8>) {
+        self.files.push((path, bytes));
+    }
+    /// Paths queued so far.
+    pub fn paths(&self) -> impl Iterator<Item = &Path> {
+        self.files.iter().map(|(p, _)| p.as_path())
+    }
+    /// Create the directories and write every file atomically (after a last interrupt check).
+    pub fn write(self) -> Result<Vec<PathBuf>> {
+        check_interrupt()?;
+        let mut written = Vec::with_capacity(self.files.len());
+        for (path, bytes) in self.files {
+            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                fs::create_dir_all(dir)
+                    .map_err(|e| Error::io("cannot create directory", dir, e))?;
+            }
+            write_atomic(&path, &bytes)?;
+            written.push(path);
+        }
+        Ok(written)
+    }
+}
+
+/// Check up front that `dir` can be created and written, so a long run does not end in an
+/// I/O error. Leaves no file behind (and no directory if it did not exist).
+pub fn ensure_writable_dir(dir: &Path) -> Result<()> {
+    let existed = dir.exists();
+    if existed && !dir.is_dir() {
+        return Err(crate::input_err!(
+            "output directory `{}` exists and is not a directory",
+            dir.display()
+        ));
+    }
+    fs::create_dir_all(dir).map_err(|e| Error::io("cannot create output directory", dir, e))?;
+    let probe = dir.join(format!(".capsize-probe-{}", std::process::id()));
+    let r =
+        fs::File::create(&probe).map_err(|e| Error::io("cannot write in output directory", dir, e));
+    let _ = fs::remove_file(&probe);
+    if r.is_err() && !existed {
+        let _ = fs::remove_dir(dir);
+    }
+    r.map(|_| ())
+}
+
+/// Progress over a known number of basins, on stderr, with ETA; silent when `quiet` or when
+/// stderr is not a terminal.
+pub struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    start: Instant,
+}
+
+impl Progress {
+    /// A progress display for `total` units of work.
+    pub fn new(total: u64, quiet: bool) -> Self {
+        let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
+            let bar = indicatif::ProgressBar::with_draw_target(
+                Some(total),
+                indicatif::ProgressDrawTarget::stderr(),
+            );
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} basins, ETA {eta} {msg}",
+                )
+                .expect("the template is a valid indicatif template"),
+            );
+            bar
+        });
+        Progress {
+            bar,
+            start: Instant::now(),
+        }
+    }
+    /// Say what is being computed now.
+    pub fn message(&self, msg: String) {
+        if let Some(b) = &self.bar {
+            b.set_message(msg);
+        }
+    }
+    /// One unit done.
+    pub fn inc(&self) {
+        if let Some(b) = &self.bar {
+            b.inc(1);
+        }
+    }
+    /// Seconds since the start.
+    pub fn elapsed(&self) -> f64 {
+        self.start.elapsed().as_secs_f64()
+    }
+    /// Remove the bar.
+    pub fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_write_replaces_and_leaves_no_temporary() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let p = dir.path().join("a.csv");
+        write_atomic(&p, b"one").unwrap();
+        write_atomic(&p, b"two").unwrap();
+        assert_eq!(fs::read(&p).unwrap(), b"two");
+        let names: Vec<_> = fs::read_dir(dir.path()).unwrap().collect();
+        assert_eq!(names.len(), 1, "only the target file remains");
+    }
+
+    #[test]
+    fn failed_write_keeps_the_old_file() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let p = dir.path().join("a.csv");
+        write_atomic(&p, b"old").unwrap();
+        // A target that is a directory cannot be replaced by a rename of a file.
+        let d = dir.path().join("sub");
+        fs::create_dir(&d).unwrap();
+        assert!(write_atomic(&d, b"x").is_err());
+        assert_eq!(fs::read(&p).unwrap(), b"old");
+        assert!(d.is_dir());
+    }
+}

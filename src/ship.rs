@@ -8,9 +8,9 @@ use std::path::Path;
 
 use serde::Serialize;
 
+use crate::Result;
 use crate::criteria::Criterion;
 use crate::shipfile::ShipFile;
-use crate::Result;
 
 /// A ship, validated and in SI units.
 #[derive(Debug, Clone, Serialize)]
@@ -162,5 +162,14 @@ impl Ship {
 
 /// Read, parse and validate a ship file.
 pub fn load(_path: &Path) -> Result<Ship> {
+    unimplemented!("skeleton")
+}
+
+/// stub
+pub fn read_text(_path: &Path) -> Result<String> {
+    unimplemented!("skeleton")
+}
+/// stub
+pub fn from_table(_table: toml::Table, _origin: &str) -> Result<Ship> {
     unimplemented!("skeleton")
 }

@@ -12,3 +12,16 @@ pub struct ShipFile {
     /// `name`.
     pub name: String,
 }
+
+/// stub
+pub fn parse_table(_text: &str, _origin: &str) -> crate::Result<toml::Table> {
+    unimplemented!("skeleton")
+}
+/// stub
+pub fn set_key(_root: &mut toml::Table, _dotted: &str, _value: f64) -> crate::Result<()> {
+    unimplemented!("skeleton")
+}
+/// stub
+pub fn set_value(_root: &mut toml::Table, _dotted: &str, _value: toml::Value) -> crate::Result<()> {
+    unimplemented!("skeleton")
+}

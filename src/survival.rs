@@ -23,3 +23,223 @@ pub struct SurvivabilityRow {
     /// A(S_ship(H)) / A(S_ship(0)).
     pub gim: f64,
 }
+
+use crate::basin::{self, Basin};
+
+/// The survivability curves of one assessment and what they say.
+#[derive(Debug, Clone, Serialize)]
+pub struct Survivability {
+    /// One row per wave height, in increasing H.
+    pub rows: Vec<SurvivabilityRow>,
+    /// Local integrity (LIM) per row: radius of the largest safe disc around the upright state,
+    /// in coordinates normalised by phi_v and omega_n phi_v, relative to its calm value.
+    pub lim: Vec<f64>,
+    /// Where mean_pct first falls below 100 %, interpolated linearly, m.
+    pub limiting_height: Option<f64>,
+    /// Where mean_pct reaches 0 %, interpolated linearly, m.
+    pub zero_height: Option<f64>,
+    /// The verdict in words, including "not reached within the heights computed".
+    pub verdict: String,
+}
+
+/// Build one survivability row from the real ship's basin at H, the reference IMO basin
+/// (calm, or the same H), and the real ship's calm basin (for GIM).
+pub fn row(height: f64, ship: &Basin, imo: &Basin, ship_calm: &Basin) -> SurvivabilityRow {
+    let cell = ship.cell_area();
+    let safe_area_ship = ship.safe_cells as f64 * cell;
+    let safe_area_imo = imo.safe_cells as f64 * cell;
+    let covered_area = basin::intersection_cells(ship, imo) as f64 * cell;
+    let pct = |a: f64| {
+        if imo.safe_cells == 0 {
+            0.0
+        } else {
+            100.0 * a / safe_area_imo
+        }
+    };
+    let total_pct = pct(safe_area_ship);
+    let covered_pct = pct(covered_area);
+    SurvivabilityRow {
+        wave_height_m: height,
+        safe_area_ship,
+        safe_area_imo,
+        covered_area,
+        total_pct,
+        covered_pct,
+        mean_pct: 0.5 * (total_pct + covered_pct),
+        gim: if ship_calm.safe_cells == 0 {
+            0.0
+        } else {
+            ship.safe_cells as f64 / ship_calm.safe_cells as f64
+        },
+    }
+}
+
+/// Radius of the largest disc around the upright state (0, 0) whose cells are all safe, in
+/// normalised coordinates (phi / phi_scale, rate / rate_scale); 0 if the upright cell capsizes.
+/// Discs are measured to the centres of capsized cells, so the value is grid-resolved.
+pub fn safe_disc_radius(basin: &Basin, phi_scale: f64, rate_scale: f64) -> f64 {
+    let g = &basin.grid;
+    let dphi = (g.phi_range[1] - g.phi_range[0]) / g.n_phi as f64;
+    let drate = (g.rate_range[1] - g.rate_range[0]) / g.n_rate as f64;
+    let mut nearest = f64::INFINITY;
+    for j in 0..g.n_rate {
+        let rate = (g.rate_range[0] + (j as f64 + 0.5) * drate) / rate_scale;
+        for i in 0..g.n_phi {
+            if !basin.safe[j * g.n_phi + i] {
+                let phi = (g.phi_range[0] + (i as f64 + 0.5) * dphi) / phi_scale;
+                nearest = nearest.min(phi.hypot(rate));
+            }
+        }
+    }
+    // A disc can never reach past the grid edge: cells beyond it were not computed.
+    let edge = [
+        -g.phi_range[0] / phi_scale,
+        g.phi_range[1] / phi_scale,
+        -g.rate_range[0] / rate_scale,
+        g.rate_range[1] / rate_scale,
+    ]
+    .into_iter()
+    .fold(f64::INFINITY, f64::min)
+    .max(0.0);
+    nearest.min(edge)
+}
+
+/// Heights where `mean_pct` first falls below `level`, linearly interpolated between the last
+/// row at or above it and the first below it. `Some(h0)` if the first row is already below.
+pub fn crossing(rows: &[SurvivabilityRow], level: f64, strict: bool) -> Option<f64> {
+    let below = |m: f64| if strict { m < level } else { m <= level };
+    let first = rows.iter().position(|r| below(r.mean_pct))?;
+    if first == 0 {
+        return Some(rows[0].wave_height_m);
+    }
+    let (a, b) = (&rows[first - 1], &rows[first]);
+    let span = a.mean_pct - b.mean_pct;
+    if span <= 0.0 {
+        return Some(b.wave_height_m);
+    }
+    let t = (a.mean_pct - level) / span;
+    Some(a.wave_height_m + t.clamp(0.0, 1.0) * (b.wave_height_m - a.wave_height_m))
+}
+
+impl Survivability {
+    /// Assemble the curves and read off the limiting heights (method.md section 5).
+    pub fn new(rows: Vec<SurvivabilityRow>, lim: Vec<f64>) -> Survivability {
+        let limiting_height = crossing(&rows, 100.0, true);
+        let zero_height = crossing(&rows, 0.0, false);
+        let last = rows.last().map_or(0.0, |r| r.wave_height_m);
+        let first = rows.first().map_or(0.0, |r| r.wave_height_m);
+        let mut verdict = match limiting_height {
+            Some(h) if rows.first().is_some_and(|r| r.mean_pct < 100.0) => format!(
+                "mean survivability is below 100 % already at the lowest height computed (H = {h:.3} m)"
+            ),
+            Some(h) => format!("survives (mean >= 100 %) up to H = {h:.3} m"),
+            None => format!(
+                "survives (mean >= 100 %) at every height computed, up to H = {last:.3} m; the limit was not reached"
+            ),
+        };
+        match zero_height {
+            Some(h) if h <= first && rows.first().is_some_and(|r| r.mean_pct <= 0.0) => {
+                verdict.push_str(&format!("; mean is 0 % already at H = {h:.3} m"))
+            }
+            Some(h) => verdict.push_str(&format!("; mean reaches 0 % at H = {h:.3} m")),
+            None => verdict.push_str(&format!(
+                "; mean stays above 0 % up to H = {last:.3} m (0 % not reached)"
+            )),
+        }
+        Survivability {
+            rows,
+            lim,
+            limiting_height,
+            zero_height,
+            verdict,
+        }
+    }
+
+    /// `survivability.csv`: the columns of interface.md (areas in rad^2/s) plus `lim`.
+    pub fn to_csv(&self) -> String {
+        let mut s = String::from(
+            "wave_height_m,safe_area_ship,safe_area_imo,covered_area,total_pct,covered_pct,mean_pct,gim,lim\n",
+        );
+        for (r, lim) in self.rows.iter().zip(&self.lim) {
+            s.push_str(&format!(
+                "{},{},{},{},{},{},{},{},{}\n",
+                r.wave_height_m,
+                r.safe_area_ship,
+                r.safe_area_imo,
+                r.covered_area,
+                r.total_pct,
+                r.covered_pct,
+                r.mean_pct,
+                r.gim,
+                lim
+            ));
+        }
+        s
+    }
+
+    /// A readable table (percentages of the IMO minimum ship's safe area).
+    pub fn to_table(&self, reference: &str) -> String {
+        let mut s = format!(
+            "Survivability against the IMO minimum ship ({reference}); areas in rad^2/s, percentages of the IMO safe area\n{:>8} {:>11} {:>11} {:>11} {:>9} {:>9} {:>9} {:>7} {:>7}\n",
+            "H [m]", "A_ship", "A_imo", "A_covered", "total %", "covered %", "mean %", "GIM", "LIM"
+        );
+        for (r, lim) in self.rows.iter().zip(&self.lim) {
+            s.push_str(&format!(
+                "{:>8.3} {:>11.5} {:>11.5} {:>11.5} {:>9.2} {:>9.2} {:>9.2} {:>7.3} {:>7.3}\n",
+                r.wave_height_m,
+                r.safe_area_ship,
+                r.safe_area_imo,
+                r.covered_area,
+                r.total_pct,
+                r.covered_pct,
+                r.mean_pct,
+                r.gim,
+                lim
+            ));
+        }
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn r(h: f64, mean: f64) -> SurvivabilityRow {
+        SurvivabilityRow {
+            wave_height_m: h,
+            safe_area_ship: 0.0,
+            safe_area_imo: 1.0,
+            covered_area: 0.0,
+            total_pct: mean,
+            covered_pct: mean,
+            mean_pct: mean,
+            gim: 1.0,
+        }
+    }
+
+    #[test]
+    fn limiting_height_is_interpolated() {
+        // mean 120 at 1.0 m and 80 at 1.5 m: 100 % is crossed half way, at 1.25 m.
+        let rows = vec![
+            r(0.0, 150.0),
+            r(1.0, 120.0),
+            r(1.5, 80.0),
+            r(2.0, 20.0),
+            r(2.5, 0.0),
+        ];
+        let s = Survivability::new(rows, vec![1.0; 5]);
+        assert!((s.limiting_height.unwrap() - 1.25).abs() < 1e-12);
+        // 20 at 2.0 and 0 at 2.5: zero reached at 2.5 exactly.
+        assert!((s.zero_height.unwrap() - 2.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn limits_not_reached_are_said() {
+        let rows = vec![r(0.0, 150.0), r(1.0, 120.0)];
+        let s = Survivability::new(rows, vec![1.0; 2]);
+        assert_eq!(s.limiting_height, None);
+        assert_eq!(s.zero_height, None);
+        assert!(s.verdict.contains("not reached"), "{}", s.verdict);
+    }
+}

@@ -6,8 +6,8 @@
 
 use serde::Serialize;
 
-use crate::gz::OddPolynomial;
 use crate::Result;
+use crate::gz::OddPolynomial;
 
 /// The roll equation of method.md section 1, in SI:
 /// `inertia phi'' + b1 phi' + b2 phi'|phi'| + weight GZ(phi) = m0 cos(omega t)`.
@@ -70,5 +70,30 @@ pub struct Basin {
 
 /// Compute the safe basin on the current rayon pool.
 pub fn compute(_eq: &Equation, _grid: &Grid, _integ: &Integration) -> Result<Basin> {
+    unimplemented!("skeleton")
+}
+
+impl Basin {
+    /// Area of one cell, rad^2/s.
+    pub fn cell_area(&self) -> f64 {
+        unimplemented!("skeleton")
+    }
+    /// Safe area, rad^2/s.
+    pub fn safe_area(&self) -> f64 {
+        unimplemented!("skeleton")
+    }
+    /// CSV grid.
+    pub fn to_csv(&self) -> String {
+        unimplemented!("skeleton")
+    }
+}
+
+/// Cells safe in both basins.
+pub fn intersection_cells(_a: &Basin, _b: &Basin) -> usize {
+    unimplemented!("skeleton")
+}
+
+/// Time-step check.
+pub fn check_time_step(_eq: &Equation, _integ: &Integration) -> Result<Vec<String>> {
     unimplemented!("skeleton")
 }

@@ -1,0 +1,209 @@
+//! The whole method for one ship (method.md sections 4 and 5): every basin the survivability
+//! curves need, computed once each through a cache keyed by the exact equation, grid and
+//! integration settings, then the survivability rows and limiting heights.
+//! Used by `assess`, `sweep` (where the cache reuses basins across cases) and `check`.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::Result;
+use crate::basin::{self, Basin, Equation, Grid, Integration};
+use crate::model::{RollModel, Which};
+use crate::output::{self, Progress};
+use crate::ship::{Reference, Ship};
+use crate::survival::{self, Survivability};
+
+/// Basins already computed, keyed by their exact inputs. Two requests with the same equation,
+/// grid and integration settings get the same basin, computed once.
+#[derive(Default)]
+pub struct BasinCache {
+    basins: HashMap<String, Arc<Basin>>,
+    /// Basins computed.
+    pub computed: usize,
+    /// Requests answered from the cache.
+    pub reused: usize,
+}
+
+/// One basin of an assessment, for the summary.
+#[derive(Debug, Clone, Serialize)]
+pub struct BasinRecord {
+    /// Wave height, m.
+    pub wave_height_m: f64,
+    /// "real" or "imo".
+    pub ship: &'static str,
+    /// Safe cells.
+    pub safe_cells: usize,
+    /// All cells.
+    pub cells: usize,
+    /// Safe area, rad^2/s.
+    pub safe_area: f64,
+    /// RK4 point-steps integrated.
+    pub point_steps: u64,
+    /// Wall time, s (0 when reused from the cache).
+    pub seconds: f64,
+    /// Whether it came from the cache.
+    pub reused: bool,
+}
+
+fn cache_key(eq: &Equation, grid: &Grid, integ: &Integration) -> String {
+    serde_json::to_string(&(eq, grid, integ)).expect("plain numbers serialise")
+}
+
+impl BasinCache {
+    /// A new, empty cache.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The basin for these inputs, computed if not already known.
+    pub fn get(
+        &mut self,
+        eq: &Equation,
+        grid: &Grid,
+        integ: &Integration,
+    ) -> Result<(Arc<Basin>, f64, bool)> {
+        let key = cache_key(eq, grid, integ);
+        if let Some(b) = self.basins.get(&key) {
+            self.reused += 1;
+            return Ok((Arc::clone(b), 0.0, true));
+        }
+        output::check_interrupt()?;
+        let start = Instant::now();
+        let b = Arc::new(basin::compute(eq, grid, integ)?);
+        let seconds = start.elapsed().as_secs_f64();
+        self.computed += 1;
+        self.basins.insert(key, Arc::clone(&b));
+        Ok((b, seconds, false))
+    }
+}
+
+/// The grid of a ship's `[basin]` settings.
+pub fn grid_of(ship: &Ship) -> Grid {
+    Grid {
+        n_phi: ship.basin.grid[0],
+        n_rate: ship.basin.grid[1],
+        phi_range: ship.basin.roll_range,
+        rate_range: ship.basin.rate_range,
+    }
+}
+
+/// The integration settings of a ship's `[basin]`.
+pub fn integration_of(ship: &Ship) -> Integration {
+    Integration {
+        duration: ship.basin.duration,
+        dt: ship.basin.time_step,
+    }
+}
+
+/// Everything computed for one ship.
+pub struct Assessment {
+    /// Real ship's basin per wave height (same order as the heights).
+    pub real: Vec<Arc<Basin>>,
+    /// Reference IMO basin per wave height (the calm one repeated for `Reference::Calm`).
+    pub imo: Vec<Arc<Basin>>,
+    /// The real ship's calm basin (GIM reference).
+    pub real_calm: Arc<Basin>,
+    /// Survivability curves.
+    pub survivability: Survivability,
+    /// One record per basin request.
+    pub records: Vec<BasinRecord>,
+    /// Time-step warnings.
+    pub warnings: Vec<String>,
+}
+
+/// Number of basin requests an assessment of `ship` makes (for progress).
+pub fn basin_requests(ship: &Ship) -> usize {
+    let n = ship.waves.heights.len();
+    let calm_in = ship.waves.heights.first().is_some_and(|&h| h == 0.0);
+    let imo = match ship.imo.reference {
+        Reference::Calm => 1,
+        Reference::SameWaves => n + usize::from(!calm_in),
+    };
+    n + usize::from(!calm_in) + imo
+}
+
+/// Compute every basin of the method for `ship` and the survivability curves.
+pub fn assess(
+    ship: &Ship,
+    model: &RollModel,
+    cache: &mut BasinCache,
+    progress: &Progress,
+) -> Result<Assessment> {
+    let grid = grid_of(ship);
+    let integ = integration_of(ship);
+    let heights = &ship.waves.heights;
+    let h_max = heights.last().copied().unwrap_or(0.0);
+
+    let mut warnings = Vec::new();
+    for which in [Which::Real, Which::Imo] {
+        for w in basin::check_time_step(&model.equation(which, h_max), &integ)? {
+            if !warnings.contains(&w) {
+                warnings.push(w);
+            }
+        }
+    }
+
+    let mut records = Vec::new();
+    let mut request = |which: Which, h: f64, cache: &mut BasinCache| -> Result<Arc<Basin>> {
+        progress.message(format!("{} ship, H = {h:.3} m", which.id()));
+        let (b, seconds, reused) = cache.get(&model.equation(which, h), &grid, &integ)?;
+        records.push(BasinRecord {
+            wave_height_m: h,
+            ship: which.id(),
+            safe_cells: b.safe_cells,
+            cells: b.safe.len(),
+            safe_area: b.safe_area(),
+            point_steps: b.point_steps,
+            seconds,
+            reused,
+        });
+        progress.inc();
+        Ok(b)
+    };
+
+    let imo_calm = request(Which::Imo, 0.0, cache)?;
+    let real_calm = request(Which::Real, 0.0, cache)?;
+    let mut real = Vec::with_capacity(heights.len());
+    let mut imo = Vec::with_capacity(heights.len());
+    for &h in heights {
+        real.push(if h == 0.0 {
+            Arc::clone(&real_calm)
+        } else {
+            request(Which::Real, h, cache)?
+        });
+        imo.push(match ship.imo.reference {
+            Reference::Calm => Arc::clone(&imo_calm),
+            Reference::SameWaves if h == 0.0 => Arc::clone(&imo_calm),
+            Reference::SameWaves => request(Which::Imo, h, cache)?,
+        });
+    }
+
+    // LIM: the largest safe disc around the upright state, normalised by the real ship's
+    // separatrix scales (phi_v, omega_n phi_v) and by its calm value.
+    let phi_scale = model.real.gz.phi_v;
+    let rate_scale = model.real.omega_n * model.real.gz.phi_v;
+    let calm_disc = survival::safe_disc_radius(&real_calm, phi_scale, rate_scale);
+    let rows = heights
+        .iter()
+        .zip(real.iter().zip(&imo))
+        .map(|(&h, (r, i))| survival::row(h, r, i, &real_calm))
+        .collect();
+    let lim = real
+        .iter()
+        .map(|b| {
+            let r = survival::safe_disc_radius(b, phi_scale, rate_scale);
+            if calm_disc > 0.0 { r / calm_disc } else { 0.0 }
+        })
+        .collect();
+    Ok(Assessment {
+        real,
+        imo,
+        real_calm,
+        survivability: Survivability::new(rows, lim),
+        records,
+        warnings,
+    })
+}
