@@ -1,9 +1,342 @@
-//! `capsize check`: recompute a survivability CSV and compare.
+//! `capsize check`: recompute a design's survivability curve and compare it with a baseline
+//! `survivability.csv`, column by column and height by height; exit 3 beyond the tolerance.
+//! The grid and integration settings come from the baseline's `summary.json` when it sits beside
+//! it (flags override), so a CI job compares like with like.
 
-use crate::Result;
+use std::fmt::Write as _;
+use std::path::Path;
+
+use serde::Serialize;
+
+use super::{apply_overrides, origin, read_table, to_json};
+use crate::assessment::{self, BasinCache};
 use crate::cli::CheckArgs;
+use crate::model::RollModel;
+use crate::output::Progress;
+use crate::{Error, Result, input_err, ship, shipfile};
+
+/// The columns `check` compares, in the order of `survivability.csv`.
+pub const COLUMNS: [&str; 8] = [
+    "wave_height_m",
+    "safe_area_ship",
+    "safe_area_imo",
+    "covered_area",
+    "total_pct",
+    "covered_pct",
+    "mean_pct",
+    "gim",
+];
+
+/// A baseline survivability table.
+#[derive(Debug, Clone)]
+pub struct Baseline {
+    /// Column names of the file.
+    pub header: Vec<String>,
+    /// Rows of numbers, in header order.
+    pub rows: Vec<Vec<f64>>,
+}
+
+/// Parse a baseline `survivability.csv`; anything else is an input error saying why.
+pub fn parse_baseline(text: &str, name: &str) -> Result<Baseline> {
+    let mut reader = csv::ReaderBuilder::new().from_reader(text.as_bytes());
+    let header: Vec<String> = reader
+        .headers()
+        .map_err(|e| input_err!("`{name}` is not a CSV file: {e}"))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    for c in COLUMNS {
+        if !header.iter().any(|h| h == c) {
+            return Err(input_err!(
+                "`{name}` is not a capsize survivability.csv: column `{c}` is missing (expected columns {})",
+                COLUMNS.join(", ")
+            ));
+        }
+    }
+    let mut rows = Vec::new();
+    for (i, rec) in reader.records().enumerate() {
+        let rec = rec.map_err(|e| input_err!("`{name}` row {}: {e}", i + 2))?;
+        let row = rec
+            .iter()
+            .zip(&header)
+            .map(|(v, h)| {
+                v.trim().parse::<f64>().map_err(|_| {
+                    input_err!(
+                        "`{name}` row {}, column `{h}`: `{v}` is not a number",
+                        i + 2
+                    )
+                })
+            })
+            .collect::<Result<Vec<f64>>>()?;
+        rows.push(row);
+    }
+    if rows.is_empty() {
+        return Err(input_err!("`{name}` has a header but no rows"));
+    }
+    Ok(Baseline { header, rows })
+}
+
+impl Baseline {
+    fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let i = self.header.iter().position(|h| h == name)?;
+        Some(self.rows.iter().map(|r| r[i]).collect())
+    }
+}
+
+/// One compared value.
+#[derive(Debug, Clone, Serialize)]
+pub struct Deviation {
+    /// Wave height, m.
+    pub wave_height_m: f64,
+    /// Column.
+    pub column: String,
+    /// Baseline value.
+    pub baseline: f64,
+    /// Recomputed value.
+    pub current: f64,
+    /// Deviation in percentage points (areas as % of the baseline IMO area; gim/lim x 100).
+    pub deviation_pct_points: f64,
+    /// Within the tolerance?
+    pub ok: bool,
+}
+
+#[derive(Serialize)]
+struct CheckOut<'a> {
+    baseline: String,
+    tolerance_pct_points: f64,
+    settings_from: &'a str,
+    deviations: &'a [Deviation],
+    failures: usize,
+}
+
+/// Copy the grid and integration settings recorded in a `summary.json` into the ship table.
+fn settings_from_summary(table: &mut toml::Table, summary: &serde_json::Value) -> Result<bool> {
+    let Some(basin) = summary.get("ship").and_then(|s| s.get("basin")) else {
+        return Ok(false);
+    };
+    let num = |v: &serde_json::Value| v.as_f64();
+    let pair = |k: &str| -> Option<[f64; 2]> {
+        let a = basin.get(k)?.as_array()?;
+        Some([num(a.first()?)?, num(a.get(1)?)?])
+    };
+    if let Some([a, b]) = pair("grid") {
+        shipfile::set_value(
+            table,
+            "basin.grid",
+            toml::Value::Array(vec![(a as i64).into(), (b as i64).into()]),
+        )?;
+    }
+    for (field, key) in [
+        ("roll_range", "basin.roll_range_rad"),
+        ("rate_range", "basin.rate_range_rad_s"),
+    ] {
+        if let Some([a, b]) = pair(field) {
+            shipfile::set_value(table, key, toml::Value::Array(vec![a.into(), b.into()]))?;
+        }
+    }
+    for (field, key) in [
+        ("duration", "basin.duration_s"),
+        ("time_step", "basin.time_step_s"),
+    ] {
+        if let Some(v) = basin.get(field).and_then(num) {
+            shipfile::set_key(table, key, v)?;
+        }
+    }
+    Ok(true)
+}
 
 /// Run the check.
-pub fn run(_args: CheckArgs) -> Result<()> {
-    Err(crate::Error::Internal("check: not yet built".into()))
+pub fn run(args: CheckArgs) -> Result<()> {
+    if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
+        return Err(input_err!(
+            "`--tolerance` must be >= 0 percentage points; found {}",
+            args.tolerance
+        ));
+    }
+    let name = args.baseline.display().to_string();
+    let text = ship::read_text(&args.baseline)?;
+    let baseline = parse_baseline(&text, &name)?;
+    let heights = baseline
+        .column("wave_height_m")
+        .expect("checked by parse_baseline");
+
+    let mut table = read_table(&args.ship)?;
+    let summary_path = args.baseline.with_file_name("summary.json");
+    let settings_from = match read_summary(&summary_path) {
+        Some(s) if settings_from_summary(&mut table, &s)? => {
+            "the baseline's summary.json (flags override)"
+        }
+        _ => "the ship file (no summary.json beside the baseline; flags override)",
+    };
+    apply_overrides(&mut table, &args.run, None)?;
+    let ship = ship::from_table(table, &origin(&args.ship))?;
+    let ship_heights = &ship.waves.heights;
+    if ship_heights.len() != heights.len()
+        || ship_heights
+            .iter()
+            .zip(&heights)
+            .any(|(a, b)| (a - b).abs() > 1e-9)
+    {
+        return Err(input_err!(
+            "`{name}` has wave heights {heights:?} m but `{}` gives {ship_heights:?} m; a baseline must be for the same heights",
+            origin(&args.ship)
+        ));
+    }
+    let model = RollModel::build(&ship)?;
+    let progress = Progress::new(assessment::basin_requests(&ship) as u64, args.run.quiet);
+    let result = assessment::assess(&ship, &model, &mut BasinCache::new(), &progress);
+    progress.finish();
+    let a = result?;
+
+    let deviations = compare(&baseline, &a.survivability, args.tolerance);
+    let failures = deviations.iter().filter(|d| !d.ok).count();
+    if args.json {
+        print!(
+            "{}",
+            to_json(&CheckOut {
+                baseline: name.clone(),
+                tolerance_pct_points: args.tolerance,
+                settings_from,
+                deviations: &deviations,
+                failures,
+            })?
+        );
+    } else {
+        print!("{}", report(&deviations, args.tolerance, settings_from));
+    }
+    if failures > 0 {
+        return Err(Error::Deviation(format!(
+            "{failures} value(s) of `{name}` deviate by more than {} percentage points",
+            args.tolerance
+        )));
+    }
+    Ok(())
+}
+
+fn read_summary(path: &Path) -> Option<serde_json::Value> {
+    let text = std::fs::read_to_string(path).ok()?;
+    serde_json::from_str(&text).ok()
+}
+
+/// Compare every column per wave height. Areas are compared as a percentage of the baseline IMO
+/// area, GIM and LIM as x100, percentages directly: all in percentage points.
+pub fn compare(
+    baseline: &Baseline,
+    now: &crate::survival::Survivability,
+    tolerance: f64,
+) -> Vec<Deviation> {
+    let mut out = Vec::new();
+    let imo_area = baseline.column("safe_area_imo").unwrap_or_default();
+    let lim_base = baseline.column("lim");
+    for (i, r) in now.rows.iter().enumerate() {
+        let current = [
+            r.safe_area_ship,
+            r.safe_area_imo,
+            r.covered_area,
+            r.total_pct,
+            r.covered_pct,
+            r.mean_pct,
+            r.gim,
+        ];
+        let mut push = |column: &str, base: f64, cur: f64, scale: f64| {
+            let dev = (cur - base) * scale;
+            out.push(Deviation {
+                wave_height_m: r.wave_height_m,
+                column: column.to_string(),
+                baseline: base,
+                current: cur,
+                deviation_pct_points: dev,
+                ok: dev.abs() <= tolerance + 1e-9,
+            });
+        };
+        for (k, column) in COLUMNS[1..].iter().enumerate() {
+            let base = baseline.column(column).expect("checked by parse_baseline")[i];
+            let scale = match *column {
+                "safe_area_ship" | "safe_area_imo" | "covered_area" => {
+                    if imo_area[i] > 0.0 {
+                        100.0 / imo_area[i]
+                    } else {
+                        100.0
+                    }
+                }
+                "gim" => 100.0,
+                _ => 1.0,
+            };
+            push(column, base, current[k], scale);
+        }
+        if let (Some(l), Some(cur)) = (&lim_base, now.lim.get(i)) {
+            push("lim", l[i], *cur, 100.0);
+        }
+    }
+    out
+}
+
+fn report(deviations: &[Deviation], tolerance: f64, settings_from: &str) -> String {
+    let mut s = format!(
+        "Check against the baseline (tolerance {tolerance} percentage points; settings from {settings_from})\n"
+    );
+    let _ = writeln!(
+        s,
+        "{:>8} {:<16} {:>14} {:>14} {:>12} {:>6}",
+        "H [m]", "column", "baseline", "now", "dev [pp]", "ok"
+    );
+    let failures: Vec<&Deviation> = deviations.iter().filter(|d| !d.ok).collect();
+    let worst = deviations.iter().max_by(|a, b| {
+        a.deviation_pct_points
+            .abs()
+            .total_cmp(&b.deviation_pct_points.abs())
+    });
+    let shown: Vec<&Deviation> = if failures.is_empty() {
+        worst.into_iter().collect()
+    } else {
+        failures
+    };
+    for d in shown {
+        let _ = writeln!(
+            s,
+            "{:>8.3} {:<16} {:>14.6} {:>14.6} {:>12.4} {:>6}",
+            d.wave_height_m,
+            d.column,
+            d.baseline,
+            d.current,
+            d.deviation_pct_points,
+            if d.ok { "yes" } else { "NO" }
+        );
+    }
+    let n_fail = deviations.iter().filter(|d| !d.ok).count();
+    let _ = writeln!(
+        s,
+        "{} values compared, {} beyond the tolerance{}",
+        deviations.len(),
+        n_fail,
+        if n_fail == 0 {
+            " (largest deviation shown)"
+        } else {
+            ""
+        }
+    );
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn baselines_of_another_format_are_input_errors() {
+        let e = parse_baseline("a,b\n1,2\n", "x.csv").unwrap_err();
+        assert_eq!(e.exit_code(), 1);
+        assert!(e.to_string().contains("`wave_height_m`"), "{e}");
+        let ok = "wave_height_m,safe_area_ship,safe_area_imo,covered_area,total_pct,covered_pct,mean_pct,gim\n0,1,2,1,50,50,50,1\n";
+        let b = parse_baseline(ok, "s.csv").unwrap();
+        assert_eq!(b.rows.len(), 1);
+        assert_eq!(b.column("mean_pct").unwrap(), vec![50.0]);
+        let bad = ok.replace(",50,1\n", ",zz,1\n");
+        assert!(
+            parse_baseline(&bad, "s.csv")
+                .unwrap_err()
+                .to_string()
+                .contains("`zz`")
+        );
+    }
 }
