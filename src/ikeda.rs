@@ -937,28 +937,3 @@ mod tests {
         assert!(validate(&hull, 0.1, f64::NAN).is_err());
     }
 }
-
-/// B1/B2 from two amplitudes (lead's stub; implemented on the ikeda branch).
-#[derive(Debug, Clone, Serialize)]
-pub struct DampingSplit {
-    /// B1, N m s/rad.
-    pub b1: f64,
-    /// B2, N m s^2/rad^2.
-    pub b2: f64,
-    /// At half the amplitude.
-    pub at_half: IkedaDamping,
-    /// At the amplitude.
-    pub at_full: IkedaDamping,
-    /// Note.
-    pub note: String,
-}
-
-/// Two-amplitude split (stub).
-pub fn split(_hull: &IkedaHull, _amplitude: f64, _omega: f64) -> DampingSplit {
-    unimplemented!("skeleton")
-}
-
-/// B_eq = B1 + 8/(3 pi) omega phi_a B2.
-pub fn equivalent_linear(b1: f64, b2: f64, omega: f64, amplitude: f64) -> f64 {
-    b1 + 8.0 / (3.0 * std::f64::consts::PI) * omega * amplitude * b2
-}

@@ -211,7 +211,7 @@ impl RollModel {
         let real = restoring(real_gz);
         let imo = restoring(imo_gz);
 
-        let damping = resolve_damping(ship, &inertia, real.omega_n, &mut warnings);
+        let damping = resolve_damping(ship, &inertia, real.omega_n, &mut warnings)?;
         let excitation = resolve_excitation(ship, weight, real.period_n, &mut warnings)?;
 
         Ok(RollModel {
@@ -447,10 +447,16 @@ fn resolve_damping(
     inertia: &Sourced,
     omega_n: f64,
     warnings: &mut Vec<String>,
-) -> DampingModel {
+) -> Result<DampingModel> {
     let amplitude = ship.roll.damping_amplitude;
     let needs_ikeda = ship.roll.linear_damping.is_none() || ship.roll.quadratic_damping.is_none();
-    let split = needs_ikeda.then(|| ikeda::split(&ikeda_hull(ship), amplitude, omega_n));
+    let split = if needs_ikeda {
+        let hull = ikeda_hull(ship);
+        ikeda::validate(&hull, amplitude, omega_n)?;
+        Some(ikeda::split(&hull, amplitude, omega_n))
+    } else {
+        None
+    };
     let mut components = String::from("simplified Ikeda: friction, wave, eddy");
     if ship.bilge_keel.is_some() {
         components.push_str(", bilge keel");
@@ -473,8 +479,8 @@ fn resolve_damping(
                 warnings.push(text);
             }
         }
-        if !split.note.is_empty() && split.note.contains("negative") {
-            warnings.push(format!("ikeda: {}", split.note));
+        for w in &split.warnings {
+            warnings.push(format!("ikeda: {w}"));
         }
     }
     let amp_deg = amplitude * 180.0 / PI;
@@ -516,7 +522,7 @@ fn resolve_damping(
         components = "given in the ship file (B1 and B2)".to_string();
     }
     let equivalent_linear = ikeda::equivalent_linear(b1.value, b2.value, omega_n, amplitude);
-    DampingModel {
+    Ok(DampingModel {
         damping_ratio: equivalent_linear / (2.0 * inertia.value * omega_n),
         b1,
         b2,
@@ -525,7 +531,7 @@ fn resolve_damping(
         equivalent_linear,
         components_included: components,
         ikeda: split,
-    }
+    })
 }
 
 fn resolve_excitation(
