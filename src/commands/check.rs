@@ -178,8 +178,7 @@ pub fn run(args: CheckArgs) -> Result<()> {
             .any(|(a, b)| (a - b).abs() > 1e-9)
     {
         return Err(input_err!(
-            "`{name}` has wave heights {heights:?} m but `{}` gives {ship_heights:?} m; a baseline must be for the same heights",
-            origin(&args.ship)
+            "`{name}` has wave heights {heights:?} m but the settings ({settings_from}) give {ship_heights:?} m; a baseline must be for the same heights"
         ));
     }
     let model = RollModel::build(&ship)?;

@@ -1,0 +1,307 @@
+//! End-to-end tests of the `capsize` binary, run in temporary directories on small grids.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_capsize"))
+}
+
+fn ships() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("ships")
+}
+
+fn run(args: &[&str], cwd: &Path) -> Output {
+    bin()
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Parse survivability.csv into (header, rows).
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).expect("csv exists");
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .expect("header")
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse::<f64>().expect("number"))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+fn png_size(path: &Path) -> (u32, u32) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(path).expect("png exists"),
+    ));
+    let reader = decoder.read_info().expect("valid png");
+    let info = reader.info();
+    (info.width, info.height)
+}
+
+const SMALL: [&str; 6] = [
+    "--grid",
+    "40",
+    "--duration",
+    "300",
+    "--heights",
+    "0,0.5,1,1.5",
+];
+
+fn assess_small(dir: &Path, out: &str, threads: &str) -> Output {
+    let ship = ships().join("coaster45.toml");
+    let mut args = vec![
+        "assess",
+        ship.to_str().unwrap(),
+        "--out",
+        out,
+        "--quiet",
+        "--threads",
+        threads,
+    ];
+    args.extend(SMALL);
+    run(&args, dir)
+}
+
+#[test]
+fn assess_writes_every_output_consistently() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = assess_small(dir.path(), "out", "2");
+    assert!(o.status.success(), "assess failed: {}", stderr(&o));
+    let out = dir.path().join("out");
+    let (header, rows) = read_csv(&out.join("survivability.csv"));
+    assert_eq!(
+        &header[..8],
+        [
+            "wave_height_m",
+            "safe_area_ship",
+            "safe_area_imo",
+            "covered_area",
+            "total_pct",
+            "covered_pct",
+            "mean_pct",
+            "gim"
+        ]
+    );
+    assert_eq!(rows.len(), 4);
+    for r in &rows {
+        let (total, covered, mean) = (r[4], r[5], r[6]);
+        // covered <= min(total, 100), mean = average (method.md section 5), to rounding.
+        assert!(covered <= total.min(100.0) + 1e-9, "{r:?}");
+        assert!((mean - 0.5 * (total + covered)).abs() < 1e-9, "{r:?}");
+        // covered area <= both areas
+        assert!(r[3] <= r[1].min(r[2]) + 1e-12);
+    }
+    // GIM of the calm row is 1 by definition.
+    assert!((rows[0][7] - 1.0).abs() < 1e-12);
+    for f in [
+        "criteria.csv",
+        "summary.json",
+        "gz.png",
+        "survivability.png",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    for h in ["0.00", "0.50", "1.00", "1.50"] {
+        let p = out.join(format!("basin_H{h}m.png"));
+        let (w, hgt) = png_size(&p);
+        assert!(w >= 600 && hgt >= 500, "{p:?} is {w}x{hgt}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["version"], env!("CARGO_PKG_VERSION"));
+    assert!(
+        summary["conventions"]["forcing"]
+            .as_str()
+            .unwrap()
+            .contains("cos")
+    );
+    assert_eq!(summary["overrides"]["--grid"], "40");
+    assert!(summary["model"]["damping"]["b1"]["value"].as_f64().unwrap() > 0.0);
+    assert!(stdout(&o).contains("files written"));
+    // No temporary files are left behind.
+    for e in std::fs::read_dir(&out).unwrap() {
+        let name = e.unwrap().file_name().to_string_lossy().into_owned();
+        assert!(!name.starts_with('.'), "left over: {name}");
+    }
+}
+
+#[test]
+fn assess_is_deterministic_across_runs_and_threads() {
+    let dir = tempfile::tempdir().unwrap();
+    assert!(assess_small(dir.path(), "a", "1").status.success());
+    assert!(assess_small(dir.path(), "b", "2").status.success());
+    let a = std::fs::read(dir.path().join("a/survivability.csv")).unwrap();
+    let b = std::fs::read(dir.path().join("b/survivability.csv")).unwrap();
+    assert_eq!(a, b, "same inputs, same bytes, whatever the thread count");
+}
+
+#[test]
+fn criteria_runs_on_every_ship() {
+    let dir = tempfile::tempdir().unwrap();
+    for entry in std::fs::read_dir(ships()).unwrap() {
+        let p = entry.unwrap().path();
+        if p.extension().is_some_and(|e| e == "toml") {
+            let o = run(&["criteria", p.to_str().unwrap()], dir.path());
+            assert!(o.status.success(), "{p:?}: {}", stderr(&o));
+            let s = stdout(&o);
+            assert!(s.contains("area_0_30") && s.contains("gm"), "{s}");
+            let j = run(&["criteria", p.to_str().unwrap(), "--json"], dir.path());
+            let v: serde_json::Value = serde_json::from_slice(&j.stdout).expect("json");
+            assert_eq!(v["results"].as_array().unwrap().len(), 6);
+        }
+    }
+}
+
+#[test]
+fn coefficients_reports_the_exact_model_of_the_comparison_case() {
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("imo3_exact.toml");
+    let o = run(
+        &["coefficients", ship.to_str().unwrap(), "--json"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let m = &v["model"];
+    // Given in the file (reference/case_imo3.toml): the overrides win over every estimate.
+    assert_eq!(m["inertia"]["value"].as_f64().unwrap(), 1.1e7);
+    assert_eq!(m["damping"]["b1"]["value"].as_f64().unwrap(), 5.78e5);
+    assert_eq!(m["damping"]["b2"]["value"].as_f64().unwrap(), 1.1e6);
+    assert_eq!(
+        m["excitation"]["moment_per_height"]["value"]
+            .as_f64()
+            .unwrap(),
+        1.0e6
+    );
+    // W = 700 t * 1000 * 9.81 = 6.867e6 N.
+    assert!((m["weight"].as_f64().unwrap() - 6.867e6).abs() < 1e-3);
+    // omega = 2 pi / 11.958860500912802 s = 0.5254 rad/s.
+    assert!((m["excitation"]["encounter_frequency"].as_f64().unwrap() - 0.5254).abs() < 1e-9);
+}
+
+#[test]
+fn basin_writes_the_grid_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("imo3_exact.toml");
+    let o = run(
+        &[
+            "basin",
+            ship.to_str().unwrap(),
+            "--height",
+            "1",
+            "--grid",
+            "30x20",
+            "--duration",
+            "200",
+            "--out",
+            "b.csv",
+            "--json",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.path().join("b.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows.len(), 20, "one row per rate");
+    assert!(
+        rows.iter().all(|r| r.split(',').count() == 30),
+        "one column per roll"
+    );
+    let ones: usize = rows
+        .iter()
+        .map(|r| r.split(',').filter(|c| *c == "1").count())
+        .sum();
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["safe_cells"].as_u64().unwrap() as usize, ones);
+}
+
+#[test]
+fn sweep_and_check_round_trip() {
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster45.toml");
+    let s = ship.to_str().unwrap();
+    let o = run(
+        &[
+            "sweep",
+            s,
+            "--set",
+            "bilge_keel.breadth_ratio=0,0.04",
+            "--out",
+            "sw",
+            "--quiet",
+            "--grid",
+            "24",
+            "--duration",
+            "150",
+            "--heights",
+            "0,1,2",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = read_csv(&dir.path().join("sw/sweep.csv"));
+    assert_eq!(header[0], "bilge_keel.breadth_ratio");
+    assert_eq!(rows.len(), 2 * 3, "one row per case and wave height");
+    assert_eq!(rows[0][0], 0.0);
+    assert_eq!(rows[5][0], 0.04);
+    assert!(dir.path().join("sw/sweep_limits.csv").is_file());
+    assert!(dir.path().join("sw/sweep.png").is_file());
+
+    let bad = run(
+        &["sweep", s, "--set", "hull.nonsense=1,2", "--quiet"],
+        dir.path(),
+    );
+    assert_eq!(bad.status.code(), Some(1), "{}", stderr(&bad));
+    assert!(stderr(&bad).contains("nonsense"));
+
+    // check against its own output passes, against a doctored baseline fails with 3.
+    let a = assess_small(dir.path(), "base", "2");
+    assert!(a.status.success());
+    let base = dir.path().join("base/survivability.csv");
+    let c = run(
+        &["check", s, "--baseline", base.to_str().unwrap(), "--quiet"],
+        dir.path(),
+    );
+    assert_eq!(c.status.code(), Some(0), "{}{}", stdout(&c), stderr(&c));
+
+    let text = std::fs::read_to_string(&base).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let mut cells: Vec<String> = lines[2].split(',').map(str::to_string).collect();
+    let mean: f64 = cells[6].parse().unwrap();
+    cells[6] = (mean + 5.0).to_string();
+    lines[2] = cells.join(",");
+    let doctored = dir.path().join("base/doctored.csv");
+    std::fs::write(&doctored, lines.join("\n") + "\n").unwrap();
+    let c = run(
+        &[
+            "check",
+            s,
+            "--baseline",
+            doctored.to_str().unwrap(),
+            "--tolerance",
+            "1",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert_eq!(c.status.code(), Some(3), "{}{}", stdout(&c), stderr(&c));
+    assert!(stdout(&c).contains("mean_pct"));
+}
