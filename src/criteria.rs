@@ -1,9 +1,14 @@
 //! IMO 2008 IS Code Part A 2.2 (same numbers as A.749(18)): the criterion ids, their required
 //! values, and the check of a real ship's GZ table (method.md 2.2 and 2.3).
 //!
-//! OWNER NOTE (skeleton): the signatures below are the contract; bodies to be implemented.
+//! A table is checked through its own monotone cubic interpolant, never extrapolated: a
+//! criterion the table does not reach is N/A, with the reason. A polynomial GZ is evaluated
+//! exactly. Values are reported in m rad, m and deg (`Criterion::unit`); inside, SI.
 
 use serde::{Deserialize, Serialize};
+
+use crate::gz::{GzCurve, OddPolynomial};
+use crate::ship::GzInput;
 
 /// One criterion of IMO 2008 IS Code Part A 2.2, by its capsize id.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -54,5 +59,933 @@ impl Criterion {
     /// Parse an id; `None` if unknown.
     pub fn from_id(id: &str) -> Option<Criterion> {
         Criterion::ALL.into_iter().find(|c| c.id() == id)
+    }
+}
+
+impl Criterion {
+    /// The clause of IMO 2008 IS Code Part A that states it.
+    pub fn clause(self) -> &'static str {
+        match self {
+            Criterion::Area0To30 | Criterion::Area0To40 | Criterion::Area30To40 => {
+                "IS Code 2008 A 2.2.1"
+            }
+            Criterion::Gz30 => "IS Code 2008 A 2.2.2",
+            Criterion::AngleGzMax => "IS Code 2008 A 2.2.3",
+            Criterion::Gm => "IS Code 2008 A 2.2.4",
+        }
+    }
+
+    /// The required minimum in SI: m rad for areas, m for GZ and GM, rad for the angle.
+    pub fn required(self) -> f64 {
+        match self {
+            Criterion::Area0To30 => 0.055,
+            Criterion::Area0To40 => 0.090,
+            Criterion::Area30To40 => 0.030,
+            Criterion::Gm => 0.15,
+            Criterion::Gz30 => 0.20,
+            Criterion::AngleGzMax => 25.0_f64.to_radians(),
+        }
+    }
+
+    /// What the criterion asks, in words.
+    pub fn description(self) -> &'static str {
+        match self {
+            Criterion::Area0To30 => "area under GZ from 0 to 30 deg",
+            Criterion::Area0To40 => "area under GZ from 0 to 40 deg or the flooding angle",
+            Criterion::Area30To40 => "area under GZ from 30 to 40 deg or the flooding angle",
+            Criterion::Gm => "initial metacentric height GM0",
+            Criterion::Gz30 => "maximum GZ at 30 deg or more",
+            Criterion::AngleGzMax => "angle of maximum GZ",
+        }
+    }
+
+    /// The unit of the reported values: "m rad" for areas, "m" for lengths, "deg" for the angle.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Criterion::Area0To30 | Criterion::Area0To40 | Criterion::Area30To40 => "m rad",
+            Criterion::Gm | Criterion::Gz30 => "m",
+            Criterion::AngleGzMax => "deg",
+        }
+    }
+
+    /// An SI value in the reporting unit of [`Criterion::unit`] (only angles change).
+    fn to_report(self, si: f64) -> f64 {
+        match self {
+            Criterion::AngleGzMax => si.to_degrees(),
+            _ => si,
+        }
+    }
+
+    /// Decimals shown in the text table: 0.1 mm rad, 1 mm, 0.1 deg.
+    fn decimals(self) -> usize {
+        match self {
+            Criterion::Area0To30 | Criterion::Area0To40 | Criterion::Area30To40 => 4,
+            Criterion::Gm | Criterion::Gz30 => 3,
+            Criterion::AngleGzMax => 1,
+        }
+    }
+}
+
+/// The outcome of one criterion on the real ship, in reporting units ([`Criterion::unit`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CriterionResult {
+    /// Criterion id (`area_0_30`, ...).
+    pub id: String,
+    /// IS Code clause.
+    pub clause: String,
+    /// What is required, in words.
+    pub description: String,
+    /// Required minimum, in `unit`.
+    pub required: f64,
+    /// The ship's value, in `unit`; `None` when it cannot be evaluated (see `note`).
+    pub actual: Option<f64>,
+    /// "m rad", "m" or "deg".
+    pub unit: String,
+    /// `Some(true)` PASS, `Some(false)` FAIL, `None` N/A.
+    pub pass: Option<bool>,
+    /// `actual - required`, in `unit`.
+    pub margin: Option<f64>,
+    /// Why a value is N/A, capped, or a bound.
+    pub note: Option<String>,
+}
+
+/// The criteria check of the real ship (method.md 2.3).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CriteriaReport {
+    /// How GZ was evaluated (interpolant and integration, or exact polynomial).
+    pub method: String,
+    /// One result per criterion, in the order of [`Criterion::ALL`].
+    pub results: Vec<CriterionResult>,
+    /// True when every criterion passes (N/A counts as not passed).
+    pub all_pass: bool,
+}
+
+/// Relative slack on `actual >= required`, so a curve built to meet a criterion exactly (the IMO
+/// minimum ship) is not failed by rounding in the last digits.
+const PASS_SLACK: f64 = 1e-9;
+
+/// Slack on "the table reaches angle a", rad: heel angles come from degrees and may round.
+const REACH_SLACK: f64 = 1e-9;
+
+/// Evaluate all six criteria of IMO 2008 IS Code Part A 2.2 on the real ship.
+///
+/// A table is read through its monotone cubic (PCHIP) interpolant, integrated exactly, never
+/// extrapolated; a polynomial is evaluated exactly. `flooding_angle` (rad) replaces the 40 deg
+/// limit of the areas, and the end of the range of the GZ criterion, when it is smaller.
+pub fn check(
+    gz: &GzInput,
+    curve: &GzCurve,
+    gm: f64,
+    flooding_angle: Option<f64>,
+) -> CriteriaReport {
+    let (method, source) = match gz {
+        GzInput::Table { heel, gz, .. } => {
+            let pchip = Pchip::with_origin(heel, gz);
+            (
+                "GZ table read through a monotone cubic interpolant (PCHIP, Fritsch-Carlson), \
+                 integrated exactly per interval; no extrapolation beyond the table"
+                    .to_string(),
+                Source::Table(pchip),
+            )
+        }
+        GzInput::Polynomial(_) => (
+            "GZ polynomial of the ship file evaluated exactly (analytic areas)".to_string(),
+            Source::Polynomial(&curve.polynomial, curve.phi_v),
+        ),
+    };
+    let results = Criterion::ALL
+        .iter()
+        .map(|&c| evaluate(c, &source, gm, flooding_angle))
+        .collect::<Vec<_>>();
+    let all_pass = results.iter().all(|r| r.pass == Some(true));
+    CriteriaReport {
+        method,
+        results,
+        all_pass,
+    }
+}
+
+/// The GZ being checked.
+enum Source<'a> {
+    /// Interpolated table.
+    Table(Pchip),
+    /// Exact polynomial and its vanishing angle.
+    Polynomial(&'a OddPolynomial, f64),
+}
+
+impl Source<'_> {
+    /// Largest angle at which GZ is known, rad.
+    fn end(&self) -> f64 {
+        match self {
+            Source::Table(p) => p.end(),
+            Source::Polynomial(..) => f64::INFINITY,
+        }
+    }
+
+    fn area(&self, a: f64, b: f64) -> f64 {
+        match self {
+            Source::Table(p) => p.integral(a, b),
+            Source::Polynomial(p, _) => p.area(a, b),
+        }
+    }
+
+    /// (angle, GZ) of the maximum over [a, b].
+    fn max_on(&self, a: f64, b: f64) -> (f64, f64) {
+        match self {
+            Source::Table(p) => p.max_on(a, b),
+            Source::Polynomial(p, _) => polynomial_max_on(p, a, b),
+        }
+    }
+
+    /// Whether GZ still rises at the end of the known range (its maximum may lie beyond).
+    fn rising_at_end(&self) -> bool {
+        match self {
+            Source::Table(p) => p.d.last().is_some_and(|&d| d > 0.0),
+            Source::Polynomial(..) => false,
+        }
+    }
+
+    /// Whether `x` is one of the table's angles other than the first and last.
+    fn is_interior_knot(&self, x: f64) -> bool {
+        match self {
+            Source::Table(p) => p.x.len() > 2 && p.x[1..p.x.len() - 1].contains(&x),
+            Source::Polynomial(..) => false,
+        }
+    }
+
+    /// The natural end of the GZ range for maxima: table end, or phi_v for a polynomial.
+    fn max_end(&self) -> f64 {
+        match self {
+            Source::Table(p) => p.end(),
+            Source::Polynomial(_, phi_v) => *phi_v,
+        }
+    }
+}
+
+fn fmt_deg(rad: f64) -> String {
+    format!("{:.1} deg", rad.to_degrees())
+}
+
+fn evaluate(c: Criterion, src: &Source, gm: f64, flooding: Option<f64>) -> CriterionResult {
+    let d25 = 25.0_f64.to_radians();
+    let d30 = 30.0_f64.to_radians();
+    let d40 = 40.0_f64.to_radians();
+    let end = src.end();
+    let reaches = |a: f64| end >= a - REACH_SLACK;
+    let ends_note = || format!("table ends at {}", fmt_deg(end));
+    // The 40 deg limit of the areas becomes the flooding angle when that is smaller.
+    let upper = flooding.map_or(d40, |f| f.min(d40));
+    let capped_note =
+        || (upper < d40).then(|| format!("capped at the flooding angle {}", fmt_deg(upper)));
+
+    let (actual_si, note): (Option<f64>, Option<String>) = match c {
+        Criterion::Gm => (Some(gm), None),
+        Criterion::Area0To30 => {
+            if reaches(d30) {
+                (Some(src.area(0.0, d30)), None)
+            } else {
+                (None, Some(ends_note()))
+            }
+        }
+        Criterion::Area0To40 => {
+            if reaches(upper) {
+                (Some(src.area(0.0, upper.min(end))), capped_note())
+            } else {
+                (None, Some(ends_note()))
+            }
+        }
+        Criterion::Area30To40 => {
+            if upper <= d30 {
+                (
+                    Some(0.0),
+                    Some(format!(
+                        "flooding angle {} is below 30 deg: no area 30-40 deg counts",
+                        fmt_deg(upper)
+                    )),
+                )
+            } else if reaches(upper) {
+                (Some(src.area(d30, upper.min(end))), capped_note())
+            } else {
+                (None, Some(ends_note()))
+            }
+        }
+        Criterion::Gz30 => {
+            let flood_end = flooding.unwrap_or(f64::INFINITY);
+            if flood_end < d30 {
+                return result(
+                    c,
+                    None,
+                    Some(false),
+                    Some(format!(
+                        "flooding angle {} is below 30 deg: no GZ at 30 deg or more counts",
+                        fmt_deg(flood_end)
+                    )),
+                );
+            }
+            if !reaches(d30) {
+                (None, Some(ends_note()))
+            } else {
+                let hi = src.max_end().max(d30).min(flood_end).min(end);
+                let (x, y) = src.max_on(d30, hi);
+                let note = if hi < src.max_end() && hi == flood_end {
+                    Some(format!(
+                        "maximum over 30 deg to the flooding angle {}, at {}",
+                        fmt_deg(hi),
+                        fmt_deg(x)
+                    ))
+                } else if x >= end - REACH_SLACK && src.rising_at_end() {
+                    Some(format!(
+                        "GZ still rises where the table ends ({}): a lower bound",
+                        fmt_deg(end)
+                    ))
+                } else {
+                    Some(format!("maximum at {}", fmt_deg(x)))
+                };
+                (Some(y), note)
+            }
+        }
+        Criterion::AngleGzMax => {
+            let (x, _) = src.max_on(0.0, src.max_end());
+            if x >= end - REACH_SLACK && src.rising_at_end() {
+                let note = format!(
+                    "GZ still rises where the table ends ({}): the maximum is at or beyond it",
+                    fmt_deg(end)
+                );
+                if end >= d25 - REACH_SLACK {
+                    (Some(x), Some(note))
+                } else {
+                    (None, Some(note))
+                }
+            } else if src.is_interior_knot(x) {
+                // PCHIP sets the slope to zero at a discrete local maximum of the data, so the
+                // angle of maximum is always a table angle: say how coarse that is.
+                (
+                    Some(x),
+                    Some(
+                        "at a table point: a monotone interpolant keeps the table's own \
+                          maximum, so this angle is only as fine as the table spacing"
+                            .to_string(),
+                    ),
+                )
+            } else {
+                (Some(x), None)
+            }
+        }
+    };
+    let pass = actual_si.map(|a| a >= c.required() - PASS_SLACK * c.required().abs());
+    result(c, actual_si, pass, note)
+}
+
+/// Assemble a result from an SI value, converting to the reporting unit.
+fn result(
+    c: Criterion,
+    actual_si: Option<f64>,
+    pass: Option<bool>,
+    note: Option<String>,
+) -> CriterionResult {
+    let required = c.to_report(c.required());
+    let actual = actual_si.map(|a| c.to_report(a));
+    CriterionResult {
+        id: c.id().to_string(),
+        clause: c.clause().to_string(),
+        description: c.description().to_string(),
+        required,
+        actual,
+        unit: c.unit().to_string(),
+        pass,
+        margin: actual.map(|a| a - required),
+        note,
+    }
+}
+
+/// `+x` / `-x` to `dec` decimals, with no `-0.000` for a margin that rounds to zero.
+fn signed(x: f64, dec: usize) -> String {
+    let s = format!("{x:+.dec$}");
+    if s[1..].chars().all(|ch| ch == '0' || ch == '.') {
+        format!("+{}", &s[1..])
+    } else {
+        s
+    }
+}
+
+fn verdict_word(pass: Option<bool>) -> &'static str {
+    match pass {
+        Some(true) => "PASS",
+        Some(false) => "FAIL",
+        None => "N/A",
+    }
+}
+
+impl CriteriaReport {
+    /// Aligned text table: id, clause, required, actual, unit, result, margin, then notes and
+    /// a final verdict line.
+    pub fn to_table(&self) -> String {
+        let header = [
+            "id", "clause", "required", "actual", "unit", "result", "margin",
+        ];
+        let rows: Vec<[String; 7]> = self
+            .results
+            .iter()
+            .map(|r| {
+                let dec = Criterion::from_id(&r.id).map_or(4, Criterion::decimals);
+                [
+                    r.id.clone(),
+                    r.clause.clone(),
+                    format!("{:.dec$}", r.required),
+                    r.actual.map_or("-".into(), |a| format!("{a:.dec$}")),
+                    r.unit.clone(),
+                    verdict_word(r.pass).to_string(),
+                    r.margin.map_or("-".into(), |m| signed(m, dec)),
+                ]
+            })
+            .collect();
+        let mut width = header.map(str::len);
+        for row in &rows {
+            for (w, cell) in width.iter_mut().zip(row) {
+                *w = (*w).max(cell.len());
+            }
+        }
+        // Text columns left-aligned, numbers right-aligned.
+        let numeric = [false, false, true, true, false, false, true];
+        let line = |cells: &[String]| {
+            let parts: Vec<String> = cells
+                .iter()
+                .enumerate()
+                .map(|(i, s)| {
+                    if numeric[i] {
+                        format!("{s:>w$}", w = width[i])
+                    } else {
+                        format!("{s:<w$}", w = width[i])
+                    }
+                })
+                .collect();
+            parts.join("  ").trim_end().to_string()
+        };
+        let mut out = String::new();
+        out.push_str("IMO 2008 IS Code Part A 2.2 intact stability criteria\n");
+        out.push_str(&format!("method: {}\n", self.method));
+        out.push_str("units: areas in m rad, GZ and GM in m, angles in deg\n\n");
+        out.push_str(&line(&header.map(String::from)));
+        out.push('\n');
+        for row in &rows {
+            out.push_str(&line(row));
+            out.push('\n');
+        }
+        let notes: Vec<String> = self
+            .results
+            .iter()
+            .filter_map(|r| r.note.as_ref().map(|n| format!("  {}: {n}", r.id)))
+            .collect();
+        if !notes.is_empty() {
+            out.push_str("\nnotes:\n");
+            for n in notes {
+                out.push_str(&n);
+                out.push('\n');
+            }
+        }
+        out.push('\n');
+        out.push_str(&self.verdict());
+        out.push('\n');
+        out
+    }
+
+    /// One line: PASS when every criterion passes, otherwise which failed or could not be checked.
+    pub fn verdict(&self) -> String {
+        let ids = |want: Option<bool>| -> Vec<&str> {
+            self.results
+                .iter()
+                .filter(|r| r.pass == want)
+                .map(|r| r.id.as_str())
+                .collect()
+        };
+        if self.all_pass {
+            return format!("verdict: PASS, all {} criteria are met", self.results.len());
+        }
+        let mut parts = Vec::new();
+        let failed = ids(Some(false));
+        if !failed.is_empty() {
+            parts.push(format!("failed: {}", failed.join(", ")));
+        }
+        let na = ids(None);
+        if !na.is_empty() {
+            parts.push(format!("not evaluated: {}", na.join(", ")));
+        }
+        format!("verdict: FAIL ({})", parts.join("; "))
+    }
+
+    /// CSV with header `id,clause,description,required,actual,unit,result,margin`; N/A leaves
+    /// `actual` and `margin` empty and writes `N/A` as the result.
+    pub fn to_csv(&self) -> String {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        let num = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6}"));
+        w.write_record([
+            "id",
+            "clause",
+            "description",
+            "required",
+            "actual",
+            "unit",
+            "result",
+            "margin",
+        ])
+        .expect("writing to memory cannot fail");
+        for r in &self.results {
+            w.write_record([
+                r.id.as_str(),
+                r.clause.as_str(),
+                r.description.as_str(),
+                &num(Some(r.required)),
+                &num(r.actual),
+                r.unit.as_str(),
+                verdict_word(r.pass),
+                &num(r.margin),
+            ])
+            .expect("writing to memory cannot fail");
+        }
+        let bytes = w.into_inner().expect("flushing to memory cannot fail");
+        String::from_utf8(bytes).expect("all fields are UTF-8 strings")
+    }
+}
+
+/// Monotone piecewise cubic Hermite interpolant (Fritsch & Carlson 1980; derivatives by the
+/// weighted harmonic mean of Fritsch & Butland 1984, as in SciPy's `PchipInterpolator`): it
+/// never overshoots the table, so a criterion is not passed by an invented bump.
+#[derive(Debug, Clone)]
+struct Pchip {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    d: Vec<f64>,
+}
+
+impl Pchip {
+    /// From a table, adding (0, 0) when it starts above 0: GZ(0) = 0 for an upright ship is a
+    /// fact, not an extrapolation.
+    fn with_origin(heel: &[f64], gz: &[f64]) -> Pchip {
+        let n = heel.len().min(gz.len());
+        let mut x = Vec::with_capacity(n + 1);
+        let mut y = Vec::with_capacity(n + 1);
+        if heel.first().is_none_or(|&h| h > 0.0) {
+            x.push(0.0);
+            y.push(0.0);
+        }
+        x.extend_from_slice(&heel[..n]);
+        y.extend_from_slice(&gz[..n]);
+        Pchip::new(x, y)
+    }
+
+    fn new(x: Vec<f64>, y: Vec<f64>) -> Pchip {
+        let n = x.len();
+        let mut d = vec![0.0; n];
+        if n >= 2 {
+            let h: Vec<f64> = x.windows(2).map(|w| w[1] - w[0]).collect();
+            let delta: Vec<f64> = (0..n - 1).map(|k| (y[k + 1] - y[k]) / h[k]).collect();
+            if n == 2 {
+                d[0] = delta[0];
+                d[1] = delta[0];
+            } else {
+                for k in 1..n - 1 {
+                    if delta[k - 1] * delta[k] > 0.0 {
+                        let w1 = 2.0 * h[k] + h[k - 1];
+                        let w2 = h[k] + 2.0 * h[k - 1];
+                        d[k] = (w1 + w2) / (w1 / delta[k - 1] + w2 / delta[k]);
+                    }
+                }
+                d[0] = end_slope(h[0], h[1], delta[0], delta[1]);
+                d[n - 1] = end_slope(h[n - 2], h[n - 3], delta[n - 2], delta[n - 3]);
+            }
+        }
+        Pchip { x, y, d }
+    }
+
+    fn end(&self) -> f64 {
+        self.x.last().copied().unwrap_or(0.0)
+    }
+
+    /// Index k of the interval [x_k, x_k+1] holding t (clamped to the table).
+    fn interval(&self, t: f64) -> usize {
+        let k = self.x.partition_point(|&xi| xi <= t);
+        k.saturating_sub(1).min(self.x.len().saturating_sub(2))
+    }
+
+    /// Cubic of interval k in s = (t - x_k)/h: coefficients [a0, a1, a2, a3].
+    fn cubic(&self, k: usize) -> (f64, [f64; 4]) {
+        let h = self.x[k + 1] - self.x[k];
+        let (y0, y1) = (self.y[k], self.y[k + 1]);
+        let (m0, m1) = (h * self.d[k], h * self.d[k + 1]);
+        (
+            h,
+            [
+                y0,
+                m0,
+                -3.0 * y0 - 2.0 * m0 + 3.0 * y1 - m1,
+                2.0 * y0 + m0 - 2.0 * y1 + m1,
+            ],
+        )
+    }
+
+    fn eval(&self, t: f64) -> f64 {
+        if self.x.len() < 2 {
+            return self.y.first().copied().unwrap_or(0.0);
+        }
+        let k = self.interval(t);
+        let (h, a) = self.cubic(k);
+        let s = (t - self.x[k]) / h;
+        ((a[3] * s + a[2]) * s + a[1]) * s + a[0]
+    }
+
+    /// Exact integral of interval k's cubic from x_k to x_k + s h.
+    fn partial(&self, k: usize, s: f64) -> f64 {
+        let (h, a) = self.cubic(k);
+        h * s * (a[0] + s * (a[1] / 2.0 + s * (a[2] / 3.0 + s * a[3] / 4.0)))
+    }
+
+    /// Exact integral of the interpolant from x_0 to t.
+    fn primitive(&self, t: f64) -> f64 {
+        if self.x.len() < 2 {
+            return 0.0;
+        }
+        let k = self.interval(t);
+        let whole: f64 = (0..k).map(|i| self.partial(i, 1.0)).sum();
+        whole + self.partial(k, (t - self.x[k]) / (self.x[k + 1] - self.x[k]))
+    }
+
+    fn integral(&self, a: f64, b: f64) -> f64 {
+        self.primitive(b) - self.primitive(a)
+    }
+
+    /// (t, value) of the maximum over [a, b] within the table: ends, knots and the stationary
+    /// points of each cubic piece (roots of its quadratic derivative).
+    fn max_on(&self, a: f64, b: f64) -> (f64, f64) {
+        let mut best = (a, self.eval(a));
+        let mut consider = |t: f64| {
+            let v = self.eval(t);
+            if v > best.1 {
+                best = (t, v);
+            }
+        };
+        consider(b);
+        if self.x.len() < 2 {
+            return best;
+        }
+        for k in 0..self.x.len() - 1 {
+            let (x0, x1) = (self.x[k], self.x[k + 1]);
+            if x1 < a || x0 > b {
+                continue;
+            }
+            if x0 > a {
+                consider(x0);
+            }
+            let (h, c) = self.cubic(k);
+            for s in quadratic_roots(3.0 * c[3], 2.0 * c[2], c[1]) {
+                let t = x0 + s * h;
+                if (0.0..=1.0).contains(&s) && t >= a && t <= b {
+                    consider(t);
+                }
+            }
+        }
+        best
+    }
+}
+
+/// Three-point one-sided end derivative with the shape-preserving limits of Fritsch-Carlson.
+fn end_slope(h0: f64, h1: f64, del0: f64, del1: f64) -> f64 {
+    let d = ((2.0 * h0 + h1) * del0 - h0 * del1) / (h0 + h1);
+    if d.signum() != del0.signum() || del0 == 0.0 {
+        0.0
+    } else if del0.signum() != del1.signum() && d.abs() > 3.0 * del0.abs() {
+        3.0 * del0
+    } else {
+        d
+    }
+}
+
+/// Real roots of a x^2 + b x + c (any of a, b may be zero).
+fn quadratic_roots(a: f64, b: f64, c: f64) -> Vec<f64> {
+    if a == 0.0 {
+        return if b == 0.0 { vec![] } else { vec![-c / b] };
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return vec![];
+    }
+    // Citardauq form for the second root avoids cancellation.
+    let q = -0.5 * (b + b.signum() * disc.sqrt());
+    if q == 0.0 {
+        return vec![0.0];
+    }
+    vec![q / a, c / q]
+}
+
+/// Stationary points of an odd polynomial on [a, b]: scan the slope for sign changes, bisect,
+/// keep the largest value among them and the ends.
+fn polynomial_max_on(p: &OddPolynomial, a: f64, b: f64) -> (f64, f64) {
+    const CELLS: usize = 4000;
+    let mut best = (a, p.eval(a));
+    if p.eval(b) > best.1 {
+        best = (b, p.eval(b));
+    }
+    if b <= a {
+        return best;
+    }
+    let h = (b - a) / CELLS as f64;
+    let mut x0 = a;
+    let mut s0 = p.slope(a);
+    for k in 1..=CELLS {
+        let x1 = if k == CELLS { b } else { a + k as f64 * h };
+        let s1 = p.slope(x1);
+        if s0 > 0.0 && s1 <= 0.0 {
+            let (mut lo, mut hi) = (x0, x1);
+            loop {
+                let mid = 0.5 * (lo + hi);
+                if mid <= lo || mid >= hi {
+                    break;
+                }
+                if p.slope(mid) > 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let v = p.eval(lo);
+            if v > best.1 {
+                best = (lo, v);
+            }
+        }
+        x0 = x1;
+        s0 = s1;
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const A: f64 = 0.8;
+
+    /// GZ = A sin(2 phi) every 5 deg from 0 to `last_deg`.
+    fn sine_table(last_deg: u32) -> GzInput {
+        let heel: Vec<f64> = (0..=last_deg / 5)
+            .map(|k| (5.0 * k as f64).to_radians())
+            .collect();
+        let gz = heel.iter().map(|&h| A * (2.0 * h).sin()).collect();
+        GzInput::Table {
+            heel,
+            gz,
+            fit_degree: 5,
+        }
+    }
+
+    /// Exact area of A sin(2 phi) from a to b deg: A/2 (cos 2a - cos 2b).
+    fn sine_area(a_deg: f64, b_deg: f64) -> f64 {
+        let c = |d: f64| (2.0 * d.to_radians()).cos();
+        A / 2.0 * (c(a_deg) - c(b_deg))
+    }
+
+    fn dummy_curve() -> GzCurve {
+        // The table path of `check` reads the table, not this curve.
+        GzCurve {
+            polynomial: OddPolynomial::new(vec![2.0 * A, -4.0 * A / 3.0]),
+            phi_v: 1.2,
+            source: String::new(),
+            rms_residual: None,
+            max_residual: None,
+            condition_number: None,
+        }
+    }
+
+    fn get(r: &CriteriaReport, c: Criterion) -> &CriterionResult {
+        r.results
+            .iter()
+            .find(|x| x.id == c.id())
+            .expect("all six present")
+    }
+
+    fn rel(a: f64, b: f64) -> f64 {
+        ((a - b) / b).abs()
+    }
+
+    #[test]
+    fn pchip_areas_of_sine_table() {
+        let r = check(&sine_table(80), &dummy_curve(), 1.6, None);
+        assert_eq!(r.results.len(), 6);
+        // Exact areas A/4, A/2 (1 - cos 80 deg), A/2 (cos 60 - cos 80). PCHIP with 5 deg
+        // spacing, measured relative errors 1.2e-4, 1.6e-4, 2.3e-4 (most of it from the
+        // three-point end slope of the first interval); tolerance 5e-4 relative.
+        for (c, exact) in [
+            (Criterion::Area0To30, A / 4.0),
+            (Criterion::Area0To40, sine_area(0.0, 40.0)),
+            (Criterion::Area30To40, sine_area(30.0, 40.0)),
+        ] {
+            let got = get(&r, c).actual.unwrap();
+            assert!(rel(got, exact) < 5e-4, "{:?}: {got} vs {exact}", c);
+            assert_eq!(get(&r, c).pass, Some(got >= c.required()));
+        }
+        // The maximum of A sin(2 phi) is A at 45 deg, a table point: PCHIP gives it to
+        // rounding (1e-9 deg, 1e-12 m).
+        let ang = get(&r, Criterion::AngleGzMax);
+        assert!((ang.actual.unwrap() - 45.0).abs() < 1e-9);
+        assert!((ang.margin.unwrap() - 20.0).abs() < 1e-9);
+        assert_eq!(ang.unit, "deg");
+        assert_eq!(ang.required, 25.0);
+        let gz30 = get(&r, Criterion::Gz30);
+        assert!((gz30.actual.unwrap() - A).abs() < 1e-12);
+        let gm = get(&r, Criterion::Gm);
+        assert_eq!((gm.actual, gm.pass), (Some(1.6), Some(true)));
+        assert!(r.all_pass);
+        assert!(r.method.contains("PCHIP"));
+    }
+
+    #[test]
+    fn flooding_angle_caps_areas_and_gz_range() {
+        // Flooding at 35 deg: areas to 35 deg, A/2 (1 - cos 70) and A/2 (cos 60 - cos 70),
+        // 5e-4 relative as above (measured 1.2e-4); max GZ over 30-35 deg is A sin 70 deg at 35 deg (a table
+        // point, 1e-12 m).
+        let r = check(
+            &sine_table(80),
+            &dummy_curve(),
+            1.6,
+            Some(35f64.to_radians()),
+        );
+        let a040 = get(&r, Criterion::Area0To40);
+        assert!(rel(a040.actual.unwrap(), sine_area(0.0, 35.0)) < 5e-4);
+        assert!(a040.note.as_deref().unwrap().contains("flooding"));
+        let a3040 = get(&r, Criterion::Area30To40);
+        assert!(rel(a3040.actual.unwrap(), sine_area(30.0, 35.0)) < 5e-4);
+        // The 30-35 deg area, A/2 (cos 60 - cos 70) = 0.0632 m rad, passes 0.030; margin is
+        // actual - required to rounding.
+        assert_eq!(a3040.pass, Some(true));
+        assert!((a3040.margin.unwrap() - (a3040.actual.unwrap() - 0.030)).abs() < 1e-15);
+        let gz30 = get(&r, Criterion::Gz30);
+        assert!((gz30.actual.unwrap() - A * 70f64.to_radians().sin()).abs() < 1e-12);
+        // 0-30 deg is not capped: still A/4.
+        assert!(rel(get(&r, Criterion::Area0To30).actual.unwrap(), A / 4.0) < 5e-4);
+    }
+
+    #[test]
+    fn short_table_gives_not_applicable() {
+        // A table ending at 35 deg cannot give the 0-40 or 30-40 deg areas: N/A with the reason.
+        let r = check(&sine_table(35), &dummy_curve(), 1.6, None);
+        for c in [Criterion::Area0To40, Criterion::Area30To40] {
+            let x = get(&r, c);
+            assert_eq!((x.actual, x.pass, x.margin), (None, None, None));
+            assert!(
+                x.note
+                    .as_deref()
+                    .unwrap()
+                    .contains("table ends at 35.0 deg")
+            );
+        }
+        assert!(rel(get(&r, Criterion::Area0To30).actual.unwrap(), A / 4.0) < 5e-4);
+        // GZ still rises at 35 deg: the maximum is at or beyond it, which is >= 25 deg.
+        let ang = get(&r, Criterion::AngleGzMax);
+        assert!((ang.actual.unwrap() - 35.0).abs() < 1e-9);
+        assert_eq!(ang.pass, Some(true));
+        assert!(!r.all_pass, "N/A counts as not passed");
+        assert!(
+            r.to_table()
+                .contains("not evaluated: area_0_40, area_30_40")
+        );
+    }
+
+    #[test]
+    fn polynomial_is_evaluated_exactly() {
+        // GZ = c1 phi + c3 phi^3: areas c1 x^2/2 + c3 x^4/4 (by hand) to 1e-12; maximum at
+        // sqrt(-c1 / (3 c3)) with value (2/3) c1 sqrt(-c1 / (3 c3)), to 1e-9.
+        let (c1, c3) = (0.8, -0.9);
+        let p = OddPolynomial::new(vec![c1, c3]);
+        let curve = GzCurve {
+            phi_v: p.vanishing_angle().unwrap(),
+            polynomial: p,
+            source: String::new(),
+            rms_residual: None,
+            max_residual: None,
+            condition_number: None,
+        };
+        let r = check(&GzInput::Polynomial(vec![c1, c3]), &curve, c1, None);
+        let prim = |d: f64| {
+            let x = d.to_radians();
+            c1 * x * x / 2.0 + c3 * x.powi(4) / 4.0
+        };
+        let act = |c| get(&r, c).actual.unwrap();
+        assert!((act(Criterion::Area0To30) - prim(30.0)).abs() < 1e-12);
+        assert!((act(Criterion::Area0To40) - prim(40.0)).abs() < 1e-12);
+        assert!((act(Criterion::Area30To40) - (prim(40.0) - prim(30.0))).abs() < 1e-12);
+        let x_max = (-c1 / (3.0 * c3)).sqrt();
+        assert!((act(Criterion::AngleGzMax) - x_max.to_degrees()).abs() < 1e-9);
+        assert!((act(Criterion::Gz30) - 2.0 / 3.0 * c1 * x_max).abs() < 1e-9);
+        assert!(r.method.contains("exactly"));
+    }
+
+    #[test]
+    fn coaster_table_against_booklet() {
+        // ships-data/README.md 52 m coaster: the booklet gives max GZ 0.599 m at 28.2 deg. A
+        // monotone interpolant keeps the table's own maximum, 0.598 m at the 30 deg point.
+        let heel = [0.0, 5.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0]
+            .map(|d: f64| d.to_radians())
+            .to_vec();
+        let gz = vec![0.000, 0.139, 0.273, 0.518, 0.598, 0.507, 0.327, 0.102];
+        let input = GzInput::Table {
+            heel,
+            gz,
+            fit_degree: 5,
+        };
+        let r = check(&input, &dummy_curve(), 1.598, None);
+        assert!((get(&r, Criterion::Gz30).actual.unwrap() - 0.598).abs() < 1e-12);
+        let ang = get(&r, Criterion::AngleGzMax);
+        assert!((ang.actual.unwrap() - 30.0).abs() < 1e-9);
+        assert!(ang.note.as_deref().unwrap().contains("table point"));
+        // Trapezoid areas of the table, by hand: 0.1905 (0-30) and 0.2869 m rad (0-40); the
+        // smooth interpolant lies within 3 % of them (measured 0.1943, +2 %).
+        let a030 = get(&r, Criterion::Area0To30).actual.unwrap();
+        let a040 = get(&r, Criterion::Area0To40).actual.unwrap();
+        assert!(rel(a030, 0.1905) < 0.03, "{a030}");
+        assert!(rel(a040, 0.2869) < 0.03, "{a040}");
+        assert!(r.all_pass);
+    }
+
+    #[test]
+    fn csv_and_table_formats() {
+        let r = check(&sine_table(35), &dummy_curve(), 0.1, None);
+        let csv = r.to_csv();
+        let mut lines = csv.lines();
+        assert_eq!(
+            lines.next(),
+            Some("id,clause,description,required,actual,unit,result,margin")
+        );
+        let rows: Vec<&str> = lines.collect();
+        assert_eq!(rows.len(), 6);
+        // area_0_40 is N/A: empty actual and margin.
+        assert!(rows[1].starts_with("area_0_40,IS Code 2008 A 2.2.1,"));
+        assert!(rows[1].ends_with(",0.090000,,m rad,N/A,"), "{}", rows[1]);
+        // GM 0.1 against 0.15: FAIL, margin -0.05.
+        assert!(
+            rows[3].ends_with(",0.150000,0.100000,m,FAIL,-0.050000"),
+            "{}",
+            rows[3]
+        );
+        let table = r.to_table();
+        assert!(table.contains("verdict: FAIL (failed: gm; not evaluated: area_0_40, area_30_40)"));
+        assert!(table.contains("m rad") && table.contains("PCHIP"));
+    }
+
+    #[test]
+    fn margin_rounding_to_zero_has_no_minus() {
+        // -4e-6 m rad shows as +0.0000 at 4 decimals; a real deficit keeps its sign.
+        assert_eq!(signed(-4e-6, 4), "+0.0000");
+        assert_eq!(signed(-0.0012, 3), "-0.001");
+        assert_eq!(signed(0.0271, 4), "+0.0271");
+    }
+
+    #[test]
+    fn clauses_and_required_values() {
+        // IMO 2008 IS Code Part A 2.2.1-2.2.4 (method.md 2.2).
+        assert_eq!(Criterion::Area30To40.clause(), "IS Code 2008 A 2.2.1");
+        assert_eq!(Criterion::Gz30.clause(), "IS Code 2008 A 2.2.2");
+        assert_eq!(Criterion::AngleGzMax.clause(), "IS Code 2008 A 2.2.3");
+        assert_eq!(Criterion::Gm.clause(), "IS Code 2008 A 2.2.4");
+        assert!((Criterion::AngleGzMax.required() - 0.436_332_312_998_582_4).abs() < 1e-15);
+        // 3.151 m deg = 0.055 m rad (method.md), to the 4 digits printed.
+        assert!((Criterion::Area0To30.required().to_degrees() - 3.151).abs() < 5e-4);
     }
 }

@@ -41,7 +41,11 @@ impl OddPolynomial {
     pub fn eval(&self, phi: f64) -> f64 {
         // Horner in phi^2, then one factor phi: odd by construction.
         let p2 = phi * phi;
-        phi * self.coefficients.iter().rev().fold(0.0, |acc, &c| acc * p2 + c)
+        phi * self
+            .coefficients
+            .iter()
+            .rev()
+            .fold(0.0, |acc, &c| acc * p2 + c)
     }
 
     /// dGZ/dphi, m/rad.
@@ -186,7 +190,9 @@ fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzC
     let rms = (residuals.iter().map(|r| r * r).sum::<f64>() / residuals.len() as f64).sqrt();
     let max = residuals.iter().fold(0.0_f64, |m, r| m.max(r.abs()));
 
-    let last = *heel.last().expect("least_squares_odd rejected an empty table");
+    let last = *heel
+        .last()
+        .expect("least_squares_odd rejected an empty table");
     let last_gz = *gz.last().expect("same length as heel");
     let phi_v = polynomial.vanishing_angle().ok_or_else(|| {
         input_err!(
@@ -316,7 +322,8 @@ pub(crate) fn least_squares_odd(
     let svd = a.svd(true, true);
     let s_max = svd.singular_values.max();
     let s_min = svd.singular_values.min();
-    if !(s_min > s_max * 1e-13) {
+    // NaN singular values fail this test too.
+    if s_min.is_nan() || s_min <= s_max * 1e-13 {
         return Err(input_err!(
             "the GZ table cannot determine a fit of degree {degree} (too few distinct angles); \
              add points to `gz.heel_deg`/`gz.gz_m` or lower `gz.fit_degree`"
@@ -396,9 +403,7 @@ fn criterion_row(c: Criterion, k: usize) -> (Vec<f64>, f64) {
             }
             Criterion::Gz30 => d30.powi(power(i)),
             // The maximum sits at the required angle: dGZ/dphi = 0 there.
-            Criterion::AngleGzMax => {
-                power(i) as f64 * c.required().powi(power(i) - 1)
-            }
+            Criterion::AngleGzMax => power(i) as f64 * c.required().powi(power(i) - 1),
         })
         .collect();
     let rhs = match c {
@@ -435,7 +440,7 @@ pub fn imo_minimum_curve(criteria: &[Criterion]) -> Result<GzCurve> {
              choose criteria that fix independent properties of the curve, each once"
         )
     };
-    if !(condition <= MAX_CONDITION) {
+    if condition.is_nan() || condition > MAX_CONDITION {
         return Err(singular());
     }
     let inverse = m.try_inverse().ok_or_else(singular)?;
@@ -447,7 +452,7 @@ pub fn imo_minimum_curve(criteria: &[Criterion]) -> Result<GzCurve> {
             polynomial.coefficients
         )
     };
-    if !(polynomial.coefficients[0] > 0.0) {
+    if polynomial.coefficients[0].is_nan() || polynomial.coefficients[0] <= 0.0 {
         return Err(unphysical(format!(
             "c1 = {:.6} is not positive",
             polynomial.coefficients[0]
@@ -556,7 +561,10 @@ mod tests {
         let err = imo_minimum_curve(&[Criterion::Area0To30, Criterion::Area0To30]).unwrap_err();
         let msg = err.to_string();
         assert!(matches!(err, crate::Error::Input(_)));
-        assert!(msg.contains("singular") && msg.contains("area_0_30"), "{msg}");
+        assert!(
+            msg.contains("singular") && msg.contains("area_0_30"),
+            "{msg}"
+        );
     }
 
     #[test]
@@ -571,7 +579,10 @@ mod tests {
         .unwrap_err();
         let msg = err.to_string();
         assert!(matches!(err, crate::Error::Input(_)));
-        assert!(msg.contains("unphysical") && msg.contains("c1 = -"), "{msg}");
+        assert!(
+            msg.contains("unphysical") && msg.contains("c1 = -"),
+            "{msg}"
+        );
     }
 
     #[test]
@@ -610,7 +621,12 @@ mod tests {
             fit_degree: 5,
         };
         let curve = real_ship_curve(&input, 1.0).unwrap();
-        for (c, e) in curve.polynomial.coefficients.iter().zip(&truth.coefficients) {
+        for (c, e) in curve
+            .polynomial
+            .coefficients
+            .iter()
+            .zip(&truth.coefficients)
+        {
             assert!((c - e).abs() < 1e-9, "{c} vs {e}");
         }
         assert!(curve.rms_residual.unwrap() < 1e-12);
@@ -652,15 +668,24 @@ mod tests {
         let max = curve.max_residual.unwrap();
         // Measured: rms 0.0208 m, max 0.0446 m (pinning costs accuracy near the GZ peak);
         // bounds of 0.025 / 0.05 m catch a regression of the fit.
-        assert!(rms > 0.0 && rms < 0.025 && max < 0.05, "rms {rms} max {max}");
+        assert!(
+            rms > 0.0 && rms < 0.025 && max < 0.05,
+            "rms {rms} max {max}"
+        );
         // Measured phi_v 64.09 deg (to 0.01 deg).
-        assert!((curve.phi_v.to_degrees() - 64.09).abs() < 0.01, "{}", curve.phi_v);
+        assert!(
+            (curve.phi_v.to_degrees() - 64.09).abs() < 0.01,
+            "{}",
+            curve.phi_v
+        );
     }
 
     #[test]
     fn table_that_stops_early_is_an_input_error() {
         // A table to 20 deg only: any fit root would be extrapolation far beyond it.
-        let heel = [0.0, 5.0, 10.0, 15.0, 20.0].map(|d: f64| d.to_radians()).to_vec();
+        let heel = [0.0, 5.0, 10.0, 15.0, 20.0]
+            .map(|d: f64| d.to_radians())
+            .to_vec();
         let gz = vec![0.0, 0.09, 0.18, 0.26, 0.33];
         let err = real_ship_curve(
             &GzInput::Table {
