@@ -677,10 +677,24 @@ fn render_gz(
     // positive part, the one the criteria judge, stays readable.
     let table_min = table_pts.iter().map(|p| p.1).fold(0.0, f64::min);
     let y_bottom = (-0.3 * y_top).min(table_min * 1.1);
+    // Keep the curve up to where it leaves the y band, ending exactly on the band's edge.
     let clip = |pts: Vec<(f64, f64)>| -> Vec<(f64, f64)> {
-        pts.into_iter()
-            .take_while(|p| p.1.is_finite() && p.1 >= y_bottom && p.1 <= y_top)
-            .collect()
+        let mut out: Vec<(f64, f64)> = Vec::with_capacity(pts.len());
+        for p in pts {
+            if p.1.is_finite() && (y_bottom..=y_top).contains(&p.1) {
+                out.push(p);
+                continue;
+            }
+            if let Some(&q) = out.last() {
+                if p.1.is_finite() {
+                    let edge = if p.1 < y_bottom { y_bottom } else { y_top };
+                    let f = (edge - q.1) / (p.1 - q.1);
+                    out.push((q.0 + f * (p.0 - q.0), edge));
+                }
+            }
+            break;
+        }
+        out
     };
     {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
@@ -696,6 +710,8 @@ fn render_gz(
             .x_desc("heel angle (deg)")
             .x_label_formatter(&|v| format!("{v:.0}"))
             .y_desc("GZ (m)")
+            // Two decimals (cm) and no "-0.00" from the rounding of the zero tick.
+            .y_label_formatter(&|v| format!("{:.2}", if v.abs() < 1e-9 { 0.0 } else { *v }))
             .axis_desc_style(font(AXIS_DESC_PX))
             .label_style(font(LABEL_PX))
             .light_line_style(WHITE)
@@ -736,7 +752,7 @@ fn render_gz(
         entries.push((
             Mark::Line(REAL_GZ_COLOUR, false),
             vec![
-                "real ship, fitted".to_string(),
+                "real ship".to_string(),
                 format!("(degree {})", degree(real)),
             ],
         ));
@@ -745,6 +761,7 @@ fn render_gz(
             vec![
                 "IMO minimum ship".to_string(),
                 format!("(degree {})", degree(imo)),
+                imo.source.clone(),
             ],
         ));
         draw_legend(&lay.legend, py.start, &entries)?;
