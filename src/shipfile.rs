@@ -1,9 +1,17 @@
 //! The ship file as written: serde structs that mirror the TOML of interface.md exactly, with
-//! `deny_unknown_fields` everywhere. Units live in the key names; conversion happens in `ship`.
+//! `deny_unknown_fields` everywhere. Units live in the key names; conversion and range checks
+//! happen in [`crate::ship`].
 //!
-//! OWNER NOTE (skeleton): to be filled in.
+//! Also the raw-table layer used by `sweep` and by CLI overrides: parse a file into a
+//! [`toml::Table`], set numeric keys by dotted path ([`set_key`]), then deserialize
+//! ([`ship_file_from_table`]).
 
-use serde::{Deserialize, Serialize};
+use std::fmt;
+
+use serde::de::{self, MapAccess, SeqAccess, Visitor};
+use serde::{Deserialize, Deserializer, Serialize};
+
+use crate::{Result, input_err};
 
 /// The whole ship file.
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -11,4 +19,556 @@ use serde::{Deserialize, Serialize};
 pub struct ShipFile {
     /// `name`.
     pub name: String,
+    /// `[hull]`.
+    pub hull: HullFile,
+    /// `[bilge_keel]`; absent = no bilge keels.
+    pub bilge_keel: Option<BilgeKeelFile>,
+    /// `[gz]`: a table or a polynomial.
+    pub gz: GzFile,
+    /// `[roll]` overrides of the estimates.
+    pub roll: Option<RollFile>,
+    /// `[waves]`.
+    pub waves: Option<WavesFile>,
+    /// `[imo]`.
+    pub imo: Option<ImoFile>,
+    /// `[basin]`.
+    pub basin: Option<BasinFile>,
+}
+
+/// `[hull]`, units as in the key names.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct HullFile {
+    /// `lpp_m`: length between perpendiculars, m.
+    pub lpp_m: f64,
+    /// `breadth_m`: moulded breadth, m.
+    pub breadth_m: f64,
+    /// `depth_m`, m.
+    pub depth_m: f64,
+    /// `draft_m`: mean draught, m.
+    pub draft_m: f64,
+    /// `block_coefficient`.
+    pub block_coefficient: f64,
+    /// `midship_coefficient`.
+    pub midship_coefficient: Option<f64>,
+    /// `loa_m`: length over all, m (information).
+    pub loa_m: Option<f64>,
+    /// `lwl_m`: waterline length, m (default `lpp_m`).
+    pub lwl_m: Option<f64>,
+    /// `displacement_t`, t (default rho CB Lpp B d).
+    pub displacement_t: Option<f64>,
+    /// `water_density_t_m3`, t/m^3 (default 1.025).
+    pub water_density_t_m3: Option<f64>,
+    /// `speed_kn`, kn (default 0 = dead ship).
+    pub speed_kn: Option<f64>,
+    /// `kg_m`: centre of gravity above keel, m.
+    pub kg_m: f64,
+    /// `gm_m`: initial GM (free-surface corrected), m.
+    pub gm_m: f64,
+    /// `flooding_angle_deg`, deg.
+    pub flooding_angle_deg: Option<f64>,
+}
+
+/// `[bilge_keel]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct BilgeKeelFile {
+    /// `breadth_ratio`: bBK / B.
+    pub breadth_ratio: f64,
+    /// `length_ratio`: lBK / Lpp.
+    pub length_ratio: f64,
+}
+
+/// `[gz]`: either `heel_deg` + `gz_m` (+ `fit_degree`) or `polynomial`; exclusivity is checked
+/// in validation so that the message can name both keys.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GzFile {
+    /// `heel_deg`: table heel angles, deg.
+    pub heel_deg: Option<Vec<f64>>,
+    /// `gz_m`: table righting levers, m.
+    pub gz_m: Option<Vec<f64>>,
+    /// `fit_degree`: odd degree of the fit (default 5). Signed so that a negative value gets
+    /// a range message rather than a serde type error.
+    pub fit_degree: Option<i64>,
+    /// `polynomial`: odd coefficients c1, c3, ... (GZ in m, heel in rad).
+    pub polynomial: Option<Vec<f64>>,
+}
+
+/// `[roll]` overrides.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RollFile {
+    /// `radius_of_gyration_m`: virtual k' (rigid + added), m.
+    pub radius_of_gyration_m: Option<f64>,
+    /// `inertia_kg_m2`: total I44 + A44, kg m^2.
+    pub inertia_kg_m2: Option<f64>,
+    /// `linear_damping`: B1, N m s/rad.
+    pub linear_damping: Option<f64>,
+    /// `quadratic_damping`: B2, N m s^2/rad^2.
+    pub quadratic_damping: Option<f64>,
+    /// `damping_amplitude_deg`: reference amplitude for the Ikeda split, deg.
+    pub damping_amplitude_deg: Option<f64>,
+}
+
+/// `[waves]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct WavesFile {
+    /// `heights_m`: a range or a list, m.
+    pub heights_m: Option<Heights>,
+    /// `period_s`, s (default: the real ship's natural roll period).
+    pub period_s: Option<f64>,
+    /// `heading_deg`, deg (default 90 = beam seas).
+    pub heading_deg: Option<f64>,
+    /// `excitation_per_height`: M0 = this * H, N m per m.
+    pub excitation_per_height: Option<f64>,
+}
+
+/// `waves.heights_m`: `{ start, stop, step }` or a list of numbers.
+#[derive(Debug, Clone, Serialize)]
+#[serde(untagged)]
+pub enum Heights {
+    /// `{ start, stop, step }`, m; `stop` included.
+    Range(HeightRange),
+    /// An explicit list, m.
+    List(Vec<f64>),
+}
+
+/// `waves.heights_m = { start, stop, step }`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeightRange {
+    /// First height, m.
+    pub start: f64,
+    /// Last height, m (included within 1e-9 step).
+    pub stop: f64,
+    /// Increment, m.
+    pub step: f64,
+}
+
+// Hand-written rather than `#[serde(untagged)]`: untagged enums replace every inner error
+// (an unknown key in the range, a string in the list) by "did not match any variant".
+impl<'de> Deserialize<'de> for Heights {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> std::result::Result<Self, D::Error> {
+        struct HeightsVisitor;
+        impl<'de> Visitor<'de> for HeightsVisitor {
+            type Value = Heights;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a list of heights or a table `{ start, stop, step }`")
+            }
+            fn visit_seq<A: SeqAccess<'de>>(
+                self,
+                seq: A,
+            ) -> std::result::Result<Heights, A::Error> {
+                Vec::<f64>::deserialize(de::value::SeqAccessDeserializer::new(seq))
+                    .map(Heights::List)
+            }
+            fn visit_map<A: MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> std::result::Result<Heights, A::Error> {
+                HeightRange::deserialize(de::value::MapAccessDeserializer::new(map))
+                    .map(Heights::Range)
+            }
+        }
+        deserializer.deserialize_any(HeightsVisitor)
+    }
+}
+
+/// `[imo]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImoFile {
+    /// `criteria`: ids of method.md 2.2, checked against `Criterion::from_id` in validation.
+    pub criteria: Option<Vec<String>>,
+    /// `reference`: `"calm"` or `"same-waves"`.
+    pub reference: Option<String>,
+}
+
+/// `[basin]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct BasinFile {
+    /// `grid`: [n_roll, n_rate]. Signed so that a negative count gets a range message.
+    pub grid: Option<[i64; 2]>,
+    /// `roll_range_rad`, rad.
+    pub roll_range_rad: Option<[f64; 2]>,
+    /// `rate_range_rad_s`, rad/s.
+    pub rate_range_rad_s: Option<[f64; 2]>,
+    /// `duration_s`, s.
+    pub duration_s: Option<f64>,
+    /// `time_step_s`, s.
+    pub time_step_s: Option<f64>,
+}
+
+/// What kind of value a key holds, for [`set_key`] and [`set_value`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KeyKind {
+    /// A float.
+    Number,
+    /// An integer.
+    Integer,
+    /// Anything else (string, array, table): settable only through [`set_value`].
+    Other,
+}
+
+/// Every table of the ship file with its keys; `""` is the top level. Kept beside the structs
+/// above: a test checks that each listed key deserializes, so the two cannot drift apart.
+pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
+    use KeyKind::{Integer as I, Number as N, Other as O};
+    &[
+        ("", &[("name", O)]),
+        (
+            "hull",
+            &[
+                ("lpp_m", N),
+                ("breadth_m", N),
+                ("depth_m", N),
+                ("draft_m", N),
+                ("block_coefficient", N),
+                ("midship_coefficient", N),
+                ("loa_m", N),
+                ("lwl_m", N),
+                ("displacement_t", N),
+                ("water_density_t_m3", N),
+                ("speed_kn", N),
+                ("kg_m", N),
+                ("gm_m", N),
+                ("flooding_angle_deg", N),
+            ],
+        ),
+        ("bilge_keel", &[("breadth_ratio", N), ("length_ratio", N)]),
+        (
+            "gz",
+            &[
+                ("heel_deg", O),
+                ("gz_m", O),
+                ("fit_degree", I),
+                ("polynomial", O),
+            ],
+        ),
+        (
+            "roll",
+            &[
+                ("radius_of_gyration_m", N),
+                ("inertia_kg_m2", N),
+                ("linear_damping", N),
+                ("quadratic_damping", N),
+                ("damping_amplitude_deg", N),
+            ],
+        ),
+        (
+            "waves",
+            &[
+                ("heights_m", O),
+                ("period_s", N),
+                ("heading_deg", N),
+                ("excitation_per_height", N),
+            ],
+        ),
+        ("imo", &[("criteria", O), ("reference", O)]),
+        (
+            "basin",
+            &[
+                ("grid", O),
+                ("roll_range_rad", O),
+                ("rate_range_rad_s", O),
+                ("duration_s", N),
+                ("time_step_s", N),
+            ],
+        ),
+    ]
+};
+
+/// Parse TOML text into a raw table. Syntax errors carry `origin` and toml's line and column.
+pub fn parse_table(text: &str, origin: &str) -> Result<toml::Table> {
+    text.parse::<toml::Table>()
+        .map_err(|e| input_err!("{origin}: {}", e.to_string().trim_end()))
+}
+
+/// Parse TOML text straight into a [`ShipFile`]. Unlike going through [`parse_table`], type
+/// errors and unknown keys then also carry the line and column.
+pub fn parse_ship_file(text: &str, origin: &str) -> Result<ShipFile> {
+    toml::from_str::<ShipFile>(text)
+        .map_err(|e| input_err!("{origin}: {}", e.to_string().trim_end()))
+}
+
+/// Deserialize a raw table (possibly edited with [`set_key`]) into a [`ShipFile`].
+pub fn ship_file_from_table(table: toml::Table, origin: &str) -> Result<ShipFile> {
+    // toml's Display of a value-deserialization error is "message\nin `key.path`".
+    table
+        .try_into::<ShipFile>()
+        .map_err(|e| input_err!("{origin}: {}", e.to_string().trim_end().replace('\n', " ")))
+}
+
+/// Look up `table.key` in [`SCHEMA`]; the error names the key and lists the valid ones.
+fn key_kind(dotted: &str) -> Result<(&str, &str, KeyKind)> {
+    let tables = || {
+        SCHEMA
+            .iter()
+            .filter(|(t, _)| !t.is_empty())
+            .map(|(t, _)| format!("`{t}`"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let Some((table, key)) = dotted.split_once('.') else {
+        return Err(input_err!(
+            "`{dotted}`: expected a key of the form `table.key`; tables: {}",
+            tables()
+        ));
+    };
+    let Some((_, keys)) = SCHEMA.iter().find(|(t, _)| !t.is_empty() && *t == table) else {
+        return Err(input_err!(
+            "`{dotted}`: unknown table `{table}`; valid tables: {}",
+            tables()
+        ));
+    };
+    match keys.iter().find(|(k, _)| *k == key) {
+        Some((_, kind)) => Ok((table, key, *kind)),
+        None => Err(input_err!(
+            "`{dotted}`: unknown key `{key}` in `[{table}]`; valid keys: {}",
+            keys.iter()
+                .map(|(k, _)| format!("`{k}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )),
+    }
+}
+
+/// Set `table.key` to `value` (any TOML value), creating the table if absent. The key must be
+/// one of [`SCHEMA`]; the value's type is checked later, when the table is deserialized.
+pub fn set_value(root: &mut toml::Table, dotted: &str, value: toml::Value) -> Result<()> {
+    let (table, key, _) = key_kind(dotted)?;
+    let entry = root
+        .entry(table.to_string())
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+    let Some(sub) = entry.as_table_mut() else {
+        return Err(input_err!(
+            "`{table}` must be a table to set `{dotted}`; found a {}",
+            entry.type_str()
+        ));
+    };
+    sub.insert(key.to_string(), value);
+    Ok(())
+}
+
+/// Set a numeric key by dotted path (`bilge_keel.breadth_ratio`, `hull.kg_m`, `gz.fit_degree`),
+/// creating the table if absent. Unknown or non-numeric keys are rejected with the list of the
+/// table's numeric keys; integer keys get a TOML integer.
+pub fn set_key(root: &mut toml::Table, dotted: &str, value: f64) -> Result<()> {
+    let (table, _, kind) = key_kind(dotted)?;
+    let numeric = || {
+        SCHEMA
+            .iter()
+            .find(|(t, _)| *t == table)
+            .map(|(_, keys)| {
+                keys.iter()
+                    .filter(|(_, k)| *k != KeyKind::Other)
+                    .map(|(k, _)| format!("`{table}.{k}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            })
+            .unwrap_or_default()
+    };
+    let toml_value = match kind {
+        KeyKind::Number => {
+            if !value.is_finite() {
+                return Err(input_err!(
+                    "`{dotted}` must be a finite number; found {value}"
+                ));
+            }
+            toml::Value::Float(value)
+        }
+        KeyKind::Integer => {
+            // 2^53: beyond this an f64 no longer holds every integer exactly.
+            if !value.is_finite() || value.fract() != 0.0 || value.abs() > 9.007_199_254_740_992e15
+            {
+                return Err(input_err!("`{dotted}` must be an integer; found {value}"));
+            }
+            toml::Value::Integer(value as i64)
+        }
+        KeyKind::Other => {
+            let list = numeric();
+            return Err(input_err!(
+                "`{dotted}` is not a numeric key; numeric keys of `[{table}]`: {}",
+                if list.is_empty() {
+                    "none".to_string()
+                } else {
+                    list
+                }
+            ));
+        }
+    };
+    set_value(root, dotted, toml_value)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = r#"
+name = "t"
+[hull]
+lpp_m = 45
+breadth_m = 9.0
+depth_m = 4.0
+draft_m = 2.6
+block_coefficient = 0.65
+kg_m = 2.9
+gm_m = 0.9
+[gz]
+polynomial = [0.9, -0.5]
+"#;
+
+    #[test]
+    fn integers_are_accepted_for_floats() {
+        // `lpp_m = 45` is a TOML integer; a naval architect expects it to mean 45.0 m.
+        let f = parse_ship_file(MINIMAL, "t.toml").expect("minimal file parses");
+        assert_eq!(f.hull.lpp_m, 45.0);
+        assert!(f.waves.is_none() && f.basin.is_none());
+    }
+
+    #[test]
+    fn syntax_error_carries_file_line_and_column() {
+        let text = "name = \"t\"\n[hull\n";
+        let e = parse_table(text, "bad.toml").unwrap_err().to_string();
+        assert!(e.starts_with("bad.toml: "), "{e}");
+        assert!(e.contains("line 2"), "{e}");
+        assert!(e.contains("column"), "{e}");
+    }
+
+    #[test]
+    fn unknown_key_names_table_and_valid_keys() {
+        let text = MINIMAL.replace("lpp_m = 45", "lpp = 45");
+        let e = parse_ship_file(&text, "t.toml").unwrap_err().to_string();
+        assert!(
+            e.contains("unknown field `lpp`") && e.contains("`lpp_m`"),
+            "{e}"
+        );
+        assert!(e.contains("line 4"), "{e}");
+
+        let mut table = parse_table(&text, "t.toml").unwrap();
+        let e = ship_file_from_table(table.clone(), "t.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("t.toml: ") && e.contains("`lpp`") && e.contains("in `hull`"),
+            "{e}"
+        );
+        assert!(!e.contains('\n'), "{e}");
+
+        // A missing required table is named.
+        table.remove("hull");
+        let e = ship_file_from_table(table, "t.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("missing field `hull`"), "{e}");
+    }
+
+    #[test]
+    fn heights_range_or_list() {
+        let with = |h: &str| format!("{MINIMAL}[waves]\nheights_m = {h}\n");
+        let f = parse_ship_file(&with("{ start = 0.0, stop = 2.0, step = 0.5 }"), "t").unwrap();
+        match f.waves.unwrap().heights_m.unwrap() {
+            Heights::Range(r) => assert_eq!((r.start, r.stop, r.step), (0.0, 2.0, 0.5)),
+            other => panic!("expected a range, got {other:?}"),
+        }
+        let f = parse_ship_file(&with("[0, 0.5, 1.25]"), "t").unwrap();
+        match f.waves.unwrap().heights_m.unwrap() {
+            Heights::List(l) => assert_eq!(l, vec![0.0, 0.5, 1.25]),
+            other => panic!("expected a list, got {other:?}"),
+        }
+        // Inner errors survive (an untagged enum would hide them).
+        let e = parse_ship_file(&with("{ start = 0.0, stop = 2.0, stap = 0.5 }"), "t")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("unknown field `stap`"), "{e}");
+        let e = parse_ship_file(&with("\"big\""), "t")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("a list of heights"), "{e}");
+    }
+
+    #[test]
+    fn set_key_creates_tables_and_types_integers() {
+        let mut t = parse_table(MINIMAL, "t").unwrap();
+        set_key(&mut t, "bilge_keel.breadth_ratio", 0.02).unwrap();
+        set_key(&mut t, "bilge_keel.length_ratio", 0.25).unwrap();
+        set_key(&mut t, "hull.kg_m", 3.1).unwrap();
+        set_key(&mut t, "gz.fit_degree", 7.0).unwrap();
+        set_key(&mut t, "waves.period_s", 7.8).unwrap();
+        set_key(&mut t, "roll.linear_damping", 5.0e5).unwrap();
+        assert_eq!(t["gz"]["fit_degree"], toml::Value::Integer(7));
+        let f = ship_file_from_table(t, "t").unwrap();
+        assert_eq!(f.bilge_keel.as_ref().unwrap().breadth_ratio, 0.02);
+        assert_eq!(f.hull.kg_m, 3.1);
+        assert_eq!(f.gz.fit_degree, Some(7));
+        assert_eq!(f.waves.unwrap().period_s, Some(7.8));
+        assert_eq!(f.roll.unwrap().linear_damping, Some(5.0e5));
+    }
+
+    #[test]
+    fn set_key_rejections_name_the_key() {
+        let mut t = parse_table(MINIMAL, "t").unwrap();
+        let e = set_key(&mut t, "bilge_keel.breadth", 0.02)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("`bilge_keel.breadth`") && e.contains("`breadth_ratio`"),
+            "{e}"
+        );
+        let e = set_key(&mut t, "keel.breadth_ratio", 0.02)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("unknown table `keel`") && e.contains("`bilge_keel`"),
+            "{e}"
+        );
+        let e = set_key(&mut t, "gz.fit_degree", 5.5)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("`gz.fit_degree` must be an integer; found 5.5"),
+            "{e}"
+        );
+        let e = set_key(&mut t, "imo.reference", 1.0)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("not a numeric key") && e.contains("none"), "{e}");
+        let e = set_key(&mut t, "gz.polynomial", 1.0)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`gz.fit_degree`"), "{e}");
+        let e = set_key(&mut t, "hull.kg_m", f64::NAN)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("`hull.kg_m` must be a finite number; found NaN"),
+            "{e}"
+        );
+        let e = set_key(&mut t, "name", 1.0).unwrap_err().to_string();
+        assert!(e.contains("`table.key`"), "{e}");
+    }
+
+    #[test]
+    fn schema_matches_structs() {
+        // Every numeric key of SCHEMA must deserialize into the structs: set each to 1 on the
+        // minimal file and check the file still parses (an unknown field would fail).
+        for (table, keys) in SCHEMA {
+            for (key, kind) in *keys {
+                if *kind == KeyKind::Other {
+                    continue;
+                }
+                let mut t = parse_table(MINIMAL, "t").unwrap();
+                let dotted = format!("{table}.{key}");
+                set_key(&mut t, &dotted, 1.0).unwrap();
+                if let Err(e) = ship_file_from_table(t, "t") {
+                    // `[bilge_keel]` needs both of its keys; anything else is a drift.
+                    assert!(e.to_string().contains("missing field"), "{dotted}: {e}");
+                    assert_eq!(*table, "bilge_keel", "{dotted}: {e}");
+                }
+            }
+        }
+    }
 }
