@@ -190,12 +190,14 @@ pub struct ImoFile {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct BasinFile {
+    // Vectors, not `[_; 2]`: toml's deserializer silently drops extra elements of a fixed
+    // array, so the length is checked in validation instead.
     /// `grid`: [n_roll, n_rate]. Signed so that a negative count gets a range message.
-    pub grid: Option<[i64; 2]>,
-    /// `roll_range_rad`, rad.
-    pub roll_range_rad: Option<[f64; 2]>,
-    /// `rate_range_rad_s`, rad/s.
-    pub rate_range_rad_s: Option<[f64; 2]>,
+    pub grid: Option<Vec<i64>>,
+    /// `roll_range_rad`: [low, high], rad.
+    pub roll_range_rad: Option<Vec<f64>>,
+    /// `rate_range_rad_s`: [low, high], rad/s.
+    pub rate_range_rad_s: Option<Vec<f64>>,
     /// `duration_s`, s.
     pub duration_s: Option<f64>,
     /// `time_step_s`, s.
