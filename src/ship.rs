@@ -1,16 +1,20 @@
 //! The validated ship: every value of the ship file in SI units (m, kg, s, rad, N), defaults
 //! filled in, ranges checked. Nothing after this module sees degrees, knots or tonnes.
 //!
-//! OWNER NOTE (skeleton): the types below are the contract other modules build on. The
-//! conversion `Ship::from_file` and `load` are to be implemented in this module.
+//! Validation happens once, here: every float is checked finite, every range of interface.md
+//! is enforced, and each message starts with the file name and names the key path, the bad
+//! value and what would be valid. Conversions: deg -> rad, t -> kg, t/m^3 -> kg/m^3,
+//! kn -> m/s.
 
 use std::path::Path;
 
 use serde::Serialize;
 
 use crate::criteria::Criterion;
-use crate::shipfile::ShipFile;
-use crate::Result;
+use crate::shipfile::{
+    self, BasinFile, GzFile, Heights, HullFile, ImoFile, RollFile, ShipFile, WavesFile,
+};
+use crate::{Error, Result, input_err};
 
 /// A ship, validated and in SI units.
 #[derive(Debug, Clone, Serialize)]
@@ -153,14 +157,1226 @@ pub struct BasinSettings {
     pub time_step: f64,
 }
 
+/// Default sea-water density, t/m^3 (method.md, preamble).
+pub const DEFAULT_WATER_DENSITY_T_M3: f64 = 1.025;
+/// Default reference amplitude of the Ikeda two-amplitude split, deg (method.md 3.2).
+pub const DEFAULT_DAMPING_AMPLITUDE_DEG: f64 = 10.0;
+/// Default odd degree of the GZ table fit (method.md 2.1).
+pub const DEFAULT_FIT_DEGREE: usize = 5;
+/// Default wave heights, m: `{ start = 0, stop = 2.5, step = 0.25 }` (11 heights).
+pub const DEFAULT_HEIGHTS_M: (f64, f64, f64) = (0.0, 2.5, 0.25);
+/// Default basin grid, paper section 4: 200 x 200.
+pub const DEFAULT_GRID: [usize; 2] = [200, 200];
+/// Default initial roll range, rad (paper).
+pub const DEFAULT_ROLL_RANGE: [f64; 2] = [-2.0, 2.0];
+/// Default initial roll-rate range, rad/s (paper).
+pub const DEFAULT_RATE_RANGE: [f64; 2] = [-2.0, 2.0];
+/// Default simulated time, s (paper).
+pub const DEFAULT_DURATION: f64 = 2000.0;
+/// Default RK4 step, s.
+pub const DEFAULT_TIME_STEP: f64 = 0.05;
+/// Largest basin grid accepted, cells: beyond this the masks alone need gigabytes.
+pub const MAX_GRID_CELLS: u128 = 100_000_000;
+/// Largest number of wave heights a range may expand to (guards against a tiny `step`).
+pub const MAX_HEIGHTS: usize = 10_000;
+/// Knot in m/s (1852 m per hour).
+const KNOT: f64 = 1852.0 / 3600.0;
+/// Memory per basin cell used to size the refusal message, bytes (mask + work arrays).
+const BYTES_PER_CELL: f64 = 9.0;
+
 impl Ship {
     /// Validate a parsed ship file and convert it to SI. `origin` names the file in messages.
-    pub fn from_file(_file: ShipFile, _origin: &str) -> Result<Ship> {
-        unimplemented!("skeleton")
+    pub fn from_file(file: ShipFile, origin: &str) -> Result<Ship> {
+        let c = Check { origin };
+        let hull = hull(&c, &file.hull)?;
+        let bilge_keel = match &file.bilge_keel {
+            None => None,
+            Some(bk) => {
+                let breadth_ratio = c.non_negative("bilge_keel.breadth_ratio", bk.breadth_ratio)?;
+                let length_ratio = c.non_negative("bilge_keel.length_ratio", bk.length_ratio)?;
+                if length_ratio > 1.0 {
+                    return Err(c.err(
+                        "bilge_keel.length_ratio",
+                        format_args!("must be at most 1 (lBK / Lpp); found {length_ratio}"),
+                    ));
+                }
+                // A keel of zero breadth or zero length is no keel; `None` keeps the damping
+                // model free of a degenerate bilge-keel term (and makes `sweep` over 0 honest).
+                (breadth_ratio > 0.0 && length_ratio > 0.0).then_some(BilgeKeel {
+                    breadth_ratio,
+                    length_ratio,
+                })
+            }
+        };
+        Ok(Ship {
+            name: file.name,
+            hull,
+            bilge_keel,
+            gz: gz(&c, &file.gz)?,
+            roll: roll(&c, file.roll.as_ref())?,
+            waves: waves(&c, file.waves.as_ref())?,
+            imo: imo(&c, file.imo.as_ref())?,
+            basin: basin(&c, file.basin.as_ref())?,
+        })
     }
 }
 
+/// Parse and validate ship-file text. `origin` names the file in messages; syntax and type
+/// errors carry the line and column.
+pub fn parse_str(text: &str, origin: &str) -> Result<Ship> {
+    Ship::from_file(shipfile::parse_ship_file(text, origin)?, origin)
+}
+
+/// Validate a raw TOML table (as edited by `sweep` or CLI overrides).
+pub fn from_table(table: toml::Table, origin: &str) -> Result<Ship> {
+    Ship::from_file(shipfile::ship_file_from_table(table, origin)?, origin)
+}
+
+/// Read a ship file as UTF-8 text. A missing file, a directory or invalid UTF-8 are input
+/// errors naming the path; other failures (permissions, device errors) are I/O errors.
+pub fn read_text(path: &Path) -> Result<String> {
+    let shown = path.display();
+    if path.is_dir() {
+        return Err(input_err!("`{shown}` is a directory, not a ship file"));
+    }
+    let bytes = std::fs::read(path).map_err(|e| match e.kind() {
+        std::io::ErrorKind::NotFound => input_err!("ship file `{shown}` not found"),
+        _ => Error::io("cannot read", path, e),
+    })?;
+    String::from_utf8(bytes).map_err(|e| {
+        input_err!(
+            "ship file `{shown}` is not valid UTF-8 (at byte {})",
+            e.utf8_error().valid_up_to()
+        )
+    })
+}
+
 /// Read, parse and validate a ship file.
-pub fn load(_path: &Path) -> Result<Ship> {
-    unimplemented!("skeleton")
+pub fn load(path: &Path) -> Result<Ship> {
+    let text = read_text(path)?;
+    parse_str(&text, &path.display().to_string())
+}
+
+/// Message builder: every message starts with the origin and names the key path.
+struct Check<'a> {
+    origin: &'a str,
+}
+
+impl Check<'_> {
+    fn err(&self, key: &str, what: impl std::fmt::Display) -> Error {
+        input_err!("{}: `{key}` {what}", self.origin)
+    }
+
+    fn finite(&self, key: &str, v: f64) -> Result<f64> {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.err(key, format_args!("must be a finite number; found {v}")))
+        }
+    }
+
+    fn positive(&self, key: &str, v: f64) -> Result<f64> {
+        if self.finite(key, v)? > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(key, format_args!("must be positive; found {v}")))
+        }
+    }
+
+    fn non_negative(&self, key: &str, v: f64) -> Result<f64> {
+        if self.finite(key, v)? >= 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(key, format_args!("must be zero or positive; found {v}")))
+        }
+    }
+
+    /// `v` in `(lo, hi]`.
+    fn in_open_closed(&self, key: &str, v: f64, lo: f64, hi: f64) -> Result<f64> {
+        if self.finite(key, v)? > lo && v <= hi {
+            Ok(v)
+        } else {
+            Err(self.err(key, format_args!("must be in ({lo}, {hi}]; found {v}")))
+        }
+    }
+
+    fn opt_positive(&self, key: &str, v: Option<f64>) -> Result<Option<f64>> {
+        v.map(|v| self.positive(key, v)).transpose()
+    }
+
+    fn opt_non_negative(&self, key: &str, v: Option<f64>) -> Result<Option<f64>> {
+        v.map(|v| self.non_negative(key, v)).transpose()
+    }
+
+    /// Every element finite, naming the element's index.
+    fn finite_list(&self, key: &str, values: &[f64]) -> Result<()> {
+        for (i, &v) in values.iter().enumerate() {
+            self.finite(&format!("{key}[{i}]"), v)?;
+        }
+        Ok(())
+    }
+
+    /// Strictly increasing, in the style "found 30 after 35".
+    fn increasing(&self, key: &str, values: &[f64]) -> Result<()> {
+        for w in values.windows(2) {
+            if w[1] <= w[0] {
+                return Err(self.err(
+                    key,
+                    format_args!("must be strictly increasing; found {} after {}", w[1], w[0]),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// `[lo, hi]` with both finite and lo < hi.
+    fn range(&self, key: &str, r: &[f64]) -> Result<[f64; 2]> {
+        let &[lo, hi] = r else {
+            return Err(self.err(
+                key,
+                format_args!("must be [low, high]; found {} values", r.len()),
+            ));
+        };
+        let r = [lo, hi];
+        self.finite_list(key, &r)?;
+        if r[0] < r[1] {
+            Ok(r)
+        } else {
+            Err(self.err(
+                key,
+                format_args!(
+                    "must be [low, high] with low < high; found [{}, {}]",
+                    r[0], r[1]
+                ),
+            ))
+        }
+    }
+}
+
+fn hull(c: &Check, h: &HullFile) -> Result<Hull> {
+    let lpp = c.positive("hull.lpp_m", h.lpp_m)?;
+    let breadth = c.positive("hull.breadth_m", h.breadth_m)?;
+    let depth = c.positive("hull.depth_m", h.depth_m)?;
+    let draft = c.positive("hull.draft_m", h.draft_m)?;
+    if draft > depth {
+        return Err(c.err(
+            "hull.draft_m",
+            format_args!("must not exceed `hull.depth_m` ({depth}); found {draft}"),
+        ));
+    }
+    let cb = c.in_open_closed("hull.block_coefficient", h.block_coefficient, 0.0, 1.0)?;
+    let cm = h
+        .midship_coefficient
+        .map(|v| c.in_open_closed("hull.midship_coefficient", v, 0.0, 1.0))
+        .transpose()?;
+    let loa = c.opt_positive("hull.loa_m", h.loa_m)?;
+    let lwl = c.opt_positive("hull.lwl_m", h.lwl_m)?.unwrap_or(lpp);
+    let rho_t = c
+        .opt_positive("hull.water_density_t_m3", h.water_density_t_m3)?
+        .unwrap_or(DEFAULT_WATER_DENSITY_T_M3);
+    // Default displacement: rho CB Lpp B d (interface.md), in t before conversion to kg.
+    let displacement_t = match h.displacement_t {
+        Some(v) => c.positive("hull.displacement_t", v)?,
+        None => rho_t * cb * lpp * breadth * draft,
+    };
+    let speed_kn = c
+        .opt_non_negative("hull.speed_kn", h.speed_kn)?
+        .unwrap_or(0.0);
+    let kg = c.positive("hull.kg_m", h.kg_m)?;
+    let gm = c.positive("hull.gm_m", h.gm_m)?;
+    let flooding_angle = h
+        .flooding_angle_deg
+        .map(|v| c.in_open_closed("hull.flooding_angle_deg", v, 0.0, 90.0))
+        .transpose()?
+        .map(f64::to_radians);
+    Ok(Hull {
+        lpp,
+        breadth,
+        depth,
+        draft,
+        block_coefficient: cb,
+        midship_coefficient: cm,
+        loa,
+        lwl,
+        displacement: displacement_t * 1000.0,
+        water_density: rho_t * 1000.0,
+        speed: speed_kn * KNOT,
+        kg,
+        gm,
+        flooding_angle,
+    })
+}
+
+fn gz(c: &Check, g: &GzFile) -> Result<GzInput> {
+    match (&g.heel_deg, &g.gz_m, &g.polynomial) {
+        (None, None, None) => Err(c.err(
+            "gz",
+            "needs a table (`gz.heel_deg` and `gz.gz_m`) or `gz.polynomial`; found neither",
+        )),
+        (Some(_), _, Some(_)) | (_, Some(_), Some(_)) => Err(c.err(
+            "gz",
+            "takes a table (`gz.heel_deg`, `gz.gz_m`) or `gz.polynomial`, not both",
+        )),
+        (Some(_), None, None) => Err(c.err("gz.gz_m", "is missing; `gz.heel_deg` needs it")),
+        (None, Some(_), None) => Err(c.err("gz.heel_deg", "is missing; `gz.gz_m` needs it")),
+        (None, None, Some(p)) => {
+            if let Some(d) = g.fit_degree {
+                return Err(c.err(
+                    "gz.fit_degree",
+                    format_args!(
+                        "applies to a table (`gz.heel_deg`, `gz.gz_m`), not to `gz.polynomial`; \
+                         found {d}"
+                    ),
+                ));
+            }
+            if p.is_empty() {
+                return Err(c.err("gz.polynomial", "must list c1, c3, ...; found []"));
+            }
+            c.finite_list("gz.polynomial", p)?;
+            if p[0] <= 0.0 {
+                return Err(c.err(
+                    "gz.polynomial",
+                    format_args!("must start with c1 = GM > 0; found c1 = {}", p[0]),
+                ));
+            }
+            Ok(GzInput::Polynomial(p.clone()))
+        }
+        (Some(heel), Some(lever), None) => {
+            if heel.len() != lever.len() {
+                return Err(c.err(
+                    "gz.gz_m",
+                    format_args!(
+                        "must have as many values as `gz.heel_deg` ({}); found {}",
+                        heel.len(),
+                        lever.len()
+                    ),
+                ));
+            }
+            if heel.len() < 2 {
+                return Err(c.err(
+                    "gz.heel_deg",
+                    format_args!("needs at least 2 points; found {}", heel.len()),
+                ));
+            }
+            c.finite_list("gz.heel_deg", heel)?;
+            c.finite_list("gz.gz_m", lever)?;
+            if heel[0] < 0.0 {
+                return Err(c.err(
+                    "gz.heel_deg",
+                    format_args!("must start at 0 or above; found {}", heel[0]),
+                ));
+            }
+            c.increasing("gz.heel_deg", heel)?;
+            let last = heel[heel.len() - 1];
+            if last > 180.0 {
+                return Err(c.err(
+                    "gz.heel_deg",
+                    format_args!("must not exceed 180; found {last}"),
+                ));
+            }
+            let degree = match g.fit_degree {
+                None => DEFAULT_FIT_DEGREE,
+                Some(d) if (3..=15).contains(&d) && d % 2 == 1 => d as usize,
+                Some(d) => {
+                    return Err(c.err(
+                        "gz.fit_degree",
+                        format_args!("must be odd and in 3..=15; found {d}"),
+                    ));
+                }
+            };
+            // c1 is pinned to GM (method.md 2.1), so the fit has (degree - 1) / 2 unknowns and
+            // the point at 0 (where every odd term vanishes) carries no information.
+            let free = (degree - 1) / 2;
+            let informative = heel.iter().filter(|&&h| h > 0.0).count();
+            if informative < free {
+                return Err(c.err(
+                    "gz.heel_deg",
+                    format_args!(
+                        "has {informative} points above 0 deg; a fit of degree {degree} \
+                         (`gz.fit_degree`) needs at least {free}"
+                    ),
+                ));
+            }
+            Ok(GzInput::Table {
+                heel: heel.iter().map(|h| h.to_radians()).collect(),
+                gz: lever.clone(),
+                fit_degree: degree,
+            })
+        }
+    }
+}
+
+fn roll(c: &Check, r: Option<&RollFile>) -> Result<RollOverrides> {
+    let Some(r) = r else {
+        return Ok(RollOverrides {
+            radius_of_gyration: None,
+            inertia: None,
+            linear_damping: None,
+            quadratic_damping: None,
+            damping_amplitude: DEFAULT_DAMPING_AMPLITUDE_DEG.to_radians(),
+        });
+    };
+    let amplitude_deg = r
+        .damping_amplitude_deg
+        .map(|v| c.in_open_closed("roll.damping_amplitude_deg", v, 0.0, 90.0))
+        .transpose()?
+        .unwrap_or(DEFAULT_DAMPING_AMPLITUDE_DEG);
+    Ok(RollOverrides {
+        radius_of_gyration: c.opt_positive("roll.radius_of_gyration_m", r.radius_of_gyration_m)?,
+        inertia: c.opt_positive("roll.inertia_kg_m2", r.inertia_kg_m2)?,
+        linear_damping: c.opt_non_negative("roll.linear_damping", r.linear_damping)?,
+        quadratic_damping: c.opt_non_negative("roll.quadratic_damping", r.quadratic_damping)?,
+        damping_amplitude: amplitude_deg.to_radians(),
+    })
+}
+
+/// Heights `start + i step` up to `stop` included within 1e-9 step (so 0..2.5 step 0.25 gives
+/// 11 heights despite rounding).
+fn height_range(c: &Check, start: f64, stop: f64, step: f64) -> Result<Vec<f64>> {
+    let key = "waves.heights_m";
+    c.non_negative(&format!("{key}.start"), start)?;
+    c.finite(&format!("{key}.stop"), stop)?;
+    c.positive(&format!("{key}.step"), step)?;
+    if stop < start {
+        return Err(c.err(
+            &format!("{key}.stop"),
+            format_args!("must be at least `{key}.start` ({start}); found {stop}"),
+        ));
+    }
+    let intervals = ((stop - start) / step + 1e-9).floor();
+    if intervals >= MAX_HEIGHTS as f64 {
+        return Err(c.err(
+            key,
+            format_args!(
+                "expands to {} heights; at most {MAX_HEIGHTS} are allowed (raise `step`)",
+                intervals + 1.0
+            ),
+        ));
+    }
+    Ok((0..=intervals as usize)
+        .map(|i| start + i as f64 * step)
+        .collect())
+}
+
+fn waves(c: &Check, w: Option<&WavesFile>) -> Result<Waves> {
+    let (s0, s1, ds) = DEFAULT_HEIGHTS_M;
+    let heights = match w.and_then(|w| w.heights_m.as_ref()) {
+        None => height_range(c, s0, s1, ds)?,
+        Some(Heights::Range(r)) => height_range(c, r.start, r.stop, r.step)?,
+        Some(Heights::List(list)) => {
+            let key = "waves.heights_m";
+            if list.is_empty() {
+                return Err(c.err(key, "must list at least one wave height; found []"));
+            }
+            for (i, &h) in list.iter().enumerate() {
+                c.non_negative(&format!("{key}[{i}]"), h)?;
+            }
+            c.increasing(key, list)?;
+            list.clone()
+        }
+    };
+    let Some(w) = w else {
+        return Ok(Waves {
+            heights,
+            period: None,
+            heading: std::f64::consts::FRAC_PI_2,
+            excitation_per_height: None,
+        });
+    };
+    let heading_deg = match w.heading_deg {
+        None => 90.0,
+        Some(v) if (0.0..360.0).contains(&c.finite("waves.heading_deg", v)?) => v,
+        Some(v) => {
+            return Err(c.err(
+                "waves.heading_deg",
+                format_args!("must be in [0, 360) deg (90 = beam seas); found {v}"),
+            ));
+        }
+    };
+    Ok(Waves {
+        heights,
+        period: c.opt_positive("waves.period_s", w.period_s)?,
+        heading: heading_deg.to_radians(),
+        excitation_per_height: c
+            .opt_non_negative("waves.excitation_per_height", w.excitation_per_height)?,
+    })
+}
+
+fn imo(c: &Check, i: Option<&ImoFile>) -> Result<ImoSettings> {
+    let criteria = match i.and_then(|i| i.criteria.as_ref()) {
+        // Paper eq. (5): the degree-3 curve from the two area criteria.
+        None => vec![Criterion::Area0To30, Criterion::Area0To40],
+        Some(ids) => {
+            let valid = || {
+                Criterion::ALL
+                    .iter()
+                    .map(|k| format!("`{}`", k.id()))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            if ids.is_empty() {
+                return Err(c.err(
+                    "imo.criteria",
+                    format_args!("must name at least one criterion; valid ids: {}", valid()),
+                ));
+            }
+            let mut out = Vec::with_capacity(ids.len());
+            for id in ids {
+                let Some(k) = Criterion::from_id(id) else {
+                    return Err(c.err(
+                        "imo.criteria",
+                        format_args!("has unknown id `{id}`; valid ids: {}", valid()),
+                    ));
+                };
+                if out.contains(&k) {
+                    return Err(c.err("imo.criteria", format_args!("lists `{id}` twice")));
+                }
+                out.push(k);
+            }
+            out
+        }
+    };
+    let reference = match i.and_then(|i| i.reference.as_deref()) {
+        None | Some("calm") => Reference::Calm,
+        Some("same-waves") => Reference::SameWaves,
+        Some(other) => {
+            return Err(c.err(
+                "imo.reference",
+                format_args!("must be \"calm\" or \"same-waves\"; found \"{other}\""),
+            ));
+        }
+    };
+    Ok(ImoSettings {
+        criteria,
+        reference,
+    })
+}
+
+fn basin(c: &Check, b: Option<&BasinFile>) -> Result<BasinSettings> {
+    let grid = match b.and_then(|b| b.grid.as_deref()) {
+        None => DEFAULT_GRID,
+        Some(g) => {
+            let &[n_roll, n_rate] = g else {
+                return Err(c.err(
+                    "basin.grid",
+                    format_args!("must be [n_roll, n_rate]; found {} values", g.len()),
+                ));
+            };
+            if n_roll < 2 || n_rate < 2 {
+                return Err(c.err(
+                    "basin.grid",
+                    format_args!("needs at least 2 cells each way; found [{n_roll}, {n_rate}]"),
+                ));
+            }
+            let cells = n_roll as u128 * n_rate as u128;
+            if cells > MAX_GRID_CELLS {
+                return Err(c.err(
+                    "basin.grid",
+                    format_args!(
+                        "[{n_roll}, {n_rate}] is {cells} cells, about {:.1} GB of memory; at \
+                         most {MAX_GRID_CELLS} cells are allowed",
+                        cells as f64 * BYTES_PER_CELL / 1e9
+                    ),
+                ));
+            }
+            [n_roll as usize, n_rate as usize]
+        }
+    };
+    let roll_range = match b.and_then(|b| b.roll_range_rad.as_deref()) {
+        None => DEFAULT_ROLL_RANGE,
+        Some(r) => c.range("basin.roll_range_rad", r)?,
+    };
+    let rate_range = match b.and_then(|b| b.rate_range_rad_s.as_deref()) {
+        None => DEFAULT_RATE_RANGE,
+        Some(r) => c.range("basin.rate_range_rad_s", r)?,
+    };
+    let duration = c
+        .opt_positive("basin.duration_s", b.and_then(|b| b.duration_s))?
+        .unwrap_or(DEFAULT_DURATION);
+    let time_step = c
+        .opt_positive("basin.time_step_s", b.and_then(|b| b.time_step_s))?
+        .unwrap_or(DEFAULT_TIME_STEP);
+    if time_step > duration {
+        return Err(c.err(
+            "basin.time_step_s",
+            format_args!("must not exceed `basin.duration_s` ({duration}); found {time_step}"),
+        ));
+    }
+    Ok(BasinSettings {
+        grid,
+        roll_range,
+        rate_range,
+        duration,
+        time_step,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use toml::Value;
+
+    const ORIGIN: &str = "test.toml";
+
+    /// Required keys only: everything else takes its default.
+    const MINIMAL: &str = r#"
+name = "minimal"
+[hull]
+lpp_m = 45.0
+breadth_m = 9.0
+depth_m = 4.0
+draft_m = 2.6
+block_coefficient = 0.65
+kg_m = 2.9
+gm_m = 0.9
+[gz]
+heel_deg = [0, 10, 20, 30, 40, 50, 60, 70, 80]
+gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
+"#;
+
+    fn table() -> toml::Table {
+        shipfile::parse_table(MINIMAL, ORIGIN).expect("MINIMAL is valid TOML")
+    }
+
+    fn with(dotted: &str, value: impl Into<Value>) -> Result<Ship> {
+        let mut t = table();
+        shipfile::set_value(&mut t, dotted, value.into()).expect("known key");
+        from_table(t, ORIGIN)
+    }
+
+    /// Set `dotted` and expect an input error whose message starts with the origin and
+    /// contains every fragment.
+    fn rejects(dotted: &str, value: impl Into<Value>, fragments: &[&str]) {
+        match with(dotted, value) {
+            Ok(_) => panic!("`{dotted}` accepted"),
+            Err(Error::Input(msg)) => {
+                assert!(msg.starts_with("test.toml: "), "{msg}");
+                for f in fragments {
+                    assert!(msg.contains(f), "`{f}` not in: {msg}");
+                }
+            }
+            Err(e) => panic!("not an input error: {e}"),
+        }
+    }
+
+    fn list(values: &[f64]) -> Value {
+        Value::Array(values.iter().map(|&v| Value::Float(v)).collect())
+    }
+
+    fn close(a: f64, b: f64, tol: f64) -> bool {
+        (a - b).abs() <= tol * b.abs().max(1.0)
+    }
+
+    #[test]
+    fn defaults() {
+        let s = parse_str(MINIMAL, ORIGIN).unwrap();
+        // interface.md: displacement = 1.025 t/m^3 * CB Lpp B d = 1.025 * 0.65 * 45 * 9 * 2.6
+        // = 701.56125 t.
+        assert!(
+            close(s.hull.displacement, 701_561.25, 1e-12),
+            "{}",
+            s.hull.displacement
+        );
+        assert_eq!(s.hull.water_density, 1025.0);
+        assert_eq!(s.hull.lwl, 45.0);
+        assert_eq!(s.hull.speed, 0.0);
+        assert!(s.hull.flooding_angle.is_none() && s.hull.midship_coefficient.is_none());
+        assert!(s.bilge_keel.is_none());
+        assert!(close(s.waves.heading, std::f64::consts::FRAC_PI_2, 1e-15));
+        assert!(s.waves.period.is_none() && s.waves.excitation_per_height.is_none());
+        // 0..2.5 step 0.25: 11 heights, the last exactly 2.5 (10 * 0.25 is exact in binary).
+        assert_eq!(s.waves.heights.len(), 11);
+        assert_eq!(s.waves.heights[10], 2.5);
+        assert_eq!(s.waves.heights[3], 0.75);
+        assert!(close(s.roll.damping_amplitude, 10f64.to_radians(), 1e-15));
+        assert!(s.roll.inertia.is_none() && s.roll.linear_damping.is_none());
+        assert_eq!(
+            s.imo.criteria,
+            vec![Criterion::Area0To30, Criterion::Area0To40]
+        );
+        assert_eq!(s.imo.reference, Reference::Calm);
+        assert_eq!(s.basin.grid, [200, 200]);
+        assert_eq!(s.basin.roll_range, [-2.0, 2.0]);
+        assert_eq!(s.basin.rate_range, [-2.0, 2.0]);
+        assert_eq!(s.basin.duration, 2000.0);
+        assert_eq!(s.basin.time_step, 0.05);
+        match s.gz {
+            GzInput::Table { fit_degree, .. } => assert_eq!(fit_degree, 5),
+            other => panic!("expected a table, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn conversions_to_si() {
+        let mut t = table();
+        for (k, v) in [
+            ("hull.displacement_t", 687.0),
+            ("hull.water_density_t_m3", 1.0),
+            ("hull.speed_kn", 12.0),
+            ("hull.flooding_angle_deg", 40.0),
+            ("waves.heading_deg", 45.0),
+            ("roll.damping_amplitude_deg", 20.0),
+        ] {
+            shipfile::set_key(&mut t, k, v).unwrap();
+        }
+        let s = from_table(t, ORIGIN).unwrap();
+        assert!(close(s.hull.displacement, 687_000.0, 1e-15)); // t -> kg, x1000
+        assert!(close(s.hull.water_density, 1000.0, 1e-15)); // t/m^3 -> kg/m^3
+        // 1 kn = 1852 m / 3600 s: 12 kn = 6.17333... m/s.
+        assert!(close(s.hull.speed, 12.0 * 1852.0 / 3600.0, 1e-15));
+        assert!(close(s.hull.speed, 6.173_333_333_333_333, 1e-14));
+        assert!(close(
+            s.hull.flooding_angle.unwrap(),
+            0.698_131_700_797_731_8,
+            1e-15
+        ));
+        assert!(close(s.waves.heading, std::f64::consts::FRAC_PI_4, 1e-15));
+        assert!(close(
+            s.roll.damping_amplitude,
+            0.349_065_850_398_865_9,
+            1e-15
+        ));
+        match s.gz {
+            GzInput::Table { heel, .. } => {
+                assert!(close(heel[3], std::f64::consts::FRAC_PI_6, 1e-15)); // 30 deg
+            }
+            other => panic!("expected a table, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn default_displacement_uses_the_given_density() {
+        // rho CB Lpp B d with rho = 1.0 t/m^3: 0.65 * 45 * 9 * 2.6 = 684.45 t.
+        let s = with("hull.water_density_t_m3", 1.0).unwrap();
+        assert!(close(s.hull.displacement, 684_450.0, 1e-12));
+    }
+
+    #[test]
+    fn hull_rules() {
+        for key in ["lpp_m", "breadth_m", "depth_m", "draft_m", "kg_m", "gm_m"] {
+            let k = format!("hull.{key}");
+            rejects(&k, 0.0, &[&format!("`{k}`"), "must be positive; found 0"]);
+            rejects(&k, -1.0, &[&format!("`{k}`"), "found -1"]);
+        }
+        for key in ["displacement_t", "water_density_t_m3", "lwl_m", "loa_m"] {
+            let k = format!("hull.{key}");
+            rejects(&k, 0.0, &[&format!("`{k}`"), "must be positive"]);
+        }
+        rejects(
+            "hull.draft_m",
+            4.5,
+            &["`hull.draft_m`", "`hull.depth_m` (4)", "4.5"],
+        );
+        assert!(
+            with("hull.draft_m", 4.0).is_ok(),
+            "draft = depth is allowed"
+        );
+        for key in ["block_coefficient", "midship_coefficient"] {
+            let k = format!("hull.{key}");
+            rejects(&k, 0.0, &[&format!("`{k}`"), "(0, 1]", "found 0"]);
+            rejects(&k, 1.01, &[&format!("`{k}`"), "found 1.01"]);
+            assert!(with(&k, 1.0).is_ok());
+        }
+        rejects(
+            "hull.speed_kn",
+            -1.0,
+            &["`hull.speed_kn`", "zero or positive"],
+        );
+        rejects(
+            "hull.flooding_angle_deg",
+            0.0,
+            &["`hull.flooding_angle_deg`", "(0, 90]"],
+        );
+        rejects(
+            "hull.flooding_angle_deg",
+            91.0,
+            &["`hull.flooding_angle_deg`", "91"],
+        );
+    }
+
+    #[test]
+    fn non_finite_values_are_named() {
+        rejects("hull.lpp_m", f64::NAN, &["`hull.lpp_m`", "finite", "NaN"]);
+        rejects(
+            "hull.gm_m",
+            f64::INFINITY,
+            &["`hull.gm_m`", "finite", "inf"],
+        );
+        rejects("waves.period_s", f64::NAN, &["`waves.period_s`", "NaN"]);
+        rejects(
+            "gz.gz_m",
+            list(&[0.0, 0.1, f64::NAN, 0.3, 0.3, 0.2, 0.1, 0.0, -0.1]),
+            &["`gz.gz_m[2]`", "NaN"],
+        );
+        rejects(
+            "basin.roll_range_rad",
+            list(&[f64::NEG_INFINITY, 1.0]),
+            &["`basin.roll_range_rad[0]`", "-inf"],
+        );
+    }
+
+    #[test]
+    fn bilge_keel_rules() {
+        let mut t = table();
+        shipfile::set_key(&mut t, "bilge_keel.breadth_ratio", 0.02).unwrap();
+        shipfile::set_key(&mut t, "bilge_keel.length_ratio", 0.25).unwrap();
+        let s = from_table(t.clone(), ORIGIN).unwrap();
+        let bk = s.bilge_keel.expect("bilge keels given");
+        assert_eq!((bk.breadth_ratio, bk.length_ratio), (0.02, 0.25));
+
+        // breadth_ratio = 0 means no bilge keels (interface.md; what `sweep` relies on).
+        shipfile::set_key(&mut t, "bilge_keel.breadth_ratio", 0.0).unwrap();
+        assert!(from_table(t.clone(), ORIGIN).unwrap().bilge_keel.is_none());
+
+        shipfile::set_key(&mut t, "bilge_keel.breadth_ratio", -0.01).unwrap();
+        let e = from_table(t.clone(), ORIGIN).unwrap_err().to_string();
+        assert!(
+            e.contains("`bilge_keel.breadth_ratio`") && e.contains("-0.01"),
+            "{e}"
+        );
+        shipfile::set_key(&mut t, "bilge_keel.breadth_ratio", 0.02).unwrap();
+        shipfile::set_key(&mut t, "bilge_keel.length_ratio", -0.1).unwrap();
+        let e = from_table(t.clone(), ORIGIN).unwrap_err().to_string();
+        assert!(
+            e.contains("`bilge_keel.length_ratio`") && e.contains("-0.1"),
+            "{e}"
+        );
+        shipfile::set_key(&mut t, "bilge_keel.length_ratio", 1.5).unwrap();
+        let e = from_table(t, ORIGIN).unwrap_err().to_string();
+        assert!(
+            e.contains("`bilge_keel.length_ratio` must be at most 1"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn gz_table_rules() {
+        rejects(
+            "gz.gz_m",
+            list(&[0.0, 0.1]),
+            &["`gz.gz_m`", "as many values", "(9)", "found 2"],
+        );
+        let mut t = table();
+        shipfile::set_value(&mut t, "gz.heel_deg", list(&[10.0])).unwrap();
+        shipfile::set_value(&mut t, "gz.gz_m", list(&[0.15])).unwrap();
+        let e = from_table(t, ORIGIN).unwrap_err().to_string();
+        assert!(
+            e.contains("`gz.heel_deg` needs at least 2 points; found 1"),
+            "{e}"
+        );
+
+        let heel = |h: &[f64]| {
+            let mut t = table();
+            let g: Vec<f64> = h.iter().map(|x| 0.01 * x).collect();
+            shipfile::set_value(&mut t, "gz.heel_deg", list(h)).unwrap();
+            shipfile::set_value(&mut t, "gz.gz_m", list(&g)).unwrap();
+            from_table(t, ORIGIN).unwrap_err().to_string()
+        };
+        // The style.md example message, verbatim.
+        let e = heel(&[0.0, 10.0, 20.0, 35.0, 30.0]);
+        assert!(
+            e.contains("`gz.heel_deg` must be strictly increasing; found 30 after 35"),
+            "{e}"
+        );
+        let e = heel(&[0.0, 10.0, 10.0, 30.0]);
+        assert!(e.contains("found 10 after 10"), "{e}");
+        let e = heel(&[-5.0, 10.0, 20.0, 30.0]);
+        assert!(
+            e.contains("`gz.heel_deg` must start at 0 or above; found -5"),
+            "{e}"
+        );
+        let e = heel(&[0.0, 60.0, 120.0, 190.0]);
+        assert!(
+            e.contains("`gz.heel_deg` must not exceed 180; found 190"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn gz_fit_degree_rules() {
+        for bad in [1, 4, 17, -5] {
+            rejects(
+                "gz.fit_degree",
+                bad,
+                &[
+                    "`gz.fit_degree`",
+                    "odd and in 3..=15",
+                    &format!("found {bad}"),
+                ],
+            );
+        }
+        assert!(
+            with("gz.fit_degree", 15).is_ok(),
+            "15 needs 7 points above 0; 8 are given"
+        );
+        assert!(with("gz.fit_degree", 3).is_ok());
+        // Degree 15 needs (15 - 1) / 2 = 7 points above 0 (c1 pinned): give 6.
+        let mut t = table();
+        let h = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0];
+        shipfile::set_value(&mut t, "gz.heel_deg", list(&h)).unwrap();
+        shipfile::set_value(
+            &mut t,
+            "gz.gz_m",
+            list(&[0.0, 0.15, 0.3, 0.4, 0.4, 0.3, 0.1]),
+        )
+        .unwrap();
+        shipfile::set_key(&mut t, "gz.fit_degree", 15.0).unwrap();
+        let e = from_table(t.clone(), ORIGIN).unwrap_err().to_string();
+        assert!(
+            e.contains("`gz.heel_deg` has 6 points above 0 deg") && e.contains("at least 7"),
+            "{e}"
+        );
+        shipfile::set_key(&mut t, "gz.fit_degree", 13.0).unwrap();
+        assert!(from_table(t, ORIGIN).is_ok(), "6 points for 6 unknowns");
+    }
+
+    #[test]
+    fn gz_polynomial_rules() {
+        let poly = |p: &[f64], keep_table: bool| {
+            let mut t = table();
+            if !keep_table {
+                let gz = t["gz"].as_table_mut().unwrap();
+                gz.remove("heel_deg");
+                gz.remove("gz_m");
+            }
+            shipfile::set_value(&mut t, "gz.polynomial", list(p)).unwrap();
+            from_table(t, ORIGIN)
+        };
+        match poly(&[0.44226, -0.29933], false).unwrap().gz {
+            GzInput::Polynomial(c) => assert_eq!(c, vec![0.44226, -0.29933]),
+            other => panic!("expected a polynomial, got {other:?}"),
+        }
+        let e = poly(&[], false).unwrap_err().to_string();
+        assert!(e.contains("`gz.polynomial` must list c1"), "{e}");
+        let e = poly(&[-0.1, 0.3], false).unwrap_err().to_string();
+        assert!(
+            e.contains("`gz.polynomial`") && e.contains("c1 = -0.1"),
+            "{e}"
+        );
+        let e = poly(&[0.4, f64::NAN], false).unwrap_err().to_string();
+        assert!(e.contains("`gz.polynomial[1]`") && e.contains("NaN"), "{e}");
+        let e = poly(&[0.4, -0.3], true).unwrap_err().to_string();
+        assert!(e.contains("`gz`") && e.contains("not both"), "{e}");
+
+        let mut t = table();
+        t.insert("gz".into(), Value::Table(toml::Table::new()));
+        let e = from_table(t.clone(), ORIGIN).unwrap_err().to_string();
+        assert!(e.contains("`gz`") && e.contains("found neither"), "{e}");
+        shipfile::set_value(&mut t, "gz.heel_deg", list(&[0.0, 10.0])).unwrap();
+        let e = from_table(t.clone(), ORIGIN).unwrap_err().to_string();
+        assert!(e.contains("`gz.gz_m` is missing"), "{e}");
+        t.insert("gz".into(), Value::Table(toml::Table::new()));
+        shipfile::set_value(&mut t, "gz.gz_m", list(&[0.0, 0.1])).unwrap();
+        let e = from_table(t.clone(), ORIGIN).unwrap_err().to_string();
+        assert!(e.contains("`gz.heel_deg` is missing"), "{e}");
+        t.insert("gz".into(), Value::Table(toml::Table::new()));
+        shipfile::set_value(&mut t, "gz.polynomial", list(&[0.4, -0.3])).unwrap();
+        shipfile::set_key(&mut t, "gz.fit_degree", 5.0).unwrap();
+        let e = from_table(t, ORIGIN).unwrap_err().to_string();
+        assert!(e.contains("`gz.fit_degree` applies to a table"), "{e}");
+    }
+
+    #[test]
+    fn roll_rules() {
+        rejects(
+            "roll.radius_of_gyration_m",
+            0.0,
+            &["`roll.radius_of_gyration_m`", "positive"],
+        );
+        rejects(
+            "roll.inertia_kg_m2",
+            -1.0e7,
+            &["`roll.inertia_kg_m2`", "-10000000"],
+        );
+        rejects(
+            "roll.linear_damping",
+            -1.0,
+            &["`roll.linear_damping`", "zero or positive"],
+        );
+        rejects(
+            "roll.quadratic_damping",
+            -1.0,
+            &["`roll.quadratic_damping`", "zero or positive"],
+        );
+        assert_eq!(
+            with("roll.linear_damping", 0.0)
+                .unwrap()
+                .roll
+                .linear_damping,
+            Some(0.0)
+        );
+        rejects(
+            "roll.damping_amplitude_deg",
+            0.0,
+            &["`roll.damping_amplitude_deg`", "(0, 90]"],
+        );
+        rejects(
+            "roll.damping_amplitude_deg",
+            95.0,
+            &["`roll.damping_amplitude_deg`", "95"],
+        );
+        let s = with("roll.inertia_kg_m2", 1.1e7).unwrap();
+        assert_eq!(s.roll.inertia, Some(1.1e7));
+        assert!(close(s.roll.damping_amplitude, 10f64.to_radians(), 1e-15));
+    }
+
+    #[test]
+    fn heights_rules() {
+        let range = |start: f64, stop: f64, step: f64| {
+            let mut r = toml::Table::new();
+            r.insert("start".into(), start.into());
+            r.insert("stop".into(), stop.into());
+            r.insert("step".into(), step.into());
+            with("waves.heights_m", Value::Table(r))
+        };
+        // 0.1 is inexact in binary: 0..0.3 step 0.1 must still give 4 heights (stop included
+        // within 1e-9 step), each start + i step.
+        let h = range(0.0, 0.3, 0.1).unwrap().waves.heights;
+        assert_eq!(h.len(), 4);
+        assert_eq!(h[3], 3.0 * 0.1);
+        assert_eq!(range(0.5, 0.5, 0.25).unwrap().waves.heights, vec![0.5]);
+        assert_eq!(
+            range(0.0, 1.1, 0.5).unwrap().waves.heights,
+            vec![0.0, 0.5, 1.0]
+        );
+        let e = range(0.0, 1.0, 0.0).unwrap_err().to_string();
+        assert!(
+            e.contains("`waves.heights_m.step` must be positive; found 0"),
+            "{e}"
+        );
+        let e = range(2.0, 1.0, 0.5).unwrap_err().to_string();
+        assert!(
+            e.contains("`waves.heights_m.stop` must be at least") && e.contains("found 1"),
+            "{e}"
+        );
+        let e = range(-1.0, 1.0, 0.5).unwrap_err().to_string();
+        assert!(e.contains("`waves.heights_m.start`"), "{e}");
+        let e = range(0.0, 10.0, 1e-6).unwrap_err().to_string();
+        assert!(
+            e.contains("`waves.heights_m` expands to 10000001 heights"),
+            "{e}"
+        );
+
+        assert_eq!(
+            with("waves.heights_m", list(&[0.0, 1.0]))
+                .unwrap()
+                .waves
+                .heights,
+            vec![0.0, 1.0]
+        );
+        rejects(
+            "waves.heights_m",
+            list(&[]),
+            &["`waves.heights_m`", "at least one"],
+        );
+        rejects(
+            "waves.heights_m",
+            list(&[0.0, -1.0]),
+            &["`waves.heights_m[1]`", "-1"],
+        );
+        rejects(
+            "waves.heights_m",
+            list(&[0.0, 1.0, 0.5]),
+            &["`waves.heights_m` must be strictly increasing; found 0.5 after 1"],
+        );
+    }
+
+    #[test]
+    fn waves_rules() {
+        rejects("waves.period_s", 0.0, &["`waves.period_s`", "positive"]);
+        rejects(
+            "waves.heading_deg",
+            360.0,
+            &["`waves.heading_deg`", "[0, 360)", "360"],
+        );
+        rejects("waves.heading_deg", -1.0, &["`waves.heading_deg`", "-1"]);
+        assert_eq!(with("waves.heading_deg", 0.0).unwrap().waves.heading, 0.0);
+        rejects(
+            "waves.excitation_per_height",
+            -1.0,
+            &["`waves.excitation_per_height`"],
+        );
+        let s = with("waves.period_s", 7.8).unwrap();
+        assert_eq!(s.waves.period, Some(7.8));
+        // A `[waves]` table without `heights_m` keeps the default heights.
+        assert_eq!(s.waves.heights.len(), 11);
+    }
+
+    #[test]
+    fn imo_rules() {
+        let ids = |v: &[&str]| Value::Array(v.iter().map(|s| Value::from(*s)).collect());
+        let s = with("imo.criteria", ids(&["area_0_30", "area_0_40", "gm"])).unwrap();
+        assert_eq!(
+            s.imo.criteria,
+            vec![Criterion::Area0To30, Criterion::Area0To40, Criterion::Gm]
+        );
+        rejects(
+            "imo.criteria",
+            ids(&["area_0_30", "area_0_50"]),
+            &[
+                "`imo.criteria`",
+                "`area_0_50`",
+                "`area_30_40`",
+                "`angle_gz_max`",
+            ],
+        );
+        rejects(
+            "imo.criteria",
+            ids(&["gm", "gm"]),
+            &["`imo.criteria` lists `gm` twice"],
+        );
+        rejects(
+            "imo.criteria",
+            ids(&[]),
+            &["`imo.criteria`", "at least one", "`gz_30`"],
+        );
+        let s = with("imo.reference", "same-waves").unwrap();
+        assert_eq!(s.imo.reference, Reference::SameWaves);
+        rejects(
+            "imo.reference",
+            "still",
+            &["`imo.reference`", "\"calm\"", "\"still\""],
+        );
+    }
+
+    #[test]
+    fn basin_rules() {
+        let grid = |a: i64, b: i64| Value::Array(vec![a.into(), b.into()]);
+        assert_eq!(with("basin.grid", grid(2, 3)).unwrap().basin.grid, [2, 3]);
+        rejects(
+            "basin.grid",
+            grid(1, 200),
+            &["`basin.grid`", "at least 2", "[1, 200]"],
+        );
+        rejects("basin.grid", grid(200, -4), &["`basin.grid`", "[200, -4]"]);
+        // 20000^2 = 4e8 cells at ~9 bytes each = 3.6 GB.
+        rejects(
+            "basin.grid",
+            grid(20_000, 20_000),
+            &["`basin.grid`", "400000000 cells", "3.6 GB"],
+        );
+        assert!(
+            with("basin.grid", grid(10_000, 10_000)).is_ok(),
+            "1e8 cells is the limit"
+        );
+        rejects(
+            "basin.roll_range_rad",
+            list(&[1.0, 1.0]),
+            &["`basin.roll_range_rad`", "low < high", "[1, 1]"],
+        );
+        rejects(
+            "basin.rate_range_rad_s",
+            list(&[2.0, -2.0]),
+            &["`basin.rate_range_rad_s`"],
+        );
+        // Extra elements are an error, not silently dropped.
+        rejects(
+            "basin.rate_range_rad_s",
+            list(&[-2.0, 2.0, 3.0]),
+            &["`basin.rate_range_rad_s` must be [low, high]; found 3 values"],
+        );
+        let three = Value::Array(vec![200.into(), 200.into(), 3.into()]);
+        rejects(
+            "basin.grid",
+            three,
+            &["`basin.grid` must be [n_roll, n_rate]; found 3 values"],
+        );
+        rejects(
+            "basin.duration_s",
+            0.0,
+            &["`basin.duration_s` must be positive"],
+        );
+        rejects(
+            "basin.time_step_s",
+            0.0,
+            &["`basin.time_step_s` must be positive"],
+        );
+        rejects(
+            "basin.time_step_s",
+            2500.0,
+            &["`basin.time_step_s` must not exceed `basin.duration_s` (2000); found 2500"],
+        );
+        let s = with("basin.time_step_s", 0.1).unwrap();
+        assert_eq!(s.basin.time_step, 0.1);
+    }
+
+    #[test]
+    fn load_reports_the_path() {
+        let dir = tempfile::tempdir().unwrap();
+        let missing = dir.path().join("nope.toml");
+        let e = load(&missing).unwrap_err();
+        assert!(matches!(e, Error::Input(_)));
+        assert!(e.to_string().contains("nope.toml") && e.to_string().contains("not found"));
+
+        let e = load(dir.path()).unwrap_err();
+        assert!(
+            matches!(e, Error::Input(_)) && e.to_string().contains("is a directory"),
+            "{e}"
+        );
+
+        let bad = dir.path().join("bad.toml");
+        std::fs::write(&bad, b"name = \"\xff\"\n").unwrap();
+        let e = load(&bad).unwrap_err();
+        assert!(matches!(e, Error::Input(_)), "{e}");
+        assert!(e.to_string().contains("bad.toml") && e.to_string().contains("UTF-8 (at byte 8)"));
+
+        let typo = dir.path().join("typo.toml");
+        std::fs::write(&typo, MINIMAL.replace("kg_m", "kg")).unwrap();
+        let e = load(&typo).unwrap_err().to_string();
+        assert!(e.starts_with(&typo.display().to_string()), "{e}");
+        assert!(
+            e.contains("unknown field `kg`") && e.contains("line 9"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn example_ships_load() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("ships");
+        let mut names = Vec::new();
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                let ship = load(&path).unwrap_or_else(|e| panic!("{e}"));
+                names.push((
+                    path.file_stem().unwrap().to_string_lossy().into_owned(),
+                    ship,
+                ));
+            }
+        }
+        assert!(names.len() >= 3, "found {} ship files", names.len());
+        for (stem, ship) in &names {
+            match stem.as_str() {
+                "coaster45" => {
+                    // ships-data/README.md: 687 t, dead ship; bilge keels 0.02 / 0.25.
+                    assert_eq!(ship.hull.displacement, 687_000.0);
+                    assert_eq!(ship.hull.speed, 0.0);
+                    assert_eq!(ship.hull.lwl, 45.0);
+                    let bk = ship.bilge_keel.expect("coaster45 has bilge keels");
+                    assert_eq!((bk.breadth_ratio, bk.length_ratio), (0.02, 0.25));
+                    assert!(ship.roll.inertia.is_none(), "IMO period formula by default");
+                }
+                "coaster52" => {
+                    // Maxsurf output: 539.21 t, GM 1.598 m, Lwl 49.547 m, 8 table points.
+                    assert!(close(ship.hull.displacement, 539_210.0, 1e-12));
+                    assert_eq!(ship.hull.gm, 1.598);
+                    assert_eq!(ship.hull.lwl, 49.547);
+                    assert!(ship.bilge_keel.is_none());
+                    match &ship.gz {
+                        GzInput::Table { heel, .. } => assert_eq!(heel.len(), 8),
+                        other => panic!("expected a table, got {other:?}"),
+                    }
+                }
+                "imo3_exact" => {
+                    // reference/case_imo3.toml: omega = 2 pi / T = 0.5254 rad/s.
+                    let omega = 2.0 * std::f64::consts::PI / ship.waves.period.unwrap();
+                    assert!(close(omega, 0.5254, 1e-12), "{omega}");
+                    assert_eq!(ship.roll.inertia, Some(1.1e7));
+                    assert_eq!(ship.waves.excitation_per_height, Some(1.0e6));
+                    assert_eq!(ship.basin.time_step, 0.1);
+                }
+                _ => {}
+            }
+        }
+    }
 }
