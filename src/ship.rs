@@ -237,15 +237,15 @@ pub fn from_table(table: toml::Table, origin: &str) -> Result<Ship> {
 pub fn read_text(path: &Path) -> Result<String> {
     let shown = path.display();
     if path.is_dir() {
-        return Err(input_err!("`{shown}` is a directory, not a ship file"));
+        return Err(input_err!("{shown}: is a directory, not a ship file"));
     }
     let bytes = std::fs::read(path).map_err(|e| match e.kind() {
-        std::io::ErrorKind::NotFound => input_err!("ship file `{shown}` not found"),
+        std::io::ErrorKind::NotFound => input_err!("{shown}: ship file not found"),
         _ => Error::io("cannot read", path, e),
     })?;
     String::from_utf8(bytes).map_err(|e| {
         input_err!(
-            "ship file `{shown}` is not valid UTF-8 (at byte {})",
+            "{shown}: ship file is not valid UTF-8 (first bad byte at offset {})",
             e.utf8_error().valid_up_to()
         )
     })
@@ -1306,7 +1306,10 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
         let missing = dir.path().join("nope.toml");
         let e = load(&missing).unwrap_err();
         assert!(matches!(e, Error::Input(_)));
-        assert!(e.to_string().contains("nope.toml") && e.to_string().contains("not found"));
+        assert!(
+            e.to_string().starts_with(&missing.display().to_string())
+                && e.to_string().ends_with(": ship file not found")
+        );
 
         let e = load(dir.path()).unwrap_err();
         assert!(
@@ -1315,10 +1318,14 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
         );
 
         let bad = dir.path().join("bad.toml");
+        // `name = "` is 8 bytes: the stray 0xff is at offset 8.
         std::fs::write(&bad, b"name = \"\xff\"\n").unwrap();
         let e = load(&bad).unwrap_err();
         assert!(matches!(e, Error::Input(_)), "{e}");
-        assert!(e.to_string().contains("bad.toml") && e.to_string().contains("UTF-8 (at byte 8)"));
+        assert!(
+            e.to_string().starts_with(&bad.display().to_string())
+                && e.to_string().contains("UTF-8 (first bad byte at offset 8)")
+        );
 
         let typo = dir.path().join("typo.toml");
         std::fs::write(&typo, MINIMAL.replace("kg_m", "kg")).unwrap();
