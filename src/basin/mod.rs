@@ -1,13 +1,19 @@
 //! Safe basins of the roll equation (method.md section 4): for every cell centre of a grid of
 //! initial conditions, integrate with fixed-step RK4 and flag the cell capsized as soon as
-//! |phi| > phi_v. Vectorised across cells, parallel over tiles, bit-identical for any thread count.
-//!
-//! OWNER NOTE (skeleton): the types and signatures below are the contract; bodies to be implemented.
+//! |phi| > phi_v. Vectorised across cells, parallel over chunks of cells, bit-identical for any
+//! thread count, and with an exact early exit for cells trapped below the separatrix energy in
+//! calm water (method.md section 6). The kernels themselves live in [`kernel`].
 
+pub mod kernel;
+
+use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::gz::OddPolynomial;
 use crate::Result;
+use crate::gz::OddPolynomial;
+use crate::input_err;
+
+pub use kernel::Isa;
 
 /// The roll equation of method.md section 1, in SI:
 /// `inertia phi'' + b1 phi' + b2 phi'|phi'| + weight GZ(phi) = m0 cos(omega t)`.
@@ -60,15 +66,366 @@ pub struct Basin {
     pub grid: Grid,
     /// Safe flag per cell; index = rate_row * n_phi + phi_col, lowest rate row first.
     pub safe: Vec<bool>,
-    /// Time of capsize per cell, s (`f64::INFINITY` for safe cells).
+    /// Time of capsize per cell, s (`f64::INFINITY` for safe cells): the end of the first step
+    /// after which |phi| > phi_v, i.e. (1-based step number) * dt.
     pub capsize_time: Vec<f64>,
     /// Number of safe cells.
     pub safe_cells: usize,
-    /// RK4 point-steps actually integrated (work measure).
+    /// RK4 point-steps actually integrated (work measure): the sum over cells of the steps each
+    /// one needed (to its capsize, its calm exit, or the end). Dead lanes idling in a tile are not
+    /// counted, so it is the same for every kernel and thread count.
     pub point_steps: u64,
 }
 
-/// Compute the safe basin on the current rayon pool.
-pub fn compute(_eq: &Equation, _grid: &Grid, _integ: &Integration) -> Result<Basin> {
-    unimplemented!("skeleton")
+/// Which kernel integrates the cells.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Kernel {
+    /// The lane kernel on the best instruction set of this CPU.
+    #[default]
+    Auto,
+    /// The scalar reference kernel, one trajectory at a time.
+    Scalar,
+    /// The lane kernel on a given instruction set (an error if this CPU lacks it).
+    Lanes(Isa),
 }
+
+/// How a basin is computed. None of these change the result, only the time it takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Options {
+    /// The kernel.
+    pub kernel: Kernel,
+    /// Stop integrating calm-water cells whose energy is below the separatrix energy (exact:
+    /// such a cell can never capsize; see [`kernel::CALM_MARGIN`]).
+    pub calm_exit: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            kernel: Kernel::Auto,
+            calm_exit: true,
+        }
+    }
+}
+
+/// Largest number of RK4 steps of one basin (the forcing table holds 2 n + 1 values).
+const MAX_STEPS: f64 = 1e8;
+
+/// Largest number of cells of one basin.
+const MAX_CELLS: usize = 1 << 30;
+
+/// Cell centres of a grid: phi = lo + (i + 0.5) dphi, rate = lo + (j + 0.5) drate.
+#[derive(Debug, Clone, Copy)]
+pub struct CellCentres {
+    n_phi: usize,
+    phi_lo: f64,
+    dphi: f64,
+    rate_lo: f64,
+    drate: f64,
+}
+
+impl CellCentres {
+    /// The centres of `grid`.
+    pub fn new(grid: &Grid) -> CellCentres {
+        CellCentres {
+            n_phi: grid.n_phi,
+            phi_lo: grid.phi_range[0],
+            dphi: (grid.phi_range[1] - grid.phi_range[0]) / grid.n_phi as f64,
+            rate_lo: grid.rate_range[0],
+            drate: (grid.rate_range[1] - grid.rate_range[0]) / grid.n_rate as f64,
+        }
+    }
+
+    /// (phi, rate) of cell `id` = rate_row * n_phi + phi_col.
+    #[inline]
+    pub fn centre(&self, id: usize) -> (f64, f64) {
+        let (row, col) = (id / self.n_phi, id % self.n_phi);
+        (
+            self.phi_lo + (col as f64 + 0.5) * self.dphi,
+            self.rate_lo + (row as f64 + 0.5) * self.drate,
+        )
+    }
+}
+
+/// Compute the safe basin on the current rayon pool.
+pub fn compute(eq: &Equation, grid: &Grid, integ: &Integration) -> Result<Basin> {
+    compute_with(eq, grid, integ, &Options::default())
+}
+
+/// Compute the safe basin on the current rayon pool with explicit options.
+///
+/// Validates the equation, grid and time step first ([`check_time_step`]; its warnings are not
+/// repeated here). The cells are split into chunks of contiguous indices; each rayon task owns
+/// its chunk's output slots, so the result is the same for any thread count and chunk size.
+pub fn compute_with(
+    eq: &Equation,
+    grid: &Grid,
+    integ: &Integration,
+    opts: &Options,
+) -> Result<Basin> {
+    validate_grid(grid)?;
+    check_time_step(eq, integ)?;
+    let n_steps = n_steps(integ)?;
+    let prepared = kernel::Prepared::new(eq, integ.dt, n_steps, opts.calm_exit);
+    let cells = CellCentres::new(grid);
+    let n = grid.n_phi * grid.n_rate;
+
+    let isa = match opts.kernel {
+        Kernel::Auto => Some(Isa::detect()),
+        Kernel::Scalar => None,
+        Kernel::Lanes(isa) if isa.available() => Some(isa),
+        Kernel::Lanes(isa) => {
+            return Err(input_err!(
+                "kernel `{isa:?}` is not available on this CPU; use `Auto`"
+            ));
+        }
+    };
+    // Chunks: about 16 per thread for load balance (rows differ wildly in cost), at least a few
+    // tiles each so the compaction keeps tiles full. The size never changes a result.
+    let lanes = isa.map_or(8, kernel::lane_width);
+    let per_chunk = (n / (16 * rayon::current_num_threads())).clamp(8 * lanes, 4096);
+    let per_chunk = per_chunk.div_ceil(lanes) * lanes;
+
+    let mut steps = vec![0u64; n];
+    let point_steps: u64 = steps
+        .par_chunks_mut(per_chunk)
+        .enumerate()
+        .map(|(c, out)| match isa {
+            Some(isa) => kernel::lanes(isa, &prepared, &cells, c * per_chunk, out),
+            None => kernel::scalar_chunk(&prepared, &cells, c * per_chunk, out),
+        })
+        .sum();
+
+    let safe: Vec<bool> = steps.iter().map(|&s| s == 0).collect();
+    let capsize_time = steps
+        .iter()
+        .map(|&s| {
+            if s == 0 {
+                f64::INFINITY
+            } else {
+                s as f64 * integ.dt
+            }
+        })
+        .collect();
+    let safe_cells = safe.iter().filter(|&&s| s).count();
+    Ok(Basin {
+        grid: *grid,
+        safe,
+        capsize_time,
+        safe_cells,
+        point_steps,
+    })
+}
+
+impl Basin {
+    /// Area of one cell, rad^2/s.
+    pub fn cell_area(&self) -> f64 {
+        let g = &self.grid;
+        (g.phi_range[1] - g.phi_range[0]) / g.n_phi as f64 * (g.rate_range[1] - g.rate_range[0])
+            / g.n_rate as f64
+    }
+
+    /// Safe area, rad^2/s: safe cells times the cell area (an integer count, so it does not
+    /// depend on summation order).
+    pub fn safe_area(&self) -> f64 {
+        self.safe_cells as f64 * self.cell_area()
+    }
+
+    /// The basin as CSV (interface.md): one row per rate, top row = highest rate, columns = roll
+    /// from lowest to highest, 1 safe / 0 capsized, no header.
+    pub fn to_csv(&self) -> String {
+        let (np, nr) = (self.grid.n_phi, self.grid.n_rate);
+        let mut s = String::with_capacity(nr * (2 * np + 1));
+        for row in (0..nr).rev() {
+            for (i, &safe) in self.safe[row * np..(row + 1) * np].iter().enumerate() {
+                if i > 0 {
+                    s.push(',');
+                }
+                s.push(if safe { '1' } else { '0' });
+            }
+            s.push('\n');
+        }
+        s
+    }
+}
+
+/// Number of cells safe in both basins (same grid; paper Fig. 16 "covered" area).
+///
+/// # Panics
+/// If the grids differ: the caller compares basins of one configuration, so that is a bug.
+pub fn intersection_cells(a: &Basin, b: &Basin) -> usize {
+    assert_eq!(a.grid, b.grid, "intersection of basins on different grids");
+    a.safe
+        .iter()
+        .zip(&b.safe)
+        .filter(|&(&x, &y)| x && y)
+        .count()
+}
+
+/// Validate the equation and the time step. The step must resolve the shortest of the natural
+/// roll period 2 pi sqrt(I / (W c1)) and the forcing period 2 pi / omega (when forced):
+/// dt > T/20 is an error naming `basin.time_step_s`, dt > T/50 gives a warning (returned).
+pub fn check_time_step(eq: &Equation, integ: &Integration) -> Result<Vec<String>> {
+    validate_equation(eq)?;
+    validate_integration(integ)?;
+    let c1 = eq.gz.coefficients[0];
+    if c1 <= 0.0 {
+        return Err(input_err!(
+            "the GZ slope at upright `c1` (GM) must be > 0 for a roll period; found {c1}"
+        ));
+    }
+    let natural = 2.0 * std::f64::consts::PI * (eq.inertia / (eq.weight * c1)).sqrt();
+    let (period, what) = if eq.m0 != 0.0 && eq.omega > 0.0 {
+        let forcing = 2.0 * std::f64::consts::PI / eq.omega;
+        if forcing < natural {
+            (forcing, "wave encounter period")
+        } else {
+            (natural, "natural roll period")
+        }
+    } else {
+        (natural, "natural roll period")
+    };
+    let dt = integ.dt;
+    if dt > period / 20.0 {
+        return Err(input_err!(
+            "`basin.time_step_s` = {dt} s is too large for RK4: it must be at most T/20 = {:.4} s \
+             (T = {period:.4} s, the {what})",
+            period / 20.0
+        ));
+    }
+    let mut warnings = Vec::new();
+    if dt > period / 50.0 {
+        warnings.push(format!(
+            "`basin.time_step_s` = {dt} s is coarse: above T/50 = {:.4} s (T = {period:.4} s, the \
+             {what}); basin boundaries may shift, consider a smaller step",
+            period / 50.0
+        ));
+    }
+    Ok(warnings)
+}
+
+/// The states (phi, rate) after each of round(duration / dt) RK4 steps from (phi0, rate0), with
+/// no capsize test: the scalar kernel's own step, exposed for convergence checks and plots.
+pub fn rk4_trajectory(
+    eq: &Equation,
+    phi0: f64,
+    rate0: f64,
+    integ: &Integration,
+) -> Result<Vec<[f64; 2]>> {
+    validate_equation(eq)?;
+    validate_integration(integ)?;
+    let n = n_steps(integ)?;
+    let k = kernel::Prepared::new(eq, integ.dt, n, false);
+    let (mut x, mut v) = (phi0, rate0);
+    Ok((0..n)
+        .map(|s| {
+            (x, v) = kernel::rk4_step(&k, x, v, s);
+            [x, v]
+        })
+        .collect())
+}
+
+fn n_steps(integ: &Integration) -> Result<usize> {
+    let n = (integ.duration / integ.dt).round();
+    if !(1.0..=MAX_STEPS).contains(&n) {
+        return Err(input_err!(
+            "`basin.duration_s` / `basin.time_step_s` = {} / {} gives {n} steps; it must give \
+             between 1 and {MAX_STEPS:e}",
+            integ.duration,
+            integ.dt
+        ));
+    }
+    Ok(n as usize)
+}
+
+fn validate_integration(integ: &Integration) -> Result<()> {
+    if !(integ.duration.is_finite() && integ.duration > 0.0) {
+        return Err(input_err!(
+            "`basin.duration_s` must be a finite number > 0; found {}",
+            integ.duration
+        ));
+    }
+    if !(integ.dt.is_finite() && integ.dt > 0.0) {
+        return Err(input_err!(
+            "`basin.time_step_s` must be a finite number > 0; found {}",
+            integ.dt
+        ));
+    }
+    n_steps(integ).map(|_| ())
+}
+
+fn validate_grid(grid: &Grid) -> Result<()> {
+    if grid.n_phi == 0 || grid.n_rate == 0 {
+        return Err(input_err!(
+            "`basin.grid` must have at least 1 cell each way; found [{}, {}]",
+            grid.n_phi,
+            grid.n_rate
+        ));
+    }
+    if grid
+        .n_phi
+        .checked_mul(grid.n_rate)
+        .is_none_or(|n| n > MAX_CELLS)
+    {
+        return Err(input_err!(
+            "`basin.grid` = [{}, {}] has too many cells; at most {MAX_CELLS} are supported",
+            grid.n_phi,
+            grid.n_rate
+        ));
+    }
+    for (key, r) in [
+        ("basin.roll_range_rad", grid.phi_range),
+        ("basin.rate_range_rad_s", grid.rate_range),
+    ] {
+        if !(r[0].is_finite() && r[1].is_finite() && r[0] < r[1]) {
+            return Err(input_err!(
+                "`{key}` must be two finite numbers [low, high] with low < high; found [{}, {}]",
+                r[0],
+                r[1]
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn validate_equation(eq: &Equation) -> Result<()> {
+    let positive = [
+        ("roll.inertia_kg_m2", eq.inertia),
+        ("hull.displacement_t (weight W)", eq.weight),
+        ("phi_v (angle of vanishing stability)", eq.phi_v),
+    ];
+    for (name, value) in positive {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(input_err!(
+                "`{name}` must be a finite number > 0; found {value}"
+            ));
+        }
+    }
+    let finite = [
+        ("roll.linear_damping", eq.b1),
+        ("roll.quadratic_damping", eq.b2),
+        ("excitation moment m0", eq.m0),
+    ];
+    for (name, value) in finite {
+        if !value.is_finite() {
+            return Err(input_err!("`{name}` must be finite; found {value}"));
+        }
+    }
+    if !(eq.omega.is_finite() && eq.omega >= 0.0) {
+        return Err(input_err!(
+            "wave frequency `omega` must be a finite number >= 0 rad/s; found {}",
+            eq.omega
+        ));
+    }
+    let c = &eq.gz.coefficients;
+    if c.is_empty() || c.iter().any(|c| !c.is_finite()) {
+        return Err(input_err!(
+            "`gz.polynomial` must be a non-empty list of finite coefficients [c1, c3, ...]; \
+             found {c:?}"
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,156 @@
+//! Speed and agreement of capsize against the independent C solver `peer_c2` on the canonical
+//! case of `shared/reference/README.md`, same machine, same run.
+//!
+//! Compiles `../shared/reference/peer_c2.c` (relative to this crate) with
+//! `gcc -O3 -march=native -fopenmp`, then for m0 = 1e6 and 0 N m and 1 and 2 threads runs both
+//! solvers (best of three runs each; peer's own loop timer, capsize's `basin::compute` wall time)
+//! and prints one table row per case.
+//!
+//! Run: `cargo run --release --example peer_compare`
+
+use std::path::PathBuf;
+use std::process::Command;
+use std::time::Instant;
+
+use capsize::basin::{self, Equation, Grid, Integration};
+use capsize::gz::OddPolynomial;
+
+const RUNS: usize = 3;
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("peer_compare: {e}");
+        std::process::exit(2);
+    }
+}
+
+fn run() -> Result<(), String> {
+    let src = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/peer_c2.c");
+    if !src.is_file() {
+        return Err(format!("peer source `{}` not found", src.display()));
+    }
+    let exe = std::env::temp_dir().join(format!("peer_c2_{}", std::process::id()));
+    let status = Command::new("gcc")
+        .args(["-O3", "-march=native", "-fopenmp"])
+        .arg(&src)
+        .arg("-o")
+        .arg(&exe)
+        .arg("-lm")
+        .status()
+        .map_err(|e| format!("cannot run `gcc` (is it installed?): {e}"))?;
+    if !status.success() {
+        return Err(format!("`gcc` failed to compile `{}`", src.display()));
+    }
+
+    let grid = Grid {
+        n_phi: 200,
+        n_rate: 200,
+        phi_range: [-1.5, 1.5],
+        rate_range: [-0.8, 0.8],
+    };
+    let integ = Integration {
+        duration: 2000.0,
+        dt: 0.1,
+    };
+    println!("isa: {:?}", basin::Isa::detect());
+    println!(
+        "{:>8} {:>7} {:>8} {:>10} {:>7} {:>10} {:>13} {:>14}",
+        "m0_N_m",
+        "threads",
+        "peer_s",
+        "capsize_s",
+        "ratio",
+        "peer_safe",
+        "capsize_safe",
+        "point_steps"
+    );
+    for m0 in [1e6, 0.0] {
+        let eq = Equation {
+            inertia: 1.1e7,
+            b1: 5.78e5,
+            b2: 1.1e6,
+            weight: 6.867e6,
+            gz: OddPolynomial::new(vec![0.44226, -0.29933]),
+            phi_v: 1.2155244750478769,
+            m0,
+            omega: 0.5254,
+        };
+        for threads in [1, 2] {
+            let (peer_s, peer_safe) = best_peer(&exe, m0, threads)?;
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .map_err(|e| e.to_string())?;
+            let mut best = f64::INFINITY;
+            let mut result = None;
+            for _ in 0..RUNS {
+                let t0 = Instant::now();
+                let b = pool
+                    .install(|| basin::compute(&eq, &grid, &integ))
+                    .map_err(|e| e.to_string())?;
+                best = best.min(t0.elapsed().as_secs_f64());
+                result = Some(b);
+            }
+            let b = result.expect("RUNS > 0");
+            println!(
+                "{:>8.0e} {:>7} {:>8.3} {:>10.3} {:>7.2} {:>10} {:>13} {:>14.3e}",
+                m0,
+                threads,
+                peer_s,
+                best,
+                best / peer_s,
+                peer_safe,
+                b.safe_cells,
+                b.point_steps as f64
+            );
+        }
+    }
+    let _ = std::fs::remove_file(&exe);
+    Ok(())
+}
+
+/// Best of [`RUNS`] peer runs: (its loop seconds, its safe cells).
+fn best_peer(exe: &PathBuf, m0: f64, threads: usize) -> Result<(f64, u64), String> {
+    let mut best = (f64::INFINITY, 0);
+    for _ in 0..RUNS {
+        let m0 = format!("{m0}");
+        let out = Command::new(exe)
+            .env("OMP_NUM_THREADS", threads.to_string())
+            .args([
+                "1.1e7",
+                "6.867e6",
+                "5.78e5",
+                "1.1e6",
+                &m0,
+                "0.5254",
+                "-1.5",
+                "1.5",
+                "-0.8",
+                "0.8",
+                "200",
+                "200",
+                "2000",
+                "0.1",
+                "1.2155244750478769",
+                "0",
+                "0.44226",
+                "0",
+                "-0.29933",
+            ])
+            .output()
+            .map_err(|e| format!("cannot run peer: {e}"))?;
+        let text = String::from_utf8_lossy(&out.stdout);
+        let json: serde_json::Value = serde_json::from_str(text.trim())
+            .map_err(|e| format!("unexpected peer output {text:?}: {e}"))?;
+        let secs = json["seconds"]
+            .as_f64()
+            .ok_or("peer output lacks `seconds`")?;
+        let safe = json["safe_cells"]
+            .as_u64()
+            .ok_or("peer output lacks `safe_cells`")?;
+        if secs < best.0 {
+            best = (secs, safe);
+        }
+    }
+    Ok(best)
+}

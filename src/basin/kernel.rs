@@ -1,0 +1,439 @@
+//! The RK4 kernels behind [`super::compute_with`]: per-basin constants, the scalar reference
+//! kernel (one trajectory at a time) and the lane kernel (structure-of-arrays tiles of cells,
+//! compacted every [`ROUND`] steps), compiled for AVX-512, AVX2 and the baseline target and
+//! chosen at run time.
+//!
+//! Both kernels perform the same IEEE operations in the same order (plain `a * b + c`, never
+//! fused), so they agree bit for bit on every target.
+
+/// Steps between compactions of a tile, "all lanes done" checks and calm-water exit tests.
+/// Capsize is still tested (and the lane frozen) after every step; the round length only bounds
+/// how long a dead lane idles before it is dropped. Results do not depend on it except through
+/// the calm exit schedule, which both kernels share.
+pub(crate) const ROUND: usize = 32;
+
+/// Relative margin below the separatrix energy for the calm-water exit.
+///
+/// RK4 does not conserve energy exactly: along a nonlinear orbit its energy error oscillates
+/// with a relative amplitude of order (omega dt)^4 / 100 (measured in the tests: below 1e-5 at
+/// the largest allowed step dt = T/20 on orbits within 1e-4 of the separatrix). A margin of 1e-3
+/// is two orders of magnitude above that, and costs almost nothing: a damped cell's energy falls
+/// by a factor exp(-b1 t / I), so it crosses the extra 0.1 % within a fraction of a second of
+/// simulated time; undamped, only cells within 0.1 % of the separatrix energy are integrated to
+/// the end.
+pub(crate) const CALM_MARGIN: f64 = 1e-3;
+
+/// Per-basin constants of the roll equation divided by the inertia, and the forcing table.
+#[derive(Debug, Clone)]
+pub(crate) struct Prepared {
+    /// W c_k / I for k = 1, 3, 5, ... (restoring acceleration per power of phi).
+    pub coef: Vec<f64>,
+    /// W c_k / (I (k + 1)): the potential energy per unit inertia in powers of phi^2.
+    pub pot: Vec<f64>,
+    /// B1 / I.
+    pub b1: f64,
+    /// B2 / I.
+    pub b2: f64,
+    /// Capsize angle.
+    pub phi_v: f64,
+    /// (M0 / I) cos(omega t) at t = j dt / 2, j = 0 ..= 2 n_steps.
+    pub forcing: Vec<f64>,
+    /// Number of RK4 steps.
+    pub n_steps: usize,
+    /// dt, dt / 2, dt / 6.
+    pub h: f64,
+    pub h2: f64,
+    pub h6: f64,
+    /// Energy per unit inertia below which a calm-water cell can never capsize (None: no exit).
+    pub calm_limit: Option<f64>,
+}
+
+impl Prepared {
+    /// Tabulate everything that is shared by all cells of a basin.
+    pub fn new(eq: &super::Equation, dt: f64, n_steps: usize, calm_exit: bool) -> Prepared {
+        let inv = 1.0 / eq.inertia;
+        let wi = eq.weight * inv;
+        let coef: Vec<f64> = eq.gz.coefficients.iter().map(|c| wi * c).collect();
+        let pot: Vec<f64> = coef
+            .iter()
+            .enumerate()
+            .map(|(i, c)| c / (2 * i + 2) as f64)
+            .collect();
+        let fi = eq.m0 * inv;
+        let forcing = (0..=2 * n_steps)
+            .map(|j| fi * (eq.omega * (0.5 * dt * j as f64)).cos())
+            .collect();
+        let mut prepared = Prepared {
+            coef,
+            pot,
+            b1: eq.b1 * inv,
+            b2: eq.b2 * inv,
+            phi_v: eq.phi_v,
+            forcing,
+            n_steps,
+            h: dt,
+            h2: 0.5 * dt,
+            h6: dt / 6.0,
+            calm_limit: None,
+        };
+        // method.md section 6: unforced, non-negative damping => dE/dt = -(b1 + b2|v|) v^2 <= 0,
+        // so a cell inside |phi| < phi_v with E < P(phi_v) can never reach |phi| = phi_v.
+        if calm_exit && eq.m0 == 0.0 && eq.b1 >= 0.0 && eq.b2 >= 0.0 {
+            let barrier = prepared.potential(eq.phi_v);
+            if barrier > 0.0 && barrier.is_finite() {
+                prepared.calm_limit = Some(barrier * (1.0 - CALM_MARGIN));
+            }
+        }
+        prepared
+    }
+
+    /// Potential energy per unit inertia, W P(phi) / I, P(phi) = sum c_k phi^(k+1) / (k+1).
+    #[inline(always)]
+    pub fn potential(&self, x: f64) -> f64 {
+        let p = x * x;
+        let mut g = 0.0;
+        for c in self.pot.iter().rev() {
+            g = g * p + c;
+        }
+        g * p
+    }
+
+    /// Energy per unit inertia.
+    #[inline(always)]
+    pub fn energy(&self, x: f64, v: f64) -> f64 {
+        0.5 * v * v + self.potential(x)
+    }
+
+    /// Whether a live cell at (x, v) is certainly safe for the rest of the run.
+    #[inline(always)]
+    fn calm_safe(&self, x: f64, v: f64) -> bool {
+        match self.calm_limit {
+            Some(limit) => self.energy(x, v) < limit,
+            None => false,
+        }
+    }
+}
+
+/// Roll acceleration: (M0 cos - B1 v - B2 v|v| - W GZ(x)) / I, with GZ = x (c1 + p (c3 + ...)).
+#[inline(always)]
+fn accel(coef: &[f64], b1: f64, b2: f64, x: f64, v: f64, f: f64) -> f64 {
+    let p = x * x;
+    let n = coef.len();
+    let mut g = coef[n - 1];
+    for k in (0..n - 1).rev() {
+        g = g * p + coef[k];
+    }
+    f - (b1 + b2 * v.abs()) * v - x * g
+}
+
+/// One classical RK4 step from (x, v) at step index `s` (time s dt).
+#[inline(always)]
+pub(crate) fn rk4_step(k: &Prepared, x: f64, v: f64, s: usize) -> (f64, f64) {
+    let (f0, f1, f2) = (k.forcing[2 * s], k.forcing[2 * s + 1], k.forcing[2 * s + 2]);
+    let c = &k.coef[..];
+    let k1v = accel(c, k.b1, k.b2, x, v, f0);
+    let x2 = x + k.h2 * v;
+    let v2 = v + k.h2 * k1v;
+    let k2v = accel(c, k.b1, k.b2, x2, v2, f1);
+    let x3 = x + k.h2 * v2;
+    let v3 = v + k.h2 * k2v;
+    let k3v = accel(c, k.b1, k.b2, x3, v3, f1);
+    let x4 = x + k.h * v3;
+    let v4 = v + k.h * k3v;
+    let k4v = accel(c, k.b1, k.b2, x4, v4, f2);
+    let xn = x + k.h6 * (v + 2.0 * v2 + 2.0 * v3 + v4);
+    let vn = v + k.h6 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    (xn, vn)
+}
+
+/// Outcome of one cell: capsize step (1-based, 0 = safe) and the steps integrated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct CellResult {
+    pub capsize_step: u64,
+    pub steps: u64,
+}
+
+/// The scalar reference kernel: one trajectory, capsize test after every step, calm exit on the
+/// same schedule as the lane kernel (after every [`ROUND`] steps).
+pub(crate) fn scalar_cell(k: &Prepared, x0: f64, v0: f64) -> CellResult {
+    let (mut x, mut v) = (x0, v0);
+    for s in 0..k.n_steps {
+        (x, v) = rk4_step(k, x, v, s);
+        let done = (s + 1) as u64;
+        // NaN compares false: an overflowing trajectory counts as capsized.
+        if !(x.abs() <= k.phi_v) {
+            return CellResult {
+                capsize_step: done,
+                steps: done,
+            };
+        }
+        if (s + 1) % ROUND == 0 && s + 1 < k.n_steps && k.calm_safe(x, v) {
+            return CellResult {
+                capsize_step: 0,
+                steps: done,
+            };
+        }
+    }
+    CellResult {
+        capsize_step: 0,
+        steps: k.n_steps as u64,
+    }
+}
+
+/// The scalar kernel over the cells `start .. start + out.len()`.
+pub(crate) fn scalar_chunk(
+    k: &Prepared,
+    cells: &super::CellCentres,
+    start: usize,
+    out: &mut [u64],
+) -> u64 {
+    let mut work = 0;
+    for (i, slot) in out.iter_mut().enumerate() {
+        let (x0, v0) = cells.centre(start + i);
+        let r = scalar_cell(k, x0, v0);
+        *slot = r.capsize_step;
+        work += r.steps;
+    }
+    work
+}
+
+/// `ROUND` (or fewer) steps of L lanes in lockstep from step `s0` to `s1`. `alive` is 1.0 / 0.0;
+/// `cnt` counts the steps each lane survived. Dead lanes are frozen, so they never overflow.
+#[inline(always)]
+fn lanes_round<const L: usize, const NC: usize>(
+    k: &Prepared,
+    coef: &[f64; NC],
+    x: &mut [f64; L],
+    v: &mut [f64; L],
+    alive: &mut [f64; L],
+    cnt: &mut [f64; L],
+    s0: usize,
+    s1: usize,
+) {
+    let (b1, b2, h, h2, h6, phi_v) = (k.b1, k.b2, k.h, k.h2, k.h6, k.phi_v);
+    let mut xs = [0.0; L];
+    let mut vs = [0.0; L];
+    let mut k1v = [0.0; L];
+    let mut k2v = [0.0; L];
+    let mut k3v = [0.0; L];
+    let mut v2 = [0.0; L];
+    let mut v3 = [0.0; L];
+    let forcing = &k.forcing[2 * s0..2 * s1 + 1];
+    for s in 0..s1 - s0 {
+        let (f0, f1, f2) = (forcing[2 * s], forcing[2 * s + 1], forcing[2 * s + 2]);
+        for l in 0..L {
+            k1v[l] = accel(coef, b1, b2, x[l], v[l], f0);
+            xs[l] = x[l] + h2 * v[l];
+            vs[l] = v[l] + h2 * k1v[l];
+        }
+        for l in 0..L {
+            v2[l] = vs[l];
+            k2v[l] = accel(coef, b1, b2, xs[l], vs[l], f1);
+            xs[l] = x[l] + h2 * v2[l];
+            vs[l] = v[l] + h2 * k2v[l];
+        }
+        for l in 0..L {
+            v3[l] = vs[l];
+            k3v[l] = accel(coef, b1, b2, xs[l], vs[l], f1);
+            xs[l] = x[l] + h * v3[l];
+            vs[l] = v[l] + h * k3v[l];
+        }
+        for l in 0..L {
+            let k4v = accel(coef, b1, b2, xs[l], vs[l], f2);
+            let xn = x[l] + h6 * (v[l] + 2.0 * v2[l] + 2.0 * v3[l] + vs[l]);
+            let vn = v[l] + h6 * (k1v[l] + 2.0 * k2v[l] + 2.0 * k3v[l] + k4v);
+            let live = alive[l] != 0.0;
+            let ok = live & (xn.abs() <= phi_v);
+            x[l] = if live { xn } else { x[l] };
+            v[l] = if live { vn } else { v[l] };
+            let a = if ok { 1.0 } else { 0.0 };
+            alive[l] = a;
+            cnt[l] += a;
+        }
+    }
+}
+
+/// The lane kernel over the cells `start .. start + out.len()`: all cells start together, are
+/// integrated in tiles of L lanes, and every [`ROUND`] steps the capsized (and calm-safe) cells
+/// are retired and the survivors compacted, so the tiles stay full.
+#[inline(always)]
+fn lanes_chunk<const L: usize, const NC: usize>(
+    k: &Prepared,
+    cells: &super::CellCentres,
+    start: usize,
+    out: &mut [u64],
+) -> u64 {
+    let coef: [f64; NC] = std::array::from_fn(|i| k.coef[i]);
+    let m = out.len();
+    let cap = m.div_ceil(L) * L;
+    let mut ids: Vec<usize> = (0..m).collect();
+    let mut xs = vec![0.0; cap];
+    let mut vs = vec![0.0; cap];
+    let mut cnts = vec![0.0; cap];
+    for i in 0..m {
+        (xs[i], vs[i]) = cells.centre(start + i);
+    }
+    out.fill(0);
+    let mut work = 0u64;
+    let mut n_act = m;
+    let mut s = 0;
+    while n_act > 0 && s < k.n_steps {
+        let s1 = (s + ROUND).min(k.n_steps);
+        for b in (0..n_act).step_by(L) {
+            let lanes = L.min(n_act - b);
+            let x: &mut [f64; L] = (&mut xs[b..b + L]).try_into().expect("tile of L lanes");
+            let v: &mut [f64; L] = (&mut vs[b..b + L]).try_into().expect("tile of L lanes");
+            let cnt: &mut [f64; L] = (&mut cnts[b..b + L]).try_into().expect("tile of L lanes");
+            let mut alive = [0.0; L];
+            for l in 0..L {
+                alive[l] = if l < lanes { 1.0 } else { 0.0 };
+                cnt[l] = 0.0;
+            }
+            lanes_round::<L, NC>(k, &coef, x, v, &mut alive, cnt, s, s1);
+        }
+        let full = (s1 - s) as f64;
+        let mut w = 0;
+        for i in 0..n_act {
+            if cnts[i] < full {
+                let step = (s + cnts[i] as usize + 1) as u64;
+                out[ids[i]] = step;
+                work += step;
+            } else if s1 < k.n_steps && k.calm_safe(xs[i], vs[i]) {
+                work += s1 as u64;
+            } else {
+                ids[w] = ids[i];
+                xs[w] = xs[i];
+                vs[w] = vs[i];
+                w += 1;
+            }
+        }
+        n_act = w;
+        s = s1;
+    }
+    work + (n_act as u64) * (k.n_steps as u64)
+}
+
+/// Instruction sets the lane kernel is compiled for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Isa {
+    /// AVX-512 F/DQ/VL, 32 lanes (four 512-bit vectors in flight per stage).
+    Avx512,
+    /// AVX2, 16 lanes.
+    Avx2,
+    /// The build's baseline target (SSE2 on x86_64), 8 lanes.
+    Baseline,
+}
+
+impl Isa {
+    /// The best instruction set of this CPU.
+    pub fn detect() -> Isa {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512dq")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return Isa::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return Isa::Avx2;
+            }
+        }
+        Isa::Baseline
+    }
+
+    /// Whether this CPU can run the kernel compiled for `self`.
+    pub fn available(self) -> bool {
+        match self {
+            Isa::Baseline => true,
+            Isa::Avx2 => matches!(Isa::detect(), Isa::Avx2 | Isa::Avx512),
+            Isa::Avx512 => Isa::detect() == Isa::Avx512,
+        }
+    }
+}
+
+/// Lanes per tile for each instruction set.
+const L512: usize = 32;
+const L256: usize = 16;
+const LBASE: usize = 8;
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+fn chunk_avx512<const NC: usize>(
+    k: &Prepared,
+    cells: &super::CellCentres,
+    start: usize,
+    out: &mut [u64],
+) -> u64 {
+    lanes_chunk::<L512, NC>(k, cells, start, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn chunk_avx2<const NC: usize>(
+    k: &Prepared,
+    cells: &super::CellCentres,
+    start: usize,
+    out: &mut [u64],
+) -> u64 {
+    lanes_chunk::<L256, NC>(k, cells, start, out)
+}
+
+fn chunk_baseline<const NC: usize>(
+    k: &Prepared,
+    cells: &super::CellCentres,
+    start: usize,
+    out: &mut [u64],
+) -> u64 {
+    lanes_chunk::<LBASE, NC>(k, cells, start, out)
+}
+
+fn chunk_isa<const NC: usize>(
+    isa: Isa,
+    k: &Prepared,
+    cells: &super::CellCentres,
+    start: usize,
+    out: &mut [u64],
+) -> u64 {
+    match isa {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `isa` is only Avx512 when `Isa::available` confirmed the CPU features.
+        Isa::Avx512 => unsafe { chunk_avx512::<NC>(k, cells, start, out) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above, for AVX2.
+        Isa::Avx2 => unsafe { chunk_avx2::<NC>(k, cells, start, out) },
+        _ => chunk_baseline::<NC>(k, cells, start, out),
+    }
+}
+
+/// The lane kernel on the instruction set `isa` (which must be available), or the scalar
+/// kernel for polynomials of more than 8 coefficients (degree > 15). Returns the steps integrated.
+pub(crate) fn lanes(
+    isa: Isa,
+    k: &Prepared,
+    cells: &super::CellCentres,
+    start: usize,
+    out: &mut [u64],
+) -> u64 {
+    debug_assert!(isa.available());
+    match k.coef.len() {
+        1 => chunk_isa::<1>(isa, k, cells, start, out),
+        2 => chunk_isa::<2>(isa, k, cells, start, out),
+        3 => chunk_isa::<3>(isa, k, cells, start, out),
+        4 => chunk_isa::<4>(isa, k, cells, start, out),
+        5 => chunk_isa::<5>(isa, k, cells, start, out),
+        6 => chunk_isa::<6>(isa, k, cells, start, out),
+        7 => chunk_isa::<7>(isa, k, cells, start, out),
+        8 => chunk_isa::<8>(isa, k, cells, start, out),
+        _ => scalar_chunk(k, cells, start, out),
+    }
+}
+
+/// Lanes per tile of `isa`, for chunk sizing.
+pub(crate) fn lane_width(isa: Isa) -> usize {
+    match isa {
+        Isa::Avx512 => L512,
+        Isa::Avx2 => L256,
+        Isa::Baseline => LBASE,
+    }
+}
