@@ -307,7 +307,7 @@ fn add_pictures(
 ) -> Result<()> {
     let grid = assessment::grid_of(ship);
     let forcing = format!(
-        "forcing M0 cos(omega_e t), phase 0 at t = 0, T = {:.3} s, heading {:.0} deg",
+        "M0 cos(omega_e t), phase 0 at t = 0, T = {:.3} s, heading {:.0} deg",
         model.excitation.wave_period.value,
         model.excitation.heading * 180.0 / PI
     );

@@ -142,6 +142,20 @@ fn settings_from_summary(table: &mut toml::Table, summary: &serde_json::Value) -
             shipfile::set_key(table, key, v)?;
         }
     }
+    // The heights the baseline was computed for (they may have come from `--heights`).
+    let heights = summary
+        .get("ship")
+        .and_then(|s| s.get("waves"))
+        .and_then(|w| w.get("heights"))
+        .and_then(|h| h.as_array())
+        .and_then(|h| {
+            h.iter()
+                .map(|v| v.as_f64().map(toml::Value::Float))
+                .collect::<Option<Vec<_>>>()
+        });
+    if let Some(values) = heights {
+        shipfile::set_value(table, "waves.heights_m", toml::Value::Array(values))?;
+    }
     Ok(true)
 }
 
