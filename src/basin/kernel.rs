@@ -12,16 +12,42 @@
 /// the calm exit schedule, which both kernels share.
 pub(crate) const ROUND: usize = 32;
 
-/// Relative margin below the separatrix energy for the calm-water exit.
+/// Smallest relative margin below the separatrix energy for the calm-water exit.
 ///
-/// RK4 does not conserve energy exactly: along a nonlinear orbit its energy error oscillates
-/// with a relative amplitude of order (omega dt)^4 / 100 (measured in the tests: below 1e-5 at
-/// the largest allowed step dt = T/20 on orbits within 1e-4 of the separatrix). A margin of 1e-3
-/// is two orders of magnitude above that, and costs almost nothing: a damped cell's energy falls
-/// by a factor exp(-b1 t / I), so it crosses the extra 0.1 % within a fraction of a second of
-/// simulated time; undamped, only cells within 0.1 % of the separatrix energy are integrated to
-/// the end.
+/// RK4 does not conserve energy exactly: along a nonlinear orbit its discrete energy wobbles,
+/// and can rise above an earlier value by a relative amount of order theta^4 / 500, theta =
+/// omega_max dt, with omega_max^2 = max |W GZ'(phi) / I| over |phi| <= phi_v (measured in the
+/// tests on the cubic and the IMO 9-degree curve, on orbits within 1e-4 of the separatrix).
+/// The margin used is the larger of this floor and theta^4 / 10 ([`calm_margin`]), at least 20
+/// times that rise. It costs almost nothing: a damped cell's energy falls like exp(-b1 t / I),
+/// so it crosses the extra 0.1 % within a fraction of a second of simulated time; undamped, only
+/// cells within the margin of the separatrix energy are integrated to the end.
 pub(crate) const CALM_MARGIN: f64 = 1e-3;
+
+/// omega_max^2 = max |d(accel)/dphi| = max |sum k c_k phi^(k-1)| over 0 <= phi <= phi_v (the
+/// fastest local time scale of the restoring term), on a fine sampling.
+pub(crate) fn max_stiffness(coef: &[f64], phi_v: f64) -> f64 {
+    const SAMPLES: usize = 2000;
+    (0..=SAMPLES)
+        .map(|i| {
+            let x = phi_v * i as f64 / SAMPLES as f64;
+            let p = x * x;
+            let mut d = 0.0;
+            for (j, c) in coef.iter().enumerate().rev() {
+                d = d * p + (2 * j + 1) as f64 * c;
+            }
+            d.abs()
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The relative calm-exit margin for restoring coefficients `coef` (W c_k / I), capsize angle
+/// `phi_v` and step `dt`: max([`CALM_MARGIN`], theta^4 / 10), theta = omega_max dt. A margin
+/// >= 1 switches the exit off (the step is too coarse for the energy argument).
+pub(crate) fn calm_margin(coef: &[f64], phi_v: f64, dt: f64) -> f64 {
+    let theta = max_stiffness(coef, phi_v).sqrt() * dt;
+    CALM_MARGIN.max(theta.powi(4) / 10.0)
+}
 
 /// Per-basin constants of the roll equation divided by the inertia, and the forcing table.
 #[derive(Debug, Clone)]
@@ -81,7 +107,8 @@ impl Prepared {
         if calm_exit && eq.m0 == 0.0 && eq.b1 >= 0.0 && eq.b2 >= 0.0 {
             let barrier = prepared.potential(eq.phi_v);
             if barrier > 0.0 && barrier.is_finite() {
-                prepared.calm_limit = Some(barrier * (1.0 - CALM_MARGIN));
+                let margin = calm_margin(&prepared.coef, eq.phi_v, dt);
+                prepared.calm_limit = Some(barrier * (1.0 - margin));
             }
         }
         prepared

@@ -294,6 +294,24 @@ pub fn check_time_step(eq: &Equation, integ: &Integration) -> Result<Vec<String>
         ));
     }
     let mut warnings = Vec::new();
+    // A high-degree GZ (e.g. the IMO 9-degree curve) can be far stiffer near phi_v than at
+    // upright: its local period 2 pi / omega_max, omega_max^2 = max |W GZ'(phi) / I|, may be
+    // several times shorter than T_n.
+    let coef: Vec<f64> = eq
+        .gz
+        .coefficients
+        .iter()
+        .map(|c| eq.weight / eq.inertia * c)
+        .collect();
+    let local = 2.0 * std::f64::consts::PI / kernel::max_stiffness(&coef, eq.phi_v).sqrt();
+    if dt > local / 20.0 {
+        warnings.push(format!(
+            "`basin.time_step_s` = {dt} s is coarse for the GZ curve's stiffest part: its local \
+             period near large heel is {local:.4} s, so steps above {:.4} s (1/20 of it) may \
+             misplace basin boundaries",
+            local / 20.0
+        ));
+    }
     if dt > period / 50.0 {
         warnings.push(format!(
             "`basin.time_step_s` = {dt} s is coarse: above T/50 = {:.4} s (T = {period:.4} s, the \

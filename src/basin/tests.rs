@@ -1,1 +1,560 @@
+//! Tests of the basin engine against method.md section 6 (exact separatrix area, RK4 order,
+//! symmetry, calm-water energy argument), the peer solver's masks, and kernel/thread invariance.
 
+use super::*;
+use proptest::prelude::*;
+
+/// Undamped, unforced cubic oscillator with I = W = 1, GZ = phi - phi^3: phi_v = 1, natural
+/// period 2 pi, separatrix area 2 sqrt(1/2) (4/3) (method.md section 6).
+fn cubic_undamped() -> Equation {
+    Equation {
+        inertia: 1.0,
+        b1: 0.0,
+        b2: 0.0,
+        weight: 1.0,
+        gz: OddPolynomial::new(vec![1.0, -1.0]),
+        phi_v: 1.0,
+        m0: 0.0,
+        omega: 0.0,
+    }
+}
+
+/// The canonical comparison case of shared/reference/README.md.
+fn canonical(m0: f64) -> Equation {
+    Equation {
+        inertia: 1.1e7,
+        b1: 5.78e5,
+        b2: 1.1e6,
+        weight: 6.867e6,
+        gz: OddPolynomial::new(vec![0.44226, -0.29933]),
+        phi_v: 1.2155244750478769,
+        m0,
+        omega: 0.5254,
+    }
+}
+
+fn canonical_grid(n_phi: usize, n_rate: usize) -> Grid {
+    Grid {
+        n_phi,
+        n_rate,
+        phi_range: [-1.5, 1.5],
+        rate_range: [-0.8, 0.8],
+    }
+}
+
+fn with(eq: &Equation, grid: &Grid, integ: &Integration, kernel: Kernel, calm: bool) -> Basin {
+    let opts = Options {
+        kernel,
+        calm_exit: calm,
+    };
+    compute_with(eq, grid, integ, &opts).expect("valid test case")
+}
+
+/// Bitwise equality of two basins, capsize times included.
+fn assert_same(a: &Basin, b: &Basin, what: &str) {
+    assert_eq!(a.safe, b.safe, "{what}: safe flags differ");
+    let ta: Vec<u64> = a.capsize_time.iter().map(|t| t.to_bits()).collect();
+    let tb: Vec<u64> = b.capsize_time.iter().map(|t| t.to_bits()).collect();
+    assert_eq!(ta, tb, "{what}: capsize times differ");
+    assert_eq!(a.safe_cells, b.safe_cells, "{what}");
+}
+
+fn separatrix_area_error(n: usize) -> f64 {
+    let eq = cubic_undamped();
+    // Max rate on the separatrix: sqrt(2 P(1)) = sqrt(0.5) = 0.707; the grid covers it with room.
+    let grid = Grid {
+        n_phi: n,
+        n_rate: n,
+        phi_range: [-1.1, 1.1],
+        rate_range: [-0.8, 0.8],
+    };
+    // 60 s is ~10 periods: a cell outside the separatrix by the energy of one cell (~1e-3)
+    // leaves the saddle region (eigenvalue sqrt 2) within ln(1e3)/sqrt(2) + T/2 < 10 s.
+    let integ = Integration {
+        duration: 60.0,
+        dt: 0.05,
+    };
+    let b = compute(&eq, &grid, &integ).unwrap();
+    let exact = 2.0 * (0.5f64).sqrt() * 4.0 / 3.0;
+    (b.safe_area() - exact).abs() / exact
+}
+
+#[test]
+fn separatrix_area_matches_method_section_6() {
+    // method.md section 6: area 2 sqrt(W(-c3)/(2I)) (4/3) phi_v^3 = 1.885618 for I = W = 1.
+    let e400 = separatrix_area_error(400);
+    assert!(e400 < 0.005, "400 x 400 relative area error {e400}");
+    // Refinement: the boundary error of a cell count falls with the cell size.
+    let e50 = separatrix_area_error(50);
+    let e100 = separatrix_area_error(100);
+    assert!(
+        e400 < e100 && e100 < e50,
+        "errors 50/100/400: {e50} {e100} {e400}"
+    );
+}
+
+#[test]
+fn unforced_basin_is_symmetric_cell_by_cell() {
+    // method.md section 6: zero forcing => symmetric under (phi, rate) -> (-phi, -rate).
+    // Dyadic cell sizes (1/16) make the mirrored centres exact negatives, so the trajectories
+    // are exact mirrors in floating point and the symmetry must hold for every cell.
+    for eq in [canonical(0.0), cubic_undamped()] {
+        let grid = Grid {
+            n_phi: 64,
+            n_rate: 32,
+            phi_range: [-2.0, 2.0],
+            rate_range: [-1.0, 1.0],
+        };
+        let integ = Integration {
+            duration: 300.0,
+            dt: 0.1,
+        };
+        let b = compute(&eq, &grid, &integ).unwrap();
+        let (np, nr) = (grid.n_phi, grid.n_rate);
+        let mut mismatches = 0;
+        for j in 0..nr {
+            for i in 0..np {
+                let a = j * np + i;
+                let m = (nr - 1 - j) * np + (np - 1 - i);
+                mismatches +=
+                    usize::from(b.capsize_time[a].to_bits() != b.capsize_time[m].to_bits());
+            }
+        }
+        assert_eq!(mismatches, 0);
+        // Not a vacuous symmetry: both safe and capsized cells are present.
+        assert!(
+            b.safe_cells > 100 && b.safe_cells < np * nr - 100,
+            "{}",
+            b.safe_cells
+        );
+    }
+}
+
+/// Final-state error of RK4 after 10 s against an analytic solution, for step dt.
+fn rk4_error(eq: &Equation, dt: f64, exact: impl Fn(f64) -> f64) -> f64 {
+    let integ = Integration { duration: 10.0, dt };
+    let traj = rk4_trajectory(eq, 0.0, 0.0, &integ).unwrap();
+    let last = traj.last().unwrap();
+    (last[0] - exact(10.0)).abs()
+}
+
+#[test]
+fn rk4_is_fourth_order_on_linear_oscillators() {
+    // method.md section 6: the RK4 error falls 16x when dt halves. Analytic solutions:
+    // x'' + x = 0, x(0) = 1 => cos t;  x'' + x = F cos(w t), x(0) = x'(0) = 0 =>
+    // F (cos w t - cos t) / (1 - w^2) (the forced case also checks the cos, phase-0 forcing
+    // table at half steps).
+    let free = Equation {
+        gz: OddPolynomial::new(vec![1.0]),
+        phi_v: 1e9,
+        ..cubic_undamped()
+    };
+    let integ = |dt| Integration { duration: 10.0, dt };
+    let err_free = |dt: f64| {
+        let traj = rk4_trajectory(&free, 1.0, 0.0, &integ(dt)).unwrap();
+        (traj.last().unwrap()[0] - 10f64.cos()).abs()
+    };
+    let (f, w) = (0.5, 0.6);
+    let forced = Equation {
+        m0: f,
+        omega: w,
+        ..free.clone()
+    };
+    let exact = |t: f64| f * ((w * t).cos() - t.cos()) / (1.0 - w * w);
+    for (name, e1, e2, e3) in [
+        ("free", err_free(0.1), err_free(0.05), err_free(0.025)),
+        (
+            "forced",
+            rk4_error(&forced, 0.1, exact),
+            rk4_error(&forced, 0.05, exact),
+            rk4_error(&forced, 0.025, exact),
+        ),
+    ] {
+        for ratio in [e1 / e2, e2 / e3] {
+            assert!(
+                (14.0..18.0).contains(&ratio),
+                "{name}: ratio {ratio} ({e1} {e2} {e3})"
+            );
+        }
+    }
+}
+
+#[test]
+fn calm_exit_changes_no_result() {
+    // method.md section 6: with damping >= 0 and no forcing, energy never rises. The exit must
+    // leave every flag and capsize time unchanged; checked on undamped, linearly and
+    // quadratically damped cases, a quintic GZ, and at the largest allowed step (T/20).
+    let quintic = Equation {
+        // GZ = phi (1 - 0.5 phi^2 - 0.5 phi^4): root at phi = 1.
+        gz: OddPolynomial::new(vec![1.0, -0.5, -0.5]),
+        b2: 0.02,
+        ..cubic_undamped()
+    };
+    let light = Equation {
+        b1: 0.005,
+        ..cubic_undamped()
+    };
+    let grid = Grid {
+        n_phi: 48,
+        n_rate: 40,
+        phi_range: [-1.2, 1.2],
+        rate_range: [-1.0, 1.0],
+    };
+    let t_over_20 = 2.0 * std::f64::consts::PI / 20.0;
+    let cases = [
+        (cubic_undamped(), 0.05, grid),
+        (cubic_undamped(), t_over_20, grid),
+        (light, 0.1, grid),
+        (quintic, t_over_20, grid),
+        (canonical(0.0), 0.1, canonical_grid(40, 40)),
+    ];
+    for (i, (eq, dt, grid)) in cases.iter().enumerate() {
+        let integ = Integration {
+            duration: 400.0,
+            dt: *dt,
+        };
+        let fast = with(eq, grid, &integ, Kernel::Auto, true);
+        let full = with(eq, grid, &integ, Kernel::Auto, false);
+        assert_same(&fast, &full, &format!("case {i}"));
+        // The exit did fire: at least a third of the work is saved.
+        assert!(
+            fast.point_steps * 3 < full.point_steps * 2,
+            "case {i}: {} vs {}",
+            fast.point_steps,
+            full.point_steps
+        );
+    }
+}
+
+#[test]
+fn rk4_energy_rise_is_far_below_the_calm_margin() {
+    // Justifies kernel::calm_margin. On undamped orbits up to 1e-4 below the separatrix energy,
+    // at the largest allowed steps and over ~160 natural periods, the discrete energy
+    // never rises above any earlier value of the same orbit by more than a twentieth of the
+    // margin. (The exit test may see any state of the orbit, so this is the rise that matters.)
+    let imo9 = Equation {
+        // method.md 2.2, five criteria, degree 9: phi_v = 0.68037.
+        gz: OddPolynomial::new(vec![0.15, 10.126061, -96.342658, 327.57737, -363.40040]),
+        phi_v: 0.680_37,
+        ..cubic_undamped()
+    };
+    // Steps: T_n / 20 (the largest check_time_step allows) and 2 pi / (20 omega_max).
+    let t20 = |eq: &Equation| 2.0 * std::f64::consts::PI / eq.gz.coefficients[0].sqrt() / 20.0;
+    let stiff = |eq: &Equation| {
+        let k = kernel::Prepared::new(eq, 1.0, 1, false);
+        2.0 * std::f64::consts::PI / kernel::max_stiffness(&k.coef, eq.phi_v).sqrt() / 20.0
+    };
+    let cases = [
+        (cubic_undamped(), t20(&cubic_undamped())),
+        (cubic_undamped(), stiff(&cubic_undamped())),
+        (imo9.clone(), stiff(&imo9)),
+    ];
+    for (eq, dt) in cases {
+        let tn = 20.0 * t20(&eq);
+        let integ = Integration {
+            duration: 160.0 * tn,
+            dt,
+        };
+        let k = kernel::Prepared::new(&eq, dt, 1, false);
+        let margin = kernel::calm_margin(&k.coef, eq.phi_v, dt);
+        let barrier = k.potential(eq.phi_v);
+        let mut worst: f64 = 0.0;
+        for frac in [0.5f64, 0.9, 0.99, 0.999, 0.9999] {
+            // Start upright with energy frac * barrier.
+            let v0 = (2.0 * frac * barrier).sqrt();
+            let mut lowest = k.energy(0.0, v0);
+            for s in rk4_trajectory(&eq, 0.0, v0, &integ).unwrap() {
+                assert!(s[0].abs() < eq.phi_v, "escaped at energy fraction {frac}");
+                let e = k.energy(s[0], s[1]);
+                lowest = lowest.min(e);
+                worst = worst.max((e - lowest) / barrier);
+            }
+        }
+        assert!(
+            worst < margin / 20.0,
+            "energy rise {worst}, margin {margin}"
+        );
+    }
+}
+
+#[test]
+fn thread_count_does_not_change_the_result() {
+    // method.md section 4, determinism: 1 and 3 threads give bit-identical basins.
+    let eq = canonical(1e6);
+    let grid = canonical_grid(60, 50);
+    let integ = Integration {
+        duration: 300.0,
+        dt: 0.1,
+    };
+    let run = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| compute(&eq, &grid, &integ).unwrap())
+    };
+    let (one, three) = (run(1), run(3));
+    assert_same(&one, &three, "1 vs 3 threads");
+    assert_eq!(one.point_steps, three.point_steps);
+    assert!(
+        one.safe_cells > 0 && one.safe_cells < 3000,
+        "{}",
+        one.safe_cells
+    );
+}
+
+fn read_peer_mask(text: &str) -> Vec<bool> {
+    text.lines()
+        .flat_map(|l| l.bytes().map(|b| b == b'1'))
+        .collect()
+}
+
+#[test]
+fn agrees_with_peer_c2_on_the_canonical_case() {
+    // tests/data/README.md: peer_c2's masks; reference/README.md: 9275 and 16968 safe cells.
+    let cases = [
+        (
+            1e6,
+            include_str!("../../tests/data/peer_c2_imo3_m0_1e6.txt"),
+            9275,
+        ),
+        (
+            0.0,
+            include_str!("../../tests/data/peer_c2_imo3_m0_0.txt"),
+            16968,
+        ),
+    ];
+    let integ = Integration {
+        duration: 2000.0,
+        dt: 0.1,
+    };
+    for (m0, text, peer_safe) in cases {
+        let peer = read_peer_mask(text);
+        assert_eq!(peer.len(), 40_000);
+        assert_eq!(peer.iter().filter(|&&s| s).count(), peer_safe);
+        let b = compute(&canonical(m0), &canonical_grid(200, 200), &integ).unwrap();
+        let differ = peer.iter().zip(&b.safe).filter(|&(p, s)| p != s).count();
+        // At least 99.9 % identical cells; the counts differ by no more than the differing cells.
+        assert!(differ <= 40, "m0 = {m0}: {differ} cells differ");
+        assert!(
+            b.safe_cells.abs_diff(peer_safe) <= differ,
+            "m0 = {m0}: {}",
+            b.safe_cells
+        );
+    }
+}
+
+#[test]
+fn capsize_time_is_the_end_of_the_first_step_beyond_phi_v() {
+    // A cell starting beyond phi_v and moving outward capsizes on step 1: time = 1 dt. The
+    // 1 x 1 grid's only centre is (phi, rate) = (1.1, 0.5) for the cubic (phi_v = 1).
+    let grid = Grid {
+        n_phi: 1,
+        n_rate: 1,
+        phi_range: [1.0, 1.2],
+        rate_range: [0.4, 0.6],
+    };
+    let integ = Integration {
+        duration: 10.0,
+        dt: 0.05,
+    };
+    for kernel in [Kernel::Auto, Kernel::Scalar] {
+        let b = with(&cubic_undamped(), &grid, &integ, kernel, true);
+        assert_eq!(b.capsize_time, vec![0.05]);
+        assert_eq!((b.safe_cells, b.point_steps), (0, 1));
+    }
+    // And the upright cell at rest is safe for the whole run: 200 steps integrated (undamped,
+    // so it is also exited early: the energy 0 < the barrier; the exit fires after 32 steps).
+    let rest = Grid {
+        phi_range: [-0.1, 0.1],
+        rate_range: [-0.1, 0.1],
+        ..grid
+    };
+    let b = with(&cubic_undamped(), &rest, &integ, Kernel::Auto, true);
+    assert_eq!(b.capsize_time, vec![f64::INFINITY]);
+    assert_eq!((b.safe_cells, b.point_steps), (1, kernel::ROUND as u64));
+}
+
+#[test]
+fn csv_has_the_highest_rate_on_top() {
+    // interface.md: one row per rate, top row = highest rate, roll columns low to high.
+    let grid = Grid {
+        n_phi: 3,
+        n_rate: 2,
+        phi_range: [-1.0, 1.0],
+        rate_range: [-1.0, 1.0],
+    };
+    let safe = vec![true, false, false, false, false, true];
+    let b = Basin {
+        grid,
+        capsize_time: safe
+            .iter()
+            .map(|&s| if s { f64::INFINITY } else { 1.0 })
+            .collect(),
+        safe,
+        safe_cells: 2,
+        point_steps: 0,
+    };
+    assert_eq!(b.to_csv(), "0,0,1\n1,0,0\n");
+    // Cell area (2/3) * (2/2); safe area = 2 cells.
+    assert!((b.cell_area() - 2.0 / 3.0).abs() < 1e-15);
+    assert!((b.safe_area() - 4.0 / 3.0).abs() < 1e-15);
+    assert_eq!(intersection_cells(&b, &b), 2);
+}
+
+#[test]
+fn time_step_check_limits_and_warnings() {
+    // Canonical case: T_n = 2 pi sqrt(1.1e7 / (6.867e6 * 0.44226)) = 11.9579 s is shorter than
+    // the forcing period 2 pi / 0.5254 = 11.9589 s: limit T/20 = 0.5979 s, warning above
+    // T/50 = 0.2392 s.
+    let eq = canonical(1e6);
+    let check = |dt| {
+        check_time_step(
+            &eq,
+            &Integration {
+                duration: 100.0,
+                dt,
+            },
+        )
+    };
+    assert_eq!(check(0.1).unwrap().len(), 0);
+    assert_eq!(check(0.3).unwrap().len(), 1);
+    match check(0.6) {
+        Err(crate::Error::Input(msg)) => {
+            assert!(
+                msg.contains("`basin.time_step_s`") && msg.contains("0.5979"),
+                "{msg}"
+            );
+        }
+        other => panic!("expected an input error, got {other:?}"),
+    }
+    // Forcing period shorter than the natural one: omega = 2 => T = pi, limit 0.157 s.
+    let fast_waves = Equation {
+        omega: 2.0,
+        ..canonical(1e6)
+    };
+    assert!(
+        check_time_step(
+            &fast_waves,
+            &Integration {
+                duration: 100.0,
+                dt: 0.16
+            }
+        )
+        .is_err()
+    );
+    assert!(
+        check_time_step(
+            &fast_waves,
+            &Integration {
+                duration: 100.0,
+                dt: 0.15
+            }
+        )
+        .is_ok()
+    );
+}
+
+#[test]
+fn invalid_inputs_are_input_errors_naming_the_key() {
+    let integ = Integration {
+        duration: 10.0,
+        dt: 0.1,
+    };
+    let grid = canonical_grid(4, 4);
+    let bad_inertia = Equation {
+        inertia: -1.0,
+        ..canonical(0.0)
+    };
+    let bad_grid = Grid { n_phi: 0, ..grid };
+    let bad_range = Grid {
+        phi_range: [1.0, -1.0],
+        ..grid
+    };
+    let bad_dt = Integration { dt: 0.0, ..integ };
+    for (err, key) in [
+        (compute(&bad_inertia, &grid, &integ), "`roll.inertia_kg_m2`"),
+        (compute(&canonical(0.0), &bad_grid, &integ), "`basin.grid`"),
+        (
+            compute(&canonical(0.0), &bad_range, &integ),
+            "`basin.roll_range_rad`",
+        ),
+        (
+            compute(&canonical(0.0), &grid, &bad_dt),
+            "`basin.time_step_s`",
+        ),
+    ] {
+        match err {
+            Err(crate::Error::Input(msg)) => assert!(msg.contains(key), "{msg}"),
+            other => panic!("expected an input error naming {key}, got {other:?}"),
+        }
+    }
+}
+
+/// A random equation with its natural period, for the kernel-equality property.
+fn arb_case() -> impl Strategy<Value = (Equation, Grid, Integration)> {
+    (
+        0.5f64..2.0,                               // inertia
+        0.5f64..2.0,                               // weight
+        0.0f64..0.3,                               // b1 (zero included by the range start)
+        -0.05f64..0.3,                             // b2 (some negative: exit off)
+        prop_oneof![Just(0.0), -0.5f64..0.5],      // m0
+        0.2f64..1.5,                               // omega
+        prop::collection::vec(-1.0f64..0.5, 0..4), // c3, c5, ...
+        0.5f64..1.5,                               // phi_v
+        (1usize..24, 1usize..20),
+        20.0f64..60.0, // steps per period
+    )
+        .prop_map(|(i, w, b1, b2, m0, omega, rest, phi_v, (np, nr), per)| {
+            let mut c = vec![1.0];
+            c.extend(rest);
+            let eq = Equation {
+                inertia: i,
+                b1,
+                b2,
+                weight: w,
+                gz: OddPolynomial::new(c),
+                phi_v,
+                m0,
+                omega,
+            };
+            let tn = 2.0 * std::f64::consts::PI * (i / w).sqrt();
+            let tf = 2.0 * std::f64::consts::PI / omega;
+            let t = if m0 != 0.0 { tn.min(tf) } else { tn };
+            let grid = Grid {
+                n_phi: np,
+                n_rate: nr,
+                phi_range: [-1.6, 1.5],
+                rate_range: [-1.2, 1.3],
+            };
+            (
+                eq,
+                grid,
+                Integration {
+                    duration: 150.0,
+                    dt: t / per,
+                },
+            )
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+    /// style.md: the fast kernel equals the scalar reference bit for bit, on every instruction
+    /// set this CPU offers.
+    #[test]
+    fn lane_kernels_equal_the_scalar_kernel((eq, grid, integ) in arb_case(), calm in any::<bool>()) {
+        let scalar = with(&eq, &grid, &integ, Kernel::Scalar, calm);
+        for isa in [Isa::Avx512, Isa::Avx2, Isa::Baseline] {
+            if !isa.available() {
+                continue;
+            }
+            let lanes = with(&eq, &grid, &integ, Kernel::Lanes(isa), calm);
+            prop_assert_eq!(&scalar.safe, &lanes.safe);
+            let ts: Vec<u64> = scalar.capsize_time.iter().map(|t| t.to_bits()).collect();
+            let tl: Vec<u64> = lanes.capsize_time.iter().map(|t| t.to_bits()).collect();
+            prop_assert_eq!(ts, tl);
+            prop_assert_eq!(scalar.point_steps, lanes.point_steps);
+        }
+    }
+}
