@@ -188,7 +188,8 @@ pub(crate) fn scalar_cell(k: &Prepared, x0: f64, v0: f64) -> CellResult {
         (x, v) = rk4_step(k, x, v, s);
         let done = (s + 1) as u64;
         // NaN compares false: an overflowing trajectory counts as capsized.
-        if !(x.abs() <= k.phi_v) {
+        let inside = x.abs() <= k.phi_v;
+        if !inside {
             return CellResult {
                 capsize_step: done,
                 steps: done,
