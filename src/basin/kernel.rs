@@ -10,7 +10,7 @@
 /// Capsize is still tested (and the lane frozen) after every step; the round length only bounds
 /// how long a dead lane idles before it is dropped. Results do not depend on it except through
 /// the calm exit schedule, which both kernels share.
-pub(crate) const ROUND: usize = 32;
+pub const ROUND: usize = 32;
 
 /// Smallest relative margin below the separatrix energy for the calm-water exit.
 ///
@@ -22,11 +22,11 @@ pub(crate) const ROUND: usize = 32;
 /// times that rise. It costs almost nothing: a damped cell's energy falls like exp(-b1 t / I),
 /// so it crosses the extra 0.1 % within a fraction of a second of simulated time; undamped, only
 /// cells within the margin of the separatrix energy are integrated to the end.
-pub(crate) const CALM_MARGIN: f64 = 1e-3;
+pub const CALM_MARGIN: f64 = 1e-3;
 
 /// omega_max^2 = max |d(accel)/dphi| = max |sum k c_k phi^(k-1)| over 0 <= phi <= phi_v (the
 /// fastest local time scale of the restoring term), on a fine sampling.
-pub(crate) fn max_stiffness(coef: &[f64], phi_v: f64) -> f64 {
+pub fn max_stiffness(coef: &[f64], phi_v: f64) -> f64 {
     const SAMPLES: usize = 2000;
     (0..=SAMPLES)
         .map(|i| {
@@ -44,9 +44,36 @@ pub(crate) fn max_stiffness(coef: &[f64], phi_v: f64) -> f64 {
 /// The relative calm-exit margin for restoring coefficients `coef` (W c_k / I), capsize angle
 /// `phi_v` and step `dt`: max([`CALM_MARGIN`], theta^4 / 10), theta = omega_max dt. A margin
 /// >= 1 switches the exit off (the step is too coarse for the energy argument).
-pub(crate) fn calm_margin(coef: &[f64], phi_v: f64, dt: f64) -> f64 {
+pub fn calm_margin(coef: &[f64], phi_v: f64, dt: f64) -> f64 {
     let theta = max_stiffness(coef, phi_v).sqrt() * dt;
     CALM_MARGIN.max(theta.powi(4) / 10.0)
+}
+
+/// Coefficients of the acceleration, scaled by a time step (see [`Prepared::half`]).
+#[derive(Debug, Clone)]
+pub(crate) struct Terms {
+    /// scale W c_k / I, k = 1, 3, 5, ...
+    pub coef: Vec<f64>,
+    /// scale B1 / I.
+    pub b1: f64,
+    /// scale B2 / I.
+    pub b2: f64,
+}
+
+impl Terms {
+    fn new(eq: &super::Equation, scale: f64) -> Terms {
+        let si = scale / eq.inertia;
+        Terms {
+            coef: eq
+                .gz
+                .coefficients
+                .iter()
+                .map(|c| si * eq.weight * c)
+                .collect(),
+            b1: si * eq.b1,
+            b2: si * eq.b2,
+        }
+    }
 }
 
 /// Per-basin constants of the roll equation divided by the inertia, and the forcing table.
@@ -56,13 +83,14 @@ pub(crate) struct Prepared {
     pub coef: Vec<f64>,
     /// W c_k / (I (k + 1)): the potential energy per unit inertia in powers of phi^2.
     pub pot: Vec<f64>,
-    /// B1 / I.
-    pub b1: f64,
-    /// B2 / I.
-    pub b2: f64,
+    /// The restoring, linear and quadratic damping terms divided by I and multiplied by dt/2
+    /// (`half`) or dt (`full`): the RK4 stages then produce velocity increments directly, which
+    /// saves one multiplication per stage and lane.
+    pub half: Terms,
+    pub full: Terms,
     /// Capsize angle.
     pub phi_v: f64,
-    /// (M0 / I) cos(omega t) at t = j dt / 2, j = 0 ..= 2 n_steps.
+    /// (dt/2) (M0 / I) cos(omega t) at t = j dt / 2, j = 0 ..= 2 n_steps.
     pub forcing: Vec<f64>,
     /// Number of RK4 steps.
     pub n_steps: usize,
@@ -70,6 +98,8 @@ pub(crate) struct Prepared {
     pub h: f64,
     pub h2: f64,
     pub h6: f64,
+    /// 1/3, weighting the velocity increments (dt/6 (k1 + 2 k2 + 2 k3 + k4) in dt/2 units).
+    pub third: f64,
     /// Energy per unit inertia below which a calm-water cell can never capsize (None: no exit).
     pub calm_limit: Option<f64>,
 }
@@ -85,21 +115,22 @@ impl Prepared {
             .enumerate()
             .map(|(i, c)| c / (2 * i + 2) as f64)
             .collect();
-        let fi = eq.m0 * inv;
+        let fi = 0.5 * dt * eq.m0 * inv;
         let forcing = (0..=2 * n_steps)
             .map(|j| fi * (eq.omega * (0.5 * dt * j as f64)).cos())
             .collect();
         let mut prepared = Prepared {
             coef,
             pot,
-            b1: eq.b1 * inv,
-            b2: eq.b2 * inv,
+            half: Terms::new(eq, 0.5 * dt),
+            full: Terms::new(eq, dt),
             phi_v: eq.phi_v,
             forcing,
             n_steps,
             h: dt,
             h2: 0.5 * dt,
             h6: dt / 6.0,
+            third: 1.0 / 3.0,
             calm_limit: None,
         };
         // method.md section 6: unforced, non-negative damping => dE/dt = -(b1 + b2|v|) v^2 <= 0,
@@ -141,7 +172,8 @@ impl Prepared {
     }
 }
 
-/// Roll acceleration: (M0 cos - B1 v - B2 v|v| - W GZ(x)) / I, with GZ = x (c1 + p (c3 + ...)).
+/// Roll acceleration (M0 cos - B1 v - B2 v|v| - W GZ(x)) / I, GZ = x (c1 + p (c3 + ...)),
+/// times the step scale of `coef`, `b1`, `b2` and `f`: a velocity increment.
 #[inline(always)]
 fn accel(coef: &[f64], b1: f64, b2: f64, x: f64, v: f64, f: f64) -> f64 {
     let p = x * x;
@@ -153,23 +185,25 @@ fn accel(coef: &[f64], b1: f64, b2: f64, x: f64, v: f64, f: f64) -> f64 {
     f - (b1 + b2 * v.abs()) * v - x * g
 }
 
-/// One classical RK4 step from (x, v) at step index `s` (time s dt).
+/// One classical RK4 step from (x, v) at step index `s` (time s dt). The stage accelerations
+/// are carried as velocity increments a1 = dt/2 k1, a2 = dt/2 k2, a3 = dt k3, a4 = dt/2 k4, so
+/// v_new = v + (a1 + 2 a2 + a3 + a4) / 3 is the classical dt/6 (k1 + 2 k2 + 2 k3 + k4).
 #[inline(always)]
 pub(crate) fn rk4_step(k: &Prepared, x: f64, v: f64, s: usize) -> (f64, f64) {
     let (f0, f1, f2) = (k.forcing[2 * s], k.forcing[2 * s + 1], k.forcing[2 * s + 2]);
-    let c = &k.coef[..];
-    let k1v = accel(c, k.b1, k.b2, x, v, f0);
+    let (hf, ff) = (&k.half, &k.full);
+    let a1 = accel(&hf.coef, hf.b1, hf.b2, x, v, f0);
     let x2 = x + k.h2 * v;
-    let v2 = v + k.h2 * k1v;
-    let k2v = accel(c, k.b1, k.b2, x2, v2, f1);
+    let v2 = v + a1;
+    let a2 = accel(&hf.coef, hf.b1, hf.b2, x2, v2, f1);
     let x3 = x + k.h2 * v2;
-    let v3 = v + k.h2 * k2v;
-    let k3v = accel(c, k.b1, k.b2, x3, v3, f1);
+    let v3 = v + a2;
+    let a3 = accel(&ff.coef, ff.b1, ff.b2, x3, v3, f1 + f1);
     let x4 = x + k.h * v3;
-    let v4 = v + k.h * k3v;
-    let k4v = accel(c, k.b1, k.b2, x4, v4, f2);
-    let xn = x + k.h6 * (v + 2.0 * v2 + 2.0 * v3 + v4);
-    let vn = v + k.h6 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    let v4 = v + a3;
+    let a4 = accel(&hf.coef, hf.b1, hf.b2, x4, v4, f2);
+    let xn = x + k.h6 * ((v + v4) + 2.0 * (v2 + v3));
+    let vn = v + k.third * ((a1 + a4) + (a3 + 2.0 * a2));
     (xn, vn)
 }
 
@@ -230,7 +264,8 @@ pub(crate) fn scalar_chunk(
 #[inline(always)]
 fn lanes_round<const L: usize, const NC: usize>(
     k: &Prepared,
-    coef: &[f64; NC],
+    half: &[f64; NC],
+    full: &[f64; NC],
     x: &mut [f64; L],
     v: &mut [f64; L],
     alive: &mut [f64; L],
@@ -238,38 +273,40 @@ fn lanes_round<const L: usize, const NC: usize>(
     s0: usize,
     s1: usize,
 ) {
-    let (b1, b2, h, h2, h6, phi_v) = (k.b1, k.b2, k.h, k.h2, k.h6, k.phi_v);
+    let (hb1, hb2, fb1, fb2) = (k.half.b1, k.half.b2, k.full.b1, k.full.b2);
+    let (h, h2, h6, third, phi_v) = (k.h, k.h2, k.h6, k.third, k.phi_v);
     let mut xs = [0.0; L];
     let mut vs = [0.0; L];
-    let mut k1v = [0.0; L];
-    let mut k2v = [0.0; L];
-    let mut k3v = [0.0; L];
+    let mut a1 = [0.0; L];
+    let mut a2 = [0.0; L];
+    let mut a3 = [0.0; L];
     let mut v2 = [0.0; L];
     let mut v3 = [0.0; L];
     let forcing = &k.forcing[2 * s0..2 * s1 + 1];
     for s in 0..s1 - s0 {
         let (f0, f1, f2) = (forcing[2 * s], forcing[2 * s + 1], forcing[2 * s + 2]);
+        let f1f = f1 + f1;
         for l in 0..L {
-            k1v[l] = accel(coef, b1, b2, x[l], v[l], f0);
+            a1[l] = accel(half, hb1, hb2, x[l], v[l], f0);
             xs[l] = x[l] + h2 * v[l];
-            vs[l] = v[l] + h2 * k1v[l];
+            vs[l] = v[l] + a1[l];
         }
         for l in 0..L {
             v2[l] = vs[l];
-            k2v[l] = accel(coef, b1, b2, xs[l], vs[l], f1);
+            a2[l] = accel(half, hb1, hb2, xs[l], vs[l], f1);
             xs[l] = x[l] + h2 * v2[l];
-            vs[l] = v[l] + h2 * k2v[l];
+            vs[l] = v[l] + a2[l];
         }
         for l in 0..L {
             v3[l] = vs[l];
-            k3v[l] = accel(coef, b1, b2, xs[l], vs[l], f1);
+            a3[l] = accel(full, fb1, fb2, xs[l], vs[l], f1f);
             xs[l] = x[l] + h * v3[l];
-            vs[l] = v[l] + h * k3v[l];
+            vs[l] = v[l] + a3[l];
         }
         for l in 0..L {
-            let k4v = accel(coef, b1, b2, xs[l], vs[l], f2);
-            let xn = x[l] + h6 * (v[l] + 2.0 * v2[l] + 2.0 * v3[l] + vs[l]);
-            let vn = v[l] + h6 * (k1v[l] + 2.0 * k2v[l] + 2.0 * k3v[l] + k4v);
+            let a4 = accel(half, hb1, hb2, xs[l], vs[l], f2);
+            let xn = x[l] + h6 * ((v[l] + vs[l]) + 2.0 * (v2[l] + v3[l]));
+            let vn = v[l] + third * ((a1[l] + a4) + (a3[l] + 2.0 * a2[l]));
             let live = alive[l] != 0.0;
             let ok = live & (xn.abs() <= phi_v);
             x[l] = if live { xn } else { x[l] };
@@ -291,7 +328,8 @@ fn lanes_chunk<const L: usize, const NC: usize>(
     start: usize,
     out: &mut [u64],
 ) -> u64 {
-    let coef: [f64; NC] = std::array::from_fn(|i| k.coef[i]);
+    let half: [f64; NC] = std::array::from_fn(|i| k.half.coef[i]);
+    let full: [f64; NC] = std::array::from_fn(|i| k.full.coef[i]);
     let m = out.len();
     let cap = m.div_ceil(L) * L;
     let mut ids: Vec<usize> = (0..m).collect();
@@ -317,7 +355,7 @@ fn lanes_chunk<const L: usize, const NC: usize>(
                 alive[l] = if l < lanes { 1.0 } else { 0.0 };
                 cnt[l] = 0.0;
             }
-            lanes_round::<L, NC>(k, &coef, x, v, &mut alive, cnt, s, s1);
+            lanes_round::<L, NC>(k, &half, &full, x, v, &mut alive, cnt, s, s1);
         }
         let full = (s1 - s) as f64;
         let mut w = 0;
