@@ -137,8 +137,8 @@ impl Prepared {
         // so a cell inside |phi| < phi_v with E < P(phi_v) can never reach |phi| = phi_v.
         if calm_exit && eq.m0 == 0.0 && eq.b1 >= 0.0 && eq.b2 >= 0.0 {
             let barrier = prepared.potential(eq.phi_v);
-            if barrier > 0.0 && barrier.is_finite() {
-                let margin = calm_margin(&prepared.coef, eq.phi_v, dt);
+            let margin = calm_margin(&prepared.coef, eq.phi_v, dt);
+            if barrier > 0.0 && barrier.is_finite() && margin < 1.0 {
                 prepared.calm_limit = Some(barrier * (1.0 - margin));
             }
         }
