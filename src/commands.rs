@@ -489,7 +489,10 @@ fn basin_cmd(args: cli::BasinArgs) -> Result<()> {
     let seconds = start.elapsed().as_secs_f64();
     output::check_interrupt()?;
     if let Some(out) = &args.out {
-        output::write_atomic(out, b.to_csv().as_bytes())?;
+        // Through an `OutputSet`, which creates the directory checked above.
+        let mut files = OutputSet::new();
+        files.add(out.clone(), b.to_csv().into_bytes());
+        files.write()?;
     }
     if args.json {
         let o = BasinOut {

@@ -4,18 +4,25 @@
 use clap::Parser;
 
 fn main() {
-    let cli = capsize::cli::Cli::parse();
+    let cli = match capsize::cli::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // A wrong flag is wrong input: exit 1 (interface.md), not clap's usage code 2.
+            // `--help` and `--version` also arrive here, on stdout, with success.
+            let code = if e.use_stderr() { 1 } else { 0 };
+            let _ = e.print();
+            std::process::exit(code);
+        }
+    };
     // SIGINT and SIGTERM only raise a flag: computations stop at the next basin and nothing is
     // written, so an earlier run's files stay whole.
     if let Err(e) = ctrlc::set_handler(capsize::output::request_interrupt) {
         eprintln!("warning: cannot install the interrupt handler: {e}");
     }
     if let Err(e) = capsize::commands::run(cli) {
-        let err = anyhow::Error::new(e);
-        eprintln!("error: {err:#}");
-        let code = err
-            .downcast_ref::<capsize::Error>()
-            .map_or(2, capsize::Error::exit_code);
-        std::process::exit(code);
+        // Printed with `Display`, not as an anyhow chain: every variant's message already ends
+        // with its cause (an `Io` error shows the OS error), which a chain would print twice.
+        eprintln!("error: {e}");
+        std::process::exit(e.exit_code());
     }
 }
