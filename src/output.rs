@@ -152,8 +152,7 @@ pub fn ensure_writable_dir(dir: &Path) -> Result<()> {
         .take_while(|d| !d.exists())
         .collect();
     let r = (|| {
-        fs::create_dir_all(dir)
-            .map_err(|e| Error::io("cannot create output directory", dir, e))?;
+        fs::create_dir_all(dir).map_err(|e| Error::io("cannot create output directory", dir, e))?;
         let probe = dir.join(format!(".capsize-probe-{}", std::process::id()));
         let r = fs::File::create(&probe)
             .map_err(|e| Error::io("cannot write in output directory", dir, e));

@@ -1,6 +1,6 @@
 //! `capsize check`: recompute a design's survivability curve and compare it with a baseline
 //! `survivability.csv`, column by column and height by height; exit 3 beyond the tolerance.
-//! The grid and integration settings come from the baseline's `summary.json` when it sits beside
+//! The grid, integration settings and wave heights come from the baseline's `summary.json` when it sits beside
 //! it (flags override), so a CI job compares like with like.
 
 use std::fmt::Write as _;
@@ -109,7 +109,7 @@ struct CheckOut<'a> {
     failures: usize,
 }
 
-/// Copy the grid and integration settings recorded in a `summary.json` into the ship table.
+/// Copy the grid, integration settings and heights of a `summary.json` into the ship table.
 fn settings_from_summary(table: &mut toml::Table, summary: &serde_json::Value) -> Result<bool> {
     let Some(basin) = summary.get("ship").and_then(|s| s.get("basin")) else {
         return Ok(false);
@@ -141,6 +141,21 @@ fn settings_from_summary(table: &mut toml::Table, summary: &serde_json::Value) -
         if let Some(v) = basin.get(field).and_then(num) {
             shipfile::set_key(table, key, v)?;
         }
+    }
+    // The heights too: a baseline written with `--heights` must be recomputed at its own
+    // heights, not at the ship file's.
+    let heights = summary
+        .get("ship")
+        .and_then(|s| s.get("waves"))
+        .and_then(|w| w.get("heights"))
+        .and_then(|h| h.as_array())
+        .and_then(|h| h.iter().map(num).collect::<Option<Vec<f64>>>());
+    if let Some(h) = heights {
+        shipfile::set_value(
+            table,
+            "waves.heights_m",
+            toml::Value::Array(h.into_iter().map(toml::Value::Float).collect()),
+        )?;
     }
     Ok(true)
 }

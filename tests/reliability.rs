@@ -1,0 +1,1016 @@
+//! The reliability suite of the `capsize` binary: a table of bad inputs (each must exit 1 or 2
+//! with a message naming the key or flag and the value, never panic, and leave the output
+//! directory as it was), interrupts and a full disk (no partial file, earlier results whole),
+//! randomly mutated ship files (load or error, never panic), warnings that reach both stderr and
+//! summary.json, and a run repeated from its own summary.json.
+//!
+//! Expected exit codes and file behaviour come from interface.md ("Exit codes", "Files are
+//! written atomically"); the message fragments are the key paths of interface.md's ship file.
+
+use std::collections::BTreeMap;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::Duration;
+
+use proptest::prelude::*;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_capsize"))
+}
+
+fn ship_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("ships")
+        .join(name)
+}
+
+fn coaster45() -> String {
+    fs::read_to_string(ship_path("coaster45.toml")).expect("ships/coaster45.toml is readable")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Every file of a directory tree with its bytes (names relative to `dir`); empty if absent.
+fn snapshot(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    fn walk(root: &Path, dir: &Path, out: &mut BTreeMap<String, Vec<u8>>) {
+        let Ok(entries) = fs::read_dir(dir) else {
+            return;
+        };
+        for e in entries {
+            let p = e.expect("directory entry").path();
+            if p.is_dir() {
+                walk(root, &p, out);
+            } else {
+                let rel = p.strip_prefix(root).expect("inside root");
+                out.insert(
+                    rel.display().to_string(),
+                    fs::read(&p).expect("readable file"),
+                );
+            }
+        }
+    }
+    let mut out = BTreeMap::new();
+    walk(dir, dir, &mut out);
+    out
+}
+
+/// Assert two snapshots are equal, naming the files that differ (not dumping their bytes).
+fn assert_same(now: &BTreeMap<String, Vec<u8>>, before: &BTreeMap<String, Vec<u8>>, what: &str) {
+    let differ: Vec<&String> = now
+        .keys()
+        .chain(before.keys())
+        .filter(|k| now.get(*k) != before.get(*k))
+        .collect();
+    assert!(
+        differ.is_empty(),
+        "{what}: files added, removed or changed: {differ:?}"
+    );
+}
+
+/// Where a case's ship file comes from.
+enum Src {
+    /// ships/coaster45.toml as it is.
+    Coaster,
+    /// ships/coaster45.toml with each `(from, to)` replaced once (`from` must occur).
+    Edit(&'static [(&'static str, &'static str)]),
+    /// These exact bytes.
+    Raw(&'static [u8]),
+    /// A path that does not exist.
+    Missing,
+    /// A directory.
+    Directory,
+}
+
+/// One bad input and what the program must answer.
+struct Case {
+    name: &'static str,
+    src: Src,
+    /// Command line; `{ship}` is the ship file, `{out}` the output directory (checked twice: absent
+    /// before, and pre-populated with a sentinel file), `{tmp}` the case's temporary directory.
+    args: &'static [&'static str],
+    code: i32,
+    /// Fragments stderr must contain: the key or flag and the bad value.
+    expect: &'static [&'static str],
+}
+
+/// The usual small run of the table.
+const RUN: &[&str] = &[
+    "assess",
+    "{ship}",
+    "--out",
+    "{out}",
+    "--grid",
+    "20",
+    "--duration",
+    "50",
+    "--quiet",
+];
+
+/// The same without `--grid` or `--duration`, for cases about `basin.grid` or
+/// `basin.duration_s` in the file (a flag would override the file).
+const RUN_FILE_GRID: &[&str] = &["assess", "{ship}", "--out", "{out}", "--duration", "50"];
+const RUN_FILE_DURATION: &[&str] = &["assess", "{ship}", "--out", "{out}", "--grid", "20"];
+
+const CASES: &[Case] = &[
+    Case {
+        name: "missing file",
+        src: Src::Missing,
+        args: RUN,
+        code: 1,
+        expect: &["ship.toml", "ship file not found"],
+    },
+    Case {
+        name: "directory instead of a file",
+        src: Src::Directory,
+        args: RUN,
+        code: 1,
+        expect: &["ship.toml", "is a directory"],
+    },
+    Case {
+        name: "invalid utf-8",
+        src: Src::Raw(b"name = \"Coaster \xff\xfe\"\n"),
+        args: RUN,
+        code: 1,
+        expect: &["ship.toml", "not valid UTF-8", "offset 16"],
+    },
+    Case {
+        name: "toml syntax error",
+        src: Src::Raw(b"name = \"x\"\n[hull]\nlpp_m = = 45.0\n"),
+        args: RUN,
+        code: 1,
+        expect: &["ship.toml", "line 3, column 9"],
+    },
+    Case {
+        name: "unknown key",
+        src: Src::Edit(&[("lpp_m = 45.0", "lpp_m = 45.0\nlbp_m = 45.0")]),
+        args: RUN,
+        code: 1,
+        expect: &["`lbp_m`", "in `hull`", "expected one of `lpp_m`"],
+    },
+    Case {
+        name: "misspelled table",
+        src: Src::Edit(&[("[bilge_keel]", "[bilge_keels]")]),
+        args: RUN,
+        code: 1,
+        expect: &["`bilge_keels`", "`bilge_keel`"],
+    },
+    Case {
+        name: "wrong type",
+        src: Src::Edit(&[("breadth_m = 9.0", "breadth_m = \"9.0\"")]),
+        args: RUN,
+        code: 1,
+        expect: &["`hull.breadth_m`", "\"9.0\"", "expected f64"],
+    },
+    Case {
+        name: "missing required key",
+        src: Src::Edit(&[("gm_m = 0.9", "")]),
+        args: RUN,
+        code: 1,
+        expect: &["missing field `gm_m`", "`hull`"],
+    },
+    Case {
+        name: "negative dimension",
+        src: Src::Edit(&[("breadth_m = 9.0", "breadth_m = -9.0")]),
+        args: RUN,
+        code: 1,
+        expect: &["`hull.breadth_m`", "positive", "-9"],
+    },
+    Case {
+        name: "zero dimension",
+        src: Src::Edit(&[("draft_m = 2.6", "draft_m = 0.0")]),
+        args: RUN,
+        code: 1,
+        expect: &["`hull.draft_m`", "positive", "found 0"],
+    },
+    Case {
+        name: "block coefficient above 1",
+        src: Src::Edit(&[("block_coefficient = 0.64", "block_coefficient = 1.2")]),
+        args: RUN,
+        code: 1,
+        expect: &["`hull.block_coefficient`", "(0, 1]", "1.2"],
+    },
+    Case {
+        name: "gm zero",
+        src: Src::Edit(&[("gm_m = 0.9", "gm_m = 0.0")]),
+        args: RUN,
+        code: 1,
+        expect: &["`hull.gm_m`", "found 0"],
+    },
+    Case {
+        name: "gm negative",
+        src: Src::Edit(&[("gm_m = 0.9", "gm_m = -0.3")]),
+        args: RUN,
+        code: 1,
+        expect: &["`hull.gm_m`", "-0.3"],
+    },
+    Case {
+        name: "nan",
+        src: Src::Edit(&[("depth_m = 4.0", "depth_m = nan")]),
+        args: RUN,
+        code: 1,
+        expect: &["`hull.depth_m`", "finite", "NaN"],
+    },
+    Case {
+        name: "infinity",
+        src: Src::Edit(&[("kg_m = 2.9", "kg_m = inf")]),
+        args: RUN,
+        code: 1,
+        expect: &["`hull.kg_m`", "finite", "inf"],
+    },
+    Case {
+        name: "gz heel not increasing",
+        src: Src::Edit(&[("heel_deg = [0, 10, 20, 30,", "heel_deg = [0, 10, 30, 20,")]),
+        args: RUN,
+        code: 1,
+        expect: &["`gz.heel_deg`", "strictly increasing", "20 after 30"],
+    },
+    Case {
+        name: "gz lengths differ",
+        src: Src::Edit(&[("gz_m = [0.0, 0.155,", "gz_m = [0.155,")]),
+        args: RUN,
+        code: 1,
+        expect: &["`gz.gz_m`", "`gz.heel_deg` (9)", "found 8"],
+    },
+    Case {
+        name: "too few gz points for the degree",
+        // Degree 15 with c1 pinned has 7 free coefficients; 6 angles above 0 deg cannot fix them.
+        src: Src::Edit(&[
+            (
+                "heel_deg = [0, 10, 20, 30, 40, 50, 60, 70, 80]",
+                "heel_deg = [0, 10, 20, 30, 40, 50, 60]",
+            ),
+            (
+                "gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]",
+                "gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, -0.1]",
+            ),
+            ("fit_degree = 5", "fit_degree = 15"),
+        ]),
+        args: RUN,
+        code: 1,
+        expect: &[
+            "`gz.heel_deg` has 6 points",
+            "degree 15",
+            "`gz.fit_degree`",
+            "at least 7",
+        ],
+    },
+    Case {
+        name: "even fit degree",
+        src: Src::Edit(&[("fit_degree = 5", "fit_degree = 4")]),
+        args: RUN,
+        code: 1,
+        expect: &["`gz.fit_degree`", "odd", "found 4"],
+    },
+    Case {
+        name: "gz table with no vanishing angle",
+        src: Src::Edit(&[(
+            "gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]",
+            "gz_m = [0.0, 0.155, 0.300, 0.405, 0.5, 0.6, 0.7, 0.8, 0.9]",
+        )]),
+        args: RUN,
+        code: 1,
+        expect: &[
+            "`gz.heel_deg`",
+            "`gz.gz_m`",
+            "never returns to GZ = 0",
+            "0.9 m",
+        ],
+    },
+    Case {
+        name: "both table and polynomial",
+        src: Src::Edit(&[("fit_degree = 5", "polynomial = [0.9, -0.5]")]),
+        args: RUN,
+        code: 1,
+        expect: &["`gz.heel_deg`", "`gz.polynomial`", "not both"],
+    },
+    Case {
+        name: "negative wave height",
+        src: Src::Edit(&[(
+            "heights_m = { start = 0.0, stop = 2.5, step = 0.25 }",
+            "heights_m = [0.5, -1.0]",
+        )]),
+        args: RUN,
+        code: 1,
+        expect: &["`waves.heights_m[1]`", "-1"],
+    },
+    Case {
+        name: "unsorted wave heights",
+        src: Src::Edit(&[(
+            "heights_m = { start = 0.0, stop = 2.5, step = 0.25 }",
+            "heights_m = [1.0, 0.5]",
+        )]),
+        args: RUN,
+        code: 1,
+        expect: &["`waves.heights_m`", "increasing", "0.5 after 1"],
+    },
+    Case {
+        name: "empty wave heights",
+        src: Src::Edit(&[(
+            "heights_m = { start = 0.0, stop = 2.5, step = 0.25 }",
+            "heights_m = []",
+        )]),
+        args: RUN,
+        code: 1,
+        expect: &["`waves.heights_m`", "at least one", "[]"],
+    },
+    Case {
+        name: "negative wave height flag",
+        src: Src::Coaster,
+        args: &[
+            "assess",
+            "{ship}",
+            "--out",
+            "{out}",
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+            "--heights=-1,2",
+        ],
+        code: 1,
+        expect: &["`waves.heights_m[0]`", "-1"],
+    },
+    Case {
+        name: "grid of 0 in the file",
+        src: Src::Edit(&[("grid = [200, 200]", "grid = [0, 20]")]),
+        args: RUN_FILE_GRID,
+        code: 1,
+        expect: &["`basin.grid`", "[0, 20]"],
+    },
+    Case {
+        name: "grid of 1 by flag",
+        src: Src::Coaster,
+        args: &["assess", "{ship}", "--out", "{out}", "--grid", "1"],
+        code: 1,
+        expect: &["`--grid`", "`1`"],
+    },
+    Case {
+        name: "absurd grid in the file",
+        src: Src::Edit(&[("grid = [200, 200]", "grid = [1000000, 1000000]")]),
+        args: RUN_FILE_GRID,
+        code: 1,
+        expect: &["`basin.grid`", "[1000000, 1000000]", "9000.0 GB"],
+    },
+    Case {
+        name: "absurd grid by flag",
+        src: Src::Coaster,
+        args: &[
+            "assess",
+            "{ship}",
+            "--out",
+            "{out}",
+            "--grid",
+            "1000000x1000000",
+        ],
+        code: 1,
+        expect: &["`--grid`", "1000000x1000000", "9000.0 GB"],
+    },
+    Case {
+        name: "zero duration in the file",
+        src: Src::Edit(&[("duration_s = 2000.0", "duration_s = 0.0")]),
+        args: RUN_FILE_DURATION,
+        code: 1,
+        expect: &["`basin.duration_s`", "positive", "found 0"],
+    },
+    Case {
+        name: "negative duration by flag",
+        src: Src::Coaster,
+        args: &["assess", "{ship}", "--out", "{out}", "--duration=-5"],
+        code: 1,
+        expect: &["`--duration`", "-5"],
+    },
+    Case {
+        name: "time step too large",
+        src: Src::Edit(&[("time_step_s = 0.05", "time_step_s = 2.0")]),
+        args: RUN,
+        code: 1,
+        expect: &["`basin.time_step_s`", "= 2 s", "T/20"],
+    },
+    Case {
+        name: "heading 360",
+        src: Src::Edit(&[("heading_deg = 90.0", "heading_deg = 360.0")]),
+        args: RUN,
+        code: 1,
+        expect: &["`waves.heading_deg`", "[0, 360)", "found 360"],
+    },
+    Case {
+        name: "heading negative",
+        src: Src::Edit(&[("heading_deg = 90.0", "heading_deg = -10.0")]),
+        args: RUN,
+        code: 1,
+        expect: &["`waves.heading_deg`", "found -10"],
+    },
+    Case {
+        name: "unknown criterion id",
+        src: Src::Edit(&[(
+            "\"area_0_30\", \"area_0_40\"]",
+            "\"area_0_30\", \"area_0_99\"]",
+        )]),
+        args: RUN,
+        code: 1,
+        expect: &["`imo.criteria`", "`area_0_99`", "valid ids"],
+    },
+    Case {
+        name: "singular criteria set",
+        src: Src::Edit(&[(
+            "\"area_0_30\", \"area_0_40\"]",
+            "\"area_0_30\", \"area_0_40\", \"area_30_40\"]",
+        )]),
+        args: RUN,
+        code: 1,
+        expect: &["`imo.criteria`", "\"area_30_40\"", "singular"],
+    },
+    Case {
+        name: "unknown flag",
+        src: Src::Coaster,
+        args: &["assess", "{ship}", "--out", "{out}", "--gird", "20"],
+        code: 1,
+        expect: &["'--gird'", "--grid"],
+    },
+    Case {
+        name: "zero threads",
+        src: Src::Coaster,
+        args: &["assess", "{ship}", "--out", "{out}", "--threads", "0"],
+        code: 1,
+        expect: &["`--threads`", "found 0"],
+    },
+    Case {
+        name: "negative basin height",
+        src: Src::Coaster,
+        args: &["basin", "{ship}", "--height=-1", "--out", "{out}/basin.csv"],
+        code: 1,
+        expect: &["`--height`", "-1"],
+    },
+    Case {
+        name: "criteria of a ship with nan",
+        src: Src::Edit(&[("lpp_m = 45.0", "lpp_m = nan")]),
+        args: &["criteria", "{ship}"],
+        code: 1,
+        expect: &["`hull.lpp_m`", "NaN"],
+    },
+    Case {
+        name: "output under a regular file",
+        src: Src::Coaster,
+        args: &[
+            "assess",
+            "{ship}",
+            "--out",
+            "{tmp}/ship.toml/sub",
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+        ],
+        code: 2,
+        expect: &[
+            "cannot create output directory",
+            "ship.toml/sub`",
+            "Not a directory",
+        ],
+    },
+    Case {
+        name: "output is a regular file",
+        src: Src::Coaster,
+        args: &["assess", "{ship}", "--out", "{tmp}/ship.toml"],
+        code: 1,
+        expect: &["ship.toml`", "is not a directory"],
+    },
+    Case {
+        name: "output in /proc",
+        src: Src::Coaster,
+        args: &[
+            "assess",
+            "{ship}",
+            "--out",
+            "/proc/capsize-test",
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+        ],
+        code: 2,
+        expect: &["cannot create output directory `/proc/capsize-test`"],
+    },
+    Case {
+        name: "read-only output directory",
+        src: Src::Coaster,
+        args: &[
+            "assess",
+            "{ship}",
+            "--out",
+            "/proc/self",
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+        ],
+        code: 2,
+        expect: &["cannot write in output directory `/proc/self`"],
+    },
+];
+
+/// Write the case's ship file into `tmp` and return its path.
+fn make_ship(case: &Case, tmp: &Path) -> PathBuf {
+    let path = tmp.join("ship.toml");
+    match &case.src {
+        Src::Coaster => fs::write(&path, coaster45()).expect("write ship"),
+        Src::Edit(edits) => {
+            let mut text = coaster45();
+            for (from, to) in *edits {
+                assert!(
+                    text.contains(from),
+                    "{}: `{from}` not in coaster45.toml",
+                    case.name
+                );
+                text = text.replacen(from, to, 1);
+            }
+            fs::write(&path, text).expect("write ship");
+        }
+        Src::Raw(bytes) => fs::write(&path, bytes).expect("write ship"),
+        Src::Missing => {}
+        Src::Directory => fs::create_dir(&path).expect("make directory"),
+    }
+    path
+}
+
+fn run_case(case: &Case, tmp: &Path, ship: &Path, out: &Path) -> Output {
+    let args: Vec<String> = case
+        .args
+        .iter()
+        .map(|a| {
+            a.replace("{ship}", &ship.display().to_string())
+                .replace("{out}", &out.display().to_string())
+                .replace("{tmp}", &tmp.display().to_string())
+        })
+        .collect();
+    bin()
+        .args(&args)
+        .current_dir(tmp)
+        .output()
+        .expect("the binary runs")
+}
+
+fn check_answer(case: &Case, o: &Output, variant: &str) {
+    let err = stderr(o);
+    assert_eq!(
+        o.status.code(),
+        Some(case.code),
+        "{} ({variant}): exit code; stderr:\n{err}",
+        case.name
+    );
+    assert!(
+        !err.contains("panicked"),
+        "{} ({variant}) panicked:\n{err}",
+        case.name
+    );
+    assert!(
+        err.contains("error: "),
+        "{} ({variant}): no error line:\n{err}",
+        case.name
+    );
+    for frag in case.expect {
+        assert!(
+            err.contains(frag),
+            "{} ({variant}): stderr lacks {frag:?}:\n{err}",
+            case.name
+        );
+    }
+    assert!(
+        o.stdout.is_empty(),
+        "{} ({variant}): stdout should be empty on error, got:\n{}",
+        case.name,
+        String::from_utf8_lossy(&o.stdout)
+    );
+}
+
+/// The table of interface.md's bad inputs: exit code, message, no panic, no output touched.
+#[test]
+fn bad_input_table() {
+    assert!(CASES.len() >= 25, "the issue asks for at least 25 cases");
+    for case in CASES {
+        let tmp = tempfile::tempdir().expect("temp dir");
+        let ship = make_ship(case, tmp.path());
+        let ship_before = fs::read(&ship).ok();
+        let uses_out = case.args.iter().any(|a| a.contains("{out}"));
+
+        // Variant 1: the output directory does not exist and must not be created.
+        let out = tmp.path().join("out");
+        let o = run_case(case, tmp.path(), &ship, &out);
+        check_answer(case, &o, "fresh output");
+        assert!(!out.exists(), "{}: created {}", case.name, out.display());
+
+        // Variant 2: an earlier run's file is there and must stay byte-identical, alone.
+        if uses_out {
+            fs::create_dir(&out).expect("make out");
+            fs::write(out.join("survivability.csv"), b"earlier run\n").expect("sentinel");
+            let before = snapshot(&out);
+            let o = run_case(case, tmp.path(), &ship, &out);
+            check_answer(case, &o, "earlier output");
+            assert_same(&snapshot(&out), &before, case.name);
+        }
+        // Nothing else appeared beside the ship file, and the ship file is untouched.
+        let names: Vec<String> = fs::read_dir(tmp.path())
+            .expect("read tmp")
+            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+            .filter(|n| n != "out")
+            .collect();
+        let expected: Vec<String> = if matches!(case.src, Src::Missing) {
+            vec![]
+        } else {
+            vec!["ship.toml".into()]
+        };
+        assert_eq!(names, expected, "{}: stray files", case.name);
+        assert_eq!(
+            fs::read(&ship).ok(),
+            ship_before,
+            "{}: ship file",
+            case.name
+        );
+    }
+}
+
+fn small_assess(ship: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "assess".to_string(),
+        ship.display().to_string(),
+        "--out".into(),
+        out.display().to_string(),
+        "--quiet".into(),
+    ];
+    args.extend(extra.iter().map(|s| s.to_string()));
+    bin().args(&args).output().expect("the binary runs")
+}
+
+/// No file whose name starts with '.' (the temporaries of the atomic writer) in `dir`.
+fn assert_no_temporaries(dir: &Path) {
+    for e in fs::read_dir(dir).expect("read dir") {
+        let name = e.expect("entry").file_name().to_string_lossy().into_owned();
+        assert!(!name.starts_with('.'), "temporary left: {name}");
+    }
+}
+
+/// interface.md: an interrupted run leaves no partial file and the earlier run's files whole;
+/// the program maps `Interrupted` to exit code 2.
+#[test]
+fn interrupt_keeps_earlier_results() {
+    for signal in ["-INT", "-TERM"] {
+        let tmp = tempfile::tempdir().expect("temp dir");
+        let out = tmp.path().join("out");
+        let ship = ship_path("coaster45.toml");
+        let first = small_assess(&ship, &out, &["--grid", "20", "--duration", "50"]);
+        assert!(first.status.success(), "{}", stderr(&first));
+        let before = snapshot(&out);
+        assert_eq!(before.len(), 16, "11 basin pictures and 5 other files");
+
+        // The paper's grid and duration: tens of seconds of work, far more than the wait below.
+        let child = bin()
+            .args(["assess", &ship.display().to_string(), "--out"])
+            .arg(&out)
+            .args(["--grid", "200", "--duration", "2000", "--quiet"])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("spawn");
+        std::thread::sleep(Duration::from_millis(1000));
+        let killed = Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status()
+            .expect("kill runs");
+        assert!(killed.success(), "kill {signal}");
+        let o = child.wait_with_output().expect("wait");
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{signal}: {err}");
+        assert!(err.contains("interrupted"), "{signal}: {err}");
+        assert!(!err.contains("panicked"), "{signal}: {err}");
+        assert_same(&snapshot(&out), &before, signal);
+        assert_no_temporaries(&out);
+    }
+}
+
+/// Unmounts a test file system when dropped, even when the test fails.
+struct Mount(PathBuf);
+
+impl Drop for Mount {
+    fn drop(&mut self) {
+        let _ = Command::new("umount").arg(&self.0).status();
+    }
+}
+
+/// interface.md: a full disk is an I/O failure (exit 2) with a clear message, and it must not
+/// leave a mix of new and earlier files. Needs a small tmpfs, so it runs only where `mount` is
+/// permitted (root in the project's container) and says so when it skips.
+#[test]
+fn full_disk_is_exit_2_and_keeps_earlier_results() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let disk = tmp.path().join("disk");
+    fs::create_dir(&disk).expect("mount point");
+    // 512 KiB: room for a one-height run (about 200 kB), not for the 11-height run's 640 kB.
+    let mounted = Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=512k", "tmpfs"])
+        .arg(&disk)
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if !mounted {
+        eprintln!("skipped: cannot mount a tmpfs here (not root?)");
+        return;
+    }
+    let _guard = Mount(disk.clone());
+    let out = disk.join("out");
+    let ship = ship_path("coaster45.toml");
+    let grid = ["--grid", "20", "--duration", "50"];
+    let first = small_assess(&ship, &out, &[&grid[..], &["--heights", "0"]].concat());
+    assert!(first.status.success(), "{}", stderr(&first));
+    let before = snapshot(&out);
+    assert_eq!(before.len(), 6, "one basin picture and 5 other files");
+
+    let o = small_assess(&ship, &out, &grid);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("No space left on device"), "{err}");
+    assert!(err.contains("cannot write"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_same(&snapshot(&out), &before, "full disk");
+    assert_no_temporaries(&out);
+}
+
+fn read_summary(dir: &Path) -> serde_json::Value {
+    let text = fs::read_to_string(dir.join("summary.json")).expect("summary.json");
+    serde_json::from_str(&text).expect("summary.json is JSON")
+}
+
+/// The `warning: ` lines of stderr.
+fn stderr_warnings(o: &Output) -> Vec<String> {
+    stderr(o)
+        .lines()
+        .filter_map(|l| l.strip_prefix("warning: "))
+        .map(str::to_string)
+        .collect()
+}
+
+/// Warnings are never silent: every one printed on stderr is in summary.json `warnings` and
+/// the other way round; an Ikeda range (B/d = 9.0 / 1.8 = 5, above the regression's 4.5)
+/// and a coarse step (above T/50, below the T/20 limit) each give one.
+#[test]
+fn warnings_reach_stderr_and_summary() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let ship = tmp.path().join("wide.toml");
+    fs::write(
+        &ship,
+        coaster45().replacen("draft_m = 2.6", "draft_m = 1.8", 1),
+    )
+    .expect("write ship");
+    let out = tmp.path().join("out");
+    // T_n of this hull is about 8.9 s: T/50 = 0.178 s < 0.25 s < T/20 = 0.445 s.
+    let o = small_assess(
+        &ship,
+        &out,
+        &[
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+            "--time-step",
+            "0.25",
+            "--heights",
+            "0,1",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let printed = stderr_warnings(&o);
+    let summary = read_summary(&out);
+    let recorded: Vec<String> = summary["warnings"]
+        .as_array()
+        .expect("`warnings` is a list")
+        .iter()
+        .map(|w| w.as_str().expect("warning text").to_string())
+        .collect();
+    let ikeda = |w: &String| w.contains("B/d = 5.0000") && w.contains("outside");
+    let step = |w: &String| w.contains("`basin.time_step_s` = 0.25 s is coarse");
+    for (what, pred) in [
+        ("ikeda", &ikeda as &dyn Fn(&String) -> bool),
+        ("step", &step),
+    ] {
+        assert!(
+            printed.iter().any(pred),
+            "{what} not on stderr: {printed:?}"
+        );
+        assert!(
+            recorded.iter().any(pred),
+            "{what} not in summary: {recorded:?}"
+        );
+    }
+    let mut a = printed.clone();
+    let mut b = recorded.clone();
+    a.sort();
+    b.sort();
+    assert_eq!(a, b, "stderr and summary.json list the same warnings");
+}
+
+/// summary.json holds what is needed to repeat a run: the program version, the resolved ship
+/// and the basin settings; a second run from those settings alone, on another thread count,
+/// gives a byte-identical survivability.csv.
+#[test]
+fn run_repeats_from_its_summary() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let first = tmp.path().join("first");
+    let ship = ship_path("coaster45.toml");
+    let o = small_assess(
+        &ship,
+        &first,
+        &[
+            "--grid",
+            "24x18",
+            "--duration",
+            "60",
+            "--heights",
+            "0,1.5,2.5",
+            "--threads",
+            "1",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = read_summary(&first);
+    assert_eq!(s["version"].as_str(), Some(env!("CARGO_PKG_VERSION")));
+    // Resolved inputs in SI units: coaster45.toml's lpp_m and its 90 deg heading in rad.
+    assert_eq!(s["ship"]["hull"]["lpp"].as_f64(), Some(45.0));
+    let heading = s["ship"]["waves"]["heading"].as_f64().expect("heading");
+    assert!(
+        (heading - std::f64::consts::FRAC_PI_2).abs() < 1e-12,
+        "{heading}"
+    );
+
+    let basin = &s["ship"]["basin"];
+    let grid: Vec<u64> = basin["grid"]
+        .as_array()
+        .expect("grid")
+        .iter()
+        .map(|v| v.as_u64().expect("count"))
+        .collect();
+    assert_eq!(grid, [24, 18]);
+    let num = |v: &serde_json::Value| v.as_f64().expect("number").to_string();
+    let heights: Vec<String> = s["ship"]["waves"]["heights"]
+        .as_array()
+        .expect("heights")
+        .iter()
+        .map(num)
+        .collect();
+    assert_eq!(heights, ["0", "1.5", "2.5"]);
+    let again = tmp.path().join("again");
+    let o = small_assess(
+        &ship,
+        &again,
+        &[
+            "--grid",
+            &format!("{}x{}", grid[0], grid[1]),
+            "--duration",
+            &num(&basin["duration"]),
+            "--time-step",
+            &num(&basin["time_step"]),
+            "--heights",
+            &heights.join(","),
+            "--threads",
+            "2",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let a = fs::read(first.join("survivability.csv")).expect("first csv");
+    let b = fs::read(again.join("survivability.csv")).expect("second csv");
+    assert_eq!(a, b, "survivability.csv differs between the two runs");
+    assert_eq!(
+        read_summary(&again)["ship"],
+        s["ship"],
+        "same resolved inputs"
+    );
+}
+
+/// One way to damage a ship file.
+#[derive(Debug, Clone)]
+enum Mutation {
+    DeleteLine(usize),
+    DuplicateLine(usize),
+    /// Replace the n-th number with this text.
+    ReplaceNumber(usize, String),
+    FlipChar(usize, char),
+    Truncate(usize),
+}
+
+fn mutation() -> impl Strategy<Value = Mutation> {
+    let number = prop_oneof![
+        any::<f64>().prop_map(|v| format!("{v:?}")),
+        (-1e3..1e3f64).prop_map(|v| format!("{v}")),
+        Just("nan".to_string()),
+        Just("-inf".to_string()),
+        Just("-1".to_string()),
+        Just("0".to_string()),
+        Just("1e308".to_string()),
+        Just("-1e-308".to_string()),
+        Just("99999999999".to_string()),
+    ];
+    prop_oneof![
+        any::<usize>().prop_map(Mutation::DeleteLine),
+        any::<usize>().prop_map(Mutation::DuplicateLine),
+        (any::<usize>(), number).prop_map(|(i, v)| Mutation::ReplaceNumber(i, v)),
+        (
+            any::<usize>(),
+            prop::sample::select(vec!['[', ']', '=', '"', '.', '-', 'x', '#', '\n', ',', '0'])
+        )
+            .prop_map(|(i, c)| Mutation::FlipChar(i, c)),
+        any::<usize>().prop_map(Mutation::Truncate),
+    ]
+}
+
+fn apply(text: &str, m: &Mutation) -> String {
+    // An earlier truncation may have left nothing, or no number, to mutate.
+    if text.is_empty() {
+        return String::new();
+    }
+    let lines: Vec<&str> = text.lines().collect();
+    match m {
+        Mutation::DeleteLine(i) => {
+            let i = i % lines.len();
+            lines
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| *k != i)
+                .map(|(_, l)| *l)
+                .collect::<Vec<_>>()
+                .join("\n")
+        }
+        Mutation::DuplicateLine(i) => {
+            let i = i % lines.len();
+            let mut v = lines.clone();
+            v.insert(i, lines[i]);
+            v.join("\n")
+        }
+        Mutation::ReplaceNumber(i, value) => {
+            // Maximal runs of digits, '.', 'e' and signs that start with a digit.
+            let bytes = text.as_bytes();
+            let mut spans = Vec::new();
+            let mut k = 0;
+            while k < bytes.len() {
+                if bytes[k].is_ascii_digit() {
+                    let s = k;
+                    while k < bytes.len()
+                        && (bytes[k].is_ascii_digit() || b".eE+-".contains(&bytes[k]))
+                    {
+                        k += 1;
+                    }
+                    spans.push((s, k));
+                } else {
+                    k += 1;
+                }
+            }
+            let Some(&(s, e)) = spans.get(i % spans.len().max(1)) else {
+                return text.to_string();
+            };
+            format!("{}{}{}", &text[..s], value, &text[e..])
+        }
+        Mutation::FlipChar(i, c) => {
+            let chars: Vec<char> = text.chars().collect();
+            let i = i % chars.len();
+            chars
+                .iter()
+                .enumerate()
+                .map(|(k, &x)| if k == i { *c } else { x })
+                .collect()
+        }
+        Mutation::Truncate(i) => text.chars().take(i % (text.len() + 1)).collect(),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 256,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    /// Mutated example ships either load (and build a roll model or fail with an error) or
+    /// are refused with an error; nothing panics (proptest reports a panic as a failure).
+    #[test]
+    fn mutated_ship_files_never_panic(
+        file in prop::sample::select(vec!["coaster45.toml", "coaster52.toml", "imo3_exact.toml"]),
+        mutations in prop::collection::vec(mutation(), 1..4),
+    ) {
+        let mut text = fs::read_to_string(ship_path(file)).expect("example ship");
+        for m in &mutations {
+            text = apply(&text, m);
+        }
+        match capsize::ship::parse_str(&text, "mutated.toml") {
+            Ok(ship) => {
+                if let Err(e) = capsize::model::RollModel::build(&ship) {
+                    prop_assert!(!e.to_string().is_empty());
+                    prop_assert_eq!(e.exit_code(), 1, "build error is an input error: {}", e);
+                }
+            }
+            Err(e) => {
+                prop_assert!(e.to_string().contains("mutated.toml"), "message names the file: {}", e);
+                prop_assert_eq!(e.exit_code(), 1, "{}", e);
+            }
+        }
+    }
+}
