@@ -146,6 +146,16 @@ pub fn assess(
         }
     }
 
+    // Linear regular-wave excitation stops meaning anything where such waves cannot exist:
+    // deep-water waves break at a steepness H/lambda of about 1/7 (Michell 1893).
+    let lambda = model.excitation.wave_length;
+    if let Some(&h) = heights.iter().find(|&&h| h / lambda > 1.0 / 7.0) {
+        warnings.push(format!(
+            "wave steepness H/lambda exceeds the breaking limit 1/7 from H = {h:.2} m (lambda = {lambda:.1} m at T = {:.2} s): such regular waves do not exist, results there are outside the model's range",
+            model.excitation.wave_period.value
+        ));
+    }
+
     let mut records = Vec::new();
     let mut request = |which: Which, h: f64, cache: &mut BasinCache| -> Result<Arc<Basin>> {
         progress.message(format!("{} ship, H = {h:.3} m", which.id()));

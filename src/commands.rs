@@ -125,6 +125,15 @@ pub fn load_ship(
     Ok((ship::from_table(table, &origin(path))?, applied))
 }
 
+/// Build the roll model; input errors found there (a GZ fit without a vanishing angle, a
+/// singular criteria set) name the ship file like every other input error.
+pub fn build_model(ship: &Ship, path: &Path) -> Result<RollModel> {
+    RollModel::build(ship).map_err(|e| match e {
+        Error::Input(msg) => Error::Input(format!("{}: {msg}", origin(path))),
+        other => other,
+    })
+}
+
 fn default_out(path: &Path, suffix: &str) -> PathBuf {
     let stem = path
         .file_stem()
@@ -208,7 +217,7 @@ struct Summary<'a> {
 fn assess(args: cli::AssessArgs) -> Result<()> {
     let start = Instant::now();
     let (ship, overrides) = load_ship(&args.ship, &args.run, args.heights.as_deref())?;
-    let model = RollModel::build(&ship)?;
+    let model = build_model(&ship, &args.ship)?;
     let criteria = criteria_report(&ship, &model);
     let out = args
         .out
@@ -348,7 +357,7 @@ fn add_pictures(
 
 fn criteria_cmd(args: cli::CriteriaArgs) -> Result<()> {
     let ship = ship::load(&args.ship)?;
-    let model = RollModel::build(&ship)?;
+    let model = build_model(&ship, &args.ship)?;
     let report = criteria_report(&ship, &model);
     if args.json {
         print!("{}", to_json(&report)?);
@@ -372,7 +381,7 @@ struct CoefficientsOut<'a> {
 
 fn coefficients(args: cli::CoefficientsArgs) -> Result<()> {
     let ship = ship::load(&args.ship)?;
-    let model = RollModel::build(&ship)?;
+    let model = build_model(&ship, &args.ship)?;
     let at = match (args.roll_amplitude_deg, args.frequency_rad_s) {
         (None, None) => None,
         (a, w) => {
@@ -404,7 +413,7 @@ fn coefficients(args: cli::CoefficientsArgs) -> Result<()> {
         print!("{}", to_json(&out)?);
         return Ok(());
     }
-    print!("{}", model.to_text());
+    print!("{}", model.to_text(&ship));
     if let Some(d) = at {
         let n = &d.nondimensional;
         let m = &d.dimensional;
@@ -467,7 +476,7 @@ fn basin_cmd(args: cli::BasinArgs) -> Result<()> {
         ));
     }
     let (ship, _) = load_ship(&args.ship, &args.run, None)?;
-    let model = RollModel::build(&ship)?;
+    let model = build_model(&ship, &args.ship)?;
     let which = match args.ship_kind {
         ShipChoice::Real => Which::Real,
         ShipChoice::Imo => Which::Imo,

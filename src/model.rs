@@ -265,14 +265,54 @@ impl RollModel {
         ikeda::damping(&ikeda_hull(ship), amplitude, omega)
     }
 
-    /// A readable, unit-labelled report of the model (the `coefficients` command).
-    pub fn to_text(&self) -> String {
+    /// A readable, unit-labelled report of the model (the `coefficients` command): the inputs
+    /// as used (after defaults), then every derived value with its unit and source.
+    pub fn to_text(&self, ship: &Ship) -> String {
         let mut s = String::new();
         let deg = 180.0 / PI;
         let _ = writeln!(s, "Roll model of {}", self.ship_name);
         let _ = writeln!(
             s,
             "  equation: (I44 + A44) phi'' + B1 phi' + B2 phi'|phi'| + W GZ(phi) = M0 cos(omega_e t), phase 0 at t = 0; SI units, angles in rad"
+        );
+        let h = &ship.hull;
+        let _ = writeln!(s, "\nInputs as used (after defaults)");
+        let _ = writeln!(
+            s,
+            "  Lpp {:.3} m, B {:.3} m, D {:.3} m, d {:.3} m, Lwl {:.3} m, CB {:.4}, CM {}",
+            h.lpp,
+            h.breadth,
+            h.depth,
+            h.draft,
+            h.lwl,
+            h.block_coefficient,
+            h.midship_coefficient.map_or_else(
+                || format!("{DEFAULT_MIDSHIP_COEFFICIENT} (assumed)"),
+                |c| format!("{c:.4}")
+            )
+        );
+        let _ = writeln!(
+            s,
+            "  KG {:.3} m, GM {:.3} m, OG = d - KG = {:.3} m (positive down), rho {:.1} kg/m^3, speed {:.3} m/s",
+            h.kg,
+            h.gm,
+            h.draft - h.kg,
+            h.water_density,
+            h.speed
+        );
+        let _ = writeln!(
+            s,
+            "  bilge keels: {}",
+            ship.bilge_keel.map_or_else(
+                || "none".to_string(),
+                |b| format!(
+                    "bBK/B = {:.4} ({:.3} m), lBK/Lpp = {:.4} ({:.2} m)",
+                    b.breadth_ratio,
+                    b.breadth_ratio * h.breadth,
+                    b.length_ratio,
+                    b.length_ratio * h.lpp
+                )
+            )
         );
         let _ = writeln!(s, "\nMass and inertia");
         let _ = writeln!(

@@ -11,7 +11,6 @@ use serde::Serialize;
 use super::{apply_overrides, origin, read_table, to_json};
 use crate::assessment::{self, BasinCache};
 use crate::cli::CheckArgs;
-use crate::model::RollModel;
 use crate::output::Progress;
 use crate::{Error, Result, input_err, ship, shipfile};
 
@@ -195,7 +194,7 @@ pub fn run(args: CheckArgs) -> Result<()> {
             "`{name}` has wave heights {heights:?} m but the settings ({settings_from}) give {ship_heights:?} m; a baseline must be for the same heights"
         ));
     }
-    let model = RollModel::build(&ship)?;
+    let model = super::build_model(&ship, &args.ship)?;
     let progress = Progress::new(assessment::basin_requests(&ship) as u64, args.run.quiet);
     let result = assessment::assess(&ship, &model, &mut BasinCache::new(), &progress);
     progress.finish();

@@ -13,7 +13,6 @@ use serde::Serialize;
 use super::{apply_overrides, default_out, origin, read_table, reference_label, to_json};
 use crate::assessment::{self, BasinCache};
 use crate::cli::{self, SweepArgs};
-use crate::model::RollModel;
 use crate::output::{self, OutputSet, Progress};
 use crate::{Result, input_err, plot, ship, shipfile};
 
@@ -70,6 +69,7 @@ struct CaseSummary {
     b2: f64,
     omega_n: f64,
     warnings: Vec<String>,
+    basins: Vec<assessment::BasinRecord>,
 }
 
 #[derive(Serialize)]
@@ -109,7 +109,8 @@ pub fn run(args: SweepArgs) -> Result<()> {
         let label = case_label(&axes, &case);
         let ship =
             ship::from_table(table, &name).map_err(|e| input_err!("sweep case {label}: {e}"))?;
-        let model = RollModel::build(&ship).map_err(|e| input_err!("sweep case {label}: {e}"))?;
+        let model = super::build_model(&ship, &args.ship)
+            .map_err(|e| input_err!("sweep case {label}: {e}"))?;
         ships.push((case, label, ship, model));
     }
     let out = args
@@ -206,6 +207,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
             b2: model.damping.b2.value,
             omega_n: model.real.omega_n,
             warnings: model.warnings.iter().chain(&a.warnings).cloned().collect(),
+            basins: a.records.clone(),
         });
     }
     let title = format!(
