@@ -208,11 +208,16 @@ pub fn assess(
             if calm_disc > 0.0 { r / calm_disc } else { 0.0 }
         })
         .collect();
+    let mut survivability = Survivability::new(rows, lim);
+    survivability.verdict.push_str(&format!(
+        " (regular waves of this period break at about H = lambda/7 = {:.1} m)",
+        lambda / 7.0
+    ));
     Ok(Assessment {
         real,
         imo,
         real_calm,
-        survivability: Survivability::new(rows, lim),
+        survivability,
         records,
         warnings,
     })
