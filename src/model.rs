@@ -633,3 +633,156 @@ fn resolve_excitation(
         moment_per_height,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The paper's coaster (method.md 3.1) with a cubic GZ, so every number is checkable by hand.
+    fn ship(extra_hull: &str, roll: &str, waves: &str) -> Ship {
+        let text = format!(
+            r#"
+name = "test coaster"
+[hull]
+lpp_m = 45.0
+breadth_m = 9.0
+depth_m = 4.0
+draft_m = 2.6
+block_coefficient = 0.64
+midship_coefficient = 0.98
+displacement_t = 687.0
+kg_m = 2.9
+gm_m = 0.9
+{extra_hull}
+[bilge_keel]
+breadth_ratio = 0.02
+length_ratio = 0.25
+[gz]
+polynomial = [0.9, -0.5]
+[roll]
+{roll}
+[waves]
+heights_m = [0.0, 1.0]
+{waves}
+"#
+        );
+        crate::ship::parse_str(&text, "test.toml").expect("test ship is valid")
+    }
+
+    #[test]
+    fn imo_period_formula_on_the_paper_coaster() {
+        // method.md 3.1: L 45, B 9, d 2.6 gives C = 0.4333, k' = 3.888 m.
+        let c = imo_period_coefficient(9.0, 2.6, 45.0);
+        assert!((c - 0.4333).abs() < 5e-5, "C = {c}");
+        let k = imo_radius_of_gyration(9.0, 2.6, 45.0);
+        assert!((k - 3.888).abs() < 5e-4, "k' = {k}");
+        let m = RollModel::build(&ship("", "", "")).unwrap();
+        // I = Delta k'^2 with Delta = 687 t.
+        assert!((m.inertia.value / (687e3 * k * k) - 1.0).abs() < 1e-12);
+        assert!((m.radius_of_gyration - k).abs() < 1e-9);
+        assert!(m.inertia.source.contains("IMO roll period formula"));
+    }
+
+    #[test]
+    fn natural_frequencies_use_each_ship_s_own_slope() {
+        let m = RollModel::build(&ship("", "", "")).unwrap();
+        let w = 687e3 * G;
+        assert!((m.weight - w).abs() < 1e-6);
+        // omega_n = sqrt(W GM / I); the IMO ship has c1 = 0.4422670 (method.md 2.2).
+        let real = (w * 0.9 / m.inertia.value).sqrt();
+        assert!((m.real.omega_n / real - 1.0).abs() < 1e-12);
+        assert!((m.real.period_n - 2.0 * PI / real).abs() < 1e-9);
+        let imo = (w * m.imo.gz.polynomial.coefficients[0] / m.inertia.value).sqrt();
+        assert!((m.imo.omega_n / imo - 1.0).abs() < 1e-12);
+        assert!((m.imo.gz.polynomial.coefficients[0] - 0.4422670).abs() < 1e-6);
+    }
+
+    #[test]
+    fn overrides_win_over_estimates() {
+        let m = RollModel::build(&ship("", "radius_of_gyration_m = 4.0", "")).unwrap();
+        assert!((m.inertia.value - 687e3 * 16.0).abs() < 1e-6);
+        let m = RollModel::build(&ship(
+            "",
+            "radius_of_gyration_m = 4.0\ninertia_kg_m2 = 1.2e7\nlinear_damping = 3.0e5\nquadratic_damping = 7.0e5",
+            "excitation_per_height = 2.0e5\nperiod_s = 9.0",
+        ))
+        .unwrap();
+        // interface.md: inertia_kg_m2 wins over radius_of_gyration_m.
+        assert_eq!(m.inertia.value, 1.2e7);
+        assert_eq!(m.damping.b1.value, 3.0e5);
+        assert_eq!(m.damping.b2.value, 7.0e5);
+        assert!(
+            m.damping.ikeda.is_none(),
+            "no Ikeda estimate when both are given"
+        );
+        assert_eq!(m.excitation.moment_per_height.value, 2.0e5);
+        assert!((m.excitation.wave_frequency - 2.0 * PI / 9.0).abs() < 1e-12);
+        let eq = m.equation(Which::Imo, 1.5);
+        assert_eq!(eq.m0, 3.0e5);
+        assert_eq!(eq.inertia, 1.2e7);
+        assert_eq!(eq.phi_v, m.imo.gz.phi_v);
+    }
+
+    #[test]
+    fn one_damping_override_keeps_the_other_estimate() {
+        let est = RollModel::build(&ship("", "", "")).unwrap();
+        let m = RollModel::build(&ship("", "linear_damping = 1.0e5", "")).unwrap();
+        assert_eq!(m.damping.b1.value, 1.0e5);
+        assert_eq!(m.damping.b2.value, est.damping.b2.value);
+        assert!(m.damping.b2.source.contains("Ikeda"));
+    }
+
+    #[test]
+    fn excitation_follows_the_effective_wave_slope_formula() {
+        let m = RollModel::build(&ship("", "", "")).unwrap();
+        // method.md 3.3: r = 0.73 + 0.6 (KG - d)/d, k = omega^2/g, M0/H = W GM r k / 2 sin(mu).
+        let r = 0.73 + 0.6 * (2.9 - 2.6) / 2.6;
+        assert!((m.excitation.effective_slope_coefficient - r).abs() < 1e-12);
+        let omega = m.real.omega_n; // default wave period: the real ship's natural period
+        let k = omega * omega / G;
+        let expected = m.weight * 0.9 * r * k / 2.0;
+        assert!((m.excitation.moment_per_height.value / expected - 1.0).abs() < 1e-12);
+        assert!(
+            (m.excitation.encounter_frequency - omega).abs() < 1e-12,
+            "dead ship"
+        );
+        assert_eq!(m.equation(Which::Real, 0.0).m0, 0.0);
+    }
+
+    #[test]
+    fn forward_speed_shifts_the_encounter_frequency_and_adds_lift() {
+        // 6 kn in bow-quartering seas (mu = 135 deg): omega_e = omega - k U cos(mu) > omega.
+        let m = RollModel::build(&ship(
+            "speed_kn = 6.0",
+            "",
+            "heading_deg = 135.0\nperiod_s = 8.0",
+        ))
+        .unwrap();
+        let omega = 2.0 * PI / 8.0;
+        let k = omega * omega / G;
+        let u = 6.0 * 1852.0 / 3600.0;
+        let expected = omega - k * u * (135f64).to_radians().cos();
+        assert!((m.excitation.encounter_frequency - expected).abs() < 1e-12);
+        let split = m.damping.ikeda.as_ref().unwrap();
+        assert!(split.at_full.dimensional.lift > 0.0);
+        assert!(m.damping.components_included.contains("lift"));
+    }
+
+    #[test]
+    fn ikeda_range_warnings_reach_the_model() {
+        // B/d = 9 / 1.8 = 5 is outside the Ikeda range 2.5..4.5 (method.md 3.2).
+        let mut narrow = ship("", "", "");
+        narrow.hull.draft = 1.8;
+        narrow.hull.kg = 2.1;
+        let m = RollModel::build(&narrow).unwrap();
+        assert!(
+            m.warnings
+                .iter()
+                .any(|w| w.contains("B/d") && w.contains("clamped")),
+            "{:?}",
+            m.warnings
+        );
+        let ok = RollModel::build(&ship("", "", "")).unwrap();
+        assert!(ok.warnings.is_empty(), "{:?}", ok.warnings);
+    }
+}
