@@ -121,8 +121,10 @@ fn assess_writes_every_output_consistently() {
     }
     for h in ["0.00", "0.50", "1.00", "1.50"] {
         let p = out.join(format!("basin_H{h}m.png"));
-        let (w, hgt) = png_size(&p);
-        assert!(w >= 600 && hgt >= 500, "{p:?} is {w}x{hgt}");
+        assert_eq!(png_size(&p), capsize::plot::BASIN_SIZE, "{p:?}");
+    }
+    for f in ["gz.png", "survivability.png"] {
+        assert_eq!(png_size(&out.join(f)), capsize::plot::CHART_SIZE, "{f}");
     }
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
@@ -263,7 +265,10 @@ fn sweep_and_check_round_trip() {
     assert_eq!(rows[0][0], 0.0);
     assert_eq!(rows[5][0], 0.04);
     assert!(dir.path().join("sw/sweep_limits.csv").is_file());
-    assert!(dir.path().join("sw/sweep.png").is_file());
+    assert_eq!(
+        png_size(&dir.path().join("sw/sweep.png")),
+        capsize::plot::CHART_SIZE
+    );
 
     let bad = run(
         &["sweep", s, "--set", "hull.nonsense=1,2", "--quiet"],
@@ -304,4 +309,60 @@ fn sweep_and_check_round_trip() {
     );
     assert_eq!(c.status.code(), Some(3), "{}{}", stdout(&c), stderr(&c));
     assert!(stdout(&c).contains("mean_pct"));
+}
+
+#[test]
+fn same_waves_reference_and_heights_without_calm() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(ships().join("coaster45.toml"))
+        .unwrap()
+        .replace("reference = \"calm\"", "reference = \"same-waves\"");
+    assert!(
+        text.contains("same-waves"),
+        "the default ship states its reference"
+    );
+    let ship = dir.path().join("sw.toml");
+    std::fs::write(&ship, text).unwrap();
+    let o = run(
+        &[
+            "assess",
+            ship.to_str().unwrap(),
+            "--out",
+            "o",
+            "--quiet",
+            "--grid",
+            "40",
+            "--duration",
+            "300",
+            "--heights",
+            "6,14",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, rows) = read_csv(&dir.path().join("o/survivability.csv"));
+    assert_eq!(rows.len(), 2);
+    // The IMO reference is recomputed at each height, so its area changes with H
+    // (method.md section 5, option "same waves"), and GIM is measured against the real ship's
+    // calm basin even though H = 0 is not among the heights.
+    assert_ne!(
+        rows[0][2], rows[1][2],
+        "IMO area must depend on H: {rows:?}"
+    );
+    assert!(
+        rows[1][7] < 1.0 && rows[1][7] > 0.0,
+        "GIM at 14 m: {}",
+        rows[1][7]
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("o/summary.json")).unwrap())
+            .unwrap();
+    assert!(
+        summary["conventions"]["reference"]
+            .as_str()
+            .unwrap()
+            .contains("same waves")
+    );
+    // 2 real + real calm + IMO calm + 2 IMO in waves.
+    assert_eq!(summary["basins_computed"], 6);
 }
