@@ -245,12 +245,27 @@ impl Source<'_> {
         }
     }
 
-    /// Whether `x` is one of the table's angles other than the first and last.
-    fn is_interior_knot(&self, x: f64) -> bool {
-        match self {
-            Source::Table(p) => p.x.len() > 2 && p.x[1..p.x.len() - 1].contains(&x),
-            Source::Polynomial(..) => false,
+    /// When `x` is an interior table angle (a discrete maximum of the table), the vertex of the
+    /// parabola through it and its two neighbours, kept within the neighbours.
+    fn parabolic_peak(&self, x: f64) -> Option<f64> {
+        let Source::Table(p) = self else {
+            return None;
+        };
+        let k = p.x.iter().position(|&t| t == x)?;
+        if k == 0 || k + 1 >= p.x.len() {
+            return None;
         }
+        let (x0, x1, x2) = (p.x[k - 1], p.x[k], p.x[k + 1]);
+        let (y0, y1, y2) = (p.y[k - 1], p.y[k], p.y[k + 1]);
+        // Vertex of the interpolating parabola (divided differences).
+        let d01 = (y1 - y0) / (x1 - x0);
+        let d12 = (y2 - y1) / (x2 - x1);
+        let curvature = (d12 - d01) / (x2 - x0);
+        if curvature >= 0.0 {
+            return Some(x1);
+        }
+        let vertex = 0.5 * (x0 + x1) - d01 / (2.0 * curvature);
+        Some(vertex.clamp(x0, x2))
     }
 
     /// The natural end of the GZ range for maxima: table end, or phi_v for a polynomial.
@@ -356,16 +371,18 @@ fn evaluate(c: Criterion, src: &Source, gm: f64, flooding: Option<f64>) -> Crite
                 } else {
                     (None, Some(note))
                 }
-            } else if src.is_interior_knot(x) {
-                // PCHIP sets the slope to zero at a discrete local maximum of the data, so the
-                // angle of maximum is always a table angle: say how coarse that is.
+            } else if let Some(vertex) = src.parabolic_peak(x) {
+                // PCHIP sets the slope to zero at a discrete local maximum of the data, so its
+                // maximum always sits on a table angle. The parabola through that point and its
+                // two neighbours places the peak between table angles, as a booklet's finer
+                // hydrostatics would.
                 (
-                    Some(x),
-                    Some(
-                        "at a table point: a monotone interpolant keeps the table's own \
-                          maximum, so this angle is only as fine as the table spacing"
-                            .to_string(),
-                    ),
+                    Some(vertex),
+                    Some(format!(
+                        "refined by the parabola through the highest table point ({}) and its \
+                         neighbours; only as good as the table spacing there",
+                        fmt_deg(x)
+                    )),
                 )
             } else {
                 (Some(x), None)
@@ -933,8 +950,15 @@ mod tests {
         let r = check(&input, &dummy_curve(), 1.598, None);
         assert!((get(&r, Criterion::Gz30).actual.unwrap() - 0.598).abs() < 1e-12);
         let ang = get(&r, Criterion::AngleGzMax);
-        assert!((ang.actual.unwrap() - 30.0).abs() < 1e-9);
-        assert!(ang.note.as_deref().unwrap().contains("table point"));
+        // Parabola through (20, 0.518), (30, 0.598), (40, 0.507): vertex at
+        // 30 - 10 (0.507 - 0.518) / (2 (0.507 - 2 0.598 + 0.518)) = 29.678 deg (booklet: 28.2).
+        let vertex = 30.0 - 10.0 * (0.507 - 0.518) / (2.0 * (0.507 - 2.0 * 0.598 + 0.518));
+        assert!(
+            (ang.actual.unwrap() - vertex).abs() < 1e-9,
+            "{:?}",
+            ang.actual
+        );
+        assert!(ang.note.as_deref().unwrap().contains("parabola"));
         // Trapezoid areas of the table, by hand: 0.1905 (0-30) and 0.2869 m rad (0-40); the
         // smooth interpolant lies within 3 % of them (measured 0.1943, +2 %).
         let a030 = get(&r, Criterion::Area0To30).actual.unwrap();
