@@ -6,7 +6,6 @@ use std::fs;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Instant;
 
 use crate::{Error, Result};
 
@@ -90,10 +89,6 @@ impl OutputSet {
     pub fn add(&mut self, path: PathBuf, bytes: Vec<u8>) {
         self.files.push((path, bytes));
     }
-    /// Paths queued so far.
-    pub fn paths(&self) -> impl Iterator<Item = &Path> {
-        self.files.iter().map(|(p, _)| p.as_path())
-    }
     /// Create the directories and write every file atomically (after a last interrupt check).
     ///
     /// Two phases, so that a full disk cannot leave a mix of new and earlier files: every file is
@@ -169,7 +164,6 @@ pub fn ensure_writable_dir(dir: &Path) -> Result<()> {
 /// stderr is not a terminal.
 pub struct Progress {
     bar: Option<indicatif::ProgressBar>,
-    start: Instant,
 }
 
 impl Progress {
@@ -188,10 +182,7 @@ impl Progress {
             );
             bar
         });
-        Progress {
-            bar,
-            start: Instant::now(),
-        }
+        Progress { bar }
     }
     /// Say what is being computed now.
     pub fn message(&self, msg: String) {
@@ -204,10 +195,6 @@ impl Progress {
         if let Some(b) = &self.bar {
             b.inc(1);
         }
-    }
-    /// Seconds since the start.
-    pub fn elapsed(&self) -> f64 {
-        self.start.elapsed().as_secs_f64()
     }
     /// Remove the bar.
     pub fn finish(&self) {
