@@ -297,7 +297,9 @@ pub fn damping(hull: &IkedaHull, roll_amplitude: f64, omega: f64) -> IkedaDampin
 /// B1 and B2 from the equivalent linear damping at `amplitude / 2` and `amplitude` (rad), both
 /// at `omega` (rad/s): solves `B_eq = B1 + (8/(3 pi)) omega phi_a B2` (method.md 3.2) through
 /// the two points. A negative B2 (the bilge keel regression can fall with amplitude) is set to
-/// 0 with B1 = B_eq at the full amplitude, and a warning says so.
+/// 0 with B1 = B_eq at the full amplitude; a negative B1 (B_eq growing faster than linearly, as
+/// the bilge keel term does at large amplitude) is set to 0 with B2 alone giving B_eq at the
+/// full amplitude. A warning says which.
 pub fn split(hull: &IkedaHull, amplitude: f64, omega: f64) -> DampingSplit {
     let half = amplitude / 2.0;
     let at_half = damping(hull, half, omega);
@@ -318,6 +320,20 @@ pub fn split(hull: &IkedaHull, amplitude: f64, omega: f64) -> DampingSplit {
         ));
         b2 = 0.0;
         b1 = b_full;
+    } else if b1 < 0.0 {
+        // A negative linear term would make the upright state self-excited (energy fed in at
+        // small amplitude); keep B1 = 0 and let B2 alone carry B_eq at the full amplitude.
+        let b2_only = b_full / (QUADRATIC_TO_LINEAR * omega * amplitude);
+        warnings.push(format!(
+            "ikeda split: B_eq grows faster than linearly with amplitude ({b_half:.6e} at {:.3} \
+             deg, {b_full:.6e} N m s/rad at {:.3} deg), giving B1 = {b1:.6e} < 0; B1 set to 0 \
+             and B2 = {b2_only:.6e} so that B_eq at {:.3} deg is kept",
+            half.to_degrees(),
+            amplitude.to_degrees(),
+            amplitude.to_degrees()
+        ));
+        b1 = 0.0;
+        b2 = b2_only;
     }
     let note = format!(
         "B1, B2 through B_eq at phi_a/2 = {:.3} deg and phi_a = {:.3} deg, omega = {omega:.6} \
@@ -882,6 +898,35 @@ mod tests {
         assert_rel(s.b1, s.at_full.dimensional.total(), 1e-15, "B1 = B_eq");
         assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
         assert!(s.warnings[0].contains("B2 set to 0"), "{}", s.warnings[0]);
+    }
+
+    #[test]
+    fn split_negative_linear_is_zeroed() {
+        // The 45 m coaster (ships/coaster45.toml) with wide bilge keels (bBK/B = 0.05) split at
+        // 15 and 30 deg: the bilge keel term grows faster than linearly with amplitude, so the
+        // line through the two points crosses zero amplitude below 0 (review: B1 = -1.63e5).
+        let hull = IkedaHull {
+            lpp: 45.0,
+            breadth: 9.0,
+            draft: 2.6,
+            block_coefficient: 0.64,
+            midship_coefficient: 0.98,
+            og: 2.6 - 2.9,
+            bilge_keel: Some((0.25, 0.05)),
+            speed: 0.0,
+            water_density: 1025.0,
+            kinematic_viscosity: 1.14e-6,
+        };
+        let (omega, phi_a) = (0.76432, 30f64.to_radians());
+        let s = split(&hull, phi_a, omega);
+        let (b_half, b_full) = (s.at_half.dimensional.total(), s.at_full.dimensional.total());
+        let raw_b2 = (b_full - b_half) / (QUADRATIC_TO_LINEAR * omega * phi_a / 2.0);
+        let raw_b1 = b_full - QUADRATIC_TO_LINEAR * omega * phi_a * raw_b2;
+        assert!(raw_b1 < -1e5, "the case must produce a negative raw B1: {raw_b1}");
+        assert_eq!(s.b1, 0.0);
+        // B_eq at the full amplitude is kept exactly (1e-12 relative).
+        assert_rel(equivalent_linear(s.b1, s.b2, omega, phi_a), b_full, 1e-12, "B_eq");
+        assert!(s.warnings.iter().any(|w| w.contains("B1 set to 0")), "{:?}", s.warnings);
     }
 
     #[test]
