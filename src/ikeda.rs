@@ -922,11 +922,23 @@ mod tests {
         let (b_half, b_full) = (s.at_half.dimensional.total(), s.at_full.dimensional.total());
         let raw_b2 = (b_full - b_half) / (QUADRATIC_TO_LINEAR * omega * phi_a / 2.0);
         let raw_b1 = b_full - QUADRATIC_TO_LINEAR * omega * phi_a * raw_b2;
-        assert!(raw_b1 < -1e5, "the case must produce a negative raw B1: {raw_b1}");
+        assert!(
+            raw_b1 < -1e5,
+            "the case must produce a negative raw B1: {raw_b1}"
+        );
         assert_eq!(s.b1, 0.0);
         // B_eq at the full amplitude is kept exactly (1e-12 relative).
-        assert_rel(equivalent_linear(s.b1, s.b2, omega, phi_a), b_full, 1e-12, "B_eq");
-        assert!(s.warnings.iter().any(|w| w.contains("B1 set to 0")), "{:?}", s.warnings);
+        assert_rel(
+            equivalent_linear(s.b1, s.b2, omega, phi_a),
+            b_full,
+            1e-12,
+            "B_eq",
+        );
+        assert!(
+            s.warnings.iter().any(|w| w.contains("B1 set to 0")),
+            "{:?}",
+            s.warnings
+        );
     }
 
     #[test]

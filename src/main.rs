@@ -14,6 +14,14 @@ fn main() {
             std::process::exit(code);
         }
     };
+    // Like other Unix filters, end quietly when the reader of stdout goes away
+    // (`capsize basin ... | head -1`) instead of panicking in `println!`. Output files are
+    // complete by the time anything is printed.
+    #[cfg(unix)]
+    // SAFETY: restoring the default disposition of SIGPIPE at start-up, before any thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     // SIGINT and SIGTERM only raise a flag: computations stop at the next basin and nothing is
     // written, so an earlier run's files stay whole.
     if let Err(e) = ctrlc::set_handler(capsize::output::request_interrupt) {

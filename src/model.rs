@@ -8,6 +8,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use crate::basin::Equation;
+use crate::criteria::Criterion;
 use crate::gz::{self, GzCurve};
 use crate::ikeda::{self, DampingSplit, IkedaDamping, IkedaHull};
 use crate::ship::Ship;
@@ -173,6 +174,7 @@ impl RollModel {
 
         let real_gz = gz::real_ship_curve(&ship.gz, hull.gm)?;
         let imo_gz = gz::imo_minimum_curve(&ship.imo.criteria)?;
+        warnings.extend(imo_curve_findings(&imo_gz, &ship.imo.criteria));
 
         let inertia = match (ship.roll.inertia, ship.roll.radius_of_gyration) {
             (Some(i), _) => {
@@ -463,6 +465,43 @@ impl RollModel {
         }
         s
     }
+}
+
+/// What a naval architect would object to in an IMO minimum curve that solves its equations:
+/// the criteria as equalities say nothing about the curve between the points they constrain.
+fn imo_curve_findings(curve: &GzCurve, criteria: &[Criterion]) -> Vec<String> {
+    let mut out = Vec::new();
+    let c = &curve.polynomial.coefficients;
+    let deg = |x: f64| x.to_degrees();
+    if criteria.contains(&Criterion::AngleGzMax) {
+        let a = 25f64.to_radians();
+        // GZ'' = sum_k (2k+1)(2k) c_(2k+1) phi^(2k-1).
+        let curvature: f64 = c
+            .iter()
+            .enumerate()
+            .skip(1)
+            .map(|(k, ck)| {
+                let n = (2 * k + 1) as f64;
+                n * (n - 1.0) * ck * a.powi(2 * k as i32 - 1)
+            })
+            .sum();
+        if curvature >= 0.0 {
+            out.push(format!(
+                "imo curve: `angle_gz_max` makes 25 deg a stationary point of GZ, but there GZ'' = {curvature:.3} m/rad^2 >= 0: it is not a maximum"
+            ));
+        }
+    }
+    let phi_v = curve.phi_v;
+    let needs_40 = criteria
+        .iter()
+        .any(|c| matches!(c, Criterion::Area0To40 | Criterion::Area30To40));
+    if needs_40 && phi_v < 40f64.to_radians() {
+        out.push(format!(
+            "imo curve: it vanishes at {:.2} deg, before 40 deg, so its area criteria to 40 deg count negative GZ; the curve is not a physical minimum ship",
+            deg(phi_v)
+        ));
+    }
+    out
 }
 
 /// The Ikeda hull description of `ship` (OG = d - KG, positive downward).
@@ -766,6 +805,39 @@ heights_m = [0.0, 1.0]
         let split = m.damping.ikeda.as_ref().unwrap();
         assert!(split.at_full.dimensional.lift > 0.0);
         assert!(m.damping.components_included.contains("lift"));
+    }
+
+    #[test]
+    fn the_nine_degree_imo_curve_is_flagged() {
+        // method.md 2.2, five criteria: c = 0.15, 10.126061, -96.342658, 327.57737, -363.40040,
+        // phi_v = 0.68037 rad = 38.98 deg < 40 deg, and GZ''(25 deg) > 0 (a minimum).
+        let mut s = ship("", "", "");
+        s.imo.criteria = vec![
+            Criterion::Area0To30,
+            Criterion::Area0To40,
+            Criterion::Gm,
+            Criterion::Gz30,
+            Criterion::AngleGzMax,
+        ];
+        let m = RollModel::build(&s).unwrap();
+        assert!((m.imo.gz.phi_v - 0.68037).abs() < 1e-5);
+        assert!(
+            m.warnings.iter().any(|w| w.contains("not a maximum")),
+            "{:?}",
+            m.warnings
+        );
+        assert!(
+            m.warnings.iter().any(|w| w.contains("38.98 deg")),
+            "{:?}",
+            m.warnings
+        );
+        // The default curve (paper eq. 5) raises neither.
+        assert!(
+            RollModel::build(&ship("", "", ""))
+                .unwrap()
+                .warnings
+                .is_empty()
+        );
     }
 
     #[test]

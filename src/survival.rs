@@ -49,9 +49,11 @@ pub fn row(height: f64, ship: &Basin, imo: &Basin, ship_calm: &Basin) -> Surviva
     let safe_area_ship = ship.safe_cells as f64 * cell;
     let safe_area_imo = imo.safe_cells as f64 * cell;
     let covered_area = basin::intersection_cells(ship, imo) as f64 * cell;
+    // An empty reference (possible with `same-waves` at large H) makes the percentages
+    // undefined, not zero: the ship is not dead because the reference is.
     let pct = |a: f64| {
         if imo.safe_cells == 0 {
-            0.0
+            f64::NAN
         } else {
             100.0 * a / safe_area_imo
         }
@@ -107,12 +109,14 @@ pub fn safe_disc_radius(basin: &Basin, phi_scale: f64, rate_scale: f64) -> f64 {
 /// Heights where `mean_pct` first falls below `level`, linearly interpolated between the last
 /// row at or above it and the first below it. `Some(h0)` if the first row is already below.
 pub fn crossing(rows: &[SurvivabilityRow], level: f64, strict: bool) -> Option<f64> {
+    // Rows with an empty reference (mean_pct NaN) say nothing about the crossing.
+    let rows: Vec<&SurvivabilityRow> = rows.iter().filter(|r| r.mean_pct.is_finite()).collect();
     let below = |m: f64| if strict { m < level } else { m <= level };
     let first = rows.iter().position(|r| below(r.mean_pct))?;
     if first == 0 {
         return Some(rows[0].wave_height_m);
     }
-    let (a, b) = (&rows[first - 1], &rows[first]);
+    let (a, b) = (rows[first - 1], rows[first]);
     let span = a.mean_pct - b.mean_pct;
     if span <= 0.0 {
         return Some(b.wave_height_m);
@@ -145,6 +149,17 @@ impl Survivability {
             None => verdict.push_str(&format!(
                 "; mean stays above 0 % up to H = {last:.3} m (0 % not reached)"
             )),
+        }
+        let empty: Vec<String> = rows
+            .iter()
+            .filter(|r| !r.mean_pct.is_finite())
+            .map(|r| format!("{:.3}", r.wave_height_m))
+            .collect();
+        if !empty.is_empty() {
+            verdict.push_str(&format!(
+                "; the IMO minimum ship has no safe cell at H = {} m, so the percentages there are undefined (NaN) and left out",
+                empty.join(", ")
+            ));
         }
         Survivability {
             rows,
@@ -232,6 +247,18 @@ mod tests {
         assert!((s.limiting_height.unwrap() - 1.25).abs() < 1e-12);
         // 20 at 2.0 and 0 at 2.5: zero reached at 2.5 exactly.
         assert!((s.zero_height.unwrap() - 2.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn an_empty_reference_is_undefined_not_zero() {
+        // With `same-waves` the IMO basin can vanish; those rows must not read as 0 %.
+        let rows = vec![r(0.0, 150.0), r(1.0, 120.0), r(2.0, f64::NAN), r(3.0, 90.0)];
+        let s = Survivability::new(rows, vec![1.0; 4]);
+        // 100 % is crossed between 1.0 m (120) and 3.0 m (90), skipping the NaN row:
+        // 1 + 2 (120 - 100)/(120 - 90) = 2.3333 m.
+        assert!((s.limiting_height.unwrap() - (1.0 + 2.0 * 20.0 / 30.0)).abs() < 1e-12);
+        assert_eq!(s.zero_height, None);
+        assert!(s.verdict.contains("undefined"), "{}", s.verdict);
     }
 
     #[test]

@@ -251,7 +251,12 @@ pub fn compare(
             r.gim,
         ];
         let mut push = |column: &str, base: f64, cur: f64, scale: f64| {
-            let dev = (cur - base) * scale;
+            // Undefined on both sides (an empty reference basin) is agreement.
+            let dev = if cur.is_nan() && base.is_nan() {
+                0.0
+            } else {
+                (cur - base) * scale
+            };
             out.push(Deviation {
                 wave_height_m: r.wave_height_m,
                 column: column.to_string(),
