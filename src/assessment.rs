@@ -87,46 +87,6 @@ impl BasinCache {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::gz::OddPolynomial;
-
-    #[test]
-    fn calm_basins_are_shared_whatever_the_wave_frequency() {
-        let eq = |m0: f64, omega: f64| Equation {
-            inertia: 1.1e7,
-            b1: 5.78e5,
-            b2: 1.1e6,
-            weight: 6.867e6,
-            gz: OddPolynomial::new(vec![0.44226, -0.29933]),
-            phi_v: 1.2155244750478769,
-            m0,
-            omega,
-        };
-        let grid = Grid {
-            n_phi: 8,
-            n_rate: 8,
-            phi_range: [-1.5, 1.5],
-            rate_range: [-0.8, 0.8],
-        };
-        let integ = Integration {
-            duration: 20.0,
-            dt: 0.1,
-        };
-        let mut cache = BasinCache::new();
-        let (a, _, _) = cache.get(&eq(0.0, 0.5), &grid, &integ).unwrap();
-        let (b, _, reused) = cache.get(&eq(0.0, 0.7), &grid, &integ).unwrap();
-        assert!(reused, "without forcing the frequency is irrelevant");
-        assert_eq!(a.safe, b.safe);
-        let (_, _, reused) = cache.get(&eq(1e5, 0.7), &grid, &integ).unwrap();
-        assert!(!reused);
-        let (_, _, reused) = cache.get(&eq(1e5, 0.5), &grid, &integ).unwrap();
-        assert!(!reused, "with forcing the frequency matters");
-        assert_eq!((cache.computed, cache.reused), (3, 1));
-    }
-}
-
 /// The grid of a ship's `[basin]` settings.
 pub fn grid_of(ship: &Ship) -> Grid {
     Grid {
@@ -268,4 +228,44 @@ pub fn assess(
         records,
         warnings,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gz::OddPolynomial;
+
+    #[test]
+    fn calm_basins_are_shared_whatever_the_wave_frequency() {
+        let eq = |m0: f64, omega: f64| Equation {
+            inertia: 1.1e7,
+            b1: 5.78e5,
+            b2: 1.1e6,
+            weight: 6.867e6,
+            gz: OddPolynomial::new(vec![0.44226, -0.29933]),
+            phi_v: 1.2155244750478769,
+            m0,
+            omega,
+        };
+        let grid = Grid {
+            n_phi: 8,
+            n_rate: 8,
+            phi_range: [-1.5, 1.5],
+            rate_range: [-0.8, 0.8],
+        };
+        let integ = Integration {
+            duration: 20.0,
+            dt: 0.1,
+        };
+        let mut cache = BasinCache::new();
+        let (a, _, _) = cache.get(&eq(0.0, 0.5), &grid, &integ).unwrap();
+        let (b, _, reused) = cache.get(&eq(0.0, 0.7), &grid, &integ).unwrap();
+        assert!(reused, "without forcing the frequency is irrelevant");
+        assert_eq!(a.safe, b.safe);
+        let (_, _, reused) = cache.get(&eq(1e5, 0.7), &grid, &integ).unwrap();
+        assert!(!reused);
+        let (_, _, reused) = cache.get(&eq(1e5, 0.5), &grid, &integ).unwrap();
+        assert!(!reused, "with forcing the frequency matters");
+        assert_eq!((cache.computed, cache.reused), (3, 1));
+    }
 }

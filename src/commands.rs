@@ -488,10 +488,10 @@ fn basin_cmd(args: cli::BasinArgs) -> Result<()> {
     for w in model.warnings.iter().chain(&warnings) {
         eprintln!("warning: {w}");
     }
-    if let Some(out) = &args.out {
-        if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-            output::ensure_writable_dir(dir)?;
-        }
+    if let Some(out) = &args.out
+        && let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty())
+    {
+        output::ensure_writable_dir(dir)?;
     }
     let start = Instant::now();
     let b = crate::basin::compute(&eq, &grid, &integ)?;

@@ -168,7 +168,7 @@ fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzC
             gz.len()
         ));
     }
-    if fit_degree < 3 || fit_degree % 2 == 0 {
+    if fit_degree < 3 || fit_degree.is_multiple_of(2) {
         return Err(input_err!(
             "`gz.fit_degree` must be odd and at least 3 (c1 is pinned to GM, so degree 1 has no \
              free coefficient and never vanishes); found {fit_degree}"
@@ -213,16 +213,16 @@ fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzC
         .take_while(|&(_, &g)| g > 0.0)
         .last()
         .map(|(&h, &g)| (h, g));
-    if let Some((h, g)) = last_positive {
-        if phi_v < h {
-            return Err(input_err!(
-                "the degree-{fit_degree} fit of the GZ table vanishes at {:.1} deg, but the \
-                 table still has GZ = {g} m at {:.1} deg; try another `gz.fit_degree` or add \
-                 points to `gz.heel_deg`/`gz.gz_m` where GZ falls to zero",
-                deg(phi_v),
-                deg(h)
-            ));
-        }
+    if let Some((h, g)) = last_positive
+        && phi_v < h
+    {
+        return Err(input_err!(
+            "the degree-{fit_degree} fit of the GZ table vanishes at {:.1} deg, but the \
+             table still has GZ = {g} m at {:.1} deg; try another `gz.fit_degree` or add \
+             points to `gz.heel_deg`/`gz.gz_m` where GZ falls to zero",
+            deg(phi_v),
+            deg(h)
+        ));
     }
     match crossing {
         Some(x) if (phi_v - x).abs() > MAX_ROOT_MISMATCH => {

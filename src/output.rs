@@ -103,11 +103,11 @@ impl OutputSet {
             }
         };
         for (path, bytes) in self.files {
-            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-                if let Err(e) = fs::create_dir_all(dir) {
-                    discard(&staged);
-                    return Err(Error::io("cannot create directory", dir, e));
-                }
+            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty())
+                && let Err(e) = fs::create_dir_all(dir)
+            {
+                discard(&staged);
+                return Err(Error::io("cannot create directory", dir, e));
             }
             match write_temporary(&path, &bytes) {
                 Ok(tmp) => staged.push((tmp, path)),

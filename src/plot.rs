@@ -685,12 +685,12 @@ fn render_gz(
                 out.push(p);
                 continue;
             }
-            if let Some(&q) = out.last() {
-                if p.1.is_finite() {
-                    let edge = if p.1 < y_bottom { y_bottom } else { y_top };
-                    let f = (edge - q.1) / (p.1 - q.1);
-                    out.push((q.0 + f * (p.0 - q.0), edge));
-                }
+            if let Some(&q) = out.last()
+                && p.1.is_finite()
+            {
+                let edge = if p.1 < y_bottom { y_bottom } else { y_top };
+                let f = (edge - q.1) / (p.1 - q.1);
+                out.push((q.0 + f * (p.0 - q.0), edge));
             }
             break;
         }
@@ -788,14 +788,14 @@ pub fn gz_png(
     real: &GzCurve,
     imo: &GzCurve,
 ) -> Result<Vec<u8>> {
-    if let Some((x, y)) = table {
-        if x.len() != y.len() {
-            return Err(Error::Internal(format!(
-                "gz picture: {} heel angles but {} GZ values",
-                x.len(),
-                y.len()
-            )));
-        }
+    if let Some((x, y)) = table
+        && x.len() != y.len()
+    {
+        return Err(Error::Internal(format!(
+            "gz picture: {} heel angles but {} GZ values",
+            x.len(),
+            y.len()
+        )));
     }
     ensure_font()?;
     let rgb = render_gz(ship_name, table, real, imo).map_err(|e| internal("the gz picture", e))?;
