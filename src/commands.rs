@@ -17,7 +17,7 @@ use crate::ship::{self, Reference, Ship};
 use crate::{Error, Result, input_err, plot, shipfile};
 
 /// The forcing-phase convention, written into every output that depends on it.
-pub const FORCING_CONVENTION: &str = "M0 cos(omega_e t), phase 0 at t = 0; initial conditions at cell centres; capsize when |phi| > phi_v after any RK4 step";
+pub const FORCING_CONVENTION: &str = "M0 cos(omega_e t), phase 0 at t = 0; initial conditions at cell centres; capsize when |phi| > phi_v after any RK4 step (the initial state itself is not tested: method.md section 4, as peer_c2)";
 
 /// Run a parsed command line.
 pub fn run(cli: Cli) -> Result<()> {

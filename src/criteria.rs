@@ -332,7 +332,8 @@ fn evaluate(c: Criterion, src: &Source, gm: f64, flooding: Option<f64>) -> Crite
                     None,
                     Some(false),
                     Some(format!(
-                        "flooding angle {} is below 30 deg: no GZ at 30 deg or more counts",
+                        "flooding angle {} is below 30 deg: no GZ at 30 deg or more counts (A 2.2.2 has \
+                         no flooding clause; capping at the flooding angle is the conservative reading)",
                         fmt_deg(flood_end)
                     )),
                 );
@@ -344,7 +345,8 @@ fn evaluate(c: Criterion, src: &Source, gm: f64, flooding: Option<f64>) -> Crite
                 let (x, y) = src.max_on(d30, hi);
                 let note = if hi < src.max_end() && hi == flood_end {
                     Some(format!(
-                        "maximum over 30 deg to the flooding angle {}, at {}",
+                        "maximum over 30 deg to the flooding angle {}, at {} (A 2.2.2 has no flooding \
+                         clause; capping is the conservative reading)",
                         fmt_deg(hi),
                         fmt_deg(x)
                     ))

@@ -90,6 +90,9 @@ pub struct DampingModel {
     pub equivalent_linear: f64,
     /// Damping ratio B_eq / (2 I omega_n) of the real ship at the reference amplitude.
     pub damping_ratio: f64,
+    /// The same for the IMO minimum ship at its own omega_n (same B1, B2, inertia): it differs
+    /// because its natural frequency does.
+    pub damping_ratio_imo: f64,
     /// Which Ikeda components are included.
     pub components_included: String,
     /// The Ikeda evaluation and split (absent when both B1 and B2 are given).
@@ -213,7 +216,7 @@ impl RollModel {
         let real = restoring(real_gz);
         let imo = restoring(imo_gz);
 
-        let damping = resolve_damping(ship, &inertia, real.omega_n, &mut warnings)?;
+        let damping = resolve_damping(ship, &inertia, real.omega_n, imo.omega_n, &mut warnings)?;
         let excitation = resolve_excitation(ship, weight, real.period_n, &mut warnings)?;
 
         Ok(RollModel {
@@ -422,10 +425,11 @@ impl RollModel {
         );
         let _ = writeln!(
             s,
-            "  B_eq at {:.1} deg        {:>14.5e} N m s/rad   damping ratio {:.4}",
+            "  B_eq at {:.1} deg        {:>14.5e} N m s/rad   damping ratio {:.4} (IMO minimum ship at its omega_n: {:.4})",
             d.reference_amplitude * deg,
             d.equivalent_linear,
-            d.damping_ratio
+            d.damping_ratio,
+            d.damping_ratio_imo
         );
         let e = &self.excitation;
         let _ = writeln!(s, "\nWave excitation (regular waves, effective wave slope)");
@@ -465,6 +469,50 @@ impl RollModel {
         }
         s
     }
+}
+
+/// The wave period whose encounter frequency is the real ship's natural roll frequency
+/// (resonance, the severe case of method.md 3.3). Deep water: omega_e = omega - (omega^2/g) U cos mu
+/// (mu = 90 deg beam seas, 180 deg head seas, 0 deg following seas), so with c = U cos(mu)/g the
+/// wave frequency solves c omega^2 - omega + omega_n = 0; the root taken is the one that tends
+/// to omega_n as c -> 0. In following seas too fast for any wave to meet the ship at omega_n,
+/// the wave with the highest encounter frequency, omega = 1/(2c), is used and a warning says so.
+fn resonant_wave_period(
+    natural_period: f64,
+    speed: f64,
+    heading: f64,
+    warnings: &mut Vec<String>,
+) -> Sourced {
+    let omega_n = 2.0 * PI / natural_period;
+    let c = speed * heading.cos() / G;
+    if (c * omega_n).abs() < 1e-12 {
+        return Sourced::new(
+            natural_period,
+            "s",
+            "the real ship's natural roll period (resonance, method.md 3.3)",
+        );
+    }
+    let disc = 1.0 - 4.0 * c * omega_n;
+    if disc < 0.0 {
+        let omega = 1.0 / (2.0 * c);
+        warnings.push(format!(
+            "following seas: at {speed:.2} m/s no wave meets the ship at its natural frequency {omega_n:.4} rad/s; the wave period {:.3} s with the highest encounter frequency {:.4} rad/s is used",
+            2.0 * PI / omega,
+            omega - c * omega * omega
+        ));
+        return Sourced::new(
+            2.0 * PI / omega,
+            "s",
+            "highest encounter frequency (following seas)",
+        );
+    }
+    // 2 omega_n / (1 + sqrt(disc)) is the small root without cancellation.
+    let omega = 2.0 * omega_n / (1.0 + disc.sqrt());
+    Sourced::new(
+        2.0 * PI / omega,
+        "s",
+        "the wave period whose encounter frequency is the real ship's natural roll frequency (resonance, method.md 3.3)",
+    )
 }
 
 /// What a naval architect would object to in an IMO minimum curve that solves its equations:
@@ -525,6 +573,7 @@ fn resolve_damping(
     ship: &Ship,
     inertia: &Sourced,
     omega_n: f64,
+    omega_n_imo: f64,
     warnings: &mut Vec<String>,
 ) -> Result<DampingModel> {
     let amplitude = ship.roll.damping_amplitude;
@@ -541,7 +590,9 @@ fn resolve_damping(
         components.push_str(", bilge keel");
     }
     if ship.hull.speed > 0.0 {
-        components.push_str(", hull lift (forward speed)");
+        components.push_str(
+            ", hull lift (forward speed; friction and eddy speed-corrected, wave and bilge keel terms without speed correction)",
+        );
     }
     if let Some(split) = &split {
         if ship.hull.midship_coefficient.is_none() {
@@ -603,6 +654,8 @@ fn resolve_damping(
     let equivalent_linear = ikeda::equivalent_linear(b1.value, b2.value, omega_n, amplitude);
     Ok(DampingModel {
         damping_ratio: equivalent_linear / (2.0 * inertia.value * omega_n),
+        damping_ratio_imo: ikeda::equivalent_linear(b1.value, b2.value, omega_n_imo, amplitude)
+            / (2.0 * inertia.value * omega_n_imo),
         b1,
         b2,
         reference_amplitude: amplitude,
@@ -621,17 +674,13 @@ fn resolve_excitation(
 ) -> Result<Excitation> {
     let hull = &ship.hull;
     let waves = &ship.waves;
+    let heading = waves.heading;
     let wave_period = match waves.period {
         Some(t) => Sourced::new(t, "s", "given in the ship file (`waves.period_s`)"),
-        None => Sourced::new(
-            natural_period,
-            "s",
-            "the real ship's natural roll period (resonance, method.md 3.3)",
-        ),
+        None => resonant_wave_period(natural_period, hull.speed, heading, warnings),
     };
     let wave_frequency = 2.0 * PI / wave_period.value;
     let wave_number = wave_frequency * wave_frequency / G;
-    let heading = waves.heading;
     let encounter_frequency = wave_frequency - wave_number * hull.speed * heading.cos();
     if encounter_frequency <= 0.0 {
         return Err(crate::input_err!(
@@ -838,6 +887,24 @@ heights_m = [0.0, 1.0]
                 .warnings
                 .is_empty()
         );
+    }
+
+    #[test]
+    fn default_period_is_resonant_in_encounter_frequency() {
+        // 10 kn in head seas (mu = 180 deg): omega_e = omega + k U; the default wave period is
+        // chosen so that omega_e equals the real ship's omega_n exactly.
+        let m = RollModel::build(&ship("speed_kn = 10.0", "", "heading_deg = 180.0")).unwrap();
+        assert!((m.excitation.encounter_frequency / m.real.omega_n - 1.0).abs() < 1e-12);
+        assert!(m.excitation.wave_frequency < m.real.omega_n);
+        // Following seas at 10 kn: 1 - 4 c omega_n < 0 for this ship, so the highest encounter
+        // frequency is used, with a warning.
+        let f = RollModel::build(&ship("speed_kn = 10.0", "", "heading_deg = 0.0")).unwrap();
+        assert!(
+            f.warnings.iter().any(|w| w.contains("following seas")),
+            "{:?}",
+            f.warnings
+        );
+        assert!(f.excitation.encounter_frequency < f.real.omega_n);
     }
 
     #[test]
