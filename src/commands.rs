@@ -39,9 +39,16 @@ pub fn run(cli: Cli) -> Result<()> {
     })
 }
 
+/// Most worker threads accepted: more than a few per core only costs memory and scheduling.
+const MAX_THREADS: usize = 256;
+
 fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
-    if threads == Some(0) {
-        return Err(input_err!("`--threads` must be at least 1; found 0"));
+    if let Some(n) = threads
+        && !(1..=MAX_THREADS).contains(&n)
+    {
+        return Err(input_err!(
+            "`--threads` must be between 1 and {MAX_THREADS}; found {n}"
+        ));
     }
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))

@@ -8,10 +8,10 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use crate::basin::Equation;
-use crate::criteria::Criterion;
+use crate::criteria::{self, Criterion};
 use crate::gz::{self, GzCurve};
 use crate::ikeda::{self, DampingSplit, IkedaDamping, IkedaHull};
-use crate::ship::Ship;
+use crate::ship::{GzInput, Ship};
 use crate::{G, Result};
 
 /// Kinematic viscosity of sea water used by the Ikeda friction term, m^2/s
@@ -178,6 +178,7 @@ impl RollModel {
         let real_gz = gz::real_ship_curve(&ship.gz, hull.gm)?;
         let imo_gz = gz::imo_minimum_curve(&ship.imo.criteria)?;
         warnings.extend(imo_curve_findings(&imo_gz, &ship.imo.criteria));
+        warnings.extend(fit_against_table(ship, &real_gz));
 
         let inertia = match (ship.roll.inertia, ship.roll.radius_of_gyration) {
             (Some(i), _) => {
@@ -513,6 +514,40 @@ fn resonant_wave_period(
         "s",
         "the wave period whose encounter frequency is the real ship's natural roll frequency (resonance, method.md 3.3)",
     )
+}
+
+/// Relative difference above which the fitted curve is said to misrepresent its table.
+const FIT_TOLERANCE: f64 = 0.05;
+
+/// The criteria check reads the table, the roll equation the fitted polynomial: say where the two
+/// disagree by more than [`FIT_TOLERANCE`] on the quantities that matter for capsizing (areas
+/// and maximum GZ), so a weak or strong fit does not go unnoticed.
+fn fit_against_table(ship: &Ship, fit: &GzCurve) -> Vec<String> {
+    if !matches!(ship.gz, GzInput::Table { .. }) {
+        return Vec::new();
+    }
+    let h = &ship.hull;
+    let table = criteria::check(&ship.gz, fit, h.gm, h.flooding_angle);
+    let poly = GzInput::Polynomial(fit.polynomial.coefficients.clone());
+    let fitted = criteria::check(&poly, fit, h.gm, h.flooding_angle);
+    let mut out = Vec::new();
+    for c in [Criterion::Area0To30, Criterion::Area0To40, Criterion::Gz30] {
+        let get = |r: &criteria::CriteriaReport| {
+            r.results.iter().find(|x| x.id == c.id()).and_then(|x| x.actual)
+        };
+        if let (Some(t), Some(f)) = (get(&table), get(&fitted))
+            && t > 0.0
+            && ((f - t) / t).abs() > FIT_TOLERANCE
+        {
+            out.push(format!(
+                "gz fit: for `{}` the fitted polynomial that drives the roll equation gives {f:.4} {}, the table {t:.4} ({:+.1} %); consider another `gz.fit_degree`",
+                c.id(),
+                c.unit(),
+                100.0 * (f - t) / t
+            ));
+        }
+    }
+    out
 }
 
 /// What a naval architect would object to in an IMO minimum curve that solves its equations:

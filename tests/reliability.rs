@@ -438,6 +438,14 @@ const CASES: &[Case] = &[
         expect: &["`--threads`", "found 0"],
     },
     Case {
+        // 100000 threads would exhaust the machine before any work is done.
+        name: "absurd thread count",
+        src: Src::Coaster,
+        args: &["assess", "{ship}", "--out", "{out}", "--threads", "100000"],
+        code: 1,
+        expect: &["`--threads`", "found 100000", "256"],
+    },
+    Case {
         name: "negative basin height",
         src: Src::Coaster,
         args: &["basin", "{ship}", "--height=-1", "--out", "{out}/basin.csv"],
