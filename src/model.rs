@@ -533,7 +533,10 @@ fn fit_against_table(ship: &Ship, fit: &GzCurve) -> Vec<String> {
     let mut out = Vec::new();
     for c in [Criterion::Area0To30, Criterion::Area0To40, Criterion::Gz30] {
         let get = |r: &criteria::CriteriaReport| {
-            r.results.iter().find(|x| x.id == c.id()).and_then(|x| x.actual)
+            r.results
+                .iter()
+                .find(|x| x.id == c.id())
+                .and_then(|x| x.actual)
         };
         if let (Some(t), Some(f)) = (get(&table), get(&fitted))
             && t > 0.0

@@ -246,7 +246,7 @@ const CASES: &[Case] = &[
                 "gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]",
                 "gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, -0.1]",
             ),
-            ("fit_degree = 5", "fit_degree = 15"),
+            ("fit_degree = 7", "fit_degree = 15"),
         ]),
         args: RUN,
         code: 1,
@@ -259,17 +259,20 @@ const CASES: &[Case] = &[
     },
     Case {
         name: "even fit degree",
-        src: Src::Edit(&[("fit_degree = 5", "fit_degree = 4")]),
+        src: Src::Edit(&[("fit_degree = 7", "fit_degree = 4")]),
         args: RUN,
         code: 1,
         expect: &["`gz.fit_degree`", "odd", "found 4"],
     },
     Case {
         name: "gz table with no vanishing angle",
-        src: Src::Edit(&[(
-            "gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]",
-            "gz_m = [0.0, 0.155, 0.300, 0.405, 0.5, 0.6, 0.7, 0.8, 0.9]",
-        )]),
+        src: Src::Edit(&[
+            (
+                "gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]",
+                "gz_m = [0.0, 0.155, 0.300, 0.405, 0.5, 0.6, 0.7, 0.8, 0.9]",
+            ),
+            ("fit_degree = 7", "fit_degree = 5"),
+        ]),
         args: RUN,
         code: 1,
         expect: &[
@@ -281,7 +284,7 @@ const CASES: &[Case] = &[
     },
     Case {
         name: "both table and polynomial",
-        src: Src::Edit(&[("fit_degree = 5", "polynomial = [0.9, -0.5]")]),
+        src: Src::Edit(&[("fit_degree = 7", "polynomial = [0.9, -0.5]")]),
         args: RUN,
         code: 1,
         expect: &["`gz.heel_deg`", "`gz.polynomial`", "not both"],
