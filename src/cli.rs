@@ -54,10 +54,10 @@ pub struct RunFlags {
     #[arg(long, value_name = "N|N1xN2")]
     pub grid: Option<String>,
     /// Simulated time per trajectory, s; overrides `basin.duration_s`.
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// RK4 time step, s; overrides `basin.time_step_s`.
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub time_step: Option<f64>,
 }
 
@@ -70,7 +70,7 @@ pub struct AssessArgs {
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Wave heights, `start:stop:step` or a list `0,0.5,1` (m); overrides `waves.heights_m`.
-    #[arg(long, value_name = "SPEC")]
+    #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
     pub heights: Option<String>,
     /// Print summary.json to stdout instead of the short human summary.
     #[arg(long)]
@@ -99,10 +99,10 @@ pub struct CoefficientsArgs {
     #[arg(long)]
     pub json: bool,
     /// Also evaluate the Ikeda components at this roll amplitude (deg).
-    #[arg(long, value_name = "DEG")]
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     pub roll_amplitude_deg: Option<f64>,
     /// Also evaluate the Ikeda components at this roll frequency (rad/s; default omega_n).
-    #[arg(long, value_name = "RAD_S")]
+    #[arg(long, value_name = "RAD_S", allow_negative_numbers = true)]
     pub frequency_rad_s: Option<f64>,
 }
 
@@ -121,7 +121,7 @@ pub struct BasinArgs {
     /// Ship file.
     pub ship: PathBuf,
     /// Wave height H, m.
-    #[arg(long, value_name = "H")]
+    #[arg(long, value_name = "H", allow_negative_numbers = true)]
     pub height: f64,
     /// Which ship.
     #[arg(long = "ship", value_enum, default_value_t = ShipChoice::Real)]
@@ -144,13 +144,18 @@ pub struct SweepArgs {
     pub ship: PathBuf,
     /// `KEY=V1,V2,...` or `KEY=start:stop:step`, KEY a numeric ship-file key by dotted path
     /// (e.g. `bilge_keel.breadth_ratio=0,0.02,0.04`). Several give the cartesian product.
-    #[arg(long = "set", value_name = "KEY=VALUES", required = true)]
+    #[arg(
+        long = "set",
+        value_name = "KEY=VALUES",
+        required = true,
+        allow_hyphen_values = true
+    )]
     pub set: Vec<String>,
     /// Output directory (default: capsize-out/<file stem>-sweep).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Wave heights, `start:stop:step` or a list (m); overrides `waves.heights_m`.
-    #[arg(long, value_name = "SPEC")]
+    #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
     pub heights: Option<String>,
     /// JSON on stdout instead of the table.
     #[arg(long)]
@@ -170,7 +175,12 @@ pub struct CheckArgs {
     #[arg(long, value_name = "FILE")]
     pub baseline: PathBuf,
     /// Allowed deviation, percentage points (areas are compared as percentages of the IMO area).
-    #[arg(long, value_name = "PCT", default_value_t = 0.0)]
+    #[arg(
+        long,
+        value_name = "PCT",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
     pub tolerance: f64,
     /// JSON on stdout.
     #[arg(long)]
@@ -228,13 +238,15 @@ pub fn parse_values(flag: &str, s: &str) -> crate::Result<Vec<f64>> {
                 "`{flag}` range `{s}` needs step > 0 and stop >= start"
             ));
         }
-        let n = ((stop - start) / step + 1e-9).floor() as usize;
-        if n > 100_000 {
+        let n = ((stop - start) / step + 1e-9).floor();
+        if n >= crate::ship::MAX_HEIGHTS as f64 {
             return Err(crate::input_err!(
-                "`{flag}` range `{s}` has {n} values; at most 100000"
+                "`{flag}` range `{s}` has {} values; at most {}",
+                n + 1.0,
+                crate::ship::MAX_HEIGHTS
             ));
         }
-        Ok((0..=n).map(|i| start + i as f64 * step).collect())
+        Ok(crate::ship::expand_range(start, stop, step))
     } else {
         let v: Vec<f64> = s.split(',').map(num).collect::<crate::Result<_>>()?;
         if v.is_empty() {

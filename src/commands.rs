@@ -276,6 +276,7 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
     let json = to_json(&summary)?;
     files.add(out.join("summary.json"), json.clone().into_bytes());
     let written = files.write()?;
+    let stale = output::remove_stale(&out, "basin_H", "m.png", &written)?;
 
     if args.json {
         print!("{json}");
@@ -305,10 +306,18 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
                 .to_table(reference_label(ship.imo.reference))
         );
         println!(
-            "{} files written to {} in {:.1} s",
+            "{} files written to {} in {:.1} s{}",
             written.len(),
             out.display(),
-            start.elapsed().as_secs_f64()
+            start.elapsed().as_secs_f64(),
+            if stale.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; {} basin picture(s) of an earlier run's heights removed",
+                    stale.len()
+                )
+            }
         );
     }
     Ok(())
@@ -495,10 +504,16 @@ fn basin_cmd(args: cli::BasinArgs) -> Result<()> {
     for w in model.warnings.iter().chain(&warnings) {
         eprintln!("warning: {w}");
     }
-    if let Some(out) = &args.out
-        && let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty())
-    {
-        output::ensure_writable_dir(dir)?;
+    if let Some(out) = &args.out {
+        if out.is_dir() {
+            return Err(input_err!(
+                "`--out` `{}` is a directory; give the path of the CSV file to write",
+                out.display()
+            ));
+        }
+        if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+            output::ensure_writable_dir(dir)?;
+        }
     }
     let start = Instant::now();
     let b = crate::basin::compute(&eq, &grid, &integ)?;

@@ -93,9 +93,19 @@ impl OutputSet {
     ///
     /// Two phases, so that a full disk cannot leave a mix of new and earlier files: every file is
     /// first written to its synced temporary; only when all of them exist are they renamed over
-    /// the targets. A failure in the first phase removes the temporaries and changes nothing.
+    /// the targets. A failure in the first phase removes the temporaries and changes nothing; the
+    /// renames of the second phase need no space and fail only if the directory itself changes
+    /// under the run. Two files for the same path are refused before anything is written.
     pub fn write(self) -> Result<Vec<PathBuf>> {
         check_interrupt()?;
+        for (i, (p, _)) in self.files.iter().enumerate() {
+            if self.files[..i].iter().any(|(q, _)| q == p) {
+                return Err(Error::Internal(format!(
+                    "two outputs for the same file `{}`",
+                    p.display()
+                )));
+            }
+        }
         let mut staged: Vec<(PathBuf, PathBuf)> = Vec::with_capacity(self.files.len());
         let discard = |staged: &[(PathBuf, PathBuf)]| {
             for (tmp, _) in staged {
@@ -127,6 +137,29 @@ impl OutputSet {
         }
         Ok(written)
     }
+}
+
+/// Remove the files of `dir` named `prefix*suffix` that are not in `keep`: pictures of an
+/// earlier run's wave heights would otherwise sit beside results they no longer match. Called
+/// only after the new files are all in place.
+pub fn remove_stale(
+    dir: &Path,
+    prefix: &str,
+    suffix: &str,
+    keep: &[PathBuf],
+) -> Result<Vec<PathBuf>> {
+    let mut removed = Vec::new();
+    let entries = fs::read_dir(dir).map_err(|e| Error::io("cannot list", dir, e))?;
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let path = entry.path();
+        if name.starts_with(prefix) && name.ends_with(suffix) && !keep.contains(&path) {
+            fs::remove_file(&path).map_err(|e| Error::io("cannot remove stale", &path, e))?;
+            removed.push(path);
+        }
+    }
+    removed.sort();
+    Ok(removed)
 }
 
 /// Check up front that `dir` can be created and written, so a long run does not end in an
@@ -217,6 +250,33 @@ mod tests {
         assert_eq!(fs::read(&p).unwrap(), b"two");
         let names: Vec<_> = fs::read_dir(dir.path()).unwrap().collect();
         assert_eq!(names.len(), 1, "only the target file remains");
+    }
+
+    #[test]
+    fn two_outputs_for_one_path_write_nothing() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let mut set = OutputSet::new();
+        set.add(dir.path().join("a.csv"), b"1".to_vec());
+        set.add(dir.path().join("a.csv"), b"2".to_vec());
+        assert!(set.write().is_err());
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+
+    #[test]
+    fn stale_pictures_are_removed_and_others_kept() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        for n in [
+            "basin_H0.00m.png",
+            "basin_H2.50m.png",
+            "survivability.png",
+            "notes.txt",
+        ] {
+            fs::write(dir.path().join(n), b"x").unwrap();
+        }
+        let keep = vec![dir.path().join("basin_H0.00m.png")];
+        let removed = remove_stale(dir.path(), "basin_H", "m.png", &keep).unwrap();
+        assert_eq!(removed, vec![dir.path().join("basin_H2.50m.png")]);
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 3);
     }
 
     #[test]

@@ -553,9 +553,34 @@ fn height_range(c: &Check, start: f64, stop: f64, step: f64) -> Result<Vec<f64>>
             ),
         ));
     }
-    Ok((0..=intervals as usize)
-        .map(|i| start + i as f64 * step)
-        .collect())
+    Ok(expand_range(start, stop, step))
+}
+
+/// `start + i step` for i = 0, 1, ... up to `stop` included within 1e-9 step, each rounded to
+/// 10 decimals so that a range such as 0:1:0.1 gives 0.3, not 0.30000000000000004. The caller
+/// checks step > 0, stop >= start and the count.
+pub fn expand_range(start: f64, stop: f64, step: f64) -> Vec<f64> {
+    let intervals = ((stop - start) / step + 1e-9).floor().max(0.0) as usize;
+    (0..=intervals)
+        .map(|i| ((start + i as f64 * step) * 1e10).round() / 1e10)
+        .collect()
+}
+
+/// Output pictures are named `basin_H{h:.2}m.png` (interface.md): two heights that print the
+/// same at two decimals would overwrite each other's picture.
+fn distinct_picture_names(c: &Check, key: &str, heights: &[f64]) -> Result<()> {
+    for w in heights.windows(2) {
+        if format!("{:.2}", w[0]) == format!("{:.2}", w[1]) {
+            return Err(c.err(
+                key,
+                format_args!(
+                    "has {} and {}, which share the picture name `basin_H{:.2}m.png`; wave heights must differ at the second decimal (0.01 m)",
+                    w[0], w[1], w[0]
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn waves(c: &Check, w: Option<&WavesFile>) -> Result<Waves> {
@@ -575,6 +600,7 @@ fn waves(c: &Check, w: Option<&WavesFile>) -> Result<Waves> {
             list.clone()
         }
     };
+    distinct_picture_names(c, "waves.heights_m", &heights)?;
     let Some(w) = w else {
         return Ok(Waves {
             heights,

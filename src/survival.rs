@@ -76,20 +76,22 @@ pub fn row(height: f64, ship: &Basin, imo: &Basin, ship_calm: &Basin) -> Surviva
     }
 }
 
-/// Radius of the largest disc around the upright state (0, 0) whose cells are all safe, in
-/// normalised coordinates (phi / phi_scale, rate / rate_scale); 0 if the upright cell capsizes.
-/// Discs are measured to the centres of capsized cells, so the value is grid-resolved.
+/// Radius of the largest disc around the upright state (0, 0) that touches no capsized cell, in
+/// normalised coordinates (phi / phi_scale, rate / rate_scale): the distance to the nearest
+/// point of any capsized cell, so 0 when a cell at the origin capsizes (and for an empty basin).
 pub fn safe_disc_radius(basin: &Basin, phi_scale: f64, rate_scale: f64) -> f64 {
     let g = &basin.grid;
     let dphi = (g.phi_range[1] - g.phi_range[0]) / g.n_phi as f64;
     let drate = (g.rate_range[1] - g.rate_range[0]) / g.n_rate as f64;
+    let (half_phi, half_rate) = (0.5 * dphi / phi_scale, 0.5 * drate / rate_scale);
     let mut nearest = f64::INFINITY;
     for j in 0..g.n_rate {
         let rate = (g.rate_range[0] + (j as f64 + 0.5) * drate) / rate_scale;
+        let gap_rate = (rate.abs() - half_rate).max(0.0);
         for i in 0..g.n_phi {
             if !basin.safe[j * g.n_phi + i] {
                 let phi = (g.phi_range[0] + (i as f64 + 0.5) * dphi) / phi_scale;
-                nearest = nearest.min(phi.hypot(rate));
+                nearest = nearest.min((phi.abs() - half_phi).max(0.0).hypot(gap_rate));
             }
         }
     }
@@ -259,6 +261,47 @@ mod tests {
         assert!((s.limiting_height.unwrap() - (1.0 + 2.0 * 20.0 / 30.0)).abs() < 1e-12);
         assert_eq!(s.zero_height, None);
         assert!(s.verdict.contains("undefined"), "{}", s.verdict);
+    }
+
+    fn basin(n: usize, safe: impl Fn(f64, f64) -> bool) -> Basin {
+        // n x n cells over [-1, 1] x [-1, 1].
+        let d = 2.0 / n as f64;
+        let mut cells = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                cells.push(safe(
+                    -1.0 + (i as f64 + 0.5) * d,
+                    -1.0 + (j as f64 + 0.5) * d,
+                ));
+            }
+        }
+        Basin {
+            grid: crate::basin::Grid {
+                n_phi: n,
+                n_rate: n,
+                phi_range: [-1.0, 1.0],
+                rate_range: [-1.0, 1.0],
+            },
+            safe_cells: cells.iter().filter(|&&s| s).count(),
+            capsize_time: vec![0.0; n * n],
+            safe: cells,
+            point_steps: 0,
+        }
+    }
+
+    #[test]
+    fn safe_disc_radius_is_measured_to_capsized_cells() {
+        // All capsized: no disc at all, even on an even grid with no cell centre at the origin.
+        assert_eq!(safe_disc_radius(&basin(6, |_, _| false), 1.0, 1.0), 0.0);
+        // All safe: limited by the grid edge, 1.
+        assert_eq!(safe_disc_radius(&basin(6, |_, _| true), 1.0, 1.0), 1.0);
+        // Safe inside radius 0.5 (by cell centre) on a 40 x 40 grid (cells 0.05 wide): the
+        // nearest capsized cell's edge lies between 0.5 - 0.05 and 0.5 (grid resolution).
+        let r = safe_disc_radius(&basin(40, |p, q| p.hypot(q) < 0.5), 1.0, 1.0);
+        assert!((0.45..=0.5).contains(&r), "{r}");
+        // Scales: halving the rate scale doubles the normalised rate distances.
+        let r2 = safe_disc_radius(&basin(40, |p, q| p.hypot(q) < 0.5), 1.0, 0.5);
+        assert!((0.45..=0.5).contains(&r2), "limited along roll: {r2}");
     }
 
     #[test]

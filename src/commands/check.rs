@@ -167,7 +167,7 @@ pub fn run(args: CheckArgs) -> Result<()> {
         ));
     }
     let name = args.baseline.display().to_string();
-    let text = ship::read_text(&args.baseline)?;
+    let text = read_baseline(&args.baseline)?;
     let baseline = parse_baseline(&text, &name)?;
     let heights = baseline
         .column("wave_height_m")
@@ -175,7 +175,7 @@ pub fn run(args: CheckArgs) -> Result<()> {
 
     let mut table = read_table(&args.ship)?;
     let summary_path = args.baseline.with_file_name("summary.json");
-    let settings_from = match read_summary(&summary_path) {
+    let settings_from = match read_summary(&summary_path)? {
         Some(s) if settings_from_summary(&mut table, &s)? => {
             "the baseline's summary.json (flags override)"
         }
@@ -225,9 +225,24 @@ pub fn run(args: CheckArgs) -> Result<()> {
     Ok(())
 }
 
-fn read_summary(path: &Path) -> Option<serde_json::Value> {
-    let text = std::fs::read_to_string(path).ok()?;
-    serde_json::from_str(&text).ok()
+/// The baseline CSV's text; a missing or unreadable baseline is an input error that says so.
+fn read_baseline(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path)
+        .map_err(|e| input_err!("cannot read the baseline `{}`: {e}", path.display()))
+}
+
+/// The `summary.json` beside the baseline: `None` if there is none; a file that is there but is
+/// not JSON is an input error (silently falling back to other settings would mislead).
+fn read_summary(path: &Path) -> Result<Option<serde_json::Value>> {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return Ok(None);
+    };
+    serde_json::from_str(&text).map(Some).map_err(|e| {
+        input_err!(
+            "`{}` beside the baseline is not valid JSON: {e}",
+            path.display()
+        )
+    })
 }
 
 /// Compare every column per wave height. Areas are compared as a percentage of the baseline IMO

@@ -95,6 +95,15 @@ pub fn run(args: SweepArgs) -> Result<()> {
         .iter()
         .map(|s| parse_set(s))
         .collect::<Result<_>>()?;
+    for (i, a) in axes.iter().enumerate() {
+        if axes[..i].iter().any(|b| b.key == a.key) {
+            return Err(input_err!(
+                "`--set {}` is given twice; give all its values in one `--set {}=V1,V2,...`",
+                a.key,
+                a.key
+            ));
+        }
+    }
     let mut base = read_table(&args.ship)?;
     let overrides = apply_overrides(&mut base, &args.run, args.heights.as_deref())?;
     let name = origin(&args.ship);
