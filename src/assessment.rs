@@ -111,8 +111,6 @@ pub struct Assessment {
     pub real: Vec<Arc<Basin>>,
     /// Reference IMO basin per wave height (the calm one repeated for `Reference::Calm`).
     pub imo: Vec<Arc<Basin>>,
-    /// The real ship's calm basin (GIM reference).
-    pub real_calm: Arc<Basin>,
     /// Survivability curves.
     pub survivability: Survivability,
     /// One record per basin request.
@@ -223,7 +221,6 @@ pub fn assess(
     Ok(Assessment {
         real,
         imo,
-        real_calm,
         survivability,
         records,
         warnings,

@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use crate::assessment::{self, Assessment, BasinCache};
 use crate::cli::{self, Cli, Command, RunFlags, ShipChoice};
-use crate::criteria::{self, CriteriaReport};
+use crate::criteria::CriteriaReport;
 use crate::model::{RollModel, Which};
 use crate::output::{self, OutputSet, Progress};
 use crate::ship::{self, Reference, Ship};
@@ -158,16 +158,6 @@ fn to_json<T: Serialize>(value: &T) -> Result<String> {
         .map_err(|e| Error::Internal(format!("cannot serialise JSON: {e}")))
 }
 
-/// The criteria report of the real ship.
-pub fn criteria_report(ship: &Ship, model: &RollModel) -> CriteriaReport {
-    criteria::check(
-        &ship.gz,
-        &model.real.gz,
-        ship.hull.gm,
-        ship.hull.flooding_angle,
-    )
-}
-
 fn reference_label(reference: Reference) -> &'static str {
     match reference {
         Reference::Calm => "IMO minimum ship in calm water (H = 0)",
@@ -225,7 +215,7 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
     let start = Instant::now();
     let (ship, overrides) = load_ship(&args.ship, &args.run, args.heights.as_deref())?;
     let model = build_model(&ship, &args.ship)?;
-    let criteria = criteria_report(&ship, &model);
+    let criteria = &model.criteria;
     let out = args
         .out
         .clone()
@@ -263,7 +253,7 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
         conventions: conventions(ship.imo.reference),
         ship: &ship,
         model: &model,
-        criteria: &criteria,
+        criteria,
         survivability: &a.survivability,
         limiting_wave_height_m: a.survivability.limiting_height,
         zero_survivability_height_m: a.survivability.zero_height,
@@ -374,7 +364,7 @@ fn add_pictures(
 fn criteria_cmd(args: cli::CriteriaArgs) -> Result<()> {
     let ship = ship::load(&args.ship)?;
     let model = build_model(&ship, &args.ship)?;
-    let report = criteria_report(&ship, &model);
+    let report = &model.criteria;
     if args.json {
         print!("{}", to_json(&report)?);
     } else {

@@ -149,6 +149,10 @@ pub struct RollModel {
     pub excitation: Excitation,
     /// Everything outside a formula's validity or otherwise worth a look.
     pub warnings: Vec<String>,
+    /// IMO 2008 IS Code Part A 2.2 on the real ship (method.md 2.3), computed once here; the
+    /// summaries write it at their top level, not inside the model.
+    #[serde(skip)]
+    pub criteria: criteria::CriteriaReport,
 }
 
 /// IMO weather-criterion roll period coefficient C = 0.373 + 0.023 B/d - 0.043 Lwl/100
@@ -178,7 +182,8 @@ impl RollModel {
         let real_gz = gz::real_ship_curve(&ship.gz, hull.gm)?;
         let imo_gz = gz::imo_minimum_curve(&ship.imo.criteria)?;
         warnings.extend(imo_curve_findings(&imo_gz, &ship.imo.criteria));
-        warnings.extend(fit_against_table(ship, &real_gz));
+        let criteria = criteria::check(&ship.gz, &real_gz, hull.gm, hull.flooding_angle);
+        warnings.extend(fit_against_table(ship, &real_gz, &criteria));
 
         let inertia = match (ship.roll.inertia, ship.roll.radius_of_gyration) {
             (Some(i), _) => {
@@ -239,6 +244,7 @@ impl RollModel {
             damping,
             excitation,
             warnings,
+            criteria,
         })
     }
 
@@ -522,12 +528,11 @@ const FIT_TOLERANCE: f64 = 0.05;
 /// The criteria check reads the table, the roll equation the fitted polynomial: say where the two
 /// disagree by more than [`FIT_TOLERANCE`] on the quantities that matter for capsizing (areas
 /// and maximum GZ), so a weak or strong fit does not go unnoticed.
-fn fit_against_table(ship: &Ship, fit: &GzCurve) -> Vec<String> {
+fn fit_against_table(ship: &Ship, fit: &GzCurve, table: &criteria::CriteriaReport) -> Vec<String> {
     if !matches!(ship.gz, GzInput::Table { .. }) {
         return Vec::new();
     }
     let h = &ship.hull;
-    let table = criteria::check(&ship.gz, fit, h.gm, h.flooding_angle);
     let poly = GzInput::Polynomial(fit.polynomial.coefficients.clone());
     let fitted = criteria::check(&poly, fit, h.gm, h.flooding_angle);
     let mut out = Vec::new();
@@ -538,7 +543,7 @@ fn fit_against_table(ship: &Ship, fit: &GzCurve) -> Vec<String> {
                 .find(|x| x.id == c.id())
                 .and_then(|x| x.actual)
         };
-        if let (Some(t), Some(f)) = (get(&table), get(&fitted))
+        if let (Some(t), Some(f)) = (get(table), get(&fitted))
             && t > 0.0
             && ((f - t) / t).abs() > FIT_TOLERANCE
         {
@@ -652,41 +657,41 @@ fn resolve_damping(
         }
     }
     let amp_deg = amplitude * 180.0 / PI;
-    let b1 = match (ship.roll.linear_damping, &split) {
-        (Some(b1), _) => Sourced::new(
-            b1,
-            "N m s/rad",
-            "given in the ship file (`roll.linear_damping`)",
-        ),
-        (None, Some(s)) => Sourced::new(
-            s.b1,
-            "N m s/rad",
-            format!(
-                "simplified Ikeda, two-amplitude split at {:.2} and {:.2} deg",
-                amp_deg / 2.0,
-                amp_deg
+    // Each coefficient is either given in the file or taken from the split (which exists
+    // whenever one of them is missing).
+    let resolve = |given: Option<f64>,
+                   key: &str,
+                   unit: &'static str,
+                   split_value: fn(&DampingSplit) -> f64| {
+        match (given, &split) {
+            (Some(v), _) => Sourced::new(v, unit, format!("given in the ship file (`roll.{key}`)")),
+            (None, Some(s)) => Sourced::new(
+                split_value(s),
+                unit,
+                format!(
+                    "simplified Ikeda, two-amplitude split at {:.2} and {:.2} deg",
+                    amp_deg / 2.0,
+                    amp_deg
+                ),
             ),
-        ),
-        (None, None) => unreachable!("the split is computed whenever a damping value is missing"),
+            (None, None) => {
+                unreachable!("the split is computed whenever a damping value is missing")
+            }
+        }
     };
-    let b2 = match (ship.roll.quadratic_damping, &split) {
-        (Some(b2), _) => Sourced::new(
-            b2,
-            "N m s^2/rad^2",
-            "given in the ship file (`roll.quadratic_damping`)",
-        ),
-        (None, Some(s)) => Sourced::new(
-            s.b2,
-            "N m s^2/rad^2",
-            format!(
-                "simplified Ikeda, two-amplitude split at {:.2} and {:.2} deg",
-                amp_deg / 2.0,
-                amp_deg
-            ),
-        ),
-        (None, None) => unreachable!("the split is computed whenever a damping value is missing"),
-    };
-    if !needs_ikeda {
+    let b1 = resolve(
+        ship.roll.linear_damping,
+        "linear_damping",
+        "N m s/rad",
+        |s| s.b1,
+    );
+    let b2 = resolve(
+        ship.roll.quadratic_damping,
+        "quadratic_damping",
+        "N m s^2/rad^2",
+        |s| s.b2,
+    );
+    if split.is_none() {
         components = "given in the ship file (B1 and B2)".to_string();
     }
     let equivalent_linear = ikeda::equivalent_linear(b1.value, b2.value, omega_n, amplitude);

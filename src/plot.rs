@@ -122,12 +122,6 @@ fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>> {
     Ok(out)
 }
 
-/// GZ = c1 phi + c3 phi^3 + ... by Horner in phi^2 (the polynomial form of method.md 2.1).
-fn eval_odd(coefficients: &[f64], phi: f64) -> f64 {
-    let p2 = phi * phi;
-    phi * coefficients.iter().rev().fold(0.0, |acc, &c| acc * p2 + c)
-}
-
 /// How a legend entry is drawn.
 #[derive(Clone, Copy)]
 enum Mark {
@@ -504,39 +498,81 @@ fn light_grid() -> ShapeStyle {
     RGBColor(225, 225, 225).stroke_width(1)
 }
 
-fn render_survivability(
-    ship_name: &str,
-    rows: &[SurvivabilityRow],
-    limiting_height: Option<f64>,
-    zero_height: Option<f64>,
-    reference: &str,
-) -> DrawResult<Vec<u8>> {
+/// Shown instead of curves when no survivability value is finite: with an empty reference
+/// basin every percentage divides by zero.
+const UNDEFINED_NOTE: &str =
+    "survivability undefined: the IMO minimum ship has no safe cell (empty reference basin)";
+
+/// One line of a percent chart: points (non-finite ones leave gaps), style and legend text.
+struct Curve {
+    points: Vec<(f64, f64)>,
+    colour: RGBColor,
+    width: u32,
+    legend: Vec<String>,
+}
+
+/// What a percent-against-wave-height chart (survivability, sweep) shows.
+struct PercentChart<'a> {
+    title: &'a str,
+    y_desc: &'a str,
+    /// Smallest and largest wave height, m: the x axis, also when no value is finite.
+    heights: (f64, f64),
+    curves: Vec<Curve>,
+    /// Vertical markers: (H, label above the plot, colour).
+    markers: Vec<(f64, String, RGBColor)>,
+    /// Legend entries after the curves and the 100 % line.
+    legend_tail: Vec<(Mark, Vec<String>)>,
+    caption: String,
+}
+
+fn finite_point(p: &(f64, f64)) -> bool {
+    p.0.is_finite() && p.1.is_finite()
+}
+
+/// The runs of finite points of a curve: a non-finite value (undefined survivability) splits
+/// the line instead of being joined across.
+fn finite_runs(points: &[(f64, f64)]) -> impl Iterator<Item = &[(f64, f64)]> {
+    points
+        .split(|p| !finite_point(p))
+        .filter(|run| !run.is_empty())
+}
+
+/// Smallest and largest finite value, or `None` when there is none.
+fn finite_extent(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    values
+        .filter(|v| v.is_finite())
+        .fold(None, |acc, v| match acc {
+            None => Some((v, v)),
+            Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+        })
+}
+
+/// Renders a percent chart: axes from the heights and 0 to at least 110 %, the dashed 100 %
+/// line, each curve as lines through its finite points with a dot on each, the markers, the
+/// legend and the caption. With no finite point at all the axes carry [`UNDEFINED_NOTE`].
+fn render_percent_chart(c: &PercentChart) -> DrawResult<Vec<u8>> {
     let (w, h) = CHART_SIZE;
     let mut buf = vec![255u8; (w * h * 3) as usize];
-    let finite = |v: f64| v.is_finite();
-    let hs = rows.iter().map(|r| r.wave_height_m).filter(|v| finite(*v));
-    let x_lo = hs.clone().fold(f64::INFINITY, f64::min);
-    let x_hi = hs.fold(f64::NEG_INFINITY, f64::max);
-    let y_max_data = rows
+    let finite_y = c
+        .curves
         .iter()
-        .flat_map(|r| [r.total_pct, r.covered_pct, r.mean_pct])
-        .filter(|v| finite(*v))
-        .fold(0.0, f64::max);
+        .flat_map(|k| k.points.iter().filter(|p| finite_point(p)).map(|p| p.1));
+    let y_max_data = finite_y.clone().fold(0.0, f64::max);
+    let defined = finite_y.count() > 0;
     let y_top = (y_max_data * 1.05).max(110.0);
     {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        let title = format!("{ship_name}: survivability against the IMO minimum ship");
-        let lay = chart_layout(&root, &title)?;
+        let lay = chart_layout(&root, c.title)?;
         let mut chart = ChartBuilder::on(&lay.chart)
             .margin(14)
             .margin_top(36)
             .x_label_area_size(55)
             .y_label_area_size(75)
-            .build_cartesian_2d(span(x_lo, x_hi), 0.0..y_top)?;
+            .build_cartesian_2d(span(c.heights.0, c.heights.1), 0.0..y_top)?;
         chart
             .configure_mesh()
             .x_desc("wave height H (m)")
-            .y_desc("survivability (% of IMO safe area)")
+            .y_desc(c.y_desc)
             .y_label_formatter(&|v| format!("{v:.0}"))
             .axis_desc_style(font(AXIS_DESC_PX))
             .label_style(font(LABEL_PX))
@@ -550,57 +586,91 @@ fn render_survivability(
             6,
             GREY.stroke_width(2),
         ))?;
-        type Column = fn(&SurvivabilityRow) -> f64;
-        let series: [(Column, RGBColor, u32); 3] = [
-            (|r| r.total_pct, TOTAL_COLOUR, 2),
-            (|r| r.covered_pct, COVERED_COLOUR, 2),
-            (|r| r.mean_pct, MEAN_COLOUR, 3),
-        ];
-        for (get, colour, width) in series {
-            let pts: Vec<(f64, f64)> = rows
-                .iter()
-                .map(|r| (r.wave_height_m, get(r)))
-                .filter(|(x, y)| finite(*x) && finite(*y))
-                .collect();
-            chart.draw_series(LineSeries::new(pts.clone(), colour.stroke_width(width)))?;
-            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))?;
+        let mut entries = Vec::new();
+        for curve in &c.curves {
+            let style = curve.colour.stroke_width(curve.width);
+            for run in finite_runs(&curve.points) {
+                chart.draw_series(LineSeries::new(run.iter().copied(), style))?;
+                chart.draw_series(
+                    run.iter()
+                        .map(|&p| Circle::new(p, 4, curve.colour.filled())),
+                )?;
+            }
+            entries.push((Mark::LineDot(curve.colour), curve.legend.clone()));
         }
-        let mut markers = Vec::new();
-        if let Some(hl) = limiting_height.filter(|v| v.is_finite()) {
-            markers.push((hl, format!("limit {hl:.2} m"), LIMIT_COLOUR));
+        if !defined {
+            let plot = chart.plotting_area().strip_coord_spec();
+            let (pw, ph) = plot.dim_in_pixel();
+            let style = font(AXIS_DESC_PX).color(&FRAME);
+            let lines = wrap_text(&plot, UNDEFINED_NOTE, &style, pw as i32 - 80)?;
+            let line_h = (AXIS_DESC_PX * 1.4) as i32;
+            let top = ph as i32 / 2 - line_h * (lines.len() as i32 - 1) / 2;
+            let centred = style.pos(Pos::new(HPos::Center, VPos::Center));
+            for (k, line) in lines.into_iter().enumerate() {
+                let at = (pw as i32 / 2, top + k as i32 * line_h);
+                plot.draw(&Text::new(line, at, centred.clone()))?;
+            }
         }
-        if let Some(hz) = zero_height.filter(|v| v.is_finite()) {
-            markers.push((hz, format!("zero at {hz:.2} m"), GREY));
-        }
-        vertical_markers(&mut chart, &lay.chart, &markers)?;
+        vertical_markers(&mut chart, &lay.chart, &c.markers)?;
+        entries.push((Mark::Line(GREY, true), vec!["100 %".to_string()]));
+        entries.extend(c.legend_tail.iter().cloned());
         let (_, py) = chart.plotting_area().get_pixel_range();
-        let mut entries = vec![
-            (Mark::LineDot(TOTAL_COLOUR), vec!["total".to_string()]),
-            (Mark::LineDot(COVERED_COLOUR), vec!["covered".to_string()]),
-            (
-                Mark::LineDot(MEAN_COLOUR),
-                vec!["mean (survives while".to_string(), "≥ 100 %)".to_string()],
-            ),
-            (Mark::Line(GREY, true), vec!["100 %".to_string()]),
-        ];
-        if limiting_height.is_some() {
-            entries.push((
-                Mark::Line(LIMIT_COLOUR, true),
-                vec!["limiting wave height".to_string()],
-            ));
-        }
-        if zero_height.is_some() {
-            entries.push((Mark::Line(GREY, true), vec!["mean reaches 0 %".to_string()]));
-        }
         draw_legend(&lay.legend, py.start, &entries)?;
-        lay.caption.draw(&Text::new(
-            format!("reference: {reference}"),
-            (20, 6),
-            font(CAPTION_PX),
-        ))?;
+        lay.caption
+            .draw(&Text::new(c.caption.as_str(), (20, 6), font(CAPTION_PX)))?;
         root.present()?;
     }
     Ok(buf)
+}
+
+fn render_survivability(
+    ship_name: &str,
+    rows: &[SurvivabilityRow],
+    heights: (f64, f64),
+    limiting_height: Option<f64>,
+    zero_height: Option<f64>,
+    reference: &str,
+) -> DrawResult<Vec<u8>> {
+    let column = |get: fn(&SurvivabilityRow) -> f64| -> Vec<(f64, f64)> {
+        rows.iter().map(|r| (r.wave_height_m, get(r))).collect()
+    };
+    let curve = |get, colour, width, legend: &[&str]| Curve {
+        points: column(get),
+        colour,
+        width,
+        legend: legend.iter().map(|s| s.to_string()).collect(),
+    };
+    let mut markers = Vec::new();
+    let mut legend_tail = Vec::new();
+    if let Some(hl) = limiting_height.filter(|v| v.is_finite()) {
+        markers.push((hl, format!("limit {hl:.2} m"), LIMIT_COLOUR));
+        legend_tail.push((
+            Mark::Line(LIMIT_COLOUR, true),
+            vec!["limiting wave height".to_string()],
+        ));
+    }
+    if let Some(hz) = zero_height.filter(|v| v.is_finite()) {
+        markers.push((hz, format!("zero at {hz:.2} m"), GREY));
+        legend_tail.push((Mark::Line(GREY, true), vec!["mean reaches 0 %".to_string()]));
+    }
+    render_percent_chart(&PercentChart {
+        title: &format!("{ship_name}: survivability against the IMO minimum ship"),
+        y_desc: "survivability (% of IMO safe area)",
+        heights,
+        curves: vec![
+            curve(|r| r.total_pct, TOTAL_COLOUR, 2, &["total"]),
+            curve(|r| r.covered_pct, COVERED_COLOUR, 2, &["covered"]),
+            curve(
+                |r| r.mean_pct,
+                MEAN_COLOUR,
+                3,
+                &["mean (survives while", "≥ 100 %)"],
+            ),
+        ],
+        markers,
+        legend_tail,
+        caption: format!("reference: {reference}"),
+    })
 }
 
 /// Survivability curves (interface.md `survivability.png`, paper Fig. 16): total, covered and
@@ -613,14 +683,19 @@ pub fn survivability_png(
     zero_height: Option<f64>,
     reference: &str,
 ) -> Result<Vec<u8>> {
-    if !rows.iter().any(|r| r.wave_height_m.is_finite()) {
-        return Err(Error::Internal(
-            "survivability picture: no row with a finite wave height".into(),
-        ));
-    }
+    let heights = finite_extent(rows.iter().map(|r| r.wave_height_m)).ok_or_else(|| {
+        Error::Internal("survivability picture: no row with a finite wave height".into())
+    })?;
     ensure_font()?;
-    let rgb = render_survivability(ship_name, rows, limiting_height, zero_height, reference)
-        .map_err(|e| internal("the survivability picture", e))?;
+    let rgb = render_survivability(
+        ship_name,
+        rows,
+        heights,
+        limiting_height,
+        zero_height,
+        reference,
+    )
+    .map_err(|e| internal("the survivability picture", e))?;
     encode_png(&rgb, CHART_SIZE)
 }
 
@@ -660,7 +735,7 @@ fn render_gz(
         (0..=N)
             .map(|k| {
                 let deg = x_hi * k as f64 / N as f64;
-                (deg, eval_odd(&c.polynomial.coefficients, deg / to_deg))
+                (deg, c.polynomial.eval(deg / to_deg))
             })
             .collect()
     };
@@ -802,90 +877,37 @@ pub fn gz_png(
     encode_png(&rgb, CHART_SIZE)
 }
 
-fn render_sweep(
-    title: &str,
-    reference_label: &str,
-    curves: &[(String, Vec<(f64, f64)>)],
-) -> DrawResult<Vec<u8>> {
-    let (w, h) = CHART_SIZE;
-    let mut buf = vec![255u8; (w * h * 3) as usize];
-    let pts = curves
-        .iter()
-        .flat_map(|(_, c)| c.iter())
-        .filter(|p| p.0.is_finite() && p.1.is_finite());
-    let x_lo = pts.clone().map(|p| p.0).fold(f64::INFINITY, f64::min);
-    let x_hi = pts.clone().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
-    let y_top = (pts.map(|p| p.1).fold(0.0, f64::max) * 1.05).max(110.0);
-    {
-        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        let lay = chart_layout(&root, title)?;
-        let mut chart = ChartBuilder::on(&lay.chart)
-            .margin(14)
-            .margin_top(36)
-            .x_label_area_size(55)
-            .y_label_area_size(75)
-            .build_cartesian_2d(span(x_lo, x_hi), 0.0..y_top)?;
-        chart
-            .configure_mesh()
-            .x_desc("wave height H (m)")
-            .y_desc("mean survivability (%)")
-            .y_label_formatter(&|v| format!("{v:.0}"))
-            .axis_desc_style(font(AXIS_DESC_PX))
-            .label_style(font(LABEL_PX))
-            .light_line_style(WHITE)
-            .bold_line_style(light_grid())
-            .draw()?;
-        let xs = chart.x_range();
-        chart.draw_series(DashedLineSeries::new(
-            vec![(xs.start, 100.0), (xs.end, 100.0)],
-            10,
-            6,
-            GREY.stroke_width(2),
-        ))?;
-        let mut entries = Vec::new();
-        for (k, (label, curve)) in curves.iter().enumerate() {
-            let colour = PALETTE[k % PALETTE.len()];
-            let c: Vec<(f64, f64)> = curve
-                .iter()
-                .copied()
-                .filter(|p| p.0.is_finite() && p.1.is_finite())
-                .collect();
-            chart.draw_series(LineSeries::new(c.clone(), colour.stroke_width(3)))?;
-            chart.draw_series(c.iter().map(|&p| Circle::new(p, 4, colour.filled())))?;
-            entries.push((Mark::LineDot(colour), vec![label.clone()]));
-        }
-        entries.push((Mark::Line(GREY, true), vec!["100 %".to_string()]));
-        let (_, py) = chart.plotting_area().get_pixel_range();
-        draw_legend(&lay.legend, py.start, &entries)?;
-        lay.caption.draw(&Text::new(
-            format!("reference: {reference_label}"),
-            (20, 6),
-            font(CAPTION_PX),
-        ))?;
-        root.present()?;
-    }
-    Ok(buf)
-}
-
 /// Sweep comparison (`capsize sweep`): one mean-survivability curve per case (label = the swept
-/// values) against wave height, with the 100 % line.
+/// values) against wave height, with the 100 % line. Undefined (NaN) values leave gaps; with
+/// none defined the axes carry a note saying why.
 pub fn sweep_png(
     title: &str,
     reference_label: &str,
     curves: &[(String, Vec<(f64, f64)>)],
 ) -> Result<Vec<u8>> {
-    let any = curves
-        .iter()
-        .flat_map(|(_, c)| c.iter())
-        .any(|p| p.0.is_finite() && p.1.is_finite());
-    if !any {
-        return Err(Error::Internal(
-            "sweep picture: no finite point to plot".into(),
-        ));
-    }
+    let heights = finite_extent(curves.iter().flat_map(|(_, c)| c.iter().map(|p| p.0)))
+        .ok_or_else(|| Error::Internal("sweep picture: no finite wave height".into()))?;
     ensure_font()?;
-    let rgb = render_sweep(title, reference_label, curves)
-        .map_err(|e| internal("the sweep picture", e))?;
+    let curves = curves
+        .iter()
+        .enumerate()
+        .map(|(k, (label, points))| Curve {
+            points: points.clone(),
+            colour: PALETTE[k % PALETTE.len()],
+            width: 3,
+            legend: vec![label.clone()],
+        })
+        .collect();
+    let rgb = render_percent_chart(&PercentChart {
+        title,
+        y_desc: "mean survivability (%)",
+        heights,
+        curves,
+        markers: Vec::new(),
+        legend_tail: Vec::new(),
+        caption: format!("reference: {reference_label}"),
+    })
+    .map_err(|e| internal("the sweep picture", e))?;
     encode_png(&rgb, CHART_SIZE)
 }
 
@@ -1076,18 +1098,6 @@ mod tests {
     }
 
     #[test]
-    fn odd_polynomial_vanishes_at_the_published_phi_v() {
-        // method.md 2.2: degree 3 (0.4422670, -0.2993560) has phi_v = 1.21548 rad; degree 5
-        // (0.15, 3.0320879, -6.5618912) has phi_v = 0.71214 rad. GZ slope there is -0.88 and
-        // -3.68 m/rad, so the 5e-6 rad rounding of phi_v moves GZ by < 5e-6 and < 2e-5 m.
-        assert!(eval_odd(&[0.4422670, -0.2993560], 1.21548).abs() < 5e-6);
-        assert!(eval_odd(&[0.15, 3.0320879, -6.5618912], 0.71214).abs() < 2e-5);
-        // c1 phi + c3 phi^3 at 0.5: 0.5 * 0.4422670 - 0.125 * 0.2993560 (hand computation).
-        let v = eval_odd(&[0.4422670, -0.2993560], 0.5);
-        assert!((v - 0.183_714).abs() < 1e-12, "{v}");
-    }
-
-    #[test]
     fn gz_png_decodes_with_and_without_table() {
         let real = gz_curve(vec![0.9, -0.2, -0.35], 1.2);
         let imo = gz_curve(vec![0.4422670, -0.2993560], 1.21548);
@@ -1115,6 +1125,94 @@ mod tests {
         let (w, h, _) = decode(&bytes);
         assert_eq!((w, h), CHART_SIZE);
         assert!(sweep_png("Sweep", "calm", &[]).is_err());
+    }
+
+    #[test]
+    fn finite_runs_split_at_nan_and_never_join_across() {
+        let nan = f64::NAN;
+        let pts = [
+            (0.0, 1.0),
+            (1.0, 2.0),
+            (2.0, nan),
+            (3.0, 4.0),
+            (nan, 5.0),
+            (5.0, nan),
+        ];
+        let runs: Vec<&[(f64, f64)]> = finite_runs(&pts).collect();
+        assert_eq!(runs, [&pts[0..2], &pts[3..4]]);
+        assert_eq!(finite_runs(&[(0.0, nan), (1.0, nan)]).count(), 0);
+    }
+
+    /// Sweep curves over H = 0, 0.5, ..., 2.5 m with the mean NaN where `undefined(i)`.
+    fn sweep_curves(undefined: impl Fn(usize) -> bool) -> Vec<(String, Vec<(f64, f64)>)> {
+        (0..2)
+            .map(|k| {
+                let pts = (0..6)
+                    .map(|i| {
+                        let y = if undefined(i) {
+                            f64::NAN
+                        } else {
+                            120.0 - 20.0 * i as f64
+                        };
+                        (0.5 * i as f64, y)
+                    })
+                    .collect();
+                (format!("case {k}"), pts)
+            })
+            .collect()
+    }
+
+    /// Whether any pixel of the plot area of a chart differs from white and the light grid.
+    fn inked(rgb: &[u8], x: std::ops::Range<i32>, y: std::ops::Range<i32>) -> bool {
+        let grid = RGBColor(225, 225, 225);
+        y.flat_map(|j| x.clone().map(move |i| (i, j)))
+            .map(|(i, j)| pixel(rgb, CHART_SIZE.0, i, j))
+            .any(|c| c != WHITE && c != grid)
+    }
+
+    #[test]
+    fn sweep_png_with_every_value_undefined_draws_the_note() {
+        // Same-waves reference at large H: every mean is NaN. The picture still decodes at the
+        // chart size, and dark note text sits in a band through the centre of the plot area
+        // (x 88..725, y 63..547 px; two lines near y = 290 and 315), while a band further down,
+        // with only background and light grid, stays blank.
+        let bytes = sweep_png("Sweep", "same waves", &sweep_curves(|_| true)).expect("picture");
+        let (w, h, rgb) = decode(&bytes);
+        assert_eq!((w, h), CHART_SIZE);
+        assert!(inked(&rgb, 300..520, 300..340), "no note at the centre");
+        assert!(
+            !inked(&rgb, 300..520, 380..420),
+            "a band below the note is blank"
+        );
+        let empty = sweep_png("Sweep", "calm", &[("c".into(), vec![(f64::NAN, 1.0)])]);
+        assert!(matches!(empty, Err(Error::Internal(_))), "no finite height");
+    }
+
+    #[test]
+    fn sweep_png_with_some_values_undefined_decodes() {
+        // NaN at H = 1.0 and 2.5 m: two runs, no note and no error.
+        let curves = sweep_curves(|i| i == 2 || i == 5);
+        let (w, h, _) = decode(&sweep_png("Sweep", "same waves", &curves).expect("picture"));
+        assert_eq!((w, h), CHART_SIZE);
+    }
+
+    #[test]
+    fn survivability_png_with_nan_percentages_decodes() {
+        let mut all_nan = rows();
+        for r in &mut all_nan {
+            (r.total_pct, r.covered_pct, r.mean_pct) = (f64::NAN, f64::NAN, f64::NAN);
+        }
+        let mut part_nan = rows();
+        for r in part_nan.iter_mut().skip(6) {
+            (r.total_pct, r.covered_pct, r.mean_pct) = (f64::NAN, f64::NAN, f64::NAN);
+        }
+        part_nan[2].covered_pct = f64::NAN;
+        for (rows, limit) in [(all_nan, None), (part_nan, Some(15.0 / 47.5))] {
+            let bytes =
+                survivability_png("Test ship", &rows, limit, None, "same waves").expect("picture");
+            let (w, h, _) = decode(&bytes);
+            assert_eq!((w, h), CHART_SIZE);
+        }
     }
 
     #[test]

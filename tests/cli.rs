@@ -366,3 +366,29 @@ fn same_waves_reference_and_heights_without_calm() {
     // 2 real + real calm + IMO calm + 2 IMO in waves.
     assert_eq!(summary["basins_computed"], 6);
 }
+
+#[test]
+fn basin_command_reproduces_the_peer_solver_counts() {
+    // reference/README.md: on the canonical case (ships/imo3_exact.toml, 200 x 200, 2000 s,
+    // dt 0.1 s) peer_c2 finds 9275 safe cells of 40000 at m0 = 1e6 N m (H = 1 m) and 16968 at
+    // m0 = 0. Tolerance: 0.1 % of the cells (40), the agreement the basin issue asks for.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("imo3_exact.toml");
+    for (h, expected) in [("1", 9275i64), ("0", 16968)] {
+        let o = run(
+            &["basin", ship.to_str().unwrap(), "--height", h, "--json"],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(v["cells"], 40000);
+        let safe = v["safe_cells"].as_i64().unwrap();
+        assert!(
+            (safe - expected).abs() <= 40,
+            "H = {h} m: {safe} safe cells, peer {expected}"
+        );
+        // Safe area = cells x cell area, (3 / 200) (1.6 / 200) rad^2/s per cell.
+        let area = v["safe_area_rad2_s"].as_f64().unwrap();
+        assert!((area - safe as f64 * 0.015 * 0.008).abs() < 1e-9);
+    }
+}

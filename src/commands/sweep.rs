@@ -145,7 +145,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
                 return Err(e);
             }
         };
-        results.push((case, label, ship, model, a));
+        results.push((case, label, model, a));
     }
     progress.finish();
 
@@ -170,7 +170,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         "{:<48} {:>14} {:>12} {:>9}",
         "case", "limit H [m]", "zero H [m]", "criteria"
     );
-    for (case, label, ship, model, a) in &results {
+    for (case, label, model, a) in &results {
         let label: &String = label;
         let values: String = case.iter().map(|v| format!("{v},")).collect();
         for line in a.survivability.to_csv().lines().skip(1) {
@@ -178,7 +178,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         }
         let s = &a.survivability;
         let fmt = |h: Option<f64>| h.map_or(String::new(), |h| h.to_string());
-        let criteria = super::criteria_report(ship, model);
+        let criteria = &model.criteria;
         let _ = writeln!(
             limits,
             "{values}{},{},{}",
