@@ -1156,10 +1156,11 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
             with("waves.heights_m", Value::Table(r))
         };
         // 0.1 is inexact in binary: 0..0.3 step 0.1 must still give 4 heights (stop included
-        // within 1e-9 step), each start + i step.
+        // within 1e-9 step), each start + i step rounded to 10 decimals: 0.3, not
+        // 0.30000000000000004 (which would print in sweep labels and file names).
         let h = range(0.0, 0.3, 0.1).unwrap().waves.heights;
         assert_eq!(h.len(), 4);
-        assert_eq!(h[3], 3.0 * 0.1);
+        assert_eq!(h[3], 0.3);
         assert_eq!(range(0.5, 0.5, 0.25).unwrap().waves.heights, vec![0.5]);
         assert_eq!(
             range(0.0, 1.1, 0.5).unwrap().waves.heights,
