@@ -179,6 +179,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 covered_pct: covered,
                 mean_pct: 0.5 * (total + covered),
                 gim: total / 135.0,
+                lim: total / 135.0,
             }
         })
         .collect();

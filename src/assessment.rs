@@ -204,16 +204,17 @@ pub fn assess(
     let rows = heights
         .iter()
         .zip(real.iter().zip(&imo))
-        .map(|(&h, (r, i))| survival::row(h, r, i, &real_calm))
-        .collect();
-    let lim = real
-        .iter()
-        .map(|b| {
-            let r = survival::safe_disc_radius(b, phi_scale, rate_scale);
-            if calm_disc > 0.0 { r / calm_disc } else { 0.0 }
+        .map(|(&h, (r, i))| {
+            let disc = survival::safe_disc_radius(r, phi_scale, rate_scale);
+            let lim = if calm_disc > 0.0 {
+                disc / calm_disc
+            } else {
+                0.0
+            };
+            survival::row(h, r, i, &real_calm, lim)
         })
         .collect();
-    let mut survivability = Survivability::new(rows, lim);
+    let mut survivability = Survivability::new(rows);
     survivability.verdict.push_str(&format!(
         " (regular waves of this period break at about H = lambda/7 = {:.1} m)",
         lambda / 7.0

@@ -1063,6 +1063,7 @@ mod tests {
                     covered_pct: c.max(0.0),
                     mean_pct: (0.5 * (t + c)).max(0.0),
                     gim: 1.0,
+                    lim: 1.0,
                 }
             })
             .collect()

@@ -22,6 +22,44 @@ pub struct SurvivabilityRow {
     pub mean_pct: f64,
     /// A(S_ship(H)) / A(S_ship(0)).
     pub gim: f64,
+    /// Local integrity: radius of the largest safe disc around the upright state, in coordinates
+    /// normalised by phi_v and omega_n phi_v of the real ship, relative to its calm value.
+    pub lim: f64,
+}
+
+/// The columns of `survivability.csv`, in order (interface.md, plus `lim`).
+pub const COLUMNS: [&str; 9] = [
+    "wave_height_m",
+    "safe_area_ship",
+    "safe_area_imo",
+    "covered_area",
+    "total_pct",
+    "covered_pct",
+    "mean_pct",
+    "gim",
+    "lim",
+];
+
+impl SurvivabilityRow {
+    /// The row's values in the order of [`COLUMNS`].
+    pub fn values(&self) -> [f64; 9] {
+        [
+            self.wave_height_m,
+            self.safe_area_ship,
+            self.safe_area_imo,
+            self.covered_area,
+            self.total_pct,
+            self.covered_pct,
+            self.mean_pct,
+            self.gim,
+            self.lim,
+        ]
+    }
+
+    /// The row as CSV fields (shortest round-trip floats).
+    pub fn csv_fields(&self) -> String {
+        self.values().map(|v| v.to_string()).join(",")
+    }
 }
 
 use crate::basin::{self, Basin};
@@ -31,9 +69,6 @@ use crate::basin::{self, Basin};
 pub struct Survivability {
     /// One row per wave height, in increasing H.
     pub rows: Vec<SurvivabilityRow>,
-    /// Local integrity (LIM) per row: radius of the largest safe disc around the upright state,
-    /// in coordinates normalised by phi_v and omega_n phi_v, relative to its calm value.
-    pub lim: Vec<f64>,
     /// Where mean_pct first falls below 100 %, interpolated linearly, m.
     pub limiting_height: Option<f64>,
     /// Where mean_pct reaches 0 %, interpolated linearly, m.
@@ -43,8 +78,14 @@ pub struct Survivability {
 }
 
 /// Build one survivability row from the real ship's basin at H, the reference IMO basin
-/// (calm, or the same H), and the real ship's calm basin (for GIM).
-pub fn row(height: f64, ship: &Basin, imo: &Basin, ship_calm: &Basin) -> SurvivabilityRow {
+/// (calm, or the same H), the real ship's calm basin (for GIM) and the LIM already measured.
+pub fn row(
+    height: f64,
+    ship: &Basin,
+    imo: &Basin,
+    ship_calm: &Basin,
+    lim: f64,
+) -> SurvivabilityRow {
     let cell = ship.cell_area();
     let safe_area_ship = ship.safe_cells as f64 * cell;
     let safe_area_imo = imo.safe_cells as f64 * cell;
@@ -73,6 +114,7 @@ pub fn row(height: f64, ship: &Basin, imo: &Basin, ship_calm: &Basin) -> Surviva
         } else {
             ship.safe_cells as f64 / ship_calm.safe_cells as f64
         },
+        lim,
     }
 }
 
@@ -129,7 +171,7 @@ pub fn crossing(rows: &[SurvivabilityRow], level: f64, strict: bool) -> Option<f
 
 impl Survivability {
     /// Assemble the curves and read off the limiting heights (method.md section 5).
-    pub fn new(rows: Vec<SurvivabilityRow>, lim: Vec<f64>) -> Survivability {
+    pub fn new(rows: Vec<SurvivabilityRow>) -> Survivability {
         let limiting_height = crossing(&rows, 100.0, true);
         let zero_height = crossing(&rows, 0.0, false);
         let last = rows.last().map_or(0.0, |r| r.wave_height_m);
@@ -165,7 +207,6 @@ impl Survivability {
         }
         Survivability {
             rows,
-            lim,
             limiting_height,
             zero_height,
             verdict,
@@ -174,22 +215,11 @@ impl Survivability {
 
     /// `survivability.csv`: the columns of interface.md (areas in rad^2/s) plus `lim`.
     pub fn to_csv(&self) -> String {
-        let mut s = String::from(
-            "wave_height_m,safe_area_ship,safe_area_imo,covered_area,total_pct,covered_pct,mean_pct,gim,lim\n",
-        );
-        for (r, lim) in self.rows.iter().zip(&self.lim) {
-            s.push_str(&format!(
-                "{},{},{},{},{},{},{},{},{}\n",
-                r.wave_height_m,
-                r.safe_area_ship,
-                r.safe_area_imo,
-                r.covered_area,
-                r.total_pct,
-                r.covered_pct,
-                r.mean_pct,
-                r.gim,
-                lim
-            ));
+        let mut s = COLUMNS.join(",");
+        s.push('\n');
+        for r in &self.rows {
+            s.push_str(&r.csv_fields());
+            s.push('\n');
         }
         s
     }
@@ -200,7 +230,7 @@ impl Survivability {
             "Survivability against the IMO minimum ship ({reference}); areas in rad^2/s, percentages of the IMO safe area\n{:>8} {:>11} {:>11} {:>11} {:>9} {:>9} {:>9} {:>7} {:>7}\n",
             "H [m]", "A_ship", "A_imo", "A_covered", "total %", "covered %", "mean %", "GIM", "LIM"
         );
-        for (r, lim) in self.rows.iter().zip(&self.lim) {
+        for r in &self.rows {
             s.push_str(&format!(
                 "{:>8.3} {:>11.5} {:>11.5} {:>11.5} {:>9.2} {:>9.2} {:>9.2} {:>7.3} {:>7.3}\n",
                 r.wave_height_m,
@@ -211,7 +241,7 @@ impl Survivability {
                 r.covered_pct,
                 r.mean_pct,
                 r.gim,
-                lim
+                r.lim
             ));
         }
         s
@@ -232,6 +262,7 @@ mod tests {
             covered_pct: mean,
             mean_pct: mean,
             gim: 1.0,
+            lim: 1.0,
         }
     }
 
@@ -245,7 +276,7 @@ mod tests {
             r(2.0, 20.0),
             r(2.5, 0.0),
         ];
-        let s = Survivability::new(rows, vec![1.0; 5]);
+        let s = Survivability::new(rows);
         assert!((s.limiting_height.unwrap() - 1.25).abs() < 1e-12);
         // 20 at 2.0 and 0 at 2.5: zero reached at 2.5 exactly.
         assert!((s.zero_height.unwrap() - 2.5).abs() < 1e-12);
@@ -255,7 +286,7 @@ mod tests {
     fn an_empty_reference_is_undefined_not_zero() {
         // With `same-waves` the IMO basin can vanish; those rows must not read as 0 %.
         let rows = vec![r(0.0, 150.0), r(1.0, 120.0), r(2.0, f64::NAN), r(3.0, 90.0)];
-        let s = Survivability::new(rows, vec![1.0; 4]);
+        let s = Survivability::new(rows);
         // 100 % is crossed between 1.0 m (120) and 3.0 m (90), skipping the NaN row:
         // 1 + 2 (120 - 100)/(120 - 90) = 2.3333 m.
         assert!((s.limiting_height.unwrap() - (1.0 + 2.0 * 20.0 / 30.0)).abs() < 1e-12);
@@ -307,7 +338,7 @@ mod tests {
     #[test]
     fn limits_not_reached_are_said() {
         let rows = vec![r(0.0, 150.0), r(1.0, 120.0)];
-        let s = Survivability::new(rows, vec![1.0; 2]);
+        let s = Survivability::new(rows);
         assert_eq!(s.limiting_height, None);
         assert_eq!(s.zero_height, None);
         assert!(s.verdict.contains("not reached"), "{}", s.verdict);

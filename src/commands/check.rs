@@ -12,19 +12,12 @@ use super::{apply_overrides, origin, read_table, to_json};
 use crate::assessment::{self, BasinCache};
 use crate::cli::CheckArgs;
 use crate::output::Progress;
+use crate::survival::COLUMNS;
 use crate::{Error, Result, input_err, ship, shipfile};
 
-/// The columns `check` compares, in the order of `survivability.csv`.
-pub const COLUMNS: [&str; 8] = [
-    "wave_height_m",
-    "safe_area_ship",
-    "safe_area_imo",
-    "covered_area",
-    "total_pct",
-    "covered_pct",
-    "mean_pct",
-    "gim",
-];
+/// The columns a baseline must have: those of interface.md (`lim`, written since, is compared
+/// when present).
+const REQUIRED: &[&str] = COLUMNS.split_at(8).0;
 
 /// A baseline survivability table.
 #[derive(Debug, Clone)]
@@ -44,11 +37,11 @@ pub fn parse_baseline(text: &str, name: &str) -> Result<Baseline> {
         .iter()
         .map(str::to_string)
         .collect();
-    for c in COLUMNS {
+    for c in REQUIRED {
         if !header.iter().any(|h| h == c) {
             return Err(input_err!(
                 "`{name}` is not a capsize survivability.csv: column `{c}` is missing (expected columns {})",
-                COLUMNS.join(", ")
+                REQUIRED.join(", ")
             ));
         }
     }
@@ -252,52 +245,35 @@ pub fn compare(
     now: &crate::survival::Survivability,
     tolerance: f64,
 ) -> Vec<Deviation> {
-    let mut out = Vec::new();
+    let columns: Vec<Option<Vec<f64>>> = COLUMNS.iter().map(|c| baseline.column(c)).collect();
     let imo_area = baseline.column("safe_area_imo").unwrap_or_default();
-    let lim_base = baseline.column("lim");
+    let mut out = Vec::new();
     for (i, r) in now.rows.iter().enumerate() {
-        let current = [
-            r.safe_area_ship,
-            r.safe_area_imo,
-            r.covered_area,
-            r.total_pct,
-            r.covered_pct,
-            r.mean_pct,
-            r.gim,
-        ];
-        let mut push = |column: &str, base: f64, cur: f64, scale: f64| {
+        for (k, (column, current)) in COLUMNS.iter().zip(r.values()).enumerate().skip(1) {
+            let Some(base) = columns[k].as_ref().map(|c| c[i]) else {
+                continue;
+            };
+            let scale = match *column {
+                "safe_area_ship" | "safe_area_imo" | "covered_area" if imo_area[i] > 0.0 => {
+                    100.0 / imo_area[i]
+                }
+                "safe_area_ship" | "safe_area_imo" | "covered_area" | "gim" | "lim" => 100.0,
+                _ => 1.0,
+            };
             // Undefined on both sides (an empty reference basin) is agreement.
-            let dev = if cur.is_nan() && base.is_nan() {
+            let dev = if current.is_nan() && base.is_nan() {
                 0.0
             } else {
-                (cur - base) * scale
+                (current - base) * scale
             };
             out.push(Deviation {
                 wave_height_m: r.wave_height_m,
                 column: column.to_string(),
                 baseline: base,
-                current: cur,
+                current,
                 deviation_pct_points: dev,
                 ok: dev.abs() <= tolerance + 1e-9,
             });
-        };
-        for (k, column) in COLUMNS[1..].iter().enumerate() {
-            let base = baseline.column(column).expect("checked by parse_baseline")[i];
-            let scale = match *column {
-                "safe_area_ship" | "safe_area_imo" | "covered_area" => {
-                    if imo_area[i] > 0.0 {
-                        100.0 / imo_area[i]
-                    } else {
-                        100.0
-                    }
-                }
-                "gim" => 100.0,
-                _ => 1.0,
-            };
-            push(column, base, current[k], scale);
-        }
-        if let (Some(l), Some(cur)) = (&lim_base, now.lim.get(i)) {
-            push("lim", l[i], *cur, 100.0);
         }
     }
     out

@@ -158,7 +158,8 @@ pub fn run(args: SweepArgs) -> Result<()> {
         let _ = write!(long, "{},", axis.key);
         let _ = write!(limits, "{},", axis.key);
     }
-    long.push_str("wave_height_m,safe_area_ship,safe_area_imo,covered_area,total_pct,covered_pct,mean_pct,gim,lim\n");
+    long.push_str(&crate::survival::COLUMNS.join(","));
+    long.push('\n');
     limits.push_str("limiting_wave_height_m,zero_survivability_height_m,criteria_pass\n");
     let mut curves = Vec::new();
     let mut cases = Vec::new();
@@ -173,8 +174,8 @@ pub fn run(args: SweepArgs) -> Result<()> {
     for (case, label, model, a) in &results {
         let label: &String = label;
         let values: String = case.iter().map(|v| format!("{v},")).collect();
-        for line in a.survivability.to_csv().lines().skip(1) {
-            let _ = writeln!(long, "{values}{line}");
+        for r in &a.survivability.rows {
+            let _ = writeln!(long, "{values}{}", r.csv_fields());
         }
         let s = &a.survivability;
         let fmt = |h: Option<f64>| h.map_or(String::new(), |h| h.to_string());
