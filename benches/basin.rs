@@ -8,20 +8,10 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use capsize::basin::{self, Equation, Grid, Integration, Isa, Kernel, Options};
-use capsize::gz::OddPolynomial;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
 fn canonical(m0: f64) -> Equation {
-    Equation {
-        inertia: 1.1e7,
-        b1: 5.78e5,
-        b2: 1.1e6,
-        weight: 6.867e6,
-        gz: OddPolynomial::new(vec![0.44226, -0.29933]),
-        phi_v: 1.2155244750478769,
-        m0,
-        omega: 0.5254,
-    }
+    basin::canonical_case(m0).0
 }
 
 /// Throughput: a forced case on a grid around upright where every cell stays safe for the whole

@@ -12,8 +12,7 @@ use std::path::PathBuf;
 use std::process::Command;
 use std::time::Instant;
 
-use capsize::basin::{self, Equation, Grid, Integration};
-use capsize::gz::OddPolynomial;
+use capsize::basin;
 
 const RUNS: usize = 3;
 
@@ -42,16 +41,7 @@ fn run() -> Result<(), String> {
         return Err(format!("`gcc` failed to compile `{}`", src.display()));
     }
 
-    let grid = Grid {
-        n_phi: 200,
-        n_rate: 200,
-        phi_range: [-1.5, 1.5],
-        rate_range: [-0.8, 0.8],
-    };
-    let integ = Integration {
-        duration: 2000.0,
-        dt: 0.1,
-    };
+    let (_, grid, integ) = basin::canonical_case(0.0);
     println!("isa: {:?}", basin::Isa::detect());
     println!(
         "{:>8} {:>7} {:>8} {:>10} {:>7} {:>10} {:>13} {:>14}",
@@ -65,16 +55,7 @@ fn run() -> Result<(), String> {
         "point_steps"
     );
     for m0 in [1e6, 0.0] {
-        let eq = Equation {
-            inertia: 1.1e7,
-            b1: 5.78e5,
-            b2: 1.1e6,
-            weight: 6.867e6,
-            gz: OddPolynomial::new(vec![0.44226, -0.29933]),
-            phi_v: 1.2155244750478769,
-            m0,
-            omega: 0.5254,
-        };
+        let (eq, _, _) = basin::canonical_case(m0);
         for threads in [1, 2] {
             let (peer_s, peer_safe) = best_peer(&exe, m0, threads)?;
             let pool = rayon::ThreadPoolBuilder::new()

@@ -231,25 +231,20 @@ pub fn assess(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::gz::OddPolynomial;
 
     #[test]
     fn calm_basins_are_shared_whatever_the_wave_frequency() {
+        // The canonical case on a small grid and a short run.
+        let (base, grid, _) = crate::basin::canonical_case(0.0);
         let eq = |m0: f64, omega: f64| Equation {
-            inertia: 1.1e7,
-            b1: 5.78e5,
-            b2: 1.1e6,
-            weight: 6.867e6,
-            gz: OddPolynomial::new(vec![0.44226, -0.29933]),
-            phi_v: 1.2155244750478769,
             m0,
             omega,
+            ..base.clone()
         };
         let grid = Grid {
             n_phi: 8,
             n_rate: 8,
-            phi_range: [-1.5, 1.5],
-            rate_range: [-0.8, 0.8],
+            ..grid
         };
         let integ = Integration {
             duration: 20.0,

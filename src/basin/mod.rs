@@ -108,6 +108,35 @@ impl Default for Options {
     }
 }
 
+/// The canonical comparison case of `shared/reference/README.md` (the IMO 3-degree minimum ship
+/// under resonant forcing; `ships/imo3_exact.toml` states the same model as a ship file): the
+/// equation at excitation amplitude `m0` (N m), its 200 x 200 grid and its integration settings.
+/// Tests, benchmarks and the peer comparison all use it, so they solve the same problem.
+pub fn canonical_case(m0: f64) -> (Equation, Grid, Integration) {
+    (
+        Equation {
+            inertia: 1.1e7,
+            b1: 5.78e5,
+            b2: 1.1e6,
+            weight: 6.867e6,
+            gz: OddPolynomial::new(vec![0.44226, -0.29933]),
+            phi_v: 1.2155244750478769,
+            m0,
+            omega: 0.5254,
+        },
+        Grid {
+            n_phi: 200,
+            n_rate: 200,
+            phi_range: [-1.5, 1.5],
+            rate_range: [-0.8, 0.8],
+        },
+        Integration {
+            duration: 2000.0,
+            dt: 0.1,
+        },
+    )
+}
+
 /// Largest number of RK4 steps of one basin (the forcing table holds 2 n + 1 values).
 const MAX_STEPS: f64 = 1e8;
 

@@ -21,24 +21,15 @@ fn cubic_undamped() -> Equation {
 
 /// The canonical comparison case of shared/reference/README.md.
 fn canonical(m0: f64) -> Equation {
-    Equation {
-        inertia: 1.1e7,
-        b1: 5.78e5,
-        b2: 1.1e6,
-        weight: 6.867e6,
-        gz: OddPolynomial::new(vec![0.44226, -0.29933]),
-        phi_v: 1.2155244750478769,
-        m0,
-        omega: 0.5254,
-    }
+    super::canonical_case(m0).0
 }
 
+/// The canonical case's ranges on a smaller grid.
 fn canonical_grid(n_phi: usize, n_rate: usize) -> Grid {
     Grid {
         n_phi,
         n_rate,
-        phi_range: [-1.5, 1.5],
-        rate_range: [-0.8, 0.8],
+        ..super::canonical_case(0.0).1
     }
 }
 
