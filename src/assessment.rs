@@ -39,6 +39,7 @@ pub struct BasinRecord {
     /// All cells.
     pub cells: usize,
     /// Safe area, rad^2/s.
+    #[serde(rename = "safe_area_rad2_s")]
     pub safe_area: f64,
     /// RK4 point-steps integrated.
     pub point_steps: u64,

@@ -76,14 +76,9 @@ pub fn apply_overrides(
 ) -> Result<BTreeMap<String, String>> {
     let mut applied = BTreeMap::new();
     if let Some(g) = &run.grid {
+        // The cell-count limit (and the memory it would need) is checked with the ship file's
+        // own `basin.grid` rule.
         let [a, b] = cli::parse_grid(g)?;
-        let cells = a as f64 * b as f64;
-        if cells > 1e8 {
-            return Err(input_err!(
-                "`--grid` {g} has {cells:.3e} cells and would need about {:.1} GB; at most 1e8 cells",
-                cells * 9.0 / 1e9
-            ));
-        }
         shipfile::set_value(
             table,
             "basin.grid",

@@ -132,12 +132,15 @@ pub struct GzCurve {
     /// The polynomial.
     pub polynomial: OddPolynomial,
     /// Angle of vanishing stability, rad.
+    #[serde(rename = "phi_v_rad")]
     pub phi_v: f64,
     /// How it was obtained, in words (e.g. "least-squares odd fit of degree 5, c1 pinned to GM").
     pub source: String,
     /// RMS residual of the fit against the table, m (table fits only).
+    #[serde(rename = "rms_residual_m")]
     pub rms_residual: Option<f64>,
     /// Largest absolute residual of the fit, m (table fits only).
+    #[serde(rename = "max_residual_m")]
     pub max_residual: Option<f64>,
     /// 2-norm condition number of the criteria matrix (IMO curve only).
     pub condition_number: Option<f64>,

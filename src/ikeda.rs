@@ -115,14 +115,17 @@ impl fmt::Display for RangeWarning {
 #[derive(Debug, Clone, Serialize)]
 pub struct IkedaDamping {
     /// Roll amplitude, rad.
+    #[serde(rename = "roll_amplitude_rad")]
     pub roll_amplitude: f64,
     /// Roll frequency, rad/s.
+    #[serde(rename = "frequency_rad_s")]
     pub frequency: f64,
     /// omega^ = omega sqrt(B / 2g).
     pub frequency_hat: f64,
     /// Nondimensional B44^ components.
     pub nondimensional: Components,
     /// Dimensional equivalent linear B44 components, N m s/rad.
+    #[serde(rename = "dimensional_n_m_s_rad")]
     pub dimensional: Components,
     /// Findings outside the regression's validity ranges.
     pub warnings: Vec<RangeWarning>,
@@ -133,8 +136,10 @@ pub struct IkedaDamping {
 #[derive(Debug, Clone, Serialize)]
 pub struct DampingSplit {
     /// Linear damping B1, N m s/rad.
+    #[serde(rename = "b1_n_m_s_rad")]
     pub b1: f64,
     /// Quadratic damping B2, N m s^2/rad^2 (never negative).
+    #[serde(rename = "b2_n_m_s2_rad2")]
     pub b2: f64,
     /// The damping at half the reference amplitude.
     pub at_half: IkedaDamping,

@@ -70,8 +70,10 @@ pub struct RestoringModel {
     /// The GZ curve (polynomial, phi_v, fit quality).
     pub gz: GzCurve,
     /// Natural frequency sqrt(W c1 / I), rad/s.
+    #[serde(rename = "omega_n_rad_s")]
     pub omega_n: f64,
     /// Natural period 2 pi / omega_n, s.
+    #[serde(rename = "period_n_s")]
     pub period_n: f64,
 }
 
@@ -83,10 +85,13 @@ pub struct DampingModel {
     /// B2, N m s^2/rad^2.
     pub b2: Sourced,
     /// Reference roll amplitude of the two-amplitude split, rad.
+    #[serde(rename = "reference_amplitude_rad")]
     pub reference_amplitude: f64,
     /// Frequency at which the Ikeda components were evaluated, rad/s (the real ship's omega_n).
+    #[serde(rename = "frequency_rad_s")]
     pub frequency: f64,
     /// Equivalent linear damping at the reference amplitude and frequency, N m s/rad.
+    #[serde(rename = "equivalent_linear_n_m_s_rad")]
     pub equivalent_linear: f64,
     /// Damping ratio B_eq / (2 I omega_n) of the real ship at the reference amplitude.
     pub damping_ratio: f64,
@@ -105,14 +110,19 @@ pub struct Excitation {
     /// Wave period, s.
     pub wave_period: Sourced,
     /// Wave frequency omega = 2 pi / T, rad/s.
+    #[serde(rename = "wave_frequency_rad_s")]
     pub wave_frequency: f64,
     /// Deep-water wave number k = omega^2 / g, rad/m.
+    #[serde(rename = "wave_number_rad_m")]
     pub wave_number: f64,
     /// Wave length 2 pi / k, m.
+    #[serde(rename = "wave_length_m")]
     pub wave_length: f64,
     /// Heading, rad (pi/2 = beam seas).
+    #[serde(rename = "heading_rad")]
     pub heading: f64,
     /// Encounter frequency omega - k U cos(mu), rad/s: the forcing frequency of the roll equation.
+    #[serde(rename = "encounter_frequency_rad_s")]
     pub encounter_frequency: f64,
     /// Effective wave slope coefficient r = 0.73 + 0.6 (KG - d)/d.
     pub effective_slope_coefficient: f64,
@@ -126,16 +136,21 @@ pub struct RollModel {
     /// Ship name.
     pub ship_name: String,
     /// Displacement mass, kg.
+    #[serde(rename = "displacement_kg")]
     pub displacement: f64,
     /// Weight W = Delta g, N.
+    #[serde(rename = "weight_n")]
     pub weight: f64,
     /// GM used for the real ship, m.
+    #[serde(rename = "gm_m")]
     pub gm: f64,
     /// I44 + A44, kg m^2.
     pub inertia: Sourced,
     /// Virtual radius of gyration k' = sqrt(I / Delta), m.
+    #[serde(rename = "radius_of_gyration_m")]
     pub radius_of_gyration: f64,
     /// Moulded breadth B, m (k'/B is how the radius of gyration is usually quoted).
+    #[serde(rename = "breadth_m")]
     pub breadth: f64,
     /// The real ship's restoring model.
     pub real: RestoringModel,

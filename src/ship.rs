@@ -41,32 +41,44 @@ pub struct Ship {
 #[derive(Debug, Clone, Serialize)]
 pub struct Hull {
     /// Length between perpendiculars, m.
+    #[serde(rename = "lpp_m")]
     pub lpp: f64,
     /// Moulded breadth, m.
+    #[serde(rename = "breadth_m")]
     pub breadth: f64,
     /// Depth, m.
+    #[serde(rename = "depth_m")]
     pub depth: f64,
     /// Mean draught, m.
+    #[serde(rename = "draft_m")]
     pub draft: f64,
     /// Block coefficient CB.
     pub block_coefficient: f64,
     /// Midship coefficient CM, if given.
     pub midship_coefficient: Option<f64>,
     /// Length over all, m (information only).
+    #[serde(rename = "loa_m")]
     pub loa: Option<f64>,
     /// Waterline length, m (default lpp).
+    #[serde(rename = "lwl_m")]
     pub lwl: f64,
     /// Displacement mass, kg (default rho * CB * Lpp * B * d).
+    #[serde(rename = "displacement_kg")]
     pub displacement: f64,
     /// Water density, kg/m^3 (default 1025).
+    #[serde(rename = "water_density_kg_m3")]
     pub water_density: f64,
     /// Ship speed, m/s (0 = dead ship).
+    #[serde(rename = "speed_m_s")]
     pub speed: f64,
     /// Centre of gravity above keel, m.
+    #[serde(rename = "kg_m")]
     pub kg: f64,
     /// Initial metacentric height GM (free-surface corrected), m.
+    #[serde(rename = "gm_m")]
     pub gm: f64,
     /// Flooding angle, rad, if given (caps the area criteria).
+    #[serde(rename = "flooding_angle_rad")]
     pub flooding_angle: Option<f64>,
 }
 
@@ -85,8 +97,10 @@ pub enum GzInput {
     /// A table to be fitted by an odd polynomial of `fit_degree`.
     Table {
         /// Heel angles, rad, strictly increasing, starting at or above 0.
+        #[serde(rename = "heel_rad")]
         heel: Vec<f64>,
         /// Righting levers, m.
+        #[serde(rename = "gz_m")]
         gz: Vec<f64>,
         /// Odd degree of the fit (default 5).
         fit_degree: usize,
@@ -99,14 +113,19 @@ pub enum GzInput {
 #[derive(Debug, Clone, Serialize)]
 pub struct RollOverrides {
     /// Virtual radius of gyration k' (rigid + added), m.
+    #[serde(rename = "radius_of_gyration_m")]
     pub radius_of_gyration: Option<f64>,
     /// Total roll inertia I44 + A44, kg m^2 (wins over `radius_of_gyration`).
+    #[serde(rename = "inertia_kg_m2")]
     pub inertia: Option<f64>,
     /// B1, N m s/rad.
+    #[serde(rename = "linear_damping_n_m_s_rad")]
     pub linear_damping: Option<f64>,
     /// B2, N m s^2/rad^2.
+    #[serde(rename = "quadratic_damping_n_m_s2_rad2")]
     pub quadratic_damping: Option<f64>,
     /// Reference roll amplitude for the Ikeda two-amplitude split, rad (default 10 deg).
+    #[serde(rename = "damping_amplitude_rad")]
     pub damping_amplitude: f64,
 }
 
@@ -114,12 +133,16 @@ pub struct RollOverrides {
 #[derive(Debug, Clone, Serialize)]
 pub struct Waves {
     /// Wave heights H, m, non-negative and strictly increasing.
+    #[serde(rename = "heights_m")]
     pub heights: Vec<f64>,
     /// Wave period, s; `None` = the real ship's natural roll period.
+    #[serde(rename = "period_s")]
     pub period: Option<f64>,
     /// Heading, rad (pi/2 = beam seas).
+    #[serde(rename = "heading_rad")]
     pub heading: f64,
     /// Override: M0 = this * H, N m per m of wave height.
+    #[serde(rename = "excitation_per_height_n_m_per_m")]
     pub excitation_per_height: Option<f64>,
 }
 
@@ -148,12 +171,16 @@ pub struct BasinSettings {
     /// Cells along roll and along roll rate.
     pub grid: [usize; 2],
     /// Initial roll range, rad.
+    #[serde(rename = "roll_range_rad")]
     pub roll_range: [f64; 2],
     /// Initial roll-rate range, rad/s.
+    #[serde(rename = "rate_range_rad_s")]
     pub rate_range: [f64; 2],
     /// Simulated time, s.
+    #[serde(rename = "duration_s")]
     pub duration: f64,
     /// RK4 time step, s.
+    #[serde(rename = "time_step_s")]
     pub time_step: f64,
 }
 

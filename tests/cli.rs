@@ -194,9 +194,16 @@ fn coefficients_reports_the_exact_model_of_the_comparison_case() {
         1.0e6
     );
     // W = 700 t * 1000 * 9.81 = 6.867e6 N.
-    assert!((m["weight"].as_f64().unwrap() - 6.867e6).abs() < 1e-3);
+    assert!((m["weight_n"].as_f64().unwrap() - 6.867e6).abs() < 1e-3);
     // omega = 2 pi / 11.958860500912802 s = 0.5254 rad/s.
-    assert!((m["excitation"]["encounter_frequency"].as_f64().unwrap() - 0.5254).abs() < 1e-9);
+    assert!(
+        (m["excitation"]["encounter_frequency_rad_s"]
+            .as_f64()
+            .unwrap()
+            - 0.5254)
+            .abs()
+            < 1e-9
+    );
 }
 
 #[test]

@@ -847,8 +847,8 @@ fn run_repeats_from_its_summary() {
     let s = read_summary(&first);
     assert_eq!(s["version"].as_str(), Some(env!("CARGO_PKG_VERSION")));
     // Resolved inputs in SI units: coaster45.toml's lpp_m and its 90 deg heading in rad.
-    assert_eq!(s["ship"]["hull"]["lpp"].as_f64(), Some(45.0));
-    let heading = s["ship"]["waves"]["heading"].as_f64().expect("heading");
+    assert_eq!(s["ship"]["hull"]["lpp_m"].as_f64(), Some(45.0));
+    let heading = s["ship"]["waves"]["heading_rad"].as_f64().expect("heading");
     assert!(
         (heading - std::f64::consts::FRAC_PI_2).abs() < 1e-12,
         "{heading}"
@@ -863,7 +863,7 @@ fn run_repeats_from_its_summary() {
         .collect();
     assert_eq!(grid, [24, 18]);
     let num = |v: &serde_json::Value| v.as_f64().expect("number").to_string();
-    let heights: Vec<String> = s["ship"]["waves"]["heights"]
+    let heights: Vec<String> = s["ship"]["waves"]["heights_m"]
         .as_array()
         .expect("heights")
         .iter()
@@ -878,9 +878,9 @@ fn run_repeats_from_its_summary() {
             "--grid",
             &format!("{}x{}", grid[0], grid[1]),
             "--duration",
-            &num(&basin["duration"]),
+            &num(&basin["duration_s"]),
             "--time-step",
-            &num(&basin["time_step"]),
+            &num(&basin["time_step_s"]),
             "--heights",
             &heights.join(","),
             "--threads",

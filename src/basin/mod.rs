@@ -20,20 +20,27 @@ pub use kernel::Isa;
 #[derive(Debug, Clone, Serialize)]
 pub struct Equation {
     /// I44 + A44, kg m^2.
+    #[serde(rename = "inertia_kg_m2")]
     pub inertia: f64,
     /// B1, N m s/rad.
+    #[serde(rename = "b1_n_m_s_rad")]
     pub b1: f64,
     /// B2, N m s^2/rad^2.
+    #[serde(rename = "b2_n_m_s2_rad2")]
     pub b2: f64,
     /// W = Delta g, N.
+    #[serde(rename = "weight_n")]
     pub weight: f64,
     /// GZ polynomial (m, rad).
     pub gz: OddPolynomial,
     /// Capsize angle, rad.
+    #[serde(rename = "phi_v_rad")]
     pub phi_v: f64,
     /// Excitation amplitude, N m.
+    #[serde(rename = "m0_n_m")]
     pub m0: f64,
     /// Forcing (encounter) frequency, rad/s.
+    #[serde(rename = "omega_rad_s")]
     pub omega: f64,
 }
 
@@ -45,8 +52,10 @@ pub struct Grid {
     /// Cells along roll rate.
     pub n_rate: usize,
     /// Roll range, rad.
+    #[serde(rename = "phi_range_rad")]
     pub phi_range: [f64; 2],
     /// Roll-rate range, rad/s.
+    #[serde(rename = "rate_range_rad_s")]
     pub rate_range: [f64; 2],
 }
 
@@ -54,8 +63,10 @@ pub struct Grid {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Integration {
     /// Simulated time, s.
+    #[serde(rename = "duration_s")]
     pub duration: f64,
     /// RK4 step, s.
+    #[serde(rename = "dt_s")]
     pub dt: f64,
 }
 
@@ -137,8 +148,9 @@ pub fn canonical_case(m0: f64) -> (Equation, Grid, Integration) {
     )
 }
 
-/// Largest number of RK4 steps of one basin (the forcing table holds 2 n + 1 values).
-const MAX_STEPS: f64 = 1e8;
+/// Largest number of RK4 steps of one basin: the forcing table holds 2 n + 1 values, so 1e7
+/// steps (e.g. 5e5 s at 0.05 s, 250 times the paper's 2000 s) take 160 MB.
+const MAX_STEPS: f64 = 1e7;
 
 /// Largest number of cells of one basin.
 const MAX_CELLS: usize = 1 << 30;

@@ -119,16 +119,16 @@ fn settings_from_summary(table: &mut toml::Table, summary: &serde_json::Value) -
         )?;
     }
     for (field, key) in [
-        ("roll_range", "basin.roll_range_rad"),
-        ("rate_range", "basin.rate_range_rad_s"),
+        ("roll_range_rad", "basin.roll_range_rad"),
+        ("rate_range_rad_s", "basin.rate_range_rad_s"),
     ] {
         if let Some([a, b]) = pair(field) {
             shipfile::set_value(table, key, toml::Value::Array(vec![a.into(), b.into()]))?;
         }
     }
     for (field, key) in [
-        ("duration", "basin.duration_s"),
-        ("time_step", "basin.time_step_s"),
+        ("duration_s", "basin.duration_s"),
+        ("time_step_s", "basin.time_step_s"),
     ] {
         if let Some(v) = basin.get(field).and_then(num) {
             shipfile::set_key(table, key, v)?;
@@ -138,7 +138,7 @@ fn settings_from_summary(table: &mut toml::Table, summary: &serde_json::Value) -
     let heights = summary
         .get("ship")
         .and_then(|s| s.get("waves"))
-        .and_then(|w| w.get("heights"))
+        .and_then(|w| w.get("heights_m"))
         .and_then(|h| h.as_array())
         .and_then(|h| {
             h.iter()
