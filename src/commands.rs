@@ -124,7 +124,34 @@ pub fn load_ship(
 ) -> Result<(Ship, BTreeMap<String, String>)> {
     let mut table = read_table(path)?;
     let applied = apply_overrides(&mut table, run, heights)?;
-    Ok((ship::from_table(table, &origin(path))?, applied))
+    let ship = ship::from_table(table, &origin(path)).map_err(|e| name_flags(e, &applied))?;
+    Ok((ship, applied))
+}
+
+/// The ship-file key each override flag sets.
+const FLAG_KEYS: [(&str, &str); 4] = [
+    ("--grid", "basin.grid"),
+    ("--duration", "basin.duration_s"),
+    ("--time-step", "basin.time_step_s"),
+    ("--heights", "waves.heights_m"),
+];
+
+/// A validation error about a key that a flag set names the flag too, so the user knows which
+/// of their inputs to change.
+fn name_flags(e: Error, applied: &BTreeMap<String, String>) -> Error {
+    match e {
+        Error::Input(mut msg) => {
+            for (flag, key) in FLAG_KEYS {
+                if let Some(value) = applied.get(flag)
+                    && msg.contains(&format!("`{key}"))
+                {
+                    msg.push_str(&format!(" (`{key}` was set by `{flag}` {value})"));
+                }
+            }
+            Error::Input(msg)
+        }
+        other => other,
+    }
 }
 
 /// Build the roll model; input errors found there (a GZ fit without a vanishing angle, a
