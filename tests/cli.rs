@@ -271,7 +271,14 @@ fn sweep_and_check_round_trip() {
     assert_eq!(rows.len(), 2 * 3, "one row per case and wave height");
     assert_eq!(rows[0][0], 0.0);
     assert_eq!(rows[5][0], 0.04);
-    assert!(dir.path().join("sw/sweep_limits.csv").is_file());
+    let limits = std::fs::read_to_string(dir.path().join("sw/sweep_limits.csv")).unwrap();
+    let lines: Vec<&str> = limits.lines().collect();
+    assert_eq!(
+        lines[0],
+        "bilge_keel.breadth_ratio,limiting_wave_height_m,zero_survivability_height_m,criteria_pass"
+    );
+    assert_eq!(lines.len(), 3, "one row per case: {limits}");
+    assert!(lines[1].starts_with("0,") && lines[2].starts_with("0.04,"));
     assert_eq!(
         png_size(&dir.path().join("sw/sweep.png")),
         capsize::plot::CHART_SIZE
@@ -316,6 +323,38 @@ fn sweep_and_check_round_trip() {
     );
     assert_eq!(c.status.code(), Some(3), "{}{}", stdout(&c), stderr(&c));
     assert!(stdout(&c).contains("mean_pct"));
+
+    // Without its summary.json the baseline is compared at the ship file's own heights
+    // (0..2.5 m, 11 of them): a baseline for 4 heights is the wrong baseline, exit 1.
+    let alone = dir.path().join("alone");
+    std::fs::create_dir(&alone).unwrap();
+    std::fs::copy(&base, alone.join("survivability.csv")).unwrap();
+    let c = run(
+        &[
+            "check",
+            s,
+            "--baseline",
+            alone.join("survivability.csv").to_str().unwrap(),
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert_eq!(c.status.code(), Some(1), "{}", stderr(&c));
+    assert!(stderr(&c).contains("same heights"), "{}", stderr(&c));
+    // A summary.json that is there but broken is named, not silently ignored.
+    std::fs::write(alone.join("summary.json"), "{broken").unwrap();
+    let c = run(
+        &[
+            "check",
+            s,
+            "--baseline",
+            alone.join("survivability.csv").to_str().unwrap(),
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert_eq!(c.status.code(), Some(1), "{}", stderr(&c));
+    assert!(stderr(&c).contains("summary.json"), "{}", stderr(&c));
 }
 
 #[test]
@@ -398,4 +437,100 @@ fn basin_command_reproduces_the_peer_solver_counts() {
         let area = v["safe_area_rad2_s"].as_f64().unwrap();
         assert!((area - safe as f64 * 0.015 * 0.008).abs() < 1e-9);
     }
+}
+
+#[test]
+fn inputs_that_would_clash_in_the_outputs_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster45.toml");
+    let s = ship.to_str().unwrap();
+    // 0 and 0.001 m would both be `basin_H0.00m.png`.
+    let o = run(
+        &["assess", s, "--heights", "0,0.001", "--out", "o", "--quiet"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("basin_H0.00m.png"), "{}", stderr(&o));
+    assert!(!dir.path().join("o").exists(), "nothing written");
+    // The same key twice in a sweep.
+    let o = run(
+        &[
+            "sweep",
+            s,
+            "--set",
+            "hull.kg_m=2.5",
+            "--set",
+            "hull.kg_m=2.9",
+            "--out",
+            "w",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("given twice"), "{}", stderr(&o));
+    // `basin --out` naming a directory.
+    std::fs::create_dir(dir.path().join("d")).unwrap();
+    let o = run(
+        &["basin", s, "--height", "1", "--grid", "10", "--out", "d"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("is a directory"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_later_run_with_fewer_heights_removes_the_stale_pictures() {
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster45.toml");
+    let s = ship.to_str().unwrap();
+    let small = ["--grid", "12", "--duration", "60", "--out", "o", "--quiet"];
+    let mut args = vec!["assess", s, "--heights", "0,1,2"];
+    args.extend(small);
+    assert!(run(&args, dir.path()).status.success());
+    let mut args = vec!["assess", s, "--heights", "0,1"];
+    args.extend(small);
+    assert!(run(&args, dir.path()).status.success());
+    assert!(dir.path().join("o/basin_H1.00m.png").is_file());
+    assert!(
+        !dir.path().join("o/basin_H2.00m.png").exists(),
+        "the 2 m picture is stale"
+    );
+}
+
+#[test]
+fn sweep_with_an_empty_reference_reports_undefined_survivability() {
+    // With `same-waves` the IMO minimum ship's basin vanishes in very high waves: survivability
+    // is then undefined (NaN), not 0 %, and every output is still written.
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(ships().join("coaster45.toml"))
+        .unwrap()
+        .replace("reference = \"calm\"", "reference = \"same-waves\"");
+    let ship = dir.path().join("sw.toml");
+    std::fs::write(&ship, text).unwrap();
+    let o = run(
+        &[
+            "sweep",
+            ship.to_str().unwrap(),
+            "--set",
+            "hull.kg_m=2.9",
+            "--heights",
+            "50,80",
+            "--grid",
+            "8",
+            "--duration",
+            "100",
+            "--out",
+            "w",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.path().join("w/sweep.csv")).unwrap();
+    assert!(csv.lines().nth(1).unwrap().contains("NaN"), "{csv}");
+    assert_eq!(
+        png_size(&dir.path().join("w/sweep.png")),
+        capsize::plot::CHART_SIZE
+    );
 }
