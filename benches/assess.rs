@@ -5,9 +5,11 @@
 
 use std::path::Path;
 
-use capsize::assessment::{self, BasinCache};
-use capsize::model::RollModel;
-use capsize::output::Progress;
+use capsize::basin::BasinCache;
+use capsize::monitor::Silent;
+use capsize::roll::RollModel;
+use capsize::study::assess;
+
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn default_assess(c: &mut Criterion) {
@@ -21,8 +23,7 @@ fn default_assess(c: &mut Criterion) {
         b.iter(|| {
             // A fresh cache each time: every basin is computed, nothing reused.
             let mut cache = BasinCache::new();
-            let a = assessment::assess(&ship, &model, &mut cache, &Progress::new(0, true))
-                .expect("assessment runs");
+            let a = assess::assess(&ship, &model, &mut cache, &Silent).expect("assessment runs");
             assert_eq!(cache.computed, 12);
             a.survivability.rows.len()
         })

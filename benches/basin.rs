@@ -7,7 +7,8 @@
 use std::hint::black_box;
 use std::time::Duration;
 
-use capsize::basin::{self, Equation, Grid, Integration, Isa, Kernel, Options};
+use capsize::basin::{self, Grid, Integration, Isa, Kernel, Options};
+use capsize::roll::equation::Equation;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
 fn canonical(m0: f64) -> Equation {

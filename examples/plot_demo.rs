@@ -11,9 +11,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use capsize::basin::Grid;
-use capsize::gz::{GzCurve, OddPolynomial};
-use capsize::plot::{BasinPicture, basin_png, gz_png, survivability_png, sweep_png};
-use capsize::survival::SurvivabilityRow;
+use capsize::report::plot::{BasinPicture, basin_png, gz_png, survivability_png, sweep_png};
+use capsize::stability::gz::{GzCurve, OddPolynomial};
+use capsize::study::survival::SurvivabilityRow;
 
 fn eval(c: &[f64], phi: f64) -> f64 {
     c.iter()

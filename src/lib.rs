@@ -1,33 +1,38 @@
 //! capsize: how much wave does this ship survive?
 //!
-//! The library behind the `capsize` command. Data flows one way:
-//! ship file ([`shipfile`]) -> validated ship in SI units ([`ship`]) -> GZ curves ([`gz`]) and
-//! criteria ([`criteria`]) -> roll model ([`model`], with damping from [`ikeda`]) -> safe basins
-//! ([`basin`]) -> survivability ([`survival`]) -> files ([`output`], [`plot`]).
-//! [`assessment`] runs the whole method for one ship. The commands of the CLI live in [`commands`]; `src/main.rs` only parses and reports.
+//! The library behind the `capsize` command. Its folders follow the data, one way only:
 //!
+//! | layer | module | owns |
+//! |---|---|---|
+//! | vocabulary | [`error`], [`rulebook`], [`monitor`] | errors, IMO criterion ids, progress/cancellation |
+//! | ship input | [`ship`] | the ship file as written, overrides, the validated ship in SI |
+//! | stability rules | [`stability`] | GZ fits, the IMO minimum ship, the IS Code criteria check |
+//! | roll model | [`roll`] | inertia, Ikeda damping, wave excitation, the roll equation |
+//! | basin engine | [`basin`] | the SIMD/rayon RK4 kernel, grids, the basin cache |
+//! | studies | [`study`] | the assessment of one ship, survivability curves |
+//! | reports | [`report`] | atomic file writes, pictures |
+//! | command line | [`cli`] | argument parsing, the commands, progress on a terminal |
+//!
+//! No module imports from a layer above its own. `src/main.rs` only parses and reports.
 //! The method is Hasanudin & Chen (2015), "Modification of the Intact Stability Criteria to
-//! Assess the Ship Survivability from Capsizing"; see `../shared/method.md` for every formula.
+//! Assess the Ship Survivability from Capsizing"; docs/method.md states every formula and
+//! convention capsize uses.
 
-pub mod assessment;
 pub mod basin;
 pub mod cli;
-pub mod commands;
-pub mod criteria;
 pub mod error;
-pub mod gz;
-pub mod ikeda;
-pub mod model;
-pub mod output;
-pub mod plot;
+pub mod monitor;
+pub mod report;
+pub mod roll;
+pub mod rulebook;
 pub mod ship;
-pub mod shipfile;
-pub mod survival;
+pub mod stability;
+pub mod study;
 
 pub use error::{Error, Result};
 
 /// Gravitational acceleration used everywhere (m/s^2): the value of the IMO code and the Ikeda
-/// regressions (method.md, preamble).
+/// regressions (docs/method.md, "Units and constants").
 pub const G: f64 = 9.81;
 
 /// Program version recorded in every summary.

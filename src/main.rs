@@ -24,10 +24,10 @@ fn main() {
     }
     // SIGINT and SIGTERM only raise a flag: computations stop at the next basin and nothing is
     // written, so an earlier run's files stay whole.
-    if let Err(e) = ctrlc::set_handler(capsize::output::request_interrupt) {
+    if let Err(e) = ctrlc::set_handler(capsize::cli::progress::request_interrupt) {
         eprintln!("warning: cannot install the interrupt handler: {e}");
     }
-    if let Err(e) = capsize::commands::run(cli) {
+    if let Err(e) = capsize::cli::run::run(cli) {
         // Printed with `Display`, not as an anyhow chain: every variant's message already ends
         // with its cause (an `Io` error shows the OS error), which a chain would print twice.
         eprintln!("error: {e}");

@@ -121,10 +121,14 @@ fn assess_writes_every_output_consistently() {
     }
     for h in ["0.00", "0.50", "1.00", "1.50"] {
         let p = out.join(format!("basin_H{h}m.png"));
-        assert_eq!(png_size(&p), capsize::plot::BASIN_SIZE, "{p:?}");
+        assert_eq!(png_size(&p), capsize::report::plot::BASIN_SIZE, "{p:?}");
     }
     for f in ["gz.png", "survivability.png"] {
-        assert_eq!(png_size(&out.join(f)), capsize::plot::CHART_SIZE, "{f}");
+        assert_eq!(
+            png_size(&out.join(f)),
+            capsize::report::plot::CHART_SIZE,
+            "{f}"
+        );
     }
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
@@ -281,7 +285,7 @@ fn sweep_and_check_round_trip() {
     assert!(lines[1].starts_with("0,") && lines[2].starts_with("0.04,"));
     assert_eq!(
         png_size(&dir.path().join("sw/sweep.png")),
-        capsize::plot::CHART_SIZE
+        capsize::report::plot::CHART_SIZE
     );
 
     let bad = run(
@@ -531,6 +535,6 @@ fn sweep_with_an_empty_reference_reports_undefined_survivability() {
     assert!(csv.lines().nth(1).unwrap().contains("NaN"), "{csv}");
     assert_eq!(
         png_size(&dir.path().join("w/sweep.png")),
-        capsize::plot::CHART_SIZE
+        capsize::report::plot::CHART_SIZE
     );
 }

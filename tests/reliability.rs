@@ -1013,7 +1013,7 @@ proptest! {
         }
         match capsize::ship::parse_str(&text, "mutated.toml") {
             Ok(ship) => {
-                if let Err(e) = capsize::model::RollModel::build(&ship) {
+                if let Err(e) = capsize::roll::RollModel::build(&ship) {
                     prop_assert!(!e.to_string().is_empty());
                     prop_assert_eq!(e.exit_code(), 1, "build error is an input error: {}", e);
                 }

@@ -2,6 +2,11 @@
 //! need more than clap's types (grids, height lists) lives here too, with input-error messages
 //! that name the flag.
 
+pub mod check;
+pub mod progress;
+pub mod run;
+pub mod sweep;
+
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};

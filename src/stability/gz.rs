@@ -6,8 +6,8 @@ use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 use crate::Result;
-use crate::criteria::Criterion;
 use crate::input_err;
+use crate::rulebook::Criterion;
 use crate::ship::GzInput;
 
 /// Grid cells scanned for the first sign change in (0, pi). Fine enough that two roots of a

@@ -1,30 +1,12 @@
 //! Writing results: every file is built in memory and written atomically (temporary file in the
 //! same directory, flush, sync, rename), so a failed or interrupted run leaves earlier results
-//! whole. Also owns the interrupt flag (SIGINT/SIGTERM) and the progress display on stderr.
+//! whole.
 
 use std::fs;
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::{Error, Result};
-
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
-
-/// Mark the run as interrupted (called from the signal handler).
-pub fn request_interrupt() {
-    INTERRUPTED.store(true, Ordering::SeqCst);
-}
-
-/// `Err(Error::Interrupted)` once SIGINT or SIGTERM has arrived. Long computations call this
-/// between units of work, and always before writing any file.
-pub fn check_interrupt() -> Result<()> {
-    if INTERRUPTED.load(Ordering::SeqCst) {
-        Err(Error::Interrupted)
-    } else {
-        Ok(())
-    }
-}
 
 /// Write `bytes` to `path` atomically: a temporary file beside it, flushed and synced, then
 /// renamed over the target. On any failure the temporary file is removed and `path` is untouched.
@@ -89,7 +71,8 @@ impl OutputSet {
     pub fn add(&mut self, path: PathBuf, bytes: Vec<u8>) {
         self.files.push((path, bytes));
     }
-    /// Create the directories and write every file atomically (after a last interrupt check).
+    /// Create the directories and write every file atomically. (Callers check for an interrupt
+    /// before they call this: once started, a set is written whole.)
     ///
     /// Two phases, so that a full disk cannot leave a mix of new and earlier files: every file is
     /// first written to its synced temporary; only when all of them exist are they renamed over
@@ -97,7 +80,6 @@ impl OutputSet {
     /// renames of the second phase need no space and fail only if the directory itself changes
     /// under the run. Two files for the same path are refused before anything is written.
     pub fn write(self) -> Result<Vec<PathBuf>> {
-        check_interrupt()?;
         for (i, (p, _)) in self.files.iter().enumerate() {
             if self.files[..i].iter().any(|(q, _)| q == p) {
                 return Err(Error::Internal(format!(
@@ -191,50 +173,6 @@ pub fn ensure_writable_dir(dir: &Path) -> Result<()> {
         let _ = fs::remove_dir(d);
     }
     r
-}
-
-/// Progress over a known number of basins, on stderr, with ETA; silent when `quiet` or when
-/// stderr is not a terminal.
-pub struct Progress {
-    bar: Option<indicatif::ProgressBar>,
-}
-
-impl Progress {
-    /// A progress display for `total` units of work.
-    pub fn new(total: u64, quiet: bool) -> Self {
-        let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
-            let bar = indicatif::ProgressBar::with_draw_target(
-                Some(total),
-                indicatif::ProgressDrawTarget::stderr(),
-            );
-            bar.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} basins, ETA {eta} {msg}",
-                )
-                .expect("the template is a valid indicatif template"),
-            );
-            bar
-        });
-        Progress { bar }
-    }
-    /// Say what is being computed now.
-    pub fn message(&self, msg: String) {
-        if let Some(b) = &self.bar {
-            b.set_message(msg);
-        }
-    }
-    /// One unit done.
-    pub fn inc(&self) {
-        if let Some(b) = &self.bar {
-            b.inc(1);
-        }
-    }
-    /// Remove the bar.
-    pub fn finish(&self) {
-        if let Some(b) = &self.bar {
-            b.finish_and_clear();
-        }
-    }
 }
 
 #[cfg(test)]

@@ -10,11 +10,15 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::{apply_overrides, default_out, origin, read_table, reference_label, to_json};
-use crate::assessment::{self, BasinCache};
+use super::run::{apply_overrides, default_out, origin, read_table, reference_label, to_json};
+use crate::basin::BasinCache;
+use crate::cli::progress::Progress;
 use crate::cli::{self, SweepArgs};
-use crate::output::{self, OutputSet, Progress};
-use crate::{Result, input_err, plot, ship, shipfile};
+use crate::report::files::{self, OutputSet};
+use crate::report::plot;
+use crate::ship::{self, file as shipfile};
+use crate::study::assess;
+use crate::{Result, input_err};
 
 /// One swept key and its values.
 #[derive(Debug, Clone, Serialize)]
@@ -69,7 +73,7 @@ struct CaseSummary {
     b2: f64,
     omega_n: f64,
     warnings: Vec<String>,
-    basins: Vec<assessment::BasinRecord>,
+    basins: Vec<assess::BasinRecord>,
 }
 
 #[derive(Serialize)]
@@ -79,7 +83,7 @@ struct SweepSummary<'a> {
     ship_file: String,
     axes: &'a [SweepAxis],
     overrides: &'a BTreeMap<String, String>,
-    conventions: super::Conventions,
+    conventions: super::run::Conventions,
     cases: Vec<CaseSummary>,
     basins_computed: usize,
     basins_reused: usize,
@@ -118,7 +122,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         let label = case_label(&axes, &case);
         let ship =
             ship::from_table(table, &name).map_err(|e| input_err!("sweep case {label}: {e}"))?;
-        let model = super::build_model(&ship, &args.ship)
+        let model = super::run::build_model(&ship, &args.ship)
             .map_err(|e| input_err!("sweep case {label}: {e}"))?;
         ships.push((case, label, ship, model));
     }
@@ -126,18 +130,18 @@ pub fn run(args: SweepArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| default_out(&args.ship, "-sweep"));
-    output::ensure_writable_dir(&out)?;
+    files::ensure_writable_dir(&out)?;
 
     let total: usize = ships
         .iter()
-        .map(|(_, _, s, _)| assessment::basin_requests(s))
+        .map(|(_, _, s, _)| assess::basin_requests(s))
         .sum();
     let progress = Progress::new(total as u64, args.run.quiet);
     let mut cache = BasinCache::new();
     let mut results = Vec::new();
     for (case, label, ship, model) in &ships {
-        progress.message(label.clone());
-        let a = assessment::assess(ship, model, &mut cache, &progress);
+        crate::monitor::Monitor::message(&progress, label);
+        let a = assess::assess(ship, model, &mut cache, &progress);
         let a = match a {
             Ok(a) => a,
             Err(e) => {
@@ -158,7 +162,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         let _ = write!(long, "{},", axis.key);
         let _ = write!(limits, "{},", axis.key);
     }
-    long.push_str(&crate::survival::COLUMNS.join(","));
+    long.push_str(&crate::study::survival::COLUMNS.join(","));
     long.push('\n');
     limits.push_str("limiting_wave_height_m,zero_survivability_height_m,criteria_pass\n");
     let mut curves = Vec::new();
@@ -234,7 +238,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         ship_file: name,
         axes: &axes,
         overrides: &overrides,
-        conventions: super::conventions(
+        conventions: super::run::conventions(
             ships
                 .first()
                 .map_or(ship::Reference::Calm, |(_, _, s, _)| s.imo.reference),
@@ -257,6 +261,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         plot::sweep_png(&title, reference, &curves)?,
     );
     files.add(out.join("summary.json"), json.clone().into_bytes());
+    crate::cli::progress::check_interrupt()?;
     let written: Vec<PathBuf> = files.write()?;
     if args.json {
         print!("{json}");

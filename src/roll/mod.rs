@@ -2,17 +2,21 @@
 //! (method.md sections 1 and 3): displacement, inertia, GZ curves of both ships, damping, wave
 //! excitation. One serialisable object feeds `capsize coefficients` and `summary.json`.
 
+pub mod equation;
+pub mod ikeda;
+
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use crate::basin::Equation;
-use crate::criteria::{self, Criterion};
-use crate::gz::{self, GzCurve};
-use crate::ikeda::{self, DampingSplit, IkedaDamping, IkedaHull};
+use crate::rulebook::Criterion;
 use crate::ship::{GzInput, Ship};
+use crate::stability::criteria;
+use crate::stability::gz::{self, GzCurve};
 use crate::{G, Result};
+use equation::Equation;
+use ikeda::{DampingSplit, IkedaDamping, IkedaHull};
 
 /// Kinematic viscosity of sea water used by the Ikeda friction term, m^2/s
 /// (reference/ikeda-simplified.md, KVC of NLRD.f).

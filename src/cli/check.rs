@@ -8,12 +8,14 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::{apply_overrides, origin, read_table, to_json};
-use crate::assessment::{self, BasinCache};
+use super::run::{apply_overrides, origin, read_table, to_json};
+use crate::basin::BasinCache;
 use crate::cli::CheckArgs;
-use crate::output::Progress;
-use crate::survival::COLUMNS;
-use crate::{Error, Result, input_err, ship, shipfile};
+use crate::cli::progress::Progress;
+use crate::ship::{self, file as shipfile};
+use crate::study::assess;
+use crate::study::survival::COLUMNS;
+use crate::{Error, Result, input_err};
 
 /// The columns a baseline must have: those of interface.md (`lim`, written since, is compared
 /// when present).
@@ -187,9 +189,9 @@ pub fn run(args: CheckArgs) -> Result<()> {
             "`{name}` has wave heights {heights:?} m but the settings ({settings_from}) give {ship_heights:?} m; a baseline must be for the same heights"
         ));
     }
-    let model = super::build_model(&ship, &args.ship)?;
-    let progress = Progress::new(assessment::basin_requests(&ship) as u64, args.run.quiet);
-    let result = assessment::assess(&ship, &model, &mut BasinCache::new(), &progress);
+    let model = super::run::build_model(&ship, &args.ship)?;
+    let progress = Progress::new(assess::basin_requests(&ship) as u64, args.run.quiet);
+    let result = assess::assess(&ship, &model, &mut BasinCache::new(), &progress);
     progress.finish();
     let a = result?;
 
@@ -242,7 +244,7 @@ fn read_summary(path: &Path) -> Result<Option<serde_json::Value>> {
 /// area, GIM and LIM as x100, percentages directly: all in percentage points.
 pub fn compare(
     baseline: &Baseline,
-    now: &crate::survival::Survivability,
+    now: &crate::study::survival::Survivability,
     tolerance: f64,
 ) -> Vec<Deviation> {
     let columns: Vec<Option<Vec<f64>>> = COLUMNS.iter().map(|c| baseline.column(c)).collect();

@@ -8,13 +8,17 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::assessment::{self, Assessment, BasinCache};
+use crate::basin::BasinCache;
+use crate::cli::progress::Progress;
 use crate::cli::{self, Cli, Command, RunFlags, ShipChoice};
-use crate::criteria::CriteriaReport;
-use crate::model::{RollModel, Which};
-use crate::output::{self, OutputSet, Progress};
+use crate::report::files::{self, OutputSet};
+use crate::report::plot;
+use crate::roll::{RollModel, Which};
+use crate::ship::file as shipfile;
 use crate::ship::{self, Reference, Ship};
-use crate::{Error, Result, input_err, plot, shipfile};
+use crate::stability::criteria::CriteriaReport;
+use crate::study::assess::{self, Assessment};
+use crate::{Error, Result, input_err};
 
 /// The forcing-phase convention, written into every output that depends on it.
 pub const FORCING_CONVENTION: &str = "M0 cos(omega_e t), phase 0 at t = 0; initial conditions at cell centres; capsize when |phi| > phi_v after any RK4 step (the initial state itself is not tested: method.md section 4, as peer_c2)";
@@ -34,8 +38,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Criteria(a) => criteria_cmd(a),
         Command::Coefficients(a) => coefficients(a),
         Command::Basin(a) => basin_cmd(a),
-        Command::Sweep(a) => crate::commands::sweep::run(a),
-        Command::Check(a) => crate::commands::check::run(a),
+        Command::Sweep(a) => crate::cli::sweep::run(a),
+        Command::Check(a) => crate::cli::check::run(a),
     })
 }
 
@@ -57,7 +61,7 @@ fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
 }
 
 /// The ship file name as used in messages.
-fn origin(path: &Path) -> String {
+pub(crate) fn origin(path: &Path) -> String {
     path.display().to_string()
 }
 
@@ -163,7 +167,7 @@ pub fn build_model(ship: &Ship, path: &Path) -> Result<RollModel> {
     })
 }
 
-fn default_out(path: &Path, suffix: &str) -> PathBuf {
+pub(crate) fn default_out(path: &Path, suffix: &str) -> PathBuf {
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -171,7 +175,7 @@ fn default_out(path: &Path, suffix: &str) -> PathBuf {
     PathBuf::from("capsize-out").join(format!("{stem}{suffix}"))
 }
 
-fn to_json<T: Serialize>(value: &T) -> Result<String> {
+pub(crate) fn to_json<T: Serialize>(value: &T) -> Result<String> {
     serde_json::to_string_pretty(value)
         .map(|mut s| {
             s.push('\n');
@@ -180,7 +184,7 @@ fn to_json<T: Serialize>(value: &T) -> Result<String> {
         .map_err(|e| Error::Internal(format!("cannot serialise JSON: {e}")))
 }
 
-fn reference_label(reference: Reference) -> &'static str {
+pub(crate) fn reference_label(reference: Reference) -> &'static str {
     match reference {
         Reference::Calm => "IMO minimum ship in calm water (H = 0)",
         Reference::SameWaves => "IMO minimum ship in the same waves",
@@ -198,7 +202,7 @@ pub struct Conventions {
     survival_rule: &'static str,
 }
 
-fn conventions(reference: Reference) -> Conventions {
+pub(crate) fn conventions(reference: Reference) -> Conventions {
     Conventions {
         forcing: FORCING_CONVENTION,
         reference: reference_label(reference),
@@ -223,11 +227,11 @@ struct Summary<'a> {
     ship: &'a Ship,
     model: &'a RollModel,
     criteria: &'a CriteriaReport,
-    survivability: &'a crate::survival::Survivability,
+    survivability: &'a crate::study::survival::Survivability,
     limiting_wave_height_m: Option<f64>,
     zero_survivability_height_m: Option<f64>,
     verdict: &'a str,
-    basins: &'a [assessment::BasinRecord],
+    basins: &'a [assess::BasinRecord],
     basins_computed: usize,
     basins_reused: usize,
     warnings: Vec<String>,
@@ -242,14 +246,14 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| default_out(&args.ship, ""));
-    output::ensure_writable_dir(&out)?;
+    files::ensure_writable_dir(&out)?;
     for w in &model.warnings {
         eprintln!("warning: {w}");
     }
 
-    let progress = Progress::new(assessment::basin_requests(&ship) as u64, args.run.quiet);
+    let progress = Progress::new(assess::basin_requests(&ship) as u64, args.run.quiet);
     let mut cache = BasinCache::new();
-    let result = assessment::assess(&ship, &model, &mut cache, &progress);
+    let result = assess::assess(&ship, &model, &mut cache, &progress);
     progress.finish();
     let a = result?;
     for w in &a.warnings {
@@ -287,8 +291,9 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
     };
     let json = to_json(&summary)?;
     files.add(out.join("summary.json"), json.clone().into_bytes());
+    crate::cli::progress::check_interrupt()?;
     let written = files.write()?;
-    let stale = output::remove_stale(&out, "basin_H", "m.png", &written)?;
+    let stale = files::remove_stale(&out, "basin_H", "m.png", &written)?;
 
     if args.json {
         print!("{json}");
@@ -342,7 +347,7 @@ fn add_pictures(
     model: &RollModel,
     a: &Assessment,
 ) -> Result<()> {
-    let grid = assessment::grid_of(ship);
+    let grid = assess::grid_of(ship);
     let forcing = format!(
         "M0 cos(omega_e t), phase 0 at t = 0, T = {:.3} s, heading {:.0} deg",
         model.excitation.wave_period.value,
@@ -404,7 +409,7 @@ struct CoefficientsOut<'a> {
     ship: &'a Ship,
     model: &'a RollModel,
     #[serde(skip_serializing_if = "Option::is_none")]
-    ikeda_at_request: Option<crate::ikeda::IkedaDamping>,
+    ikeda_at_request: Option<crate::roll::ikeda::IkedaDamping>,
 }
 
 fn coefficients(args: cli::CoefficientsArgs) -> Result<()> {
@@ -487,7 +492,7 @@ struct BasinOut<'a> {
     point_steps: u64,
     seconds: f64,
     threads: usize,
-    equation: &'a crate::basin::Equation,
+    equation: &'a crate::roll::equation::Equation,
     grid: crate::basin::Grid,
     integration: crate::basin::Integration,
     conventions: Conventions,
@@ -510,8 +515,8 @@ fn basin_cmd(args: cli::BasinArgs) -> Result<()> {
         ShipChoice::Imo => Which::Imo,
     };
     let eq = model.equation(which, args.height);
-    let grid = assessment::grid_of(&ship);
-    let integ = assessment::integration_of(&ship);
+    let grid = assess::grid_of(&ship);
+    let integ = assess::integration_of(&ship);
     let warnings = crate::basin::check_time_step(&eq, &integ)?;
     for w in model.warnings.iter().chain(&warnings) {
         eprintln!("warning: {w}");
@@ -524,17 +529,18 @@ fn basin_cmd(args: cli::BasinArgs) -> Result<()> {
             ));
         }
         if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-            output::ensure_writable_dir(dir)?;
+            files::ensure_writable_dir(dir)?;
         }
     }
     let start = Instant::now();
     let b = crate::basin::compute(&eq, &grid, &integ)?;
     let seconds = start.elapsed().as_secs_f64();
-    output::check_interrupt()?;
+    crate::cli::progress::check_interrupt()?;
     if let Some(out) = &args.out {
         // Through an `OutputSet`, which creates the directory checked above.
         let mut files = OutputSet::new();
         files.add(out.clone(), b.to_csv().into_bytes());
+        crate::cli::progress::check_interrupt()?;
         files.write()?;
     }
     if args.json {
@@ -583,6 +589,3 @@ fn basin_cmd(args: cli::BasinArgs) -> Result<()> {
     }
     Ok(())
 }
-
-pub mod check;
-pub mod sweep;

@@ -6,15 +6,15 @@
 //! value and what would be valid. Conversions: deg -> rad, t -> kg, t/m^3 -> kg/m^3,
 //! kn -> m/s.
 
+pub mod file;
+
 use std::path::Path;
 
 use serde::Serialize;
 
-use crate::criteria::Criterion;
-use crate::shipfile::{
-    self, BasinFile, GzFile, Heights, HullFile, ImoFile, RollFile, ShipFile, WavesFile,
-};
+use crate::rulebook::Criterion;
 use crate::{Error, Result, input_err};
+use file::{BasinFile, GzFile, Heights, HullFile, ImoFile, RollFile, ShipFile, WavesFile};
 
 /// A ship, validated and in SI units.
 #[derive(Debug, Clone, Serialize)]
@@ -251,12 +251,12 @@ impl Ship {
 /// Parse and validate ship-file text. `origin` names the file in messages; syntax and type
 /// errors carry the line and column.
 pub fn parse_str(text: &str, origin: &str) -> Result<Ship> {
-    Ship::from_file(shipfile::parse_ship_file(text, origin)?, origin)
+    Ship::from_file(file::parse_ship_file(text, origin)?, origin)
 }
 
 /// Validate a raw TOML table (as edited by `sweep` or CLI overrides).
 pub fn from_table(table: toml::Table, origin: &str) -> Result<Ship> {
-    Ship::from_file(shipfile::ship_file_from_table(table, origin)?, origin)
+    Ship::from_file(file::ship_file_from_table(table, origin)?, origin)
 }
 
 /// Read a ship file as UTF-8 text. A missing file, a directory or invalid UTF-8 are input
@@ -788,12 +788,12 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
 "#;
 
     fn table() -> toml::Table {
-        shipfile::parse_table(MINIMAL, ORIGIN).expect("MINIMAL is valid TOML")
+        file::parse_table(MINIMAL, ORIGIN).expect("MINIMAL is valid TOML")
     }
 
     fn with(dotted: &str, value: impl Into<Value>) -> Result<Ship> {
         let mut t = table();
-        shipfile::set_value(&mut t, dotted, value.into()).expect("known key");
+        file::set_value(&mut t, dotted, value.into()).expect("known key");
         from_table(t, ORIGIN)
     }
 
@@ -870,7 +870,7 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
             ("waves.heading_deg", 45.0),
             ("roll.damping_amplitude_deg", 20.0),
         ] {
-            shipfile::set_key(&mut t, k, v).unwrap();
+            file::set_key(&mut t, k, v).unwrap();
         }
         let s = from_table(t, ORIGIN).unwrap();
         assert!(close(s.hull.displacement, 687_000.0, 1e-15)); // t -> kg, x1000
@@ -971,30 +971,30 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
     #[test]
     fn bilge_keel_rules() {
         let mut t = table();
-        shipfile::set_key(&mut t, "bilge_keel.breadth_ratio", 0.02).unwrap();
-        shipfile::set_key(&mut t, "bilge_keel.length_ratio", 0.25).unwrap();
+        file::set_key(&mut t, "bilge_keel.breadth_ratio", 0.02).unwrap();
+        file::set_key(&mut t, "bilge_keel.length_ratio", 0.25).unwrap();
         let s = from_table(t.clone(), ORIGIN).unwrap();
         let bk = s.bilge_keel.expect("bilge keels given");
         assert_eq!((bk.breadth_ratio, bk.length_ratio), (0.02, 0.25));
 
         // breadth_ratio = 0 means no bilge keels (interface.md; what `sweep` relies on).
-        shipfile::set_key(&mut t, "bilge_keel.breadth_ratio", 0.0).unwrap();
+        file::set_key(&mut t, "bilge_keel.breadth_ratio", 0.0).unwrap();
         assert!(from_table(t.clone(), ORIGIN).unwrap().bilge_keel.is_none());
 
-        shipfile::set_key(&mut t, "bilge_keel.breadth_ratio", -0.01).unwrap();
+        file::set_key(&mut t, "bilge_keel.breadth_ratio", -0.01).unwrap();
         let e = from_table(t.clone(), ORIGIN).unwrap_err().to_string();
         assert!(
             e.contains("`bilge_keel.breadth_ratio`") && e.contains("-0.01"),
             "{e}"
         );
-        shipfile::set_key(&mut t, "bilge_keel.breadth_ratio", 0.02).unwrap();
-        shipfile::set_key(&mut t, "bilge_keel.length_ratio", -0.1).unwrap();
+        file::set_key(&mut t, "bilge_keel.breadth_ratio", 0.02).unwrap();
+        file::set_key(&mut t, "bilge_keel.length_ratio", -0.1).unwrap();
         let e = from_table(t.clone(), ORIGIN).unwrap_err().to_string();
         assert!(
             e.contains("`bilge_keel.length_ratio`") && e.contains("-0.1"),
             "{e}"
         );
-        shipfile::set_key(&mut t, "bilge_keel.length_ratio", 1.5).unwrap();
+        file::set_key(&mut t, "bilge_keel.length_ratio", 1.5).unwrap();
         let e = from_table(t, ORIGIN).unwrap_err().to_string();
         assert!(
             e.contains("`bilge_keel.length_ratio` must be at most 1"),
@@ -1010,8 +1010,8 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
             &["`gz.gz_m`", "as many values", "(9)", "found 2"],
         );
         let mut t = table();
-        shipfile::set_value(&mut t, "gz.heel_deg", list(&[10.0])).unwrap();
-        shipfile::set_value(&mut t, "gz.gz_m", list(&[0.15])).unwrap();
+        file::set_value(&mut t, "gz.heel_deg", list(&[10.0])).unwrap();
+        file::set_value(&mut t, "gz.gz_m", list(&[0.15])).unwrap();
         let e = from_table(t, ORIGIN).unwrap_err().to_string();
         assert!(
             e.contains("`gz.heel_deg` needs at least 2 points; found 1"),
@@ -1021,8 +1021,8 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
         let heel = |h: &[f64]| {
             let mut t = table();
             let g: Vec<f64> = h.iter().map(|x| 0.01 * x).collect();
-            shipfile::set_value(&mut t, "gz.heel_deg", list(h)).unwrap();
-            shipfile::set_value(&mut t, "gz.gz_m", list(&g)).unwrap();
+            file::set_value(&mut t, "gz.heel_deg", list(h)).unwrap();
+            file::set_value(&mut t, "gz.gz_m", list(&g)).unwrap();
             from_table(t, ORIGIN).unwrap_err().to_string()
         };
         // The style.md example message, verbatim.
@@ -1066,20 +1066,20 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
         // Degree 15 needs (15 - 1) / 2 = 7 points above 0 (c1 pinned): give 6.
         let mut t = table();
         let h = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0];
-        shipfile::set_value(&mut t, "gz.heel_deg", list(&h)).unwrap();
-        shipfile::set_value(
+        file::set_value(&mut t, "gz.heel_deg", list(&h)).unwrap();
+        file::set_value(
             &mut t,
             "gz.gz_m",
             list(&[0.0, 0.15, 0.3, 0.4, 0.4, 0.3, 0.1]),
         )
         .unwrap();
-        shipfile::set_key(&mut t, "gz.fit_degree", 15.0).unwrap();
+        file::set_key(&mut t, "gz.fit_degree", 15.0).unwrap();
         let e = from_table(t.clone(), ORIGIN).unwrap_err().to_string();
         assert!(
             e.contains("`gz.heel_deg` has 6 points above 0 deg") && e.contains("at least 7"),
             "{e}"
         );
-        shipfile::set_key(&mut t, "gz.fit_degree", 13.0).unwrap();
+        file::set_key(&mut t, "gz.fit_degree", 13.0).unwrap();
         assert!(from_table(t, ORIGIN).is_ok(), "6 points for 6 unknowns");
     }
 
@@ -1092,7 +1092,7 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
                 gz.remove("heel_deg");
                 gz.remove("gz_m");
             }
-            shipfile::set_value(&mut t, "gz.polynomial", list(p)).unwrap();
+            file::set_value(&mut t, "gz.polynomial", list(p)).unwrap();
             from_table(t, ORIGIN)
         };
         match poly(&[0.44226, -0.29933], false).unwrap().gz {
@@ -1115,16 +1115,16 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
         t.insert("gz".into(), Value::Table(toml::Table::new()));
         let e = from_table(t.clone(), ORIGIN).unwrap_err().to_string();
         assert!(e.contains("`gz`") && e.contains("found neither"), "{e}");
-        shipfile::set_value(&mut t, "gz.heel_deg", list(&[0.0, 10.0])).unwrap();
+        file::set_value(&mut t, "gz.heel_deg", list(&[0.0, 10.0])).unwrap();
         let e = from_table(t.clone(), ORIGIN).unwrap_err().to_string();
         assert!(e.contains("`gz.gz_m` is missing"), "{e}");
         t.insert("gz".into(), Value::Table(toml::Table::new()));
-        shipfile::set_value(&mut t, "gz.gz_m", list(&[0.0, 0.1])).unwrap();
+        file::set_value(&mut t, "gz.gz_m", list(&[0.0, 0.1])).unwrap();
         let e = from_table(t.clone(), ORIGIN).unwrap_err().to_string();
         assert!(e.contains("`gz.heel_deg` is missing"), "{e}");
         t.insert("gz".into(), Value::Table(toml::Table::new()));
-        shipfile::set_value(&mut t, "gz.polynomial", list(&[0.4, -0.3])).unwrap();
-        shipfile::set_key(&mut t, "gz.fit_degree", 5.0).unwrap();
+        file::set_value(&mut t, "gz.polynomial", list(&[0.4, -0.3])).unwrap();
+        file::set_key(&mut t, "gz.fit_degree", 5.0).unwrap();
         let e = from_table(t, ORIGIN).unwrap_err().to_string();
         assert!(e.contains("`gz.fit_degree` applies to a table"), "{e}");
     }

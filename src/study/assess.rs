@@ -3,29 +3,16 @@
 //! integration settings, then the survivability rows and limiting heights.
 //! Used by `assess`, `sweep` (where the cache reuses basins across cases) and `check`.
 
-use std::collections::HashMap;
 use std::sync::Arc;
-use std::time::Instant;
 
 use serde::Serialize;
 
 use crate::Result;
-use crate::basin::{self, Basin, Equation, Grid, Integration};
-use crate::model::{RollModel, Which};
-use crate::output::{self, Progress};
+use crate::basin::{self, Basin, BasinCache, Grid, Integration};
+use crate::monitor::Monitor;
+use crate::roll::{RollModel, Which};
 use crate::ship::{Reference, Ship};
-use crate::survival::{self, Survivability};
-
-/// Basins already computed, keyed by their exact inputs. Two requests with the same equation,
-/// grid and integration settings get the same basin, computed once.
-#[derive(Default)]
-pub struct BasinCache {
-    basins: HashMap<String, Arc<Basin>>,
-    /// Basins computed.
-    pub computed: usize,
-    /// Requests answered from the cache.
-    pub reused: usize,
-}
+use crate::study::survival::{self, Survivability};
 
 /// One basin of an assessment, for the summary.
 #[derive(Debug, Clone, Serialize)]
@@ -47,45 +34,6 @@ pub struct BasinRecord {
     pub seconds: f64,
     /// Whether it came from the cache.
     pub reused: bool,
-}
-
-/// The key of a basin: its equation as an ODE (the forcing frequency does not matter without
-/// forcing), the grid and the integration settings, serialised exactly (shortest round-trip
-/// floats), so equal keys mean bit-identical basins.
-fn cache_key(eq: &Equation, grid: &Grid, integ: &Integration) -> String {
-    let mut eq = eq.clone();
-    if eq.m0 == 0.0 {
-        eq.omega = 0.0;
-    }
-    serde_json::to_string(&(eq, grid, integ)).expect("plain numbers serialise")
-}
-
-impl BasinCache {
-    /// A new, empty cache.
-    pub fn new() -> Self {
-        Self::default()
-    }
-
-    /// The basin for these inputs, computed if not already known.
-    pub fn get(
-        &mut self,
-        eq: &Equation,
-        grid: &Grid,
-        integ: &Integration,
-    ) -> Result<(Arc<Basin>, f64, bool)> {
-        let key = cache_key(eq, grid, integ);
-        if let Some(b) = self.basins.get(&key) {
-            self.reused += 1;
-            return Ok((Arc::clone(b), 0.0, true));
-        }
-        output::check_interrupt()?;
-        let start = Instant::now();
-        let b = Arc::new(basin::compute(eq, grid, integ)?);
-        let seconds = start.elapsed().as_secs_f64();
-        self.computed += 1;
-        self.basins.insert(key, Arc::clone(&b));
-        Ok((b, seconds, false))
-    }
 }
 
 /// The grid of a ship's `[basin]` settings.
@@ -136,7 +84,7 @@ pub fn assess(
     ship: &Ship,
     model: &RollModel,
     cache: &mut BasinCache,
-    progress: &Progress,
+    monitor: &dyn Monitor,
 ) -> Result<Assessment> {
     let grid = grid_of(ship);
     let integ = integration_of(ship);
@@ -164,8 +112,8 @@ pub fn assess(
 
     let mut records = Vec::new();
     let mut request = |which: Which, h: f64, cache: &mut BasinCache| -> Result<Arc<Basin>> {
-        progress.message(format!("{} ship, H = {h:.3} m", which.id()));
-        let (b, seconds, reused) = cache.get(&model.equation(which, h), &grid, &integ)?;
+        monitor.message(&format!("{} ship, H = {h:.3} m", which.id()));
+        let (b, seconds, reused) = cache.get(&model.equation(which, h), &grid, &integ, monitor)?;
         records.push(BasinRecord {
             wave_height_m: h,
             ship: which.id(),
@@ -176,7 +124,7 @@ pub fn assess(
             seconds,
             reused,
         });
-        progress.inc();
+        monitor.unit_done();
         Ok(b)
     };
 
@@ -227,39 +175,4 @@ pub fn assess(
         records,
         warnings,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn calm_basins_are_shared_whatever_the_wave_frequency() {
-        // The canonical case on a small grid and a short run.
-        let (base, grid, _) = crate::basin::canonical_case(0.0);
-        let eq = |m0: f64, omega: f64| Equation {
-            m0,
-            omega,
-            ..base.clone()
-        };
-        let grid = Grid {
-            n_phi: 8,
-            n_rate: 8,
-            ..grid
-        };
-        let integ = Integration {
-            duration: 20.0,
-            dt: 0.1,
-        };
-        let mut cache = BasinCache::new();
-        let (a, _, _) = cache.get(&eq(0.0, 0.5), &grid, &integ).unwrap();
-        let (b, _, reused) = cache.get(&eq(0.0, 0.7), &grid, &integ).unwrap();
-        assert!(reused, "without forcing the frequency is irrelevant");
-        assert_eq!(a.safe, b.safe);
-        let (_, _, reused) = cache.get(&eq(1e5, 0.7), &grid, &integ).unwrap();
-        assert!(!reused);
-        let (_, _, reused) = cache.get(&eq(1e5, 0.5), &grid, &integ).unwrap();
-        assert!(!reused, "with forcing the frequency matters");
-        assert_eq!((cache.computed, cache.reused), (3, 1));
-    }
 }

@@ -18,8 +18,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{BLACK, Color, FontStyle, IntoFont, RGBColor, ShapeStyle, TextStyle, WHITE};
 
 use crate::basin::Grid;
-use crate::gz::GzCurve;
-use crate::survival::SurvivabilityRow;
+use crate::stability::gz::GzCurve;
+use crate::study::survival::SurvivabilityRow;
 use crate::{Error, Result};
 
 /// Cell safe for neither ship (method.md section 5: white).
@@ -1089,7 +1089,7 @@ mod tests {
 
     fn gz_curve(c: Vec<f64>, phi_v: f64) -> GzCurve {
         GzCurve {
-            polynomial: crate::gz::OddPolynomial::new(c),
+            polynomial: crate::stability::gz::OddPolynomial::new(c),
             phi_v,
             source: "test".into(),
             rms_residual: None,

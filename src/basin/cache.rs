@@ -1,0 +1,99 @@
+//! Basins already computed, keyed by their exact inputs, so a study that asks for the same basin
+//! twice (the calm IMO reference of every sweep case, the calm real ship at every period) gets
+//! it once.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+use std::time::Instant;
+
+use super::{Basin, Grid, Integration};
+use crate::Result;
+use crate::monitor::{self, Monitor};
+use crate::roll::equation::Equation;
+
+/// Basins already computed, keyed by their exact inputs. Two requests with the same equation,
+/// grid and integration settings get the same basin, computed once.
+#[derive(Default)]
+pub struct BasinCache {
+    basins: HashMap<String, Arc<Basin>>,
+    /// Basins computed.
+    pub computed: usize,
+    /// Requests answered from the cache.
+    pub reused: usize,
+}
+
+/// The key of a basin: its equation as an ODE (the forcing frequency does not matter without
+/// forcing), the grid and the integration settings, serialised exactly (shortest round-trip
+/// floats), so equal keys mean bit-identical basins.
+fn cache_key(eq: &Equation, grid: &Grid, integ: &Integration) -> String {
+    let mut eq = eq.clone();
+    if eq.m0 == 0.0 {
+        eq.omega = 0.0;
+    }
+    serde_json::to_string(&(eq, grid, integ)).expect("plain numbers serialise")
+}
+
+impl BasinCache {
+    /// A new, empty cache.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The basin for these inputs, computed if not already known.
+    pub fn get(
+        &mut self,
+        eq: &Equation,
+        grid: &Grid,
+        integ: &Integration,
+        monitor: &dyn Monitor,
+    ) -> Result<(Arc<Basin>, f64, bool)> {
+        let key = cache_key(eq, grid, integ);
+        if let Some(b) = self.basins.get(&key) {
+            self.reused += 1;
+            return Ok((Arc::clone(b), 0.0, true));
+        }
+        monitor::check(monitor)?;
+        let start = Instant::now();
+        let b = Arc::new(super::compute(eq, grid, integ)?);
+        let seconds = start.elapsed().as_secs_f64();
+        self.computed += 1;
+        self.basins.insert(key, Arc::clone(&b));
+        Ok((b, seconds, false))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::monitor::Silent;
+
+    #[test]
+    fn calm_basins_are_shared_whatever_the_wave_frequency() {
+        // The canonical case on a small grid and a short run.
+        let (base, grid, _) = crate::basin::canonical_case(0.0);
+        let eq = |m0: f64, omega: f64| Equation {
+            m0,
+            omega,
+            ..base.clone()
+        };
+        let grid = Grid {
+            n_phi: 8,
+            n_rate: 8,
+            ..grid
+        };
+        let integ = Integration {
+            duration: 20.0,
+            dt: 0.1,
+        };
+        let mut cache = BasinCache::new();
+        let (a, _, _) = cache.get(&eq(0.0, 0.5), &grid, &integ, &Silent).unwrap();
+        let (b, _, reused) = cache.get(&eq(0.0, 0.7), &grid, &integ, &Silent).unwrap();
+        assert!(reused, "without forcing the frequency is irrelevant");
+        assert_eq!(a.safe, b.safe);
+        let (_, _, reused) = cache.get(&eq(1e5, 0.7), &grid, &integ, &Silent).unwrap();
+        assert!(!reused);
+        let (_, _, reused) = cache.get(&eq(1e5, 0.5), &grid, &integ, &Silent).unwrap();
+        assert!(!reused, "with forcing the frequency matters");
+        assert_eq!((cache.computed, cache.reused), (3, 1));
+    }
+}

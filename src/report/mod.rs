@@ -1,0 +1,5 @@
+//! Reports: every output file is built in memory and written atomically ([`files`]); pictures
+//! are drawn with an embedded font ([`plot`]).
+
+pub mod files;
+pub mod plot;

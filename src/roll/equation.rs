@@ -1,0 +1,35 @@
+//! The roll equation as the basin engine integrates it: every coefficient resolved to SI
+//! (docs/method.md, "Roll equation"). The roll model builds one per ship and wave case.
+
+use serde::Serialize;
+
+use crate::stability::gz::OddPolynomial;
+
+/// The roll equation of method.md section 1, in SI:
+/// `inertia phi'' + b1 phi' + b2 phi'|phi'| + weight GZ(phi) = m0 cos(omega t)`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Equation {
+    /// I44 + A44, kg m^2.
+    #[serde(rename = "inertia_kg_m2")]
+    pub inertia: f64,
+    /// B1, N m s/rad.
+    #[serde(rename = "b1_n_m_s_rad")]
+    pub b1: f64,
+    /// B2, N m s^2/rad^2.
+    #[serde(rename = "b2_n_m_s2_rad2")]
+    pub b2: f64,
+    /// W = Delta g, N.
+    #[serde(rename = "weight_n")]
+    pub weight: f64,
+    /// GZ polynomial (m, rad).
+    pub gz: OddPolynomial,
+    /// Capsize angle, rad.
+    #[serde(rename = "phi_v_rad")]
+    pub phi_v: f64,
+    /// Excitation amplitude, N m.
+    #[serde(rename = "m0_n_m")]
+    pub m0: f64,
+    /// Forcing (encounter) frequency, rad/s.
+    #[serde(rename = "omega_rad_s")]
+    pub omega: f64,
+}

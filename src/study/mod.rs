@@ -1,0 +1,5 @@
+//! Studies built from basins: the assessment of one ship ([`assess`]) and its survivability
+//! curves ([`survival`]).
+
+pub mod assess;
+pub mod survival;
