@@ -538,3 +538,214 @@ fn sweep_with_an_empty_reference_reports_undefined_survivability() {
         capsize::report::plot::CHART_SIZE
     );
 }
+
+/// `criteria --json` of a ship file with `--set` flags, as parsed JSON.
+fn criteria_json(dir: &Path, ship: &Path, sets: &[String]) -> serde_json::Value {
+    let mut args = vec![
+        "criteria".to_string(),
+        ship.display().to_string(),
+        "--json".into(),
+    ];
+    for s in sets {
+        args.push("--set".into());
+        args.push(s.clone());
+    }
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let o = run(&args, dir);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    serde_json::from_slice(&o.stdout).expect("criteria json")
+}
+
+fn actual(report: &serde_json::Value, id: &str) -> f64 {
+    report["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["id"] == id)
+        .and_then(|r| r["actual"].as_f64())
+        .unwrap_or_else(|| panic!("no value for {id}"))
+}
+
+#[test]
+fn a_kg_sweep_moves_gm_and_areas_by_the_correction_and_fails_past_the_limit() {
+    // docs/method.md, "Loading condition": GM(KG) = GM0 - dKG, area 0-a changes by
+    // -dKG (1 - cos a). coaster45: KG0 = 2.9 m, GM0 = 0.9 m. Exact to rounding (1e-9).
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster45.toml");
+    let base = criteria_json(dir.path(), &ship, &[]);
+    let limit = run(&["kg-limit", ship.to_str().unwrap(), "--json"], dir.path());
+    assert!(limit.status.success(), "{}", stderr(&limit));
+    let limit: serde_json::Value = serde_json::from_slice(&limit.stdout).unwrap();
+    let kg_limit = limit["limiting_kg_m"]
+        .as_f64()
+        .expect("coaster45 has a limit");
+    assert!(kg_limit > 2.9 && kg_limit < 3.8, "{kg_limit}");
+    let mut last_gm = f64::INFINITY;
+    for kg in [2.9, 3.0, 3.1, 3.2, 3.3, 3.4, 3.5] {
+        let r = criteria_json(dir.path(), &ship, &[format!("hull.kg_m={kg}")]);
+        let dkg = kg - 2.9;
+        let gm = actual(&r, "gm");
+        assert!((gm - (0.9 - dkg)).abs() < 1e-9, "KG {kg}: GM {gm}");
+        assert!(gm < last_gm);
+        last_gm = gm;
+        for (id, a, b) in [
+            ("area_0_30", 0.0_f64, 30.0_f64),
+            ("area_0_40", 0.0, 40.0),
+            ("area_30_40", 30.0, 40.0),
+        ] {
+            let change = actual(&r, id) - actual(&base, id);
+            let want = -dkg * (a.to_radians().cos() - b.to_radians().cos());
+            assert!(
+                (change - want).abs() < 1e-9,
+                "KG {kg} {id}: {change} vs {want}"
+            );
+        }
+        // The verdict follows the limiting KG (0.5 mm bracket; no case lies that close).
+        let pass = r["all_pass"].as_bool().unwrap();
+        assert_eq!(pass, kg <= kg_limit, "KG {kg}, limit {kg_limit}");
+    }
+    // Setting GM alone is the same condition as the KG it implies.
+    let by_gm = criteria_json(dir.path(), &ship, &["hull.gm_m=0.6".into()]);
+    let by_kg = criteria_json(dir.path(), &ship, &["hull.kg_m=3.2".into()]);
+    for id in ["gm", "area_0_30", "area_0_40", "gz_30"] {
+        assert!(
+            (actual(&by_gm, id) - actual(&by_kg, id)).abs() < 1e-9,
+            "{id}"
+        );
+    }
+    // Both at once is refused, naming both keys.
+    let o = run(
+        &[
+            "criteria",
+            ship.to_str().unwrap(),
+            "--set",
+            "hull.kg_m=3.2",
+            "--set",
+            "hull.gm_m=0.6",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("`hull.kg_m` and `hull.gm_m`"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn the_limiting_wave_height_falls_with_kg() {
+    // A KG sweep of coaster45 on a small grid: the higher KG, the lower GM, GZ and safe
+    // basin, so the limiting wave height must not rise with KG and must fall over the range.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster45.toml");
+    let o = run(
+        &[
+            "sweep",
+            ship.to_str().unwrap(),
+            "--set",
+            "hull.kg_m=2.9,3.1,3.3,3.5",
+            "--grid",
+            "40",
+            "--duration",
+            "200",
+            "--heights",
+            "0:4:0.25",
+            "--out",
+            "kg",
+            "--quiet",
+            "--json",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let limits: Vec<f64> = v["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| {
+            c["limiting_wave_height_m"]
+                .as_f64()
+                .unwrap_or(f64::INFINITY)
+        })
+        .collect();
+    for w in limits.windows(2) {
+        assert!(w[1] <= w[0], "limits {limits:?}");
+    }
+    assert!(limits[3] < limits[0], "limits {limits:?}");
+}
+
+/// Exact wall-sided GZ of a box: sin(phi) (KB + BM (1 + tan^2(phi)/2) - KG).
+fn wall_sided(phi: f64, kb: f64, bm: f64, kg: f64) -> f64 {
+    phi.sin() * (kb + bm * (1.0 + phi.tan().powi(2) / 2.0) - kg)
+}
+
+#[test]
+fn kg_limit_of_a_box_agrees_with_the_wall_sided_formula() {
+    // A deep box pontoon B 12 m, d 5.5 m, D 11.5 m: the bilge emerges at atan(2 d / B) = 42.5
+    // deg and the deck edge immerses at atan(2 (D - d) / B) = 45 deg, so the wall-sided formula is
+    // exact over the whole 0-40 deg range of IS Code 2.2; the table runs to 42.5 deg. KB = 2.75 m,
+    // BM = B^2/(12 d) = 2.1818 m.
+    let (b, d, depth) = (12.0_f64, 5.5_f64, 11.5_f64);
+    let (kb, bm) = (d / 2.0, b * b / (12.0 * d));
+    let km = kb + bm;
+    let kg_ref = 4.0;
+    let heel: Vec<f64> = (0..=17).map(|k| 2.5 * k as f64).collect();
+    let gz: Vec<String> = heel
+        .iter()
+        .map(|h| format!("{:.9}", wall_sided(h.to_radians(), kb, bm, kg_ref)))
+        .collect();
+    let text = format!(
+        "name = \"deep box\"\n[hull]\nlpp_m = 60.0\nbreadth_m = {b}\ndepth_m = {depth}\ndraft_m = {d}\nblock_coefficient = 1.0\nkg_m = {kg_ref}\ngm_m = {}\n[gz]\nheel_deg = {heel:?}\ngz_m = [{}]\n[roll]\nlinear_damping = 1.0e6\nquadratic_damping = 1.0e6\n",
+        km - kg_ref,
+        gz.join(", ")
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("box.toml");
+    std::fs::write(&path, text).unwrap();
+    let o = run(&["kg-limit", path.to_str().unwrap(), "--json"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+
+    // Independent limits. Area from 0 to a of the wall-sided GZ:
+    // (KM - KG)(1 - cos a) + (BM / 2)(sec a + cos a - 2), since the integral of
+    // sin^3 / cos^2 is sec + cos.
+    let area_term = |a: f64| {
+        let a = a.to_radians();
+        (1.0 - a.cos(), bm / 2.0 * (1.0 / a.cos() + a.cos() - 2.0))
+    };
+    let area_limit = |a: f64, required: f64| {
+        let (lin, fixed) = area_term(a);
+        km - (required - fixed) / lin
+    };
+    let expected = [
+        ("area_0_30", Some(area_limit(30.0, 0.055))),
+        ("area_0_40", Some(area_limit(40.0, 0.090))),
+        ("gm", Some(km - 0.15)),
+    ];
+    let limits = v["limits"].as_array().unwrap();
+    let get = |id: &str| limits.iter().find(|l| l["requirement"] == id).unwrap();
+    for (id, want) in expected {
+        let got = get(id)["limiting_kg_m"].as_f64().unwrap();
+        let want = want.unwrap();
+        assert!((got - want).abs() < 1e-3, "{id}: {got} vs {want} m");
+    }
+    // Area 30-40 deg: the wall-sided term alone, (BM / 2)(sec + cos) from 30 to 40 deg =
+    // 0.0553 m rad, exceeds 0.030 at any GM: it does not limit KG; nor do GZ >= 0.2 m beyond
+    // 30 deg (GZ(42.5) = sin 42.5 tan^2 42.5 BM / 2 = 0.62 m at GM = 0) or the angle of maximum
+    // GZ (GZ still rises where the table ends, 42.5 deg >= 25 deg).
+    for id in ["area_30_40", "gz_30", "angle_gz_max"] {
+        assert_eq!(get(id)["met_up_to_km"], true, "{id}");
+    }
+    let want = area_limit(30.0, 0.055);
+    assert_eq!(v["governing"], "area_0_30");
+    assert!((v["limiting_kg_m"].as_f64().unwrap() - want).abs() < 1e-3);
+    // The text names the governing criterion.
+    let t = run(&["kg-limit", path.to_str().unwrap()], dir.path());
+    assert!(
+        stdout(&t).contains("governed by `area_0_30`"),
+        "{}",
+        stdout(&t)
+    );
+}

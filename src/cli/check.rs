@@ -108,6 +108,19 @@ fn settings_from_summary(table: &mut toml::Table, summary: &serde_json::Value) -
     let Some(basin) = summary.get("ship").and_then(|s| s.get("basin")) else {
         return Ok(false);
     };
+    // The `--set KEY=VALUE` of the run that wrote the baseline: the same loading condition.
+    if let Some(o) = summary.get("overrides").and_then(|o| o.as_object()) {
+        let sets: Vec<(String, f64)> = o
+            .iter()
+            .filter_map(|(k, v)| {
+                Some((
+                    k.strip_prefix("--set ")?.to_string(),
+                    v.as_str()?.parse().ok()?,
+                ))
+            })
+            .collect();
+        shipfile::set_keys(table, &sets)?;
+    }
     let num = |v: &serde_json::Value| v.as_f64();
     let pair = |k: &str| -> Option<[f64; 2]> {
         let a = basin.get(k)?.as_array()?;
@@ -176,8 +189,10 @@ pub fn run(args: CheckArgs) -> Result<()> {
         }
         _ => "the ship file (no summary.json beside the baseline; flags override)",
     };
-    apply_overrides(&mut table, &args.run, None)?;
-    let ship = ship::from_table(table, &origin(&args.ship))?;
+    let mut applied = apply_overrides(&mut table, &args.run, None)?;
+    super::run::apply_sets(&mut table, &args.set.set, &mut applied)?;
+    let ship = ship::from_table(table, &origin(&args.ship))
+        .map_err(|e| super::run::name_flags(e, &applied))?;
     let ship_heights = &ship.waves.heights;
     if ship_heights.len() != heights.len()
         || ship_heights

@@ -3,6 +3,7 @@
 //! that name the flag.
 
 pub mod check;
+pub mod kg_limit;
 pub mod progress;
 pub mod run;
 pub mod sweep;
@@ -44,6 +45,9 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Recompute a survivability CSV and fail (exit 3) on any deviation beyond the tolerance.
     Check(CheckArgs),
+    /// Largest KG meeting IMO 2008 IS Code Part A 2.2 (naming the governing criterion) and, with
+    /// `--height H`, survivability >= 100 % at H; bisection to 0.5 mm.
+    KgLimit(KgLimitArgs),
 }
 
 /// Flags shared by the commands that compute basins.
@@ -66,6 +70,16 @@ pub struct RunFlags {
     pub time_step: Option<f64>,
 }
 
+/// `--set KEY=VALUE`, one value per key: any single case of a `sweep`, reproduced alone.
+#[derive(Debug, Clone, Args, Default)]
+pub struct SetFlags {
+    /// `KEY=VALUE`: set a numeric ship-file key by dotted path for this run (e.g.
+    /// `hull.kg_m=3.2`), as one case of `sweep`. `hull.kg_m` and `hull.gm_m` are one loading
+    /// condition: setting one moves the other (GM = GM0 - (KG - KG0)) and the GZ curve follows.
+    #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
+    pub set: Vec<String>,
+}
+
 /// `capsize assess`.
 #[derive(Debug, Args)]
 pub struct AssessArgs {
@@ -83,6 +97,12 @@ pub struct AssessArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub set: SetFlags,
+    /// Only this `[[condition]]` of the file (by name); default: every condition.
+    #[arg(long, value_name = "NAME")]
+    pub condition: Option<String>,
 }
 
 /// `capsize criteria`.
@@ -93,6 +113,12 @@ pub struct CriteriaArgs {
     /// JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub set: SetFlags,
+    /// Only this `[[condition]]` of the file (by name); default: every condition.
+    #[arg(long, value_name = "NAME")]
+    pub condition: Option<String>,
 }
 
 /// `capsize coefficients`.
@@ -109,6 +135,9 @@ pub struct CoefficientsArgs {
     /// Also evaluate the Ikeda components at this roll frequency (rad/s; default omega_n).
     #[arg(long, value_name = "RAD_S", allow_negative_numbers = true)]
     pub frequency_rad_s: Option<f64>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub set: SetFlags,
 }
 
 /// Which ship of the method.
@@ -140,6 +169,9 @@ pub struct BasinArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub set: SetFlags,
 }
 
 /// `capsize sweep`.
@@ -193,6 +225,36 @@ pub struct CheckArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub set: SetFlags,
+}
+
+/// `capsize kg-limit`.
+#[derive(Debug, Args)]
+pub struct KgLimitArgs {
+    /// Ship file.
+    pub ship: PathBuf,
+    /// Also find the largest KG at which mean survivability is >= 100 % at this wave height, m
+    /// (two basins per step: the ship file's grid and duration apply).
+    #[arg(long, value_name = "H", allow_negative_numbers = true)]
+    pub height: Option<f64>,
+    /// Only this `[[condition]]` of the file (by name).
+    #[arg(long, value_name = "NAME")]
+    pub condition: Option<String>,
+    /// Output directory of the limiting-KG curve of a `[cross_curves]` file
+    /// (default: capsize-out/<file stem>-kg-limit).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub run: RunFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub set: SetFlags,
 }
 
 /// Parse `--grid`: `N` or `N1xN2`.

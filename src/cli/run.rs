@@ -30,6 +30,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Basin(a) => a.run.threads,
         Command::Sweep(a) => a.run.threads,
         Command::Check(a) => a.run.threads,
+        Command::KgLimit(a) => a.run.threads,
         Command::Criteria(_) | Command::Coefficients(_) => None,
     };
     let pool = thread_pool(threads)?;
@@ -40,6 +41,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Basin(a) => basin_cmd(a),
         Command::Sweep(a) => crate::cli::sweep::run(a),
         Command::Check(a) => crate::cli::check::run(a),
+        Command::KgLimit(a) => crate::cli::kg_limit::run(a),
     })
 }
 
@@ -120,14 +122,58 @@ pub fn apply_overrides(
     Ok(applied)
 }
 
+/// Parse one `--set KEY=VALUE` of a single-case command.
+pub fn parse_single_set(s: &str) -> Result<(String, f64)> {
+    let (key, value) = s.split_once('=').ok_or_else(|| {
+        input_err!("`--set` must be `KEY=VALUE` (e.g. `hull.kg_m=3.2`); found `{s}`")
+    })?;
+    let key = key.trim();
+    if key.is_empty() {
+        return Err(input_err!("`--set` has no key before `=` in `{s}`"));
+    }
+    if value.contains([',', ':']) {
+        return Err(input_err!(
+            "`--set {key}` takes one value here; found `{}` (several values are a study: `capsize sweep`)",
+            value.trim()
+        ));
+    }
+    let values = cli::parse_values(&format!("--set {key}"), value)?;
+    Ok((key.to_string(), values[0]))
+}
+
+/// Apply `--set KEY=VALUE` flags to the ship-file table (each key once; `hull.kg_m` and
+/// `hull.gm_m` not both), recording them in `applied` as `--set KEY`.
+pub fn apply_sets(
+    table: &mut toml::Table,
+    sets: &[String],
+    applied: &mut BTreeMap<String, String>,
+) -> Result<()> {
+    let parsed: Vec<(String, f64)> = sets
+        .iter()
+        .map(|s| parse_single_set(s))
+        .collect::<Result<_>>()?;
+    for (i, (k, _)) in parsed.iter().enumerate() {
+        if parsed[..i].iter().any(|(j, _)| j == k) {
+            return Err(input_err!("`--set {k}` is given twice"));
+        }
+    }
+    shipfile::set_keys(table, &parsed)?;
+    for (k, v) in parsed {
+        applied.insert(format!("--set {k}"), v.to_string());
+    }
+    Ok(())
+}
+
 /// Load and validate a ship with command-line overrides.
 pub fn load_ship(
     path: &Path,
     run: &RunFlags,
     heights: Option<&str>,
+    sets: &[String],
 ) -> Result<(Ship, BTreeMap<String, String>)> {
     let mut table = read_table(path)?;
-    let applied = apply_overrides(&mut table, run, heights)?;
+    let mut applied = apply_overrides(&mut table, run, heights)?;
+    apply_sets(&mut table, sets, &mut applied)?;
     let ship = ship::from_table(table, &origin(path)).map_err(|e| name_flags(e, &applied))?;
     Ok((ship, applied))
 }
@@ -142,7 +188,7 @@ const FLAG_KEYS: [(&str, &str); 4] = [
 
 /// A validation error about a key that a flag set names the flag too, so the user knows which
 /// of their inputs to change.
-fn name_flags(e: Error, applied: &BTreeMap<String, String>) -> Error {
+pub(crate) fn name_flags(e: Error, applied: &BTreeMap<String, String>) -> Error {
     match e {
         Error::Input(mut msg) => {
             for (flag, key) in FLAG_KEYS {
@@ -150,6 +196,23 @@ fn name_flags(e: Error, applied: &BTreeMap<String, String>) -> Error {
                     && msg.contains(&format!("`{key}"))
                 {
                     msg.push_str(&format!(" (`{key}` was set by `{flag}` {value})"));
+                }
+            }
+            for (flag, value) in applied {
+                let Some(key) = flag.strip_prefix("--set ") else {
+                    continue;
+                };
+                if msg.contains(&format!("`{key}`")) {
+                    msg.push_str(&format!(" (`{key}` was set by `--set {key}={value}`)"));
+                }
+                let partner = shipfile::CONDITION_KEYS.iter().find(|k| **k != key);
+                if shipfile::CONDITION_KEYS.contains(&key)
+                    && let Some(p) = partner
+                    && msg.contains(&format!("`{p}`"))
+                {
+                    msg.push_str(&format!(
+                        " (`{p}` follows `--set {key}={value}`: GM = GM0 - (KG - KG0))"
+                    ));
                 }
             }
             Error::Input(msg)
@@ -162,6 +225,13 @@ fn name_flags(e: Error, applied: &BTreeMap<String, String>) -> Error {
 /// singular criteria set) name the ship file like every other input error.
 pub fn build_model(ship: &Ship, path: &Path) -> Result<RollModel> {
     RollModel::build(ship).map_err(|e| match e {
+        // A plausibility warning is often the cause (heel in radians, GZ in cm): say it here,
+        // since the warnings of a model that was never built reach no other output.
+        Error::Input(msg) if !ship.warnings.is_empty() => Error::Input(format!(
+            "{}: {msg} (likely cause: {})",
+            origin(path),
+            ship.warnings.join("; ")
+        )),
         Error::Input(msg) => Error::Input(format!("{}: {msg}", origin(path))),
         other => other,
     })
@@ -234,18 +304,104 @@ struct Summary<'a> {
     basins: &'a [assess::BasinRecord],
     basins_computed: usize,
     basins_reused: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    calm_water_explanation: Option<String>,
     warnings: Vec<String>,
 }
 
 fn assess(args: cli::AssessArgs) -> Result<()> {
-    let start = Instant::now();
-    let (ship, overrides) = load_ship(&args.ship, &args.run, args.heights.as_deref())?;
-    let model = build_model(&ship, &args.ship)?;
-    let criteria = &model.criteria;
+    let (listed, ships) = load_conditions(
+        &args.ship,
+        &args.run,
+        args.heights.as_deref(),
+        &args.set.set,
+        args.condition.as_deref(),
+    )?;
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| default_out(&args.ship, ""));
+    if !listed {
+        let (_, ship, overrides) = ships.into_iter().next().expect("one condition");
+        return assess_one(&args, ship, &overrides, out);
+    }
+    // One output folder per loading condition, named after it.
+    let mut folders: Vec<String> = Vec::new();
+    for (name, ..) in &ships {
+        let f = folder_name(name);
+        if folders.contains(&f) {
+            return Err(input_err!(
+                "{}: two conditions share the output folder `{f}`; give them names that differ in letters or digits",
+                origin(&args.ship)
+            ));
+        }
+        folders.push(f);
+    }
+    for ((name, ship, overrides), folder) in ships.into_iter().zip(folders) {
+        if !args.json {
+            println!("== condition \"{name}\" ==");
+        }
+        assess_one(&args, ship, &overrides, out.join(folder))?;
+    }
+    Ok(())
+}
+
+/// A condition name as a folder name: letters and digits kept, everything else `_`.
+pub(crate) fn folder_name(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    let s = s.trim_matches('_').to_string();
+    if s.is_empty() {
+        "condition".to_string()
+    } else {
+        s
+    }
+}
+
+/// Every loading condition of a ship file (or the file itself when it lists none), each with
+/// the command-line overrides applied and validated; `true` when the file lists `[[condition]]`.
+#[allow(clippy::type_complexity)]
+pub fn load_conditions(
+    path: &Path,
+    run: &RunFlags,
+    heights: Option<&str>,
+    sets: &[String],
+    only: Option<&str>,
+) -> Result<(bool, Vec<(String, Ship, BTreeMap<String, String>)>)> {
+    let root = read_table(path)?;
+    let listed = root.contains_key("condition");
+    let mut out = Vec::new();
+    for (name, mut table) in shipfile::condition_tables(&root, &origin(path), only)? {
+        let mut applied = apply_overrides(&mut table, run, heights)?;
+        apply_sets(&mut table, sets, &mut applied)?;
+        let ship = ship::from_table(table, &origin(path))
+            .map_err(|e| name_flags(e, &applied))
+            .map_err(|e| match e {
+                Error::Input(m) if listed => Error::Input(format!("condition \"{name}\": {m}")),
+                e => e,
+            })?;
+        out.push((name, ship, applied));
+    }
+    Ok((listed, out))
+}
+
+fn assess_one(
+    args: &cli::AssessArgs,
+    ship: Ship,
+    overrides: &BTreeMap<String, String>,
+    out: PathBuf,
+) -> Result<()> {
+    let start = Instant::now();
+    let model = build_model(&ship, &args.ship)?;
+    let criteria = &model.criteria;
     files::ensure_writable_dir(&out)?;
     for w in &model.warnings {
         eprintln!("warning: {w}");
@@ -268,12 +424,13 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
     files.add(out.join("criteria.csv"), criteria.to_csv().into_bytes());
     add_pictures(&mut files, &out, &ship, &model, &a)?;
     let warnings: Vec<String> = model.warnings.iter().chain(&a.warnings).cloned().collect();
+    let calm_explanation = assess::calm_water_explanation(&model, &a.survivability);
     let summary = Summary {
         program: "capsize",
         version: crate::VERSION,
         command: "assess".into(),
         ship_file: origin(&args.ship),
-        overrides: &overrides,
+        overrides,
         threads: rayon::current_num_threads(),
         run_time_s: start.elapsed().as_secs_f64(),
         conventions: conventions(ship.imo.reference),
@@ -287,6 +444,7 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
         basins: &a.records,
         basins_computed: cache.computed,
         basins_reused: cache.reused,
+        calm_water_explanation: calm_explanation.clone(),
         warnings,
     };
     let json = to_json(&summary)?;
@@ -322,6 +480,9 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
             a.survivability
                 .to_table(reference_label(ship.imo.reference))
         );
+        if let Some(why) = &calm_explanation {
+            println!("Calm water: {why}");
+        }
         println!(
             "{} files written to {} in {:.1} s{}",
             written.len(),
@@ -377,27 +538,140 @@ fn add_pictures(
             imo_label,
         )?,
     );
+    // The table at the loading condition's KG, as the fit and the criteria see it.
     let table = match &ship.gz {
-        ship::GzInput::Table { heel, gz, .. } => Some((heel.as_slice(), gz.as_slice())),
+        ship::GzInput::Table { heel, gz, .. } => Some((
+            heel.as_slice(),
+            crate::stability::gz::shifted_table(heel, gz, ship.kg_shift()),
+        )),
         ship::GzInput::Polynomial(_) => None,
     };
     files.add(
         out.join("gz.png"),
-        plot::gz_png(&ship.name, table, &model.real.gz, &model.imo.gz)?,
+        plot::gz_png(
+            &ship.name,
+            table.as_ref().map(|(h, g)| (*h, g.as_slice())),
+            &model.real.gz,
+            &model.imo.gz,
+        )?,
     );
     Ok(())
 }
 
+#[derive(Serialize)]
+struct ConditionCriteria<'a> {
+    name: &'a str,
+    displacement_t: f64,
+    kg_m: f64,
+    free_surface_correction_m: f64,
+    gm_m: f64,
+    criteria: &'a CriteriaReport,
+}
+
 fn criteria_cmd(args: cli::CriteriaArgs) -> Result<()> {
-    let ship = ship::load(&args.ship)?;
+    let (listed, ships) = load_conditions(
+        &args.ship,
+        &RunFlags::default(),
+        None,
+        &args.set.set,
+        args.condition.as_deref(),
+    )?;
+    if listed {
+        return criteria_of_conditions(&args, &ships);
+    }
+    let (_, ship, _) = ships.into_iter().next().expect("one condition");
     let model = build_model(&ship, &args.ship)?;
     let report = &model.criteria;
+    for w in &model.warnings {
+        eprintln!("warning: {w}");
+    }
     if args.json {
         print!("{}", to_json(&report)?);
     } else {
         println!("{} ({})", ship.name, origin(&args.ship));
         print!("{}", report.to_table());
     }
+    Ok(())
+}
+
+/// `criteria` of a file with `[[condition]]`: one row per condition.
+fn criteria_of_conditions(
+    args: &cli::CriteriaArgs,
+    ships: &[(String, Ship, BTreeMap<String, String>)],
+) -> Result<()> {
+    let mut models = Vec::new();
+    for (name, ship, _) in ships {
+        let model = build_model(ship, &args.ship).map_err(|e| match e {
+            Error::Input(m) => Error::Input(format!("condition \"{name}\": {m}")),
+            e => e,
+        })?;
+        for w in &model.warnings {
+            eprintln!("warning: condition \"{name}\": {w}");
+        }
+        models.push(model);
+    }
+    if args.json {
+        let rows: Vec<ConditionCriteria> = ships
+            .iter()
+            .zip(&models)
+            .map(|((name, ship, _), m)| ConditionCriteria {
+                name,
+                displacement_t: ship.hull.displacement / 1000.0,
+                kg_m: ship.hull.kg,
+                free_surface_correction_m: ship.hull.free_surface_correction,
+                gm_m: ship.hull.gm,
+                criteria: &m.criteria,
+            })
+            .collect();
+        print!("{}", to_json(&serde_json::json!({ "conditions": rows }))?);
+        return Ok(());
+    }
+    let name = ships.first().map_or("", |(_, s, _)| s.name.as_str());
+    println!(
+        "{name} ({}): IMO 2008 IS Code Part A 2.2 per loading condition (areas m rad, GZ and GM m, angle deg; displacement t, KG m (solid), FS = FSM / displacement m)",
+        origin(&args.ship)
+    );
+    let ids: Vec<String> = crate::rulebook::Criterion::ALL
+        .iter()
+        .map(|c| c.id().to_string())
+        .collect();
+    let mut header = format!(
+        "{:<24} {:>9} {:>7} {:>6} {:>7}",
+        "condition", "displ.", "KG", "FS", "GM"
+    );
+    for id in &ids {
+        let _ = std::fmt::Write::write_fmt(&mut header, format_args!(" {id:>12}"));
+    }
+    println!("{header} {:>8}", "verdict");
+    for ((cname, ship, _), m) in ships.iter().zip(&models) {
+        let mut row = format!(
+            "{:<24} {:>9.1} {:>7.3} {:>6.3} {:>7.3}",
+            cname,
+            ship.hull.displacement / 1000.0,
+            ship.hull.kg,
+            ship.hull.free_surface_correction,
+            ship.hull.gm
+        );
+        for r in &m.criteria.results {
+            let cell = match (r.actual, r.pass) {
+                (Some(a), Some(true)) => format!("{a:.3}"),
+                (Some(a), Some(false)) => format!("{a:.3}!"),
+                _ => "N/A".to_string(),
+            };
+            let _ = std::fmt::Write::write_fmt(&mut row, format_args!(" {cell:>12}"));
+        }
+        println!(
+            "{row} {:>8}",
+            if m.criteria.all_pass { "PASS" } else { "FAIL" }
+        );
+    }
+    println!("(`!` marks a failed criterion; required: {})", {
+        crate::rulebook::Criterion::ALL
+            .iter()
+            .map(|c| format!("{} >= {}", c.id(), c.to_report(c.required())))
+            .collect::<Vec<_>>()
+            .join(", ")
+    });
     Ok(())
 }
 
@@ -413,7 +687,7 @@ struct CoefficientsOut<'a> {
 }
 
 fn coefficients(args: cli::CoefficientsArgs) -> Result<()> {
-    let ship = ship::load(&args.ship)?;
+    let (ship, _) = load_ship(&args.ship, &RunFlags::default(), None, &args.set.set)?;
     let model = build_model(&ship, &args.ship)?;
     let at = match (args.roll_amplitude_deg, args.frequency_rad_s) {
         (None, None) => None,
@@ -508,7 +782,7 @@ fn basin_cmd(args: cli::BasinArgs) -> Result<()> {
             args.height
         ));
     }
-    let (ship, _) = load_ship(&args.ship, &args.run, None)?;
+    let (ship, _) = load_ship(&args.ship, &args.run, None, &args.set.set)?;
     let model = build_model(&ship, &args.ship)?;
     let which = match args.ship_kind {
         ShipChoice::Real => Which::Real,

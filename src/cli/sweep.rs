@@ -108,6 +108,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
             ));
         }
     }
+    shipfile::check_condition_keys(axes.iter().map(|a| a.key.as_str()))?;
     let mut base = read_table(&args.ship)?;
     let overrides = apply_overrides(&mut base, &args.run, args.heights.as_deref())?;
     let name = origin(&args.ship);

@@ -5,6 +5,10 @@
 //! the sweep comparison. Every function renders into an in-memory RGB buffer and returns PNG
 //! bytes; writing the file (atomically) is the caller's job.
 
+mod kg_limit;
+
+pub use kg_limit::{KgLimitPicture, kg_limit_png};
+
 use std::error::Error as StdError;
 use std::f64::consts::PI;
 use std::sync::OnceLock;

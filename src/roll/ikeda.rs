@@ -149,6 +149,98 @@ pub struct DampingSplit {
     pub note: String,
     /// Problems of the split itself (range findings are in `at_half` and `at_full`).
     pub warnings: Vec<String>,
+    /// B_eq(phi_a) of Ikeda and of the fitted B1 + (8/(3 pi)) omega phi_a B2 over the amplitudes
+    /// the fit used (empty for the two-amplitude split).
+    pub equivalent_curve: Vec<EquivalentPoint>,
+}
+
+/// One amplitude of a damping fit: Ikeda's equivalent linear damping and the fit's.
+#[derive(Debug, Clone, Serialize)]
+pub struct EquivalentPoint {
+    /// Roll amplitude phi_a, deg.
+    pub amplitude_deg: f64,
+    /// Simplified Ikeda B_eq, N m s/rad.
+    pub ikeda_n_m_s_rad: f64,
+    /// B1 + (8/(3 pi)) omega phi_a B2 of the fit, N m s/rad.
+    pub fit_n_m_s_rad: f64,
+}
+
+/// Amplitudes of the least-squares split: this many, evenly from [`FIT_FIRST_AMPLITUDE_DEG`] to
+/// the largest amplitude of interest.
+pub const FIT_POINTS: usize = 12;
+/// Smallest amplitude of the least-squares split, deg.
+pub const FIT_FIRST_AMPLITUDE_DEG: f64 = 2.0;
+
+/// B1 and B2 by least squares of `B_eq(phi_a) = B1 + (8/(3 pi)) omega phi_a B2` against Ikeda's
+/// equivalent linear damping at [`FIT_POINTS`] amplitudes from 2 deg to `largest` (rad; the
+/// basin explores rolls up to about 0.8 phi_v), all at `omega`. Both coefficients are kept
+/// non-negative: if the unconstrained fit gives a negative one, it is set to 0 and the other
+/// refitted alone (a warning says so). `reference` (rad) is the amplitude whose components are
+/// reported beside half of it.
+pub fn split_fit(hull: &IkedaHull, largest: f64, reference: f64, omega: f64) -> DampingSplit {
+    let first = FIT_FIRST_AMPLITUDE_DEG.to_radians().min(largest / 2.0);
+    let amplitudes: Vec<f64> = (0..FIT_POINTS)
+        .map(|k| first + (largest - first) * k as f64 / (FIT_POINTS - 1) as f64)
+        .collect();
+    let beq: Vec<f64> = amplitudes
+        .iter()
+        .map(|&a| damping(hull, a, omega).dimensional.total())
+        .collect();
+    // Columns 1 and x = (8/(3 pi)) omega phi_a; normal equations of a 2 x 2 system, summed in
+    // a fixed order.
+    let x: Vec<f64> = amplitudes
+        .iter()
+        .map(|&a| QUADRATIC_TO_LINEAR * omega * a)
+        .collect();
+    let n = x.len() as f64;
+    let (sx, sxx) = x.iter().fold((0.0, 0.0), |(s, ss), &v| (s + v, ss + v * v));
+    let (sy, sxy) = x
+        .iter()
+        .zip(&beq)
+        .fold((0.0, 0.0), |(s, sp), (&v, &y)| (s + y, sp + v * y));
+    let det = n * sxx - sx * sx;
+    let mut b2 = (n * sxy - sx * sy) / det;
+    let mut b1 = (sy - b2 * sx) / n;
+    let mut warnings = Vec::new();
+    let range = format!(
+        "{:.1} to {:.1} deg",
+        first.to_degrees(),
+        largest.to_degrees()
+    );
+    if b2 < 0.0 {
+        b2 = 0.0;
+        b1 = sy / n;
+        warnings.push(format!(
+            "ikeda fit: B_eq falls with amplitude over {range}; B2 set to 0 and B1 = mean B_eq = {b1:.6e} N m s/rad"
+        ));
+    } else if b1 < 0.0 {
+        b1 = 0.0;
+        b2 = sxy / sxx;
+        warnings.push(format!(
+            "ikeda fit: B_eq grows faster than linearly over {range}; B1 set to 0 and B2 = {b2:.6e} N m s^2/rad^2 fitted alone"
+        ));
+    }
+    let equivalent_curve = amplitudes
+        .iter()
+        .zip(&x)
+        .zip(&beq)
+        .map(|((&a, &xv), &y)| EquivalentPoint {
+            amplitude_deg: a.to_degrees(),
+            ikeda_n_m_s_rad: y,
+            fit_n_m_s_rad: b1 + b2 * xv,
+        })
+        .collect();
+    DampingSplit {
+        b1,
+        b2,
+        at_half: damping(hull, reference / 2.0, omega),
+        at_full: damping(hull, reference, omega),
+        note: format!(
+            "B1, B2 by least squares of B_eq = B1 + (8/(3 pi)) omega phi_a B2 against simplified Ikeda at {FIT_POINTS} amplitudes from {range} (up to 0.8 phi_v, the rolls the basin explores), omega = {omega:.6} rad/s"
+        ),
+        warnings,
+        equivalent_curve,
+    }
 }
 
 /// omega^ = omega sqrt(B / 2g), the nondimensional roll frequency of the regression.
@@ -353,6 +445,7 @@ pub fn split(hull: &IkedaHull, amplitude: f64, omega: f64) -> DampingSplit {
         at_full,
         note,
         warnings,
+        equivalent_curve: Vec::new(),
     }
 }
 

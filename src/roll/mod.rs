@@ -194,17 +194,43 @@ impl RollModel {
     /// Resolve every coefficient of the roll equation for `ship` (method.md section 3).
     pub fn build(ship: &Ship) -> Result<RollModel> {
         let hull = &ship.hull;
-        let mut warnings = Vec::new();
+        let mut warnings = ship.warnings.clone();
         let displacement = hull.displacement;
         let weight = displacement * G;
 
-        let real_gz = gz::real_ship_curve(&ship.gz, hull.gm)?;
+        let real_gz = gz::real_ship_curve(&ship.gz, hull.gm, ship.kg_shift())?;
         let imo_gz = gz::imo_minimum_curve(&ship.imo.criteria)?;
         warnings.extend(imo_curve_findings(&imo_gz, &ship.imo.criteria));
-        let criteria = criteria::check(&ship.gz, &real_gz, hull.gm, hull.flooding_angle);
+        let criteria = criteria::check_at(
+            &ship.gz,
+            &real_gz,
+            hull.gm,
+            hull.flooding_angle,
+            ship.kg_shift(),
+        );
         warnings.extend(fit_against_table(ship, &real_gz, &criteria));
+        if let GzInput::Table {
+            heel, gz: table, ..
+        } = &ship.gz
+        {
+            let moved = gz::shifted_table(heel, table, ship.kg_shift());
+            warnings.extend(gz::fit_findings(heel, &moved, &real_gz));
+        }
 
+        // GM of the condition the measured roll data belong to: the lever's reference KG.
+        let gm_reference = hull.gm + ship.kg_shift();
         let inertia = match (ship.roll.inertia, ship.roll.radius_of_gyration) {
+            _ if ship.roll.natural_period.is_some() => {
+                let t = ship.roll.natural_period.expect("checked by the guard");
+                Sourced::new(
+                    weight * gm_reference * (t / (2.0 * PI)).powi(2),
+                    "kg m^2",
+                    format!(
+                        "measured natural roll period `roll.natural_period_s` = {t} s: I = W GM (T / 2 pi)^2 with GM = {gm_reference:.4} m at the KG it was measured for ({:.4} m)",
+                        ship.gz_reference_kg
+                    ),
+                )
+            }
             (Some(i), _) => {
                 Sourced::new(i, "kg m^2", "given in the ship file (`roll.inertia_kg_m2`)")
             }
@@ -241,8 +267,16 @@ impl RollModel {
         let real = restoring(real_gz);
         let imo = restoring(imo_gz);
 
-        let damping = resolve_damping(ship, &inertia, real.omega_n, imo.omega_n, &mut warnings)?;
+        let omega_reference = (weight * gm_reference / inertia.value).sqrt();
+        let damping = resolve_damping(
+            ship,
+            &inertia,
+            [real.omega_n, imo.omega_n, omega_reference],
+            real.gz.phi_v,
+            &mut warnings,
+        )?;
         let excitation = resolve_excitation(ship, weight, real.period_n, &mut warnings)?;
+        warnings.extend(roll_plausibility(ship, &damping, &excitation));
 
         Ok(RollModel {
             ship_name: ship.name.clone(),
@@ -439,6 +473,22 @@ impl RollModel {
                 );
             }
         }
+        if let Some(split) = d.ikeda.as_ref().filter(|s| !s.equivalent_curve.is_empty()) {
+            let _ = writeln!(
+                s,
+                "  B_eq(phi_a) [N m s/rad]: simplified Ikeda against the fitted B1 + (8/(3 pi)) omega phi_a B2"
+            );
+            for p in &split.equivalent_curve {
+                let _ = writeln!(
+                    s,
+                    "  {:>8.2} deg   Ikeda {:>12.5e}   fit {:>12.5e}   ({:+.1} %)",
+                    p.amplitude_deg,
+                    p.ikeda_n_m_s_rad,
+                    p.fit_n_m_s_rad,
+                    100.0 * (p.fit_n_m_s_rad - p.ikeda_n_m_s_rad) / p.ikeda_n_m_s_rad
+                );
+            }
+        }
         let _ = writeln!(
             s,
             "  B1                      {:>14.5e} N m s/rad   {}",
@@ -631,19 +681,34 @@ pub fn ikeda_hull(ship: &Ship) -> IkedaHull {
     }
 }
 
+/// Largest roll amplitude of the least-squares damping fit, as a fraction of phi_v: the rolls
+/// the basin explores before capsizing.
+pub const DAMPING_FIT_REACH: f64 = 0.8;
+
+/// `[omega_n, omega_n_imo, omega_reference]`: the real ship's, the IMO minimum ship's, and the
+/// real ship's at the condition measured roll data belong to.
 fn resolve_damping(
     ship: &Ship,
     inertia: &Sourced,
-    omega_n: f64,
-    omega_n_imo: f64,
+    [omega_n, omega_n_imo, omega_reference]: [f64; 3],
+    phi_v: f64,
     warnings: &mut Vec<String>,
 ) -> Result<DampingModel> {
     let amplitude = ship.roll.damping_amplitude;
-    let needs_ikeda = ship.roll.linear_damping.is_none() || ship.roll.quadratic_damping.is_none();
+    let measured_b1 = ship
+        .roll
+        .damping_ratio
+        .map(|z| 2.0 * z * inertia.value * omega_reference);
+    let needs_ikeda = (ship.roll.linear_damping.is_none() && measured_b1.is_none())
+        || (ship.roll.quadratic_damping.is_none() && measured_b1.is_none());
     let split = if needs_ikeda {
         let hull = ikeda_hull(ship);
         ikeda::validate(&hull, amplitude, omega_n)?;
-        Some(ikeda::split(&hull, amplitude, omega_n))
+        Some(if ship.roll.damping_amplitude_given {
+            ikeda::split(&hull, amplitude, omega_n)
+        } else {
+            ikeda::split_fit(&hull, DAMPING_FIT_REACH * phi_v, amplitude, omega_n)
+        })
     } else {
         None
     };
@@ -684,34 +749,68 @@ fn resolve_damping(
                    split_value: fn(&DampingSplit) -> f64| {
         match (given, &split) {
             (Some(v), _) => Sourced::new(v, unit, format!("given in the ship file (`roll.{key}`)")),
-            (None, Some(s)) => Sourced::new(
+            (None, Some(s)) if s.equivalent_curve.is_empty() => Sourced::new(
                 split_value(s),
                 unit,
                 format!(
-                    "simplified Ikeda, two-amplitude split at {:.2} and {:.2} deg",
+                    "simplified Ikeda, two-amplitude split at {:.2} and {:.2} deg (`roll.damping_amplitude_deg`)",
                     amp_deg / 2.0,
                     amp_deg
                 ),
+            ),
+            (None, Some(s)) => Sourced::new(
+                split_value(s),
+                unit,
+                format!("simplified Ikeda, {}", s.note),
             ),
             (None, None) => {
                 unreachable!("the split is computed whenever a damping value is missing")
             }
         }
     };
-    let b1 = resolve(
-        ship.roll.linear_damping,
-        "linear_damping",
-        "N m s/rad",
-        |s| s.b1,
-    );
-    let b2 = resolve(
-        ship.roll.quadratic_damping,
-        "quadratic_damping",
-        "N m s^2/rad^2",
-        |s| s.b2,
-    );
+    let (b1, b2) = match (measured_b1, ship.roll.damping_ratio) {
+        (Some(b1), Some(z)) => (
+            Sourced::new(
+                b1,
+                "N m s/rad",
+                format!(
+                    "measured damping ratio `roll.damping_ratio` = {z}: B1 = 2 zeta I omega_n with omega_n = {omega_reference:.5} rad/s at the KG it was measured for"
+                ),
+            ),
+            match ship.roll.quadratic_damping {
+                Some(v) => Sourced::new(
+                    v,
+                    "N m s^2/rad^2",
+                    "given in the ship file (`roll.quadratic_damping`)",
+                ),
+                None => Sourced::new(
+                    0.0,
+                    "N m s^2/rad^2",
+                    "0: a measured damping ratio is linear unless `roll.quadratic_damping` is given",
+                ),
+            },
+        ),
+        _ => (
+            resolve(
+                ship.roll.linear_damping,
+                "linear_damping",
+                "N m s/rad",
+                |s| s.b1,
+            ),
+            resolve(
+                ship.roll.quadratic_damping,
+                "quadratic_damping",
+                "N m s^2/rad^2",
+                |s| s.b2,
+            ),
+        ),
+    };
     if split.is_none() {
-        components = "given in the ship file (B1 and B2)".to_string();
+        components = if measured_b1.is_some() {
+            "measured (`roll.damping_ratio`)".to_string()
+        } else {
+            "given in the ship file (B1 and B2)".to_string()
+        };
     }
     let equivalent_linear = ikeda::equivalent_linear(b1.value, b2.value, omega_n, amplitude);
     Ok(DampingModel {
@@ -726,6 +825,44 @@ fn resolve_damping(
         components_included: components,
         ikeda: split,
     })
+}
+
+/// Damping ratio above which the damping is implausible for a ship (docs/method.md): beyond 0.3
+/// roll decays in about one cycle.
+pub const MAX_PLAUSIBLE_DAMPING_RATIO: f64 = 0.3;
+
+/// Limiting steepness of a regular deep-water wave, H / lambda (Michell's 0.142, about 1/7).
+pub const BREAKING_STEEPNESS: f64 = 0.142;
+
+/// Plausibility of the resolved damping and waves: each warning names the key and the likely
+/// cause.
+fn roll_plausibility(ship: &Ship, damping: &DampingModel, e: &Excitation) -> Vec<String> {
+    let mut out = Vec::new();
+    if damping.damping_ratio > MAX_PLAUSIBLE_DAMPING_RATIO {
+        let keys = match (ship.roll.linear_damping, ship.roll.quadratic_damping) {
+            (None, None) => "the Ikeda estimate (check `hull` dimensions and `bilge_keel`)",
+            _ => "`roll.linear_damping`/`roll.quadratic_damping`",
+        };
+        out.push(format!(
+            "plausibility: damping ratio {:.3} at {:.1} deg from {keys} is above {MAX_PLAUSIBLE_DAMPING_RATIO}: roll would die out within a cycle; likely wrong units (N m s/rad expected; kN or tonne-force give 1000 or 9810 times less, feet skew the hull)",
+            damping.damping_ratio,
+            damping.reference_amplitude.to_degrees()
+        ));
+    }
+    let breaking = BREAKING_STEEPNESS * e.wave_length;
+    let highest = ship.waves.heights.iter().copied().fold(0.0, f64::max);
+    if highest > breaking {
+        let key = if ship.waves.period.is_some() {
+            "`waves.period_s`"
+        } else {
+            "the default wave period (the natural roll period)"
+        };
+        out.push(format!(
+            "plausibility: {key} = {:.3} s gives waves of length {:.2} m that break above H = {breaking:.3} m (steepness 1/7), but `waves.heights_m` goes up to {highest} m: those waves cannot exist; likely a period in the wrong unit or heights in feet",
+            e.wave_period.value, e.wave_length
+        ));
+    }
+    out
 }
 
 fn resolve_excitation(

@@ -23,8 +23,12 @@ pub struct ShipFile {
     pub hull: HullFile,
     /// `[bilge_keel]`; absent = no bilge keels.
     pub bilge_keel: Option<BilgeKeelFile>,
-    /// `[gz]`: a table or a polynomial.
-    pub gz: GzFile,
+    /// `[gz]`: a table or a polynomial (or `[cross_curves]` instead).
+    pub gz: Option<GzFile>,
+    /// `[cross_curves]`: KN by heel and displacement with the hydrostatics, instead of `[gz]`.
+    pub cross_curves: Option<CrossCurvesFile>,
+    /// `[[condition]]`: named loading conditions, as in a stability booklet.
+    pub condition: Option<Vec<ConditionFile>>,
     /// `[roll]` overrides of the estimates.
     pub roll: Option<RollFile>,
     /// `[waves]`.
@@ -45,10 +49,10 @@ pub struct HullFile {
     pub breadth_m: f64,
     /// `depth_m`, m.
     pub depth_m: f64,
-    /// `draft_m`: mean draught, m.
-    pub draft_m: f64,
-    /// `block_coefficient`.
-    pub block_coefficient: f64,
+    /// `draft_m`: mean draught, m (from the hydrostatics with `[cross_curves]`).
+    pub draft_m: Option<f64>,
+    /// `block_coefficient` (default with `[cross_curves]`: displacement / (rho Lpp B d)).
+    pub block_coefficient: Option<f64>,
     /// `midship_coefficient`.
     pub midship_coefficient: Option<f64>,
     /// `loa_m`: length over all, m (information).
@@ -63,8 +67,11 @@ pub struct HullFile {
     pub speed_kn: Option<f64>,
     /// `kg_m`: centre of gravity above keel, m.
     pub kg_m: f64,
-    /// `gm_m`: initial GM (free-surface corrected), m.
-    pub gm_m: f64,
+    /// `gm_m`: initial GM (free-surface corrected), m; with `[cross_curves]` it is
+    /// KM - KG - FSM / displacement and must not be given.
+    pub gm_m: Option<f64>,
+    /// `free_surface_moment_t_m`: free-surface moment of the tanks, t m (`[cross_curves]` only).
+    pub free_surface_moment_t_m: Option<f64>,
     /// `flooding_angle_deg`, deg.
     pub flooding_angle_deg: Option<f64>,
 }
@@ -93,6 +100,42 @@ pub struct GzFile {
     pub fit_degree: Option<i64>,
     /// `polynomial`: odd coefficients c1, c3, ... (GZ in m, heel in rad).
     pub polynomial: Option<Vec<f64>>,
+    /// `reference_kg_m`: the KG the lever above belongs to, m (default `hull.kg_m`).
+    pub reference_kg_m: Option<f64>,
+}
+
+/// `[cross_curves]`: KN by heel (columns) and displacement (rows), with the hydrostatics.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CrossCurvesFile {
+    /// `heel_deg`: heel angles, deg.
+    pub heel_deg: Vec<f64>,
+    /// `displacement_t`: displacements, t, increasing.
+    pub displacement_t: Vec<f64>,
+    /// `kn_m`: one row of KN (m) per displacement, one value per heel.
+    pub kn_m: Vec<Vec<f64>>,
+    /// `draft_m`: mean draught per displacement, m.
+    pub draft_m: Vec<f64>,
+    /// `km_m`: KM per displacement, m.
+    pub km_m: Vec<f64>,
+    /// `fit_degree`: odd degree of the GZ fit (default 5).
+    pub fit_degree: Option<i64>,
+}
+
+/// One `[[condition]]`: a named loading condition.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConditionFile {
+    /// `name`: as in the booklet ("Full load departure").
+    pub name: String,
+    /// `displacement_t`, t (`[cross_curves]` files; or `draft_m`).
+    pub displacement_t: Option<f64>,
+    /// `draft_m`, m (`[cross_curves]` files; or `displacement_t`).
+    pub draft_m: Option<f64>,
+    /// `kg_m`: centre of gravity above keel, m.
+    pub kg_m: f64,
+    /// `free_surface_moment_t_m`, t m (`[cross_curves]` files).
+    pub free_surface_moment_t_m: Option<f64>,
 }
 
 /// `[roll]` overrides.
@@ -109,6 +152,10 @@ pub struct RollFile {
     pub quadratic_damping: Option<f64>,
     /// `damping_amplitude_deg`: reference amplitude for the Ikeda split, deg.
     pub damping_amplitude_deg: Option<f64>,
+    /// `natural_period_s`: measured natural roll period at the lever's reference KG, s.
+    pub natural_period_s: Option<f64>,
+    /// `damping_ratio`: measured linear damping ratio zeta (roll decay test).
+    pub damping_ratio: Option<f64>,
 }
 
 /// `[waves]`.
@@ -238,6 +285,18 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
                 ("kg_m", N),
                 ("gm_m", N),
                 ("flooding_angle_deg", N),
+                ("free_surface_moment_t_m", N),
+            ],
+        ),
+        (
+            "cross_curves",
+            &[
+                ("heel_deg", O),
+                ("displacement_t", O),
+                ("kn_m", O),
+                ("draft_m", O),
+                ("km_m", O),
+                ("fit_degree", I),
             ],
         ),
         ("bilge_keel", &[("breadth_ratio", N), ("length_ratio", N)]),
@@ -248,6 +307,7 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
                 ("gz_m", O),
                 ("fit_degree", I),
                 ("polynomial", O),
+                ("reference_kg_m", N),
             ],
         ),
         (
@@ -258,6 +318,8 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
                 ("linear_damping", N),
                 ("quadratic_damping", N),
                 ("damping_amplitude_deg", N),
+                ("natural_period_s", N),
+                ("damping_ratio", N),
             ],
         ),
         (
@@ -282,6 +344,132 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
         ),
     ]
 };
+
+/// The loading conditions of a ship-file table: one `(name, table)` per `[[condition]]`, the
+/// table being the file with that condition's displacement (or draught), KG and free-surface
+/// moment in `[hull]` and the `[[condition]]` list removed; or the file itself, named by its
+/// `name`, when it lists none. `only` keeps the condition of that name.
+///
+/// With `[cross_curves]` a condition may give any displacement of the table; a `[gz]` table
+/// belongs to one displacement, so its conditions may change KG only (GM and GZ follow, as with
+/// `--set hull.kg_m`).
+pub fn condition_tables(
+    root: &toml::Table,
+    origin: &str,
+    only: Option<&str>,
+) -> Result<Vec<(String, toml::Table)>> {
+    let file_name = root
+        .get("name")
+        .and_then(|v| v.as_str())
+        .unwrap_or("ship")
+        .to_string();
+    let Some(list) = root.get("condition") else {
+        if let Some(n) = only {
+            return Err(input_err!(
+                "{origin}: `--condition {n}`: the file lists no `[[condition]]`"
+            ));
+        }
+        return Ok(vec![(file_name, root.clone())]);
+    };
+    let Some(items) = list.as_array() else {
+        return Err(input_err!(
+            "{origin}: `condition` must be an array of tables `[[condition]]`; found a {}",
+            list.type_str()
+        ));
+    };
+    if items.is_empty() {
+        return Err(input_err!(
+            "{origin}: `[[condition]]` is empty; give at least one condition or none at all"
+        ));
+    }
+    let cross = root.contains_key("cross_curves");
+    let mut out: Vec<(String, toml::Table)> = Vec::new();
+    for (i, item) in items.iter().enumerate() {
+        let cond: ConditionFile = item.clone().try_into().map_err(|e: toml::de::Error| {
+            input_err!(
+                "{origin}: `condition[{i}]`: {}",
+                e.to_string().trim_end().replace('\n', " ")
+            )
+        })?;
+        let at = |key: &str| format!("{origin}: `condition[{i}].{key}` (\"{}\")", cond.name);
+        if out.iter().any(|(n, _)| *n == cond.name) {
+            return Err(input_err!(
+                "{}: the name is used twice; each condition needs its own",
+                at("name")
+            ));
+        }
+        if !(cond.kg_m.is_finite() && cond.kg_m > 0.0) {
+            return Err(input_err!(
+                "{} must be positive; found {}",
+                at("kg_m"),
+                cond.kg_m
+            ));
+        }
+        let mut t = root.clone();
+        t.remove("condition");
+        if cross {
+            match (cond.displacement_t, cond.draft_m) {
+                (Some(_), Some(_)) => {
+                    return Err(input_err!(
+                        "{} and `draft_m` both fix the condition; give one of them",
+                        at("displacement_t")
+                    ));
+                }
+                (None, None) => {
+                    return Err(input_err!(
+                        "{} (or `draft_m`) is missing",
+                        at("displacement_t")
+                    ));
+                }
+                _ => {}
+            }
+            if let Some(h) = t.get_mut("hull").and_then(|h| h.as_table_mut()) {
+                h.remove("displacement_t");
+                h.remove("draft_m");
+                h.remove("free_surface_moment_t_m");
+            }
+            if let Some(v) = cond.displacement_t {
+                set_plain_key(&mut t, "hull.displacement_t", v)?;
+            }
+            if let Some(v) = cond.draft_m {
+                set_plain_key(&mut t, "hull.draft_m", v)?;
+            }
+            if let Some(v) = cond.free_surface_moment_t_m {
+                set_plain_key(&mut t, "hull.free_surface_moment_t_m", v)?;
+            }
+            set_plain_key(&mut t, "hull.kg_m", cond.kg_m)?;
+        } else {
+            for (key, given) in [
+                ("displacement_t", cond.displacement_t.is_some()),
+                ("draft_m", cond.draft_m.is_some()),
+                (
+                    "free_surface_moment_t_m",
+                    cond.free_surface_moment_t_m.is_some(),
+                ),
+            ] {
+                if given {
+                    return Err(input_err!(
+                        "{} needs `[cross_curves]`: a `[gz]` table belongs to one displacement and its GM is already free-surface corrected, so a condition can only change `kg_m`",
+                        at(key)
+                    ));
+                }
+            }
+            set_key(&mut t, "hull.kg_m", cond.kg_m)?;
+        }
+        out.push((cond.name, t));
+    }
+    if let Some(n) = only {
+        let names: Vec<String> = out.iter().map(|(k, _)| format!("\"{k}\"")).collect();
+        out.retain(|(k, _)| k == n);
+        if out.is_empty() {
+            return Err(input_err!(
+                "{origin}: `--condition {n}` names no `[[condition]]`; the file has {}",
+                names.join(", ")
+            ));
+        }
+    }
+    Ok(out)
+}
 
 /// Parse TOML text into a raw table. Syntax errors carry `origin` and toml's line and column.
 pub fn parse_table(text: &str, origin: &str) -> Result<toml::Table> {
@@ -355,10 +543,76 @@ pub fn set_value(root: &mut toml::Table, dotted: &str, value: toml::Value) -> Re
     Ok(())
 }
 
+/// The two keys of the loading condition that move together (docs/method.md, "Loading
+/// condition"): setting one sets the other, GM - GM0 = -(KG - KG0).
+pub const CONDITION_KEYS: [&str; 2] = ["hull.kg_m", "hull.gm_m"];
+
 /// Set a numeric key by dotted path (`bilge_keel.breadth_ratio`, `hull.kg_m`, `gz.fit_degree`),
 /// creating the table if absent. Unknown or non-numeric keys are rejected with the list of the
 /// table's numeric keys; integer keys get a TOML integer.
+///
+/// `hull.kg_m` and `hull.gm_m` are one loading condition: setting either moves the other by the
+/// same amount the other way (GM = GM0 - (KG - KG0)), and the `[gz]` lever is first pinned to
+/// the KG it was given for (`gz.reference_kg_m`, if the file does not say), so the GZ curve
+/// follows too. Nothing keeps a stale GM or GZ.
 pub fn set_key(root: &mut toml::Table, dotted: &str, value: f64) -> Result<()> {
+    if CONDITION_KEYS.contains(&dotted) && value.is_finite() {
+        set_condition(root, dotted, value)?;
+    }
+    set_plain_key(root, dotted, value)
+}
+
+/// A number from the raw table (integers count: `kg_m = 3` means 3.0 m).
+fn number_at(root: &toml::Table, table: &str, key: &str) -> Option<f64> {
+    let v = root.get(table)?.as_table()?.get(key)?;
+    v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
+}
+
+/// The partner of a loading-condition key and the reference pin (see [`set_key`]).
+fn set_condition(root: &mut toml::Table, dotted: &str, value: f64) -> Result<()> {
+    let (Some(kg0), Some(gm0)) = (
+        number_at(root, "hull", "kg_m"),
+        number_at(root, "hull", "gm_m"),
+    ) else {
+        // Validation names whichever of the two is missing or not a number.
+        return Ok(());
+    };
+    if root.get("gz").and_then(|g| g.as_table()).is_some()
+        && number_at(root, "gz", "reference_kg_m").is_none()
+    {
+        set_plain_key(root, "gz.reference_kg_m", kg0)?;
+    }
+    if dotted == "hull.kg_m" {
+        set_plain_key(root, "hull.gm_m", gm0 - (value - kg0))
+    } else {
+        set_plain_key(root, "hull.kg_m", kg0 - (value - gm0))
+    }
+}
+
+/// Set several numeric keys of one case. `hull.kg_m` and `hull.gm_m` describe one loading
+/// condition, so at most one of them may be set.
+pub fn set_keys(root: &mut toml::Table, sets: &[(String, f64)]) -> Result<()> {
+    check_condition_keys(sets.iter().map(|(k, _)| k.as_str()))?;
+    for (key, value) in sets {
+        set_key(root, key, *value)?;
+    }
+    Ok(())
+}
+
+/// Refuse a case that sets both `hull.kg_m` and `hull.gm_m`: they are one quantity
+/// (GM = KM - KG), so the second would silently undo the first.
+pub fn check_condition_keys<'a>(keys: impl IntoIterator<Item = &'a str>) -> Result<()> {
+    let keys: Vec<&str> = keys.into_iter().collect();
+    if CONDITION_KEYS.iter().all(|k| keys.contains(k)) {
+        return Err(input_err!(
+            "`hull.kg_m` and `hull.gm_m` are set together; they are one loading condition \
+             (GM = GM0 - (KG - KG0)), so set only one of them"
+        ));
+    }
+    Ok(())
+}
+
+fn set_plain_key(root: &mut toml::Table, dotted: &str, value: f64) -> Result<()> {
     let (table, _, kind) = key_kind(dotted)?;
     let numeric = || {
         SCHEMA
@@ -505,9 +759,56 @@ polynomial = [0.9, -0.5]
         let f = ship_file_from_table(t, "t").unwrap();
         assert_eq!(f.bilge_keel.as_ref().unwrap().breadth_ratio, 0.02);
         assert_eq!(f.hull.kg_m, 3.1);
-        assert_eq!(f.gz.fit_degree, Some(7));
+        assert_eq!(f.gz.unwrap().fit_degree, Some(7));
         assert_eq!(f.waves.unwrap().period_s, Some(7.8));
         assert_eq!(f.roll.unwrap().linear_damping, Some(5.0e5));
+    }
+
+    #[test]
+    fn kg_and_gm_move_together_and_pin_the_lever() {
+        // MINIMAL: KG 2.9 m, GM 0.9 m. Raising KG by 0.6 m lowers GM by 0.6 m (docs/method.md,
+        // "Loading condition"), and the lever stays at the KG it was given for.
+        let mut t = parse_table(MINIMAL, "t").unwrap();
+        set_key(&mut t, "hull.kg_m", 3.5).unwrap();
+        let f = ship_file_from_table(t, "t").unwrap();
+        assert_eq!(f.hull.kg_m, 3.5);
+        let gm = f.hull.gm_m.unwrap();
+        assert!((gm - 0.3).abs() < 1e-12, "{gm}");
+        assert_eq!(f.gz.as_ref().unwrap().reference_kg_m, Some(2.9));
+
+        // A GM change alone is the same thing: dKG = -dGM.
+        let mut t = parse_table(MINIMAL, "t").unwrap();
+        set_key(&mut t, "hull.gm_m", 1.2).unwrap();
+        let f = ship_file_from_table(t, "t").unwrap();
+        assert!((f.hull.kg_m - 2.6).abs() < 1e-12, "{}", f.hull.kg_m);
+        assert_eq!(f.gz.as_ref().unwrap().reference_kg_m, Some(2.9));
+
+        // A reference the file gives is kept.
+        let mut t = parse_table(
+            &MINIMAL.replace("[gz]\n", "[gz]\nreference_kg_m = 3.0\n"),
+            "t",
+        )
+        .unwrap();
+        set_key(&mut t, "hull.kg_m", 3.2).unwrap();
+        assert_eq!(
+            ship_file_from_table(t, "t")
+                .unwrap()
+                .gz
+                .unwrap()
+                .reference_kg_m,
+            Some(3.0)
+        );
+
+        let e = set_keys(
+            &mut parse_table(MINIMAL, "t").unwrap(),
+            &[("hull.kg_m".into(), 3.0), ("hull.gm_m".into(), 0.8)],
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("`hull.kg_m` and `hull.gm_m`") && e.contains("only one"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -566,9 +867,13 @@ polynomial = [0.9, -0.5]
                 let dotted = format!("{table}.{key}");
                 set_key(&mut t, &dotted, 1.0).unwrap();
                 if let Err(e) = ship_file_from_table(t, "t") {
-                    // `[bilge_keel]` needs both of its keys; anything else is a drift.
+                    // `[bilge_keel]` and `[cross_curves]` need their other keys; anything else
+                    // is a drift.
                     assert!(e.to_string().contains("missing field"), "{dotted}: {e}");
-                    assert_eq!(*table, "bilge_keel", "{dotted}: {e}");
+                    assert!(
+                        ["bilge_keel", "cross_curves"].contains(table),
+                        "{dotted}: {e}"
+                    );
                 }
             }
         }

@@ -6,7 +6,9 @@
 //! value and what would be valid. Conversions: deg -> rad, t -> kg, t/m^3 -> kg/m^3,
 //! kn -> m/s.
 
+pub mod cross_curves;
 pub mod file;
+pub mod plausibility;
 
 use std::path::Path;
 
@@ -14,6 +16,7 @@ use serde::Serialize;
 
 use crate::rulebook::Criterion;
 use crate::{Error, Result, input_err};
+use cross_curves::{CrossCurves, Hydrostatics};
 use file::{BasinFile, GzFile, Heights, HullFile, ImoFile, RollFile, ShipFile, WavesFile};
 
 /// A ship, validated and in SI units.
@@ -27,6 +30,12 @@ pub struct Ship {
     pub bilge_keel: Option<BilgeKeel>,
     /// The righting lever as given: a table to fit or a polynomial.
     pub gz: GzInput,
+    /// The KG the `gz` lever belongs to, m (`gz.reference_kg_m`, default `hull.kg_m`). When the
+    /// loading condition's KG differs, GZ(phi) becomes GZ(phi) - (KG - this) sin(phi).
+    #[serde(rename = "gz_reference_kg_m")]
+    pub gz_reference_kg: f64,
+    /// The cross curves the lever came from, if the file gave `[cross_curves]`.
+    pub cross_curves: Option<CrossCurves>,
     /// Overrides of the estimated roll coefficients.
     pub roll: RollOverrides,
     /// Wave heights and wave period.
@@ -35,6 +44,9 @@ pub struct Ship {
     pub imo: ImoSettings,
     /// The safe-basin grid and integration settings.
     pub basin: BasinSettings,
+    /// Plausibility warnings ([`plausibility`]): each names the key and the likely cause.
+    #[serde(skip)]
+    pub warnings: Vec<String>,
 }
 
 /// Hull dimensions and loading condition (SI).
@@ -80,6 +92,12 @@ pub struct Hull {
     /// Flooding angle, rad, if given (caps the area criteria).
     #[serde(rename = "flooding_angle_rad")]
     pub flooding_angle: Option<f64>,
+    /// Free-surface correction FSM / displacement, m (a virtual rise of G; cross curves only).
+    #[serde(rename = "free_surface_correction_m")]
+    pub free_surface_correction: f64,
+    /// KM from the hydrostatics, m (cross curves only).
+    #[serde(rename = "km_m")]
+    pub km: Option<f64>,
 }
 
 /// Bilge keel proportions in Ikeda's sense.
@@ -127,6 +145,14 @@ pub struct RollOverrides {
     /// Reference roll amplitude for the Ikeda two-amplitude split, rad (default 10 deg).
     #[serde(rename = "damping_amplitude_rad")]
     pub damping_amplitude: f64,
+    /// Whether `roll.damping_amplitude_deg` was given: then B1, B2 come from the two-amplitude
+    /// split at it; otherwise from the least-squares fit up to 0.8 phi_v.
+    pub damping_amplitude_given: bool,
+    /// Measured natural roll period at the lever's reference KG, s: I = W GM (T / 2 pi)^2.
+    #[serde(rename = "natural_period_s")]
+    pub natural_period: Option<f64>,
+    /// Measured damping ratio zeta: B1 = 2 zeta I omega_n.
+    pub damping_ratio: Option<f64>,
 }
 
 /// `[waves]` (SI).
@@ -215,7 +241,23 @@ impl Ship {
     /// Validate a parsed ship file and convert it to SI. `origin` names the file in messages.
     pub fn from_file(file: ShipFile, origin: &str) -> Result<Ship> {
         let c = Check { origin };
-        let hull = hull(&c, &file.hull)?;
+        let cross = match (&file.gz, &file.cross_curves) {
+            (Some(_), Some(_)) => {
+                return Err(c.err(
+                    "gz",
+                    "and `[cross_curves]` both give the righting lever; give one of them",
+                ));
+            }
+            (None, None) => {
+                return Err(c.err(
+                    "gz",
+                    "is missing: give the righting lever as `[gz]` (a table or a polynomial) or as `[cross_curves]` (KN by displacement)",
+                ));
+            }
+            (_, Some(x)) => Some(cross_curves::validate(&c, x)?),
+            (Some(_), None) => None,
+        };
+        let (hull, hydro) = hull(&c, &file.hull, cross.as_ref())?;
         let bilge_keel = match &file.bilge_keel {
             None => None,
             Some(bk) => {
@@ -235,16 +277,47 @@ impl Ship {
                 })
             }
         };
-        Ok(Ship {
+        let (gz, gz_reference_kg) = match (&file.gz, hydro, &cross) {
+            (Some(g), _, _) => (
+                gz(&c, g)?,
+                c.opt_non_negative("gz.reference_kg_m", g.reference_kg_m)?
+                    .unwrap_or(hull.kg),
+            ),
+            // KN is the lever about the keel: GZ = KN - (KG + FSM / displacement) sin(phi),
+            // the same correction as a table given at KG_ref = -FSM / displacement.
+            (None, Some(h), Some(x)) => (
+                GzInput::Table {
+                    heel: x.heel.clone(),
+                    gz: h.kn,
+                    fit_degree: x.fit_degree,
+                },
+                -hull.free_surface_correction,
+            ),
+            (None, _, _) => unreachable!("`[gz]` or `[cross_curves]` was checked above"),
+        };
+        let mut ship = Ship {
             name: file.name,
             hull,
             bilge_keel,
-            gz: gz(&c, &file.gz)?,
+            gz,
+            gz_reference_kg,
+            cross_curves: cross,
             roll: roll(&c, file.roll.as_ref())?,
             waves: waves(&c, file.waves.as_ref())?,
             imo: imo(&c, file.imo.as_ref())?,
             basin: basin(&c, file.basin.as_ref())?,
-        })
+            warnings: Vec::new(),
+        };
+        ship.warnings = plausibility::warnings(&ship);
+        Ok(ship)
+    }
+}
+
+impl Ship {
+    /// KG - KG_ref, m: how far the loading condition's centre of gravity lies above the one the
+    /// `[gz]` lever was given for (docs/method.md, "Loading condition").
+    pub fn kg_shift(&self) -> f64 {
+        self.hull.kg - self.gz_reference_kg
     }
 }
 
@@ -380,27 +453,155 @@ impl Check<'_> {
     }
 }
 
-fn hull(c: &Check, h: &HullFile) -> Result<Hull> {
+/// `hull.KEY` is required (without `[cross_curves]`), in serde's words so that the message
+/// reads like the other missing keys.
+fn required(c: &Check, key: &str, v: Option<f64>) -> Result<f64> {
+    v.ok_or_else(|| input_err!("{}: missing field `{key}` in `hull`", c.origin))
+}
+
+/// The hull and loading condition; with cross curves also the hydrostatics at the condition's
+/// displacement (from `hull.displacement_t`, or `hull.draft_m` read backwards).
+fn hull(
+    c: &Check,
+    h: &HullFile,
+    cross: Option<&CrossCurves>,
+) -> Result<(Hull, Option<Hydrostatics>)> {
     let lpp = c.positive("hull.lpp_m", h.lpp_m)?;
     let breadth = c.positive("hull.breadth_m", h.breadth_m)?;
     let depth = c.positive("hull.depth_m", h.depth_m)?;
-    let draft = c.positive("hull.draft_m", h.draft_m)?;
+    let rho_t = c
+        .opt_positive("hull.water_density_t_m3", h.water_density_t_m3)?
+        .unwrap_or(DEFAULT_WATER_DENSITY_T_M3);
+    let kg = c.positive("hull.kg_m", h.kg_m)?;
+    let Some(cross) = cross else {
+        if let Some(v) = h.free_surface_moment_t_m {
+            return Err(c.err(
+                "hull.free_surface_moment_t_m",
+                format_args!(
+                    "applies to `[cross_curves]` files; with a `[gz]` table give the free-surface corrected `hull.gm_m` and GZ; found {v}"
+                ),
+            ));
+        }
+        let draft = c.positive("hull.draft_m", required(c, "draft_m", h.draft_m)?)?;
+        let cb = c.in_open_closed(
+            "hull.block_coefficient",
+            required(c, "block_coefficient", h.block_coefficient)?,
+            0.0,
+            1.0,
+        )?;
+        let gm = c.positive("hull.gm_m", required(c, "gm_m", h.gm_m)?)?;
+        let hull = hull_rest(c, h, [lpp, breadth, depth, draft, cb, rho_t, kg, gm], None)?;
+        return Ok((hull, None));
+    };
+    let (lo, hi) = cross.range();
+    let displacement = match (h.displacement_t, h.draft_m) {
+        (Some(_), Some(_)) => {
+            return Err(c.err(
+                "hull.draft_m",
+                "and `hull.displacement_t` both fix the condition with `[cross_curves]`; give one of them",
+            ));
+        }
+        (None, None) => {
+            return Err(c.err(
+                "hull.displacement_t",
+                "is missing: with `[cross_curves]` the condition needs `hull.displacement_t` or `hull.draft_m`",
+            ));
+        }
+        (Some(v), None) => c.positive("hull.displacement_t", v)? * 1000.0,
+        (None, Some(d)) => {
+            let d = c.positive("hull.draft_m", d)?;
+            cross.displacement_at_draft(d).ok_or_else(|| {
+                c.err(
+                    "hull.draft_m",
+                    format_args!(
+                        "= {d} lies outside the draughts of `cross_curves.draft_m` ({} to {} m)",
+                        cross.draft[0],
+                        cross.draft[cross.draft.len() - 1]
+                    ),
+                )
+            })?
+        }
+    };
+    let hydro = cross.at(displacement).ok_or_else(|| {
+        c.err(
+            "hull.displacement_t",
+            format_args!(
+                "= {} t lies outside `cross_curves.displacement_t` ({} to {} t); the cross curves are not extrapolated",
+                displacement / 1000.0,
+                lo / 1000.0,
+                hi / 1000.0
+            ),
+        )
+    })?;
+    if let Some(v) = h.gm_m {
+        return Err(c.err(
+            "hull.gm_m",
+            format_args!(
+                "follows from `[cross_curves]` (KM - KG - FSM / displacement = {:.4} m); set `hull.kg_m` instead; found {v}",
+                hydro.km - kg - h.free_surface_moment_t_m.unwrap_or(0.0) * 1000.0 / displacement
+            ),
+        ));
+    }
+    let fsm = c
+        .opt_non_negative("hull.free_surface_moment_t_m", h.free_surface_moment_t_m)?
+        .unwrap_or(0.0);
+    let fs = fsm * 1000.0 / displacement;
+    let gm = hydro.km - kg - fs;
+    if gm <= 0.0 || gm.is_nan() {
+        return Err(c.err(
+            "hull.kg_m",
+            format_args!(
+                "= {kg} gives GM = KM - KG - FSM / displacement = {:.4} - {kg} - {fs:.4} = {gm:.4} m at {:.1} t; GM must be positive",
+                hydro.km,
+                displacement / 1000.0
+            ),
+        ));
+    }
+    let draft = hydro.draft;
+    let cb = match h.block_coefficient {
+        Some(v) => c.in_open_closed("hull.block_coefficient", v, 0.0, 1.0)?,
+        None => displacement / 1000.0 / (rho_t * lpp * breadth * draft),
+    };
+    if !(cb > 0.0 && cb <= 1.0) {
+        return Err(c.err(
+            "cross_curves.draft_m",
+            format_args!(
+                "gives a block coefficient displacement / (rho Lpp B d) = {cb:.3} at {:.1} t (draught {draft:.3} m); it must be in (0, 1]",
+                displacement / 1000.0
+            ),
+        ));
+    }
+    let mut file = h.clone();
+    file.displacement_t = Some(displacement / 1000.0);
+    let mut hull = hull_rest(
+        c,
+        &file,
+        [lpp, breadth, depth, draft, cb, rho_t, kg, gm],
+        Some(hydro.km),
+    )?;
+    hull.free_surface_correction = fs;
+    Ok((hull, Some(hydro)))
+}
+
+/// The rest of the hull, once the condition's draught, CB and GM are known.
+fn hull_rest(
+    c: &Check,
+    h: &HullFile,
+    [lpp, breadth, depth, draft, cb, rho_t, kg, gm]: [f64; 8],
+    km: Option<f64>,
+) -> Result<Hull> {
     if draft > depth {
         return Err(c.err(
             "hull.draft_m",
             format_args!("must not exceed `hull.depth_m` ({depth}); found {draft}"),
         ));
     }
-    let cb = c.in_open_closed("hull.block_coefficient", h.block_coefficient, 0.0, 1.0)?;
     let cm = h
         .midship_coefficient
         .map(|v| c.in_open_closed("hull.midship_coefficient", v, 0.0, 1.0))
         .transpose()?;
     let loa = c.opt_positive("hull.loa_m", h.loa_m)?;
     let lwl = c.opt_positive("hull.lwl_m", h.lwl_m)?.unwrap_or(lpp);
-    let rho_t = c
-        .opt_positive("hull.water_density_t_m3", h.water_density_t_m3)?
-        .unwrap_or(DEFAULT_WATER_DENSITY_T_M3);
     // Default displacement: rho CB Lpp B d (interface.md), in t before conversion to kg.
     let displacement_t = match h.displacement_t {
         Some(v) => c.positive("hull.displacement_t", v)?,
@@ -409,8 +610,6 @@ fn hull(c: &Check, h: &HullFile) -> Result<Hull> {
     let speed_kn = c
         .opt_non_negative("hull.speed_kn", h.speed_kn)?
         .unwrap_or(0.0);
-    let kg = c.positive("hull.kg_m", h.kg_m)?;
-    let gm = c.positive("hull.gm_m", h.gm_m)?;
     let flooding_angle = h
         .flooding_angle_deg
         .map(|v| c.in_open_closed("hull.flooding_angle_deg", v, 0.0, 90.0))
@@ -431,6 +630,8 @@ fn hull(c: &Check, h: &HullFile) -> Result<Hull> {
         kg,
         gm,
         flooding_angle,
+        free_surface_correction: 0.0,
+        km,
     })
 }
 
@@ -541,8 +742,44 @@ fn roll(c: &Check, r: Option<&RollFile>) -> Result<RollOverrides> {
             linear_damping: None,
             quadratic_damping: None,
             damping_amplitude: DEFAULT_DAMPING_AMPLITUDE_DEG.to_radians(),
+            damping_amplitude_given: false,
+            natural_period: None,
+            damping_ratio: None,
         });
     };
+    let natural_period = c.opt_positive("roll.natural_period_s", r.natural_period_s)?;
+    if natural_period.is_some() {
+        for (key, given) in [
+            ("roll.inertia_kg_m2", r.inertia_kg_m2.is_some()),
+            (
+                "roll.radius_of_gyration_m",
+                r.radius_of_gyration_m.is_some(),
+            ),
+        ] {
+            if given {
+                return Err(c.err(
+                    "roll.natural_period_s",
+                    format_args!("and `{key}` both fix the roll inertia; give one of them"),
+                ));
+            }
+        }
+    }
+    let damping_ratio = match r.damping_ratio {
+        None => None,
+        Some(z) if (0.0..1.0).contains(&c.finite("roll.damping_ratio", z)?) => Some(z),
+        Some(z) => {
+            return Err(c.err(
+                "roll.damping_ratio",
+                format_args!("must be in [0, 1) (a fraction of critical damping); found {z}"),
+            ));
+        }
+    };
+    if damping_ratio.is_some() && r.linear_damping.is_some() {
+        return Err(c.err(
+            "roll.damping_ratio",
+            "and `roll.linear_damping` both fix B1; give one of them",
+        ));
+    }
     let amplitude_deg = r
         .damping_amplitude_deg
         .map(|v| c.in_open_closed("roll.damping_amplitude_deg", v, 0.0, 90.0))
@@ -554,6 +791,9 @@ fn roll(c: &Check, r: Option<&RollFile>) -> Result<RollOverrides> {
         linear_damping: c.opt_non_negative("roll.linear_damping", r.linear_damping)?,
         quadratic_damping: c.opt_non_negative("roll.quadratic_damping", r.quadratic_damping)?,
         damping_amplitude: amplitude_deg.to_radians(),
+        damping_amplitude_given: r.damping_amplitude_deg.is_some(),
+        natural_period,
+        damping_ratio,
     })
 }
 

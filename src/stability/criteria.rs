@@ -8,7 +8,7 @@
 use serde::Serialize;
 
 use crate::rulebook::Criterion;
-use crate::ship::GzInput;
+use crate::ship::{GzInput, Ship};
 use crate::stability::gz::{GzCurve, OddPolynomial};
 
 /// The outcome of one criterion on the real ship, in reporting units ([`Criterion::unit`]).
@@ -63,24 +63,79 @@ pub fn check(
     gm: f64,
     flooding_angle: Option<f64>,
 ) -> CriteriaReport {
+    check_at(gz, curve, gm, flooding_angle, 0.0)
+}
+
+/// [`check`] at a loading condition whose KG lies `kg_shift` (m) above the KG the table was given
+/// for: the table's interpolant minus kg_shift sin(phi), so every area moves by exactly
+/// -kg_shift (cos a - cos b) (docs/method.md, "Loading condition"). A polynomial `curve` is
+/// expected to be at the condition already ([`crate::stability::gz::real_ship_curve`]).
+pub fn check_at(
+    gz: &GzInput,
+    curve: &GzCurve,
+    gm: f64,
+    flooding_angle: Option<f64>,
+    kg_shift: f64,
+) -> CriteriaReport {
     let (method, source) = match gz {
         GzInput::Table { heel, gz, .. } => {
             let pchip = Pchip::with_origin(heel, gz);
-            (
-                "GZ table read through a monotone cubic interpolant (PCHIP, Fritsch-Carlson), \
-                 integrated exactly per interval; no extrapolation beyond the table"
-                    .to_string(),
-                Source::Table(pchip),
-            )
+            let mut method = "GZ table read through a monotone cubic interpolant (PCHIP, \
+                              Fritsch-Carlson), integrated exactly per interval; no \
+                              extrapolation beyond the table"
+                .to_string();
+            if kg_shift != 0.0 {
+                method.push_str(&format!(
+                    "; moved to the loading condition's KG: interpolant - ({kg_shift:+.4} m) \
+                     sin(phi), areas corrected exactly by -({kg_shift:+.4} m)(cos a - cos b)"
+                ));
+            }
+            (method, Source::Table(pchip, kg_shift))
         }
         GzInput::Polynomial(_) => (
             "GZ polynomial of the ship file evaluated exactly (analytic areas)".to_string(),
             Source::Polynomial(&curve.polynomial, curve.phi_v),
         ),
     };
+    report(method, &source, gm, flooding_angle)
+}
+
+/// The criteria of `ship` at its own loading condition without building the roll model (the
+/// limiting-KG search evaluates many conditions): a table through its interpolant moved by the
+/// KG shift, a polynomial moved by the sine series of
+/// [`crate::stability::gz::real_ship_curve`].
+pub fn check_ship(ship: &Ship) -> crate::Result<CriteriaReport> {
+    let h = &ship.hull;
+    match &ship.gz {
+        GzInput::Table { .. } => {
+            let placeholder = GzCurve {
+                polynomial: OddPolynomial::new(vec![h.gm]),
+                phi_v: f64::NAN,
+                source: String::new(),
+                rms_residual: None,
+                max_residual: None,
+                condition_number: None,
+            };
+            // The table path reads the table, never the curve.
+            Ok(check_at(
+                &ship.gz,
+                &placeholder,
+                h.gm,
+                h.flooding_angle,
+                ship.kg_shift(),
+            ))
+        }
+        GzInput::Polynomial(_) => {
+            let curve = crate::stability::gz::real_ship_curve(&ship.gz, h.gm, ship.kg_shift())?;
+            Ok(check(&ship.gz, &curve, h.gm, h.flooding_angle))
+        }
+    }
+}
+
+fn report(method: String, source: &Source, gm: f64, flooding_angle: Option<f64>) -> CriteriaReport {
     let results = Criterion::ALL
         .iter()
-        .map(|&c| evaluate(c, &source, gm, flooding_angle))
+        .map(|&c| evaluate(c, source, gm, flooding_angle))
         .collect::<Vec<_>>();
     let all_pass = results.iter().all(|r| r.pass == Some(true));
     CriteriaReport {
@@ -92,8 +147,8 @@ pub fn check(
 
 /// The GZ being checked.
 enum Source<'a> {
-    /// Interpolated table.
-    Table(Pchip),
+    /// Interpolated table and the KG shift subtracted as shift sin(phi).
+    Table(Pchip, f64),
     /// Exact polynomial and its vanishing angle.
     Polynomial(&'a OddPolynomial, f64),
 }
@@ -102,14 +157,14 @@ impl Source<'_> {
     /// Largest angle at which GZ is known, rad.
     fn end(&self) -> f64 {
         match self {
-            Source::Table(p) => p.end(),
+            Source::Table(p, _) => p.end(),
             Source::Polynomial(..) => f64::INFINITY,
         }
     }
 
     fn area(&self, a: f64, b: f64) -> f64 {
         match self {
-            Source::Table(p) => p.integral(a, b),
+            Source::Table(p, shift) => p.integral(a, b) - shift * (a.cos() - b.cos()),
             Source::Polynomial(p, _) => p.area(a, b),
         }
     }
@@ -117,7 +172,8 @@ impl Source<'_> {
     /// (angle, GZ) of the maximum over [a, b].
     fn max_on(&self, a: f64, b: f64) -> (f64, f64) {
         match self {
-            Source::Table(p) => p.max_on(a, b),
+            Source::Table(p, shift) if *shift == 0.0 => p.max_on(a, b),
+            Source::Table(p, shift) => p.shifted_max_on(*shift, a, b),
             Source::Polynomial(p, _) => polynomial_max_on(p, a, b),
         }
     }
@@ -125,7 +181,7 @@ impl Source<'_> {
     /// Whether GZ still rises at the end of the known range (its maximum may lie beyond).
     fn rising_at_end(&self) -> bool {
         match self {
-            Source::Table(p) => p.d.last().is_some_and(|&d| d > 0.0),
+            Source::Table(p, shift) => p.d.last().is_some_and(|&d| d - shift * p.end().cos() > 0.0),
             Source::Polynomial(..) => false,
         }
     }
@@ -133,15 +189,27 @@ impl Source<'_> {
     /// When `x` is an interior table angle (a discrete maximum of the table), the vertex of the
     /// parabola through it and its two neighbours, kept within the neighbours.
     fn parabolic_peak(&self, x: f64) -> Option<f64> {
-        let Source::Table(p) = self else {
+        let Source::Table(p, shift) = self else {
             return None;
         };
-        let k = p.x.iter().position(|&t| t == x)?;
+        let y = |k: usize| p.y[k] - shift * p.x[k].sin();
+        let k = if *shift == 0.0 {
+            p.x.iter().position(|&t| t == x)?
+        } else {
+            // Moved by a KG shift the interpolant's flat top no longer sits on a knot: take the
+            // highest moved table point, if the continuous maximum lies next to it.
+            let k = (0..p.x.len()).max_by(|&i, &j| y(i).total_cmp(&y(j)))?;
+            let near = k > 0 && k + 1 < p.x.len() && x > p.x[k - 1] && x < p.x[k + 1];
+            if !near {
+                return None;
+            }
+            k
+        };
         if k == 0 || k + 1 >= p.x.len() {
             return None;
         }
         let (x0, x1, x2) = (p.x[k - 1], p.x[k], p.x[k + 1]);
-        let (y0, y1, y2) = (p.y[k - 1], p.y[k], p.y[k + 1]);
+        let (y0, y1, y2) = (y(k - 1), y(k), y(k + 1));
         // Vertex of the interpolating parabola (divided differences).
         let d01 = (y1 - y0) / (x1 - x0);
         let d12 = (y2 - y1) / (x2 - x1);
@@ -156,7 +224,7 @@ impl Source<'_> {
     /// The natural end of the GZ range for maxima: table end, or phi_v for a polynomial.
     fn max_end(&self) -> f64 {
         match self {
-            Source::Table(p) => p.end(),
+            Source::Table(p, _) => p.end(),
             Source::Polynomial(_, phi_v) => *phi_v,
         }
     }
@@ -591,6 +659,76 @@ impl Pchip {
     }
 }
 
+impl Pchip {
+    /// Slope of the interpolant at t, per rad.
+    fn slope(&self, t: f64) -> f64 {
+        if self.x.len() < 2 {
+            return 0.0;
+        }
+        let k = self.interval(t);
+        let (h, a) = self.cubic(k);
+        let s = (t - self.x[k]) / h;
+        (a[1] + s * (2.0 * a[2] + 3.0 * s * a[3])) / h
+    }
+
+    /// (t, value) of the maximum of the interpolant minus `shift` sin(t) over [a, b]: ends,
+    /// knots, and the stationary points of each piece (its slope scanned on a fine grid for a
+    /// change from rising to falling, then bisected to machine precision).
+    fn shifted_max_on(&self, shift: f64, a: f64, b: f64) -> (f64, f64) {
+        const CELLS_PER_PIECE: usize = 64;
+        let value = |t: f64| self.eval(t) - shift * t.sin();
+        let slope = |t: f64| self.slope(t) - shift * t.cos();
+        let mut best = (a, value(a));
+        let mut consider = |t: f64| {
+            let v = value(t);
+            if v > best.1 {
+                best = (t, v);
+            }
+        };
+        consider(b);
+        if self.x.len() < 2 || b <= a {
+            return best;
+        }
+        for k in 0..self.x.len() - 1 {
+            let (lo, hi) = (self.x[k].max(a), self.x[k + 1].min(b));
+            if hi <= lo {
+                continue;
+            }
+            consider(lo);
+            let h = (hi - lo) / CELLS_PER_PIECE as f64;
+            let mut t0 = lo;
+            let mut s0 = slope(lo + 1e-12 * h);
+            for i in 1..=CELLS_PER_PIECE {
+                let t1 = if i == CELLS_PER_PIECE {
+                    hi
+                } else {
+                    lo + i as f64 * h
+                };
+                // Inside the piece: at a knot the slope of the next piece may differ.
+                let s1 = slope(t1 - 1e-12 * h);
+                if s0 > 0.0 && s1 <= 0.0 {
+                    let (mut l, mut r) = (t0, t1);
+                    loop {
+                        let m = 0.5 * (l + r);
+                        if m <= l || m >= r {
+                            break;
+                        }
+                        if slope(m) > 0.0 {
+                            l = m;
+                        } else {
+                            r = m;
+                        }
+                    }
+                    consider(l);
+                }
+                t0 = t1;
+                s0 = s1;
+            }
+        }
+        best
+    }
+}
+
 /// Three-point one-sided end derivative with the shape-preserving limits of Fritsch-Carlson.
 fn end_slope(h0: f64, h1: f64, del0: f64, del1: f64) -> f64 {
     let d = ((2.0 * h0 + h1) * del0 - h0 * del1) / (h0 + h1);
@@ -898,5 +1036,46 @@ mod tests {
         assert!((Criterion::AngleGzMax.required() - 0.436_332_312_998_582_4).abs() < 1e-15);
         // 3.151 m deg = 0.055 m rad (method.md), to the 4 digits printed.
         assert!((Criterion::Area0To30.required().to_degrees() - 3.151).abs() < 5e-4);
+    }
+
+    #[test]
+    fn kg_shift_moves_areas_by_the_analytic_correction() {
+        // docs/method.md, "Loading condition": GZ - dKG sin(phi), so the area from a to b
+        // changes by -dKG (cos a - cos b), the area from 0 by -dKG (1 - cos phi), GM by -dKG.
+        // Same table, KG raised by 0.25 m and lowered by 0.4 m; exact to rounding (1e-12).
+        let base = check(&sine_table(80), &dummy_curve(), 1.6, None);
+        for dkg in [0.25, -0.4] {
+            let moved = check_at(&sine_table(80), &dummy_curve(), 1.6 - dkg, None, dkg);
+            for (c, a, b) in [
+                (Criterion::Area0To30, 0.0, 30.0),
+                (Criterion::Area0To40, 0.0, 40.0),
+                (Criterion::Area30To40, 30.0, 40.0),
+            ] {
+                let (a, b) = (f64::to_radians(a), f64::to_radians(b));
+                let change = get(&moved, c).actual.unwrap() - get(&base, c).actual.unwrap();
+                let want = -dkg * (a.cos() - b.cos());
+                assert!((change - want).abs() < 1e-12, "{c:?}: {change} vs {want}");
+            }
+            let gm = get(&moved, Criterion::Gm).actual.unwrap();
+            assert!((gm - (1.6 - dkg)).abs() < 1e-12);
+            // The maximum of A sin(2 phi) - dKG sin(phi) is where 2 A cos(2 phi) = dKG cos(phi);
+            // the moved table's maximum (parabola through the highest moved points, 5 deg apart)
+            // lies within 0.5 deg of it.
+            let f = |phi: f64| 2.0 * A * (2.0 * phi).cos() - dkg * phi.cos();
+            let (mut lo, mut hi) = (0.3_f64, 1.2_f64);
+            for _ in 0..100 {
+                let m = 0.5 * (lo + hi);
+                if f(m) > 0.0 { lo = m } else { hi = m }
+            }
+            let angle = get(&moved, Criterion::AngleGzMax).actual.unwrap();
+            assert!(
+                (angle - lo.to_degrees()).abs() < 0.5,
+                "{angle} vs {}",
+                lo.to_degrees()
+            );
+            let gz_max = A * (2.0 * lo).sin() - dkg * lo.sin();
+            let gz30 = get(&moved, Criterion::Gz30).actual.unwrap();
+            assert!((gz30 - gz_max).abs() < 2e-3, "{gz30} vs {gz_max}");
+        }
     }
 }

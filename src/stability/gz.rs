@@ -21,6 +21,10 @@ const MAX_CONDITION: f64 = 1e12;
 /// table itself never reaches GZ = 0 (beyond that the angle is extrapolation, not data).
 const MAX_EXTRAPOLATION_FACTOR: f64 = 1.5;
 
+/// How far the fit's vanishing angle may fall short of the table's last positive GZ before that
+/// is an input error rather than a warning, rad (1 deg).
+const VANISHING_SLACK: f64 = std::f64::consts::PI / 180.0;
+
 /// Largest distance between the fit's vanishing angle and the table's own zero crossing, rad.
 const MAX_ROOT_MISMATCH: f64 = 10.0 * std::f64::consts::PI / 180.0;
 
@@ -146,16 +150,83 @@ pub struct GzCurve {
     pub condition_number: Option<f64>,
 }
 
-/// The real ship's GZ curve from the file's `[gz]` (fit with c1 = GM, or the given polynomial).
-pub fn real_ship_curve(gz: &GzInput, gm: f64) -> Result<GzCurve> {
+/// The real ship's GZ curve from the file's `[gz]` (fit with c1 = GM, or the given polynomial)
+/// at a loading condition whose KG lies `kg_shift` (m) above the lever's reference KG:
+/// GZ(phi) - kg_shift sin(phi) (docs/method.md, "Loading condition"). `gm` is the condition's
+/// GM, already moved by the same shift.
+pub fn real_ship_curve(gz: &GzInput, gm: f64, kg_shift: f64) -> Result<GzCurve> {
     match gz {
         GzInput::Table {
             heel,
             gz,
             fit_degree,
-        } => fit_table(heel, gz, *fit_degree, gm),
-        GzInput::Polynomial(c) => given_polynomial(c, gm),
+        } => {
+            if kg_shift == 0.0 {
+                return fit_table(heel, gz, *fit_degree, gm);
+            }
+            // The table moved to the condition's KG point by point, then fitted as if the file
+            // had given it so: a file written at the new KG gives the same polynomial.
+            let moved = shifted_table(heel, gz, kg_shift);
+            let mut curve = fit_table(heel, &moved, *fit_degree, gm)?;
+            curve.source.push_str(&format!(
+                "; table moved to the loading condition's KG: GZ - ({kg_shift:+.4} m) sin(phi)"
+            ));
+            Ok(curve)
+        }
+        GzInput::Polynomial(c) => {
+            if kg_shift == 0.0 {
+                return given_polynomial(c, gm);
+            }
+            let moved = subtract_sine(c, kg_shift);
+            let mut curve = given_polynomial(&moved, gm)?;
+            curve.source.push_str(&format!(
+                "; moved to the loading condition's KG: minus ({kg_shift:+.4} m) sin(phi), sin \
+                 expanded to degree {} (truncation below {SINE_TRUNCATION_M:e} m up to 180 deg)",
+                2 * moved.len() - 1
+            ));
+            Ok(curve)
+        }
     }
+}
+
+/// GZ_i - kg_shift sin(heel_i): a GZ table moved to another KG (docs/method.md, "Loading
+/// condition").
+pub fn shifted_table(heel: &[f64], gz: &[f64], kg_shift: f64) -> Vec<f64> {
+    heel.iter()
+        .zip(gz)
+        .map(|(&h, &g)| g - kg_shift * h.sin())
+        .collect()
+}
+
+/// Largest truncation error of the sine series in [`subtract_sine`], m, anywhere in [0, pi].
+pub const SINE_TRUNCATION_M: f64 = 1e-9;
+
+/// An odd polynomial minus `kg_shift` sin(phi), with sin expanded in its Taylor series
+/// phi - phi^3/3! + ... up to the first odd degree (at least the polynomial's own) whose next
+/// term, |kg_shift| pi^(n+2)/(n+2)!, is below [`SINE_TRUNCATION_M`] (the series alternates, so
+/// that term bounds the error on [0, pi]). c1 drops by exactly kg_shift, as GM does.
+pub fn subtract_sine(c: &[f64], kg_shift: f64) -> Vec<f64> {
+    let pi = std::f64::consts::PI;
+    let mut out = c.to_vec();
+    // term = pi^n / n! for n = 1, 3, 5, ...
+    let mut n = 1usize;
+    let mut term_at_pi = pi;
+    let mut factorial_sign = 1.0; // (-1)^((n-1)/2) / n!
+    loop {
+        let k = (n - 1) / 2;
+        if out.len() <= k {
+            out.push(0.0);
+        }
+        out[k] -= kg_shift * factorial_sign;
+        let next = term_at_pi * pi * pi / ((n + 1) * (n + 2)) as f64;
+        if n + 2 > 2 * c.len() - 1 && kg_shift.abs() * next < SINE_TRUNCATION_M {
+            break;
+        }
+        factorial_sign *= -1.0 / ((n + 1) * (n + 2)) as f64;
+        term_at_pi = next;
+        n += 2;
+    }
+    out
 }
 
 fn deg(rad: f64) -> f64 {
@@ -216,8 +287,10 @@ fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzC
         .take_while(|&(_, &g)| g > 0.0)
         .last()
         .map(|(&h, &g)| (h, g));
+    // Missing the table's last positive point by a fraction of a degree is a fit's rounding,
+    // reported by `fit_findings`, not an abort.
     if let Some((h, g)) = last_positive
-        && phi_v < h
+        && phi_v < h - VANISHING_SLACK
     {
         return Err(input_err!(
             "the degree-{fit_degree} fit of the GZ table vanishes at {:.1} deg, but the \
@@ -263,6 +336,43 @@ fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzC
         max_residual: Some(max),
         condition_number: None,
     })
+}
+
+/// Warnings about where the fitted vanishing angle lies against the table it was fitted to (the
+/// table at the loading condition's KG): beyond the table's last point (extrapolated, and
+/// phi_v decides capsize), or just short of its last positive GZ.
+pub fn fit_findings(heel: &[f64], gz: &[f64], curve: &GzCurve) -> Vec<String> {
+    let mut out = Vec::new();
+    let (Some(&last), Some(&last_gz)) = (heel.last(), gz.last()) else {
+        return out;
+    };
+    let phi_v = curve.phi_v;
+    if table_crossing(heel, gz).is_none() && phi_v > last {
+        out.push(format!(
+            "gz fit: phi_v = {:.2} deg lies {:.2} deg beyond the table's last point ({:.1} deg, GZ = {last_gz} m): it is extrapolated by the fit, and phi_v decides capsize; extend `gz.heel_deg`/`gz.gz_m` to where GZ vanishes",
+            deg(phi_v),
+            deg(phi_v - last),
+            deg(last)
+        ));
+    }
+    let last_positive = heel
+        .iter()
+        .zip(gz)
+        .filter(|&(&h, _)| h > 0.0)
+        .take_while(|&(_, &g)| g > 0.0)
+        .last();
+    if let Some((&h, &g)) = last_positive
+        && phi_v < h
+    {
+        out.push(format!(
+            "gz fit: phi_v = {:.2} deg falls {:.2} deg short of the table's last positive point ({:.1} deg, GZ = {g} m); within {:.0} deg this is accepted",
+            deg(phi_v),
+            deg(h - phi_v),
+            deg(h),
+            deg(VANISHING_SLACK)
+        ));
+    }
+    out
 }
 
 /// First zero crossing of the table read as a broken line (heel > 0 only), rad.
@@ -623,7 +733,7 @@ mod tests {
             gz,
             fit_degree: 5,
         };
-        let curve = real_ship_curve(&input, 1.0).unwrap();
+        let curve = real_ship_curve(&input, 1.0, 0.0).unwrap();
         for (c, e) in curve
             .polynomial
             .coefficients
@@ -657,6 +767,7 @@ mod tests {
                 fit_degree: 5,
             },
             1.598,
+            0.0,
         )
         .unwrap();
         // Pinned: the slope at 0 is GM exactly (c1 is not fitted).
@@ -697,6 +808,7 @@ mod tests {
                 fit_degree: 5,
             },
             1.0,
+            0.0,
         )
         .unwrap_err();
         assert!(matches!(err, crate::Error::Input(_)));
@@ -706,11 +818,63 @@ mod tests {
     #[test]
     fn given_polynomial_notes_gm_mismatch() {
         // c1 = 0.5 against GM 0.44: 13.6 % off, noted, not an error; phi_v = sqrt(0.5/0.3).
-        let curve = real_ship_curve(&GzInput::Polynomial(vec![0.5, -0.3]), 0.44).unwrap();
+        let curve = real_ship_curve(&GzInput::Polynomial(vec![0.5, -0.3]), 0.44, 0.0).unwrap();
         assert!(curve.source.contains("differs from GM"));
         assert!((curve.phi_v - (0.5_f64 / 0.3).sqrt()).abs() < 1e-15);
-        let same = real_ship_curve(&GzInput::Polynomial(vec![0.44226, -0.29933]), 0.44226).unwrap();
+        let same =
+            real_ship_curve(&GzInput::Polynomial(vec![0.44226, -0.29933]), 0.44226, 0.0).unwrap();
         assert!(!same.source.contains("differs"));
-        assert!(real_ship_curve(&GzInput::Polynomial(vec![0.5, 0.3]), 0.5).is_err());
+        assert!(real_ship_curve(&GzInput::Polynomial(vec![0.5, 0.3]), 0.5, 0.0).is_err());
+    }
+
+    #[test]
+    fn a_polynomial_moves_with_kg_by_the_sine_series() {
+        // GZ = 0.9 phi - 0.5 phi^3 at KG_ref, KG raised by 0.3 m: the moved polynomial must equal
+        // GZ - 0.3 sin(phi) within the stated truncation on [0, pi], and c1 = GM - 0.3 exactly.
+        let c = [0.9, -0.5];
+        let moved = subtract_sine(&c, 0.3);
+        assert_eq!(moved[0], 0.9 - 0.3);
+        let p = OddPolynomial::new(moved.clone());
+        let q = OddPolynomial::new(c.to_vec());
+        for k in 0..=180 {
+            let phi = (k as f64).to_radians();
+            let want = q.eval(phi) - 0.3 * phi.sin();
+            assert!(
+                (p.eval(phi) - want).abs() < 2.0 * SINE_TRUNCATION_M,
+                "{k} deg"
+            );
+        }
+        // Areas follow -dKG (1 - cos phi) (docs/method.md, "Loading condition").
+        let a30 = 30f64.to_radians();
+        let d = p.area(0.0, a30) - q.area(0.0, a30);
+        assert!((d + 0.3 * (1.0 - a30.cos())).abs() < 1e-9, "{d}");
+        // Through real_ship_curve: the given GM is the condition's; no "differs" note.
+        let curve = real_ship_curve(&GzInput::Polynomial(c.to_vec()), 0.6, 0.3).unwrap();
+        assert!(!curve.source.contains("differs"), "{}", curve.source);
+        assert!(curve.source.contains("sin(phi)"), "{}", curve.source);
+        // Lower KG: phi_v rises (GZ + 0.2 sin(phi) has its root beyond sqrt(0.9 / 0.5)).
+        let lower = real_ship_curve(&GzInput::Polynomial(c.to_vec()), 1.1, -0.2).unwrap();
+        assert!(lower.phi_v > (0.9_f64 / 0.5).sqrt());
+        assert!(lower.polynomial.eval(lower.phi_v).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_table_moves_with_kg_point_by_point() {
+        // The table fitted at KG + 0.2 equals the fit of the table written at that KG by hand.
+        let heel: Vec<f64> = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0]
+            .iter()
+            .map(|d: &f64| d.to_radians())
+            .collect();
+        let gz = vec![0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120];
+        let table = |gz: Vec<f64>| GzInput::Table {
+            heel: heel.clone(),
+            gz,
+            fit_degree: 7,
+        };
+        let moved = real_ship_curve(&table(gz.clone()), 0.7, 0.2).unwrap();
+        let by_hand = real_ship_curve(&table(shifted_table(&heel, &gz, 0.2)), 0.7, 0.0).unwrap();
+        assert_eq!(moved.polynomial, by_hand.polynomial);
+        assert_eq!(moved.phi_v, by_hand.phi_v);
+        assert_eq!(moved.polynomial.coefficients[0], 0.7);
     }
 }

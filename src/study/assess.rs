@@ -176,3 +176,44 @@ pub fn assess(
         warnings,
     })
 }
+/// Why a ship that passes IS Code 2.2 keeps less than 100 % in calm water (H = 0), or `None`
+/// when it does not need explaining. Without waves the safe basin is bounded by the separatrix
+/// through the vanishing angles, so its size follows phi_v and the energy barrier
+/// W * (area under GZ from 0 to phi_v), not the areas to 30 and 40 deg that the criteria read.
+pub fn calm_water_explanation(model: &RollModel, survivability: &Survivability) -> Option<String> {
+    if !model.criteria.all_pass {
+        return None;
+    }
+    let calm = survivability.rows.iter().find(|r| r.wave_height_m == 0.0)?;
+    if calm.mean_pct >= 100.0 || calm.mean_pct.is_nan() {
+        return None;
+    }
+    let (real, imo) = (&model.real.gz, &model.imo.gz);
+    let barrier = |c: &crate::stability::gz::GzCurve| c.polynomial.area(0.0, c.phi_v);
+    let (br, bi) = (barrier(real), barrier(imo));
+    let mut why = Vec::new();
+    if real.phi_v < imo.phi_v {
+        why.push(format!(
+            "its vanishing angle phi_v = {:.2} deg is below the IMO minimum ship's {:.2} deg",
+            real.phi_v.to_degrees(),
+            imo.phi_v.to_degrees()
+        ));
+    }
+    if br < bi {
+        why.push(format!(
+            "its area under GZ from 0 to phi_v ({br:.4} m rad) is below the IMO minimum ship's ({bi:.4} m rad), so less energy keeps it from capsizing"
+        ));
+    }
+    if why.is_empty() {
+        why.push(format!(
+            "phi_v {:.2} vs {:.2} deg and area to phi_v {br:.4} vs {bi:.4} m rad favour the ship, so the difference lies in the shape of the curve between (a steeper rise to an early peak); the damping is the same for both",
+            real.phi_v.to_degrees(),
+            imo.phi_v.to_degrees()
+        ));
+    }
+    Some(format!(
+        "the ship passes IS Code 2.2 but keeps {:.1} % of the IMO minimum ship's safe basin in calm water (H = 0): {}. The criteria read the curve only up to 40 deg; without waves the safe basin is bounded by the separatrix through +-phi_v",
+        calm.mean_pct,
+        why.join(", and ")
+    ))
+}

@@ -1,0 +1,136 @@
+//! The booklet picture of limiting KG against displacement: one curve per requirement, the
+//! governing envelope (the lowest) in bold, KM for orientation, and the file's loading
+//! conditions as points (inside the envelope they meet every requirement).
+
+use plotters::element::{Circle, Text};
+use plotters::prelude::{BitMapBackend, ChartBuilder, IntoDrawingArea, LineSeries};
+use plotters::style::{BLACK, Color, WHITE};
+
+use super::{
+    AXIS_DESC_PX, CAPTION_PX, CHART_SIZE, DrawResult, GREY, LABEL_PX, Mark, PALETTE, chart_layout,
+    draw_legend, encode_png, ensure_font, font, internal, light_grid, span,
+};
+use crate::Result;
+
+/// What the picture shows. Displacements in t, KG in m.
+pub struct KgLimitPicture<'a> {
+    /// Ship name for the title.
+    pub ship_name: &'a str,
+    /// Displacement of each column, t.
+    pub displacement_t: &'a [f64],
+    /// KM at each displacement, m.
+    pub km_m: &'a [f64],
+    /// (requirement id, limiting KG per displacement; NaN where none).
+    pub limits: &'a [(String, Vec<f64>)],
+    /// The governing (lowest) limiting KG per displacement, m (NaN where none).
+    pub envelope: &'a [f64],
+    /// (condition name, displacement t, KG + free-surface correction m).
+    pub conditions: &'a [(String, f64, f64)],
+}
+
+/// The PNG of [`KgLimitPicture`].
+pub fn kg_limit_png(p: &KgLimitPicture) -> Result<Vec<u8>> {
+    ensure_font()?;
+    let rgb = render(p).map_err(|e| internal("the limiting-KG picture", e))?;
+    encode_png(&rgb, CHART_SIZE)
+}
+
+fn render(p: &KgLimitPicture) -> DrawResult<Vec<u8>> {
+    let (w, h) = CHART_SIZE;
+    let mut buf = vec![255u8; (w * h * 3) as usize];
+    let xs = p.displacement_t;
+    let (x0, x1) = (xs[0], xs[xs.len() - 1]);
+    let ys = p
+        .km_m
+        .iter()
+        .chain(p.limits.iter().flat_map(|(_, v)| v.iter()))
+        .chain(p.conditions.iter().map(|c| &c.2))
+        .copied()
+        .filter(|v| v.is_finite());
+    let (mut y0, mut y1) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    if !y0.is_finite() {
+        (y0, y1) = (0.0, 1.0);
+    }
+    let pad = 0.08 * (y1 - y0).max(0.1);
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        let lay = chart_layout(
+            &root,
+            &format!("{}: limiting KG against displacement", p.ship_name),
+        )?;
+        let xpad = 0.03 * (x1 - x0).max(1.0);
+        let mut chart = ChartBuilder::on(&lay.chart)
+            .margin(14)
+            .margin_top(30)
+            .x_label_area_size(55)
+            .y_label_area_size(75)
+            .build_cartesian_2d(span(x0 - xpad, x1 + xpad), span(y0 - pad, y1 + pad))?;
+        chart
+            .configure_mesh()
+            .x_desc("displacement (t)")
+            .y_desc("KG above keel (m)")
+            .y_label_formatter(&|v| format!("{v:.2}"))
+            .axis_desc_style(font(AXIS_DESC_PX))
+            .label_style(font(LABEL_PX))
+            .light_line_style(WHITE)
+            .bold_line_style(light_grid())
+            .draw()?;
+        let mut entries = Vec::new();
+        let line = |values: &[f64]| -> Vec<(f64, f64)> {
+            xs.iter()
+                .zip(values)
+                .filter(|(_, v)| v.is_finite())
+                .map(|(&x, &v)| (x, v))
+                .collect()
+        };
+        chart.draw_series(LineSeries::new(line(p.km_m), GREY.stroke_width(2)))?;
+        entries.push((Mark::Line(GREY, false), vec!["KM".to_string()]));
+        for (k, (id, values)) in p.limits.iter().enumerate() {
+            let colour = PALETTE[k % PALETTE.len()];
+            chart.draw_series(LineSeries::new(line(values), colour.stroke_width(2)))?;
+            entries.push((Mark::Line(colour, false), vec![format!("limit: {id}")]));
+        }
+        let env = line(p.envelope);
+        chart.draw_series(LineSeries::new(env.iter().copied(), BLACK.stroke_width(5)))?;
+        chart.draw_series(env.iter().map(|&q| Circle::new(q, 5, BLACK.filled())))?;
+        entries.push((
+            Mark::LineDot(BLACK),
+            vec![
+                "maximum permissible KG".to_string(),
+                "(governing envelope)".to_string(),
+            ],
+        ));
+        for (name, x, y) in p.conditions {
+            chart.draw_series(std::iter::once(Circle::new(
+                (*x, *y),
+                7,
+                super::LIMIT_COLOUR.filled(),
+            )))?;
+            chart.draw_series(std::iter::once(Text::new(
+                name.clone(),
+                (*x, *y),
+                font(LABEL_PX),
+            )))?;
+        }
+        if !p.conditions.is_empty() {
+            entries.push((
+                Mark::Dot(super::LIMIT_COLOUR),
+                vec![
+                    "loading conditions".to_string(),
+                    "(KG + FSM/displacement)".to_string(),
+                ],
+            ));
+        }
+        let (_, py) = chart.plotting_area().get_pixel_range();
+        draw_legend(&lay.legend, py.start, &entries)?;
+        lay.caption.draw(&Text::new(
+            "IMO 2008 IS Code Part A 2.2 (and any --height survivability); KG by bisection to 0.5 mm at each displacement of the cross curves",
+            (20, 6),
+            font(CAPTION_PX),
+        ))?;
+        root.present()?;
+    }
+    Ok(buf)
+}

@@ -1,0 +1,357 @@
+//! Limiting KG: the largest centre of gravity at which a loading condition still meets a
+//! requirement, found by bisection (docs/method.md, "Loading condition"). Raising KG lowers GM
+//! and every GZ by the same lever (GZ - dKG sin(phi)), so each requirement here is met below
+//! one KG and missed above it.
+//!
+//! The requirements are a list of [`Requirement`] objects, each searched on its own: the six
+//! criteria of IMO 2008 IS Code Part A 2.2 ([`IsCodeCriterion`]) and the survivability of the
+//! method at one wave height ([`Survivability`]). Another criterion (the weather criterion of
+//! A 2.3, say) is one more implementation of the trait. The work is a flat list of independent
+//! cases (one requirement of one ship), so it can be split between processes.
+
+use std::fmt;
+
+use serde::Serialize;
+
+use crate::basin::BasinCache;
+use crate::monitor::{self, Monitor};
+use crate::roll::RollModel;
+use crate::rulebook::Criterion;
+use crate::ship::{self, Ship, file as shipfile};
+use crate::stability::criteria::{self, CriteriaReport};
+use crate::study::assess;
+use crate::{Error, Result, input_err};
+
+/// Width of the final bracket, m: the limit is known to within half a millimetre.
+pub const KG_TOLERANCE_M: f64 = 0.5e-3;
+
+/// Smallest GM searched, m: KG is bracketed below KM - this.
+pub const MIN_GM_M: f64 = 1e-3;
+
+/// Whether a loading condition meets a requirement.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Meets {
+    /// Met.
+    Yes,
+    /// Not met.
+    No,
+    /// Cannot be evaluated at this condition, with the reason (e.g. the GZ table ends before
+    /// 40 deg): no KG can make it pass.
+    NotApplicable(String),
+}
+
+/// One requirement a loading condition must meet.
+pub trait Requirement: Sync {
+    /// Short id, e.g. `area_0_30` or `survivability_H1.50m`.
+    fn id(&self) -> String;
+    /// What is required, in words with units.
+    fn description(&self) -> String;
+    /// Evaluate the requirement on `ship` (its loading condition already set).
+    fn meets(&self, ship: &Ship, monitor: &dyn Monitor) -> Result<Meets>;
+}
+
+/// One criterion of IMO 2008 IS Code Part A 2.2, read on the real ship's GZ table as `criteria`
+/// reads it.
+#[derive(Debug, Clone, Copy)]
+pub struct IsCodeCriterion(pub Criterion);
+
+impl IsCodeCriterion {
+    /// All six criteria of A 2.2, in the order of [`Criterion::ALL`].
+    pub fn all() -> Vec<IsCodeCriterion> {
+        Criterion::ALL.iter().map(|&c| IsCodeCriterion(c)).collect()
+    }
+}
+
+impl Requirement for IsCodeCriterion {
+    fn id(&self) -> String {
+        self.0.id().to_string()
+    }
+
+    fn description(&self) -> String {
+        format!(
+            "{}: {} >= {} {}",
+            self.0.clause(),
+            self.0.description(),
+            self.0.to_report(self.0.required()),
+            self.0.unit()
+        )
+    }
+
+    fn meets(&self, ship: &Ship, _monitor: &dyn Monitor) -> Result<Meets> {
+        let report = criteria::check_ship(ship)?;
+        Ok(criterion_meets(&report, self.0))
+    }
+}
+
+fn criterion_meets(report: &CriteriaReport, c: Criterion) -> Meets {
+    let r = report
+        .results
+        .iter()
+        .find(|r| r.id == c.id())
+        .expect("a report holds every criterion");
+    match r.pass {
+        Some(true) => Meets::Yes,
+        Some(false) => Meets::No,
+        None => Meets::NotApplicable(
+            r.note
+                .clone()
+                .unwrap_or_else(|| "cannot be evaluated".to_string()),
+        ),
+    }
+}
+
+/// The method's survivability at one wave height: mean_pct >= 100 (docs/method.md,
+/// "Survivability curves"), with the ship file's reference, grid and integration settings.
+#[derive(Debug, Clone, Copy)]
+pub struct Survivability {
+    /// Wave height H, m.
+    pub height: f64,
+}
+
+impl Requirement for Survivability {
+    fn id(&self) -> String {
+        format!("survivability_H{:.2}m", self.height)
+    }
+
+    fn description(&self) -> String {
+        format!(
+            "mean survivability >= 100 % at wave height H = {} m",
+            self.height
+        )
+    }
+
+    fn meets(&self, ship: &Ship, monitor: &dyn Monitor) -> Result<Meets> {
+        let mut at = ship.clone();
+        at.waves.heights = vec![self.height];
+        let model = match RollModel::build(&at) {
+            Ok(m) => m,
+            // A condition whose GZ curve cannot be fitted (it has hardly any stability left)
+            // does not survive; the bracket search keeps the reason.
+            Err(Error::Input(msg)) => return Ok(Meets::NotApplicable(msg)),
+            Err(e) => return Err(e),
+        };
+        let a = assess::assess(&at, &model, &mut BasinCache::new(), monitor)?;
+        let mean = a.survivability.rows.first().map(|r| r.mean_pct);
+        Ok(match mean {
+            Some(m) if m.is_finite() && m >= 100.0 => Meets::Yes,
+            Some(m) if m.is_finite() => Meets::No,
+            _ => Meets::NotApplicable(
+                "the reference IMO minimum ship has no safe area: survivability is undefined"
+                    .to_string(),
+            ),
+        })
+    }
+}
+
+/// The result of one search.
+#[derive(Debug, Clone, Serialize)]
+pub struct KgLimit {
+    /// Requirement id.
+    pub requirement: String,
+    /// What it requires.
+    pub description: String,
+    /// Largest KG found to meet it, m (within [`KG_TOLERANCE_M`]); `None` with `note` when none.
+    #[serde(rename = "limiting_kg_m")]
+    pub limiting_kg: Option<f64>,
+    /// GM at that KG, m.
+    #[serde(rename = "gm_at_limit_m")]
+    pub gm_at_limit: Option<f64>,
+    /// True when the requirement is still met at GM = [`MIN_GM_M`]: it does not limit KG.
+    pub met_up_to_km: bool,
+    /// Conditions evaluated.
+    pub evaluations: usize,
+    /// Why there is no limit, or what bounded the search.
+    pub note: Option<String>,
+}
+
+/// A ship file as a raw table, ready to be set to any KG.
+pub struct Condition {
+    table: toml::Table,
+    origin: String,
+    /// KG of the file, m.
+    pub kg: f64,
+    /// KM = KG + GM of the file, m.
+    pub km: f64,
+}
+
+impl fmt::Debug for Condition {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Condition")
+            .field("origin", &self.origin)
+            .field("kg", &self.kg)
+            .field("km", &self.km)
+            .finish()
+    }
+}
+
+impl Condition {
+    /// From a raw ship-file table (with any overrides applied); validates it once.
+    pub fn new(table: toml::Table, origin: &str) -> Result<Condition> {
+        let ship = ship::from_table(table.clone(), origin)?;
+        Ok(Condition {
+            table,
+            origin: origin.to_string(),
+            kg: ship.hull.kg,
+            km: ship.hull.kg + ship.hull.gm,
+        })
+    }
+
+    /// The validated ship at centre of gravity `kg` (m): GM and GZ move with it.
+    pub fn at(&self, kg: f64) -> Result<Ship> {
+        let mut t = self.table.clone();
+        shipfile::set_key(&mut t, "hull.kg_m", kg)?;
+        ship::from_table(t, &self.origin)
+    }
+}
+
+/// Largest KG at which `req` is met, by bisection to [`KG_TOLERANCE_M`] between a KG that meets
+/// it and one that does not. The search starts at the file's KG; it goes down (in steps that
+/// double from 0.1 m) when the file's condition does not meet the requirement, and its upper end
+/// is KM - [`MIN_GM_M`].
+pub fn limiting_kg(
+    cond: &Condition,
+    req: &dyn Requirement,
+    monitor: &dyn Monitor,
+) -> Result<KgLimit> {
+    let mut evaluations = 0usize;
+    let mut last_reason: Option<String> = None;
+    let mut eval = |kg: f64| -> Result<Meets> {
+        monitor::check(monitor)?;
+        evaluations += 1;
+        let m = req.meets(&cond.at(kg)?, monitor)?;
+        if let Meets::NotApplicable(r) = &m {
+            last_reason = Some(format!("at KG = {kg:.4} m: {r}"));
+        }
+        Ok(m)
+    };
+    let hi_end = cond.km - MIN_GM_M;
+    let result =
+        |limit: Option<f64>, met_up_to_km: bool, evaluations: usize, note: Option<String>| {
+            KgLimit {
+                requirement: req.id(),
+                description: req.description(),
+                limiting_kg: limit,
+                gm_at_limit: limit.map(|kg| cond.km - kg),
+                met_up_to_km,
+                evaluations,
+                note,
+            }
+        };
+    if hi_end <= 0.0 || hi_end.is_nan() {
+        return Err(input_err!(
+            "{}: KM = KG + GM = {:.4} m leaves no KG to search",
+            cond.origin,
+            cond.km
+        ));
+    }
+    let start = cond.kg.min(hi_end);
+    let (mut lo, mut hi) = match eval(start)? {
+        Meets::Yes => {
+            if eval(hi_end)? == Meets::Yes {
+                let n = evaluations;
+                return Ok(result(
+                    Some(hi_end),
+                    true,
+                    n,
+                    Some(format!(
+                        "still met at GM = {MIN_GM_M} m (KG = KM - {MIN_GM_M} m): this requirement does not limit KG"
+                    )),
+                ));
+            }
+            (start, hi_end)
+        }
+        Meets::NotApplicable(reason) if req.id().starts_with("survivability") => {
+            // The model at the file's KG cannot be built: nothing to bracket from.
+            return Err(input_err!("{}: {reason}", cond.origin));
+        }
+        Meets::NotApplicable(reason) => {
+            let n = evaluations;
+            return Ok(result(None, false, n, Some(reason)));
+        }
+        Meets::No => {
+            let mut step = 0.1;
+            let mut kg = start - step;
+            loop {
+                if kg <= 0.0 {
+                    let n = evaluations;
+                    return Ok(result(
+                        None,
+                        false,
+                        n,
+                        Some(format!(
+                            "not met at any KG searched down to {:.3} m",
+                            (kg + step).max(0.0)
+                        )),
+                    ));
+                }
+                if eval(kg)? == Meets::Yes {
+                    break (kg, kg + step);
+                }
+                step *= 2.0;
+                kg -= step;
+            }
+        }
+    };
+    while hi - lo > KG_TOLERANCE_M {
+        let mid = 0.5 * (lo + hi);
+        if eval(mid)? == Meets::Yes {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let n = evaluations;
+    Ok(result(Some(lo), false, n, last_reason))
+}
+
+/// The limits of every requirement and which one governs (the lowest limiting KG).
+#[derive(Debug, Clone, Serialize)]
+pub struct KgLimits {
+    /// One search per requirement, in the order given.
+    pub limits: Vec<KgLimit>,
+    /// The requirement with the lowest limiting KG, if any has one.
+    pub governing: Option<String>,
+    /// Its limiting KG, m.
+    #[serde(rename = "limiting_kg_m")]
+    pub limiting_kg: Option<f64>,
+}
+
+/// Search every requirement (each an independent case) and name the one that governs.
+/// A requirement with no limit at all (not met at any KG, or not applicable) governs with no
+/// KG: the condition cannot meet the set.
+pub fn limiting_kgs(
+    cond: &Condition,
+    requirements: &[&dyn Requirement],
+    monitor: &dyn Monitor,
+) -> Result<KgLimits> {
+    let limits = requirements
+        .iter()
+        .map(|r| limiting_kg(cond, *r, monitor))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(governing(limits))
+}
+
+/// Combine independent searches: the lowest limit governs; a requirement that cannot be met
+/// at all governs with no KG.
+pub fn governing(limits: Vec<KgLimit>) -> KgLimits {
+    let unmet = limits.iter().find(|l| l.limiting_kg.is_none());
+    let (governing, limiting_kg) = match unmet {
+        Some(l) => (Some(l.requirement.clone()), None),
+        None => limits
+            .iter()
+            .filter(|l| !l.met_up_to_km)
+            .min_by(|a, b| {
+                let kg = |l: &KgLimit| l.limiting_kg.unwrap_or(f64::INFINITY);
+                kg(a).total_cmp(&kg(b))
+            })
+            .map_or((None, None), |l| {
+                (Some(l.requirement.clone()), l.limiting_kg)
+            }),
+    };
+    KgLimits {
+        limits,
+        governing,
+        limiting_kg,
+    }
+}
