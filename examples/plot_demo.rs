@@ -12,7 +12,9 @@ use std::time::Instant;
 
 use capsize::basin::Grid;
 use capsize::gz::{GzCurve, OddPolynomial};
-use capsize::plot::{BasinPicture, basin_png, gz_png, survivability_png, sweep_png};
+use capsize::plot::{
+    BasinPicture, GzPicture, Palette, basin_png, gz_png, survivability_png, sweep_png,
+};
 use capsize::survival::SurvivabilityRow;
 
 fn eval(c: &[f64], phi: f64) -> f64 {
@@ -105,17 +107,41 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     write(
         &dir,
         "gz.png",
-        &gz_png("Coaster 45 m", Some((&heel, &gz_table)), &real, &imo)?,
+        &gz_png(&GzPicture {
+            ship_name: "Coaster 45 m",
+            table: Some((&heel, &gz_table)),
+            real: &real,
+            imo: &imo,
+            gm,
+            flooding_angle: Some(40f64.to_radians()),
+            criteria: None,
+        })?,
     )?;
     write(
         &dir,
         "gz_imo9.png",
-        &gz_png("Coaster 45 m", Some((&heel, &gz_table)), &real, &imo9)?,
+        &gz_png(&GzPicture {
+            ship_name: "Coaster 45 m",
+            table: Some((&heel, &gz_table)),
+            real: &real,
+            imo: &imo9,
+            gm,
+            flooding_angle: Some(40f64.to_radians()),
+            criteria: None,
+        })?,
     )?;
     write(
         &dir,
         "gz_notable.png",
-        &gz_png("Polynomial ship", None, &real, &imo)?,
+        &gz_png(&GzPicture {
+            ship_name: "Polynomial ship",
+            table: None,
+            real: &real,
+            imo: &imo,
+            gm,
+            flooding_angle: Some(40f64.to_radians()),
+            criteria: None,
+        })?,
     )?;
 
     // Basins: omega_n = 1.2 rad/s gives W/I = omega_n^2 / GM.
@@ -154,6 +180,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             imo_safe: &imo_safe,
             imo_label: "IMO minimum ship, calm water",
             forcing: "M0 cos(omega t), phase 0 at t = 0, T = 7.85 s",
+            palette: Palette::Paper,
         };
         let t = Instant::now();
         let png = basin_png(&pic)?;

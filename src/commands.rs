@@ -358,6 +358,7 @@ fn add_pictures(
             imo_safe: &imo.safe,
             imo_label,
             forcing: &forcing,
+            palette: plot::Palette::Paper,
         })?;
         files.add(out.join(format!("basin_H{h:.2}m.png")), png);
     }
@@ -378,7 +379,15 @@ fn add_pictures(
     };
     files.add(
         out.join("gz.png"),
-        plot::gz_png(&ship.name, table, &model.real.gz, &model.imo.gz)?,
+        plot::gz_png(&plot::GzPicture {
+            ship_name: &ship.name,
+            table,
+            real: &model.real.gz,
+            imo: &model.imo.gz,
+            gm: ship.hull.gm,
+            flooding_angle: ship.hull.flooding_angle,
+            criteria: Some(&model.criteria),
+        })?,
     );
     Ok(())
 }

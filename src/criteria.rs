@@ -205,6 +205,23 @@ pub fn check(
     }
 }
 
+/// The GZ table as the criteria read it (its PCHIP interpolant through the origin), sampled at
+/// `n + 1` evenly spaced heel angles from 0 to `up_to` (rad; capped at the table's last angle,
+/// never extrapolated): (heel rad, GZ m). Pictures shade the criterion areas under this curve.
+pub fn table_samples(heel: &[f64], gz: &[f64], up_to: f64, n: usize) -> Vec<(f64, f64)> {
+    let p = Pchip::with_origin(heel, gz);
+    let end = up_to.min(p.end());
+    if !(end > 0.0) || n == 0 {
+        return Vec::new();
+    }
+    (0..=n)
+        .map(|k| {
+            let t = end * k as f64 / n as f64;
+            (t, p.eval(t))
+        })
+        .collect()
+}
+
 /// The GZ being checked.
 enum Source<'a> {
     /// Interpolated table.
@@ -934,6 +951,22 @@ mod tests {
         assert!((act(Criterion::AngleGzMax) - x_max.to_degrees()).abs() < 1e-9);
         assert!((act(Criterion::Gz30) - 2.0 / 3.0 * c1 * x_max).abs() < 1e-9);
         assert!(r.method.contains("exactly"));
+    }
+
+    #[test]
+    fn table_samples_follow_the_table_and_stop_at_its_end() {
+        // PCHIP passes through every table point and is never extrapolated: samples at the
+        // table's 10 deg spacing reproduce the table exactly (to rounding of the angles), and
+        // a request beyond 30 deg stops at the last point, 30 deg.
+        let heel = [0.0, 10.0, 20.0, 30.0].map(|d: f64| d.to_radians());
+        let gz = [0.0, 0.15, 0.31, 0.41];
+        let s = table_samples(&heel, &gz, 1.0, 3);
+        assert_eq!(s.len(), 4);
+        for (k, (t, g)) in s.iter().enumerate() {
+            assert!((t - heel[k]).abs() < 1e-15, "{t}");
+            assert!((g - gz[k]).abs() < 1e-12, "{g} vs {}", gz[k]);
+        }
+        assert!(table_samples(&heel, &gz, 0.0, 3).is_empty());
     }
 
     #[test]

@@ -18,7 +18,9 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{BLACK, Color, FontStyle, IntoFont, RGBColor, ShapeStyle, TextStyle, WHITE};
 
 use crate::basin::Grid;
+use crate::criteria::{self, CriteriaReport};
 use crate::gz::GzCurve;
+use crate::raster::{self, Clip, Mapping, Stroke};
 use crate::survival::SurvivabilityRow;
 use crate::{Error, Result};
 
@@ -30,6 +32,41 @@ pub const REAL_ONLY: RGBColor = RGBColor(77, 175, 74);
 pub const SAFE_BOTH: RGBColor = RGBColor(55, 126, 184);
 /// Cell safe for the IMO minimum ship only (red).
 pub const IMO_ONLY: RGBColor = RGBColor(228, 26, 28);
+
+/// The colours of the four basin classes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Palette {
+    /// Hasanudin & Chen's colours: white, green, blue, red (docs/method.md 5).
+    #[default]
+    Paper,
+    /// Okabe & Ito's colour-blind-safe colours: white, yellow, blue, vermillion. Green and red,
+    /// which protanopes and deuteranopes confuse, are replaced by colours that differ in
+    /// lightness as well as hue, so the classes also survive a grey-scale print.
+    ColourBlind,
+}
+
+impl Palette {
+    /// Colours of the classes in legend order: safe for both, real only, IMO only, neither.
+    pub fn class_colours(self) -> [RGBColor; 4] {
+        match self {
+            Palette::Paper => [SAFE_BOTH, REAL_ONLY, IMO_ONLY, CAPSIZE_BOTH],
+            Palette::ColourBlind => [
+                RGBColor(0, 114, 178),
+                RGBColor(240, 228, 66),
+                RGBColor(213, 94, 0),
+                CAPSIZE_BOTH,
+            ],
+        }
+    }
+
+    /// Name as written in outputs (`paper`, `colourblind`).
+    pub fn id(self) -> &'static str {
+        match self {
+            Palette::Paper => "paper",
+            Palette::ColourBlind => "colourblind",
+        }
+    }
+}
 
 /// Width x height of the basin picture, px.
 pub const BASIN_SIZE: (u32, u32) = (900, 800);
@@ -82,6 +119,8 @@ pub struct BasinPicture<'a> {
     pub imo_label: &'a str,
     /// The forcing convention (e.g. "M0 cos(omega t), T = 7.8 s").
     pub forcing: &'a str,
+    /// Colours of the four classes.
+    pub palette: Palette,
 }
 
 type DrawResult<T> = std::result::Result<T, Box<dyn StdError>>;
@@ -245,7 +284,6 @@ fn classify(real: bool, imo: bool) -> usize {
         (false, false) => 3,
     }
 }
-const CLASS_COLOURS: [RGBColor; 4] = [SAFE_BOTH, REAL_ONLY, IMO_ONLY, CAPSIZE_BOTH];
 const CLASS_NAMES: [&str; 4] = [
     "safe for both ships",
     "safe for the real ship only",
@@ -253,7 +291,7 @@ const CLASS_NAMES: [&str; 4] = [
     "capsize for both ships",
 ];
 
-/// Percent of the cells in each class, in the order of [`CLASS_COLOURS`].
+/// Percent of the cells in each class, in the order of [`Palette::class_colours`].
 fn class_shares(real: &[bool], imo: &[bool]) -> [f64; 4] {
     let mut counts = [0usize; 4];
     for (&r, &m) in real.iter().zip(imo) {
@@ -299,6 +337,7 @@ fn render_basin(p: &BasinPicture) -> DrawResult<(Vec<u8>, PixelFrame)> {
     let mut buf = vec![255u8; (w * h * 3) as usize];
 
     let shares = class_shares(p.real_safe, p.imo_safe);
+    let colours = p.palette.class_colours();
 
     let to_deg = 180.0 / PI;
     let xr = (g.phi_range[0] * to_deg)..(g.phi_range[1] * to_deg);
@@ -332,7 +371,7 @@ fn render_basin(p: &BasinPicture) -> DrawResult<(Vec<u8>, PixelFrame)> {
         let entries: Vec<(Mark, Vec<String>)> = (0..4)
             .map(|k| {
                 (
-                    Mark::Swatch(CLASS_COLOURS[k]),
+                    Mark::Swatch(colours[k]),
                     vec![
                         CLASS_NAMES[k].to_string(),
                         format!("{:.1} % of the grid", shares[k]),
@@ -378,7 +417,7 @@ fn render_basin(p: &BasinPicture) -> DrawResult<(Vec<u8>, PixelFrame)> {
         let row = (y as usize * w as usize + frame.x0 as usize) * 3;
         for (k, &i) in cols.iter().enumerate() {
             let idx = j * g.n_phi + i;
-            let c = CLASS_COLOURS[classify(p.real_safe[idx], p.imo_safe[idx])];
+            let c = colours[classify(p.real_safe[idx], p.imo_safe[idx])];
             let o = row + 3 * k;
             buf[o..o + 3].copy_from_slice(&[c.0, c.1, c.2]);
         }
@@ -441,7 +480,9 @@ fn vertical_markers(
     let (_, py) = chart.plotting_area().get_pixel_range();
     let strip_y = py.start - base_y - 15;
     let n = markers.len();
-    let mut placed: Vec<(i32, i32)> = Vec::with_capacity(n);
+    // (left, right, row) of each label; row 1 sits above row 0, for labels that would
+    // otherwise be pushed away from their line.
+    let mut placed: Vec<(i32, i32, i32)> = Vec::with_capacity(n);
     for (k, (x, label, colour)) in markers.iter().enumerate() {
         chart.draw_series(DashedLineSeries::new(
             vec![(*x, ys.start), (*x, ys.end)],
@@ -458,18 +499,56 @@ fn vertical_markers(
             _ => px + 5,
         };
         left = left.clamp(0, (panel_w - w).max(0));
-        if let Some(&(_, prev_right)) = placed.last() {
-            left = left.max(prev_right + 10);
-        }
-        placed.push((left, left + w));
+        let right_of = |row: i32| {
+            placed
+                .iter()
+                .filter(|p| p.2 == row)
+                .map(|p| p.1 + 10)
+                .max()
+                .unwrap_or(i32::MIN)
+        };
+        let row = if left >= right_of(0) || left < right_of(1) {
+            0
+        } else {
+            1
+        };
+        left = left.max(right_of(row)).min((panel_w - w).max(0));
+        placed.push((left, left + w, row));
     }
-    for ((_, label, colour), (left, _)) in markers.iter().zip(placed) {
+    for ((_, label, colour), (left, _, row)) in markers.iter().zip(placed) {
         let style = font(LABEL_PX)
             .color(colour)
             .pos(Pos::new(HPos::Left, VPos::Center));
-        panel.draw(&Text::new(label.clone(), (left, strip_y), style))?;
+        let y = strip_y - row * (LABEL_PX as i32 + 2);
+        panel.draw(&Text::new(label.clone(), (left, y), style))?;
     }
     Ok(())
+}
+
+/// The pixel mapping of a chart's data coordinates and its plotting area, for the
+/// anti-aliased strokes of [`raster`], which sit exactly where plotters would put them (its
+/// pixel i covers [i, i + 1), so its coordinates are shifted to pixel centres).
+fn raster_frame(chart: &XyChart<'_, '_>) -> (Mapping, Clip) {
+    let (xs, ys) = (chart.x_range(), chart.y_range());
+    let centre = |p: (i32, i32)| (p.0 as f64 + 0.5, p.1 as f64 + 0.5);
+    let lo = (xs.start, ys.start);
+    let hi = (xs.end, ys.end);
+    let mapping = Mapping::through(
+        (lo, centre(chart.backend_coord(&lo))),
+        (hi, centre(chart.backend_coord(&hi))),
+    );
+    let (px, py) = chart.plotting_area().get_pixel_range();
+    let clip = Clip {
+        x0: px.start,
+        x1: px.end,
+        y0: py.start,
+        y1: py.end,
+    };
+    (mapping, clip)
+}
+
+fn rgb(c: RGBColor) -> (u8, u8, u8) {
+    (c.0, c.1, c.2)
 }
 
 /// Common frame of the line charts: title, chart area, legend panel, caption strip.
@@ -529,14 +608,6 @@ fn finite_point(p: &(f64, f64)) -> bool {
     p.0.is_finite() && p.1.is_finite()
 }
 
-/// The runs of finite points of a curve: a non-finite value (undefined survivability) splits
-/// the line instead of being joined across.
-fn finite_runs(points: &[(f64, f64)]) -> impl Iterator<Item = &[(f64, f64)]> {
-    points
-        .split(|p| !finite_point(p))
-        .filter(|run| !run.is_empty())
-}
-
 /// Smallest and largest finite value, or `None` when there is none.
 fn finite_extent(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     values
@@ -560,7 +631,8 @@ fn render_percent_chart(c: &PercentChart) -> DrawResult<Vec<u8>> {
     let y_max_data = finite_y.clone().fold(0.0, f64::max);
     let defined = finite_y.count() > 0;
     let y_top = (y_max_data * 1.05).max(110.0);
-    {
+    let mut strokes = Vec::new();
+    let clip = {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
         let lay = chart_layout(&root, c.title)?;
         let mut chart = ChartBuilder::on(&lay.chart)
@@ -587,15 +659,17 @@ fn render_percent_chart(c: &PercentChart) -> DrawResult<Vec<u8>> {
             GREY.stroke_width(2),
         ))?;
         let mut entries = Vec::new();
+        let (mapping, clip) = raster_frame(&chart);
         for curve in &c.curves {
-            let style = curve.colour.stroke_width(curve.width);
-            for run in finite_runs(&curve.points) {
-                chart.draw_series(LineSeries::new(run.iter().copied(), style))?;
-                chart.draw_series(
-                    run.iter()
-                        .map(|&p| Circle::new(p, 4, curve.colour.filled())),
-                )?;
-            }
+            // Non-finite points stay non-finite after the mapping and split the stroke.
+            strokes.push(Stroke {
+                marker_radius: 4.5,
+                ..Stroke::line(
+                    mapping.map_all(&curve.points),
+                    curve.width as f64,
+                    rgb(curve.colour),
+                )
+            });
             entries.push((Mark::LineDot(curve.colour), curve.legend.clone()));
         }
         if !defined {
@@ -619,7 +693,9 @@ fn render_percent_chart(c: &PercentChart) -> DrawResult<Vec<u8>> {
         lay.caption
             .draw(&Text::new(c.caption.as_str(), (20, 6), font(CAPTION_PX)))?;
         root.present()?;
-    }
+        clip
+    };
+    raster::paint(&mut buf, w, clip, &strokes);
     Ok(buf)
 }
 
@@ -699,17 +775,55 @@ pub fn survivability_png(
     encode_png(&rgb, CHART_SIZE)
 }
 
-fn render_gz(
-    ship_name: &str,
-    table: Option<(&[f64], &[f64])>,
-    real: &GzCurve,
-    imo: &GzCurve,
-) -> DrawResult<Vec<u8>> {
+/// Everything the GZ picture shows.
+#[derive(Debug, Clone, Copy)]
+pub struct GzPicture<'a> {
+    /// Ship name, for the title.
+    pub ship_name: &'a str,
+    /// The GZ table of the ship file, (heel rad, GZ m), if it gives one.
+    pub table: Option<(&'a [f64], &'a [f64])>,
+    /// The real ship's fitted (or given) polynomial.
+    pub real: &'a GzCurve,
+    /// The IMO minimum ship's polynomial.
+    pub imo: &'a GzCurve,
+    /// GM, m: the slope of GZ at upright, drawn as the tangent reaching GM at 1 rad.
+    pub gm: f64,
+    /// Flooding angle, rad, if the ship file gives one (caps the area criteria).
+    pub flooding_angle: Option<f64>,
+    /// The criteria check, whose area values label the shaded areas.
+    pub criteria: Option<&'a CriteriaReport>,
+}
+
+/// What [`render_gz`] drew, for the tests.
+#[cfg_attr(not(test), allow(dead_code))]
+#[derive(Debug, Clone, Copy)]
+struct GzFrame {
+    /// The y axis, m.
+    y_range: (f64, f64),
+    /// The plotting area, px.
+    clip: Clip,
+}
+
+const AREA_0_30_COLOUR: RGBColor = RGBColor(86, 180, 233);
+const AREA_30_40_COLOUR: RGBColor = RGBColor(0, 158, 115);
+const FLOODING_COLOUR: RGBColor = RGBColor(120, 60, 160);
+/// Opacity of the shaded criterion areas.
+const AREA_ALPHA: f64 = 0.35;
+
+/// `c` at opacity `a` over white, for legend swatches of translucent fills.
+fn over_white(c: RGBColor, a: f64) -> RGBColor {
+    let mix = |v: u8| (v as f64 * a + 255.0 * (1.0 - a)).round() as u8;
+    RGBColor(mix(c.0), mix(c.1), mix(c.2))
+}
+
+fn render_gz(p: &GzPicture) -> DrawResult<(Vec<u8>, GzFrame)> {
+    let (real, imo) = (p.real, p.imo);
     let (w, h) = CHART_SIZE;
     let mut buf = vec![255u8; (w * h * 3) as usize];
     let to_deg = 180.0 / PI;
     let good_phi = |v: f64| v.is_finite() && v > 0.0;
-    let table_pts: Vec<(f64, f64)> = table
+    let table_pts: Vec<(f64, f64)> = p
+        .table
         .map(|(x, y)| {
             x.iter()
                 .zip(y)
@@ -728,9 +842,10 @@ fn render_gz(
     } else {
         table_max.max(90.0)
     };
-    let x_hi = x_hi.max(table_max).max(10.0);
+    // Room for the GM tangent's end at 1 rad (57.3 deg) when the curves end before it.
+    let x_hi = x_hi.max(table_max).max(10.0).max(62.0);
 
-    const N: usize = 200;
+    const N: usize = 400;
     let sample = |c: &GzCurve| -> Vec<(f64, f64)> {
         (0..=N)
             .map(|k| {
@@ -741,19 +856,21 @@ fn render_gz(
     };
     let real_pts = sample(real);
     let imo_pts = sample(imo);
-    let all_y = real_pts
+    let y_top = real_pts
         .iter()
         .chain(&imo_pts)
         .chain(&table_pts)
-        .map(|p| p.1);
-    let y_top = all_y.clone().filter(|v| v.is_finite()).fold(0.0, f64::max);
+        .map(|p| p.1)
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
     let y_top = if y_top > 0.0 { y_top * 1.1 } else { 1.0 };
     // Beyond phi_v a high-degree polynomial plunges; show only a band below zero so the
     // positive part, the one the criteria judge, stays readable.
     let table_min = table_pts.iter().map(|p| p.1).fold(0.0, f64::min);
     let y_bottom = (-0.3 * y_top).min(table_min * 1.1);
-    // Keep the curve up to where it leaves the y band, ending exactly on the band's edge.
-    let clip = |pts: Vec<(f64, f64)>| -> Vec<(f64, f64)> {
+    // Keep a curve up to where it leaves the y band, ending exactly on the band's edge: a
+    // diverging fit is cut there, not drawn off the chart.
+    let clip_band = |pts: Vec<(f64, f64)>| -> Vec<(f64, f64)> {
         let mut out: Vec<(f64, f64)> = Vec::with_capacity(pts.len());
         for p in pts {
             if p.1.is_finite() && (y_bottom..=y_top).contains(&p.1) {
@@ -771,9 +888,64 @@ fn render_gz(
         }
         out
     };
-    {
+
+    // The criterion areas, under the curve the criteria integrate: the table's interpolant,
+    // or the ship file's polynomial (docs/method.md 2.3).
+    let d30 = 30.0_f64.to_radians();
+    let upper = p
+        .flooding_angle
+        .map_or(40f64.to_radians(), |f| f.min(40f64.to_radians()));
+    let under = |a: f64, b: f64| -> Vec<(f64, f64)> {
+        let pts: Vec<(f64, f64)> = match p.table {
+            Some((x, y)) => criteria::table_samples(x, y, b, 200)
+                .into_iter()
+                .filter(|q| q.0 >= a - 1e-12)
+                .collect(),
+            None => (0..=200)
+                .map(|k| {
+                    let t = a + (b - a) * k as f64 / 200.0;
+                    (t, real.polynomial.eval(t))
+                })
+                .collect(),
+        };
+        pts.into_iter()
+            .map(|(t, g)| (t * to_deg, g.clamp(y_bottom, y_top)))
+            .collect()
+    };
+    let actual = |id: &str| {
+        p.criteria
+            .and_then(|r| r.results.iter().find(|x| x.id == id))
+            .map(|x| (x.actual, x.required))
+    };
+    let mut areas: Vec<(Vec<(f64, f64)>, RGBColor, Vec<String>)> = Vec::new();
+    let area_text = |label: &str, id: &str| -> Vec<String> {
+        let mut lines = vec![label.to_string()];
+        if let Some((value, required)) = actual(id) {
+            lines.push(match value {
+                Some(v) => format!("{v:.4} m rad (min {required:.3})"),
+                None => "not reached by the table".to_string(),
+            });
+        }
+        lines
+    };
+    let upper_deg = upper * to_deg;
+    areas.push((
+        under(0.0, d30.min(upper)),
+        AREA_0_30_COLOUR,
+        area_text("area 0-30°", "area_0_30"),
+    ));
+    if upper > d30 {
+        areas.push((
+            under(d30, upper),
+            AREA_30_40_COLOUR,
+            area_text(&format!("area 30-{upper_deg:.0}°"), "area_30_40"),
+        ));
+    }
+
+    let mut strokes = Vec::new();
+    let clip = {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        let lay = chart_layout(&root, &format!("{ship_name}: righting lever GZ"))?;
+        let lay = chart_layout(&root, &format!("{}: righting lever GZ", p.ship_name))?;
         let mut chart = ChartBuilder::on(&lay.chart)
             .margin(14)
             .margin_top(36)
@@ -792,22 +964,67 @@ fn render_gz(
             .light_line_style(WHITE)
             .bold_line_style(light_grid())
             .draw()?;
+        for (pts, colour, _) in &areas {
+            if pts.len() >= 2 {
+                let mut polygon = Vec::with_capacity(pts.len() + 2);
+                polygon.push((pts[0].0, 0.0));
+                polygon.extend_from_slice(pts);
+                polygon.push((pts[pts.len() - 1].0, 0.0));
+                chart.draw_series(std::iter::once(plotters::element::Polygon::new(
+                    polygon,
+                    colour.mix(AREA_ALPHA).filled(),
+                )))?;
+            }
+        }
         chart.draw_series(LineSeries::new(
             vec![(0.0, 0.0), (x_hi, 0.0)],
             BLACK.stroke_width(1),
         ))?;
-        chart.draw_series(LineSeries::new(
-            clip(real_pts),
-            REAL_GZ_COLOUR.stroke_width(3),
-        ))?;
-        chart.draw_series(DashedLineSeries::new(
-            clip(imo_pts),
-            10,
-            6,
-            IMO_GZ_COLOUR.stroke_width(3),
-        ))?;
-        chart.draw_series(table_pts.iter().map(|&p| Circle::new(p, 5, BLACK.filled())))?;
-        let markers: Vec<(f64, String, RGBColor)> = [
+        let (mapping, clip) = raster_frame(&chart);
+        let one_rad = to_deg;
+        strokes.push(Stroke {
+            dash: Some((6.0, 5.0)),
+            ..Stroke::line(
+                mapping.map_all(&clip_band(vec![(0.0, 0.0), (one_rad, p.gm)])),
+                1.5,
+                rgb(GREY),
+            )
+        });
+        if (y_bottom..=y_top).contains(&p.gm) {
+            strokes.push(Stroke {
+                marker_radius: 4.0,
+                ..Stroke::line(mapping.map_all(&[(one_rad, p.gm)]), 0.0, rgb(GREY))
+            });
+        }
+        strokes.push(Stroke::line(
+            mapping.map_all(&clip_band(real_pts)),
+            3.0,
+            rgb(REAL_GZ_COLOUR),
+        ));
+        strokes.push(Stroke {
+            dash: Some((12.0, 7.0)),
+            ..Stroke::line(
+                mapping.map_all(&clip_band(imo_pts)),
+                3.0,
+                rgb(IMO_GZ_COLOUR),
+            )
+        });
+        if let Some((x, y)) = p.table {
+            let read: Vec<(f64, f64)> = criteria::table_samples(x, y, f64::INFINITY, 400)
+                .into_iter()
+                .map(|(t, g)| (t * to_deg, g))
+                .collect();
+            strokes.push(Stroke::line(
+                mapping.map_all(&clip_band(read)),
+                1.2,
+                rgb(FRAME),
+            ));
+        }
+        strokes.push(Stroke {
+            marker_radius: 5.0,
+            ..Stroke::line(mapping.map_all(&table_pts), 0.0, (0, 0, 0))
+        });
+        let mut markers: Vec<(f64, String, RGBColor)> = [
             (real.phi_v, REAL_GZ_COLOUR, "real"),
             (imo.phi_v, IMO_GZ_COLOUR, "IMO"),
         ]
@@ -818,11 +1035,22 @@ fn render_gz(
             (deg, format!("φv {who} = {deg:.1}°"), colour)
         })
         .collect();
+        if let Some(f) = p.flooding_angle.filter(|f| good_phi(*f)) {
+            let deg = f * to_deg;
+            markers.push((deg, format!("flooding {deg:.1}°"), FLOODING_COLOUR));
+        }
         vertical_markers(&mut chart, &lay.chart, &markers)?;
         let (_, py) = chart.plotting_area().get_pixel_range();
         let mut entries = Vec::new();
         if !table_pts.is_empty() {
             entries.push((Mark::Dot(BLACK), vec!["GZ table".to_string()]));
+            entries.push((
+                Mark::Line(FRAME, false),
+                vec![
+                    "table as the criteria".to_string(),
+                    "read it (PCHIP)".to_string(),
+                ],
+            ));
         }
         entries.push((
             Mark::Line(REAL_GZ_COLOUR, false),
@@ -836,9 +1064,24 @@ fn render_gz(
             vec![
                 "IMO minimum ship".to_string(),
                 format!("(degree {})", degree(imo)),
-                imo.source.clone(),
             ],
         ));
+        entries.push((
+            Mark::Line(GREY, true),
+            vec![
+                "GM tangent".to_string(),
+                format!("(GM = {:.3} m at 1 rad)", p.gm),
+            ],
+        ));
+        for (_, colour, text) in &areas {
+            entries.push((Mark::Swatch(over_white(*colour, AREA_ALPHA)), text.clone()));
+        }
+        if p.flooding_angle.is_some() {
+            entries.push((
+                Mark::Line(FLOODING_COLOUR, true),
+                vec!["flooding angle".to_string()],
+            ));
+        }
         draw_legend(&lay.legend, py.start, &entries)?;
         lay.caption.draw(&Text::new(
             format!("real ship: {}", real.source),
@@ -846,24 +1089,28 @@ fn render_gz(
             font(CAPTION_PX),
         ))?;
         root.present()?;
-    }
-    Ok(buf)
+        clip
+    };
+    raster::paint(&mut buf, w, clip, &strokes);
+    Ok((
+        buf,
+        GzFrame {
+            y_range: (y_bottom, y_top),
+            clip,
+        },
+    ))
 }
 
 fn degree(c: &GzCurve) -> usize {
     (2 * c.polynomial.coefficients.len()).saturating_sub(1)
 }
 
-/// GZ curves (interface.md `gz.png`): the table points, the fitted real-ship polynomial and the
-/// IMO minimum polynomial to slightly beyond the larger phi_v, with each phi_v marked.
-/// `table` is (heel, rad; GZ, m).
-pub fn gz_png(
-    ship_name: &str,
-    table: Option<(&[f64], &[f64])>,
-    real: &GzCurve,
-    imo: &GzCurve,
-) -> Result<Vec<u8>> {
-    if let Some((x, y)) = table
+/// GZ curves (`gz.png`): the table points, the fitted real-ship polynomial and the IMO minimum
+/// polynomial to slightly beyond the larger phi_v, each phi_v and the flooding angle marked, the
+/// GM tangent, and the criterion areas 0-30 deg and 30-40 deg (or to the flooding angle) shaded
+/// under the curve the criteria integrate, with their values.
+pub fn gz_png(p: &GzPicture) -> Result<Vec<u8>> {
+    if let Some((x, y)) = p.table
         && x.len() != y.len()
     {
         return Err(Error::Internal(format!(
@@ -873,7 +1120,7 @@ pub fn gz_png(
         )));
     }
     ensure_font()?;
-    let rgb = render_gz(ship_name, table, real, imo).map_err(|e| internal("the gz picture", e))?;
+    let (rgb, _) = render_gz(p).map_err(|e| internal("the gz picture", e))?;
     encode_png(&rgb, CHART_SIZE)
 }
 
@@ -969,19 +1216,32 @@ mod tests {
             imo_safe: imo,
             imo_label: "IMO minimum ship, calm water",
             forcing: "M0 cos(omega t), T = 7.8 s",
+            palette: Palette::Paper,
         }
     }
 
     #[test]
     fn basin_cell_centres_have_the_paper_colours() {
-        // Expected colours: method.md section 5 (blue both, green real only, red IMO only,
-        // white neither), compared exactly at each cell centre.
+        // Expected colours: docs/method.md 5 (blue both, green real only, red IMO only, white
+        // neither), and for the colour-blind palette Okabe & Ito's blue, yellow, vermillion and
+        // white, compared exactly at each cell centre.
         let (grid, real, imo) = small_basin();
-        let p = picture(grid, &real, &imo);
-        let bytes = basin_png(&p).expect("basin picture");
+        for palette in [Palette::Paper, Palette::ColourBlind] {
+            let p = BasinPicture {
+                palette,
+                ..picture(grid, &real, &imo)
+            };
+            check_cell_colours(&p, &real, &imo, grid);
+        }
+    }
+
+    /// Every cell centre of `p` has its class's colour in `p.palette`.
+    fn check_cell_colours(p: &BasinPicture, real: &[bool], imo: &[bool], grid: Grid) {
+        let palette = p.palette;
+        let bytes = basin_png(p).expect("basin picture");
         let (w, h, rgb) = decode(&bytes);
         assert_eq!((w, h), BASIN_SIZE);
-        let (_, frame) = render_basin(&p).expect("render");
+        let (_, frame) = render_basin(p).expect("render");
         let (pw, ph) = ((frame.x1 - frame.x0) as f64, (frame.y1 - frame.y0) as f64);
         for j in 0..grid.n_rate {
             for i in 0..grid.n_phi {
@@ -989,10 +1249,22 @@ mod tests {
                 let row_from_top = grid.n_rate - 1 - j;
                 let y = frame.y0 + ((row_from_top as f64 + 0.5) * ph / grid.n_rate as f64) as i32;
                 let k = j * grid.n_phi + i;
-                let expected = CLASS_COLOURS[classify(real[k], imo[k])];
-                assert_eq!(pixel(&rgb, w, x, y), expected, "cell i = {i}, j = {j}");
+                let expected = palette.class_colours()[classify(real[k], imo[k])];
+                assert_eq!(
+                    pixel(&rgb, w, x, y),
+                    expected,
+                    "{palette:?}, cell i = {i}, j = {j}"
+                );
             }
         }
+    }
+
+    #[test]
+    fn basin_rows_run_from_the_lowest_rate_at_the_bottom() {
+        let (grid, real, imo) = small_basin();
+        let p = picture(grid, &real, &imo);
+        let (w, _, rgb) = decode(&basin_png(&p).expect("basin picture"));
+        let (_, frame) = render_basin(&p).expect("render");
         // The lowest-rate row is drawn at the bottom: the bottom-left cell (j = 0, i = 0) is
         // safe for both, the top-left (j = 2, i = 0) is IMO only.
         assert_eq!(pixel(&rgb, w, frame.x0 + 2, frame.y1 - 3), SAFE_BOTH);
@@ -1098,6 +1370,22 @@ mod tests {
         }
     }
 
+    fn gz_picture<'a>(
+        table: Option<(&'a [f64], &'a [f64])>,
+        real: &'a GzCurve,
+        imo: &'a GzCurve,
+    ) -> GzPicture<'a> {
+        GzPicture {
+            ship_name: "Test ship",
+            table,
+            real,
+            imo,
+            gm: 0.9,
+            flooding_angle: Some(35f64.to_radians()),
+            criteria: None,
+        }
+    }
+
     #[test]
     fn gz_png_decodes_with_and_without_table() {
         let real = gz_curve(vec![0.9, -0.2, -0.35], 1.2);
@@ -1105,11 +1393,51 @@ mod tests {
         let heel = [0.0, 0.35, 0.7, 1.05];
         let gz = [0.0, 0.30, 0.40, 0.20];
         for table in [Some((&heel[..], &gz[..])), None] {
-            let (w, h, _) = decode(&gz_png("Test ship", table, &real, &imo).expect("picture"));
+            let (w, h, _) = decode(&gz_png(&gz_picture(table, &real, &imo)).expect("picture"));
             assert_eq!((w, h), CHART_SIZE);
         }
-        let bad = gz_png("Test ship", Some((&heel[..], &gz[..3])), &real, &imo);
+        let bad = gz_png(&gz_picture(Some((&heel[..], &gz[..3])), &real, &imo));
         assert!(matches!(bad, Err(Error::Internal(_))));
+    }
+
+    #[test]
+    fn gz_picture_shades_the_areas_and_clips_a_diverging_fit() {
+        // GZ = 0.9 phi - 60 phi^5 vanishes at (0.9/60)^(1/4) = 0.34996 rad (20.05 deg) and falls
+        // to -60 * 1.2^5 = -149 m at 1.2 rad. The y axis must still be the readable band: top
+        // 1.1 x the largest GZ drawn, bottom -0.3 x the top (the table has no negative value).
+        let real = gz_curve(vec![0.9, 0.0, -60.0], (0.9f64 / 60.0).powf(0.25));
+        let imo = gz_curve(vec![0.4422670, -0.2993560], 1.21548);
+        let p = gz_picture(None, &real, &imo);
+        ensure_font().expect("embedded font");
+        let (rgb, frame) = render_gz(&p).expect("render");
+        let (lo, hi) = frame.y_range;
+        assert!(hi < 1.0, "top {hi}");
+        assert!((lo + 0.3 * hi).abs() < 1e-12, "bottom {lo}, top {hi}");
+        // The area 0-30 deg is shaded with AREA_0_30_COLOUR at AREA_ALPHA over white: a pixel
+        // inside it, at 10 deg and a third of the curve's height there, has that blend (the grid
+        // lines are light grey, so pick a pixel off them by scanning a small patch).
+        let (w, _) = CHART_SIZE;
+        let c = frame.clip;
+        let deg_px = |deg: f64| {
+            c.x0 + ((deg / (real.phi_v.to_degrees() * 1.12).max(62.0)) * (c.x1 - c.x0) as f64)
+                as i32
+        };
+        let zero_y = c.y0 + ((hi / (hi - lo)) * (c.y1 - c.y0) as f64) as i32;
+        let shade = over_white(AREA_0_30_COLOUR, AREA_ALPHA);
+        let x = deg_px(8.0);
+        // plotters blends in integers: allow 1 unit per channel against the rounded blend.
+        let near = |c: RGBColor| {
+            [(c.0, shade.0), (c.1, shade.1), (c.2, shade.2)]
+                .iter()
+                .all(|&(a, b)| a.abs_diff(b) <= 1)
+        };
+        let found =
+            (x - 4..x + 4).any(|x| (zero_y - 12..zero_y - 4).any(|y| near(pixel(&rgb, w, x, y))));
+        assert!(
+            found,
+            "no shaded pixel near ({x}, {zero_y}): {:?} wanted {shade:?}",
+            pixel(&rgb, w, x, zero_y - 8)
+        );
     }
 
     #[test]
@@ -1126,22 +1454,6 @@ mod tests {
         let (w, h, _) = decode(&bytes);
         assert_eq!((w, h), CHART_SIZE);
         assert!(sweep_png("Sweep", "calm", &[]).is_err());
-    }
-
-    #[test]
-    fn finite_runs_split_at_nan_and_never_join_across() {
-        let nan = f64::NAN;
-        let pts = [
-            (0.0, 1.0),
-            (1.0, 2.0),
-            (2.0, nan),
-            (3.0, 4.0),
-            (nan, 5.0),
-            (5.0, nan),
-        ];
-        let runs: Vec<&[(f64, f64)]> = finite_runs(&pts).collect();
-        assert_eq!(runs, [&pts[0..2], &pts[3..4]]);
-        assert_eq!(finite_runs(&[(0.0, nan), (1.0, nan)]).count(), 0);
     }
 
     /// Sweep curves over H = 0, 0.5, ..., 2.5 m with the mean NaN where `undefined(i)`.
