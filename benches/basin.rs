@@ -1,6 +1,6 @@
 //! Speed of the basin engine (criterion): kernel throughput in RK4 point-steps per second, on
 //! every instruction set this CPU offers and on the scalar reference kernel, and one 200 x 200
-//! basin of the canonical comparison case (shared/reference/README.md) at m0 = 1e6 and m0 = 0.
+//! basin of the canonical comparison case (docs/method.md 12.1) at m0 = 1e6 and m0 = 0.
 //!
 //! Run: `cargo bench --bench basin`
 

@@ -1,12 +1,13 @@
 //! Speed and agreement of capsize against the independent C solver `peer_c2` on the canonical
-//! case of `shared/reference/README.md`, same machine, same run.
+//! case of docs/method.md 12.1, same machine, same run.
 //!
-//! Compiles `../shared/reference/peer_c2.c` (relative to this crate) with
+//! Compiles the peer's source, named by the environment variable `PEER_C2_SRC` (peer_c2.c is an
+//! independent solver kept outside this repository), with
 //! `gcc -O3 -march=native -fopenmp`, then for m0 = 1e6 and 0 N m and 1 and 2 threads runs both
 //! solvers (best of three runs each; peer's own loop timer, capsize's `basin::compute` wall time)
 //! and prints one table row per case.
 //!
-//! Run: `cargo run --release --example peer_compare`
+//! Run: `PEER_C2_SRC=/path/to/peer_c2.c cargo run --release --example peer_compare`
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -24,7 +25,9 @@ fn main() {
 }
 
 fn run() -> Result<(), String> {
-    let src = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/peer_c2.c");
+    let src = std::env::var_os("PEER_C2_SRC").map(PathBuf::from).ok_or(
+        "set PEER_C2_SRC to the path of peer_c2.c, the independent C solver's source (it is not part of this repository)",
+    )?;
     if !src.is_file() {
         return Err(format!("peer source `{}` not found", src.display()));
     }

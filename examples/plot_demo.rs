@@ -2,9 +2,9 @@
 //! assessment: `cargo run --release --example plot_demo -- OUT_DIR`.
 //!
 //! The basins are energy regions inside the separatrix of the undamped, unforced roll equation
-//! (method.md section 6) for the real ship and the IMO minimum ship of method.md 2.2, the real
+//! (docs/method.md section 6) for the real ship and the IMO minimum ship of docs/method.md 2.2, the real
 //! one eroded and shifted with the wave height to imitate forcing; the GZ curves are the
-//! interface.md example table with c1 pinned to GM and the paper's IMO polynomials.
+//! docs/ship-file.md example table with c1 pinned to GM and the paper's IMO polynomials.
 
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
@@ -61,7 +61,7 @@ fn curve(c: Vec<f64>, source: &str) -> GzCurve {
     }
 }
 
-/// Least squares for c3, c5 with c1 = GM (method.md 2.1), by the 2 x 2 normal equations.
+/// Least squares for c3, c5 with c1 = GM (docs/method.md 2.1), by the 2 x 2 normal equations.
 fn fit_table(heel: &[f64], gz: &[f64], gm: f64) -> Vec<f64> {
     let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
     for (&x, &y) in heel.iter().zip(gz) {
@@ -98,7 +98,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         fit_table(&heel, &gz_table, gm),
         "least-squares odd fit of degree 5, c1 pinned to GM",
     );
-    // method.md 2.2, paper eq. (5) and the nine-degree curve.
+    // docs/method.md 2.2, paper eq. (5) and the nine-degree curve.
     let imo = curve(vec![0.4422670, -0.2993560], "area_0_30, area_0_40");
     let imo9 = curve(
         vec![0.15, 10.126061, -96.342658, 327.57737, -363.40040],

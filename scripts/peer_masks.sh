@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Regenerate tests/data/peer_c2_imo3_m0_*.txt: the safe masks of the independent C solver
-# peer_c2 (shared/reference/peer_c2.c) on the canonical case of shared/reference/README.md.
+# peer_c2 (its source named by PEER_C2_SRC; not part of this repository) on the canonical case of docs/method.md 12.1.
 # Each file: 200 lines, one per rate row from the LOWEST rate up (peer's index order), each line
 # 200 characters '0'/'1' over roll from lowest to highest.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
-src="$here/../shared/reference/peer_c2.c"
+src="${PEER_C2_SRC:?set PEER_C2_SRC to the path of peer_c2.c}"
 exe="$(mktemp -d)/peer_c2"
 gcc -O3 -march=native -fopenmp "$src" -o "$exe" -lm
 for m0 in 1e6 0; do

@@ -1,5 +1,5 @@
 //! The library's error type and the exit codes of the command-line contract
-//! (interface.md: 1 input, 2 I/O or internal, 3 `check` deviation).
+//! (docs/cli.md: 1 input, 2 I/O or internal, 3 `check` deviation).
 
 use std::path::{Path, PathBuf};
 
@@ -35,7 +35,7 @@ pub enum Error {
 pub type Result<T> = std::result::Result<T, Error>;
 
 impl Error {
-    /// The process exit code for this error (interface.md, "Exit codes").
+    /// The process exit code for this error (docs/cli.md, "Exit codes").
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::Input(_) => 1,

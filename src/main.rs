@@ -7,7 +7,7 @@ fn main() {
     let cli = match capsize::cli::Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
-            // A wrong flag is wrong input: exit 1 (interface.md), not clap's usage code 2.
+            // A wrong flag is wrong input: exit 1 (docs/cli.md), not clap's usage code 2.
             // `--help` and `--version` also arrive here, on stdout, with success.
             let code = if e.use_stderr() { 1 } else { 0 };
             let _ = e.print();

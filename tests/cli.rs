@@ -103,7 +103,7 @@ fn assess_writes_every_output_consistently() {
     assert_eq!(rows.len(), 4);
     for r in &rows {
         let (total, covered, mean) = (r[4], r[5], r[6]);
-        // covered <= min(total, 100), mean = average (method.md section 5), to rounding.
+        // covered <= min(total, 100), mean = average (docs/method.md section 5), to rounding.
         assert!(covered <= total.min(100.0) + 1e-9, "{r:?}");
         assert!((mean - 0.5 * (total + covered)).abs() < 1e-9, "{r:?}");
         // covered area <= both areas
@@ -187,7 +187,7 @@ fn coefficients_reports_the_exact_model_of_the_comparison_case() {
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let m = &v["model"];
-    // Given in the file (reference/case_imo3.toml): the overrides win over every estimate.
+    // Given in the file (ships/imo3_exact.toml, docs/method.md 12.1): the overrides win over every estimate.
     assert_eq!(m["inertia"]["value"].as_f64().unwrap(), 1.1e7);
     assert_eq!(m["damping"]["b1"]["value"].as_f64().unwrap(), 5.78e5);
     assert_eq!(m["damping"]["b2"]["value"].as_f64().unwrap(), 1.1e6);
@@ -393,7 +393,7 @@ fn same_waves_reference_and_heights_without_calm() {
     let (_, rows) = read_csv(&dir.path().join("o/survivability.csv"));
     assert_eq!(rows.len(), 2);
     // The IMO reference is recomputed at each height, so its area changes with H
-    // (method.md section 5, option "same waves"), and GIM is measured against the real ship's
+    // (docs/method.md section 5, option "same waves"), and GIM is measured against the real ship's
     // calm basin even though H = 0 is not among the heights.
     assert_ne!(
         rows[0][2], rows[1][2],
@@ -419,7 +419,7 @@ fn same_waves_reference_and_heights_without_calm() {
 
 #[test]
 fn basin_command_reproduces_the_peer_solver_counts() {
-    // reference/README.md: on the canonical case (ships/imo3_exact.toml, 200 x 200, 2000 s,
+    // docs/method.md 12.1: on the canonical case (ships/imo3_exact.toml, 200 x 200, 2000 s,
     // dt 0.1 s) peer_c2 finds 9275 safe cells of 40000 at m0 = 1e6 N m (H = 1 m) and 16968 at
     // m0 = 0. Tolerance: 0.1 % of the cells (40), the agreement the basin issue asks for.
     let dir = tempfile::tempdir().unwrap();
@@ -537,4 +537,97 @@ fn sweep_with_an_empty_reference_reports_undefined_survivability() {
         png_size(&dir.path().join("w/sweep.png")),
         capsize::report::plot::CHART_SIZE
     );
+}
+
+/// Every file of the repository a reader gets: sources, ship files, docs, tests, README.
+fn repository_text_files() -> Vec<(PathBuf, String)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut out = Vec::new();
+    let mut stack: Vec<PathBuf> = ["src", "ships", "docs", "tests", "benches", "examples"]
+        .iter()
+        .map(|d| root.join(d))
+        .collect();
+    for f in ["README.md", "CHANGELOG.md", "Cargo.toml"] {
+        stack.push(root.join(f));
+    }
+    while let Some(p) = stack.pop() {
+        if p.is_dir() {
+            for e in std::fs::read_dir(&p).expect("readable directory") {
+                stack.push(e.expect("directory entry").path());
+            }
+        } else if let Ok(text) = std::fs::read_to_string(&p) {
+            out.push((p.strip_prefix(root).expect("inside").to_path_buf(), text));
+        }
+    }
+    out
+}
+
+/// Section numbers of docs/method.md ("3.2" from "### 3.2 ...", "5" from "## 5. ...").
+fn method_sections() -> Vec<String> {
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/method.md"))
+        .expect("docs/method.md exists");
+    text.lines()
+        .filter(|l| l.starts_with("## ") || l.starts_with("### "))
+        .filter_map(|l| l.split_whitespace().nth(1))
+        .map(|n| n.trim_end_matches('.').to_string())
+        .filter(|n| n.chars().next().is_some_and(|c| c.is_ascii_digit()))
+        .collect()
+}
+
+#[test]
+fn the_repository_cites_only_its_own_docs_and_the_literature() {
+    // The product stands alone: no citation of the team's notes outside the repository, no bare
+    // cite of the method file without `docs/`, and every docs/method.md section cited exists. The
+    // patterns are assembled so that this test does not find itself.
+    let forbidden = [
+        concat!("..", "/shared"),
+        concat!("shared", "/method"),
+        concat!("shared", "/interface"),
+        concat!("shared", "/reference"),
+        concat!("shared", "/ships-data"),
+        concat!("interface", ".md"),
+        concat!("reference", "/ikeda"),
+        concat!("reference", "/case_imo3"),
+        concat!("reference", "/README"),
+        concat!("reference", "/weather"),
+        concat!("reference", "/diagrams"),
+        concat!("ships", "-data/README"),
+    ];
+    let sections = method_sections();
+    assert!(sections.contains(&"3.2".to_string()) && sections.contains(&"12.1".to_string()));
+    let name = concat!("method", ".md");
+    let mut problems = Vec::new();
+    for (path, text) in repository_text_files() {
+        for (n, line) in text.lines().enumerate() {
+            let at = format!("{}:{}", path.display(), n + 1);
+            for f in forbidden {
+                if line.contains(f) {
+                    problems.push(format!("{at}: cites `{f}`: {line}"));
+                }
+            }
+            for (k, _) in line.match_indices(name) {
+                let before = &line[..k];
+                // A markdown link inside docs/ (`](method.md)`) is relative to docs/ itself.
+                if !(before.ends_with("docs/") || before.ends_with("](")) {
+                    problems.push(format!("{at}: `{name}` without `docs/`: {line}"));
+                    continue;
+                }
+                // "docs/method.md 3.2", "docs/method.md section 5", "docs/method.md sections 4 and 5".
+                let rest = line[k + name.len()..].trim_start_matches([',', ' ']);
+                let rest = rest
+                    .strip_prefix("sections ")
+                    .or_else(|| rest.strip_prefix("section "))
+                    .unwrap_or(rest);
+                let number: String = rest
+                    .chars()
+                    .take_while(|c| c.is_ascii_digit() || *c == '.')
+                    .collect();
+                let number = number.trim_end_matches('.');
+                if !number.is_empty() && !sections.iter().any(|s| s == number) {
+                    problems.push(format!("{at}: docs/method.md has no section {number}: {line}"));
+                }
+            }
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
 }

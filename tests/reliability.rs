@@ -4,8 +4,8 @@
 //! randomly mutated ship files (load or error, never panic), warnings that reach both stderr and
 //! summary.json, and a run repeated from its own summary.json.
 //!
-//! Expected exit codes and file behaviour come from interface.md ("Exit codes", "Files are
-//! written atomically"); the message fragments are the key paths of interface.md's ship file.
+//! Expected exit codes and file behaviour come from docs/cli.md ("Exit codes", "Files are
+//! written atomically"); the message fragments are the key paths of docs/ship-file.md.
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -597,7 +597,7 @@ fn check_answer(case: &Case, o: &Output, variant: &str) {
     );
 }
 
-/// The table of interface.md's bad inputs: exit code, message, no panic, no output touched.
+/// The table of bad inputs (docs/ship-file.md ranges): exit code, message, no panic, no output touched.
 #[test]
 fn bad_input_table() {
     assert!(CASES.len() >= 25, "the issue asks for at least 25 cases");
@@ -663,7 +663,7 @@ fn assert_no_temporaries(dir: &Path) {
     }
 }
 
-/// interface.md: an interrupted run leaves no partial file and the earlier run's files whole;
+/// docs/cli.md: an interrupted run leaves no partial file and the earlier run's files whole;
 /// the program maps `Interrupted` to exit code 2.
 #[test]
 fn interrupt_keeps_earlier_results() {
@@ -710,7 +710,7 @@ impl Drop for Mount {
     }
 }
 
-/// interface.md: a full disk is an I/O failure (exit 2) with a clear message, and it must not
+/// docs/cli.md: a full disk is an I/O failure (exit 2) with a clear message, and it must not
 /// leave a mix of new and earlier files. Needs a small tmpfs, so it runs only where `mount` is
 /// permitted (root in the project's container) and says so when it skips.
 #[test]

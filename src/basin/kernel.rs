@@ -133,7 +133,7 @@ impl Prepared {
             third: 1.0 / 3.0,
             calm_limit: None,
         };
-        // method.md section 6: unforced, non-negative damping => dE/dt = -(b1 + b2|v|) v^2 <= 0,
+        // docs/method.md section 6: unforced, non-negative damping => dE/dt = -(b1 + b2|v|) v^2 <= 0,
         // so a cell inside |phi| < phi_v with E < P(phi_v) can never reach |phi| = phi_v.
         if calm_exit && eq.m0 == 0.0 && eq.b1 >= 0.0 && eq.b2 >= 0.0 {
             let barrier = prepared.potential(eq.phi_v);

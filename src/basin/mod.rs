@@ -1,8 +1,8 @@
-//! Safe basins of the roll equation (method.md section 4): for every cell centre of a grid of
+//! Safe basins of the roll equation (docs/method.md section 4): for every cell centre of a grid of
 //! initial conditions, integrate with fixed-step RK4 and flag the cell capsized as soon as
 //! |phi| > phi_v. Vectorised across cells, parallel over chunks of cells, bit-identical for any
 //! thread count, and with an exact early exit for cells trapped below the separatrix energy in
-//! calm water (method.md section 6). The kernels themselves live in [`kernel`].
+//! calm water (docs/method.md section 6). The kernels themselves live in [`kernel`].
 
 pub mod cache;
 pub mod kernel;
@@ -93,7 +93,7 @@ impl Default for Options {
     }
 }
 
-/// The canonical comparison case of `shared/reference/README.md` (the IMO 3-degree minimum ship
+/// The canonical comparison case of docs/method.md 12.1 (the IMO 3-degree minimum ship
 /// under resonant forcing; `ships/imo3_exact.toml` states the same model as a ship file): the
 /// equation at excitation amplitude `m0` (N m), its 200 x 200 grid and its integration settings.
 /// Tests, benchmarks and the peer comparison all use it, so they solve the same problem.
@@ -246,7 +246,7 @@ impl Basin {
         self.safe_cells as f64 * self.cell_area()
     }
 
-    /// The basin as CSV (interface.md): one row per rate, top row = highest rate, columns = roll
+    /// The basin as CSV (docs/cli.md): one row per rate, top row = highest rate, columns = roll
     /// from lowest to highest, 1 safe / 0 capsized, no header.
     pub fn to_csv(&self) -> String {
         let (np, nr) = (self.grid.n_phi, self.grid.n_rate);

@@ -1,11 +1,11 @@
-//! Tests of the basin engine against method.md section 6 (exact separatrix area, RK4 order,
+//! Tests of the basin engine against docs/method.md section 6 (exact separatrix area, RK4 order,
 //! symmetry, calm-water energy argument), the peer solver's masks, and kernel/thread invariance.
 
 use super::*;
 use proptest::prelude::*;
 
 /// Undamped, unforced cubic oscillator with I = W = 1, GZ = phi - phi^3: phi_v = 1, natural
-/// period 2 pi, separatrix area 2 sqrt(1/2) (4/3) (method.md section 6).
+/// period 2 pi, separatrix area 2 sqrt(1/2) (4/3) (docs/method.md section 6).
 fn cubic_undamped() -> Equation {
     Equation {
         inertia: 1.0,
@@ -19,7 +19,7 @@ fn cubic_undamped() -> Equation {
     }
 }
 
-/// The canonical comparison case of shared/reference/README.md.
+/// The canonical comparison case of docs/method.md 12.1.
 fn canonical(m0: f64) -> Equation {
     super::canonical_case(m0).0
 }
@@ -72,7 +72,7 @@ fn separatrix_area_error(n: usize) -> f64 {
 
 #[test]
 fn separatrix_area_matches_method_section_6() {
-    // method.md section 6: area 2 sqrt(W(-c3)/(2I)) (4/3) phi_v^3 = 1.885618 for I = W = 1.
+    // docs/method.md section 6: area 2 sqrt(W(-c3)/(2I)) (4/3) phi_v^3 = 1.885618 for I = W = 1.
     let e400 = separatrix_area_error(400);
     assert!(e400 < 0.005, "400 x 400 relative area error {e400}");
     // Refinement: the boundary error of a cell count falls with the cell size.
@@ -86,7 +86,7 @@ fn separatrix_area_matches_method_section_6() {
 
 #[test]
 fn unforced_basin_is_symmetric_cell_by_cell() {
-    // method.md section 6: zero forcing => symmetric under (phi, rate) -> (-phi, -rate).
+    // docs/method.md section 6: zero forcing => symmetric under (phi, rate) -> (-phi, -rate).
     // Dyadic cell sizes (1/16) make the mirrored centres exact negatives, so the trajectories
     // are exact mirrors in floating point and the symmetry must hold for every cell.
     for eq in [canonical(0.0), cubic_undamped()] {
@@ -131,7 +131,7 @@ fn rk4_error(eq: &Equation, dt: f64, exact: impl Fn(f64) -> f64) -> f64 {
 
 #[test]
 fn rk4_is_fourth_order_on_linear_oscillators() {
-    // method.md section 6: the RK4 error falls 16x when dt halves. Analytic solutions:
+    // docs/method.md section 6: the RK4 error falls 16x when dt halves. Analytic solutions:
     // x'' + x = 0, x(0) = 1 => cos t;  x'' + x = F cos(w t), x(0) = x'(0) = 0 =>
     // F (cos w t - cos t) / (1 - w^2) (the forced case also checks the cos, phase-0 forcing
     // table at half steps).
@@ -172,7 +172,7 @@ fn rk4_is_fourth_order_on_linear_oscillators() {
 
 #[test]
 fn calm_exit_changes_no_result() {
-    // method.md section 6: with damping >= 0 and no forcing, energy never rises. The exit must
+    // docs/method.md section 6: with damping >= 0 and no forcing, energy never rises. The exit must
     // leave every flag and capsize time unchanged; checked on undamped, linearly and
     // quadratically damped cases, a quintic GZ, and at the largest allowed step (T/20).
     let quintic = Equation {
@@ -224,7 +224,7 @@ fn rk4_energy_rise_is_far_below_the_calm_margin() {
     // never rises above any earlier value of the same orbit by more than a twentieth of the
     // margin. (The exit test may see any state of the orbit, so this is the rise that matters.)
     let imo9 = Equation {
-        // method.md 2.2, five criteria, degree 9: phi_v = 0.68037.
+        // docs/method.md 2.2, five criteria, degree 9: phi_v = 0.68037.
         gz: OddPolynomial::new(vec![0.15, 10.126061, -96.342658, 327.57737, -363.40040]),
         phi_v: 0.680_37,
         ..cubic_undamped()
@@ -270,7 +270,7 @@ fn rk4_energy_rise_is_far_below_the_calm_margin() {
 
 #[test]
 fn thread_count_does_not_change_the_result() {
-    // method.md section 4, determinism: 1 and 3 threads give bit-identical basins.
+    // docs/method.md section 4, determinism: 1 and 3 threads give bit-identical basins.
     let eq = canonical(1e6);
     let grid = canonical_grid(60, 50);
     let integ = Integration {
@@ -302,7 +302,7 @@ fn read_peer_mask(text: &str) -> Vec<bool> {
 
 #[test]
 fn agrees_with_peer_c2_on_the_canonical_case() {
-    // tests/data/README.md: peer_c2's masks; reference/README.md: 9275 and 16968 safe cells.
+    // tests/data/README.md: peer_c2's masks; docs/method.md 12.1: 9275 and 16968 safe cells.
     let cases = [
         (
             1e6,
@@ -368,7 +368,7 @@ fn capsize_time_is_the_end_of_the_first_step_beyond_phi_v() {
 
 #[test]
 fn csv_has_the_highest_rate_on_top() {
-    // interface.md: one row per rate, top row = highest rate, roll columns low to high.
+    // docs/cli.md: one row per rate, top row = highest rate, roll columns low to high.
     let grid = Grid {
         n_phi: 3,
         n_rate: 2,

@@ -17,7 +17,7 @@ use crate::study::assess;
 use crate::study::survival::COLUMNS;
 use crate::{Error, Result, input_err};
 
-/// The columns a baseline must have: those of interface.md (`lim`, written since, is compared
+/// The columns a baseline must have: those of docs/cli.md (`lim`, written since, is compared
 /// when present).
 const REQUIRED: &[&str] = COLUMNS.split_at(8).0;
 

@@ -28,7 +28,7 @@ pub struct Cli {
     pub command: Command,
 }
 
-/// The subcommands of interface.md.
+/// The subcommands (docs/cli.md).
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// The whole method: criteria, both GZ polynomials, the roll model, safe basins for every wave
@@ -285,7 +285,7 @@ mod tests {
             parse_values("--heights", "0,0.5,1").unwrap(),
             vec![0.0, 0.5, 1.0]
         );
-        // 0:2.5:0.25 has 11 values, stop included (interface.md default heights).
+        // 0:2.5:0.25 has 11 values, stop included (docs/ship-file.md default heights).
         let r = parse_values("--heights", "0:2.5:0.25").unwrap();
         assert_eq!(r.len(), 11);
         assert!((r[10] - 2.5).abs() < 1e-12);

@@ -21,7 +21,7 @@ use crate::study::assess::{self, Assessment};
 use crate::{Error, Result, input_err};
 
 /// The forcing-phase convention, written into every output that depends on it.
-pub const FORCING_CONVENTION: &str = "M0 cos(omega_e t), phase 0 at t = 0; initial conditions at cell centres; capsize when |phi| > phi_v after any RK4 step (the initial state itself is not tested: method.md section 4, as peer_c2)";
+pub const FORCING_CONVENTION: &str = "M0 cos(omega_e t), phase 0 at t = 0; initial conditions at cell centres; capsize when |phi| > phi_v after any RK4 step (the initial state itself is not tested: docs/method.md section 4, as peer_c2)";
 
 /// Run a parsed command line.
 pub fn run(cli: Cli) -> Result<()> {
@@ -209,7 +209,7 @@ pub(crate) fn conventions(reference: Reference) -> Conventions {
         units: "SI inside (m, kg, s, rad, N); areas of safe sets in rad^2/s; percentages of the IMO minimum ship's safe area",
         grid: "cell-centred grid; CSV rows by roll rate (top row = highest rate), columns by roll (lowest first)",
         g_m_s2: crate::G,
-        survival_rule: "the ship survives at H while mean_pct = (total_pct + covered_pct)/2 >= 100 (method.md section 5)",
+        survival_rule: "the ship survives at H while mean_pct = (total_pct + covered_pct)/2 >= 100 (docs/method.md section 5)",
     }
 }
 

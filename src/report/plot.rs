@@ -1,7 +1,7 @@
 //! PNG pictures (plotters, bitmap backend, embedded DejaVu Sans font: no system fonts needed).
 //!
-//! Owns the four pictures of interface.md: the basin picture per wave height (paper Figs. 7-15,
-//! colours of method.md section 5), the survivability curves (paper Fig. 16), the GZ curves and
+//! Owns the four pictures of docs/cli.md: the basin picture per wave height (paper Figs. 7-15,
+//! colours of docs/method.md section 5), the survivability curves (paper Fig. 16), the GZ curves and
 //! the sweep comparison. Every function renders into an in-memory RGB buffer and returns PNG
 //! bytes; writing the file (atomically) is the caller's job.
 
@@ -24,7 +24,7 @@ use crate::stability::gz::GzCurve;
 use crate::study::survival::SurvivabilityRow;
 use crate::{Error, Result};
 
-/// Cell safe for neither ship (method.md section 5: white).
+/// Cell safe for neither ship (docs/method.md section 5: white).
 pub const CAPSIZE_BOTH: RGBColor = RGBColor(255, 255, 255);
 /// Cell safe for the real ship only (green).
 pub const REAL_ONLY: RGBColor = RGBColor(77, 175, 74);
@@ -275,7 +275,7 @@ struct PixelFrame {
     y1: i32,
 }
 
-/// The four cell classes of method.md section 5, in legend order.
+/// The four cell classes of docs/method.md section 5, in legend order.
 fn classify(real: bool, imo: bool) -> usize {
     match (real, imo) {
         (true, true) => 0,
@@ -434,7 +434,7 @@ fn render_basin(p: &BasinPicture) -> DrawResult<(Vec<u8>, PixelFrame)> {
     Ok((buf, frame))
 }
 
-/// The basin picture of one wave height (interface.md `basin_H{h:.2}m.png`): each grid cell in
+/// The basin picture of one wave height (docs/cli.md `basin_H{h:.2}m.png`): each grid cell in
 /// the paper's colours (white capsize for both, green real ship only, blue both, red IMO
 /// minimum ship only), axes in deg and deg/s, a legend with each class's share of the grid and
 /// the forcing convention as caption.
@@ -749,7 +749,7 @@ fn render_survivability(
     })
 }
 
-/// Survivability curves (interface.md `survivability.png`, paper Fig. 16): total, covered and
+/// Survivability curves (docs/cli.md `survivability.png`, paper Fig. 16): total, covered and
 /// mean percentages against wave height, the 100 % line and markers at the limiting height and
 /// the height where the mean reaches zero.
 pub fn survivability_png(
@@ -1306,7 +1306,7 @@ mod tests {
 
     #[test]
     fn basin_renders_a_full_grid_fast_enough_to_decode() {
-        // 200 x 200 is the paper's default grid (method.md section 4); a checkerboard is the
+        // 200 x 200 is the paper's default grid (docs/method.md section 4); a checkerboard is the
         // worst case for run lengths. The picture decodes at the stated size.
         let grid = Grid {
             n_phi: 200,

@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use crate::stability::gz::OddPolynomial;
 
-/// The roll equation of method.md section 1, in SI:
+/// The roll equation of docs/method.md section 1, in SI:
 /// `inertia phi'' + b1 phi' + b2 phi'|phi'| + weight GZ(phi) = m0 cos(omega t)`.
 #[derive(Debug, Clone, Serialize)]
 pub struct Equation {

@@ -1,7 +1,7 @@
 //! Roll damping by the simplified Ikeda method (Kawahara, Maekawa & Ikeda 2012), following
-//! `../shared/reference/ikeda-simplified.md`: friction, wave, eddy and bilge keel components,
+//! its published regressions and original Fortran NLRD.f (docs/method.md 3.2): friction, wave, eddy and bilge keel components,
 //! Ikeda's forward-speed corrections with hull lift, the validity ranges checked per parameter,
-//! and the two-amplitude split of the equivalent linear damping into B1 and B2 (method.md 3.2).
+//! and the two-amplitude split of the equivalent linear damping into B1 and B2 (docs/method.md 3.2).
 //!
 //! Conventions: SI throughout, g = [`crate::G`], exact pi, roll amplitude in radians at the
 //! interface (converted to degrees only where the regression wants degrees). OG is positive
@@ -37,7 +37,7 @@ pub const RANGE_BBKB: [f64; 2] = [0.01, 0.06];
 pub const RANGE_OMEGA_HAT: [f64; 2] = [0.0, 1.0];
 
 /// 8/(3 pi): the equivalent-linearisation factor of a quadratic damping term at harmonic roll
-/// (energy balance over one cycle, method.md 3.2).
+/// (energy balance over one cycle, docs/method.md 3.2).
 const QUADRATIC_TO_LINEAR: f64 = 8.0 / (3.0 * PI);
 
 /// Hull data the regression needs (SI).
@@ -132,7 +132,7 @@ pub struct IkedaDamping {
 }
 
 /// Linear and quadratic roll damping for the time-domain equation, from the equivalent linear
-/// damping at two amplitudes (method.md 3.2).
+/// damping at two amplitudes (docs/method.md 3.2).
 #[derive(Debug, Clone, Serialize)]
 pub struct DampingSplit {
     /// Linear damping B1, N m s/rad.
@@ -300,7 +300,7 @@ pub fn damping(hull: &IkedaHull, roll_amplitude: f64, omega: f64) -> IkedaDampin
 }
 
 /// B1 and B2 from the equivalent linear damping at `amplitude / 2` and `amplitude` (rad), both
-/// at `omega` (rad/s): solves `B_eq = B1 + (8/(3 pi)) omega phi_a B2` (method.md 3.2) through
+/// at `omega` (rad/s): solves `B_eq = B1 + (8/(3 pi)) omega phi_a B2` (docs/method.md 3.2) through
 /// the two points. A negative B2 (the bilge keel regression can fall with amplitude) is set to
 /// 0 with B1 = B_eq at the full amplitude; a negative B1 (B_eq growing faster than linearly, as
 /// the bilge keel term does at large amplitude) is set to 0 with B2 alone giving B_eq at the
@@ -342,7 +342,7 @@ pub fn split(hull: &IkedaHull, amplitude: f64, omega: f64) -> DampingSplit {
     }
     let note = format!(
         "B1, B2 through B_eq at phi_a/2 = {:.3} deg and phi_a = {:.3} deg, omega = {omega:.6} \
-         rad/s: B_eq = B1 + (8/(3 pi)) omega phi_a B2 (method.md 3.2)",
+         rad/s: B_eq = B1 + (8/(3 pi)) omega phi_a B2 (docs/method.md 3.2)",
         half.to_degrees(),
         amplitude.to_degrees()
     );
@@ -624,7 +624,7 @@ fn hull_lift(hull: &IkedaHull) -> f64 {
 mod tests {
     use super::*;
 
-    /// The check ship of reference/ikeda-simplified.md: Lpp 300, B 50, d 12.5, CB 0.65,
+    /// The check ship of docs/method.md 3.2 (Kawahara, Maekawa & Ikeda 2012): Lpp 300, B 50, d 12.5, CB 0.65,
     /// CM 0.98, OG/d = -0.2, lBK/Lpp 0.2, bBK/B 0.025, rho 1025, nu 1.14e-6.
     fn check_hull(bilge_keel: bool) -> IkedaHull {
         IkedaHull {
@@ -664,7 +664,7 @@ mod tests {
 
     #[test]
     fn check_values_with_bilge_keels() {
-        // reference/ikeda-simplified.md, "Check values", row "with bilge keels".
+        // docs/method.md 3.2, check values, row "with bilge keels".
         let r = check_point(true);
         let n = r.nondimensional;
         assert_rel(n.friction, 1.4879808626e-05, 1e-9, "B_F^");
@@ -679,7 +679,7 @@ mod tests {
 
     #[test]
     fn check_values_without_bilge_keels() {
-        // reference/ikeda-simplified.md, "Check values", row "no bilge keels".
+        // docs/method.md 3.2, check values, row "no bilge keels".
         let n = check_point(false).nondimensional;
         assert_rel(n.friction, 1.4879808626e-05, 1e-9, "B_F^");
         assert_rel(n.wave, 3.4935358309e-03, 1e-9, "B_W^");
@@ -690,7 +690,7 @@ mod tests {
 
     #[test]
     fn intermediates_match_reference() {
-        // reference/ikeda-simplified.md, "Intermediates for debugging".
+        // docs/method.md 3.2, intermediate values of the check case.
         let (a1, a2, a3) = wave_coefficients(4.0, 0.65, 0.98, -0.2);
         assert_rel(a1, 0.012919545961, 1e-9, "A1");
         assert_rel(a2, 4.187904, 1e-12, "A2");
@@ -709,7 +709,7 @@ mod tests {
 
     #[test]
     fn dimensional_check_value() {
-        // reference/ikeda-simplified.md: rho V B^2 / sqrt(B/2g) = 1.956334e11 N m s and
+        // docs/method.md 3.2: rho V B^2 / sqrt(B/2g) = 1.956334e11 N m s and
         // B44 = 1.98688e9 N m s/rad (both given to 6 digits).
         let hull = check_hull(true);
         assert_rel(scale(&hull), 1.956334e11, 1e-6, "scale");
@@ -725,7 +725,7 @@ mod tests {
 
     #[test]
     fn friction_matches_kato_closed_form() {
-        // reference/ikeda-simplified.md: BF = 0.78732 rho SF RF^2 sqrt(omega nu) (the constant
+        // docs/method.md 3.2 (Kato's laminar formula): BF = 0.78732 rho SF RF^2 sqrt(omega nu) (the constant
         // 4 1.328 sqrt(2 pi / 3.22) / (3 pi) given to 5 digits).
         let hull = check_hull(false);
         let omega = omega_for(50.0, 0.6);
@@ -741,7 +741,7 @@ mod tests {
 
     #[test]
     fn eddy_is_exactly_quadratic_type() {
-        // reference/ikeda-simplified.md: BE = (4/(3 pi)) rho Lpp d^4 omega phi_a CR, so
+        // docs/method.md 3.2 (Ikeda's eddy form): BE = (4/(3 pi)) rho Lpp d^4 omega phi_a CR, so
         // B_E / phi_a is independent of phi_a and B2_E = rho Lpp d^4 CR / 2.
         let hull = check_hull(false);
         let omega = omega_for(50.0, 0.6);
@@ -754,7 +754,7 @@ mod tests {
 
     #[test]
     fn breadth_draft_ratio_outside_range_warns_and_clamps() {
-        // method.md 3.2: 2.5 <= B/d <= 4.5; the choice here clamps the regression input, so a
+        // docs/method.md 3.2: 2.5 <= B/d <= 4.5; the choice here clamps the regression input, so a
         // B/d = 5 hull gets the wave term B_W^ of the same ratios at B/d = 4.5 (B_W^ depends on
         // the ratios and omega^ only).
         let mut wide = check_hull(false);
@@ -796,7 +796,7 @@ mod tests {
 
     #[test]
     fn frequency_above_range_warns_extrapolated() {
-        // method.md 3.2: omega^ <= 1.0; evaluated as is, not clamped.
+        // docs/method.md 3.2: omega^ <= 1.0; evaluated as is, not clamped.
         let hull = check_hull(true);
         let r = damping(&hull, 10f64.to_radians(), omega_for(50.0, 1.2));
         assert_eq!(r.warnings.len(), 1, "{:?}", r.warnings);
@@ -817,7 +817,7 @@ mod tests {
 
     #[test]
     fn bilge_keel_ranges_clamp_only_with_bilge_keels() {
-        // bBK/B = 0.6 (the paper's literal "bilge keel ratio", method.md 3.2) is clamped to
+        // bBK/B = 0.6 (the paper's literal "bilge keel ratio", docs/method.md 3.2) is clamped to
         // 0.06 and gives the B_BK^ of 0.06; a zero breadth is no bilge keel at all.
         let phi = 10f64.to_radians();
         let w = omega_for(50.0, 0.6);
@@ -850,7 +850,7 @@ mod tests {
 
     #[test]
     fn split_reproduces_both_amplitudes() {
-        // method.md 3.2: B1 and B2 solve B_eq = B1 + (8/(3 pi)) omega phi_a B2 through the two
+        // docs/method.md 3.2: B1 and B2 solve B_eq = B1 + (8/(3 pi)) omega phi_a B2 through the two
         // amplitudes, so the model reproduces both to rounding.
         let hull = check_hull(true);
         let omega = omega_for(50.0, 0.6);

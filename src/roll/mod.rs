@@ -1,5 +1,5 @@
 //! The roll model: a validated ship turned into the coefficients of the roll equation
-//! (method.md sections 1 and 3): displacement, inertia, GZ curves of both ships, damping, wave
+//! (docs/method.md sections 1 and 3): displacement, inertia, GZ curves of both ships, damping, wave
 //! excitation. One serialisable object feeds `capsize coefficients` and `summary.json`.
 
 pub mod equation;
@@ -19,7 +19,7 @@ use equation::Equation;
 use ikeda::{DampingSplit, IkedaDamping, IkedaHull};
 
 /// Kinematic viscosity of sea water used by the Ikeda friction term, m^2/s
-/// (reference/ikeda-simplified.md, KVC of NLRD.f).
+/// (docs/method.md 0, KVC of the Ikeda programme NLRD.f).
 pub const KINEMATIC_VISCOSITY: f64 = 1.14e-6;
 
 /// Midship coefficient assumed when the ship file gives none (typical of a cargo ship; inside
@@ -108,7 +108,7 @@ pub struct DampingModel {
     pub ikeda: Option<DampingSplit>,
 }
 
-/// Regular-wave roll excitation (method.md 3.3).
+/// Regular-wave roll excitation (docs/method.md 3.3).
 #[derive(Debug, Clone, Serialize)]
 pub struct Excitation {
     /// Wave period, s.
@@ -168,30 +168,30 @@ pub struct RollModel {
     pub excitation: Excitation,
     /// Everything outside a formula's validity or otherwise worth a look.
     pub warnings: Vec<String>,
-    /// IMO 2008 IS Code Part A 2.2 on the real ship (method.md 2.3), computed once here; the
+    /// IMO 2008 IS Code Part A 2.2 on the real ship (docs/method.md 2.3), computed once here; the
     /// summaries write it at their top level, not inside the model.
     #[serde(skip)]
     pub criteria: criteria::CriteriaReport,
 }
 
 /// IMO weather-criterion roll period coefficient C = 0.373 + 0.023 B/d - 0.043 Lwl/100
-/// (IS Code 2008 Part A 2.3.4; method.md 3.1).
+/// (IS Code 2008 Part A 2.3.4; docs/method.md 3.1).
 pub fn imo_period_coefficient(breadth: f64, draft: f64, lwl: f64) -> f64 {
     0.373 + 0.023 * (breadth / draft) - 0.043 * (lwl / 100.0)
 }
 
-/// Virtual radius of gyration k' = C B sqrt(g) / pi, from T = 2 C B / sqrt(GM) (method.md 3.1).
+/// Virtual radius of gyration k' = C B sqrt(g) / pi, from T = 2 C B / sqrt(GM) (docs/method.md 3.1).
 pub fn imo_radius_of_gyration(breadth: f64, draft: f64, lwl: f64) -> f64 {
     imo_period_coefficient(breadth, draft, lwl) * breadth * G.sqrt() / PI
 }
 
-/// Effective wave slope coefficient r = 0.73 + 0.6 (KG - d)/d (method.md 3.3).
+/// Effective wave slope coefficient r = 0.73 + 0.6 (KG - d)/d (docs/method.md 3.3).
 pub fn effective_slope_coefficient(kg: f64, draft: f64) -> f64 {
     0.73 + 0.6 * (kg - draft) / draft
 }
 
 impl RollModel {
-    /// Resolve every coefficient of the roll equation for `ship` (method.md section 3).
+    /// Resolve every coefficient of the roll equation for `ship` (docs/method.md section 3).
     pub fn build(ship: &Ship) -> Result<RollModel> {
         let hull = &ship.hull;
         let mut warnings = Vec::new();
@@ -498,7 +498,7 @@ impl RollModel {
 }
 
 /// The wave period whose encounter frequency is the real ship's natural roll frequency
-/// (resonance, the severe case of method.md 3.3). Deep water: omega_e = omega - (omega^2/g) U cos mu
+/// (resonance, the severe case of docs/method.md 3.3). Deep water: omega_e = omega - (omega^2/g) U cos mu
 /// (mu = 90 deg beam seas, 180 deg head seas, 0 deg following seas), so with c = U cos(mu)/g the
 /// wave frequency solves c omega^2 - omega + omega_n = 0; the root taken is the one that tends
 /// to omega_n as c -> 0. In following seas too fast for any wave to meet the ship at omega_n,
@@ -515,7 +515,7 @@ fn resonant_wave_period(
         return Sourced::new(
             natural_period,
             "s",
-            "the real ship's natural roll period (resonance, method.md 3.3)",
+            "the real ship's natural roll period (resonance, docs/method.md 3.3)",
         );
     }
     let disc = 1.0 - 4.0 * c * omega_n;
@@ -537,7 +537,7 @@ fn resonant_wave_period(
     Sourced::new(
         2.0 * PI / omega,
         "s",
-        "the wave period whose encounter frequency is the real ship's natural roll frequency (resonance, method.md 3.3)",
+        "the wave period whose encounter frequency is the real ship's natural roll frequency (resonance, docs/method.md 3.3)",
     )
 }
 
@@ -768,7 +768,7 @@ fn resolve_excitation(
             weight * hull.gm * r * wave_number * 0.5 * heading.sin(),
             "N m/m",
             format!(
-                "M0 = W GM r k (H/2) sin mu with r = {r:.4}, k = {wave_number:.5} rad/m (long-wave Froude-Krylov, method.md 3.3)"
+                "M0 = W GM r k (H/2) sin mu with r = {r:.4}, k = {wave_number:.5} rad/m (long-wave Froude-Krylov, docs/method.md 3.3)"
             ),
         ),
     };
@@ -788,7 +788,7 @@ fn resolve_excitation(
 mod tests {
     use super::*;
 
-    /// The paper's coaster (method.md 3.1) with a cubic GZ, so every number is checkable by hand.
+    /// The paper's coaster (docs/method.md 3.1) with a cubic GZ, so every number is checkable by hand.
     fn ship(extra_hull: &str, roll: &str, waves: &str) -> Ship {
         let text = format!(
             r#"
@@ -821,7 +821,7 @@ heights_m = [0.0, 1.0]
 
     #[test]
     fn imo_period_formula_on_the_paper_coaster() {
-        // method.md 3.1: L 45, B 9, d 2.6 gives C = 0.4333, k' = 3.888 m.
+        // docs/method.md 3.1: L 45, B 9, d 2.6 gives C = 0.4333, k' = 3.888 m.
         let c = imo_period_coefficient(9.0, 2.6, 45.0);
         assert!((c - 0.4333).abs() < 5e-5, "C = {c}");
         let k = imo_radius_of_gyration(9.0, 2.6, 45.0);
@@ -838,7 +838,7 @@ heights_m = [0.0, 1.0]
         let m = RollModel::build(&ship("", "", "")).unwrap();
         let w = 687e3 * G;
         assert!((m.weight - w).abs() < 1e-6);
-        // omega_n = sqrt(W GM / I); the IMO ship has c1 = 0.4422670 (method.md 2.2).
+        // omega_n = sqrt(W GM / I); the IMO ship has c1 = 0.4422670 (docs/method.md 2.2).
         let real = (w * 0.9 / m.inertia.value).sqrt();
         assert!((m.real.omega_n / real - 1.0).abs() < 1e-12);
         assert!((m.real.period_n - 2.0 * PI / real).abs() < 1e-9);
@@ -857,7 +857,7 @@ heights_m = [0.0, 1.0]
             "excitation_per_height = 2.0e5\nperiod_s = 9.0",
         ))
         .unwrap();
-        // interface.md: inertia_kg_m2 wins over radius_of_gyration_m.
+        // docs/ship-file.md: inertia_kg_m2 wins over radius_of_gyration_m.
         assert_eq!(m.inertia.value, 1.2e7);
         assert_eq!(m.damping.b1.value, 3.0e5);
         assert_eq!(m.damping.b2.value, 7.0e5);
@@ -885,7 +885,7 @@ heights_m = [0.0, 1.0]
     #[test]
     fn excitation_follows_the_effective_wave_slope_formula() {
         let m = RollModel::build(&ship("", "", "")).unwrap();
-        // method.md 3.3: r = 0.73 + 0.6 (KG - d)/d, k = omega^2/g, M0/H = W GM r k / 2 sin(mu).
+        // docs/method.md 3.3: r = 0.73 + 0.6 (KG - d)/d, k = omega^2/g, M0/H = W GM r k / 2 sin(mu).
         let r = 0.73 + 0.6 * (2.9 - 2.6) / 2.6;
         assert!((m.excitation.effective_slope_coefficient - r).abs() < 1e-12);
         let omega = m.real.omega_n; // default wave period: the real ship's natural period
@@ -920,7 +920,7 @@ heights_m = [0.0, 1.0]
 
     #[test]
     fn the_nine_degree_imo_curve_is_flagged() {
-        // method.md 2.2, five criteria: c = 0.15, 10.126061, -96.342658, 327.57737, -363.40040,
+        // docs/method.md 2.2, five criteria: c = 0.15, 10.126061, -96.342658, 327.57737, -363.40040,
         // phi_v = 0.68037 rad = 38.98 deg < 40 deg, and GZ''(25 deg) > 0 (a minimum).
         let mut s = ship("", "", "");
         s.imo.criteria = vec![
@@ -971,7 +971,7 @@ heights_m = [0.0, 1.0]
 
     #[test]
     fn ikeda_range_warnings_reach_the_model() {
-        // B/d = 9 / 1.8 = 5 is outside the Ikeda range 2.5..4.5 (method.md 3.2).
+        // B/d = 9 / 1.8 = 5 is outside the Ikeda range 2.5..4.5 (docs/method.md 3.2).
         let mut narrow = ship("", "", "");
         narrow.hull.draft = 1.8;
         narrow.hull.kg = 2.1;

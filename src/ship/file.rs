@@ -1,4 +1,4 @@
-//! The ship file as written: serde structs that mirror the TOML of interface.md exactly, with
+//! The ship file as written: serde structs that mirror the TOML of docs/ship-file.md exactly, with
 //! `deny_unknown_fields` everywhere. Units live in the key names; conversion and range checks
 //! happen in [`crate::ship`].
 //!
@@ -180,7 +180,7 @@ impl<'de> Deserialize<'de> for Heights {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ImoFile {
-    /// `criteria`: ids of method.md 2.2, checked against `Criterion::from_id` in validation.
+    /// `criteria`: ids of docs/method.md 2.2, checked against `Criterion::from_id` in validation.
     pub criteria: Option<Vec<String>>,
     /// `reference`: `"calm"` or `"same-waves"`.
     pub reference: Option<String>,

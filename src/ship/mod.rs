@@ -1,7 +1,7 @@
 //! The validated ship: every value of the ship file in SI units (m, kg, s, rad, N), defaults
 //! filled in, ranges checked. Nothing after this module sees degrees, knots or tonnes.
 //!
-//! Validation happens once, here: every float is checked finite, every range of interface.md
+//! Validation happens once, here: every float is checked finite, every range of docs/ship-file.md
 //! is enforced, and each message starts with the file name and names the key path, the bad
 //! value and what would be valid. Conversions: deg -> rad, t -> kg, t/m^3 -> kg/m^3,
 //! kn -> m/s.
@@ -146,7 +146,7 @@ pub struct Waves {
     pub excitation_per_height: Option<f64>,
 }
 
-/// What the survivability percentages are measured against (method.md section 5).
+/// What the survivability percentages are measured against (docs/method.md section 5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Reference {
@@ -184,11 +184,11 @@ pub struct BasinSettings {
     pub time_step: f64,
 }
 
-/// Default sea-water density, t/m^3 (method.md, preamble).
+/// Default sea-water density, t/m^3 (docs/method.md, preamble).
 pub const DEFAULT_WATER_DENSITY_T_M3: f64 = 1.025;
-/// Default reference amplitude of the Ikeda two-amplitude split, deg (method.md 3.2).
+/// Default reference amplitude of the Ikeda two-amplitude split, deg (docs/method.md 3.2).
 pub const DEFAULT_DAMPING_AMPLITUDE_DEG: f64 = 10.0;
-/// Default odd degree of the GZ table fit (method.md 2.1).
+/// Default odd degree of the GZ table fit (docs/method.md 2.1).
 pub const DEFAULT_FIT_DEGREE: usize = 5;
 /// Default wave heights, m: `{ start = 0, stop = 2.5, step = 0.25 }` (11 heights).
 pub const DEFAULT_HEIGHTS_M: (f64, f64, f64) = (0.0, 2.5, 0.25);
@@ -401,7 +401,7 @@ fn hull(c: &Check, h: &HullFile) -> Result<Hull> {
     let rho_t = c
         .opt_positive("hull.water_density_t_m3", h.water_density_t_m3)?
         .unwrap_or(DEFAULT_WATER_DENSITY_T_M3);
-    // Default displacement: rho CB Lpp B d (interface.md), in t before conversion to kg.
+    // Default displacement: rho CB Lpp B d (docs/ship-file.md), in t before conversion to kg.
     let displacement_t = match h.displacement_t {
         Some(v) => c.positive("hull.displacement_t", v)?,
         None => rho_t * cb * lpp * breadth * draft,
@@ -511,7 +511,7 @@ fn gz(c: &Check, g: &GzFile) -> Result<GzInput> {
                     ));
                 }
             };
-            // c1 is pinned to GM (method.md 2.1), so the fit has (degree - 1) / 2 unknowns and
+            // c1 is pinned to GM (docs/method.md 2.1), so the fit has (degree - 1) / 2 unknowns and
             // the point at 0 (where every odd term vanishes) carries no information.
             let free = (degree - 1) / 2;
             let informative = heel.iter().filter(|&&h| h > 0.0).count();
@@ -593,7 +593,7 @@ pub fn expand_range(start: f64, stop: f64, step: f64) -> Vec<f64> {
         .collect()
 }
 
-/// Output pictures are named `basin_H{h:.2}m.png` (interface.md): two heights that print the
+/// Output pictures are named `basin_H{h:.2}m.png` (docs/ship-file.md): two heights that print the
 /// same at two decimals would overwrite each other's picture.
 fn distinct_picture_names(c: &Check, key: &str, heights: &[f64]) -> Result<()> {
     for w in heights.windows(2) {
@@ -823,7 +823,7 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
     #[test]
     fn defaults() {
         let s = parse_str(MINIMAL, ORIGIN).unwrap();
-        // interface.md: displacement = 1.025 t/m^3 * CB Lpp B d = 1.025 * 0.65 * 45 * 9 * 2.6
+        // docs/ship-file.md: displacement = 1.025 t/m^3 * CB Lpp B d = 1.025 * 0.65 * 45 * 9 * 2.6
         // = 701.56125 t.
         assert!(
             close(s.hull.displacement, 701_561.25, 1e-12),
@@ -977,7 +977,7 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
         let bk = s.bilge_keel.expect("bilge keels given");
         assert_eq!((bk.breadth_ratio, bk.length_ratio), (0.02, 0.25));
 
-        // breadth_ratio = 0 means no bilge keels (interface.md; what `sweep` relies on).
+        // breadth_ratio = 0 means no bilge keels (docs/ship-file.md; what `sweep` relies on).
         file::set_key(&mut t, "bilge_keel.breadth_ratio", 0.0).unwrap();
         assert!(from_table(t.clone(), ORIGIN).unwrap().bilge_keel.is_none());
 
@@ -1409,7 +1409,7 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
         for (stem, ship) in &names {
             match stem.as_str() {
                 "coaster45" => {
-                    // ships-data/README.md: 687 t, dead ship; bilge keels 0.02 / 0.25.
+                    // ships/coaster45.toml (Hasanudin & Chen 2015, section 4): 687 t, dead ship; bilge keels 0.02 / 0.25.
                     assert_eq!(ship.hull.displacement, 687_000.0);
                     assert_eq!(ship.hull.speed, 0.0);
                     assert_eq!(ship.hull.lwl, 45.0);
@@ -1429,7 +1429,7 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
                     }
                 }
                 "imo3_exact" => {
-                    // reference/case_imo3.toml: omega = 2 pi / T = 0.5254 rad/s.
+                    // docs/method.md 12.1: omega = 2 pi / T = 0.5254 rad/s.
                     let omega = 2.0 * std::f64::consts::PI / ship.waves.period.unwrap();
                     assert!(close(omega, 0.5254, 1e-12), "{omega}");
                     assert_eq!(ship.roll.inertia, Some(1.1e7));

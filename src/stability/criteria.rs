@@ -1,5 +1,5 @@
 //! IMO 2008 IS Code Part A 2.2 (same numbers as A.749(18)): the criterion ids, their required
-//! values, and the check of a real ship's GZ table (method.md 2.2 and 2.3).
+//! values, and the check of a real ship's GZ table (docs/method.md 2.2 and 2.3).
 //!
 //! A table is checked through its own monotone cubic interpolant, never extrapolated: a
 //! criterion the table does not reach is N/A, with the reason. A polynomial GZ is evaluated
@@ -34,7 +34,7 @@ pub struct CriterionResult {
     pub note: Option<String>,
 }
 
-/// The criteria check of the real ship (method.md 2.3).
+/// The criteria check of the real ship (docs/method.md 2.3).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CriteriaReport {
     /// How GZ was evaluated (interpolant and integration, or exact polynomial).
@@ -856,7 +856,7 @@ mod tests {
 
     #[test]
     fn coaster_table_against_booklet() {
-        // ships-data/README.md 52 m coaster: the booklet gives max GZ 0.599 m at 28.2 deg. A
+        // ships/coaster52.toml, the published Maxsurf output: it gives max GZ 0.599 m at 28.2 deg. A
         // monotone interpolant keeps the table's own maximum, 0.598 m at the 30 deg point.
         let heel = [0.0, 5.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0]
             .map(|d: f64| d.to_radians())
@@ -923,13 +923,13 @@ mod tests {
 
     #[test]
     fn clauses_and_required_values() {
-        // IMO 2008 IS Code Part A 2.2.1-2.2.4 (method.md 2.2).
+        // IMO 2008 IS Code Part A 2.2.1-2.2.4 (docs/method.md 2.2).
         assert_eq!(Criterion::Area30To40.clause(), "IS Code 2008 A 2.2.1");
         assert_eq!(Criterion::Gz30.clause(), "IS Code 2008 A 2.2.2");
         assert_eq!(Criterion::AngleGzMax.clause(), "IS Code 2008 A 2.2.3");
         assert_eq!(Criterion::Gm.clause(), "IS Code 2008 A 2.2.4");
         assert!((Criterion::AngleGzMax.required() - 0.436_332_312_998_582_4).abs() < 1e-15);
-        // 3.151 m deg = 0.055 m rad (method.md), to the 4 digits printed.
+        // 3.151 m deg = 0.055 m rad (docs/method.md), to the 4 digits printed.
         assert!((Criterion::Area0To30.required().to_degrees() - 3.151).abs() < 5e-4);
     }
 }

@@ -1,4 +1,4 @@
-//! Righting-lever curves (method.md section 2): the odd polynomial type, the least-squares fit
+//! Righting-lever curves (docs/method.md section 2): the odd polynomial type, the least-squares fit
 //! of a GZ table with c1 pinned to GM, the angle of vanishing stability, and the IMO minimum
 //! ship's polynomial solved from the chosen criteria.
 
@@ -14,7 +14,7 @@ use crate::ship::GzInput;
 /// degree-9 curve closer than 0.04 deg are the only ones that could slip through together.
 const ROOT_SCAN_CELLS: usize = 20_000;
 
-/// Condition number above which the criteria matrix is treated as singular (method.md 2.2).
+/// Condition number above which the criteria matrix is treated as singular (docs/method.md 2.2).
 const MAX_CONDITION: f64 = 1e12;
 
 /// A fit's vanishing angle may lie at most this factor beyond the last table heel when the
@@ -162,7 +162,7 @@ fn deg(rad: f64) -> f64 {
     rad.to_degrees()
 }
 
-/// method.md 2.1: odd least-squares fit with c1 = GM, then the plausibility checks on phi_v.
+/// docs/method.md 2.1: odd least-squares fit with c1 = GM, then the plausibility checks on phi_v.
 fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzCurve> {
     if heel.len() != gz.len() {
         return Err(input_err!(
@@ -283,7 +283,7 @@ fn table_crossing(heel: &[f64], gz: &[f64]) -> Option<f64> {
 }
 
 /// Least-squares odd polynomial through (heel, gz), rad and m. With `c1 = Some(GM)` the slope at
-/// 0 is pinned and only c3..cn are fitted to the residual gz - GM phi (method.md 2.1).
+/// 0 is pinned and only c3..cn are fitted to the residual gz - GM phi (docs/method.md 2.1).
 pub(crate) fn least_squares_odd(
     heel: &[f64],
     gz: &[f64],
@@ -386,7 +386,7 @@ fn given_polynomial(c: &[f64], gm: f64) -> Result<GzCurve> {
 }
 
 /// The linear row of one criterion, taken as an equality, in c1, c3, ..., c_(2k-1)
-/// (method.md 2.2), and its right-hand side in SI.
+/// (docs/method.md 2.2), and its right-hand side in SI.
 fn criterion_row(c: Criterion, k: usize) -> (Vec<f64>, f64) {
     let d30 = 30.0_f64.to_radians();
     let d40 = 40.0_f64.to_radians();
@@ -416,7 +416,7 @@ fn criterion_row(c: Criterion, k: usize) -> (Vec<f64>, f64) {
     (row, rhs)
 }
 
-/// The IMO minimum ship's curve: the square criteria system of method.md 2.2, solved by inversion.
+/// The IMO minimum ship's curve: the square criteria system of docs/method.md 2.2, solved by inversion.
 pub fn imo_minimum_curve(criteria: &[Criterion]) -> Result<GzCurve> {
     let ids: Vec<&str> = criteria.iter().map(|c| c.id()).collect();
     let k = criteria.len();
@@ -489,10 +489,10 @@ mod tests {
         let curve = imo_minimum_curve(criteria).expect("valid criteria set");
         assert_eq!(curve.polynomial.coefficients.len(), expected.len());
         for (c, e) in curve.polynomial.coefficients.iter().zip(expected) {
-            // method.md 2.2 prints 8 significant digits: 1e-6 relative.
+            // docs/method.md 2.2 prints 8 significant digits: 1e-6 relative.
             assert!(rel(*c, *e) < 1e-6, "coefficient {c} vs {e}");
         }
-        // method.md prints phi_v to 1e-5 rad.
+        // docs/method.md prints phi_v to 1e-5 rad.
         assert!(
             (curve.phi_v - phi_v).abs() < 1e-5,
             "phi_v {} vs {phi_v}",
@@ -504,7 +504,7 @@ mod tests {
 
     #[test]
     fn imo_degree_3_paper_eq5() {
-        // method.md 2.2, first row.
+        // docs/method.md 2.2, first row.
         check_imo(
             &[Criterion::Area0To30, Criterion::Area0To40],
             &[0.4422670, -0.2993560],
@@ -514,7 +514,7 @@ mod tests {
 
     #[test]
     fn imo_degree_5_with_gm() {
-        // method.md 2.2, second row.
+        // docs/method.md 2.2, second row.
         check_imo(
             &[Criterion::Area0To30, Criterion::Area0To40, Criterion::Gm],
             &[0.15, 3.0320879, -6.5618912],
@@ -524,7 +524,7 @@ mod tests {
 
     #[test]
     fn imo_degree_9_five_criteria() {
-        // method.md 2.2, third row.
+        // docs/method.md 2.2, third row.
         check_imo(
             &[
                 Criterion::Area0To30,
@@ -572,7 +572,7 @@ mod tests {
 
     #[test]
     fn imo_four_criteria_of_the_note_is_unphysical() {
-        // method.md 2.2 note: criteria 1, 2, 5, 6 give degree 7 with a negative c1.
+        // docs/method.md 2.2 note: criteria 1, 2, 5, 6 give degree 7 with a negative c1.
         let err = imo_minimum_curve(&[
             Criterion::Area0To30,
             Criterion::Area0To40,
@@ -603,7 +603,7 @@ mod tests {
 
     #[test]
     fn vanishing_angle_of_cubic_is_sqrt() {
-        // c1 phi + c3 phi^3 vanishes at sqrt(-c1/c3) (method.md section 6); to 1e-15 rad.
+        // c1 phi + c3 phi^3 vanishes at sqrt(-c1/c3) (docs/method.md section 6); to 1e-15 rad.
         let p = OddPolynomial::new(vec![0.44226, -0.29933]);
         let expected = (0.44226_f64 / 0.29933).sqrt();
         assert!((p.vanishing_angle().unwrap() - expected).abs() < 1e-15);
@@ -639,7 +639,7 @@ mod tests {
     }
 
     fn coaster_52m() -> (Vec<f64>, Vec<f64>) {
-        // /work/shared/ships-data/README.md, 52 m coaster, full load.
+        // ships/coaster52.toml: the published Maxsurf output, 52 m coaster, full load.
         let heel = [0.0, 5.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0]
             .map(|d: f64| d.to_radians())
             .to_vec();
@@ -661,7 +661,7 @@ mod tests {
         .unwrap();
         // Pinned: the slope at 0 is GM exactly (c1 is not fitted).
         assert_eq!(curve.polynomial.slope(0.0), 1.598);
-        // method.md 2.1 / ships-data: the unpinned quintic slope is about 1.74 (+-0.01).
+        // docs/method.md 2.1: the unpinned quintic slope is about 1.74 (+-0.01).
         let free = OddPolynomial::new(least_squares_odd(&heel, &gz, 5, None).unwrap());
         assert!((free.slope(0.0) - 1.74).abs() < 0.01, "{}", free.slope(0.0));
         // The table's last point is 0.102 m at 60 deg, so the fit vanishes beyond 60 deg but

@@ -1,4 +1,4 @@
-//! The whole method for one ship (method.md sections 4 and 5): every basin the survivability
+//! The whole method for one ship (docs/method.md sections 4 and 5): every basin the survivability
 //! curves need, computed once each through a cache keyed by the exact equation, grid and
 //! integration settings, then the survivability rows and limiting heights.
 //! Used by `assess`, `sweep` (where the cache reuses basins across cases) and `check`.

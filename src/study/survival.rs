@@ -1,4 +1,4 @@
-//! Survivability curves (method.md section 5): per wave height, the real ship's safe area against
+//! Survivability curves (docs/method.md section 5): per wave height, the real ship's safe area against
 //! the IMO minimum ship's, total/covered/mean percentages, GIM, and the limiting wave heights.
 
 use serde::Serialize;
@@ -27,7 +27,7 @@ pub struct SurvivabilityRow {
     pub lim: f64,
 }
 
-/// The columns of `survivability.csv`, in order (interface.md, plus `lim`).
+/// The columns of `survivability.csv`, in order (docs/cli.md, plus `lim`).
 pub const COLUMNS: [&str; 9] = [
     "wave_height_m",
     "safe_area_ship",
@@ -170,7 +170,7 @@ pub fn crossing(rows: &[SurvivabilityRow], level: f64, strict: bool) -> Option<f
 }
 
 impl Survivability {
-    /// Assemble the curves and read off the limiting heights (method.md section 5).
+    /// Assemble the curves and read off the limiting heights (docs/method.md section 5).
     pub fn new(rows: Vec<SurvivabilityRow>) -> Survivability {
         let limiting_height = crossing(&rows, 100.0, true);
         let zero_height = crossing(&rows, 0.0, false);
@@ -213,7 +213,7 @@ impl Survivability {
         }
     }
 
-    /// `survivability.csv`: the columns of interface.md (areas in rad^2/s) plus `lim`.
+    /// `survivability.csv`: the columns of docs/cli.md (areas in rad^2/s) plus `lim`.
     pub fn to_csv(&self) -> String {
         let mut s = COLUMNS.join(",");
         s.push('\n');
