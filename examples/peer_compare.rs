@@ -4,7 +4,9 @@
 //! Compiles `../shared/reference/peer_c2.c` (relative to this crate) with
 //! `gcc -O3 -march=native -fopenmp`, then for m0 = 1e6 and 0 N m and 1 and 2 threads runs both
 //! solvers (best of three runs each; peer's own loop timer, capsize's `basin::compute` wall time)
-//! and prints one table row per case.
+//! and prints one table row per case. Both run with the step capsize actually uses (forced:
+//! the largest step <= 0.1 s that divides the wave period, docs/method.md "Time step of forced
+//! basins"; calm: 0.1 s), so they solve the same discrete problem.
 //!
 //! Run: `cargo run --release --example peer_compare`
 
@@ -56,8 +58,11 @@ fn run() -> Result<(), String> {
     );
     for m0 in [1e6, 0.0] {
         let (eq, _, _) = basin::canonical_case(m0);
+        let dt = basin::step_used(&eq, &integ)
+            .map_err(|e| e.to_string())?
+            .dt;
         for threads in [1, 2] {
-            let (peer_s, peer_safe) = best_peer(&exe, m0, threads)?;
+            let (peer_s, peer_safe) = best_peer(&exe, m0, dt, threads)?;
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()
@@ -91,10 +96,12 @@ fn run() -> Result<(), String> {
 }
 
 /// Best of [`RUNS`] peer runs: (its loop seconds, its safe cells).
-fn best_peer(exe: &PathBuf, m0: f64, threads: usize) -> Result<(f64, u64), String> {
+fn best_peer(exe: &PathBuf, m0: f64, dt: f64, threads: usize) -> Result<(f64, u64), String> {
     let mut best = (f64::INFINITY, 0);
     for _ in 0..RUNS {
         let m0 = format!("{m0}");
+        // Shortest round-trip decimal: `atof` reads back the same double.
+        let dt = format!("{dt}");
         let out = Command::new(exe)
             .env("OMP_NUM_THREADS", threads.to_string())
             .args([
@@ -111,7 +118,7 @@ fn best_peer(exe: &PathBuf, m0: f64, threads: usize) -> Result<(f64, u64), Strin
                 "200",
                 "200",
                 "2000",
-                "0.1",
+                &dt,
                 "1.2155244750478769",
                 "0",
                 "0.44226",

@@ -43,6 +43,8 @@ pub struct BasinRecord {
     pub safe_area: f64,
     /// RK4 point-steps integrated.
     pub point_steps: u64,
+    /// The RK4 step used, s (under waves: a whole number of steps per wave period).
+    pub dt_s: f64,
     /// Wall time, s (0 when reused from the cache).
     pub seconds: f64,
     /// Whether it came from the cache.
@@ -173,6 +175,7 @@ pub fn assess(
             cells: b.safe.len(),
             safe_area: b.safe_area(),
             point_steps: b.point_steps,
+            dt_s: b.integration.dt,
             seconds,
             reused,
         });

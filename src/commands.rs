@@ -350,6 +350,10 @@ fn add_pictures(
     );
     let imo_label = reference_label(ship.imo.reference);
     for ((&h, real), imo) in ship.waves.heights.iter().zip(&a.real).zip(&a.imo) {
+        let forcing = format!(
+            "{forcing}; RK4 step {} s (real), {} s (IMO), {} s",
+            real.integration.dt, imo.integration.dt, real.integration.duration
+        );
         let png = plot::basin_png(&plot::BasinPicture {
             ship_name: &ship.name,
             wave_height: h,
@@ -551,7 +555,7 @@ fn basin_cmd(args: cli::BasinArgs) -> Result<()> {
             threads: rayon::current_num_threads(),
             equation: &eq,
             grid,
-            integration: integ,
+            integration: b.integration,
             conventions: conventions(ship.imo.reference),
             warnings: &warnings,
             csv: None,
@@ -567,8 +571,8 @@ fn basin_cmd(args: cli::BasinArgs) -> Result<()> {
             b.safe_area(),
             grid.n_phi,
             grid.n_rate,
-            integ.duration,
-            integ.dt,
+            b.integration.duration,
+            b.integration.dt,
             FORCING_CONVENTION
         );
         println!(

@@ -313,6 +313,10 @@ mod tests {
                 phi_range: [-1.0, 1.0],
                 rate_range: [-1.0, 1.0],
             },
+            integration: crate::basin::Integration {
+                duration: 1.0,
+                dt: 1.0,
+            },
             safe_cells: cells.iter().filter(|&&s| s).count(),
             capsize_time: vec![0.0; n * n],
             safe: cells,

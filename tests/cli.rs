@@ -436,6 +436,21 @@ fn basin_command_reproduces_the_peer_solver_counts() {
         // Safe area = cells x cell area, (3 / 200) (1.6 / 200) rad^2/s per cell.
         let area = v["safe_area_rad2_s"].as_f64().unwrap();
         assert!((area - safe as f64 * 0.015 * 0.008).abs() < 1e-9);
+        // The step used (docs/method.md, "Time step of forced basins"): in waves the largest
+        // step <= time_step_s = 0.1 s dividing T = 2 pi / omega into whole steps (120 for
+        // omega = 0.5254 rad/s), in calm water 0.1 s itself.
+        let dt = v["integration"]["dt_s"].as_f64().unwrap();
+        let omega = v["equation"]["omega_rad_s"].as_f64().unwrap();
+        let period = 2.0 * std::f64::consts::PI / omega;
+        let expected_dt = if h == "0" {
+            0.1
+        } else {
+            period / (period / 0.1).ceil()
+        };
+        assert!((dt - expected_dt).abs() < 1e-15, "H = {h} m: dt {dt}");
+        if h == "1" {
+            assert_eq!((period / dt).round(), 120.0, "omega {omega}");
+        }
     }
 }
 

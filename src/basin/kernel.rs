@@ -6,6 +6,8 @@
 //! Both kernels perform the same IEEE operations in the same order (plain `a * b + c`, never
 //! fused), so they agree bit for bit on every target.
 
+use super::forcing::{ForcingTable, TimeGrid};
+
 /// Steps between compactions of a tile, "all lanes done" checks and calm-water exit tests.
 /// Capsize is still tested (and the lane frozen) after every step; the round length only bounds
 /// how long a dead lane idles before it is dropped. Results do not depend on it except through
@@ -90,8 +92,8 @@ pub(crate) struct Prepared {
     pub full: Terms,
     /// Capsize angle.
     pub phi_v: f64,
-    /// (dt/2) (M0 / I) cos(omega t) at t = j dt / 2, j = 0 ..= 2 n_steps.
-    pub forcing: Vec<f64>,
+    /// (dt/2) M(t) / I at the half steps (one period when periodic).
+    pub forcing: ForcingTable,
     /// Number of RK4 steps.
     pub n_steps: usize,
     /// dt, dt / 2, dt / 6.
@@ -106,7 +108,8 @@ pub(crate) struct Prepared {
 
 impl Prepared {
     /// Tabulate everything that is shared by all cells of a basin.
-    pub fn new(eq: &super::Equation, dt: f64, n_steps: usize, calm_exit: bool) -> Prepared {
+    pub fn new(eq: &super::Equation, time: &TimeGrid, calm_exit: bool) -> Prepared {
+        let (dt, n_steps) = (time.dt, time.n_steps);
         let inv = 1.0 / eq.inertia;
         let wi = eq.weight * inv;
         let coef: Vec<f64> = eq.gz.coefficients.iter().map(|c| wi * c).collect();
@@ -115,10 +118,7 @@ impl Prepared {
             .enumerate()
             .map(|(i, c)| c / (2 * i + 2) as f64)
             .collect();
-        let fi = 0.5 * dt * eq.m0 * inv;
-        let forcing = (0..=2 * n_steps)
-            .map(|j| fi * (eq.omega * (0.5 * dt * j as f64)).cos())
-            .collect();
+        let forcing = ForcingTable::harmonic(0.5 * dt * eq.m0 * inv, eq.omega, time);
         let mut prepared = Prepared {
             coef,
             pot,
@@ -190,7 +190,8 @@ fn accel(coef: &[f64], b1: f64, b2: f64, x: f64, v: f64, f: f64) -> f64 {
 /// v_new = v + (a1 + 2 a2 + a3 + a4) / 3 is the classical dt/6 (k1 + 2 k2 + 2 k3 + k4).
 #[inline(always)]
 pub(crate) fn rk4_step(k: &Prepared, x: f64, v: f64, s: usize) -> (f64, f64) {
-    let (f0, f1, f2) = (k.forcing[2 * s], k.forcing[2 * s + 1], k.forcing[2 * s + 2]);
+    let f = k.forcing.window(s, s + 1);
+    let (f0, f1, f2) = (f[0], f[1], f[2]);
     let (hf, ff) = (&k.half, &k.full);
     let a1 = accel(&hf.coef, hf.b1, hf.b2, x, v, f0);
     let x2 = x + k.h2 * v;
@@ -282,7 +283,7 @@ fn lanes_round<const L: usize, const NC: usize>(
     let mut a3 = [0.0; L];
     let mut v2 = [0.0; L];
     let mut v3 = [0.0; L];
-    let forcing = &k.forcing[2 * s0..2 * s1 + 1];
+    let forcing = k.forcing.window(s0, s1);
     for s in 0..s1 - s0 {
         let (f0, f1, f2) = (forcing[2 * s], forcing[2 * s + 1], forcing[2 * s + 2]);
         let f1f = f1 + f1;

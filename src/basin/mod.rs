@@ -4,6 +4,7 @@
 //! thread count, and with an exact early exit for cells trapped below the separatrix energy in
 //! calm water (method.md section 6). The kernels themselves live in [`kernel`].
 
+pub mod forcing;
 pub mod kernel;
 
 use rayon::prelude::*;
@@ -13,6 +14,7 @@ use crate::Result;
 use crate::gz::OddPolynomial;
 use crate::input_err;
 
+pub use forcing::TimeGrid;
 pub use kernel::Isa;
 
 /// The roll equation of method.md section 1, in SI:
@@ -82,6 +84,9 @@ pub struct Basin {
     pub capsize_time: Vec<f64>,
     /// Number of safe cells.
     pub safe_cells: usize,
+    /// The integration settings actually used: the requested duration and the RK4 step of
+    /// [`step_used`] (a whole number of steps per forcing period).
+    pub integration: Integration,
     /// RK4 point-steps actually integrated (work measure): the sum over cells of the steps each
     /// one needed (to its capsize, its calm exit, or the end). Dead lanes idling in a tile are not
     /// counted, so it is the same for every kernel and thread count.
@@ -148,8 +153,9 @@ pub fn canonical_case(m0: f64) -> (Equation, Grid, Integration) {
     )
 }
 
-/// Largest number of RK4 steps of one basin: the forcing table holds 2 n + 1 values, so 1e7
-/// steps (e.g. 5e5 s at 0.05 s, 250 times the paper's 2000 s) take 160 MB.
+/// Largest number of RK4 steps of one basin: an aperiodic forcing table holds 2 n + 1 values,
+/// so 1e7 steps (e.g. 5e5 s at 0.05 s, 250 times the paper's 2000 s) take 160 MB; a periodic
+/// table holds one period.
 const MAX_STEPS: f64 = 1e7;
 
 /// Largest number of cells of one basin.
@@ -206,8 +212,8 @@ pub fn compute_with(
 ) -> Result<Basin> {
     validate_grid(grid)?;
     check_time_step(eq, integ)?;
-    let n_steps = n_steps(integ)?;
-    let prepared = kernel::Prepared::new(eq, integ.dt, n_steps, opts.calm_exit);
+    let time = time_grid(eq, integ)?;
+    let prepared = kernel::Prepared::new(eq, &time, opts.calm_exit);
     let cells = CellCentres::new(grid);
     let n = grid.n_phi * grid.n_rate;
 
@@ -244,13 +250,17 @@ pub fn compute_with(
             if s == 0 {
                 f64::INFINITY
             } else {
-                s as f64 * integ.dt
+                s as f64 * time.dt
             }
         })
         .collect();
     let safe_cells = safe.iter().filter(|&&s| s).count();
     Ok(Basin {
         grid: *grid,
+        integration: Integration {
+            duration: integ.duration,
+            dt: time.dt,
+        },
         safe,
         capsize_time,
         safe_cells,
@@ -363,8 +373,9 @@ pub fn check_time_step(eq: &Equation, integ: &Integration) -> Result<Vec<String>
     Ok(warnings)
 }
 
-/// The states (phi, rate) after each of round(duration / dt) RK4 steps from (phi0, rate0), with
-/// no capsize test: the scalar kernel's own step, exposed for convergence checks and plots.
+/// The states (phi, rate) after each RK4 step from (phi0, rate0), with no capsize test: the
+/// scalar kernel's own step on the basin's time grid ([`step_used`]: under regular waves the
+/// step divides the wave period), exposed for convergence checks and plots.
 pub fn rk4_trajectory(
     eq: &Equation,
     phi0: f64,
@@ -373,10 +384,10 @@ pub fn rk4_trajectory(
 ) -> Result<Vec<[f64; 2]>> {
     validate_equation(eq)?;
     validate_integration(integ)?;
-    let n = n_steps(integ)?;
-    let k = kernel::Prepared::new(eq, integ.dt, n, false);
+    let time = time_grid(eq, integ)?;
+    let k = kernel::Prepared::new(eq, &time, false);
     let (mut x, mut v) = (phi0, rate0);
-    Ok((0..n)
+    Ok((0..time.n_steps)
         .map(|s| {
             (x, v) = kernel::rk4_step(&k, x, v, s);
             [x, v]
@@ -384,17 +395,30 @@ pub fn rk4_trajectory(
         .collect())
 }
 
-fn n_steps(integ: &Integration) -> Result<usize> {
-    let n = (integ.duration / integ.dt).round();
-    if !(1.0..=MAX_STEPS).contains(&n) {
-        return Err(input_err!(
-            "`basin.duration_s` / `basin.time_step_s` = {} / {} gives {n} steps; it must give \
+/// The integration settings a basin of `eq` actually uses: `integ.duration`, and as step
+/// `integ.dt` in calm water or the largest step <= `integ.dt` that divides the wave period
+/// T = 2 pi / omega into whole steps (docs/method.md, "Time step of forced basins"): then every
+/// period is the same floating-point map.
+pub fn step_used(eq: &Equation, integ: &Integration) -> Result<Integration> {
+    validate_integration(integ)?;
+    Ok(Integration {
+        duration: integ.duration,
+        dt: time_grid(eq, integ)?.dt,
+    })
+}
+
+/// The time grid of `eq` under `integ` (see [`step_used`]).
+pub fn time_grid(eq: &Equation, integ: &Integration) -> Result<TimeGrid> {
+    let omega = (eq.m0 != 0.0).then_some(eq.omega);
+    TimeGrid::new(integ.duration, integ.dt, omega, MAX_STEPS).ok_or_else(|| {
+        input_err!(
+            "`basin.duration_s` / `basin.time_step_s` = {} / {} gives {} steps; it must give \
              between 1 and {MAX_STEPS:e}",
             integ.duration,
-            integ.dt
-        ));
-    }
-    Ok(n as usize)
+            integ.dt,
+            (integ.duration / integ.dt).round()
+        )
+    })
 }
 
 fn validate_integration(integ: &Integration) -> Result<()> {
@@ -410,7 +434,16 @@ fn validate_integration(integ: &Integration) -> Result<()> {
             integ.dt
         ));
     }
-    n_steps(integ).map(|_| ())
+    let n = (integ.duration / integ.dt).round();
+    if !(1.0..=MAX_STEPS).contains(&n) {
+        return Err(input_err!(
+            "`basin.duration_s` / `basin.time_step_s` = {} / {} gives {n} steps; it must give \
+             between 1 and {MAX_STEPS:e}",
+            integ.duration,
+            integ.dt
+        ));
+    }
+    Ok(())
 }
 
 fn validate_grid(grid: &Grid) -> Result<()> {

@@ -41,6 +41,14 @@ fn with(eq: &Equation, grid: &Grid, integ: &Integration, kernel: Kernel, calm: b
     compute_with(eq, grid, integ, &opts).expect("valid test case")
 }
 
+/// One step of 1 s.
+fn unit_step() -> Integration {
+    Integration {
+        duration: 1.0,
+        dt: 1.0,
+    }
+}
+
 /// Bitwise equality of two basins, capsize times included.
 fn assert_same(a: &Basin, b: &Basin, what: &str) {
     assert_eq!(a.safe, b.safe, "{what}: safe flags differ");
@@ -121,12 +129,14 @@ fn unforced_basin_is_symmetric_cell_by_cell() {
     }
 }
 
-/// Final-state error of RK4 after 10 s against an analytic solution, for step dt.
+/// Final-state error of RK4 after about 10 s against an analytic solution, for a step of at
+/// most dt (forced: the step that divides the wave period, so the end time is n dt_used).
 fn rk4_error(eq: &Equation, dt: f64, exact: impl Fn(f64) -> f64) -> f64 {
     let integ = Integration { duration: 10.0, dt };
+    let time = time_grid(eq, &integ).unwrap();
     let traj = rk4_trajectory(eq, 0.0, 0.0, &integ).unwrap();
     let last = traj.last().unwrap();
-    (last[0] - exact(10.0)).abs()
+    (last[0] - exact(time.n_steps as f64 * time.dt)).abs()
 }
 
 #[test]
@@ -232,7 +242,7 @@ fn rk4_energy_rise_is_far_below_the_calm_margin() {
     // Steps: T_n / 20 (the largest check_time_step allows) and 2 pi / (20 omega_max).
     let t20 = |eq: &Equation| 2.0 * std::f64::consts::PI / eq.gz.coefficients[0].sqrt() / 20.0;
     let stiff = |eq: &Equation| {
-        let k = kernel::Prepared::new(eq, 1.0, 1, false);
+        let k = kernel::Prepared::new(eq, &time_grid(eq, &unit_step()).unwrap(), false);
         2.0 * std::f64::consts::PI / kernel::max_stiffness(&k.coef, eq.phi_v).sqrt() / 20.0
     };
     let cases = [
@@ -246,7 +256,7 @@ fn rk4_energy_rise_is_far_below_the_calm_margin() {
             duration: 160.0 * tn,
             dt,
         };
-        let k = kernel::Prepared::new(&eq, dt, 1, false);
+        let k = kernel::Prepared::new(&eq, &time_grid(&eq, &Integration { duration: dt, dt }).unwrap(), false);
         let margin = kernel::calm_margin(&k.coef, eq.phi_v, dt);
         let barrier = k.potential(eq.phi_v);
         let mut worst: f64 = 0.0;
@@ -378,6 +388,7 @@ fn csv_has_the_highest_rate_on_top() {
     let safe = vec![true, false, false, false, false, true];
     let b = Basin {
         grid,
+        integration: unit_step(),
         capsize_time: safe
             .iter()
             .map(|&s| if s { f64::INFINITY } else { 1.0 })
