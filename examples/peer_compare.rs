@@ -58,9 +58,7 @@ fn run() -> Result<(), String> {
     );
     for m0 in [1e6, 0.0] {
         let (eq, _, _) = basin::canonical_case(m0);
-        let dt = basin::step_used(&eq, &integ)
-            .map_err(|e| e.to_string())?
-            .dt;
+        let dt = basin::step_used(&eq, &integ).map_err(|e| e.to_string())?.dt;
         for threads in [1, 2] {
             let (peer_s, peer_safe) = best_peer(&exe, m0, dt, threads)?;
             let pool = rayon::ThreadPoolBuilder::new()

@@ -139,7 +139,10 @@ mod tests {
         assert_eq!(t.n_steps, 20069);
         // Calm water keeps dt_max; a period longer than the run is aperiodic at dt_max.
         let calm = TimeGrid::new(2000.0, 0.1, None, 1e7).unwrap();
-        assert_eq!((calm.dt, calm.n_steps, calm.period_steps), (0.1, 20000, Some(1)));
+        assert_eq!(
+            (calm.dt, calm.n_steps, calm.period_steps),
+            (0.1, 20000, Some(1))
+        );
         let slow = TimeGrid::new(10.0, 0.1, Some(0.1), 1e7).unwrap();
         assert_eq!((slow.dt, slow.n_steps, slow.period_steps), (0.1, 100, None));
         assert!(TimeGrid::new(10.0, 1e-7, None, 1e7).is_none());

@@ -256,7 +256,11 @@ fn rk4_energy_rise_is_far_below_the_calm_margin() {
             duration: 160.0 * tn,
             dt,
         };
-        let k = kernel::Prepared::new(&eq, &time_grid(&eq, &Integration { duration: dt, dt }).unwrap(), false);
+        let k = kernel::Prepared::new(
+            &eq,
+            &time_grid(&eq, &Integration { duration: dt, dt }).unwrap(),
+            false,
+        );
         let margin = kernel::calm_margin(&k.coef, eq.phi_v, dt);
         let barrier = k.potential(eq.phi_v);
         let mut worst: f64 = 0.0;
