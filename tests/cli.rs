@@ -579,8 +579,9 @@ fn repository_text_files() -> Vec<(PathBuf, String)> {
 
 /// Section numbers of docs/method.md ("3.2" from "### 3.2 ...", "5" from "## 5. ...").
 fn method_sections() -> Vec<String> {
-    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/method.md"))
-        .expect("docs/method.md exists");
+    let text =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/method.md"))
+            .expect("docs/method.md exists");
     text.lines()
         .filter(|l| l.starts_with("## ") || l.starts_with("### "))
         .filter_map(|l| l.split_whitespace().nth(1))
@@ -639,7 +640,9 @@ fn the_repository_cites_only_its_own_docs_and_the_literature() {
                     .collect();
                 let number = number.trim_end_matches('.');
                 if !number.is_empty() && !sections.iter().any(|s| s == number) {
-                    problems.push(format!("{at}: docs/method.md has no section {number}: {line}"));
+                    problems.push(format!(
+                        "{at}: docs/method.md has no section {number}: {line}"
+                    ));
                 }
             }
         }

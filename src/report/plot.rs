@@ -17,8 +17,8 @@ use plotters::prelude::{
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{BLACK, Color, FontStyle, IntoFont, RGBColor, ShapeStyle, TextStyle, WHITE};
 
-use crate::basin::Grid;
 use super::raster::{self, Clip, Mapping, Stroke};
+use crate::basin::Grid;
 use crate::stability::criteria::{self, CriteriaReport};
 use crate::stability::gz::GzCurve;
 use crate::study::survival::SurvivabilityRow;
@@ -917,7 +917,9 @@ fn render_gz(p: &GzPicture) -> DrawResult<(Vec<u8>, GzFrame)> {
             .and_then(|r| r.results.iter().find(|x| x.id == id))
             .map(|x| (x.actual, x.required))
     };
-    let mut areas: Vec<(Vec<(f64, f64)>, RGBColor, Vec<String>)> = Vec::new();
+    // (outline under the curve in deg and m, fill colour, legend lines) per shaded area.
+    type Shaded = (Vec<(f64, f64)>, RGBColor, Vec<String>);
+    let mut areas: Vec<Shaded> = Vec::new();
     let area_text = |label: &str, id: &str| -> Vec<String> {
         let mut lines = vec![label.to_string()];
         if let Some((value, required)) = actual(id) {

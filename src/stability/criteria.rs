@@ -96,7 +96,7 @@ pub fn check(
 pub fn table_samples(heel: &[f64], gz: &[f64], up_to: f64, n: usize) -> Vec<(f64, f64)> {
     let p = Pchip::with_origin(heel, gz);
     let end = up_to.min(p.end());
-    if !(end > 0.0) || n == 0 {
+    if end.is_nan() || end <= 0.0 || n == 0 {
         return Vec::new();
     }
     (0..=n)
