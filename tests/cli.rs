@@ -103,7 +103,7 @@ fn assess_writes_every_output_consistently() {
     assert_eq!(rows.len(), 4);
     for r in &rows {
         let (total, covered, mean) = (r[4], r[5], r[6]);
-        // covered <= min(total, 100), mean = average (method.md section 5), to rounding.
+        // covered <= min(total, 100), mean = average (docs/method.md section 5), to rounding.
         assert!(covered <= total.min(100.0) + 1e-9, "{r:?}");
         assert!((mean - 0.5 * (total + covered)).abs() < 1e-9, "{r:?}");
         // covered area <= both areas
@@ -171,7 +171,14 @@ fn criteria_runs_on_every_ship() {
             assert!(s.contains("area_0_30") && s.contains("gm"), "{s}");
             let j = run(&["criteria", p.to_str().unwrap(), "--json"], dir.path());
             let v: serde_json::Value = serde_json::from_slice(&j.stdout).expect("json");
-            assert_eq!(v["results"].as_array().unwrap().len(), 6);
+            // A file with `[[condition]]` gives one report per condition.
+            let reports: Vec<&serde_json::Value> = match v["conditions"].as_array() {
+                Some(c) => c.iter().map(|c| &c["criteria"]).collect(),
+                None => vec![&v],
+            };
+            for r in reports {
+                assert_eq!(r["results"].as_array().unwrap().len(), 6, "{p:?}");
+            }
         }
     }
 }
@@ -187,7 +194,7 @@ fn coefficients_reports_the_exact_model_of_the_comparison_case() {
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let m = &v["model"];
-    // Given in the file (reference/case_imo3.toml): the overrides win over every estimate.
+    // Given in the file (ships/imo3_exact.toml, docs/method.md 12.1): the overrides win over every estimate.
     assert_eq!(m["inertia"]["value"].as_f64().unwrap(), 1.1e7);
     assert_eq!(m["damping"]["b1"]["value"].as_f64().unwrap(), 5.78e5);
     assert_eq!(m["damping"]["b2"]["value"].as_f64().unwrap(), 1.1e6);
@@ -393,7 +400,7 @@ fn same_waves_reference_and_heights_without_calm() {
     let (_, rows) = read_csv(&dir.path().join("o/survivability.csv"));
     assert_eq!(rows.len(), 2);
     // The IMO reference is recomputed at each height, so its area changes with H
-    // (method.md section 5, option "same waves"), and GIM is measured against the real ship's
+    // (docs/method.md section 5, option "same waves"), and GIM is measured against the real ship's
     // calm basin even though H = 0 is not among the heights.
     assert_ne!(
         rows[0][2], rows[1][2],
@@ -419,7 +426,7 @@ fn same_waves_reference_and_heights_without_calm() {
 
 #[test]
 fn basin_command_reproduces_the_peer_solver_counts() {
-    // reference/README.md: on the canonical case (ships/imo3_exact.toml, 200 x 200, 2000 s,
+    // docs/method.md 12.1: on the canonical case (ships/imo3_exact.toml, 200 x 200, 2000 s,
     // dt 0.1 s) peer_c2 finds 9275 safe cells of 40000 at m0 = 1e6 N m (H = 1 m) and 16968 at
     // m0 = 0. Tolerance: 0.1 % of the cells (40), the agreement the basin issue asks for.
     let dir = tempfile::tempdir().unwrap();
@@ -440,6 +447,21 @@ fn basin_command_reproduces_the_peer_solver_counts() {
         // Safe area = cells x cell area, (3 / 200) (1.6 / 200) rad^2/s per cell.
         let area = v["safe_area_rad2_s"].as_f64().unwrap();
         assert!((area - safe as f64 * 0.015 * 0.008).abs() < 1e-9);
+        // The step used (docs/method.md, "Time step of forced basins"): in waves the largest
+        // step <= time_step_s = 0.1 s dividing T = 2 pi / omega into whole steps (120 for
+        // omega = 0.5254 rad/s), in calm water 0.1 s itself.
+        let dt = v["integration"]["dt_s"].as_f64().unwrap();
+        let omega = v["equation"]["omega_rad_s"].as_f64().unwrap();
+        let period = 2.0 * std::f64::consts::PI / omega;
+        let expected_dt = if h == "0" {
+            0.1
+        } else {
+            period / (period / 0.1).ceil()
+        };
+        assert!((dt - expected_dt).abs() < 1e-15, "H = {h} m: dt {dt}");
+        if h == "1" {
+            assert_eq!((period / dt).round(), 120.0, "omega {omega}");
+        }
     }
 }
 
@@ -568,7 +590,7 @@ fn actual(report: &serde_json::Value, id: &str) -> f64 {
 
 #[test]
 fn a_kg_sweep_moves_gm_and_areas_by_the_correction_and_fails_past_the_limit() {
-    // docs/method.md, "Loading condition": GM(KG) = GM0 - dKG, area 0-a changes by
+    // docs/method.md section 7: GM(KG) = GM0 - dKG, area 0-a changes by
     // -dKG (1 - cos a). coaster45: KG0 = 2.9 m, GM0 = 0.9 m. Exact to rounding (1e-9).
     let dir = tempfile::tempdir().unwrap();
     let ship = ships().join("coaster45.toml");
@@ -747,5 +769,340 @@ fn kg_limit_of_a_box_agrees_with_the_wall_sided_formula() {
         stdout(&t).contains("governed by `area_0_30`"),
         "{}",
         stdout(&t)
+    );
+}
+
+/// Every file of the repository a reader gets: sources, ship files, docs, tests, README.
+fn repository_text_files() -> Vec<(PathBuf, String)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut out = Vec::new();
+    let mut stack: Vec<PathBuf> = ["src", "ships", "docs", "tests", "benches", "examples"]
+        .iter()
+        .map(|d| root.join(d))
+        .collect();
+    for f in ["README.md", "CHANGELOG.md", "Cargo.toml"] {
+        stack.push(root.join(f));
+    }
+    while let Some(p) = stack.pop() {
+        if p.is_dir() {
+            for e in std::fs::read_dir(&p).expect("readable directory") {
+                stack.push(e.expect("directory entry").path());
+            }
+        } else if let Ok(text) = std::fs::read_to_string(&p) {
+            out.push((p.strip_prefix(root).expect("inside").to_path_buf(), text));
+        }
+    }
+    out
+}
+
+/// Section numbers of docs/method.md ("3.2" from "### 3.2 ...", "5" from "## 5. ...").
+fn method_sections() -> Vec<String> {
+    let text =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/method.md"))
+            .expect("docs/method.md exists");
+    text.lines()
+        .filter(|l| l.starts_with("## ") || l.starts_with("### "))
+        .filter_map(|l| l.split_whitespace().nth(1))
+        .map(|n| n.trim_end_matches('.').to_string())
+        .filter(|n| n.chars().next().is_some_and(|c| c.is_ascii_digit()))
+        .collect()
+}
+
+#[test]
+fn the_repository_cites_only_its_own_docs_and_the_literature() {
+    // The product stands alone: no citation of the team's notes outside the repository, no bare
+    // cite of the method file without `docs/`, and every docs/method.md section cited exists. The
+    // patterns are assembled so that this test does not find itself.
+    let forbidden = [
+        concat!("..", "/shared"),
+        concat!("shared", "/method"),
+        concat!("shared", "/interface"),
+        concat!("shared", "/reference"),
+        concat!("shared", "/ships-data"),
+        concat!("interface", ".md"),
+        concat!("reference", "/ikeda"),
+        concat!("reference", "/case_imo3"),
+        concat!("reference", "/README"),
+        concat!("reference", "/weather"),
+        concat!("reference", "/diagrams"),
+        concat!("ships", "-data/README"),
+    ];
+    let sections = method_sections();
+    assert!(sections.contains(&"3.2".to_string()) && sections.contains(&"12.1".to_string()));
+    let name = concat!("method", ".md");
+    let mut problems = Vec::new();
+    for (path, text) in repository_text_files() {
+        for (n, line) in text.lines().enumerate() {
+            let at = format!("{}:{}", path.display(), n + 1);
+            for f in forbidden {
+                if line.contains(f) {
+                    problems.push(format!("{at}: cites `{f}`: {line}"));
+                }
+            }
+            for (k, _) in line.match_indices(name) {
+                let before = &line[..k];
+                // A markdown link inside docs/ (`](method.md)`) is relative to docs/ itself.
+                if !(before.ends_with("docs/") || before.ends_with("](")) {
+                    problems.push(format!("{at}: `{name}` without `docs/`: {line}"));
+                    continue;
+                }
+                // "docs/method.md 3.2", "docs/method.md section 5", "docs/method.md sections 4 and 5".
+                let rest = line[k + name.len()..].trim_start_matches([',', ' ']);
+                let rest = rest
+                    .strip_prefix("sections ")
+                    .or_else(|| rest.strip_prefix("section "))
+                    .unwrap_or(rest);
+                let number: String = rest
+                    .chars()
+                    .take_while(|c| c.is_ascii_digit() || *c == '.')
+                    .collect();
+                let number = number.trim_end_matches('.');
+                if !number.is_empty() && !sections.iter().any(|s| s == number) {
+                    problems.push(format!(
+                        "{at}: docs/method.md has no section {number}: {line}"
+                    ));
+                }
+            }
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+/// A deep box pontoon (B 12 m, L 60 m, D 11.5 m) as cross curves at draughts 5.0, 5.5 and
+/// 6.0 m: KN = sin(phi) (KB + BM (1 + tan^2(phi)/2)) (wall-sided, KB = d/2, BM = B^2/(12 d)),
+/// KM = KB + BM, displacement = 1.025 x 60 x 12 x d t. Heel 0 to 40 deg every 5 deg.
+fn box_cross_curves(extra_hull: &str, conditions: &str) -> String {
+    let heel: Vec<f64> = (0..=8).map(|k| 5.0 * k as f64).collect();
+    let drafts = [5.0_f64, 5.5, 6.0];
+    let rows: Vec<String> = drafts
+        .iter()
+        .map(|&d| {
+            let (kb, bm) = (d / 2.0, 144.0 / (12.0 * d));
+            let kn: Vec<String> = heel
+                .iter()
+                .map(|h| format!("{:.9}", wall_sided(h.to_radians(), kb, bm, 0.0)))
+                .collect();
+            format!("[{}]", kn.join(", "))
+        })
+        .collect();
+    let disp: Vec<String> = drafts
+        .iter()
+        .map(|d| format!("{}", 1.025 * 720.0 * d))
+        .collect();
+    let km: Vec<String> = drafts
+        .iter()
+        .map(|d| format!("{}", d / 2.0 + 144.0 / (12.0 * d)))
+        .collect();
+    format!(
+        "name = \"box\"\n[hull]\nlpp_m = 60.0\nbreadth_m = 12.0\ndepth_m = 11.5\nkg_m = 4.0\n{extra_hull}\n[cross_curves]\nheel_deg = {heel:?}\ndisplacement_t = [{}]\ndraft_m = {drafts:?}\nkm_m = [{}]\nkn_m = [{}]\n[roll]\nlinear_damping = 1.0e6\nquadratic_damping = 1.0e6\n{conditions}",
+        disp.join(", "),
+        km.join(", "),
+        rows.join(", ")
+    )
+}
+
+#[test]
+fn a_cross_curve_ship_equals_the_same_ship_given_as_a_gz_table() {
+    // At the middle displacement (draught 5.5 m, 4059 t), KG 4.0 m, FSM 406 t m
+    // (FSM / displacement = 0.1 m): GZ = KN - (KG + 0.1) sin(phi), GM = KM - 4.1.
+    let dir = tempfile::tempdir().unwrap();
+    let delta = 1.025 * 720.0 * 5.5;
+    let fsm = 0.1 * delta;
+    let cross = dir.path().join("cross.toml");
+    std::fs::write(
+        &cross,
+        box_cross_curves(
+            &format!("displacement_t = {delta}\nfree_surface_moment_t_m = {fsm}"),
+            "",
+        ),
+    )
+    .unwrap();
+    let (kb, bm) = (2.75, 144.0 / 66.0);
+    let km: f64 = kb + bm;
+    let heel: Vec<f64> = (0..=8).map(|k| 5.0 * k as f64).collect();
+    let gz_file = |gz: &[f64], reference: Option<f64>| {
+        let gz: Vec<String> = gz.iter().map(|g| format!("{g:.12}")).collect();
+        format!(
+            "name = \"box\"\n[hull]\nlpp_m = 60.0\nbreadth_m = 12.0\ndepth_m = 11.5\ndraft_m = 5.5\nblock_coefficient = 1.0\ndisplacement_t = {delta}\nkg_m = 4.0\ngm_m = {}\n[gz]\nheel_deg = {heel:?}\ngz_m = [{}]\n{}\n[roll]\nlinear_damping = 1.0e6\nquadratic_damping = 1.0e6\n",
+            km - 4.0 - 0.1,
+            gz.join(", "),
+            reference.map_or(String::new(), |r| format!("reference_kg_m = {r}"))
+        )
+    };
+    // The same lever as a KN table at reference KG = -FSM / displacement: identical numbers.
+    let kn: Vec<f64> = heel
+        .iter()
+        .map(|h| wall_sided(h.to_radians(), kb, bm, 0.0))
+        .collect();
+    let as_kn = dir.path().join("kn.toml");
+    std::fs::write(&as_kn, gz_file(&kn, Some(-0.1))).unwrap();
+    // Written out by hand at KG + FS = 4.1 m.
+    let by_hand: Vec<f64> = heel
+        .iter()
+        .map(|h| wall_sided(h.to_radians(), kb, bm, 4.1))
+        .collect();
+    let hand = dir.path().join("hand.toml");
+    std::fs::write(&hand, gz_file(&by_hand, None)).unwrap();
+
+    let c = criteria_json(dir.path(), &cross, &[]);
+    let k = criteria_json(dir.path(), &as_kn, &[]);
+    let h = criteria_json(dir.path(), &hand, &[]);
+    for id in ["area_0_30", "area_0_40", "area_30_40", "gm", "gz_30"] {
+        // Same interpolant and correction: equal to rounding of the printed table (1e-9).
+        assert!((actual(&c, id) - actual(&k, id)).abs() < 1e-9, "{id}");
+        // The hand-corrected table is interpolated after the correction, not before: the
+        // monotone cubic is not linear, so allow 2e-4 m rad (m for GZ).
+        assert!(
+            (actual(&c, id) - actual(&h, id)).abs() < 2e-4,
+            "{id}: {} vs {}",
+            actual(&c, id),
+            actual(&h, id)
+        );
+    }
+    assert!((actual(&c, "gm") - (km - 4.1)).abs() < 1e-9);
+
+    // Between rows KN, draught and KM are linear in displacement: at 3874.5 t (halfway between
+    // the 5.0 and 5.5 m rows) KM is the mean of the two rows.
+    let mid = dir.path().join("mid.toml");
+    let half = 1.025 * 720.0 * 5.25;
+    std::fs::write(
+        &mid,
+        box_cross_curves(&format!("displacement_t = {half}"), ""),
+    )
+    .unwrap();
+    let km_mid = 0.5 * ((2.5 + 144.0 / 60.0) + km);
+    let m = criteria_json(dir.path(), &mid, &[]);
+    assert!((actual(&m, "gm") - (km_mid - 4.0)).abs() < 1e-9);
+
+    // Outside the table the cross curves are not extrapolated.
+    let far = dir.path().join("far.toml");
+    std::fs::write(&far, box_cross_curves("displacement_t = 9000.0", "")).unwrap();
+    let o = run(&["criteria", far.to_str().unwrap()], dir.path());
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("`hull.displacement_t`") && stderr(&o).contains("not extrapolated"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn loading_conditions_give_one_row_and_one_folder_each() {
+    let dir = tempfile::tempdir().unwrap();
+    // A booklet of three conditions on the cross-curve box: by displacement, by draught, with a
+    // free-surface moment.
+    let conditions = format!(
+        "[[condition]]\nname = \"Light\"\ndisplacement_t = {}\nkg_m = 4.2\n[[condition]]\nname = \"Full load\"\ndraft_m = 6.0\nkg_m = 4.5\nfree_surface_moment_t_m = 443.0\n[[condition]]\nname = \"Too high\"\ndraft_m = 5.5\nkg_m = 4.85\n",
+        1.025 * 720.0 * 5.0
+    );
+    let path = dir.path().join("booklet.toml");
+    std::fs::write(&path, box_cross_curves("", &conditions)).unwrap();
+    let v = {
+        let o = run(&["criteria", path.to_str().unwrap(), "--json"], dir.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    let rows = v["conditions"].as_array().unwrap();
+    assert_eq!(rows.len(), 3);
+    // Full load: 1.025 x 720 x 6 = 4428 t, FS = 443 / 4428 = 0.1000 m, KM(6.0) = 3 + 2 = 5.0 m,
+    // GM = 5.0 - 4.5 - 0.1 = 0.4 m.
+    let full = &rows[1];
+    assert_eq!(full["name"], "Full load");
+    assert!((full["displacement_t"].as_f64().unwrap() - 4428.0).abs() < 1e-9);
+    let fs = 443.0 / 4428.0;
+    assert!((full["gm_m"].as_f64().unwrap() - (5.0 - 4.5 - fs)).abs() < 1e-9);
+    // KG 4.85 m at 5.5 m: GM = 4.932 - 4.85 = 0.082 m < 0.15 m fails.
+    assert_eq!(rows[2]["criteria"]["all_pass"], false);
+    assert_eq!(rows[0]["criteria"]["all_pass"], true);
+    let text = stdout(&run(&["criteria", path.to_str().unwrap()], dir.path()));
+    assert!(
+        text.contains("Light") && text.contains("Full load") && text.contains("FAIL"),
+        "{text}"
+    );
+    // One condition by name.
+    let o = run(
+        &[
+            "criteria",
+            path.to_str().unwrap(),
+            "--condition",
+            "Light",
+            "--json",
+        ],
+        dir.path(),
+    );
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["conditions"].as_array().unwrap().len(), 1);
+    let o = run(
+        &["criteria", path.to_str().unwrap(), "--condition", "Heavy"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("\"Light\", \"Full load\", \"Too high\""),
+        "{}",
+        stderr(&o)
+    );
+
+    // assess: one folder per condition (coaster45 at two KGs; the box's GZ never vanishes
+    // within its table, so it has no roll model).
+    let coaster = std::fs::read_to_string(ships().join("coaster45.toml")).unwrap()
+        + "\n[[condition]]\nname = \"Departure\"\nkg_m = 2.9\n[[condition]]\nname = \"Arrival, 10 % stores\"\nkg_m = 3.2\n";
+    let two = dir.path().join("two.toml");
+    std::fs::write(&two, coaster).unwrap();
+    let o = run(
+        &[
+            "assess",
+            two.to_str().unwrap(),
+            "--out",
+            "b",
+            "--grid",
+            "16",
+            "--duration",
+            "40",
+            "--heights",
+            "0,1",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    for (folder, gm) in [("departure", 0.9), ("arrival__10___stores", 0.6)] {
+        let summary = dir.path().join("b").join(folder).join("summary.json");
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+        assert!(
+            (v["ship"]["hull"]["gm_m"].as_f64().unwrap() - gm).abs() < 1e-9,
+            "{folder}"
+        );
+    }
+
+    // kg-limit: one search per condition and the limiting-KG curve over the cross curves.
+    let o = run(
+        &["kg-limit", path.to_str().unwrap(), "--out", "k", "--json"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["conditions"].as_array().unwrap().len(), 3);
+    let curve = v["displacement_curve"].as_array().unwrap();
+    assert_eq!(curve.len(), 3);
+    // At each draught, gm limits at KM - 0.15 unless an area governs lower: the envelope never
+    // exceeds KM - 0.15 m.
+    for c in curve {
+        let km = c["km_m"].as_f64().unwrap();
+        assert!(
+            c["limiting_kg_m"].as_f64().unwrap() <= km - 0.15 + 1e-3,
+            "{c}"
+        );
+    }
+    let csv = std::fs::read_to_string(dir.path().join("k/kg_limit.csv")).unwrap();
+    assert!(
+        csv.starts_with("displacement_t,km_m,limiting_kg_area_0_30_m"),
+        "{csv}"
+    );
+    assert_eq!(csv.lines().count(), 4);
+    assert_eq!(
+        png_size(&dir.path().join("k/kg_limit.png")),
+        capsize::report::plot::CHART_SIZE
     );
 }

@@ -1,10 +1,11 @@
-//! Safe basins of the roll equation (method.md section 4): for every cell centre of a grid of
+//! Safe basins of the roll equation (docs/method.md section 4): for every cell centre of a grid of
 //! initial conditions, integrate with fixed-step RK4 and flag the cell capsized as soon as
 //! |phi| > phi_v. Vectorised across cells, parallel over chunks of cells, bit-identical for any
 //! thread count, and with an exact early exit for cells trapped below the separatrix energy in
-//! calm water (method.md section 6). The kernels themselves live in [`kernel`].
+//! calm water (docs/method.md section 6). The kernels themselves live in [`kernel`].
 
 pub mod cache;
+pub mod forcing;
 pub mod kernel;
 
 use rayon::prelude::*;
@@ -16,6 +17,7 @@ use crate::roll::equation::Equation;
 use crate::stability::gz::OddPolynomial;
 
 pub use cache::BasinCache;
+pub use forcing::TimeGrid;
 pub use kernel::Isa;
 
 /// A cell-centred grid of initial conditions.
@@ -56,6 +58,9 @@ pub struct Basin {
     pub capsize_time: Vec<f64>,
     /// Number of safe cells.
     pub safe_cells: usize,
+    /// The integration settings actually used: the requested duration and the RK4 step of
+    /// [`step_used`] (a whole number of steps per forcing period).
+    pub integration: Integration,
     /// RK4 point-steps actually integrated (work measure): the sum over cells of the steps each
     /// one needed (to its capsize, its calm exit, or the end). Dead lanes idling in a tile are not
     /// counted, so it is the same for every kernel and thread count.
@@ -93,7 +98,7 @@ impl Default for Options {
     }
 }
 
-/// The canonical comparison case of `shared/reference/README.md` (the IMO 3-degree minimum ship
+/// The canonical comparison case of docs/method.md 12.1 (the IMO 3-degree minimum ship
 /// under resonant forcing; `ships/imo3_exact.toml` states the same model as a ship file): the
 /// equation at excitation amplitude `m0` (N m), its 200 x 200 grid and its integration settings.
 /// Tests, benchmarks and the peer comparison all use it, so they solve the same problem.
@@ -122,8 +127,9 @@ pub fn canonical_case(m0: f64) -> (Equation, Grid, Integration) {
     )
 }
 
-/// Largest number of RK4 steps of one basin: the forcing table holds 2 n + 1 values, so 1e7
-/// steps (e.g. 5e5 s at 0.05 s, 250 times the paper's 2000 s) take 160 MB.
+/// Largest number of RK4 steps of one basin: an aperiodic forcing table holds 2 n + 1 values,
+/// so 1e7 steps (e.g. 5e5 s at 0.05 s, 250 times the paper's 2000 s) take 160 MB; a periodic
+/// table holds one period.
 const MAX_STEPS: f64 = 1e7;
 
 /// Largest number of cells of one basin.
@@ -180,8 +186,8 @@ pub fn compute_with(
 ) -> Result<Basin> {
     validate_grid(grid)?;
     check_time_step(eq, integ)?;
-    let n_steps = n_steps(integ)?;
-    let prepared = kernel::Prepared::new(eq, integ.dt, n_steps, opts.calm_exit);
+    let time = time_grid(eq, integ)?;
+    let prepared = kernel::Prepared::new(eq, &time, opts.calm_exit);
     let cells = CellCentres::new(grid);
     let n = grid.n_phi * grid.n_rate;
 
@@ -218,13 +224,17 @@ pub fn compute_with(
             if s == 0 {
                 f64::INFINITY
             } else {
-                s as f64 * integ.dt
+                s as f64 * time.dt
             }
         })
         .collect();
     let safe_cells = safe.iter().filter(|&&s| s).count();
     Ok(Basin {
         grid: *grid,
+        integration: Integration {
+            duration: integ.duration,
+            dt: time.dt,
+        },
         safe,
         capsize_time,
         safe_cells,
@@ -246,7 +256,7 @@ impl Basin {
         self.safe_cells as f64 * self.cell_area()
     }
 
-    /// The basin as CSV (interface.md): one row per rate, top row = highest rate, columns = roll
+    /// The basin as CSV (docs/cli.md): one row per rate, top row = highest rate, columns = roll
     /// from lowest to highest, 1 safe / 0 capsized, no header.
     pub fn to_csv(&self) -> String {
         let (np, nr) = (self.grid.n_phi, self.grid.n_rate);
@@ -337,8 +347,9 @@ pub fn check_time_step(eq: &Equation, integ: &Integration) -> Result<Vec<String>
     Ok(warnings)
 }
 
-/// The states (phi, rate) after each of round(duration / dt) RK4 steps from (phi0, rate0), with
-/// no capsize test: the scalar kernel's own step, exposed for convergence checks and plots.
+/// The states (phi, rate) after each RK4 step from (phi0, rate0), with no capsize test: the
+/// scalar kernel's own step on the basin's time grid ([`step_used`]: under regular waves the
+/// step divides the wave period), exposed for convergence checks and plots.
 pub fn rk4_trajectory(
     eq: &Equation,
     phi0: f64,
@@ -347,10 +358,10 @@ pub fn rk4_trajectory(
 ) -> Result<Vec<[f64; 2]>> {
     validate_equation(eq)?;
     validate_integration(integ)?;
-    let n = n_steps(integ)?;
-    let k = kernel::Prepared::new(eq, integ.dt, n, false);
+    let time = time_grid(eq, integ)?;
+    let k = kernel::Prepared::new(eq, &time, false);
     let (mut x, mut v) = (phi0, rate0);
-    Ok((0..n)
+    Ok((0..time.n_steps)
         .map(|s| {
             (x, v) = kernel::rk4_step(&k, x, v, s);
             [x, v]
@@ -358,17 +369,30 @@ pub fn rk4_trajectory(
         .collect())
 }
 
-fn n_steps(integ: &Integration) -> Result<usize> {
-    let n = (integ.duration / integ.dt).round();
-    if !(1.0..=MAX_STEPS).contains(&n) {
-        return Err(input_err!(
-            "`basin.duration_s` / `basin.time_step_s` = {} / {} gives {n} steps; it must give \
+/// The integration settings a basin of `eq` actually uses: `integ.duration`, and as step
+/// `integ.dt` in calm water or the largest step <= `integ.dt` that divides the wave period
+/// T = 2 pi / omega into whole steps (docs/method.md, "Time step of forced basins"): then every
+/// period is the same floating-point map.
+pub fn step_used(eq: &Equation, integ: &Integration) -> Result<Integration> {
+    validate_integration(integ)?;
+    Ok(Integration {
+        duration: integ.duration,
+        dt: time_grid(eq, integ)?.dt,
+    })
+}
+
+/// The time grid of `eq` under `integ` (see [`step_used`]).
+pub fn time_grid(eq: &Equation, integ: &Integration) -> Result<TimeGrid> {
+    let omega = (eq.m0 != 0.0).then_some(eq.omega);
+    TimeGrid::new(integ.duration, integ.dt, omega, MAX_STEPS).ok_or_else(|| {
+        input_err!(
+            "`basin.duration_s` / `basin.time_step_s` = {} / {} gives {} steps; it must give \
              between 1 and {MAX_STEPS:e}",
             integ.duration,
-            integ.dt
-        ));
-    }
-    Ok(n as usize)
+            integ.dt,
+            (integ.duration / integ.dt).round()
+        )
+    })
 }
 
 fn validate_integration(integ: &Integration) -> Result<()> {
@@ -384,7 +408,16 @@ fn validate_integration(integ: &Integration) -> Result<()> {
             integ.dt
         ));
     }
-    n_steps(integ).map(|_| ())
+    let n = (integ.duration / integ.dt).round();
+    if !(1.0..=MAX_STEPS).contains(&n) {
+        return Err(input_err!(
+            "`basin.duration_s` / `basin.time_step_s` = {} / {} gives {n} steps; it must give \
+             between 1 and {MAX_STEPS:e}",
+            integ.duration,
+            integ.dt
+        ));
+    }
+    Ok(())
 }
 
 fn validate_grid(grid: &Grid) -> Result<()> {

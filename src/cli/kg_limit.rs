@@ -47,6 +47,8 @@ struct KgLimitOut<'a> {
     version: &'static str,
     ship_file: String,
     ship_name: &'a str,
+    /// The first (or only) condition as validated.
+    ship: &'a crate::ship::Ship,
     overrides: &'a BTreeMap<String, String>,
     tolerance_m: f64,
     method: &'static str,
@@ -62,7 +64,7 @@ struct KgLimitOut<'a> {
     warnings: &'a [String],
 }
 
-const METHOD: &str = "bisection on KG between a condition that meets the requirement and one that does not; GM = KM - KG and GZ(phi) - (KG - KG_ref) sin(phi) at every step (docs/method.md, \"Loading condition\")";
+const METHOD: &str = "bisection on KG between a condition that meets the requirement and one that does not; GM = KM - KG and GZ(phi) - (KG - KG_ref) sin(phi) at every step (docs/method.md section 7)";
 
 /// Run the search.
 pub fn run(args: KgLimitArgs) -> Result<()> {
@@ -178,6 +180,7 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
                 version: crate::VERSION,
                 ship_file: name,
                 ship_name: &first_ship.name,
+                ship: &first_ship,
                 overrides: &applied,
                 tolerance_m: KG_TOLERANCE_M,
                 method: METHOD,

@@ -21,7 +21,7 @@ use crate::study::assess::{self, Assessment};
 use crate::{Error, Result, input_err};
 
 /// The forcing-phase convention, written into every output that depends on it.
-pub const FORCING_CONVENTION: &str = "M0 cos(omega_e t), phase 0 at t = 0; initial conditions at cell centres; capsize when |phi| > phi_v after any RK4 step (the initial state itself is not tested: method.md section 4, as peer_c2)";
+pub const FORCING_CONVENTION: &str = "M0 cos(omega_e t), phase 0 at t = 0; initial conditions at cell centres; capsize when |phi| > phi_v after any RK4 step (the initial state itself is not tested: docs/method.md section 4, as peer_c2)";
 
 /// Run a parsed command line.
 pub fn run(cli: Cli) -> Result<()> {
@@ -279,7 +279,7 @@ pub(crate) fn conventions(reference: Reference) -> Conventions {
         units: "SI inside (m, kg, s, rad, N); areas of safe sets in rad^2/s; percentages of the IMO minimum ship's safe area",
         grid: "cell-centred grid; CSV rows by roll rate (top row = highest rate), columns by roll (lowest first)",
         g_m_s2: crate::G,
-        survival_rule: "the ship survives at H while mean_pct = (total_pct + covered_pct)/2 >= 100 (method.md section 5)",
+        survival_rule: "the ship survives at H while mean_pct = (total_pct + covered_pct)/2 >= 100 (docs/method.md section 5)",
     }
 }
 
@@ -516,6 +516,10 @@ fn add_pictures(
     );
     let imo_label = reference_label(ship.imo.reference);
     for ((&h, real), imo) in ship.waves.heights.iter().zip(&a.real).zip(&a.imo) {
+        let forcing = format!(
+            "{forcing}; RK4 step {} s (real), {} s (IMO), {} s",
+            real.integration.dt, imo.integration.dt, real.integration.duration
+        );
         let png = plot::basin_png(&plot::BasinPicture {
             ship_name: &ship.name,
             wave_height: h,
@@ -524,6 +528,7 @@ fn add_pictures(
             imo_safe: &imo.safe,
             imo_label,
             forcing: &forcing,
+            palette: plot::Palette::Paper,
         })?;
         files.add(out.join(format!("basin_H{h:.2}m.png")), png);
     }
@@ -548,12 +553,15 @@ fn add_pictures(
     };
     files.add(
         out.join("gz.png"),
-        plot::gz_png(
-            &ship.name,
-            table.as_ref().map(|(h, g)| (*h, g.as_slice())),
-            &model.real.gz,
-            &model.imo.gz,
-        )?,
+        plot::gz_png(&plot::GzPicture {
+            ship_name: &ship.name,
+            table: table.as_ref().map(|(h, g)| (*h, g.as_slice())),
+            real: &model.real.gz,
+            imo: &model.imo.gz,
+            gm: ship.hull.gm,
+            flooding_angle: ship.hull.flooding_angle,
+            criteria: Some(&model.criteria),
+        })?,
     );
     Ok(())
 }
@@ -580,9 +588,9 @@ fn criteria_cmd(args: cli::CriteriaArgs) -> Result<()> {
         return criteria_of_conditions(&args, &ships);
     }
     let (_, ship, _) = ships.into_iter().next().expect("one condition");
-    let model = build_model(&ship, &args.ship)?;
-    let report = &model.criteria;
-    for w in &model.warnings {
+    // The criteria read the table (or the polynomial) itself; no roll model is needed.
+    let report = &criteria_of(&ship, &args.ship)?;
+    for w in &ship.warnings {
         eprintln!("warning: {w}");
     }
     if args.json {
@@ -594,6 +602,19 @@ fn criteria_cmd(args: cli::CriteriaArgs) -> Result<()> {
     Ok(())
 }
 
+/// IS Code 2.2 on `ship` at its loading condition; input errors name the file.
+fn criteria_of(ship: &Ship, path: &Path) -> Result<CriteriaReport> {
+    crate::stability::criteria::check_ship(ship).map_err(|e| match e {
+        Error::Input(msg) => Error::Input(format!("{}: {msg}", origin(path))),
+        other => other,
+    })
+}
+
+/// One condition's criteria (named like the model's field, so rows read `m.criteria`).
+struct Criteria {
+    criteria: CriteriaReport,
+}
+
 /// `criteria` of a file with `[[condition]]`: one row per condition.
 fn criteria_of_conditions(
     args: &cli::CriteriaArgs,
@@ -601,14 +622,14 @@ fn criteria_of_conditions(
 ) -> Result<()> {
     let mut models = Vec::new();
     for (name, ship, _) in ships {
-        let model = build_model(ship, &args.ship).map_err(|e| match e {
+        let criteria = criteria_of(ship, &args.ship).map_err(|e| match e {
             Error::Input(m) => Error::Input(format!("condition \"{name}\": {m}")),
             e => e,
         })?;
-        for w in &model.warnings {
+        for w in &ship.warnings {
             eprintln!("warning: condition \"{name}\": {w}");
         }
-        models.push(model);
+        models.push(Criteria { criteria });
     }
     if args.json {
         let rows: Vec<ConditionCriteria> = ships
@@ -623,7 +644,15 @@ fn criteria_of_conditions(
                 criteria: &m.criteria,
             })
             .collect();
-        print!("{}", to_json(&serde_json::json!({ "conditions": rows }))?);
+        print!(
+            "{}",
+            to_json(&serde_json::json!({
+                "program": "capsize",
+                "version": crate::VERSION,
+                "ship_file": origin(&args.ship),
+                "conditions": rows,
+            }))?
+        );
         return Ok(());
     }
     let name = ships.first().map_or("", |(_, s, _)| s.name.as_str());
@@ -831,7 +860,7 @@ fn basin_cmd(args: cli::BasinArgs) -> Result<()> {
             threads: rayon::current_num_threads(),
             equation: &eq,
             grid,
-            integration: integ,
+            integration: b.integration,
             conventions: conventions(ship.imo.reference),
             warnings: &warnings,
             csv: None,
@@ -847,8 +876,8 @@ fn basin_cmd(args: cli::BasinArgs) -> Result<()> {
             b.safe_area(),
             grid.n_phi,
             grid.n_rate,
-            integ.duration,
-            integ.dt,
+            b.integration.duration,
+            b.integration.dt,
             FORCING_CONVENTION
         );
         println!(

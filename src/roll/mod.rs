@@ -1,5 +1,5 @@
 //! The roll model: a validated ship turned into the coefficients of the roll equation
-//! (method.md sections 1 and 3): displacement, inertia, GZ curves of both ships, damping, wave
+//! (docs/method.md sections 1 and 3): displacement, inertia, GZ curves of both ships, damping, wave
 //! excitation. One serialisable object feeds `capsize coefficients` and `summary.json`.
 
 pub mod equation;
@@ -19,7 +19,7 @@ use equation::Equation;
 use ikeda::{DampingSplit, IkedaDamping, IkedaHull};
 
 /// Kinematic viscosity of sea water used by the Ikeda friction term, m^2/s
-/// (reference/ikeda-simplified.md, KVC of NLRD.f).
+/// (docs/method.md 0, KVC of the Ikeda programme NLRD.f).
 pub const KINEMATIC_VISCOSITY: f64 = 1.14e-6;
 
 /// Midship coefficient assumed when the ship file gives none (typical of a cargo ship; inside
@@ -108,7 +108,7 @@ pub struct DampingModel {
     pub ikeda: Option<DampingSplit>,
 }
 
-/// Regular-wave roll excitation (method.md 3.3).
+/// Regular-wave roll excitation (docs/method.md 3.3).
 #[derive(Debug, Clone, Serialize)]
 pub struct Excitation {
     /// Wave period, s.
@@ -168,30 +168,30 @@ pub struct RollModel {
     pub excitation: Excitation,
     /// Everything outside a formula's validity or otherwise worth a look.
     pub warnings: Vec<String>,
-    /// IMO 2008 IS Code Part A 2.2 on the real ship (method.md 2.3), computed once here; the
+    /// IMO 2008 IS Code Part A 2.2 on the real ship (docs/method.md 2.3), computed once here; the
     /// summaries write it at their top level, not inside the model.
     #[serde(skip)]
     pub criteria: criteria::CriteriaReport,
 }
 
 /// IMO weather-criterion roll period coefficient C = 0.373 + 0.023 B/d - 0.043 Lwl/100
-/// (IS Code 2008 Part A 2.3.4; method.md 3.1).
+/// (IS Code 2008 Part A 2.3.4; docs/method.md 3.1).
 pub fn imo_period_coefficient(breadth: f64, draft: f64, lwl: f64) -> f64 {
     0.373 + 0.023 * (breadth / draft) - 0.043 * (lwl / 100.0)
 }
 
-/// Virtual radius of gyration k' = C B sqrt(g) / pi, from T = 2 C B / sqrt(GM) (method.md 3.1).
+/// Virtual radius of gyration k' = C B sqrt(g) / pi, from T = 2 C B / sqrt(GM) (docs/method.md 3.1).
 pub fn imo_radius_of_gyration(breadth: f64, draft: f64, lwl: f64) -> f64 {
     imo_period_coefficient(breadth, draft, lwl) * breadth * G.sqrt() / PI
 }
 
-/// Effective wave slope coefficient r = 0.73 + 0.6 (KG - d)/d (method.md 3.3).
+/// Effective wave slope coefficient r = 0.73 + 0.6 (KG - d)/d (docs/method.md 3.3).
 pub fn effective_slope_coefficient(kg: f64, draft: f64) -> f64 {
     0.73 + 0.6 * (kg - draft) / draft
 }
 
 impl RollModel {
-    /// Resolve every coefficient of the roll equation for `ship` (method.md section 3).
+    /// Resolve every coefficient of the roll equation for `ship` (docs/method.md section 3).
     pub fn build(ship: &Ship) -> Result<RollModel> {
         let hull = &ship.hull;
         let mut warnings = ship.warnings.clone();
@@ -548,7 +548,7 @@ impl RollModel {
 }
 
 /// The wave period whose encounter frequency is the real ship's natural roll frequency
-/// (resonance, the severe case of method.md 3.3). Deep water: omega_e = omega - (omega^2/g) U cos mu
+/// (resonance, the severe case of docs/method.md 3.3). Deep water: omega_e = omega - (omega^2/g) U cos mu
 /// (mu = 90 deg beam seas, 180 deg head seas, 0 deg following seas), so with c = U cos(mu)/g the
 /// wave frequency solves c omega^2 - omega + omega_n = 0; the root taken is the one that tends
 /// to omega_n as c -> 0. In following seas too fast for any wave to meet the ship at omega_n,
@@ -565,7 +565,7 @@ fn resonant_wave_period(
         return Sourced::new(
             natural_period,
             "s",
-            "the real ship's natural roll period (resonance, method.md 3.3)",
+            "the real ship's natural roll period (resonance, docs/method.md 3.3)",
         );
     }
     let disc = 1.0 - 4.0 * c * omega_n;
@@ -587,7 +587,7 @@ fn resonant_wave_period(
     Sourced::new(
         2.0 * PI / omega,
         "s",
-        "the wave period whose encounter frequency is the real ship's natural roll frequency (resonance, method.md 3.3)",
+        "the wave period whose encounter frequency is the real ship's natural roll frequency (resonance, docs/method.md 3.3)",
     )
 }
 
@@ -905,7 +905,7 @@ fn resolve_excitation(
             weight * hull.gm * r * wave_number * 0.5 * heading.sin(),
             "N m/m",
             format!(
-                "M0 = W GM r k (H/2) sin mu with r = {r:.4}, k = {wave_number:.5} rad/m (long-wave Froude-Krylov, method.md 3.3)"
+                "M0 = W GM r k (H/2) sin mu with r = {r:.4}, k = {wave_number:.5} rad/m (long-wave Froude-Krylov, docs/method.md 3.3)"
             ),
         ),
     };
@@ -925,7 +925,7 @@ fn resolve_excitation(
 mod tests {
     use super::*;
 
-    /// The paper's coaster (method.md 3.1) with a cubic GZ, so every number is checkable by hand.
+    /// The paper's coaster (docs/method.md 3.1) with a cubic GZ, so every number is checkable by hand.
     fn ship(extra_hull: &str, roll: &str, waves: &str) -> Ship {
         let text = format!(
             r#"
@@ -958,7 +958,7 @@ heights_m = [0.0, 1.0]
 
     #[test]
     fn imo_period_formula_on_the_paper_coaster() {
-        // method.md 3.1: L 45, B 9, d 2.6 gives C = 0.4333, k' = 3.888 m.
+        // docs/method.md 3.1: L 45, B 9, d 2.6 gives C = 0.4333, k' = 3.888 m.
         let c = imo_period_coefficient(9.0, 2.6, 45.0);
         assert!((c - 0.4333).abs() < 5e-5, "C = {c}");
         let k = imo_radius_of_gyration(9.0, 2.6, 45.0);
@@ -975,7 +975,7 @@ heights_m = [0.0, 1.0]
         let m = RollModel::build(&ship("", "", "")).unwrap();
         let w = 687e3 * G;
         assert!((m.weight - w).abs() < 1e-6);
-        // omega_n = sqrt(W GM / I); the IMO ship has c1 = 0.4422670 (method.md 2.2).
+        // omega_n = sqrt(W GM / I); the IMO ship has c1 = 0.4422670 (docs/method.md 2.2).
         let real = (w * 0.9 / m.inertia.value).sqrt();
         assert!((m.real.omega_n / real - 1.0).abs() < 1e-12);
         assert!((m.real.period_n - 2.0 * PI / real).abs() < 1e-9);
@@ -994,7 +994,7 @@ heights_m = [0.0, 1.0]
             "excitation_per_height = 2.0e5\nperiod_s = 9.0",
         ))
         .unwrap();
-        // interface.md: inertia_kg_m2 wins over radius_of_gyration_m.
+        // docs/ship-file.md: inertia_kg_m2 wins over radius_of_gyration_m.
         assert_eq!(m.inertia.value, 1.2e7);
         assert_eq!(m.damping.b1.value, 3.0e5);
         assert_eq!(m.damping.b2.value, 7.0e5);
@@ -1022,7 +1022,7 @@ heights_m = [0.0, 1.0]
     #[test]
     fn excitation_follows_the_effective_wave_slope_formula() {
         let m = RollModel::build(&ship("", "", "")).unwrap();
-        // method.md 3.3: r = 0.73 + 0.6 (KG - d)/d, k = omega^2/g, M0/H = W GM r k / 2 sin(mu).
+        // docs/method.md 3.3: r = 0.73 + 0.6 (KG - d)/d, k = omega^2/g, M0/H = W GM r k / 2 sin(mu).
         let r = 0.73 + 0.6 * (2.9 - 2.6) / 2.6;
         assert!((m.excitation.effective_slope_coefficient - r).abs() < 1e-12);
         let omega = m.real.omega_n; // default wave period: the real ship's natural period
@@ -1057,7 +1057,7 @@ heights_m = [0.0, 1.0]
 
     #[test]
     fn the_nine_degree_imo_curve_is_flagged() {
-        // method.md 2.2, five criteria: c = 0.15, 10.126061, -96.342658, 327.57737, -363.40040,
+        // docs/method.md 2.2, five criteria: c = 0.15, 10.126061, -96.342658, 327.57737, -363.40040,
         // phi_v = 0.68037 rad = 38.98 deg < 40 deg, and GZ''(25 deg) > 0 (a minimum).
         let mut s = ship("", "", "");
         s.imo.criteria = vec![
@@ -1108,7 +1108,7 @@ heights_m = [0.0, 1.0]
 
     #[test]
     fn ikeda_range_warnings_reach_the_model() {
-        // B/d = 9 / 1.8 = 5 is outside the Ikeda range 2.5..4.5 (method.md 3.2).
+        // B/d = 9 / 1.8 = 5 is outside the Ikeda range 2.5..4.5 (docs/method.md 3.2).
         let mut narrow = ship("", "", "");
         narrow.hull.draft = 1.8;
         narrow.hull.kg = 2.1;
@@ -1122,5 +1122,145 @@ heights_m = [0.0, 1.0]
         );
         let ok = RollModel::build(&ship("", "", "")).unwrap();
         assert!(ok.warnings.is_empty(), "{:?}", ok.warnings);
+    }
+
+    #[test]
+    fn measured_roll_data_win_over_the_estimates() {
+        // T = 8 s, zeta = 0.05 at GM 0.9 m, 687 t: I = W GM (T / 2 pi)^2 and B1 = 2 zeta I omega_n
+        // with omega_n = 2 pi / T; B2 = 0 unless given.
+        let s = ship("", "natural_period_s = 8.0\ndamping_ratio = 0.05", "");
+        let m = RollModel::build(&s).unwrap();
+        let w = 687_000.0 * G;
+        let i = w * 0.9 * (8.0 / (2.0 * PI)).powi(2);
+        assert!(
+            (m.inertia.value - i).abs() < 1e-6 * i,
+            "{}",
+            m.inertia.value
+        );
+        assert!(m.inertia.source.contains("`roll.natural_period_s`"));
+        assert!((m.real.period_n - 8.0).abs() < 1e-9, "{}", m.real.period_n);
+        let b1 = 2.0 * 0.05 * i * (2.0 * PI / 8.0);
+        assert!((m.damping.b1.value - b1).abs() < 1e-6 * b1);
+        assert!(m.damping.b1.source.contains("`roll.damping_ratio`"));
+        assert_eq!(m.damping.b2.value, 0.0);
+        assert!(m.damping.ikeda.is_none(), "no estimate is needed");
+        assert!((m.damping.damping_ratio - 0.05).abs() < 1e-9);
+        // A KG 0.3 m higher keeps the inertia (a mass property); the period follows GM.
+        let mut t = crate::ship::file::parse_table(
+            "name = \"t\"\n[hull]\nlpp_m = 45.0\nbreadth_m = 9.0\ndepth_m = 4.0\ndraft_m = 2.6\nblock_coefficient = 0.64\ndisplacement_t = 687.0\nkg_m = 2.9\ngm_m = 0.9\n[gz]\npolynomial = [0.9, -0.5]\n[roll]\nnatural_period_s = 8.0\n",
+            "t",
+        )
+        .unwrap();
+        crate::ship::file::set_key(&mut t, "hull.kg_m", 3.2).unwrap();
+        let high = RollModel::build(&crate::ship::from_table(t, "t").unwrap()).unwrap();
+        assert!((high.inertia.value - i).abs() < 1e-6 * i);
+        let t_high = 2.0 * PI / (w * 0.6 / i).sqrt();
+        assert!(
+            (high.real.period_n - t_high).abs() < 1e-9,
+            "{}",
+            high.real.period_n
+        );
+    }
+
+    #[test]
+    fn the_least_squares_split_follows_ikeda_over_the_explored_range() {
+        // Default: B1, B2 fitted to Ikeda's B_eq at 12 amplitudes from 2 deg to 0.8 phi_v.
+        let m = RollModel::build(&ship("", "", "")).unwrap();
+        let split = m.damping.ikeda.as_ref().unwrap();
+        let curve = &split.equivalent_curve;
+        assert_eq!(curve.len(), ikeda::FIT_POINTS);
+        assert!((curve[0].amplitude_deg - 2.0).abs() < 1e-12);
+        let reach = DAMPING_FIT_REACH * m.real.gz.phi_v.to_degrees();
+        assert!((curve[curve.len() - 1].amplitude_deg - reach).abs() < 1e-9);
+        // The fit is the least-squares line in x = (8/(3 pi)) omega phi_a (neither coefficient
+        // clamped here): its residuals sum to zero (1e-6 of the largest B_eq) ...
+        assert!(split.warnings.is_empty(), "{:?}", split.warnings);
+        let sum: f64 = curve
+            .iter()
+            .map(|p| p.fit_n_m_s_rad - p.ikeda_n_m_s_rad)
+            .sum();
+        let big = curve.iter().map(|p| p.ikeda_n_m_s_rad).fold(0.0, f64::max);
+        assert!(sum.abs() < 1e-6 * big, "{sum}");
+        // ... and over the amplitudes the basin explores it is closer to Ikeda than the
+        // two-amplitude split at 5 and 10 deg (the reason for the fit).
+        let two = RollModel::build(&ship("", "damping_amplitude_deg = 10.0", "")).unwrap();
+        assert!(
+            two.damping
+                .ikeda
+                .as_ref()
+                .unwrap()
+                .equivalent_curve
+                .is_empty()
+        );
+        assert!(two.damping.b1.source.contains("two-amplitude"));
+        let omega = m.damping.frequency;
+        let sq = |b1: f64, b2: f64| -> f64 {
+            curve
+                .iter()
+                .map(|p| {
+                    let a = p.amplitude_deg.to_radians();
+                    (ikeda::equivalent_linear(b1, b2, omega, a) - p.ikeda_n_m_s_rad).powi(2)
+                })
+                .sum()
+        };
+        let fit = sq(m.damping.b1.value, m.damping.b2.value);
+        let old = sq(two.damping.b1.value, two.damping.b2.value);
+        assert!(
+            fit < old,
+            "least squares {fit:e} against two-amplitude {old:e}"
+        );
+    }
+
+    #[test]
+    fn implausible_damping_and_breaking_waves_are_flagged() {
+        // B1 = 1e9 N m s/rad on this coaster is a damping ratio far above 0.3 (kN m s taken
+        // for N m s would do it).
+        let m = RollModel::build(&ship(
+            "",
+            "linear_damping = 1.0e9\nquadratic_damping = 0.0",
+            "",
+        ))
+        .unwrap();
+        assert!(m.damping.damping_ratio > MAX_PLAUSIBLE_DAMPING_RATIO);
+        assert!(
+            m.warnings
+                .iter()
+                .any(|w| w.contains("damping ratio") && w.contains("`roll.linear_damping`")),
+            "{:?}",
+            m.warnings
+        );
+        // T = 1 s: lambda = g T^2 / (2 pi) = 1.561 m, breaking at 0.142 lambda = 0.222 m, but
+        // the heights go to 1 m.
+        let m = RollModel::build(&ship("", "", "period_s = 1.0")).unwrap();
+        assert!(
+            m.warnings
+                .iter()
+                .any(|w| w.contains("`waves.period_s`") && w.contains("0.222 m")),
+            "{:?}",
+            m.warnings
+        );
+        let m = RollModel::build(&ship("", "", "")).unwrap();
+        assert!(
+            !m.warnings.iter().any(|w| w.contains("plausibility")),
+            "{:?}",
+            m.warnings
+        );
+    }
+
+    #[test]
+    fn a_vanishing_angle_beyond_the_table_is_reported() {
+        // The coaster's table cut at 60 deg (GZ still 0.270 m): the degree-7 fit vanishes
+        // beyond it, and the warning says by how much.
+        let text = "name = \"t\"\n[hull]\nlpp_m = 45.0\nbreadth_m = 9.0\ndepth_m = 4.0\ndraft_m = 2.6\nblock_coefficient = 0.64\nmidship_coefficient = 0.98\ndisplacement_t = 687.0\nkg_m = 2.9\ngm_m = 0.9\n[gz]\nheel_deg = [0, 10, 20, 30, 40, 50, 60]\ngz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270]\nfit_degree = 5\n";
+        let s = crate::ship::parse_str(text, "t").unwrap();
+        let m = RollModel::build(&s).unwrap();
+        let beyond = m.real.gz.phi_v.to_degrees() - 60.0;
+        assert!(beyond > 0.0);
+        let w = m
+            .warnings
+            .iter()
+            .find(|w| w.contains("beyond the table's last point"))
+            .unwrap_or_else(|| panic!("{:?}", m.warnings));
+        assert!(w.contains(&format!("lies {beyond:.2} deg beyond")), "{w}");
     }
 }

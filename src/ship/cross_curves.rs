@@ -2,7 +2,7 @@
 //! displacement (draught, KM), as a stability booklet gives them. A loading condition is then
 //! (displacement, KG, free-surface moment): KN, draught and KM are interpolated linearly in
 //! displacement, never extrapolated, and GZ = KN - (KG + FSM / displacement) sin(phi),
-//! GM = KM - KG - FSM / displacement (docs/method.md, "Loading condition").
+//! GM = KM - KG - FSM / displacement (docs/method.md section 7).
 
 use serde::Serialize;
 

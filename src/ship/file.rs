@@ -1,4 +1,4 @@
-//! The ship file as written: serde structs that mirror the TOML of interface.md exactly, with
+//! The ship file as written: serde structs that mirror the TOML of docs/ship-file.md exactly, with
 //! `deny_unknown_fields` everywhere. Units live in the key names; conversion and range checks
 //! happen in [`crate::ship`].
 //!
@@ -227,7 +227,7 @@ impl<'de> Deserialize<'de> for Heights {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ImoFile {
-    /// `criteria`: ids of method.md 2.2, checked against `Criterion::from_id` in validation.
+    /// `criteria`: ids of docs/method.md 2.2, checked against `Criterion::from_id` in validation.
     pub criteria: Option<Vec<String>>,
     /// `reference`: `"calm"` or `"same-waves"`.
     pub reference: Option<String>,
@@ -766,8 +766,8 @@ polynomial = [0.9, -0.5]
 
     #[test]
     fn kg_and_gm_move_together_and_pin_the_lever() {
-        // MINIMAL: KG 2.9 m, GM 0.9 m. Raising KG by 0.6 m lowers GM by 0.6 m (docs/method.md,
-        // "Loading condition"), and the lever stays at the KG it was given for.
+        // MINIMAL: KG 2.9 m, GM 0.9 m. Raising KG by 0.6 m lowers GM by 0.6 m (docs/method.md
+        // section 7), and the lever stays at the KG it was given for.
         let mut t = parse_table(MINIMAL, "t").unwrap();
         set_key(&mut t, "hull.kg_m", 3.5).unwrap();
         let f = ship_file_from_table(t, "t").unwrap();

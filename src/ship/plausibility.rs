@@ -145,3 +145,126 @@ fn trapezoid_to(heel: &[f64], gz: &[f64], to: f64) -> Option<f64> {
     }
     Some(area)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::parse_str;
+
+    /// ships/coaster45.toml's hull and table: plausible, no warning.
+    const GOOD: &str = r#"
+name = "t"
+[hull]
+lpp_m = 45.0
+breadth_m = 9.0
+depth_m = 4.0
+draft_m = 2.6
+block_coefficient = 0.64
+displacement_t = 687.0
+kg_m = 2.9
+gm_m = 0.9
+[gz]
+heel_deg = [0, 10, 20, 30, 40, 50, 60, 70, 80]
+gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
+"#;
+
+    fn warnings_of(text: &str) -> Vec<String> {
+        parse_str(text, "t.toml")
+            .unwrap_or_else(|e| panic!("{e}"))
+            .warnings
+    }
+
+    /// Exactly one warning, naming `key` and containing `cause`.
+    fn one(text: &str, key: &str, cause: &str) {
+        let w = warnings_of(text);
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(w[0].contains(key) && w[0].contains(cause), "{}", w[0]);
+    }
+
+    #[test]
+    fn a_plausible_ship_has_no_warning() {
+        // 687 t against 1.025 x 0.64 x 45 x 9 x 2.6 = 690.8 t (0.5 %); slope 0.155 / sin 10 deg
+        // = 0.893 m against GM 0.9 m (0.8 %).
+        assert!(warnings_of(GOOD).is_empty(), "{:?}", warnings_of(GOOD));
+    }
+
+    #[test]
+    fn a_displacement_ten_times_too_large() {
+        // 6870 t is 9.945 times rho CB Lpp B d = 690.8 t.
+        one(
+            &GOOD.replace("displacement_t = 687.0", "displacement_t = 6870.0"),
+            "`hull.displacement_t`",
+            "9.95 times",
+        );
+    }
+
+    #[test]
+    fn a_gm_of_another_condition() {
+        // 1.2 m against the table's 0.893 m: 26 % apart, more than 15 %.
+        one(
+            &GOOD.replace("gm_m = 0.9", "gm_m = 1.2"),
+            "`hull.gm_m`",
+            "initial slope",
+        );
+    }
+
+    #[test]
+    fn gz_in_centimetres() {
+        // 44.5 "m" of GZ on a 9 m beam: above B/2, and an area 0-30 deg of 11.5 m rad.
+        let text = GOOD
+            .replace(
+                "gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]",
+                "gz_m = [0.0, 15.5, 30.0, 40.5, 44.5, 40.0, 27.0, 9.0, -12.0]",
+            )
+            .replace("gm_m = 0.9", "gm_m = 89.3");
+        let w = warnings_of(&text);
+        assert!(
+            w.iter()
+                .any(|w| w.contains("`gz.gz_m` reaches 44.500 m") && w.contains("cm")),
+            "{w:?}"
+        );
+        assert!(
+            w.iter()
+                .any(|w| w.contains("area 0-30 deg") && w.contains("absurd")),
+            "{w:?}"
+        );
+    }
+
+    #[test]
+    fn heel_given_in_radians() {
+        // 0, 10, ..., 80 deg written in radians: the table ends at "1.396 deg".
+        let rad: Vec<String> = (0..=8)
+            .map(|k| format!("{:.4}", (10.0 * k as f64).to_radians()))
+            .collect();
+        let text = GOOD.replace(
+            "heel_deg = [0, 10, 20, 30, 40, 50, 60, 70, 80]",
+            &format!("heel_deg = [{}]", rad.join(", ")),
+        );
+        let w = warnings_of(&text);
+        assert!(
+            w.iter()
+                .any(|w| w.contains("`gz.heel_deg` ends at 1.396 deg") && w.contains("radians")),
+            "{w:?}"
+        );
+    }
+
+    #[test]
+    fn a_flooding_angle_in_radians() {
+        // 0.52 "deg" is 30 deg written in radians.
+        one(
+            &GOOD.replace("gm_m = 0.9", "gm_m = 0.9\nflooding_angle_deg = 0.52"),
+            "`hull.flooding_angle_deg`",
+            "radians (0.520 rad would be 29.8 deg)",
+        );
+    }
+
+    #[test]
+    fn head_seas_in_a_beam_sea_model() {
+        for heading in ["0.0", "180.0"] {
+            one(
+                &format!("{GOOD}[waves]\nheading_deg = {heading}\n"),
+                "`waves.heading_deg`",
+                "no roll moment",
+            );
+        }
+    }
+}

@@ -1,5 +1,5 @@
 //! IMO 2008 IS Code Part A 2.2 (same numbers as A.749(18)): the criterion ids, their required
-//! values, and the check of a real ship's GZ table (method.md 2.2 and 2.3).
+//! values, and the check of a real ship's GZ table (docs/method.md 2.2 and 2.3).
 //!
 //! A table is checked through its own monotone cubic interpolant, never extrapolated: a
 //! criterion the table does not reach is N/A, with the reason. A polynomial GZ is evaluated
@@ -34,7 +34,7 @@ pub struct CriterionResult {
     pub note: Option<String>,
 }
 
-/// The criteria check of the real ship (method.md 2.3).
+/// The criteria check of the real ship (docs/method.md 2.3).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CriteriaReport {
     /// How GZ was evaluated (interpolant and integration, or exact polynomial).
@@ -68,7 +68,7 @@ pub fn check(
 
 /// [`check`] at a loading condition whose KG lies `kg_shift` (m) above the KG the table was given
 /// for: the table's interpolant minus kg_shift sin(phi), so every area moves by exactly
-/// -kg_shift (cos a - cos b) (docs/method.md, "Loading condition"). A polynomial `curve` is
+/// -kg_shift (cos a - cos b) (docs/method.md section 7). A polynomial `curve` is
 /// expected to be at the condition already ([`crate::stability::gz::real_ship_curve`]).
 pub fn check_at(
     gz: &GzInput,
@@ -143,6 +143,23 @@ fn report(method: String, source: &Source, gm: f64, flooding_angle: Option<f64>)
         results,
         all_pass,
     }
+}
+
+/// The GZ table as the criteria read it (its PCHIP interpolant through the origin), sampled at
+/// `n + 1` evenly spaced heel angles from 0 to `up_to` (rad; capped at the table's last angle,
+/// never extrapolated): (heel rad, GZ m). Pictures shade the criterion areas under this curve.
+pub fn table_samples(heel: &[f64], gz: &[f64], up_to: f64, n: usize) -> Vec<(f64, f64)> {
+    let p = Pchip::with_origin(heel, gz);
+    let end = up_to.min(p.end());
+    if end.is_nan() || end <= 0.0 || n == 0 {
+        return Vec::new();
+    }
+    (0..=n)
+        .map(|k| {
+            let t = end * k as f64 / n as f64;
+            (t, p.eval(t))
+        })
+        .collect()
 }
 
 /// The GZ being checked.
@@ -960,8 +977,24 @@ mod tests {
     }
 
     #[test]
+    fn table_samples_follow_the_table_and_stop_at_its_end() {
+        // PCHIP passes through every table point and is never extrapolated: samples at the
+        // table's 10 deg spacing reproduce the table exactly (to rounding of the angles), and
+        // a request beyond 30 deg stops at the last point, 30 deg.
+        let heel = [0.0, 10.0, 20.0, 30.0].map(|d: f64| d.to_radians());
+        let gz = [0.0, 0.15, 0.31, 0.41];
+        let s = table_samples(&heel, &gz, 1.0, 3);
+        assert_eq!(s.len(), 4);
+        for (k, (t, g)) in s.iter().enumerate() {
+            assert!((t - heel[k]).abs() < 1e-15, "{t}");
+            assert!((g - gz[k]).abs() < 1e-12, "{g} vs {}", gz[k]);
+        }
+        assert!(table_samples(&heel, &gz, 0.0, 3).is_empty());
+    }
+
+    #[test]
     fn coaster_table_against_booklet() {
-        // ships-data/README.md 52 m coaster: the booklet gives max GZ 0.599 m at 28.2 deg. A
+        // ships/coaster52.toml, the published Maxsurf output: it gives max GZ 0.599 m at 28.2 deg. A
         // monotone interpolant keeps the table's own maximum, 0.598 m at the 30 deg point.
         let heel = [0.0, 5.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0]
             .map(|d: f64| d.to_radians())
@@ -1028,19 +1061,19 @@ mod tests {
 
     #[test]
     fn clauses_and_required_values() {
-        // IMO 2008 IS Code Part A 2.2.1-2.2.4 (method.md 2.2).
+        // IMO 2008 IS Code Part A 2.2.1-2.2.4 (docs/method.md 2.2).
         assert_eq!(Criterion::Area30To40.clause(), "IS Code 2008 A 2.2.1");
         assert_eq!(Criterion::Gz30.clause(), "IS Code 2008 A 2.2.2");
         assert_eq!(Criterion::AngleGzMax.clause(), "IS Code 2008 A 2.2.3");
         assert_eq!(Criterion::Gm.clause(), "IS Code 2008 A 2.2.4");
         assert!((Criterion::AngleGzMax.required() - 0.436_332_312_998_582_4).abs() < 1e-15);
-        // 3.151 m deg = 0.055 m rad (method.md), to the 4 digits printed.
+        // 3.151 m deg = 0.055 m rad (docs/method.md), to the 4 digits printed.
         assert!((Criterion::Area0To30.required().to_degrees() - 3.151).abs() < 5e-4);
     }
 
     #[test]
     fn kg_shift_moves_areas_by_the_analytic_correction() {
-        // docs/method.md, "Loading condition": GZ - dKG sin(phi), so the area from a to b
+        // docs/method.md section 7: GZ - dKG sin(phi), so the area from a to b
         // changes by -dKG (cos a - cos b), the area from 0 by -dKG (1 - cos phi), GM by -dKG.
         // Same table, KG raised by 0.25 m and lowered by 0.4 m; exact to rounding (1e-12).
         let base = check(&sine_table(80), &dummy_curve(), 1.6, None);

@@ -1,4 +1,4 @@
-//! Righting-lever curves (method.md section 2): the odd polynomial type, the least-squares fit
+//! Righting-lever curves (docs/method.md section 2): the odd polynomial type, the least-squares fit
 //! of a GZ table with c1 pinned to GM, the angle of vanishing stability, and the IMO minimum
 //! ship's polynomial solved from the chosen criteria.
 
@@ -14,7 +14,7 @@ use crate::ship::GzInput;
 /// degree-9 curve closer than 0.04 deg are the only ones that could slip through together.
 const ROOT_SCAN_CELLS: usize = 20_000;
 
-/// Condition number above which the criteria matrix is treated as singular (method.md 2.2).
+/// Condition number above which the criteria matrix is treated as singular (docs/method.md 2.2).
 const MAX_CONDITION: f64 = 1e12;
 
 /// A fit's vanishing angle may lie at most this factor beyond the last table heel when the
@@ -152,7 +152,7 @@ pub struct GzCurve {
 
 /// The real ship's GZ curve from the file's `[gz]` (fit with c1 = GM, or the given polynomial)
 /// at a loading condition whose KG lies `kg_shift` (m) above the lever's reference KG:
-/// GZ(phi) - kg_shift sin(phi) (docs/method.md, "Loading condition"). `gm` is the condition's
+/// GZ(phi) - kg_shift sin(phi) (docs/method.md section 7). `gm` is the condition's
 /// GM, already moved by the same shift.
 pub fn real_ship_curve(gz: &GzInput, gm: f64, kg_shift: f64) -> Result<GzCurve> {
     match gz {
@@ -233,7 +233,7 @@ fn deg(rad: f64) -> f64 {
     rad.to_degrees()
 }
 
-/// method.md 2.1: odd least-squares fit with c1 = GM, then the plausibility checks on phi_v.
+/// docs/method.md 2.1: odd least-squares fit with c1 = GM, then the plausibility checks on phi_v.
 fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzCurve> {
     if heel.len() != gz.len() {
         return Err(input_err!(
@@ -393,7 +393,7 @@ fn table_crossing(heel: &[f64], gz: &[f64]) -> Option<f64> {
 }
 
 /// Least-squares odd polynomial through (heel, gz), rad and m. With `c1 = Some(GM)` the slope at
-/// 0 is pinned and only c3..cn are fitted to the residual gz - GM phi (method.md 2.1).
+/// 0 is pinned and only c3..cn are fitted to the residual gz - GM phi (docs/method.md 2.1).
 pub(crate) fn least_squares_odd(
     heel: &[f64],
     gz: &[f64],
@@ -496,7 +496,7 @@ fn given_polynomial(c: &[f64], gm: f64) -> Result<GzCurve> {
 }
 
 /// The linear row of one criterion, taken as an equality, in c1, c3, ..., c_(2k-1)
-/// (method.md 2.2), and its right-hand side in SI.
+/// (docs/method.md 2.2), and its right-hand side in SI.
 fn criterion_row(c: Criterion, k: usize) -> (Vec<f64>, f64) {
     let d30 = 30.0_f64.to_radians();
     let d40 = 40.0_f64.to_radians();
@@ -526,7 +526,7 @@ fn criterion_row(c: Criterion, k: usize) -> (Vec<f64>, f64) {
     (row, rhs)
 }
 
-/// The IMO minimum ship's curve: the square criteria system of method.md 2.2, solved by inversion.
+/// The IMO minimum ship's curve: the square criteria system of docs/method.md 2.2, solved by inversion.
 pub fn imo_minimum_curve(criteria: &[Criterion]) -> Result<GzCurve> {
     let ids: Vec<&str> = criteria.iter().map(|c| c.id()).collect();
     let k = criteria.len();
@@ -599,10 +599,10 @@ mod tests {
         let curve = imo_minimum_curve(criteria).expect("valid criteria set");
         assert_eq!(curve.polynomial.coefficients.len(), expected.len());
         for (c, e) in curve.polynomial.coefficients.iter().zip(expected) {
-            // method.md 2.2 prints 8 significant digits: 1e-6 relative.
+            // docs/method.md 2.2 prints 8 significant digits: 1e-6 relative.
             assert!(rel(*c, *e) < 1e-6, "coefficient {c} vs {e}");
         }
-        // method.md prints phi_v to 1e-5 rad.
+        // docs/method.md prints phi_v to 1e-5 rad.
         assert!(
             (curve.phi_v - phi_v).abs() < 1e-5,
             "phi_v {} vs {phi_v}",
@@ -614,7 +614,7 @@ mod tests {
 
     #[test]
     fn imo_degree_3_paper_eq5() {
-        // method.md 2.2, first row.
+        // docs/method.md 2.2, first row.
         check_imo(
             &[Criterion::Area0To30, Criterion::Area0To40],
             &[0.4422670, -0.2993560],
@@ -624,7 +624,7 @@ mod tests {
 
     #[test]
     fn imo_degree_5_with_gm() {
-        // method.md 2.2, second row.
+        // docs/method.md 2.2, second row.
         check_imo(
             &[Criterion::Area0To30, Criterion::Area0To40, Criterion::Gm],
             &[0.15, 3.0320879, -6.5618912],
@@ -634,7 +634,7 @@ mod tests {
 
     #[test]
     fn imo_degree_9_five_criteria() {
-        // method.md 2.2, third row.
+        // docs/method.md 2.2, third row.
         check_imo(
             &[
                 Criterion::Area0To30,
@@ -682,7 +682,7 @@ mod tests {
 
     #[test]
     fn imo_four_criteria_of_the_note_is_unphysical() {
-        // method.md 2.2 note: criteria 1, 2, 5, 6 give degree 7 with a negative c1.
+        // docs/method.md 2.2 note: criteria 1, 2, 5, 6 give degree 7 with a negative c1.
         let err = imo_minimum_curve(&[
             Criterion::Area0To30,
             Criterion::Area0To40,
@@ -713,7 +713,7 @@ mod tests {
 
     #[test]
     fn vanishing_angle_of_cubic_is_sqrt() {
-        // c1 phi + c3 phi^3 vanishes at sqrt(-c1/c3) (method.md section 6); to 1e-15 rad.
+        // c1 phi + c3 phi^3 vanishes at sqrt(-c1/c3) (docs/method.md section 6); to 1e-15 rad.
         let p = OddPolynomial::new(vec![0.44226, -0.29933]);
         let expected = (0.44226_f64 / 0.29933).sqrt();
         assert!((p.vanishing_angle().unwrap() - expected).abs() < 1e-15);
@@ -749,7 +749,7 @@ mod tests {
     }
 
     fn coaster_52m() -> (Vec<f64>, Vec<f64>) {
-        // /work/shared/ships-data/README.md, 52 m coaster, full load.
+        // ships/coaster52.toml: the published Maxsurf output, 52 m coaster, full load.
         let heel = [0.0, 5.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0]
             .map(|d: f64| d.to_radians())
             .to_vec();
@@ -772,7 +772,7 @@ mod tests {
         .unwrap();
         // Pinned: the slope at 0 is GM exactly (c1 is not fitted).
         assert_eq!(curve.polynomial.slope(0.0), 1.598);
-        // method.md 2.1 / ships-data: the unpinned quintic slope is about 1.74 (+-0.01).
+        // docs/method.md 2.1: the unpinned quintic slope is about 1.74 (+-0.01).
         let free = OddPolynomial::new(least_squares_odd(&heel, &gz, 5, None).unwrap());
         assert!((free.slope(0.0) - 1.74).abs() < 0.01, "{}", free.slope(0.0));
         // The table's last point is 0.102 m at 60 deg, so the fit vanishes beyond 60 deg but
@@ -844,7 +844,7 @@ mod tests {
                 "{k} deg"
             );
         }
-        // Areas follow -dKG (1 - cos phi) (docs/method.md, "Loading condition").
+        // Areas follow -dKG (1 - cos phi) (docs/method.md section 7).
         let a30 = 30f64.to_radians();
         let d = p.area(0.0, a30) - q.area(0.0, a30);
         assert!((d + 0.3 * (1.0 - a30.cos())).abs() < 1e-9, "{d}");
@@ -876,5 +876,41 @@ mod tests {
         assert_eq!(moved.polynomial, by_hand.polynomial);
         assert_eq!(moved.phi_v, by_hand.phi_v);
         assert_eq!(moved.polynomial.coefficients[0], 0.7);
+    }
+
+    #[test]
+    fn missing_the_last_positive_point_by_a_fraction_of_a_degree_is_a_warning() {
+        // Exact cubic GZ = 0.9 phi - 0.5 phi^3 (phi_v = sqrt(1.8) = 76.87 deg) sampled every
+        // 10 deg, plus a point at 77.2 deg with GZ = +0.001 m: the fit vanishes about 0.3 deg
+        // before it. That is accepted, with a warning.
+        let phi_v = (1.8_f64).sqrt();
+        let mut heel: Vec<f64> = (0..=7).map(|k| (10.0 * k as f64).to_radians()).collect();
+        let p = OddPolynomial::new(vec![0.9, -0.5]);
+        let mut gz: Vec<f64> = heel.iter().map(|&h| p.eval(h)).collect();
+        heel.push(77.2_f64.to_radians());
+        gz.push(0.001);
+        let input = GzInput::Table {
+            heel: heel.clone(),
+            gz: gz.clone(),
+            fit_degree: 3,
+        };
+        let curve = real_ship_curve(&input, 0.9, 0.0).unwrap();
+        assert!((curve.phi_v - phi_v).abs() < 0.5_f64.to_radians());
+        let w = fit_findings(&heel, &gz, &curve);
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(
+            w[0].contains("short of the table's last positive point (77.2 deg"),
+            "{}",
+            w[0]
+        );
+        // Several degrees short is still an input error: GZ = 0.05 m at 85 deg.
+        heel[8] = 85.0_f64.to_radians();
+        gz[8] = 0.05;
+        let input = GzInput::Table {
+            heel,
+            gz,
+            fit_degree: 3,
+        };
+        assert!(real_ship_curve(&input, 0.9, 0.0).is_err());
     }
 }

@@ -1,5 +1,5 @@
 //! Limiting KG: the largest centre of gravity at which a loading condition still meets a
-//! requirement, found by bisection (docs/method.md, "Loading condition"). Raising KG lowers GM
+//! requirement, found by bisection (docs/method.md section 7). Raising KG lowers GM
 //! and every GZ by the same lever (GZ - dKG sin(phi)), so each requirement here is met below
 //! one KG and missed above it.
 //!
@@ -101,8 +101,8 @@ fn criterion_meets(report: &CriteriaReport, c: Criterion) -> Meets {
     }
 }
 
-/// The method's survivability at one wave height: mean_pct >= 100 (docs/method.md,
-/// "Survivability curves"), with the ship file's reference, grid and integration settings.
+/// The method's survivability at one wave height: mean_pct >= 100 (docs/method.md
+/// section 5), with the ship file's reference, grid and integration settings.
 #[derive(Debug, Clone, Copy)]
 pub struct Survivability {
     /// Wave height H, m.

@@ -71,6 +71,7 @@ fn render(p: &KgLimitPicture) -> DrawResult<Vec<u8>> {
             .configure_mesh()
             .x_desc("displacement (t)")
             .y_desc("KG above keel (m)")
+            .x_label_formatter(&|v| format!("{v:.0}"))
             .y_label_formatter(&|v| format!("{v:.2}"))
             .axis_desc_style(font(AXIS_DESC_PX))
             .label_style(font(LABEL_PX))
@@ -90,6 +91,12 @@ fn render(p: &KgLimitPicture) -> DrawResult<Vec<u8>> {
         for (k, (id, values)) in p.limits.iter().enumerate() {
             let colour = PALETTE[k % PALETTE.len()];
             chart.draw_series(LineSeries::new(line(values), colour.stroke_width(2)))?;
+            // Dots too: a requirement that limits at one displacement only has no segment.
+            chart.draw_series(
+                line(values)
+                    .into_iter()
+                    .map(|q| Circle::new(q, 3, colour.filled())),
+            )?;
             entries.push((Mark::Line(colour, false), vec![format!("limit: {id}")]));
         }
         let env = line(p.envelope);
@@ -108,11 +115,15 @@ fn render(p: &KgLimitPicture) -> DrawResult<Vec<u8>> {
                 7,
                 super::LIMIT_COLOUR.filled(),
             )))?;
-            chart.draw_series(std::iter::once(Text::new(
+            let at = chart.backend_coord(&(*x, *y));
+            chart.plotting_area().strip_coord_spec().draw(&Text::new(
                 name.clone(),
-                (*x, *y),
+                (
+                    at.0 + 10 - chart.plotting_area().get_base_pixel().0,
+                    at.1 - 22 - chart.plotting_area().get_base_pixel().1,
+                ),
                 font(LABEL_PX),
-            )))?;
+            ))?;
         }
         if !p.conditions.is_empty() {
             entries.push((
