@@ -24,8 +24,9 @@ pub struct BasinCache {
 
 /// The key of a basin: its equation as an ODE (the forcing frequency does not matter without
 /// forcing), the grid and the integration settings, serialised exactly (shortest round-trip
-/// floats), so equal keys mean bit-identical basins.
-fn cache_key(eq: &Equation, grid: &Grid, integ: &Integration) -> String {
+/// floats), so equal keys mean bit-identical basins. Public so that a study split over several
+/// processes can count its distinct basins exactly as one process's cache would.
+pub fn cache_key(eq: &Equation, grid: &Grid, integ: &Integration) -> String {
     let mut eq = eq.clone();
     if eq.m0 == 0.0 {
         eq.omega = 0.0;

@@ -3,6 +3,7 @@
 //! that name the flag.
 
 pub mod check;
+pub mod merge;
 pub mod progress;
 pub mod run;
 pub mod sweep;
@@ -44,6 +45,9 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Recompute a survivability CSV and fail (exit 3) on any deviation beyond the tolerance.
     Check(CheckArgs),
+    /// Combine the partial results of `--shard I/N` runs into the files the unsharded command
+    /// writes (byte for byte), refusing shards of different studies, missing or duplicated ones.
+    Merge(MergeArgs),
 }
 
 /// Flags shared by the commands that compute basins.
@@ -165,9 +169,29 @@ pub struct SweepArgs {
     /// JSON on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Compute only block I of N (0-based) of the cases, blocks contiguous and balanced by
+    /// estimated cost, and write a partial result (`partial.json`; default directory
+    /// capsize-out/<file stem>-sweep-shard-I-of-N) for `capsize merge`.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,
+}
+
+/// `capsize merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The output directories of the `--shard I/N` runs of one study, every shard once, in any
+    /// order.
+    #[arg(required = true, value_name = "DIR")]
+    pub dirs: Vec<PathBuf>,
+    /// Output directory (default: the unsharded command's, e.g. capsize-out/<file stem>-sweep).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print the merged summary.json to stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `capsize check`.

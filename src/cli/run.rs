@@ -30,7 +30,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Basin(a) => a.run.threads,
         Command::Sweep(a) => a.run.threads,
         Command::Check(a) => a.run.threads,
-        Command::Criteria(_) | Command::Coefficients(_) => None,
+        Command::Criteria(_) | Command::Coefficients(_) | Command::Merge(_) => None,
     };
     let pool = thread_pool(threads)?;
     pool.install(|| match cli.command {
@@ -40,6 +40,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Basin(a) => basin_cmd(a),
         Command::Sweep(a) => crate::cli::sweep::run(a),
         Command::Check(a) => crate::cli::check::run(a),
+        Command::Merge(a) => crate::cli::merge::run(a),
     })
 }
 

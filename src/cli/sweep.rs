@@ -1,33 +1,33 @@
 //! `capsize sweep`: survivability for every combination of values of one or more numeric
-//! ship-file keys (the paper's bilge keel study, Fig. 17). Basins are shared through one cache
-//! keyed by their exact inputs, so whatever does not change between cases (an IMO calm basin,
-//! the real ship's calm basin when only the wave period changes) is computed once.
+//! ship-file keys (the study itself is [`crate::study::sweep`]).
+//!
+//! With `--shard I/N` the run computes only block I of N of the cases and writes a partial result
+//! (`partial.json`); `capsize merge` turns the N partial results into the files written here.
+//! Without it the run is the merge of one shard of 1, in memory: both go through
+//! [`write_merged`], so the sharded and unsharded files are the same bytes. Wall times are not in
+//! those files but in `timings.json`.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::Path;
 use std::time::Instant;
 
 use serde::Serialize;
 
-use super::run::{apply_overrides, default_out, origin, read_table, reference_label, to_json};
+use super::run::{apply_overrides, default_out, origin, reference_label, to_json};
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
-use crate::cli::{self, SweepArgs};
+use crate::cli::{self, SweepArgs, merge};
 use crate::report::files::{self, OutputSet};
 use crate::report::plot;
 use crate::ship::{self, file as shipfile};
-use crate::study::assess;
+use crate::study::shard::{self, Cases, Header, Merged, Partial, Shard, Timing};
+use crate::study::sweep::{self, Case, CaseResult, SweepAxis, SweepStudy};
+use crate::study::{assess, survival};
 use crate::{Result, input_err};
 
-/// One swept key and its values.
-#[derive(Debug, Clone, Serialize)]
-pub struct SweepAxis {
-    /// Dotted ship-file key.
-    pub key: String,
-    /// Values in the order given.
-    pub values: Vec<f64>,
-}
+/// The command name partial results of a sweep carry.
+pub const COMMAND: &str = "sweep";
 
 /// Parse `KEY=V1,V2,...` or `KEY=start:stop:step`.
 pub fn parse_set(s: &str) -> Result<SweepAxis> {
@@ -45,55 +45,10 @@ pub fn parse_set(s: &str) -> Result<SweepAxis> {
     })
 }
 
-/// Every combination of the axes' values (the first axis varies slowest).
-pub fn cartesian(axes: &[SweepAxis]) -> Vec<Vec<f64>> {
-    axes.iter().fold(vec![Vec::new()], |cases, axis| {
-        cases
-            .iter()
-            .flat_map(|prefix| {
-                axis.values.iter().map(move |&v| {
-                    let mut c = prefix.clone();
-                    c.push(v);
-                    c
-                })
-            })
-            .collect()
-    })
-}
-
-#[derive(Serialize)]
-struct CaseSummary {
-    values: BTreeMap<String, f64>,
-    label: String,
-    limiting_wave_height_m: Option<f64>,
-    zero_survivability_height_m: Option<f64>,
-    verdict: String,
-    criteria_pass: bool,
-    b1: f64,
-    b2: f64,
-    omega_n: f64,
-    warnings: Vec<String>,
-    basins: Vec<assess::BasinRecord>,
-}
-
-#[derive(Serialize)]
-struct SweepSummary<'a> {
-    program: &'static str,
-    version: &'static str,
-    ship_file: String,
-    axes: &'a [SweepAxis],
-    overrides: &'a BTreeMap<String, String>,
-    conventions: super::run::Conventions,
-    cases: Vec<CaseSummary>,
-    basins_computed: usize,
-    basins_reused: usize,
-    reuse: String,
-    run_time_s: f64,
-}
-
-/// Run the sweep.
+/// Run the sweep, or one shard of it.
 pub fn run(args: SweepArgs) -> Result<()> {
     let start = Instant::now();
+    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let axes: Vec<SweepAxis> = args
         .set
         .iter()
@@ -108,65 +63,238 @@ pub fn run(args: SweepArgs) -> Result<()> {
             ));
         }
     }
-    let mut base = read_table(&args.ship)?;
-    let overrides = apply_overrides(&mut base, &args.run, args.heights.as_deref())?;
     let name = origin(&args.ship);
+    let text = ship::read_text(&args.ship)?;
+    let mut base = shipfile::parse_table(&text, &name)?;
+    let overrides = apply_overrides(&mut base, &args.run, args.heights.as_deref())?;
 
-    // Validate every case before computing any basin, so a bad value fails at once.
-    let mut ships = Vec::new();
-    for case in cartesian(&axes) {
+    // Validate every case before computing any basin, so a bad value fails at once (in every
+    // shard: each also needs every case's cost to find its block).
+    let mut cases = Vec::new();
+    for values in sweep::cartesian(&axes) {
         let mut table = base.clone();
-        for (axis, &v) in axes.iter().zip(&case) {
+        for (axis, &v) in axes.iter().zip(&values) {
             shipfile::set_key(&mut table, &axis.key, v)?;
         }
-        let label = case_label(&axes, &case);
+        let label = sweep::case_label(&axes, &values);
         let ship =
             ship::from_table(table, &name).map_err(|e| input_err!("sweep case {label}: {e}"))?;
         let model = super::run::build_model(&ship, &args.ship)
             .map_err(|e| input_err!("sweep case {label}: {e}"))?;
-        ships.push((case, label, ship, model));
+        cases.push(Case {
+            values,
+            label,
+            ship,
+            model,
+        });
     }
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| default_out(&args.ship, "-sweep"));
+    let first = &cases.first().expect("`--set` has at least one value").ship;
+    let study = SweepStudy {
+        axes,
+        overrides,
+        ship_name: first.name.clone(),
+        reference: first.imo.reference,
+    };
+    let header_of = |shard: Shard, range: &std::ops::Range<usize>| Header {
+        format: shard::FORMAT.into(),
+        program: "capsize".into(),
+        version: crate::VERSION.into(),
+        command: COMMAND.into(),
+        shard,
+        cases: Cases {
+            start: range.start,
+            end: range.end,
+            total: cases.len(),
+        },
+        ship_file: name.clone(),
+        ship_sha256: shard::sha256_hex(text.as_bytes()),
+        inputs_sha256: sweep::inputs_sha256(&study, &cases),
+    };
+    let this = shard.unwrap_or(Shard::WHOLE);
+    let costs: Vec<u128> = cases.iter().map(|c| sweep::cost(&c.ship)).collect();
+    let range = shard::partition(&costs, this.count)[this.index].clone();
+    let header = header_of(this, &range);
+    let out = args.out.clone().unwrap_or_else(|| match shard {
+        Some(s) => default_out(
+            &args.ship,
+            &format!("-sweep-shard-{}-of-{}", s.index, s.count),
+        ),
+        None => default_out(&args.ship, "-sweep"),
+    });
     files::ensure_writable_dir(&out)?;
 
-    let total: usize = ships
-        .iter()
-        .map(|(_, _, s, _)| assess::basin_requests(s))
-        .sum();
+    let mine = &cases[range.clone()];
+    let total: usize = mine.iter().map(|c| assess::basin_requests(&c.ship)).sum();
     let progress = Progress::new(total as u64, args.run.quiet);
     let mut cache = BasinCache::new();
-    let mut results = Vec::new();
-    for (case, label, ship, model) in &ships {
-        crate::monitor::Monitor::message(&progress, label);
-        let a = assess::assess(ship, model, &mut cache, &progress);
-        let a = match a {
-            Ok(a) => a,
-            Err(e) => {
-                progress.finish();
-                return Err(e);
-            }
-        };
-        results.push((case, label, model, a));
-    }
+    let results = sweep::compute(mine, &mut cache, &progress);
     progress.finish();
+    let results = results?;
+    let partial = Partial {
+        header,
+        study,
+        results,
+        timing: Timing {
+            shard: this,
+            cases: range.len(),
+            wall_s: start.elapsed().as_secs_f64(),
+            basins_computed: cache.computed,
+            basins_reused: cache.reused,
+        },
+    };
+    if shard.is_some() {
+        let share = 100.0 * costs[range.clone()].iter().sum::<u128>() as f64
+            / costs.iter().sum::<u128>().max(1) as f64;
+        let json = merge::write_partial(&out, &partial)?;
+        if args.json {
+            print!("{json}");
+        } else {
+            println!(
+                "shard {this}: cases {}..{} of {} ({share:.1} % of the estimated cost), {} basins computed, {} reused, in {:.1} s; partial result written to {}",
+                range.start,
+                range.end,
+                cases.len(),
+                cache.computed,
+                cache.reused,
+                start.elapsed().as_secs_f64(),
+                out.join(merge::PARTIAL_FILE).display()
+            );
+            if range.is_empty() {
+                println!(
+                    "this shard has no case: the study has {} cases for {} shards",
+                    cases.len(),
+                    this.count
+                );
+            }
+        }
+        return Ok(());
+    }
+    let merged = shard::whole(partial)?;
+    let counted = sweep::reuse_counts(&sweep::reuse(&merged.results));
+    if counted != (cache.computed, cache.reused) {
+        return Err(crate::Error::Internal(format!(
+            "the basin keys count {counted:?} (distinct, reused) but the cache did ({}, {})",
+            cache.computed, cache.reused
+        )));
+    }
+    let done = write_merged(&merged, &out)?;
+    done.print(args.json, &out, start.elapsed().as_secs_f64());
+    Ok(())
+}
 
-    let reference = ships
-        .first()
-        .map_or("", |(_, _, s, _)| reference_label(s.imo.reference));
+/// One case in `summary.json`.
+#[derive(Serialize)]
+struct CaseSummary<'a> {
+    values: BTreeMap<&'a str, f64>,
+    label: &'a str,
+    limiting_wave_height_m: Option<f64>,
+    zero_survivability_height_m: Option<f64>,
+    verdict: &'a str,
+    criteria_pass: bool,
+    b1: f64,
+    b2: f64,
+    omega_n: f64,
+    warnings: &'a [String],
+    basins: Vec<BasinSummary<'a>>,
+}
+
+/// One basin request in `summary.json`.
+#[derive(Serialize)]
+struct BasinSummary<'a> {
+    wave_height_m: f64,
+    ship: &'a str,
+    safe_cells: usize,
+    cells: usize,
+    safe_area_rad2_s: f64,
+    point_steps: u64,
+    /// Whether an earlier request of the study (in case order) asked for the same basin.
+    reused: bool,
+}
+
+/// `summary.json` of a sweep: results only, nothing that depends on how it was run.
+#[derive(Serialize)]
+struct SweepSummary<'a> {
+    program: &'static str,
+    version: &'static str,
+    ship_file: &'a str,
+    axes: &'a [SweepAxis],
+    overrides: &'a BTreeMap<String, String>,
+    conventions: super::run::Conventions,
+    cases: Vec<CaseSummary<'a>>,
+    basins_computed: usize,
+    basins_reused: usize,
+    reuse: String,
+    timings: &'static str,
+}
+
+/// `timings.json`: how long each shard took. Not part of the results: it differs between runs.
+#[derive(Serialize)]
+struct Timings<'a> {
+    program: &'static str,
+    version: &'static str,
+    note: &'static str,
+    shards: &'a [Timing],
+    wall_s_sum: f64,
+}
+
+/// What [`write_merged`] wrote, for the message on stdout.
+pub struct Written {
+    table: String,
+    json: String,
+    files: usize,
+    /// Distinct basins of the study (what one process computes).
+    pub computed: usize,
+    /// Basin requests answered by an earlier one.
+    pub reused: usize,
+    shards: usize,
+    wall_s_sum: f64,
+}
+
+impl Written {
+    /// The summary (or the table and a closing line) on stdout.
+    pub fn print(&self, json: bool, out: &Path, seconds: f64) {
+        if json {
+            print!("{}", self.json);
+            return;
+        }
+        print!("{}", self.table);
+        let shards = if self.shards > 1 {
+            format!(
+                " from {} shards (their wall times add up to {:.1} s)",
+                self.shards, self.wall_s_sum
+            )
+        } else {
+            String::new()
+        };
+        println!(
+            "{} basins computed, {} reused; {} files written to {}{shards} in {seconds:.1} s",
+            self.computed,
+            self.reused,
+            self.files,
+            out.display(),
+        );
+    }
+}
+
+/// Write the sweep's files from the results of every case: `sweep.csv`, `sweep_limits.csv`,
+/// `sweep.png`, `summary.json` (all identical however the study was sharded) and
+/// `timings.json`. Used by the unsharded run and by `capsize merge`.
+pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Result<Written> {
+    let study = &merged.study;
+    let axes = &study.axes;
+    let reference = reference_label(study.reference);
+    let reuse = sweep::reuse(&merged.results);
+    let (computed, reused) = sweep::reuse_counts(&reuse);
+
     let mut long = String::new();
     let mut limits = String::new();
-    for axis in &axes {
+    for axis in axes {
         let _ = write!(long, "{},", axis.key);
         let _ = write!(limits, "{},", axis.key);
     }
-    long.push_str(&crate::study::survival::COLUMNS.join(","));
+    long.push_str(&survival::COLUMNS.join(","));
     long.push('\n');
     limits.push_str("limiting_wave_height_m,zero_survivability_height_m,criteria_pass\n");
-    let mut curves = Vec::new();
-    let mut cases = Vec::new();
     let mut table = format!(
         "Limiting wave height per case (mean survivability >= 100 % of the {reference}; m)\n"
     );
@@ -175,58 +303,69 @@ pub fn run(args: SweepArgs) -> Result<()> {
         "{:<48} {:>14} {:>12} {:>9}",
         "case", "limit H [m]", "zero H [m]", "criteria"
     );
-    for (case, label, model, a) in &results {
-        let label: &String = label;
-        let values: String = case.iter().map(|v| format!("{v},")).collect();
-        for r in &a.survivability.rows {
+    let mut curves = Vec::new();
+    let mut cases = Vec::new();
+    for (c, reused) in merged.results.iter().zip(&reuse) {
+        let rows = c.survivability_rows()?;
+        let values: String = c.values.iter().map(|v| format!("{v},")).collect();
+        for r in &rows {
             let _ = writeln!(long, "{values}{}", r.csv_fields());
         }
-        let s = &a.survivability;
         let fmt = |h: Option<f64>| h.map_or(String::new(), |h| h.to_string());
-        let criteria = &model.criteria;
         let _ = writeln!(
             limits,
             "{values}{},{},{}",
-            fmt(s.limiting_height),
-            fmt(s.zero_height),
-            criteria.all_pass
+            fmt(c.limiting_wave_height_m),
+            fmt(c.zero_survivability_height_m),
+            c.criteria_pass
         );
         let shown = |h: Option<f64>| h.map_or("not reached".to_string(), |h| format!("{h:.3}"));
         let _ = writeln!(
             table,
-            "{label:<48} {:>14} {:>12} {:>9}",
-            shown(s.limiting_height),
-            shown(s.zero_height),
-            if criteria.all_pass { "PASS" } else { "FAIL" }
+            "{:<48} {:>14} {:>12} {:>9}",
+            c.label,
+            shown(c.limiting_wave_height_m),
+            shown(c.zero_survivability_height_m),
+            if c.criteria_pass { "PASS" } else { "FAIL" }
         );
         curves.push((
-            label.clone(),
-            s.rows
-                .iter()
-                .map(|r| (r.wave_height_m, r.mean_pct))
-                .collect(),
+            c.label.clone(),
+            rows.iter().map(|r| (r.wave_height_m, r.mean_pct)).collect(),
         ));
         cases.push(CaseSummary {
             values: axes
                 .iter()
-                .map(|a| a.key.clone())
-                .zip(case.iter().copied())
+                .map(|a| a.key.as_str())
+                .zip(c.values.iter().copied())
                 .collect(),
-            label: (*label).clone(),
-            limiting_wave_height_m: s.limiting_height,
-            zero_survivability_height_m: s.zero_height,
-            verdict: s.verdict.clone(),
-            criteria_pass: criteria.all_pass,
-            b1: model.damping.b1.value,
-            b2: model.damping.b2.value,
-            omega_n: model.real.omega_n,
-            warnings: model.warnings.iter().chain(&a.warnings).cloned().collect(),
-            basins: a.records.clone(),
+            label: &c.label,
+            limiting_wave_height_m: c.limiting_wave_height_m,
+            zero_survivability_height_m: c.zero_survivability_height_m,
+            verdict: &c.verdict,
+            criteria_pass: c.criteria_pass,
+            b1: c.b1,
+            b2: c.b2,
+            omega_n: c.omega_n,
+            warnings: &c.warnings,
+            basins: c
+                .basins
+                .iter()
+                .zip(reused)
+                .map(|(b, &reused)| BasinSummary {
+                    wave_height_m: b.wave_height_m,
+                    ship: &b.ship,
+                    safe_cells: b.safe_cells,
+                    cells: b.cells,
+                    safe_area_rad2_s: b.safe_area_rad2_s,
+                    point_steps: b.point_steps,
+                    reused,
+                })
+                .collect(),
         });
     }
     let title = format!(
         "{}: sweep of {}",
-        ships.first().map_or("", |(_, _, s, _)| s.name.as_str()),
+        study.ship_name,
         axes.iter()
             .map(|a| a.key.as_str())
             .collect::<Vec<_>>()
@@ -235,24 +374,27 @@ pub fn run(args: SweepArgs) -> Result<()> {
     let summary = SweepSummary {
         program: "capsize",
         version: crate::VERSION,
-        ship_file: name,
-        axes: &axes,
-        overrides: &overrides,
-        conventions: super::run::conventions(
-            ships
-                .first()
-                .map_or(ship::Reference::Calm, |(_, _, s, _)| s.imo.reference),
-        ),
+        ship_file: &merged.header.ship_file,
+        axes,
+        overrides: &study.overrides,
+        conventions: super::run::conventions(study.reference),
         cases,
-        basins_computed: cache.computed,
-        basins_reused: cache.reused,
+        basins_computed: computed,
+        basins_reused: reused,
         reuse: format!(
-            "basins are cached by their exact equation, grid and integration settings: {} computed, {} reused across cases and heights (e.g. an IMO calm basin whose damping and inertia do not change between cases)",
-            cache.computed, cache.reused
+            "basins are cached by their exact equation, grid and integration settings: the study has {computed} distinct basins and {reused} requests for one already computed (across cases and heights, e.g. an IMO calm basin whose damping and inertia do not change between cases); one process computes each distinct basin once, a sharded run once per shard that needs it"
         ),
-        run_time_s: start.elapsed().as_secs_f64(),
+        timings: "wall times are in timings.json beside this file, so that this file is the same however the study was run (sharded or not, on any machine)",
     };
     let json = to_json(&summary)?;
+    let wall_s_sum = merged.timings.iter().map(|t| t.wall_s).sum();
+    let timings = to_json(&Timings {
+        program: "capsize",
+        version: crate::VERSION,
+        note: "wall time and basin counts of each shard of the run (one shard for an unsharded run); a shard computes again the basins it shares with others",
+        shards: &merged.timings,
+        wall_s_sum,
+    })?;
     let mut files = OutputSet::new();
     files.add(out.join("sweep.csv"), long.into_bytes());
     files.add(out.join("sweep_limits.csv"), limits.into_bytes());
@@ -261,30 +403,37 @@ pub fn run(args: SweepArgs) -> Result<()> {
         plot::sweep_png(&title, reference, &curves)?,
     );
     files.add(out.join("summary.json"), json.clone().into_bytes());
+    files.add(out.join("timings.json"), timings.into_bytes());
     crate::cli::progress::check_interrupt()?;
-    let written: Vec<PathBuf> = files.write()?;
-    if args.json {
-        print!("{json}");
-    } else {
-        print!("{table}");
-        println!(
-            "{} basins computed, {} reused; {} files written to {} in {:.1} s",
-            cache.computed,
-            cache.reused,
-            written.len(),
-            out.display(),
-            start.elapsed().as_secs_f64()
-        );
-    }
-    Ok(())
+    let written = files.write()?;
+    Ok(Written {
+        table,
+        json,
+        files: written.len(),
+        computed,
+        reused,
+        shards: merged.timings.len(),
+        wall_s_sum,
+    })
 }
 
-fn case_label(axes: &[SweepAxis], case: &[f64]) -> String {
-    axes.iter()
-        .zip(case)
-        .map(|(a, v)| format!("{}={v}", a.key))
-        .collect::<Vec<_>>()
-        .join(" ")
+/// `capsize merge` of sweep shards: check them, then write what the unsharded sweep writes.
+pub fn merge(
+    parts: Vec<(String, serde_json::Value)>,
+    out: Option<&Path>,
+    json: bool,
+) -> Result<()> {
+    let start = Instant::now();
+    let parts: Vec<(String, Partial<SweepStudy, CaseResult>)> = merge::typed(parts)?;
+    let merged = shard::merge(parts)?;
+    let out = out.map_or_else(
+        || default_out(Path::new(&merged.header.ship_file), "-sweep"),
+        Path::to_path_buf,
+    );
+    files::ensure_writable_dir(&out)?;
+    let done = write_merged(&merged, &out)?;
+    done.print(json, &out, start.elapsed().as_secs_f64());
+    Ok(())
 }
 
 #[cfg(test)]
@@ -292,15 +441,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn sets_parse_and_multiply() {
+    fn sets_parse() {
         let a = parse_set("bilge_keel.breadth_ratio=0,0.02,0.04").unwrap();
         assert_eq!(a.values, vec![0.0, 0.02, 0.04]);
         let b = parse_set("hull.kg_m=2.5:2.7:0.1").unwrap();
         assert_eq!(b.values.len(), 3);
-        let cases = cartesian(&[a, b]);
-        // 3 x 3 combinations, first axis slowest.
-        assert_eq!(cases.len(), 9);
-        assert_eq!(cases[1], vec![0.0, 2.6]);
         assert!(parse_set("nokey").is_err());
         assert!(
             parse_set("a.b=1,x")

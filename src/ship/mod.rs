@@ -10,7 +10,7 @@ pub mod file;
 
 use std::path::Path;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::rulebook::Criterion;
 use crate::{Error, Result, input_err};
@@ -147,7 +147,7 @@ pub struct Waves {
 }
 
 /// What the survivability percentages are measured against (method.md section 5).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Reference {
     /// The IMO minimum ship in calm water (the paper's reading).

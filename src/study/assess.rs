@@ -34,6 +34,10 @@ pub struct BasinRecord {
     pub seconds: f64,
     /// Whether it came from the cache.
     pub reused: bool,
+    /// The basin's exact inputs as the cache keys them ([`basin::cache::cache_key`]): equal keys,
+    /// bit-identical basins. Not written to the summary.
+    #[serde(skip)]
+    pub key: String,
 }
 
 /// The grid of a ship's `[basin]` settings.
@@ -113,7 +117,8 @@ pub fn assess(
     let mut records = Vec::new();
     let mut request = |which: Which, h: f64, cache: &mut BasinCache| -> Result<Arc<Basin>> {
         monitor.message(&format!("{} ship, H = {h:.3} m", which.id()));
-        let (b, seconds, reused) = cache.get(&model.equation(which, h), &grid, &integ, monitor)?;
+        let eq = model.equation(which, h);
+        let (b, seconds, reused) = cache.get(&eq, &grid, &integ, monitor)?;
         records.push(BasinRecord {
             wave_height_m: h,
             ship: which.id(),
@@ -123,6 +128,7 @@ pub fn assess(
             point_steps: b.point_steps,
             seconds,
             reused,
+            key: basin::cache::cache_key(&eq, &grid, &integ),
         });
         monitor.unit_done();
         Ok(b)

@@ -56,6 +56,33 @@ impl SurvivabilityRow {
         ]
     }
 
+    /// The row from its values in the order of [`COLUMNS`] (the inverse of [`Self::values`]), as
+    /// a partial result of a sharded study stores it.
+    pub fn from_values(v: [f64; 9]) -> Self {
+        let [
+            wave_height_m,
+            safe_area_ship,
+            safe_area_imo,
+            covered_area,
+            total_pct,
+            covered_pct,
+            mean_pct,
+            gim,
+            lim,
+        ] = v;
+        SurvivabilityRow {
+            wave_height_m,
+            safe_area_ship,
+            safe_area_imo,
+            covered_area,
+            total_pct,
+            covered_pct,
+            mean_pct,
+            gim,
+            lim,
+        }
+    }
+
     /// The row as CSV fields (shortest round-trip floats).
     pub fn csv_fields(&self) -> String {
         self.values().map(|v| v.to_string()).join(",")

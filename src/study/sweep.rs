@@ -1,0 +1,299 @@
+//! Sweep studies: survivability for every combination of values of one or more numeric ship-file
+//! keys (the paper's bilge keel study, Fig. 17). Each combination is a case; cases are
+//! independent, so a sweep can be split into shards ([`super::shard`]) and merged exactly.
+//!
+//! Basins are shared through one cache keyed by their exact inputs, so whatever does not change
+//! between cases (an IMO calm basin whose damping and inertia stay the same) is computed once per
+//! process. What the outputs say about reuse is counted from those keys over the whole study, so
+//! it does not depend on how the study was split.
+
+use std::collections::{BTreeMap, HashSet};
+
+use serde::{Deserialize, Serialize};
+
+use super::assess;
+use super::shard::{self, Exact};
+use super::survival::SurvivabilityRow;
+use crate::Result;
+use crate::basin::BasinCache;
+use crate::monitor::Monitor;
+use crate::roll::RollModel;
+use crate::ship::{Reference, Ship};
+
+/// One swept key and its values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepAxis {
+    /// Dotted ship-file key.
+    pub key: String,
+    /// Values in the order given.
+    pub values: Vec<f64>,
+}
+
+/// Every combination of the axes' values (the first axis varies slowest).
+pub fn cartesian(axes: &[SweepAxis]) -> Vec<Vec<f64>> {
+    axes.iter().fold(vec![Vec::new()], |cases, axis| {
+        cases
+            .iter()
+            .flat_map(|prefix| {
+                axis.values.iter().map(move |&v| {
+                    let mut c = prefix.clone();
+                    c.push(v);
+                    c
+                })
+            })
+            .collect()
+    })
+}
+
+/// `key=value` of every axis, the case's name in tables and messages.
+pub fn case_label(axes: &[SweepAxis], case: &[f64]) -> String {
+    axes.iter()
+        .zip(case)
+        .map(|(a, v)| format!("{}={v}", a.key))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The definition of a sweep, recorded by every shard and compared by a merge.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepStudy {
+    /// The swept keys and their values.
+    pub axes: Vec<SweepAxis>,
+    /// Command-line overrides applied to every case (flag -> value as given).
+    pub overrides: BTreeMap<String, String>,
+    /// Name of the first case's ship (the title of the picture).
+    pub ship_name: String,
+    /// Survivability reference of the first case.
+    pub reference: Reference,
+}
+
+/// One validated case, ready to compute.
+pub struct Case {
+    /// The value of each axis.
+    pub values: Vec<f64>,
+    /// [`case_label`].
+    pub label: String,
+    /// The ship with the case's values set.
+    pub ship: Ship,
+    /// Its roll model.
+    pub model: RollModel,
+}
+
+/// Estimated cost of a case, to balance shards: basin requests x grid cells x RK4 steps (the
+/// work of the basins it asks for, before the cache removes any).
+pub fn cost(ship: &Ship) -> u128 {
+    let steps = (ship.basin.duration / ship.basin.time_step).ceil().max(1.0) as u128;
+    let cells = ship.basin.grid[0] as u128 * ship.basin.grid[1] as u128;
+    assess::basin_requests(ship) as u128 * cells * steps
+}
+
+/// SHA-256 of the study definition and every case's validated ship, as the program resolved
+/// them (SI units, defaults filled in): equal hashes mean the same computation.
+pub fn inputs_sha256(study: &SweepStudy, cases: &[Case]) -> String {
+    let ships: Vec<&Ship> = cases.iter().map(|c| &c.ship).collect();
+    let text =
+        serde_json::to_string(&(crate::VERSION, study, ships)).expect("validated inputs serialise");
+    shard::sha256_hex(text.as_bytes())
+}
+
+/// One basin of a case, as the summary lists it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseBasin {
+    /// Wave height, m.
+    pub wave_height_m: f64,
+    /// "real" or "imo".
+    pub ship: String,
+    /// Safe cells.
+    pub safe_cells: usize,
+    /// All cells.
+    pub cells: usize,
+    /// Safe area, rad^2/s.
+    pub safe_area_rad2_s: f64,
+    /// RK4 point-steps integrated (the work, independent of the machine).
+    pub point_steps: u64,
+    /// SHA-256 of the basin's exact inputs (its cache key).
+    pub key_sha256: String,
+}
+
+/// Everything the sweep's outputs need of one case.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseResult {
+    /// The value of each axis.
+    pub values: Vec<f64>,
+    /// [`case_label`].
+    pub label: String,
+    /// Survivability rows, values in the order of [`super::survival::COLUMNS`] (NaN where the
+    /// reference basin is empty).
+    pub rows: Vec<Vec<Exact>>,
+    /// Limiting wave height (mean survivability < 100 %), m.
+    pub limiting_wave_height_m: Option<f64>,
+    /// Height of zero survivability, m.
+    pub zero_survivability_height_m: Option<f64>,
+    /// The verdict in words.
+    pub verdict: String,
+    /// Whether every IS Code 2.2 criterion passes.
+    pub criteria_pass: bool,
+    /// Linear damping B1, N m s/rad.
+    pub b1: f64,
+    /// Quadratic damping B2, N m s^2/rad^2.
+    pub b2: f64,
+    /// Natural roll frequency of the real ship, rad/s.
+    pub omega_n: f64,
+    /// Model and assessment warnings.
+    pub warnings: Vec<String>,
+    /// Every basin request of the case, in order.
+    pub basins: Vec<CaseBasin>,
+}
+
+impl CaseResult {
+    /// The survivability rows. A partial result whose rows do not have the columns of this
+    /// version is refused when merged (the version check), so the width always matches.
+    pub fn survivability_rows(&self) -> Result<Vec<SurvivabilityRow>> {
+        self.rows
+            .iter()
+            .map(|r| {
+                let v: Vec<f64> = r.iter().map(|x| x.0).collect();
+                let v: [f64; 9] = v.try_into().map_err(|v: Vec<f64>| {
+                    crate::input_err!(
+                        "case {}: a survivability row has {} values, not {}",
+                        self.label,
+                        v.len(),
+                        super::survival::COLUMNS.len()
+                    )
+                })?;
+                Ok(SurvivabilityRow::from_values(v))
+            })
+            .collect()
+    }
+}
+
+/// Assess every case in order, sharing `cache`.
+pub fn compute(
+    cases: &[Case],
+    cache: &mut BasinCache,
+    monitor: &dyn Monitor,
+) -> Result<Vec<CaseResult>> {
+    let mut results = Vec::with_capacity(cases.len());
+    for case in cases {
+        monitor.message(&case.label);
+        let a = assess::assess(&case.ship, &case.model, cache, monitor)?;
+        let s = &a.survivability;
+        results.push(CaseResult {
+            values: case.values.clone(),
+            label: case.label.clone(),
+            rows: s
+                .rows
+                .iter()
+                .map(|r| r.values().into_iter().map(Exact).collect())
+                .collect(),
+            limiting_wave_height_m: s.limiting_height,
+            zero_survivability_height_m: s.zero_height,
+            verdict: s.verdict.clone(),
+            criteria_pass: case.model.criteria.all_pass,
+            b1: case.model.damping.b1.value,
+            b2: case.model.damping.b2.value,
+            omega_n: case.model.real.omega_n,
+            warnings: case
+                .model
+                .warnings
+                .iter()
+                .chain(&a.warnings)
+                .cloned()
+                .collect(),
+            basins: a
+                .records
+                .iter()
+                .map(|r| CaseBasin {
+                    wave_height_m: r.wave_height_m,
+                    ship: r.ship.to_string(),
+                    safe_cells: r.safe_cells,
+                    cells: r.cells,
+                    safe_area_rad2_s: r.safe_area,
+                    point_steps: r.point_steps,
+                    key_sha256: shard::sha256_hex(r.key.as_bytes()),
+                })
+                .collect(),
+        });
+    }
+    Ok(results)
+}
+
+/// Which basin requests of the whole study, in case order, one cache would have answered from
+/// earlier ones: per case, per request, `true` when reused. The count of `false` is the number of
+/// distinct basins, what an unsharded run computes.
+pub fn reuse(results: &[CaseResult]) -> Vec<Vec<bool>> {
+    let mut seen = HashSet::new();
+    results
+        .iter()
+        .map(|c| {
+            c.basins
+                .iter()
+                .map(|b| !seen.insert(b.key_sha256.as_str()))
+                .collect()
+        })
+        .collect()
+}
+
+/// (distinct basins, reused requests) of a [`reuse`] table.
+pub fn reuse_counts(reuse: &[Vec<bool>]) -> (usize, usize) {
+    let requests: usize = reuse.iter().map(Vec::len).sum();
+    let reused = reuse.iter().flatten().filter(|&&r| r).count();
+    (requests - reused, reused)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn axes_multiply_first_slowest() {
+        let a = SweepAxis {
+            key: "a".into(),
+            values: vec![0.0, 0.02, 0.04],
+        };
+        let b = SweepAxis {
+            key: "b".into(),
+            values: vec![2.5, 2.6, 2.7],
+        };
+        let cases = cartesian(&[a.clone(), b.clone()]);
+        // 3 x 3 combinations, first axis slowest.
+        assert_eq!(cases.len(), 9);
+        assert_eq!(cases[1], vec![0.0, 2.6]);
+        assert_eq!(case_label(&[a, b], &cases[5]), "a=0.02 b=2.7");
+    }
+
+    #[test]
+    fn reuse_counts_each_key_once_in_case_order() {
+        let basin = |k: &str| CaseBasin {
+            wave_height_m: 0.0,
+            ship: "imo".into(),
+            safe_cells: 1,
+            cells: 4,
+            safe_area_rad2_s: 0.5,
+            point_steps: 10,
+            key_sha256: k.into(),
+        };
+        let case = |keys: &[&str]| CaseResult {
+            values: vec![],
+            label: String::new(),
+            rows: vec![],
+            limiting_wave_height_m: None,
+            zero_survivability_height_m: None,
+            verdict: String::new(),
+            criteria_pass: true,
+            b1: 0.0,
+            b2: 0.0,
+            omega_n: 1.0,
+            warnings: vec![],
+            basins: keys.iter().map(|k| basin(k)).collect(),
+        };
+        // The IMO calm basin "i" is shared by both cases; "a" repeats within the first.
+        let r = reuse(&[case(&["i", "a", "a"]), case(&["i", "b"])]);
+        assert_eq!(r, vec![vec![false, false, true], vec![true, false]]);
+        assert_eq!(reuse_counts(&r), (3, 2));
+    }
+}

@@ -1,0 +1,257 @@
+//! Sharded studies end to end: `--shard I/N` runs merged with `capsize merge` give the unsharded
+//! command's files byte for byte, whatever the order of the shards and the thread counts; a
+//! merge refuses incomplete, duplicated or foreign sets of shards and writes nothing then.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn run(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_capsize"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn coaster() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("ships/coaster45.toml")
+}
+
+/// The files of a sweep that must not depend on the sharding (timings.json does).
+const SWEEP_FILES: [&str; 4] = ["sweep.csv", "sweep_limits.csv", "summary.json", "sweep.png"];
+
+fn same_files(a: &Path, b: &Path, names: &[&str]) {
+    for name in names {
+        let x = std::fs::read(a.join(name)).unwrap_or_else(|e| panic!("{name} in {a:?}: {e}"));
+        let y = std::fs::read(b.join(name)).unwrap_or_else(|e| panic!("{name} in {b:?}: {e}"));
+        assert!(x == y, "{name} differs between {a:?} and {b:?}");
+    }
+}
+
+/// Run `study` unsharded into `whole`, and as `n` shards (threads `t`) into `parts/shard-I`.
+fn unsharded_and_shards(dir: &Path, study: &[&str], n: usize, threads: &str) -> Vec<String> {
+    let mut args = study.to_vec();
+    args.extend(["--out", "whole", "--quiet", "--threads", "2"]);
+    let o = run(&args, dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    (0..n)
+        .map(|i| {
+            let shard = format!("{i}/{n}");
+            let out = format!("parts/shard-{i}");
+            let mut args = study.to_vec();
+            args.extend([
+                "--shard",
+                &shard,
+                "--out",
+                &out,
+                "--quiet",
+                "--threads",
+                threads,
+            ]);
+            let o = run(&args, dir);
+            assert!(o.status.success(), "shard {shard}: {}", stderr(&o));
+            assert!(dir.join(&out).join("partial.json").is_file());
+            out
+        })
+        .collect()
+}
+
+#[test]
+fn sweep_shards_merged_are_the_unsharded_sweep_byte_for_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let ship = coaster();
+    // Unequal case costs (the duration triples) so the blocks are not of equal case counts, and
+    // two axes so that the case order matters.
+    let study = [
+        "sweep",
+        ship.to_str().unwrap(),
+        "--set",
+        "basin.duration_s=30,90",
+        "--set",
+        "bilge_keel.breadth_ratio=0,0.02,0.04",
+        "--heights",
+        "0:2:1",
+        "--grid",
+        "14",
+    ];
+    let parts = unsharded_and_shards(dir.path(), &study, 3, "1");
+    // Estimated costs (basins x cells x steps) in the ratio 1, 1, 1, 3, 3, 3: the case
+    // midpoints 0.5, 1.5, 2.5, 4.5, 7.5, 10.5 of 12 fall in the thirds 0, 0, 0, 1, 1, 2, so the
+    // blocks hold 3, 2 and 1 cases (costs 3, 6, 3; no contiguous split does better than 6).
+    let blocks: Vec<(u64, u64)> = parts
+        .iter()
+        .map(|p| {
+            let v: serde_json::Value = serde_json::from_slice(
+                &std::fs::read(dir.path().join(p).join("partial.json")).unwrap(),
+            )
+            .unwrap();
+            let c = &v["header"]["cases"];
+            (c["start"].as_u64().unwrap(), c["end"].as_u64().unwrap())
+        })
+        .collect();
+    assert_eq!(blocks, vec![(0, 3), (3, 5), (5, 6)]);
+
+    // Merged in a shuffled order.
+    let o = run(
+        &["merge", &parts[2], &parts[0], &parts[1], "--out", "merged"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    same_files(
+        &dir.path().join("whole"),
+        &dir.path().join("merged"),
+        &SWEEP_FILES,
+    );
+    // The merged summary counts the distinct basins as the single process did.
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("merged/summary.json")).unwrap())
+            .unwrap();
+    let timings: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("merged/timings.json")).unwrap())
+            .unwrap();
+    assert_eq!(timings["shards"].as_array().unwrap().len(), 3);
+    assert!(
+        summary.get("run_time_s").is_none(),
+        "no wall time in the summary"
+    );
+    assert_eq!(summary["cases"].as_array().unwrap().len(), 6);
+}
+
+#[test]
+fn more_shards_than_cases_and_undefined_survivability_merge_exactly() {
+    // With `same-waves` and very high waves the IMO basin is empty and survivability is NaN:
+    // the partial results must carry NaN through JSON and back. 2 cases in 3 shards leave one
+    // shard empty.
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(coaster())
+        .unwrap()
+        .replace("reference = \"calm\"", "reference = \"same-waves\"");
+    std::fs::write(dir.path().join("sw.toml"), text).unwrap();
+    let study = [
+        "sweep",
+        "sw.toml",
+        "--set",
+        "hull.kg_m=2.7,2.9",
+        "--heights",
+        "50,80",
+        "--grid",
+        "8",
+        "--duration",
+        "100",
+    ];
+    let parts = unsharded_and_shards(dir.path(), &study, 3, "2");
+    let csv = std::fs::read_to_string(dir.path().join("whole/sweep.csv")).unwrap();
+    assert!(csv.contains("NaN"), "the case this test is for: {csv}");
+    let mut args = vec!["merge"];
+    args.extend(parts.iter().map(String::as_str));
+    args.extend(["--out", "merged"]);
+    let o = run(&args, dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    same_files(
+        &dir.path().join("whole"),
+        &dir.path().join("merged"),
+        &SWEEP_FILES,
+    );
+}
+
+#[test]
+fn merge_refuses_incomplete_duplicated_and_foreign_shards_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let ship = coaster();
+    let other = d.join("other.toml");
+    std::fs::write(
+        &other,
+        std::fs::read_to_string(&ship).unwrap() + "\n# the same ship, another file\n",
+    )
+    .unwrap();
+    let shard = |ship: &Path, set: &str, shard: &str, out: &str| {
+        let o = run(
+            &[
+                "sweep",
+                ship.to_str().unwrap(),
+                "--set",
+                set,
+                "--heights",
+                "0,1",
+                "--grid",
+                "8",
+                "--duration",
+                "30",
+                "--shard",
+                shard,
+                "--out",
+                out,
+                "--quiet",
+            ],
+            d,
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+    };
+    let set = "bilge_keel.breadth_ratio=0,0.04";
+    shard(&ship, set, "0/2", "a0");
+    shard(&ship, set, "1/2", "a1");
+    shard(&ship, "bilge_keel.breadth_ratio=0,0.03", "1/2", "b1");
+    shard(&other, set, "1/2", "c1");
+    shard(&ship, set, "1/3", "d1");
+    std::fs::create_dir(d.join("empty")).unwrap();
+
+    let refused = |dirs: &[&str], expect: &[&str]| {
+        let mut args = vec!["merge"];
+        args.extend(dirs);
+        args.extend(["--out", "merged"]);
+        let o = run(&args, d);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{dirs:?}: {e}");
+        for x in expect {
+            assert!(e.contains(x), "{dirs:?}: `{x}` not in: {e}");
+        }
+        assert!(!d.join("merged").exists(), "{dirs:?}: nothing written");
+    };
+    refused(&["a0"], &["missing shard 1/2", "0/2 in `a0`"]);
+    refused(&["a0", "a1", "a1"], &["shard 1/2 is given twice", "`a1`"]);
+    refused(
+        &["a0", "b1"],
+        &["different studies", "`a0` and `b1`", "axes"],
+    );
+    refused(
+        &["a0", "c1"],
+        &["different ship files", "coaster45.toml", "other.toml"],
+    );
+    refused(&["a0", "d1"], &["shard 0/2", "shard 1/3"]);
+    refused(&["a0", "empty"], &["`empty` has no partial.json"]);
+    refused(&["a0", "nowhere"], &["`nowhere` is not a directory"]);
+
+    // The complete set merges.
+    let o = run(&["merge", "a1", "a0", "--out", "merged"], d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(d.join("merged/sweep.csv").is_file());
+}
+
+#[test]
+fn bad_shard_flags_name_the_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let ship = coaster();
+    for bad in ["2/2", "x/3", "1/0"] {
+        let o = run(
+            &[
+                "sweep",
+                ship.to_str().unwrap(),
+                "--set",
+                "hull.kg_m=2.8",
+                "--shard",
+                bad,
+                "--out",
+                "o",
+            ],
+            dir.path(),
+        );
+        assert_eq!(o.status.code(), Some(1), "{bad}: {}", stderr(&o));
+        assert!(stderr(&o).contains("`--shard`"), "{bad}: {}", stderr(&o));
+        assert!(!dir.path().join("o").exists());
+    }
+}
