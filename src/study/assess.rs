@@ -1,4 +1,4 @@
-//! The whole method for one ship (method.md sections 4 and 5): every basin the survivability
+//! The whole method for one ship (docs/method.md sections 4 and 5): every basin the survivability
 //! curves need, computed once each through a cache keyed by the exact equation, grid and
 //! integration settings, then the survivability rows and limiting heights.
 //! Used by `assess`, `sweep` (where the cache reuses basins across cases) and `check`.
@@ -30,6 +30,8 @@ pub struct BasinRecord {
     pub safe_area: f64,
     /// RK4 point-steps integrated.
     pub point_steps: u64,
+    /// The RK4 step used, s (under waves: a whole number of steps per wave period).
+    pub dt_s: f64,
     /// Wall time, s (0 when reused from the cache).
     pub seconds: f64,
     /// Whether it came from the cache.
@@ -126,6 +128,7 @@ pub fn assess(
             cells: b.safe.len(),
             safe_area: b.safe_area(),
             point_steps: b.point_steps,
+            dt_s: b.integration.dt,
             seconds,
             reused,
             key: basin::cache::cache_key(&eq, &grid, &integ),
