@@ -8,7 +8,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::run::{apply_overrides, origin, read_table, to_json};
+use super::load::{apply_overrides, origin, read_table, to_json};
 use crate::basin::BasinCache;
 use crate::cli::CheckArgs;
 use crate::cli::progress::Progress;
@@ -189,7 +189,7 @@ pub fn run(args: CheckArgs) -> Result<()> {
             "`{name}` has wave heights {heights:?} m but the settings ({settings_from}) give {ship_heights:?} m; a baseline must be for the same heights"
         ));
     }
-    let model = super::run::build_model(&ship, &args.ship)?;
+    let model = super::load::build_model(&ship, &args.ship)?;
     let progress = Progress::new(assess::basin_requests(&ship) as u64, args.run.quiet);
     let result = assess::assess(&ship, &model, &mut BasinCache::new(), &progress);
     progress.finish();

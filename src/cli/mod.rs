@@ -2,7 +2,12 @@
 //! need more than clap's types (grids, height lists) lives here too, with input-error messages
 //! that name the flag.
 
+pub mod assess;
+pub mod basin;
 pub mod check;
+pub mod coefficients;
+pub mod criteria;
+pub mod load;
 pub mod progress;
 pub mod run;
 pub mod sweep;

@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::run::{apply_overrides, default_out, origin, read_table, reference_label, to_json};
+use super::load::{apply_overrides, default_out, origin, read_table, reference_label, to_json};
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
 use crate::cli::{self, SweepArgs};
@@ -83,7 +83,7 @@ struct SweepSummary<'a> {
     ship_file: String,
     axes: &'a [SweepAxis],
     overrides: &'a BTreeMap<String, String>,
-    conventions: super::run::Conventions,
+    conventions: super::load::Conventions,
     cases: Vec<CaseSummary>,
     basins_computed: usize,
     basins_reused: usize,
@@ -122,7 +122,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         let label = case_label(&axes, &case);
         let ship =
             ship::from_table(table, &name).map_err(|e| input_err!("sweep case {label}: {e}"))?;
-        let model = super::run::build_model(&ship, &args.ship)
+        let model = super::load::build_model(&ship, &args.ship)
             .map_err(|e| input_err!("sweep case {label}: {e}"))?;
         ships.push((case, label, ship, model));
     }
@@ -238,7 +238,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         ship_file: name,
         axes: &axes,
         overrides: &overrides,
-        conventions: super::run::conventions(
+        conventions: super::load::conventions(
             ships
                 .first()
                 .map_or(ship::Reference::Calm, |(_, _, s, _)| s.imo.reference),

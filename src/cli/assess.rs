@@ -1,0 +1,195 @@
+//! `capsize assess`: the whole method for one ship, written to an output directory.
+
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+use std::path::Path;
+use std::time::Instant;
+
+use serde::Serialize;
+
+use super::load::*;
+use crate::Result;
+use crate::basin::BasinCache;
+use crate::cli::progress::Progress;
+use crate::cli::{self};
+use crate::report::files::{self, OutputSet};
+use crate::report::plot;
+use crate::roll::RollModel;
+use crate::ship::{self, Ship};
+use crate::stability::criteria::CriteriaReport;
+use crate::study::assess::{self, Assessment};
+
+/// `summary.json` of `assess`.
+#[derive(Serialize)]
+struct Summary<'a> {
+    program: &'static str,
+    version: &'static str,
+    command: String,
+    ship_file: String,
+    overrides: &'a BTreeMap<String, String>,
+    threads: usize,
+    run_time_s: f64,
+    conventions: Conventions,
+    ship: &'a Ship,
+    model: &'a RollModel,
+    criteria: &'a CriteriaReport,
+    survivability: &'a crate::study::survival::Survivability,
+    limiting_wave_height_m: Option<f64>,
+    zero_survivability_height_m: Option<f64>,
+    verdict: &'a str,
+    basins: &'a [assess::BasinRecord],
+    basins_computed: usize,
+    basins_reused: usize,
+    warnings: Vec<String>,
+}
+
+pub fn run(args: cli::AssessArgs) -> Result<()> {
+    let start = Instant::now();
+    let (ship, overrides) = load_ship(&args.ship, &args.run, args.heights.as_deref())?;
+    let model = build_model(&ship, &args.ship)?;
+    let criteria = &model.criteria;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out(&args.ship, ""));
+    files::ensure_writable_dir(&out)?;
+    for w in &model.warnings {
+        eprintln!("warning: {w}");
+    }
+
+    let progress = Progress::new(assess::basin_requests(&ship) as u64, args.run.quiet);
+    let mut cache = BasinCache::new();
+    let result = assess::assess(&ship, &model, &mut cache, &progress);
+    progress.finish();
+    let a = result?;
+    for w in &a.warnings {
+        eprintln!("warning: {w}");
+    }
+
+    let mut files = OutputSet::new();
+    files.add(
+        out.join("survivability.csv"),
+        a.survivability.to_csv().into_bytes(),
+    );
+    files.add(out.join("criteria.csv"), criteria.to_csv().into_bytes());
+    add_pictures(&mut files, &out, &ship, &model, &a)?;
+    let warnings: Vec<String> = model.warnings.iter().chain(&a.warnings).cloned().collect();
+    let summary = Summary {
+        program: "capsize",
+        version: crate::VERSION,
+        command: "assess".into(),
+        ship_file: origin(&args.ship),
+        overrides: &overrides,
+        threads: rayon::current_num_threads(),
+        run_time_s: start.elapsed().as_secs_f64(),
+        conventions: conventions(ship.imo.reference),
+        ship: &ship,
+        model: &model,
+        criteria,
+        survivability: &a.survivability,
+        limiting_wave_height_m: a.survivability.limiting_height,
+        zero_survivability_height_m: a.survivability.zero_height,
+        verdict: &a.survivability.verdict,
+        basins: &a.records,
+        basins_computed: cache.computed,
+        basins_reused: cache.reused,
+        warnings,
+    };
+    let json = to_json(&summary)?;
+    files.add(out.join("summary.json"), json.clone().into_bytes());
+    crate::cli::progress::check_interrupt()?;
+    let written = files.write()?;
+    let stale = files::remove_stale(&out, "basin_H", "m.png", &written)?;
+
+    if args.json {
+        print!("{json}");
+    } else {
+        println!("capsize {}: {}", crate::VERSION, ship.name);
+        println!(
+            "IMO 2008 IS Code Part A 2.2: {} ({} of {} criteria pass)",
+            if criteria.all_pass { "PASS" } else { "FAIL" },
+            criteria
+                .results
+                .iter()
+                .filter(|r| r.pass == Some(true))
+                .count(),
+            criteria.results.len()
+        );
+        println!(
+            "Survivability ({}; {}x{} grid, {} s): {}",
+            reference_label(ship.imo.reference),
+            ship.basin.grid[0],
+            ship.basin.grid[1],
+            ship.basin.duration,
+            a.survivability.verdict
+        );
+        print!(
+            "{}",
+            a.survivability
+                .to_table(reference_label(ship.imo.reference))
+        );
+        println!(
+            "{} files written to {} in {:.1} s{}",
+            written.len(),
+            out.display(),
+            start.elapsed().as_secs_f64(),
+            if stale.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; {} basin picture(s) of an earlier run's heights removed",
+                    stale.len()
+                )
+            }
+        );
+    }
+    Ok(())
+}
+
+fn add_pictures(
+    files: &mut OutputSet,
+    out: &Path,
+    ship: &Ship,
+    model: &RollModel,
+    a: &Assessment,
+) -> Result<()> {
+    let grid = assess::grid_of(ship);
+    let forcing = format!(
+        "M0 cos(omega_e t), phase 0 at t = 0, T = {:.3} s, heading {:.0} deg",
+        model.excitation.wave_period.value,
+        model.excitation.heading * 180.0 / PI
+    );
+    let imo_label = reference_label(ship.imo.reference);
+    for ((&h, real), imo) in ship.waves.heights.iter().zip(&a.real).zip(&a.imo) {
+        let png = plot::basin_png(&plot::BasinPicture {
+            ship_name: &ship.name,
+            wave_height: h,
+            grid,
+            real_safe: &real.safe,
+            imo_safe: &imo.safe,
+            imo_label,
+            forcing: &forcing,
+        })?;
+        files.add(out.join(format!("basin_H{h:.2}m.png")), png);
+    }
+    let surv = &a.survivability;
+    files.add(
+        out.join("survivability.png"),
+        plot::survivability_png(
+            &ship.name,
+            &surv.rows,
+            surv.limiting_height,
+            surv.zero_height,
+            imo_label,
+        )?,
+    );
+    let table = match &ship.gz {
+        ship::GzInput::Table { heel, gz, .. } => Some((heel.as_slice(), gz.as_slice())),
+        ship::GzInput::Polynomial(_) => None,
+    };
+    files.add(
+        out.join("gz.png"),
+        plot::gz_png(&ship.name, table, &model.real.gz, &model.imo.gz)?,
+    );
+    Ok(())
+}

@@ -1,0 +1,122 @@
+//! `capsize basin`: one safe basin as CSV, with its area.
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use super::load::*;
+use crate::cli::{self, ShipChoice};
+use crate::report::files::{self, OutputSet};
+use crate::roll::Which;
+use crate::study::assess::{self};
+use crate::{Result, input_err};
+
+#[derive(Serialize)]
+struct BasinOut<'a> {
+    ship_name: &'a str,
+    ship: &'static str,
+    wave_height_m: f64,
+    safe_cells: usize,
+    cells: usize,
+    safe_area_rad2_s: f64,
+    cell_area_rad2_s: f64,
+    point_steps: u64,
+    seconds: f64,
+    threads: usize,
+    equation: &'a crate::roll::equation::Equation,
+    grid: crate::basin::Grid,
+    integration: crate::basin::Integration,
+    conventions: Conventions,
+    warnings: &'a [String],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    csv: Option<String>,
+}
+
+pub fn run(args: cli::BasinArgs) -> Result<()> {
+    if !(args.height.is_finite() && args.height >= 0.0) {
+        return Err(input_err!(
+            "`--height` must be a wave height >= 0 m; found {}",
+            args.height
+        ));
+    }
+    let (ship, _) = load_ship(&args.ship, &args.run, None)?;
+    let model = build_model(&ship, &args.ship)?;
+    let which = match args.ship_kind {
+        ShipChoice::Real => Which::Real,
+        ShipChoice::Imo => Which::Imo,
+    };
+    let eq = model.equation(which, args.height);
+    let grid = assess::grid_of(&ship);
+    let integ = assess::integration_of(&ship);
+    let warnings = crate::basin::check_time_step(&eq, &integ)?;
+    for w in model.warnings.iter().chain(&warnings) {
+        eprintln!("warning: {w}");
+    }
+    if let Some(out) = &args.out {
+        if out.is_dir() {
+            return Err(input_err!(
+                "`--out` `{}` is a directory; give the path of the CSV file to write",
+                out.display()
+            ));
+        }
+        if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+            files::ensure_writable_dir(dir)?;
+        }
+    }
+    let start = Instant::now();
+    let b = crate::basin::compute(&eq, &grid, &integ)?;
+    let seconds = start.elapsed().as_secs_f64();
+    crate::cli::progress::check_interrupt()?;
+    if let Some(out) = &args.out {
+        // Through an `OutputSet`, which creates the directory checked above.
+        let mut files = OutputSet::new();
+        files.add(out.clone(), b.to_csv().into_bytes());
+        crate::cli::progress::check_interrupt()?;
+        files.write()?;
+    }
+    if args.json {
+        let o = BasinOut {
+            ship_name: &ship.name,
+            ship: which.id(),
+            wave_height_m: args.height,
+            safe_cells: b.safe_cells,
+            cells: b.safe.len(),
+            safe_area_rad2_s: b.safe_area(),
+            cell_area_rad2_s: b.cell_area(),
+            point_steps: b.point_steps,
+            seconds,
+            threads: rayon::current_num_threads(),
+            equation: &eq,
+            grid,
+            integration: integ,
+            conventions: conventions(ship.imo.reference),
+            warnings: &warnings,
+            csv: None,
+        };
+        print!("{}", to_json(&o)?);
+    } else {
+        println!(
+            "{} ship, H = {} m: {} safe cells of {}, safe area {:.6} rad^2/s ({}x{} grid, {} s, dt {} s; {})",
+            which.id(),
+            args.height,
+            b.safe_cells,
+            b.safe.len(),
+            b.safe_area(),
+            grid.n_phi,
+            grid.n_rate,
+            integ.duration,
+            integ.dt,
+            FORCING_CONVENTION
+        );
+        println!(
+            "time {:.3} s on {} threads ({:.3e} point-steps/s)",
+            seconds,
+            rayon::current_num_threads(),
+            b.point_steps as f64 / seconds.max(1e-9)
+        );
+        if let Some(out) = &args.out {
+            println!("grid written to {}", out.display());
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,90 @@
+//! `capsize coefficients`: the resolved roll model, with the sources of every coefficient.
+
+use std::f64::consts::PI;
+
+use serde::Serialize;
+
+use super::load::*;
+use crate::cli::{self};
+use crate::roll::RollModel;
+use crate::ship::{self, Ship};
+use crate::{Result, input_err};
+
+#[derive(Serialize)]
+struct CoefficientsOut<'a> {
+    program: &'static str,
+    version: &'static str,
+    conventions: Conventions,
+    ship: &'a Ship,
+    model: &'a RollModel,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ikeda_at_request: Option<crate::roll::ikeda::IkedaDamping>,
+}
+
+pub fn run(args: cli::CoefficientsArgs) -> Result<()> {
+    let ship = ship::load(&args.ship)?;
+    let model = build_model(&ship, &args.ship)?;
+    let at = match (args.roll_amplitude_deg, args.frequency_rad_s) {
+        (None, None) => None,
+        (a, w) => {
+            let amplitude = a.map_or(ship.roll.damping_amplitude, f64::to_radians);
+            let omega = w.unwrap_or(model.real.omega_n);
+            if !(amplitude.is_finite() && amplitude > 0.0 && amplitude < PI / 2.0) {
+                return Err(input_err!(
+                    "`--roll-amplitude-deg` must be in (0, 90); found {}",
+                    a.unwrap_or_default()
+                ));
+            }
+            if !(omega.is_finite() && omega > 0.0) {
+                return Err(input_err!(
+                    "`--frequency-rad-s` must be positive; found {omega}"
+                ));
+            }
+            Some(RollModel::ikeda_at(&ship, amplitude, omega))
+        }
+    };
+    if args.json {
+        let out = CoefficientsOut {
+            program: "capsize",
+            version: crate::VERSION,
+            conventions: conventions(ship.imo.reference),
+            ship: &ship,
+            model: &model,
+            ikeda_at_request: at,
+        };
+        print!("{}", to_json(&out)?);
+        return Ok(());
+    }
+    print!("{}", model.to_text(&ship));
+    if let Some(d) = at {
+        let n = &d.nondimensional;
+        let m = &d.dimensional;
+        println!(
+            "\nSimplified Ikeda at phi_a = {:.3} deg, omega = {:.5} rad/s (omega^ = {:.4}):",
+            d.roll_amplitude.to_degrees(),
+            d.frequency,
+            d.frequency_hat
+        );
+        println!(
+            "  {:<12} {:>14} {:>16}",
+            "component", "B44^ [-]", "B44 [N m s/rad]"
+        );
+        for (name, a, b) in [
+            ("friction", n.friction, m.friction),
+            ("wave", n.wave, m.wave),
+            ("eddy", n.eddy, m.eddy),
+            ("bilge keel", n.bilge_keel, m.bilge_keel),
+            ("lift", n.lift, m.lift),
+            ("total", n.total(), m.total()),
+        ] {
+            println!("  {name:<12} {a:>14.6e} {b:>16.6e}");
+        }
+        for w in &d.warnings {
+            println!(
+                "  warning: {} = {:.4} outside [{}, {}]: {}",
+                w.parameter, w.value, w.range[0], w.range[1], w.action
+            );
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,168 @@
+//! What every command does first: read the ship file, apply `--set` overrides, validate, build
+//! the roll model; and the conventions and helpers their outputs share.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::cli::{self, RunFlags};
+use crate::roll::RollModel;
+use crate::ship::file as shipfile;
+use crate::ship::{self, Reference, Ship};
+use crate::{Error, Result, input_err};
+
+/// The forcing-phase convention, written into every output that depends on it.
+pub const FORCING_CONVENTION: &str = "M0 cos(omega_e t), phase 0 at t = 0; initial conditions at cell centres; capsize when |phi| > phi_v after any RK4 step (the initial state itself is not tested: method.md section 4, as peer_c2)";
+
+pub(crate) fn origin(path: &Path) -> String {
+    path.display().to_string()
+}
+
+/// Read a ship file into a TOML table (the layer where overrides are applied).
+pub fn read_table(path: &Path) -> Result<toml::Table> {
+    let text = ship::read_text(path)?;
+    shipfile::parse_table(&text, &origin(path))
+}
+
+/// Apply command-line overrides to the ship-file table, so the ship file's own validation checks
+/// them; the flags' formats were checked by the parsers in [`cli`].
+pub fn apply_overrides(
+    table: &mut toml::Table,
+    run: &RunFlags,
+    heights: Option<&str>,
+) -> Result<BTreeMap<String, String>> {
+    let mut applied = BTreeMap::new();
+    if let Some(g) = &run.grid {
+        // The cell-count limit (and the memory it would need) is checked with the ship file's
+        // own `basin.grid` rule.
+        let [a, b] = cli::parse_grid(g)?;
+        shipfile::set_value(
+            table,
+            "basin.grid",
+            toml::Value::Array(vec![(a as i64).into(), (b as i64).into()]),
+        )?;
+        applied.insert("--grid".into(), g.clone());
+    }
+    if let Some(d) = run.duration {
+        if !(d.is_finite() && d > 0.0) {
+            return Err(input_err!(
+                "`--duration` must be a positive number of seconds; found {d}"
+            ));
+        }
+        shipfile::set_key(table, "basin.duration_s", d)?;
+        applied.insert("--duration".into(), d.to_string());
+    }
+    if let Some(dt) = run.time_step {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(input_err!(
+                "`--time-step` must be a positive number of seconds; found {dt}"
+            ));
+        }
+        shipfile::set_key(table, "basin.time_step_s", dt)?;
+        applied.insert("--time-step".into(), dt.to_string());
+    }
+    if let Some(h) = heights {
+        let values = cli::parse_values("--heights", h)?;
+        shipfile::set_value(
+            table,
+            "waves.heights_m",
+            toml::Value::Array(values.into_iter().map(toml::Value::Float).collect()),
+        )?;
+        applied.insert("--heights".into(), h.to_string());
+    }
+    Ok(applied)
+}
+
+/// Load and validate a ship with command-line overrides.
+pub fn load_ship(
+    path: &Path,
+    run: &RunFlags,
+    heights: Option<&str>,
+) -> Result<(Ship, BTreeMap<String, String>)> {
+    let mut table = read_table(path)?;
+    let applied = apply_overrides(&mut table, run, heights)?;
+    let ship = ship::from_table(table, &origin(path)).map_err(|e| name_flags(e, &applied))?;
+    Ok((ship, applied))
+}
+
+/// The ship-file key each override flag sets.
+const FLAG_KEYS: [(&str, &str); 4] = [
+    ("--grid", "basin.grid"),
+    ("--duration", "basin.duration_s"),
+    ("--time-step", "basin.time_step_s"),
+    ("--heights", "waves.heights_m"),
+];
+
+/// A validation error about a key that a flag set names the flag too, so the user knows which
+/// of their inputs to change.
+fn name_flags(e: Error, applied: &BTreeMap<String, String>) -> Error {
+    match e {
+        Error::Input(mut msg) => {
+            for (flag, key) in FLAG_KEYS {
+                if let Some(value) = applied.get(flag)
+                    && msg.contains(&format!("`{key}"))
+                {
+                    msg.push_str(&format!(" (`{key}` was set by `{flag}` {value})"));
+                }
+            }
+            Error::Input(msg)
+        }
+        other => other,
+    }
+}
+
+/// Build the roll model; input errors found there (a GZ fit without a vanishing angle, a
+/// singular criteria set) name the ship file like every other input error.
+pub fn build_model(ship: &Ship, path: &Path) -> Result<RollModel> {
+    RollModel::build(ship).map_err(|e| match e {
+        Error::Input(msg) => Error::Input(format!("{}: {msg}", origin(path))),
+        other => other,
+    })
+}
+
+pub(crate) fn default_out(path: &Path, suffix: &str) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "ship".into());
+    PathBuf::from("capsize-out").join(format!("{stem}{suffix}"))
+}
+
+pub(crate) fn to_json<T: Serialize>(value: &T) -> Result<String> {
+    serde_json::to_string_pretty(value)
+        .map(|mut s| {
+            s.push('\n');
+            s
+        })
+        .map_err(|e| Error::Internal(format!("cannot serialise JSON: {e}")))
+}
+
+pub(crate) fn reference_label(reference: Reference) -> &'static str {
+    match reference {
+        Reference::Calm => "IMO minimum ship in calm water (H = 0)",
+        Reference::SameWaves => "IMO minimum ship in the same waves",
+    }
+}
+
+/// The conventions every summary states.
+#[derive(Debug, Serialize)]
+pub struct Conventions {
+    forcing: &'static str,
+    reference: &'static str,
+    units: &'static str,
+    grid: &'static str,
+    g_m_s2: f64,
+    survival_rule: &'static str,
+}
+
+pub(crate) fn conventions(reference: Reference) -> Conventions {
+    Conventions {
+        forcing: FORCING_CONVENTION,
+        reference: reference_label(reference),
+        units: "SI inside (m, kg, s, rad, N); areas of safe sets in rad^2/s; percentages of the IMO minimum ship's safe area",
+        grid: "cell-centred grid; CSV rows by roll rate (top row = highest rate), columns by roll (lowest first)",
+        g_m_s2: crate::G,
+        survival_rule: "the ship survives at H while mean_pct = (total_pct + covered_pct)/2 >= 100 (method.md section 5)",
+    }
+}
