@@ -88,7 +88,7 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
             threads: rayon::current_num_threads(),
             equation: &eq,
             grid,
-            integration: integ,
+            integration: b.integration,
             conventions: conventions(ship.imo.reference),
             warnings: &warnings,
             csv: None,
@@ -104,8 +104,8 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
             b.safe_area(),
             grid.n_phi,
             grid.n_rate,
-            integ.duration,
-            integ.dt,
+            b.integration.duration,
+            b.integration.dt,
             FORCING_CONVENTION
         );
         println!(
