@@ -8,7 +8,7 @@ use std::path::Path;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
-use super::run::to_json;
+use super::load::to_json;
 use crate::cli::MergeArgs;
 use crate::report::files::OutputSet;
 use crate::study::shard::{self, Header, Partial};

@@ -14,7 +14,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::run::{apply_overrides, default_out, origin, reference_label, to_json};
+use super::load::{apply_overrides, default_out, origin, reference_label, to_json};
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
 use crate::cli::{self, SweepArgs, merge};
@@ -79,7 +79,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         let label = sweep::case_label(&axes, &values);
         let ship =
             ship::from_table(table, &name).map_err(|e| input_err!("sweep case {label}: {e}"))?;
-        let model = super::run::build_model(&ship, &args.ship)
+        let model = super::load::build_model(&ship, &args.ship)
             .map_err(|e| input_err!("sweep case {label}: {e}"))?;
         cases.push(Case {
             values,
@@ -219,7 +219,7 @@ struct SweepSummary<'a> {
     ship_file: &'a str,
     axes: &'a [SweepAxis],
     overrides: &'a BTreeMap<String, String>,
-    conventions: super::run::Conventions,
+    conventions: super::load::Conventions,
     cases: Vec<CaseSummary<'a>>,
     basins_computed: usize,
     basins_reused: usize,
@@ -377,7 +377,7 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
         ship_file: &merged.header.ship_file,
         axes,
         overrides: &study.overrides,
-        conventions: super::run::conventions(study.reference),
+        conventions: super::load::conventions(study.reference),
         cases,
         basins_computed: computed,
         basins_reused: reused,
