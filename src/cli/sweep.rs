@@ -207,6 +207,7 @@ struct BasinSummary<'a> {
     cells: usize,
     safe_area_rad2_s: f64,
     point_steps: u64,
+    dt_s: f64,
     /// Whether an earlier request of the study (in case order) asked for the same basin.
     reused: bool,
 }
@@ -358,6 +359,7 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
                     cells: b.cells,
                     safe_area_rad2_s: b.safe_area_rad2_s,
                     point_steps: b.point_steps,
+                    dt_s: b.dt_s,
                     reused,
                 })
                 .collect(),

@@ -114,6 +114,8 @@ pub struct CaseBasin {
     pub safe_area_rad2_s: f64,
     /// RK4 point-steps integrated (the work, independent of the machine).
     pub point_steps: u64,
+    /// The RK4 step used, s.
+    pub dt_s: f64,
     /// SHA-256 of the basin's exact inputs (its cache key).
     pub key_sha256: String,
 }
@@ -214,6 +216,7 @@ pub fn compute(
                     cells: r.cells,
                     safe_area_rad2_s: r.safe_area,
                     point_steps: r.point_steps,
+                    dt_s: r.dt_s,
                     key_sha256: shard::sha256_hex(r.key.as_bytes()),
                 })
                 .collect(),
@@ -275,6 +278,7 @@ mod tests {
             cells: 4,
             safe_area_rad2_s: 0.5,
             point_steps: 10,
+            dt_s: 0.05,
             key_sha256: k.into(),
         };
         let case = |keys: &[&str]| CaseResult {
