@@ -8,7 +8,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::run::{apply_overrides, origin, read_table, to_json};
+use super::load::{apply_overrides, origin, read_table, to_json};
 use crate::basin::BasinCache;
 use crate::cli::CheckArgs;
 use crate::cli::progress::Progress;
@@ -190,9 +190,9 @@ pub fn run(args: CheckArgs) -> Result<()> {
         _ => "the ship file (no summary.json beside the baseline; flags override)",
     };
     let mut applied = apply_overrides(&mut table, &args.run, None)?;
-    super::run::apply_sets(&mut table, &args.set.set, &mut applied)?;
+    super::load::apply_sets(&mut table, &args.set.set, &mut applied)?;
     let ship = ship::from_table(table, &origin(&args.ship))
-        .map_err(|e| super::run::name_flags(e, &applied))?;
+        .map_err(|e| super::load::name_flags(e, &applied))?;
     let ship_heights = &ship.waves.heights;
     if ship_heights.len() != heights.len()
         || ship_heights
@@ -204,7 +204,7 @@ pub fn run(args: CheckArgs) -> Result<()> {
             "`{name}` has wave heights {heights:?} m but the settings ({settings_from}) give {ship_heights:?} m; a baseline must be for the same heights"
         ));
     }
-    let model = super::run::build_model(&ship, &args.ship)?;
+    let model = super::load::build_model(&ship, &args.ship)?;
     let progress = Progress::new(assess::basin_requests(&ship) as u64, args.run.quiet);
     let result = assess::assess(&ship, &model, &mut BasinCache::new(), &progress);
     progress.finish();

@@ -12,7 +12,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::run::{
+use super::load::{
     apply_overrides, apply_sets, default_out, name_flags, origin, read_table, to_json,
 };
 use crate::cli::KgLimitArgs;
