@@ -570,7 +570,7 @@ impl CriteriaReport {
 /// weighted harmonic mean of Fritsch & Butland 1984, as in SciPy's `PchipInterpolator`): it
 /// never overshoots the table, so a criterion is not passed by an invented bump.
 #[derive(Debug, Clone)]
-struct Pchip {
+pub(crate) struct Pchip {
     x: Vec<f64>,
     y: Vec<f64>,
     d: Vec<f64>,
@@ -579,7 +579,7 @@ struct Pchip {
 impl Pchip {
     /// From a table, adding (0, 0) when it starts above 0: GZ(0) = 0 for an upright ship is a
     /// fact, not an extrapolation.
-    fn with_origin(heel: &[f64], gz: &[f64]) -> Pchip {
+    pub(crate) fn with_origin(heel: &[f64], gz: &[f64]) -> Pchip {
         let n = heel.len().min(gz.len());
         let mut x = Vec::with_capacity(n + 1);
         let mut y = Vec::with_capacity(n + 1);
@@ -616,7 +616,7 @@ impl Pchip {
         Pchip { x, y, d }
     }
 
-    fn end(&self) -> f64 {
+    pub(crate) fn end(&self) -> f64 {
         self.x.last().copied().unwrap_or(0.0)
     }
 
@@ -642,7 +642,7 @@ impl Pchip {
         )
     }
 
-    fn eval(&self, t: f64) -> f64 {
+    pub(crate) fn eval(&self, t: f64) -> f64 {
         if self.x.len() < 2 {
             return self.y.first().copied().unwrap_or(0.0);
         }
@@ -668,7 +668,7 @@ impl Pchip {
         whole + self.partial(k, (t - self.x[k]) / (self.x[k + 1] - self.x[k]))
     }
 
-    fn integral(&self, a: f64, b: f64) -> f64 {
+    pub(crate) fn integral(&self, a: f64, b: f64) -> f64 {
         self.primitive(b) - self.primitive(a)
     }
 

@@ -23,6 +23,7 @@ pub mod plot;
 pub mod ship;
 pub mod shipfile;
 pub mod survival;
+pub mod weather;
 
 pub use error::{Error, Result};
 

@@ -12,7 +12,7 @@ use serde::Serialize;
 
 use crate::criteria::Criterion;
 use crate::shipfile::{
-    self, BasinFile, GzFile, Heights, HullFile, ImoFile, RollFile, ShipFile, WavesFile,
+    self, BasinFile, GzFile, Heights, HullFile, ImoFile, RollFile, ShipFile, WavesFile, WindFile,
 };
 use crate::{Error, Result, input_err};
 
@@ -35,6 +35,56 @@ pub struct Ship {
     pub imo: ImoSettings,
     /// The safe-basin grid and integration settings.
     pub basin: BasinSettings,
+    /// Windage for the weather criterion and the steady wind heel, if the file gives it.
+    pub wind: Option<Wind>,
+}
+
+/// `[wind]` (SI): the steady beam wind of IS Code 2008 A 2.3.2.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Wind {
+    /// Wind pressure P, Pa (default 504).
+    #[serde(rename = "pressure_pa")]
+    pub pressure: f64,
+    /// Projected lateral area A above the waterline, m^2.
+    #[serde(rename = "lateral_area_m2")]
+    pub lateral_area: f64,
+    /// Z: centre of A to the centre of the underwater lateral area, m.
+    #[serde(rename = "lever_m")]
+    pub lever: f64,
+    /// Height of the centre of A above the baseline when the file gave it instead of Z
+    /// (then Z = this - d/2), m.
+    #[serde(rename = "centroid_height_m")]
+    pub centroid_height: Option<f64>,
+}
+
+/// Bilge form, for the factor k of the weather criterion (IS Code 2008 A 2.3.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Bilge {
+    /// Round bilge (the default).
+    Round,
+    /// Sharp (hard-chine) bilge: k = 0.7.
+    Sharp,
+}
+
+impl Bilge {
+    /// `"round"` or `"sharp"`.
+    pub fn id(self) -> &'static str {
+        match self {
+            Bilge::Round => "round",
+            Bilge::Sharp => "sharp",
+        }
+    }
+}
+
+/// Whether the roll equation carries a steady wind heeling moment (`waves.wind`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WindMode {
+    /// No wind moment (the default).
+    None,
+    /// The constant heeling moment W lw1 on the right side of the roll equation.
+    Steady,
 }
 
 /// Hull dimensions and loading condition (SI).
@@ -80,6 +130,11 @@ pub struct Hull {
     /// Flooding angle, rad, if given (caps the area criteria).
     #[serde(rename = "flooding_angle_rad")]
     pub flooding_angle: Option<f64>,
+    /// Bilge form (default round).
+    pub bilge: Bilge,
+    /// Deck-edge immersion angle, rad, if given.
+    #[serde(rename = "deck_edge_angle_rad")]
+    pub deck_edge_angle: Option<f64>,
 }
 
 /// Bilge keel proportions in Ikeda's sense.
@@ -89,6 +144,17 @@ pub struct BilgeKeel {
     pub breadth_ratio: f64,
     /// lBK / Lpp.
     pub length_ratio: f64,
+    /// Total area Ak of the weather criterion, m^2, if given (`bilge_keel.area_m2`).
+    #[serde(rename = "area_m2")]
+    pub area: Option<f64>,
+}
+
+impl BilgeKeel {
+    /// Ak, m^2: as given, or two keels of lBK x bBK (2 lBK bBK).
+    pub fn area(&self, lpp: f64, breadth: f64) -> f64 {
+        self.area
+            .unwrap_or(2.0 * (self.length_ratio * lpp) * (self.breadth_ratio * breadth))
+    }
 }
 
 /// The righting lever as the file gives it.
@@ -127,6 +193,9 @@ pub struct RollOverrides {
     /// Reference roll amplitude for the Ikeda two-amplitude split, rad (default 10 deg).
     #[serde(rename = "damping_amplitude_rad")]
     pub damping_amplitude: f64,
+    /// Roll-back angle phi1 of the weather criterion from a model test, rad.
+    #[serde(rename = "roll_back_angle_rad")]
+    pub roll_back_angle: Option<f64>,
 }
 
 /// `[waves]` (SI).
@@ -144,6 +213,8 @@ pub struct Waves {
     /// Override: M0 = this * H, N m per m of wave height.
     #[serde(rename = "excitation_per_height_n_m_per_m")]
     pub excitation_per_height: Option<f64>,
+    /// Steady wind heeling moment in the roll equation.
+    pub wind: WindMode,
 }
 
 /// What the survivability percentages are measured against (method.md section 5).
@@ -229,21 +300,32 @@ impl Ship {
                 }
                 // A keel of zero breadth or zero length is no keel; `None` keeps the damping
                 // model free of a degenerate bilge-keel term (and makes `sweep` over 0 honest).
+                let area = c.opt_non_negative("bilge_keel.area_m2", bk.area_m2)?;
                 (breadth_ratio > 0.0 && length_ratio > 0.0).then_some(BilgeKeel {
                     breadth_ratio,
                     length_ratio,
+                    area,
                 })
             }
         };
+        let wind = wind(&c, file.wind.as_ref(), hull.draft)?;
+        let waves = waves(&c, file.waves.as_ref())?;
+        if waves.wind == WindMode::Steady && wind.is_none() {
+            return Err(c.err(
+                "waves.wind",
+                "= \"steady\" needs a `[wind]` table (`wind.lateral_area_m2` and `wind.lever_m` or `wind.centroid_height_m`); found none",
+            ));
+        }
         Ok(Ship {
             name: file.name,
             hull,
             bilge_keel,
             gz: gz(&c, &file.gz)?,
             roll: roll(&c, file.roll.as_ref())?,
-            waves: waves(&c, file.waves.as_ref())?,
+            waves,
             imo: imo(&c, file.imo.as_ref())?,
             basin: basin(&c, file.basin.as_ref())?,
+            wind,
         })
     }
 }
@@ -416,6 +498,21 @@ fn hull(c: &Check, h: &HullFile) -> Result<Hull> {
         .map(|v| c.in_open_closed("hull.flooding_angle_deg", v, 0.0, 90.0))
         .transpose()?
         .map(f64::to_radians);
+    let bilge = match h.bilge.as_deref() {
+        None | Some("round") => Bilge::Round,
+        Some("sharp") => Bilge::Sharp,
+        Some(other) => {
+            return Err(c.err(
+                "hull.bilge",
+                format_args!("must be \"round\" or \"sharp\"; found \"{other}\""),
+            ));
+        }
+    };
+    let deck_edge_angle = h
+        .deck_edge_angle_deg
+        .map(|v| c.in_open_closed("hull.deck_edge_angle_deg", v, 0.0, 90.0))
+        .transpose()?
+        .map(f64::to_radians);
     Ok(Hull {
         lpp,
         breadth,
@@ -431,7 +528,52 @@ fn hull(c: &Check, h: &HullFile) -> Result<Hull> {
         kg,
         gm,
         flooding_angle,
+        bilge,
+        deck_edge_angle,
     })
+}
+
+fn wind(c: &Check, w: Option<&WindFile>, draft: f64) -> Result<Option<Wind>> {
+    let Some(w) = w else {
+        return Ok(None);
+    };
+    let lateral_area = c.positive("wind.lateral_area_m2", w.lateral_area_m2)?;
+    let pressure = c
+        .opt_positive("wind.pressure_pa", w.pressure_pa)?
+        .unwrap_or(crate::weather::DEFAULT_PRESSURE_PA);
+    let (lever, centroid_height) = match (w.lever_m, w.centroid_height_m) {
+        (Some(_), Some(_)) => {
+            return Err(c.err(
+                "wind",
+                "takes `wind.lever_m` or `wind.centroid_height_m`, not both",
+            ));
+        }
+        (None, None) => {
+            return Err(c.err(
+                "wind",
+                "needs `wind.lever_m` (Z, centre of the windage to the centre of the underwater lateral area) or `wind.centroid_height_m` (centre of the windage above the baseline); found neither",
+            ));
+        }
+        (Some(z), None) => (c.positive("wind.lever_m", z)?, None),
+        (None, Some(hc)) => {
+            let hc = c.finite("wind.centroid_height_m", hc)?;
+            if hc <= draft {
+                return Err(c.err(
+                    "wind.centroid_height_m",
+                    format_args!(
+                        "must lie above the waterline (`hull.draft_m` = {draft} m): the windage is the area above it; found {hc}"
+                    ),
+                ));
+            }
+            (hc - 0.5 * draft, Some(hc))
+        }
+    };
+    Ok(Some(Wind {
+        pressure,
+        lateral_area,
+        lever,
+        centroid_height,
+    }))
 }
 
 fn gz(c: &Check, g: &GzFile) -> Result<GzInput> {
@@ -541,6 +683,7 @@ fn roll(c: &Check, r: Option<&RollFile>) -> Result<RollOverrides> {
             linear_damping: None,
             quadratic_damping: None,
             damping_amplitude: DEFAULT_DAMPING_AMPLITUDE_DEG.to_radians(),
+            roll_back_angle: None,
         });
     };
     let amplitude_deg = r
@@ -554,6 +697,11 @@ fn roll(c: &Check, r: Option<&RollFile>) -> Result<RollOverrides> {
         linear_damping: c.opt_non_negative("roll.linear_damping", r.linear_damping)?,
         quadratic_damping: c.opt_non_negative("roll.quadratic_damping", r.quadratic_damping)?,
         damping_amplitude: amplitude_deg.to_radians(),
+        roll_back_angle: r
+            .roll_back_angle_deg
+            .map(|v| c.in_open_closed("roll.roll_back_angle_deg", v, 0.0, 90.0))
+            .transpose()?
+            .map(f64::to_radians),
     })
 }
 
@@ -634,6 +782,7 @@ fn waves(c: &Check, w: Option<&WavesFile>) -> Result<Waves> {
             period: None,
             heading: std::f64::consts::FRAC_PI_2,
             excitation_per_height: None,
+            wind: WindMode::None,
         });
     };
     let heading_deg = match w.heading_deg {
@@ -652,6 +801,16 @@ fn waves(c: &Check, w: Option<&WavesFile>) -> Result<Waves> {
         heading: heading_deg.to_radians(),
         excitation_per_height: c
             .opt_non_negative("waves.excitation_per_height", w.excitation_per_height)?,
+        wind: match w.wind.as_deref() {
+            None | Some("none") => WindMode::None,
+            Some("steady") => WindMode::Steady,
+            Some(other) => {
+                return Err(c.err(
+                    "waves.wind",
+                    format_args!("must be \"none\" or \"steady\"; found \"{other}\""),
+                ));
+            }
+        },
     })
 }
 
@@ -1439,5 +1598,105 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
                 _ => {}
             }
         }
+    }
+
+    #[test]
+    fn wind_and_weather_keys() {
+        let s = parse_str(MINIMAL, ORIGIN).unwrap();
+        assert!(s.wind.is_none() && s.roll.roll_back_angle.is_none());
+        assert_eq!((s.hull.bilge, s.waves.wind), (Bilge::Round, WindMode::None));
+        assert!(s.hull.deck_edge_angle.is_none());
+
+        // Z from the centroid height: 4.0 - 2.6 / 2 = 2.7 m; P defaults to 504 Pa.
+        let text = format!(
+            "{MINIMAL}[wind]\nlateral_area_m2 = 180.0\ncentroid_height_m = 4.0\n\
+             [bilge_keel]\nbreadth_ratio = 0.02\nlength_ratio = 0.25\n"
+        );
+        let s = parse_str(&text, ORIGIN).unwrap();
+        let w = s.wind.unwrap();
+        assert!(close(w.lever, 2.7, 1e-15) && w.pressure == 504.0 && w.lateral_area == 180.0);
+        // Two keels of 0.25 x 45 m by 0.02 x 9 m: Ak = 2 x 11.25 x 0.18 = 4.05 m^2.
+        assert!(close(s.bilge_keel.unwrap().area(45.0, 9.0), 4.05, 1e-15));
+        let s = parse_str(
+            &text.replace("length_ratio = 0.25", "length_ratio = 0.25\narea_m2 = 6.0"),
+            ORIGIN,
+        )
+        .unwrap();
+        assert_eq!(s.bilge_keel.unwrap().area(45.0, 9.0), 6.0);
+
+        rejects(
+            "hull.bilge",
+            "flat",
+            &["`hull.bilge`", "\"round\" or \"sharp\"", "\"flat\""],
+        );
+        assert_eq!(
+            with("hull.bilge", "sharp").unwrap().hull.bilge,
+            Bilge::Sharp
+        );
+        rejects(
+            "hull.deck_edge_angle_deg",
+            0.0,
+            &["`hull.deck_edge_angle_deg`", "(0, 90]", "found 0"],
+        );
+        rejects(
+            "roll.roll_back_angle_deg",
+            95.0,
+            &["`roll.roll_back_angle_deg`", "found 95"],
+        );
+        let e = parse_str(
+            &text.replace("length_ratio = 0.25", "length_ratio = 0.25\narea_m2 = -1.0"),
+            ORIGIN,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("`bilge_keel.area_m2`") && e.contains("found -1"),
+            "{e}"
+        );
+        rejects(
+            "waves.wind",
+            "gusty",
+            &["`waves.wind`", "\"steady\"", "\"gusty\""],
+        );
+        rejects(
+            "waves.wind",
+            "steady",
+            &["`waves.wind`", "needs a `[wind]` table"],
+        );
+
+        let wind = |extra: &str| {
+            let t = format!("{MINIMAL}[wind]\nlateral_area_m2 = 180.0\n{extra}\n");
+            parse_str(&t, ORIGIN).map(|s| s.wind)
+        };
+        for (extra, needles) in [
+            ("lever_m = -1.0", vec!["`wind.lever_m`", "found -1"]),
+            ("", vec!["`wind`", "found neither"]),
+            ("lever_m = 2.0\ncentroid_height_m = 4.0", vec!["not both"]),
+            (
+                "centroid_height_m = 2.0",
+                vec!["`wind.centroid_height_m`", "above the waterline", "found 2"],
+            ),
+            (
+                "lever_m = 2.0\npressure_pa = 0.0",
+                vec!["`wind.pressure_pa`", "found 0"],
+            ),
+        ] {
+            let e = wind(extra).unwrap_err().to_string();
+            for n in needles {
+                assert!(e.contains(n), "`{n}` not in: {e}");
+            }
+        }
+        let e = parse_str(
+            &format!("{MINIMAL}[wind]\nlateral_area_m2 = 0.0\nlever_m = 2.0\n"),
+            ORIGIN,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("`wind.lateral_area_m2` must be positive; found 0"),
+            "{e}"
+        );
+        let w = wind("lever_m = 2.5\npressure_pa = 350.0").unwrap().unwrap();
+        assert_eq!((w.lever, w.pressure, w.centroid_height), (2.5, 350.0, None));
     }
 }

@@ -33,6 +33,8 @@ pub struct ShipFile {
     pub imo: Option<ImoFile>,
     /// `[basin]`.
     pub basin: Option<BasinFile>,
+    /// `[wind]`: windage for the weather criterion and the steady wind heel.
+    pub wind: Option<WindFile>,
 }
 
 /// `[hull]`, units as in the key names.
@@ -67,6 +69,10 @@ pub struct HullFile {
     pub gm_m: f64,
     /// `flooding_angle_deg`, deg.
     pub flooding_angle_deg: Option<f64>,
+    /// `bilge`: `"round"` (default) or `"sharp"` (weather criterion factor k).
+    pub bilge: Option<String>,
+    /// `deck_edge_angle_deg`, deg (default: the wall-sided estimate atan(2 (D - d) / B)).
+    pub deck_edge_angle_deg: Option<f64>,
 }
 
 /// `[bilge_keel]`.
@@ -77,6 +83,9 @@ pub struct BilgeKeelFile {
     pub breadth_ratio: f64,
     /// `length_ratio`: lBK / Lpp.
     pub length_ratio: f64,
+    /// `area_m2`: total bilge keel area Ak of the weather criterion, m^2 (default: two keels,
+    /// 2 lBK bBK).
+    pub area_m2: Option<f64>,
 }
 
 /// `[gz]`: either `heel_deg` + `gz_m` (+ `fit_degree`) or `polynomial`; exclusivity is checked
@@ -109,6 +118,8 @@ pub struct RollFile {
     pub quadratic_damping: Option<f64>,
     /// `damping_amplitude_deg`: reference amplitude for the Ikeda split, deg.
     pub damping_amplitude_deg: Option<f64>,
+    /// `roll_back_angle_deg`: phi1 of the weather criterion from a model test, deg.
+    pub roll_back_angle_deg: Option<f64>,
 }
 
 /// `[waves]`.
@@ -123,6 +134,23 @@ pub struct WavesFile {
     pub heading_deg: Option<f64>,
     /// `excitation_per_height`: M0 = this * H, N m per m.
     pub excitation_per_height: Option<f64>,
+    /// `wind`: `"none"` (default) or `"steady"` (constant heeling moment W lw1 in the roll
+    /// equation).
+    pub wind: Option<String>,
+}
+
+/// `[wind]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct WindFile {
+    /// `lateral_area_m2`: projected lateral area A above the waterline, m^2.
+    pub lateral_area_m2: f64,
+    /// `lever_m`: Z, centre of A to the centre of the underwater lateral area, m.
+    pub lever_m: Option<f64>,
+    /// `centroid_height_m`: centre of A above the baseline, m (then Z = this - d/2).
+    pub centroid_height_m: Option<f64>,
+    /// `pressure_pa`: wind pressure P, Pa (default 504).
+    pub pressure_pa: Option<f64>,
 }
 
 /// `waves.heights_m`: `{ start, stop, step }` or a list of numbers.
@@ -238,9 +266,14 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
                 ("kg_m", N),
                 ("gm_m", N),
                 ("flooding_angle_deg", N),
+                ("bilge", O),
+                ("deck_edge_angle_deg", N),
             ],
         ),
-        ("bilge_keel", &[("breadth_ratio", N), ("length_ratio", N)]),
+        (
+            "bilge_keel",
+            &[("breadth_ratio", N), ("length_ratio", N), ("area_m2", N)],
+        ),
         (
             "gz",
             &[
@@ -258,6 +291,7 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
                 ("linear_damping", N),
                 ("quadratic_damping", N),
                 ("damping_amplitude_deg", N),
+                ("roll_back_angle_deg", N),
             ],
         ),
         (
@@ -267,6 +301,7 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
                 ("period_s", N),
                 ("heading_deg", N),
                 ("excitation_per_height", N),
+                ("wind", O),
             ],
         ),
         ("imo", &[("criteria", O), ("reference", O)]),
@@ -278,6 +313,15 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
                 ("rate_range_rad_s", O),
                 ("duration_s", N),
                 ("time_step_s", N),
+            ],
+        ),
+        (
+            "wind",
+            &[
+                ("lateral_area_m2", N),
+                ("lever_m", N),
+                ("centroid_height_m", N),
+                ("pressure_pa", N),
             ],
         ),
     ]
@@ -566,9 +610,10 @@ polynomial = [0.9, -0.5]
                 let dotted = format!("{table}.{key}");
                 set_key(&mut t, &dotted, 1.0).unwrap();
                 if let Err(e) = ship_file_from_table(t, "t") {
-                    // `[bilge_keel]` needs both of its keys; anything else is a drift.
+                    // `[bilge_keel]` needs both ratios and `[wind]` its area; anything else
+                    // is a drift.
                     assert!(e.to_string().contains("missing field"), "{dotted}: {e}");
-                    assert_eq!(*table, "bilge_keel", "{dotted}: {e}");
+                    assert!(*table == "bilge_keel" || *table == "wind", "{dotted}: {e}");
                 }
             }
         }
