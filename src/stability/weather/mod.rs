@@ -17,13 +17,12 @@
 use serde::Serialize;
 
 use crate::G;
-use crate::criteria::Pchip;
-use crate::gz::OddPolynomial;
 use crate::ship::{Bilge, GzInput, Ship, Wind};
+use crate::stability::criteria::Pchip;
+use crate::stability::gz::OddPolynomial;
 use crate::{Result, input_err};
 
-/// Wind pressure of IS Code 2008 A 2.3.2, Pa (1/2 rho_air Cm U^2 at 26 m/s).
-pub const DEFAULT_PRESSURE_PA: f64 = 504.0;
+pub use crate::ship::DEFAULT_WIND_PRESSURE_PA as DEFAULT_PRESSURE_PA;
 
 /// Which steepness table the roll-back angle uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
