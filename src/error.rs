@@ -1,5 +1,6 @@
 //! The library's error type and the exit codes of the command-line contract
-//! (interface.md: 1 input, 2 I/O or internal, 3 `check` deviation).
+//! (1 input, 2 I/O or internal, 3 `check` deviation, 4 a failing criterion under
+//! `criteria --fail-on-criteria`).
 
 use std::path::{Path, PathBuf};
 
@@ -29,6 +30,9 @@ pub enum Error {
     /// `capsize check` found deviations beyond the tolerance.
     #[error("{0}")]
     Deviation(String),
+    /// `capsize criteria --fail-on-criteria` found a criterion that does not pass.
+    #[error("{0}")]
+    CriteriaFailed(String),
 }
 
 /// Shorthand used throughout the library.
@@ -41,6 +45,7 @@ impl Error {
             Error::Input(_) => 1,
             Error::Io { .. } | Error::Internal(_) | Error::Interrupted => 2,
             Error::Deviation(_) => 3,
+            Error::CriteriaFailed(_) => 4,
         }
     }
 

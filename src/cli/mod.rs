@@ -19,7 +19,8 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 /// criteria (Hasanudin & Chen 2015). Start with `capsize assess ships/coaster45.toml`.
 ///
 /// Exit codes: 0 success, 1 wrong input (the message names the file, key or flag),
-/// 2 I/O or internal failure, 3 `check` found a deviation.
+/// 2 I/O or internal failure, 3 `check` found a deviation, 4 `criteria --fail-on-criteria`
+/// found a failing criterion.
 #[derive(Debug, Parser)]
 #[command(name = "capsize", version, about, long_about, propagate_version = true)]
 pub struct Cli {
@@ -93,6 +94,24 @@ pub struct CriteriaArgs {
     /// JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Which rules the weather criterion follows: IS Code 2008 A 2.3, or the SGISC dead-ship
+    /// Level 1 check (MSC.1/Circ.1627: the same chain with the extended steepness table).
+    #[arg(long, value_enum, default_value_t = WeatherRules::IsCode2008)]
+    pub rules: WeatherRules,
+    /// Exit with code 4 when any criterion fails (2.2, or 2.3 when the ship file has `[wind]`).
+    #[arg(long)]
+    pub fail_on_criteria: bool,
+}
+
+/// `--rules` of `capsize criteria`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum WeatherRules {
+    /// IMO 2008 IS Code Part A 2.3 (Table 2.3.4-4).
+    #[value(name = "is-code-2008")]
+    IsCode2008,
+    /// MSC.1/Circ.1627 dead-ship Level 1 (extended steepness table, recalled: check it).
+    #[value(name = "sgisc-dead-ship-l1")]
+    SgiscDeadShipL1,
 }
 
 /// `capsize coefficients`.

@@ -17,6 +17,7 @@ use crate::roll::{RollModel, Which};
 use crate::ship::file as shipfile;
 use crate::ship::{self, Reference, Ship};
 use crate::stability::criteria::CriteriaReport;
+use crate::stability::weather::{self, Rules, WeatherReport};
 use crate::study::assess::{self, Assessment};
 use crate::{Error, Result, input_err};
 
@@ -227,6 +228,8 @@ struct Summary<'a> {
     ship: &'a Ship,
     model: &'a RollModel,
     criteria: &'a CriteriaReport,
+    /// IS Code 2008 A 2.3 (`null` without `[wind]`).
+    weather: Option<&'a WeatherReport>,
     survivability: &'a crate::study::survival::Survivability,
     limiting_wave_height_m: Option<f64>,
     zero_survivability_height_m: Option<f64>,
@@ -280,6 +283,7 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
         ship: &ship,
         model: &model,
         criteria,
+        weather: model.weather.as_ref(),
         survivability: &a.survivability,
         limiting_wave_height_m: a.survivability.limiting_height,
         zero_survivability_height_m: a.survivability.zero_height,
@@ -309,6 +313,15 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
                 .count(),
             criteria.results.len()
         );
+        match &model.weather {
+            Some(w) => println!(
+                "IMO 2008 IS Code Part A 2.3 (weather): {} (b/a = {}, phi0 = {} deg)",
+                if w.all_pass { "PASS" } else { "FAIL" },
+                w.ratio_b_a.map_or("-".into(), |r| format!("{r:.3}")),
+                w.phi0_deg.map_or("-".into(), |p| format!("{p:.2}"))
+            ),
+            None => println!("IMO 2008 IS Code Part A 2.3 (weather): {NO_WIND}"),
+        }
         println!(
             "Survivability ({}; {}x{} grid, {} s): {}",
             reference_label(ship.imo.reference),
@@ -388,15 +401,64 @@ fn add_pictures(
     Ok(())
 }
 
+/// `capsize criteria --json`: the 2.2 report's fields at the top level, as before 2.3 existed,
+/// then the weather criterion.
+#[derive(Serialize)]
+struct CriteriaOut<'a> {
+    #[serde(flatten)]
+    is_code_2_2: &'a CriteriaReport,
+    /// 2.3 (or SGISC Level 1), `null` without `[wind]`.
+    weather: Option<&'a WeatherReport>,
+    /// Why `weather` is null.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    weather_note: Option<&'static str>,
+}
+
+/// Said when the ship file has no `[wind]`.
+const NO_WIND: &str = "not evaluated: the ship file has no `[wind]` table (`wind.lateral_area_m2` and `wind.lever_m` or `wind.centroid_height_m`)";
+
 fn criteria_cmd(args: cli::CriteriaArgs) -> Result<()> {
     let ship = ship::load(&args.ship)?;
     let model = build_model(&ship, &args.ship)?;
     let report = &model.criteria;
+    let rules = match args.rules {
+        cli::WeatherRules::IsCode2008 => Rules::IsCode2008,
+        cli::WeatherRules::SgiscDeadShipL1 => Rules::SgiscDeadShipL1,
+    };
+    let weather = match rules {
+        Rules::IsCode2008 => model.weather.clone(),
+        Rules::SgiscDeadShipL1 => weather::check(&ship, rules)?,
+    };
     if args.json {
-        print!("{}", to_json(&report)?);
+        let out = CriteriaOut {
+            is_code_2_2: report,
+            weather: weather.as_ref(),
+            weather_note: weather.is_none().then_some(NO_WIND),
+        };
+        print!("{}", to_json(&out)?);
     } else {
         println!("{} ({})", ship.name, origin(&args.ship));
         print!("{}", report.to_table());
+        println!();
+        match &weather {
+            Some(w) => print!("{}", w.to_table()),
+            None => println!("{}: {NO_WIND}", rules.title()),
+        }
+    }
+    if args.fail_on_criteria {
+        let mut failed = Vec::new();
+        if !report.all_pass {
+            failed.push(report.verdict());
+        }
+        if let Some(w) = weather.as_ref().filter(|w| !w.all_pass) {
+            failed.push(w.verdict());
+        }
+        if !failed.is_empty() {
+            return Err(Error::CriteriaFailed(format!(
+                "criteria not met (--fail-on-criteria): {}",
+                failed.join("; ")
+            )));
+        }
     }
     Ok(())
 }

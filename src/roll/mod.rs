@@ -14,6 +14,7 @@ use crate::rulebook::Criterion;
 use crate::ship::{GzInput, Ship};
 use crate::stability::criteria;
 use crate::stability::gz::{self, GzCurve};
+use crate::stability::weather::{self, Rules, WeatherReport};
 use crate::{G, Result};
 use equation::Equation;
 use ikeda::{DampingSplit, IkedaDamping, IkedaHull};
@@ -172,12 +173,16 @@ pub struct RollModel {
     /// summaries write it at their top level, not inside the model.
     #[serde(skip)]
     pub criteria: criteria::CriteriaReport,
+    /// IMO 2008 IS Code Part A 2.3 on the real ship (`None` without `[wind]`), computed once
+    /// here and, like `criteria`, written at the summaries' top level.
+    #[serde(skip)]
+    pub weather: Option<WeatherReport>,
 }
 
 /// IMO weather-criterion roll period coefficient C = 0.373 + 0.023 B/d - 0.043 Lwl/100
 /// (IS Code 2008 Part A 2.3.4; method.md 3.1).
 pub fn imo_period_coefficient(breadth: f64, draft: f64, lwl: f64) -> f64 {
-    0.373 + 0.023 * (breadth / draft) - 0.043 * (lwl / 100.0)
+    weather::period_coefficient(breadth, draft, lwl)
 }
 
 /// Virtual radius of gyration k' = C B sqrt(g) / pi, from T = 2 C B / sqrt(GM) (method.md 3.1).
@@ -187,7 +192,7 @@ pub fn imo_radius_of_gyration(breadth: f64, draft: f64, lwl: f64) -> f64 {
 
 /// Effective wave slope coefficient r = 0.73 + 0.6 (KG - d)/d (method.md 3.3).
 pub fn effective_slope_coefficient(kg: f64, draft: f64) -> f64 {
-    0.73 + 0.6 * (kg - draft) / draft
+    weather::effective_slope_coefficient(kg, draft)
 }
 
 impl RollModel {
@@ -203,6 +208,10 @@ impl RollModel {
         warnings.extend(imo_curve_findings(&imo_gz, &ship.imo.criteria));
         let criteria = criteria::check(&ship.gz, &real_gz, hull.gm, hull.flooding_angle);
         warnings.extend(fit_against_table(ship, &real_gz, &criteria));
+        let weather = weather::check(ship, Rules::IsCode2008)?;
+        if let Some(w) = &weather {
+            warnings.extend(w.warnings.iter().cloned());
+        }
 
         let inertia = match (ship.roll.inertia, ship.roll.radius_of_gyration) {
             (Some(i), _) => {
@@ -264,6 +273,7 @@ impl RollModel {
             excitation,
             warnings,
             criteria,
+            weather,
         })
     }
 
