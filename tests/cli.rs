@@ -553,3 +553,81 @@ fn sweep_with_an_empty_reference_reports_undefined_survivability() {
         capsize::report::plot::CHART_SIZE
     );
 }
+
+#[test]
+fn weather_criterion_report_rules_and_exit_code() {
+    let dir = tempfile::tempdir().unwrap();
+    let coaster = ships().join("coaster45.toml");
+    let o = run(&["criteria", coaster.to_str().unwrap()], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    let (p22, p23) = (s.find("Part A 2.2").unwrap(), s.find("Part A 2.3").unwrap());
+    assert!(p22 < p23, "2.3 follows 2.2");
+    for needle in [
+        "X1 =", "X2 =", "k  =", "r  =", "C  =", "T  =", "s  =", "phic1", "b/a",
+    ] {
+        assert!(s.contains(needle), "{needle}: {s}");
+    }
+    // --json carries every intermediate beside the 2.2 results.
+    let j = run(
+        &["criteria", coaster.to_str().unwrap(), "--json"],
+        dir.path(),
+    );
+    let v: serde_json::Value = serde_json::from_slice(&j.stdout).unwrap();
+    assert_eq!(v["results"].as_array().unwrap().len(), 6);
+    let w = &v["weather"];
+    for key in [
+        "lw1_m",
+        "lw2_m",
+        "phi0_deg",
+        "phi1_deg",
+        "phi_r_deg",
+        "phi_c1_deg",
+        "phi2_deg",
+    ] {
+        assert!(w[key].is_number(), "{key}");
+    }
+    for key in ["x1", "x2", "k", "r", "c", "period_s", "s"] {
+        assert!(w["factors"][key].is_number(), "factors.{key}");
+    }
+    // SGISC Level 1: the same chain, the extended table, and the caution.
+    let l1 = run(
+        &[
+            "criteria",
+            coaster.to_str().unwrap(),
+            "--rules",
+            "sgisc-dead-ship-l1",
+        ],
+        dir.path(),
+    );
+    let s = stdout(&l1);
+    assert!(
+        s.contains("MSC.1/Circ.1627") && s.contains("recalled"),
+        "{s}"
+    );
+    // A ship that passes exits 0 under --fail-on-criteria; ten times the windage fails 2.3
+    // and exits 4 (the stdout report is still printed).
+    let o = run(
+        &["criteria", coaster.to_str().unwrap(), "--fail-on-criteria"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&coaster)
+        .unwrap()
+        .replace("lateral_area_m2 = 178.0", "lateral_area_m2 = 1780.0");
+    let windy = dir.path().join("windy.toml");
+    std::fs::write(&windy, text).unwrap();
+    let o = run(
+        &["criteria", windy.to_str().unwrap(), "--fail-on-criteria"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    assert!(stderr(&o).contains("weather"), "{}", stderr(&o));
+    assert!(stdout(&o).contains("FAIL"));
+    let o = run(&["criteria", windy.to_str().unwrap()], dir.path());
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "without the flag a failing criterion is a result"
+    );
+}

@@ -97,10 +97,24 @@ impl ForcingTable {
     }
 
     /// The harmonic forcing (dt/2) (m0 / I) cos(omega t) of a time grid, phase 0 at t = 0
-    /// (docs/method.md, "Roll equation"); steady (omega = 0) or zero forcing included.
-    pub fn harmonic(scaled_m0: f64, omega: f64, time: &TimeGrid) -> ForcingTable {
+    /// (docs/method.md, "Roll equation"), on top of the steady (dt/2) (W lw1 / I) of a beam
+    /// wind (`scaled_steady`, docs/method.md "Weather criterion"); steady (omega = 0) or zero
+    /// forcing included. A zero steady term leaves every value bit for bit as without it.
+    pub fn harmonic(
+        scaled_m0: f64,
+        omega: f64,
+        scaled_steady: f64,
+        time: &TimeGrid,
+    ) -> ForcingTable {
         let dt = time.dt;
-        let value = |j: usize| scaled_m0 * (omega * (0.5 * dt * j as f64)).cos();
+        let value = |j: usize| {
+            let wave = scaled_m0 * (omega * (0.5 * dt * j as f64)).cos();
+            if scaled_steady == 0.0 {
+                wave
+            } else {
+                wave + scaled_steady
+            }
+        };
         match time.period_steps {
             Some(n) => ForcingTable::periodic(n, value),
             None => ForcingTable::aperiodic(time.n_steps, value),
@@ -152,7 +166,7 @@ mod tests {
     fn every_period_reads_the_same_values() {
         let time = TimeGrid::new(100.0, 0.1, Some(0.7), 1e7).unwrap();
         let n = time.period_steps.unwrap();
-        let f = ForcingTable::harmonic(0.3, 0.7, &time);
+        let f = ForcingTable::harmonic(0.3, 0.7, 0.0, &time);
         for s0 in [0, 5, n - 3, n - 1] {
             let a = f.window(s0, s0 + ROUND);
             let b = f.window(s0 + 7 * n, s0 + 7 * n + ROUND);

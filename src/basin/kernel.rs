@@ -90,8 +90,17 @@ pub(crate) struct Prepared {
     /// saves one multiplication per stage and lane.
     pub half: Terms,
     pub full: Terms,
-    /// Capsize angle.
+    /// Capsize angle to leeward (phi_v), rad: a cell capsizes when phi > phi_v.
     pub phi_v: f64,
+    /// Capsize angle to windward, rad (negative): a cell capsizes when phi < phi_low. It is
+    /// -phi_v without a steady heeling moment; with one, the windward unstable equilibrium
+    /// W GZ(phi) = W lw1 beyond -phi_v, since between the two the wind pushes the ship back.
+    pub phi_low: f64,
+    /// Steady heeling moment per unit inertia, W lw1 / I (1/s^2); the calm exit subtracts its
+    /// work from the energy.
+    pub tilt: f64,
+    /// Upper roll angle of the calm exit's potential well (+inf without a heeling moment).
+    pub calm_upper: f64,
     /// (dt/2) M(t) / I at the half steps (one period when periodic).
     pub forcing: ForcingTable,
     /// Number of RK4 steps.
@@ -118,13 +127,23 @@ impl Prepared {
             .enumerate()
             .map(|(i, c)| c / (2 * i + 2) as f64)
             .collect();
-        let forcing = ForcingTable::harmonic(0.5 * dt * eq.m0 * inv, eq.omega, time);
+        let tilt = eq.heel_moment * inv;
+        let forcing =
+            ForcingTable::harmonic(0.5 * dt * eq.m0 * inv, eq.omega, 0.5 * dt * tilt, time);
+        let phi_low = if tilt == 0.0 {
+            -eq.phi_v
+        } else {
+            -restoring_root(&coef, -tilt, eq.phi_v).unwrap_or(eq.phi_v)
+        };
         let mut prepared = Prepared {
             coef,
             pot,
             half: Terms::new(eq, 0.5 * dt),
             full: Terms::new(eq, dt),
             phi_v: eq.phi_v,
+            phi_low,
+            tilt,
+            calm_upper: f64::INFINITY,
             forcing,
             n_steps,
             h: dt,
@@ -135,11 +154,33 @@ impl Prepared {
         };
         // method.md section 6: unforced, non-negative damping => dE/dt = -(b1 + b2|v|) v^2 <= 0,
         // so a cell inside |phi| < phi_v with E < P(phi_v) can never reach |phi| = phi_v.
-        if calm_exit && eq.m0 == 0.0 && eq.b1 >= 0.0 && eq.b2 >= 0.0 {
+        if calm_exit && eq.m0 == 0.0 && eq.b1 >= 0.0 && eq.b2 >= 0.0 && tilt == 0.0 {
             let barrier = prepared.potential(eq.phi_v);
             let margin = calm_margin(&prepared.coef, eq.phi_v, dt);
             if barrier > 0.0 && barrier.is_finite() && margin < 1.0 {
                 prepared.calm_limit = Some(barrier * (1.0 - margin));
+            }
+        }
+        // With a steady heeling moment the energy E = v^2/2 + P(phi) - tilt phi still never rises,
+        // but the well is tilted: its bottom is the wind heel phi0 (restoring = tilt), its rim the
+        // lower of the leeward unstable equilibrium phic (the next restoring = tilt, falling) and
+        // the windward capsize angle phi_low (E is falling in phi all the way from phi_low to
+        // phi0, since the restoring stays below tilt there). A cell between phi_low and phic with
+        // E below the rim can never leave the well.
+        if calm_exit && eq.m0 == 0.0 && eq.b1 >= 0.0 && eq.b2 >= 0.0 && tilt > 0.0 {
+            let c = &prepared.coef;
+            let rest = |x: f64| x * c.iter().rev().fold(0.0, |g, &ck| g * x * x + ck);
+            let bottom = first_crossing(&rest, tilt, 0.0, eq.phi_v, true);
+            let rim = bottom.and_then(|b| first_crossing(&rest, tilt, b + 1e-9, eq.phi_v, false));
+            if let (Some(bottom), Some(upper)) = (bottom, rim) {
+                let well = |x: f64| prepared.potential(x) - tilt * x;
+                let floor = well(bottom);
+                let barrier = well(upper).min(well(phi_low));
+                let margin = calm_margin(c, eq.phi_v.max(-phi_low), dt);
+                if barrier > floor && barrier.is_finite() && margin < 1.0 {
+                    prepared.calm_limit = Some(floor + (barrier - floor) * (1.0 - margin));
+                    prepared.calm_upper = upper;
+                }
             }
         }
         prepared
@@ -166,10 +207,55 @@ impl Prepared {
     #[inline(always)]
     fn calm_safe(&self, x: f64, v: f64) -> bool {
         match self.calm_limit {
-            Some(limit) => self.energy(x, v) < limit,
+            Some(limit) if self.tilt == 0.0 => self.energy(x, v) < limit,
+            Some(limit) => self.energy(x, v) - self.tilt * x < limit && x < self.calm_upper,
             None => false,
         }
     }
+}
+
+/// The first x in (lo, hi] where f(x) - level changes sign in the given direction, by a scan
+/// of 2000 cells and bisection to rounding.
+fn first_crossing(
+    f: &impl Fn(f64) -> f64,
+    level: f64,
+    lo: f64,
+    hi: f64,
+    rising: bool,
+) -> Option<f64> {
+    const CELLS: usize = 2000;
+    let below = |x: f64| if rising { f(x) < level } else { f(x) > level };
+    if hi <= lo || hi.is_nan() || !below(lo) {
+        return None;
+    }
+    let h = (hi - lo) / CELLS as f64;
+    let mut a = lo;
+    for i in 1..=CELLS {
+        let b = if i == CELLS { hi } else { lo + i as f64 * h };
+        if !below(b) {
+            let (mut a, mut b) = (a, b);
+            loop {
+                let m = 0.5 * (a + b);
+                if m <= a || m >= b {
+                    return Some(b);
+                }
+                if below(m) {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+        }
+        a = b;
+    }
+    None
+}
+
+/// The first x > phi_v at which the restoring acceleration sum c_k x^k falls to `level` (< 0),
+/// searched up to 4 phi_v: the windward unstable equilibrium under a steady heeling moment.
+fn restoring_root(coef: &[f64], level: f64, phi_v: f64) -> Option<f64> {
+    let rest = |x: f64| x * coef.iter().rev().fold(0.0, |g, &ck| g * x * x + ck);
+    first_crossing(&rest, level, phi_v, 4.0 * phi_v, false)
 }
 
 /// Roll acceleration (M0 cos - B1 v - B2 v|v| - W GZ(x)) / I, GZ = x (c1 + p (c3 + ...)),
@@ -223,7 +309,7 @@ pub(crate) fn scalar_cell(k: &Prepared, x0: f64, v0: f64) -> CellResult {
         (x, v) = rk4_step(k, x, v, s);
         let done = (s + 1) as u64;
         // NaN compares false: an overflowing trajectory counts as capsized.
-        let inside = x.abs() <= k.phi_v;
+        let inside = x <= k.phi_v && x >= k.phi_low;
         if !inside {
             return CellResult {
                 capsize_step: done,
@@ -275,7 +361,7 @@ fn lanes_round<const L: usize, const NC: usize>(
     s1: usize,
 ) {
     let (hb1, hb2, fb1, fb2) = (k.half.b1, k.half.b2, k.full.b1, k.full.b2);
-    let (h, h2, h6, third, phi_v) = (k.h, k.h2, k.h6, k.third, k.phi_v);
+    let (h, h2, h6, third, phi_v, phi_low) = (k.h, k.h2, k.h6, k.third, k.phi_v, k.phi_low);
     let mut xs = [0.0; L];
     let mut vs = [0.0; L];
     let mut a1 = [0.0; L];
@@ -309,7 +395,7 @@ fn lanes_round<const L: usize, const NC: usize>(
             let xn = x[l] + h6 * ((v[l] + vs[l]) + 2.0 * (v2[l] + v3[l]));
             let vn = v[l] + third * ((a1[l] + a4) + (a3[l] + 2.0 * a2[l]));
             let live = alive[l] != 0.0;
-            let ok = live & (xn.abs() <= phi_v);
+            let ok = live & (xn <= phi_v) & (xn >= phi_low);
             x[l] = if live { xn } else { x[l] };
             v[l] = if live { vn } else { v[l] };
             let a = if ok { 1.0 } else { 0.0 };

@@ -113,6 +113,7 @@ pub fn canonical_case(m0: f64) -> (Equation, Grid, Integration) {
             phi_v: 1.2155244750478769,
             m0,
             omega: 0.5254,
+            heel_moment: 0.0,
         },
         Grid {
             n_phi: 200,

@@ -16,6 +16,7 @@ fn cubic_undamped() -> Equation {
         phi_v: 1.0,
         m0: 0.0,
         omega: 0.0,
+        heel_moment: 0.0,
     }
 }
 
@@ -523,6 +524,7 @@ fn arb_case() -> impl Strategy<Value = (Equation, Grid, Integration)> {
                 phi_v,
                 m0,
                 omega,
+                heel_moment: 0.0,
             };
             let tn = 2.0 * std::f64::consts::PI * (i / w).sqrt();
             let tf = 2.0 * std::f64::consts::PI / omega;
@@ -563,4 +565,107 @@ proptest! {
             prop_assert_eq!(scalar.point_steps, lanes.point_steps);
         }
     }
+}
+
+/// GZ = phi - phi^3 (phi_v = 1) with W = I = 1 and a steady heeling moment 0.2: the wind
+/// heel is the root of phi - phi^3 = 0.2 near 0.2 rad, the leeward unstable equilibrium the
+/// root near 0.88 rad, the windward one the root of phi - phi^3 = -0.2 beyond 1 rad.
+fn windy(b1: f64) -> Equation {
+    Equation {
+        b1,
+        heel_moment: 0.2,
+        ..cubic_undamped()
+    }
+}
+
+#[test]
+fn steady_heel_moment_calm_exit_changes_no_result() {
+    // The tilted-well exit (energy minus the wind's work, rim at the lower of the two unstable
+    // equilibria) must leave every flag and capsize time as the full integration has them,
+    // on every kernel, and still save work.
+    let grid = Grid {
+        n_phi: 48,
+        n_rate: 40,
+        phi_range: [-1.2, 1.2],
+        rate_range: [-1.0, 1.0],
+    };
+    let integ = Integration {
+        duration: 300.0,
+        dt: 0.05,
+    };
+    for b1 in [0.05, 0.2] {
+        let eq = windy(b1);
+        let fast = with(&eq, &grid, &integ, Kernel::Auto, true);
+        let full = with(&eq, &grid, &integ, Kernel::Auto, false);
+        let scalar = with(&eq, &grid, &integ, Kernel::Scalar, true);
+        assert_same(&fast, &full, &format!("b1 {b1}: exit"));
+        assert_same(&fast, &scalar, &format!("b1 {b1}: scalar"));
+        assert!(
+            fast.point_steps * 3 < full.point_steps * 2,
+            "b1 {b1}: exit saved little"
+        );
+        // The wind breaks the (phi, rate) -> (-phi, -rate) symmetry: fewer cells survive to
+        // leeward; the basin is not symmetric.
+        let mirror = |i: usize| grid.n_phi * grid.n_rate - 1 - i;
+        assert!((0..fast.safe.len()).any(|i| fast.safe[i] != fast.safe[mirror(i)]));
+    }
+}
+
+#[test]
+fn steady_heel_moment_sets_the_equilibrium_and_the_windward_capsize_angle() {
+    // With b1 = 0.2 a cell released at rest near the wind heel (the root of x - x^3 = 0.2,
+    // 0.209149 rad by a separate hand computation) settles on it: after 200 s within 1e-9 rad.
+    let eq = windy(0.2);
+    let x0 = 0.2;
+    let integ = Integration {
+        duration: 200.0,
+        dt: 0.05,
+    };
+    let path = rk4_trajectory(&eq, x0, 0.0, &integ).unwrap();
+    let last = path.last().unwrap();
+    let exact = bisect_root(|x| x - x.powi(3) - 0.2, 0.0, 0.5);
+    assert!(
+        (last[0] - exact).abs() < 1e-9 && last[1].abs() < 1e-9,
+        "{last:?}"
+    );
+    // At rest at -1.05 rad, beyond -phi_v but inside the windward unstable equilibrium
+    // (root of x - x^3 = -0.2 at 1.0880 rad), the wind pushes the ship back: with b1 = 1
+    // (overdamped near there) it is not capsized; without wind the same cell is.
+    let grid = Grid {
+        n_phi: 1,
+        n_rate: 1,
+        phi_range: [-1.06, -1.04],
+        rate_range: [-0.01, 0.01],
+    };
+    let heavy = Equation {
+        b1: 1.0,
+        ..windy(0.0)
+    };
+    let wind = with(&heavy, &grid, &integ, Kernel::Scalar, false);
+    let calm = with(
+        &Equation {
+            heel_moment: 0.0,
+            ..heavy.clone()
+        },
+        &grid,
+        &integ,
+        Kernel::Scalar,
+        false,
+    );
+    assert!(wind.safe[0] && !calm.safe[0]);
+    assert!((bisect_root(|x| x - x.powi(3) + 0.2, 1.0, 1.5) - 1.088_034).abs() < 1e-6);
+    assert!((exact - 0.209_149).abs() < 1e-6);
+}
+
+fn bisect_root(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+    let fa = f(a);
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        if (f(m) < 0.0) == (fa < 0.0) {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    0.5 * (a + b)
 }

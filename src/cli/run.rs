@@ -22,7 +22,7 @@ use crate::study::assess::{self, Assessment};
 use crate::{Error, Result, input_err};
 
 /// The forcing-phase convention, written into every output that depends on it.
-pub const FORCING_CONVENTION: &str = "M0 cos(omega_e t), phase 0 at t = 0; initial conditions at cell centres; capsize when |phi| > phi_v after any RK4 step (the initial state itself is not tested: method.md section 4, as peer_c2)";
+pub const FORCING_CONVENTION: &str = "M0 cos(omega_e t), phase 0 at t = 0; initial conditions at cell centres; capsize when |phi| > phi_v after any RK4 step (the initial state itself is not tested: docs/method.md, Safe basin, as peer_c2); with `waves.wind = \"steady\"` the constant heeling moment W lw1 (heel positive to leeward) is added to the right side and the windward capsize angle is the windward unstable equilibrium, beyond -phi_v";
 
 /// Run a parsed command line.
 pub fn run(cli: Cli) -> Result<()> {

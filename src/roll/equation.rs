@@ -6,7 +6,7 @@ use serde::Serialize;
 use crate::stability::gz::OddPolynomial;
 
 /// The roll equation of method.md section 1, in SI:
-/// `inertia phi'' + b1 phi' + b2 phi'|phi'| + weight GZ(phi) = m0 cos(omega t)`.
+/// `inertia phi'' + b1 phi' + b2 phi'|phi'| + weight GZ(phi) = m0 cos(omega t) + heel_moment`.
 #[derive(Debug, Clone, Serialize)]
 pub struct Equation {
     /// I44 + A44, kg m^2.
@@ -32,4 +32,8 @@ pub struct Equation {
     /// Forcing (encounter) frequency, rad/s.
     #[serde(rename = "omega_rad_s")]
     pub omega: f64,
+    /// Steady heeling moment W lw1 of a beam wind on the right side, N m (0: no wind;
+    /// docs/method.md, "Weather criterion").
+    #[serde(rename = "heel_moment_n_m")]
+    pub heel_moment: f64,
 }

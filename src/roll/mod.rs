@@ -11,7 +11,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use crate::rulebook::Criterion;
-use crate::ship::{GzInput, Ship};
+use crate::ship::{GzInput, Ship, WindMode};
 use crate::stability::criteria;
 use crate::stability::gz::{self, GzCurve};
 use crate::stability::weather::{self, Rules, WeatherReport};
@@ -177,6 +177,26 @@ pub struct RollModel {
     /// here and, like `criteria`, written at the summaries' top level.
     #[serde(skip)]
     pub weather: Option<WeatherReport>,
+    /// The steady beam wind on the right side of the roll equation (`waves.wind = "steady"`).
+    pub wind: Option<WindHeel>,
+}
+
+/// The steady wind heeling moment of the roll equation, the same for both ships
+/// (docs/method.md, "Weather criterion").
+#[derive(Debug, Clone, Serialize)]
+pub struct WindHeel {
+    /// lw1 = P A Z / (g Delta), m (IS Code 2008 A 2.3.2).
+    #[serde(rename = "lever_m")]
+    pub lever: f64,
+    /// W lw1, N m.
+    #[serde(rename = "moment_n_m")]
+    pub moment: f64,
+    /// Static heel of the real ship's fitted GZ under lw1, rad (`None`: lw1 exceeds it).
+    #[serde(rename = "heel_real_rad")]
+    pub heel_real: Option<f64>,
+    /// Static heel of the IMO minimum ship under lw1, rad.
+    #[serde(rename = "heel_imo_rad")]
+    pub heel_imo: Option<f64>,
 }
 
 /// IMO weather-criterion roll period coefficient C = 0.373 + 0.023 B/d - 0.043 Lwl/100
@@ -250,6 +270,32 @@ impl RollModel {
         let real = restoring(real_gz);
         let imo = restoring(imo_gz);
 
+        let wind = match (ship.waves.wind, &weather) {
+            (WindMode::Steady, Some(w)) => {
+                let lever = w.lw1_m;
+                let heel = |r: &RestoringModel| {
+                    weather::equilibrium_heel(&r.gz.polynomial, lever, r.gz.phi_v)
+                };
+                let wind = WindHeel {
+                    lever,
+                    moment: weight * lever,
+                    heel_real: heel(&real),
+                    heel_imo: heel(&imo),
+                };
+                for (who, h) in [
+                    ("real ship", wind.heel_real),
+                    ("IMO minimum ship", wind.heel_imo),
+                ] {
+                    if h.is_none() {
+                        warnings.push(format!(
+                            "wind: the steady wind lever lw1 = {lever:.4} m exceeds the {who}'s fitted GZ: it has no equilibrium and every cell capsizes"
+                        ));
+                    }
+                }
+                Some(wind)
+            }
+            _ => None,
+        };
         let damping = resolve_damping(ship, &inertia, real.omega_n, imo.omega_n, &mut warnings)?;
         let excitation = resolve_excitation(ship, weight, real.period_n, &mut warnings)?;
 
@@ -274,6 +320,7 @@ impl RollModel {
             warnings,
             criteria,
             weather,
+            wind,
         })
     }
 
@@ -297,6 +344,7 @@ impl RollModel {
             phi_v: restoring.gz.phi_v,
             m0: self.excitation.moment_per_height.value * height,
             omega: self.excitation.encounter_frequency,
+            heel_moment: self.wind.as_ref().map_or(0.0, |w| w.moment),
         }
     }
 
@@ -495,6 +543,27 @@ impl RollModel {
             "  M0 per metre of H       {:>14.5e} N m/m   {}",
             e.moment_per_height.value, e.moment_per_height.source
         );
+        match &self.wind {
+            Some(w) => {
+                let heel = |h: Option<f64>| {
+                    h.map_or("none (capsizes)".into(), |h| format!("{:.2} deg", h * deg))
+                };
+                let _ = writeln!(
+                    s,
+                    "  steady wind moment      {:>14.5e} N m   W lw1, lw1 = {:.4} m (IS Code 2008 A 2.3.2); static heel: real ship {}, IMO minimum ship {}",
+                    w.moment,
+                    w.lever,
+                    heel(w.heel_real),
+                    heel(w.heel_imo)
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    s,
+                    "  steady wind moment      none (`waves.wind` not \"steady\")"
+                );
+            }
+        }
         if self.warnings.is_empty() {
             let _ = writeln!(s, "\nWarnings: none");
         } else {

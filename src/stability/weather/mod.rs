@@ -424,6 +424,16 @@ pub struct WeatherReport {
     pub warnings: Vec<String>,
 }
 
+/// The static heel under a steady lever `lever` (m) of an odd GZ polynomial: its first
+/// intercept with the lever (rad), `None` when the lever exceeds GZ up to `phi_v`.
+pub fn equilibrium_heel(gz: &OddPolynomial, lever: f64, phi_v: f64) -> Option<f64> {
+    Lever {
+        base: Base::Polynomial(gz.clone()),
+        dkg: 0.0,
+    }
+    .crossing(lever, 0.0, phi_v, true)
+}
+
 /// The criterion's inputs from a validated ship, or `None` when the ship file has no `[wind]`.
 pub fn input_from_ship(ship: &Ship) -> Option<WeatherInput> {
     let wind = ship.wind?;
@@ -569,17 +579,17 @@ pub fn evaluate(inp: &WeatherInput, lever: &Lever, rules: Rules) -> Result<Weath
         (Some(p0), Some(p1)) => Some(p0 - p1),
         _ => None,
     };
-    if let Some(r) = phi_r {
-        if let Some(v) = phi0.and_then(|p0| lever.crossing(0.0, p0, end, false))
-            && r < -v
-        {
-            warnings.push(format!(
+    if let Some(r) = phi_r
+        && let Some(v) = phi0.and_then(|p0| lever.crossing(0.0, p0, end, false))
+        && r < -v
+    {
+        warnings.push(format!(
                 "weather: the roll-back angle phiR = {:.1} deg lies beyond the windward vanishing angle -{:.1} deg; area a still follows the odd extension of GZ",
                 deg(r),
                 deg(v)
             ));
-        }
     }
+
     let area_a = match (phi_r, phi_c1) {
         (Some(r), Some(c1)) if -r <= end => Some(lw2 * (c1 - r) - lever.area(r, c1)),
         _ => None,

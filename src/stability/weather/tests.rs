@@ -78,7 +78,8 @@ fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
 fn factor_tables_by_hand() {
     // Linear interpolation between rows, end rows beyond (IS Code 2008 A 2.3.4): values worked
     // by hand from the tables, to 1e-12.
-    let cases: [(&[(f64, f64)], f64, f64); 14] = [
+    type Row<'a> = (&'a [(f64, f64)], f64, f64);
+    let cases: [Row; 14] = [
         (&X1_TABLE, 2.0, 1.00),
         (&X1_TABLE, 2.45, 0.99),
         (&X1_TABLE, 3.35, 0.83),

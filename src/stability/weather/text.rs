@@ -35,7 +35,7 @@ impl WeatherReport {
         });
         let _ = writeln!(
             s,
-            "  lw1 = P A Z / (g Delta) = {:.1} Pa x {:.1} m^2 x {:.3} m{z_source} / (9.81 x {:.1} t) = {:.4} m",
+            "  lw1 = P A Z / (1000 g Delta) = {:.1} Pa x {:.1} m^2 x {:.3} m{z_source} / (1000 x 9.81 m/s^2 x {:.1} t) = {:.4} m",
             w.pressure,
             w.lateral_area,
             w.lever,
