@@ -8,7 +8,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::run::{apply_overrides, origin, read_table, to_json};
+use super::load::{apply_overrides, origin, read_table, to_json};
 use crate::basin::BasinCache;
 use crate::cli::CheckArgs;
 use crate::cli::progress::Progress;
@@ -17,7 +17,7 @@ use crate::study::assess;
 use crate::study::survival::COLUMNS;
 use crate::{Error, Result, input_err};
 
-/// The columns a baseline must have: those of interface.md (`lim`, written since, is compared
+/// The columns a baseline must have: those of docs/cli.md (`lim`, written since, is compared
 /// when present).
 const REQUIRED: &[&str] = COLUMNS.split_at(8).0;
 
@@ -189,7 +189,7 @@ pub fn run(args: CheckArgs) -> Result<()> {
             "`{name}` has wave heights {heights:?} m but the settings ({settings_from}) give {ship_heights:?} m; a baseline must be for the same heights"
         ));
     }
-    let model = super::run::build_model(&ship, &args.ship)?;
+    let model = super::load::build_model(&ship, &args.ship)?;
     let progress = Progress::new(assess::basin_requests(&ship) as u64, args.run.quiet);
     let result = assess::assess(&ship, &model, &mut BasinCache::new(), &progress);
     progress.finish();

@@ -2,7 +2,12 @@
 //! need more than clap's types (grids, height lists) lives here too, with input-error messages
 //! that name the flag.
 
+pub mod assess;
+pub mod basin;
 pub mod check;
+pub mod coefficients;
+pub mod criteria;
+pub mod load;
 pub mod progress;
 pub mod run;
 pub mod sweep;
@@ -29,7 +34,7 @@ pub struct Cli {
     pub command: Command,
 }
 
-/// The subcommands of interface.md.
+/// The subcommands (docs/cli.md).
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// The whole method: criteria, both GZ polynomials, the roll model, safe basins for every wave
@@ -304,7 +309,7 @@ mod tests {
             parse_values("--heights", "0,0.5,1").unwrap(),
             vec![0.0, 0.5, 1.0]
         );
-        // 0:2.5:0.25 has 11 values, stop included (interface.md default heights).
+        // 0:2.5:0.25 has 11 values, stop included (docs/ship-file.md default heights).
         let r = parse_values("--heights", "0:2.5:0.25").unwrap();
         assert_eq!(r.len(), 11);
         assert!((r[10] - 2.5).abs() < 1e-12);
