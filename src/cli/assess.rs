@@ -16,6 +16,7 @@ use crate::report::plot;
 use crate::roll::RollModel;
 use crate::ship::{self, Ship};
 use crate::stability::criteria::CriteriaReport;
+use crate::stability::weather::WeatherReport;
 use crate::study::assess::{self, Assessment};
 use crate::{Result, input_err};
 
@@ -33,6 +34,8 @@ struct Summary<'a> {
     ship: &'a Ship,
     model: &'a RollModel,
     criteria: &'a CriteriaReport,
+    /// IS Code 2008 A 2.3 (`null` without `[wind]`).
+    weather: Option<&'a WeatherReport>,
     survivability: &'a crate::study::survival::Survivability,
     limiting_wave_height_m: Option<f64>,
     zero_survivability_height_m: Option<f64>,
@@ -126,6 +129,7 @@ fn assess_one(
         ship: &ship,
         model: &model,
         criteria,
+        weather: model.weather.as_ref(),
         survivability: &a.survivability,
         limiting_wave_height_m: a.survivability.limiting_height,
         zero_survivability_height_m: a.survivability.zero_height,
@@ -156,6 +160,15 @@ fn assess_one(
                 .count(),
             criteria.results.len()
         );
+        match &model.weather {
+            Some(w) => println!(
+                "IMO 2008 IS Code Part A 2.3 (weather): {} (b/a = {}, phi0 = {} deg)",
+                if w.all_pass { "PASS" } else { "FAIL" },
+                w.ratio_b_a.map_or("-".into(), |r| format!("{r:.3}")),
+                w.phi0_deg.map_or("-".into(), |p| format!("{p:.2}"))
+            ),
+            None => println!("IMO 2008 IS Code Part A 2.3 (weather): {NO_WIND}"),
+        }
         println!(
             "Survivability ({}; {}x{} grid, {} s): {}",
             reference_label(ship.imo.reference),

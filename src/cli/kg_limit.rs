@@ -124,6 +124,11 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
     let survival = args.height.map(|height| Survivability { height });
     let mut requirements: Vec<&dyn Requirement> =
         criteria.iter().map(|c| c as &dyn Requirement).collect();
+    // IS Code 2.3 joins the set when the file gives the windage.
+    let weather = kg_limit::WeatherCriterion;
+    if first_ship.wind.is_some() {
+        requirements.push(&weather);
+    }
     if let Some(s) = &survival {
         requirements.push(s);
     }

@@ -37,6 +37,8 @@ pub struct ShipFile {
     pub imo: Option<ImoFile>,
     /// `[basin]`.
     pub basin: Option<BasinFile>,
+    /// `[wind]`: windage for the weather criterion and the steady wind heel.
+    pub wind: Option<WindFile>,
 }
 
 /// `[hull]`, units as in the key names.
@@ -74,6 +76,10 @@ pub struct HullFile {
     pub free_surface_moment_t_m: Option<f64>,
     /// `flooding_angle_deg`, deg.
     pub flooding_angle_deg: Option<f64>,
+    /// `bilge`: `"round"` (default) or `"sharp"` (weather criterion factor k).
+    pub bilge: Option<String>,
+    /// `deck_edge_angle_deg`, deg (default: the wall-sided estimate atan(2 (D - d) / B)).
+    pub deck_edge_angle_deg: Option<f64>,
 }
 
 /// `[bilge_keel]`.
@@ -84,6 +90,9 @@ pub struct BilgeKeelFile {
     pub breadth_ratio: f64,
     /// `length_ratio`: lBK / Lpp.
     pub length_ratio: f64,
+    /// `area_m2`: total bilge keel area Ak of the weather criterion, m^2 (default: two keels,
+    /// 2 lBK bBK).
+    pub area_m2: Option<f64>,
 }
 
 /// `[gz]`: either `heel_deg` + `gz_m` (+ `fit_degree`) or `polynomial`; exclusivity is checked
@@ -156,6 +165,8 @@ pub struct RollFile {
     pub natural_period_s: Option<f64>,
     /// `damping_ratio`: measured linear damping ratio zeta (roll decay test).
     pub damping_ratio: Option<f64>,
+    /// `roll_back_angle_deg`: phi1 of the weather criterion from a model test, deg.
+    pub roll_back_angle_deg: Option<f64>,
 }
 
 /// `[waves]`.
@@ -170,6 +181,23 @@ pub struct WavesFile {
     pub heading_deg: Option<f64>,
     /// `excitation_per_height`: M0 = this * H, N m per m.
     pub excitation_per_height: Option<f64>,
+    /// `wind`: `"none"` (default) or `"steady"` (constant heeling moment W lw1 in the roll
+    /// equation).
+    pub wind: Option<String>,
+}
+
+/// `[wind]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct WindFile {
+    /// `lateral_area_m2`: projected lateral area A above the waterline, m^2.
+    pub lateral_area_m2: f64,
+    /// `lever_m`: Z, centre of A to the centre of the underwater lateral area, m.
+    pub lever_m: Option<f64>,
+    /// `centroid_height_m`: centre of A above the baseline, m (then Z = this - d/2).
+    pub centroid_height_m: Option<f64>,
+    /// `pressure_pa`: wind pressure P, Pa (default 504).
+    pub pressure_pa: Option<f64>,
 }
 
 /// `waves.heights_m`: `{ start, stop, step }` or a list of numbers.
@@ -297,9 +325,14 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
                 ("draft_m", O),
                 ("km_m", O),
                 ("fit_degree", I),
+                ("bilge", O),
+                ("deck_edge_angle_deg", N),
             ],
         ),
-        ("bilge_keel", &[("breadth_ratio", N), ("length_ratio", N)]),
+        (
+            "bilge_keel",
+            &[("breadth_ratio", N), ("length_ratio", N), ("area_m2", N)],
+        ),
         (
             "gz",
             &[
@@ -320,6 +353,7 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
                 ("damping_amplitude_deg", N),
                 ("natural_period_s", N),
                 ("damping_ratio", N),
+                ("roll_back_angle_deg", N),
             ],
         ),
         (
@@ -329,6 +363,7 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
                 ("period_s", N),
                 ("heading_deg", N),
                 ("excitation_per_height", N),
+                ("wind", O),
             ],
         ),
         ("imo", &[("criteria", O), ("reference", O)]),
@@ -340,6 +375,15 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
                 ("rate_range_rad_s", O),
                 ("duration_s", N),
                 ("time_step_s", N),
+            ],
+        ),
+        (
+            "wind",
+            &[
+                ("lateral_area_m2", N),
+                ("lever_m", N),
+                ("centroid_height_m", N),
+                ("pressure_pa", N),
             ],
         ),
     ]
@@ -867,11 +911,11 @@ polynomial = [0.9, -0.5]
                 let dotted = format!("{table}.{key}");
                 set_key(&mut t, &dotted, 1.0).unwrap();
                 if let Err(e) = ship_file_from_table(t, "t") {
-                    // `[bilge_keel]` and `[cross_curves]` need their other keys; anything else
-                    // is a drift.
+                    // `[bilge_keel]` needs both ratios, `[wind]` its area and `[cross_curves]`
+                    // its tables; anything else is a drift.
                     assert!(e.to_string().contains("missing field"), "{dotted}: {e}");
                     assert!(
-                        ["bilge_keel", "cross_curves"].contains(table),
+                        ["bilge_keel", "wind", "cross_curves"].contains(table),
                         "{dotted}: {e}"
                     );
                 }

@@ -101,6 +101,30 @@ fn criterion_meets(report: &CriteriaReport, c: Criterion) -> Meets {
     }
 }
 
+/// The weather criterion of IMO 2008 IS Code Part A 2.3 (needs the file's `[wind]`).
+#[derive(Debug, Clone, Copy)]
+pub struct WeatherCriterion;
+
+impl Requirement for WeatherCriterion {
+    fn id(&self) -> String {
+        "weather_2_3".to_string()
+    }
+
+    fn description(&self) -> String {
+        "IS Code 2008 A 2.3: severe wind and rolling (area b >= area a, steady heel limits)"
+            .to_string()
+    }
+
+    fn meets(&self, ship: &Ship, _monitor: &dyn Monitor) -> Result<Meets> {
+        use crate::stability::weather::{self, Rules};
+        Ok(match weather::check(ship, Rules::IsCode2008)? {
+            None => Meets::NotApplicable("the ship file has no `[wind]` table".to_string()),
+            Some(r) if r.all_pass => Meets::Yes,
+            Some(_) => Meets::No,
+        })
+    }
+}
+
 /// The method's survivability at one wave height: mean_pct >= 100 (docs/method.md
 /// section 5), with the ship file's reference, grid and integration settings.
 #[derive(Debug, Clone, Copy)]
