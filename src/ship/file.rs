@@ -314,6 +314,8 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
                 ("gm_m", N),
                 ("flooding_angle_deg", N),
                 ("free_surface_moment_t_m", N),
+                ("bilge", O),
+                ("deck_edge_angle_deg", N),
             ],
         ),
         (
@@ -325,8 +327,6 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
                 ("draft_m", O),
                 ("km_m", O),
                 ("fit_degree", I),
-                ("bilge", O),
-                ("deck_edge_angle_deg", N),
             ],
         ),
         (
