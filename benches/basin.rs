@@ -49,10 +49,19 @@ fn kernel_throughput(c: &mut Criterion) {
     for (name, kernel) in kernels {
         let opts = Options {
             kernel,
-            calm_exit: true,
+            ..Options::default()
         };
         group.bench_function(name, |b| {
-            b.iter(|| basin::compute_with(black_box(&eq), &grid, &integ, &opts).expect("valid"))
+            b.iter(|| {
+                basin::compute_with(
+                    black_box(&eq),
+                    &grid,
+                    &integ,
+                    &opts,
+                    &capsize::monitor::Silent,
+                )
+                .expect("valid")
+            })
         });
     }
     group.finish();

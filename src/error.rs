@@ -39,7 +39,9 @@ impl Error {
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::Input(_) => 1,
-            Error::Io { .. } | Error::Internal(_) | Error::Interrupted => 2,
+            Error::Io { .. } | Error::Internal(_) => 2,
+            // The shell's SIGINT status; the binary reports 143 after SIGTERM.
+            Error::Interrupted => 130,
             Error::Deviation(_) => 3,
         }
     }

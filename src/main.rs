@@ -22,15 +22,21 @@ fn main() {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
-    // SIGINT and SIGTERM only raise a flag: computations stop at the next basin and nothing is
-    // written, so an earlier run's files stay whole.
-    if let Err(e) = ctrlc::set_handler(capsize::cli::progress::request_interrupt) {
+    // The first SIGINT or SIGTERM only raises a flag: computations stop within a fraction of a
+    // second (it is polled inside every basin) and nothing is written, so an earlier run's
+    // files stay whole; a second one exits at once.
+    if let Err(e) = capsize::cli::progress::install_signal_handlers() {
         eprintln!("warning: cannot install the interrupt handler: {e}");
     }
     if let Err(e) = capsize::cli::run::run(cli) {
         // Printed with `Display`, not as an anyhow chain: every variant's message already ends
         // with its cause (an `Io` error shows the OS error), which a chain would print twice.
         eprintln!("error: {e}");
-        std::process::exit(e.exit_code());
+        let code = match e {
+            // The shell convention: 128 + the signal number (130 SIGINT, 143 SIGTERM).
+            capsize::Error::Interrupted => capsize::cli::progress::interrupted_exit_code(),
+            _ => e.exit_code(),
+        };
+        std::process::exit(code);
     }
 }

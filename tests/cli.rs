@@ -553,3 +553,44 @@ fn sweep_with_an_empty_reference_reports_undefined_survivability() {
         capsize::report::plot::CHART_SIZE
     );
 }
+
+#[test]
+fn early_exit_changes_no_cell_on_both_coasters() {
+    // docs/method.md, "Early exit": the certified trapping regions (and the calm energy exit)
+    // give exactly the labels of full integration. Both coasters, 40 x 40 cells of their own
+    // windows, the full 2000 s, at heights within and far past their survivability limits
+    // (coaster52's limit is below 3 m; coaster45 keeps a safe core even at 10 m): the CSV
+    // masks must be byte for byte the same, and the exit must save at least 10x the RK4 work
+    // of the forced basins.
+    let dir = tempfile::tempdir().unwrap();
+    for (name, heights) in [
+        ("coaster45.toml", ["1", "3", "10"]),
+        ("coaster52.toml", ["2", "3", "5"]),
+    ] {
+        let ship = ships().join(name);
+        let s = ship.to_str().unwrap();
+        for h in heights {
+            let mut masks = Vec::new();
+            let mut steps = Vec::new();
+            for flag in [None, Some("--no-early-exit")] {
+                let csv = format!("{name}_{h}_{}.csv", flag.is_some());
+                let mut args = vec!["basin", s, "--height", h, "--grid", "40", "--json"];
+                args.extend(["--out", csv.as_str()]);
+                args.extend(flag);
+                let o = run(&args, dir.path());
+                assert!(o.status.success(), "{}", stderr(&o));
+                let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+                assert_eq!(v["early_exit"]["enabled"], flag.is_none());
+                steps.push(v["point_steps"].as_u64().unwrap());
+                masks.push(std::fs::read(dir.path().join(&csv)).unwrap());
+            }
+            assert_eq!(masks[0], masks[1], "{name} H = {h} m: masks differ");
+            assert!(
+                steps[0] * 10 <= steps[1],
+                "{name} H = {h} m: {} vs {} point-steps",
+                steps[0],
+                steps[1]
+            );
+        }
+    }
+}

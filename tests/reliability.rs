@@ -664,10 +664,10 @@ fn assert_no_temporaries(dir: &Path) {
 }
 
 /// interface.md: an interrupted run leaves no partial file and the earlier run's files whole;
-/// the program maps `Interrupted` to exit code 2.
+/// the exit status follows the shell convention, 128 + the signal number.
 #[test]
 fn interrupt_keeps_earlier_results() {
-    for signal in ["-INT", "-TERM"] {
+    for (signal, code) in [("-INT", 130), ("-TERM", 143)] {
         let tmp = tempfile::tempdir().expect("temp dir");
         let out = tmp.path().join("out");
         let ship = ship_path("coaster45.toml");
@@ -693,12 +693,50 @@ fn interrupt_keeps_earlier_results() {
         assert!(killed.success(), "kill {signal}");
         let o = child.wait_with_output().expect("wait");
         let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{signal}: {err}");
+        assert_eq!(o.status.code(), Some(code), "{signal}: {err}");
         assert!(err.contains("interrupted"), "{signal}: {err}");
         assert!(!err.contains("panicked"), "{signal}: {err}");
         assert_same(&snapshot(&out), &before, signal);
         assert_no_temporaries(&out);
     }
+}
+
+/// An interrupt is honoured inside one large basin, not only between basins: a 2000 x 2000
+/// basin of 2000 s (minutes of work without the early exit) stops well within a second of
+/// SIGINT (bound 1.5 s: the machine may be loaded), with status 130 and no file written.
+#[test]
+fn interrupt_inside_one_large_basin_is_prompt() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let csv = tmp.path().join("basin.csv");
+    let ship = ship_path("coaster45.toml");
+    let child = bin()
+        .args([
+            "basin",
+            &ship.display().to_string(),
+            "--height",
+            "2",
+            "--out",
+        ])
+        .arg(&csv)
+        .args(["--grid", "2000", "--no-early-exit", "--quiet"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    std::thread::sleep(Duration::from_millis(1500));
+    let sent = std::time::Instant::now();
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(killed.success());
+    let o = child.wait_with_output().expect("wait");
+    let waited = sent.elapsed().as_secs_f64();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted"), "{err}");
+    assert!(waited < 1.5, "exit {waited:.3} s after SIGINT");
+    assert!(!csv.exists(), "nothing written");
 }
 
 /// Unmounts a test file system when dropped, even when the test fails.

@@ -16,6 +16,9 @@ use crate::roll::equation::Equation;
 #[derive(Default)]
 pub struct BasinCache {
     basins: HashMap<String, Arc<Basin>>,
+    /// How the basins are computed (the early exits); never changes a result, so it is not
+    /// part of the key.
+    pub options: super::Options,
     /// Basins computed.
     pub computed: usize,
     /// Requests answered from the cache.
@@ -39,6 +42,14 @@ impl BasinCache {
         Self::default()
     }
 
+    /// A new, empty cache computing its basins with `options`.
+    pub fn with_options(options: super::Options) -> Self {
+        BasinCache {
+            options,
+            ..Self::default()
+        }
+    }
+
     /// The basin for these inputs, computed if not already known.
     pub fn get(
         &mut self,
@@ -54,7 +65,13 @@ impl BasinCache {
         }
         monitor::check(monitor)?;
         let start = Instant::now();
-        let b = Arc::new(super::compute(eq, grid, integ)?);
+        let b = Arc::new(super::compute_with(
+            eq,
+            grid,
+            integ,
+            &self.options,
+            monitor,
+        )?);
         let seconds = start.elapsed().as_secs_f64();
         self.computed += 1;
         self.basins.insert(key, Arc::clone(&b));

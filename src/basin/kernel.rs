@@ -7,6 +7,48 @@
 //! fused), so they agree bit for bit on every target.
 
 use super::forcing::{ForcingTable, TimeGrid};
+use super::trap::Traps;
+use crate::monitor::Monitor;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+/// What the kernels report while they run: cells decided (for progress) and whether the caller
+/// wants to stop. Polled after every round of every chunk (at most [`ROUND`] steps of a few
+/// thousand cells, about a millisecond), so an interrupt is honoured at once even in a large
+/// basin. It never changes a result: a stopped computation is discarded.
+pub(crate) struct Watch<'a> {
+    monitor: &'a dyn Monitor,
+    decided: AtomicU64,
+    total: u64,
+    stop: AtomicBool,
+}
+
+impl<'a> Watch<'a> {
+    /// A watch over `total` cells.
+    pub fn new(monitor: &'a dyn Monitor, total: u64) -> Self {
+        Watch {
+            monitor,
+            decided: AtomicU64::new(0),
+            total,
+            stop: AtomicBool::new(false),
+        }
+    }
+
+    /// Record `n` more cells decided; true if the computation must stop.
+    #[inline]
+    pub fn decided(&self, n: u64) -> bool {
+        let d = self.decided.fetch_add(n, Ordering::Relaxed) + n;
+        self.monitor.cells(d, self.total);
+        if self.monitor.cancelled() {
+            self.stop.store(true, Ordering::Relaxed);
+        }
+        self.stop.load(Ordering::Relaxed)
+    }
+
+    /// Whether the computation was stopped.
+    pub fn stopped(&self) -> bool {
+        self.stop.load(Ordering::Relaxed)
+    }
+}
 
 /// Steps between compactions of a tile, "all lanes done" checks and calm-water exit tests.
 /// Capsize is still tested (and the lane frozen) after every step; the round length only bounds
@@ -104,6 +146,8 @@ pub(crate) struct Prepared {
     pub third: f64,
     /// Energy per unit inertia below which a calm-water cell can never capsize (None: no exit).
     pub calm_limit: Option<f64>,
+    /// Certified trapping regions of a forced basin, tested at every strobe (None: no exit).
+    pub traps: Option<Traps>,
 }
 
 impl Prepared {
@@ -132,6 +176,7 @@ impl Prepared {
             h6: dt / 6.0,
             third: 1.0 / 3.0,
             calm_limit: None,
+            traps: None,
         };
         // method.md section 6: unforced, non-negative damping => dE/dt = -(b1 + b2|v|) v^2 <= 0,
         // so a cell inside |phi| < phi_v with E < P(phi_v) can never reach |phi| = phi_v.
@@ -169,6 +214,28 @@ impl Prepared {
             Some(limit) => self.energy(x, v) < limit,
             None => false,
         }
+    }
+
+    /// Whether a live cell at (x, v) after `done` steps (0 < done < n_steps) may stop, safe:
+    /// the calm exit after every [`ROUND`] steps, the trapping regions at every strobe.
+    #[inline(always)]
+    fn exits(&self, done: usize, x: f64, v: f64) -> bool {
+        (done.is_multiple_of(ROUND) && self.calm_safe(x, v))
+            || self
+                .traps
+                .as_ref()
+                .is_some_and(|t| done.is_multiple_of(t.strobe) && t.contains(x, v))
+    }
+
+    /// End of the round that starts at step s: the next multiple of [`ROUND`], cut at the end
+    /// of the run and, with trapping regions, at the next strobe.
+    #[inline(always)]
+    fn round_end(&self, s: usize) -> usize {
+        let mut end = ((s / ROUND + 1) * ROUND).min(self.n_steps);
+        if let Some(t) = &self.traps {
+            end = end.min((s / t.strobe + 1) * t.strobe);
+        }
+        end
     }
 }
 
@@ -215,8 +282,8 @@ pub(crate) struct CellResult {
     pub steps: u64,
 }
 
-/// The scalar reference kernel: one trajectory, capsize test after every step, calm exit on the
-/// same schedule as the lane kernel (after every [`ROUND`] steps).
+/// The scalar reference kernel: one trajectory, capsize test after every step, early exits on
+/// the same schedule as the lane kernel ([`Prepared::exits`]).
 pub(crate) fn scalar_cell(k: &Prepared, x0: f64, v0: f64) -> CellResult {
     let (mut x, mut v) = (x0, v0);
     for s in 0..k.n_steps {
@@ -230,7 +297,7 @@ pub(crate) fn scalar_cell(k: &Prepared, x0: f64, v0: f64) -> CellResult {
                 steps: done,
             };
         }
-        if (s + 1) % ROUND == 0 && s + 1 < k.n_steps && k.calm_safe(x, v) {
+        if s + 1 < k.n_steps && k.exits(s + 1, x, v) {
             return CellResult {
                 capsize_step: 0,
                 steps: done,
@@ -249,6 +316,7 @@ pub(crate) fn scalar_chunk(
     cells: &super::CellCentres,
     start: usize,
     out: &mut [u64],
+    watch: &Watch,
 ) -> u64 {
     let mut work = 0;
     for (i, slot) in out.iter_mut().enumerate() {
@@ -256,6 +324,9 @@ pub(crate) fn scalar_chunk(
         let r = scalar_cell(k, x0, v0);
         *slot = r.capsize_step;
         work += r.steps;
+        if watch.decided(1) {
+            break;
+        }
     }
     work
 }
@@ -328,6 +399,7 @@ fn lanes_chunk<const L: usize, const NC: usize>(
     cells: &super::CellCentres,
     start: usize,
     out: &mut [u64],
+    watch: &Watch,
 ) -> u64 {
     let half: [f64; NC] = std::array::from_fn(|i| k.half.coef[i]);
     let full: [f64; NC] = std::array::from_fn(|i| k.full.coef[i]);
@@ -345,7 +417,7 @@ fn lanes_chunk<const L: usize, const NC: usize>(
     let mut n_act = m;
     let mut s = 0;
     while n_act > 0 && s < k.n_steps {
-        let s1 = (s + ROUND).min(k.n_steps);
+        let s1 = k.round_end(s);
         for b in (0..n_act).step_by(L) {
             let lanes = L.min(n_act - b);
             let x: &mut [f64; L] = (&mut xs[b..b + L]).try_into().expect("tile of L lanes");
@@ -365,7 +437,7 @@ fn lanes_chunk<const L: usize, const NC: usize>(
                 let step = (s + cnts[i] as usize + 1) as u64;
                 out[ids[i]] = step;
                 work += step;
-            } else if s1 < k.n_steps && k.calm_safe(xs[i], vs[i]) {
+            } else if s1 < k.n_steps && k.exits(s1, xs[i], vs[i]) {
                 work += s1 as u64;
             } else {
                 ids[w] = ids[i];
@@ -374,9 +446,14 @@ fn lanes_chunk<const L: usize, const NC: usize>(
                 w += 1;
             }
         }
+        let retired = (n_act - w) as u64;
         n_act = w;
         s = s1;
+        if watch.decided(retired) {
+            return work;
+        }
     }
+    watch.decided(n_act as u64);
     work + (n_act as u64) * (k.n_steps as u64)
 }
 
@@ -431,8 +508,9 @@ fn chunk_avx512<const NC: usize>(
     cells: &super::CellCentres,
     start: usize,
     out: &mut [u64],
+    watch: &Watch,
 ) -> u64 {
-    lanes_chunk::<L512, NC>(k, cells, start, out)
+    lanes_chunk::<L512, NC>(k, cells, start, out, watch)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -442,8 +520,9 @@ fn chunk_avx2<const NC: usize>(
     cells: &super::CellCentres,
     start: usize,
     out: &mut [u64],
+    watch: &Watch,
 ) -> u64 {
-    lanes_chunk::<L256, NC>(k, cells, start, out)
+    lanes_chunk::<L256, NC>(k, cells, start, out, watch)
 }
 
 fn chunk_baseline<const NC: usize>(
@@ -451,8 +530,9 @@ fn chunk_baseline<const NC: usize>(
     cells: &super::CellCentres,
     start: usize,
     out: &mut [u64],
+    watch: &Watch,
 ) -> u64 {
-    lanes_chunk::<LBASE, NC>(k, cells, start, out)
+    lanes_chunk::<LBASE, NC>(k, cells, start, out, watch)
 }
 
 fn chunk_isa<const NC: usize>(
@@ -461,15 +541,16 @@ fn chunk_isa<const NC: usize>(
     cells: &super::CellCentres,
     start: usize,
     out: &mut [u64],
+    watch: &Watch,
 ) -> u64 {
     match isa {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `isa` is only Avx512 when `Isa::available` confirmed the CPU features.
-        Isa::Avx512 => unsafe { chunk_avx512::<NC>(k, cells, start, out) },
+        Isa::Avx512 => unsafe { chunk_avx512::<NC>(k, cells, start, out, watch) },
         #[cfg(target_arch = "x86_64")]
         // SAFETY: as above, for AVX2.
-        Isa::Avx2 => unsafe { chunk_avx2::<NC>(k, cells, start, out) },
-        _ => chunk_baseline::<NC>(k, cells, start, out),
+        Isa::Avx2 => unsafe { chunk_avx2::<NC>(k, cells, start, out, watch) },
+        _ => chunk_baseline::<NC>(k, cells, start, out, watch),
     }
 }
 
@@ -481,18 +562,19 @@ pub(crate) fn lanes(
     cells: &super::CellCentres,
     start: usize,
     out: &mut [u64],
+    watch: &Watch,
 ) -> u64 {
     debug_assert!(isa.available());
     match k.coef.len() {
-        1 => chunk_isa::<1>(isa, k, cells, start, out),
-        2 => chunk_isa::<2>(isa, k, cells, start, out),
-        3 => chunk_isa::<3>(isa, k, cells, start, out),
-        4 => chunk_isa::<4>(isa, k, cells, start, out),
-        5 => chunk_isa::<5>(isa, k, cells, start, out),
-        6 => chunk_isa::<6>(isa, k, cells, start, out),
-        7 => chunk_isa::<7>(isa, k, cells, start, out),
-        8 => chunk_isa::<8>(isa, k, cells, start, out),
-        _ => scalar_chunk(k, cells, start, out),
+        1 => chunk_isa::<1>(isa, k, cells, start, out, watch),
+        2 => chunk_isa::<2>(isa, k, cells, start, out, watch),
+        3 => chunk_isa::<3>(isa, k, cells, start, out, watch),
+        4 => chunk_isa::<4>(isa, k, cells, start, out, watch),
+        5 => chunk_isa::<5>(isa, k, cells, start, out, watch),
+        6 => chunk_isa::<6>(isa, k, cells, start, out, watch),
+        7 => chunk_isa::<7>(isa, k, cells, start, out, watch),
+        8 => chunk_isa::<8>(isa, k, cells, start, out, watch),
+        _ => scalar_chunk(k, cells, start, out, watch),
     }
 }
 

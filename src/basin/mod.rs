@@ -5,14 +5,17 @@
 //! calm water (method.md section 6). The kernels themselves live in [`kernel`].
 
 pub mod cache;
+mod enclose;
 pub mod forcing;
 pub mod kernel;
+pub mod trap;
 
 use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::Result;
 use crate::input_err;
+use crate::monitor::{Monitor, Silent};
 use crate::roll::equation::Equation;
 use crate::stability::gz::OddPolynomial;
 
@@ -63,8 +66,11 @@ pub struct Basin {
     pub integration: Integration,
     /// RK4 point-steps actually integrated (work measure): the sum over cells of the steps each
     /// one needed (to its capsize, its calm exit, or the end). Dead lanes idling in a tile are not
-    /// counted, so it is the same for every kernel and thread count.
+    /// counted, so it is the same for every kernel and thread count. Includes the probe
+    /// trajectories that located the trapping regions.
     pub point_steps: u64,
+    /// The certified trapping regions used by the early exit, if any.
+    pub traps: Option<trap::Traps>,
 }
 
 /// Which kernel integrates the cells.
@@ -80,13 +86,17 @@ pub enum Kernel {
 }
 
 /// How a basin is computed. None of these change the result, only the time it takes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub struct Options {
     /// The kernel.
+    #[serde(skip)]
     pub kernel: Kernel,
     /// Stop integrating calm-water cells whose energy is below the separatrix energy (exact:
     /// such a cell can never capsize; see [`kernel::CALM_MARGIN`]).
     pub calm_exit: bool,
+    /// Stop integrating forced cells whose strobe state enters a certified trapping region
+    /// (exact: such a cell can never capsize; see [`trap`]).
+    pub trap_exit: bool,
 }
 
 impl Default for Options {
@@ -94,6 +104,19 @@ impl Default for Options {
         Options {
             kernel: Kernel::Auto,
             calm_exit: true,
+            trap_exit: true,
+        }
+    }
+}
+
+impl Options {
+    /// Full integration of every cell: no early exit of any kind (the reference the exits are
+    /// tested against, `--no-early-exit`).
+    pub fn full() -> Options {
+        Options {
+            calm_exit: false,
+            trap_exit: false,
+            ..Options::default()
         }
     }
 }
@@ -170,7 +193,7 @@ impl CellCentres {
 
 /// Compute the safe basin on the current rayon pool.
 pub fn compute(eq: &Equation, grid: &Grid, integ: &Integration) -> Result<Basin> {
-    compute_with(eq, grid, integ, &Options::default())
+    compute_with(eq, grid, integ, &Options::default(), &Silent)
 }
 
 /// Compute the safe basin on the current rayon pool with explicit options.
@@ -183,13 +206,17 @@ pub fn compute_with(
     grid: &Grid,
     integ: &Integration,
     opts: &Options,
+    monitor: &dyn Monitor,
 ) -> Result<Basin> {
     validate_grid(grid)?;
     check_time_step(eq, integ)?;
     let time = time_grid(eq, integ)?;
-    let prepared = kernel::Prepared::new(eq, &time, opts.calm_exit);
+    let mut prepared = kernel::Prepared::new(eq, &time, opts.calm_exit);
     let cells = CellCentres::new(grid);
     let n = grid.n_phi * grid.n_rate;
+    if opts.trap_exit && eq.m0 != 0.0 && eq.omega > 0.0 {
+        prepared.traps = find_traps(&prepared, &cells, grid, &time);
+    }
 
     let isa = match opts.kernel {
         Kernel::Auto => Some(Isa::detect()),
@@ -207,16 +234,27 @@ pub fn compute_with(
     let per_chunk = (n / (16 * rayon::current_num_threads())).clamp(8 * lanes, 4096);
     let per_chunk = per_chunk.div_ceil(lanes) * lanes;
 
+    let watch = kernel::Watch::new(monitor, n as u64);
     let mut steps = vec![0u64; n];
     let point_steps: u64 = steps
         .par_chunks_mut(per_chunk)
         .enumerate()
-        .map(|(c, out)| match isa {
-            Some(isa) => kernel::lanes(isa, &prepared, &cells, c * per_chunk, out),
-            None => kernel::scalar_chunk(&prepared, &cells, c * per_chunk, out),
+        .map(|(c, out)| {
+            if watch.stopped() {
+                return 0;
+            }
+            match isa {
+                Some(isa) => kernel::lanes(isa, &prepared, &cells, c * per_chunk, out, &watch),
+                None => kernel::scalar_chunk(&prepared, &cells, c * per_chunk, out, &watch),
+            }
         })
         .sum();
+    if watch.stopped() {
+        return Err(crate::Error::Interrupted);
+    }
 
+    let probe_steps = prepared.traps.as_ref().map_or(0, |t| t.probe_steps);
+    let point_steps = point_steps + probe_steps;
     let safe: Vec<bool> = steps.iter().map(|&s| s == 0).collect();
     let capsize_time = steps
         .iter()
@@ -239,7 +277,27 @@ pub fn compute_with(
         capsize_time,
         safe_cells,
         point_steps,
+        traps: prepared.traps,
     })
+}
+
+/// The certified trapping regions of a forced basin (None if the forcing is not periodic or
+/// no region was certified). Probes cost at most 1 % of the basin's full integration.
+fn find_traps(
+    k: &kernel::Prepared,
+    cells: &CellCentres,
+    grid: &Grid,
+    time: &TimeGrid,
+) -> Option<trap::Traps> {
+    let strobe = time.period_steps?;
+    let probes: Vec<(f64, f64)> = trap::probe_cells(grid.n_phi, grid.n_rate)
+        .into_iter()
+        .map(|id| cells.centre(id))
+        .collect();
+    let cells_total = (grid.n_phi * grid.n_rate) as u64;
+    let budget = (cells_total * time.n_steps as u64 / 100).max(time.n_steps as u64);
+    let traps = trap::discover(k, strobe, &probes, time.n_steps / strobe, budget);
+    (!traps.regions.is_empty()).then_some(traps)
 }
 
 impl Basin {
@@ -319,6 +377,7 @@ pub fn check_time_step(eq: &Equation, integ: &Integration) -> Result<Vec<String>
         ));
     }
     let mut warnings = Vec::new();
+    rk4_damping_stability(eq, dt, &mut warnings)?;
     // A high-degree GZ (e.g. the IMO 9-degree curve) can be far stiffer near phi_v than at
     // upright: its local period 2 pi / omega_max, omega_max^2 = max |W GZ'(phi) / I|, may be
     // several times shorter than T_n.
@@ -345,6 +404,83 @@ pub fn check_time_step(eq: &Equation, integ: &Integration) -> Result<Vec<String>
         ));
     }
     Ok(warnings)
+}
+
+/// |R(z)| of the classical RK4 amplification R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24 for both
+/// eigenvalues z = lambda dt of phi'' + beta phi' + omega^2 phi = 0.
+fn rk4_growth(beta: f64, omega2: f64, dt: f64) -> f64 {
+    let disc = 0.25 * beta * beta - omega2;
+    let roots = if disc >= 0.0 {
+        let r = disc.sqrt();
+        [(-0.5 * beta + r, 0.0), (-0.5 * beta - r, 0.0)]
+    } else {
+        let r = (-disc).sqrt();
+        [(-0.5 * beta, r), (-0.5 * beta, -r)]
+    };
+    roots
+        .iter()
+        .map(|&(re, im)| {
+            let z = (re * dt, im * dt);
+            let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
+            let (mut sum, mut term) = ((1.0, 0.0), (1.0, 0.0));
+            for k in 1..=4 {
+                term = mul(term, z);
+                term = (term.0 / k as f64, term.1 / k as f64);
+                sum = (sum.0 + term.0, sum.1 + term.1);
+            }
+            sum.0.hypot(sum.1)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The largest step <= dt at which RK4 is stable for (beta, omega^2) (bisection).
+fn rk4_stable_step(beta: f64, omega2: f64, dt: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0, dt);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if rk4_growth(beta, omega2, mid) <= 1.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+/// RK4 must be stable for the damped motion about upright: the amplification |R(lambda dt)|
+/// of both eigenvalues of phi'' + (B1/I) phi' + (W GM / I) phi = 0 at most 1 (on the negative
+/// real axis RK4 is stable for |lambda dt| <= 2.785). A heavy linear damping that breaks this
+/// is an error (every trajectory would blow up and count as capsized); quadratic damping,
+/// whose linearisation B1 + 2 B2 |phi'| grows with the rate, is checked at the rate
+/// omega_n phi_v and warned about.
+fn rk4_damping_stability(eq: &Equation, dt: f64, warnings: &mut Vec<String>) -> Result<()> {
+    let omega2 = eq.weight * eq.gz.coefficients[0] / eq.inertia;
+    let beta = eq.b1 / eq.inertia;
+    let growth = rk4_growth(beta, omega2, dt);
+    if growth > 1.0 {
+        return Err(input_err!(
+            "`basin.time_step_s` = {dt} s makes RK4 unstable for the linear roll damping B1 = \
+             {:e} N m s/rad (`roll.linear_damping` or the Ikeda estimate): B1/I = {beta:.4} 1/s \
+             amplifies the motion about upright by {growth:.4} per step; the step must be below \
+             {:.4e} s, or the damping is too large",
+            eq.b1,
+            rk4_stable_step(beta, omega2, dt)
+        ));
+    }
+    let rate = omega2.sqrt() * eq.phi_v;
+    let beta_q = beta + 2.0 * eq.b2 / eq.inertia * rate;
+    let growth = rk4_growth(beta_q, omega2, dt);
+    if eq.b2 > 0.0 && growth > 1.0 {
+        warnings.push(format!(
+            "`basin.time_step_s` = {dt} s makes RK4 unstable at roll rates near omega_n phi_v = \
+             {rate:.4} rad/s for the quadratic damping B2 = {:e} N m s^2/rad^2: there \
+             (B1 + 2 B2 |rate|)/I = {beta_q:.4} 1/s amplifies the motion by {growth:.4} per \
+             step; below {:.4e} s it would not",
+            eq.b2,
+            rk4_stable_step(beta_q, omega2, dt)
+        ));
+    }
+    Ok(())
 }
 
 /// The states (phi, rate) after each RK4 step from (phi0, rate0), with no capsize test: the

@@ -37,8 +37,9 @@ fn with(eq: &Equation, grid: &Grid, integ: &Integration, kernel: Kernel, calm: b
     let opts = Options {
         kernel,
         calm_exit: calm,
+        trap_exit: calm,
     };
-    compute_with(eq, grid, integ, &opts).expect("valid test case")
+    compute_with(eq, grid, integ, &opts, &Silent).expect("valid test case")
 }
 
 /// One step of 1 s.
@@ -400,6 +401,7 @@ fn csv_has_the_highest_rate_on_top() {
         safe,
         safe_cells: 2,
         point_steps: 0,
+        traps: None,
     };
     assert_eq!(b.to_csv(), "0,0,1\n1,0,0\n");
     // Cell area (2/3) * (2/2); safe area = 2 cells.
@@ -562,5 +564,151 @@ proptest! {
             prop_assert_eq!(ts, tl);
             prop_assert_eq!(scalar.point_steps, lanes.point_steps);
         }
+    }
+}
+
+/// A forced case: full integration against the early exit, cell for cell and time for time,
+/// on the lane and scalar kernels; returns (regions, point-steps with exit, without).
+fn exit_matches_full(eq: &Equation, grid: &Grid, integ: &Integration) -> (usize, u64, u64) {
+    let full = compute_with(eq, grid, integ, &Options::full(), &Silent).unwrap();
+    let fast = compute_with(eq, grid, integ, &Options::default(), &Silent).unwrap();
+    assert_same(&fast, &full, "early exit vs full integration");
+    let scalar = compute_with(
+        eq,
+        grid,
+        integ,
+        &Options {
+            kernel: Kernel::Scalar,
+            ..Options::default()
+        },
+        &Silent,
+    )
+    .unwrap();
+    assert_same(&scalar, &full, "scalar early exit vs full integration");
+    assert_eq!(scalar.point_steps, fast.point_steps);
+    let regions = fast.traps.as_ref().map_or(0, |t| t.regions.len());
+    (regions, fast.point_steps, full.point_steps)
+}
+
+/// The nondimensional forced oscillator x'' + b1 x' + b2 x'|x'| + GZ(x) = F cos(omega t)
+/// (I = W = 1), capsize at `phi_v`.
+fn nondim(b1: f64, b2: f64, gz: Vec<f64>, phi_v: f64, f: f64, omega: f64) -> Equation {
+    Equation {
+        inertia: 1.0,
+        b1,
+        b2,
+        weight: 1.0,
+        gz: OddPolynomial::new(gz),
+        phi_v,
+        m0: f,
+        omega,
+    }
+}
+
+#[test]
+fn trapping_regions_change_no_cell_on_the_canonical_case() {
+    // The canonical peer case (m0 = 1e6 N m, resonant), 60 x 60 cells of its window, 2000 s.
+    let (eq, _, integ) = super::canonical_case(1e6);
+    let (regions, fast, full) = exit_matches_full(&eq, &canonical_grid(60, 60), &integ);
+    assert!(regions >= 1, "no region certified");
+    eprintln!("canonical: {regions} regions, {fast} vs {full} point-steps");
+    assert!(fast * 3 < full, "{fast} vs {full}");
+}
+
+#[test]
+fn rk4_unstable_damping_is_refused_with_the_bound() {
+    // The canonical case with B1 = 3.2e8 N m s/rad: B1/I = 29.09 1/s, so at dt = 0.1 s the fast
+    // eigenvalue -B1/I + omega_n^2 I/B1 ~ -29.08 1/s gives z = -2.908, beyond RK4's real
+    // stability limit -2.785: |R(z)| = 1.22 > 1. The largest stable step is 2.785/29.08 =
+    // 0.0958 s (to 1 %).
+    let eq = Equation {
+        b1: 3.2e8,
+        ..canonical(1e6)
+    };
+    let integ = |dt| Integration {
+        duration: 100.0,
+        dt,
+    };
+    match check_time_step(&eq, &integ(0.1)) {
+        Err(crate::Error::Input(msg)) => {
+            assert!(
+                msg.contains("`roll.linear_damping`") && msg.contains("unstable"),
+                "{msg}"
+            );
+            assert!(msg.contains("9.5") || msg.contains("9.6"), "{msg}");
+        }
+        other => panic!("expected an input error, got {other:?}"),
+    }
+    let bound = rk4_stable_step(3.2e8 / 1.1e7, 6.867e6 * 0.44226 / 1.1e7, 0.1);
+    assert!((bound - 2.785 / 29.08).abs() < 0.01 * bound, "{bound}");
+    assert!(check_time_step(&eq, &integ(0.09)).is_ok());
+    // The canonical damping itself is far from the limit: no warning at dt = 0.1 s.
+    assert!(
+        check_time_step(&canonical(1e6), &integ(0.1))
+            .unwrap()
+            .is_empty()
+    );
+}
+
+#[test]
+fn trapping_regions_change_no_cell_on_kan_taguchi_and_quintic_cases() {
+    // Nondimensional cases of the trapping-region literature (Kan & Taguchi's lightly damped
+    // cubic; a quintic GZ with quadratic damping), 40 x 40 cells, 1000 s at dt <= 0.05: cell
+    // for cell equal to full integration; the exit fires (a region is certified and the work
+    // falls at least 3x).
+    let integ = Integration {
+        duration: 1000.0,
+        dt: 0.05,
+    };
+    let window = |phi: f64, rate: f64| Grid {
+        n_phi: 40,
+        n_rate: 40,
+        phi_range: [-phi, phi],
+        rate_range: [-rate, rate],
+    };
+    // Quintic GZ = phi (1 - 0.3 phi^2 - 0.2 phi^4): phi_v^2 = (-0.3 + sqrt(0.89)) / 0.4.
+    let phi_v5 = ((0.89f64.sqrt() - 0.3) / 0.4).sqrt();
+    let cases = [
+        (
+            "Kan-Taguchi",
+            nondim(0.04455, 0.0, vec![1.0, -1.0], 1.0, 0.08, 0.905),
+            window(1.1, 0.8),
+        ),
+        (
+            "quintic",
+            nondim(0.1, 0.05, vec![1.0, -0.3, -0.2], phi_v5, 0.1, 0.85),
+            window(2.0, 2.0),
+        ),
+    ];
+    for (name, eq, grid) in cases {
+        let (regions, fast, full) = exit_matches_full(&eq, &grid, &integ);
+        assert!(regions >= 1, "{name}: no region certified");
+        assert!(fast * 3 < full, "{name}: {fast} vs {full} point-steps");
+    }
+}
+
+/// Random forced equations (the kernel-equality generator with forcing always on).
+fn arb_forced() -> impl Strategy<Value = (Equation, Grid, Integration)> {
+    (arb_case(), 0.02f64..0.5, any::<bool>()).prop_map(|((eq, grid, integ), f, neg)| {
+        let m0 = if neg { -f } else { f } * eq.weight;
+        (
+            Equation { m0, ..eq },
+            grid,
+            Integration {
+                duration: 400.0,
+                ..integ
+            },
+        )
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+    /// docs/method.md, "Early exit": on random forced equations (damping of either sign, GZ up
+    /// to degree 7, any forcing frequency) the certified exit never changes a cell or a
+    /// capsize time, on the lane and scalar kernels.
+    #[test]
+    fn trapping_regions_never_change_a_cell((eq, grid, integ) in arb_forced()) {
+        exit_matches_full(&eq, &grid, &integ);
     }
 }

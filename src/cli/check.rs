@@ -126,6 +126,8 @@ fn settings_from_summary(table: &mut toml::Table, summary: &serde_json::Value) -
     ] {
         if let Some([a, b]) = pair(field) {
             shipfile::set_value(table, key, toml::Value::Array(vec![a.into(), b.into()]))?;
+        } else if basin.get(field).and_then(|v| v.as_str()) == Some("auto") {
+            shipfile::set_value(table, key, toml::Value::String("auto".into()))?;
         }
     }
     for (field, key) in [
@@ -191,7 +193,8 @@ pub fn run(args: CheckArgs) -> Result<()> {
     }
     let model = super::run::build_model(&ship, &args.ship)?;
     let progress = Progress::new(assess::basin_requests(&ship) as u64, args.run.quiet);
-    let result = assess::assess(&ship, &model, &mut BasinCache::new(), &progress);
+    let mut cache = BasinCache::with_options(args.run.basin_options());
+    let result = assess::assess(&ship, &model, &mut cache, &progress);
     progress.finish();
     let a = result?;
 

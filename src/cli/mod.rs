@@ -64,6 +64,21 @@ pub struct RunFlags {
     /// RK4 time step, s; overrides `basin.time_step_s`.
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub time_step: Option<f64>,
+    /// Integrate every cell to the end: no calm-water energy exit and no certified trapping
+    /// regions (the reference the early exits are exact against; the same results, slower).
+    #[arg(long)]
+    pub no_early_exit: bool,
+}
+
+impl RunFlags {
+    /// How basins are computed under these flags.
+    pub fn basin_options(&self) -> crate::basin::Options {
+        if self.no_early_exit {
+            crate::basin::Options::full()
+        } else {
+            crate::basin::Options::default()
+        }
+    }
 }
 
 /// `capsize assess`.

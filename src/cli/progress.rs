@@ -3,14 +3,16 @@
 //! signal handler. Both reach the computation only through [`crate::monitor::Monitor`].
 
 use std::io::IsTerminal;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
 
 use crate::monitor::Monitor;
 use crate::{Error, Result};
 
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+/// The signal that interrupted the run (0: none yet).
+static SIGNAL: AtomicI32 = AtomicI32::new(0);
 
-/// Mark the run as interrupted (called from the signal handler).
+/// Mark the run as interrupted (also what the signal handler does).
 pub fn request_interrupt() {
     INTERRUPTED.store(true, Ordering::SeqCst);
 }
@@ -18,6 +20,48 @@ pub fn request_interrupt() {
 /// Whether SIGINT or SIGTERM has arrived.
 pub fn interrupted() -> bool {
     INTERRUPTED.load(Ordering::SeqCst)
+}
+
+/// The exit status of an interrupted run, by the shell convention 128 + signal number: 130
+/// after SIGINT (Ctrl-C), 143 after SIGTERM; 130 when interrupted otherwise.
+pub fn interrupted_exit_code() -> i32 {
+    match SIGNAL.load(Ordering::SeqCst) {
+        0 => 130,
+        sig => 128 + sig,
+    }
+}
+
+#[cfg(unix)]
+extern "C" fn on_signal(sig: libc::c_int) {
+    // Async-signal-safe only: atomics and `_exit`. A second signal ends the process at once,
+    // without writing anything (files are only ever replaced by atomic renames).
+    if INTERRUPTED.swap(true, Ordering::SeqCst) {
+        // SAFETY: `_exit` is async-signal-safe.
+        unsafe { libc::_exit(128 + sig) };
+    }
+    SIGNAL.store(sig, Ordering::SeqCst);
+}
+
+/// Install the SIGINT/SIGTERM handlers: the first signal asks the computation to stop (it is
+/// polled inside every basin, so this takes a fraction of a second) and nothing is written;
+/// the second exits at once.
+pub fn install_signal_handlers() -> std::io::Result<()> {
+    #[cfg(unix)]
+    for sig in [libc::SIGINT, libc::SIGTERM] {
+        // SAFETY: a handler that only touches atomics and calls `_exit`, installed with
+        // `sigaction` (SA_RESTART so interrupted system calls are resumed).
+        let rc = unsafe {
+            let mut action: libc::sigaction = std::mem::zeroed();
+            action.sa_sigaction = on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t;
+            action.sa_flags = libc::SA_RESTART;
+            libc::sigemptyset(&mut action.sa_mask);
+            libc::sigaction(sig, &action, std::ptr::null_mut())
+        };
+        if rc != 0 {
+            return Err(std::io::Error::last_os_error());
+        }
+    }
+    Ok(())
 }
 
 /// `Err(Error::Interrupted)` once SIGINT or SIGTERM has arrived: called before any file is
@@ -30,29 +74,46 @@ pub fn check_interrupt() -> Result<()> {
     }
 }
 
-/// Progress over a known number of basins, on stderr, with ETA; silent when `quiet` or when
-/// stderr is not a terminal.
+/// Progress over a known number of basins (or the cells of one basin), on stderr, with ETA;
+/// silent when `quiet` or when stderr is not a terminal.
 pub struct Progress {
     bar: Option<indicatif::ProgressBar>,
+    /// Whether the bar counts the cells of one basin rather than basins.
+    cells: bool,
 }
 
 impl Progress {
-    /// A progress display for `total` units of work.
+    /// A progress display for `total` basins.
     pub fn new(total: u64, quiet: bool) -> Self {
-        let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
+        Progress {
+            bar: Self::bar(total, quiet, "basins"),
+            cells: false,
+        }
+    }
+
+    /// A progress display for the `total` cells of one basin (decided = capsized, certainly
+    /// safe, or integrated to the end).
+    pub fn cells(total: u64, quiet: bool) -> Self {
+        Progress {
+            bar: Self::bar(total, quiet, "cells decided"),
+            cells: true,
+        }
+    }
+
+    fn bar(total: u64, quiet: bool, unit: &str) -> Option<indicatif::ProgressBar> {
+        (!quiet && std::io::stderr().is_terminal()).then(|| {
             let bar = indicatif::ProgressBar::with_draw_target(
                 Some(total),
                 indicatif::ProgressDrawTarget::stderr(),
             );
             bar.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} basins, ETA {eta} {msg}",
-                )
+                indicatif::ProgressStyle::with_template(&format!(
+                    "{{spinner}} [{{elapsed_precise}}] {{bar:30}} {{pos}}/{{len}} {unit}, ETA {{eta}} {{msg}}"
+                ))
                 .expect("the template is a valid indicatif template"),
             );
             bar
-        });
-        Progress { bar }
+        })
     }
     /// Remove the bar.
     pub fn finish(&self) {
@@ -72,8 +133,17 @@ impl Monitor for Progress {
         }
     }
     fn unit_done(&self) {
-        if let Some(b) = &self.bar {
+        if let Some(b) = &self.bar
+            && !self.cells
+        {
             b.inc(1);
+        }
+    }
+    fn cells(&self, done: u64, _total: u64) {
+        if let Some(b) = &self.bar
+            && self.cells
+        {
+            b.set_position(done);
         }
     }
 }

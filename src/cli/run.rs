@@ -252,7 +252,7 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
     }
 
     let progress = Progress::new(assess::basin_requests(&ship) as u64, args.run.quiet);
-    let mut cache = BasinCache::new();
+    let mut cache = BasinCache::with_options(args.run.basin_options());
     let result = assess::assess(&ship, &model, &mut cache, &progress);
     progress.finish();
     let a = result?;
@@ -347,7 +347,7 @@ fn add_pictures(
     model: &RollModel,
     a: &Assessment,
 ) -> Result<()> {
-    let grid = assess::grid_of(ship);
+    let grid = assess::grid_of(ship, model);
     let forcing = format!(
         "M0 cos(omega_e t), phase 0 at t = 0, T = {:.3} s, heading {:.0} deg",
         model.excitation.wave_period.value,
@@ -499,10 +499,24 @@ struct BasinOut<'a> {
     equation: &'a crate::roll::equation::Equation,
     grid: crate::basin::Grid,
     integration: crate::basin::Integration,
+    early_exit: EarlyExitOut,
     conventions: Conventions,
     warnings: &'a [String],
     #[serde(skip_serializing_if = "Option::is_none")]
     csv: Option<String>,
+}
+
+/// The early exits of one basin, for `basin --json`.
+#[derive(Serialize)]
+struct EarlyExitOut {
+    /// Calm-water energy exit and certified trapping regions enabled (`--no-early-exit` off).
+    enabled: bool,
+    /// Trapping regions certified (forced basins).
+    trapping_regions: usize,
+    /// Their periods, in wave periods.
+    region_periods: Vec<usize>,
+    /// RK4 point-steps of the probe trajectories that found them (part of `point_steps`).
+    probe_point_steps: u64,
 }
 
 fn basin_cmd(args: cli::BasinArgs) -> Result<()> {
@@ -519,7 +533,7 @@ fn basin_cmd(args: cli::BasinArgs) -> Result<()> {
         ShipChoice::Imo => Which::Imo,
     };
     let eq = model.equation(which, args.height);
-    let grid = assess::grid_of(&ship);
+    let grid = assess::grid_of(&ship, &model);
     let integ = assess::integration_of(&ship);
     let warnings = crate::basin::check_time_step(&eq, &integ)?;
     for w in model.warnings.iter().chain(&warnings) {
@@ -537,7 +551,10 @@ fn basin_cmd(args: cli::BasinArgs) -> Result<()> {
         }
     }
     let start = Instant::now();
-    let b = crate::basin::compute(&eq, &grid, &integ)?;
+    let progress = Progress::cells((grid.n_phi * grid.n_rate) as u64, args.run.quiet);
+    let b = crate::basin::compute_with(&eq, &grid, &integ, &args.run.basin_options(), &progress);
+    progress.finish();
+    let b = b?;
     let seconds = start.elapsed().as_secs_f64();
     crate::cli::progress::check_interrupt()?;
     if let Some(out) = &args.out {
@@ -562,6 +579,16 @@ fn basin_cmd(args: cli::BasinArgs) -> Result<()> {
             equation: &eq,
             grid,
             integration: b.integration,
+            early_exit: EarlyExitOut {
+                enabled: !args.run.no_early_exit,
+                trapping_regions: b.traps.as_ref().map_or(0, |t| t.regions.len()),
+                region_periods: b
+                    .traps
+                    .iter()
+                    .flat_map(|t| t.regions.iter().map(|r| r.period))
+                    .collect(),
+                probe_point_steps: b.traps.as_ref().map_or(0, |t| t.probe_steps),
+            },
             conventions: conventions(ship.imo.reference),
             warnings: &warnings,
             csv: None,

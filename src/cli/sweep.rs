@@ -137,7 +137,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         .map(|(_, _, s, _)| assess::basin_requests(s))
         .sum();
     let progress = Progress::new(total as u64, args.run.quiet);
-    let mut cache = BasinCache::new();
+    let mut cache = BasinCache::with_options(args.run.basin_options());
     let mut results = Vec::new();
     for (case, label, ship, model) in &ships {
         crate::monitor::Monitor::message(&progress, label);

@@ -187,6 +187,16 @@ pub struct ImoFile {
 }
 
 /// `[basin]`.
+/// A basin range as written: two numbers, or a word (only "auto" is valid).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum RangeFile {
+    /// [low, high].
+    Values(Vec<f64>),
+    /// "auto".
+    Word(String),
+}
+
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct BasinFile {
@@ -194,10 +204,10 @@ pub struct BasinFile {
     // array, so the length is checked in validation instead.
     /// `grid`: [n_roll, n_rate]. Signed so that a negative count gets a range message.
     pub grid: Option<Vec<i64>>,
-    /// `roll_range_rad`: [low, high], rad.
-    pub roll_range_rad: Option<Vec<f64>>,
-    /// `rate_range_rad_s`: [low, high], rad/s.
-    pub rate_range_rad_s: Option<Vec<f64>>,
+    /// `roll_range_rad`: [low, high], rad, or "auto".
+    pub roll_range_rad: Option<RangeFile>,
+    /// `rate_range_rad_s`: [low, high], rad/s, or "auto".
+    pub rate_range_rad_s: Option<RangeFile>,
     /// `duration_s`, s.
     pub duration_s: Option<f64>,
     /// `time_step_s`, s.

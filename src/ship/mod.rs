@@ -172,16 +172,32 @@ pub struct BasinSettings {
     pub grid: [usize; 2],
     /// Initial roll range, rad.
     #[serde(rename = "roll_range_rad")]
-    pub roll_range: [f64; 2],
+    pub roll_range: Range,
     /// Initial roll-rate range, rad/s.
     #[serde(rename = "rate_range_rad_s")]
-    pub rate_range: [f64; 2],
+    pub rate_range: Range,
     /// Simulated time, s.
     #[serde(rename = "duration_s")]
     pub duration: f64,
     /// RK4 time step, s.
     #[serde(rename = "time_step_s")]
     pub time_step: f64,
+}
+
+/// A basin window along one axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Range {
+    /// [low, high] as given.
+    Fixed([f64; 2]),
+    /// Sized from the ships' capsize angles and natural frequencies when the roll model is
+    /// known (docs/method.md, "Safe basin"): serialised as "auto".
+    #[serde(serialize_with = "auto_word")]
+    Auto,
+}
+
+fn auto_word<S: serde::Serializer>(s: S) -> std::result::Result<S::Ok, S::Error> {
+    s.serialize_str("auto")
 }
 
 /// Default sea-water density, t/m^3 (method.md, preamble).
@@ -735,14 +751,25 @@ fn basin(c: &Check, b: Option<&BasinFile>) -> Result<BasinSettings> {
             [n_roll as usize, n_rate as usize]
         }
     };
-    let roll_range = match b.and_then(|b| b.roll_range_rad.as_deref()) {
-        None => DEFAULT_ROLL_RANGE,
-        Some(r) => c.range("basin.roll_range_rad", r)?,
+    let window = |key: &str, r: Option<&file::RangeFile>, default| match r {
+        None => Ok(Range::Fixed(default)),
+        Some(file::RangeFile::Values(r)) => c.range(key, r).map(Range::Fixed),
+        Some(file::RangeFile::Word(w)) if w == "auto" => Ok(Range::Auto),
+        Some(file::RangeFile::Word(w)) => Err(c.err(
+            key,
+            format_args!("must be [low, high] or \"auto\"; found \"{w}\""),
+        )),
     };
-    let rate_range = match b.and_then(|b| b.rate_range_rad_s.as_deref()) {
-        None => DEFAULT_RATE_RANGE,
-        Some(r) => c.range("basin.rate_range_rad_s", r)?,
-    };
+    let roll_range = window(
+        "basin.roll_range_rad",
+        b.and_then(|b| b.roll_range_rad.as_ref()),
+        DEFAULT_ROLL_RANGE,
+    )?;
+    let rate_range = window(
+        "basin.rate_range_rad_s",
+        b.and_then(|b| b.rate_range_rad_s.as_ref()),
+        DEFAULT_RATE_RANGE,
+    )?;
     let duration = c
         .opt_positive("basin.duration_s", b.and_then(|b| b.duration_s))?
         .unwrap_or(DEFAULT_DURATION);
@@ -849,8 +876,8 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
         );
         assert_eq!(s.imo.reference, Reference::Calm);
         assert_eq!(s.basin.grid, [200, 200]);
-        assert_eq!(s.basin.roll_range, [-2.0, 2.0]);
-        assert_eq!(s.basin.rate_range, [-2.0, 2.0]);
+        assert_eq!(s.basin.roll_range, Range::Fixed([-2.0, 2.0]));
+        assert_eq!(s.basin.rate_range, Range::Fixed([-2.0, 2.0]));
         assert_eq!(s.basin.duration, 2000.0);
         assert_eq!(s.basin.time_step, 0.05);
         match s.gz {

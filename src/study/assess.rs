@@ -11,7 +11,7 @@ use crate::Result;
 use crate::basin::{self, Basin, BasinCache, Grid, Integration};
 use crate::monitor::Monitor;
 use crate::roll::{RollModel, Which};
-use crate::ship::{Reference, Ship};
+use crate::ship::{Range, Reference, Ship};
 use crate::study::survival::{self, Survivability};
 
 /// One basin of an assessment, for the summary.
@@ -38,13 +38,29 @@ pub struct BasinRecord {
     pub reused: bool,
 }
 
-/// The grid of a ship's `[basin]` settings.
-pub fn grid_of(ship: &Ship) -> Grid {
+/// Half-width of an "auto" basin window in units of the larger ship's phi_v (roll) and
+/// omega_n phi_v (rate): the calm safe set lies within |phi| < phi_v and, for a cubic GZ,
+/// |rate| < omega_n phi_v / sqrt 2, so the window holds it with a margin of capsized cells.
+pub const AUTO_WINDOW: f64 = 1.25;
+
+/// The grid of a ship's `[basin]` settings; an "auto" range is sized from the larger of the
+/// two ships' (real and IMO minimum) phi_v and omega_n phi_v (docs/method.md, "Safe basin").
+pub fn grid_of(ship: &Ship, model: &RollModel) -> Grid {
+    let ships = [&model.real, &model.imo];
+    let phi = ships.iter().map(|r| r.gz.phi_v).fold(0.0, f64::max);
+    let rate = ships
+        .iter()
+        .map(|r| r.omega_n * r.gz.phi_v)
+        .fold(0.0, f64::max);
+    let resolve = |r: Range, scale: f64| match r {
+        Range::Fixed(r) => r,
+        Range::Auto => [-AUTO_WINDOW * scale, AUTO_WINDOW * scale],
+    };
     Grid {
         n_phi: ship.basin.grid[0],
         n_rate: ship.basin.grid[1],
-        phi_range: ship.basin.roll_range,
-        rate_range: ship.basin.rate_range,
+        phi_range: resolve(ship.basin.roll_range, phi),
+        rate_range: resolve(ship.basin.rate_range, rate),
     }
 }
 
@@ -88,7 +104,7 @@ pub fn assess(
     cache: &mut BasinCache,
     monitor: &dyn Monitor,
 ) -> Result<Assessment> {
-    let grid = grid_of(ship);
+    let grid = grid_of(ship, model);
     let integ = integration_of(ship);
     let heights = &ship.waves.heights;
     let h_max = heights.last().copied().unwrap_or(0.0);

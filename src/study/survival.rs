@@ -321,6 +321,7 @@ mod tests {
             capsize_time: vec![0.0; n * n],
             safe: cells,
             point_steps: 0,
+            traps: None,
         }
     }
 

@@ -1,0 +1,382 @@
+//! Rigorous enclosures of the kernel's RK4 step for a set of states: affine forms with two
+//! shared noise symbols and an interval remainder, every bound rounded outward with
+//! `f64::next_up`, and one step that performs exactly the operations of
+//! [`super::kernel::rk4_step`] in the same order. A set mapped by [`step`] contains the
+//! floating-point result of the kernel for every state of the input set, whatever rounding each
+//! of the kernel's operations did (round to nearest; docs/method.md, "Early exit").
+//!
+//! An affine form is x = c + a1 r1 + a2 r2 + t with r in [-1, 1]^2 shared by the two state
+//! components and |t| <= e independent (the classical affine arithmetic of Comba & Stolfi,
+//! with the remainder of de Figueiredo & Stolfi's AA; the parallelogram update after each step
+//! is Lohner's wrapping control).
+
+// `!(a <= b)` on purpose throughout: a NaN anywhere must reject, never certify.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use super::kernel::Prepared;
+
+/// Unit roundoff of round-to-nearest f64 doubled: a margin of one ulp per operation.
+const U: f64 = f64::EPSILON;
+/// Bound of the absolute rounding error of a result in the subnormal range.
+const ETA: f64 = f64::MIN_POSITIVE * f64::EPSILON;
+
+/// An upper bound of |fl(w) - w| for any real w that rounds to the float z (round to nearest):
+/// the spacing of the floats just above |z|. Infinite or NaN for z infinite or NaN.
+#[inline]
+pub fn ulp(z: f64) -> f64 {
+    let a = z.abs();
+    a.next_up() - a
+}
+
+/// a + b rounded up (a, b >= 0).
+#[inline]
+pub fn add_up(a: f64, b: f64) -> f64 {
+    (a + b).next_up()
+}
+
+/// a * b rounded up (a, b >= 0).
+#[inline]
+pub fn mul_up(a: f64, b: f64) -> f64 {
+    (a * b).next_up()
+}
+
+/// a / b rounded up (a >= 0, b > 0).
+#[inline]
+pub fn div_up(a: f64, b: f64) -> f64 {
+    (a / b).next_up()
+}
+
+/// An affine form c + a[0] r1 + a[1] r2 + [-e, e].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Aff {
+    pub c: f64,
+    pub a: [f64; 2],
+    pub e: f64,
+}
+
+impl Aff {
+    /// A constant (an exact float).
+    pub fn constant(c: f64) -> Aff {
+        Aff {
+            c,
+            a: [0.0; 2],
+            e: 0.0,
+        }
+    }
+
+    /// Radius of the noise part, rounded up.
+    #[inline]
+    pub fn radius(&self) -> f64 {
+        add_up(add_up(self.a[0].abs(), self.a[1].abs()), self.e)
+    }
+
+    /// An upper bound of |x| over the set.
+    #[inline]
+    pub fn mag(&self) -> f64 {
+        add_up(self.c.abs(), self.radius())
+    }
+
+    /// Widen by the rounding of the kernel's own operation whose exact result this encloses.
+    #[inline]
+    fn rounded(mut self) -> Aff {
+        self.e = add_up(add_up(self.e, mul_up(U, self.mag())), ETA);
+        self
+    }
+
+    /// Exact negation.
+    #[inline]
+    pub fn neg(self) -> Aff {
+        Aff {
+            c: -self.c,
+            a: [-self.a[0], -self.a[1]],
+            e: self.e,
+        }
+    }
+
+    /// The kernel's fl(x + y).
+    #[inline]
+    pub fn add(self, o: Aff) -> Aff {
+        let c = self.c + o.c;
+        let a0 = self.a[0] + o.a[0];
+        let a1 = self.a[1] + o.a[1];
+        let err = add_up(add_up(ulp(c), ulp(a0)), ulp(a1));
+        Aff {
+            c,
+            a: [a0, a1],
+            e: add_up(add_up(self.e, o.e), err),
+        }
+        .rounded()
+    }
+
+    /// The kernel's fl(x - y).
+    #[inline]
+    pub fn sub(self, o: Aff) -> Aff {
+        self.add(o.neg())
+    }
+
+    /// The kernel's fl(k x) for a float constant k.
+    #[inline]
+    pub fn scale(self, k: f64) -> Aff {
+        let c = k * self.c;
+        let a0 = k * self.a[0];
+        let a1 = k * self.a[1];
+        let err = add_up(add_up(ulp(c), ulp(a0)), ulp(a1));
+        Aff {
+            c,
+            a: [a0, a1],
+            e: add_up(mul_up(k.abs(), self.e), err),
+        }
+        .rounded()
+    }
+
+    /// The kernel's fl(x y): linear part cx ay + cy ax, remainder
+    /// |cx| ey + |cy| ex + (Rx + ex)(Ry + ey) (R: radius of the linear part).
+    #[inline]
+    pub fn mul(self, o: Aff) -> Aff {
+        let c = self.c * o.c;
+        let mut err = ulp(c);
+        let mut a = [0.0; 2];
+        for i in 0..2 {
+            let p = self.c * o.a[i];
+            let q = o.c * self.a[i];
+            a[i] = p + q;
+            err = add_up(err, add_up(add_up(ulp(p), ulp(q)), ulp(a[i])));
+        }
+        let rx = add_up(self.a[0].abs(), self.a[1].abs());
+        let ry = add_up(o.a[0].abs(), o.a[1].abs());
+        let quad = mul_up(add_up(rx, self.e), add_up(ry, o.e));
+        let cross = add_up(mul_up(self.c.abs(), o.e), mul_up(o.c.abs(), self.e));
+        Aff {
+            c,
+            a,
+            e: add_up(add_up(quad, cross), err),
+        }
+        .rounded()
+    }
+
+    /// |x| (exact in the kernel, no rounding): x itself where the set has one sign; across 0,
+    /// |x| in sgn(c) x + [0, 2 d], d = radius - |c|, enclosed as sgn(c) x + d + [-d, d].
+    #[inline]
+    pub fn abs(self) -> Aff {
+        let m = self.radius();
+        let s = if self.c < 0.0 { self.neg() } else { self };
+        let d = (m - s.c).next_up();
+        if !(d > 0.0) {
+            return s;
+        }
+        let c = s.c + d;
+        Aff {
+            c,
+            a: s.a,
+            e: add_up(add_up(s.e, d), ulp(c)),
+        }
+    }
+}
+
+/// The roll acceleration of [`super::kernel`]'s `accel` on sets, operation for operation:
+/// f - (b1 + b2 |v|) v - x g(x^2).
+#[inline]
+fn accel(coef: &[f64], b1: f64, b2: f64, x: Aff, v: Aff, f: f64) -> Aff {
+    let p = x.mul(x);
+    let n = coef.len();
+    let mut g = Aff::constant(coef[n - 1]);
+    for k in (0..n - 1).rev() {
+        g = g.mul(p).add(Aff::constant(coef[k]));
+    }
+    let damp = v.abs().scale(b2).add(Aff::constant(b1)).mul(v);
+    Aff::constant(f).sub(damp).sub(x.mul(g))
+}
+
+/// A set of states: the two components share the noise symbols.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State {
+    pub x: Aff,
+    pub v: Aff,
+}
+
+/// Rigorous lower bound of |det| of the 2 x 2 matrix [[a, b], [c, d]] (0 when not certain).
+#[inline]
+pub fn det_lower(m: [[f64; 2]; 2]) -> f64 {
+    let p = m[0][0] * m[1][1];
+    let q = m[0][1] * m[1][0];
+    let d = p - q;
+    let err = add_up(add_up(ulp(p), ulp(q)), ulp(d));
+    let lo = (d.abs() - err).next_down();
+    if lo > 0.0 { lo } else { 0.0 }
+}
+
+impl State {
+    /// The linear part [[x.a], [v.a]].
+    pub fn matrix(&self) -> [[f64; 2]; 2] {
+        [self.x.a, self.v.a]
+    }
+
+    /// Lohner's step: absorb the interval remainders into the parallelogram, c + B r + t with
+    /// |t| <= e lies in c + B diag(1 + w) r', w = |B^-1| e; the rounding of the rescaled B is
+    /// the new (tiny) remainder. None if B is not certainly invertible.
+    pub fn absorb(self) -> Option<State> {
+        let b = self.matrix();
+        let det = det_lower(b);
+        if !(det > 0.0) {
+            return None;
+        }
+        let (ex, ev) = (self.x.e, self.v.e);
+        // adj B = [[b11, -b01], [-b10, b00]].
+        let w = [
+            div_up(
+                add_up(mul_up(b[1][1].abs(), ex), mul_up(b[0][1].abs(), ev)),
+                det,
+            ),
+            div_up(
+                add_up(mul_up(b[1][0].abs(), ex), mul_up(b[0][0].abs(), ev)),
+                det,
+            ),
+        ];
+        let s = [add_up(1.0, w[0]), add_up(1.0, w[1])];
+        if !(s[0].is_finite() && s[1].is_finite()) {
+            return None;
+        }
+        let row = |c: f64, a: [f64; 2]| {
+            let a = [a[0] * s[0], a[1] * s[1]];
+            Aff {
+                c,
+                a,
+                e: add_up(ulp(a[0]), ulp(a[1])),
+            }
+        };
+        Some(State {
+            x: row(self.x.c, b[0]),
+            v: row(self.v.c, b[1]),
+        })
+    }
+}
+
+/// Enclosure of one kernel RK4 step from the set `s` at step index `step`, or None if some
+/// stage position may leave |phi| <= phi_v (or anything is not finite).
+pub fn step(k: &Prepared, s: State, step: usize) -> Option<State> {
+    let f = k.forcing.window(step, step + 1);
+    let (f0, f1, f2) = (f[0], f[1], f[2]);
+    let (hf, ff) = (&k.half, &k.full);
+    let within = |x: &Aff| x.mag() <= k.phi_v;
+    let (x, v) = (s.x, s.v);
+    let a1 = accel(&hf.coef, hf.b1, hf.b2, x, v, f0);
+    let x2 = x.add(v.scale(k.h2));
+    let v2 = v.add(a1);
+    let a2 = accel(&hf.coef, hf.b1, hf.b2, x2, v2, f1);
+    let x3 = x.add(v2.scale(k.h2));
+    let v3 = v.add(a2);
+    let a3 = accel(&ff.coef, ff.b1, ff.b2, x3, v3, f1 + f1);
+    let x4 = x.add(v3.scale(k.h));
+    let v4 = v.add(a3);
+    let a4 = accel(&hf.coef, hf.b1, hf.b2, x4, v4, f2);
+    let xn = x.add(v.add(v4).add(v2.add(v3).scale(2.0)).scale(k.h6));
+    let vn = v.add(a1.add(a4).add(a3.add(a2.scale(2.0))).scale(k.third));
+    (within(&x2) && within(&x3) && within(&x4) && within(&xn) && vn.mag().is_finite())
+        .then_some(State { x: xn, v: vn })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::basin::{Equation, Integration, time_grid};
+    use crate::stability::gz::OddPolynomial;
+
+    /// A forced Duffing-type roll equation (I = W = 1).
+    fn duffing() -> Equation {
+        Equation {
+            inertia: 1.0,
+            b1: 0.1,
+            b2: 0.05,
+            weight: 1.0,
+            gz: OddPolynomial::new(vec![1.0, -0.3, -0.2]),
+            phi_v: 1.3,
+            m0: 0.08,
+            omega: 0.85,
+        }
+    }
+
+    #[test]
+    fn enclosures_contain_the_kernel_step_of_every_sampled_state() {
+        // Property of the enclosure: a 21 x 21 lattice of states of a parallelogram, stepped by
+        // the kernel, lands inside the enclosure of the parallelogram (checked through the
+        // affine coordinates of every sampled image), at many steps of a period.
+        let eq = duffing();
+        let integ = Integration {
+            duration: 100.0,
+            dt: 0.05,
+        };
+        let time = time_grid(&eq, &integ).unwrap();
+        let k = Prepared::new(&eq, &time, false);
+        let set = State {
+            x: Aff {
+                c: 0.3,
+                a: [0.02, -0.005],
+                e: 0.0,
+            },
+            v: Aff {
+                c: -0.01,
+                a: [0.004, 0.03],
+                e: 0.0,
+            },
+        };
+        for s in [0, 17, 40, 99] {
+            let img = step(&k, set, s).expect("small set stays inside phi_v");
+            for i in 0..=20 {
+                for j in 0..=20 {
+                    let r = [i as f64 / 10.0 - 1.0, j as f64 / 10.0 - 1.0];
+                    let x0 = set.x.c + set.x.a[0] * r[0] + set.x.a[1] * r[1];
+                    let v0 = set.v.c + set.v.a[0] * r[0] + set.v.a[1] * r[1];
+                    let (x1, v1) = crate::basin::kernel::rk4_step(&k, x0, v0, s);
+                    // The image must be within c + B r' + t, |r'| <= 1, |t| <= e: with the
+                    // sample's own r (the map is nearly affine) the residual is within e plus
+                    // the curvature; a loose necessary check: |x1 - c - a r| <= e + radius/2.
+                    for (p, z) in [(img.x, x1), (img.v, v1)] {
+                        let lin = p.c + p.a[0] * r[0] + p.a[1] * r[1];
+                        assert!(
+                            (z - lin).abs() <= p.e * 1.01 + 1e-15,
+                            "step {s}, r {r:?}: residual {} > e {}",
+                            (z - lin).abs(),
+                            p.e
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn absorbed_parallelogram_contains_the_remainder_box() {
+        let s = State {
+            x: Aff {
+                c: 0.0,
+                a: [1.0, 0.5],
+                e: 0.01,
+            },
+            v: Aff {
+                c: 0.0,
+                a: [-0.2, 1.0],
+                e: 0.02,
+            },
+        };
+        let t = s.absorb().unwrap();
+        // Every corner c + B r + t (r, t at their bounds) is inside the new parallelogram:
+        // |B'^-1 (p - c)| <= 1.
+        let b = t.matrix();
+        let det = b[0][0] * b[1][1] - b[0][1] * b[1][0];
+        for r in [[-1.0, -1.0], [-1.0, 1.0], [1.0, -1.0], [1.0, 1.0]] {
+            for tt in [[-0.01, -0.02], [-0.01, 0.02], [0.01, -0.02], [0.01, 0.02]] {
+                let p = [
+                    s.x.a[0] * r[0] + s.x.a[1] * r[1] + tt[0],
+                    s.v.a[0] * r[0] + s.v.a[1] * r[1] + tt[1],
+                ];
+                let q0 = (b[1][1] * p[0] - b[0][1] * p[1]) / det;
+                let q1 = (-b[1][0] * p[0] + b[0][0] * p[1]) / det;
+                assert!(
+                    q0.abs() <= 1.0 + 1e-12 && q1.abs() <= 1.0 + 1e-12,
+                    "{q0} {q1}"
+                );
+            }
+        }
+        assert!(t.x.e < 1e-15 && t.v.e < 1e-15);
+    }
+}

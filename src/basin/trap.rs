@@ -1,0 +1,351 @@
+//! Certified trapping regions: the exact early exit of forced basins (docs/method.md, "Early
+//! exit").
+//!
+//! With a periodic forcing table, one wave period of RK4 steps is a fixed floating-point map P.
+//! Around a stable periodic response (strobe point s*, period p periods) a small parallelogram X
+//! is certified once per basin: the rigorous enclosures of [`super::enclose`] show that after
+//! p k periods every state of X is back inside X, and that no intermediate RK4 state of those
+//! periods leaves |phi| <= phi_v. By induction a lane whose strobe state lies in X never
+//! capsizes: it is stopped and labelled safe, exactly the label full integration gives.
+//!
+//! The attractors are found from probe trajectories started at a coarse lattice of the basin's
+//! own cell centres, in a fixed order, so the regions (and the work saved) are the same for any
+//! thread count and kernel. Coexisting responses (resonant and non-resonant branches) and
+//! subharmonic ones (p > 1) are certified each. Where no certificate is found nothing changes.
+
+// `!(a <= b)` on purpose throughout: a NaN anywhere must reject, never certify.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use super::enclose::{self, Aff, State, add_up, mul_up, ulp};
+use super::kernel::{Prepared, rk4_step};
+
+/// Probes per axis of the basin grid.
+const PROBES: usize = 10;
+/// Most regions per basin.
+const MAX_REGIONS: usize = 8;
+/// Longest subharmonic period searched, in wave periods.
+const MAX_PERIOD: usize = 8;
+/// Strobe states closer than this (rad, rad/s, max norm) p periods apart mark a p-periodic
+/// response.
+const CONVERGED: f64 = 1e-10;
+/// Strobe points of a p-periodic response are at least this far apart.
+const DISTINCT: f64 = 1e-6;
+/// Largest spectral radius of DP^p accepted (slower contraction needs too many periods).
+const MAX_RHO: f64 = 0.98;
+/// Region sizes tried, largest first: `DELTA_MAX` * 0.5^i down to `DELTA_MIN` (rad scale).
+const DELTA_MAX: f64 = 0.25;
+const DELTA_MIN: f64 = 1e-6;
+/// Safety factor below |det| in the membership test.
+const INSIDE: f64 = 1.0 - 1e-9;
+
+/// A certified parallelogram centre + B0 r, |r|_inf <= 1, at the strobe phase.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Region {
+    centre: [f64; 2],
+    /// adj(B0): B0^-1 = adj(B0) / det(B0).
+    adj: [[f64; 2]; 2],
+    /// A rigorous lower bound of |det B0|, times [`INSIDE`].
+    limit: f64,
+    /// Period of the response, in wave periods.
+    pub period: usize,
+    /// Periods p k after which the region maps into itself.
+    pub periods: usize,
+    /// Half-width scale of the region (rad, in the normalised eigenbasis).
+    pub delta: f64,
+}
+
+impl Region {
+    fn new(centre: [f64; 2], b0: [[f64; 2]; 2]) -> Option<Region> {
+        let det = enclose::det_lower(b0);
+        (det > 0.0).then(|| Region {
+            centre,
+            adj: [[b0[1][1], -b0[0][1]], [-b0[1][0], b0[0][0]]],
+            limit: (det * INSIDE).next_down(),
+            period: 0,
+            periods: 0,
+            delta: 0.0,
+        })
+    }
+
+    /// Upper bounds of |adj_j (p - centre)| for a point p, j = 0, 1, with the rounding of the
+    /// differences and products.
+    #[inline]
+    fn offset_bounds(&self, x: f64, v: f64) -> [f64; 2] {
+        let dx = x - self.centre[0];
+        let dv = v - self.centre[1];
+        let (ex, ev) = (ulp(dx), ulp(dv));
+        let mut out = [0.0; 2];
+        for j in 0..2 {
+            let p = self.adj[j][0] * dx;
+            let q = self.adj[j][1] * dv;
+            let u = p + q;
+            let round = add_up(add_up(ulp(p), ulp(q)), ulp(u));
+            let diff = add_up(
+                mul_up(self.adj[j][0].abs(), ex),
+                mul_up(self.adj[j][1].abs(), ev),
+            );
+            out[j] = add_up(add_up(u.abs(), round), diff);
+        }
+        out
+    }
+
+    /// Whether the state (x, v) is certainly inside the region.
+    #[inline]
+    pub fn contains(&self, x: f64, v: f64) -> bool {
+        let b = self.offset_bounds(x, v);
+        b[0] <= self.limit && b[1] <= self.limit
+    }
+
+    /// Whether every state of the set is certainly inside the region.
+    fn contains_set(&self, s: &State) -> bool {
+        let off = self.offset_bounds(s.x.c, s.v.c);
+        let b = s.matrix();
+        (0..2).all(|j| {
+            let mut bound = off[j];
+            for c in 0..2 {
+                let p = self.adj[j][0] * b[0][c];
+                let q = self.adj[j][1] * b[1][c];
+                let z = p + q;
+                let round = add_up(add_up(ulp(p), ulp(q)), ulp(z));
+                bound = add_up(bound, add_up(z.abs(), round));
+            }
+            let rem = add_up(
+                mul_up(self.adj[j][0].abs(), s.x.e),
+                mul_up(self.adj[j][1].abs(), s.v.e),
+            );
+            add_up(bound, rem) <= self.limit
+        })
+    }
+}
+
+/// The certified regions of one basin, tested at every strobe (step index a multiple of
+/// `strobe`, the steps of one wave period).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Traps {
+    /// Steps per wave period.
+    pub strobe: usize,
+    /// The regions.
+    pub regions: Vec<Region>,
+    /// RK4 point-steps spent by the probes (counted in the basin's work).
+    pub probe_steps: u64,
+}
+
+impl Traps {
+    /// Whether the strobe state (x, v) lies in a certified region.
+    #[inline]
+    pub fn contains(&self, x: f64, v: f64) -> bool {
+        self.regions.iter().any(|r| r.contains(x, v))
+    }
+}
+
+/// P^m from (x, v) at the strobe phase: None if it capsizes (|phi| > phi_v after a step, as the
+/// kernel tests) or is not finite.
+fn periods(k: &Prepared, strobe: usize, m: usize, x: f64, v: f64) -> Option<[f64; 2]> {
+    let (mut x, mut v) = (x, v);
+    for _ in 0..m {
+        for s in 0..strobe {
+            (x, v) = rk4_step(k, x, v, s);
+            if !(x.abs() <= k.phi_v) {
+                return None;
+            }
+        }
+    }
+    v.is_finite().then_some([x, v])
+}
+
+/// A basis adapted to DP^p at s* (the real and imaginary parts of an eigenvector, or the two
+/// real eigenvectors), scaled to unit largest column, and the spectral radius.
+fn basis(k: &Prepared, strobe: usize, p: usize, s: [f64; 2]) -> Option<([[f64; 2]; 2], f64)> {
+    let h = 1e-6;
+    let mut a = [[0.0; 2]; 2];
+    for j in 0..2 {
+        let mut plus = s;
+        let mut minus = s;
+        plus[j] += h;
+        minus[j] -= h;
+        let fp = periods(k, strobe, p, plus[0], plus[1])?;
+        let fm = periods(k, strobe, p, minus[0], minus[1])?;
+        for i in 0..2 {
+            a[i][j] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+    }
+    let tr = a[0][0] + a[1][1];
+    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    let disc = 0.25 * tr * tr - det;
+    let (v, rho) = if disc < 0.0 {
+        let re = 0.5 * tr;
+        let im = (-disc).sqrt();
+        // Eigenvector (A01, lambda - A00) of lambda = re + i im: columns Re, Im.
+        ([[a[0][1], 0.0], [re - a[0][0], im]], det.max(0.0).sqrt())
+    } else {
+        let r = disc.sqrt();
+        let l = [0.5 * tr + r, 0.5 * tr - r];
+        let vec = |lam: f64| {
+            if a[0][1].abs() >= a[1][0].abs() {
+                [a[0][1], lam - a[0][0]]
+            } else {
+                [lam - a[1][1], a[1][0]]
+            }
+        };
+        let (v1, v2) = (vec(l[0]), vec(l[1]));
+        ([[v1[0], v2[0]], [v1[1], v2[1]]], l[0].abs().max(l[1].abs()))
+    };
+    let norm = |c: usize| v[0][c].hypot(v[1][c]);
+    let scale = norm(0).max(norm(1));
+    if !(scale > 0.0 && scale.is_finite()) {
+        return None;
+    }
+    let v = [
+        [v[0][0] / scale, v[0][1] / scale],
+        [v[1][0] / scale, v[1][1] / scale],
+    ];
+    // A nearly defective pair gives nearly parallel columns: use the state axes instead.
+    let vdet = (v[0][0] * v[1][1] - v[0][1] * v[1][0]).abs();
+    let v = if vdet < 1e-3 {
+        [[1.0, 0.0], [0.0, 1.0]]
+    } else {
+        v
+    };
+    rho.is_finite().then_some((v, rho))
+}
+
+/// Try to certify the parallelogram s* + delta V r: its image after `periods` wave periods must
+/// lie inside it with every RK4 stage within |phi| <= phi_v.
+fn certify(
+    k: &Prepared,
+    strobe: usize,
+    s: [f64; 2],
+    v: [[f64; 2]; 2],
+    delta: f64,
+    periods: usize,
+) -> Option<Region> {
+    let b0 = [
+        [delta * v[0][0], delta * v[0][1]],
+        [delta * v[1][0], delta * v[1][1]],
+    ];
+    let region = Region::new(s, b0)?;
+    let mut set = State {
+        x: Aff {
+            c: s[0],
+            a: b0[0],
+            e: 0.0,
+        },
+        v: Aff {
+            c: s[1],
+            a: b0[1],
+            e: 0.0,
+        },
+    };
+    let start = set.x.radius().max(set.v.radius());
+    for _ in 0..periods {
+        for step in 0..strobe {
+            set = enclose::step(k, set, step)?.absorb()?;
+        }
+        // A set that has grown tenfold will not come back inside: stop early.
+        if !(set.x.radius().max(set.v.radius()) < 10.0 * start) {
+            return None;
+        }
+    }
+    region.contains_set(&set).then_some(region)
+}
+
+/// Certify the largest region the size ladder allows around the p-periodic strobe point s.
+fn certify_attractor(k: &Prepared, strobe: usize, p: usize, s: [f64; 2]) -> Option<Region> {
+    let (v, rho) = basis(k, strobe, p, s)?;
+    if !(rho < MAX_RHO) {
+        return None;
+    }
+    // rho^j 1.5 < 0.8 bounds the linear image well inside the region (in the eigenbasis the
+    // norm of the j-th power is at most sqrt 2 rho^j).
+    let j = ((0.8f64 / 1.5).ln() / rho.ln()).floor() as usize + 1;
+    let periods = p * j.max(1);
+    let mut delta = DELTA_MAX;
+    while delta >= DELTA_MIN {
+        if let Some(mut r) = certify(k, strobe, s, v, delta, periods) {
+            r.period = p;
+            r.periods = periods;
+            r.delta = delta;
+            return Some(r);
+        }
+        delta *= 0.5;
+    }
+    None
+}
+
+/// Find and certify the attracting periodic responses of a forced basin. `probes` are the
+/// initial states tried, in order; `max_periods` bounds each probe (the run's length in wave
+/// periods) and `budget` all probes together, in RK4 point-steps.
+pub(crate) fn discover(
+    k: &Prepared,
+    strobe: usize,
+    probes: &[(f64, f64)],
+    max_periods: usize,
+    budget: u64,
+) -> Traps {
+    let mut traps = Traps {
+        strobe,
+        regions: Vec::new(),
+        probe_steps: 0,
+    };
+    let per = strobe as u64;
+    // Responses that failed to certify: a later probe converging to one is not tried again.
+    let mut failed: Vec<[f64; 2]> = Vec::new();
+    'probe: for &(x0, v0) in probes {
+        if traps.regions.len() >= MAX_REGIONS {
+            break;
+        }
+        let mut ring = [[f64::NAN; 2]; MAX_PERIOD + 1];
+        let mut s = [x0, v0];
+        for m in 1..=max_periods {
+            if traps.probe_steps + per > budget {
+                break 'probe;
+            }
+            traps.probe_steps += per;
+            let Some(next) = periods(k, strobe, 1, s[0], s[1]) else {
+                continue 'probe;
+            };
+            s = next;
+            if traps.contains(s[0], s[1]) {
+                continue 'probe;
+            }
+            ring[m % ring.len()] = s;
+            let dist = |p: usize| {
+                let old = ring[(m - p) % ring.len()];
+                (s[0] - old[0]).abs().max((s[1] - old[1]).abs())
+            };
+            // A p-periodic response has p distinct strobe points; a slowly decaying transient
+            // near a multiple of the natural period can pass the p-test before the 1-test.
+            let found = (1..=MAX_PERIOD.min(m - 1))
+                .find(|&p| dist(p) < CONVERGED && (1..p).all(|q| dist(q) > DISTINCT));
+            if let Some(p) = found {
+                let known = failed
+                    .iter()
+                    .any(|f| (s[0] - f[0]).abs().max((s[1] - f[1]).abs()) < 1e-6);
+                if !known {
+                    match certify_attractor(k, strobe, p, s) {
+                        Some(r) => traps.regions.push(r),
+                        None => failed.push(s),
+                    }
+                }
+                continue 'probe;
+            }
+        }
+    }
+    traps
+}
+
+/// The probe states: a `PROBES` x `PROBES` lattice of the grid's cell centres, the upright
+/// cell first.
+pub fn probe_cells(n_phi: usize, n_rate: usize) -> Vec<usize> {
+    let pick = |n: usize, i: usize| ((2 * i + 1) * n / (2 * PROBES)).min(n - 1);
+    let mut ids = vec![(n_rate / 2) * n_phi + n_phi / 2];
+    for j in 0..PROBES {
+        for i in 0..PROBES {
+            let id = pick(n_rate, j) * n_phi + pick(n_phi, i);
+            if !ids.contains(&id) {
+                ids.push(id);
+            }
+        }
+    }
+    ids
+}
