@@ -691,12 +691,15 @@ fn trapping_regions_change_no_cell_on_kan_taguchi_and_quintic_cases() {
 fn arb_forced() -> impl Strategy<Value = (Equation, Grid, Integration)> {
     (arb_case(), 0.02f64..0.5, any::<bool>()).prop_map(|((eq, grid, integ), f, neg)| {
         let m0 = if neg { -f } else { f } * eq.weight;
+        // At least 20 steps per forcing period (the generator sized the step for the natural
+        // period when it drew no forcing).
+        let dt = integ.dt.min(2.0 * std::f64::consts::PI / eq.omega / 20.5);
         (
             Equation { m0, ..eq },
             grid,
             Integration {
                 duration: 400.0,
-                ..integ
+                dt,
             },
         )
     })
