@@ -2,7 +2,13 @@
 //! need more than clap's types (grids, height lists) lives here too, with input-error messages
 //! that name the flag.
 
+pub mod assess;
+pub mod basin;
 pub mod check;
+pub mod coefficients;
+pub mod criteria;
+pub mod load;
+pub mod merge;
 pub mod progress;
 pub mod run;
 pub mod sweep;
@@ -28,7 +34,7 @@ pub struct Cli {
     pub command: Command,
 }
 
-/// The subcommands of interface.md.
+/// The subcommands (docs/cli.md).
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// The whole method: criteria, both GZ polynomials, the roll model, safe basins for every wave
@@ -44,6 +50,9 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Recompute a survivability CSV and fail (exit 3) on any deviation beyond the tolerance.
     Check(CheckArgs),
+    /// Combine the partial results of `--shard I/N` runs into the files the unsharded command
+    /// writes (byte for byte), refusing shards of different studies, missing or duplicated ones.
+    Merge(MergeArgs),
 }
 
 /// Flags shared by the commands that compute basins.
@@ -180,9 +189,29 @@ pub struct SweepArgs {
     /// JSON on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Compute only block I of N (0-based) of the cases, blocks contiguous and balanced by
+    /// estimated cost, and write a partial result (`partial.json`; default directory
+    /// capsize-out/<file stem>-sweep-shard-I-of-N) for `capsize merge`.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,
+}
+
+/// `capsize merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The output directories of the `--shard I/N` runs of one study, every shard once, in any
+    /// order.
+    #[arg(required = true, value_name = "DIR")]
+    pub dirs: Vec<PathBuf>,
+    /// Output directory (default: the unsharded command's, e.g. capsize-out/<file stem>-sweep).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print the merged summary.json to stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `capsize check`.
@@ -300,7 +329,7 @@ mod tests {
             parse_values("--heights", "0,0.5,1").unwrap(),
             vec![0.0, 0.5, 1.0]
         );
-        // 0:2.5:0.25 has 11 values, stop included (interface.md default heights).
+        // 0:2.5:0.25 has 11 values, stop included (docs/ship-file.md default heights).
         let r = parse_values("--heights", "0:2.5:0.25").unwrap();
         assert_eq!(r.len(), 11);
         assert!((r[10] - 2.5).abs() < 1e-12);
