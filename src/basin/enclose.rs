@@ -292,6 +292,7 @@ mod tests {
             phi_v: 1.3,
             m0: 0.08,
             omega: 0.85,
+            heel_moment: 0.0,
         }
     }
 

@@ -604,6 +604,7 @@ fn nondim(b1: f64, b2: f64, gz: Vec<f64>, phi_v: f64, f: f64, omega: f64) -> Equ
         phi_v,
         m0: f,
         omega,
+        heel_moment: 0.0,
     }
 }
 
