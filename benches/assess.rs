@@ -1,6 +1,7 @@
 //! Wall time of the default assessment (issue goal: under 10 s on a 2-core machine):
 //! `ships/coaster45.toml` as shipped, 11 wave heights, 200 x 200 grid, 2000 s, dt 0.05 s,
-//! real ship per height plus the IMO minimum ship in calm water, on all cores.
+//! real ship per height plus the IMO minimum ship in calm water, on all cores (the configured
+//! heights only: the limit search, which `assess` adds by default, is not part of it).
 //! Run with `cargo bench --bench assess`.
 
 use std::path::Path;
@@ -21,7 +22,7 @@ fn default_assess(c: &mut Criterion) {
         b.iter(|| {
             // A fresh cache each time: every basin is computed, nothing reused.
             let mut cache = BasinCache::new();
-            let a = assessment::assess(&ship, &model, &mut cache, &Progress::new(0, true))
+            let a = assessment::assess(&ship, &model, &mut cache, &Progress::new(0, true), None)
                 .expect("assessment runs");
             assert_eq!(cache.computed, 12);
             a.survivability.rows.len()

@@ -197,6 +197,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             &rows,
             limit,
             Some(2.375),
+            None,
             "IMO minimum ship in calm water (H = 0)",
         )?,
     )?;

@@ -11,10 +11,11 @@ use serde::Serialize;
 
 use crate::Result;
 use crate::basin::{self, Basin, Equation, Grid, Integration};
+use crate::limit;
 use crate::model::{RollModel, Which};
 use crate::output::{self, Progress};
 use crate::ship::{Reference, Ship};
-use crate::survival::{self, Survivability};
+use crate::survival::{self, Survivability, SurvivabilityRow};
 
 /// Basins already computed, keyed by their exact inputs. Two requests with the same equation,
 /// grid and integration settings get the same basin, computed once.
@@ -106,21 +107,70 @@ pub fn integration_of(ship: &Ship) -> Integration {
     }
 }
 
+/// Settings of the limit search past the configured heights (docs/method.md, "Limit search,
+/// capsize diagram and Melnikov onset").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchSettings {
+    /// Bisection stops when the bracket is at most this wide, m.
+    pub tolerance: f64,
+}
+
+/// Default `--height-tolerance`, m.
+pub const DEFAULT_HEIGHT_TOLERANCE: f64 = 0.01;
+
+/// What the limit search found (summary.json `limit_search`).
+#[derive(Debug, Clone, Serialize)]
+pub struct LimitSearch {
+    /// Highest height below the limit where mean >= 100 % was computed, m.
+    pub lower_m: Option<f64>,
+    /// Lowest height where mean < 100 % was computed, m (`None`: survives every non-breaking wave).
+    pub upper_m: Option<f64>,
+    /// Bisection tolerance, m.
+    pub tolerance_m: f64,
+    /// Basins the search computed beyond those of the configured heights.
+    pub basins: usize,
+    /// Breaking height of regular waves of this period, lambda/7 with lambda = 2 pi g / omega^2
+    /// of the wave (not encounter) frequency, m: the scan's ceiling.
+    pub breaking_height_m: f64,
+    /// Scan step past the configured heights, m.
+    pub scan_step_m: f64,
+    /// The same bracket for the zero-survivability height (mean > 0 at the lower end, <= 0 at
+    /// the upper), m.
+    pub zero_lower_m: Option<f64>,
+    /// See `zero_lower_m`.
+    pub zero_upper_m: Option<f64>,
+    /// Heights above the limit where mean is back at >= 100 % (survivability not monotone in H).
+    pub recoveries_m: Vec<f64>,
+    /// Heights the search added to the configured ones, m, in increasing order.
+    pub added_heights_m: Vec<f64>,
+    /// How the limit is defined.
+    pub rule: String,
+    /// The refined limiting height (interpolated inside the bracket), m.
+    #[serde(skip)]
+    pub limiting_height: Option<f64>,
+    /// The refined zero-survivability height, m.
+    #[serde(skip)]
+    pub zero_height: Option<f64>,
+}
+
 /// Everything computed for one ship.
 pub struct Assessment {
-    /// Real ship's basin per wave height (same order as the heights).
+    /// Real ship's basin per configured wave height (same order as the heights).
     pub real: Vec<Arc<Basin>>,
-    /// Reference IMO basin per wave height (the calm one repeated for `Reference::Calm`).
+    /// Reference IMO basin per configured wave height (the calm one repeated for `Reference::Calm`).
     pub imo: Vec<Arc<Basin>>,
-    /// Survivability curves.
+    /// Survivability curves: the configured heights and those the search added, in increasing H.
     pub survivability: Survivability,
+    /// The limit search, when it ran.
+    pub search: Option<LimitSearch>,
     /// One record per basin request.
     pub records: Vec<BasinRecord>,
-    /// Time-step warnings.
+    /// Time-step and range warnings.
     pub warnings: Vec<String>,
 }
 
-/// Number of basin requests an assessment of `ship` makes (for progress).
+/// Number of basin requests an assessment of `ship` makes at its configured heights (for
+/// progress; the limit search adds its own as it goes).
 pub fn basin_requests(ship: &Ship) -> usize {
     let n = ship.waves.heights.len();
     let calm_in = ship.waves.heights.first().is_some_and(|&h| h == 0.0);
@@ -131,17 +181,24 @@ pub fn basin_requests(ship: &Ship) -> usize {
     n + usize::from(!calm_in) + imo
 }
 
-/// Compute every basin of the method for `ship` and the survivability curves.
+/// Compute every basin of the method for `ship` and the survivability curves; with `search`,
+/// continue past the configured heights to the limiting and zero-survivability heights.
 pub fn assess(
     ship: &Ship,
     model: &RollModel,
     cache: &mut BasinCache,
     progress: &Progress,
+    search: Option<SearchSettings>,
 ) -> Result<Assessment> {
     let grid = grid_of(ship);
     let integ = integration_of(ship);
     let heights = &ship.waves.heights;
-    let h_max = heights.last().copied().unwrap_or(0.0);
+    let breaking = limit::breaking_height(model.excitation.wave_frequency);
+    let h_max = heights
+        .last()
+        .copied()
+        .unwrap_or(0.0)
+        .max(if search.is_some() { breaking } else { 0.0 });
 
     let mut warnings = Vec::new();
     for which in [Which::Real, Which::Imo] {
@@ -155,7 +212,7 @@ pub fn assess(
     // Linear regular-wave excitation stops meaning anything where such waves cannot exist:
     // deep-water waves break at a steepness H/lambda of about 1/7 (Michell 1893).
     let lambda = model.excitation.wave_length;
-    if let Some(&h) = heights.iter().find(|&&h| h / lambda > 1.0 / 7.0) {
+    if let Some(&h) = heights.iter().find(|&&h| h > breaking) {
         warnings.push(format!(
             "wave steepness H/lambda exceeds the breaking limit 1/7 from H = {h:.2} m (lambda = {lambda:.1} m at T = {:.2} s): such regular waves do not exist, results there are outside the model's range",
             model.excitation.wave_period.value
@@ -202,31 +259,148 @@ pub fn assess(
     let phi_scale = model.real.gz.phi_v;
     let rate_scale = model.real.omega_n * model.real.gz.phi_v;
     let calm_disc = survival::safe_disc_radius(&real_calm, phi_scale, rate_scale);
-    let rows = heights
+    let row_of = |h: f64, r: &Basin, i: &Basin| {
+        let disc = survival::safe_disc_radius(r, phi_scale, rate_scale);
+        let lim = if calm_disc > 0.0 {
+            disc / calm_disc
+        } else {
+            0.0
+        };
+        survival::row(h, r, i, &real_calm, lim)
+    };
+    let mut rows: Vec<SurvivabilityRow> = heights
         .iter()
         .zip(real.iter().zip(&imo))
-        .map(|(&h, (r, i))| {
-            let disc = survival::safe_disc_radius(r, phi_scale, rate_scale);
-            let lim = if calm_disc > 0.0 {
-                disc / calm_disc
-            } else {
-                0.0
-            };
-            survival::row(h, r, i, &real_calm, lim)
-        })
+        .map(|(&h, (r, i))| row_of(h, r, i))
         .collect();
+
+    let found = match search {
+        None => None,
+        Some(settings) => {
+            let before = cache.computed;
+            let per_height = match ship.imo.reference {
+                Reference::Calm => 1,
+                Reference::SameWaves => 2,
+            };
+            let mut extra: Vec<SurvivabilityRow> = Vec::new();
+            let mut eval = |h: f64| -> Result<f64> {
+                progress.add_work(per_height);
+                let r = request(Which::Real, h, cache)?;
+                let i = match ship.imo.reference {
+                    Reference::Calm => Arc::clone(&imo_calm),
+                    Reference::SameWaves => request(Which::Imo, h, cache)?,
+                };
+                let row = row_of(h, &r, &i);
+                let mean = row.mean_pct;
+                extra.push(row);
+                Ok(mean)
+            };
+            let mut points: Vec<(f64, f64)> =
+                rows.iter().map(|r| (r.wave_height_m, r.mean_pct)).collect();
+            let step = limit::scan_step(heights, breaking);
+            let tol = settings.tolerance;
+            let below = |v: f64| v < 100.0;
+            let limit = limit::first_crossing(&mut points, below, step, breaking, tol, &mut eval)?;
+            let zero = if limit.upper.is_some() {
+                limit::first_crossing(&mut points, |v| v <= 0.0, step, breaking, tol, &mut eval)?
+            } else {
+                limit::Bracket {
+                    lower: limit.lower,
+                    upper: None,
+                }
+            };
+            let mut added: Vec<f64> = extra.iter().map(|r| r.wave_height_m).collect();
+            added.sort_by(f64::total_cmp);
+            rows.extend(extra);
+            rows.sort_by(|a, b| a.wave_height_m.total_cmp(&b.wave_height_m));
+            let refined = limit.interpolated(&points, 100.0);
+            Some(LimitSearch {
+                lower_m: limit.lower,
+                upper_m: limit.upper,
+                tolerance_m: tol,
+                basins: cache.computed - before,
+                breaking_height_m: breaking,
+                scan_step_m: step,
+                zero_lower_m: zero.lower,
+                zero_upper_m: zero.upper,
+                recoveries_m: refined
+                    .map(|l| limit::recoveries(&points, l, below))
+                    .unwrap_or_default(),
+                added_heights_m: added,
+                limiting_height: refined,
+                zero_height: zero.interpolated(&points, 0.0),
+                rule: format!(
+                    "the limiting height is the first crossing of mean = 100 % found by scanning upward from the configured heights in steps of {step:.3} m to the breaking height lambda/7 = {breaking:.3} m, then bisecting that bracket to {tol} m and interpolating linearly inside it; survivability is not always monotone in H, so a higher crossing can exist"
+                ),
+            })
+        }
+    };
+
     let mut survivability = Survivability::new(rows);
-    survivability.verdict.push_str(&format!(
-        " (regular waves of this period break at about H = lambda/7 = {:.1} m)",
-        lambda / 7.0
-    ));
+    match &found {
+        Some(s) => {
+            survivability.limiting_height = s.limiting_height;
+            survivability.zero_height = s.zero_height;
+            survivability.verdict = search_verdict(s, &survivability);
+        }
+        None => survivability.verdict.push_str(&format!(
+            " (regular waves of this period break at about H = lambda/7 = {breaking:.1} m)"
+        )),
+    }
     Ok(Assessment {
         real,
         imo,
         survivability,
+        search: found,
         records,
         warnings,
     })
+}
+
+/// The verdict in words when the limit search ran.
+fn search_verdict(s: &LimitSearch, surv: &Survivability) -> String {
+    let b = s.breaking_height_m;
+    let mut v = match (s.lower_m, s.upper_m, surv.limiting_height) {
+        (_, None, _) => format!(
+            "survives every non-breaking regular wave of this period: mean >= 100 % up to the breaking height H = lambda/7 = {b:.2} m"
+        ),
+        (None, Some(u), _) => format!(
+            "mean survivability is below 100 % already at the lowest height computed (H = {u:.3} m)"
+        ),
+        (Some(lo), Some(up), Some(h)) => format!(
+            "survives (mean >= 100 %) up to H = {h:.2} m (first crossing of 100 % in an upward scan, bisected to {} m: >= 100 % at {lo:.3} m, < 100 % at {up:.3} m); regular waves of this period break at H = lambda/7 = {b:.2} m",
+            s.tolerance_m
+        ),
+        (Some(_), Some(up), None) => format!("mean falls below 100 % at H = {up:.3} m"),
+    };
+    if !s.recoveries_m.is_empty() {
+        let list: Vec<String> = s.recoveries_m.iter().map(|h| format!("{h:.3}")).collect();
+        v.push_str(&format!(
+            "; not monotone: mean is back at >= 100 % at H = {} m above the limit",
+            list.join(", ")
+        ));
+    }
+    if s.upper_m.is_some() {
+        match (s.zero_upper_m, surv.zero_height) {
+            (Some(_), Some(z)) => v.push_str(&format!("; mean reaches 0 % at H = {z:.2} m")),
+            _ => v.push_str(&format!(
+                "; mean stays above 0 % up to the breaking height H = {b:.2} m"
+            )),
+        }
+    }
+    let empty: Vec<String> = surv
+        .rows
+        .iter()
+        .filter(|r| !r.mean_pct.is_finite())
+        .map(|r| format!("{:.3}", r.wave_height_m))
+        .collect();
+    if !empty.is_empty() {
+        v.push_str(&format!(
+            "; the IMO minimum ship has no safe cell at H = {} m, so the percentages there are undefined (NaN) and left out",
+            empty.join(", ")
+        ));
+    }
+    v
 }
 
 #[cfg(test)]

@@ -72,6 +72,12 @@ pub struct AssessArgs {
     /// Wave heights, `start:stop:step` or a list `0,0.5,1` (m); overrides `waves.heights_m`.
     #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
     pub heights: Option<String>,
+    /// Do not search past the configured heights for the limiting and zero-survivability heights.
+    #[arg(long)]
+    pub no_search: bool,
+    /// Width to which the limit search bisects the limiting and zero heights, m.
+    #[arg(long, value_name = "M", default_value_t = crate::assessment::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
+    pub height_tolerance: f64,
     /// Print summary.json to stdout instead of the short human summary.
     #[arg(long)]
     pub json: bool,
@@ -157,6 +163,12 @@ pub struct SweepArgs {
     /// Wave heights, `start:stop:step` or a list (m); overrides `waves.heights_m`.
     #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
     pub heights: Option<String>,
+    /// Do not search past the configured heights for the limiting and zero-survivability heights.
+    #[arg(long)]
+    pub no_search: bool,
+    /// Width to which the limit search bisects the limiting and zero heights, m.
+    #[arg(long, value_name = "M", default_value_t = crate::assessment::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
+    pub height_tolerance: f64,
     /// JSON on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -188,6 +200,19 @@ pub struct CheckArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,
+}
+
+/// The limit-search settings of `--no-search` and `--height-tolerance`.
+pub fn search_settings(
+    no_search: bool,
+    tolerance: f64,
+) -> crate::Result<Option<crate::assessment::SearchSettings>> {
+    if !(tolerance.is_finite() && tolerance > 0.0) {
+        return Err(crate::input_err!(
+            "`--height-tolerance` must be a positive height in m; found {tolerance}"
+        ));
+    }
+    Ok((!no_search).then_some(crate::assessment::SearchSettings { tolerance }))
 }
 
 /// Parse `--grid`: `N` or `N1xN2`.

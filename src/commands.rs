@@ -226,6 +226,7 @@ struct Summary<'a> {
     survivability: &'a crate::survival::Survivability,
     limiting_wave_height_m: Option<f64>,
     zero_survivability_height_m: Option<f64>,
+    limit_search: Option<&'a assessment::LimitSearch>,
     verdict: &'a str,
     basins: &'a [assessment::BasinRecord],
     basins_computed: usize,
@@ -235,6 +236,7 @@ struct Summary<'a> {
 
 fn assess(args: cli::AssessArgs) -> Result<()> {
     let start = Instant::now();
+    let search = cli::search_settings(args.no_search, args.height_tolerance)?;
     let (ship, overrides) = load_ship(&args.ship, &args.run, args.heights.as_deref())?;
     let model = build_model(&ship, &args.ship)?;
     let criteria = &model.criteria;
@@ -249,7 +251,7 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
 
     let progress = Progress::new(assessment::basin_requests(&ship) as u64, args.run.quiet);
     let mut cache = BasinCache::new();
-    let result = assessment::assess(&ship, &model, &mut cache, &progress);
+    let result = assessment::assess(&ship, &model, &mut cache, &progress, search);
     progress.finish();
     let a = result?;
     for w in &a.warnings {
@@ -279,6 +281,7 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
         survivability: &a.survivability,
         limiting_wave_height_m: a.survivability.limiting_height,
         zero_survivability_height_m: a.survivability.zero_height,
+        limit_search: a.search.as_ref(),
         verdict: &a.survivability.verdict,
         basins: &a.records,
         basins_computed: cache.computed,
@@ -369,6 +372,9 @@ fn add_pictures(
             &surv.rows,
             surv.limiting_height,
             surv.zero_height,
+            Some(crate::limit::breaking_height(
+                model.excitation.wave_frequency,
+            )),
             imo_label,
         )?,
     );

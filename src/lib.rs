@@ -17,6 +17,8 @@ pub mod criteria;
 pub mod error;
 pub mod gz;
 pub mod ikeda;
+pub mod limit;
+pub mod melnikov;
 pub mod model;
 pub mod output;
 pub mod plot;

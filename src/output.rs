@@ -223,6 +223,12 @@ impl Progress {
             b.set_message(msg);
         }
     }
+    /// `n` more units of work than announced (a search that decides as it goes).
+    pub fn add_work(&self, n: u64) {
+        if let Some(b) = &self.bar {
+            b.inc_length(n);
+        }
+    }
     /// One unit done.
     pub fn inc(&self) {
         if let Some(b) = &self.bar {

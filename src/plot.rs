@@ -52,6 +52,7 @@ const TOTAL_COLOUR: RGBColor = RGBColor(0, 114, 178);
 const COVERED_COLOUR: RGBColor = RGBColor(230, 159, 0);
 const MEAN_COLOUR: RGBColor = RGBColor(0, 0, 0);
 const LIMIT_COLOUR: RGBColor = RGBColor(213, 94, 0);
+const BREAKING_COLOUR: RGBColor = RGBColor(0, 158, 115);
 const REAL_GZ_COLOUR: RGBColor = RGBColor(0, 114, 178);
 const IMO_GZ_COLOUR: RGBColor = RGBColor(213, 94, 0);
 /// Okabe-Ito colours (colour-blind safe, readable in print), cycled over the sweep cases.
@@ -629,6 +630,7 @@ fn render_survivability(
     heights: (f64, f64),
     limiting_height: Option<f64>,
     zero_height: Option<f64>,
+    breaking_height: Option<f64>,
     reference: &str,
 ) -> DrawResult<Vec<u8>> {
     let column = |get: fn(&SurvivabilityRow) -> f64| -> Vec<(f64, f64)> {
@@ -653,6 +655,20 @@ fn render_survivability(
         markers.push((hz, format!("zero at {hz:.2} m"), GREY));
         legend_tail.push((Mark::Line(GREY, true), vec!["mean reaches 0 %".to_string()]));
     }
+    let mut caption = format!("reference: {reference}");
+    if let Some(hb) = breaking_height.filter(|v| v.is_finite() && *v > 0.0) {
+        if hb <= heights.1 {
+            markers.push((hb, format!("waves break {hb:.2} m"), BREAKING_COLOUR));
+            legend_tail.push((
+                Mark::Line(BREAKING_COLOUR, true),
+                vec!["breaking height".to_string(), "H = λ/7".to_string()],
+            ));
+        } else {
+            caption.push_str(&format!(
+                "; waves of this period break at H = λ/7 = {hb:.2} m, beyond the right edge"
+            ));
+        }
+    }
     render_percent_chart(&PercentChart {
         title: &format!("{ship_name}: survivability against the IMO minimum ship"),
         y_desc: "survivability (% of IMO safe area)",
@@ -669,23 +685,28 @@ fn render_survivability(
         ],
         markers,
         legend_tail,
-        caption: format!("reference: {reference}"),
+        caption,
     })
 }
 
 /// Survivability curves (interface.md `survivability.png`, paper Fig. 16): total, covered and
 /// mean percentages against wave height, the 100 % line and markers at the limiting height and
-/// the height where the mean reaches zero.
+/// the height where the mean reaches zero, and the breaking height of the waves (on the axis
+/// when it is at most a quarter beyond the highest row, otherwise stated in the caption).
 pub fn survivability_png(
     ship_name: &str,
     rows: &[SurvivabilityRow],
     limiting_height: Option<f64>,
     zero_height: Option<f64>,
+    breaking_height: Option<f64>,
     reference: &str,
 ) -> Result<Vec<u8>> {
-    let heights = finite_extent(rows.iter().map(|r| r.wave_height_m)).ok_or_else(|| {
+    let mut heights = finite_extent(rows.iter().map(|r| r.wave_height_m)).ok_or_else(|| {
         Error::Internal("survivability picture: no row with a finite wave height".into())
     })?;
+    if let Some(hb) = breaking_height.filter(|&hb| hb > heights.1 && hb <= 1.25 * heights.1) {
+        heights.1 = hb;
+    }
     ensure_font()?;
     let rgb = render_survivability(
         ship_name,
@@ -693,6 +714,7 @@ pub fn survivability_png(
         heights,
         limiting_height,
         zero_height,
+        breaking_height,
         reference,
     )
     .map_err(|e| internal("the survivability picture", e))?;
@@ -1077,13 +1099,14 @@ mod tests {
             &rows(),
             Some(15.0 / 47.5),
             Some(115.0 / 47.5),
+            Some(2.6),
             "IMO minimum ship, calm water",
         )
         .expect("picture");
         let (w, h, rgb) = decode(&bytes);
         assert_eq!((w, h), CHART_SIZE);
         assert_eq!(pixel(&rgb, w, 2, 2), WHITE, "white background");
-        let none = survivability_png("Test ship", &[], None, None, "calm");
+        let none = survivability_png("Test ship", &[], None, None, None, "calm");
         assert!(matches!(none, Err(Error::Internal(_))));
     }
 
@@ -1209,8 +1232,8 @@ mod tests {
         }
         part_nan[2].covered_pct = f64::NAN;
         for (rows, limit) in [(all_nan, None), (part_nan, Some(15.0 / 47.5))] {
-            let bytes =
-                survivability_png("Test ship", &rows, limit, None, "same waves").expect("picture");
+            let bytes = survivability_png("Test ship", &rows, limit, None, None, "same waves")
+                .expect("picture");
             let (w, h, _) = decode(&bytes);
             assert_eq!((w, h), CHART_SIZE);
         }

@@ -100,7 +100,20 @@ fn assess_writes_every_output_consistently() {
             "gim"
         ]
     );
-    assert_eq!(rows.len(), 4);
+    // The four configured heights, then those the limit search added (summary.json says which).
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let added = summary["limit_search"]["added_heights_m"]
+        .as_array()
+        .unwrap();
+    assert_eq!(rows.len(), 4 + added.len());
+    for h in [0.0, 0.5, 1.0, 1.5] {
+        assert!(
+            rows.iter().any(|r| r[0] == h),
+            "configured height {h} missing"
+        );
+    }
+    assert!(rows.windows(2).all(|w| w[0][0] < w[1][0]), "increasing H");
     for r in &rows {
         let (total, covered, mean) = (r[4], r[5], r[6]);
         // covered <= min(total, 100), mean = average (method.md section 5), to rounding.
@@ -262,6 +275,7 @@ fn sweep_and_check_round_trip() {
             "150",
             "--heights",
             "0,1,2",
+            "--no-search",
         ],
         dir.path(),
     );
@@ -275,7 +289,7 @@ fn sweep_and_check_round_trip() {
     let lines: Vec<&str> = limits.lines().collect();
     assert_eq!(
         lines[0],
-        "bilge_keel.breadth_ratio,limiting_wave_height_m,zero_survivability_height_m,criteria_pass"
+        "bilge_keel.breadth_ratio,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,lower_m,upper_m,tolerance_m,basins,breaking_height_m"
     );
     assert_eq!(lines.len(), 3, "one row per case: {limits}");
     assert!(lines[1].starts_with("0,") && lines[2].starts_with("0.04,"));
@@ -382,6 +396,7 @@ fn same_waves_reference_and_heights_without_calm() {
             "300",
             "--heights",
             "6,14",
+            "--no-search",
         ],
         dir.path(),
     );

@@ -134,19 +134,35 @@ fn settings_from_summary(table: &mut toml::Table, summary: &serde_json::Value) -
             shipfile::set_key(table, key, v)?;
         }
     }
-    // The heights the baseline was computed for (they may have come from `--heights`).
-    let heights = summary
-        .get("ship")
-        .and_then(|s| s.get("waves"))
-        .and_then(|w| w.get("heights_m"))
-        .and_then(|h| h.as_array())
-        .and_then(|h| {
+    // The heights the baseline was computed for (they may have come from `--heights`), with
+    // those its limit search added (recomputed here as plain heights, no search).
+    let list = |v: Option<&serde_json::Value>| {
+        v.and_then(|h| h.as_array()).and_then(|h| {
             h.iter()
-                .map(|v| v.as_f64().map(toml::Value::Float))
-                .collect::<Option<Vec<_>>>()
-        });
-    if let Some(values) = heights {
-        shipfile::set_value(table, "waves.heights_m", toml::Value::Array(values))?;
+                .map(serde_json::Value::as_f64)
+                .collect::<Option<Vec<f64>>>()
+        })
+    };
+    let heights = list(
+        summary
+            .get("ship")
+            .and_then(|s| s.get("waves"))
+            .and_then(|w| w.get("heights_m")),
+    );
+    if let Some(mut values) = heights {
+        let added = list(
+            summary
+                .get("limit_search")
+                .and_then(|s| s.get("added_heights_m")),
+        );
+        values.extend(added.unwrap_or_default());
+        values.sort_by(f64::total_cmp);
+        values.dedup();
+        shipfile::set_value(
+            table,
+            "waves.heights_m",
+            toml::Value::Array(values.into_iter().map(toml::Value::Float).collect()),
+        )?;
     }
     Ok(true)
 }
@@ -189,7 +205,7 @@ pub fn run(args: CheckArgs) -> Result<()> {
     }
     let model = super::build_model(&ship, &args.ship)?;
     let progress = Progress::new(assessment::basin_requests(&ship) as u64, args.run.quiet);
-    let result = assessment::assess(&ship, &model, &mut BasinCache::new(), &progress);
+    let result = assessment::assess(&ship, &model, &mut BasinCache::new(), &progress, None);
     progress.finish();
     let a = result?;
 

@@ -63,6 +63,7 @@ struct CaseSummary {
     label: String,
     limiting_wave_height_m: Option<f64>,
     zero_survivability_height_m: Option<f64>,
+    limit_search: Option<assessment::LimitSearch>,
     verdict: String,
     criteria_pass: bool,
     b1: f64,
@@ -90,6 +91,7 @@ struct SweepSummary<'a> {
 /// Run the sweep.
 pub fn run(args: SweepArgs) -> Result<()> {
     let start = Instant::now();
+    let search = cli::search_settings(args.no_search, args.height_tolerance)?;
     let axes: Vec<SweepAxis> = args
         .set
         .iter()
@@ -137,7 +139,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
     let mut results = Vec::new();
     for (case, label, ship, model) in &ships {
         progress.message(label.clone());
-        let a = assessment::assess(ship, model, &mut cache, &progress);
+        let a = assessment::assess(ship, model, &mut cache, &progress, search);
         let a = match a {
             Ok(a) => a,
             Err(e) => {
@@ -148,6 +150,12 @@ pub fn run(args: SweepArgs) -> Result<()> {
         results.push((case, label, model, a));
     }
     progress.finish();
+    // The same warnings `assess` prints, once per case that raises them.
+    for (_, label, model, a) in &results {
+        for w in model.warnings.iter().chain(&a.warnings) {
+            eprintln!("warning: case {label}: {w}");
+        }
+    }
 
     let reference = ships
         .first()
@@ -160,11 +168,13 @@ pub fn run(args: SweepArgs) -> Result<()> {
     }
     long.push_str(&crate::survival::COLUMNS.join(","));
     long.push('\n');
-    limits.push_str("limiting_wave_height_m,zero_survivability_height_m,criteria_pass\n");
+    limits.push_str(
+        "limiting_wave_height_m,zero_survivability_height_m,criteria_pass,lower_m,upper_m,tolerance_m,basins,breaking_height_m\n",
+    );
     let mut curves = Vec::new();
     let mut cases = Vec::new();
     let mut table = format!(
-        "Limiting wave height per case (mean survivability >= 100 % of the {reference}; m)\n"
+        "Limiting wave height per case (mean survivability >= 100 % of the {reference}; m; `none < breaking`: survives every regular wave of that period below the breaking height lambda/7)\n"
     );
     let _ = writeln!(
         table,
@@ -180,14 +190,26 @@ pub fn run(args: SweepArgs) -> Result<()> {
         let s = &a.survivability;
         let fmt = |h: Option<f64>| h.map_or(String::new(), |h| h.to_string());
         let criteria = &model.criteria;
+        // The limit search's bracket (empty when it did not run: `--no-search`).
+        let search = a.search.as_ref();
         let _ = writeln!(
             limits,
-            "{values}{},{},{}",
+            "{values}{},{},{},{},{},{},{},{}",
             fmt(s.limiting_height),
             fmt(s.zero_height),
-            criteria.all_pass
+            criteria.all_pass,
+            fmt(search.and_then(|x| x.lower_m)),
+            fmt(search.and_then(|x| x.upper_m)),
+            fmt(search.map(|x| x.tolerance_m)),
+            search.map_or(String::new(), |x| x.basins.to_string()),
+            fmt(search.map(|x| x.breaking_height_m)),
         );
-        let shown = |h: Option<f64>| h.map_or("not reached".to_string(), |h| format!("{h:.3}"));
+        let unreached = if search.is_some() {
+            "none < breaking"
+        } else {
+            "not reached"
+        };
+        let shown = |h: Option<f64>| h.map_or(unreached.to_string(), |h| format!("{h:.3}"));
         let _ = writeln!(
             table,
             "{label:<48} {:>14} {:>12} {:>9}",
@@ -211,6 +233,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
             label: (*label).clone(),
             limiting_wave_height_m: s.limiting_height,
             zero_survivability_height_m: s.zero_height,
+            limit_search: a.search.clone(),
             verdict: s.verdict.clone(),
             criteria_pass: criteria.all_pass,
             b1: model.damping.b1.value,
