@@ -134,10 +134,14 @@ fn assess_writes_every_output_consistently() {
     }
     for h in ["0.00", "0.50", "1.00", "1.50"] {
         let p = out.join(format!("basin_H{h}m.png"));
-        assert_eq!(png_size(&p), capsize::plot::BASIN_SIZE, "{p:?}");
+        assert_eq!(png_size(&p), capsize::report::plot::BASIN_SIZE, "{p:?}");
     }
     for f in ["gz.png", "survivability.png"] {
-        assert_eq!(png_size(&out.join(f)), capsize::plot::CHART_SIZE, "{f}");
+        assert_eq!(
+            png_size(&out.join(f)),
+            capsize::report::plot::CHART_SIZE,
+            "{f}"
+        );
     }
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
@@ -295,7 +299,7 @@ fn sweep_and_check_round_trip() {
     assert!(lines[1].starts_with("0,") && lines[2].starts_with("0.04,"));
     assert_eq!(
         png_size(&dir.path().join("sw/sweep.png")),
-        capsize::plot::CHART_SIZE
+        capsize::report::plot::CHART_SIZE
     );
 
     let bad = run(
@@ -451,6 +455,21 @@ fn basin_command_reproduces_the_peer_solver_counts() {
         // Safe area = cells x cell area, (3 / 200) (1.6 / 200) rad^2/s per cell.
         let area = v["safe_area_rad2_s"].as_f64().unwrap();
         assert!((area - safe as f64 * 0.015 * 0.008).abs() < 1e-9);
+        // The step used (docs/method.md, "Time step of forced basins"): in waves the largest
+        // step <= time_step_s = 0.1 s dividing T = 2 pi / omega into whole steps (120 for
+        // omega = 0.5254 rad/s), in calm water 0.1 s itself.
+        let dt = v["integration"]["dt_s"].as_f64().unwrap();
+        let omega = v["equation"]["omega_rad_s"].as_f64().unwrap();
+        let period = 2.0 * std::f64::consts::PI / omega;
+        let expected_dt = if h == "0" {
+            0.1
+        } else {
+            period / (period / 0.1).ceil()
+        };
+        assert!((dt - expected_dt).abs() < 1e-15, "H = {h} m: dt {dt}");
+        if h == "1" {
+            assert_eq!((period / dt).round(), 120.0, "omega {omega}");
+        }
     }
 }
 
@@ -546,6 +565,6 @@ fn sweep_with_an_empty_reference_reports_undefined_survivability() {
     assert!(csv.lines().nth(1).unwrap().contains("NaN"), "{csv}");
     assert_eq!(
         png_size(&dir.path().join("w/sweep.png")),
-        capsize::plot::CHART_SIZE
+        capsize::report::plot::CHART_SIZE
     );
 }

@@ -22,7 +22,7 @@
 
 use serde::Serialize;
 
-use crate::gz::OddPolynomial;
+use crate::stability::gz::OddPolynomial;
 
 /// Gauss-Legendre nodes per panel.
 const GAUSS_NODES: usize = 16;

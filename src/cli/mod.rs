@@ -2,6 +2,11 @@
 //! need more than clap's types (grids, height lists) lives here too, with input-error messages
 //! that name the flag.
 
+pub mod check;
+pub mod progress;
+pub mod run;
+pub mod sweep;
+
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -76,7 +81,7 @@ pub struct AssessArgs {
     #[arg(long)]
     pub no_search: bool,
     /// Width to which the limit search bisects the limiting and zero heights, m.
-    #[arg(long, value_name = "M", default_value_t = crate::assessment::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", default_value_t = crate::study::assess::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
     pub height_tolerance: f64,
     /// Print summary.json to stdout instead of the short human summary.
     #[arg(long)]
@@ -167,7 +172,7 @@ pub struct SweepArgs {
     #[arg(long)]
     pub no_search: bool,
     /// Width to which the limit search bisects the limiting and zero heights, m.
-    #[arg(long, value_name = "M", default_value_t = crate::assessment::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", default_value_t = crate::study::assess::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
     pub height_tolerance: f64,
     /// JSON on stdout instead of the table.
     #[arg(long)]
@@ -206,13 +211,13 @@ pub struct CheckArgs {
 pub fn search_settings(
     no_search: bool,
     tolerance: f64,
-) -> crate::Result<Option<crate::assessment::SearchSettings>> {
+) -> crate::Result<Option<crate::study::assess::SearchSettings>> {
     if !(tolerance.is_finite() && tolerance > 0.0) {
         return Err(crate::input_err!(
             "`--height-tolerance` must be a positive height in m; found {tolerance}"
         ));
     }
-    Ok((!no_search).then_some(crate::assessment::SearchSettings { tolerance }))
+    Ok((!no_search).then_some(crate::study::assess::SearchSettings { tolerance }))
 }
 
 /// Parse `--grid`: `N` or `N1xN2`.
