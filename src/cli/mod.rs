@@ -3,6 +3,7 @@
 //! that name the flag.
 
 pub mod check;
+pub mod diagram;
 pub mod progress;
 pub mod run;
 pub mod sweep;
@@ -44,6 +45,9 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Recompute a survivability CSV and fail (exit 3) on any deviation beyond the tolerance.
     Check(CheckArgs),
+    /// The capsize diagram over wave periods: limiting height, GIM 50 %, capsize from rest,
+    /// Melnikov onset and breaking height per period, and the worst period.
+    Diagram(DiagramArgs),
 }
 
 /// Flags shared by the commands that compute basins.
@@ -175,6 +179,37 @@ pub struct SweepArgs {
     #[arg(long, value_name = "M", default_value_t = crate::study::assess::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
     pub height_tolerance: f64,
     /// JSON on stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub run: RunFlags,
+}
+
+/// `capsize diagram`.
+#[derive(Debug, Args)]
+pub struct DiagramArgs {
+    /// Ship file.
+    pub ship: PathBuf,
+    /// Wave periods, s: a list `6,7,8` or `start:stop:step`.
+    #[arg(
+        long,
+        value_name = "LIST|a:b:c",
+        allow_hyphen_values = true,
+        conflicts_with = "frequency_ratios"
+    )]
+    pub periods: Option<String>,
+    /// Encounter frequency over the real ship's natural roll frequency, omega_e / omega_n: a list
+    /// or `start:stop:step` (default 0.6:1.4:0.05, 17 periods).
+    #[arg(long, value_name = "LIST|a:b:c", allow_hyphen_values = true)]
+    pub frequency_ratios: Option<String>,
+    /// Output directory (default: capsize-out/<file stem>-diagram).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Width to which each height is bisected, m.
+    #[arg(long, value_name = "M", default_value_t = crate::study::assess::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
+    pub height_tolerance: f64,
+    /// Print summary.json to stdout instead of the table.
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]

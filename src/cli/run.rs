@@ -30,6 +30,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Basin(a) => a.run.threads,
         Command::Sweep(a) => a.run.threads,
         Command::Check(a) => a.run.threads,
+        Command::Diagram(a) => a.run.threads,
         Command::Criteria(_) | Command::Coefficients(_) => None,
     };
     let pool = thread_pool(threads)?;
@@ -40,6 +41,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Basin(a) => basin_cmd(a),
         Command::Sweep(a) => crate::cli::sweep::run(a),
         Command::Check(a) => crate::cli::check::run(a),
+        Command::Diagram(a) => crate::cli::diagram::run(a),
     })
 }
 

@@ -17,6 +17,9 @@ use plotters::prelude::{
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{BLACK, Color, FontStyle, IntoFont, RGBColor, ShapeStyle, TextStyle, WHITE};
 
+mod diagram;
+pub use diagram::diagram_png;
+
 use crate::basin::Grid;
 use crate::stability::gz::GzCurve;
 use crate::study::survival::SurvivabilityRow;

@@ -542,6 +542,19 @@ fn resonant_wave_period(
     )
 }
 
+/// The wave frequency (rad/s) that meets a ship at `speed` (m/s) and `heading` (rad) with the
+/// encounter frequency `omega_e`: the small root of c omega^2 - omega + omega_e = 0,
+/// c = U cos(mu) / g (deep water), which tends to omega_e as c -> 0. `None` in following seas
+/// too fast for any wave to reach that encounter frequency.
+pub fn wave_frequency_for_encounter(omega_e: f64, speed: f64, heading: f64) -> Option<f64> {
+    let c = speed * heading.cos() / G;
+    if (c * omega_e).abs() < 1e-12 {
+        return Some(omega_e);
+    }
+    let disc = 1.0 - 4.0 * c * omega_e;
+    (disc >= 0.0).then(|| 2.0 * omega_e / (1.0 + disc.sqrt()))
+}
+
 /// Relative difference above which the fitted curve is said to misrepresent its table.
 const FIT_TOLERANCE: f64 = 0.05;
 

@@ -2,5 +2,6 @@
 //! curves ([`survival`]).
 
 pub mod assess;
+pub mod diagram;
 pub mod limit;
 pub mod survival;

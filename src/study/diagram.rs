@@ -1,0 +1,307 @@
+//! The capsize diagram (docs/method.md, "Limit search, capsize diagram and Melnikov onset"):
+//! for one wave period, the wave heights at which the ship reaches each level of loss, found by
+//! the same upward scan and bisection as the limit search of `assess`:
+//!
+//! - the limiting height, where mean survivability against the IMO minimum ship first falls
+//!   below 100 %;
+//! - the "Dover cliff", where the real ship's own integrity GIM = A(S(H)) / A(S(0)) first falls
+//!   to 50 % (Soliman & Thompson 1989);
+//! - the height where the upright ship at rest, (phi, phi') = (0, 0) at t = 0, first capsizes
+//!   within the basin duration (the transient capsize diagram of Rainey & Thompson 1991);
+//! - the Melnikov onset of erosion (moment and height), and the breaking height lambda/7.
+//!
+//! Run over periods, the smallest limiting height marks the worst period: for a softening GZ
+//! it lies below resonance, where the large-amplitude backbone of the roll response sits.
+
+use std::sync::Arc;
+
+use serde::Serialize;
+
+use crate::Result;
+use crate::basin::{self, Basin, BasinCache, Grid};
+use crate::monitor::{self, Monitor};
+use crate::roll::{RollModel, Which, melnikov};
+use crate::ship::{Reference, Ship};
+use crate::study::assess::{grid_of, integration_of};
+use crate::study::limit;
+use crate::study::survival;
+
+/// Scan steps from H = 0 to the breaking height for the basin measures.
+pub const SCAN_STEPS: f64 = 16.0;
+/// Scan steps for capsize from rest (one trajectory per height, so a finer scan is cheap).
+pub const REST_SCAN_STEPS: f64 = 128.0;
+/// GIM level of the "Dover cliff".
+pub const GIM_LEVEL: f64 = 0.5;
+
+/// The columns of `diagram.csv`, in order.
+pub const COLUMNS: [&str; 9] = [
+    "period_s",
+    "omega_rad_s",
+    "frequency_ratio",
+    "limiting_height_m",
+    "gim50_height_m",
+    "rest_capsize_height_m",
+    "melnikov_moment_n_m",
+    "melnikov_height_m",
+    "breaking_height_m",
+];
+
+/// One period of the diagram (a row of `diagram.csv`); `None` where the level is not reached
+/// below the breaking height.
+#[derive(Debug, Clone, Serialize)]
+pub struct DiagramRow {
+    /// Wave period, s.
+    pub period_s: f64,
+    /// Wave frequency 2 pi / T, rad/s.
+    pub omega_rad_s: f64,
+    /// Encounter frequency over the real ship's natural frequency, omega_e / omega_n.
+    pub frequency_ratio: f64,
+    /// Mean survivability first below 100 %, m (interpolated in the bisected bracket).
+    pub limiting_height_m: Option<f64>,
+    /// GIM first below 50 %, m.
+    pub gim50_height_m: Option<f64>,
+    /// The upright ship at rest first capsizes, m.
+    pub rest_capsize_height_m: Option<f64>,
+    /// Melnikov onset moment M0c at the encounter frequency, N m.
+    pub melnikov_moment_n_m: Option<f64>,
+    /// M0c over the excitation per metre of wave height, m (empty above the breaking height).
+    pub melnikov_height_m: Option<f64>,
+    /// lambda / 7, m.
+    pub breaking_height_m: f64,
+    /// Basins computed for this period (not in the CSV).
+    #[serde(skip)]
+    pub basins: usize,
+}
+
+impl DiagramRow {
+    /// The row as CSV fields (shortest round-trip floats, empty for `None`).
+    pub fn csv_fields(&self) -> String {
+        let f = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+        [
+            self.period_s.to_string(),
+            self.omega_rad_s.to_string(),
+            self.frequency_ratio.to_string(),
+            f(self.limiting_height_m),
+            f(self.gim50_height_m),
+            f(self.rest_capsize_height_m),
+            f(self.melnikov_moment_n_m),
+            f(self.melnikov_height_m),
+            self.breaking_height_m.to_string(),
+        ]
+        .join(",")
+    }
+}
+
+/// `diagram.csv`.
+pub fn to_csv(rows: &[DiagramRow]) -> String {
+    let mut s = COLUMNS.join(",");
+    s.push('\n');
+    for r in rows {
+        s.push_str(&r.csv_fields());
+        s.push('\n');
+    }
+    s
+}
+
+/// The row with the smallest limiting height (the worst period), if any period has one.
+pub fn worst(rows: &[DiagramRow]) -> Option<&DiagramRow> {
+    rows.iter()
+        .filter(|r| r.limiting_height_m.is_some())
+        .min_by(|a, b| {
+            let h = |r: &DiagramRow| r.limiting_height_m.unwrap_or(f64::INFINITY);
+            h(a).total_cmp(&h(b))
+        })
+}
+
+/// Whether the upright ship at rest capsizes in waves of height `h`: one trajectory from (0, 0),
+/// integrated and tested exactly like a basin cell (a 1 x 1 grid centred on the origin).
+fn rest_capsizes(model: &RollModel, ship: &Ship, h: f64) -> Result<bool> {
+    let grid = Grid {
+        n_phi: 1,
+        n_rate: 1,
+        phi_range: [-1e-3, 1e-3],
+        rate_range: [-1e-3, 1e-3],
+    };
+    let b = basin::compute(
+        &model.equation(Which::Real, h),
+        &grid,
+        &integration_of(ship),
+    )?;
+    Ok(b.safe_cells == 0)
+}
+
+/// One row of the diagram: `ship` and `model` are built for the wave period of the row.
+/// Basins go through `cache`, so the calm basins (the IMO reference, the real ship's calm basin)
+/// are computed once for all periods.
+pub fn row(
+    ship: &Ship,
+    model: &RollModel,
+    cache: &mut BasinCache,
+    monitor: &dyn Monitor,
+    tolerance: f64,
+) -> Result<DiagramRow> {
+    let grid = grid_of(ship);
+    let integ = integration_of(ship);
+    let omega = model.excitation.wave_frequency;
+    let breaking = limit::breaking_height(omega);
+    let before = cache.computed;
+    let get = |which: Which, h: f64, cache: &mut BasinCache| -> Result<Arc<Basin>> {
+        monitor.message(&format!(
+            "T = {:.3} s, {} ship, H = {h:.3} m",
+            model.excitation.wave_period.value,
+            which.id()
+        ));
+        monitor.more_units(1);
+        let (b, _, _) = cache.get(&model.equation(which, h), &grid, &integ, monitor)?;
+        monitor.unit_done();
+        Ok(b)
+    };
+    let imo_calm = get(Which::Imo, 0.0, cache)?;
+    let real_calm = get(Which::Real, 0.0, cache)?;
+    // (mean %, GIM) at H.
+    let measure = |h: f64, cache: &mut BasinCache| -> Result<(f64, f64)> {
+        let real = get(Which::Real, h, cache)?;
+        let imo = match ship.imo.reference {
+            Reference::Calm => Arc::clone(&imo_calm),
+            Reference::SameWaves => get(Which::Imo, h, cache)?,
+        };
+        let r = survival::row(h, &real, &imo, &real_calm, f64::NAN);
+        Ok((r.mean_pct, r.gim))
+    };
+    let step = breaking / SCAN_STEPS;
+    let (mean0, gim0) = measure(0.0, cache)?;
+    let mut gims = vec![(0.0, gim0)];
+    let mut means = vec![(0.0, mean0)];
+    let limit = limit::first_crossing(
+        &mut means,
+        |v| v < 100.0,
+        step,
+        breaking,
+        tolerance,
+        |h| {
+            let (m, g) = measure(h, cache)?;
+            gims.push((h, g));
+            Ok(m)
+        },
+    )?;
+    let gim50 = limit::first_crossing(
+        &mut gims,
+        |v| v < GIM_LEVEL,
+        step,
+        breaking,
+        tolerance,
+        |h| Ok(measure(h, cache)?.1),
+    )?;
+    let mut rest = vec![(0.0, 0.0)];
+    let from_rest = limit::first_crossing(
+        &mut rest,
+        |v| v > 0.5,
+        breaking / REST_SCAN_STEPS,
+        breaking,
+        tolerance,
+        |h| {
+            monitor::check(monitor)?;
+            Ok(if rest_capsizes(model, ship, h)? {
+                1.0
+            } else {
+                0.0
+            })
+        },
+    )?;
+    let onset = melnikov::onset(
+        model.inertia.value,
+        model.weight,
+        &model.real.gz.polynomial,
+        model.real.gz.phi_v,
+        model.damping.b1.value,
+        model.damping.b2.value,
+        model.excitation.encounter_frequency,
+        model.excitation.moment_per_height.value,
+    );
+    Ok(DiagramRow {
+        period_s: model.excitation.wave_period.value,
+        omega_rad_s: omega,
+        frequency_ratio: model.excitation.encounter_frequency / model.real.omega_n,
+        limiting_height_m: limit.interpolated(&means, 100.0),
+        gim50_height_m: gim50.interpolated(&gims, GIM_LEVEL),
+        // A step function: the crossing is the bracket's upper end (first capsize computed).
+        rest_capsize_height_m: from_rest.upper,
+        melnikov_moment_n_m: onset.as_ref().and_then(|o| o.moment),
+        melnikov_height_m: onset
+            .as_ref()
+            .and_then(|o| o.height)
+            .filter(|&h| h <= breaking),
+        breaking_height_m: breaking,
+        basins: cache.computed - before,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::monitor::Silent;
+
+    /// A softening cubic ship: GZ = 0.9 phi - 0.5 phi^3 (phi_v = 1.342 rad), the 45 m coaster's
+    /// hull and Ikeda damping, on a small grid and a short run.
+    fn cubic_ship(period: Option<f64>) -> (Ship, RollModel) {
+        let period = period.map_or(String::new(), |t| format!("period_s = {t}"));
+        let text = format!(
+            r#"
+name = "softening cubic"
+[hull]
+lpp_m = 45.0
+breadth_m = 9.0
+depth_m = 4.0
+draft_m = 2.6
+block_coefficient = 0.64
+midship_coefficient = 0.98
+displacement_t = 687.0
+kg_m = 2.9
+gm_m = 0.9
+[gz]
+polynomial = [0.9, -0.5]
+[waves]
+heights_m = [0.0]
+{period}
+[basin]
+grid = [24, 24]
+roll_range_rad = [-2.0, 2.0]
+rate_range_rad_s = [-2.0, 2.0]
+duration_s = 250.0
+time_step_s = 0.05
+"#
+        );
+        let ship = crate::ship::parse_str(&text, "cubic.toml").expect("valid test ship");
+        let model = RollModel::build(&ship).expect("model");
+        (ship, model)
+    }
+
+    #[test]
+    fn the_worst_period_of_a_softening_ship_lies_below_resonance() {
+        // Expected (Gendelman & Karmi 2019; the softening backbone): the smallest limiting
+        // height at omega_e / omega_n < 1. Ratios 0.7 .. 1.3 in steps of 0.1, 0.05 m tolerance.
+        let (_, base) = cubic_ship(None);
+        let omega_n = base.real.omega_n;
+        let mut cache = BasinCache::new();
+        let mut rows = Vec::new();
+        for ratio in [0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3] {
+            let (ship, model) = cubic_ship(Some(2.0 * std::f64::consts::PI / (ratio * omega_n)));
+            rows.push(row(&ship, &model, &mut cache, &Silent, 0.05).unwrap());
+        }
+        let w = worst(&rows).expect("a limit at some period");
+        assert!(
+            w.frequency_ratio < 0.95,
+            "worst at {}: {rows:#?}",
+            w.frequency_ratio
+        );
+        // The calm IMO and real basins are shared across periods: computed once each.
+        let calm = rows.len() * 2 - 2;
+        assert!(cache.reused >= calm, "{} reused", cache.reused);
+        for r in &rows {
+            assert!((r.breaking_height_m - limit::breaking_height(r.omega_rad_s)).abs() < 1e-12);
+            if let Some(h) = r.limiting_height_m {
+                assert!(h <= r.breaking_height_m);
+            }
+        }
+    }
+}
