@@ -7,9 +7,9 @@
 //! | vocabulary | [`error`], [`rulebook`], [`monitor`] | errors, IMO criterion ids, progress/cancellation |
 //! | ship input | [`ship`] | the ship file as written, overrides, the validated ship in SI |
 //! | stability rules | [`stability`] | GZ fits, the IMO minimum ship, the IS Code criteria check |
-//! | roll model | [`roll`] | inertia, Ikeda damping, wave excitation, the roll equation |
+//! | roll model | [`roll`] | inertia, Ikeda damping, wave excitation, the roll equation, the Melnikov onset |
 //! | basin engine | [`basin`] | the SIMD/rayon RK4 kernel, grids, the basin cache |
-//! | studies | [`study`] | the assessment of one ship, survivability curves |
+//! | studies | [`study`] | the assessment of one ship, survivability curves, the limit search, the capsize diagram |
 //! | reports | [`report`] | atomic file writes, pictures |
 //! | command line | [`cli`] | argument parsing, the commands, progress on a terminal |
 //!

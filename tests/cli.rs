@@ -664,3 +664,173 @@ fn the_repository_cites_only_its_own_docs_and_the_literature() {
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
+
+/// Safe mask of `capsize basin` (1 safe, 0 capsized) on the test grid.
+fn mask(ship: &Path, height: f64, which: &str, dir: &Path, args: &[&str]) -> Vec<bool> {
+    let file = format!("mask_{which}_{height}.csv");
+    let h = height.to_string();
+    let mut a = vec![
+        "basin",
+        ship.to_str().unwrap(),
+        "--height",
+        &h,
+        "--ship",
+        which,
+        "--out",
+        &file,
+    ];
+    a.extend(args);
+    let o = run(&a, dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::fs::read_to_string(dir.join(&file))
+        .unwrap()
+        .split([',', '\n'])
+        .filter(|c| !c.is_empty())
+        .map(|c| c == "1")
+        .collect()
+}
+
+#[test]
+fn the_limit_search_bracket_holds_when_its_heights_are_computed_directly() {
+    // docs/method.md 13: `lower_m` has mean >= 100 %, `upper_m` < 100 %, at most the tolerance
+    // apart. Checked on both example coasters by computing the real ship's basin at the two
+    // bracket heights and the IMO calm basin with `capsize basin`, and the mean from the masks
+    // (docs/method.md section 5). The 52 m coaster at its resonant default period; the 45 m
+    // coaster survives every non-breaking resonant wave (its bilge keels), so it is assessed at
+    // T = 10.3 s, about 0.8 omega_n, where its limit lies below the breaking height.
+    let dir = tempfile::tempdir().unwrap();
+    let c45 = std::fs::read_to_string(ships().join("coaster45.toml"))
+        .unwrap()
+        .replace("heading_deg = 90.0", "heading_deg = 90.0\nperiod_s = 10.3");
+    assert!(c45.contains("period_s = 10.3"));
+    let c45_path = dir.path().join("coaster45_T10.toml");
+    std::fs::write(&c45_path, c45).unwrap();
+    let small = ["--grid", "30", "--duration", "200", "--quiet"];
+    for (k, ship) in [ships().join("coaster52.toml"), c45_path]
+        .iter()
+        .enumerate()
+    {
+        let out = format!("o{k}");
+        let mut a = vec![
+            "assess",
+            ship.to_str().unwrap(),
+            "--out",
+            &out,
+            "--heights",
+            "0,1,2",
+        ];
+        a.extend(small);
+        let o = run(&a, dir.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+        let summary: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.path().join(&out).join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        let s = &summary["limit_search"];
+        let (lo, up) = (
+            s["lower_m"].as_f64().unwrap(),
+            s["upper_m"].as_f64().unwrap(),
+        );
+        let limit = summary["limiting_wave_height_m"].as_f64().unwrap();
+        assert_eq!(s["tolerance_m"].as_f64(), Some(0.01));
+        assert!(lo < up && up - lo <= 0.01 + 1e-12, "{s}");
+        assert!((lo..=up).contains(&limit), "{limit} outside {s}");
+        assert!(up <= s["breaking_height_m"].as_f64().unwrap());
+        assert!(
+            stdout(&o).contains(&format!("up to H = {limit:.2} m")),
+            "{}",
+            stdout(&o)
+        );
+        let imo = mask(ship, 0.0, "imo", dir.path(), &small);
+        let imo_cells = imo.iter().filter(|&&x| x).count() as f64;
+        let mean = |h: f64| {
+            let real = mask(ship, h, "real", dir.path(), &small);
+            let total = real.iter().filter(|&&x| x).count() as f64;
+            let covered = real.iter().zip(&imo).filter(|(a, b)| **a && **b).count() as f64;
+            50.0 * (total + covered) / imo_cells
+        };
+        let (m_lo, m_up) = (mean(lo), mean(up));
+        assert!(
+            m_lo >= 100.0,
+            "{}: mean {m_lo} at lower_m {lo}",
+            ship.display()
+        );
+        assert!(
+            m_up < 100.0,
+            "{}: mean {m_up} at upper_m {up}",
+            ship.display()
+        );
+        // And survivability.csv holds both rows with the same means.
+        let (_, rows) = read_csv(&dir.path().join(&out).join("survivability.csv"));
+        for (h, m) in [(lo, m_lo), (up, m_up)] {
+            let r = rows.iter().find(|r| r[0] == h).expect("bracket row");
+            assert!((r[6] - m).abs() < 1e-9, "{} vs {m}", r[6]);
+        }
+    }
+}
+
+#[test]
+fn diagram_writes_its_columns_and_the_worst_period() {
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52.toml");
+    let o = run(
+        &[
+            "diagram",
+            ship.to_str().unwrap(),
+            "--frequency-ratios",
+            "0.8,1.0,1.2",
+            "--grid",
+            "20",
+            "--duration",
+            "150",
+            "--height-tolerance",
+            "0.1",
+            "--out",
+            "d",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(dir.path().join("d/diagram.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "period_s,omega_rad_s,frequency_ratio,limiting_height_m,gim50_height_m,rest_capsize_height_m,melnikov_moment_n_m,melnikov_height_m,breaking_height_m"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 3);
+    for (r, ratio) in rows.iter().zip([0.8, 1.0, 1.2]) {
+        // Dead ship: omega = omega_e = ratio omega_n, T = 2 pi / omega, H_b = 2 pi g / omega^2 / 7.
+        let omega: f64 = r[1].parse().unwrap();
+        let period: f64 = r[0].parse().unwrap();
+        assert!((omega * period - 2.0 * std::f64::consts::PI).abs() < 1e-9);
+        assert!((r[2].parse::<f64>().unwrap() - ratio).abs() < 1e-9);
+        let hb: f64 = r[8].parse().unwrap();
+        assert!((hb - 2.0 * std::f64::consts::PI * 9.81 / (omega * omega) / 7.0).abs() < 1e-9);
+        for c in [3, 4, 5, 7] {
+            if !r[c].is_empty() {
+                assert!(
+                    r[c].parse::<f64>().unwrap() <= hb,
+                    "level above breaking: {r:?}"
+                );
+            }
+        }
+        assert!(r[6].parse::<f64>().unwrap() > 0.0, "Melnikov moment: {r:?}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("d/summary.json")).unwrap())
+            .unwrap();
+    let worst = summary["worst_period_s"].as_f64().expect("a worst period");
+    let smallest = summary["smallest_limiting_height_m"].as_f64().unwrap();
+    let min = rows
+        .iter()
+        .filter(|r| !r[3].is_empty())
+        .map(|r| (r[3].parse::<f64>().unwrap(), r[0].parse::<f64>().unwrap()))
+        .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a });
+    assert_eq!((smallest, worst), min);
+    assert_eq!(
+        png_size(&dir.path().join("d/diagram.png")),
+        capsize::report::plot::CHART_SIZE
+    );
+}

@@ -429,8 +429,24 @@ struct CoefficientsOut<'a> {
     conventions: Conventions,
     ship: &'a Ship,
     model: &'a RollModel,
+    /// Melnikov onset of the real ship at the model's encounter frequency (docs/method.md 13).
+    melnikov: Option<crate::roll::melnikov::Onset>,
     #[serde(skip_serializing_if = "Option::is_none")]
     ikeda_at_request: Option<crate::roll::ikeda::IkedaDamping>,
+}
+
+/// The Melnikov onset of the real ship at the model's own wave period.
+fn melnikov_onset(model: &RollModel) -> Option<crate::roll::melnikov::Onset> {
+    crate::roll::melnikov::onset(
+        model.inertia.value,
+        model.weight,
+        &model.real.gz.polynomial,
+        model.real.gz.phi_v,
+        model.damping.b1.value,
+        model.damping.b2.value,
+        model.excitation.encounter_frequency,
+        model.excitation.moment_per_height.value,
+    )
 }
 
 fn coefficients(args: cli::CoefficientsArgs) -> Result<()> {
@@ -462,12 +478,37 @@ fn coefficients(args: cli::CoefficientsArgs) -> Result<()> {
             conventions: conventions(ship.imo.reference),
             ship: &ship,
             model: &model,
+            melnikov: melnikov_onset(&model),
             ikeda_at_request: at,
         };
         print!("{}", to_json(&out)?);
         return Ok(());
     }
     print!("{}", model.to_text(&ship));
+    println!(
+        "\nMelnikov onset of basin erosion, real ship (docs/method.md 13; first order in damping and forcing)"
+    );
+    match melnikov_onset(&model) {
+        Some(o) => {
+            let sep = &o.separatrix;
+            println!(
+                "  separatrix integrals     I1 = {:.6e} rad^2/s, I3 = {:.6e} rad^3/s^2, saddle eigenvalue {:.5} 1/s",
+                sep.i1, sep.i3, sep.lambda
+            );
+            println!(
+                "  at omega_e = {:.5} rad/s: J = {:.6e} rad, onset moment M0c = {}, onset wave height {}",
+                o.omega,
+                o.j,
+                o.moment
+                    .map_or("undefined (J <= 0)".to_string(), |m| format!("{m:.5e} N m")),
+                o.height
+                    .map_or("undefined".to_string(), |h| format!("{h:.3} m")),
+            );
+        }
+        None => println!(
+            "  none: the GZ curve's first root is not a hyperbolic saddle (GZ'(phi_v) >= 0)"
+        ),
+    }
     if let Some(d) = at {
         let n = &d.nondimensional;
         let m = &d.dimensional;

@@ -15,6 +15,9 @@ use super::{
 use crate::Result;
 use crate::study::diagram::DiagramRow;
 
+/// Reads one level's height from a row.
+type Level = fn(&DiagramRow) -> Option<f64>;
+
 const GIM_COLOUR: RGBColor = RGBColor(0, 114, 178);
 const REST_COLOUR: RGBColor = RGBColor(204, 121, 167);
 const MELNIKOV_COLOUR: RGBColor = RGBColor(110, 110, 110);
@@ -104,7 +107,7 @@ fn render(
             6,
             BREAKING_COLOUR.stroke_width(3),
         ))?;
-        let series: [(&str, RGBColor, u32, fn(&DiagramRow) -> Option<f64>); 4] = [
+        let series: [(&str, RGBColor, u32, Level); 4] = [
             ("survivability < 100 %", LIMIT_COLOUR, 3, |r| {
                 r.limiting_height_m
             }),
