@@ -279,7 +279,6 @@ fn sweep_and_check_round_trip() {
             "150",
             "--heights",
             "0,1,2",
-            "--no-search",
         ],
         dir.path(),
     );
@@ -293,7 +292,7 @@ fn sweep_and_check_round_trip() {
     let lines: Vec<&str> = limits.lines().collect();
     assert_eq!(
         lines[0],
-        "bilge_keel.breadth_ratio,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,lower_m,upper_m,tolerance_m,basins,breaking_height_m"
+        "bilge_keel.breadth_ratio,limiting_wave_height_m,zero_survivability_height_m,criteria_pass"
     );
     assert_eq!(lines.len(), 3, "one row per case: {limits}");
     assert!(lines[1].starts_with("0,") && lines[2].starts_with("0.04,"));

@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::run::{apply_overrides, build_model, default_out, origin, read_table, to_json};
+use super::load::{apply_overrides, build_model, default_out, origin, read_table, to_json};
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
 use crate::cli::{self, DiagramArgs};
@@ -39,7 +39,7 @@ struct Summary<'a> {
     command: &'static str,
     ship_file: String,
     overrides: &'a BTreeMap<String, String>,
-    conventions: super::run::Conventions,
+    conventions: super::load::Conventions,
     axis: Axis,
     natural_period_s: f64,
     omega_n_rad_s: f64,
@@ -183,7 +183,7 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         command: "diagram",
         ship_file: name,
         overrides: &overrides,
-        conventions: super::run::conventions(ship0.imo.reference),
+        conventions: super::load::conventions(ship0.imo.reference),
         axis,
         natural_period_s: model0.real.period_n,
         omega_n_rad_s: omega_n,

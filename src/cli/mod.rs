@@ -2,8 +2,14 @@
 //! need more than clap's types (grids, height lists) lives here too, with input-error messages
 //! that name the flag.
 
+pub mod assess;
+pub mod basin;
 pub mod check;
+pub mod coefficients;
+pub mod criteria;
 pub mod diagram;
+pub mod load;
+pub mod merge;
 pub mod progress;
 pub mod run;
 pub mod sweep;
@@ -48,6 +54,9 @@ pub enum Command {
     /// The capsize diagram over wave periods: limiting height, GIM 50 %, capsize from rest,
     /// Melnikov onset and breaking height per period, and the worst period.
     Diagram(DiagramArgs),
+    /// Combine the partial results of `--shard I/N` runs into the files the unsharded command
+    /// writes (byte for byte), refusing shards of different studies, missing or duplicated ones.
+    Merge(MergeArgs),
 }
 
 /// Flags shared by the commands that compute basins.
@@ -172,15 +181,14 @@ pub struct SweepArgs {
     /// Wave heights, `start:stop:step` or a list (m); overrides `waves.heights_m`.
     #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
     pub heights: Option<String>,
-    /// Do not search past the configured heights for the limiting and zero-survivability heights.
-    #[arg(long)]
-    pub no_search: bool,
-    /// Width to which the limit search bisects the limiting and zero heights, m.
-    #[arg(long, value_name = "M", default_value_t = crate::study::assess::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
-    pub height_tolerance: f64,
     /// JSON on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Compute only block I of N (0-based) of the cases, blocks contiguous and balanced by
+    /// estimated cost, and write a partial result (`partial.json`; default directory
+    /// capsize-out/<file stem>-sweep-shard-I-of-N) for `capsize merge`.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,
@@ -215,6 +223,21 @@ pub struct DiagramArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,
+}
+
+/// `capsize merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The output directories of the `--shard I/N` runs of one study, every shard once, in any
+    /// order.
+    #[arg(required = true, value_name = "DIR")]
+    pub dirs: Vec<PathBuf>,
+    /// Output directory (default: the unsharded command's, e.g. capsize-out/<file stem>-sweep).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print the merged summary.json to stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `capsize check`.
