@@ -3,6 +3,8 @@
 //! heights, 200 x 200 grid, 2000 s, dt <= 0.05 s, real ship per height plus the IMO minimum
 //! ship in calm water, on all cores. Before timing, prints the RK4 point-steps of the forced
 //! basins in both modes and their ratio, and checks that both give the same safe cells.
+//! (The configured heights only: the limit search, which `assess` adds by default, is not
+//! part of it.)
 //! Run with `cargo bench --bench assess`.
 
 use std::path::Path;
@@ -18,7 +20,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 fn run(ship: &Ship, model: &RollModel, options: Options) -> Assessment {
     // A fresh cache each time: every basin is computed, nothing reused.
     let mut cache = BasinCache::with_options(options);
-    let a = assess::assess(ship, model, &mut cache, &Silent).expect("assessment runs");
+    let a = assess::assess(ship, model, &mut cache, &Silent, None).expect("assessment runs");
     assert_eq!(cache.computed, 12);
     a
 }

@@ -39,6 +39,7 @@ struct Summary<'a> {
     survivability: &'a crate::study::survival::Survivability,
     limiting_wave_height_m: Option<f64>,
     zero_survivability_height_m: Option<f64>,
+    limit_search: Option<&'a assess::LimitSearch>,
     verdict: &'a str,
     basins: &'a [assess::BasinRecord],
     basins_computed: usize,
@@ -48,6 +49,7 @@ struct Summary<'a> {
 
 pub fn run(args: cli::AssessArgs) -> Result<()> {
     let start = Instant::now();
+    let search = cli::search_settings(args.no_search, args.height_tolerance)?;
     let (ship, overrides) = load_ship(&args.ship, &args.run, args.heights.as_deref())?;
     let model = build_model(&ship, &args.ship)?;
     let criteria = &model.criteria;
@@ -62,7 +64,7 @@ pub fn run(args: cli::AssessArgs) -> Result<()> {
 
     let progress = Progress::new(assess::basin_requests(&ship) as u64, args.run.quiet);
     let mut cache = BasinCache::with_options(args.run.basin_options());
-    let result = assess::assess(&ship, &model, &mut cache, &progress);
+    let result = assess::assess(&ship, &model, &mut cache, &progress, search);
     progress.finish();
     let a = result?;
     for w in &a.warnings {
@@ -93,6 +95,7 @@ pub fn run(args: cli::AssessArgs) -> Result<()> {
         survivability: &a.survivability,
         limiting_wave_height_m: a.survivability.limiting_height,
         zero_survivability_height_m: a.survivability.zero_height,
+        limit_search: a.search.as_ref(),
         verdict: &a.survivability.verdict,
         basins: &a.records,
         basins_computed: cache.computed,
@@ -198,6 +201,9 @@ fn add_pictures(
             &surv.rows,
             surv.limiting_height,
             surv.zero_height,
+            Some(crate::study::limit::breaking_height(
+                model.excitation.wave_frequency,
+            )),
             imo_label,
         )?,
     );

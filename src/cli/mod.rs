@@ -7,6 +7,7 @@ pub mod basin;
 pub mod check;
 pub mod coefficients;
 pub mod criteria;
+pub mod diagram;
 pub mod load;
 pub mod merge;
 pub mod progress;
@@ -51,6 +52,9 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Recompute a survivability CSV and fail (exit 3) on any deviation beyond the tolerance.
     Check(CheckArgs),
+    /// The capsize diagram over wave periods: limiting height, GIM 50 %, capsize from rest,
+    /// Melnikov onset and breaking height per period, and the worst period.
+    Diagram(DiagramArgs),
     /// Combine the partial results of `--shard I/N` runs into the files the unsharded command
     /// writes (byte for byte), refusing shards of different studies, missing or duplicated ones.
     Merge(MergeArgs),
@@ -102,6 +106,12 @@ pub struct AssessArgs {
     /// Wave heights, `start:stop:step` or a list `0,0.5,1` (m); overrides `waves.heights_m`.
     #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
     pub heights: Option<String>,
+    /// Do not search past the configured heights for the limiting and zero-survivability heights.
+    #[arg(long)]
+    pub no_search: bool,
+    /// Width to which the limit search bisects the limiting and zero heights, m.
+    #[arg(long, value_name = "M", default_value_t = crate::study::assess::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
+    pub height_tolerance: f64,
     /// Print summary.json to stdout instead of the short human summary.
     #[arg(long)]
     pub json: bool,
@@ -218,6 +228,37 @@ pub struct SweepArgs {
     pub run: RunFlags,
 }
 
+/// `capsize diagram`.
+#[derive(Debug, Args)]
+pub struct DiagramArgs {
+    /// Ship file.
+    pub ship: PathBuf,
+    /// Wave periods, s: a list `6,7,8` or `start:stop:step`.
+    #[arg(
+        long,
+        value_name = "LIST|a:b:c",
+        allow_hyphen_values = true,
+        conflicts_with = "frequency_ratios"
+    )]
+    pub periods: Option<String>,
+    /// Encounter frequency over the real ship's natural roll frequency, omega_e / omega_n: a list
+    /// or `start:stop:step` (default 0.6:1.4:0.05, 17 periods).
+    #[arg(long, value_name = "LIST|a:b:c", allow_hyphen_values = true)]
+    pub frequency_ratios: Option<String>,
+    /// Output directory (default: capsize-out/<file stem>-diagram).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Width to which each height is bisected, m.
+    #[arg(long, value_name = "M", default_value_t = crate::study::assess::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
+    pub height_tolerance: f64,
+    /// Print summary.json to stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub run: RunFlags,
+}
+
 /// `capsize merge`.
 #[derive(Debug, Args)]
 pub struct MergeArgs {
@@ -256,6 +297,19 @@ pub struct CheckArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,
+}
+
+/// The limit-search settings of `--no-search` and `--height-tolerance`.
+pub fn search_settings(
+    no_search: bool,
+    tolerance: f64,
+) -> crate::Result<Option<crate::study::assess::SearchSettings>> {
+    if !(tolerance.is_finite() && tolerance > 0.0) {
+        return Err(crate::input_err!(
+            "`--height-tolerance` must be a positive height in m; found {tolerance}"
+        ));
+    }
+    Ok((!no_search).then_some(crate::study::assess::SearchSettings { tolerance }))
 }
 
 /// Parse `--grid`: `N` or `N1xN2`.

@@ -146,4 +146,9 @@ impl Monitor for Progress {
             b.set_position(done);
         }
     }
+    fn more_units(&self, n: u64) {
+        if let Some(b) = &self.bar {
+            b.inc_length(n);
+        }
+    }
 }

@@ -11,6 +11,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Basin(a) => a.run.threads,
         Command::Sweep(a) => a.run.threads,
         Command::Check(a) => a.run.threads,
+        Command::Diagram(a) => a.run.threads,
         Command::Criteria(_) | Command::Coefficients(_) | Command::Merge(_) => None,
     };
     let pool = thread_pool(threads)?;
@@ -22,6 +23,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Sweep(a) => crate::cli::sweep::run(a),
         Command::Check(a) => crate::cli::check::run(a),
         Command::Merge(a) => crate::cli::merge::run(a),
+        Command::Diagram(a) => crate::cli::diagram::run(a),
     })
 }
 

@@ -4,6 +4,7 @@
 
 pub mod equation;
 pub mod ikeda;
+pub mod melnikov;
 
 use std::f64::consts::PI;
 use std::fmt::Write as _;
@@ -618,6 +619,19 @@ fn resonant_wave_period(
         "s",
         "the wave period whose encounter frequency is the real ship's natural roll frequency (resonance, docs/method.md 3.3)",
     )
+}
+
+/// The wave frequency (rad/s) that meets a ship at `speed` (m/s) and `heading` (rad) with the
+/// encounter frequency `omega_e`: the small root of c omega^2 - omega + omega_e = 0,
+/// c = U cos(mu) / g (deep water), which tends to omega_e as c -> 0. `None` in following seas
+/// too fast for any wave to reach that encounter frequency.
+pub fn wave_frequency_for_encounter(omega_e: f64, speed: f64, heading: f64) -> Option<f64> {
+    let c = speed * heading.cos() / G;
+    if (c * omega_e).abs() < 1e-12 {
+        return Some(omega_e);
+    }
+    let disc = 1.0 - 4.0 * c * omega_e;
+    (disc >= 0.0).then(|| 2.0 * omega_e / (1.0 + disc.sqrt()))
 }
 
 /// Relative difference above which the fitted curve is said to misrepresent its table.

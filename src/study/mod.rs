@@ -1,8 +1,11 @@
 //! Studies built from basins: the assessment of one ship ([`assess`]) and its survivability
-//! curves ([`survival`]), sweeps over ship-file keys ([`sweep`]), and the splitting of a study
-//! into shards merged back exactly ([`shard`]).
+//! curves ([`survival`]), sweeps over ship-file keys ([`sweep`]), the splitting of a study into
+//! shards merged back exactly ([`shard`]), the search for the limiting heights ([`limit`]) and
+//! the capsize diagram over wave periods ([`diagram`]).
 
 pub mod assess;
+pub mod diagram;
+pub mod limit;
 pub mod shard;
 pub mod survival;
 pub mod sweep;

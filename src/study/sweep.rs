@@ -182,7 +182,7 @@ pub fn compute(
     let mut results = Vec::with_capacity(cases.len());
     for case in cases {
         monitor.message(&case.label);
-        let a = assess::assess(&case.ship, &case.model, cache, monitor)?;
+        let a = assess::assess(&case.ship, &case.model, cache, monitor, None)?;
         let s = &a.survivability;
         results.push(CaseResult {
             values: case.values.clone(),
