@@ -39,6 +39,7 @@ struct Summary<'a> {
     survivability: &'a crate::study::survival::Survivability,
     limiting_wave_height_m: Option<f64>,
     zero_survivability_height_m: Option<f64>,
+    limit_search: Option<&'a assess::LimitSearch>,
     verdict: &'a str,
     basins: &'a [assess::BasinRecord],
     basins_computed: usize,
@@ -49,6 +50,7 @@ struct Summary<'a> {
 }
 
 pub fn run(args: cli::AssessArgs) -> Result<()> {
+    let search = cli::search_settings(args.no_search, args.height_tolerance)?;
     let (listed, ships) = load_conditions(
         &args.ship,
         &args.run,
@@ -62,7 +64,7 @@ pub fn run(args: cli::AssessArgs) -> Result<()> {
         .unwrap_or_else(|| default_out(&args.ship, ""));
     if !listed {
         let (_, ship, overrides) = ships.into_iter().next().expect("one condition");
-        return assess_one(&args, ship, &overrides, out);
+        return assess_one(&args, ship, &overrides, out, search);
     }
     // One output folder per loading condition, named after it.
     let mut folders: Vec<String> = Vec::new();
@@ -80,7 +82,7 @@ pub fn run(args: cli::AssessArgs) -> Result<()> {
         if !args.json {
             println!("== condition \"{name}\" ==");
         }
-        assess_one(&args, ship, &overrides, out.join(folder))?;
+        assess_one(&args, ship, &overrides, out.join(folder), search)?;
     }
     Ok(())
 }
@@ -90,6 +92,7 @@ fn assess_one(
     ship: Ship,
     overrides: &BTreeMap<String, String>,
     out: PathBuf,
+    search: Option<assess::SearchSettings>,
 ) -> Result<()> {
     let start = Instant::now();
     let model = build_model(&ship, &args.ship)?;
@@ -100,8 +103,8 @@ fn assess_one(
     }
 
     let progress = Progress::new(assess::basin_requests(&ship) as u64, args.run.quiet);
-    let mut cache = BasinCache::new();
-    let result = assess::assess(&ship, &model, &mut cache, &progress);
+    let mut cache = BasinCache::with_options(args.run.basin_options());
+    let result = assess::assess(&ship, &model, &mut cache, &progress, search);
     progress.finish();
     let a = result?;
     for w in &a.warnings {
@@ -133,6 +136,7 @@ fn assess_one(
         survivability: &a.survivability,
         limiting_wave_height_m: a.survivability.limiting_height,
         zero_survivability_height_m: a.survivability.zero_height,
+        limit_search: a.search.as_ref(),
         verdict: &a.survivability.verdict,
         basins: &a.records,
         basins_computed: cache.computed,
@@ -210,7 +214,7 @@ fn add_pictures(
     model: &RollModel,
     a: &Assessment,
 ) -> Result<()> {
-    let grid = assess::grid_of(ship);
+    let grid = assess::grid_of(ship, model);
     let forcing = format!(
         "M0 cos(omega_e t), phase 0 at t = 0, T = {:.3} s, heading {:.0} deg",
         model.excitation.wave_period.value,
@@ -242,6 +246,9 @@ fn add_pictures(
             &surv.rows,
             surv.limiting_height,
             surv.zero_height,
+            Some(crate::study::limit::breaking_height(
+                model.excitation.wave_frequency,
+            )),
             imo_label,
         )?,
     );

@@ -12,6 +12,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Sweep(a) => a.run.threads,
         Command::Check(a) => a.run.threads,
         Command::KgLimit(a) => a.run.threads,
+        Command::Diagram(a) => a.run.threads,
         Command::Criteria(_) | Command::Coefficients(_) | Command::Merge(_) => None,
     };
     let pool = thread_pool(threads)?;
@@ -24,6 +25,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Check(a) => crate::cli::check::run(a),
         Command::Merge(a) => crate::cli::merge::run(a),
         Command::KgLimit(a) => crate::cli::kg_limit::run(a),
+        Command::Diagram(a) => crate::cli::diagram::run(a),
     })
 }
 

@@ -127,7 +127,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
     let mine = &cases[range.clone()];
     let total: usize = mine.iter().map(|c| assess::basin_requests(&c.ship)).sum();
     let progress = Progress::new(total as u64, args.run.quiet);
-    let mut cache = BasinCache::new();
+    let mut cache = BasinCache::with_options(args.run.basin_options());
     let results = sweep::compute(mine, &mut cache, &progress);
     progress.finish();
     let results = results?;

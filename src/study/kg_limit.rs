@@ -155,7 +155,7 @@ impl Requirement for Survivability {
             Err(Error::Input(msg)) => return Ok(Meets::NotApplicable(msg)),
             Err(e) => return Err(e),
         };
-        let a = assess::assess(&at, &model, &mut BasinCache::new(), monitor)?;
+        let a = assess::assess(&at, &model, &mut BasinCache::new(), monitor, None)?;
         let mean = a.survivability.rows.first().map(|r| r.mean_pct);
         Ok(match mean {
             Some(m) if m.is_finite() && m >= 100.0 => Meets::Yes,
