@@ -726,6 +726,30 @@ fn the_limiting_wave_height_falls_with_kg() {
         assert!(w[1] <= w[0], "limits {limits:?}");
     }
     assert!(limits[3] < limits[0], "limits {limits:?}");
+    // The limit search of every case: a bracket of at most the tolerance (0.01 m) around the
+    // refined limit, written to sweep_limits.csv beside the limits.
+    let csv = std::fs::read_to_string(dir.path().join("kg/sweep_limits.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "hull.kg_m,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m"
+    );
+    for (line, &limit) in lines.zip(&limits) {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f.len(), 9, "{line}");
+        assert_eq!(f[6], "0.01", "{line}");
+        let breaking: f64 = f[8].parse().unwrap();
+        if limit.is_finite() {
+            let (lo, up) = (f[4].parse::<f64>(), f[5].parse::<f64>().unwrap());
+            assert!(limit <= up && up <= breaking, "{line}");
+            if let Ok(lo) = lo {
+                assert!(lo <= limit && up - lo <= 0.01 + 1e-12, "{line}");
+            }
+        } else {
+            // Survives every non-breaking wave: no upper bracket.
+            assert_eq!(f[5], "", "{line}");
+        }
+    }
 }
 
 /// Exact wall-sided GZ of a box: sin(phi) (KB + BM (1 + tan^2(phi)/2) - KG).

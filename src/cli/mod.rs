@@ -253,6 +253,13 @@ pub struct SweepArgs {
     /// Compute only block I of N (0-based) of the cases, blocks contiguous and balanced by
     /// estimated cost, and write a partial result (`partial.json`; default directory
     /// capsize-out/<file stem>-sweep-shard-I-of-N) for `capsize merge`.
+    /// Do not search past the configured heights for each case's limiting and
+    /// zero-survivability heights.
+    #[arg(long)]
+    pub no_search: bool,
+    /// Width to which the limit search bisects the limiting and zero heights, m.
+    #[arg(long, value_name = "M", default_value_t = crate::study::assess::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
+    pub height_tolerance: f64,
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
     #[command(flatten)]

@@ -26,6 +26,9 @@ use crate::study::sweep::{self, Case, CaseResult, SweepAxis, SweepStudy};
 use crate::study::{assess, survival};
 use crate::{Result, input_err};
 
+/// The columns of `sweep_limits.csv` after the swept keys.
+pub const LIMIT_COLUMNS: &str = "limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m";
+
 /// The command name partial results of a sweep carry.
 pub const COMMAND: &str = "sweep";
 
@@ -89,12 +92,14 @@ pub fn run(args: SweepArgs) -> Result<()> {
             model,
         });
     }
+    let search = cli::search_settings(args.no_search, args.height_tolerance)?;
     let first = &cases.first().expect("`--set` has at least one value").ship;
     let study = SweepStudy {
         axes,
         overrides,
         ship_name: first.name.clone(),
         reference: first.imo.reference,
+        height_tolerance_m: search.map(|s| s.tolerance),
     };
     let header_of = |shard: Shard, range: &std::ops::Range<usize>| Header {
         format: shard::FORMAT.into(),
@@ -128,9 +133,10 @@ pub fn run(args: SweepArgs) -> Result<()> {
     let total: usize = mine.iter().map(|c| assess::basin_requests(&c.ship)).sum();
     let progress = Progress::new(total as u64, args.run.quiet);
     let mut cache = BasinCache::with_options(args.run.basin_options());
-    let results = sweep::compute(mine, &mut cache, &progress);
+    let results = sweep::compute(&study, mine, &mut cache, &progress);
     progress.finish();
     let results = results?;
+    print_warnings(&results, cases.len());
     let partial = Partial {
         header,
         study,
@@ -183,6 +189,31 @@ pub fn run(args: SweepArgs) -> Result<()> {
     Ok(())
 }
 
+/// Every case's warnings on stderr, each text once with the cases it concerns ("every case"
+/// when it concerns all `total` of the study).
+fn print_warnings(results: &[CaseResult], total: usize) {
+    let mut texts: Vec<(&str, Vec<&str>)> = Vec::new();
+    for c in results {
+        for w in &c.warnings {
+            match texts.iter_mut().find(|(t, _)| *t == w.as_str()) {
+                Some((_, cases)) => {
+                    if !cases.contains(&c.label.as_str()) {
+                        cases.push(&c.label)
+                    }
+                }
+                None => texts.push((w, vec![&c.label])),
+            }
+        }
+    }
+    for (w, cases) in texts {
+        if cases.len() == total && total > 1 {
+            eprintln!("warning (every case): {w}");
+        } else {
+            eprintln!("warning ({}): {w}", cases.join("; "));
+        }
+    }
+}
+
 /// One case in `summary.json`.
 #[derive(Serialize)]
 struct CaseSummary<'a> {
@@ -192,6 +223,8 @@ struct CaseSummary<'a> {
     zero_survivability_height_m: Option<f64>,
     verdict: &'a str,
     criteria_pass: bool,
+    /// The limit search (`null` with `--no-search`).
+    limit_search: Option<&'a sweep::CaseSearch>,
     b1: f64,
     b2: f64,
     omega_n: f64,
@@ -296,14 +329,22 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
     }
     long.push_str(&survival::COLUMNS.join(","));
     long.push('\n');
-    limits.push_str("limiting_wave_height_m,zero_survivability_height_m,criteria_pass\n");
+    limits.push_str(LIMIT_COLUMNS);
+    limits.push('\n');
+    let searched = study.height_tolerance_m.is_some();
     let mut table = format!(
-        "Limiting wave height per case (mean survivability >= 100 % of the {reference}; m)\n"
+        "Limiting wave height per case (mean survivability >= 100 % of the {reference}; m){}\n",
+        match study.height_tolerance_m {
+            Some(t) => format!(
+                "; each limit searched past the configured heights up to the breaking height H_b = lambda/7 and bisected to {t} m (\"none < H_b\": the level is not reached in any non-breaking wave of the case's period)"
+            ),
+            None => "; no limit search (`--no-search`): \"not reached\" means not within the configured heights".into(),
+        }
     );
     let _ = writeln!(
         table,
-        "{:<48} {:>14} {:>12} {:>9}",
-        "case", "limit H [m]", "zero H [m]", "criteria"
+        "{:<48} {:>14} {:>12} {:>12} {:>9}",
+        "case", "limit H [m]", "zero H [m]", "breaking [m]", "criteria"
     );
     let mut curves = Vec::new();
     let mut cases = Vec::new();
@@ -314,20 +355,33 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
             let _ = writeln!(long, "{values}{}", r.csv_fields());
         }
         let fmt = |h: Option<f64>| h.map_or(String::new(), |h| h.to_string());
+        let s = c.search.as_ref();
         let _ = writeln!(
             limits,
-            "{values}{},{},{}",
+            "{values}{},{},{},{},{},{},{},{}",
             fmt(c.limiting_wave_height_m),
             fmt(c.zero_survivability_height_m),
-            c.criteria_pass
+            c.criteria_pass,
+            fmt(s.and_then(|s| s.lower_m)),
+            fmt(s.and_then(|s| s.upper_m)),
+            fmt(s.map(|s| s.tolerance_m)),
+            s.map_or(String::new(), |s| s.basins.to_string()),
+            fmt(s.map(|s| s.breaking_height_m)),
         );
-        let shown = |h: Option<f64>| h.map_or("not reached".to_string(), |h| format!("{h:.3}"));
+        // Without a level: "breaks" when the search reached the breaking height, else "not
+        // reached" (within the configured heights).
+        let shown = |h: Option<f64>| match (h, searched) {
+            (Some(h), _) => format!("{h:.3}"),
+            (None, true) => "none < H_b".to_string(),
+            (None, false) => "not reached".to_string(),
+        };
         let _ = writeln!(
             table,
-            "{:<48} {:>14} {:>12} {:>9}",
+            "{:<48} {:>14} {:>12} {:>12} {:>9}",
             c.label,
             shown(c.limiting_wave_height_m),
             shown(c.zero_survivability_height_m),
+            s.map_or("-".to_string(), |s| format!("{:.2}", s.breaking_height_m)),
             if c.criteria_pass { "PASS" } else { "FAIL" }
         );
         curves.push((
@@ -345,6 +399,7 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
             zero_survivability_height_m: c.zero_survivability_height_m,
             verdict: &c.verdict,
             criteria_pass: c.criteria_pass,
+            limit_search: c.search.as_ref(),
             b1: c.b1,
             b2: c.b2,
             omega_n: c.omega_n,
@@ -429,6 +484,7 @@ pub fn merge(
     let start = Instant::now();
     let parts: Vec<(String, Partial<SweepStudy, CaseResult>)> = merge::typed(parts)?;
     let merged = shard::merge(parts)?;
+    print_warnings(&merged.results, merged.results.len());
     let out = out.map_or_else(
         || default_out(Path::new(&merged.header.ship_file), "-sweep"),
         Path::to_path_buf,

@@ -67,6 +67,9 @@ pub struct SweepStudy {
     pub ship_name: String,
     /// Survivability reference of the first case.
     pub reference: Reference,
+    /// Bisection tolerance of the limit search past the configured heights, m (`None`: no
+    /// search, `--no-search`).
+    pub height_tolerance_m: Option<f64>,
 }
 
 /// One validated case, ready to compute.
@@ -147,8 +150,43 @@ pub struct CaseResult {
     pub omega_n: f64,
     /// Model and assessment warnings.
     pub warnings: Vec<String>,
+    /// What the limit search found (`None` with `--no-search`).
+    pub search: Option<CaseSearch>,
     /// Every basin request of the case, in order.
     pub basins: Vec<CaseBasin>,
+}
+
+/// The limit search of one case (the columns `search_*` and `breaking_height_m` of
+/// `sweep_limits.csv`; the fields of `limit_search` in the summary of `assess`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseSearch {
+    /// Highest height below the limit where mean >= 100 % was computed, m.
+    pub lower_m: Option<f64>,
+    /// Lowest height where mean < 100 % was computed, m (`None`: survives every non-breaking
+    /// wave of the period).
+    pub upper_m: Option<f64>,
+    /// Bisection tolerance, m.
+    pub tolerance_m: f64,
+    /// Basins the search computed beyond those of the configured heights.
+    pub basins: usize,
+    /// Breaking height of regular waves of the case's period (lambda/7), m: the scan's ceiling.
+    pub breaking_height_m: f64,
+    /// Heights above the limit where mean is back at >= 100 % (not monotone in H), m.
+    pub recoveries_m: Vec<f64>,
+}
+
+impl From<&assess::LimitSearch> for CaseSearch {
+    fn from(s: &assess::LimitSearch) -> Self {
+        CaseSearch {
+            lower_m: s.lower_m,
+            upper_m: s.upper_m,
+            tolerance_m: s.tolerance_m,
+            basins: s.basins,
+            breaking_height_m: s.breaking_height_m,
+            recoveries_m: s.recoveries_m.clone(),
+        }
+    }
 }
 
 impl CaseResult {
@@ -173,16 +211,20 @@ impl CaseResult {
     }
 }
 
-/// Assess every case in order, sharing `cache`.
+/// Assess every case in order, sharing `cache`, with the limit search of `study` (if any).
 pub fn compute(
+    study: &SweepStudy,
     cases: &[Case],
     cache: &mut BasinCache,
     monitor: &dyn Monitor,
 ) -> Result<Vec<CaseResult>> {
+    let search = study
+        .height_tolerance_m
+        .map(|tolerance| assess::SearchSettings { tolerance });
     let mut results = Vec::with_capacity(cases.len());
     for case in cases {
         monitor.message(&case.label);
-        let a = assess::assess(&case.ship, &case.model, cache, monitor, None)?;
+        let a = assess::assess(&case.ship, &case.model, cache, monitor, search)?;
         let s = &a.survivability;
         results.push(CaseResult {
             values: case.values.clone(),
@@ -199,6 +241,7 @@ pub fn compute(
             b1: case.model.damping.b1.value,
             b2: case.model.damping.b2.value,
             omega_n: case.model.real.omega_n,
+            search: a.search.as_ref().map(CaseSearch::from),
             warnings: case
                 .model
                 .warnings
@@ -292,6 +335,7 @@ mod tests {
             b1: 0.0,
             b2: 0.0,
             omega_n: 1.0,
+            search: None,
             warnings: vec![],
             basins: keys.iter().map(|k| basin(k)).collect(),
         };
