@@ -286,6 +286,8 @@ fn sweep_and_check_round_trip() {
             "150",
             "--heights",
             "0,1,2",
+            // The configured heights only: the rows are checked one by one below.
+            "--no-search",
         ],
         dir.path(),
     );
@@ -299,7 +301,7 @@ fn sweep_and_check_round_trip() {
     let lines: Vec<&str> = limits.lines().collect();
     assert_eq!(
         lines[0],
-        "bilge_keel.breadth_ratio,limiting_wave_height_m,zero_survivability_height_m,criteria_pass"
+        "bilge_keel.breadth_ratio,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m"
     );
     assert_eq!(lines.len(), 3, "one row per case: {limits}");
     assert!(lines[1].starts_with("0,") && lines[2].starts_with("0.04,"));
