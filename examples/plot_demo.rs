@@ -115,6 +115,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             gm,
             flooding_angle: Some(40f64.to_radians()),
             criteria: None,
+            wind: None,
         })?,
     )?;
     write(
@@ -128,6 +129,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             gm,
             flooding_angle: Some(40f64.to_radians()),
             criteria: None,
+            wind: None,
         })?,
     )?;
     write(
@@ -141,6 +143,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             gm,
             flooding_angle: Some(40f64.to_radians()),
             criteria: None,
+            wind: None,
         })?,
     )?;
 
@@ -181,6 +184,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             imo_label: "IMO minimum ship, calm water",
             forcing: "M0 cos(omega t), phase 0 at t = 0, T = 7.85 s",
             palette: Palette::Paper,
+            equilibria: &[],
         };
         let t = Instant::now();
         let png = basin_png(&pic)?;

@@ -136,7 +136,8 @@ fn assess_writes_every_output_consistently() {
         let p = out.join(format!("basin_H{h}m.png"));
         assert_eq!(png_size(&p), capsize::report::plot::BASIN_SIZE, "{p:?}");
     }
-    for f in ["gz.png", "survivability.png"] {
+    // coaster45 gives `[wind]`: the weather criterion's picture is written beside gz.png.
+    for f in ["gz.png", "survivability.png", "weather.png"] {
         assert_eq!(
             png_size(&out.join(f)),
             capsize::report::plot::CHART_SIZE,

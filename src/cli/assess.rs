@@ -221,9 +221,34 @@ fn add_pictures(
         model.excitation.heading * 180.0 / PI
     );
     let imo_label = reference_label(ship.imo.reference);
+    // The heeled equilibria under a steady wind, both ships (docs/method.md, "Weather
+    // criterion"): the basins are centred on them, not on upright.
+    let mut equilibria = Vec::new();
+    let mut basin_label = imo_label.to_string();
+    if let Some(wind) = &model.wind {
+        basin_label.push_str(&format!(
+            "; steady wind heel moment W lw1 = {:.1} kN m",
+            wind.moment / 1e3
+        ));
+        for (heel, who, hollow) in [
+            (wind.heel_real, "real ship", true),
+            (wind.heel_imo, "IMO minimum ship", false),
+        ] {
+            if let Some(phi) = heel {
+                equilibria.push((
+                    phi,
+                    format!(
+                        "{who}: heel under steady wind φ0 = {:.2}°",
+                        phi.to_degrees()
+                    ),
+                    hollow,
+                ));
+            }
+        }
+    }
     for ((&h, real), imo) in ship.waves.heights.iter().zip(&a.real).zip(&a.imo) {
         let forcing = format!(
-            "{forcing}; RK4 step {} s (real), {} s (IMO), {} s",
+            "{forcing}; RK4 step {:.5} s (real), {:.5} s (IMO); {} s",
             real.integration.dt, imo.integration.dt, real.integration.duration
         );
         let png = plot::basin_png(&plot::BasinPicture {
@@ -232,9 +257,10 @@ fn add_pictures(
             grid,
             real_safe: &real.safe,
             imo_safe: &imo.safe,
-            imo_label,
+            imo_label: &basin_label,
             forcing: &forcing,
             palette: plot::Palette::Paper,
+            equilibria: &equilibria,
         })?;
         files.add(out.join(format!("basin_H{h:.2}m.png")), png);
     }
@@ -270,7 +296,22 @@ fn add_pictures(
             gm: ship.hull.gm,
             flooding_angle: ship.hull.flooding_angle,
             criteria: Some(&model.criteria),
+            wind: model.weather.as_ref().map(|w| plot::GzWind {
+                lw1: w.lw1_m,
+                lw2: w.lw2_m,
+                phi0: w.phi0_deg.map(f64::to_radians),
+            }),
         })?,
     );
+    if let Some(report) = &model.weather {
+        files.add(
+            out.join("weather.png"),
+            plot::weather_png(&plot::WeatherPicture {
+                ship_name: &ship.name,
+                lever: &crate::stability::weather::ship_lever(ship),
+                report,
+            })?,
+        );
+    }
     Ok(())
 }

@@ -23,6 +23,8 @@ use plotters::style::{BLACK, Color, FontStyle, IntoFont, RGBColor, ShapeStyle, T
 
 mod diagram;
 pub use diagram::diagram_png;
+mod weather;
+pub use weather::{WeatherPicture, weather_png};
 
 use super::raster::{self, Clip, Mapping, Stroke};
 use crate::basin::Grid;
@@ -129,6 +131,9 @@ pub struct BasinPicture<'a> {
     pub forcing: &'a str,
     /// Colours of the four classes.
     pub palette: Palette,
+    /// Equilibria to mark at zero roll rate (roll angle rad, legend text, hollow), e.g. each
+    /// ship's heel under a steady wind (`waves.wind = "steady"`): a hollow ring or a solid dot.
+    pub equilibria: &'a [(f64, String, bool)],
 }
 
 type DrawResult<T> = std::result::Result<T, Box<dyn StdError>>;
@@ -180,6 +185,8 @@ enum Mark {
     Dot(RGBColor),
     /// A filled square with a dark outline (visible for white too).
     Swatch(RGBColor),
+    /// A black ring around a white dot (`true`) or a solid black dot (an equilibrium on a basin).
+    Ring(bool),
 }
 
 /// Draws a legend (one entry per mark, text lines under one another) in its own panel, so it
@@ -214,6 +221,12 @@ fn draw_legend(
                 area.draw(&Circle::new((24, cy), 5, c.filled()))?;
             }
             Mark::Dot(c) => area.draw(&Circle::new((24, cy), 6, c.filled()))?,
+            Mark::Ring(hollow) => {
+                area.draw(&Circle::new((24, cy), 7, BLACK.filled()))?;
+                if hollow {
+                    area.draw(&Circle::new((24, cy), 4, WHITE.filled()))?;
+                }
+            }
             Mark::Swatch(c) => {
                 area.draw(&Rectangle::new([(12, cy - 9), (36, cy + 9)], c.filled()))?;
                 area.draw(&Rectangle::new(
@@ -376,7 +389,7 @@ fn render_basin(p: &BasinPicture) -> DrawResult<(Vec<u8>, PixelFrame)> {
             .draw()?;
         let (px, py) = chart.plotting_area().get_pixel_range();
 
-        let entries: Vec<(Mark, Vec<String>)> = (0..4)
+        let mut entries: Vec<(Mark, Vec<String>)> = (0..4)
             .map(|k| {
                 (
                     Mark::Swatch(colours[k]),
@@ -387,6 +400,9 @@ fn render_basin(p: &BasinPicture) -> DrawResult<(Vec<u8>, PixelFrame)> {
                 )
             })
             .collect();
+        for (_, text, hollow) in p.equilibria {
+            entries.push((Mark::Ring(*hollow), vec![text.clone()]));
+        }
         draw_legend(&legend_area, py.start + 10, &entries)?;
 
         let cap = font(CAPTION_PX);
@@ -437,6 +453,21 @@ fn render_basin(p: &BasinPicture) -> DrawResult<(Vec<u8>, PixelFrame)> {
             [(frame.x0 - 1, frame.y0 - 1), (frame.x1, frame.y1)],
             FRAME.stroke_width(1),
         ))?;
+        // Equilibria: black, with a white centre when hollow, visible on every class colour.
+        let (xr, yr) = (g.phi_range, g.rate_range);
+        let y_zero = frame.y1 as f64 - (0.0 - yr[0]) / (yr[1] - yr[0]) * ph;
+        for (phi, _, hollow) in p.equilibria {
+            let x = frame.x0 as f64 + (phi - xr[0]) / (xr[1] - xr[0]) * pw;
+            if (frame.x0 as f64..frame.x1 as f64).contains(&x)
+                && (frame.y0 as f64..frame.y1 as f64).contains(&y_zero)
+            {
+                let at = (x.round() as i32, y_zero.round() as i32);
+                root.draw(&Circle::new(at, 7, BLACK.filled()))?;
+                if *hollow {
+                    root.draw(&Circle::new(at, 4, WHITE.filled()))?;
+                }
+            }
+        }
         root.present()?;
     }
     Ok((buf, frame))
@@ -821,6 +852,19 @@ pub struct GzPicture<'a> {
     pub flooding_angle: Option<f64>,
     /// The criteria check, whose area values label the shaded areas.
     pub criteria: Option<&'a CriteriaReport>,
+    /// The wind levers of the weather criterion, if the ship file gives `[wind]`.
+    pub wind: Option<GzWind>,
+}
+
+/// The wind levers drawn on the GZ picture (IS Code 2008 A 2.3).
+#[derive(Debug, Clone, Copy)]
+pub struct GzWind {
+    /// Steady wind lever lw1, m.
+    pub lw1: f64,
+    /// Gust lever lw2 = 1.5 lw1, m.
+    pub lw2: f64,
+    /// Heel under the steady wind (first intercept of lw1 with GZ), rad.
+    pub phi0: Option<f64>,
 }
 
 /// What [`render_gz`] drew, for the tests.
@@ -836,6 +880,7 @@ struct GzFrame {
 const AREA_0_30_COLOUR: RGBColor = RGBColor(86, 180, 233);
 const AREA_30_40_COLOUR: RGBColor = RGBColor(0, 158, 115);
 const FLOODING_COLOUR: RGBColor = RGBColor(120, 60, 160);
+const WIND_COLOUR: RGBColor = RGBColor(204, 121, 167);
 /// Opacity of the shaded criterion areas.
 const AREA_ALPHA: f64 = 0.35;
 
@@ -1070,6 +1115,24 @@ fn render_gz(p: &GzPicture) -> DrawResult<(Vec<u8>, GzFrame)> {
             let deg = f * to_deg;
             markers.push((deg, format!("flooding {deg:.1}°"), FLOODING_COLOUR));
         }
+        if let Some(wind) = p.wind {
+            for (lever, dash) in [(wind.lw1, None), (wind.lw2, Some((12.0, 7.0)))] {
+                if (y_bottom..=y_top).contains(&lever) {
+                    strokes.push(Stroke {
+                        dash,
+                        ..Stroke::line(
+                            mapping.map_all(&[(0.0, lever), (x_hi, lever)]),
+                            1.5,
+                            rgb(WIND_COLOUR),
+                        )
+                    });
+                }
+            }
+            if let Some(phi0) = wind.phi0.filter(|f| good_phi(*f)) {
+                let deg = phi0 * to_deg;
+                markers.push((deg, format!("φ0 {deg:.1}°"), WIND_COLOUR));
+            }
+        }
         vertical_markers(&mut chart, &lay.chart, &markers)?;
         let (_, py) = chart.plotting_area().get_pixel_range();
         let mut entries = Vec::new();
@@ -1111,6 +1174,19 @@ fn render_gz(p: &GzPicture) -> DrawResult<(Vec<u8>, GzFrame)> {
             entries.push((
                 Mark::Line(FLOODING_COLOUR, true),
                 vec!["flooding angle".to_string()],
+            ));
+        }
+        if let Some(wind) = p.wind {
+            entries.push((
+                Mark::Line(WIND_COLOUR, false),
+                vec![
+                    "steady wind lever".to_string(),
+                    format!("lw1 = {:.4} m", wind.lw1),
+                ],
+            ));
+            entries.push((
+                Mark::Line(WIND_COLOUR, true),
+                vec!["gust lever".to_string(), format!("lw2 = {:.4} m", wind.lw2)],
             ));
         }
         draw_legend(&lay.legend, py.start, &entries)?;
@@ -1248,6 +1324,7 @@ mod tests {
             imo_label: "IMO minimum ship, calm water",
             forcing: "M0 cos(omega t), T = 7.8 s",
             palette: Palette::Paper,
+            equilibria: &[],
         }
     }
 
@@ -1415,6 +1492,7 @@ mod tests {
             gm: 0.9,
             flooding_angle: Some(35f64.to_radians()),
             criteria: None,
+            wind: None,
         }
     }
 

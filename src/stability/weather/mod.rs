@@ -472,13 +472,13 @@ pub fn check(ship: &Ship, rules: Rules) -> Result<Option<WeatherReport>> {
     let Some(input) = input_from_ship(ship) else {
         return Ok(None);
     };
-    // The lever at the loading condition's KG (docs/method.md section 7).
-    evaluate(
-        &input,
-        &Lever::new(&ship.gz).with_kg_shift(ship.kg_shift()),
-        rules,
-    )
-    .map(Some)
+    evaluate(&input, &ship_lever(ship), rules).map(Some)
+}
+
+/// The righting lever the criterion reads for `ship`: its GZ at the loading condition's KG
+/// (docs/method.md section 7), odd-extended to windward heel.
+pub fn ship_lever(ship: &Ship) -> Lever {
+    Lever::new(&ship.gz).with_kg_shift(ship.kg_shift())
 }
 
 /// The weather criterion of `ship` with KG moved to `kg` (m): GZ - (KG - KG0) sin phi and
