@@ -20,6 +20,7 @@ pub mod ikeda;
 pub mod model;
 pub mod output;
 pub mod plot;
+pub mod sea;
 pub mod ship;
 pub mod shipfile;
 pub mod survival;
