@@ -21,6 +21,7 @@ pub mod model;
 pub mod output;
 pub mod plot;
 pub mod sea;
+pub mod seaway;
 pub mod ship;
 pub mod shipfile;
 pub mod survival;

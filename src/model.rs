@@ -128,6 +128,31 @@ pub struct Excitation {
     pub effective_slope_coefficient: f64,
     /// M0 per metre of wave height, N m/m.
     pub moment_per_height: Sourced,
+    /// W GM r (the part of M0 / (k H/2 sin mu) that does not depend on the wave), or `None`
+    /// when `waves.excitation_per_height` is given.
+    #[serde(skip)]
+    slope_moment: Option<f64>,
+}
+
+impl Excitation {
+    /// M0 per metre of wave height for a deep-water wave of frequency `omega` (rad/s) at this
+    /// heading: W GM r k / 2 sin(mu), k = omega^2 / g (docs/method.md, wave excitation). With
+    /// `waves.excitation_per_height` given, that value scaled by the wave slope k / k0. At the
+    /// regular wave's own frequency it is [`Excitation::moment_per_height`] to the last bit.
+    pub fn moment_per_height_at(&self, omega: f64) -> f64 {
+        let k = omega * omega / G;
+        match self.slope_moment {
+            Some(wgr) => wgr * k * 0.5 * self.heading.sin(),
+            None => self.moment_per_height.value * (k / self.wave_number),
+        }
+    }
+
+    /// Encounter frequency omega - k U cos(mu) of a wave of frequency `omega` for a ship at
+    /// speed `speed` (m/s), as its absolute value (a wave overtaken by the ship meets it at
+    /// |omega_e|).
+    pub fn encounter_frequency_at(&self, omega: f64, speed: f64) -> f64 {
+        (omega - omega * omega / G * speed * self.heading.cos()).abs()
+    }
 }
 
 /// The complete, resolved roll model of a ship.
@@ -754,6 +779,10 @@ fn resolve_excitation(
             hull.kg, hull.draft
         ));
     }
+    let slope_moment = waves
+        .excitation_per_height
+        .is_none()
+        .then(|| weight * hull.gm * r);
     let moment_per_height = match waves.excitation_per_height {
         Some(m) => Sourced::new(
             m,
@@ -777,6 +806,7 @@ fn resolve_excitation(
         encounter_frequency,
         effective_slope_coefficient: r,
         moment_per_height,
+        slope_moment,
     })
 }
 

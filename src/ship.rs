@@ -144,7 +144,52 @@ pub struct Waves {
     /// Override: M0 = this * H, N m per m of wave height.
     #[serde(rename = "excitation_per_height_n_m_per_m")]
     pub excitation_per_height: Option<f64>,
+    /// Regular waves or an irregular sea (then the heights are significant heights Hs).
+    pub spectrum: SeaSpectrum,
+    /// Spectral peak period T_p, s; `None` = the real ship's natural roll period.
+    #[serde(rename = "peak_period_s")]
+    pub peak_period: Option<f64>,
+    /// Wave trains per significant height.
+    pub realisations: usize,
+    /// Seed of the wave trains.
+    pub seed: u64,
+    /// Wave components per train.
+    pub components: usize,
 }
+
+/// `waves.spectrum`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum SeaSpectrum {
+    /// Regular waves of height H and period `waves.period_s` (the paper's case).
+    Regular,
+    /// JONSWAP with peak enhancement `gamma`.
+    Jonswap {
+        /// `waves.gamma`.
+        gamma: f64,
+    },
+    /// ITTC two-parameter (Pierson-Moskowitz family).
+    PiersonMoskowitz,
+}
+
+impl SeaSpectrum {
+    /// Whether the sea is irregular.
+    pub fn is_irregular(&self) -> bool {
+        !matches!(self, SeaSpectrum::Regular)
+    }
+}
+
+/// Default JONSWAP peak enhancement (Hasselmann et al. 1973, mean North Sea value).
+pub const DEFAULT_GAMMA: f64 = 3.3;
+/// Default wave trains per significant height.
+pub const DEFAULT_REALISATIONS: usize = 20;
+/// Default seed of the wave trains.
+pub const DEFAULT_SEED: u64 = 1;
+/// Default wave components per train (random frequencies inside equal bins never repeat, so a
+/// few hundred suffice).
+pub const DEFAULT_COMPONENTS: usize = 200;
+/// Most realisations or components accepted.
+pub const MAX_SEA_COUNT: i64 = 100_000;
 
 /// What the survivability percentages are measured against (method.md section 5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -634,7 +679,72 @@ fn waves(c: &Check, w: Option<&WavesFile>) -> Result<Waves> {
             period: None,
             heading: std::f64::consts::FRAC_PI_2,
             excitation_per_height: None,
+            spectrum: SeaSpectrum::Regular,
+            peak_period: None,
+            realisations: DEFAULT_REALISATIONS,
+            seed: DEFAULT_SEED,
+            components: DEFAULT_COMPONENTS,
         });
+    };
+    let spectrum = match w.spectrum.as_deref() {
+        None | Some("regular") => SeaSpectrum::Regular,
+        Some("jonswap") => {
+            let gamma = w.gamma.unwrap_or(DEFAULT_GAMMA);
+            if !(c.finite("waves.gamma", gamma)? >= 1.0 && gamma <= 20.0) {
+                return Err(c.err(
+                    "waves.gamma",
+                    format_args!("must be between 1 and 20 (JONSWAP peak enhancement, 3.3 the mean North Sea value); found {gamma}"),
+                ));
+            }
+            SeaSpectrum::Jonswap { gamma }
+        }
+        Some("pierson-moskowitz") => SeaSpectrum::PiersonMoskowitz,
+        Some(other) => {
+            return Err(c.err(
+                "waves.spectrum",
+                format_args!("must be \"regular\", \"jonswap\" or \"pierson-moskowitz\"; found \"{other}\""),
+            ));
+        }
+    };
+    if let Some(g) = w.gamma
+        && !matches!(spectrum, SeaSpectrum::Jonswap { .. })
+    {
+        return Err(c.err(
+            "waves.gamma",
+            format_args!("= {g} applies only to `waves.spectrum = \"jonswap\"`; remove it or choose that spectrum"),
+        ));
+    }
+    if spectrum.is_irregular() && w.period_s.is_some() {
+        return Err(c.err(
+            "waves.period_s",
+            "is the period of regular waves; an irregular sea takes `waves.peak_period_s`",
+        ));
+    }
+    if !spectrum.is_irregular() && w.peak_period_s.is_some() {
+        return Err(c.err(
+            "waves.peak_period_s",
+            "applies to an irregular sea (`waves.spectrum = \"jonswap\"` or \"pierson-moskowitz\"); regular waves take `waves.period_s`",
+        ));
+    }
+    let count = |key: &str, v: Option<i64>, default: usize| -> Result<usize> {
+        match v {
+            None => Ok(default),
+            Some(n) if (1..=MAX_SEA_COUNT).contains(&n) => Ok(n as usize),
+            Some(n) => Err(c.err(
+                key,
+                format_args!("must be between 1 and {MAX_SEA_COUNT}; found {n}"),
+            )),
+        }
+    };
+    let seed = match w.seed {
+        None => DEFAULT_SEED,
+        Some(s) if s >= 0 => s as u64,
+        Some(s) => {
+            return Err(c.err(
+                "waves.seed",
+                format_args!("must be a whole number >= 0; found {s}"),
+            ));
+        }
     };
     let heading_deg = match w.heading_deg {
         None => 90.0,
@@ -652,6 +762,11 @@ fn waves(c: &Check, w: Option<&WavesFile>) -> Result<Waves> {
         heading: heading_deg.to_radians(),
         excitation_per_height: c
             .opt_non_negative("waves.excitation_per_height", w.excitation_per_height)?,
+        spectrum,
+        peak_period: c.opt_positive("waves.peak_period_s", w.peak_period_s)?,
+        realisations: count("waves.realisations", w.realisations, DEFAULT_REALISATIONS)?,
+        seed,
+        components: count("waves.components", w.components, DEFAULT_COMPONENTS)?,
     })
 }
 

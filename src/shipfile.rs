@@ -123,6 +123,18 @@ pub struct WavesFile {
     pub heading_deg: Option<f64>,
     /// `excitation_per_height`: M0 = this * H, N m per m.
     pub excitation_per_height: Option<f64>,
+    /// `spectrum`: `"regular"` (default), `"jonswap"` or `"pierson-moskowitz"`.
+    pub spectrum: Option<String>,
+    /// `peak_period_s`: spectral peak period T_p, s (default: the natural roll period).
+    pub peak_period_s: Option<f64>,
+    /// `gamma`: JONSWAP peak enhancement (default 3.3).
+    pub gamma: Option<f64>,
+    /// `realisations`: wave trains per significant height (default 20).
+    pub realisations: Option<i64>,
+    /// `seed`: seed of the wave trains (default 1).
+    pub seed: Option<i64>,
+    /// `components`: wave components per train (default 200).
+    pub components: Option<i64>,
 }
 
 /// `waves.heights_m`: `{ start, stop, step }` or a list of numbers.

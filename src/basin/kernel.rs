@@ -105,8 +105,24 @@ pub(crate) struct Prepared {
 }
 
 impl Prepared {
-    /// Tabulate everything that is shared by all cells of a basin.
+    /// Tabulate everything that is shared by all cells of a basin in the equation's own
+    /// regular wave, M0 cos(omega t).
     pub fn new(eq: &super::Equation, dt: f64, n_steps: usize, calm_exit: bool) -> Prepared {
+        Prepared::with_moment(eq, &[super::MomentComponent::regular(eq)], dt, n_steps, calm_exit)
+    }
+
+    /// Tabulate everything that is shared by all cells of a basin driven by the roll moment
+    /// `sum_i m_i cos(omega_i t + eps_i)` of `moment` (the equation's `m0` and `omega` are not
+    /// used). Each table value sums its components in their order, so a table does not depend
+    /// on how its samples are split over threads; one component of phase 0 gives exactly the
+    /// table of [`Prepared::new`].
+    pub fn with_moment(
+        eq: &super::Equation,
+        moment: &[super::MomentComponent],
+        dt: f64,
+        n_steps: usize,
+        calm_exit: bool,
+    ) -> Prepared {
         let inv = 1.0 / eq.inertia;
         let wi = eq.weight * inv;
         let coef: Vec<f64> = eq.gz.coefficients.iter().map(|c| wi * c).collect();
@@ -115,10 +131,23 @@ impl Prepared {
             .enumerate()
             .map(|(i, c)| c / (2 * i + 2) as f64)
             .collect();
-        let fi = 0.5 * dt * eq.m0 * inv;
-        let forcing = (0..=2 * n_steps)
-            .map(|j| fi * (eq.omega * (0.5 * dt * j as f64)).cos())
+        let scaled: Vec<(f64, f64, f64)> = moment
+            .iter()
+            .map(|m| (0.5 * dt * m.amplitude * inv, m.omega, m.phase))
             .collect();
+        let sample = |j: usize| {
+            let t = 0.5 * dt * j as f64;
+            scaled
+                .iter()
+                .fold(0.0, |acc, &(fi, w, e)| acc + fi * (w * t + e).cos())
+        };
+        let forcing: Vec<f64> = if scaled.len() > 1 {
+            use rayon::prelude::*;
+            (0..=2 * n_steps).into_par_iter().map(sample).collect()
+        } else {
+            (0..=2 * n_steps).map(sample).collect()
+        };
+        let unforced = moment.iter().all(|m| m.amplitude == 0.0);
         let mut prepared = Prepared {
             coef,
             pot,
@@ -135,7 +164,7 @@ impl Prepared {
         };
         // method.md section 6: unforced, non-negative damping => dE/dt = -(b1 + b2|v|) v^2 <= 0,
         // so a cell inside |phi| < phi_v with E < P(phi_v) can never reach |phi| = phi_v.
-        if calm_exit && eq.m0 == 0.0 && eq.b1 >= 0.0 && eq.b2 >= 0.0 {
+        if calm_exit && unforced && eq.b1 >= 0.0 && eq.b2 >= 0.0 {
             let barrier = prepared.potential(eq.phi_v);
             let margin = calm_margin(&prepared.coef, eq.phi_v, dt);
             if barrier > 0.0 && barrier.is_finite() && margin < 1.0 {

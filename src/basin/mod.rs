@@ -44,6 +44,32 @@ pub struct Equation {
     pub omega: f64,
 }
 
+/// One harmonic of a roll moment, `amplitude cos(omega t + phase)`: the regular wave of an
+/// [`Equation`] is one of them, an irregular sea a sum of them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MomentComponent {
+    /// Moment amplitude, N m.
+    #[serde(rename = "amplitude_n_m")]
+    pub amplitude: f64,
+    /// Encounter frequency, rad/s.
+    #[serde(rename = "omega_rad_s")]
+    pub omega: f64,
+    /// Phase at t = 0, rad.
+    #[serde(rename = "phase_rad")]
+    pub phase: f64,
+}
+
+impl MomentComponent {
+    /// The equation's own regular forcing, M0 cos(omega t).
+    pub fn regular(eq: &Equation) -> MomentComponent {
+        MomentComponent {
+            amplitude: eq.m0,
+            omega: eq.omega,
+            phase: 0.0,
+        }
+    }
+}
+
 /// A cell-centred grid of initial conditions.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Grid {
@@ -204,10 +230,26 @@ pub fn compute_with(
     integ: &Integration,
     opts: &Options,
 ) -> Result<Basin> {
+    compute_driven(eq, &[MomentComponent::regular(eq)], grid, integ, opts)
+}
+
+/// The safe basin of `eq` driven by the roll moment `moment` (a sum of harmonics, e.g. one
+/// realisation of an irregular sea) instead of the equation's own regular wave. The forcing
+/// table then holds the whole record, sampled at the half steps; the only early exit is the
+/// capsize of a cell (and the calm-water exit when every amplitude is zero). `eq.m0` and
+/// `eq.omega` are used only by the time-step check.
+pub fn compute_driven(
+    eq: &Equation,
+    moment: &[MomentComponent],
+    grid: &Grid,
+    integ: &Integration,
+    opts: &Options,
+) -> Result<Basin> {
     validate_grid(grid)?;
     check_time_step(eq, integ)?;
+    validate_moment(moment)?;
     let n_steps = n_steps(integ)?;
-    let prepared = kernel::Prepared::new(eq, integ.dt, n_steps, opts.calm_exit);
+    let prepared = kernel::Prepared::with_moment(eq, moment, integ.dt, n_steps, opts.calm_exit);
     let cells = CellCentres::new(grid);
     let n = grid.n_phi * grid.n_rate;
 
@@ -371,10 +413,22 @@ pub fn rk4_trajectory(
     rate0: f64,
     integ: &Integration,
 ) -> Result<Vec<[f64; 2]>> {
+    rk4_trajectory_driven(eq, &[MomentComponent::regular(eq)], phi0, rate0, integ)
+}
+
+/// [`rk4_trajectory`] under the roll moment `moment` (see [`compute_driven`]).
+pub fn rk4_trajectory_driven(
+    eq: &Equation,
+    moment: &[MomentComponent],
+    phi0: f64,
+    rate0: f64,
+    integ: &Integration,
+) -> Result<Vec<[f64; 2]>> {
     validate_equation(eq)?;
     validate_integration(integ)?;
+    validate_moment(moment)?;
     let n = n_steps(integ)?;
-    let k = kernel::Prepared::new(eq, integ.dt, n, false);
+    let k = kernel::Prepared::with_moment(eq, moment, integ.dt, n, false);
     let (mut x, mut v) = (phi0, rate0);
     Ok((0..n)
         .map(|s| {
@@ -441,6 +495,17 @@ fn validate_grid(grid: &Grid) -> Result<()> {
                 "`{key}` must be two finite numbers [low, high] with low < high; found [{}, {}]",
                 r[0],
                 r[1]
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn validate_moment(moment: &[MomentComponent]) -> Result<()> {
+    for (i, m) in moment.iter().enumerate() {
+        if !(m.amplitude.is_finite() && m.omega.is_finite() && m.phase.is_finite()) {
+            return Err(input_err!(
+                "roll-moment component {i} must have a finite amplitude, frequency and phase; found {m:?}"
             ));
         }
     }
