@@ -13,7 +13,9 @@ use crate::Result;
 use crate::basin::{self, Basin, Equation, Grid, Integration};
 use crate::model::{RollModel, Which};
 use crate::output::{self, Progress};
+use crate::seaway::Sea;
 use crate::ship::{Reference, Ship};
+use crate::stochastic::{self, SeaHeight};
 use crate::survival::{self, Survivability};
 
 /// Basins already computed, keyed by their exact inputs. Two requests with the same equation,
@@ -118,11 +120,33 @@ pub struct Assessment {
     pub records: Vec<BasinRecord>,
     /// Time-step warnings.
     pub warnings: Vec<String>,
+    /// In an irregular sea (then `real` holds the first realisation's basins and the
+    /// survivability rows are the realisation means).
+    pub sea: Option<SeaStudy>,
+}
+
+/// The irregular-sea part of an assessment.
+pub struct SeaStudy {
+    /// The sea.
+    pub sea: Sea,
+    /// Every realisation's results per significant height.
+    pub heights: Vec<SeaHeight>,
+    /// The same ship in regular waves of height H = Hs and period T_p, for comparison.
+    pub regular: Survivability,
 }
 
 /// Number of basin requests an assessment of `ship` makes (for progress).
 pub fn basin_requests(ship: &Ship) -> usize {
     let n = ship.waves.heights.len();
+    if ship.waves.spectrum.is_irregular() {
+        let positive = ship.waves.heights.iter().filter(|&&h| h > 0.0).count();
+        let per = match ship.imo.reference {
+            Reference::Calm => 1,
+            Reference::SameWaves => 2,
+        };
+        // The calm pair, the realisations, then the regular-wave comparison (calm basins reused).
+        return 2 + positive * ship.waves.realisations * per + positive * per;
+    }
     let calm_in = ship.waves.heights.first().is_some_and(|&h| h == 0.0);
     let imo = match ship.imo.reference {
         Reference::Calm => 1,
@@ -143,6 +167,9 @@ pub fn assess(
     let heights = &ship.waves.heights;
     let h_max = heights.last().copied().unwrap_or(0.0);
 
+    if ship.waves.spectrum.is_irregular() {
+        return assess_sea(ship, model, cache, progress);
+    }
     let mut warnings = Vec::new();
     for which in [Which::Real, Which::Imo] {
         for w in basin::check_time_step(&model.equation(which, h_max), &integ)? {
@@ -226,6 +253,94 @@ pub fn assess(
         survivability,
         records,
         warnings,
+        sea: None,
+    })
+}
+
+/// [`assess`] in an irregular sea: the calm basins as usual, then one basin per realisation and
+/// significant height ([`stochastic::run`]); the survivability rows are realisation means.
+fn assess_sea(
+    ship: &Ship,
+    model: &RollModel,
+    cache: &mut BasinCache,
+    progress: &Progress,
+) -> Result<Assessment> {
+    let grid = grid_of(ship);
+    let integ = integration_of(ship);
+    let heights = &ship.waves.heights;
+    let h_max = heights.last().copied().unwrap_or(0.0);
+    let sea = Sea::new(ship, model, h_max)?;
+    let mut warnings = Vec::new();
+    for which in [Which::Real, Which::Imo] {
+        for w in basin::check_time_step(&sea.equation(model, which, h_max), &integ)? {
+            if !warnings.contains(&w) {
+                warnings.push(w);
+            }
+        }
+    }
+    // Significant steepness Hs / lambda_p above 1/15 is beyond the usual limit of wind seas
+    // (ITTC: most observed seas stay below it), and breaking is frequent there.
+    let lambda_p = 2.0 * std::f64::consts::PI * crate::G / sea.unit.omega_p.powi(2);
+    if let Some(&h) = heights.iter().find(|&&h| h / lambda_p > 1.0 / 15.0) {
+        warnings.push(format!(
+            "significant steepness Hs/lambda_p exceeds 1/15 from Hs = {h:.2} m (lambda_p = {lambda_p:.1} m at T_p = {:.2} s): steeper seas are rare and break often, results there are outside the linear wave model's range",
+            sea.peak_period
+        ));
+    }
+    let mut records = Vec::new();
+    let mut calm = |which: Which, cache: &mut BasinCache| -> Result<Arc<Basin>> {
+        progress.message(format!("{} ship, calm water", which.id()));
+        let (b, seconds, reused) = cache.get(&model.equation(which, 0.0), &grid, &integ)?;
+        records.push(BasinRecord {
+            wave_height_m: 0.0,
+            ship: which.id(),
+            safe_cells: b.safe_cells,
+            cells: b.safe.len(),
+            safe_area: b.safe_area(),
+            point_steps: b.point_steps,
+            seconds,
+            reused,
+        });
+        progress.inc();
+        Ok(b)
+    };
+    let imo_calm = calm(Which::Imo, cache)?;
+    let real_calm = calm(Which::Real, cache)?;
+    let results = stochastic::run(
+        model,
+        &sea,
+        heights,
+        ship.imo.reference,
+        &grid,
+        &integ,
+        (&imo_calm, &real_calm),
+        progress,
+    )?;
+    let rows = results.iter().map(SeaHeight::mean_row).collect();
+    let mut survivability = Survivability::new(rows);
+    survivability.verdict = format!(
+        "realisation means in an irregular sea: {}",
+        survivability.verdict.replace("H = ", "Hs = ")
+    );
+    let real = results.iter().map(|r| Arc::new(r.first.clone())).collect();
+    let imo = heights.iter().map(|_| Arc::clone(&imo_calm)).collect();
+    // The comparison in regular waves: H = Hs at T = T_p, same grid and reference.
+    let mut regular_ship = ship.clone();
+    regular_ship.waves.spectrum = crate::ship::SeaSpectrum::Regular;
+    regular_ship.waves.period = Some(sea.peak_period);
+    let regular_model = RollModel::build(&regular_ship)?;
+    let regular = assess(&regular_ship, &regular_model, cache, progress)?;
+    Ok(Assessment {
+        real,
+        imo,
+        survivability,
+        records,
+        warnings,
+        sea: Some(SeaStudy {
+            sea,
+            heights: results,
+            regular: regular.survivability,
+        }),
     })
 }
 

@@ -230,7 +230,34 @@ struct Summary<'a> {
     basins: &'a [assessment::BasinRecord],
     basins_computed: usize,
     basins_reused: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    irregular_sea: Option<SeaSummary<'a>>,
     warnings: Vec<String>,
+}
+
+/// The irregular-sea part of `summary.json`.
+#[derive(Serialize)]
+struct SeaSummary<'a> {
+    convention: String,
+    sea: &'a crate::seaway::Sea,
+    exposure_convention: &'static str,
+    per_significant_height: Vec<crate::stochastic::StochasticRow>,
+    upright_capsize: Vec<crate::stochastic::CapsizeRate>,
+    regular_waves_same_heights: &'a crate::survival::Survivability,
+}
+
+/// What the capsize probability of an irregular sea means.
+const EXPOSURE_CONVENTION: &str = "upright ship at rest at t = 0 in each realisation; capsize probability P_c = 1 - exp(-r T) over the exposure time T = basin.duration_s, with the Poisson rate r fitted (censored exponential likelihood) to the capsizes after the start-up transient of 3 / (zeta omega_n)";
+
+fn sea_summary(study: &assessment::SeaStudy) -> SeaSummary<'_> {
+    SeaSummary {
+        convention: crate::stochastic::convention(&study.sea),
+        sea: &study.sea,
+        exposure_convention: EXPOSURE_CONVENTION,
+        per_significant_height: study.heights.iter().map(|h| h.row()).collect(),
+        upright_capsize: study.heights.iter().map(|h| h.rate).collect(),
+        regular_waves_same_heights: &study.regular,
+    }
 }
 
 fn assess(args: cli::AssessArgs) -> Result<()> {
@@ -263,6 +290,9 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
     );
     files.add(out.join("criteria.csv"), criteria.to_csv().into_bytes());
     add_pictures(&mut files, &out, &ship, &model, &a)?;
+    if let Some(study) = &a.sea {
+        add_sea_outputs(&mut files, &out, &ship, study)?;
+    }
     let warnings: Vec<String> = model.warnings.iter().chain(&a.warnings).cloned().collect();
     let summary = Summary {
         program: "capsize",
@@ -283,12 +313,14 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
         basins: &a.records,
         basins_computed: cache.computed,
         basins_reused: cache.reused,
+        irregular_sea: a.sea.as_ref().map(sea_summary),
         warnings,
     };
     let json = to_json(&summary)?;
     files.add(out.join("summary.json"), json.clone().into_bytes());
     let written = files.write()?;
-    let stale = output::remove_stale(&out, "basin_H", "m.png", &written)?;
+    let mut stale = output::remove_stale(&out, "basin_H", "m.png", &written)?;
+    stale.extend(output::remove_stale(&out, "probability_Hs", "m.png", &written)?);
 
     if args.json {
         print!("{json}");
@@ -317,6 +349,9 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
             a.survivability
                 .to_table(reference_label(ship.imo.reference))
         );
+        if let Some(study) = &a.sea {
+            print!("{}", sea_table(study));
+        }
         println!(
             "{} files written to {} in {:.1} s{}",
             written.len(),
@@ -335,6 +370,105 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
     Ok(())
 }
 
+/// The irregular-sea table of the human summary.
+fn sea_table(study: &assessment::SeaStudy) -> String {
+    let mut s = format!(
+        "{}
+{:>7} {:>9} {:>9} {:>9} {:>9} {:>6} {:>6} {:>6} {:>9} {:>10} {:>10} {:>9}
+",
+        crate::stochastic::convention(&study.sea),
+        "Hs [m]",
+        "mean %",
+        "p10 %",
+        "p50 %",
+        "p90 %",
+        "GIM",
+        "p10",
+        "p90",
+        "capsized",
+        "rate [1/h]",
+        "P_c(T)",
+        "sig_phi",
+    );
+    for h in &study.heights {
+        let r = h.row();
+        s.push_str(&format!(
+            "{:>7.3} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>6.3} {:>6.3} {:>6.3} {:>6}/{:<2} {:>10.3} {:>10.4} {:>6.2} deg\n",
+            r.significant_height_m,
+            r.mean_pct,
+            r.mean_pct_p10,
+            r.mean_pct_p50,
+            r.mean_pct_p90,
+            r.gim,
+            r.gim_p10,
+            r.gim_p90,
+            r.upright_capsized,
+            r.realisations,
+            r.capsize_rate_per_h,
+            r.capsize_probability,
+            r.sigma_phi_spectral_rad.to_degrees(),
+        ));
+    }
+    s.push_str("capsized: upright starts at rest that capsized within T; rate: Poisson rate after the transient; P_c(T) = 1 - exp(-rate T), T = basin.duration_s; sig_phi: linear spectral prediction\n");
+    s
+}
+
+/// `stochastic.csv`, the probability maps and the irregular-sea survivability picture.
+fn add_sea_outputs(
+    files: &mut OutputSet,
+    out: &Path,
+    ship: &Ship,
+    study: &assessment::SeaStudy,
+) -> Result<()> {
+    files.add(
+        out.join("stochastic.csv"),
+        crate::stochastic::to_csv(&study.heights).into_bytes(),
+    );
+    let grid = assessment::grid_of(ship);
+    let caption = format!(
+        "{} spectrum, T_p = {:.2} s, seed {}, {} components; start at t = 0",
+        match ship.waves.spectrum {
+            ship::SeaSpectrum::Jonswap { gamma } => format!("JONSWAP gamma {gamma}"),
+            _ => "ITTC two-parameter".to_string(),
+        },
+        study.sea.peak_period,
+        study.sea.seed,
+        study.sea.components
+    );
+    for h in study.heights.iter().filter(|h| h.hs > 0.0) {
+        let png = plot::sea::probability_png(&plot::sea::ProbabilityMap {
+            ship_name: &ship.name,
+            hs: h.hs,
+            grid,
+            probability: &h.probability,
+            realisations: h.rows.len(),
+            caption: &caption,
+        })?;
+        files.add(out.join(format!("probability_Hs{:.2}m.png", h.hs)), png);
+    }
+    let curve: Vec<(f64, f64, f64, f64)> = study
+        .heights
+        .iter()
+        .map(|h| {
+            let r = h.row();
+            (h.hs, r.mean_pct, r.mean_pct_p10, r.mean_pct_p90)
+        })
+        .collect();
+    files.add(
+        out.join("survivability.png"),
+        plot::sea::sea_survivability_png(&plot::sea::SeaCurves {
+            ship_name: &ship.name,
+            sea: &curve,
+            regular: Some(&study.regular.rows),
+            caption: format!(
+                "{caption}; reference: {}",
+                reference_label(ship.imo.reference)
+            ),
+        })?,
+    );
+    Ok(())
+}
+
 fn add_pictures(
     files: &mut OutputSet,
     out: &Path,
@@ -343,11 +477,19 @@ fn add_pictures(
     a: &Assessment,
 ) -> Result<()> {
     let grid = assessment::grid_of(ship);
-    let forcing = format!(
-        "M0 cos(omega_e t), phase 0 at t = 0, T = {:.3} s, heading {:.0} deg",
-        model.excitation.wave_period.value,
-        model.excitation.heading * 180.0 / PI
-    );
+    let forcing = match &a.sea {
+        None => format!(
+            "M0 cos(omega_e t), phase 0 at t = 0, T = {:.3} s, heading {:.0} deg",
+            model.excitation.wave_period.value,
+            model.excitation.heading * 180.0 / PI
+        ),
+        Some(s) => format!(
+            "one wave train (realisation 1, seed {}) of the irregular sea, T_p = {:.3} s, H = Hs; heading {:.0} deg",
+            s.sea.seed,
+            s.sea.peak_period,
+            model.excitation.heading * 180.0 / PI
+        ),
+    };
     let imo_label = reference_label(ship.imo.reference);
     for ((&h, real), imo) in ship.waves.heights.iter().zip(&a.real).zip(&a.imo) {
         let png = plot::basin_png(&plot::BasinPicture {
@@ -362,7 +504,9 @@ fn add_pictures(
         files.add(out.join(format!("basin_H{h:.2}m.png")), png);
     }
     let surv = &a.survivability;
-    files.add(
+    // In an irregular sea `add_sea_outputs` draws its own survivability picture.
+    if a.sea.is_none() {
+        files.add(
         out.join("survivability.png"),
         plot::survivability_png(
             &ship.name,
@@ -372,6 +516,7 @@ fn add_pictures(
             imo_label,
         )?,
     );
+    }
     let table = match &ship.gz {
         ship::GzInput::Table { heel, gz, .. } => Some((heel.as_slice(), gz.as_slice())),
         ship::GzInput::Polynomial(_) => None,

@@ -24,6 +24,7 @@ pub mod sea;
 pub mod seaway;
 pub mod ship;
 pub mod shipfile;
+pub mod stochastic;
 pub mod survival;
 
 pub use error::{Error, Result};

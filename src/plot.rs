@@ -17,6 +17,8 @@ use plotters::prelude::{
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{BLACK, Color, FontStyle, IntoFont, RGBColor, ShapeStyle, TextStyle, WHITE};
 
+pub mod sea;
+
 use crate::basin::Grid;
 use crate::gz::GzCurve;
 use crate::survival::SurvivabilityRow;
@@ -515,6 +517,8 @@ struct Curve {
 struct PercentChart<'a> {
     title: &'a str,
     y_desc: &'a str,
+    /// The x axis title.
+    x_desc: &'a str,
     /// Smallest and largest wave height, m: the x axis, also when no value is finite.
     heights: (f64, f64),
     curves: Vec<Curve>,
@@ -571,7 +575,7 @@ fn render_percent_chart(c: &PercentChart) -> DrawResult<Vec<u8>> {
             .build_cartesian_2d(span(c.heights.0, c.heights.1), 0.0..y_top)?;
         chart
             .configure_mesh()
-            .x_desc("wave height H (m)")
+            .x_desc(c.x_desc)
             .y_desc(c.y_desc)
             .y_label_formatter(&|v| format!("{v:.0}"))
             .axis_desc_style(font(AXIS_DESC_PX))
@@ -654,6 +658,7 @@ fn render_survivability(
         legend_tail.push((Mark::Line(GREY, true), vec!["mean reaches 0 %".to_string()]));
     }
     render_percent_chart(&PercentChart {
+        x_desc: "wave height H (m)",
         title: &format!("{ship_name}: survivability against the IMO minimum ship"),
         y_desc: "survivability (% of IMO safe area)",
         heights,
@@ -899,6 +904,7 @@ pub fn sweep_png(
         })
         .collect();
     let rgb = render_percent_chart(&PercentChart {
+        x_desc: "wave height H (m)",
         title,
         y_desc: "mean survivability (%)",
         heights,

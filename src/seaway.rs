@@ -44,6 +44,9 @@ pub struct Sea {
     /// Ship speed, m/s.
     #[serde(rename = "speed_m_s")]
     pub speed: f64,
+    /// Heading, rad (90 deg = beam seas, 180 deg head seas).
+    #[serde(rename = "heading_rad")]
+    pub heading: f64,
     /// Height at which the damping was linearised to choose the band, m.
     #[serde(rename = "band_height_m")]
     pub band_height: f64,
@@ -79,6 +82,7 @@ impl Sea {
             realisations: ship.waves.realisations,
             seed: ship.waves.seed,
             speed: ship.hull.speed,
+            heading: model.excitation.heading,
             band_height: if band_height > 0.0 { band_height } else { 1.0 },
         };
         let spectrum = sea.spectrum(sea.band_height);

@@ -105,8 +105,9 @@ pub(crate) struct Prepared {
 }
 
 impl Prepared {
-    /// Tabulate everything that is shared by all cells of a basin in the equation's own
+    /// (Tests.) Tabulate everything that is shared by all cells of a basin in the equation's own
     /// regular wave, M0 cos(omega t).
+    #[cfg(test)]
     pub fn new(eq: &super::Equation, dt: f64, n_steps: usize, calm_exit: bool) -> Prepared {
         Prepared::with_moment(eq, &[super::MomentComponent::regular(eq)], dt, n_steps, calm_exit)
     }

@@ -438,6 +438,29 @@ pub fn rk4_trajectory_driven(
         .collect())
 }
 
+/// Capsize time (s) of the single start (phi0, rate0) under the roll moment `moment`, with the
+/// scalar reference kernel (the same steps and capsize test as a basin cell): the end of the
+/// first step after which |phi| > phi_v, or `f64::INFINITY` if it survives the duration.
+pub fn capsize_time_driven(
+    eq: &Equation,
+    moment: &[MomentComponent],
+    phi0: f64,
+    rate0: f64,
+    integ: &Integration,
+) -> Result<f64> {
+    validate_equation(eq)?;
+    validate_integration(integ)?;
+    validate_moment(moment)?;
+    let n = n_steps(integ)?;
+    let k = kernel::Prepared::with_moment(eq, moment, integ.dt, n, false);
+    let r = kernel::scalar_cell(&k, phi0, rate0);
+    Ok(if r.capsize_step == 0 {
+        f64::INFINITY
+    } else {
+        r.capsize_step as f64 * integ.dt
+    })
+}
+
 fn n_steps(integ: &Integration) -> Result<usize> {
     let n = (integ.duration / integ.dt).round();
     if !(1.0..=MAX_STEPS).contains(&n) {
