@@ -109,7 +109,13 @@ impl Prepared {
     /// regular wave, M0 cos(omega t).
     #[cfg(test)]
     pub fn new(eq: &super::Equation, dt: f64, n_steps: usize, calm_exit: bool) -> Prepared {
-        Prepared::with_moment(eq, &[super::MomentComponent::regular(eq)], dt, n_steps, calm_exit)
+        Prepared::with_moment(
+            eq,
+            &[super::MomentComponent::regular(eq)],
+            dt,
+            n_steps,
+            calm_exit,
+        )
     }
 
     /// Tabulate everything that is shared by all cells of a basin driven by the roll moment

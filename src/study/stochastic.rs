@@ -15,12 +15,12 @@ use serde::Serialize;
 
 use crate::Result;
 use crate::basin::{self, Basin, Grid, Integration, Options};
-use crate::model::{RollModel, Which};
-use crate::output::{self, Progress};
-use crate::sea::linear::Prediction;
-use crate::seaway::Sea;
+use crate::monitor::{self, Monitor};
+use crate::roll::sea::linear::Prediction;
+use crate::roll::seaway::Sea;
+use crate::roll::{RollModel, Which};
 use crate::ship::Reference;
-use crate::survival::{self, SurvivabilityRow};
+use crate::study::survival::{self, SurvivabilityRow};
 
 /// The q-quantile (0..1) of `values` with linear interpolation between order statistics
 /// (Hyndman & Fan type 7, the default of R and numpy). NaN if `values` is empty.
@@ -180,9 +180,8 @@ impl SeaHeight {
     /// The realisation-mean survivability row (each column averaged in realisation order).
     pub fn mean_row(&self) -> SurvivabilityRow {
         let n = self.rows.len() as f64;
-        let avg = |f: fn(&SurvivabilityRow) -> f64| {
-            self.rows.iter().map(f).fold(0.0, |a, b| a + b) / n
-        };
+        let avg =
+            |f: fn(&SurvivabilityRow) -> f64| self.rows.iter().map(f).fold(0.0, |a, b| a + b) / n;
         SurvivabilityRow {
             wave_height_m: self.hs,
             safe_area_ship: avg(|r| r.safe_area_ship),
@@ -233,7 +232,7 @@ pub fn run(
     grid: &Grid,
     integ: &Integration,
     calm: (&Basin, &Basin),
-    progress: &Progress,
+    monitor: &dyn Monitor,
 ) -> Result<Vec<SeaHeight>> {
     let (imo_calm, real_calm) = calm;
     let phi_scale = model.real.gz.phi_v;
@@ -254,19 +253,19 @@ pub fn run(
             let (b, imo) = if hs == 0.0 {
                 (real_calm.clone(), imo_calm.clone())
             } else {
-                output::check_interrupt()?;
-                progress.message(format!(
+                monitor::check(monitor)?;
+                monitor.message(&format!(
                     "real ship, Hs = {hs:.3} m, realisation {} of {n}",
                     j + 1
                 ));
                 let m = sea.moment(model, hs, j);
                 let b = basin::compute_driven(&eq, &m, grid, integ, &opts)?;
-                progress.inc();
+                monitor.unit_done();
                 let imo = match reference {
                     Reference::Calm => imo_calm.clone(),
                     Reference::SameWaves => {
                         let i = basin::compute_driven(&eq_imo, &m, grid, integ, &opts)?;
-                        progress.inc();
+                        monitor.unit_done();
                         i
                     }
                 };
@@ -280,7 +279,11 @@ pub fn run(
                 *c += u32::from(s);
             }
             let disc = survival::safe_disc_radius(&b, phi_scale, rate_scale);
-            let lim = if calm_disc > 0.0 { disc / calm_disc } else { 0.0 };
+            let lim = if calm_disc > 0.0 {
+                disc / calm_disc
+            } else {
+                0.0
+            };
             rows.push(survival::row(hs, &b, &imo, real_calm, lim));
             if first.is_none() {
                 first = Some(b);
@@ -304,9 +307,10 @@ pub fn convention(sea: &Sea) -> String {
     format!(
         "irregular sea: {} spectrum, T_p = {:.3} s ({}), {} wave components with random frequencies inside equal bins over {:.3}..{:.3} rad/s and random phases (ChaCha8, seed {}), {} realisations per significant height; heights are significant heights Hs = 4 sqrt(m0); heading {:.0} deg (90 = beam seas)",
         match sea.unit.shape {
-            crate::sea::spectrum::Shape::PiersonMoskowitz =>
+            crate::roll::sea::spectrum::Shape::PiersonMoskowitz =>
                 "ITTC two-parameter (Pierson-Moskowitz)".to_string(),
-            crate::sea::spectrum::Shape::Jonswap { gamma } => format!("JONSWAP (gamma = {gamma})"),
+            crate::roll::sea::spectrum::Shape::Jonswap { gamma } =>
+                format!("JONSWAP (gamma = {gamma})"),
         },
         sea.peak_period,
         sea.peak_period_source,
@@ -322,13 +326,103 @@ pub fn convention(sea: &Sea) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::assessment::{self, BasinCache};
+    use crate::basin::BasinCache;
+    use crate::monitor::Silent;
     use crate::ship::Ship;
+    use crate::study::assess as assessment;
+
+    use crate::basin::{Kernel, Options as KernelOptions};
+    use crate::roll::seaway::moment_of;
+
+    fn coaster_model(waves: &str) -> (Ship, RollModel) {
+        let text = format!(
+            "{}\n[waves]\nheights_m = [0.0, 1.0]\n{waves}\n",
+            include_str!("../../ships/coaster45.toml")
+                .split("[waves]")
+                .next()
+                .expect("text before [waves]")
+        );
+        let ship = crate::ship::parse_str(&text, "coaster45.toml").expect("valid ship");
+        let model = RollModel::build(&ship).expect("valid model");
+        (ship, model)
+    }
+
+    #[test]
+    fn one_wave_component_is_exactly_the_regular_wave() {
+        // A single wave of height H = 1.7 m at the model's wave frequency, phase 0, gives the
+        // model's regular M0 and omega_e bit for bit, hence the same basin.
+        let (ship, model) = coaster_model("heading_deg = 60.0");
+        let e = &model.excitation;
+        let c = moment_of(&model, ship.hull.speed, e.wave_frequency, 1.7 / 2.0, 0.0);
+        let eq = model.equation(Which::Real, 1.7);
+        assert_eq!(c.amplitude.to_bits(), eq.m0.to_bits());
+        assert_eq!(c.omega.to_bits(), eq.omega.to_bits());
+        let grid = Grid {
+            n_phi: 24,
+            n_rate: 24,
+            phi_range: [-1.0, 1.0],
+            rate_range: [-0.6, 0.6],
+        };
+        let integ = Integration {
+            duration: 120.0,
+            dt: 0.05,
+        };
+        let regular = basin::compute(&eq, &grid, &integ).unwrap();
+        let driven =
+            basin::compute_driven(&eq, &[c], &grid, &integ, &KernelOptions::default()).unwrap();
+        assert_eq!(regular.safe, driven.safe);
+        let bits =
+            |b: &basin::Basin| -> Vec<u64> { b.capsize_time.iter().map(|t| t.to_bits()).collect() };
+        assert_eq!(bits(&regular), bits(&driven));
+        assert!(regular.safe_cells > 0 && regular.safe_cells < 24 * 24);
+    }
+
+    #[test]
+    fn sea_basins_do_not_depend_on_threads_or_kernel_and_follow_the_seed() {
+        let (ship, model) = coaster_model("spectrum = \"jonswap\"\nseed = 5\ncomponents = 60");
+        let sea = Sea::new(&ship, &model, 1.0).unwrap();
+        let eq = sea.equation(&model, Which::Real, 1.5);
+        let m = sea.moment(&model, 1.5, 2);
+        assert_eq!(m, sea.moment(&model, 1.5, 2), "reproducible from the seed");
+        assert_ne!(m, sea.moment(&model, 1.5, 3));
+        let grid = Grid {
+            n_phi: 20,
+            n_rate: 20,
+            phi_range: [-1.0, 1.0],
+            rate_range: [-0.6, 0.6],
+        };
+        let integ = Integration {
+            duration: 100.0,
+            dt: 0.05,
+        };
+        let run = |threads: usize, kernel: Kernel| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                let opts = KernelOptions {
+                    kernel,
+                    calm_exit: true,
+                };
+                basin::compute_driven(&eq, &m, &grid, &integ, &opts).unwrap()
+            })
+        };
+        let one = run(1, Kernel::Auto);
+        let two = run(2, Kernel::Auto);
+        let scalar = run(2, Kernel::Scalar);
+        assert_eq!(one.safe, two.safe);
+        assert_eq!(one.safe, scalar.safe);
+        let bits =
+            |b: &basin::Basin| -> Vec<u64> { b.capsize_time.iter().map(|t| t.to_bits()).collect() };
+        assert_eq!(bits(&one), bits(&two));
+        assert_eq!(bits(&one), bits(&scalar));
+    }
 
     fn sea_ship(seed: u64) -> Ship {
         let text = format!(
             "{}\n[waves]\nheights_m = [0.0, 3.0]\nspectrum = \"jonswap\"\nrealisations = 3\nseed = {seed}\ncomponents = 80\n[basin]\ngrid = [12, 12]\nroll_range_rad = [-1.2, 1.2]\nrate_range_rad_s = [-0.8, 0.8]\nduration_s = 150.0\n",
-            include_str!("../ships/coaster45.toml")
+            include_str!("../../ships/coaster45.toml")
                 .split("[waves]")
                 .next()
                 .expect("text before [waves]")
@@ -344,13 +438,18 @@ mod tests {
             .unwrap();
         pool.install(|| {
             let model = RollModel::build(ship).unwrap();
-            let a = assessment::assess(ship, &model, &mut BasinCache::new(), &Progress::new(0, true))
-                .unwrap();
+            let a = assessment::assess(ship, &model, &mut BasinCache::new(), &Silent).unwrap();
             let study = a.sea.expect("an irregular sea");
             let mut bits = Vec::new();
             for h in &study.heights {
                 let r = h.row();
-                for v in [r.mean_pct, r.mean_pct_p10, r.mean_pct_p90, r.gim, r.capsize_rate_per_h] {
+                for v in [
+                    r.mean_pct,
+                    r.mean_pct_p10,
+                    r.mean_pct_p90,
+                    r.gim,
+                    r.capsize_rate_per_h,
+                ] {
                     bits.push(v.to_bits());
                 }
                 bits.extend(h.probability.iter().map(|p| p.to_bits()));
@@ -365,15 +464,26 @@ mod tests {
         let ship = sea_ship(9);
         let one = study_bits(&ship, 1);
         assert_eq!(one, study_bits(&ship, 2), "1 and 2 threads");
-        assert_ne!(one, study_bits(&sea_ship(10), 1), "another seed, another sea");
+        assert_ne!(
+            one,
+            study_bits(&sea_ship(10), 1),
+            "another seed, another sea"
+        );
         // Hs = 3 m erodes the basin in some realisation: the map is not all 0 or 1 there.
         let model = RollModel::build(&ship).unwrap();
-        let a = assessment::assess(&ship, &model, &mut BasinCache::new(), &Progress::new(0, true))
-            .unwrap();
+        let a = assessment::assess(&ship, &model, &mut BasinCache::new(), &Silent).unwrap();
         let s = a.sea.unwrap();
-        assert!(s.heights[0].probability.iter().all(|&p| p == 0.0 || p == 1.0));
+        assert!(
+            s.heights[0]
+                .probability
+                .iter()
+                .all(|&p| p == 0.0 || p == 1.0)
+        );
         assert_eq!(s.regular.rows.len(), 2);
-        assert_eq!(a.survivability.rows[1].mean_pct, s.heights[1].row().mean_pct);
+        assert_eq!(
+            a.survivability.rows[1].mean_pct,
+            s.heights[1].row().mean_pct
+        );
     }
 
     #[test]

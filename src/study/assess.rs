@@ -3,31 +3,18 @@
 //! integration settings, then the survivability rows and limiting heights.
 //! Used by `assess`, `sweep` (where the cache reuses basins across cases) and `check`.
 
-use std::collections::HashMap;
 use std::sync::Arc;
-use std::time::Instant;
 
 use serde::Serialize;
 
 use crate::Result;
-use crate::basin::{self, Basin, Equation, Grid, Integration};
-use crate::model::{RollModel, Which};
-use crate::output::{self, Progress};
-use crate::seaway::Sea;
+use crate::basin::{self, Basin, BasinCache, Grid, Integration};
+use crate::monitor::Monitor;
+use crate::roll::seaway::Sea;
+use crate::roll::{RollModel, Which};
 use crate::ship::{Reference, Ship};
-use crate::stochastic::{self, SeaHeight};
-use crate::survival::{self, Survivability};
-
-/// Basins already computed, keyed by their exact inputs. Two requests with the same equation,
-/// grid and integration settings get the same basin, computed once.
-#[derive(Default)]
-pub struct BasinCache {
-    basins: HashMap<String, Arc<Basin>>,
-    /// Basins computed.
-    pub computed: usize,
-    /// Requests answered from the cache.
-    pub reused: usize,
-}
+use crate::study::stochastic::{self, SeaHeight};
+use crate::study::survival::{self, Survivability};
 
 /// One basin of an assessment, for the summary.
 #[derive(Debug, Clone, Serialize)]
@@ -49,45 +36,6 @@ pub struct BasinRecord {
     pub seconds: f64,
     /// Whether it came from the cache.
     pub reused: bool,
-}
-
-/// The key of a basin: its equation as an ODE (the forcing frequency does not matter without
-/// forcing), the grid and the integration settings, serialised exactly (shortest round-trip
-/// floats), so equal keys mean bit-identical basins.
-fn cache_key(eq: &Equation, grid: &Grid, integ: &Integration) -> String {
-    let mut eq = eq.clone();
-    if eq.m0 == 0.0 {
-        eq.omega = 0.0;
-    }
-    serde_json::to_string(&(eq, grid, integ)).expect("plain numbers serialise")
-}
-
-impl BasinCache {
-    /// A new, empty cache.
-    pub fn new() -> Self {
-        Self::default()
-    }
-
-    /// The basin for these inputs, computed if not already known.
-    pub fn get(
-        &mut self,
-        eq: &Equation,
-        grid: &Grid,
-        integ: &Integration,
-    ) -> Result<(Arc<Basin>, f64, bool)> {
-        let key = cache_key(eq, grid, integ);
-        if let Some(b) = self.basins.get(&key) {
-            self.reused += 1;
-            return Ok((Arc::clone(b), 0.0, true));
-        }
-        output::check_interrupt()?;
-        let start = Instant::now();
-        let b = Arc::new(basin::compute(eq, grid, integ)?);
-        let seconds = start.elapsed().as_secs_f64();
-        self.computed += 1;
-        self.basins.insert(key, Arc::clone(&b));
-        Ok((b, seconds, false))
-    }
 }
 
 /// The grid of a ship's `[basin]` settings.
@@ -160,7 +108,7 @@ pub fn assess(
     ship: &Ship,
     model: &RollModel,
     cache: &mut BasinCache,
-    progress: &Progress,
+    monitor: &dyn Monitor,
 ) -> Result<Assessment> {
     let grid = grid_of(ship);
     let integ = integration_of(ship);
@@ -168,7 +116,7 @@ pub fn assess(
     let h_max = heights.last().copied().unwrap_or(0.0);
 
     if ship.waves.spectrum.is_irregular() {
-        return assess_sea(ship, model, cache, progress);
+        return assess_sea(ship, model, cache, monitor);
     }
     let mut warnings = Vec::new();
     for which in [Which::Real, Which::Imo] {
@@ -191,8 +139,8 @@ pub fn assess(
 
     let mut records = Vec::new();
     let mut request = |which: Which, h: f64, cache: &mut BasinCache| -> Result<Arc<Basin>> {
-        progress.message(format!("{} ship, H = {h:.3} m", which.id()));
-        let (b, seconds, reused) = cache.get(&model.equation(which, h), &grid, &integ)?;
+        monitor.message(&format!("{} ship, H = {h:.3} m", which.id()));
+        let (b, seconds, reused) = cache.get(&model.equation(which, h), &grid, &integ, monitor)?;
         records.push(BasinRecord {
             wave_height_m: h,
             ship: which.id(),
@@ -203,7 +151,7 @@ pub fn assess(
             seconds,
             reused,
         });
-        progress.inc();
+        monitor.unit_done();
         Ok(b)
     };
 
@@ -263,7 +211,7 @@ fn assess_sea(
     ship: &Ship,
     model: &RollModel,
     cache: &mut BasinCache,
-    progress: &Progress,
+    monitor: &dyn Monitor,
 ) -> Result<Assessment> {
     let grid = grid_of(ship);
     let integ = integration_of(ship);
@@ -289,8 +237,9 @@ fn assess_sea(
     }
     let mut records = Vec::new();
     let mut calm = |which: Which, cache: &mut BasinCache| -> Result<Arc<Basin>> {
-        progress.message(format!("{} ship, calm water", which.id()));
-        let (b, seconds, reused) = cache.get(&model.equation(which, 0.0), &grid, &integ)?;
+        monitor.message(&format!("{} ship, calm water", which.id()));
+        let (b, seconds, reused) =
+            cache.get(&model.equation(which, 0.0), &grid, &integ, monitor)?;
         records.push(BasinRecord {
             wave_height_m: 0.0,
             ship: which.id(),
@@ -301,7 +250,7 @@ fn assess_sea(
             seconds,
             reused,
         });
-        progress.inc();
+        monitor.unit_done();
         Ok(b)
     };
     let imo_calm = calm(Which::Imo, cache)?;
@@ -314,7 +263,7 @@ fn assess_sea(
         &grid,
         &integ,
         (&imo_calm, &real_calm),
-        progress,
+        monitor,
     )?;
     let rows = results.iter().map(SeaHeight::mean_row).collect();
     let mut survivability = Survivability::new(rows);
@@ -329,7 +278,7 @@ fn assess_sea(
     regular_ship.waves.spectrum = crate::ship::SeaSpectrum::Regular;
     regular_ship.waves.period = Some(sea.peak_period);
     let regular_model = RollModel::build(&regular_ship)?;
-    let regular = assess(&regular_ship, &regular_model, cache, progress)?;
+    let regular = assess(&regular_ship, &regular_model, cache, monitor)?;
     Ok(Assessment {
         real,
         imo,
@@ -342,39 +291,4 @@ fn assess_sea(
             regular: regular.survivability,
         }),
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn calm_basins_are_shared_whatever_the_wave_frequency() {
-        // The canonical case on a small grid and a short run.
-        let (base, grid, _) = crate::basin::canonical_case(0.0);
-        let eq = |m0: f64, omega: f64| Equation {
-            m0,
-            omega,
-            ..base.clone()
-        };
-        let grid = Grid {
-            n_phi: 8,
-            n_rate: 8,
-            ..grid
-        };
-        let integ = Integration {
-            duration: 20.0,
-            dt: 0.1,
-        };
-        let mut cache = BasinCache::new();
-        let (a, _, _) = cache.get(&eq(0.0, 0.5), &grid, &integ).unwrap();
-        let (b, _, reused) = cache.get(&eq(0.0, 0.7), &grid, &integ).unwrap();
-        assert!(reused, "without forcing the frequency is irrelevant");
-        assert_eq!(a.safe, b.safe);
-        let (_, _, reused) = cache.get(&eq(1e5, 0.7), &grid, &integ).unwrap();
-        assert!(!reused);
-        let (_, _, reused) = cache.get(&eq(1e5, 0.5), &grid, &integ).unwrap();
-        assert!(!reused, "with forcing the frequency matters");
-        assert_eq!((cache.computed, cache.reused), (3, 1));
-    }
 }

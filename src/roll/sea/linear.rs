@@ -143,7 +143,9 @@ pub fn predict_density(
 pub const LOW_CUTOFF: f64 = 0.5;
 
 /// Upper cut-off candidates, multiples of w_p.
-const CUTOFF_LADDER: [f64; 12] = [2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 16.0, 20.0];
+const CUTOFF_LADDER: [f64; 12] = [
+    2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 16.0, 20.0,
+];
 
 /// Relative change of sigma_phi allowed when the upper cut-off is doubled.
 pub const CUTOFF_TOLERANCE: f64 = 1e-3;
@@ -197,7 +199,11 @@ mod tests {
         let p = predict_density(&r, &|_| 0.01, &drive, [0.005, 100.0], 1.0);
         let var = PI * 0.01 * 1e12 / (2.0 * r.b1 * r.stiffness);
         let var_rate = PI * 0.01 * 1e12 / (2.0 * r.b1 * r.inertia);
-        assert!((p.sigma_phi.powi(2) / var - 1.0).abs() < 1e-3, "{}", p.sigma_phi);
+        assert!(
+            (p.sigma_phi.powi(2) / var - 1.0).abs() < 1e-3,
+            "{}",
+            p.sigma_phi
+        );
         assert!((p.sigma_rate.powi(2) / var_rate - 1.0).abs() < 2e-3);
         // T_z = 2 pi sqrt(I / K) = T_n for white noise.
         assert!((p.zero_crossing_period / 8.0 - 1.0).abs() < 2e-3);
@@ -211,11 +217,15 @@ mod tests {
         let p = predict(&r, &s, &drive, [0.3, 10.0], 0.8);
         // B_eq = B1 + sqrt(8/pi) B2 sigma' to the bisection's precision.
         let expected = r.b1 + (8.0 / PI).sqrt() * 5e6 * p.sigma_rate;
-        assert!((p.b_eq / expected - 1.0).abs() < 1e-12, "{} {expected}", p.b_eq);
+        assert!(
+            (p.b_eq / expected - 1.0).abs() < 1e-12,
+            "{} {expected}",
+            p.b_eq
+        );
         assert!(p.b_eq > r.b1);
         // Rice: nu = sigma' / (2 pi sigma) exp(-phi_v^2 / (2 sigma^2)).
-        let nu = p.sigma_rate / (2.0 * PI * p.sigma_phi)
-            * (-0.64 / (2.0 * p.sigma_phi.powi(2))).exp();
+        let nu =
+            p.sigma_rate / (2.0 * PI * p.sigma_phi) * (-0.64 / (2.0 * p.sigma_phi.powi(2))).exp();
         assert!((p.upcrossing_rate / nu - 1.0).abs() < 1e-12);
     }
 

@@ -183,7 +183,11 @@ mod tests {
         // Tz = T_p / ((5/4)^(1/4) pi^(1/4)) = 0.710 T_p and T1 = T_p / ((5/4)^(1/4) Gamma(3/4))
         // = 0.772 T_p (the ITTC relations). Gamma(3/4) = 1.2254167024651776.
         let s = Spectrum::new(Shape::PiersonMoskowitz, 3.0, 9.0).unwrap();
-        assert!(close(s.moment(0), 9.0 / 16.0, 1e-10), "m0 = {}", s.moment(0));
+        assert!(
+            close(s.moment(0), 9.0 / 16.0, 1e-10),
+            "m0 = {}",
+            s.moment(0)
+        );
         let tz = 9.0 / (1.25f64.powf(0.25) * PI.powf(0.25));
         assert!(close(s.zero_crossing_period(), tz, 1e-9), "Tz");
         assert!((tz / 9.0 - 0.7104).abs() < 1e-4);
@@ -193,7 +197,11 @@ mod tests {
         // its constants.
         let w: f64 = 0.8;
         let ittc = 173.0 * 9.0 / t1.powi(4) / w.powi(5) * (-691.0 / (t1.powi(4) * w.powi(4))).exp();
-        assert!(close(s.density(w), ittc, 3e-3), "{} vs {ittc}", s.density(w));
+        assert!(
+            close(s.density(w), ittc, 3e-3),
+            "{} vs {ittc}",
+            s.density(w)
+        );
     }
 
     #[test]
@@ -201,7 +209,11 @@ mod tests {
         // m0 = Hs^2/16 to quadrature accuracy, and C(3.3) = 0.6558 (the approximation
         // 1 - 0.287 ln 3.3 = 0.6573 is 0.24 % high).
         let s = Spectrum::new(Shape::Jonswap { gamma: 3.3 }, 2.0, 8.0).unwrap();
-        assert!(close(s.moment(0), 4.0 / 16.0, 1e-10), "m0 = {}", s.moment(0));
+        assert!(
+            close(s.moment(0), 4.0 / 16.0, 1e-10),
+            "m0 = {}",
+            s.moment(0)
+        );
         assert!((s.scale - 0.6558).abs() < 1e-4, "C = {}", s.scale);
         // The peak stays at w_p and is higher than the PM peak by gamma C.
         let pm = Spectrum::new(Shape::PiersonMoskowitz, 2.0, 8.0).unwrap();

@@ -20,8 +20,8 @@ use plotters::style::{BLACK, Color, FontStyle, IntoFont, RGBColor, ShapeStyle, T
 pub mod sea;
 
 use crate::basin::Grid;
-use crate::gz::GzCurve;
-use crate::survival::SurvivabilityRow;
+use crate::stability::gz::GzCurve;
+use crate::study::survival::SurvivabilityRow;
 use crate::{Error, Result};
 
 /// Cell safe for neither ship (method.md section 5: white).
@@ -1095,7 +1095,7 @@ mod tests {
 
     fn gz_curve(c: Vec<f64>, phi_v: f64) -> GzCurve {
         GzCurve {
-            polynomial: crate::gz::OddPolynomial::new(c),
+            polynomial: crate::stability::gz::OddPolynomial::new(c),
             phi_v,
             source: "test".into(),
             rms_residual: None,

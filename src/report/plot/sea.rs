@@ -14,7 +14,7 @@ use super::{
     render_percent_chart,
 };
 use crate::basin::Grid;
-use crate::survival::SurvivabilityRow;
+use crate::study::survival::SurvivabilityRow;
 use crate::{Error, Result};
 
 /// Width x height of the probability map, px.
@@ -126,7 +126,8 @@ fn render_map(p: &ProbabilityMap) -> DrawResult<Vec<u8>> {
     };
     let (pw, ph) = ((x1 - x0) as f64, (y1 - y0) as f64);
     for y in y0..y1 {
-        let from_top = ((((y - y0) as f64 + 0.5) / ph * g.n_rate as f64) as usize).min(g.n_rate - 1);
+        let from_top =
+            ((((y - y0) as f64 + 0.5) / ph * g.n_rate as f64) as usize).min(g.n_rate - 1);
         let j = g.n_rate - 1 - from_top;
         for x in x0..x1 {
             let i = ((((x - x0) as f64 + 0.5) / pw * g.n_phi as f64) as usize).min(g.n_phi - 1);
@@ -137,7 +138,10 @@ fn render_map(p: &ProbabilityMap) -> DrawResult<Vec<u8>> {
     }
     {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        root.draw(&Rectangle::new([(x0 - 1, y0 - 1), (x1, y1)], FRAME.stroke_width(1)))?;
+        root.draw(&Rectangle::new(
+            [(x0 - 1, y0 - 1), (x1, y1)],
+            FRAME.stroke_width(1),
+        ))?;
         root.present()?;
     }
     Ok(buf)

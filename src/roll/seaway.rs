@@ -10,13 +10,13 @@
 
 use serde::Serialize;
 
+use super::equation::{Equation, MomentComponent};
+use super::sea::linear::{self, LinearRoll, Prediction};
+use super::sea::spectrum::{Shape, Spectrum};
+use super::sea::synthesis;
+use super::{RollModel, Which};
 use crate::Result;
-use crate::basin::{Equation, MomentComponent};
 use crate::input_err;
-use crate::model::{RollModel, Which};
-use crate::sea::linear::{self, LinearRoll, Prediction};
-use crate::sea::spectrum::{Shape, Spectrum};
-use crate::sea::synthesis;
 use crate::ship::{SeaSpectrum, Ship};
 
 /// An irregular sea for one ship: spectrum shape and peak period, the synthesis band and the
@@ -66,7 +66,10 @@ impl Sea {
             SeaSpectrum::PiersonMoskowitz => Shape::PiersonMoskowitz,
         };
         let (peak_period, peak_period_source) = match ship.waves.peak_period {
-            Some(t) => (t, "given in the ship file (`waves.peak_period_s`)".to_string()),
+            Some(t) => (
+                t,
+                "given in the ship file (`waves.peak_period_s`)".to_string(),
+            ),
             None => (
                 model.real.period_n,
                 "the real ship's natural roll period (default)".to_string(),
@@ -94,10 +97,7 @@ impl Sea {
 
     /// The spectrum at significant height `hs`, m.
     pub fn spectrum(&self, hs: f64) -> Spectrum {
-        Spectrum {
-            hs,
-            ..self.unit
-        }
+        Spectrum { hs, ..self.unit }
     }
 
     /// Roll moment per metre of wave amplitude and encounter frequency of a wave of frequency
@@ -182,12 +182,11 @@ pub fn linear_roll(model: &RollModel, which: Which) -> (LinearRoll, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::basin::{self, Grid, Integration, Kernel, Options};
 
     fn coaster(waves: &str) -> (Ship, RollModel) {
         let text = format!(
             "{}\n[waves]\nheights_m = [0.0, 1.0]\n{waves}\n",
-            include_str!("../ships/coaster45.toml")
+            include_str!("../../ships/coaster45.toml")
                 .split("[waves]")
                 .next()
                 .expect("text before [waves]")
@@ -195,80 +194,6 @@ mod tests {
         let ship = crate::ship::parse_str(&text, "coaster45.toml").expect("valid ship");
         let model = RollModel::build(&ship).expect("valid model");
         (ship, model)
-    }
-
-    #[test]
-    fn one_wave_component_is_exactly_the_regular_wave() {
-        // A single wave of height H = 1.7 m at the model's wave frequency, phase 0, gives the
-        // model's regular M0 and omega_e bit for bit, hence the same basin.
-        let (ship, model) = coaster("heading_deg = 60.0");
-        let e = &model.excitation;
-        let c = moment_of(&model, ship.hull.speed, e.wave_frequency, 1.7 / 2.0, 0.0);
-        let eq = model.equation(Which::Real, 1.7);
-        assert_eq!(c.amplitude.to_bits(), eq.m0.to_bits());
-        assert_eq!(c.omega.to_bits(), eq.omega.to_bits());
-        let grid = Grid {
-            n_phi: 24,
-            n_rate: 24,
-            phi_range: [-1.0, 1.0],
-            rate_range: [-0.6, 0.6],
-        };
-        let integ = Integration {
-            duration: 120.0,
-            dt: 0.05,
-        };
-        let regular = basin::compute(&eq, &grid, &integ).unwrap();
-        let driven =
-            basin::compute_driven(&eq, &[c], &grid, &integ, &Options::default()).unwrap();
-        assert_eq!(regular.safe, driven.safe);
-        let bits = |b: &basin::Basin| -> Vec<u64> {
-            b.capsize_time.iter().map(|t| t.to_bits()).collect()
-        };
-        assert_eq!(bits(&regular), bits(&driven));
-        assert!(regular.safe_cells > 0 && regular.safe_cells < 24 * 24);
-    }
-
-    #[test]
-    fn sea_basins_do_not_depend_on_threads_or_kernel_and_follow_the_seed() {
-        let (ship, model) = coaster("spectrum = \"jonswap\"\nseed = 5\ncomponents = 60");
-        let sea = Sea::new(&ship, &model, 1.0).unwrap();
-        let eq = sea.equation(&model, Which::Real, 1.5);
-        let m = sea.moment(&model, 1.5, 2);
-        assert_eq!(m, sea.moment(&model, 1.5, 2), "reproducible from the seed");
-        assert_ne!(m, sea.moment(&model, 1.5, 3));
-        let grid = Grid {
-            n_phi: 20,
-            n_rate: 20,
-            phi_range: [-1.0, 1.0],
-            rate_range: [-0.6, 0.6],
-        };
-        let integ = Integration {
-            duration: 100.0,
-            dt: 0.05,
-        };
-        let run = |threads: usize, kernel: Kernel| {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
-            pool.install(|| {
-                let opts = Options {
-                    kernel,
-                    calm_exit: true,
-                };
-                basin::compute_driven(&eq, &m, &grid, &integ, &opts).unwrap()
-            })
-        };
-        let one = run(1, Kernel::Auto);
-        let two = run(2, Kernel::Auto);
-        let scalar = run(2, Kernel::Scalar);
-        assert_eq!(one.safe, two.safe);
-        assert_eq!(one.safe, scalar.safe);
-        let bits = |b: &basin::Basin| -> Vec<u64> {
-            b.capsize_time.iter().map(|t| t.to_bits()).collect()
-        };
-        assert_eq!(bits(&one), bits(&two));
-        assert_eq!(bits(&one), bits(&scalar));
     }
 
     #[test]

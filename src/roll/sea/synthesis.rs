@@ -124,6 +124,9 @@ mod tests {
                 / n as f64;
             mean += var / 20.0;
         }
-        assert!((mean / 1.0 - 1.0).abs() < 0.03, "variance {mean} m^2, m0 = 1");
+        assert!(
+            (mean / 1.0 - 1.0).abs() < 0.03,
+            "variance {mean} m^2, m0 = 1"
+        );
     }
 }
