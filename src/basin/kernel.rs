@@ -6,6 +6,8 @@
 //! Both kernels perform the same IEEE operations in the same order (plain `a * b + c`, never
 //! fused), so they agree bit for bit on every target.
 
+use super::forcing::{ForcingTable, TimeGrid};
+
 /// Steps between compactions of a tile, "all lanes done" checks and calm-water exit tests.
 /// Capsize is still tested (and the lane frozen) after every step; the round length only bounds
 /// how long a dead lane idles before it is dropped. Results do not depend on it except through
@@ -90,8 +92,8 @@ pub(crate) struct Prepared {
     pub full: Terms,
     /// Capsize angle.
     pub phi_v: f64,
-    /// (dt/2) (M0 / I) cos(omega t) at t = j dt / 2, j = 0 ..= 2 n_steps.
-    pub forcing: Vec<f64>,
+    /// (dt/2) M(t) / I at the half steps (one period when periodic).
+    pub forcing: ForcingTable,
     /// Number of RK4 steps.
     pub n_steps: usize,
     /// dt, dt / 2, dt / 6.
@@ -105,31 +107,9 @@ pub(crate) struct Prepared {
 }
 
 impl Prepared {
-    /// (Tests.) Tabulate everything that is shared by all cells of a basin in the equation's own
-    /// regular wave, M0 cos(omega t).
-    #[cfg(test)]
-    pub fn new(eq: &super::Equation, dt: f64, n_steps: usize, calm_exit: bool) -> Prepared {
-        Prepared::with_moment(
-            eq,
-            &[super::MomentComponent::regular(eq)],
-            dt,
-            n_steps,
-            calm_exit,
-        )
-    }
-
-    /// Tabulate everything that is shared by all cells of a basin driven by the roll moment
-    /// `sum_i m_i cos(omega_i t + eps_i)` of `moment` (the equation's `m0` and `omega` are not
-    /// used). Each table value sums its components in their order, so a table does not depend
-    /// on how its samples are split over threads; one component of phase 0 gives exactly the
-    /// table of [`Prepared::new`].
-    pub fn with_moment(
-        eq: &super::Equation,
-        moment: &[super::MomentComponent],
-        dt: f64,
-        n_steps: usize,
-        calm_exit: bool,
-    ) -> Prepared {
+    /// Tabulate everything that is shared by all cells of a basin.
+    pub fn new(eq: &super::Equation, time: &TimeGrid, calm_exit: bool) -> Prepared {
+        let (dt, n_steps) = (time.dt, time.n_steps);
         let inv = 1.0 / eq.inertia;
         let wi = eq.weight * inv;
         let coef: Vec<f64> = eq.gz.coefficients.iter().map(|c| wi * c).collect();
@@ -138,23 +118,7 @@ impl Prepared {
             .enumerate()
             .map(|(i, c)| c / (2 * i + 2) as f64)
             .collect();
-        let scaled: Vec<(f64, f64, f64)> = moment
-            .iter()
-            .map(|m| (0.5 * dt * m.amplitude * inv, m.omega, m.phase))
-            .collect();
-        let sample = |j: usize| {
-            let t = 0.5 * dt * j as f64;
-            scaled
-                .iter()
-                .fold(0.0, |acc, &(fi, w, e)| acc + fi * (w * t + e).cos())
-        };
-        let forcing: Vec<f64> = if scaled.len() > 1 {
-            use rayon::prelude::*;
-            (0..=2 * n_steps).into_par_iter().map(sample).collect()
-        } else {
-            (0..=2 * n_steps).map(sample).collect()
-        };
-        let unforced = moment.iter().all(|m| m.amplitude == 0.0);
+        let forcing = ForcingTable::harmonic(0.5 * dt * eq.m0 * inv, eq.omega, time);
         let mut prepared = Prepared {
             coef,
             pot,
@@ -169,9 +133,9 @@ impl Prepared {
             third: 1.0 / 3.0,
             calm_limit: None,
         };
-        // method.md section 6: unforced, non-negative damping => dE/dt = -(b1 + b2|v|) v^2 <= 0,
+        // docs/method.md section 6: unforced, non-negative damping => dE/dt = -(b1 + b2|v|) v^2 <= 0,
         // so a cell inside |phi| < phi_v with E < P(phi_v) can never reach |phi| = phi_v.
-        if calm_exit && unforced && eq.b1 >= 0.0 && eq.b2 >= 0.0 {
+        if calm_exit && eq.m0 == 0.0 && eq.b1 >= 0.0 && eq.b2 >= 0.0 {
             let barrier = prepared.potential(eq.phi_v);
             let margin = calm_margin(&prepared.coef, eq.phi_v, dt);
             if barrier > 0.0 && barrier.is_finite() && margin < 1.0 {
@@ -226,7 +190,8 @@ fn accel(coef: &[f64], b1: f64, b2: f64, x: f64, v: f64, f: f64) -> f64 {
 /// v_new = v + (a1 + 2 a2 + a3 + a4) / 3 is the classical dt/6 (k1 + 2 k2 + 2 k3 + k4).
 #[inline(always)]
 pub(crate) fn rk4_step(k: &Prepared, x: f64, v: f64, s: usize) -> (f64, f64) {
-    let (f0, f1, f2) = (k.forcing[2 * s], k.forcing[2 * s + 1], k.forcing[2 * s + 2]);
+    let f = k.forcing.window(s, s + 1);
+    let (f0, f1, f2) = (f[0], f[1], f[2]);
     let (hf, ff) = (&k.half, &k.full);
     let a1 = accel(&hf.coef, hf.b1, hf.b2, x, v, f0);
     let x2 = x + k.h2 * v;
@@ -318,7 +283,7 @@ fn lanes_round<const L: usize, const NC: usize>(
     let mut a3 = [0.0; L];
     let mut v2 = [0.0; L];
     let mut v3 = [0.0; L];
-    let forcing = &k.forcing[2 * s0..2 * s1 + 1];
+    let forcing = k.forcing.window(s0, s1);
     for s in 0..s1 - s0 {
         let (f0, f1, f2) = (forcing[2 * s], forcing[2 * s + 1], forcing[2 * s + 2]);
         let f1f = f1 + f1;

@@ -1,10 +1,11 @@
-//! Safe basins of the roll equation (method.md section 4): for every cell centre of a grid of
+//! Safe basins of the roll equation (docs/method.md section 4): for every cell centre of a grid of
 //! initial conditions, integrate with fixed-step RK4 and flag the cell capsized as soon as
 //! |phi| > phi_v. Vectorised across cells, parallel over chunks of cells, bit-identical for any
 //! thread count, and with an exact early exit for cells trapped below the separatrix energy in
-//! calm water (method.md section 6). The kernels themselves live in [`kernel`].
+//! calm water (docs/method.md section 6). The kernels themselves live in [`kernel`].
 
 pub mod cache;
+pub mod forcing;
 pub mod kernel;
 
 use rayon::prelude::*;
@@ -16,6 +17,7 @@ pub use crate::roll::equation::{Equation, MomentComponent};
 use crate::stability::gz::OddPolynomial;
 
 pub use cache::BasinCache;
+pub use forcing::TimeGrid;
 pub use kernel::Isa;
 
 /// A cell-centred grid of initial conditions.
@@ -56,6 +58,9 @@ pub struct Basin {
     pub capsize_time: Vec<f64>,
     /// Number of safe cells.
     pub safe_cells: usize,
+    /// The integration settings actually used: the requested duration and the RK4 step of
+    /// [`step_used`] (a whole number of steps per forcing period).
+    pub integration: Integration,
     /// RK4 point-steps actually integrated (work measure): the sum over cells of the steps each
     /// one needed (to its capsize, its calm exit, or the end). Dead lanes idling in a tile are not
     /// counted, so it is the same for every kernel and thread count.
@@ -93,7 +98,7 @@ impl Default for Options {
     }
 }
 
-/// The canonical comparison case of `shared/reference/README.md` (the IMO 3-degree minimum ship
+/// The canonical comparison case of docs/method.md 12.1 (the IMO 3-degree minimum ship
 /// under resonant forcing; `ships/imo3_exact.toml` states the same model as a ship file): the
 /// equation at excitation amplitude `m0` (N m), its 200 x 200 grid and its integration settings.
 /// Tests, benchmarks and the peer comparison all use it, so they solve the same problem.
@@ -122,8 +127,9 @@ pub fn canonical_case(m0: f64) -> (Equation, Grid, Integration) {
     )
 }
 
-/// Largest number of RK4 steps of one basin: the forcing table holds 2 n + 1 values, so 1e7
-/// steps (e.g. 5e5 s at 0.05 s, 250 times the paper's 2000 s) take 160 MB.
+/// Largest number of RK4 steps of one basin: an aperiodic forcing table holds 2 n + 1 values,
+/// so 1e7 steps (e.g. 5e5 s at 0.05 s, 250 times the paper's 2000 s) take 160 MB; a periodic
+/// table holds one period.
 const MAX_STEPS: f64 = 1e7;
 
 /// Largest number of cells of one basin.
@@ -182,10 +188,10 @@ pub fn compute_with(
 }
 
 /// The safe basin of `eq` driven by the roll moment `moment` (a sum of harmonics, e.g. one
-/// realisation of an irregular sea) instead of the equation's own regular wave. The forcing
-/// table then holds the whole record, sampled at the half steps; the only early exit is the
-/// capsize of a cell (and the calm-water exit when every amplitude is zero). `eq.m0` and
-/// `eq.omega` are used only by the time-step check.
+/// realisation of an irregular sea) instead of the equation's own regular wave; `eq.m0` and
+/// `eq.omega` then serve only the time-step check. One harmonic of phase 0 is the regular-wave
+/// path exactly (periodic step and one-period table); several harmonics make an aperiodic
+/// table over the whole run at `integ.dt`, where the only early exit is a cell's capsize.
 pub fn compute_driven(
     eq: &Equation,
     moment: &[MomentComponent],
@@ -195,9 +201,7 @@ pub fn compute_driven(
 ) -> Result<Basin> {
     validate_grid(grid)?;
     check_time_step(eq, integ)?;
-    validate_moment(moment)?;
-    let n_steps = n_steps(integ)?;
-    let prepared = kernel::Prepared::with_moment(eq, moment, integ.dt, n_steps, opts.calm_exit);
+    let (time, prepared) = prepare(eq, moment, integ, opts.calm_exit)?;
     let cells = CellCentres::new(grid);
     let n = grid.n_phi * grid.n_rate;
 
@@ -234,13 +238,17 @@ pub fn compute_driven(
             if s == 0 {
                 f64::INFINITY
             } else {
-                s as f64 * integ.dt
+                s as f64 * time.dt
             }
         })
         .collect();
     let safe_cells = safe.iter().filter(|&&s| s).count();
     Ok(Basin {
         grid: *grid,
+        integration: Integration {
+            duration: integ.duration,
+            dt: time.dt,
+        },
         safe,
         capsize_time,
         safe_cells,
@@ -262,7 +270,7 @@ impl Basin {
         self.safe_cells as f64 * self.cell_area()
     }
 
-    /// The basin as CSV (interface.md): one row per rate, top row = highest rate, columns = roll
+    /// The basin as CSV (docs/cli.md): one row per rate, top row = highest rate, columns = roll
     /// from lowest to highest, 1 safe / 0 capsized, no header.
     pub fn to_csv(&self) -> String {
         let (np, nr) = (self.grid.n_phi, self.grid.n_rate);
@@ -353,8 +361,9 @@ pub fn check_time_step(eq: &Equation, integ: &Integration) -> Result<Vec<String>
     Ok(warnings)
 }
 
-/// The states (phi, rate) after each of round(duration / dt) RK4 steps from (phi0, rate0), with
-/// no capsize test: the scalar kernel's own step, exposed for convergence checks and plots.
+/// The states (phi, rate) after each RK4 step from (phi0, rate0), with no capsize test: the
+/// scalar kernel's own step on the basin's time grid ([`step_used`]: under regular waves the
+/// step divides the wave period), exposed for convergence checks and plots.
 pub fn rk4_trajectory(
     eq: &Equation,
     phi0: f64,
@@ -362,6 +371,61 @@ pub fn rk4_trajectory(
     integ: &Integration,
 ) -> Result<Vec<[f64; 2]>> {
     rk4_trajectory_driven(eq, &[MomentComponent::regular(eq)], phi0, rate0, integ)
+}
+
+/// The time grid and per-basin constants of `eq` under the roll moment `moment`.
+fn prepare(
+    eq: &Equation,
+    moment: &[MomentComponent],
+    integ: &Integration,
+    calm_exit: bool,
+) -> Result<(TimeGrid, kernel::Prepared)> {
+    validate_equation(eq)?;
+    validate_integration(integ)?;
+    for (i, m) in moment.iter().enumerate() {
+        if !(m.amplitude.is_finite() && m.omega.is_finite() && m.phase.is_finite()) {
+            return Err(input_err!(
+                "roll-moment component {i} must have a finite amplitude, frequency and phase; found {m:?}"
+            ));
+        }
+    }
+    if let [one] = moment
+        && one.phase == 0.0
+    {
+        let regular = Equation {
+            m0: one.amplitude,
+            omega: one.omega,
+            ..eq.clone()
+        };
+        let time = time_grid(&regular, integ)?;
+        let k = kernel::Prepared::new(&regular, &time, calm_exit);
+        return Ok((time, k));
+    }
+    let unforced = Equation {
+        m0: 0.0,
+        ..eq.clone()
+    };
+    let steps = time_grid(&unforced, integ)?;
+    let time = TimeGrid {
+        period_steps: None,
+        ..steps
+    };
+    let calm = calm_exit && moment.iter().all(|m| m.amplitude == 0.0);
+    let mut k = kernel::Prepared::new(&unforced, &time, calm);
+    let inv = 1.0 / eq.inertia;
+    let dt = time.dt;
+    let scaled: Vec<(f64, f64, f64)> = moment
+        .iter()
+        .map(|m| (0.5 * dt * m.amplitude * inv, m.omega, m.phase))
+        .collect();
+    // Each value sums its components in their order: the table is the same on any thread.
+    k.forcing = forcing::ForcingTable::aperiodic(time.n_steps, |j| {
+        let t = 0.5 * dt * j as f64;
+        scaled
+            .iter()
+            .fold(0.0, |acc, &(fi, w, e)| acc + fi * (w * t + e).cos())
+    });
+    Ok((time, k))
 }
 
 /// [`rk4_trajectory`] under the roll moment `moment` (see [`compute_driven`]).
@@ -372,13 +436,9 @@ pub fn rk4_trajectory_driven(
     rate0: f64,
     integ: &Integration,
 ) -> Result<Vec<[f64; 2]>> {
-    validate_equation(eq)?;
-    validate_integration(integ)?;
-    validate_moment(moment)?;
-    let n = n_steps(integ)?;
-    let k = kernel::Prepared::with_moment(eq, moment, integ.dt, n, false);
+    let (time, k) = prepare(eq, moment, integ, false)?;
     let (mut x, mut v) = (phi0, rate0);
-    Ok((0..n)
+    Ok((0..time.n_steps)
         .map(|s| {
             (x, v) = kernel::rk4_step(&k, x, v, s);
             [x, v]
@@ -396,30 +456,39 @@ pub fn capsize_time_driven(
     rate0: f64,
     integ: &Integration,
 ) -> Result<f64> {
-    validate_equation(eq)?;
-    validate_integration(integ)?;
-    validate_moment(moment)?;
-    let n = n_steps(integ)?;
-    let k = kernel::Prepared::with_moment(eq, moment, integ.dt, n, false);
+    let (time, k) = prepare(eq, moment, integ, false)?;
     let r = kernel::scalar_cell(&k, phi0, rate0);
     Ok(if r.capsize_step == 0 {
         f64::INFINITY
     } else {
-        r.capsize_step as f64 * integ.dt
+        r.capsize_step as f64 * time.dt
     })
 }
 
-fn n_steps(integ: &Integration) -> Result<usize> {
-    let n = (integ.duration / integ.dt).round();
-    if !(1.0..=MAX_STEPS).contains(&n) {
-        return Err(input_err!(
-            "`basin.duration_s` / `basin.time_step_s` = {} / {} gives {n} steps; it must give \
+/// The integration settings a basin of `eq` actually uses: `integ.duration`, and as step
+/// `integ.dt` in calm water or the largest step <= `integ.dt` that divides the wave period
+/// T = 2 pi / omega into whole steps (docs/method.md, "Time step of forced basins"): then every
+/// period is the same floating-point map.
+pub fn step_used(eq: &Equation, integ: &Integration) -> Result<Integration> {
+    validate_integration(integ)?;
+    Ok(Integration {
+        duration: integ.duration,
+        dt: time_grid(eq, integ)?.dt,
+    })
+}
+
+/// The time grid of `eq` under `integ` (see [`step_used`]).
+pub fn time_grid(eq: &Equation, integ: &Integration) -> Result<TimeGrid> {
+    let omega = (eq.m0 != 0.0).then_some(eq.omega);
+    TimeGrid::new(integ.duration, integ.dt, omega, MAX_STEPS).ok_or_else(|| {
+        input_err!(
+            "`basin.duration_s` / `basin.time_step_s` = {} / {} gives {} steps; it must give \
              between 1 and {MAX_STEPS:e}",
             integ.duration,
-            integ.dt
-        ));
-    }
-    Ok(n as usize)
+            integ.dt,
+            (integ.duration / integ.dt).round()
+        )
+    })
 }
 
 fn validate_integration(integ: &Integration) -> Result<()> {
@@ -435,7 +504,16 @@ fn validate_integration(integ: &Integration) -> Result<()> {
             integ.dt
         ));
     }
-    n_steps(integ).map(|_| ())
+    let n = (integ.duration / integ.dt).round();
+    if !(1.0..=MAX_STEPS).contains(&n) {
+        return Err(input_err!(
+            "`basin.duration_s` / `basin.time_step_s` = {} / {} gives {n} steps; it must give \
+             between 1 and {MAX_STEPS:e}",
+            integ.duration,
+            integ.dt
+        ));
+    }
+    Ok(())
 }
 
 fn validate_grid(grid: &Grid) -> Result<()> {
@@ -466,17 +544,6 @@ fn validate_grid(grid: &Grid) -> Result<()> {
                 "`{key}` must be two finite numbers [low, high] with low < high; found [{}, {}]",
                 r[0],
                 r[1]
-            ));
-        }
-    }
-    Ok(())
-}
-
-fn validate_moment(moment: &[MomentComponent]) -> Result<()> {
-    for (i, m) in moment.iter().enumerate() {
-        if !(m.amplitude.is_finite() && m.omega.is_finite() && m.phase.is_finite()) {
-            return Err(input_err!(
-                "roll-moment component {i} must have a finite amplitude, frequency and phase; found {m:?}"
             ));
         }
     }

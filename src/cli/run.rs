@@ -21,7 +21,7 @@ use crate::study::assess::{self, Assessment};
 use crate::{Error, Result, input_err};
 
 /// The forcing-phase convention, written into every output that depends on it.
-pub const FORCING_CONVENTION: &str = "M0 cos(omega_e t), phase 0 at t = 0; initial conditions at cell centres; capsize when |phi| > phi_v after any RK4 step (the initial state itself is not tested: method.md section 4, as peer_c2)";
+pub const FORCING_CONVENTION: &str = "M0 cos(omega_e t), phase 0 at t = 0; initial conditions at cell centres; capsize when |phi| > phi_v after any RK4 step (the initial state itself is not tested: docs/method.md section 4, as peer_c2)";
 
 /// Run a parsed command line.
 pub fn run(cli: Cli) -> Result<()> {
@@ -209,7 +209,7 @@ pub(crate) fn conventions(reference: Reference) -> Conventions {
         units: "SI inside (m, kg, s, rad, N); areas of safe sets in rad^2/s; percentages of the IMO minimum ship's safe area",
         grid: "cell-centred grid; CSV rows by roll rate (top row = highest rate), columns by roll (lowest first)",
         g_m_s2: crate::G,
-        survival_rule: "the ship survives at H while mean_pct = (total_pct + covered_pct)/2 >= 100 (method.md section 5)",
+        survival_rule: "the ship survives at H while mean_pct = (total_pct + covered_pct)/2 >= 100 (docs/method.md section 5)",
     }
 }
 
@@ -502,6 +502,10 @@ fn add_pictures(
     };
     let imo_label = reference_label(ship.imo.reference);
     for ((&h, real), imo) in ship.waves.heights.iter().zip(&a.real).zip(&a.imo) {
+        let forcing = format!(
+            "{forcing}; RK4 step {} s (real), {} s (IMO), {} s",
+            real.integration.dt, imo.integration.dt, real.integration.duration
+        );
         let png = plot::basin_png(&plot::BasinPicture {
             ship_name: &ship.name,
             wave_height: h,
@@ -510,6 +514,7 @@ fn add_pictures(
             imo_safe: &imo.safe,
             imo_label,
             forcing: &forcing,
+            palette: plot::Palette::Paper,
         })?;
         files.add(out.join(format!("basin_H{h:.2}m.png")), png);
     }
@@ -533,7 +538,15 @@ fn add_pictures(
     };
     files.add(
         out.join("gz.png"),
-        plot::gz_png(&ship.name, table, &model.real.gz, &model.imo.gz)?,
+        plot::gz_png(&plot::GzPicture {
+            ship_name: &ship.name,
+            table,
+            real: &model.real.gz,
+            imo: &model.imo.gz,
+            gm: ship.hull.gm,
+            flooding_angle: ship.hull.flooding_angle,
+            criteria: Some(&model.criteria),
+        })?,
     );
     Ok(())
 }
@@ -707,7 +720,7 @@ fn basin_cmd(args: cli::BasinArgs) -> Result<()> {
             threads: rayon::current_num_threads(),
             equation: &eq,
             grid,
-            integration: integ,
+            integration: b.integration,
             conventions: conventions(ship.imo.reference),
             warnings: &warnings,
             csv: None,
@@ -723,8 +736,8 @@ fn basin_cmd(args: cli::BasinArgs) -> Result<()> {
             b.safe_area(),
             grid.n_phi,
             grid.n_rate,
-            integ.duration,
-            integ.dt,
+            b.integration.duration,
+            b.integration.dt,
             FORCING_CONVENTION
         );
         println!(

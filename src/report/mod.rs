@@ -1,5 +1,6 @@
 //! Reports: every output file is built in memory and written atomically ([`files`]); pictures
-//! are drawn with an embedded font ([`plot`]).
+//! are drawn with an embedded font ([`plot`]), their curves anti-aliased ([`raster`]).
 
 pub mod files;
 pub mod plot;
+pub mod raster;
