@@ -1,0 +1,356 @@
+//! `capsize assess`: the whole method for one ship, written to an output directory.
+
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+use std::path::Path;
+use std::time::Instant;
+
+use serde::Serialize;
+
+use super::load::*;
+use crate::Result;
+use crate::basin::BasinCache;
+use crate::cli::progress::Progress;
+use crate::cli::{self};
+use crate::report::files::{self, OutputSet};
+use crate::report::plot;
+use crate::roll::RollModel;
+use crate::ship::{self, Ship};
+use crate::stability::criteria::CriteriaReport;
+use crate::study::assess::{self, Assessment};
+
+/// `summary.json` of `assess`.
+#[derive(Serialize)]
+struct Summary<'a> {
+    program: &'static str,
+    version: &'static str,
+    command: String,
+    ship_file: String,
+    overrides: &'a BTreeMap<String, String>,
+    threads: usize,
+    run_time_s: f64,
+    conventions: Conventions,
+    ship: &'a Ship,
+    model: &'a RollModel,
+    criteria: &'a CriteriaReport,
+    survivability: &'a crate::study::survival::Survivability,
+    limiting_wave_height_m: Option<f64>,
+    zero_survivability_height_m: Option<f64>,
+    verdict: &'a str,
+    basins: &'a [assess::BasinRecord],
+    basins_computed: usize,
+    basins_reused: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    irregular_sea: Option<SeaSummary<'a>>,
+    warnings: Vec<String>,
+}
+
+/// The irregular-sea part of `summary.json`.
+#[derive(Serialize)]
+struct SeaSummary<'a> {
+    convention: String,
+    sea: &'a crate::roll::seaway::Sea,
+    exposure_convention: &'static str,
+    per_significant_height: Vec<crate::study::stochastic::StochasticRow>,
+    upright_capsize: Vec<crate::study::stochastic::CapsizeRate>,
+    regular_waves_same_heights: &'a crate::study::survival::Survivability,
+}
+
+/// What the capsize probability of an irregular sea means.
+const EXPOSURE_CONVENTION: &str = "upright ship at rest at t = 0 in each realisation; capsize probability P_c = 1 - exp(-r T) over the exposure time T = basin.duration_s, with the Poisson rate r fitted (censored exponential likelihood) to the capsizes after the start-up transient of 3 / (zeta omega_n)";
+
+fn sea_summary(study: &assess::SeaStudy) -> SeaSummary<'_> {
+    SeaSummary {
+        convention: crate::study::stochastic::convention(&study.sea),
+        sea: &study.sea,
+        exposure_convention: EXPOSURE_CONVENTION,
+        per_significant_height: study.heights.iter().map(|h| h.row()).collect(),
+        upright_capsize: study.heights.iter().map(|h| h.rate).collect(),
+        regular_waves_same_heights: &study.regular,
+    }
+}
+
+pub fn run(args: cli::AssessArgs) -> Result<()> {
+    let start = Instant::now();
+    let (ship, overrides) = load_ship(&args.ship, &args.run, args.heights.as_deref())?;
+    let model = build_model(&ship, &args.ship)?;
+    let criteria = &model.criteria;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out(&args.ship, ""));
+    files::ensure_writable_dir(&out)?;
+    for w in &model.warnings {
+        eprintln!("warning: {w}");
+    }
+
+    let progress = Progress::new(assess::basin_requests(&ship) as u64, args.run.quiet);
+    let mut cache = BasinCache::new();
+    let result = assess::assess(&ship, &model, &mut cache, &progress);
+    progress.finish();
+    let a = result?;
+    for w in &a.warnings {
+        eprintln!("warning: {w}");
+    }
+
+    let mut files = OutputSet::new();
+    files.add(
+        out.join("survivability.csv"),
+        a.survivability.to_csv().into_bytes(),
+    );
+    files.add(out.join("criteria.csv"), criteria.to_csv().into_bytes());
+    add_pictures(&mut files, &out, &ship, &model, &a)?;
+    if let Some(study) = &a.sea {
+        add_sea_outputs(&mut files, &out, &ship, study)?;
+    }
+    let warnings: Vec<String> = model.warnings.iter().chain(&a.warnings).cloned().collect();
+    let summary = Summary {
+        program: "capsize",
+        version: crate::VERSION,
+        command: "assess".into(),
+        ship_file: origin(&args.ship),
+        overrides: &overrides,
+        threads: rayon::current_num_threads(),
+        run_time_s: start.elapsed().as_secs_f64(),
+        conventions: conventions(ship.imo.reference),
+        ship: &ship,
+        model: &model,
+        criteria,
+        survivability: &a.survivability,
+        limiting_wave_height_m: a.survivability.limiting_height,
+        zero_survivability_height_m: a.survivability.zero_height,
+        verdict: &a.survivability.verdict,
+        basins: &a.records,
+        basins_computed: cache.computed,
+        basins_reused: cache.reused,
+        irregular_sea: a.sea.as_ref().map(sea_summary),
+        warnings,
+    };
+    let json = to_json(&summary)?;
+    files.add(out.join("summary.json"), json.clone().into_bytes());
+    crate::cli::progress::check_interrupt()?;
+    let written = files.write()?;
+    let mut stale = files::remove_stale(&out, "basin_H", "m.png", &written)?;
+    stale.extend(files::remove_stale(
+        &out,
+        "probability_Hs",
+        "m.png",
+        &written,
+    )?);
+
+    if args.json {
+        print!("{json}");
+    } else {
+        println!("capsize {}: {}", crate::VERSION, ship.name);
+        println!(
+            "IMO 2008 IS Code Part A 2.2: {} ({} of {} criteria pass)",
+            if criteria.all_pass { "PASS" } else { "FAIL" },
+            criteria
+                .results
+                .iter()
+                .filter(|r| r.pass == Some(true))
+                .count(),
+            criteria.results.len()
+        );
+        println!(
+            "Survivability ({}; {}x{} grid, {} s): {}",
+            reference_label(ship.imo.reference),
+            ship.basin.grid[0],
+            ship.basin.grid[1],
+            ship.basin.duration,
+            a.survivability.verdict
+        );
+        print!(
+            "{}",
+            a.survivability
+                .to_table(reference_label(ship.imo.reference))
+        );
+        if let Some(study) = &a.sea {
+            print!("{}", sea_table(study));
+        }
+        println!(
+            "{} files written to {} in {:.1} s{}",
+            written.len(),
+            out.display(),
+            start.elapsed().as_secs_f64(),
+            if stale.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; {} basin picture(s) of an earlier run's heights removed",
+                    stale.len()
+                )
+            }
+        );
+    }
+    Ok(())
+}
+
+/// The irregular-sea table of the human summary.
+fn sea_table(study: &assess::SeaStudy) -> String {
+    let mut s = format!(
+        "{}\n{:>7} {:>9} {:>9} {:>9} {:>9} {:>6} {:>6} {:>6} {:>9} {:>10} {:>10} {:>9}\n",
+        crate::study::stochastic::convention(&study.sea),
+        "Hs [m]",
+        "mean %",
+        "p10 %",
+        "p50 %",
+        "p90 %",
+        "GIM",
+        "p10",
+        "p90",
+        "capsized",
+        "rate [1/h]",
+        "P_c(T)",
+        "sig_phi",
+    );
+    for h in &study.heights {
+        let r = h.row();
+        s.push_str(&format!(
+            "{:>7.3} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>6.3} {:>6.3} {:>6.3} {:>6}/{:<2} {:>10.3} {:>10.4} {:>6.2} deg\n",
+            r.significant_height_m,
+            r.mean_pct,
+            r.mean_pct_p10,
+            r.mean_pct_p50,
+            r.mean_pct_p90,
+            r.gim,
+            r.gim_p10,
+            r.gim_p90,
+            r.upright_capsized,
+            r.realisations,
+            r.capsize_rate_per_h,
+            r.capsize_probability,
+            r.sigma_phi_spectral_rad.to_degrees(),
+        ));
+    }
+    s.push_str("capsized: upright starts at rest that capsized within T; rate: Poisson rate after the transient; P_c(T) = 1 - exp(-rate T), T = basin.duration_s; sig_phi: linear spectral prediction\n");
+    s
+}
+
+/// `stochastic.csv`, the probability maps and the irregular-sea survivability picture.
+fn add_sea_outputs(
+    files: &mut OutputSet,
+    out: &Path,
+    ship: &Ship,
+    study: &assess::SeaStudy,
+) -> Result<()> {
+    files.add(
+        out.join("stochastic.csv"),
+        crate::study::stochastic::to_csv(&study.heights).into_bytes(),
+    );
+    let grid = assess::grid_of(ship);
+    let caption = format!(
+        "{} spectrum, T_p = {:.2} s, seed {}, {} components; start at t = 0",
+        match ship.waves.spectrum {
+            ship::SeaSpectrum::Jonswap { gamma } => format!("JONSWAP gamma {gamma}"),
+            _ => "ITTC two-parameter".to_string(),
+        },
+        study.sea.peak_period,
+        study.sea.seed,
+        study.sea.components
+    );
+    for h in study.heights.iter().filter(|h| h.hs > 0.0) {
+        let png = plot::sea::probability_png(&plot::sea::ProbabilityMap {
+            ship_name: &ship.name,
+            hs: h.hs,
+            grid,
+            probability: &h.probability,
+            realisations: h.rows.len(),
+            caption: &caption,
+        })?;
+        files.add(out.join(format!("probability_Hs{:.2}m.png", h.hs)), png);
+    }
+    let curve: Vec<(f64, f64, f64, f64)> = study
+        .heights
+        .iter()
+        .map(|h| {
+            let r = h.row();
+            (h.hs, r.mean_pct, r.mean_pct_p10, r.mean_pct_p90)
+        })
+        .collect();
+    files.add(
+        out.join("survivability.png"),
+        plot::sea::sea_survivability_png(&plot::sea::SeaCurves {
+            ship_name: &ship.name,
+            sea: &curve,
+            regular: Some(&study.regular.rows),
+            caption: format!(
+                "{caption}; reference: {}",
+                reference_label(ship.imo.reference)
+            ),
+        })?,
+    );
+    Ok(())
+}
+
+fn add_pictures(
+    files: &mut OutputSet,
+    out: &Path,
+    ship: &Ship,
+    model: &RollModel,
+    a: &Assessment,
+) -> Result<()> {
+    let grid = assess::grid_of(ship);
+    let forcing = match &a.sea {
+        None => format!(
+            "M0 cos(omega_e t), phase 0 at t = 0, T = {:.3} s, heading {:.0} deg",
+            model.excitation.wave_period.value,
+            model.excitation.heading * 180.0 / PI
+        ),
+        Some(s) => format!(
+            "one wave train (realisation 1, seed {}) of the irregular sea, T_p = {:.3} s, H = Hs; heading {:.0} deg",
+            s.sea.seed,
+            s.sea.peak_period,
+            model.excitation.heading * 180.0 / PI
+        ),
+    };
+    let imo_label = reference_label(ship.imo.reference);
+    for ((&h, real), imo) in ship.waves.heights.iter().zip(&a.real).zip(&a.imo) {
+        let forcing = format!(
+            "{forcing}; RK4 step {} s (real), {} s (IMO), {} s",
+            real.integration.dt, imo.integration.dt, real.integration.duration
+        );
+        let png = plot::basin_png(&plot::BasinPicture {
+            ship_name: &ship.name,
+            wave_height: h,
+            grid,
+            real_safe: &real.safe,
+            imo_safe: &imo.safe,
+            imo_label,
+            forcing: &forcing,
+            palette: plot::Palette::Paper,
+        })?;
+        files.add(out.join(format!("basin_H{h:.2}m.png")), png);
+    }
+    let surv = &a.survivability;
+    // In an irregular sea `add_sea_outputs` draws its own survivability picture.
+    if a.sea.is_none() {
+        files.add(
+            out.join("survivability.png"),
+            plot::survivability_png(
+                &ship.name,
+                &surv.rows,
+                surv.limiting_height,
+                surv.zero_height,
+                imo_label,
+            )?,
+        );
+    }
+    let table = match &ship.gz {
+        ship::GzInput::Table { heel, gz, .. } => Some((heel.as_slice(), gz.as_slice())),
+        ship::GzInput::Polynomial(_) => None,
+    };
+    files.add(
+        out.join("gz.png"),
+        plot::gz_png(&plot::GzPicture {
+            ship_name: &ship.name,
+            table,
+            real: &model.real.gz,
+            imo: &model.imo.gz,
+            gm: ship.hull.gm,
+            flooding_angle: ship.hull.flooding_angle,
+            criteria: Some(&model.criteria),
+        })?,
+    );
+    Ok(())
+}
