@@ -11,7 +11,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Basin(a) => a.run.threads,
         Command::Sweep(a) => a.run.threads,
         Command::Check(a) => a.run.threads,
-        Command::Criteria(_) | Command::Coefficients(_) => None,
+        Command::Criteria(_) | Command::Coefficients(_) | Command::Merge(_) => None,
     };
     let pool = thread_pool(threads)?;
     pool.install(|| match cli.command {
@@ -21,6 +21,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Basin(a) => super::basin::run(a),
         Command::Sweep(a) => crate::cli::sweep::run(a),
         Command::Check(a) => crate::cli::check::run(a),
+        Command::Merge(a) => crate::cli::merge::run(a),
     })
 }
 

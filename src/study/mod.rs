@@ -1,6 +1,10 @@
-//! Studies built from basins: the assessment of one ship ([`assess`]), its survivability
-//! curves ([`survival`]) and stochastic basins in irregular seas ([`stochastic`]).
+//! Studies built from basins: the assessment of one ship ([`assess`]) and its survivability
+//! curves ([`survival`]), stochastic basins in irregular seas ([`stochastic`]), sweeps over
+//! ship-file keys ([`sweep`]), and the splitting of a study into shards merged back exactly
+//! ([`shard`]).
 
 pub mod assess;
+pub mod shard;
 pub mod stochastic;
 pub mod survival;
+pub mod sweep;
