@@ -113,6 +113,7 @@ pub fn canonical_case(m0: f64) -> (Equation, Grid, Integration) {
             phi_v: 1.2155244750478769,
             m0,
             omega: 0.5254,
+            heel_moment: 0.0,
         },
         Grid {
             n_phi: 200,
@@ -418,12 +419,15 @@ fn prepare(
         .iter()
         .map(|m| (0.5 * dt * m.amplitude * inv, m.omega, m.phase))
         .collect();
+    // A steady heeling moment (wind) is added as in the harmonic table.
+    let steady = 0.5 * dt * (eq.heel_moment * inv);
     // Each value sums its components in their order: the table is the same on any thread.
     k.forcing = forcing::ForcingTable::aperiodic(time.n_steps, |j| {
         let t = 0.5 * dt * j as f64;
-        scaled
+        let wave = scaled
             .iter()
-            .fold(0.0, |acc, &(fi, w, e)| acc + fi * (w * t + e).cos())
+            .fold(0.0, |acc, &(fi, w, e)| acc + fi * (w * t + e).cos());
+        if steady == 0.0 { wave } else { wave + steady }
     });
     Ok((time, k))
 }

@@ -13,9 +13,10 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use crate::rulebook::Criterion;
-use crate::ship::{GzInput, Ship};
+use crate::ship::{GzInput, Ship, WindMode};
 use crate::stability::criteria;
 use crate::stability::gz::{self, GzCurve};
+use crate::stability::weather::{self, Rules, WeatherReport};
 use crate::{G, Result};
 use equation::Equation;
 use ikeda::{DampingSplit, IkedaDamping, IkedaHull};
@@ -199,12 +200,36 @@ pub struct RollModel {
     /// summaries write it at their top level, not inside the model.
     #[serde(skip)]
     pub criteria: criteria::CriteriaReport,
+    /// IMO 2008 IS Code Part A 2.3 on the real ship (`None` without `[wind]`), computed once
+    /// here and, like `criteria`, written at the summaries' top level.
+    #[serde(skip)]
+    pub weather: Option<WeatherReport>,
+    /// The steady beam wind on the right side of the roll equation (`waves.wind = "steady"`).
+    pub wind: Option<WindHeel>,
+}
+
+/// The steady wind heeling moment of the roll equation, the same for both ships
+/// (docs/method.md, "Weather criterion").
+#[derive(Debug, Clone, Serialize)]
+pub struct WindHeel {
+    /// lw1 = P A Z / (g Delta), m (IS Code 2008 A 2.3.2).
+    #[serde(rename = "lever_m")]
+    pub lever: f64,
+    /// W lw1, N m.
+    #[serde(rename = "moment_n_m")]
+    pub moment: f64,
+    /// Static heel of the real ship's fitted GZ under lw1, rad (`None`: lw1 exceeds it).
+    #[serde(rename = "heel_real_rad")]
+    pub heel_real: Option<f64>,
+    /// Static heel of the IMO minimum ship under lw1, rad.
+    #[serde(rename = "heel_imo_rad")]
+    pub heel_imo: Option<f64>,
 }
 
 /// IMO weather-criterion roll period coefficient C = 0.373 + 0.023 B/d - 0.043 Lwl/100
 /// (IS Code 2008 Part A 2.3.4; docs/method.md 3.1).
 pub fn imo_period_coefficient(breadth: f64, draft: f64, lwl: f64) -> f64 {
-    0.373 + 0.023 * (breadth / draft) - 0.043 * (lwl / 100.0)
+    weather::period_coefficient(breadth, draft, lwl)
 }
 
 /// Virtual radius of gyration k' = C B sqrt(g) / pi, from T = 2 C B / sqrt(GM) (docs/method.md 3.1).
@@ -214,7 +239,7 @@ pub fn imo_radius_of_gyration(breadth: f64, draft: f64, lwl: f64) -> f64 {
 
 /// Effective wave slope coefficient r = 0.73 + 0.6 (KG - d)/d (docs/method.md 3.3).
 pub fn effective_slope_coefficient(kg: f64, draft: f64) -> f64 {
-    0.73 + 0.6 * (kg - draft) / draft
+    weather::effective_slope_coefficient(kg, draft)
 }
 
 impl RollModel {
@@ -230,6 +255,10 @@ impl RollModel {
         warnings.extend(imo_curve_findings(&imo_gz, &ship.imo.criteria));
         let criteria = criteria::check(&ship.gz, &real_gz, hull.gm, hull.flooding_angle);
         warnings.extend(fit_against_table(ship, &real_gz, &criteria));
+        let weather = weather::check(ship, Rules::IsCode2008)?;
+        if let Some(w) = &weather {
+            warnings.extend(w.warnings.iter().cloned());
+        }
 
         let inertia = match (ship.roll.inertia, ship.roll.radius_of_gyration) {
             (Some(i), _) => {
@@ -268,6 +297,32 @@ impl RollModel {
         let real = restoring(real_gz);
         let imo = restoring(imo_gz);
 
+        let wind = match (ship.waves.wind, &weather) {
+            (WindMode::Steady, Some(w)) => {
+                let lever = w.lw1_m;
+                let heel = |r: &RestoringModel| {
+                    weather::equilibrium_heel(&r.gz.polynomial, lever, r.gz.phi_v)
+                };
+                let wind = WindHeel {
+                    lever,
+                    moment: weight * lever,
+                    heel_real: heel(&real),
+                    heel_imo: heel(&imo),
+                };
+                for (who, h) in [
+                    ("real ship", wind.heel_real),
+                    ("IMO minimum ship", wind.heel_imo),
+                ] {
+                    if h.is_none() {
+                        warnings.push(format!(
+                            "wind: the steady wind lever lw1 = {lever:.4} m exceeds the {who}'s fitted GZ: it has no equilibrium and every cell capsizes"
+                        ));
+                    }
+                }
+                Some(wind)
+            }
+            _ => None,
+        };
         let damping = resolve_damping(ship, &inertia, real.omega_n, imo.omega_n, &mut warnings)?;
         let excitation = resolve_excitation(ship, weight, real.period_n, &mut warnings)?;
 
@@ -291,6 +346,8 @@ impl RollModel {
             excitation,
             warnings,
             criteria,
+            weather,
+            wind,
         })
     }
 
@@ -314,6 +371,7 @@ impl RollModel {
             phi_v: restoring.gz.phi_v,
             m0: self.excitation.moment_per_height.value * height,
             omega: self.excitation.encounter_frequency,
+            heel_moment: self.wind.as_ref().map_or(0.0, |w| w.moment),
         }
     }
 
@@ -512,6 +570,27 @@ impl RollModel {
             "  M0 per metre of H       {:>14.5e} N m/m   {}",
             e.moment_per_height.value, e.moment_per_height.source
         );
+        match &self.wind {
+            Some(w) => {
+                let heel = |h: Option<f64>| {
+                    h.map_or("none (capsizes)".into(), |h| format!("{:.2} deg", h * deg))
+                };
+                let _ = writeln!(
+                    s,
+                    "  steady wind moment      {:>14.5e} N m   W lw1, lw1 = {:.4} m (IS Code 2008 A 2.3.2); static heel: real ship {}, IMO minimum ship {}",
+                    w.moment,
+                    w.lever,
+                    heel(w.heel_real),
+                    heel(w.heel_imo)
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    s,
+                    "  steady wind moment      none (`waves.wind` not \"steady\")"
+                );
+            }
+        }
         if self.warnings.is_empty() {
             let _ = writeln!(s, "\nWarnings: none");
         } else {
