@@ -21,6 +21,8 @@ pub trait Monitor: Sync {
     fn message(&self, _msg: &str) {}
     /// One unit of work (one basin) finished.
     fn unit_done(&self) {}
+    /// `n` more units of work than first announced (a search that decides as it goes).
+    fn more_units(&self, _n: u64) {}
     /// Within the current unit: `done` of `total` cells decided (for a single large basin).
     fn cells(&self, _done: u64, _total: u64) {}
 }

@@ -100,7 +100,20 @@ fn assess_writes_every_output_consistently() {
             "gim"
         ]
     );
-    assert_eq!(rows.len(), 4);
+    // The four configured heights, then those the limit search added (summary.json says which).
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let added = summary["limit_search"]["added_heights_m"]
+        .as_array()
+        .unwrap();
+    assert_eq!(rows.len(), 4 + added.len());
+    for h in [0.0, 0.5, 1.0, 1.5] {
+        assert!(
+            rows.iter().any(|r| r[0] == h),
+            "configured height {h} missing"
+        );
+    }
+    assert!(rows.windows(2).all(|w| w[0][0] < w[1][0]), "increasing H");
     for r in &rows {
         let (total, covered, mean) = (r[4], r[5], r[6]);
         // covered <= min(total, 100), mean = average (docs/method.md section 5), to rounding.
@@ -171,7 +184,14 @@ fn criteria_runs_on_every_ship() {
             assert!(s.contains("area_0_30") && s.contains("gm"), "{s}");
             let j = run(&["criteria", p.to_str().unwrap(), "--json"], dir.path());
             let v: serde_json::Value = serde_json::from_slice(&j.stdout).expect("json");
-            assert_eq!(v["results"].as_array().unwrap().len(), 6);
+            // A file with `[[condition]]` gives one report per condition.
+            let reports: Vec<&serde_json::Value> = match v["conditions"].as_array() {
+                Some(c) => c.iter().map(|c| &c["criteria"]).collect(),
+                None => vec![&v],
+            };
+            for r in reports {
+                assert_eq!(r["results"].as_array().unwrap().len(), 6, "{p:?}");
+            }
         }
     }
 }
@@ -386,6 +406,7 @@ fn same_waves_reference_and_heights_without_calm() {
             "300",
             "--heights",
             "6,14",
+            "--no-search",
         ],
         dir.path(),
     );
@@ -552,6 +573,274 @@ fn sweep_with_an_empty_reference_reports_undefined_survivability() {
         png_size(&dir.path().join("w/sweep.png")),
         capsize::report::plot::CHART_SIZE
     );
+}
+
+/// `criteria --json` of a ship file with `--set` flags, as parsed JSON.
+fn criteria_json(dir: &Path, ship: &Path, sets: &[String]) -> serde_json::Value {
+    let mut args = vec![
+        "criteria".to_string(),
+        ship.display().to_string(),
+        "--json".into(),
+    ];
+    for s in sets {
+        args.push("--set".into());
+        args.push(s.clone());
+    }
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let o = run(&args, dir);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    serde_json::from_slice(&o.stdout).expect("criteria json")
+}
+
+fn actual(report: &serde_json::Value, id: &str) -> f64 {
+    report["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["id"] == id)
+        .and_then(|r| r["actual"].as_f64())
+        .unwrap_or_else(|| panic!("no value for {id}"))
+}
+
+#[test]
+fn a_kg_sweep_moves_gm_and_areas_by_the_correction_and_fails_past_the_limit() {
+    // docs/method.md section 7: GM(KG) = GM0 - dKG, area 0-a changes by
+    // -dKG (1 - cos a). coaster45: KG0 = 2.9 m, GM0 = 0.9 m. Exact to rounding (1e-9).
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster45.toml");
+    let base = criteria_json(dir.path(), &ship, &[]);
+    let limit = run(&["kg-limit", ship.to_str().unwrap(), "--json"], dir.path());
+    assert!(limit.status.success(), "{}", stderr(&limit));
+    let limit: serde_json::Value = serde_json::from_slice(&limit.stdout).unwrap();
+    // The IS Code 2.2 limit: the lowest of the six criteria (2.3 has its own table).
+    let kg_limit = limit["limits"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|l| {
+            [
+                "area_0_30",
+                "area_0_40",
+                "area_30_40",
+                "gm",
+                "gz_30",
+                "angle_gz_max",
+            ]
+            .contains(&l["requirement"].as_str().unwrap())
+                && l["met_up_to_km"] == false
+        })
+        .map(|l| l["limiting_kg_m"].as_f64().unwrap())
+        .fold(f64::INFINITY, f64::min);
+    assert!(kg_limit > 2.9 && kg_limit < 3.8, "{kg_limit}");
+    let mut last_gm = f64::INFINITY;
+    for kg in [2.9, 3.0, 3.1, 3.2, 3.3, 3.4, 3.5] {
+        let r = criteria_json(dir.path(), &ship, &[format!("hull.kg_m={kg}")]);
+        let dkg = kg - 2.9;
+        let gm = actual(&r, "gm");
+        assert!((gm - (0.9 - dkg)).abs() < 1e-9, "KG {kg}: GM {gm}");
+        assert!(gm < last_gm);
+        last_gm = gm;
+        for (id, a, b) in [
+            ("area_0_30", 0.0_f64, 30.0_f64),
+            ("area_0_40", 0.0, 40.0),
+            ("area_30_40", 30.0, 40.0),
+        ] {
+            let change = actual(&r, id) - actual(&base, id);
+            let want = -dkg * (a.to_radians().cos() - b.to_radians().cos());
+            assert!(
+                (change - want).abs() < 1e-9,
+                "KG {kg} {id}: {change} vs {want}"
+            );
+        }
+        // The verdict follows the limiting KG (0.5 mm bracket; no case lies that close).
+        let pass = r["all_pass"].as_bool().unwrap();
+        assert_eq!(pass, kg <= kg_limit, "KG {kg}, limit {kg_limit}");
+    }
+    // Setting GM alone is the same condition as the KG it implies.
+    let by_gm = criteria_json(dir.path(), &ship, &["hull.gm_m=0.6".into()]);
+    let by_kg = criteria_json(dir.path(), &ship, &["hull.kg_m=3.2".into()]);
+    for id in ["gm", "area_0_30", "area_0_40", "gz_30"] {
+        assert!(
+            (actual(&by_gm, id) - actual(&by_kg, id)).abs() < 1e-9,
+            "{id}"
+        );
+    }
+    // Both at once is refused, naming both keys.
+    let o = run(
+        &[
+            "criteria",
+            ship.to_str().unwrap(),
+            "--set",
+            "hull.kg_m=3.2",
+            "--set",
+            "hull.gm_m=0.6",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("`hull.kg_m` and `hull.gm_m`"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn the_limiting_wave_height_falls_with_kg() {
+    // A KG sweep of coaster45 on a small grid: the higher KG, the lower GM, GZ and safe
+    // basin, so the limiting wave height must not rise with KG and must fall over the range.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster45.toml");
+    let o = run(
+        &[
+            "sweep",
+            ship.to_str().unwrap(),
+            "--set",
+            "hull.kg_m=2.9,3.1,3.3,3.5",
+            "--grid",
+            "40",
+            "--duration",
+            "200",
+            "--heights",
+            "0:4:0.25",
+            "--out",
+            "kg",
+            "--quiet",
+            "--json",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let limits: Vec<f64> = v["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| {
+            c["limiting_wave_height_m"]
+                .as_f64()
+                .unwrap_or(f64::INFINITY)
+        })
+        .collect();
+    for w in limits.windows(2) {
+        assert!(w[1] <= w[0], "limits {limits:?}");
+    }
+    assert!(limits[3] < limits[0], "limits {limits:?}");
+}
+
+/// Exact wall-sided GZ of a box: sin(phi) (KB + BM (1 + tan^2(phi)/2) - KG).
+fn wall_sided(phi: f64, kb: f64, bm: f64, kg: f64) -> f64 {
+    phi.sin() * (kb + bm * (1.0 + phi.tan().powi(2) / 2.0) - kg)
+}
+
+#[test]
+fn kg_limit_of_a_box_agrees_with_the_wall_sided_formula() {
+    // A deep box pontoon B 12 m, d 5.5 m, D 11.5 m: the bilge emerges at atan(2 d / B) = 42.5
+    // deg and the deck edge immerses at atan(2 (D - d) / B) = 45 deg, so the wall-sided formula is
+    // exact over the whole 0-40 deg range of IS Code 2.2; the table runs to 42.5 deg. KB = 2.75 m,
+    // BM = B^2/(12 d) = 2.1818 m.
+    let (b, d, depth) = (12.0_f64, 5.5_f64, 11.5_f64);
+    let (kb, bm) = (d / 2.0, b * b / (12.0 * d));
+    let km = kb + bm;
+    let kg_ref = 4.0;
+    let heel: Vec<f64> = (0..=17).map(|k| 2.5 * k as f64).collect();
+    let gz: Vec<String> = heel
+        .iter()
+        .map(|h| format!("{:.9}", wall_sided(h.to_radians(), kb, bm, kg_ref)))
+        .collect();
+    let text = format!(
+        "name = \"deep box\"\n[hull]\nlpp_m = 60.0\nbreadth_m = {b}\ndepth_m = {depth}\ndraft_m = {d}\nblock_coefficient = 1.0\nkg_m = {kg_ref}\ngm_m = {}\n[gz]\nheel_deg = {heel:?}\ngz_m = [{}]\n[roll]\nlinear_damping = 1.0e6\nquadratic_damping = 1.0e6\n",
+        km - kg_ref,
+        gz.join(", ")
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("box.toml");
+    std::fs::write(&path, text).unwrap();
+    let o = run(&["kg-limit", path.to_str().unwrap(), "--json"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+
+    // Independent limits. Area from 0 to a of the wall-sided GZ:
+    // (KM - KG)(1 - cos a) + (BM / 2)(sec a + cos a - 2), since the integral of
+    // sin^3 / cos^2 is sec + cos.
+    let area_term = |a: f64| {
+        let a = a.to_radians();
+        (1.0 - a.cos(), bm / 2.0 * (1.0 / a.cos() + a.cos() - 2.0))
+    };
+    let area_limit = |a: f64, required: f64| {
+        let (lin, fixed) = area_term(a);
+        km - (required - fixed) / lin
+    };
+    let expected = [
+        ("area_0_30", Some(area_limit(30.0, 0.055))),
+        ("area_0_40", Some(area_limit(40.0, 0.090))),
+        ("gm", Some(km - 0.15)),
+    ];
+    let limits = v["limits"].as_array().unwrap();
+    let get = |id: &str| limits.iter().find(|l| l["requirement"] == id).unwrap();
+    for (id, want) in expected {
+        let got = get(id)["limiting_kg_m"].as_f64().unwrap();
+        let want = want.unwrap();
+        assert!((got - want).abs() < 1e-3, "{id}: {got} vs {want} m");
+    }
+    // Area 30-40 deg: the wall-sided term alone, (BM / 2)(sec + cos) from 30 to 40 deg =
+    // 0.0553 m rad, exceeds 0.030 at any GM: it does not limit KG; nor do GZ >= 0.2 m beyond
+    // 30 deg (GZ(42.5) = sin 42.5 tan^2 42.5 BM / 2 = 0.62 m at GM = 0) or the angle of maximum
+    // GZ (GZ still rises where the table ends, 42.5 deg >= 25 deg).
+    for id in ["area_30_40", "gz_30", "angle_gz_max"] {
+        assert_eq!(get(id)["met_up_to_km"], true, "{id}");
+    }
+    let want = area_limit(30.0, 0.055);
+    assert_eq!(v["governing"], "area_0_30");
+    assert!((v["limiting_kg_m"].as_f64().unwrap() - want).abs() < 1e-3);
+    // The text names the governing criterion.
+    let t = run(&["kg-limit", path.to_str().unwrap()], dir.path());
+    assert!(
+        stdout(&t).contains("governed by `area_0_30`"),
+        "{}",
+        stdout(&t)
+    );
+}
+
+#[test]
+fn early_exit_changes_no_cell_on_both_coasters() {
+    // docs/method.md, "Early exit": the certified trapping regions (and the calm energy exit)
+    // give exactly the labels of full integration. Both coasters, 40 x 40 cells of their own
+    // windows, the full 2000 s, at heights within and far past their survivability limits
+    // (coaster52's limit is below 3 m; coaster45 keeps a safe core even at 10 m): the CSV
+    // masks must be byte for byte the same, and the exit must save at least 10x the RK4 work
+    // of the forced basins.
+    let dir = tempfile::tempdir().unwrap();
+    for (name, heights) in [
+        ("coaster45.toml", ["1", "3", "10"]),
+        ("coaster52.toml", ["2", "3", "5"]),
+    ] {
+        let ship = ships().join(name);
+        let s = ship.to_str().unwrap();
+        for h in heights {
+            let mut masks = Vec::new();
+            let mut steps = Vec::new();
+            for flag in [None, Some("--no-early-exit")] {
+                let csv = format!("{name}_{h}_{}.csv", flag.is_some());
+                let mut args = vec!["basin", s, "--height", h, "--grid", "40", "--json"];
+                args.extend(["--out", csv.as_str()]);
+                args.extend(flag);
+                let o = run(&args, dir.path());
+                assert!(o.status.success(), "{}", stderr(&o));
+                let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+                assert_eq!(v["early_exit"]["enabled"], flag.is_none());
+                steps.push(v["point_steps"].as_u64().unwrap());
+                masks.push(std::fs::read(dir.path().join(&csv)).unwrap());
+            }
+            assert_eq!(masks[0], masks[1], "{name} H = {h} m: masks differ");
+            assert!(
+                steps[0] * 10 <= steps[1],
+                "{name} H = {h} m: {} vs {} point-steps",
+                steps[0],
+                steps[1]
+            );
+        }
+    }
 }
 
 #[test]
@@ -726,4 +1015,413 @@ fn the_repository_cites_only_its_own_docs_and_the_literature() {
         }
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+/// A deep box pontoon (B 12 m, L 60 m, D 11.5 m) as cross curves at draughts 5.0, 5.5 and
+/// 6.0 m: KN = sin(phi) (KB + BM (1 + tan^2(phi)/2)) (wall-sided, KB = d/2, BM = B^2/(12 d)),
+/// KM = KB + BM, displacement = 1.025 x 60 x 12 x d t. Heel 0 to 40 deg every 5 deg.
+fn box_cross_curves(extra_hull: &str, conditions: &str) -> String {
+    let heel: Vec<f64> = (0..=8).map(|k| 5.0 * k as f64).collect();
+    let drafts = [5.0_f64, 5.5, 6.0];
+    let rows: Vec<String> = drafts
+        .iter()
+        .map(|&d| {
+            let (kb, bm) = (d / 2.0, 144.0 / (12.0 * d));
+            let kn: Vec<String> = heel
+                .iter()
+                .map(|h| format!("{:.9}", wall_sided(h.to_radians(), kb, bm, 0.0)))
+                .collect();
+            format!("[{}]", kn.join(", "))
+        })
+        .collect();
+    let disp: Vec<String> = drafts
+        .iter()
+        .map(|d| format!("{}", 1.025 * 720.0 * d))
+        .collect();
+    let km: Vec<String> = drafts
+        .iter()
+        .map(|d| format!("{}", d / 2.0 + 144.0 / (12.0 * d)))
+        .collect();
+    format!(
+        "name = \"box\"\n[hull]\nlpp_m = 60.0\nbreadth_m = 12.0\ndepth_m = 11.5\nkg_m = 4.0\n{extra_hull}\n[cross_curves]\nheel_deg = {heel:?}\ndisplacement_t = [{}]\ndraft_m = {drafts:?}\nkm_m = [{}]\nkn_m = [{}]\n[roll]\nlinear_damping = 1.0e6\nquadratic_damping = 1.0e6\n{conditions}",
+        disp.join(", "),
+        km.join(", "),
+        rows.join(", ")
+    )
+}
+
+#[test]
+fn a_cross_curve_ship_equals_the_same_ship_given_as_a_gz_table() {
+    // At the middle displacement (draught 5.5 m, 4059 t), KG 4.0 m, FSM 406 t m
+    // (FSM / displacement = 0.1 m): GZ = KN - (KG + 0.1) sin(phi), GM = KM - 4.1.
+    let dir = tempfile::tempdir().unwrap();
+    let delta = 1.025 * 720.0 * 5.5;
+    let fsm = 0.1 * delta;
+    let cross = dir.path().join("cross.toml");
+    std::fs::write(
+        &cross,
+        box_cross_curves(
+            &format!("displacement_t = {delta}\nfree_surface_moment_t_m = {fsm}"),
+            "",
+        ),
+    )
+    .unwrap();
+    let (kb, bm) = (2.75, 144.0 / 66.0);
+    let km: f64 = kb + bm;
+    let heel: Vec<f64> = (0..=8).map(|k| 5.0 * k as f64).collect();
+    let gz_file = |gz: &[f64], reference: Option<f64>| {
+        let gz: Vec<String> = gz.iter().map(|g| format!("{g:.12}")).collect();
+        format!(
+            "name = \"box\"\n[hull]\nlpp_m = 60.0\nbreadth_m = 12.0\ndepth_m = 11.5\ndraft_m = 5.5\nblock_coefficient = 1.0\ndisplacement_t = {delta}\nkg_m = 4.0\ngm_m = {}\n[gz]\nheel_deg = {heel:?}\ngz_m = [{}]\n{}\n[roll]\nlinear_damping = 1.0e6\nquadratic_damping = 1.0e6\n",
+            km - 4.0 - 0.1,
+            gz.join(", "),
+            reference.map_or(String::new(), |r| format!("reference_kg_m = {r}"))
+        )
+    };
+    // The same lever as a KN table at reference KG = -FSM / displacement: identical numbers.
+    let kn: Vec<f64> = heel
+        .iter()
+        .map(|h| wall_sided(h.to_radians(), kb, bm, 0.0))
+        .collect();
+    let as_kn = dir.path().join("kn.toml");
+    std::fs::write(&as_kn, gz_file(&kn, Some(-0.1))).unwrap();
+    // Written out by hand at KG + FS = 4.1 m.
+    let by_hand: Vec<f64> = heel
+        .iter()
+        .map(|h| wall_sided(h.to_radians(), kb, bm, 4.1))
+        .collect();
+    let hand = dir.path().join("hand.toml");
+    std::fs::write(&hand, gz_file(&by_hand, None)).unwrap();
+
+    let c = criteria_json(dir.path(), &cross, &[]);
+    let k = criteria_json(dir.path(), &as_kn, &[]);
+    let h = criteria_json(dir.path(), &hand, &[]);
+    for id in ["area_0_30", "area_0_40", "area_30_40", "gm", "gz_30"] {
+        // Same interpolant and correction: equal to rounding of the printed table (1e-9).
+        assert!((actual(&c, id) - actual(&k, id)).abs() < 1e-9, "{id}");
+        // The hand-corrected table is interpolated after the correction, not before: the
+        // monotone cubic is not linear, so allow 2e-4 m rad (m for GZ).
+        assert!(
+            (actual(&c, id) - actual(&h, id)).abs() < 2e-4,
+            "{id}: {} vs {}",
+            actual(&c, id),
+            actual(&h, id)
+        );
+    }
+    assert!((actual(&c, "gm") - (km - 4.1)).abs() < 1e-9);
+
+    // Between rows KN, draught and KM are linear in displacement: at 3874.5 t (halfway between
+    // the 5.0 and 5.5 m rows) KM is the mean of the two rows.
+    let mid = dir.path().join("mid.toml");
+    let half = 1.025 * 720.0 * 5.25;
+    std::fs::write(
+        &mid,
+        box_cross_curves(&format!("displacement_t = {half}"), ""),
+    )
+    .unwrap();
+    let km_mid = 0.5 * ((2.5 + 144.0 / 60.0) + km);
+    let m = criteria_json(dir.path(), &mid, &[]);
+    assert!((actual(&m, "gm") - (km_mid - 4.0)).abs() < 1e-9);
+
+    // Outside the table the cross curves are not extrapolated.
+    let far = dir.path().join("far.toml");
+    std::fs::write(&far, box_cross_curves("displacement_t = 9000.0", "")).unwrap();
+    let o = run(&["criteria", far.to_str().unwrap()], dir.path());
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("`hull.displacement_t`") && stderr(&o).contains("not extrapolated"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn loading_conditions_give_one_row_and_one_folder_each() {
+    let dir = tempfile::tempdir().unwrap();
+    // A booklet of three conditions on the cross-curve box: by displacement, by draught, with a
+    // free-surface moment.
+    let conditions = format!(
+        "[[condition]]\nname = \"Light\"\ndisplacement_t = {}\nkg_m = 4.2\n[[condition]]\nname = \"Full load\"\ndraft_m = 6.0\nkg_m = 4.5\nfree_surface_moment_t_m = 443.0\n[[condition]]\nname = \"Too high\"\ndraft_m = 5.5\nkg_m = 4.85\n",
+        1.025 * 720.0 * 5.0
+    );
+    let path = dir.path().join("booklet.toml");
+    std::fs::write(&path, box_cross_curves("", &conditions)).unwrap();
+    let v = {
+        let o = run(&["criteria", path.to_str().unwrap(), "--json"], dir.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    let rows = v["conditions"].as_array().unwrap();
+    assert_eq!(rows.len(), 3);
+    // Full load: 1.025 x 720 x 6 = 4428 t, FS = 443 / 4428 = 0.1000 m, KM(6.0) = 3 + 2 = 5.0 m,
+    // GM = 5.0 - 4.5 - 0.1 = 0.4 m.
+    let full = &rows[1];
+    assert_eq!(full["name"], "Full load");
+    assert!((full["displacement_t"].as_f64().unwrap() - 4428.0).abs() < 1e-9);
+    let fs = 443.0 / 4428.0;
+    assert!((full["gm_m"].as_f64().unwrap() - (5.0 - 4.5 - fs)).abs() < 1e-9);
+    // KG 4.85 m at 5.5 m: GM = 4.932 - 4.85 = 0.082 m < 0.15 m fails.
+    assert_eq!(rows[2]["criteria"]["all_pass"], false);
+    assert_eq!(rows[0]["criteria"]["all_pass"], true);
+    let text = stdout(&run(&["criteria", path.to_str().unwrap()], dir.path()));
+    assert!(
+        text.contains("Light") && text.contains("Full load") && text.contains("FAIL"),
+        "{text}"
+    );
+    // One condition by name.
+    let o = run(
+        &[
+            "criteria",
+            path.to_str().unwrap(),
+            "--condition",
+            "Light",
+            "--json",
+        ],
+        dir.path(),
+    );
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["conditions"].as_array().unwrap().len(), 1);
+    let o = run(
+        &["criteria", path.to_str().unwrap(), "--condition", "Heavy"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("\"Light\", \"Full load\", \"Too high\""),
+        "{}",
+        stderr(&o)
+    );
+
+    // assess: one folder per condition (coaster45 at two KGs; the box's GZ never vanishes
+    // within its table, so it has no roll model).
+    let coaster = std::fs::read_to_string(ships().join("coaster45.toml")).unwrap()
+        + "\n[[condition]]\nname = \"Departure\"\nkg_m = 2.9\n[[condition]]\nname = \"Arrival, 10 % stores\"\nkg_m = 3.2\n";
+    let two = dir.path().join("two.toml");
+    std::fs::write(&two, coaster).unwrap();
+    let o = run(
+        &[
+            "assess",
+            two.to_str().unwrap(),
+            "--out",
+            "b",
+            "--grid",
+            "16",
+            "--duration",
+            "40",
+            "--heights",
+            "0,1",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    for (folder, gm) in [("departure", 0.9), ("arrival__10___stores", 0.6)] {
+        let summary = dir.path().join("b").join(folder).join("summary.json");
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+        assert!(
+            (v["ship"]["hull"]["gm_m"].as_f64().unwrap() - gm).abs() < 1e-9,
+            "{folder}"
+        );
+    }
+
+    // kg-limit: one search per condition and the limiting-KG curve over the cross curves.
+    let o = run(
+        &["kg-limit", path.to_str().unwrap(), "--out", "k", "--json"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["conditions"].as_array().unwrap().len(), 3);
+    let curve = v["displacement_curve"].as_array().unwrap();
+    assert_eq!(curve.len(), 3);
+    // At each draught, gm limits at KM - 0.15 unless an area governs lower: the envelope never
+    // exceeds KM - 0.15 m.
+    for c in curve {
+        let km = c["km_m"].as_f64().unwrap();
+        assert!(
+            c["limiting_kg_m"].as_f64().unwrap() <= km - 0.15 + 1e-3,
+            "{c}"
+        );
+    }
+    let csv = std::fs::read_to_string(dir.path().join("k/kg_limit.csv")).unwrap();
+    assert!(
+        csv.starts_with("displacement_t,km_m,limiting_kg_area_0_30_m"),
+        "{csv}"
+    );
+    assert_eq!(csv.lines().count(), 4);
+    assert_eq!(
+        png_size(&dir.path().join("k/kg_limit.png")),
+        capsize::report::plot::CHART_SIZE
+    );
+}
+
+/// Safe mask of `capsize basin` (1 safe, 0 capsized) on the test grid.
+fn mask(ship: &Path, height: f64, which: &str, dir: &Path, args: &[&str]) -> Vec<bool> {
+    let file = format!("mask_{which}_{height}.csv");
+    let h = height.to_string();
+    let mut a = vec![
+        "basin",
+        ship.to_str().unwrap(),
+        "--height",
+        &h,
+        "--ship",
+        which,
+        "--out",
+        &file,
+    ];
+    a.extend(args);
+    let o = run(&a, dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::fs::read_to_string(dir.join(&file))
+        .unwrap()
+        .split([',', '\n'])
+        .filter(|c| !c.is_empty())
+        .map(|c| c == "1")
+        .collect()
+}
+
+#[test]
+fn the_limit_search_bracket_holds_when_its_heights_are_computed_directly() {
+    // docs/method.md 13: `lower_m` has mean >= 100 %, `upper_m` < 100 %, at most the tolerance
+    // apart. Checked on both example coasters by computing the real ship's basin at the two
+    // bracket heights and the IMO calm basin with `capsize basin`, and the mean from the masks
+    // (docs/method.md section 5). The 52 m coaster at its resonant default period; the 45 m
+    // coaster survives every non-breaking resonant wave (its bilge keels), so it is assessed at
+    // T = 10.3 s, about 0.8 omega_n, where its limit lies below the breaking height.
+    let dir = tempfile::tempdir().unwrap();
+    let c45 = std::fs::read_to_string(ships().join("coaster45.toml"))
+        .unwrap()
+        .replace("heading_deg = 90.0", "heading_deg = 90.0\nperiod_s = 10.3");
+    assert!(c45.contains("period_s = 10.3"));
+    let c45_path = dir.path().join("coaster45_T10.toml");
+    std::fs::write(&c45_path, c45).unwrap();
+    let small = ["--grid", "30", "--duration", "200", "--quiet"];
+    for (k, ship) in [ships().join("coaster52.toml"), c45_path]
+        .iter()
+        .enumerate()
+    {
+        let out = format!("o{k}");
+        let mut a = vec![
+            "assess",
+            ship.to_str().unwrap(),
+            "--out",
+            &out,
+            "--heights",
+            "0,1,2",
+        ];
+        a.extend(small);
+        let o = run(&a, dir.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+        let summary: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.path().join(&out).join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        let s = &summary["limit_search"];
+        let (lo, up) = (
+            s["lower_m"].as_f64().unwrap(),
+            s["upper_m"].as_f64().unwrap(),
+        );
+        let limit = summary["limiting_wave_height_m"].as_f64().unwrap();
+        assert_eq!(s["tolerance_m"].as_f64(), Some(0.01));
+        assert!(lo < up && up - lo <= 0.01 + 1e-12, "{s}");
+        assert!((lo..=up).contains(&limit), "{limit} outside {s}");
+        assert!(up <= s["breaking_height_m"].as_f64().unwrap());
+        assert!(
+            stdout(&o).contains(&format!("up to H = {limit:.2} m")),
+            "{}",
+            stdout(&o)
+        );
+        let imo = mask(ship, 0.0, "imo", dir.path(), &small);
+        let imo_cells = imo.iter().filter(|&&x| x).count() as f64;
+        let mean = |h: f64| {
+            let real = mask(ship, h, "real", dir.path(), &small);
+            let total = real.iter().filter(|&&x| x).count() as f64;
+            let covered = real.iter().zip(&imo).filter(|(a, b)| **a && **b).count() as f64;
+            50.0 * (total + covered) / imo_cells
+        };
+        let (m_lo, m_up) = (mean(lo), mean(up));
+        assert!(
+            m_lo >= 100.0,
+            "{}: mean {m_lo} at lower_m {lo}",
+            ship.display()
+        );
+        assert!(
+            m_up < 100.0,
+            "{}: mean {m_up} at upper_m {up}",
+            ship.display()
+        );
+        // And survivability.csv holds both rows with the same means.
+        let (_, rows) = read_csv(&dir.path().join(&out).join("survivability.csv"));
+        for (h, m) in [(lo, m_lo), (up, m_up)] {
+            let r = rows.iter().find(|r| r[0] == h).expect("bracket row");
+            assert!((r[6] - m).abs() < 1e-9, "{} vs {m}", r[6]);
+        }
+    }
+}
+
+#[test]
+fn diagram_writes_its_columns_and_the_worst_period() {
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52.toml");
+    let o = run(
+        &[
+            "diagram",
+            ship.to_str().unwrap(),
+            "--frequency-ratios",
+            "0.8,1.0,1.2",
+            "--grid",
+            "20",
+            "--duration",
+            "150",
+            "--height-tolerance",
+            "0.1",
+            "--out",
+            "d",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(dir.path().join("d/diagram.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "period_s,omega_rad_s,frequency_ratio,limiting_height_m,gim50_height_m,rest_capsize_height_m,melnikov_moment_n_m,melnikov_height_m,breaking_height_m"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 3);
+    for (r, ratio) in rows.iter().zip([0.8, 1.0, 1.2]) {
+        // Dead ship: omega = omega_e = ratio omega_n, T = 2 pi / omega, H_b = 2 pi g / omega^2 / 7.
+        let omega: f64 = r[1].parse().unwrap();
+        let period: f64 = r[0].parse().unwrap();
+        assert!((omega * period - 2.0 * std::f64::consts::PI).abs() < 1e-9);
+        assert!((r[2].parse::<f64>().unwrap() - ratio).abs() < 1e-9);
+        let hb: f64 = r[8].parse().unwrap();
+        assert!((hb - 2.0 * std::f64::consts::PI * 9.81 / (omega * omega) / 7.0).abs() < 1e-9);
+        for c in [3, 4, 5, 7] {
+            if !r[c].is_empty() {
+                assert!(
+                    r[c].parse::<f64>().unwrap() <= hb,
+                    "level above breaking: {r:?}"
+                );
+            }
+        }
+        assert!(r[6].parse::<f64>().unwrap() > 0.0, "Melnikov moment: {r:?}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("d/summary.json")).unwrap())
+            .unwrap();
+    let worst = summary["worst_period_s"].as_f64().expect("a worst period");
+    let smallest = summary["smallest_limiting_height_m"].as_f64().unwrap();
+    let min = rows
+        .iter()
+        .filter(|r| !r[3].is_empty())
+        .map(|r| (r[3].parse::<f64>().unwrap(), r[0].parse::<f64>().unwrap()))
+        .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a });
+    assert_eq!((smallest, worst), min);
+    assert_eq!(
+        png_size(&dir.path().join("d/diagram.png")),
+        capsize::report::plot::CHART_SIZE
+    );
 }

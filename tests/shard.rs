@@ -135,7 +135,7 @@ fn more_shards_than_cases_and_undefined_survivability_merge_exactly() {
         "sweep",
         "sw.toml",
         "--set",
-        "hull.kg_m=2.7,2.9",
+        "hull.kg_m=2.9,3.1",
         "--heights",
         "50,80",
         "--grid",

@@ -5,6 +5,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::load::*;
+use crate::cli::progress::Progress;
 use crate::cli::{self, ShipChoice};
 use crate::report::files::{self, OutputSet};
 use crate::roll::Which;
@@ -26,10 +27,24 @@ struct BasinOut<'a> {
     equation: &'a crate::roll::equation::Equation,
     grid: crate::basin::Grid,
     integration: crate::basin::Integration,
+    early_exit: EarlyExitOut,
     conventions: Conventions,
     warnings: &'a [String],
     #[serde(skip_serializing_if = "Option::is_none")]
     csv: Option<String>,
+}
+
+/// The early exits of one basin, for `basin --json`.
+#[derive(Serialize)]
+struct EarlyExitOut {
+    /// Calm-water energy exit and certified trapping regions enabled (`--no-early-exit` off).
+    enabled: bool,
+    /// Trapping regions certified (forced basins).
+    trapping_regions: usize,
+    /// Their periods, in wave periods.
+    region_periods: Vec<usize>,
+    /// RK4 point-steps of the probe trajectories that found them (part of `point_steps`).
+    probe_point_steps: u64,
 }
 
 pub fn run(args: cli::BasinArgs) -> Result<()> {
@@ -39,14 +54,14 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
             args.height
         ));
     }
-    let (ship, _) = load_ship(&args.ship, &args.run, None)?;
+    let (ship, _) = load_ship(&args.ship, &args.run, None, &args.set.set)?;
     let model = build_model(&ship, &args.ship)?;
     let which = match args.ship_kind {
         ShipChoice::Real => Which::Real,
         ShipChoice::Imo => Which::Imo,
     };
     let eq = model.equation(which, args.height);
-    let grid = assess::grid_of(&ship);
+    let grid = assess::grid_of(&ship, &model);
     let integ = assess::integration_of(&ship);
     let warnings = crate::basin::check_time_step(&eq, &integ)?;
     for w in model.warnings.iter().chain(&warnings) {
@@ -64,7 +79,10 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
         }
     }
     let start = Instant::now();
-    let b = crate::basin::compute(&eq, &grid, &integ)?;
+    let progress = Progress::cells((grid.n_phi * grid.n_rate) as u64, args.run.quiet);
+    let b = crate::basin::compute_with(&eq, &grid, &integ, &args.run.basin_options(), &progress);
+    progress.finish();
+    let b = b?;
     let seconds = start.elapsed().as_secs_f64();
     crate::cli::progress::check_interrupt()?;
     if let Some(out) = &args.out {
@@ -89,6 +107,16 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
             equation: &eq,
             grid,
             integration: b.integration,
+            early_exit: EarlyExitOut {
+                enabled: !args.run.no_early_exit,
+                trapping_regions: b.traps.as_ref().map_or(0, |t| t.regions.len()),
+                region_periods: b
+                    .traps
+                    .iter()
+                    .flat_map(|t| t.regions.iter().map(|r| r.period))
+                    .collect(),
+                probe_point_steps: b.traps.as_ref().map_or(0, |t| t.probe_steps),
+            },
             conventions: conventions(ship.imo.reference),
             warnings: &warnings,
             csv: None,

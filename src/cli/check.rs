@@ -108,6 +108,19 @@ fn settings_from_summary(table: &mut toml::Table, summary: &serde_json::Value) -
     let Some(basin) = summary.get("ship").and_then(|s| s.get("basin")) else {
         return Ok(false);
     };
+    // The `--set KEY=VALUE` of the run that wrote the baseline: the same loading condition.
+    if let Some(o) = summary.get("overrides").and_then(|o| o.as_object()) {
+        let sets: Vec<(String, f64)> = o
+            .iter()
+            .filter_map(|(k, v)| {
+                Some((
+                    k.strip_prefix("--set ")?.to_string(),
+                    v.as_str()?.parse().ok()?,
+                ))
+            })
+            .collect();
+        shipfile::set_keys(table, &sets)?;
+    }
     let num = |v: &serde_json::Value| v.as_f64();
     let pair = |k: &str| -> Option<[f64; 2]> {
         let a = basin.get(k)?.as_array()?;
@@ -126,6 +139,8 @@ fn settings_from_summary(table: &mut toml::Table, summary: &serde_json::Value) -
     ] {
         if let Some([a, b]) = pair(field) {
             shipfile::set_value(table, key, toml::Value::Array(vec![a.into(), b.into()]))?;
+        } else if basin.get(field).and_then(|v| v.as_str()) == Some("auto") {
+            shipfile::set_value(table, key, toml::Value::String("auto".into()))?;
         }
     }
     for (field, key) in [
@@ -136,19 +151,35 @@ fn settings_from_summary(table: &mut toml::Table, summary: &serde_json::Value) -
             shipfile::set_key(table, key, v)?;
         }
     }
-    // The heights the baseline was computed for (they may have come from `--heights`).
-    let heights = summary
-        .get("ship")
-        .and_then(|s| s.get("waves"))
-        .and_then(|w| w.get("heights_m"))
-        .and_then(|h| h.as_array())
-        .and_then(|h| {
+    // The heights the baseline was computed for (they may have come from `--heights`), with
+    // those its limit search added (recomputed here as plain heights, no search).
+    let list = |v: Option<&serde_json::Value>| {
+        v.and_then(|h| h.as_array()).and_then(|h| {
             h.iter()
-                .map(|v| v.as_f64().map(toml::Value::Float))
-                .collect::<Option<Vec<_>>>()
-        });
-    if let Some(values) = heights {
-        shipfile::set_value(table, "waves.heights_m", toml::Value::Array(values))?;
+                .map(serde_json::Value::as_f64)
+                .collect::<Option<Vec<f64>>>()
+        })
+    };
+    let heights = list(
+        summary
+            .get("ship")
+            .and_then(|s| s.get("waves"))
+            .and_then(|w| w.get("heights_m")),
+    );
+    if let Some(mut values) = heights {
+        let added = list(
+            summary
+                .get("limit_search")
+                .and_then(|s| s.get("added_heights_m")),
+        );
+        values.extend(added.unwrap_or_default());
+        values.sort_by(f64::total_cmp);
+        values.dedup();
+        shipfile::set_value(
+            table,
+            "waves.heights_m",
+            toml::Value::Array(values.into_iter().map(toml::Value::Float).collect()),
+        )?;
     }
     Ok(true)
 }
@@ -176,8 +207,10 @@ pub fn run(args: CheckArgs) -> Result<()> {
         }
         _ => "the ship file (no summary.json beside the baseline; flags override)",
     };
-    apply_overrides(&mut table, &args.run, None)?;
-    let ship = ship::from_table(table, &origin(&args.ship))?;
+    let mut applied = apply_overrides(&mut table, &args.run, None)?;
+    super::load::apply_sets(&mut table, &args.set.set, &mut applied)?;
+    let ship = ship::from_table(table, &origin(&args.ship))
+        .map_err(|e| super::load::name_flags(e, &applied))?;
     let ship_heights = &ship.waves.heights;
     if ship_heights.len() != heights.len()
         || ship_heights
@@ -191,7 +224,8 @@ pub fn run(args: CheckArgs) -> Result<()> {
     }
     let model = super::load::build_model(&ship, &args.ship)?;
     let progress = Progress::new(assess::basin_requests(&ship) as u64, args.run.quiet);
-    let result = assess::assess(&ship, &model, &mut BasinCache::new(), &progress);
+    let mut cache = BasinCache::with_options(args.run.basin_options());
+    let result = assess::assess(&ship, &model, &mut cache, &progress, None);
     progress.finish();
     let a = result?;
 

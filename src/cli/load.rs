@@ -77,14 +77,58 @@ pub fn apply_overrides(
     Ok(applied)
 }
 
+/// Parse one `--set KEY=VALUE` of a single-case command.
+pub fn parse_single_set(s: &str) -> Result<(String, f64)> {
+    let (key, value) = s.split_once('=').ok_or_else(|| {
+        input_err!("`--set` must be `KEY=VALUE` (e.g. `hull.kg_m=3.2`); found `{s}`")
+    })?;
+    let key = key.trim();
+    if key.is_empty() {
+        return Err(input_err!("`--set` has no key before `=` in `{s}`"));
+    }
+    if value.contains([',', ':']) {
+        return Err(input_err!(
+            "`--set {key}` takes one value here; found `{}` (several values are a study: `capsize sweep`)",
+            value.trim()
+        ));
+    }
+    let values = cli::parse_values(&format!("--set {key}"), value)?;
+    Ok((key.to_string(), values[0]))
+}
+
+/// Apply `--set KEY=VALUE` flags to the ship-file table (each key once; `hull.kg_m` and
+/// `hull.gm_m` not both), recording them in `applied` as `--set KEY`.
+pub fn apply_sets(
+    table: &mut toml::Table,
+    sets: &[String],
+    applied: &mut BTreeMap<String, String>,
+) -> Result<()> {
+    let parsed: Vec<(String, f64)> = sets
+        .iter()
+        .map(|s| parse_single_set(s))
+        .collect::<Result<_>>()?;
+    for (i, (k, _)) in parsed.iter().enumerate() {
+        if parsed[..i].iter().any(|(j, _)| j == k) {
+            return Err(input_err!("`--set {k}` is given twice"));
+        }
+    }
+    shipfile::set_keys(table, &parsed)?;
+    for (k, v) in parsed {
+        applied.insert(format!("--set {k}"), v.to_string());
+    }
+    Ok(())
+}
+
 /// Load and validate a ship with command-line overrides.
 pub fn load_ship(
     path: &Path,
     run: &RunFlags,
     heights: Option<&str>,
+    sets: &[String],
 ) -> Result<(Ship, BTreeMap<String, String>)> {
     let mut table = read_table(path)?;
-    let applied = apply_overrides(&mut table, run, heights)?;
+    let mut applied = apply_overrides(&mut table, run, heights)?;
+    apply_sets(&mut table, sets, &mut applied)?;
     let ship = ship::from_table(table, &origin(path)).map_err(|e| name_flags(e, &applied))?;
     Ok((ship, applied))
 }
@@ -99,7 +143,7 @@ const FLAG_KEYS: [(&str, &str); 4] = [
 
 /// A validation error about a key that a flag set names the flag too, so the user knows which
 /// of their inputs to change.
-fn name_flags(e: Error, applied: &BTreeMap<String, String>) -> Error {
+pub(crate) fn name_flags(e: Error, applied: &BTreeMap<String, String>) -> Error {
     match e {
         Error::Input(mut msg) => {
             for (flag, key) in FLAG_KEYS {
@@ -107,6 +151,23 @@ fn name_flags(e: Error, applied: &BTreeMap<String, String>) -> Error {
                     && msg.contains(&format!("`{key}"))
                 {
                     msg.push_str(&format!(" (`{key}` was set by `{flag}` {value})"));
+                }
+            }
+            for (flag, value) in applied {
+                let Some(key) = flag.strip_prefix("--set ") else {
+                    continue;
+                };
+                if msg.contains(&format!("`{key}`")) {
+                    msg.push_str(&format!(" (`{key}` was set by `--set {key}={value}`)"));
+                }
+                let partner = shipfile::CONDITION_KEYS.iter().find(|k| **k != key);
+                if shipfile::CONDITION_KEYS.contains(&key)
+                    && let Some(p) = partner
+                    && msg.contains(&format!("`{p}`"))
+                {
+                    msg.push_str(&format!(
+                        " (`{p}` follows `--set {key}={value}`: GM = GM0 - (KG - KG0))"
+                    ));
                 }
             }
             Error::Input(msg)
@@ -119,6 +180,13 @@ fn name_flags(e: Error, applied: &BTreeMap<String, String>) -> Error {
 /// singular criteria set) name the ship file like every other input error.
 pub fn build_model(ship: &Ship, path: &Path) -> Result<RollModel> {
     RollModel::build(ship).map_err(|e| match e {
+        // A plausibility warning is often the cause (heel in radians, GZ in cm): say it here,
+        // since the warnings of a model that was never built reach no other output.
+        Error::Input(msg) if !ship.warnings.is_empty() => Error::Input(format!(
+            "{}: {msg} (likely cause: {})",
+            origin(path),
+            ship.warnings.join("; ")
+        )),
         Error::Input(msg) => Error::Input(format!("{}: {msg}", origin(path))),
         other => other,
     })
@@ -168,4 +236,51 @@ pub(crate) fn conventions(reference: Reference) -> Conventions {
         g_m_s2: crate::G,
         survival_rule: "the ship survives at H while mean_pct = (total_pct + covered_pct)/2 >= 100 (docs/method.md section 5)",
     }
+}
+
+/// A condition name as a folder name: letters and digits kept, everything else `_`.
+pub(crate) fn folder_name(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    let s = s.trim_matches('_').to_string();
+    if s.is_empty() {
+        "condition".to_string()
+    } else {
+        s
+    }
+}
+
+/// Every loading condition of a ship file (or the file itself when it lists none), each with
+/// the command-line overrides applied and validated; `true` when the file lists `[[condition]]`.
+#[allow(clippy::type_complexity)]
+pub fn load_conditions(
+    path: &Path,
+    run: &RunFlags,
+    heights: Option<&str>,
+    sets: &[String],
+    only: Option<&str>,
+) -> Result<(bool, Vec<(String, Ship, BTreeMap<String, String>)>)> {
+    let root = read_table(path)?;
+    let listed = root.contains_key("condition");
+    let mut out = Vec::new();
+    for (name, mut table) in shipfile::condition_tables(&root, &origin(path), only)? {
+        let mut applied = apply_overrides(&mut table, run, heights)?;
+        apply_sets(&mut table, sets, &mut applied)?;
+        let ship = ship::from_table(table, &origin(path))
+            .map_err(|e| name_flags(e, &applied))
+            .map_err(|e| match e {
+                Error::Input(m) if listed => Error::Input(format!("condition \"{name}\": {m}")),
+                e => e,
+            })?;
+        out.push((name, ship, applied));
+    }
+    Ok((listed, out))
 }

@@ -63,6 +63,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
             ));
         }
     }
+    shipfile::check_condition_keys(axes.iter().map(|a| a.key.as_str()))?;
     let name = origin(&args.ship);
     let text = ship::read_text(&args.ship)?;
     let mut base = shipfile::parse_table(&text, &name)?;
@@ -126,7 +127,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
     let mine = &cases[range.clone()];
     let total: usize = mine.iter().map(|c| assess::basin_requests(&c.ship)).sum();
     let progress = Progress::new(total as u64, args.run.quiet);
-    let mut cache = BasinCache::new();
+    let mut cache = BasinCache::with_options(args.run.basin_options());
     let results = sweep::compute(mine, &mut cache, &progress);
     progress.finish();
     let results = results?;

@@ -4,6 +4,7 @@
 
 pub mod equation;
 pub mod ikeda;
+pub mod melnikov;
 pub mod sea;
 pub mod seaway;
 
@@ -246,21 +247,47 @@ impl RollModel {
     /// Resolve every coefficient of the roll equation for `ship` (docs/method.md section 3).
     pub fn build(ship: &Ship) -> Result<RollModel> {
         let hull = &ship.hull;
-        let mut warnings = Vec::new();
+        let mut warnings = ship.warnings.clone();
         let displacement = hull.displacement;
         let weight = displacement * G;
 
-        let real_gz = gz::real_ship_curve(&ship.gz, hull.gm)?;
+        let real_gz = gz::real_ship_curve(&ship.gz, hull.gm, ship.kg_shift())?;
         let imo_gz = gz::imo_minimum_curve(&ship.imo.criteria)?;
         warnings.extend(imo_curve_findings(&imo_gz, &ship.imo.criteria));
-        let criteria = criteria::check(&ship.gz, &real_gz, hull.gm, hull.flooding_angle);
+        let criteria = criteria::check_at(
+            &ship.gz,
+            &real_gz,
+            hull.gm,
+            hull.flooding_angle,
+            ship.kg_shift(),
+        );
         warnings.extend(fit_against_table(ship, &real_gz, &criteria));
+        if let GzInput::Table {
+            heel, gz: table, ..
+        } = &ship.gz
+        {
+            let moved = gz::shifted_table(heel, table, ship.kg_shift());
+            warnings.extend(gz::fit_findings(heel, &moved, &real_gz));
+        }
         let weather = weather::check(ship, Rules::IsCode2008)?;
         if let Some(w) = &weather {
             warnings.extend(w.warnings.iter().cloned());
         }
 
+        // GM of the condition the measured roll data belong to: the lever's reference KG.
+        let gm_reference = hull.gm + ship.kg_shift();
         let inertia = match (ship.roll.inertia, ship.roll.radius_of_gyration) {
+            _ if ship.roll.natural_period.is_some() => {
+                let t = ship.roll.natural_period.expect("checked by the guard");
+                Sourced::new(
+                    weight * gm_reference * (t / (2.0 * PI)).powi(2),
+                    "kg m^2",
+                    format!(
+                        "measured natural roll period `roll.natural_period_s` = {t} s: I = W GM (T / 2 pi)^2 with GM = {gm_reference:.4} m at the KG it was measured for ({:.4} m)",
+                        ship.gz_reference_kg
+                    ),
+                )
+            }
             (Some(i), _) => {
                 Sourced::new(i, "kg m^2", "given in the ship file (`roll.inertia_kg_m2`)")
             }
@@ -323,8 +350,16 @@ impl RollModel {
             }
             _ => None,
         };
-        let damping = resolve_damping(ship, &inertia, real.omega_n, imo.omega_n, &mut warnings)?;
+        let omega_reference = (weight * gm_reference / inertia.value).sqrt();
+        let damping = resolve_damping(
+            ship,
+            &inertia,
+            [real.omega_n, imo.omega_n, omega_reference],
+            real.gz.phi_v,
+            &mut warnings,
+        )?;
         let excitation = resolve_excitation(ship, weight, real.period_n, &mut warnings)?;
+        warnings.extend(roll_plausibility(ship, &damping, &excitation));
 
         Ok(RollModel {
             ship_name: ship.name.clone(),
@@ -524,6 +559,22 @@ impl RollModel {
                 );
             }
         }
+        if let Some(split) = d.ikeda.as_ref().filter(|s| !s.equivalent_curve.is_empty()) {
+            let _ = writeln!(
+                s,
+                "  B_eq(phi_a) [N m s/rad]: simplified Ikeda against the fitted B1 + (8/(3 pi)) omega phi_a B2"
+            );
+            for p in &split.equivalent_curve {
+                let _ = writeln!(
+                    s,
+                    "  {:>8.2} deg   Ikeda {:>12.5e}   fit {:>12.5e}   ({:+.1} %)",
+                    p.amplitude_deg,
+                    p.ikeda_n_m_s_rad,
+                    p.fit_n_m_s_rad,
+                    100.0 * (p.fit_n_m_s_rad - p.ikeda_n_m_s_rad) / p.ikeda_n_m_s_rad
+                );
+            }
+        }
         let _ = writeln!(
             s,
             "  B1                      {:>14.5e} N m s/rad   {}",
@@ -647,6 +698,19 @@ fn resonant_wave_period(
     )
 }
 
+/// The wave frequency (rad/s) that meets a ship at `speed` (m/s) and `heading` (rad) with the
+/// encounter frequency `omega_e`: the small root of c omega^2 - omega + omega_e = 0,
+/// c = U cos(mu) / g (deep water), which tends to omega_e as c -> 0. `None` in following seas
+/// too fast for any wave to reach that encounter frequency.
+pub fn wave_frequency_for_encounter(omega_e: f64, speed: f64, heading: f64) -> Option<f64> {
+    let c = speed * heading.cos() / G;
+    if (c * omega_e).abs() < 1e-12 {
+        return Some(omega_e);
+    }
+    let disc = 1.0 - 4.0 * c * omega_e;
+    (disc >= 0.0).then(|| 2.0 * omega_e / (1.0 + disc.sqrt()))
+}
+
 /// Relative difference above which the fitted curve is said to misrepresent its table.
 const FIT_TOLERANCE: f64 = 0.05;
 
@@ -737,19 +801,34 @@ pub fn ikeda_hull(ship: &Ship) -> IkedaHull {
     }
 }
 
+/// Largest roll amplitude of the least-squares damping fit, as a fraction of phi_v: the rolls
+/// the basin explores before capsizing.
+pub const DAMPING_FIT_REACH: f64 = 0.8;
+
+/// `[omega_n, omega_n_imo, omega_reference]`: the real ship's, the IMO minimum ship's, and the
+/// real ship's at the condition measured roll data belong to.
 fn resolve_damping(
     ship: &Ship,
     inertia: &Sourced,
-    omega_n: f64,
-    omega_n_imo: f64,
+    [omega_n, omega_n_imo, omega_reference]: [f64; 3],
+    phi_v: f64,
     warnings: &mut Vec<String>,
 ) -> Result<DampingModel> {
     let amplitude = ship.roll.damping_amplitude;
-    let needs_ikeda = ship.roll.linear_damping.is_none() || ship.roll.quadratic_damping.is_none();
+    let measured_b1 = ship
+        .roll
+        .damping_ratio
+        .map(|z| 2.0 * z * inertia.value * omega_reference);
+    let needs_ikeda = (ship.roll.linear_damping.is_none() && measured_b1.is_none())
+        || (ship.roll.quadratic_damping.is_none() && measured_b1.is_none());
     let split = if needs_ikeda {
         let hull = ikeda_hull(ship);
         ikeda::validate(&hull, amplitude, omega_n)?;
-        Some(ikeda::split(&hull, amplitude, omega_n))
+        Some(if ship.roll.damping_amplitude_given {
+            ikeda::split(&hull, amplitude, omega_n)
+        } else {
+            ikeda::split_fit(&hull, DAMPING_FIT_REACH * phi_v, amplitude, omega_n)
+        })
     } else {
         None
     };
@@ -790,34 +869,68 @@ fn resolve_damping(
                    split_value: fn(&DampingSplit) -> f64| {
         match (given, &split) {
             (Some(v), _) => Sourced::new(v, unit, format!("given in the ship file (`roll.{key}`)")),
-            (None, Some(s)) => Sourced::new(
+            (None, Some(s)) if s.equivalent_curve.is_empty() => Sourced::new(
                 split_value(s),
                 unit,
                 format!(
-                    "simplified Ikeda, two-amplitude split at {:.2} and {:.2} deg",
+                    "simplified Ikeda, two-amplitude split at {:.2} and {:.2} deg (`roll.damping_amplitude_deg`)",
                     amp_deg / 2.0,
                     amp_deg
                 ),
+            ),
+            (None, Some(s)) => Sourced::new(
+                split_value(s),
+                unit,
+                format!("simplified Ikeda, {}", s.note),
             ),
             (None, None) => {
                 unreachable!("the split is computed whenever a damping value is missing")
             }
         }
     };
-    let b1 = resolve(
-        ship.roll.linear_damping,
-        "linear_damping",
-        "N m s/rad",
-        |s| s.b1,
-    );
-    let b2 = resolve(
-        ship.roll.quadratic_damping,
-        "quadratic_damping",
-        "N m s^2/rad^2",
-        |s| s.b2,
-    );
+    let (b1, b2) = match (measured_b1, ship.roll.damping_ratio) {
+        (Some(b1), Some(z)) => (
+            Sourced::new(
+                b1,
+                "N m s/rad",
+                format!(
+                    "measured damping ratio `roll.damping_ratio` = {z}: B1 = 2 zeta I omega_n with omega_n = {omega_reference:.5} rad/s at the KG it was measured for"
+                ),
+            ),
+            match ship.roll.quadratic_damping {
+                Some(v) => Sourced::new(
+                    v,
+                    "N m s^2/rad^2",
+                    "given in the ship file (`roll.quadratic_damping`)",
+                ),
+                None => Sourced::new(
+                    0.0,
+                    "N m s^2/rad^2",
+                    "0: a measured damping ratio is linear unless `roll.quadratic_damping` is given",
+                ),
+            },
+        ),
+        _ => (
+            resolve(
+                ship.roll.linear_damping,
+                "linear_damping",
+                "N m s/rad",
+                |s| s.b1,
+            ),
+            resolve(
+                ship.roll.quadratic_damping,
+                "quadratic_damping",
+                "N m s^2/rad^2",
+                |s| s.b2,
+            ),
+        ),
+    };
     if split.is_none() {
-        components = "given in the ship file (B1 and B2)".to_string();
+        components = if measured_b1.is_some() {
+            "measured (`roll.damping_ratio`)".to_string()
+        } else {
+            "given in the ship file (B1 and B2)".to_string()
+        };
     }
     let equivalent_linear = ikeda::equivalent_linear(b1.value, b2.value, omega_n, amplitude);
     Ok(DampingModel {
@@ -832,6 +945,44 @@ fn resolve_damping(
         components_included: components,
         ikeda: split,
     })
+}
+
+/// Damping ratio above which the damping is implausible for a ship (docs/method.md): beyond 0.3
+/// roll decays in about one cycle.
+pub const MAX_PLAUSIBLE_DAMPING_RATIO: f64 = 0.3;
+
+/// Limiting steepness of a regular deep-water wave, H / lambda (Michell's 0.142, about 1/7).
+pub const BREAKING_STEEPNESS: f64 = 0.142;
+
+/// Plausibility of the resolved damping and waves: each warning names the key and the likely
+/// cause.
+fn roll_plausibility(ship: &Ship, damping: &DampingModel, e: &Excitation) -> Vec<String> {
+    let mut out = Vec::new();
+    if damping.damping_ratio > MAX_PLAUSIBLE_DAMPING_RATIO {
+        let keys = match (ship.roll.linear_damping, ship.roll.quadratic_damping) {
+            (None, None) => "the Ikeda estimate (check `hull` dimensions and `bilge_keel`)",
+            _ => "`roll.linear_damping`/`roll.quadratic_damping`",
+        };
+        out.push(format!(
+            "plausibility: damping ratio {:.3} at {:.1} deg from {keys} is above {MAX_PLAUSIBLE_DAMPING_RATIO}: roll would die out within a cycle; likely wrong units (N m s/rad expected; kN or tonne-force give 1000 or 9810 times less, feet skew the hull)",
+            damping.damping_ratio,
+            damping.reference_amplitude.to_degrees()
+        ));
+    }
+    let breaking = BREAKING_STEEPNESS * e.wave_length;
+    let highest = ship.waves.heights.iter().copied().fold(0.0, f64::max);
+    if highest > breaking {
+        let key = if ship.waves.period.is_some() {
+            "`waves.period_s`"
+        } else {
+            "the default wave period (the natural roll period)"
+        };
+        out.push(format!(
+            "plausibility: {key} = {:.3} s gives waves of length {:.2} m that break above H = {breaking:.3} m (steepness 1/7), but `waves.heights_m` goes up to {highest} m: those waves cannot exist; likely a period in the wrong unit or heights in feet",
+            e.wave_period.value, e.wave_length
+        ));
+    }
+    out
 }
 
 fn resolve_excitation(
@@ -1096,5 +1247,145 @@ heights_m = [0.0, 1.0]
         );
         let ok = RollModel::build(&ship("", "", "")).unwrap();
         assert!(ok.warnings.is_empty(), "{:?}", ok.warnings);
+    }
+
+    #[test]
+    fn measured_roll_data_win_over_the_estimates() {
+        // T = 8 s, zeta = 0.05 at GM 0.9 m, 687 t: I = W GM (T / 2 pi)^2 and B1 = 2 zeta I omega_n
+        // with omega_n = 2 pi / T; B2 = 0 unless given.
+        let s = ship("", "natural_period_s = 8.0\ndamping_ratio = 0.05", "");
+        let m = RollModel::build(&s).unwrap();
+        let w = 687_000.0 * G;
+        let i = w * 0.9 * (8.0 / (2.0 * PI)).powi(2);
+        assert!(
+            (m.inertia.value - i).abs() < 1e-6 * i,
+            "{}",
+            m.inertia.value
+        );
+        assert!(m.inertia.source.contains("`roll.natural_period_s`"));
+        assert!((m.real.period_n - 8.0).abs() < 1e-9, "{}", m.real.period_n);
+        let b1 = 2.0 * 0.05 * i * (2.0 * PI / 8.0);
+        assert!((m.damping.b1.value - b1).abs() < 1e-6 * b1);
+        assert!(m.damping.b1.source.contains("`roll.damping_ratio`"));
+        assert_eq!(m.damping.b2.value, 0.0);
+        assert!(m.damping.ikeda.is_none(), "no estimate is needed");
+        assert!((m.damping.damping_ratio - 0.05).abs() < 1e-9);
+        // A KG 0.3 m higher keeps the inertia (a mass property); the period follows GM.
+        let mut t = crate::ship::file::parse_table(
+            "name = \"t\"\n[hull]\nlpp_m = 45.0\nbreadth_m = 9.0\ndepth_m = 4.0\ndraft_m = 2.6\nblock_coefficient = 0.64\ndisplacement_t = 687.0\nkg_m = 2.9\ngm_m = 0.9\n[gz]\npolynomial = [0.9, -0.5]\n[roll]\nnatural_period_s = 8.0\n",
+            "t",
+        )
+        .unwrap();
+        crate::ship::file::set_key(&mut t, "hull.kg_m", 3.2).unwrap();
+        let high = RollModel::build(&crate::ship::from_table(t, "t").unwrap()).unwrap();
+        assert!((high.inertia.value - i).abs() < 1e-6 * i);
+        let t_high = 2.0 * PI / (w * 0.6 / i).sqrt();
+        assert!(
+            (high.real.period_n - t_high).abs() < 1e-9,
+            "{}",
+            high.real.period_n
+        );
+    }
+
+    #[test]
+    fn the_least_squares_split_follows_ikeda_over_the_explored_range() {
+        // Default: B1, B2 fitted to Ikeda's B_eq at 12 amplitudes from 2 deg to 0.8 phi_v.
+        let m = RollModel::build(&ship("", "", "")).unwrap();
+        let split = m.damping.ikeda.as_ref().unwrap();
+        let curve = &split.equivalent_curve;
+        assert_eq!(curve.len(), ikeda::FIT_POINTS);
+        assert!((curve[0].amplitude_deg - 2.0).abs() < 1e-12);
+        let reach = DAMPING_FIT_REACH * m.real.gz.phi_v.to_degrees();
+        assert!((curve[curve.len() - 1].amplitude_deg - reach).abs() < 1e-9);
+        // The fit is the least-squares line in x = (8/(3 pi)) omega phi_a (neither coefficient
+        // clamped here): its residuals sum to zero (1e-6 of the largest B_eq) ...
+        assert!(split.warnings.is_empty(), "{:?}", split.warnings);
+        let sum: f64 = curve
+            .iter()
+            .map(|p| p.fit_n_m_s_rad - p.ikeda_n_m_s_rad)
+            .sum();
+        let big = curve.iter().map(|p| p.ikeda_n_m_s_rad).fold(0.0, f64::max);
+        assert!(sum.abs() < 1e-6 * big, "{sum}");
+        // ... and over the amplitudes the basin explores it is closer to Ikeda than the
+        // two-amplitude split at 5 and 10 deg (the reason for the fit).
+        let two = RollModel::build(&ship("", "damping_amplitude_deg = 10.0", "")).unwrap();
+        assert!(
+            two.damping
+                .ikeda
+                .as_ref()
+                .unwrap()
+                .equivalent_curve
+                .is_empty()
+        );
+        assert!(two.damping.b1.source.contains("two-amplitude"));
+        let omega = m.damping.frequency;
+        let sq = |b1: f64, b2: f64| -> f64 {
+            curve
+                .iter()
+                .map(|p| {
+                    let a = p.amplitude_deg.to_radians();
+                    (ikeda::equivalent_linear(b1, b2, omega, a) - p.ikeda_n_m_s_rad).powi(2)
+                })
+                .sum()
+        };
+        let fit = sq(m.damping.b1.value, m.damping.b2.value);
+        let old = sq(two.damping.b1.value, two.damping.b2.value);
+        assert!(
+            fit < old,
+            "least squares {fit:e} against two-amplitude {old:e}"
+        );
+    }
+
+    #[test]
+    fn implausible_damping_and_breaking_waves_are_flagged() {
+        // B1 = 1e9 N m s/rad on this coaster is a damping ratio far above 0.3 (kN m s taken
+        // for N m s would do it).
+        let m = RollModel::build(&ship(
+            "",
+            "linear_damping = 1.0e9\nquadratic_damping = 0.0",
+            "",
+        ))
+        .unwrap();
+        assert!(m.damping.damping_ratio > MAX_PLAUSIBLE_DAMPING_RATIO);
+        assert!(
+            m.warnings
+                .iter()
+                .any(|w| w.contains("damping ratio") && w.contains("`roll.linear_damping`")),
+            "{:?}",
+            m.warnings
+        );
+        // T = 1 s: lambda = g T^2 / (2 pi) = 1.561 m, breaking at 0.142 lambda = 0.222 m, but
+        // the heights go to 1 m.
+        let m = RollModel::build(&ship("", "", "period_s = 1.0")).unwrap();
+        assert!(
+            m.warnings
+                .iter()
+                .any(|w| w.contains("`waves.period_s`") && w.contains("0.222 m")),
+            "{:?}",
+            m.warnings
+        );
+        let m = RollModel::build(&ship("", "", "")).unwrap();
+        assert!(
+            !m.warnings.iter().any(|w| w.contains("plausibility")),
+            "{:?}",
+            m.warnings
+        );
+    }
+
+    #[test]
+    fn a_vanishing_angle_beyond_the_table_is_reported() {
+        // The coaster's table cut at 60 deg (GZ still 0.270 m): the degree-7 fit vanishes
+        // beyond it, and the warning says by how much.
+        let text = "name = \"t\"\n[hull]\nlpp_m = 45.0\nbreadth_m = 9.0\ndepth_m = 4.0\ndraft_m = 2.6\nblock_coefficient = 0.64\nmidship_coefficient = 0.98\ndisplacement_t = 687.0\nkg_m = 2.9\ngm_m = 0.9\n[gz]\nheel_deg = [0, 10, 20, 30, 40, 50, 60]\ngz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270]\nfit_degree = 5\n";
+        let s = crate::ship::parse_str(text, "t").unwrap();
+        let m = RollModel::build(&s).unwrap();
+        let beyond = m.real.gz.phi_v.to_degrees() - 60.0;
+        assert!(beyond > 0.0);
+        let w = m
+            .warnings
+            .iter()
+            .find(|w| w.contains("beyond the table's last point"))
+            .unwrap_or_else(|| panic!("{:?}", m.warnings));
+        assert!(w.contains(&format!("lies {beyond:.2} deg beyond")), "{w}");
     }
 }

@@ -1,9 +1,13 @@
 //! Studies built from basins: the assessment of one ship ([`assess`]) and its survivability
 //! curves ([`survival`]), stochastic basins in irregular seas ([`stochastic`]), sweeps over
-//! ship-file keys ([`sweep`]), and the splitting of a study into shards merged back exactly
-//! ([`shard`]).
+//! ship-file keys ([`sweep`]), the splitting of a study into shards merged back exactly
+//! ([`shard`]), the search for the limiting heights ([`limit`]), the capsize diagram over wave
+//! periods ([`diagram`]) and the limiting KG of a loading condition ([`kg_limit`]).
 
 pub mod assess;
+pub mod diagram;
+pub mod kg_limit;
+pub mod limit;
 pub mod shard;
 pub mod stochastic;
 pub mod survival;

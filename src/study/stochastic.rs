@@ -259,12 +259,12 @@ pub fn run(
                     j + 1
                 ));
                 let m = sea.moment(model, hs, j);
-                let b = basin::compute_driven(&eq, &m, grid, integ, &opts)?;
+                let b = basin::compute_driven(&eq, &m, grid, integ, &opts, monitor)?;
                 monitor.unit_done();
                 let imo = match reference {
                     Reference::Calm => imo_calm.clone(),
                     Reference::SameWaves => {
-                        let i = basin::compute_driven(&eq_imo, &m, grid, integ, &opts)?;
+                        let i = basin::compute_driven(&eq_imo, &m, grid, integ, &opts, monitor)?;
                         monitor.unit_done();
                         i
                     }
@@ -369,7 +369,8 @@ mod tests {
         };
         let regular = basin::compute(&eq, &grid, &integ).unwrap();
         let driven =
-            basin::compute_driven(&eq, &[c], &grid, &integ, &KernelOptions::default()).unwrap();
+            basin::compute_driven(&eq, &[c], &grid, &integ, &KernelOptions::default(), &Silent)
+                .unwrap();
         assert_eq!(regular.safe, driven.safe);
         let bits =
             |b: &basin::Basin| -> Vec<u64> { b.capsize_time.iter().map(|t| t.to_bits()).collect() };
@@ -403,9 +404,9 @@ mod tests {
             pool.install(|| {
                 let opts = KernelOptions {
                     kernel,
-                    calm_exit: true,
+                    ..KernelOptions::default()
                 };
-                basin::compute_driven(&eq, &m, &grid, &integ, &opts).unwrap()
+                basin::compute_driven(&eq, &m, &grid, &integ, &opts, &Silent).unwrap()
             })
         };
         let one = run(1, Kernel::Auto);
@@ -438,7 +439,8 @@ mod tests {
             .unwrap();
         pool.install(|| {
             let model = RollModel::build(ship).unwrap();
-            let a = assessment::assess(ship, &model, &mut BasinCache::new(), &Silent).unwrap();
+            let a =
+                assessment::assess(ship, &model, &mut BasinCache::new(), &Silent, None).unwrap();
             let study = a.sea.expect("an irregular sea");
             let mut bits = Vec::new();
             for h in &study.heights {
@@ -471,7 +473,7 @@ mod tests {
         );
         // Hs = 3 m erodes the basin in some realisation: the map is not all 0 or 1 there.
         let model = RollModel::build(&ship).unwrap();
-        let a = assessment::assess(&ship, &model, &mut BasinCache::new(), &Silent).unwrap();
+        let a = assessment::assess(&ship, &model, &mut BasinCache::new(), &Silent, None).unwrap();
         let s = a.sea.unwrap();
         assert!(
             s.heights[0]
