@@ -45,8 +45,35 @@ struct Summary<'a> {
     basins_computed: usize,
     basins_reused: usize,
     #[serde(skip_serializing_if = "Option::is_none")]
+    irregular_sea: Option<SeaSummary<'a>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     calm_water_explanation: Option<String>,
     warnings: Vec<String>,
+}
+
+/// The irregular-sea part of `summary.json`.
+#[derive(Serialize)]
+struct SeaSummary<'a> {
+    convention: String,
+    sea: &'a crate::roll::seaway::Sea,
+    exposure_convention: &'static str,
+    per_significant_height: Vec<crate::study::stochastic::StochasticRow>,
+    upright_capsize: Vec<crate::study::stochastic::CapsizeRate>,
+    regular_waves_same_heights: &'a crate::study::survival::Survivability,
+}
+
+/// What the capsize probability of an irregular sea means.
+const EXPOSURE_CONVENTION: &str = "upright ship at rest at t = 0 in each realisation; capsize probability P_c = 1 - exp(-r T) over the exposure time T = basin.duration_s, with the Poisson rate r fitted (censored exponential likelihood) to the capsizes after the start-up transient of 3 / (zeta omega_n)";
+
+fn sea_summary(study: &assess::SeaStudy) -> SeaSummary<'_> {
+    SeaSummary {
+        convention: crate::study::stochastic::convention(&study.sea),
+        sea: &study.sea,
+        exposure_convention: EXPOSURE_CONVENTION,
+        per_significant_height: study.heights.iter().map(|h| h.row()).collect(),
+        upright_capsize: study.heights.iter().map(|h| h.rate).collect(),
+        regular_waves_same_heights: &study.regular,
+    }
 }
 
 pub fn run(args: cli::AssessArgs) -> Result<()> {
@@ -118,6 +145,9 @@ fn assess_one(
     );
     files.add(out.join("criteria.csv"), criteria.to_csv().into_bytes());
     add_pictures(&mut files, &out, &ship, &model, &a)?;
+    if let Some(study) = &a.sea {
+        add_sea_outputs(&mut files, &out, &ship, &model, study)?;
+    }
     let warnings: Vec<String> = model.warnings.iter().chain(&a.warnings).cloned().collect();
     let calm_explanation = assess::calm_water_explanation(&model, &a.survivability);
     let summary = Summary {
@@ -141,6 +171,7 @@ fn assess_one(
         basins: &a.records,
         basins_computed: cache.computed,
         basins_reused: cache.reused,
+        irregular_sea: a.sea.as_ref().map(sea_summary),
         calm_water_explanation: calm_explanation.clone(),
         warnings,
     };
@@ -148,7 +179,13 @@ fn assess_one(
     files.add(out.join("summary.json"), json.clone().into_bytes());
     crate::cli::progress::check_interrupt()?;
     let written = files.write()?;
-    let stale = files::remove_stale(&out, "basin_H", "m.png", &written)?;
+    let mut stale = files::remove_stale(&out, "basin_H", "m.png", &written)?;
+    stale.extend(files::remove_stale(
+        &out,
+        "probability_Hs",
+        "m.png",
+        &written,
+    )?);
 
     if args.json {
         print!("{json}");
@@ -186,6 +223,9 @@ fn assess_one(
             a.survivability
                 .to_table(reference_label(ship.imo.reference))
         );
+        if let Some(study) = &a.sea {
+            print!("{}", sea_table(study));
+        }
         if let Some(why) = &calm_explanation {
             println!("Calm water: {why}");
         }
@@ -207,6 +247,104 @@ fn assess_one(
     Ok(())
 }
 
+/// The irregular-sea table of the human summary.
+fn sea_table(study: &assess::SeaStudy) -> String {
+    let mut s = format!(
+        "{}\n{:>7} {:>9} {:>9} {:>9} {:>9} {:>6} {:>6} {:>6} {:>9} {:>10} {:>10} {:>9}\n",
+        crate::study::stochastic::convention(&study.sea),
+        "Hs [m]",
+        "mean %",
+        "p10 %",
+        "p50 %",
+        "p90 %",
+        "GIM",
+        "p10",
+        "p90",
+        "capsized",
+        "rate [1/h]",
+        "P_c(T)",
+        "sig_phi",
+    );
+    for h in &study.heights {
+        let r = h.row();
+        s.push_str(&format!(
+            "{:>7.3} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>6.3} {:>6.3} {:>6.3} {:>6}/{:<2} {:>10.3} {:>10.4} {:>6.2} deg\n",
+            r.significant_height_m,
+            r.mean_pct,
+            r.mean_pct_p10,
+            r.mean_pct_p50,
+            r.mean_pct_p90,
+            r.gim,
+            r.gim_p10,
+            r.gim_p90,
+            r.upright_capsized,
+            r.realisations,
+            r.capsize_rate_per_h,
+            r.capsize_probability,
+            r.sigma_phi_spectral_rad.to_degrees(),
+        ));
+    }
+    s.push_str("capsized: upright starts at rest that capsized within T; rate: Poisson rate after the transient; P_c(T) = 1 - exp(-rate T), T = basin.duration_s; sig_phi: linear spectral prediction\n");
+    s
+}
+
+/// `stochastic.csv`, the probability maps and the irregular-sea survivability picture.
+fn add_sea_outputs(
+    files: &mut OutputSet,
+    out: &Path,
+    ship: &Ship,
+    model: &RollModel,
+    study: &assess::SeaStudy,
+) -> Result<()> {
+    files.add(
+        out.join("stochastic.csv"),
+        crate::study::stochastic::to_csv(&study.heights).into_bytes(),
+    );
+    let grid = assess::grid_of(ship, model);
+    let caption = format!(
+        "{} spectrum, T_p = {:.2} s, seed {}, {} components; start at t = 0",
+        match ship.waves.spectrum {
+            ship::SeaSpectrum::Jonswap { gamma } => format!("JONSWAP gamma {gamma}"),
+            _ => "ITTC two-parameter".to_string(),
+        },
+        study.sea.peak_period,
+        study.sea.seed,
+        study.sea.components
+    );
+    for h in study.heights.iter().filter(|h| h.hs > 0.0) {
+        let png = plot::sea::probability_png(&plot::sea::ProbabilityMap {
+            ship_name: &ship.name,
+            hs: h.hs,
+            grid,
+            probability: &h.probability,
+            realisations: h.rows.len(),
+            caption: &caption,
+        })?;
+        files.add(out.join(format!("probability_Hs{:.2}m.png", h.hs)), png);
+    }
+    let curve: Vec<(f64, f64, f64, f64)> = study
+        .heights
+        .iter()
+        .map(|h| {
+            let r = h.row();
+            (h.hs, r.mean_pct, r.mean_pct_p10, r.mean_pct_p90)
+        })
+        .collect();
+    files.add(
+        out.join("survivability.png"),
+        plot::sea::sea_survivability_png(&plot::sea::SeaCurves {
+            ship_name: &ship.name,
+            sea: &curve,
+            regular: Some(&study.regular.rows),
+            caption: format!(
+                "{caption}; reference: {}",
+                reference_label(ship.imo.reference)
+            ),
+        })?,
+    );
+    Ok(())
+}
+
 fn add_pictures(
     files: &mut OutputSet,
     out: &Path,
@@ -215,11 +353,19 @@ fn add_pictures(
     a: &Assessment,
 ) -> Result<()> {
     let grid = assess::grid_of(ship, model);
-    let forcing = format!(
-        "M0 cos(omega_e t), phase 0 at t = 0, T = {:.3} s, heading {:.0} deg",
-        model.excitation.wave_period.value,
-        model.excitation.heading * 180.0 / PI
-    );
+    let forcing = match &a.sea {
+        None => format!(
+            "M0 cos(omega_e t), phase 0 at t = 0, T = {:.3} s, heading {:.0} deg",
+            model.excitation.wave_period.value,
+            model.excitation.heading * 180.0 / PI
+        ),
+        Some(s) => format!(
+            "one wave train (realisation 1, seed {}) of the irregular sea, T_p = {:.3} s, H = Hs; heading {:.0} deg",
+            s.sea.seed,
+            s.sea.peak_period,
+            model.excitation.heading * 180.0 / PI
+        ),
+    };
     let imo_label = reference_label(ship.imo.reference);
     // The heeled equilibria under a steady wind, both ships (docs/method.md, "Weather
     // criterion"): the basins are centred on them, not on upright.
@@ -265,19 +411,22 @@ fn add_pictures(
         files.add(out.join(format!("basin_H{h:.2}m.png")), png);
     }
     let surv = &a.survivability;
-    files.add(
-        out.join("survivability.png"),
-        plot::survivability_png(
-            &ship.name,
-            &surv.rows,
-            surv.limiting_height,
-            surv.zero_height,
-            Some(crate::study::limit::breaking_height(
-                model.excitation.wave_frequency,
-            )),
-            imo_label,
-        )?,
-    );
+    // In an irregular sea `add_sea_outputs` draws its own survivability picture.
+    if a.sea.is_none() {
+        files.add(
+            out.join("survivability.png"),
+            plot::survivability_png(
+                &ship.name,
+                &surv.rows,
+                surv.limiting_height,
+                surv.zero_height,
+                Some(crate::study::limit::breaking_height(
+                    model.excitation.wave_frequency,
+                )),
+                imo_label,
+            )?,
+        );
+    }
     // The table at the loading condition's KG, as the fit and the criteria see it.
     let table = match &ship.gz {
         ship::GzInput::Table { heel, gz, .. } => Some((

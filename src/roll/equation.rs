@@ -37,3 +37,29 @@ pub struct Equation {
     #[serde(rename = "heel_moment_n_m")]
     pub heel_moment: f64,
 }
+
+/// One harmonic of a roll moment, `amplitude cos(omega t + phase)`: the regular wave of an
+/// [`Equation`] is one of them, an irregular sea a sum of them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MomentComponent {
+    /// Moment amplitude, N m.
+    #[serde(rename = "amplitude_n_m")]
+    pub amplitude: f64,
+    /// Encounter frequency, rad/s.
+    #[serde(rename = "omega_rad_s")]
+    pub omega: f64,
+    /// Phase at t = 0, rad.
+    #[serde(rename = "phase_rad")]
+    pub phase: f64,
+}
+
+impl MomentComponent {
+    /// The equation's own regular forcing, M0 cos(omega t).
+    pub fn regular(eq: &Equation) -> MomentComponent {
+        MomentComponent {
+            amplitude: eq.m0,
+            omega: eq.omega,
+            phase: 0.0,
+        }
+    }
+}
