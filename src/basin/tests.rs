@@ -821,3 +821,39 @@ fn bisect_root(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
     }
     0.5 * (a + b)
 }
+
+#[test]
+fn subharmonic_and_coexisting_responses_are_certified_each() {
+    // The softening cubic x'' + 0.1 x' + x - x^3 = F cos(omega t) + 0.05 (a steady heel moment
+    // breaks the symmetry), 24 x 24 cells of [-1, 1]^2, 800 s at dt <= 0.05. Found by a scan of
+    // omega 0.6-1.04 and F 0.04-0.19: at omega = 0.88, F = 0.15 the only attracting response
+    // the probes find is a period-2 subharmonic (strobe points alternate), and at omega = 0.76,
+    // F = 0.07 a non-resonant and a resonant period-1 response coexist with a period-3 one. Each
+    // is certified, and the basins stay cell for cell those of full integration.
+    let integ = Integration {
+        duration: 800.0,
+        dt: 0.05,
+    };
+    let grid = Grid {
+        n_phi: 24,
+        n_rate: 24,
+        phi_range: [-1.0, 1.0],
+        rate_range: [-1.0, 1.0],
+    };
+    let heeled = |f: f64, omega: f64| Equation {
+        heel_moment: 0.05,
+        ..nondim(0.1, 0.0, vec![1.0, -1.0], 1.0, f, omega)
+    };
+    let periods = |eq: &Equation| -> Vec<usize> {
+        let (_, fast, full) = exit_matches_full(eq, &grid, &integ);
+        assert!(fast < full, "{fast} vs {full} point-steps");
+        let b = compute_with(eq, &grid, &integ, &Options::default(), &Silent).unwrap();
+        b.traps.unwrap().regions.iter().map(|r| r.period).collect()
+    };
+    let p = periods(&heeled(0.15, 0.88));
+    assert!(p.contains(&2), "period-2 response not certified: {p:?}");
+    let p = periods(&heeled(0.07, 0.76));
+    assert!(p.len() >= 3, "coexisting responses: {p:?}");
+    assert!(p.iter().filter(|&&q| q == 1).count() >= 2, "{p:?}");
+    assert!(p.contains(&3), "period-3 response not certified: {p:?}");
+}
