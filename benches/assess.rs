@@ -67,5 +67,10 @@ fn default_assess(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, default_assess);
+// No plots: criterion's plotters backend needs system fonts, which a CI machine may lack.
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots();
+    targets = default_assess
+}
 criterion_main!(benches);

@@ -19,9 +19,15 @@ struct CoefficientsOut<'a> {
     model: &'a RollModel,
     /// Melnikov onset of the real ship at the model's encounter frequency (docs/method.md 13).
     melnikov: Option<crate::roll::melnikov::Onset>,
+    /// Why the onset is only indicative for this ship (`waves.wind = "steady"`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    melnikov_note: Option<&'static str>,
     #[serde(skip_serializing_if = "Option::is_none")]
     ikeda_at_request: Option<crate::roll::ikeda::IkedaDamping>,
 }
+
+/// Said with the Melnikov onset of a ship rolling about a wind-heeled equilibrium.
+pub const MELNIKOV_WIND_NOTE: &str = "the onset is derived for the symmetric, unheeled equation: the steady wind heel of `waves.wind = \"steady\"` is not in it (docs/method.md 10), so read it as indicative only";
 
 /// The Melnikov onset of the real ship at the model's own wave period.
 fn melnikov_onset(model: &RollModel) -> Option<crate::roll::melnikov::Onset> {
@@ -67,6 +73,7 @@ pub fn run(args: cli::CoefficientsArgs) -> Result<()> {
             ship: &ship,
             model: &model,
             melnikov: melnikov_onset(&model),
+            melnikov_note: model.wind.is_some().then_some(MELNIKOV_WIND_NOTE),
             ikeda_at_request: at,
         };
         print!("{}", to_json(&out)?);
@@ -96,6 +103,9 @@ pub fn run(args: cli::CoefficientsArgs) -> Result<()> {
         None => println!(
             "  none: the GZ curve's first root is not a hyperbolic saddle (GZ'(phi_v) >= 0)"
         ),
+    }
+    if model.wind.is_some() {
+        println!("  note: {MELNIKOV_WIND_NOTE}");
     }
     if let Some(d) = at {
         let n = &d.nondimensional;
