@@ -181,6 +181,15 @@ impl CellCentres {
         }
     }
 
+    /// The cell (`rate_row * n_phi + phi_col`) of a grid with `n_rate` rows that holds the
+    /// state (phi, rate), or `None` outside the grid.
+    pub fn cell_of(&self, n_rate: usize, phi: f64, rate: f64) -> Option<usize> {
+        let col = ((phi - self.phi_lo) / self.dphi).floor();
+        let row = ((rate - self.rate_lo) / self.drate).floor();
+        let inside = (0.0..self.n_phi as f64).contains(&col) && (0.0..n_rate as f64).contains(&row);
+        inside.then(|| row as usize * self.n_phi + col as usize)
+    }
+
     /// (phi, rate) of cell `id` = rate_row * n_phi + phi_col.
     #[inline]
     pub fn centre(&self, id: usize) -> (f64, f64) {
@@ -594,6 +603,62 @@ pub fn rk4_trajectory_driven(
             [x, v]
         })
         .collect())
+}
+
+/// One roll trajectory as a basin cell integrates it ([`simulate_driven`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// Time step, s (state k is at time (k + 1) dt; the start is at 0).
+    pub dt: f64,
+    /// (phi, rate) after each step (rad, rad/s), up to and including the capsize step.
+    pub states: Vec<[f64; 2]>,
+    /// The 1-based step after which |phi| left the safe range (a basin cell's capsize step),
+    /// or `None` if the start survives the duration.
+    pub capsize_step: Option<usize>,
+    /// Steps of the whole duration.
+    pub n_steps: usize,
+    /// The safe roll range [phi_low, phi_v], rad (phi_low = -phi_v without a steady heeling
+    /// moment, the windward unstable equilibrium with one).
+    pub capsize_range: [f64; 2],
+}
+
+impl Trajectory {
+    /// Capsize time, s: exactly a basin cell's `capsize_time` from the same start.
+    pub fn capsize_time(&self) -> Option<f64> {
+        self.capsize_step.map(|s| s as f64 * self.dt)
+    }
+}
+
+/// The trajectory from (phi0, rate0) under the roll moment `moment` with the scalar reference
+/// kernel's step, forcing table and capsize test (`phi_low <= phi <= phi_v` after every step),
+/// stopped at capsize: a basin cell centred on (phi0, rate0) capsizes at the same step.
+pub fn simulate_driven(
+    eq: &Equation,
+    moment: &[MomentComponent],
+    phi0: f64,
+    rate0: f64,
+    integ: &Integration,
+) -> Result<Trajectory> {
+    let (time, k) = prepare(eq, moment, integ, false)?;
+    let (mut x, mut v) = (phi0, rate0);
+    let mut states = Vec::with_capacity(time.n_steps);
+    let mut capsize_step = None;
+    for s in 0..time.n_steps {
+        (x, v) = kernel::rk4_step(&k, x, v, s);
+        states.push([x, v]);
+        // NaN compares false: an overflowing trajectory counts as capsized, as in the kernel.
+        if !(x <= k.phi_v && x >= k.phi_low) {
+            capsize_step = Some(s + 1);
+            break;
+        }
+    }
+    Ok(Trajectory {
+        dt: time.dt,
+        states,
+        capsize_step,
+        n_steps: time.n_steps,
+        capsize_range: [k.phi_low, k.phi_v],
+    })
 }
 
 /// Capsize time (s) of the single start (phi0, rate0) under the roll moment `moment`, with the

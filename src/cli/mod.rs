@@ -13,6 +13,7 @@ pub mod load;
 pub mod merge;
 pub mod progress;
 pub mod run;
+pub mod simulate;
 pub mod sweep;
 
 use std::path::PathBuf;
@@ -59,6 +60,10 @@ pub enum Command {
     /// The capsize diagram over wave periods: limiting height, GIM 50 %, capsize from rest,
     /// Melnikov onset and breaking height per period, and the worst period.
     Diagram(DiagramArgs),
+    /// Roll time histories of the real ship from one start, in regular waves or realisations of
+    /// the irregular sea: CSV, pictures (roll against time, phase plane over the safe basin),
+    /// statistics beside the linear prediction.
+    Simulate(SimulateArgs),
     /// Combine the partial results of `--shard I/N` runs into the files the unsharded command
     /// writes (byte for byte), refusing shards of different studies, missing or duplicated ones.
     Merge(MergeArgs),
@@ -290,6 +295,35 @@ pub struct DiagramArgs {
     /// Width to which each height is bisected, m.
     #[arg(long, value_name = "M", default_value_t = crate::study::assess::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
     pub height_tolerance: f64,
+    /// Print summary.json to stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub run: RunFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub set: SetFlags,
+}
+
+/// `capsize simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Ship file.
+    pub ship: PathBuf,
+    /// Wave height H, m (a significant height Hs when `waves.spectrum` is irregular).
+    #[arg(long, value_name = "H", allow_negative_numbers = true)]
+    pub height: f64,
+    /// Start at t = 0: roll angle (deg) and roll rate (deg/s), e.g. `10,0` (default `0,0`, the
+    /// upright ship at rest).
+    #[arg(long, value_name = "ROLL_DEG,RATE_DEG_S", allow_hyphen_values = true)]
+    pub initial: Option<String>,
+    /// Realisations of the irregular sea (default `waves.realisations`; irregular seas only).
+    #[arg(long, value_name = "N")]
+    pub realisations: Option<usize>,
+    /// Output directory (default: capsize-out/<file stem>-simulate).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
     /// Print summary.json to stdout instead of the table.
     #[arg(long)]
     pub json: bool,

@@ -13,6 +13,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Check(a) => a.run.threads,
         Command::KgLimit(a) => a.run.threads,
         Command::Diagram(a) => a.run.threads,
+        Command::Simulate(a) => a.run.threads,
         Command::Criteria(_) | Command::Coefficients(_) | Command::Merge(_) => None,
     };
     let pool = thread_pool(threads)?;
@@ -26,6 +27,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Merge(a) => crate::cli::merge::run(a),
         Command::KgLimit(a) => crate::cli::kg_limit::run(a),
         Command::Diagram(a) => crate::cli::diagram::run(a),
+        Command::Simulate(a) => crate::cli::simulate::run(a),
     })
 }
 

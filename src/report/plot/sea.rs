@@ -230,9 +230,11 @@ pub struct History<'a> {
     pub states: &'a [[f64; 2]],
     /// Capsize angle phi_v, rad.
     pub phi_v: f64,
-    /// Calm-water safe basin behind the trajectory, and its grid.
+    /// Windward capsize angle (phi_v without a steady heeling moment; negative), rad.
+    pub phi_low: f64,
+    /// Safe basin behind the trajectory, and its grid.
     pub basin: Option<(Grid, &'a [bool])>,
-    /// Caption.
+    /// Caption, one or more lines separated by `\n`.
     pub caption: String,
 }
 
@@ -257,11 +259,10 @@ fn draw_history(p: &History, buf: &mut [u8], (w, h): (u32, u32)) -> DrawResult<(
     let d = 180.0 / PI;
     let root = BitMapBackend::with_buffer(buf, (w, h)).into_drawing_area();
     root.fill(&WHITE)?;
-    let body = root.titled(
-        &format!("{}: roll motion, {}", p.ship_name, p.wave),
-        font(TITLE_PX),
-    )?;
-    let (body, caption) = body.split_vertically(body.dim_in_pixel().1 - 34);
+    let body = root.titled(&format!("{}: roll motion", p.ship_name), font(TITLE_PX))?;
+    let lines: Vec<&str> = std::iter::once(p.wave).chain(p.caption.lines()).collect();
+    let caption_h = 10 + 22 * lines.len() as u32;
+    let (body, caption) = body.split_vertically(body.dim_in_pixel().1 - caption_h);
     let (top, bottom) = body.split_vertically(400);
     let mut pts: Vec<(f64, f64, f64)> = Vec::with_capacity(p.states.len() + 1);
     pts.push((0.0, p.start[0] * d, p.start[1] * d));
@@ -270,6 +271,7 @@ fn draw_history(p: &History, buf: &mut [u8], (w, h): (u32, u32)) -> DrawResult<(
     }
     let t_end = pts.last().map_or(1.0, |q| q.0).max(p.dt);
     let pv = p.phi_v * d;
+    let pl = p.phi_low * d;
     let clip = |v: f64| v.clamp(-1.3 * pv, 1.3 * pv);
     let mut chart = ChartBuilder::on(&top)
         .margin(14)
@@ -284,11 +286,25 @@ fn draw_history(p: &History, buf: &mut [u8], (w, h): (u32, u32)) -> DrawResult<(
         .label_style(font(LABEL_PX))
         .light_line_style(WHITE)
         .draw()?;
-    for level in [pv, -pv] {
+    let capsize_colour = RGBColor(213, 94, 0);
+    for (level, name) in [(pv, "phi_v"), (pl.max(-1.3 * pv), "windward capsize angle")] {
         chart.draw_series(LineSeries::new(
             vec![(0.0, level), (t_end, level)],
-            RGBColor(213, 94, 0).stroke_width(2),
+            capsize_colour.stroke_width(2),
         ))?;
+        let label = if name == "phi_v" {
+            format!("capsize angle phi_v = {pv:.1} deg")
+        } else {
+            format!("capsize angle {pl:.1} deg")
+        };
+        chart.draw_series(std::iter::once(plotters::element::Text::new(
+            label,
+            (
+                0.01 * t_end,
+                level + if level > 0.0 { -0.04 } else { 0.12 } * pv,
+            ),
+            font(LABEL_PX).color(&capsize_colour),
+        )))?;
     }
     chart.draw_series(LineSeries::new(
         pts.iter().map(|q| (q.0, clip(q.1))),
@@ -337,11 +353,27 @@ fn draw_history(p: &History, buf: &mut [u8], (w, h): (u32, u32)) -> DrawResult<(
         pts.iter().filter(inside).map(|q| (q.1, q.2)),
         SEA_MEAN.stroke_width(1),
     ))?;
-    caption.draw(&plotters::element::Text::new(
-        p.caption.clone(),
-        (20, 6),
-        font(CAPTION_PX),
-    ))?;
+    // The start as a filled dot, the last state (capsize or end) as a ring.
+    let start = (p.start[0] * d, p.start[1] * d);
+    phase.draw_series(std::iter::once(plotters::element::Circle::new(
+        start,
+        6,
+        capsize_colour.filled(),
+    )))?;
+    if let Some(last) = pts.last().filter(|q| inside(q)) {
+        phase.draw_series(std::iter::once(plotters::element::Circle::new(
+            (last.1, last.2),
+            6,
+            capsize_colour.stroke_width(2),
+        )))?;
+    }
+    for (i, line) in lines.iter().enumerate() {
+        caption.draw(&plotters::element::Text::new(
+            line.to_string(),
+            (20, 6 + 22 * i as i32),
+            font(CAPTION_PX),
+        ))?;
+    }
     root.present()?;
     Ok(())
 }

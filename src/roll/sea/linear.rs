@@ -138,6 +138,41 @@ pub fn predict_density(
     }
 }
 
+/// The linear prediction in a regular wave M0 cos(omega t): the steady response amplitude
+/// Phi = M0 / sqrt((K - I omega^2)^2 + (B_eq omega)^2) with the equal-energy (Krylov-Bogoliubov)
+/// linearisation of the quadratic damping over one cycle, B_eq = B1 + 8/(3 pi) B2 omega Phi,
+/// solved by bisection; then sigma_phi = Phi / sqrt 2, sigma_phi' = omega Phi / sqrt 2, the
+/// zero-crossing period is the wave period 2 pi / omega, and a sinusoid up-crosses phi_v once per
+/// period if Phi > phi_v, never otherwise.
+pub fn harmonic(roll: &LinearRoll, m0: f64, omega: f64, phi_v: f64) -> Prediction {
+    let k = 8.0 / (3.0 * PI) * roll.b2 * omega;
+    let re = roll.stiffness - roll.inertia * omega * omega;
+    let amplitude_at = |b: f64| m0.abs() / (re * re + (b * omega).powi(2)).sqrt();
+    // h(Phi) = Phi - amplitude(B1 + k Phi) increases with Phi; the root lies in [0, amplitude(B1)].
+    let (mut lo, mut hi) = (0.0, amplitude_at(roll.b1));
+    let phi = if k == 0.0 || !hi.is_finite() {
+        hi
+    } else {
+        for _ in 0..BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            if mid - amplitude_at(roll.b1 + k * mid) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    let s = phi / 2f64.sqrt();
+    Prediction {
+        sigma_phi: s,
+        sigma_rate: omega * s,
+        b_eq: roll.b1 + k * phi,
+        zero_crossing_period: 2.0 * PI / omega,
+        upcrossing_rate: if phi > phi_v { omega / (2.0 * PI) } else { 0.0 },
+    }
+}
+
 /// Lowest wave frequency synthesised, as a fraction of the peak frequency: below 0.5 w_p the
 /// Pierson-Moskowitz family holds a fraction e^-20 of its energy.
 pub const LOW_CUTOFF: f64 = 0.5;
@@ -241,5 +276,26 @@ mod tests {
         // The cut band misses less than the 0.1 % tolerance (plus the re-linearisation).
         assert!((cut.sigma_phi / full.sigma_phi - 1.0).abs() < 2e-3);
         assert!(b[1] > s.omega_p);
+    }
+
+    #[test]
+    fn harmonic_response_is_the_textbook_amplitude() {
+        // Linear damping at resonance: Phi = M0 / (B1 omega_n) exactly (to rounding).
+        let r = roll(0.0);
+        let wn = 2.0 * PI / 8.0;
+        let p = harmonic(&r, 1e6, wn, 1.0);
+        let phi = 1e6 / (r.b1 * wn);
+        assert!((p.sigma_phi * 2f64.sqrt() / phi - 1.0).abs() < 1e-12);
+        assert!((p.sigma_rate / (wn * p.sigma_phi) - 1.0).abs() < 1e-15);
+        assert!((p.zero_crossing_period - 8.0).abs() < 1e-12);
+        // Quadratic damping: Phi solves Phi (B1 + 8/(3 pi) B2 omega Phi) omega = M0 at resonance,
+        // a quadratic with the positive root below (bisection to the last bits: 1e-12).
+        let r = roll(5e6);
+        let p = harmonic(&r, 1e6, wn, 1.0);
+        let a = 8.0 / (3.0 * PI) * 5e6 * wn * wn;
+        let b = r.b1 * wn;
+        let phi = (-b + (b * b + 4.0 * a * 1e6).sqrt()) / (2.0 * a);
+        assert!((p.sigma_phi * 2f64.sqrt() / phi - 1.0).abs() < 1e-12);
+        assert_eq!(p.upcrossing_rate, 0.0);
     }
 }

@@ -1,0 +1,150 @@
+//! End-to-end tests of the irregular-sea and heading commands (`simulate`, `polar`), run in
+//! temporary directories on small grids and short durations.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn run(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_capsize"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("the binary runs")
+}
+
+fn ships() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("ships")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).expect("file exists")).expect("JSON")
+}
+
+/// coaster52.toml in a JONSWAP sea of `realisations` trains, written into `dir`.
+fn jonswap_coaster(dir: &Path, realisations: usize) -> PathBuf {
+    let text = std::fs::read_to_string(ships().join("coaster52.toml")).unwrap();
+    let text = text.replacen(
+        "[waves]",
+        &format!("[waves]\nspectrum = \"jonswap\"\nrealisations = {realisations}\ncomponents = 80"),
+        1,
+    );
+    let path = dir.join("c52_jonswap.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn simulate_writes_histories_statistics_and_the_prediction() {
+    let dir = tempfile::tempdir().unwrap();
+    let ship = jonswap_coaster(dir.path(), 2);
+    let o = run(
+        &[
+            "simulate",
+            ship.to_str().unwrap(),
+            "--height",
+            "3",
+            "--initial",
+            "5,-2",
+            "--duration",
+            "200",
+            "--grid",
+            "16",
+            "--out",
+            "s",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = json(&dir.path().join("s/summary.json"));
+    for key in [
+        "sigma_phi_rad",
+        "sigma_phi_rate_rad_s",
+        "max_abs_phi_rad",
+        "zero_crossing_period_s",
+    ] {
+        assert!(s[key].as_f64().unwrap() > 0.0, "{key}: {}", s[key]);
+    }
+    assert!(s.get("capsize_time_s").is_some());
+    let lp = &s["linear_prediction"];
+    assert!(lp["sigma_phi_spectral_rad"].as_f64().unwrap() > 0.0);
+    assert!(lp["sigma_phi_rate_spectral_rad_s"].as_f64().unwrap() > 0.0);
+    assert_eq!(s["realisations"], 2);
+    assert_eq!(s["per_realisation"].as_array().unwrap().len(), 2);
+    // The start in rad: 5 deg, -2 deg/s.
+    assert!((s["initial_roll_rad"].as_f64().unwrap() - 5f64.to_radians()).abs() < 1e-15);
+    assert!((s["initial_roll_rate_rad_s"].as_f64().unwrap() + 2f64.to_radians()).abs() < 1e-15);
+    // roll.csv: the start at t = 0, then one row per RK4 step of 0.05 s over 200 s.
+    let csv = std::fs::read_to_string(dir.path().join("s/roll.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "time_s,roll_rad_r1,roll_rate_rad_s_r1,roll_moment_n_m_r1,roll_rad_r2,roll_rate_rad_s_r2,roll_moment_n_m_r2"
+    );
+    let first: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(first[0], 0.0);
+    assert_eq!(first[1], 5f64.to_radians());
+    assert_eq!(csv.lines().count(), 1 + 1 + 4000);
+    let png = dir.path().join("s/roll.png");
+    assert!(std::fs::metadata(png).unwrap().len() > 10_000);
+}
+
+#[test]
+fn simulate_in_regular_waves_reports_the_harmonic_prediction_and_refuses_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster45.toml");
+    let ship = ship.to_str().unwrap();
+    let o = run(
+        &[
+            "simulate",
+            ship,
+            "--height",
+            "1",
+            "--duration",
+            "300",
+            "--grid",
+            "12",
+            "--out",
+            "r",
+            "--json",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(s["realisations"], 1);
+    assert!(s["per_realisation"][0]["realisation"].is_null());
+    // Regular wave at the natural period: the zero-crossing period is the wave period (the
+    // steady response), within the 1 % a non-integer number of periods in the window allows.
+    let tz = s["zero_crossing_period_s"].as_f64().unwrap();
+    let tz_lin = s["linear_prediction"]["zero_crossing_period_spectral_s"]
+        .as_f64()
+        .unwrap();
+    assert!((tz / tz_lin - 1.0).abs() < 0.01, "{tz} {tz_lin}");
+    // Bad input: exit 1, a message naming the flag, nothing written.
+    for (args, needle) in [
+        (
+            vec!["--height", "1", "--realisations", "3"],
+            "--realisations",
+        ),
+        (vec!["--height", "1", "--initial", "10"], "--initial"),
+        (vec!["--height", "-1"], "--height"),
+    ] {
+        let mut all = vec!["simulate", ship, "--out", "bad", "--quiet"];
+        all.extend(args);
+        let o = run(&all, dir.path());
+        assert_eq!(o.status.code(), Some(1), "{all:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{}", stderr(&o));
+        assert!(!dir.path().join("bad").exists());
+    }
+}
