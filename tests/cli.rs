@@ -142,7 +142,29 @@ fn assess_writes_every_output_consistently() {
     assert_eq!(summary["overrides"]["--grid"], "40");
     assert!(summary["model"]["damping"]["b1"]["value"].as_f64().unwrap() > 0.0);
     assert!(stdout(&o).contains("files written"));
-    // No temporary files are left behind.
+    // report.html: one self-contained page. Expected content: every picture embedded as a data
+    // URI (4 basins + gz + survivability = 6), no external resource, every criterion id, the
+    // survivability verdict as printed in summary.json, the print CSS.
+    let html = std::fs::read_to_string(out.join("report.html")).expect("report.html");
+    assert!(html.starts_with("<!DOCTYPE html>"));
+    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 6);
+    assert!(!html.contains("src=\"http") && !html.contains("href=\"http"));
+    assert!(!html.contains("<script"));
+    for id in [
+        "area_0_30",
+        "area_0_40",
+        "area_30_40",
+        "gm",
+        "gz_30",
+        "angle_gz_max",
+    ] {
+        assert!(html.contains(&format!("<code>{id}</code>")), "{id}");
+    }
+    let verdict = summary["verdict"].as_str().unwrap().replace('>', "&gt;");
+    assert!(html.contains(&verdict), "{verdict}");
+    assert!(html.contains("@media print") && html.contains("@page"));
+    assert!(html.contains("Caveats") && html.contains("Warnings"));
+    // No temporary or lock files are left behind.
     for e in std::fs::read_dir(&out).unwrap() {
         let name = e.unwrap().file_name().to_string_lossy().into_owned();
         assert!(!name.starts_with('.'), "left over: {name}");
@@ -648,4 +670,71 @@ fn the_repository_cites_only_its_own_docs_and_the_literature() {
         }
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+#[test]
+fn completions_and_man_page_come_from_the_parser() {
+    let dir = tempfile::tempdir().unwrap();
+    for shell in ["bash", "zsh", "fish"] {
+        let o = run(&["completions", shell], dir.path());
+        assert!(o.status.success(), "{shell}: {}", stderr(&o));
+        let text = stdout(&o);
+        assert!(
+            text.contains("assess") && text.contains("baseline"),
+            "{shell}"
+        );
+    }
+    let o = run(&["completions", "tcsh"], dir.path());
+    assert_eq!(o.status.code(), Some(1), "an unknown shell is wrong input");
+    let o = run(&["man"], dir.path());
+    assert!(o.status.success());
+    assert!(stdout(&o).contains(".TH capsize 1"));
+}
+
+#[test]
+fn colour_blind_palette_recolours_the_basins() {
+    // The same small assessment with both palettes: the basin pictures differ, the GZ picture
+    // (no basin colours) does not; the colour-blind one contains Okabe & Ito's yellow
+    // (240, 228, 66) for the cells safe for the real ship only, which the paper palette lacks.
+    let dir = tempfile::tempdir().unwrap();
+    let args = |out: &str, palette: &str| {
+        let mut a = vec![
+            "assess".to_string(),
+            ships().join("coaster52.toml").display().to_string(),
+        ];
+        for x in [
+            "--grid",
+            "40",
+            "--duration",
+            "100",
+            "--heights",
+            "3",
+            "--quiet",
+            "--out",
+            out,
+            "--palette",
+            palette,
+        ] {
+            a.push(x.to_string());
+        }
+        a
+    };
+    for (out, palette) in [("p", "paper"), ("c", "colourblind")] {
+        let a = args(out, palette);
+        let refs: Vec<&str> = a.iter().map(String::as_str).collect();
+        let o = run(&refs, dir.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let read = |p: &str| std::fs::read(dir.path().join(p)).unwrap();
+    assert_ne!(read("p/basin_H3.00m.png"), read("c/basin_H3.00m.png"));
+    assert_eq!(read("p/gz.png"), read("c/gz.png"));
+    let has_yellow = |p: &str| {
+        let decoder = png::Decoder::new(std::io::Cursor::new(read(p)));
+        let mut reader = decoder.read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+        reader.next_frame(&mut buf).unwrap();
+        buf.chunks(3).any(|c| c == [240, 228, 66])
+    };
+    assert!(has_yellow("c/basin_H3.00m.png"));
+    assert!(!has_yellow("p/basin_H3.00m.png"));
 }

@@ -674,7 +674,11 @@ fn interrupt_keeps_earlier_results() {
         let first = small_assess(&ship, &out, &["--grid", "20", "--duration", "50"]);
         assert!(first.status.success(), "{}", stderr(&first));
         let before = snapshot(&out);
-        assert_eq!(before.len(), 16, "11 basin pictures and 5 other files");
+        assert_eq!(
+            before.len(),
+            17,
+            "11 basin pictures and 6 other files (with report.html)"
+        );
 
         // The paper's grid and duration: tens of seconds of work, far more than the wait below.
         let child = bin()
@@ -736,7 +740,11 @@ fn full_disk_is_exit_2_and_keeps_earlier_results() {
     let first = small_assess(&ship, &out, &[&grid[..], &["--heights", "0"]].concat());
     assert!(first.status.success(), "{}", stderr(&first));
     let before = snapshot(&out);
-    assert_eq!(before.len(), 6, "one basin picture and 5 other files");
+    assert_eq!(
+        before.len(),
+        7,
+        "one basin picture and 6 other files (with report.html)"
+    );
 
     let o = small_assess(&ship, &out, &grid);
     let err = stderr(&o);

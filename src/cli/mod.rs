@@ -5,6 +5,7 @@
 pub mod check;
 pub mod progress;
 pub mod run;
+pub mod shell;
 pub mod sweep;
 
 use std::path::PathBuf;
@@ -44,6 +45,39 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Recompute a survivability CSV and fail (exit 3) on any deviation beyond the tolerance.
     Check(CheckArgs),
+    /// Shell completions on stdout: `capsize completions bash > /etc/bash_completion.d/capsize`.
+    Completions(CompletionsArgs),
+    /// The man page capsize(1) in roff on stdout: `capsize man | man -l -`.
+    Man,
+}
+
+/// `capsize completions`.
+#[derive(Debug, Args)]
+pub struct CompletionsArgs {
+    /// The shell to complete for.
+    #[arg(value_enum)]
+    pub shell: CompletionShell,
+}
+
+/// Shells with completions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CompletionShell {
+    /// GNU bash.
+    Bash,
+    /// Z shell.
+    Zsh,
+    /// fish.
+    Fish,
+}
+
+/// Colours of the basin pictures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum PaletteChoice {
+    /// Hasanudin & Chen's white, green, blue, red.
+    #[default]
+    Paper,
+    /// Colour-blind safe (Okabe & Ito): white, yellow, blue, vermillion.
+    Colourblind,
 }
 
 /// Flags shared by the commands that compute basins.
@@ -80,6 +114,9 @@ pub struct AssessArgs {
     /// Print summary.json to stdout instead of the short human summary.
     #[arg(long)]
     pub json: bool,
+    /// Colours of the basin pictures.
+    #[arg(long, value_enum, default_value_t = PaletteChoice::Paper)]
+    pub palette: PaletteChoice,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,

@@ -30,7 +30,10 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Basin(a) => a.run.threads,
         Command::Sweep(a) => a.run.threads,
         Command::Check(a) => a.run.threads,
-        Command::Criteria(_) | Command::Coefficients(_) => None,
+        Command::Criteria(_)
+        | Command::Coefficients(_)
+        | Command::Completions(_)
+        | Command::Man => None,
     };
     let pool = thread_pool(threads)?;
     pool.install(|| match cli.command {
@@ -40,6 +43,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Basin(a) => basin_cmd(a),
         Command::Sweep(a) => crate::cli::sweep::run(a),
         Command::Check(a) => crate::cli::check::run(a),
+        Command::Completions(a) => cli::shell::print(&cli::shell::completions_text(a.shell)),
+        Command::Man => cli::shell::print(&cli::shell::man_page()?),
     })
 }
 
@@ -246,7 +251,7 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| default_out(&args.ship, ""));
-    files::ensure_writable_dir(&out)?;
+    let _lock = files::lock_dir(&out)?;
     for w in &model.warnings {
         eprintln!("warning: {w}");
     }
@@ -266,8 +271,28 @@ fn assess(args: cli::AssessArgs) -> Result<()> {
         a.survivability.to_csv().into_bytes(),
     );
     files.add(out.join("criteria.csv"), criteria.to_csv().into_bytes());
-    add_pictures(&mut files, &out, &ship, &model, &a)?;
+    let palette = match args.palette {
+        cli::PaletteChoice::Paper => plot::Palette::Paper,
+        cli::PaletteChoice::Colourblind => plot::Palette::ColourBlind,
+    };
+    let pictures = add_pictures(&mut files, &out, &ship, &model, &a, palette)?;
     let warnings: Vec<String> = model.warnings.iter().chain(&a.warnings).cloned().collect();
+    let report = crate::report::html::report_html(&crate::report::html::ReportInput {
+        version: crate::VERSION,
+        ship_file: &origin(&args.ship),
+        overrides: &overrides,
+        ship: &ship,
+        model: &model,
+        criteria,
+        survivability: &a.survivability,
+        reference: reference_label(ship.imo.reference),
+        conventions: FORCING_CONVENTION,
+        warnings: &warnings,
+        gz_png: &pictures.gz,
+        survivability_png: &pictures.survivability,
+        basin_pngs: &pictures.basins,
+    });
+    files.add(out.join("report.html"), report.into_bytes());
     let summary = Summary {
         program: "capsize",
         version: crate::VERSION,
@@ -346,7 +371,9 @@ fn add_pictures(
     ship: &Ship,
     model: &RollModel,
     a: &Assessment,
-) -> Result<()> {
+    palette: plot::Palette,
+) -> Result<Pictures> {
+    let mut pictures = Pictures::default();
     let grid = assess::grid_of(ship);
     let forcing = format!(
         "M0 cos(omega_e t), phase 0 at t = 0, T = {:.3} s, heading {:.0} deg",
@@ -367,38 +394,46 @@ fn add_pictures(
             imo_safe: &imo.safe,
             imo_label,
             forcing: &forcing,
-            palette: plot::Palette::Paper,
+            palette,
         })?;
-        files.add(out.join(format!("basin_H{h:.2}m.png")), png);
+        files.add(out.join(format!("basin_H{h:.2}m.png")), png.clone());
+        pictures.basins.push((h, png));
     }
     let surv = &a.survivability;
+    pictures.survivability = plot::survivability_png(
+        &ship.name,
+        &surv.rows,
+        surv.limiting_height,
+        surv.zero_height,
+        imo_label,
+    )?;
     files.add(
         out.join("survivability.png"),
-        plot::survivability_png(
-            &ship.name,
-            &surv.rows,
-            surv.limiting_height,
-            surv.zero_height,
-            imo_label,
-        )?,
+        pictures.survivability.clone(),
     );
     let table = match &ship.gz {
         ship::GzInput::Table { heel, gz, .. } => Some((heel.as_slice(), gz.as_slice())),
         ship::GzInput::Polynomial(_) => None,
     };
-    files.add(
-        out.join("gz.png"),
-        plot::gz_png(&plot::GzPicture {
-            ship_name: &ship.name,
-            table,
-            real: &model.real.gz,
-            imo: &model.imo.gz,
-            gm: ship.hull.gm,
-            flooding_angle: ship.hull.flooding_angle,
-            criteria: Some(&model.criteria),
-        })?,
-    );
-    Ok(())
+    pictures.gz = plot::gz_png(&plot::GzPicture {
+        ship_name: &ship.name,
+        table,
+        real: &model.real.gz,
+        imo: &model.imo.gz,
+        gm: ship.hull.gm,
+        flooding_angle: ship.hull.flooding_angle,
+        criteria: Some(&model.criteria),
+    })?;
+    files.add(out.join("gz.png"), pictures.gz.clone());
+    Ok(pictures)
+}
+
+/// The PNG bytes of the pictures, for `report.html`.
+#[derive(Default)]
+struct Pictures {
+    gz: Vec<u8>,
+    survivability: Vec<u8>,
+    basins: Vec<(f64, Vec<u8>)>,
 }
 
 fn criteria_cmd(args: cli::CriteriaArgs) -> Result<()> {

@@ -130,7 +130,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| default_out(&args.ship, "-sweep"));
-    files::ensure_writable_dir(&out)?;
+    let _lock = files::lock_dir(&out)?;
 
     let total: usize = ships
         .iter()

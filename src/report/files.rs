@@ -1,56 +1,234 @@
-//! Writing results: every file is built in memory and written atomically (temporary file in the
-//! same directory, flush, sync, rename), so a failed or interrupted run leaves earlier results
-//! whole.
+//! Writing results: every file is built in memory and written atomically (a temporary file with
+//! an unpredictable name in the same directory, flushed and synced, renamed over the target, the
+//! directory synced), so a failed or interrupted run leaves earlier results whole.
+//!
+//! An output path that is a symbolic link is written through to the link's target (the link
+//! stays); one that is a FIFO, a device or a socket is written to directly, never replaced. An
+//! output directory is locked while a run writes it ([`lock_dir`]), so two runs cannot interleave.
 
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use tempfile::NamedTempFile;
+
 use crate::{Error, Result};
 
-/// Write `bytes` to `path` atomically: a temporary file beside it, flushed and synced, then
-/// renamed over the target. On any failure the temporary file is removed and `path` is untouched.
+/// Write `bytes` to `path` atomically (see [`OutputSet::write`], of which this is the one-file
+/// case). On any failure `path` is untouched and no temporary file remains.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let tmp = write_temporary(path, bytes)?;
-    fs::rename(&tmp, path).map_err(|e| {
-        let _ = fs::remove_file(&tmp);
-        Error::io("cannot rename into", path, e)
-    })
+    let mut set = OutputSet::new();
+    set.add(path.to_path_buf(), bytes.to_vec());
+    set.write().map(|_| ())
 }
 
-/// The temporary name of `path`: hidden (leading `.`), in the same directory so that the final
-/// rename stays on one file system, and tagged with the process id.
-fn temporary_path(path: &Path) -> Result<PathBuf> {
-    let dir = match path.parent() {
+/// Where the bytes of one output go.
+enum Target {
+    /// A regular file (or none yet): replaced atomically. The path is the one to rename onto:
+    /// the output path itself, or the final target of a symbolic link.
+    Replace(PathBuf),
+    /// A FIFO, a character or block device or a socket: opened and written, never replaced.
+    Stream(PathBuf),
+}
+
+/// Resolve an output path: follow symbolic links to their final target (which may not exist
+/// yet), and tell a stream (FIFO, device) from a file to replace.
+fn target(path: &Path) -> Result<Target> {
+    let mut p = path.to_path_buf();
+    for _ in 0..40 {
+        match fs::symlink_metadata(&p) {
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Target::Replace(p)),
+            Err(e) => return Err(Error::io("cannot inspect", &p, e)),
+            Ok(m) if m.file_type().is_symlink() => {
+                let link = fs::read_link(&p).map_err(|e| Error::io("cannot read link", &p, e))?;
+                p = match p.parent() {
+                    Some(dir) if link.is_relative() => dir.join(link),
+                    _ => link,
+                };
+            }
+            Ok(m) if m.is_dir() => {
+                return Err(crate::input_err!(
+                    "output `{}` is a directory; give the path of a file",
+                    path.display()
+                ));
+            }
+            Ok(m) if m.is_file() => return Ok(Target::Replace(p)),
+            Ok(_) => return Ok(Target::Stream(p)),
+        }
+    }
+    Err(crate::input_err!(
+        "output `{}`: too many levels of symbolic links",
+        path.display()
+    ))
+}
+
+/// The directory of `path` ("." for a bare file name).
+fn parent_dir(path: &Path) -> PathBuf {
+    match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
-    };
+    }
+}
+
+/// Write `bytes` to a new temporary file beside `path`: an unpredictable hidden name in the
+/// same directory (so the final rename stays on one file system), flushed and synced, with the
+/// permissions a newly created file gets (0666 less the umask, not tempfile's 0600). It is
+/// removed when dropped unless persisted.
+fn stage(path: &Path, bytes: &[u8]) -> Result<NamedTempFile> {
+    let dir = parent_dir(path);
     let name = path.file_name().ok_or_else(|| {
         Error::Internal(format!("output path `{}` has no file name", path.display()))
     })?;
-    Ok(dir.join(format!(
-        ".{}.tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
+    let prefix = format!(".{}.", name.to_string_lossy());
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(".tmp");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(fs::Permissions::from_mode(0o666));
+    }
+    let mut f = builder
+        .tempfile_in(&dir)
+        .map_err(|e| Error::io("cannot create a temporary file in", &dir, e))?;
+    let tmp = f.path().to_path_buf();
+    f.write_all(bytes)
+        .map_err(|e| Error::io("cannot write", &tmp, e))?;
+    f.flush().map_err(|e| Error::io("cannot write", &tmp, e))?;
+    f.as_file()
+        .sync_all()
+        .map_err(|e| Error::io("cannot sync", &tmp, e))?;
+    Ok(f)
+}
+
+/// Sync a directory, so that the renames into it survive a crash.
+fn sync_dir(dir: &Path) -> Result<()> {
+    #[cfg(unix)]
+    {
+        fs::File::open(dir)
+            .and_then(|d| d.sync_all())
+            .map_err(|e| Error::io("cannot sync directory", dir, e))?;
+    }
+    #[cfg(not(unix))]
+    let _ = dir;
+    Ok(())
+}
+
+/// Write `bytes` into a stream (FIFO, device): open it for writing, no truncation, no rename.
+fn write_stream(path: &Path, bytes: &[u8]) -> Result<()> {
+    let mut f = fs::OpenOptions::new()
+        .write(true)
+        .open(path)
+        .map_err(|e| Error::io("cannot open", path, e))?;
+    f.write_all(bytes)
+        .and_then(|_| f.flush())
+        .map_err(|e| Error::io("cannot write", path, e))
+}
+
+/// An output directory held by this run: `.capsize.lock` inside it, locked exclusively.
+/// Dropping it removes the lock file and the directories [`lock_dir`] created, if they are
+/// still empty (a run that wrote nothing leaves nothing behind).
+#[derive(Debug)]
+pub struct DirLock {
+    file: fs::File,
+    path: PathBuf,
+    created: Vec<PathBuf>,
+}
+
+/// Name of the lock file inside an output directory.
+pub const LOCK_FILE: &str = ".capsize.lock";
+
+/// Create `dir` if needed and lock it for this run. A second run on the same directory while
+/// the first holds it fails at once (exit code 2) naming the directory, instead of mixing its
+/// files with the first run's. Also the up-front check that `dir` can be written.
+pub fn lock_dir(dir: &Path) -> Result<DirLock> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(crate::input_err!(
+            "output directory `{}` exists and is not a directory",
+            dir.display()
+        ));
+    }
+    let created: Vec<PathBuf> = dir
+        .ancestors()
+        .filter(|d| !d.as_os_str().is_empty())
+        .take_while(|d| !d.exists())
+        .map(Path::to_path_buf)
+        .collect();
+    let cleanup = |created: &[PathBuf]| {
+        for d in created {
+            let _ = fs::remove_dir(d);
+        }
+    };
+    fs::create_dir_all(dir).map_err(|e| {
+        cleanup(&created);
+        Error::io("cannot create output directory", dir, e)
+    })?;
+    let path = dir.join(LOCK_FILE);
+    // Loop: a run that finishes removes the lock file; if it did so between our open and our
+    // lock, we hold a lock on a file no longer in the directory, so open again.
+    for _ in 0..100 {
+        let file = fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(|e| {
+                cleanup(&created);
+                Error::io("cannot write in output directory", dir, e)
+            })?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(fs::TryLockError::WouldBlock) => {
+                cleanup(&created);
+                return Err(Error::io(
+                    "output directory is in use by another capsize run; lock held on",
+                    &path,
+                    std::io::Error::from(std::io::ErrorKind::WouldBlock),
+                ));
+            }
+            Err(fs::TryLockError::Error(e)) => {
+                cleanup(&created);
+                return Err(Error::io("cannot lock", &path, e));
+            }
+        }
+        if same_file(&file, &path) {
+            return Ok(DirLock {
+                file,
+                path,
+                created,
+            });
+        }
+    }
+    Err(Error::Internal(format!(
+        "cannot lock `{}`: it keeps being replaced",
+        path.display()
     )))
 }
 
-/// Write `bytes` to the temporary file of `path`, flushed and synced; on failure (a full disk)
-/// the temporary file is removed.
-fn write_temporary(path: &Path, bytes: &[u8]) -> Result<PathBuf> {
-    let tmp = temporary_path(path)?;
-    let result = (|| {
-        let mut f = fs::File::create(&tmp).map_err(|e| Error::io("cannot create", &tmp, e))?;
-        f.write_all(bytes)
-            .map_err(|e| Error::io("cannot write", &tmp, e))?;
-        f.flush().map_err(|e| Error::io("cannot write", &tmp, e))?;
-        f.sync_all().map_err(|e| Error::io("cannot sync", &tmp, e))
-    })();
-    match result {
-        Ok(()) => Ok(tmp),
-        Err(e) => {
-            let _ = fs::remove_file(&tmp);
-            Err(e)
+/// Whether `path` still names the open `file`.
+fn same_file(file: &fs::File, path: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        match (file.metadata(), fs::metadata(path)) {
+            (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+            _ => false,
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (file, path);
+        true
+    }
+}
+
+impl Drop for DirLock {
+    fn drop(&mut self) {
+        // Remove the file while still holding the lock, then release it by closing.
+        let _ = fs::remove_file(&self.path);
+        let _ = self.file.unlock();
+        for d in &self.created {
+            let _ = fs::remove_dir(d);
         }
     }
 }
@@ -88,34 +266,38 @@ impl OutputSet {
                 )));
             }
         }
-        let mut staged: Vec<(PathBuf, PathBuf)> = Vec::with_capacity(self.files.len());
-        let discard = |staged: &[(PathBuf, PathBuf)]| {
-            for (tmp, _) in staged {
-                let _ = fs::remove_file(tmp);
-            }
-        };
+        // Phase 1: resolve every target and stage every regular file. A staged temporary is
+        // removed when dropped, so any early return discards them all.
+        let mut staged: Vec<(NamedTempFile, PathBuf, PathBuf)> = Vec::new();
+        let mut streams: Vec<(PathBuf, Vec<u8>, PathBuf)> = Vec::new();
         for (path, bytes) in self.files {
-            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty())
-                && let Err(e) = fs::create_dir_all(dir)
-            {
-                discard(&staged);
-                return Err(Error::io("cannot create directory", dir, e));
+            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                fs::create_dir_all(dir)
+                    .map_err(|e| Error::io("cannot create directory", dir, e))?;
             }
-            match write_temporary(&path, &bytes) {
-                Ok(tmp) => staged.push((tmp, path)),
-                Err(e) => {
-                    discard(&staged);
-                    return Err(e);
-                }
+            match target(&path)? {
+                Target::Replace(t) => staged.push((stage(&t, &bytes)?, t, path)),
+                Target::Stream(t) => streams.push((t, bytes, path)),
             }
         }
-        let mut written = Vec::with_capacity(staged.len());
-        for (i, (tmp, path)) in staged.iter().enumerate() {
-            if let Err(e) = fs::rename(tmp, path) {
-                discard(&staged[i..]);
-                return Err(Error::io("cannot rename into", path, e));
+        // Phase 2: renames (no space needed), then the directories' syncs, then the streams.
+        let mut written = Vec::with_capacity(staged.len() + streams.len());
+        let mut dirs: Vec<PathBuf> = Vec::new();
+        for (tmp, target, path) in staged {
+            tmp.persist(&target)
+                .map_err(|e| Error::io("cannot rename into", &target, e.error))?;
+            let dir = parent_dir(&target);
+            if !dirs.contains(&dir) {
+                dirs.push(dir);
             }
-            written.push(path.clone());
+            written.push(path);
+        }
+        for dir in &dirs {
+            sync_dir(dir)?;
+        }
+        for (target, bytes, path) in streams {
+            write_stream(&target, &bytes)?;
+            written.push(path);
         }
         Ok(written)
     }
@@ -244,6 +426,109 @@ mod tests {
         assert_eq!(fs::read(&a).unwrap(), b"old");
         let names: Vec<_> = fs::read_dir(dir.path()).unwrap().collect();
         assert_eq!(names.len(), 1, "only the earlier file remains");
+    }
+
+    #[test]
+    fn a_symlink_is_written_through_and_stays_a_link() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let real = dir.path().join("real.csv");
+        let link = dir.path().join("link.csv");
+        fs::write(&real, b"old").unwrap();
+        std::os::unix::fs::symlink("real.csv", &link).unwrap();
+        write_atomic(&link, b"new").unwrap();
+        assert!(
+            fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(fs::read(&real).unwrap(), b"new");
+        // A dangling link creates its target.
+        let dangling = dir.path().join("dangling.csv");
+        std::os::unix::fs::symlink("made.csv", &dangling).unwrap();
+        write_atomic(&dangling, b"x").unwrap();
+        assert_eq!(fs::read(dir.path().join("made.csv")).unwrap(), b"x");
+        assert!(
+            fs::symlink_metadata(&dangling)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        // Only the two targets and the two links: no temporary left.
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 4);
+    }
+
+    #[test]
+    fn a_fifo_is_written_into_not_replaced() {
+        use std::os::unix::fs::FileTypeExt;
+        let dir = tempfile::tempdir().expect("temp dir");
+        let fifo = dir.path().join("pipe");
+        let c = std::ffi::CString::new(fifo.as_os_str().as_encoded_bytes()).unwrap();
+        // SAFETY: `c` is a valid NUL-terminated path; mkfifo only reads it.
+        assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || fs::read(&fifo).unwrap())
+        };
+        write_atomic(&fifo, b"through the pipe").unwrap();
+        assert_eq!(reader.join().unwrap(), b"through the pipe");
+        assert!(fs::metadata(&fifo).unwrap().file_type().is_fifo());
+    }
+
+    #[test]
+    fn temporaries_have_unpredictable_names_and_normal_permissions() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().expect("temp dir");
+        let p = dir.path().join("a.csv");
+        let a = stage(&p, b"1").unwrap();
+        let b = stage(&p, b"2").unwrap();
+        assert_ne!(a.path(), b.path());
+        assert!(
+            a.path()
+                .file_name()
+                .unwrap()
+                .to_string_lossy()
+                .starts_with(".a.csv.")
+        );
+        drop((a, b));
+        write_atomic(&p, b"x").unwrap();
+        // 0666 less the umask: readable by others unless the umask says no, never tempfile's
+        // 0600 alone. The test process's umask is usually 022, giving 0644.
+        let mode = fs::metadata(&p).unwrap().permissions().mode() & 0o777;
+        // SAFETY: umask only swaps the process mask; it is set back at once.
+        let umask = unsafe {
+            let m = libc::umask(0o022);
+            libc::umask(m);
+            m
+        } as u32;
+        assert_eq!(mode, 0o666 & !umask, "{mode:o}");
+    }
+
+    #[test]
+    fn a_locked_directory_refuses_a_second_run_and_cleans_up() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let out = dir.path().join("new").join("out");
+        let first = lock_dir(&out).unwrap();
+        assert!(out.join(LOCK_FILE).is_file());
+        let e = lock_dir(&out).unwrap_err();
+        assert_eq!(e.exit_code(), 2, "{e}");
+        assert!(
+            e.to_string().contains("in use by another capsize run"),
+            "{e}"
+        );
+        drop(first);
+        // Nothing was written: the lock file and the directories it made are gone.
+        assert!(!dir.path().join("new").exists());
+        // Once released, the directory can be locked again; with a file written into it the
+        // directory stays and only the lock file goes.
+        let again = lock_dir(&out).unwrap();
+        write_atomic(&out.join("a.csv"), b"1").unwrap();
+        drop(again);
+        let names: Vec<_> = fs::read_dir(&out)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, vec![std::ffi::OsString::from("a.csv")]);
     }
 
     #[test]

@@ -2,5 +2,6 @@
 //! are drawn with an embedded font ([`plot`]), their curves anti-aliased ([`raster`]).
 
 pub mod files;
+pub mod html;
 pub mod plot;
 pub mod raster;

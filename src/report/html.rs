@@ -1,0 +1,492 @@
+//! `report.html`: one self-contained page a naval architect can file. Inline CSS, every picture
+//! embedded as a base64 PNG data URI, no script, no external resource, so it opens anywhere and
+//! prints cleanly to PDF (print CSS: A4 margins, no section split across a page where avoidable,
+//! each basin picture on its own page half).
+//!
+//! Sections: inputs and their provenance, the criteria with margins, the GZ picture, the roll
+//! model, survivability with its caveats and the limit, the basin pictures, every warning.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+use base64::Engine as _;
+
+use crate::roll::RollModel;
+use crate::ship::{GzInput, Ship};
+use crate::stability::criteria::CriteriaReport;
+use crate::study::survival::Survivability;
+
+/// Everything the report shows; built by the `assess` command from its results.
+pub struct ReportInput<'a> {
+    /// Program version.
+    pub version: &'a str,
+    /// The ship file as given on the command line.
+    pub ship_file: &'a str,
+    /// Command-line overrides (flag -> value).
+    pub overrides: &'a BTreeMap<String, String>,
+    /// The validated ship.
+    pub ship: &'a Ship,
+    /// The resolved roll model.
+    pub model: &'a RollModel,
+    /// The criteria check.
+    pub criteria: &'a CriteriaReport,
+    /// Survivability rows, limit and verdict.
+    pub survivability: &'a Survivability,
+    /// What the percentages are measured against.
+    pub reference: &'a str,
+    /// The forcing and grid conventions.
+    pub conventions: &'a str,
+    /// Every warning of the run.
+    pub warnings: &'a [String],
+    /// `gz.png`.
+    pub gz_png: &'a [u8],
+    /// `survivability.png`.
+    pub survivability_png: &'a [u8],
+    /// (wave height m, `basin_H*.png`) per height.
+    pub basin_pngs: &'a [(f64, Vec<u8>)],
+}
+
+/// Escape text for HTML.
+fn esc(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+fn img(png: &[u8], alt: &str) -> String {
+    format!(
+        "<img src=\"data:image/png;base64,{}\" alt=\"{}\">",
+        base64::engine::general_purpose::STANDARD.encode(png),
+        esc(alt)
+    )
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or_else(|| "&ndash;".to_string(), |v| format!("{v:.digits$}"))
+}
+
+const CSS: &str = "
+:root { --ink: #1a1a1a; --rule: #c8c8c8; --pass: #0b6e3a; --fail: #b3261e; --muted: #555; }
+* { box-sizing: border-box; }
+body { font: 14px/1.45 'DejaVu Sans', 'Helvetica Neue', Arial, sans-serif; color: var(--ink);
+       max-width: 1000px; margin: 2em auto; padding: 0 1.5em; background: #fff; }
+h1 { font-size: 1.7em; margin: 0 0 .2em; }
+h2 { font-size: 1.25em; border-bottom: 2px solid var(--ink); padding-bottom: .15em; margin-top: 1.8em; }
+h3 { font-size: 1.05em; margin: 1.2em 0 .4em; }
+.sub { color: var(--muted); margin: 0 0 1em; }
+.verdict { font-size: 1.1em; padding: .6em .9em; border-left: 6px solid var(--ink); background: #f3f3f3; }
+.verdict.pass { border-color: var(--pass); } .verdict.fail { border-color: var(--fail); }
+table { border-collapse: collapse; width: 100%; margin: .4em 0 1em; font-size: .92em; }
+th, td { border-bottom: 1px solid var(--rule); padding: .28em .5em; text-align: left; vertical-align: top; }
+th { background: #ececec; }
+td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+.PASS { color: var(--pass); font-weight: bold; } .FAIL { color: var(--fail); font-weight: bold; }
+.NA { color: var(--muted); font-weight: bold; }
+figure { margin: 1em 0; text-align: center; break-inside: avoid; page-break-inside: avoid; }
+figure img { max-width: 100%; height: auto; border: 1px solid var(--rule); }
+figcaption { color: var(--muted); font-size: .9em; }
+.basins { display: grid; grid-template-columns: 1fr 1fr; gap: .6em; }
+.basins figure { margin: 0; }
+ul.warnings li { margin: .2em 0; }
+.caveat { background: #fff8e1; border: 1px solid #e6c200; padding: .5em .8em; }
+code { font-family: 'DejaVu Sans Mono', monospace; font-size: .92em; }
+section { break-inside: auto; }
+table, .verdict, .caveat { break-inside: avoid; page-break-inside: avoid; }
+h2, h3 { break-after: avoid; page-break-after: avoid; }
+@page { size: A4; margin: 16mm 14mm; }
+@media print {
+  body { max-width: none; margin: 0; padding: 0; font-size: 10.5pt; }
+  h2 { margin-top: 1.2em; }
+  .newpage { break-before: page; page-break-before: always; }
+  .basins { grid-template-columns: 1fr 1fr; }
+  a { color: inherit; text-decoration: none; }
+}
+";
+
+/// The whole page.
+pub fn report_html(r: &ReportInput) -> String {
+    let ship = r.ship;
+    let m = r.model;
+    let h = &ship.hull;
+    let mut s = String::with_capacity(1 << 20);
+    let _ = write!(
+        s,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
+         <title>capsize report: {name}</title>\n<style>{CSS}</style>\n</head>\n<body>\n\
+         <h1>Survivability from capsizing: {name}</h1>\n\
+         <p class=\"sub\">capsize {version} &middot; ship file <code>{file}</code> &middot; \
+         method: Hasanudin &amp; Chen (2015), safe basins of the roll equation against the IMO \
+         minimum ship; formulas in docs/method.md of the capsize repository</p>\n",
+        name = esc(&ship.name),
+        version = esc(r.version),
+        file = esc(r.ship_file),
+    );
+    let all_pass = r.criteria.all_pass;
+    let _ = writeln!(
+        s,
+        "<p class=\"verdict {cls}\"><b>IS Code 2008 Part A 2.2:</b> {crit}<br>\
+         <b>Survivability</b> ({reference}): {verdict}</p>",
+        cls = if all_pass { "pass" } else { "fail" },
+        crit = esc(&r.criteria.verdict()),
+        reference = esc(r.reference),
+        verdict = esc(&r.survivability.verdict),
+    );
+
+    // Inputs and provenance.
+    s.push_str("<section>\n<h2>1. Inputs and their provenance</h2>\n<table>\n<tr><th>quantity</th><th>value</th><th>unit</th><th>source</th></tr>\n");
+    let given = "ship file";
+    let mut row = |q: &str, v: String, unit: &str, src: &str| {
+        let _ = writeln!(
+            s,
+            "<tr><td>{}</td><td class=\"num\">{}</td><td>{}</td><td>{}</td></tr>",
+            esc(q),
+            v,
+            esc(unit),
+            esc(src)
+        );
+    };
+    row(
+        "length between perpendiculars Lpp",
+        format!("{:.3}", h.lpp),
+        "m",
+        given,
+    );
+    row("breadth B", format!("{:.3}", h.breadth), "m", given);
+    row("depth", format!("{:.3}", h.depth), "m", given);
+    row("draught d", format!("{:.3}", h.draft), "m", given);
+    row(
+        "block coefficient CB",
+        format!("{:.3}", h.block_coefficient),
+        "-",
+        given,
+    );
+    row(
+        "midship coefficient CM",
+        opt(h.midship_coefficient, 3),
+        "-",
+        if h.midship_coefficient.is_some() {
+            given
+        } else {
+            "not given (the damping model assumes 0.98)"
+        },
+    );
+    row(
+        "displacement",
+        format!("{:.1}", h.displacement / 1000.0),
+        "t",
+        "ship file or rho CB Lpp B d",
+    );
+    row("KG", format!("{:.3}", h.kg), "m", given);
+    row(
+        "GM (free-surface corrected)",
+        format!("{:.3}", h.gm),
+        "m",
+        given,
+    );
+    row(
+        "flooding angle",
+        opt(h.flooding_angle.map(f64::to_degrees), 1),
+        "deg",
+        if h.flooding_angle.is_some() {
+            given
+        } else {
+            "not given"
+        },
+    );
+    row(
+        "speed",
+        format!("{:.2}", h.speed * 3600.0 / 1852.0),
+        "kn",
+        given,
+    );
+    match ship.bilge_keel {
+        Some(bk) => row(
+            "bilge keels bBK/B, lBK/Lpp",
+            format!("{:.4}, {:.3}", bk.breadth_ratio, bk.length_ratio),
+            "-",
+            given,
+        ),
+        None => row("bilge keels", "none".into(), "-", given),
+    }
+    let gz_src = match &ship.gz {
+        GzInput::Table {
+            heel, fit_degree, ..
+        } => format!(
+            "table of {} points, fitted by an odd polynomial of degree {fit_degree} with c1 = GM",
+            heel.len()
+        ),
+        GzInput::Polynomial(c) => format!("polynomial of {} odd coefficients", c.len()),
+    };
+    row("righting lever GZ", "&ndash;".into(), "m", &gz_src);
+    row(
+        "basin grid",
+        format!("{} &times; {}", ship.basin.grid[0], ship.basin.grid[1]),
+        "cells",
+        &format!(
+            "roll [{}, {}] rad, rate [{}, {}] rad/s, {} s, step {} s",
+            ship.basin.roll_range[0],
+            ship.basin.roll_range[1],
+            ship.basin.rate_range[0],
+            ship.basin.rate_range[1],
+            ship.basin.duration,
+            ship.basin.time_step
+        ),
+    );
+    s.push_str("</table>\n");
+    if !r.overrides.is_empty() {
+        s.push_str("<p>Command-line overrides: ");
+        let list: Vec<String> = r
+            .overrides
+            .iter()
+            .map(|(k, v)| format!("<code>{} {}</code>", esc(k), esc(v)))
+            .collect();
+        s.push_str(&list.join(", "));
+        s.push_str(".</p>\n");
+    }
+    let _ = writeln!(s, "<p>Conventions: {}.</p>\n</section>", esc(r.conventions));
+
+    // Criteria.
+    s.push_str("<section>\n<h2>2. IMO 2008 IS Code Part A 2.2 criteria</h2>\n<table>\n<tr><th>id</th><th>clause</th><th>criterion</th><th>required</th><th>actual</th><th>unit</th><th>result</th><th>margin</th></tr>\n");
+    for c in &r.criteria.results {
+        let (cls, word) = match c.pass {
+            Some(true) => ("PASS", "PASS"),
+            Some(false) => ("FAIL", "FAIL"),
+            None => ("NA", "N/A"),
+        };
+        let digits = if c.unit == "deg" { 1 } else { 4 };
+        let _ = writeln!(
+            s,
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}{}</td><td class=\"num\">{:.digits$}</td>\
+             <td class=\"num\">{}</td><td>{}</td><td class=\"{cls}\">{word}</td><td class=\"num\">{}</td></tr>",
+            esc(&c.id),
+            esc(&c.clause),
+            esc(&c.description),
+            c.note
+                .as_deref()
+                .map(|n| format!("<br><small>{}</small>", esc(n)))
+                .unwrap_or_default(),
+            c.required,
+            opt(c.actual, digits),
+            esc(&c.unit),
+            c.margin
+                .map_or_else(|| "&ndash;".into(), |v| format!("{v:+.digits$}")),
+        );
+    }
+    let _ = writeln!(
+        s,
+        "</table>\n<p><small>{}</small></p>",
+        esc(&r.criteria.method)
+    );
+    let _ = writeln!(
+        s,
+        "<figure>{}<figcaption>GZ of the real ship (table and fit) and of the IMO minimum ship; \
+         criterion areas shaded under the curve the criteria integrate, GM tangent, flooding angle \
+         and angles of vanishing stability marked.</figcaption></figure>\n</section>",
+        img(r.gz_png, "GZ curves")
+    );
+
+    // Roll model.
+    s.push_str("<section class=\"newpage\">\n<h2>3. Roll model</h2>\n<p><code>(I44 + A44) &phi;'' + B1 &phi;' + B2 &phi;'|&phi;'| + W GZ(&phi;) = M0 cos(&omega;<sub>e</sub> t)</code></p>\n<table>\n<tr><th>quantity</th><th>value</th><th>unit</th><th>source</th></tr>\n");
+    let mut mrow = |q: &str, v: String, unit: &str, src: &str| {
+        let _ = writeln!(
+            s,
+            "<tr><td>{}</td><td class=\"num\">{}</td><td>{}</td><td>{}</td></tr>",
+            esc(q),
+            v,
+            esc(unit),
+            esc(src)
+        );
+    };
+    mrow(
+        "weight W = Δ g",
+        format!("{:.4e}", m.weight),
+        "N",
+        "displacement x 9.81",
+    );
+    mrow(
+        "roll inertia I44 + A44",
+        format!("{:.4e}", m.inertia.value),
+        m.inertia.unit,
+        &m.inertia.source,
+    );
+    mrow(
+        "radius of gyration k'",
+        format!("{:.3}", m.radius_of_gyration),
+        "m",
+        &format!("k'/B = {:.3}", m.radius_of_gyration / m.breadth),
+    );
+    for (who, rm) in [("real ship", &m.real), ("IMO minimum ship", &m.imo)] {
+        let coeffs: Vec<String> = rm
+            .gz
+            .polynomial
+            .coefficients
+            .iter()
+            .map(|c| format!("{c:.6}"))
+            .collect();
+        mrow(
+            &format!("{who}: GZ coefficients c1, c3, ..."),
+            coeffs.join(", "),
+            "m",
+            &rm.gz.source,
+        );
+        mrow(
+            &format!("{who}: angle of vanishing stability"),
+            format!("{:.2}", rm.gz.phi_v.to_degrees()),
+            "deg",
+            "first positive root of the polynomial",
+        );
+        mrow(
+            &format!("{who}: natural roll period"),
+            format!("{:.3}", rm.period_n),
+            "s",
+            &format!("omega_n = {:.4} rad/s", rm.omega_n),
+        );
+    }
+    let d = &m.damping;
+    mrow(
+        "linear damping B1",
+        format!("{:.4e}", d.b1.value),
+        d.b1.unit,
+        &d.b1.source,
+    );
+    mrow(
+        "quadratic damping B2",
+        format!("{:.4e}", d.b2.value),
+        d.b2.unit,
+        &d.b2.source,
+    );
+    mrow(
+        "damping ratio (real ship)",
+        format!("{:.4}", d.damping_ratio),
+        "-",
+        &format!(
+            "at {:.1} deg, {}",
+            d.reference_amplitude.to_degrees(),
+            d.components_included
+        ),
+    );
+    let e = &m.excitation;
+    mrow(
+        "wave period",
+        format!("{:.3}", e.wave_period.value),
+        "s",
+        &e.wave_period.source,
+    );
+    mrow(
+        "wave length",
+        format!("{:.1}", e.wave_length),
+        "m",
+        "deep water, 2 pi g / omega^2",
+    );
+    mrow(
+        "heading",
+        format!("{:.0}", e.heading.to_degrees()),
+        "deg",
+        "90 = beam seas",
+    );
+    mrow(
+        "exciting moment per metre of wave height",
+        format!("{:.4e}", e.moment_per_height.value),
+        e.moment_per_height.unit,
+        &e.moment_per_height.source,
+    );
+    s.push_str("</table>\n</section>\n");
+
+    // Survivability.
+    let surv = r.survivability;
+    let _ = write!(
+        s,
+        "<section class=\"newpage\">\n<h2>4. Survivability</h2>\n<p><b>Limit:</b> {}.</p>\n\
+         <p>Reference: {}. <code>total</code> = safe area of the real ship over the reference \
+         area, <code>covered</code> = the part of the reference basin the real ship keeps, \
+         <code>mean</code> their average; the ship survives while mean &ge; 100 %. GIM and LIM \
+         are the global and local integrity measures (Soliman &amp; Thompson).</p>\n",
+        esc(&surv.verdict),
+        esc(r.reference)
+    );
+    let _ = writeln!(
+        s,
+        "<figure>{}<figcaption>Survivability against wave height.</figcaption></figure>",
+        img(r.survivability_png, "survivability curves")
+    );
+    s.push_str("<table>\n<tr><th>H (m)</th><th>A ship (rad&sup2;/s)</th><th>A IMO</th><th>A covered</th><th>total %</th><th>covered %</th><th>mean %</th><th>GIM</th><th>LIM</th></tr>\n");
+    for row in &surv.rows {
+        let _ = writeln!(
+            s,
+            "<tr><td class=\"num\">{:.3}</td><td class=\"num\">{:.5}</td><td class=\"num\">{:.5}</td>\
+             <td class=\"num\">{:.5}</td><td class=\"num\">{:.2}</td><td class=\"num\">{:.2}</td>\
+             <td class=\"num\">{:.2}</td><td class=\"num\">{:.3}</td><td class=\"num\">{:.3}</td></tr>",
+            row.wave_height_m,
+            row.safe_area_ship,
+            row.safe_area_imo,
+            row.covered_area,
+            row.total_pct,
+            row.covered_pct,
+            row.mean_pct,
+            row.gim,
+            row.lim
+        );
+    }
+    s.push_str("</table>\n");
+    s.push_str(
+        "<p class=\"caveat\"><b>Caveats.</b> Regular waves of one period and heading, a \
+         one-degree-of-freedom roll model with estimated (equivalent-linearised) damping and a \
+         long-wave excitation: the result compares this ship with the IMO minimum ship under the \
+         same conditions; it is not a probability of capsize in a real sea. Heights beyond the \
+         breaking limit (about one seventh of the wave length) mean the ship survives every \
+         regular wave of this period, not survival in a storm. Safe basins depend on the forcing \
+         phase at t = 0 and on the grid; their eroded edges are fractal.</p>\n</section>\n",
+    );
+
+    // Basins.
+    s.push_str("<section class=\"newpage\">\n<h2>5. Safe basins</h2>\n<p>White: capsize for both ships; green (or yellow): safe for the real ship only; blue: safe for both; red (or vermillion): safe for the IMO minimum ship only. Axes in deg and deg/s.</p>\n<div class=\"basins\">\n");
+    for (height, png) in r.basin_pngs {
+        let _ = writeln!(
+            s,
+            "<figure>{}<figcaption>H = {height:.2} m</figcaption></figure>",
+            img(png, &format!("safe basins at H = {height:.2} m"))
+        );
+    }
+    s.push_str("</div>\n</section>\n");
+
+    // Warnings.
+    s.push_str("<section>\n<h2>6. Warnings</h2>\n");
+    if r.warnings.is_empty() {
+        s.push_str("<p>None.</p>\n");
+    } else {
+        s.push_str("<ul class=\"warnings\">\n");
+        for w in r.warnings {
+            let _ = writeln!(s, "<li>{}</li>", esc(w));
+        }
+        s.push_str("</ul>\n");
+    }
+    s.push_str("</section>\n</body>\n</html>\n");
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn text_is_escaped() {
+        assert_eq!(esc("a < b & \"c\""), "a &lt; b &amp; &quot;c&quot;");
+    }
+
+    #[test]
+    fn pictures_are_data_uris() {
+        // base64 of the 3 bytes "png" is "cG5n" (RFC 4648).
+        let tag = img(b"png", "x");
+        assert!(tag.contains("src=\"data:image/png;base64,cG5n\""), "{tag}");
+    }
+}
