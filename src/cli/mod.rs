@@ -2,7 +2,13 @@
 //! need more than clap's types (grids, height lists) lives here too, with input-error messages
 //! that name the flag.
 
+pub mod assess;
+pub mod basin;
 pub mod check;
+pub mod coefficients;
+pub mod criteria;
+pub mod load;
+pub mod merge;
 pub mod progress;
 pub mod run;
 pub mod shell;
@@ -20,7 +26,8 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 /// criteria (Hasanudin & Chen 2015). Start with `capsize assess ships/coaster45.toml`.
 ///
 /// Exit codes: 0 success, 1 wrong input (the message names the file, key or flag),
-/// 2 I/O or internal failure, 3 `check` found a deviation.
+/// 2 I/O or internal failure, 3 `check` found a deviation, 4 `criteria --fail-on-criteria`
+/// found a failing criterion.
 #[derive(Debug, Parser)]
 #[command(name = "capsize", version, about, long_about, propagate_version = true)]
 pub struct Cli {
@@ -45,6 +52,9 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Recompute a survivability CSV and fail (exit 3) on any deviation beyond the tolerance.
     Check(CheckArgs),
+    /// Combine the partial results of `--shard I/N` runs into the files the unsharded command
+    /// writes (byte for byte), refusing shards of different studies, missing or duplicated ones.
+    Merge(MergeArgs),
     /// Shell completions on stdout: `capsize completions bash > /etc/bash_completion.d/capsize`.
     Completions(CompletionsArgs),
     /// The man page capsize(1) in roff on stdout: `capsize man | man -l -`.
@@ -130,6 +140,24 @@ pub struct CriteriaArgs {
     /// JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Which rules the weather criterion follows: IS Code 2008 A 2.3, or the SGISC dead-ship
+    /// Level 1 check (MSC.1/Circ.1627: the same chain with the extended steepness table).
+    #[arg(long, value_enum, default_value_t = WeatherRules::IsCode2008)]
+    pub rules: WeatherRules,
+    /// Exit with code 4 when any criterion fails (2.2, or 2.3 when the ship file has `[wind]`).
+    #[arg(long)]
+    pub fail_on_criteria: bool,
+}
+
+/// `--rules` of `capsize criteria`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum WeatherRules {
+    /// IMO 2008 IS Code Part A 2.3 (Table 2.3.4-4).
+    #[value(name = "is-code-2008")]
+    IsCode2008,
+    /// MSC.1/Circ.1627 dead-ship Level 1 (extended steepness table, recalled: check it).
+    #[value(name = "sgisc-dead-ship-l1")]
+    SgiscDeadShipL1,
 }
 
 /// `capsize coefficients`.
@@ -202,9 +230,29 @@ pub struct SweepArgs {
     /// JSON on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Compute only block I of N (0-based) of the cases, blocks contiguous and balanced by
+    /// estimated cost, and write a partial result (`partial.json`; default directory
+    /// capsize-out/<file stem>-sweep-shard-I-of-N) for `capsize merge`.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,
+}
+
+/// `capsize merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The output directories of the `--shard I/N` runs of one study, every shard once, in any
+    /// order.
+    #[arg(required = true, value_name = "DIR")]
+    pub dirs: Vec<PathBuf>,
+    /// Output directory (default: the unsharded command's, e.g. capsize-out/<file stem>-sweep).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print the merged summary.json to stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `capsize check`.
