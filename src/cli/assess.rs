@@ -2,13 +2,12 @@
 
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use serde::Serialize;
 
 use super::load::*;
-use crate::Result;
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
 use crate::cli::{self};
@@ -19,6 +18,7 @@ use crate::ship::{self, Ship};
 use crate::stability::criteria::CriteriaReport;
 use crate::stability::weather::WeatherReport;
 use crate::study::assess::{self, Assessment};
+use crate::{Result, input_err};
 
 /// `summary.json` of `assess`.
 #[derive(Serialize)]
@@ -27,6 +27,9 @@ struct Summary<'a> {
     version: &'static str,
     command: String,
     ship_file: String,
+    /// The `[[condition]]` assessed (absent when the file lists none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    condition: Option<&'a str>,
     overrides: &'a BTreeMap<String, String>,
     threads: usize,
     run_time_s: f64,
@@ -39,30 +42,80 @@ struct Summary<'a> {
     survivability: &'a crate::study::survival::Survivability,
     limiting_wave_height_m: Option<f64>,
     zero_survivability_height_m: Option<f64>,
+    limit_search: Option<&'a assess::LimitSearch>,
     verdict: &'a str,
     basins: &'a [assess::BasinRecord],
     basins_computed: usize,
     basins_reused: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    calm_water_explanation: Option<String>,
     warnings: Vec<String>,
 }
 
 pub fn run(args: cli::AssessArgs) -> Result<()> {
-    let start = Instant::now();
-    let (ship, overrides) = load_ship(&args.ship, &args.run, args.heights.as_deref())?;
-    let model = build_model(&ship, &args.ship)?;
-    let criteria = &model.criteria;
+    let search = cli::search_settings(args.no_search, args.height_tolerance)?;
+    let (listed, ships) = load_conditions(
+        &args.ship,
+        &args.run,
+        args.heights.as_deref(),
+        &args.set.set,
+        args.condition.as_deref(),
+    )?;
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| default_out(&args.ship, ""));
+    if !listed {
+        let (_, ship, overrides) = ships.into_iter().next().expect("one condition");
+        return assess_one(&args, None, ship, &overrides, out, search);
+    }
+    // One output folder per loading condition, named after it.
+    let mut folders: Vec<String> = Vec::new();
+    for (name, ..) in &ships {
+        let f = folder_name(name);
+        if folders.contains(&f) {
+            return Err(input_err!(
+                "{}: two conditions share the output folder `{f}`; give them names that differ in letters or digits",
+                origin(&args.ship)
+            ));
+        }
+        folders.push(f);
+    }
+    for ((name, ship, overrides), folder) in ships.into_iter().zip(folders) {
+        if !args.json {
+            println!("== condition \"{name}\" ==");
+        }
+        assess_one(
+            &args,
+            Some(&name),
+            ship,
+            &overrides,
+            out.join(folder),
+            search,
+        )?;
+    }
+    Ok(())
+}
+
+fn assess_one(
+    args: &cli::AssessArgs,
+    condition: Option<&str>,
+    ship: Ship,
+    overrides: &BTreeMap<String, String>,
+    out: PathBuf,
+    search: Option<assess::SearchSettings>,
+) -> Result<()> {
+    let start = Instant::now();
+    let model = build_model(&ship, &args.ship)?;
+    let criteria = &model.criteria;
     let _lock = files::lock_dir(&out)?;
     for w in &model.warnings {
         eprintln!("warning: {w}");
     }
 
     let progress = Progress::new(assess::basin_requests(&ship) as u64, args.run.quiet);
-    let mut cache = BasinCache::new();
-    let result = assess::assess(&ship, &model, &mut cache, &progress);
+    let mut cache = BasinCache::with_options(args.run.basin_options());
+    let result = assess::assess(&ship, &model, &mut cache, &progress, search);
     progress.finish();
     let a = result?;
     for w in &a.warnings {
@@ -81,14 +134,21 @@ pub fn run(args: cli::AssessArgs) -> Result<()> {
     };
     let pictures = add_pictures(&mut files, &out, &ship, &model, &a, palette)?;
     let warnings: Vec<String> = model.warnings.iter().chain(&a.warnings).cloned().collect();
+    let calm_explanation = assess::calm_water_explanation(&model, &a.survivability);
     let report = crate::report::html::report_html(&crate::report::html::ReportInput {
         version: crate::VERSION,
         ship_file: &origin(&args.ship),
-        overrides: &overrides,
+        condition,
+        overrides,
         ship: &ship,
         model: &model,
         criteria,
+        weather: model.weather.as_ref(),
+        no_weather: NO_WIND,
+        grid: assess::grid_of(&ship, &model),
         survivability: &a.survivability,
+        search: a.search.as_ref(),
+        calm_explanation: calm_explanation.as_deref(),
         reference: reference_label(ship.imo.reference),
         conventions: FORCING_CONVENTION,
         warnings: &warnings,
@@ -102,7 +162,8 @@ pub fn run(args: cli::AssessArgs) -> Result<()> {
         version: crate::VERSION,
         command: "assess".into(),
         ship_file: origin(&args.ship),
-        overrides: &overrides,
+        condition,
+        overrides,
         threads: rayon::current_num_threads(),
         run_time_s: start.elapsed().as_secs_f64(),
         conventions: conventions(ship.imo.reference),
@@ -113,10 +174,12 @@ pub fn run(args: cli::AssessArgs) -> Result<()> {
         survivability: &a.survivability,
         limiting_wave_height_m: a.survivability.limiting_height,
         zero_survivability_height_m: a.survivability.zero_height,
+        limit_search: a.search.as_ref(),
         verdict: &a.survivability.verdict,
         basins: &a.records,
         basins_computed: cache.computed,
         basins_reused: cache.reused,
+        calm_water_explanation: calm_explanation.clone(),
         warnings,
     };
     let json = to_json(&summary)?;
@@ -161,6 +224,9 @@ pub fn run(args: cli::AssessArgs) -> Result<()> {
             a.survivability
                 .to_table(reference_label(ship.imo.reference))
         );
+        if let Some(why) = &calm_explanation {
+            println!("Calm water: {why}");
+        }
         println!(
             "{} files written to {} in {:.1} s{}",
             written.len(),
@@ -188,7 +254,7 @@ fn add_pictures(
     palette: plot::Palette,
 ) -> Result<Pictures> {
     let mut pictures = Pictures::default();
-    let grid = assess::grid_of(ship);
+    let grid = assess::grid_of(ship, model);
     let forcing = format!(
         "M0 cos(omega_e t), phase 0 at t = 0, T = {:.3} s, heading {:.0} deg",
         model.excitation.wave_period.value,
@@ -219,19 +285,26 @@ fn add_pictures(
         &surv.rows,
         surv.limiting_height,
         surv.zero_height,
+        Some(crate::study::limit::breaking_height(
+            model.excitation.wave_frequency,
+        )),
         imo_label,
     )?;
     files.add(
         out.join("survivability.png"),
         pictures.survivability.clone(),
     );
+    // The table at the loading condition's KG, as the fit and the criteria see it.
     let table = match &ship.gz {
-        ship::GzInput::Table { heel, gz, .. } => Some((heel.as_slice(), gz.as_slice())),
+        ship::GzInput::Table { heel, gz, .. } => Some((
+            heel.as_slice(),
+            crate::stability::gz::shifted_table(heel, gz, ship.kg_shift()),
+        )),
         ship::GzInput::Polynomial(_) => None,
     };
     pictures.gz = plot::gz_png(&plot::GzPicture {
         ship_name: &ship.name,
-        table,
+        table: table.as_ref().map(|(h, g)| (*h, g.as_slice())),
         real: &model.real.gz,
         imo: &model.imo.gz,
         gm: ship.hull.gm,

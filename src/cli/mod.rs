@@ -7,6 +7,8 @@ pub mod basin;
 pub mod check;
 pub mod coefficients;
 pub mod criteria;
+pub mod diagram;
+pub mod kg_limit;
 pub mod load;
 pub mod merge;
 pub mod progress;
@@ -52,6 +54,12 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Recompute a survivability CSV and fail (exit 3) on any deviation beyond the tolerance.
     Check(CheckArgs),
+    /// Largest KG meeting IMO 2008 IS Code Part A 2.2 (naming the governing criterion) and, with
+    /// `--height H`, survivability >= 100 % at H; bisection to 0.5 mm.
+    KgLimit(KgLimitArgs),
+    /// The capsize diagram over wave periods: limiting height, GIM 50 %, capsize from rest,
+    /// Melnikov onset and breaking height per period, and the worst period.
+    Diagram(DiagramArgs),
     /// Combine the partial results of `--shard I/N` runs into the files the unsharded command
     /// writes (byte for byte), refusing shards of different studies, missing or duplicated ones.
     Merge(MergeArgs),
@@ -108,6 +116,31 @@ pub struct RunFlags {
     /// RK4 time step, s; overrides `basin.time_step_s`.
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub time_step: Option<f64>,
+    /// Integrate every cell to the end: no calm-water energy exit and no certified trapping
+    /// regions (the reference the early exits are exact against; the same results, slower).
+    #[arg(long)]
+    pub no_early_exit: bool,
+}
+
+impl RunFlags {
+    /// How basins are computed under these flags.
+    pub fn basin_options(&self) -> crate::basin::Options {
+        if self.no_early_exit {
+            crate::basin::Options::full()
+        } else {
+            crate::basin::Options::default()
+        }
+    }
+}
+
+/// `--set KEY=VALUE`, one value per key: any single case of a `sweep`, reproduced alone.
+#[derive(Debug, Clone, Args, Default)]
+pub struct SetFlags {
+    /// `KEY=VALUE`: set a numeric ship-file key by dotted path for this run (e.g.
+    /// `hull.kg_m=3.2`), as one case of `sweep`. `hull.kg_m` and `hull.gm_m` are one loading
+    /// condition: setting one moves the other (GM = GM0 - (KG - KG0)) and the GZ curve follows.
+    #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
+    pub set: Vec<String>,
 }
 
 /// `capsize assess`.
@@ -121,6 +154,12 @@ pub struct AssessArgs {
     /// Wave heights, `start:stop:step` or a list `0,0.5,1` (m); overrides `waves.heights_m`.
     #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
     pub heights: Option<String>,
+    /// Do not search past the configured heights for the limiting and zero-survivability heights.
+    #[arg(long)]
+    pub no_search: bool,
+    /// Width to which the limit search bisects the limiting and zero heights, m.
+    #[arg(long, value_name = "M", default_value_t = crate::study::assess::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
+    pub height_tolerance: f64,
     /// Print summary.json to stdout instead of the short human summary.
     #[arg(long)]
     pub json: bool,
@@ -130,6 +169,12 @@ pub struct AssessArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub set: SetFlags,
+    /// Only this `[[condition]]` of the file (by name); default: every condition.
+    #[arg(long, value_name = "NAME")]
+    pub condition: Option<String>,
 }
 
 /// `capsize criteria`.
@@ -140,6 +185,12 @@ pub struct CriteriaArgs {
     /// JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub set: SetFlags,
+    /// Only this `[[condition]]` of the file (by name); default: every condition.
+    #[arg(long, value_name = "NAME")]
+    pub condition: Option<String>,
     /// Which rules the weather criterion follows: IS Code 2008 A 2.3, or the SGISC dead-ship
     /// Level 1 check (MSC.1/Circ.1627: the same chain with the extended steepness table).
     #[arg(long, value_enum, default_value_t = WeatherRules::IsCode2008)]
@@ -174,6 +225,9 @@ pub struct CoefficientsArgs {
     /// Also evaluate the Ikeda components at this roll frequency (rad/s; default omega_n).
     #[arg(long, value_name = "RAD_S", allow_negative_numbers = true)]
     pub frequency_rad_s: Option<f64>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub set: SetFlags,
 }
 
 /// Which ship of the method.
@@ -205,6 +259,9 @@ pub struct BasinArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub set: SetFlags,
 }
 
 /// `capsize sweep`.
@@ -238,6 +295,40 @@ pub struct SweepArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,
+}
+
+/// `capsize diagram`.
+#[derive(Debug, Args)]
+pub struct DiagramArgs {
+    /// Ship file.
+    pub ship: PathBuf,
+    /// Wave periods, s: a list `6,7,8` or `start:stop:step`.
+    #[arg(
+        long,
+        value_name = "LIST|a:b:c",
+        allow_hyphen_values = true,
+        conflicts_with = "frequency_ratios"
+    )]
+    pub periods: Option<String>,
+    /// Encounter frequency over the real ship's natural roll frequency, omega_e / omega_n: a list
+    /// or `start:stop:step` (default 0.6:1.4:0.05, 17 periods).
+    #[arg(long, value_name = "LIST|a:b:c", allow_hyphen_values = true)]
+    pub frequency_ratios: Option<String>,
+    /// Output directory (default: capsize-out/<file stem>-diagram).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Width to which each height is bisected, m.
+    #[arg(long, value_name = "M", default_value_t = crate::study::assess::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
+    pub height_tolerance: f64,
+    /// Print summary.json to stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub run: RunFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub set: SetFlags,
 }
 
 /// `capsize merge`.
@@ -278,6 +369,49 @@ pub struct CheckArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub set: SetFlags,
+}
+
+/// `capsize kg-limit`.
+#[derive(Debug, Args)]
+pub struct KgLimitArgs {
+    /// Ship file.
+    pub ship: PathBuf,
+    /// Also find the largest KG at which mean survivability is >= 100 % at this wave height, m
+    /// (two basins per step: the ship file's grid and duration apply).
+    #[arg(long, value_name = "H", allow_negative_numbers = true)]
+    pub height: Option<f64>,
+    /// Only this `[[condition]]` of the file (by name).
+    #[arg(long, value_name = "NAME")]
+    pub condition: Option<String>,
+    /// Output directory of the limiting-KG curve of a `[cross_curves]` file
+    /// (default: capsize-out/<file stem>-kg-limit).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub run: RunFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub set: SetFlags,
+}
+
+/// The limit-search settings of `--no-search` and `--height-tolerance`.
+pub fn search_settings(
+    no_search: bool,
+    tolerance: f64,
+) -> crate::Result<Option<crate::study::assess::SearchSettings>> {
+    if !(tolerance.is_finite() && tolerance > 0.0) {
+        return Err(crate::input_err!(
+            "`--height-tolerance` must be a positive height in m; found {tolerance}"
+        ));
+    }
+    Ok((!no_search).then_some(crate::study::assess::SearchSettings { tolerance }))
 }
 
 /// Parse `--grid`: `N` or `N1xN2`.

@@ -3,17 +3,22 @@
 //! prints cleanly to PDF (print CSS: A4 margins, no section split across a page where avoidable,
 //! each basin picture on its own page half).
 //!
-//! Sections: inputs and their provenance, the criteria with margins, the GZ picture, the roll
-//! model, survivability with its caveats and the limit, the basin pictures, every warning.
+//! Sections: inputs and their provenance (loading condition, `--set` and other command-line
+//! overrides), the IS Code 2.2 criteria with margins, the GZ picture, the 2.3 weather criterion
+//! when `[wind]` is given, the roll model, survivability with its caveats, the limit search and
+//! the calm-water explanation, the basin pictures, every warning.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 use base64::Engine as _;
 
+use crate::basin::Grid;
 use crate::roll::RollModel;
 use crate::ship::{GzInput, Ship};
 use crate::stability::criteria::CriteriaReport;
+use crate::stability::weather::WeatherReport;
+use crate::study::assess::LimitSearch;
 use crate::study::survival::Survivability;
 
 /// Everything the report shows; built by the `assess` command from its results.
@@ -22,7 +27,9 @@ pub struct ReportInput<'a> {
     pub version: &'a str,
     /// The ship file as given on the command line.
     pub ship_file: &'a str,
-    /// Command-line overrides (flag -> value).
+    /// The `[[condition]]` assessed, when the file lists conditions.
+    pub condition: Option<&'a str>,
+    /// Command-line overrides (flag, or `--set KEY`, -> value).
     pub overrides: &'a BTreeMap<String, String>,
     /// The validated ship.
     pub ship: &'a Ship,
@@ -30,8 +37,18 @@ pub struct ReportInput<'a> {
     pub model: &'a RollModel,
     /// The criteria check.
     pub criteria: &'a CriteriaReport,
+    /// IS Code 2008 A 2.3, when the ship file gives `[wind]`.
+    pub weather: Option<&'a WeatherReport>,
+    /// Why `weather` is absent.
+    pub no_weather: &'a str,
+    /// The basin grid as computed (an "auto" window resolved).
+    pub grid: Grid,
     /// Survivability rows, limit and verdict.
     pub survivability: &'a Survivability,
+    /// The limit search past the configured heights, when it ran.
+    pub search: Option<&'a LimitSearch>,
+    /// Why the ship loses area in calm water although it passes the criteria, if it does.
+    pub calm_explanation: Option<&'a str>,
     /// What the percentages are measured against.
     pub reference: &'a str,
     /// The forcing and grid conventions.
@@ -99,6 +116,8 @@ figcaption { color: var(--muted); font-size: .9em; }
 ul.warnings li { margin: .2em 0; }
 .caveat { background: #fff8e1; border: 1px solid #e6c200; padding: .5em .8em; }
 code { font-family: 'DejaVu Sans Mono', monospace; font-size: .92em; }
+pre.working { font: .78em/1.35 'DejaVu Sans Mono', monospace; white-space: pre-wrap;
+               background: #f7f7f7; border: 1px solid var(--rule); padding: .5em .7em; }
 section { break-inside: auto; }
 table, .verdict, .caveat { break-inside: avoid; page-break-inside: avoid; }
 h2, h3 { break-after: avoid; page-break-after: avoid; }
@@ -145,6 +164,16 @@ pub fn report_html(r: &ReportInput) -> String {
     // Inputs and provenance.
     s.push_str("<section>\n<h2>1. Inputs and their provenance</h2>\n<table>\n<tr><th>quantity</th><th>value</th><th>unit</th><th>source</th></tr>\n");
     let given = "ship file";
+    // Where a loading-condition value comes from: `--set` beats the condition beats the file.
+    let provenance = |key: &str| -> String {
+        if let Some(v) = r.overrides.get(&format!("--set {key}")) {
+            format!("command line: --set {key}={v}")
+        } else if let Some(c) = r.condition {
+            format!("condition \"{c}\" of the ship file")
+        } else {
+            given.to_string()
+        }
+    };
     let mut row = |q: &str, v: String, unit: &str, src: &str| {
         let _ = writeln!(
             s,
@@ -155,6 +184,14 @@ pub fn report_html(r: &ReportInput) -> String {
             esc(src)
         );
     };
+    if let Some(c) = r.condition {
+        row(
+            "loading condition",
+            esc(c),
+            "-",
+            "[[condition]] of the ship file (one report per condition)",
+        );
+    }
     row(
         "length between perpendiculars Lpp",
         format!("{:.3}", h.lpp),
@@ -163,7 +200,19 @@ pub fn report_html(r: &ReportInput) -> String {
     );
     row("breadth B", format!("{:.3}", h.breadth), "m", given);
     row("depth", format!("{:.3}", h.depth), "m", given);
-    row("draught d", format!("{:.3}", h.draft), "m", given);
+    row(
+        "draught d",
+        format!("{:.3}", h.draft),
+        "m",
+        &if ship.cross_curves.is_some() {
+            format!(
+                "{}; with cross curves read at the displacement",
+                provenance("hull.draft_m")
+            )
+        } else {
+            provenance("hull.draft_m")
+        },
+    );
     row(
         "block coefficient CB",
         format!("{:.3}", h.block_coefficient),
@@ -184,14 +233,31 @@ pub fn report_html(r: &ReportInput) -> String {
         "displacement",
         format!("{:.1}", h.displacement / 1000.0),
         "t",
-        "ship file or rho CB Lpp B d",
+        &format!("{} (or rho CB Lpp B d)", provenance("hull.displacement_t")),
     );
-    row("KG", format!("{:.3}", h.kg), "m", given);
+    row("KG", format!("{:.3}", h.kg), "m", &provenance("hull.kg_m"));
+    if h.free_surface_correction != 0.0 {
+        row(
+            "free-surface correction FSM / displacement",
+            format!("{:.3}", h.free_surface_correction),
+            "m",
+            &provenance("hull.free_surface_moment_t_m"),
+        );
+    }
+    let gm_src = match h.km {
+        Some(km) => format!("KM - KG - FSM / displacement, KM = {km:.3} m from the cross curves"),
+        None if ship.kg_shift() != 0.0 => format!(
+            "{}; moved with KG: GM and GZ of the ship file less {:+.3} m (KG - reference KG)",
+            provenance("hull.gm_m"),
+            ship.kg_shift()
+        ),
+        None => provenance("hull.gm_m"),
+    };
     row(
         "GM (free-surface corrected)",
         format!("{:.3}", h.gm),
         "m",
-        given,
+        &gm_src,
     );
     row(
         "flooding angle",
@@ -228,16 +294,17 @@ pub fn report_html(r: &ReportInput) -> String {
         GzInput::Polynomial(c) => format!("polynomial of {} odd coefficients", c.len()),
     };
     row("righting lever GZ", "&ndash;".into(), "m", &gz_src);
+    let g = r.grid;
     row(
         "basin grid",
-        format!("{} &times; {}", ship.basin.grid[0], ship.basin.grid[1]),
+        format!("{} &times; {}", g.n_phi, g.n_rate),
         "cells",
         &format!(
-            "roll [{}, {}] rad, rate [{}, {}] rad/s, {} s, step {} s",
-            ship.basin.roll_range[0],
-            ship.basin.roll_range[1],
-            ship.basin.rate_range[0],
-            ship.basin.rate_range[1],
+            "roll [{:.4}, {:.4}] rad, rate [{:.4}, {:.4}] rad/s, {} s, step {} s",
+            g.phi_range[0],
+            g.phi_range[1],
+            g.rate_range[0],
+            g.rate_range[1],
             ship.basin.duration,
             ship.basin.time_step
         ),
@@ -248,7 +315,10 @@ pub fn report_html(r: &ReportInput) -> String {
         let list: Vec<String> = r
             .overrides
             .iter()
-            .map(|(k, v)| format!("<code>{} {}</code>", esc(k), esc(v)))
+            .map(|(k, v)| match k.strip_prefix("--set ") {
+                Some(key) => format!("<code>--set {}={}</code>", esc(key), esc(v)),
+                None => format!("<code>{} {}</code>", esc(k), esc(v)),
+            })
             .collect();
         s.push_str(&list.join(", "));
         s.push_str(".</p>\n");
@@ -294,6 +364,7 @@ pub fn report_html(r: &ReportInput) -> String {
          and angles of vanishing stability marked.</figcaption></figure>\n</section>",
         img(r.gz_png, "GZ curves")
     );
+    weather_section(&mut s, r.weather, r.no_weather);
 
     // Roll model.
     s.push_str("<section class=\"newpage\">\n<h2>3. Roll model</h2>\n<p><code>(I44 + A44) &phi;'' + B1 &phi;' + B2 &phi;'|&phi;'| + W GZ(&phi;) = M0 cos(&omega;<sub>e</sub> t)</code></p>\n<table>\n<tr><th>quantity</th><th>value</th><th>unit</th><th>source</th></tr>\n");
@@ -414,6 +485,12 @@ pub fn report_html(r: &ReportInput) -> String {
         esc(&surv.verdict),
         esc(r.reference)
     );
+    if let Some(why) = r.calm_explanation {
+        let _ = writeln!(s, "<p class=\"caveat\"><b>Calm water.</b> {}</p>", esc(why));
+    }
+    if let Some(search) = r.search {
+        search_table(&mut s, search, surv.limiting_height, surv.zero_height);
+    }
     let _ = writeln!(
         s,
         "<figure>{}<figcaption>Survivability against wave height.</figcaption></figure>",
@@ -474,6 +551,100 @@ pub fn report_html(r: &ReportInput) -> String {
     s
 }
 
+/// The IS Code 2008 A 2.3 weather criterion: its verdicts with margins, then the whole working
+/// (levers, factors, angles, areas) as `capsize criteria` prints it.
+fn weather_section(s: &mut String, weather: Option<&WeatherReport>, no_weather: &str) {
+    let Some(w) = weather else {
+        let _ = writeln!(
+            s,
+            "<h3>IS Code 2008 Part A 2.3 (severe wind and rolling)</h3>\n<p>{}.</p>",
+            esc(no_weather)
+        );
+        return;
+    };
+    let _ = writeln!(
+        s,
+        "<h3>{} <span class=\"{cls}\">{word}</span></h3>\n<table>\n<tr><th>id</th><th>clause</th><th>criterion</th><th>required</th><th>actual</th><th>unit</th><th>result</th><th>margin</th></tr>",
+        esc(&w.title),
+        cls = if w.all_pass { "PASS" } else { "FAIL" },
+        word = if w.all_pass { "PASS" } else { "FAIL" },
+    );
+    for v in &w.verdicts {
+        let (cls, word) = match v.pass {
+            Some(true) => ("PASS", "PASS"),
+            Some(false) => ("FAIL", "FAIL"),
+            None => ("NA", "N/A"),
+        };
+        let digits = if v.unit == "deg" { 2 } else { 4 };
+        let _ = writeln!(
+            s,
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}{}</td><td class=\"num\">{} {:.digits$}</td>\
+             <td class=\"num\">{}</td><td>{}</td><td class=\"{cls}\">{word}</td><td class=\"num\">{}</td></tr>",
+            esc(v.id),
+            esc(&v.clause),
+            esc(&v.description),
+            v.note
+                .as_deref()
+                .map(|n| format!("<br><small>{}</small>", esc(n)))
+                .unwrap_or_default(),
+            esc(v.relation),
+            v.limit,
+            opt(v.actual, digits),
+            esc(v.unit),
+            v.margin
+                .map_or_else(|| "&ndash;".into(), |m| format!("{m:+.digits$}")),
+        );
+    }
+    let _ = writeln!(
+        s,
+        "</table>\n<p>The working (heel positive to leeward, levers in m, areas in m rad):</p>\n<pre class=\"working\">{}</pre>",
+        esc(w.to_table().trim_end())
+    );
+}
+
+/// The limit search past the configured heights (docs/method.md 13): the refined limit, the
+/// bracket it lies in, the breaking height that caps the scan, and the zero-survivability bracket.
+fn search_table(s: &mut String, l: &LimitSearch, limit: Option<f64>, zero: Option<f64>) {
+    let m = |v: Option<f64>| opt(v, 3);
+    let list = |v: &[f64]| {
+        if v.is_empty() {
+            "none".to_string()
+        } else {
+            v.iter()
+                .map(|x| format!("{x:.3}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        }
+    };
+    let _ = writeln!(
+        s,
+        "<h3>Limit search</h3>\n<p>{}.</p>\n<table>\n<tr><th>quantity</th><th>value</th><th>unit</th></tr>\n\
+         <tr><td>limiting wave height <code>limiting_wave_height_m</code> (mean &lt; 100 % above it)</td><td class=\"num\">{}</td><td>m</td></tr>\n\
+         <tr><td>bracket: mean &ge; 100 % computed at <code>lower_m</code></td><td class=\"num\">{}</td><td>m</td></tr>\n\
+         <tr><td>bracket: mean &lt; 100 % computed at <code>upper_m</code></td><td class=\"num\">{}</td><td>m</td></tr>\n\
+         <tr><td>bisection tolerance</td><td class=\"num\">{:.3}</td><td>m</td></tr>\n\
+         <tr><td>breaking height of these waves, H = &lambda;/7 (ceiling of the scan)</td><td class=\"num\">{:.3}</td><td>m</td></tr>\n\
+         <tr><td>scan step past the configured heights</td><td class=\"num\">{:.3}</td><td>m</td></tr>\n\
+         <tr><td>zero-survivability height (mean reaches 0 %)</td><td class=\"num\">{}</td><td>m</td></tr>\n\
+         <tr><td>zero bracket: mean &gt; 0 at / &le; 0 at</td><td class=\"num\">{} / {}</td><td>m</td></tr>\n\
+         <tr><td>heights above the limit where mean is back at &ge; 100 %</td><td class=\"num\">{}</td><td>m</td></tr>\n\
+         <tr><td>heights the search added; basins it computed</td><td class=\"num\">{}; {}</td><td>m; -</td></tr>\n</table>",
+        esc(&l.rule),
+        m(limit),
+        m(l.lower_m),
+        m(l.upper_m),
+        l.tolerance_m,
+        l.breaking_height_m,
+        l.scan_step_m,
+        m(zero),
+        m(l.zero_lower_m),
+        m(l.zero_upper_m),
+        list(&l.recoveries_m),
+        list(&l.added_heights_m),
+        l.basins,
+    );
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -481,6 +652,112 @@ mod tests {
     #[test]
     fn text_is_escaped() {
         assert_eq!(esc("a < b & \"c\""), "a &lt; b &amp; &quot;c&quot;");
+    }
+
+    #[test]
+    fn report_shows_condition_overrides_weather_limit_search_and_calm_water() {
+        // The 52 m coaster (it has `[wind]`) as one `[[condition]]` with a `--set` KG: every
+        // provenance, the 2.3 verdict ids, the search bracket to 3 decimals, the calm-water text
+        // and each warning must appear, escaped.
+        let text =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/ships/coaster52.toml"))
+                .expect("ship file");
+        let ship = crate::ship::parse_str(&text, "coaster52.toml").expect("valid ship");
+        let model = RollModel::build(&ship).expect("roll model");
+        let weather = model
+            .weather
+            .as_ref()
+            .expect("[wind] gives the weather criterion");
+        let overrides = BTreeMap::from([("--set hull.kg_m".to_string(), "3.1".to_string())]);
+        let survivability = Survivability {
+            rows: Vec::new(),
+            limiting_height: Some(2.4871),
+            zero_height: None,
+            verdict: "survives up to H = 2.49 m".into(),
+        };
+        let search = LimitSearch {
+            lower_m: Some(2.484),
+            upper_m: Some(2.492),
+            tolerance_m: 0.01,
+            basins: 9,
+            breaking_height_m: 6.8512,
+            scan_step_m: 0.25,
+            zero_lower_m: None,
+            zero_upper_m: None,
+            recoveries_m: vec![],
+            added_heights_m: vec![2.75, 3.0],
+            rule: "first crossing of 100 %".into(),
+            limiting_height: Some(2.4871),
+            zero_height: None,
+        };
+        let warnings = vec!["`hull.kg_m` <high> & odd".to_string()];
+        let html = report_html(&ReportInput {
+            version: "0",
+            ship_file: "coaster52.toml",
+            condition: Some("Arrival & 10 %"),
+            overrides: &overrides,
+            ship: &ship,
+            model: &model,
+            criteria: &model.criteria,
+            weather: Some(weather),
+            no_weather: "no wind",
+            grid: crate::study::assess::grid_of(&ship, &model),
+            survivability: &survivability,
+            search: Some(&search),
+            calm_explanation: Some("phi_v < IMO"),
+            reference: "calm",
+            conventions: "c",
+            warnings: &warnings,
+            gz_png: b"",
+            survivability_png: b"",
+            basin_pngs: &[],
+        });
+        for needle in [
+            "<td>loading condition</td><td class=\"num\">Arrival &amp; 10 %</td>",
+            "command line: --set hull.kg_m=3.1",
+            "<code>--set hull.kg_m=3.1</code>",
+            "condition &quot;Arrival &amp; 10 %&quot; of the ship file",
+            "<code>weather_area_b_a</code>",
+            "<code>weather_phi0_16</code>",
+            "<code>weather_phi0_deck_edge</code>",
+            "lw2 = 1.5 lw1",
+            "<code>limiting_wave_height_m</code>",
+            "<td class=\"num\">2.487</td>",
+            "<td class=\"num\">2.484</td>",
+            "<td class=\"num\">2.492</td>",
+            "<td class=\"num\">6.851</td>",
+            "2.750, 3.000; 9",
+            "<b>Calm water.</b> phi_v &lt; IMO",
+            "<li>`hull.kg_m` &lt;high&gt; &amp; odd</li>",
+        ] {
+            assert!(html.contains(needle), "missing {needle}");
+        }
+        // Without `[wind]` the section says why.
+        let html = report_html(&ReportInput {
+            version: "0",
+            ship_file: "coaster52.toml",
+            condition: None,
+            overrides: &BTreeMap::new(),
+            ship: &ship,
+            model: &model,
+            criteria: &model.criteria,
+            weather: None,
+            no_weather: "not evaluated: no `[wind]`",
+            grid: crate::study::assess::grid_of(&ship, &model),
+            survivability: &survivability,
+            search: None,
+            calm_explanation: None,
+            reference: "calm",
+            conventions: "c",
+            warnings: &[],
+            gz_png: b"",
+            survivability_png: b"",
+            basin_pngs: &[],
+        });
+        assert!(html.contains("not evaluated: no `[wind]`."));
+        assert!(!html.contains("Limit search") && !html.contains("Calm water."));
+        assert!(!html.contains("loading condition"));
+        assert!(html.contains("<p>None.</p>"), "no warnings");
     }
 
     #[test]

@@ -11,8 +11,9 @@ use crate::Result;
 use crate::basin::{self, Basin, BasinCache, Grid, Integration};
 use crate::monitor::Monitor;
 use crate::roll::{RollModel, Which};
-use crate::ship::{Reference, Ship};
-use crate::study::survival::{self, Survivability};
+use crate::ship::{Range, Reference, Ship};
+use crate::study::limit;
+use crate::study::survival::{self, Survivability, SurvivabilityRow};
 
 /// One basin of an assessment, for the summary.
 #[derive(Debug, Clone, Serialize)]
@@ -42,13 +43,29 @@ pub struct BasinRecord {
     pub key: String,
 }
 
-/// The grid of a ship's `[basin]` settings.
-pub fn grid_of(ship: &Ship) -> Grid {
+/// Half-width of an "auto" basin window in units of the larger ship's phi_v (roll) and
+/// omega_n phi_v (rate): the calm safe set lies within |phi| < phi_v and, for a cubic GZ,
+/// |rate| < omega_n phi_v / sqrt 2, so the window holds it with a margin of capsized cells.
+pub const AUTO_WINDOW: f64 = 1.25;
+
+/// The grid of a ship's `[basin]` settings; an "auto" range is sized from the larger of the
+/// two ships' (real and IMO minimum) phi_v and omega_n phi_v (docs/method.md, "Safe basin").
+pub fn grid_of(ship: &Ship, model: &RollModel) -> Grid {
+    let ships = [&model.real, &model.imo];
+    let phi = ships.iter().map(|r| r.gz.phi_v).fold(0.0, f64::max);
+    let rate = ships
+        .iter()
+        .map(|r| r.omega_n * r.gz.phi_v)
+        .fold(0.0, f64::max);
+    let resolve = |r: Range, scale: f64| match r {
+        Range::Fixed(r) => r,
+        Range::Auto => [-AUTO_WINDOW * scale, AUTO_WINDOW * scale],
+    };
     Grid {
         n_phi: ship.basin.grid[0],
         n_rate: ship.basin.grid[1],
-        phi_range: ship.basin.roll_range,
-        rate_range: ship.basin.rate_range,
+        phi_range: resolve(ship.basin.roll_range, phi),
+        rate_range: resolve(ship.basin.rate_range, rate),
     }
 }
 
@@ -60,21 +77,70 @@ pub fn integration_of(ship: &Ship) -> Integration {
     }
 }
 
+/// Settings of the limit search past the configured heights (docs/method.md, "Limit search,
+/// capsize diagram and Melnikov onset").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchSettings {
+    /// Bisection stops when the bracket is at most this wide, m.
+    pub tolerance: f64,
+}
+
+/// Default `--height-tolerance`, m.
+pub const DEFAULT_HEIGHT_TOLERANCE: f64 = 0.01;
+
+/// What the limit search found (summary.json `limit_search`).
+#[derive(Debug, Clone, Serialize)]
+pub struct LimitSearch {
+    /// Highest height below the limit where mean >= 100 % was computed, m.
+    pub lower_m: Option<f64>,
+    /// Lowest height where mean < 100 % was computed, m (`None`: survives every non-breaking wave).
+    pub upper_m: Option<f64>,
+    /// Bisection tolerance, m.
+    pub tolerance_m: f64,
+    /// Basins the search computed beyond those of the configured heights.
+    pub basins: usize,
+    /// Breaking height of regular waves of this period, lambda/7 with lambda = 2 pi g / omega^2
+    /// of the wave (not encounter) frequency, m: the scan's ceiling.
+    pub breaking_height_m: f64,
+    /// Scan step past the configured heights, m.
+    pub scan_step_m: f64,
+    /// The same bracket for the zero-survivability height (mean > 0 at the lower end, <= 0 at
+    /// the upper), m.
+    pub zero_lower_m: Option<f64>,
+    /// See `zero_lower_m`.
+    pub zero_upper_m: Option<f64>,
+    /// Heights above the limit where mean is back at >= 100 % (survivability not monotone in H).
+    pub recoveries_m: Vec<f64>,
+    /// Heights the search added to the configured ones, m, in increasing order.
+    pub added_heights_m: Vec<f64>,
+    /// How the limit is defined.
+    pub rule: String,
+    /// The refined limiting height (interpolated inside the bracket), m.
+    #[serde(skip)]
+    pub limiting_height: Option<f64>,
+    /// The refined zero-survivability height, m.
+    #[serde(skip)]
+    pub zero_height: Option<f64>,
+}
+
 /// Everything computed for one ship.
 pub struct Assessment {
-    /// Real ship's basin per wave height (same order as the heights).
+    /// Real ship's basin per configured wave height (same order as the heights).
     pub real: Vec<Arc<Basin>>,
-    /// Reference IMO basin per wave height (the calm one repeated for `Reference::Calm`).
+    /// Reference IMO basin per configured wave height (the calm one repeated for `Reference::Calm`).
     pub imo: Vec<Arc<Basin>>,
-    /// Survivability curves.
+    /// Survivability curves: the configured heights and those the search added, in increasing H.
     pub survivability: Survivability,
+    /// The limit search, when it ran.
+    pub search: Option<LimitSearch>,
     /// One record per basin request.
     pub records: Vec<BasinRecord>,
-    /// Time-step warnings.
+    /// Time-step and range warnings.
     pub warnings: Vec<String>,
 }
 
-/// Number of basin requests an assessment of `ship` makes (for progress).
+/// Number of basin requests an assessment of `ship` makes at its configured heights (for
+/// progress; the limit search adds its own as it goes).
 pub fn basin_requests(ship: &Ship) -> usize {
     let n = ship.waves.heights.len();
     let calm_in = ship.waves.heights.first().is_some_and(|&h| h == 0.0);
@@ -85,17 +151,24 @@ pub fn basin_requests(ship: &Ship) -> usize {
     n + usize::from(!calm_in) + imo
 }
 
-/// Compute every basin of the method for `ship` and the survivability curves.
+/// Compute every basin of the method for `ship` and the survivability curves; with `search`,
+/// continue past the configured heights to the limiting and zero-survivability heights.
 pub fn assess(
     ship: &Ship,
     model: &RollModel,
     cache: &mut BasinCache,
     monitor: &dyn Monitor,
+    search: Option<SearchSettings>,
 ) -> Result<Assessment> {
-    let grid = grid_of(ship);
+    let grid = grid_of(ship, model);
     let integ = integration_of(ship);
     let heights = &ship.waves.heights;
-    let h_max = heights.last().copied().unwrap_or(0.0);
+    let breaking = limit::breaking_height(model.excitation.wave_frequency);
+    let h_max = heights
+        .last()
+        .copied()
+        .unwrap_or(0.0)
+        .max(if search.is_some() { breaking } else { 0.0 });
 
     let mut warnings = Vec::new();
     for which in [Which::Real, Which::Imo] {
@@ -109,7 +182,7 @@ pub fn assess(
     // Linear regular-wave excitation stops meaning anything where such waves cannot exist:
     // deep-water waves break at a steepness H/lambda of about 1/7 (Michell 1893).
     let lambda = model.excitation.wave_length;
-    if let Some(&h) = heights.iter().find(|&&h| h / lambda > 1.0 / 7.0) {
+    if let Some(&h) = heights.iter().find(|&&h| h > breaking) {
         warnings.push(format!(
             "wave steepness H/lambda exceeds the breaking limit 1/7 from H = {h:.2} m (lambda = {lambda:.1} m at T = {:.2} s): such regular waves do not exist, results there are outside the model's range",
             model.excitation.wave_period.value
@@ -159,29 +232,188 @@ pub fn assess(
     let phi_scale = model.real.gz.phi_v;
     let rate_scale = model.real.omega_n * model.real.gz.phi_v;
     let calm_disc = survival::safe_disc_radius(&real_calm, phi_scale, rate_scale);
-    let rows = heights
+    let row_of = |h: f64, r: &Basin, i: &Basin| {
+        let disc = survival::safe_disc_radius(r, phi_scale, rate_scale);
+        let lim = if calm_disc > 0.0 {
+            disc / calm_disc
+        } else {
+            0.0
+        };
+        survival::row(h, r, i, &real_calm, lim)
+    };
+    let mut rows: Vec<SurvivabilityRow> = heights
         .iter()
         .zip(real.iter().zip(&imo))
-        .map(|(&h, (r, i))| {
-            let disc = survival::safe_disc_radius(r, phi_scale, rate_scale);
-            let lim = if calm_disc > 0.0 {
-                disc / calm_disc
-            } else {
-                0.0
-            };
-            survival::row(h, r, i, &real_calm, lim)
-        })
+        .map(|(&h, (r, i))| row_of(h, r, i))
         .collect();
+
+    let found = match search {
+        None => None,
+        Some(settings) => {
+            let before = cache.computed;
+            let per_height = match ship.imo.reference {
+                Reference::Calm => 1,
+                Reference::SameWaves => 2,
+            };
+            let mut extra: Vec<SurvivabilityRow> = Vec::new();
+            let mut eval = |h: f64| -> Result<f64> {
+                monitor.more_units(per_height);
+                let r = request(Which::Real, h, cache)?;
+                let i = match ship.imo.reference {
+                    Reference::Calm => Arc::clone(&imo_calm),
+                    Reference::SameWaves => request(Which::Imo, h, cache)?,
+                };
+                let row = row_of(h, &r, &i);
+                let mean = row.mean_pct;
+                extra.push(row);
+                Ok(mean)
+            };
+            let mut points: Vec<(f64, f64)> =
+                rows.iter().map(|r| (r.wave_height_m, r.mean_pct)).collect();
+            let step = limit::scan_step(heights, breaking);
+            let tol = settings.tolerance;
+            let below = |v: f64| v < 100.0;
+            let limit = limit::first_crossing(&mut points, below, step, breaking, tol, &mut eval)?;
+            let zero = if limit.upper.is_some() {
+                limit::first_crossing(&mut points, |v| v <= 0.0, step, breaking, tol, &mut eval)?
+            } else {
+                limit::Bracket {
+                    lower: limit.lower,
+                    upper: None,
+                }
+            };
+            let mut added: Vec<f64> = extra.iter().map(|r| r.wave_height_m).collect();
+            added.sort_by(f64::total_cmp);
+            rows.extend(extra);
+            rows.sort_by(|a, b| a.wave_height_m.total_cmp(&b.wave_height_m));
+            let refined = limit.interpolated(&points, 100.0);
+            Some(LimitSearch {
+                lower_m: limit.lower,
+                upper_m: limit.upper,
+                tolerance_m: tol,
+                basins: cache.computed - before,
+                breaking_height_m: breaking,
+                scan_step_m: step,
+                zero_lower_m: zero.lower,
+                zero_upper_m: zero.upper,
+                recoveries_m: refined
+                    .map(|l| limit::recoveries(&points, l, below))
+                    .unwrap_or_default(),
+                added_heights_m: added,
+                limiting_height: refined,
+                zero_height: zero.interpolated(&points, 0.0),
+                rule: format!(
+                    "the limiting height is the first crossing of mean = 100 % found by scanning upward from the configured heights in steps of {step:.3} m to the breaking height lambda/7 = {breaking:.3} m, then bisecting that bracket to {tol} m and interpolating linearly inside it; survivability is not always monotone in H, so a higher crossing can exist"
+                ),
+            })
+        }
+    };
+
     let mut survivability = Survivability::new(rows);
-    survivability.verdict.push_str(&format!(
-        " (regular waves of this period break at about H = lambda/7 = {:.1} m)",
-        lambda / 7.0
-    ));
+    match &found {
+        Some(s) => {
+            survivability.limiting_height = s.limiting_height;
+            survivability.zero_height = s.zero_height;
+            survivability.verdict = search_verdict(s, &survivability);
+        }
+        None => survivability.verdict.push_str(&format!(
+            " (regular waves of this period break at about H = lambda/7 = {breaking:.1} m)"
+        )),
+    }
     Ok(Assessment {
         real,
         imo,
         survivability,
+        search: found,
         records,
         warnings,
     })
+}
+
+/// Why a ship that passes IS Code 2.2 keeps less than 100 % in calm water (H = 0), or `None`
+/// when it does not need explaining. Without waves the safe basin is bounded by the separatrix
+/// through the vanishing angles, so its size follows phi_v and the energy barrier
+/// W * (area under GZ from 0 to phi_v), not the areas to 30 and 40 deg that the criteria read.
+pub fn calm_water_explanation(model: &RollModel, survivability: &Survivability) -> Option<String> {
+    if !model.criteria.all_pass {
+        return None;
+    }
+    let calm = survivability.rows.iter().find(|r| r.wave_height_m == 0.0)?;
+    if calm.mean_pct >= 100.0 || calm.mean_pct.is_nan() {
+        return None;
+    }
+    let (real, imo) = (&model.real.gz, &model.imo.gz);
+    let barrier = |c: &crate::stability::gz::GzCurve| c.polynomial.area(0.0, c.phi_v);
+    let (br, bi) = (barrier(real), barrier(imo));
+    let mut why = Vec::new();
+    if real.phi_v < imo.phi_v {
+        why.push(format!(
+            "its vanishing angle phi_v = {:.2} deg is below the IMO minimum ship's {:.2} deg",
+            real.phi_v.to_degrees(),
+            imo.phi_v.to_degrees()
+        ));
+    }
+    if br < bi {
+        why.push(format!(
+            "its area under GZ from 0 to phi_v ({br:.4} m rad) is below the IMO minimum ship's ({bi:.4} m rad), so less energy keeps it from capsizing"
+        ));
+    }
+    if why.is_empty() {
+        why.push(format!(
+            "phi_v {:.2} vs {:.2} deg and area to phi_v {br:.4} vs {bi:.4} m rad favour the ship, so the difference lies in the shape of the curve between (a steeper rise to an early peak); the damping is the same for both",
+            real.phi_v.to_degrees(),
+            imo.phi_v.to_degrees()
+        ));
+    }
+    Some(format!(
+        "the ship passes IS Code 2.2 but keeps {:.1} % of the IMO minimum ship's safe basin in calm water (H = 0): {}. The criteria read the curve only up to 40 deg; without waves the safe basin is bounded by the separatrix through +-phi_v",
+        calm.mean_pct,
+        why.join(", and ")
+    ))
+}
+
+/// The verdict in words when the limit search ran.
+fn search_verdict(s: &LimitSearch, surv: &Survivability) -> String {
+    let b = s.breaking_height_m;
+    let mut v = match (s.lower_m, s.upper_m, surv.limiting_height) {
+        (_, None, _) => format!(
+            "survives every non-breaking regular wave of this period: mean >= 100 % up to the breaking height H = lambda/7 = {b:.2} m"
+        ),
+        (None, Some(u), _) => format!(
+            "mean survivability is below 100 % already at the lowest height computed (H = {u:.3} m)"
+        ),
+        (Some(lo), Some(up), Some(h)) => format!(
+            "survives (mean >= 100 %) up to H = {h:.2} m (first crossing of 100 % in an upward scan, bisected to {} m: >= 100 % at {lo:.3} m, < 100 % at {up:.3} m); regular waves of this period break at H = lambda/7 = {b:.2} m",
+            s.tolerance_m
+        ),
+        (Some(_), Some(up), None) => format!("mean falls below 100 % at H = {up:.3} m"),
+    };
+    if !s.recoveries_m.is_empty() {
+        let list: Vec<String> = s.recoveries_m.iter().map(|h| format!("{h:.3}")).collect();
+        v.push_str(&format!(
+            "; not monotone: mean is back at >= 100 % at H = {} m above the limit",
+            list.join(", ")
+        ));
+    }
+    if s.upper_m.is_some() {
+        match (s.zero_upper_m, surv.zero_height) {
+            (Some(_), Some(z)) => v.push_str(&format!("; mean reaches 0 % at H = {z:.2} m")),
+            _ => v.push_str(&format!(
+                "; mean stays above 0 % up to the breaking height H = {b:.2} m"
+            )),
+        }
+    }
+    let empty: Vec<String> = surv
+        .rows
+        .iter()
+        .filter(|r| !r.mean_pct.is_finite())
+        .map(|r| format!("{:.3}", r.wave_height_m))
+        .collect();
+    if !empty.is_empty() {
+        v.push_str(&format!(
+            "; the IMO minimum ship has no safe cell at H = {} m, so the percentages there are undefined (NaN) and left out",
+            empty.join(", ")
+        ));
+    }
+    v
 }

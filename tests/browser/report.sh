@@ -27,7 +27,7 @@ if [ -z "$browser" ]; then
     fi
 fi
 
-cargo run --release --quiet -- assess ships/coaster45.toml --grid 40 --duration 200 \
+cargo run --release --quiet -- assess ships/coaster45.toml --grid 40 --duration 200 --set hull.kg_m=2.95 \
     --out "$out/assess" --quiet > /dev/null
 report="$out/assess/report.html"
 test -s "$report"

@@ -472,7 +472,13 @@ pub fn check(ship: &Ship, rules: Rules) -> Result<Option<WeatherReport>> {
     let Some(input) = input_from_ship(ship) else {
         return Ok(None);
     };
-    evaluate(&input, &Lever::new(&ship.gz), rules).map(Some)
+    // The lever at the loading condition's KG (docs/method.md section 7).
+    evaluate(
+        &input,
+        &Lever::new(&ship.gz).with_kg_shift(ship.kg_shift()),
+        rules,
+    )
+    .map(Some)
 }
 
 /// The weather criterion of `ship` with KG moved to `kg` (m): GZ - (KG - KG0) sin phi and
@@ -484,7 +490,12 @@ pub fn check_at_kg(ship: &Ship, kg: f64, rules: Rules) -> Result<Option<WeatherR
     let dkg = kg - ship.hull.kg;
     input.kg = kg;
     input.gm = ship.hull.gm - dkg;
-    evaluate(&input, &Lever::new(&ship.gz).with_kg_shift(dkg), rules).map(Some)
+    evaluate(
+        &input,
+        &Lever::new(&ship.gz).with_kg_shift(ship.kg_shift() + dkg),
+        rules,
+    )
+    .map(Some)
 }
 
 /// The largest KG (m) at which the weather criterion passes, by bisection to 1 mm between a
