@@ -263,7 +263,7 @@ fn add_pictures(
     let imo_label = reference_label(ship.imo.reference);
     for ((&h, real), imo) in ship.waves.heights.iter().zip(&a.real).zip(&a.imo) {
         let forcing = format!(
-            "{forcing}; RK4 step {} s (real), {} s (IMO), {} s",
+            "{forcing}; RK4 step {:.4} s (real), {:.4} s (IMO), {} s",
             real.integration.dt, imo.integration.dt, real.integration.duration
         );
         let png = plot::basin_png(&plot::BasinPicture {

@@ -106,6 +106,7 @@ table { border-collapse: collapse; width: 100%; margin: .4em 0 1em; font-size: .
 th, td { border-bottom: 1px solid var(--rule); padding: .28em .5em; text-align: left; vertical-align: top; }
 th { background: #ececec; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+td:first-child { min-width: 11em; }
 .PASS { color: var(--pass); font-weight: bold; } .FAIL { color: var(--fail); font-weight: bold; }
 .NA { color: var(--muted); font-weight: bold; }
 figure { margin: 1em 0; text-align: center; break-inside: avoid; page-break-inside: avoid; }
@@ -119,7 +120,7 @@ code { font-family: 'DejaVu Sans Mono', monospace; font-size: .92em; }
 pre.working { font: .78em/1.35 'DejaVu Sans Mono', monospace; white-space: pre-wrap;
                background: #f7f7f7; border: 1px solid var(--rule); padding: .5em .7em; }
 section { break-inside: auto; }
-table, .verdict, .caveat { break-inside: avoid; page-break-inside: avoid; }
+.verdict, .caveat, tr { break-inside: avoid; page-break-inside: avoid; }
 h2, h3 { break-after: avoid; page-break-after: avoid; }
 @page { size: A4; margin: 16mm 14mm; }
 @media print {
@@ -373,7 +374,8 @@ pub fn report_html(r: &ReportInput) -> String {
             s,
             "<tr><td>{}</td><td class=\"num\">{}</td><td>{}</td><td>{}</td></tr>",
             esc(q),
-            v,
+            // A list of coefficients, one per line, keeps the value column narrow.
+            v.replace(", ", ",<br>"),
             esc(unit),
             esc(src)
         );
@@ -606,15 +608,15 @@ fn weather_section(s: &mut String, weather: Option<&WeatherReport>, no_weather: 
 /// bracket it lies in, the breaking height that caps the scan, and the zero-survivability bracket.
 fn search_table(s: &mut String, l: &LimitSearch, limit: Option<f64>, zero: Option<f64>) {
     let m = |v: Option<f64>| opt(v, 3);
-    let list = |v: &[f64]| {
-        if v.is_empty() {
-            "none".to_string()
-        } else {
-            v.iter()
-                .map(|x| format!("{x:.3}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        }
+    // A long list (a scan to the breaking height) is summarised; summary.json has every value.
+    let list = |v: &[f64]| match v {
+        [] => "none".to_string(),
+        [a, .., b] if v.len() > 4 => format!("{} heights, {a:.3} to {b:.3}", v.len()),
+        _ => v
+            .iter()
+            .map(|x| format!("{x:.3}"))
+            .collect::<Vec<_>>()
+            .join(", "),
     };
     let _ = writeln!(
         s,

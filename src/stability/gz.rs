@@ -270,7 +270,7 @@ fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzC
     let last_gz = *gz.last().expect("same length as heel");
     let phi_v = polynomial.vanishing_angle().ok_or_else(|| {
         input_err!(
-            "the degree-{fit_degree} fit of the GZ table (c1 pinned to GM = {gm} m) never returns \
+            "the degree-{fit_degree} fit of the GZ table (c1 pinned to GM = {gm:.4} m) never returns \
              to GZ = 0 below 180 deg; the table ends at {:.1} deg with GZ = {last_gz} m: extend \
              `gz.heel_deg` and `gz.gz_m` up to the angle where GZ vanishes",
             deg(last)
@@ -329,7 +329,7 @@ fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzC
         phi_v,
         source: format!(
             "least-squares odd fit of degree {fit_degree} to {} table points, c1 pinned to \
-             GM = {gm} m (SVD on the residual GZ - GM phi)",
+             GM = {gm:.4} m (SVD on the residual GZ - GM phi)",
             heel.len()
         ),
         rms_residual: Some(rms),
@@ -480,7 +480,7 @@ fn given_polynomial(c: &[f64], gm: f64) -> Result<GzCurve> {
     );
     if (c[0] - gm).abs() > 0.01 * gm.abs() {
         source.push_str(&format!(
-            "; note: c1 = {} differs from GM = {gm} m by {:.1} %",
+            "; note: c1 = {} differs from GM = {gm:.4} m by {:.1} %",
             c[0],
             100.0 * (c[0] - gm) / gm
         ));
