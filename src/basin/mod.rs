@@ -16,7 +16,7 @@ use serde::Serialize;
 use crate::Result;
 use crate::input_err;
 use crate::monitor::{Monitor, Silent};
-use crate::roll::equation::Equation;
+pub use crate::roll::equation::{Equation, MomentComponent};
 use crate::stability::gz::OddPolynomial;
 
 pub use cache::BasinCache;
@@ -209,13 +209,37 @@ pub fn compute_with(
     opts: &Options,
     monitor: &dyn Monitor,
 ) -> Result<Basin> {
+    compute_driven(
+        eq,
+        &[MomentComponent::regular(eq)],
+        grid,
+        integ,
+        opts,
+        monitor,
+    )
+}
+
+/// The safe basin of `eq` driven by the roll moment `moment` (a sum of harmonics, e.g. one
+/// realisation of an irregular sea) instead of the equation's own regular wave; `eq.m0` and
+/// `eq.omega` then serve only the time-step check. One harmonic of phase 0 is the regular-wave
+/// path exactly (periodic step and one-period table); several harmonics make an aperiodic
+/// table over the whole run at `integ.dt`, where the only early exit is a cell's capsize.
+pub fn compute_driven(
+    eq: &Equation,
+    moment: &[MomentComponent],
+    grid: &Grid,
+    integ: &Integration,
+    opts: &Options,
+    monitor: &dyn Monitor,
+) -> Result<Basin> {
     validate_grid(grid)?;
     check_time_step(eq, integ)?;
-    let time = time_grid(eq, integ)?;
-    let mut prepared = kernel::Prepared::new(eq, &time, opts.calm_exit);
+    let (time, mut prepared) = prepare(eq, moment, integ, opts.calm_exit)?;
     let cells = CellCentres::new(grid);
     let n = grid.n_phi * grid.n_rate;
-    if opts.trap_exit && eq.m0 != 0.0 && eq.omega > 0.0 {
+    // Certified trapping regions need a periodic map: only the regular path (one harmonic of
+    // phase 0) has `period_steps`; an irregular sea keeps the capsize exit alone.
+    if opts.trap_exit && time.period_steps.is_some() {
         prepared.traps = find_traps(&prepared, &cells, grid, &time);
     }
 
@@ -493,10 +517,76 @@ pub fn rk4_trajectory(
     rate0: f64,
     integ: &Integration,
 ) -> Result<Vec<[f64; 2]>> {
+    rk4_trajectory_driven(eq, &[MomentComponent::regular(eq)], phi0, rate0, integ)
+}
+
+/// The time grid and per-basin constants of `eq` under the roll moment `moment`.
+fn prepare(
+    eq: &Equation,
+    moment: &[MomentComponent],
+    integ: &Integration,
+    calm_exit: bool,
+) -> Result<(TimeGrid, kernel::Prepared)> {
     validate_equation(eq)?;
     validate_integration(integ)?;
-    let time = time_grid(eq, integ)?;
-    let k = kernel::Prepared::new(eq, &time, false);
+    for (i, m) in moment.iter().enumerate() {
+        if !(m.amplitude.is_finite() && m.omega.is_finite() && m.phase.is_finite()) {
+            return Err(input_err!(
+                "roll-moment component {i} must have a finite amplitude, frequency and phase; found {m:?}"
+            ));
+        }
+    }
+    if let [one] = moment
+        && one.phase == 0.0
+    {
+        let regular = Equation {
+            m0: one.amplitude,
+            omega: one.omega,
+            ..eq.clone()
+        };
+        let time = time_grid(&regular, integ)?;
+        let k = kernel::Prepared::new(&regular, &time, calm_exit);
+        return Ok((time, k));
+    }
+    let unforced = Equation {
+        m0: 0.0,
+        ..eq.clone()
+    };
+    let steps = time_grid(&unforced, integ)?;
+    let time = TimeGrid {
+        period_steps: None,
+        ..steps
+    };
+    let calm = calm_exit && moment.iter().all(|m| m.amplitude == 0.0);
+    let mut k = kernel::Prepared::new(&unforced, &time, calm);
+    let inv = 1.0 / eq.inertia;
+    let dt = time.dt;
+    let scaled: Vec<(f64, f64, f64)> = moment
+        .iter()
+        .map(|m| (0.5 * dt * m.amplitude * inv, m.omega, m.phase))
+        .collect();
+    // A steady heeling moment (wind) is added as in the harmonic table.
+    let steady = 0.5 * dt * (eq.heel_moment * inv);
+    // Each value sums its components in their order: the table is the same on any thread.
+    k.forcing = forcing::ForcingTable::aperiodic(time.n_steps, |j| {
+        let t = 0.5 * dt * j as f64;
+        let wave = scaled
+            .iter()
+            .fold(0.0, |acc, &(fi, w, e)| acc + fi * (w * t + e).cos());
+        if steady == 0.0 { wave } else { wave + steady }
+    });
+    Ok((time, k))
+}
+
+/// [`rk4_trajectory`] under the roll moment `moment` (see [`compute_driven`]).
+pub fn rk4_trajectory_driven(
+    eq: &Equation,
+    moment: &[MomentComponent],
+    phi0: f64,
+    rate0: f64,
+    integ: &Integration,
+) -> Result<Vec<[f64; 2]>> {
+    let (time, k) = prepare(eq, moment, integ, false)?;
     let (mut x, mut v) = (phi0, rate0);
     Ok((0..time.n_steps)
         .map(|s| {
@@ -504,6 +594,25 @@ pub fn rk4_trajectory(
             [x, v]
         })
         .collect())
+}
+
+/// Capsize time (s) of the single start (phi0, rate0) under the roll moment `moment`, with the
+/// scalar reference kernel (the same steps and capsize test as a basin cell): the end of the
+/// first step after which |phi| > phi_v, or `f64::INFINITY` if it survives the duration.
+pub fn capsize_time_driven(
+    eq: &Equation,
+    moment: &[MomentComponent],
+    phi0: f64,
+    rate0: f64,
+    integ: &Integration,
+) -> Result<f64> {
+    let (time, k) = prepare(eq, moment, integ, false)?;
+    let r = kernel::scalar_cell(&k, phi0, rate0);
+    Ok(if r.capsize_step == 0 {
+        f64::INFINITY
+    } else {
+        r.capsize_step as f64 * time.dt
+    })
 }
 
 /// The integration settings a basin of `eq` actually uses: `integ.duration`, and as step

@@ -181,6 +181,18 @@ pub struct WavesFile {
     pub heading_deg: Option<f64>,
     /// `excitation_per_height`: M0 = this * H, N m per m.
     pub excitation_per_height: Option<f64>,
+    /// `spectrum`: `"regular"` (default), `"jonswap"` or `"pierson-moskowitz"`.
+    pub spectrum: Option<String>,
+    /// `peak_period_s`: spectral peak period T_p, s (default: the natural roll period).
+    pub peak_period_s: Option<f64>,
+    /// `gamma`: JONSWAP peak enhancement (default 3.3).
+    pub gamma: Option<f64>,
+    /// `realisations`: wave trains per significant height (default 20).
+    pub realisations: Option<i64>,
+    /// `seed`: seed of the wave trains (default 1).
+    pub seed: Option<i64>,
+    /// `components`: wave components per train (default 200).
+    pub components: Option<i64>,
     /// `wind`: `"none"` (default) or `"steady"` (constant heeling moment W lw1 in the roll
     /// equation).
     pub wind: Option<String>,
@@ -373,6 +385,12 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
                 ("period_s", N),
                 ("heading_deg", N),
                 ("excitation_per_height", N),
+                ("spectrum", O),
+                ("peak_period_s", N),
+                ("gamma", N),
+                ("realisations", I),
+                ("seed", I),
+                ("components", I),
                 ("wind", O),
             ],
         ),
