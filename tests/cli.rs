@@ -136,7 +136,8 @@ fn assess_writes_every_output_consistently() {
         let p = out.join(format!("basin_H{h}m.png"));
         assert_eq!(png_size(&p), capsize::report::plot::BASIN_SIZE, "{p:?}");
     }
-    for f in ["gz.png", "survivability.png"] {
+    // coaster45 gives `[wind]`: the weather criterion's picture is written beside gz.png.
+    for f in ["gz.png", "survivability.png", "weather.png"] {
         assert_eq!(
             png_size(&out.join(f)),
             capsize::report::plot::CHART_SIZE,
@@ -156,11 +157,11 @@ fn assess_writes_every_output_consistently() {
     assert!(summary["model"]["damping"]["b1"]["value"].as_f64().unwrap() > 0.0);
     assert!(stdout(&o).contains("files written"));
     // report.html: one self-contained page. Expected content: every picture embedded as a data
-    // URI (4 basins + gz + survivability = 6), no external resource, every criterion id, the
-    // survivability verdict as printed in summary.json, the print CSS.
+    // URI (4 basins + gz + weather + survivability = 7), no external resource, every criterion
+    // id, the survivability verdict as printed in summary.json, the print CSS.
     let html = std::fs::read_to_string(out.join("report.html")).expect("report.html");
     assert!(html.starts_with("<!DOCTYPE html>"));
-    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 6);
+    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 7);
     assert!(!html.contains("src=\"http") && !html.contains("href=\"http"));
     assert!(!html.contains("<script"));
     for id in [

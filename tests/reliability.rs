@@ -676,8 +676,8 @@ fn interrupt_keeps_earlier_results() {
         let before = snapshot(&out);
         assert_eq!(
             before.len(),
-            17,
-            "11 basin pictures and 6 other files (with report.html)"
+            18,
+            "11 basin pictures and 7 other files (report.html; weather.png: the ship gives `[wind]`)"
         );
 
         // The paper's grid and duration: tens of seconds of work, far more than the wait below.
@@ -780,8 +780,8 @@ fn full_disk_is_exit_2_and_keeps_earlier_results() {
     let before = snapshot(&out);
     assert_eq!(
         before.len(),
-        7,
-        "one basin picture and 6 other files (with report.html)"
+        8,
+        "one basin picture and 7 other files (report.html; weather.png: the ship gives `[wind]`)"
     );
 
     let o = small_assess(&ship, &out, &grid);

@@ -183,6 +183,7 @@ fn assess_one(
         conventions: FORCING_CONVENTION,
         warnings: &warnings,
         gz_png: &pictures.gz,
+        weather_png: pictures.weather.as_deref(),
         survivability_png: &pictures.survivability,
         basin_pngs: &pictures.basins,
     });
@@ -405,9 +406,34 @@ fn add_pictures(
         ),
     };
     let imo_label = reference_label(ship.imo.reference);
+    // The heeled equilibria under a steady wind, both ships (docs/method.md, "Weather
+    // criterion"): the basins are centred on them, not on upright.
+    let mut equilibria = Vec::new();
+    let mut basin_label = imo_label.to_string();
+    if let Some(wind) = &model.wind {
+        basin_label.push_str(&format!(
+            "; steady wind heel moment W lw1 = {:.1} kN m",
+            wind.moment / 1e3
+        ));
+        for (heel, who, hollow) in [
+            (wind.heel_real, "real ship", true),
+            (wind.heel_imo, "IMO minimum ship", false),
+        ] {
+            if let Some(phi) = heel {
+                equilibria.push((
+                    phi,
+                    format!(
+                        "{who}: heel under steady wind φ0 = {:.2}°",
+                        phi.to_degrees()
+                    ),
+                    hollow,
+                ));
+            }
+        }
+    }
     for ((&h, real), imo) in ship.waves.heights.iter().zip(&a.real).zip(&a.imo) {
         let forcing = format!(
-            "{forcing}; RK4 step {:.4} s (real), {:.4} s (IMO), {} s",
+            "{forcing}; RK4 step {:.5} s (real), {:.5} s (IMO); {} s",
             real.integration.dt, imo.integration.dt, real.integration.duration
         );
         let png = plot::basin_png(&plot::BasinPicture {
@@ -416,9 +442,10 @@ fn add_pictures(
             grid,
             real_safe: &real.safe,
             imo_safe: &imo.safe,
-            imo_label,
+            imo_label: &basin_label,
             forcing: &forcing,
             palette,
+            equilibria: &equilibria,
         })?;
         files.add(out.join(format!("basin_H{h:.2}m.png")), png.clone());
         pictures.basins.push((h, png));
@@ -457,8 +484,22 @@ fn add_pictures(
         gm: ship.hull.gm,
         flooding_angle: ship.hull.flooding_angle,
         criteria: Some(&model.criteria),
+        wind: model.weather.as_ref().map(|w| plot::GzWind {
+            lw1: w.lw1_m,
+            lw2: w.lw2_m,
+            phi0: w.phi0_deg.map(f64::to_radians),
+        }),
     })?;
     files.add(out.join("gz.png"), pictures.gz.clone());
+    if let Some(report) = &model.weather {
+        let png = plot::weather_png(&plot::WeatherPicture {
+            ship_name: &ship.name,
+            lever: &crate::stability::weather::ship_lever(ship),
+            report,
+        })?;
+        files.add(out.join("weather.png"), png.clone());
+        pictures.weather = Some(png);
+    }
     Ok(pictures)
 }
 
@@ -466,6 +507,7 @@ fn add_pictures(
 #[derive(Default)]
 struct Pictures {
     gz: Vec<u8>,
+    weather: Option<Vec<u8>>,
     survivability: Vec<u8>,
     basins: Vec<(f64, Vec<u8>)>,
 }

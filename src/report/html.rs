@@ -57,6 +57,8 @@ pub struct ReportInput<'a> {
     pub warnings: &'a [String],
     /// `gz.png`.
     pub gz_png: &'a [u8],
+    /// `weather.png`, with `[wind]`.
+    pub weather_png: Option<&'a [u8]>,
     /// `survivability.png`.
     pub survivability_png: &'a [u8],
     /// (wave height m, `basin_H*.png`) per height.
@@ -365,7 +367,7 @@ pub fn report_html(r: &ReportInput) -> String {
          and angles of vanishing stability marked.</figcaption></figure>\n</section>",
         img(r.gz_png, "GZ curves")
     );
-    weather_section(&mut s, r.weather, r.no_weather);
+    weather_section(&mut s, r.weather, r.no_weather, r.weather_png);
 
     // Roll model.
     s.push_str("<section class=\"newpage\">\n<h2>3. Roll model</h2>\n<p><code>(I44 + A44) &phi;'' + B1 &phi;' + B2 &phi;'|&phi;'| + W GZ(&phi;) = M0 cos(&omega;<sub>e</sub> t)</code></p>\n<table>\n<tr><th>quantity</th><th>value</th><th>unit</th><th>source</th></tr>\n");
@@ -555,7 +557,12 @@ pub fn report_html(r: &ReportInput) -> String {
 
 /// The IS Code 2008 A 2.3 weather criterion: its verdicts with margins, then the whole working
 /// (levers, factors, angles, areas) as `capsize criteria` prints it.
-fn weather_section(s: &mut String, weather: Option<&WeatherReport>, no_weather: &str) {
+fn weather_section(
+    s: &mut String,
+    weather: Option<&WeatherReport>,
+    no_weather: &str,
+    picture: Option<&[u8]>,
+) {
     let Some(w) = weather else {
         let _ = writeln!(
             s,
@@ -597,9 +604,18 @@ fn weather_section(s: &mut String, weather: Option<&WeatherReport>, no_weather: 
                 .map_or_else(|| "&ndash;".into(), |m| format!("{m:+.digits$}")),
         );
     }
+    s.push_str("</table>\n");
+    if let Some(png) = picture {
+        let _ = writeln!(
+            s,
+            "<figure>{}<figcaption>The weather criterion: GZ, the wind levers lw1 and lw2, the \
+             roll back to windward and the areas a and b.</figcaption></figure>",
+            img(png, "weather criterion")
+        );
+    }
     let _ = writeln!(
         s,
-        "</table>\n<p>The working (heel positive to leeward, levers in m, areas in m rad):</p>\n<pre class=\"working\">{}</pre>",
+        "<p>The working (heel positive to leeward, levers in m, areas in m rad):</p>\n<pre class=\"working\">{}</pre>",
         esc(w.to_table().trim_end())
     );
 }
@@ -711,6 +727,7 @@ mod tests {
             conventions: "c",
             warnings: &warnings,
             gz_png: b"",
+            weather_png: None,
             survivability_png: b"",
             basin_pngs: &[],
         });
@@ -753,6 +770,7 @@ mod tests {
             conventions: "c",
             warnings: &[],
             gz_png: b"",
+            weather_png: None,
             survivability_png: b"",
             basin_pngs: &[],
         });
