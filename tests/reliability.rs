@@ -760,9 +760,10 @@ fn full_disk_is_exit_2_and_keeps_earlier_results() {
     let tmp = tempfile::tempdir().expect("temp dir");
     let disk = tmp.path().join("disk");
     fs::create_dir(&disk).expect("mount point");
-    // 512 KiB: room for a one-height run (about 200 kB), not for the 11-height run's 640 kB.
+    // 1 MiB: room for a one-height run (about 650 kB, 360 kB of it report.html with its embedded
+    // pictures), not for the 11-height run's 1.75 MB beside it.
     let mounted = Command::new("mount")
-        .args(["-t", "tmpfs", "-o", "size=512k", "tmpfs"])
+        .args(["-t", "tmpfs", "-o", "size=1m", "tmpfs"])
         .arg(&disk)
         .stderr(Stdio::null())
         .status()
