@@ -676,8 +676,8 @@ fn interrupt_keeps_earlier_results() {
         let before = snapshot(&out);
         assert_eq!(
             before.len(),
-            17,
-            "11 basin pictures and 6 other files (weather.png: the ship gives `[wind]`)"
+            18,
+            "11 basin pictures and 7 other files (report.html; weather.png: the ship gives `[wind]`)"
         );
 
         // The paper's grid and duration: tens of seconds of work, far more than the wait below.
@@ -760,9 +760,10 @@ fn full_disk_is_exit_2_and_keeps_earlier_results() {
     let tmp = tempfile::tempdir().expect("temp dir");
     let disk = tmp.path().join("disk");
     fs::create_dir(&disk).expect("mount point");
-    // 512 KiB: room for a one-height run (about 200 kB), not for the 11-height run's 640 kB.
+    // 1 MiB: room for a one-height run (about 650 kB, 360 kB of it report.html with its embedded
+    // pictures), not for the 11-height run's 1.75 MB beside it.
     let mounted = Command::new("mount")
-        .args(["-t", "tmpfs", "-o", "size=512k", "tmpfs"])
+        .args(["-t", "tmpfs", "-o", "size=1m", "tmpfs"])
         .arg(&disk)
         .stderr(Stdio::null())
         .status()
@@ -780,8 +781,8 @@ fn full_disk_is_exit_2_and_keeps_earlier_results() {
     let before = snapshot(&out);
     assert_eq!(
         before.len(),
-        7,
-        "one basin picture and 6 other files (weather.png: the ship gives `[wind]`)"
+        8,
+        "one basin picture and 7 other files (report.html; weather.png: the ship gives `[wind]`)"
     );
 
     let o = small_assess(&ship, &out, &grid);

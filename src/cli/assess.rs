@@ -27,6 +27,9 @@ struct Summary<'a> {
     version: &'static str,
     command: String,
     ship_file: String,
+    /// The `[[condition]]` assessed (absent when the file lists none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    condition: Option<&'a str>,
     overrides: &'a BTreeMap<String, String>,
     threads: usize,
     run_time_s: f64,
@@ -91,7 +94,7 @@ pub fn run(args: cli::AssessArgs) -> Result<()> {
         .unwrap_or_else(|| default_out(&args.ship, ""));
     if !listed {
         let (_, ship, overrides) = ships.into_iter().next().expect("one condition");
-        return assess_one(&args, ship, &overrides, out, search);
+        return assess_one(&args, None, ship, &overrides, out, search);
     }
     // One output folder per loading condition, named after it.
     let mut folders: Vec<String> = Vec::new();
@@ -109,13 +112,21 @@ pub fn run(args: cli::AssessArgs) -> Result<()> {
         if !args.json {
             println!("== condition \"{name}\" ==");
         }
-        assess_one(&args, ship, &overrides, out.join(folder), search)?;
+        assess_one(
+            &args,
+            Some(&name),
+            ship,
+            &overrides,
+            out.join(folder),
+            search,
+        )?;
     }
     Ok(())
 }
 
 fn assess_one(
     args: &cli::AssessArgs,
+    condition: Option<&str>,
     ship: Ship,
     overrides: &BTreeMap<String, String>,
     out: PathBuf,
@@ -124,7 +135,7 @@ fn assess_one(
     let start = Instant::now();
     let model = build_model(&ship, &args.ship)?;
     let criteria = &model.criteria;
-    files::ensure_writable_dir(&out)?;
+    let _lock = files::lock_dir(&out)?;
     for w in &model.warnings {
         eprintln!("warning: {w}");
     }
@@ -144,17 +155,45 @@ fn assess_one(
         a.survivability.to_csv().into_bytes(),
     );
     files.add(out.join("criteria.csv"), criteria.to_csv().into_bytes());
-    add_pictures(&mut files, &out, &ship, &model, &a)?;
+    let palette = match args.palette {
+        cli::PaletteChoice::Paper => plot::Palette::Paper,
+        cli::PaletteChoice::Colourblind => plot::Palette::ColourBlind,
+    };
+    let mut pictures = add_pictures(&mut files, &out, &ship, &model, &a, palette)?;
     if let Some(study) = &a.sea {
-        add_sea_outputs(&mut files, &out, &ship, &model, study)?;
+        pictures.survivability = add_sea_outputs(&mut files, &out, &ship, &model, study)?;
     }
     let warnings: Vec<String> = model.warnings.iter().chain(&a.warnings).cloned().collect();
     let calm_explanation = assess::calm_water_explanation(&model, &a.survivability);
+    let report = crate::report::html::report_html(&crate::report::html::ReportInput {
+        version: crate::VERSION,
+        ship_file: &origin(&args.ship),
+        condition,
+        overrides,
+        ship: &ship,
+        model: &model,
+        criteria,
+        weather: model.weather.as_ref(),
+        no_weather: NO_WIND,
+        grid: assess::grid_of(&ship, &model),
+        survivability: &a.survivability,
+        search: a.search.as_ref(),
+        calm_explanation: calm_explanation.as_deref(),
+        reference: reference_label(ship.imo.reference),
+        conventions: FORCING_CONVENTION,
+        warnings: &warnings,
+        gz_png: &pictures.gz,
+        weather_png: pictures.weather.as_deref(),
+        survivability_png: &pictures.survivability,
+        basin_pngs: &pictures.basins,
+    });
+    files.add(out.join("report.html"), report.into_bytes());
     let summary = Summary {
         program: "capsize",
         version: crate::VERSION,
         command: "assess".into(),
         ship_file: origin(&args.ship),
+        condition,
         overrides,
         threads: rayon::current_num_threads(),
         run_time_s: start.elapsed().as_secs_f64(),
@@ -295,7 +334,7 @@ fn add_sea_outputs(
     ship: &Ship,
     model: &RollModel,
     study: &assess::SeaStudy,
-) -> Result<()> {
+) -> Result<Vec<u8>> {
     files.add(
         out.join("stochastic.csv"),
         crate::study::stochastic::to_csv(&study.heights).into_bytes(),
@@ -330,19 +369,17 @@ fn add_sea_outputs(
             (h.hs, r.mean_pct, r.mean_pct_p10, r.mean_pct_p90)
         })
         .collect();
-    files.add(
-        out.join("survivability.png"),
-        plot::sea::sea_survivability_png(&plot::sea::SeaCurves {
-            ship_name: &ship.name,
-            sea: &curve,
-            regular: Some(&study.regular.rows),
-            caption: format!(
-                "{caption}; reference: {}",
-                reference_label(ship.imo.reference)
-            ),
-        })?,
-    );
-    Ok(())
+    let png = plot::sea::sea_survivability_png(&plot::sea::SeaCurves {
+        ship_name: &ship.name,
+        sea: &curve,
+        regular: Some(&study.regular.rows),
+        caption: format!(
+            "{caption}; reference: {}",
+            reference_label(ship.imo.reference)
+        ),
+    })?;
+    files.add(out.join("survivability.png"), png.clone());
+    Ok(png)
 }
 
 fn add_pictures(
@@ -351,7 +388,9 @@ fn add_pictures(
     ship: &Ship,
     model: &RollModel,
     a: &Assessment,
-) -> Result<()> {
+    palette: plot::Palette,
+) -> Result<Pictures> {
+    let mut pictures = Pictures::default();
     let grid = assess::grid_of(ship, model);
     let forcing = match &a.sea {
         None => format!(
@@ -405,26 +444,28 @@ fn add_pictures(
             imo_safe: &imo.safe,
             imo_label: &basin_label,
             forcing: &forcing,
-            palette: plot::Palette::Paper,
+            palette,
             equilibria: &equilibria,
         })?;
-        files.add(out.join(format!("basin_H{h:.2}m.png")), png);
+        files.add(out.join(format!("basin_H{h:.2}m.png")), png.clone());
+        pictures.basins.push((h, png));
     }
     let surv = &a.survivability;
     // In an irregular sea `add_sea_outputs` draws its own survivability picture.
     if a.sea.is_none() {
+        pictures.survivability = plot::survivability_png(
+            &ship.name,
+            &surv.rows,
+            surv.limiting_height,
+            surv.zero_height,
+            Some(crate::study::limit::breaking_height(
+                model.excitation.wave_frequency,
+            )),
+            imo_label,
+        )?;
         files.add(
             out.join("survivability.png"),
-            plot::survivability_png(
-                &ship.name,
-                &surv.rows,
-                surv.limiting_height,
-                surv.zero_height,
-                Some(crate::study::limit::breaking_height(
-                    model.excitation.wave_frequency,
-                )),
-                imo_label,
-            )?,
+            pictures.survivability.clone(),
         );
     }
     // The table at the loading condition's KG, as the fit and the criteria see it.
@@ -435,32 +476,38 @@ fn add_pictures(
         )),
         ship::GzInput::Polynomial(_) => None,
     };
-    files.add(
-        out.join("gz.png"),
-        plot::gz_png(&plot::GzPicture {
-            ship_name: &ship.name,
-            table: table.as_ref().map(|(h, g)| (*h, g.as_slice())),
-            real: &model.real.gz,
-            imo: &model.imo.gz,
-            gm: ship.hull.gm,
-            flooding_angle: ship.hull.flooding_angle,
-            criteria: Some(&model.criteria),
-            wind: model.weather.as_ref().map(|w| plot::GzWind {
-                lw1: w.lw1_m,
-                lw2: w.lw2_m,
-                phi0: w.phi0_deg.map(f64::to_radians),
-            }),
-        })?,
-    );
+    pictures.gz = plot::gz_png(&plot::GzPicture {
+        ship_name: &ship.name,
+        table: table.as_ref().map(|(h, g)| (*h, g.as_slice())),
+        real: &model.real.gz,
+        imo: &model.imo.gz,
+        gm: ship.hull.gm,
+        flooding_angle: ship.hull.flooding_angle,
+        criteria: Some(&model.criteria),
+        wind: model.weather.as_ref().map(|w| plot::GzWind {
+            lw1: w.lw1_m,
+            lw2: w.lw2_m,
+            phi0: w.phi0_deg.map(f64::to_radians),
+        }),
+    })?;
+    files.add(out.join("gz.png"), pictures.gz.clone());
     if let Some(report) = &model.weather {
-        files.add(
-            out.join("weather.png"),
-            plot::weather_png(&plot::WeatherPicture {
-                ship_name: &ship.name,
-                lever: &crate::stability::weather::ship_lever(ship),
-                report,
-            })?,
-        );
+        let png = plot::weather_png(&plot::WeatherPicture {
+            ship_name: &ship.name,
+            lever: &crate::stability::weather::ship_lever(ship),
+            report,
+        })?;
+        files.add(out.join("weather.png"), png.clone());
+        pictures.weather = Some(png);
     }
-    Ok(())
+    Ok(pictures)
+}
+
+/// The PNG bytes of the pictures, for `report.html`.
+#[derive(Default)]
+struct Pictures {
+    gz: Vec<u8>,
+    weather: Option<Vec<u8>>,
+    survivability: Vec<u8>,
+    basins: Vec<(f64, Vec<u8>)>,
 }

@@ -123,7 +123,7 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| default_out(&args.ship, "-diagram"));
-    files::ensure_writable_dir(&out)?;
+    let _lock = files::lock_dir(&out)?;
     for w in &model0.warnings {
         eprintln!("warning: {w}");
     }
