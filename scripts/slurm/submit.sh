@@ -4,7 +4,7 @@
 #
 #   scripts/slurm/submit.sh N PARTS OUT CAPSIZE COMMAND SHIP [FLAGS...]
 #   e.g. scripts/slurm/submit.sh 8 $PWD/parts $PWD/kg-study $PWD/capsize sweep ships/coaster45.toml \
-#            --set hull.kg_m=2.4:3.2:0.05 --set bilge_keel.breadth_ratio=0,0.02,0.04
+#            --set hull.kg_m=2.9:3.5:0.05 --set bilge_keel.breadth_ratio=0,0.02,0.04
 #
 # Extra sbatch options (partition, account, time limit) go in $SBATCH_ARGS, e.g.
 # SBATCH_ARGS="--partition=short --time=02:00:00".
