@@ -255,3 +255,80 @@ fn bad_shard_flags_name_the_flag() {
         assert!(!dir.path().join("o").exists());
     }
 }
+
+/// The start and end case of every shard's partial result.
+fn blocks(dir: &Path, parts: &[String]) -> Vec<(u64, u64)> {
+    parts
+        .iter()
+        .map(|p| {
+            let v: serde_json::Value =
+                serde_json::from_slice(&std::fs::read(dir.join(p).join("partial.json")).unwrap())
+                    .unwrap();
+            let c = &v["header"]["cases"];
+            (c["start"].as_u64().unwrap(), c["end"].as_u64().unwrap())
+        })
+        .collect()
+}
+
+#[test]
+fn diagram_shards_merged_are_the_unsharded_diagram_byte_for_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let ship = coaster();
+    // Four periods in three shards; at omega_e/omega_n = 0.8 the coaster has a limiting height
+    // below breaking on this grid, at the higher ratios none: both kinds of row are merged.
+    let study = [
+        "diagram",
+        ship.to_str().unwrap(),
+        "--frequency-ratios",
+        "0.8,0.95,1.1,1.25",
+        "--grid",
+        "16",
+        "--duration",
+        "60",
+    ];
+    let parts = unsharded_and_shards(dir.path(), &study, 3, "1");
+    // The estimated costs are nearly equal (the same grid and duration; longer bisections at
+    // the long periods), so every one of the three blocks holds at least one period and the
+    // blocks tile the four in order.
+    let b = blocks(dir.path(), &parts);
+    assert_eq!(b.first().unwrap().0, 0);
+    assert_eq!(b.last().unwrap().1, 4);
+    for w in b.windows(2) {
+        assert_eq!(w[0].1, w[1].0, "{b:?}");
+    }
+    assert!(b.iter().all(|(s, e)| e > s), "{b:?}");
+
+    let o = run(
+        &["merge", &parts[1], &parts[2], &parts[0], "--out", "merged"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    same_files(
+        &dir.path().join("whole"),
+        &dir.path().join("merged"),
+        &["diagram.csv", "diagram.png", "summary.json"],
+    );
+    let read = |p: &str| -> serde_json::Value {
+        serde_json::from_slice(&std::fs::read(dir.path().join(p)).unwrap()).unwrap()
+    };
+    let summary = read("merged/summary.json");
+    assert!(summary.get("run_time_s").is_none() && summary.get("threads").is_none());
+    assert_eq!(summary["rows"].as_array().unwrap().len(), 4);
+    let t = summary["rows"][0]["limiting_height_m"].as_f64();
+    assert!(t.is_some(), "the case this test is for: {summary}");
+    // The shards computed more basins between them than the whole run (each its own calm
+    // pair); the summary counts the study's distinct basins, which the whole run computed.
+    let whole = read("whole/timings.json");
+    let shards = read("merged/timings.json");
+    let sum = |v: &serde_json::Value| -> u64 {
+        v["shards"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["basins_computed"].as_u64().unwrap())
+            .sum()
+    };
+    assert_eq!(summary["basins_computed"].as_u64(), Some(sum(&whole)));
+    assert!(sum(&shards) > sum(&whole));
+    assert_eq!(shards["shards"].as_array().unwrap().len(), 3);
+}

@@ -1,45 +1,46 @@
 //! `capsize diagram`: the capsize diagram over wave periods (one row per period of the limiting
 //! height, GIM 50 %, capsize from rest, Melnikov onset and breaking height), its picture and
 //! the worst period. One basin cache serves every period, so the calm basins are computed once.
+//!
+//! With `--shard I/N` the run computes only block I of N of the periods and writes a partial
+//! result; `capsize merge` turns the N partial results into the files written here. Both go
+//! through [`write_merged`], so the sharded and unsharded files are the same bytes; wall times
+//! and thread counts are in `timings.json`.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
+use std::path::Path;
 use std::time::Instant;
 
 use serde::Serialize;
 
 use super::load::{
-    apply_overrides, apply_sets, build_model, default_out, origin, read_table, to_json,
+    apply_overrides, apply_sets, build_model, default_out, origin, to_json,
 };
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
-use crate::cli::{self, DiagramArgs};
+use crate::cli::{self, DiagramArgs, merge};
 use crate::report::files::{self, OutputSet};
 use crate::report::plot;
 use crate::roll::wave_frequency_for_encounter;
 use crate::ship::{self, file as shipfile};
-use crate::study::diagram::{self, DiagramRow};
+use crate::study::diagram::{self, Axis, DiagramCase, DiagramRow, DiagramStudy};
+use crate::study::shard::{self, Cases, Header, Merged, Partial, Shard, Timing};
 use crate::{Result, input_err};
 
 /// Default frequency ratios omega_e / omega_n: 0.6 to 1.4 in steps of 0.05 (17 periods).
 pub const DEFAULT_RATIOS: &str = "0.6:1.4:0.05";
 
-/// The x axis of the diagram: what the user gave.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Axis {
-    /// Wave period, s.
-    Period,
-    /// omega_e / omega_n.
-    FrequencyRatio,
-}
+/// The command name partial results of a diagram carry.
+pub const COMMAND: &str = "diagram";
 
+/// `summary.json` of a diagram: results only, nothing that depends on how it was run.
 #[derive(Serialize)]
 struct Summary<'a> {
     program: &'static str,
     version: &'static str,
     command: &'static str,
-    ship_file: String,
+    ship_file: &'a str,
     overrides: &'a BTreeMap<String, String>,
     conventions: super::load::Conventions,
     axis: Axis,
@@ -54,8 +55,8 @@ struct Summary<'a> {
     verdict: String,
     basins_computed: usize,
     basins_reused: usize,
-    threads: usize,
-    run_time_s: f64,
+    reuse: String,
+    timings: &'static str,
 }
 
 /// Run the diagram.
@@ -67,10 +68,11 @@ pub fn run(args: DiagramArgs) -> Result<()> {
             "`--height-tolerance` must be a positive height in m; found {tolerance}"
         ));
     }
-    let mut base = read_table(&args.ship)?;
+    let name = origin(&args.ship);
+    let text = ship::read_text(&args.ship)?;
+    let mut base = shipfile::parse_table(&text, &name)?;
     let mut overrides = apply_overrides(&mut base, &args.run, None)?;
     apply_sets(&mut base, &args.set.set, &mut overrides)?;
-    let name = origin(&args.ship);
     let ship0 = ship::from_table(base.clone(), &name)?;
     let model0 = build_model(&ship0, &args.ship)?;
     let omega_n = model0.real.omega_n;
@@ -119,21 +121,58 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         let model = build_model(&ship, &args.ship).map_err(|e| input_err!("period {t} s: {e}"))?;
         cases.push((ship, model));
     }
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| default_out(&args.ship, "-diagram"));
+    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
+    let study = DiagramStudy {
+        ship_name: ship0.name.clone(),
+        reference: ship0.imo.reference,
+        axis,
+        periods_s: periods.clone(),
+        overrides,
+        natural_period_s: model0.real.period_n,
+        omega_n_rad_s: omega_n,
+        height_tolerance_m: tolerance,
+        warnings: model0.warnings.clone(),
+    };
+    let this = shard.unwrap_or(Shard::WHOLE);
+    let costs: Vec<u128> = cases
+        .iter()
+        .map(|(s, m)| diagram::cost(s, m, tolerance))
+        .collect();
+    let range = shard::partition(&costs, this.count)[this.index].clone();
+    let ships: Vec<&ship::Ship> = cases.iter().map(|(s, _)| s).collect();
+    let header = Header {
+        format: shard::FORMAT.into(),
+        program: "capsize".into(),
+        version: crate::VERSION.into(),
+        command: COMMAND.into(),
+        shard: this,
+        cases: Cases {
+            start: range.start,
+            end: range.end,
+            total: cases.len(),
+        },
+        ship_file: name.clone(),
+        ship_sha256: shard::sha256_hex(text.as_bytes()),
+        inputs_sha256: diagram::inputs_sha256(&study, &ships),
+    };
+    let out = args.out.clone().unwrap_or_else(|| match shard {
+        Some(s) => default_out(
+            &args.ship,
+            &format!("-diagram-shard-{}-of-{}", s.index, s.count),
+        ),
+        None => default_out(&args.ship, "-diagram"),
+    });
     files::ensure_writable_dir(&out)?;
-    for w in &model0.warnings {
+    for w in &study.warnings {
         eprintln!("warning: {w}");
     }
 
     let progress = Progress::new(0, args.run.quiet);
     let mut cache = BasinCache::with_options(args.run.basin_options());
-    let mut rows = Vec::with_capacity(cases.len());
-    for (ship, model) in &cases {
+    let mut results = Vec::with_capacity(range.len());
+    for (ship, model) in &cases[range.clone()] {
         match diagram::row(ship, model, &mut cache, &progress, tolerance) {
-            Ok(r) => rows.push(r),
+            Ok(r) => results.push(DiagramCase::from(&r)),
             Err(e) => {
                 progress.finish();
                 return Err(e);
@@ -142,7 +181,52 @@ pub fn run(args: DiagramArgs) -> Result<()> {
     }
     progress.finish();
     crate::cli::progress::check_interrupt()?;
+    let partial = Partial {
+        header,
+        study,
+        results,
+        timing: Timing {
+            shard: this,
+            cases: range.len(),
+            wall_s: start.elapsed().as_secs_f64(),
+            basins_computed: cache.computed,
+            basins_reused: cache.reused,
+            threads: rayon::current_num_threads(),
+        },
+    };
+    if shard.is_some() {
+        return merge::finish_shard(&out, &partial, &costs, args.json);
+    }
+    let merged = shard::whole(partial)?;
+    let done = write_merged(&merged, &out)?;
+    if (done.computed, done.reused) != (cache.computed, cache.reused) {
+        return Err(crate::Error::Internal(format!(
+            "the basin keys count ({}, {}) (distinct, reused) but the cache did ({}, {})",
+            done.computed, done.reused, cache.computed, cache.reused
+        )));
+    }
+    done.print(args.json, &out, start.elapsed().as_secs_f64());
+    Ok(())
+}
 
+/// Write the diagram's files from the rows of every period: `diagram.csv`, `diagram.png`,
+/// `summary.json` (all identical however the study was sharded) and `timings.json`. Used by
+/// the unsharded run and by `capsize merge`.
+pub fn write_merged(
+    merged: &Merged<DiagramStudy, DiagramCase>,
+    out: &Path,
+) -> Result<merge::Written> {
+    let study = &merged.study;
+    let rows = merged
+        .results
+        .iter()
+        .map(DiagramCase::row)
+        .collect::<Result<Vec<_>>>()?;
+    let reuse = shard::reuse(
+        rows.iter()
+            .map(|r| r.basin_keys.iter().map(String::as_str)),
+    );
+    let (computed, reused) = shard::reuse_counts(&reuse);
     let worst = diagram::worst(&rows);
     let verdict = match worst {
         Some(w) => format!(
@@ -183,46 +267,48 @@ pub fn run(args: DiagramArgs) -> Result<()> {
     let summary = Summary {
         program: "capsize",
         version: crate::VERSION,
-        command: "diagram",
-        ship_file: name,
-        overrides: &overrides,
-        conventions: super::load::conventions(ship0.imo.reference),
-        axis,
-        natural_period_s: model0.real.period_n,
-        omega_n_rad_s: omega_n,
-        height_tolerance_m: tolerance,
+        command: COMMAND,
+        ship_file: &merged.header.ship_file,
+        overrides: &study.overrides,
+        conventions: super::load::conventions(study.reference),
+        axis: study.axis,
+        natural_period_s: study.natural_period_s,
+        omega_n_rad_s: study.omega_n_rad_s,
+        height_tolerance_m: study.height_tolerance_m,
         levels,
         rows: &rows,
         worst_period_s: worst.map(|w| w.period_s),
         worst_frequency_ratio: worst.map(|w| w.frequency_ratio),
         smallest_limiting_height_m: worst.and_then(|w| w.limiting_height_m),
         verdict: verdict.clone(),
-        basins_computed: cache.computed,
-        basins_reused: cache.reused,
-        threads: rayon::current_num_threads(),
-        run_time_s: start.elapsed().as_secs_f64(),
+        basins_computed: computed,
+        basins_reused: reused,
+        reuse: format!(
+            "basins are cached by their exact equation, grid and integration settings: the diagram has {computed} distinct basins and {reused} requests for one already computed (the calm IMO and real basins are the same at every period); one process computes each distinct basin once, a sharded run once per shard that needs it"
+        ),
+        timings: "wall times and thread counts are in timings.json beside this file, so that this file is the same however the diagram was run (sharded or not, on any machine)",
     };
     let json = to_json(&summary)?;
+    let (timings, wall_s_sum) = merge::timings_json(&merged.timings)?;
     let mut set = OutputSet::new();
     set.add(out.join("diagram.csv"), diagram::to_csv(&rows).into_bytes());
     set.add(
         out.join("diagram.png"),
         plot::diagram_png(
-            &ship0.name,
+            &study.ship_name,
             &rows,
-            axis == Axis::Period,
+            study.axis == Axis::Period,
             worst.map(|w| w.period_s),
         )?,
     );
     set.add(out.join("summary.json"), json.clone().into_bytes());
+    set.add(out.join("timings.json"), timings.into_bytes());
+    crate::cli::progress::check_interrupt()?;
     let written = set.write()?;
-    if args.json {
-        print!("{json}");
-        return Ok(());
-    }
+
     let mut t = format!(
         "Capsize diagram of {} (T_n = {:.3} s; heights in m, empty = not reached below breaking)\n",
-        ship0.name, model0.real.period_n
+        study.ship_name, study.natural_period_s
     );
     let _ = writeln!(
         t,
@@ -245,15 +331,36 @@ pub fn run(args: DiagramArgs) -> Result<()> {
             r.breaking_height_m
         );
     }
-    print!("{t}");
-    println!("{verdict}");
-    println!(
-        "{} basins computed, {} reused; {} files written to {} in {:.1} s",
-        cache.computed,
-        cache.reused,
-        written.len(),
-        out.display(),
-        start.elapsed().as_secs_f64()
+    let _ = writeln!(t, "{verdict}");
+    Ok(merge::Written {
+        table: t,
+        json,
+        files: written.len(),
+        computed,
+        reused,
+        shards: merged.timings.len(),
+        wall_s_sum,
+    })
+}
+
+/// `capsize merge` of diagram shards: check them, then write what the unsharded diagram writes.
+pub fn merge(
+    parts: Vec<(String, serde_json::Value)>,
+    out: Option<&Path>,
+    json: bool,
+) -> Result<()> {
+    let start = Instant::now();
+    let parts: Vec<(String, Partial<DiagramStudy, DiagramCase>)> = merge::typed(parts)?;
+    let merged = shard::merge(parts)?;
+    for w in &merged.study.warnings {
+        eprintln!("warning: {w}");
+    }
+    let out = out.map_or_else(
+        || default_out(Path::new(&merged.header.ship_file), "-diagram"),
+        Path::to_path_buf,
     );
+    files::ensure_writable_dir(&out)?;
+    let done = write_merged(&merged, &out)?;
+    done.print(json, &out, start.elapsed().as_secs_f64());
     Ok(())
 }

@@ -11,7 +11,7 @@ use serde::de::DeserializeOwned;
 use super::load::to_json;
 use crate::cli::MergeArgs;
 use crate::report::files::OutputSet;
-use crate::study::shard::{self, Header, Partial};
+use crate::study::shard::{self, Header, Partial, Timing};
 use crate::{Error, Result, input_err};
 
 /// The file a `--shard` run writes in its output directory.
@@ -28,6 +28,111 @@ pub fn write_partial<S: Serialize, R: Serialize>(
     crate::cli::progress::check_interrupt()?;
     files.write()?;
     Ok(json)
+}
+
+/// Write a `--shard` run's `partial.json` and say on stdout what the shard did (or print the
+/// partial result with `--json`). `costs` are the estimated costs of every case of the study.
+pub fn finish_shard<S: Serialize, R: Serialize>(
+    out: &Path,
+    partial: &Partial<S, R>,
+    costs: &[u128],
+    json: bool,
+) -> Result<()> {
+    let text = write_partial(out, partial)?;
+    if json {
+        print!("{text}");
+        return Ok(());
+    }
+    let (h, t) = (&partial.header, &partial.timing);
+    let range = h.cases.start..h.cases.end;
+    let share = 100.0 * costs[range.clone()].iter().sum::<u128>() as f64
+        / costs.iter().sum::<u128>().max(1) as f64;
+    println!(
+        "shard {}: cases {}..{} of {} ({share:.1} % of the estimated cost), {} basins computed, {} reused, in {:.1} s; partial result written to {}",
+        h.shard,
+        range.start,
+        range.end,
+        h.cases.total,
+        t.basins_computed,
+        t.basins_reused,
+        t.wall_s,
+        out.join(PARTIAL_FILE).display()
+    );
+    if range.is_empty() {
+        println!(
+            "this shard has no case: the study has {} cases for {} shards",
+            h.cases.total, h.shard.count
+        );
+    }
+    Ok(())
+}
+
+/// `timings.json`: how long each shard took. Not part of the results: it differs between runs.
+#[derive(Serialize)]
+struct Timings<'a> {
+    program: &'static str,
+    version: &'static str,
+    note: &'static str,
+    shards: &'a [Timing],
+    wall_s_sum: f64,
+}
+
+/// The text of `timings.json` for the shards of a merged study, and the sum of their wall
+/// times, s.
+pub fn timings_json(timings: &[Timing]) -> Result<(String, f64)> {
+    let wall_s_sum = timings.iter().map(|t| t.wall_s).sum();
+    let text = to_json(&Timings {
+        program: "capsize",
+        version: crate::VERSION,
+        note: "wall time and basin counts of each shard of the run (one shard for an unsharded run); a shard computes again the basins it shares with others",
+        shards: timings,
+        wall_s_sum,
+    })?;
+    Ok((text, wall_s_sum))
+}
+
+/// What a command's `write_merged` wrote, for the message on stdout.
+pub struct Written {
+    /// The table for stdout (ending in a newline).
+    pub table: String,
+    /// `summary.json`, printed instead with `--json`.
+    pub json: String,
+    /// Files written.
+    pub files: usize,
+    /// Distinct basins of the study (what one process computes).
+    pub computed: usize,
+    /// Basin requests answered by an earlier one.
+    pub reused: usize,
+    /// Shards merged (1 for an unsharded run).
+    pub shards: usize,
+    /// Their wall times added up, s.
+    pub wall_s_sum: f64,
+}
+
+impl Written {
+    /// The summary (or the table and a closing line) on stdout.
+    pub fn print(&self, json: bool, out: &Path, seconds: f64) {
+        if json {
+            print!("{}", self.json);
+            return;
+        }
+        print!("{}", self.table);
+        let shards = if self.shards > 1 {
+            format!(
+                " from {} shards (their wall times add up to {:.1} s)",
+                self.shards, self.wall_s_sum
+            )
+        } else {
+            String::new()
+        };
+        println!(
+            "{} basins computed, {} reused; {} files written to {}{shards} in {seconds:.1} s",
+            self.computed,
+            self.reused,
+            self.files,
+            out.display(),
+        );
+    }
 }
 
 /// Only the header of a partial result, to learn which command wrote it.
@@ -62,6 +167,7 @@ pub fn run(args: MergeArgs) -> Result<()> {
     let out = args.out.as_deref();
     match command.as_str() {
         super::sweep::COMMAND => super::sweep::merge(parts, out, args.json),
+        super::diagram::COMMAND => super::diagram::merge(parts, out, args.json),
         other => Err(input_err!(
             "`{}` holds a partial result of `{other}`, which this capsize cannot merge",
             parts[0].0

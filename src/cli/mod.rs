@@ -255,9 +255,6 @@ pub struct SweepArgs {
     /// JSON on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
-    /// Compute only block I of N (0-based) of the cases, blocks contiguous and balanced by
-    /// estimated cost, and write a partial result (`partial.json`; default directory
-    /// capsize-out/<file stem>-sweep-shard-I-of-N) for `capsize merge`.
     /// Do not search past the configured heights for each case's limiting and
     /// zero-survivability heights.
     #[arg(long)]
@@ -265,6 +262,9 @@ pub struct SweepArgs {
     /// Width to which the limit search bisects the limiting and zero heights, m.
     #[arg(long, value_name = "M", default_value_t = crate::study::assess::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
     pub height_tolerance: f64,
+    /// Compute only block I of N (0-based) of the cases, blocks contiguous and balanced by
+    /// estimated cost, and write a partial result (`partial.json`; default directory
+    /// capsize-out/<file stem>-sweep-shard-I-of-N) for `capsize merge`.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
     #[command(flatten)]
@@ -298,6 +298,11 @@ pub struct DiagramArgs {
     /// Print summary.json to stdout instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Compute only block I of N (0-based) of the periods, blocks contiguous and balanced by
+    /// estimated cost, and write a partial result (`partial.json`; default directory
+    /// capsize-out/<file stem>-diagram-shard-I-of-N) for `capsize merge`.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,

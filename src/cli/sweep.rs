@@ -147,34 +147,11 @@ pub fn run(args: SweepArgs) -> Result<()> {
             wall_s: start.elapsed().as_secs_f64(),
             basins_computed: cache.computed,
             basins_reused: cache.reused,
+            threads: rayon::current_num_threads(),
         },
     };
     if shard.is_some() {
-        let share = 100.0 * costs[range.clone()].iter().sum::<u128>() as f64
-            / costs.iter().sum::<u128>().max(1) as f64;
-        let json = merge::write_partial(&out, &partial)?;
-        if args.json {
-            print!("{json}");
-        } else {
-            println!(
-                "shard {this}: cases {}..{} of {} ({share:.1} % of the estimated cost), {} basins computed, {} reused, in {:.1} s; partial result written to {}",
-                range.start,
-                range.end,
-                cases.len(),
-                cache.computed,
-                cache.reused,
-                start.elapsed().as_secs_f64(),
-                out.join(merge::PARTIAL_FILE).display()
-            );
-            if range.is_empty() {
-                println!(
-                    "this shard has no case: the study has {} cases for {} shards",
-                    cases.len(),
-                    this.count
-                );
-            }
-        }
-        return Ok(());
+        return merge::finish_shard(&out, &partial, &costs, args.json);
     }
     let merged = shard::whole(partial)?;
     let counted = sweep::reuse_counts(&sweep::reuse(&merged.results));
@@ -262,59 +239,13 @@ struct SweepSummary<'a> {
     timings: &'static str,
 }
 
-/// `timings.json`: how long each shard took. Not part of the results: it differs between runs.
-#[derive(Serialize)]
-struct Timings<'a> {
-    program: &'static str,
-    version: &'static str,
-    note: &'static str,
-    shards: &'a [Timing],
-    wall_s_sum: f64,
-}
-
-/// What [`write_merged`] wrote, for the message on stdout.
-pub struct Written {
-    table: String,
-    json: String,
-    files: usize,
-    /// Distinct basins of the study (what one process computes).
-    pub computed: usize,
-    /// Basin requests answered by an earlier one.
-    pub reused: usize,
-    shards: usize,
-    wall_s_sum: f64,
-}
-
-impl Written {
-    /// The summary (or the table and a closing line) on stdout.
-    pub fn print(&self, json: bool, out: &Path, seconds: f64) {
-        if json {
-            print!("{}", self.json);
-            return;
-        }
-        print!("{}", self.table);
-        let shards = if self.shards > 1 {
-            format!(
-                " from {} shards (their wall times add up to {:.1} s)",
-                self.shards, self.wall_s_sum
-            )
-        } else {
-            String::new()
-        };
-        println!(
-            "{} basins computed, {} reused; {} files written to {}{shards} in {seconds:.1} s",
-            self.computed,
-            self.reused,
-            self.files,
-            out.display(),
-        );
-    }
-}
-
 /// Write the sweep's files from the results of every case: `sweep.csv`, `sweep_limits.csv`,
 /// `sweep.png`, `summary.json` (all identical however the study was sharded) and
 /// `timings.json`. Used by the unsharded run and by `capsize merge`.
-pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Result<Written> {
+pub fn write_merged(
+    merged: &Merged<SweepStudy, CaseResult>,
+    out: &Path,
+) -> Result<merge::Written> {
     let study = &merged.study;
     let axes = &study.axes;
     let reference = reference_label(study.reference);
@@ -445,14 +376,7 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
         timings: "wall times are in timings.json beside this file, so that this file is the same however the study was run (sharded or not, on any machine)",
     };
     let json = to_json(&summary)?;
-    let wall_s_sum = merged.timings.iter().map(|t| t.wall_s).sum();
-    let timings = to_json(&Timings {
-        program: "capsize",
-        version: crate::VERSION,
-        note: "wall time and basin counts of each shard of the run (one shard for an unsharded run); a shard computes again the basins it shares with others",
-        shards: &merged.timings,
-        wall_s_sum,
-    })?;
+    let (timings, wall_s_sum) = merge::timings_json(&merged.timings)?;
     let mut files = OutputSet::new();
     files.add(out.join("sweep.csv"), long.into_bytes());
     files.add(out.join("sweep_limits.csv"), limits.into_bytes());
@@ -464,7 +388,7 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
     files.add(out.join("timings.json"), timings.into_bytes());
     crate::cli::progress::check_interrupt()?;
     let written = files.write()?;
-    Ok(Written {
+    Ok(merge::Written {
         table,
         json,
         files: written.len(),

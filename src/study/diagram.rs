@@ -13,11 +13,15 @@
 //! Run over periods, the smallest limiting height marks the worst period: for a softening GZ
 //! it lies below resonance, where the large-amplitude backbone of the roll response sits.
 
+use std::cell::RefCell;
+use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+use super::shard::{self, Exact};
 use crate::Result;
+use crate::basin::cache::cache_key;
 use crate::basin::{self, Basin, BasinCache, Grid};
 use crate::monitor::{self, Monitor};
 use crate::roll::{RollModel, Which, melnikov};
@@ -46,6 +50,130 @@ pub const COLUMNS: [&str; 9] = [
     "breaking_height_m",
 ];
 
+/// The x axis of the diagram: what the user gave.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Axis {
+    /// Wave period, s.
+    Period,
+    /// omega_e / omega_n.
+    FrequencyRatio,
+}
+
+/// The definition of a diagram, recorded by every shard and compared by a merge. Its cases are
+/// the wave periods, one row each.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DiagramStudy {
+    /// Name of the ship (the title of the picture).
+    pub ship_name: String,
+    /// Survivability reference.
+    pub reference: Reference,
+    /// What the user gave: periods or frequency ratios.
+    pub axis: Axis,
+    /// The wave periods, s, in the order of the rows.
+    pub periods_s: Vec<f64>,
+    /// Command-line overrides (flag -> value as given).
+    pub overrides: BTreeMap<String, String>,
+    /// Natural roll period of the real ship, s.
+    pub natural_period_s: f64,
+    /// Natural roll frequency of the real ship, rad/s.
+    pub omega_n_rad_s: f64,
+    /// Width to which each height is bisected, m.
+    pub height_tolerance_m: f64,
+    /// Warnings of the roll model (the same at every period).
+    pub warnings: Vec<String>,
+}
+
+/// SHA-256 of the study definition and every period's validated ship, as the program resolved
+/// them: equal hashes mean the same computation.
+pub fn inputs_sha256(study: &DiagramStudy, ships: &[&Ship]) -> String {
+    let text =
+        serde_json::to_string(&(crate::VERSION, study, ships)).expect("validated inputs serialise");
+    shard::sha256_hex(text.as_bytes())
+}
+
+/// Estimated cost of one period, to balance shards: an upper bound of the basins its row
+/// computes (the two calm basins, the scan of [`SCAN_STEPS`] heights and the bisections of the
+/// limiting and GIM heights, each a real basin and, with the `same-waves` reference, an IMO one)
+/// times grid cells times RK4 steps, plus the single trajectories of the scan from rest. The
+/// bisections are longer where the breaking height is larger (long periods).
+pub fn cost(ship: &Ship, model: &RollModel, tolerance: f64) -> u128 {
+    let steps = (ship.basin.duration / ship.basin.time_step).ceil().max(1.0) as u128;
+    let cells = ship.basin.grid[0] as u128 * ship.basin.grid[1] as u128;
+    let breaking = limit::breaking_height(model.excitation.wave_frequency);
+    let halvings = |width: f64| (width / tolerance).log2().ceil().max(0.0) as u128;
+    let per_height = match ship.imo.reference {
+        Reference::Calm => 1,
+        Reference::SameWaves => 2,
+    };
+    let scan = SCAN_STEPS as u128 + 2 * halvings(breaking / SCAN_STEPS);
+    let rest = REST_SCAN_STEPS as u128 + halvings(breaking / REST_SCAN_STEPS);
+    (2 + per_height * scan) * cells * steps + rest * steps
+}
+
+/// One period of the diagram as a partial result stores it: every number exactly (NaN and
+/// infinities included) and the cache key of every basin the row asked for.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DiagramCase {
+    /// The values of [`COLUMNS`], in order (`None` where empty).
+    pub values: Vec<Option<Exact>>,
+    /// SHA-256 of each basin request's cache key, in order.
+    pub basin_keys: Vec<String>,
+}
+
+impl From<&DiagramRow> for DiagramCase {
+    fn from(r: &DiagramRow) -> Self {
+        let values = [
+            Some(r.period_s),
+            Some(r.omega_rad_s),
+            Some(r.frequency_ratio),
+            r.limiting_height_m,
+            r.gim50_height_m,
+            r.rest_capsize_height_m,
+            r.melnikov_moment_n_m,
+            r.melnikov_height_m,
+            Some(r.breaking_height_m),
+        ];
+        DiagramCase {
+            values: values.iter().map(|v| v.map(Exact)).collect(),
+            basin_keys: r.basin_keys.clone(),
+        }
+    }
+}
+
+impl DiagramCase {
+    /// The row back. A partial result of another version is refused when merged (the version
+    /// check); a damaged one is refused here.
+    pub fn row(&self) -> Result<DiagramRow> {
+        let v: Vec<Option<f64>> = self.values.iter().map(|v| v.map(|x| x.0)).collect();
+        let [t, w, ratio, limiting, gim50, rest, m0c, melnikov, breaking]: [Option<f64>; 9] =
+            v.try_into().map_err(|v: Vec<Option<f64>>| {
+                crate::input_err!(
+                    "a diagram row has {} values, not {}",
+                    v.len(),
+                    COLUMNS.len()
+                )
+            })?;
+        let need = |x: Option<f64>, column: &str| {
+            x.ok_or_else(|| crate::input_err!("a diagram row has no `{column}`"))
+        };
+        Ok(DiagramRow {
+            period_s: need(t, COLUMNS[0])?,
+            omega_rad_s: need(w, COLUMNS[1])?,
+            frequency_ratio: need(ratio, COLUMNS[2])?,
+            limiting_height_m: limiting,
+            gim50_height_m: gim50,
+            rest_capsize_height_m: rest,
+            melnikov_moment_n_m: m0c,
+            melnikov_height_m: melnikov,
+            breaking_height_m: need(breaking, COLUMNS[8])?,
+            basin_keys: self.basin_keys.clone(),
+        })
+    }
+}
+
 /// One period of the diagram (a row of `diagram.csv`); `None` where the level is not reached
 /// below the breaking height.
 #[derive(Debug, Clone, Serialize)]
@@ -68,9 +196,10 @@ pub struct DiagramRow {
     pub melnikov_height_m: Option<f64>,
     /// lambda / 7, m.
     pub breaking_height_m: f64,
-    /// Basins computed for this period (not in the CSV).
+    /// SHA-256 of the cache key of every basin request of this period, in order (not in the
+    /// CSV or the summary): the study counts its distinct basins from them.
     #[serde(skip)]
-    pub basins: usize,
+    pub basin_keys: Vec<String>,
 }
 
 impl DiagramRow {
@@ -144,7 +273,7 @@ pub fn row(
     let integ = integration_of(ship);
     let omega = model.excitation.wave_frequency;
     let breaking = limit::breaking_height(omega);
-    let before = cache.computed;
+    let keys = RefCell::new(Vec::new());
     let get = |which: Which, h: f64, cache: &mut BasinCache| -> Result<Arc<Basin>> {
         monitor.message(&format!(
             "T = {:.3} s, {} ship, H = {h:.3} m",
@@ -152,7 +281,10 @@ pub fn row(
             which.id()
         ));
         monitor.more_units(1);
-        let (b, _, _) = cache.get(&model.equation(which, h), &grid, &integ, monitor)?;
+        let eq = model.equation(which, h);
+        keys.borrow_mut()
+            .push(shard::sha256_hex(cache_key(&eq, &grid, &integ).as_bytes()));
+        let (b, _, _) = cache.get(&eq, &grid, &integ, monitor)?;
         monitor.unit_done();
         Ok(b)
     };
@@ -232,7 +364,7 @@ pub fn row(
             .and_then(|o| o.height)
             .filter(|&h| h <= breaking),
         breaking_height_m: breaking,
-        basins: cache.computed - before,
+        basin_keys: keys.into_inner(),
     })
 }
 

@@ -160,6 +160,8 @@ pub struct Timing {
     pub basins_computed: usize,
     /// Basin requests it answered from its cache.
     pub basins_reused: usize,
+    /// Worker threads of its basin grids (results do not depend on it).
+    pub threads: usize,
 }
 
 /// One shard's results: `partial.json` of a `--shard` run.
@@ -339,6 +341,29 @@ where
         results,
         timings,
     })
+}
+
+/// Which basin requests of a whole study, in case order, one cache would have answered from
+/// earlier ones: per case, per request (each named by the SHA-256 of its cache key), `true` when
+/// reused. The count of `false` is the number of distinct basins, what an unsharded run
+/// computes, so counts taken from this table do not depend on how the study was split.
+pub fn reuse<'a, C, K>(cases: C) -> Vec<Vec<bool>>
+where
+    C: IntoIterator<Item = K>,
+    K: IntoIterator<Item = &'a str>,
+{
+    let mut seen = std::collections::HashSet::new();
+    cases
+        .into_iter()
+        .map(|keys| keys.into_iter().map(|k| !seen.insert(k)).collect())
+        .collect()
+}
+
+/// (distinct basins, reused requests) of a [`reuse`] table.
+pub fn reuse_counts(reuse: &[Vec<bool>]) -> (usize, usize) {
+    let requests: usize = reuse.iter().map(Vec::len).sum();
+    let reused = reuse.iter().flatten().filter(|&&r| r).count();
+    (requests - reused, reused)
 }
 
 /// The first top-level field in which two study definitions differ, with both values.
@@ -536,6 +561,7 @@ mod tests {
                 wall_s: 1.0,
                 basins_computed: 0,
                 basins_reused: 0,
+                threads: 1,
             },
         }
     }

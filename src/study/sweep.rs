@@ -7,7 +7,7 @@
 //! process. What the outputs say about reuse is counted from those keys over the whole study, so
 //! it does not depend on how the study was split.
 
-use std::collections::{BTreeMap, HashSet};
+use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
@@ -272,24 +272,15 @@ pub fn compute(
 /// earlier ones: per case, per request, `true` when reused. The count of `false` is the number of
 /// distinct basins, what an unsharded run computes.
 pub fn reuse(results: &[CaseResult]) -> Vec<Vec<bool>> {
-    let mut seen = HashSet::new();
-    results
-        .iter()
-        .map(|c| {
-            c.basins
-                .iter()
-                .map(|b| !seen.insert(b.key_sha256.as_str()))
-                .collect()
-        })
-        .collect()
+    shard::reuse(
+        results
+            .iter()
+            .map(|c| c.basins.iter().map(|b| b.key_sha256.as_str())),
+    )
 }
 
 /// (distinct basins, reused requests) of a [`reuse`] table.
-pub fn reuse_counts(reuse: &[Vec<bool>]) -> (usize, usize) {
-    let requests: usize = reuse.iter().map(Vec::len).sum();
-    let reused = reuse.iter().flatten().filter(|&&r| r).count();
-    (requests - reused, reused)
-}
+pub use shard::reuse_counts;
 
 #[cfg(test)]
 mod tests {
