@@ -14,9 +14,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::load::{
-    apply_overrides, apply_sets, build_model, default_out, origin, to_json,
-};
+use super::load::{apply_overrides, apply_sets, build_model, default_out, origin, to_json};
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
 use crate::cli::{self, DiagramArgs, merge};
@@ -222,10 +220,7 @@ pub fn write_merged(
         .iter()
         .map(DiagramCase::row)
         .collect::<Result<Vec<_>>>()?;
-    let reuse = shard::reuse(
-        rows.iter()
-            .map(|r| r.basin_keys.iter().map(String::as_str)),
-    );
+    let reuse = shard::reuse(rows.iter().map(|r| r.basin_keys.iter().map(String::as_str)));
     let (computed, reused) = shard::reuse_counts(&reuse);
     let worst = diagram::worst(&rows);
     let verdict = match worst {

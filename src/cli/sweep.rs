@@ -242,10 +242,7 @@ struct SweepSummary<'a> {
 /// Write the sweep's files from the results of every case: `sweep.csv`, `sweep_limits.csv`,
 /// `sweep.png`, `summary.json` (all identical however the study was sharded) and
 /// `timings.json`. Used by the unsharded run and by `capsize merge`.
-pub fn write_merged(
-    merged: &Merged<SweepStudy, CaseResult>,
-    out: &Path,
-) -> Result<merge::Written> {
+pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Result<merge::Written> {
     let study = &merged.study;
     let axes = &study.axes;
     let reference = reference_label(study.reference);
