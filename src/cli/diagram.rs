@@ -160,7 +160,7 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         ),
         None => default_out(&args.ship, "-diagram"),
     });
-    files::ensure_writable_dir(&out)?;
+    let _lock = files::lock_dir(&out)?;
     for w in &study.warnings {
         eprintln!("warning: {w}");
     }
@@ -354,7 +354,7 @@ pub fn merge(
         || default_out(Path::new(&merged.header.ship_file), "-diagram"),
         Path::to_path_buf,
     );
-    files::ensure_writable_dir(&out)?;
+    let _lock = files::lock_dir(&out)?;
     let done = write_merged(&merged, &out)?;
     done.print(json, &out, start.elapsed().as_secs_f64());
     Ok(())

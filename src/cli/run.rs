@@ -14,7 +14,11 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::KgLimit(a) => a.run.threads,
         Command::Diagram(a) => a.run.threads,
         Command::Simulate(a) => a.run.threads,
-        Command::Criteria(_) | Command::Coefficients(_) | Command::Merge(_) => None,
+        Command::Criteria(_)
+        | Command::Coefficients(_)
+        | Command::Merge(_)
+        | Command::Completions(_)
+        | Command::Man => None,
     };
     let pool = thread_pool(threads)?;
     pool.install(|| match cli.command {
@@ -28,6 +32,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::KgLimit(a) => crate::cli::kg_limit::run(a),
         Command::Diagram(a) => crate::cli::diagram::run(a),
         Command::Simulate(a) => crate::cli::simulate::run(a),
+        Command::Completions(a) => super::shell::print(&super::shell::completions_text(a.shell)),
+        Command::Man => super::shell::print(&super::shell::man_page()?),
     })
 }
 

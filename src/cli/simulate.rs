@@ -125,7 +125,7 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| default_out(&args.ship, "-simulate"));
-    files::ensure_writable_dir(&out)?;
+    let _lock = files::lock_dir(&out)?;
     for w in &warnings {
         eprintln!("warning: {w}");
     }
