@@ -144,8 +144,13 @@ pub const S_TABLE_SGISC: [(f64, f64); 13] = [
 /// The caution printed with every SGISC Level 1 result.
 pub const SGISC_TABLE_CAUTION: &str = "the extended steepness table (0.032 at 20 s to 0.020 at 30 s) is recalled, not verified: check it against MSC.1/Circ.1627 before relying on this result";
 
-/// Linear interpolation in a table of (x, y) rows sorted by x; the end rows apply beyond them.
+/// Linear interpolation in a table of (x, y) rows sorted by x; the end rows apply beyond them;
+/// NaN for a NaN `x`.
 pub fn lookup(table: &[(f64, f64)], x: f64) -> f64 {
+    // NaN (from a degenerate input upstream) has no row: it propagates, it never indexes.
+    if x.is_nan() {
+        return f64::NAN;
+    }
     let (first, last) = (table[0], table[table.len() - 1]);
     if x <= first.0 {
         return first.1;

@@ -75,6 +75,15 @@ fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
 }
 
 #[test]
+fn a_nan_argument_gives_nan_not_a_panic() {
+    // A degenerate input upstream (e.g. a mutated ship file) may reach a table as NaN: the
+    // lookup must propagate it, not index row -1.
+    for t in [&X1_TABLE[..], &X2_TABLE[..], &K_TABLE[..], &S_TABLE[..]] {
+        assert!(lookup(t, f64::NAN).is_nan());
+    }
+}
+
+#[test]
 fn factor_tables_by_hand() {
     // Linear interpolation between rows, end rows beyond (IS Code 2008 A 2.3.4): values worked
     // by hand from the tables, to 1e-12.
