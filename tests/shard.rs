@@ -332,3 +332,100 @@ fn diagram_shards_merged_are_the_unsharded_diagram_byte_for_byte() {
     assert!(sum(&shards) > sum(&whole));
     assert_eq!(shards["shards"].as_array().unwrap().len(), 3);
 }
+
+#[test]
+fn kg_limit_shards_merged_are_the_unsharded_search_byte_for_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let ship = Path::new(env!("CARGO_MANIFEST_DIR")).join("ships/box_barge.toml");
+    // 8 cases: the 3 loading conditions, then the 5 displacements of the cross curves; with
+    // `--height` each also searches the survivability at 1 m on a tiny grid.
+    let study = [
+        "kg-limit",
+        ship.to_str().unwrap(),
+        "--height",
+        "1",
+        "--grid",
+        "8",
+        "--duration",
+        "30",
+        "--json",
+    ];
+    let mut args = study.to_vec();
+    args.extend(["--out", "whole", "--quiet"]);
+    let whole = run(&args, d);
+    assert!(whole.status.success(), "{}", stderr(&whole));
+    let parts: Vec<String> = (0..3)
+        .map(|i| {
+            let shard = format!("{i}/3");
+            let out = format!("parts/shard-{i}");
+            let mut args = study.to_vec();
+            args.extend(["--shard", &shard, "--out", &out, "--quiet", "--threads", "1"]);
+            let o = run(&args, d);
+            assert!(o.status.success(), "shard {shard}: {}", stderr(&o));
+            out
+        })
+        .collect();
+    // Nearly equal estimated costs (the same grid; the bisection widths KM - KG differ by a
+    // few halvings at most): 8 cases in blocks of 2 or 3, tiling them in order.
+    let b = blocks(d, &parts);
+    assert_eq!(b.first().unwrap().0, 0);
+    assert_eq!(b.last().unwrap().1, 8);
+    for w in b.windows(2) {
+        assert_eq!(w[0].1, w[1].0, "{b:?}");
+    }
+    assert!(b.iter().all(|(s, e)| (2..=3).contains(&(e - s))), "{b:?}");
+
+    let o = run(
+        &["merge", &parts[2], &parts[0], &parts[1], "--out", "merged", "--json"],
+        d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        o.stdout == whole.stdout,
+        "the merged JSON differs from the unsharded run's"
+    );
+    same_files(
+        &d.join("whole"),
+        &d.join("merged"),
+        &["kg_limit.csv", "kg_limit.png"],
+    );
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["conditions"].as_array().unwrap().len(), 3);
+    assert_eq!(v["displacement_curve"].as_array().unwrap().len(), 5);
+    assert!(
+        v["limits"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|l| l["requirement"] == "survivability_H1.00m"),
+        "{v}"
+    );
+    // A kg-limit shard does not merge with a sweep's.
+    let o = run(
+        &[
+            "sweep",
+            coaster().to_str().unwrap(),
+            "--set",
+            "hull.kg_m=2.9",
+            "--heights",
+            "0",
+            "--grid",
+            "8",
+            "--duration",
+            "30",
+            "--no-search",
+            "--shard",
+            "0/1",
+            "--out",
+            "sweep0",
+            "--quiet",
+        ],
+        d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(&["merge", &parts[0], "sweep0", "--out", "mixed"], d);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("not one study"), "{}", stderr(&o));
+    assert!(!d.join("mixed").exists());
+}

@@ -9,14 +9,13 @@
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
+use std::time::Instant;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-use super::load::{
-    apply_overrides, apply_sets, default_out, name_flags, origin, read_table, to_json,
-};
-use crate::cli::KgLimitArgs;
+use super::load::{apply_overrides, apply_sets, default_out, name_flags, origin, to_json};
 use crate::cli::progress::Progress;
+use crate::cli::{KgLimitArgs, merge};
 use crate::monitor::Monitor;
 use crate::report::files::{self, OutputSet};
 use crate::report::plot;
@@ -24,10 +23,14 @@ use crate::ship::{self, file as shipfile};
 use crate::study::kg_limit::{
     self, Condition, IsCodeCriterion, KG_TOLERANCE_M, KgLimits, Requirement, Survivability,
 };
+use crate::study::shard::{self, Cases, Header, Merged, Partial, Shard, Timing};
 use crate::{Result, input_err};
 
+/// The command name partial results of kg-limit carry.
+pub const COMMAND: &str = "kg-limit";
+
 /// One searched case: a loading condition, or one displacement of the cross curves.
-#[derive(Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 struct CaseOut {
     name: String,
     #[serde(rename = "displacement_t")]
@@ -41,14 +44,37 @@ struct CaseOut {
     result: KgLimits,
 }
 
+/// The definition of a kg-limit run, recorded by every shard and compared by a merge. Its cases
+/// are the loading conditions, then the displacements of the cross curves.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct KgStudy {
+    /// Name of the ship.
+    ship_name: String,
+    /// The first (or only) condition as validated, as its JSON.
+    ship: serde_json::Value,
+    /// Command-line overrides (flag -> value as given).
+    overrides: BTreeMap<String, String>,
+    /// Whether the file lists `[[condition]]`s.
+    listed: bool,
+    /// The conditions searched (the first cases).
+    conditions: Vec<String>,
+    /// The displacements of the cross curves searched (the cases after the conditions).
+    displacements: Vec<String>,
+    /// The requirement ids, in the order searched.
+    requirements: Vec<String>,
+    /// Warnings of the validated conditions.
+    warnings: Vec<String>,
+}
+
 #[derive(Serialize)]
 struct KgLimitOut<'a> {
     program: &'static str,
     version: &'static str,
-    ship_file: String,
+    ship_file: &'a str,
     ship_name: &'a str,
     /// The first (or only) condition as validated.
-    ship: &'a crate::ship::Ship,
+    ship: &'a serde_json::Value,
     overrides: &'a BTreeMap<String, String>,
     tolerance_m: f64,
     method: &'static str,
@@ -66,8 +92,9 @@ struct KgLimitOut<'a> {
 
 const METHOD: &str = "bisection on KG between a condition that meets the requirement and one that does not; GM = KM - KG and GZ(phi) - (KG - KG_ref) sin(phi) at every step (docs/method.md section 7)";
 
-/// Run the search.
+/// Run the search, or one shard of its cases.
 pub fn run(args: KgLimitArgs) -> Result<()> {
+    let start = Instant::now();
     if let Some(h) = args.height
         && !(h.is_finite() && h >= 0.0)
     {
@@ -75,8 +102,10 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
             "`--height` must be a wave height >= 0 m; found {h}"
         ));
     }
+    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let name = origin(&args.ship);
-    let mut root = read_table(&args.ship)?;
+    let text = ship::read_text(&args.ship)?;
+    let mut root = shipfile::parse_table(&text, &name)?;
     let mut applied = apply_overrides(&mut root, &args.run, None)?;
     let listed = root.contains_key("condition");
     let mut cases = Vec::new();
@@ -132,12 +161,79 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
     if let Some(s) = &survival {
         requirements.push(s);
     }
+
+    // The study's cases: every condition, then every displacement of the curve.
+    let all: Vec<(&str, &toml::Table, bool)> = cases
+        .iter()
+        .map(|(n, t, _)| (n.as_str(), t, true))
+        .chain(curve_cases.iter().map(|(n, t)| (n.as_str(), t, false)))
+        .collect();
+    let conditions = all
+        .iter()
+        .map(|&(n, t, is_condition)| {
+            let c = Condition::new(t.clone(), &name);
+            if is_condition {
+                c.map_err(|e| in_condition(e, listed.then_some(n)))
+            } else {
+                c
+            }
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let mut costs = Vec::with_capacity(all.len());
+    for c in &conditions {
+        costs.push(kg_limit::cost(
+            c,
+            &c.at(c.kg)?,
+            requirements.len(),
+            survival.is_some(),
+        ));
+    }
+    let study = KgStudy {
+        ship_name: first_ship.name.clone(),
+        ship: serde_json::to_value(&first_ship)
+            .map_err(|e| crate::Error::Internal(format!("cannot serialise the ship: {e}")))?,
+        overrides: applied,
+        listed,
+        conditions: cases.iter().map(|(n, _, _)| n.clone()).collect(),
+        displacements: curve_cases.iter().map(|(n, _)| n.clone()).collect(),
+        requirements: requirements.iter().map(|r| r.id()).collect(),
+        warnings,
+    };
+    let this = shard.unwrap_or(Shard::WHOLE);
+    let range = shard::partition(&costs, this.count)[this.index].clone();
+    let tables: Vec<&toml::Table> = all.iter().map(|(_, t, _)| *t).collect();
+    let inputs = serde_json::to_string(&(crate::VERSION, &study, &tables))
+        .map_err(|e| crate::Error::Internal(format!("cannot serialise the inputs: {e}")))?;
+    let header = Header {
+        format: shard::FORMAT.into(),
+        program: "capsize".into(),
+        version: crate::VERSION.into(),
+        command: COMMAND.into(),
+        shard: this,
+        cases: Cases {
+            start: range.start,
+            end: range.end,
+            total: all.len(),
+        },
+        ship_file: name.clone(),
+        ship_sha256: shard::sha256_hex(text.as_bytes()),
+        inputs_sha256: shard::sha256_hex(inputs.as_bytes()),
+    };
+    let shard_out = shard.map(|s| {
+        args.out.clone().unwrap_or_else(|| {
+            default_out(
+                &args.ship,
+                &format!("-kg-limit-shard-{}-of-{}", s.index, s.count),
+            )
+        })
+    });
+    let _lock = shard_out.as_deref().map(files::lock_dir).transpose()?;
+
     let progress = Progress::new(0, args.run.quiet || survival.is_none());
-    let solve = |label: &str, table: &toml::Table, monitor: &dyn Monitor| -> Result<CaseOut> {
+    let solve = |label: &str, cond: &Condition, monitor: &dyn Monitor| -> Result<CaseOut> {
         monitor.message(label);
-        let cond = Condition::new(table.clone(), &name)?;
         let ship = cond.at(cond.kg)?;
-        let result = kg_limit::limiting_kgs(&cond, &requirements, monitor)?;
+        let result = kg_limit::limiting_kgs(cond, &requirements, monitor)?;
         Ok(CaseOut {
             name: label.to_string(),
             displacement: ship.hull.displacement / 1000.0,
@@ -147,29 +243,70 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
             result,
         })
     };
-    let outcome = (|| -> Result<(Vec<CaseOut>, Vec<CaseOut>)> {
-        let conds = cases
-            .iter()
-            .map(|(n, t, _)| {
-                solve(n, t, &progress).map_err(|e| in_condition(e, listed.then_some(n.as_str())))
-            })
-            .collect::<Result<Vec<_>>>()?;
-        let curve = curve_cases
-            .iter()
-            .map(|(n, t)| solve(n, t, &progress))
-            .collect::<Result<Vec<_>>>()?;
-        Ok((conds, curve))
-    })();
+    let results = range
+        .clone()
+        .map(|i| {
+            let (n, _, is_condition) = all[i];
+            let r = solve(n, &conditions[i], &progress);
+            if is_condition {
+                r.map_err(|e| in_condition(e, listed.then_some(n)))
+            } else {
+                r
+            }
+        })
+        .collect::<Result<Vec<_>>>();
     progress.finish();
-    let (conds, curve) = outcome?;
+    let results = results?;
+    crate::cli::progress::check_interrupt()?;
+    let partial = Partial {
+        header,
+        study,
+        results,
+        timing: Timing {
+            shard: this,
+            cases: range.len(),
+            wall_s: start.elapsed().as_secs_f64(),
+            // Each survivability evaluation uses its own basin cache; basins are not counted.
+            basins_computed: 0,
+            basins_reused: 0,
+            threads: rayon::current_num_threads(),
+        },
+    };
+    if let Some(out) = shard_out {
+        let json = merge::write_partial(&out, &partial)?;
+        if args.json {
+            print!("{json}");
+        } else {
+            let share = 100.0 * costs[range.clone()].iter().sum::<u128>() as f64
+                / costs.iter().sum::<u128>().max(1) as f64;
+            println!(
+                "shard {this}: cases {}..{} of {} ({share:.1} % of the estimated cost) in {:.1} s; partial result written to {}",
+                range.start,
+                range.end,
+                all.len(),
+                start.elapsed().as_secs_f64(),
+                out.join(merge::PARTIAL_FILE).display()
+            );
+        }
+        return Ok(());
+    }
+    let merged = shard::whole(partial)?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out(&args.ship, "-kg-limit"));
+    write_merged(&merged, &out, args.json)
+}
 
+/// Write the limiting-KG curve's files (`kg_limit.csv`, `kg_limit.png`, when the file has
+/// cross curves) from the results of every case, and print the table or the JSON, the same
+/// however the run was sharded. Used by the unsharded run and by `capsize merge`.
+fn write_merged(merged: &Merged<KgStudy, CaseOut>, out: &Path, json: bool) -> Result<()> {
+    let study = &merged.study;
+    let (conds, curve) = merged.results.split_at(study.conditions.len());
     if !curve.is_empty() {
-        let out = args
-            .out
-            .clone()
-            .unwrap_or_else(|| default_out(&args.ship, "-kg-limit"));
-        write_curve(&out, &first_ship.name, &requirements, &curve, &conds)?;
-        if !args.json {
+        write_curve(out, &study.ship_name, &study.requirements, curve, conds)?;
+        if !json {
             println!(
                 "limiting-KG curve at {} displacements written to {} (kg_limit.csv, kg_limit.png)",
                 curve.len(),
@@ -177,30 +314,59 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
             );
         }
     }
-    if args.json {
+    if json {
         print!(
             "{}",
             to_json(&KgLimitOut {
                 program: "capsize",
                 version: crate::VERSION,
-                ship_file: name,
-                ship_name: &first_ship.name,
-                ship: &first_ship,
-                overrides: &applied,
+                ship_file: &merged.header.ship_file,
+                ship_name: &study.ship_name,
+                ship: &study.ship,
+                overrides: &study.overrides,
                 tolerance_m: KG_TOLERANCE_M,
                 method: METHOD,
                 first: &conds[0],
-                conditions: if listed { &conds } else { &[] },
-                displacement_curve: &curve,
-                warnings: &warnings,
+                conditions: if study.listed { conds } else { &[] },
+                displacement_curve: curve,
+                warnings: &study.warnings,
             })?
         );
     } else {
-        for c in &conds {
-            print!("{}", text(&first_ship.name, listed, c));
+        for c in conds {
+            print!("{}", text(&study.ship_name, study.listed, c));
         }
     }
     Ok(())
+}
+
+/// `capsize merge` of kg-limit shards: check them, then write and print what the unsharded
+/// run does.
+pub fn merge(
+    parts: Vec<(String, serde_json::Value)>,
+    out: Option<&Path>,
+    json: bool,
+) -> Result<()> {
+    let parts: Vec<(String, Partial<KgStudy, CaseOut>)> = merge::typed(parts)?;
+    let merged = shard::merge(parts)?;
+    if merged.study.conditions.is_empty()
+        || merged.results.len() != merged.study.conditions.len() + merged.study.displacements.len()
+    {
+        return Err(input_err!(
+            "the kg-limit shards hold {} cases for {} conditions and {} displacements: the partial results are damaged",
+            merged.results.len(),
+            merged.study.conditions.len(),
+            merged.study.displacements.len()
+        ));
+    }
+    for w in &merged.study.warnings {
+        eprintln!("warning: {w}");
+    }
+    let out = out.map_or_else(
+        || default_out(Path::new(&merged.header.ship_file), "-kg-limit"),
+        Path::to_path_buf,
+    );
+    write_merged(&merged, &out, json)
 }
 
 /// Name the condition in an input error about it.
@@ -290,14 +456,13 @@ fn text(ship_name: &str, listed: bool, c: &CaseOut) -> String {
 fn write_curve(
     out: &Path,
     ship_name: &str,
-    requirements: &[&dyn Requirement],
+    ids: &[String],
     curve: &[CaseOut],
     conds: &[CaseOut],
 ) -> Result<()> {
     let _lock = files::lock_dir(out)?;
-    let ids: Vec<String> = requirements.iter().map(|r| r.id()).collect();
     let mut csv = String::from("displacement_t,km_m");
-    for id in &ids {
+    for id in ids {
         let _ = write!(csv, ",limiting_kg_{id}_m");
     }
     csv.push_str(",limiting_kg_m,governing\n");

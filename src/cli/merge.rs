@@ -168,6 +168,7 @@ pub fn run(args: MergeArgs) -> Result<()> {
     match command.as_str() {
         super::sweep::COMMAND => super::sweep::merge(parts, out, args.json),
         super::diagram::COMMAND => super::diagram::merge(parts, out, args.json),
+        super::kg_limit::COMMAND => super::kg_limit::merge(parts, out, args.json),
         other => Err(input_err!(
             "`{}` holds a partial result of `{other}`, which this capsize cannot merge",
             parts[0].0

@@ -439,6 +439,12 @@ pub struct KgLimitArgs {
     /// JSON on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Compute only block I of N (0-based) of the cases (the conditions, then the displacements
+    /// of the cross curves), blocks contiguous and balanced by estimated cost, and write a
+    /// partial result (`partial.json`; default directory
+    /// capsize-out/<file stem>-kg-limit-shard-I-of-N) for `capsize merge`.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,

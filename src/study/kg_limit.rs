@@ -11,7 +11,7 @@
 
 use std::fmt;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::basin::BasinCache;
 use crate::monitor::{self, Monitor};
@@ -169,7 +169,7 @@ impl Requirement for Survivability {
 }
 
 /// The result of one search.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct KgLimit {
     /// Requirement id.
     pub requirement: String,
@@ -227,6 +227,19 @@ impl Condition {
         shipfile::set_key(&mut t, "hull.kg_m", kg)?;
         ship::from_table(t, &self.origin)
     }
+}
+
+/// Estimated cost of searching one condition, to balance shards: per requirement, an upper
+/// bound of the conditions the bisection evaluates (the two ends, then halvings of KM - KG
+/// down to [`KG_TOLERANCE_M`]); a criterion costs one unit per evaluation, the survivability
+/// requirement (`survivability`) two basins of the ship's grid cells x RK4 steps.
+pub fn cost(cond: &Condition, ship: &Ship, requirements: usize, survivability: bool) -> u128 {
+    let width = (cond.km - MIN_GM_M - cond.kg).abs().max(KG_TOLERANCE_M);
+    let evaluations = 2 + (width / KG_TOLERANCE_M).log2().ceil().max(0.0) as u128;
+    let steps = (ship.basin.duration / ship.basin.time_step).ceil().max(1.0) as u128;
+    let cells = ship.basin.grid[0] as u128 * ship.basin.grid[1] as u128;
+    let basins = if survivability { 2 * cells * steps } else { 0 };
+    evaluations * (requirements as u128 + basins)
 }
 
 /// Largest KG at which `req` is met, by bisection to [`KG_TOLERANCE_M`] between a KG that meets
@@ -330,7 +343,7 @@ pub fn limiting_kg(
 }
 
 /// The limits of every requirement and which one governs (the lowest limiting KG).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct KgLimits {
     /// One search per requirement, in the order given.
     pub limits: Vec<KgLimit>,

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The sharded study on a real Slurm cluster: installs Slurm and munge from the system packages,
 # starts a one-node cluster on localhost (munged, slurmctld, slurmd; every file in a temporary
-# directory), submits a small sweep as a job array with scripts/slurm/submit.sh, waits for the
-# dependent merge job, and compares the merged output with the unsharded run byte for byte.
+# directory), submits a small sweep and a small capsize diagram, each as a job array with
+# scripts/slurm/submit.sh, waits for the dependent merge jobs, and compares the merged outputs
+# with the unsharded runs byte for byte.
 # Every daemon it started is stopped on exit (trap). Skips, with a message saying why, when the
 # machine cannot run it (not root, no apt-get, packages not installable).
 #
@@ -172,43 +173,56 @@ state=$(sinfo -h -n localhost -o %T)
 [ "$state" = idle ] || fail "node localhost is '$state', not idle, 20 s after slurmd started"
 sinfo
 
-# The study: 3 cases, run as 3 shards, and the same study unsharded.
+# The studies: a sweep of 3 cases and a diagram of 3 periods, each run as 3 shards, and the
+# same studies unsharded.
 work=$tmp/work
 cd "$work"
 study=(sweep "$root/ships/coaster45.toml" --set bilge_keel.breadth_ratio=0,0.02,0.04
     --heights 0:2:1 --grid 16 --duration 60)
+diagram=(diagram "$root/ships/coaster45.toml" --frequency-ratios 0.8,1,1.2 --grid 16 --duration 60)
 n=3
-echo "== sbatch: job array of $n shards and a dependent merge"
+echo "== sbatch: a job array of $n shards and a dependent merge, for a sweep and for a diagram"
 ids=$(SBATCH_ARGS="--cpus-per-task=1" "$root/scripts/slurm/submit.sh" "$n" "$work/parts" \
     "$work/merged" "$capsize" "${study[@]}")
 read -r array merge <<< "$ids"
 jobs="$array $merge"
-echo "array job $array, merge job $merge"
+ids=$(SBATCH_ARGS="--cpus-per-task=1" "$root/scripts/slurm/submit.sh" "$n" "$work/parts-diagram" \
+    "$work/merged-diagram" "$capsize" "${diagram[@]}")
+read -r array_d merge_d <<< "$ids"
+jobs="$jobs $array_d $merge_d"
+echo "sweep: array job $array, merge job $merge; diagram: array job $array_d, merge job $merge_d"
 
 "$capsize" "${study[@]}" --out "$work/whole" --quiet > /dev/null
+"$capsize" "${diagram[@]}" --out "$work/whole-diagram" --quiet > /dev/null
 
 job_state() {
     scontrol show job -o "$1" 2> /dev/null | grep -o 'JobState=[A-Z_]*' | head -n 1 | cut -d= -f2
 }
 deadline=$((SECONDS + limit_s))
-while :; do
-    state=$(job_state "$merge")
-    case "$state" in
-    COMPLETED) break ;;
-    FAILED | CANCELLED | TIMEOUT | NODE_FAIL | OUT_OF_MEMORY | BOOT_FAIL | DEADLINE)
-        squeue
-        fail "merge job $merge ended $state" ;;
-    esac
-    [ $SECONDS -lt $deadline ] || { squeue; fail "merge job $merge still '$state' after $limit_s s"; }
-    sleep 1
+for job in "$merge" "$merge_d"; do
+    while :; do
+        state=$(job_state "$job")
+        case "$state" in
+        COMPLETED) break ;;
+        FAILED | CANCELLED | TIMEOUT | NODE_FAIL | OUT_OF_MEMORY | BOOT_FAIL | DEADLINE)
+            squeue
+            fail "merge job $job ended $state" ;;
+        esac
+        [ $SECONDS -lt $deadline ] || { squeue; fail "merge job $job still '$state' after $limit_s s"; }
+        sleep 1
+    done
+    echo "merge job $job completed after $((SECONDS - deadline + limit_s)) s"
 done
-echo "merge job $merge completed after $((SECONDS - deadline + limit_s)) s"
 
 for i in $(seq 0 $((n - 1))); do
-    [ -f "$work/parts/shard-$i/partial.json" ] || fail "shard $i wrote no partial.json"
+    [ -f "$work/parts/shard-$i/partial.json" ] || fail "sweep shard $i wrote no partial.json"
+    [ -f "$work/parts-diagram/shard-$i/partial.json" ] || fail "diagram shard $i wrote no partial.json"
 done
 for f in sweep.csv sweep_limits.csv summary.json sweep.png; do
-    cmp "$work/whole/$f" "$work/merged/$f" || fail "$f of the merged job array differs from the unsharded run"
+    cmp "$work/whole/$f" "$work/merged/$f" || fail "$f of the merged job array differs from the unsharded sweep"
 done
-echo "slurm test passed: $n shards on Slurm, merged, byte-identical to the unsharded sweep (sweep.csv, sweep_limits.csv, summary.json, sweep.png)"
+for f in diagram.csv diagram.png summary.json; do
+    cmp "$work/whole-diagram/$f" "$work/merged-diagram/$f" || fail "$f of the merged job array differs from the unsharded diagram"
+done
+echo "slurm test passed: $n shards on Slurm, merged, byte-identical to the unsharded sweep (sweep.csv, sweep_limits.csv, summary.json, sweep.png) and diagram (diagram.csv, diagram.png, summary.json)"
 echo "slurm: 1 passed, 0 failed"
