@@ -360,7 +360,15 @@ fn kg_limit_shards_merged_are_the_unsharded_search_byte_for_byte() {
             let shard = format!("{i}/3");
             let out = format!("parts/shard-{i}");
             let mut args = study.to_vec();
-            args.extend(["--shard", &shard, "--out", &out, "--quiet", "--threads", "1"]);
+            args.extend([
+                "--shard",
+                &shard,
+                "--out",
+                &out,
+                "--quiet",
+                "--threads",
+                "1",
+            ]);
             let o = run(&args, d);
             assert!(o.status.success(), "shard {shard}: {}", stderr(&o));
             out
@@ -377,7 +385,9 @@ fn kg_limit_shards_merged_are_the_unsharded_search_byte_for_byte() {
     assert!(b.iter().all(|(s, e)| (2..=3).contains(&(e - s))), "{b:?}");
 
     let o = run(
-        &["merge", &parts[2], &parts[0], &parts[1], "--out", "merged", "--json"],
+        &[
+            "merge", &parts[2], &parts[0], &parts[1], "--out", "merged", "--json",
+        ],
         d,
     );
     assert!(o.status.success(), "{}", stderr(&o));
