@@ -148,3 +148,116 @@ fn simulate_in_regular_waves_reports_the_harmonic_prediction_and_refuses_bad_inp
         assert!(!dir.path().join("bad").exists());
     }
 }
+
+/// polar.csv as (header, rows of fields).
+fn polar_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).expect("polar.csv");
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    // The note is the last field, quoted, and may hold commas.
+    let rows = lines
+        .map(|l| {
+            let (head, note) = l.split_once(",\"").unwrap();
+            let mut f: Vec<String> = head.split(',').map(str::to_string).collect();
+            f.push(note.trim_end_matches('"').to_string());
+            f
+        })
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn polar_rescales_the_beam_limit_at_zero_speed_and_flags_the_invalid_cases() {
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52.toml");
+    let o = run(
+        &[
+            "polar",
+            ship.to_str().unwrap(),
+            "--headings",
+            "0,30,90,150,210",
+            "--speeds-kn",
+            "0,14",
+            "--grid",
+            "16",
+            "--duration",
+            "120",
+            "--height-tolerance",
+            "0.2",
+            "--out",
+            "p",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = polar_csv(&dir.path().join("p/polar.csv"));
+    assert_eq!(
+        header.join(","),
+        "speed_kn,heading_deg,encounter_frequency_rad_s,encounter_period_s,beam_slope_factor,froude_number,wave_length_over_lpp,roll_over_encounter_period,limiting_height_m,method,parametric_roll,surf_riding,model_valid,note"
+    );
+    assert_eq!(rows.len(), 10);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (lim, method, surf, valid) = (
+        col("limiting_height_m"),
+        col("method"),
+        col("surf_riding"),
+        col("model_valid"),
+    );
+    // Zero speed: following and head seas have no excitation; 30, 150 and 210 deg are the beam
+    // limit over |sin mu| = 0.5 (to the rounding of sin 30 deg), or all not reached.
+    assert_eq!(rows[0][method], "no-excitation");
+    assert_eq!(rows[2][method], "beam-rescaling");
+    let beam: f64 = rows[2][lim]
+        .parse()
+        .expect("the coaster has a beam-sea limit");
+    let breaking = json(&dir.path().join("p/summary.json"))["breaking_height_m"]
+        .as_f64()
+        .unwrap();
+    for i in [1, 3, 4] {
+        assert_eq!(rows[i][method], "beam-rescaling");
+        if 2.0 * beam <= breaking {
+            let l: f64 = rows[i][lim].parse().unwrap();
+            assert!((l / (2.0 * beam) - 1.0).abs() < 1e-12, "{:?}", rows[i]);
+        } else {
+            assert_eq!(rows[i][lim], "", "above the breaking height");
+        }
+    }
+    // 14 kn in following seas: U cos 0 = 14 kn > 1.8 sqrt(50 m) = 12.7 kn, surf-riding flagged;
+    // at 30 deg off following 14 cos 30 = 12.1 kn is not. Beam and head seas are never flagged.
+    assert_eq!(rows[5][surf], "true");
+    assert_eq!(rows[5][valid], "false");
+    assert_eq!(rows[6][surf], "false");
+    assert_eq!(rows[7][surf], "false");
+    assert_eq!(rows[7][method], "direct");
+    assert!(rows[7][lim].parse::<f64>().is_ok(), "{:?}", rows[7]);
+    // Encounter frequency at 14 kn, 150 deg: omega + omega^2/g U cos 30 deg.
+    let s = json(&dir.path().join("p/summary.json"));
+    let omega = 2.0 * std::f64::consts::PI / s["wave_period_s"].as_f64().unwrap();
+    let we: f64 = rows[8][col("encounter_frequency_rad_s")].parse().unwrap();
+    let u = 14.0 * 1852.0 / 3600.0;
+    let expected = omega + omega * omega / 9.81 * u * (30f64).to_radians().cos();
+    assert!((we / expected - 1.0).abs() < 1e-3, "{we} {expected}");
+    assert!(
+        std::fs::metadata(dir.path().join("p/polar.png"))
+            .unwrap()
+            .len()
+            > 10_000
+    );
+    // Bad input: exit 1, the flag named, nothing written.
+    for (flag, value) in [("--headings", "0,360"), ("--speeds-kn", "-2")] {
+        let mut args = vec!["polar", ship.to_str().unwrap(), flag, value, "--out", "bad"];
+        if flag != "--headings" {
+            args.extend(["--headings", "90"]);
+        }
+        let o = run(&args, dir.path());
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        assert!(stderr(&o).contains(flag), "{}", stderr(&o));
+        assert!(!dir.path().join("bad").exists());
+    }
+}

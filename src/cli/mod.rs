@@ -11,6 +11,7 @@ pub mod diagram;
 pub mod kg_limit;
 pub mod load;
 pub mod merge;
+pub mod polar;
 pub mod progress;
 pub mod run;
 pub mod simulate;
@@ -64,6 +65,9 @@ pub enum Command {
     /// the irregular sea: CSV, pictures (roll against time, phase plane over the safe basin),
     /// statistics beside the linear prediction.
     Simulate(SimulateArgs),
+    /// The limiting (significant) wave height against heading, per speed: CSV and a polar
+    /// picture, with the cases where the 1-DOF model is not valid flagged.
+    Polar(PolarArgs),
     /// Combine the partial results of `--shard I/N` runs into the files the unsharded command
     /// writes (byte for byte), refusing shards of different studies, missing or duplicated ones.
     Merge(MergeArgs),
@@ -324,6 +328,35 @@ pub struct SimulateArgs {
     /// Output directory (default: capsize-out/<file stem>-simulate).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Print summary.json to stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub run: RunFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub set: SetFlags,
+}
+
+/// `capsize polar`.
+#[derive(Debug, Args)]
+pub struct PolarArgs {
+    /// Ship file.
+    pub ship: PathBuf,
+    /// Headings mu, deg (0 following, 90 beam from starboard, 180 head seas): a list
+    /// `0,45,90` or `start:stop:step`, each in [0, 360).
+    #[arg(long, value_name = "LIST|a:b:c", allow_hyphen_values = true)]
+    pub headings: String,
+    /// Ship speeds, kn: a list (default: `hull.speed_kn`).
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
+    pub speeds_kn: Option<String>,
+    /// Output directory (default: capsize-out/<file stem>-polar).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Width to which each limiting height of regular waves is bisected, m.
+    #[arg(long, value_name = "M", default_value_t = crate::study::assess::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
+    pub height_tolerance: f64,
     /// Print summary.json to stdout instead of the table.
     #[arg(long)]
     pub json: bool,

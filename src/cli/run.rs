@@ -14,6 +14,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::KgLimit(a) => a.run.threads,
         Command::Diagram(a) => a.run.threads,
         Command::Simulate(a) => a.run.threads,
+        Command::Polar(a) => a.run.threads,
         Command::Criteria(_) | Command::Coefficients(_) | Command::Merge(_) => None,
     };
     let pool = thread_pool(threads)?;
@@ -28,6 +29,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::KgLimit(a) => crate::cli::kg_limit::run(a),
         Command::Diagram(a) => crate::cli::diagram::run(a),
         Command::Simulate(a) => crate::cli::simulate::run(a),
+        Command::Polar(a) => crate::cli::polar::run(a),
     })
 }
 

@@ -22,6 +22,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{BLACK, Color, FontStyle, IntoFont, RGBColor, ShapeStyle, TextStyle, WHITE};
 
 mod diagram;
+pub mod polar;
 pub mod sea;
 pub use diagram::diagram_png;
 mod weather;
@@ -188,6 +189,8 @@ enum Mark {
     Swatch(RGBColor),
     /// A black ring around a white dot (`true`) or a solid black dot (an equilibrium on a basin).
     Ring(bool),
+    /// A diagonal cross (a flagged point).
+    Cross(RGBColor),
 }
 
 /// Draws a legend (one entry per mark, text lines under one another) in its own panel, so it
@@ -227,6 +230,11 @@ fn draw_legend(
                 if hollow {
                     area.draw(&Circle::new((24, cy), 4, WHITE.filled()))?;
                 }
+            }
+            Mark::Cross(c) => {
+                let s = c.stroke_width(3);
+                area.draw(&PathElement::new(vec![(16, cy - 8), (32, cy + 8)], s))?;
+                area.draw(&PathElement::new(vec![(16, cy + 8), (32, cy - 8)], s))?;
             }
             Mark::Swatch(c) => {
                 area.draw(&Rectangle::new([(12, cy - 9), (36, cy + 9)], c.filled()))?;

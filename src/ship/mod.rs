@@ -370,7 +370,7 @@ pub const MAX_GRID_CELLS: u128 = 100_000_000;
 /// Largest number of wave heights a range may expand to (guards against a tiny `step`).
 pub const MAX_HEIGHTS: usize = 10_000;
 /// Knot in m/s (1852 m per hour).
-const KNOT: f64 = 1852.0 / 3600.0;
+pub const KNOT: f64 = 1852.0 / 3600.0;
 /// Memory per basin cell used to size the refusal message, bytes (mask + work arrays).
 const BYTES_PER_CELL: f64 = 9.0;
 

@@ -2,13 +2,15 @@
 //! curves ([`survival`]), stochastic basins in irregular seas ([`stochastic`]), sweeps over
 //! ship-file keys ([`sweep`]), the splitting of a study into shards merged back exactly
 //! ([`shard`]), the search for the limiting heights ([`limit`]), the capsize diagram over wave
-//! periods ([`diagram`]), the limiting KG of a loading condition ([`kg_limit`]) and roll time
-//! histories from one start ([`simulate`]).
+//! periods ([`diagram`]), the limiting KG of a loading condition ([`kg_limit`]), roll time
+//! histories from one start ([`simulate`]) and the limiting height against heading and speed
+//! ([`polar`]).
 
 pub mod assess;
 pub mod diagram;
 pub mod kg_limit;
 pub mod limit;
+pub mod polar;
 pub mod shard;
 pub mod simulate;
 pub mod stochastic;
