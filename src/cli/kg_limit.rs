@@ -294,7 +294,7 @@ fn write_curve(
     curve: &[CaseOut],
     conds: &[CaseOut],
 ) -> Result<()> {
-    files::ensure_writable_dir(out)?;
+    let _lock = files::lock_dir(out)?;
     let ids: Vec<String> = requirements.iter().map(|r| r.id()).collect();
     let mut csv = String::from("displacement_t,km_m");
     for id in &ids {

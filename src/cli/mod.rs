@@ -14,6 +14,7 @@ pub mod merge;
 pub mod polar;
 pub mod progress;
 pub mod run;
+pub mod shell;
 pub mod simulate;
 pub mod sweep;
 
@@ -71,6 +72,39 @@ pub enum Command {
     /// Combine the partial results of `--shard I/N` runs into the files the unsharded command
     /// writes (byte for byte), refusing shards of different studies, missing or duplicated ones.
     Merge(MergeArgs),
+    /// Shell completions on stdout: `capsize completions bash > /etc/bash_completion.d/capsize`.
+    Completions(CompletionsArgs),
+    /// The man page capsize(1) in roff on stdout: `capsize man | man -l -`.
+    Man,
+}
+
+/// `capsize completions`.
+#[derive(Debug, Args)]
+pub struct CompletionsArgs {
+    /// The shell to complete for.
+    #[arg(value_enum)]
+    pub shell: CompletionShell,
+}
+
+/// Shells with completions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CompletionShell {
+    /// GNU bash.
+    Bash,
+    /// Z shell.
+    Zsh,
+    /// fish.
+    Fish,
+}
+
+/// Colours of the basin pictures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum PaletteChoice {
+    /// Hasanudin & Chen's white, green, blue, red.
+    #[default]
+    Paper,
+    /// Colour-blind safe (Okabe & Ito): white, yellow, blue, vermillion.
+    Colourblind,
 }
 
 /// Flags shared by the commands that compute basins.
@@ -138,6 +172,9 @@ pub struct AssessArgs {
     /// Print summary.json to stdout instead of the short human summary.
     #[arg(long)]
     pub json: bool,
+    /// Colours of the basin pictures.
+    #[arg(long, value_enum, default_value_t = PaletteChoice::Paper)]
+    pub palette: PaletteChoice,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,

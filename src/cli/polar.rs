@@ -151,7 +151,7 @@ pub fn run(args: PolarArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| default_out(&args.ship, "-polar"));
-    files::ensure_writable_dir(&out)?;
+    let _lock = files::lock_dir(&out)?;
     for w in &beam_model.warnings {
         eprintln!("warning: {w}");
     }

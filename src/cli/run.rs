@@ -15,7 +15,11 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Diagram(a) => a.run.threads,
         Command::Simulate(a) => a.run.threads,
         Command::Polar(a) => a.run.threads,
-        Command::Criteria(_) | Command::Coefficients(_) | Command::Merge(_) => None,
+        Command::Criteria(_)
+        | Command::Coefficients(_)
+        | Command::Merge(_)
+        | Command::Completions(_)
+        | Command::Man => None,
     };
     let pool = thread_pool(threads)?;
     pool.install(|| match cli.command {
@@ -30,6 +34,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Diagram(a) => crate::cli::diagram::run(a),
         Command::Simulate(a) => crate::cli::simulate::run(a),
         Command::Polar(a) => crate::cli::polar::run(a),
+        Command::Completions(a) => super::shell::print(&super::shell::completions_text(a.shell)),
+        Command::Man => super::shell::print(&super::shell::man_page()?),
     })
 }
 

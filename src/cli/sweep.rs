@@ -127,7 +127,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         ),
         None => default_out(&args.ship, "-sweep"),
     });
-    files::ensure_writable_dir(&out)?;
+    let _lock = files::lock_dir(&out)?;
 
     let mine = &cases[range.clone()];
     let total: usize = mine.iter().map(|c| assess::basin_requests(&c.ship)).sum();
@@ -489,7 +489,7 @@ pub fn merge(
         || default_out(Path::new(&merged.header.ship_file), "-sweep"),
         Path::to_path_buf,
     );
-    files::ensure_writable_dir(&out)?;
+    let _lock = files::lock_dir(&out)?;
     let done = write_merged(&merged, &out)?;
     done.print(json, &out, start.elapsed().as_secs_f64());
     Ok(())
