@@ -4,7 +4,7 @@
 //!
 //! | layer | module | owns |
 //! |---|---|---|
-//! | vocabulary | [`error`], [`rulebook`], [`monitor`] | errors, IMO criterion ids, progress/cancellation |
+//! | vocabulary | [`error`], [`rulebook`], [`monitor`], [`numbers`] | errors, IMO criterion ids, progress/cancellation, how numbers are written |
 //! | ship input | [`ship`] | the ship file as written, overrides, the validated ship in SI |
 //! | stability rules | [`stability`] | GZ fits, the IMO minimum ship, the IS Code criteria check |
 //! | roll model | [`roll`] | inertia, Ikeda damping, wave excitation, irregular seas, the roll equation, the Melnikov onset |
@@ -22,6 +22,7 @@ pub mod basin;
 pub mod cli;
 pub mod error;
 pub mod monitor;
+pub mod numbers;
 pub mod report;
 pub mod roll;
 pub mod rulebook;

@@ -1573,3 +1573,300 @@ fn diagram_writes_its_columns_and_the_worst_period() {
         capsize::report::plot::CHART_SIZE
     );
 }
+
+#[test]
+fn basin_out_dash_writes_the_grid_to_stdout() {
+    // docs/cli.md: `--out -` is the single stream on stdout; the same bytes as `--out FILE`,
+    // the summary line moves to stderr; with `--json` the grid is the `csv` field.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster45.toml");
+    let s = ship.to_str().unwrap();
+    let args = [
+        "--height",
+        "1",
+        "--grid",
+        "12",
+        "--duration",
+        "30",
+        "--quiet",
+    ];
+    let with = |extra: &[&str]| {
+        let mut a = vec!["basin", s];
+        a.extend(args);
+        a.extend(extra);
+        let o = run(&a, dir.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+        o
+    };
+    with(&["--out", "grid.csv"]);
+    let file = std::fs::read_to_string(dir.path().join("grid.csv")).unwrap();
+    assert_eq!(file.lines().count(), 12, "one row per roll rate");
+    let o = with(&["--out", "-"]);
+    assert_eq!(stdout(&o), file);
+    assert!(stderr(&o).contains("safe cells of 144"), "{}", stderr(&o));
+    assert!(!dir.path().join("-").exists(), "no file named `-`");
+    let o = with(&["--out", "-", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["csv"].as_str(), Some(file.as_str()));
+}
+
+/// Every number field of a CSV is already in the form `capsize::numbers::csv` writes (15
+/// significant digits at most, no representation noise).
+fn assert_tidy_numbers(path: &Path) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut numbers = 0;
+    for field in text.lines().skip(1).flat_map(|l| l.split(',')) {
+        if let Ok(x) = field.parse::<f64>() {
+            numbers += 1;
+            assert_eq!(field, capsize::numbers::csv(x), "{}", path.display());
+            let digits = field.trim_start_matches(['-', '0', '.']).replace('.', "");
+            assert!(digits.len() <= 15, "{field} in {}", path.display());
+        }
+    }
+    assert!(numbers > 0, "{} has numbers", path.display());
+}
+
+#[test]
+fn check_refuses_other_ships_and_sweep_tables_and_reports_pass() {
+    let dir = tempfile::tempdir().unwrap();
+    let c45 = ships().join("coaster45.toml");
+    let small = [
+        "--grid",
+        "16",
+        "--duration",
+        "40",
+        "--heights",
+        "0,1",
+        "--no-search",
+        "--quiet",
+    ];
+    let mut a = vec!["assess", c45.to_str().unwrap(), "--out", "base"];
+    a.extend(small);
+    let o = run(&a, dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let base = dir.path().join("base/survivability.csv");
+    let b = base.to_str().unwrap();
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("base/summary.json")).unwrap(),
+    )
+    .unwrap();
+    // SHA-256 of the file's bytes: 64 hex digits.
+    let sha = summary["ship_sha256"].as_str().unwrap();
+    assert_eq!(sha.len(), 64);
+    assert!(sha.chars().all(|c| c.is_ascii_hexdigit()));
+    // No Rust enum tags: the GZ input is a `source` string beside its fields, and no key
+    // anywhere is a capitalised variant name.
+    assert_eq!(summary["ship"]["gz"]["source"], "table");
+    assert_eq!(summary["ship"]["gz"]["fit_degree"], 7);
+    fn keys_lower(v: &serde_json::Value, path: &str) {
+        match v {
+            serde_json::Value::Object(m) => {
+                for (k, x) in m {
+                    assert!(
+                        !k.starts_with(|c: char| c.is_ascii_uppercase()),
+                        "{path}.{k}"
+                    );
+                    keys_lower(x, &format!("{path}.{k}"));
+                }
+            }
+            serde_json::Value::Array(a) => a.iter().for_each(|x| keys_lower(x, path)),
+            _ => {}
+        }
+    }
+    keys_lower(&summary, "");
+    assert_tidy_numbers(&base);
+
+    // The same ship passes, and says so in JSON.
+    let o = run(
+        &["check", c45.to_str().unwrap(), "--baseline", b, "--json"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["pass"], true);
+    assert_eq!(v["failures"], 0);
+    assert_eq!(v["ship_file_changed"], false);
+    assert_eq!(v["ship"], "Coaster 45 m (illustrative GZ)");
+    assert_eq!(v["program"], "capsize");
+    // A doctored baseline: pass false, exit 3.
+    let text = std::fs::read_to_string(&base).unwrap();
+    let doctored: Vec<String> = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i != 2 {
+                return l.to_string();
+            }
+            let mut c: Vec<String> = l.split(',').map(str::to_string).collect();
+            c[6] = (c[6].parse::<f64>().unwrap() + 5.0).to_string();
+            c.join(",")
+        })
+        .collect();
+    let dd = dir.path().join("base/doctored.csv");
+    std::fs::write(&dd, doctored.join("\n") + "\n").unwrap();
+    let o = run(
+        &[
+            "check",
+            c45.to_str().unwrap(),
+            "--baseline",
+            dd.to_str().unwrap(),
+            "--json",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["pass"], false);
+    assert_eq!(v["failures"], 1, "one mean_pct value moved by 5 points");
+
+    // Another ship: refused (exit 1) naming both ships and both files, nothing computed.
+    let c52 = ships().join("coaster52.toml");
+    let o = run(
+        &["check", c52.to_str().unwrap(), "--baseline", b],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let e = stderr(&o);
+    for needle in [
+        "\"Coaster 45 m (illustrative GZ)\"",
+        "\"Coaster 52 m (Maxsurf full load)\"",
+        "coaster45.toml",
+        "coaster52.toml",
+        sha,
+    ] {
+        assert!(e.contains(needle), "{needle}: {e}");
+    }
+    // The same ship with other bytes (a comment added) is compared and the edit is said.
+    let edited = dir.path().join("coaster45.toml");
+    std::fs::write(
+        &edited,
+        std::fs::read_to_string(&c45).unwrap() + "\n# edited\n",
+    )
+    .unwrap();
+    let o = run(
+        &["check", edited.to_str().unwrap(), "--baseline", b],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("has changed since the baseline"),
+        "{}",
+        stdout(&o)
+    );
+
+    // Sweep tables say what to do instead.
+    let mut a = vec![
+        "sweep",
+        c45.to_str().unwrap(),
+        "--set",
+        "hull.kg_m=2.9,3.0",
+        "--out",
+        "sw",
+    ];
+    a.extend(small);
+    let o = run(&a, dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    for (file, kind) in [
+        ("sweep.csv", "sweep.csv"),
+        ("sweep_limits.csv", "sweep_limits.csv"),
+    ] {
+        let p = dir.path().join("sw").join(file);
+        let o = run(
+            &[
+                "check",
+                c45.to_str().unwrap(),
+                "--baseline",
+                p.to_str().unwrap(),
+            ],
+            dir.path(),
+        );
+        assert_eq!(o.status.code(), Some(1), "{file}");
+        let e = stderr(&o);
+        assert!(
+            e.contains(&format!("is a sweep table (`{kind}`"))
+                && e.contains("`hull.kg_m`")
+                && e.contains("capsize assess SHIP --set KEY=VALUE"),
+            "{e}"
+        );
+    }
+    assert_tidy_numbers(&dir.path().join("sw/sweep.csv"));
+    assert_tidy_numbers(&dir.path().join("sw/sweep_limits.csv"));
+}
+
+#[test]
+fn criteria_json_says_what_made_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52.toml");
+    let o = run(&["criteria", ship.to_str().unwrap(), "--json"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["program"], "capsize");
+    assert_eq!(v["version"], env!("CARGO_PKG_VERSION"));
+    assert_eq!(v["ship"], "Coaster 52 m (Maxsurf full load)");
+    assert!(v["ship_file"].as_str().unwrap().ends_with("coaster52.toml"));
+    assert_eq!(v["results"].as_array().unwrap().len(), 6);
+}
+
+#[test]
+fn coefficients_print_the_ikeda_total_beside_its_components() {
+    // The total is the sum of friction, wave, eddy, bilge keel and lift (docs/method.md 3.2):
+    // checked on the printed numbers, to their rounding (5 significant digits in the model
+    // table, 7 at `--roll-amplitude-deg`).
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster45.toml");
+    let o = run(
+        &[
+            "coefficients",
+            ship.to_str().unwrap(),
+            "--roll-amplitude-deg",
+            "15",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let nums = |l: &str| -> Vec<f64> {
+        l.split_whitespace()
+            .filter_map(|w| w.parse::<f64>().ok())
+            .collect()
+    };
+    let mut rows = 0;
+    for line in text.lines() {
+        let n = nums(line);
+        let tagged =
+            line.contains("(nondimensional B44^)") || line.contains("(N m s/rad)") && n.len() >= 6;
+        if tagged {
+            // [phi_a,] B_F, B_W, B_E, B_BK, B_L, total
+            let v = &n[n.len() - 6..];
+            let sum: f64 = v[..5].iter().sum();
+            assert!((v[5] - sum).abs() <= 3e-4 * v[5], "{line}");
+            rows += 1;
+        }
+    }
+    assert_eq!(
+        rows, 4,
+        "two amplitudes, nondimensional and dimensional: {text}"
+    );
+    let at = text
+        .split("Simplified Ikeda at phi_a = 15.000 deg")
+        .nth(1)
+        .expect("the table at the requested amplitude");
+    let component = |name: &str| -> [f64; 2] {
+        let line = at
+            .lines()
+            .find(|l| l.trim_start().starts_with(name) && nums(l).len() == 2)
+            .unwrap_or_else(|| panic!("{name} row: {text}"));
+        let n = nums(line);
+        [n[0], n[1]]
+    };
+    let total = component("total");
+    let parts = ["friction", "wave", "eddy", "bilge keel", "lift"].map(component);
+    for k in 0..2 {
+        let sum: f64 = parts.iter().map(|p| p[k]).sum();
+        assert!(
+            (total[k] - sum).abs() <= 3e-6 * total[k],
+            "{total:?} vs {sum}"
+        );
+    }
+}

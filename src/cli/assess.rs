@@ -27,6 +27,8 @@ struct Summary<'a> {
     version: &'static str,
     command: String,
     ship_file: String,
+    /// SHA-256 of the ship file's bytes (`check` refuses a baseline of another ship by it).
+    ship_sha256: String,
     /// The `[[condition]]` assessed (absent when the file lists none).
     #[serde(skip_serializing_if = "Option::is_none")]
     condition: Option<&'a str>,
@@ -193,6 +195,7 @@ fn assess_one(
         version: crate::VERSION,
         command: "assess".into(),
         ship_file: origin(&args.ship),
+        ship_sha256: ship_sha256(&args.ship)?,
         condition,
         overrides,
         threads: rayon::current_num_threads(),

@@ -30,6 +30,7 @@ struct BasinOut<'a> {
     early_exit: EarlyExitOut,
     conventions: Conventions,
     warnings: &'a [String],
+    /// The grid CSV, with `--out -` (stdout carries the JSON, so the grid goes inside it).
     #[serde(skip_serializing_if = "Option::is_none")]
     csv: Option<String>,
 }
@@ -67,7 +68,10 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
     for w in model.warnings.iter().chain(&warnings) {
         eprintln!("warning: {w}");
     }
-    if let Some(out) = &args.out {
+    // `--out -`: the grid is the single stream on stdout (inside the JSON with `--json`).
+    let to_stdout = args.out.as_deref() == Some(std::path::Path::new("-"));
+    let file_out = args.out.as_ref().filter(|_| !to_stdout);
+    if let Some(out) = file_out {
         if out.is_dir() {
             return Err(input_err!(
                 "`--out` `{}` is a directory; give the path of the CSV file to write",
@@ -85,7 +89,7 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
     let b = b?;
     let seconds = start.elapsed().as_secs_f64();
     crate::cli::progress::check_interrupt()?;
-    if let Some(out) = &args.out {
+    if let Some(out) = file_out {
         // Through an `OutputSet`, which creates the directory checked above.
         let mut files = OutputSet::new();
         files.add(out.clone(), b.to_csv().into_bytes());
@@ -119,11 +123,11 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
             },
             conventions: conventions(ship.imo.reference),
             warnings: &warnings,
-            csv: None,
+            csv: to_stdout.then(|| b.to_csv()),
         };
         print!("{}", to_json(&o)?);
     } else {
-        println!(
+        let summary = format!(
             "{} ship, H = {} m: {} safe cells of {}, safe area {:.6} rad^2/s ({}x{} grid, {} s, dt {} s; {})",
             which.id(),
             args.height,
@@ -135,15 +139,21 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
             b.integration.duration,
             b.integration.dt,
             FORCING_CONVENTION
-        );
-        println!(
-            "time {:.3} s on {} threads ({:.3e} point-steps/s)",
+        ) + &format!(
+            "\ntime {:.3} s on {} threads ({:.3e} point-steps/s)",
             seconds,
             rayon::current_num_threads(),
             b.point_steps as f64 / seconds.max(1e-9)
         );
-        if let Some(out) = &args.out {
-            println!("grid written to {}", out.display());
+        if to_stdout {
+            // stdout is the grid alone, so the summary goes to stderr.
+            print!("{}", b.to_csv());
+            eprintln!("{summary}");
+        } else {
+            println!("{summary}");
+            if let Some(out) = file_out {
+                println!("grid written to {}", out.display());
+            }
         }
     }
     Ok(())

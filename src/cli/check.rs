@@ -8,7 +8,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::load::{apply_overrides, origin, read_table, to_json};
+use super::load::{apply_overrides, origin, read_table, ship_sha256, to_json};
 use crate::basin::BasinCache;
 use crate::cli::CheckArgs;
 use crate::cli::progress::Progress;
@@ -30,7 +30,11 @@ pub struct Baseline {
     pub rows: Vec<Vec<f64>>,
 }
 
-/// Parse a baseline `survivability.csv`; anything else is an input error saying why.
+/// What to do with a table of `sweep` instead of one design's survivability.csv.
+const SWEEP_ADVICE: &str = "`check` compares one design: run `capsize assess SHIP --set KEY=VALUE` for the case to keep as the baseline and give its `survivability.csv`, or compare sweeps by running the sweep again and diffing `sweep.csv` (the same inputs give the same bytes)";
+
+/// Parse a baseline `survivability.csv`; anything else is an input error saying why (a table
+/// of `sweep` says what to do instead).
 pub fn parse_baseline(text: &str, name: &str) -> Result<Baseline> {
     let mut reader = csv::ReaderBuilder::new().from_reader(text.as_bytes());
     let header: Vec<String> = reader
@@ -39,6 +43,21 @@ pub fn parse_baseline(text: &str, name: &str) -> Result<Baseline> {
         .iter()
         .map(str::to_string)
         .collect();
+    // sweep.csv: the swept keys, then the survivability columns; sweep_limits.csv: the keys,
+    // then the limits of each case.
+    let at = |c: &str| header.iter().position(|h| h == c);
+    if let Some(i) = at("wave_height_m").filter(|&i| i > 0) {
+        return Err(input_err!(
+            "`{name}` is a sweep table (`sweep.csv`: one row per case and wave height, swept keys {} before `wave_height_m`); {SWEEP_ADVICE}",
+            keys(&header[..i])
+        ));
+    }
+    if let (Some(i), Some(_)) = (at("limiting_wave_height_m"), at("criteria_pass")) {
+        return Err(input_err!(
+            "`{name}` is a sweep table (`sweep_limits.csv`: one row per case, swept keys {}); {SWEEP_ADVICE}",
+            keys(&header[..i])
+        ));
+    }
     for c in REQUIRED {
         if !header.iter().any(|h| h == c) {
             return Err(input_err!(
@@ -70,6 +89,14 @@ pub fn parse_baseline(text: &str, name: &str) -> Result<Baseline> {
     Ok(Baseline { header, rows })
 }
 
+/// `a`, `b` in backticks.
+fn keys(k: &[String]) -> String {
+    k.iter()
+        .map(|k| format!("`{k}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 impl Baseline {
     fn column(&self, name: &str) -> Option<Vec<f64>> {
         let i = self.header.iter().position(|h| h == name)?;
@@ -96,11 +123,58 @@ pub struct Deviation {
 
 #[derive(Serialize)]
 struct CheckOut<'a> {
+    program: &'static str,
+    version: &'static str,
+    ship: &'a str,
+    ship_file: String,
+    ship_sha256: &'a str,
     baseline: String,
+    /// The ship file named by the baseline's summary.json, when it is there.
+    baseline_ship_file: Option<&'a str>,
+    /// Its SHA-256 as recorded there (absent in summaries written before it was recorded).
+    baseline_ship_sha256: Option<&'a str>,
+    /// The ship file's bytes differ from those the baseline was computed from (same ship name):
+    /// deviations may come from that edit.
+    ship_file_changed: bool,
     tolerance_pct_points: f64,
     settings_from: &'a str,
     deviations: &'a [Deviation],
     failures: usize,
+    /// No value beyond the tolerance (the exit code is 0).
+    pass: bool,
+}
+
+/// Who wrote a baseline, from its summary.json.
+#[derive(Debug, Default)]
+struct Provenance<'a> {
+    ship: Option<&'a str>,
+    ship_file: Option<&'a str>,
+    ship_sha256: Option<&'a str>,
+}
+
+impl<'a> Provenance<'a> {
+    fn of(summary: &'a serde_json::Value) -> Self {
+        let text = |v: Option<&'a serde_json::Value>| v.and_then(serde_json::Value::as_str);
+        Provenance {
+            ship: text(summary.get("ship").and_then(|s| s.get("name"))),
+            ship_file: text(summary.get("ship_file")),
+            ship_sha256: text(summary.get("ship_sha256")),
+        }
+    }
+}
+
+/// A baseline made for another ship is refused, naming both: its summary.json names a ship
+/// other than the ship file's `name`. The same ship with other bytes (an edited file) is
+/// compared, and said (returns true).
+fn same_ship(base: &Provenance, baseline: &str, ship: &str, file: &str, sha: &str) -> Result<bool> {
+    let base_sha = base.ship_sha256.unwrap_or("not recorded");
+    let base_file = base.ship_file.unwrap_or("not recorded");
+    match base.ship {
+        Some(name) if name != ship => Err(input_err!(
+            "`{baseline}` was made for the ship \"{name}\" (ship file `{base_file}`, SHA-256 {base_sha}), not for \"{ship}\" (`{file}`, SHA-256 {sha}); give the ship file the baseline was made for, or make a baseline for this ship with `capsize assess {file}`"
+        )),
+        _ => Ok(base.ship_sha256.is_some_and(|b| b != sha)),
+    }
 }
 
 /// Copy the grid and integration settings recorded in a `summary.json` into the ship table.
@@ -200,9 +274,18 @@ pub fn run(args: CheckArgs) -> Result<()> {
         .expect("checked by parse_baseline");
 
     let mut table = read_table(&args.ship)?;
+    let ship_name = table
+        .get("name")
+        .and_then(|v| v.as_str())
+        .unwrap_or("ship")
+        .to_string();
+    let sha = ship_sha256(&args.ship)?;
     let summary_path = args.baseline.with_file_name("summary.json");
-    let settings_from = match read_summary(&summary_path)? {
-        Some(s) if settings_from_summary(&mut table, &s)? => {
+    let summary = read_summary(&summary_path)?;
+    let base = summary.as_ref().map(Provenance::of).unwrap_or_default();
+    let changed = same_ship(&base, &name, &ship_name, &origin(&args.ship), &sha)?;
+    let settings_from = match &summary {
+        Some(s) if settings_from_summary(&mut table, s)? => {
             "the baseline's summary.json (flags override)"
         }
         _ => "the ship file (no summary.json beside the baseline; flags override)",
@@ -235,14 +318,30 @@ pub fn run(args: CheckArgs) -> Result<()> {
         print!(
             "{}",
             to_json(&CheckOut {
+                program: "capsize",
+                version: crate::VERSION,
+                ship: &ship.name,
+                ship_file: origin(&args.ship),
+                ship_sha256: &sha,
                 baseline: name.clone(),
+                baseline_ship_file: base.ship_file,
+                baseline_ship_sha256: base.ship_sha256,
+                ship_file_changed: changed,
                 tolerance_pct_points: args.tolerance,
                 settings_from,
                 deviations: &deviations,
                 failures,
+                pass: failures == 0,
             })?
         );
     } else {
+        if changed {
+            println!(
+                "note: `{}` has changed since the baseline was made (SHA-256 {sha}, the baseline's summary.json records {}); deviations may come from that edit",
+                origin(&args.ship),
+                base.ship_sha256.unwrap_or_default()
+            );
+        }
         print!("{}", report(&deviations, args.tolerance, settings_from));
     }
     if failures > 0 {

@@ -14,10 +14,15 @@ use crate::stability::criteria::CriteriaReport;
 use crate::stability::weather::{self, Rules, WeatherReport};
 use crate::{Error, Result};
 
-/// `capsize criteria --json`: the 2.2 report's fields at the top level, as before 2.3 existed,
-/// then the weather criterion.
+/// `capsize criteria --json`: what made it (`program`, `version`, `ship`, `ship_file`, as every
+/// JSON output), the 2.2 report's fields at the top level, as before 2.3 existed, then the
+/// weather criterion.
 #[derive(Serialize)]
 struct CriteriaOut<'a> {
+    program: &'static str,
+    version: &'static str,
+    ship: &'a str,
+    ship_file: String,
     #[serde(flatten)]
     is_code_2_2: &'a CriteriaReport,
     /// 2.3 (or SGISC Level 1), `null` without `[wind]`.
@@ -53,6 +58,10 @@ pub fn run(args: cli::CriteriaArgs) -> Result<()> {
     };
     if args.json {
         let out = CriteriaOut {
+            program: "capsize",
+            version: crate::VERSION,
+            ship: &ship.name,
+            ship_file: origin(&args.ship),
             is_code_2_2: report,
             weather: weather.as_ref(),
             weather_note: weather.is_none().then_some(NO_WIND),
@@ -142,6 +151,7 @@ fn criteria_of_conditions(
             to_json(&serde_json::json!({
                 "program": "capsize",
                 "version": crate::VERSION,
+                "ship": ships.first().map(|(_, s, _)| s.name.as_str()),
                 "ship_file": origin(&args.ship),
                 "conditions": rows,
             }))?

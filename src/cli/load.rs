@@ -23,6 +23,14 @@ pub(crate) fn origin(path: &Path) -> String {
 }
 
 /// Read a ship file into a TOML table (the layer where overrides are applied).
+/// Lower-case hex SHA-256 of the ship file's bytes, as `summary.json` records it
+/// (`ship_sha256`) and `check` compares it.
+pub fn ship_sha256(path: &Path) -> Result<String> {
+    Ok(crate::study::shard::sha256_hex(
+        ship::read_text(path)?.as_bytes(),
+    ))
+}
+
 pub fn read_table(path: &Path) -> Result<toml::Table> {
     let text = ship::read_text(path)?;
     shipfile::parse_table(&text, &origin(path))

@@ -255,8 +255,9 @@ pub struct BasinArgs {
     /// Which ship.
     #[arg(long = "ship", value_enum, default_value_t = ShipChoice::Real)]
     pub ship_kind: ShipChoice,
-    /// Write the grid CSV here (one row per rate, top row = highest rate; 1 safe, 0 capsized).
-    #[arg(long, value_name = "FILE")]
+    /// Write the grid CSV here (one row per rate, top row = highest rate; 1 safe, 0 capsized);
+    /// `-` writes it to stdout (with `--json`, as the `csv` field of the JSON).
+    #[arg(long, value_name = "FILE|-")]
     pub out: Option<PathBuf>,
     /// JSON on stdout.
     #[arg(long)]

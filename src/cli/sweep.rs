@@ -350,11 +350,15 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
     let mut cases = Vec::new();
     for (c, reused) in merged.results.iter().zip(&reuse) {
         let rows = c.survivability_rows()?;
-        let values: String = c.values.iter().map(|v| format!("{v},")).collect();
+        let values: String = c
+            .values
+            .iter()
+            .map(|&v| crate::numbers::csv(v) + ",")
+            .collect();
         for r in &rows {
             let _ = writeln!(long, "{values}{}", r.csv_fields());
         }
-        let fmt = |h: Option<f64>| h.map_or(String::new(), |h| h.to_string());
+        let fmt = crate::numbers::csv_opt;
         let s = c.search.as_ref();
         let _ = writeln!(
             limits,

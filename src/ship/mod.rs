@@ -177,22 +177,47 @@ impl BilgeKeel {
     }
 }
 
-/// The righting lever as the file gives it.
-#[derive(Debug, Clone, Serialize)]
+/// The righting lever as the file gives it. Serialised without a Rust enum tag: a `source`
+/// string (`"table"` or `"polynomial"`) beside the fields of that source.
+#[derive(Debug, Clone)]
 pub enum GzInput {
     /// A table to be fitted by an odd polynomial of `fit_degree`.
     Table {
-        /// Heel angles, rad, strictly increasing, starting at or above 0.
-        #[serde(rename = "heel_rad")]
+        /// Heel angles, rad, strictly increasing, starting at or above 0 (`heel_rad`).
         heel: Vec<f64>,
-        /// Righting levers, m.
-        #[serde(rename = "gz_m")]
+        /// Righting levers, m (`gz_m`).
         gz: Vec<f64>,
         /// Odd degree of the fit (default 5).
         fit_degree: usize,
     },
-    /// Odd coefficients c1, c3, c5, ... (GZ in m, heel in rad).
+    /// Odd coefficients c1, c3, c5, ... (GZ in m, heel in rad; `coefficients`).
     Polynomial(Vec<f64>),
+}
+
+impl Serialize for GzInput {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        match self {
+            GzInput::Table {
+                heel,
+                gz,
+                fit_degree,
+            } => {
+                let mut m = s.serialize_struct("GzInput", 4)?;
+                m.serialize_field("source", "table")?;
+                m.serialize_field("heel_rad", heel)?;
+                m.serialize_field("gz_m", gz)?;
+                m.serialize_field("fit_degree", fit_degree)?;
+                m.end()
+            }
+            GzInput::Polynomial(c) => {
+                let mut m = s.serialize_struct("GzInput", 2)?;
+                m.serialize_field("source", "polynomial")?;
+                m.serialize_field("coefficients", c)?;
+                m.end()
+            }
+        }
+    }
 }
 
 /// `[roll]` overrides (SI). `None` means "estimate it".

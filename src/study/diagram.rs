@@ -74,19 +74,19 @@ pub struct DiagramRow {
 }
 
 impl DiagramRow {
-    /// The row as CSV fields (shortest round-trip floats, empty for `None`).
+    /// The row as CSV fields ([`crate::numbers::csv`], empty for `None`).
     pub fn csv_fields(&self) -> String {
-        let f = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+        use crate::numbers::{csv, csv_opt as f};
         [
-            self.period_s.to_string(),
-            self.omega_rad_s.to_string(),
-            self.frequency_ratio.to_string(),
+            csv(self.period_s),
+            csv(self.omega_rad_s),
+            csv(self.frequency_ratio),
             f(self.limiting_height_m),
             f(self.gim50_height_m),
             f(self.rest_capsize_height_m),
             f(self.melnikov_moment_n_m),
             f(self.melnikov_height_m),
-            self.breaking_height_m.to_string(),
+            csv(self.breaking_height_m),
         ]
         .join(",")
     }

@@ -237,6 +237,7 @@ fn statistics_of(runs: &[(&Trajectory, [f64; 2])], t0: f64) -> Statistics {
 /// `roll.csv`: one row per time step (the start at t = 0 first), per run the roll angle, the
 /// roll rate and the roll moment, empty after a capsize.
 pub fn to_csv(sim: &Simulation) -> String {
+    use crate::numbers::csv;
     let mut out = String::from("time_s");
     let suffix = |r: &Run| r.realisation.map_or(String::new(), |j| format!("_r{j}"));
     for r in &sim.runs {
@@ -252,7 +253,7 @@ pub fn to_csv(sim: &Simulation) -> String {
     let (dt, n) = (first.trajectory.dt, first.trajectory.n_steps);
     for k in 0..=n {
         let t = k as f64 * dt;
-        out.push_str(&format!("{t}"));
+        out.push_str(&csv(t));
         for r in &sim.runs {
             let state = match k {
                 0 => Some(r.start),
@@ -261,7 +262,7 @@ pub fn to_csv(sim: &Simulation) -> String {
             match state {
                 Some([x, v]) => {
                     let m = moment_at(&r.moment, t);
-                    out.push_str(&format!(",{x},{v},{m}"));
+                    out.push_str(&format!(",{},{},{}", csv(x), csv(v), csv(m)));
                 }
                 None => out.push_str(",,,"),
             }

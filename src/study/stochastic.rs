@@ -196,13 +196,26 @@ impl SeaHeight {
     }
 }
 
-/// `stochastic.csv` for the heights computed.
+/// `stochastic.csv` for the heights computed, numbers as [`crate::numbers::csv`] writes them.
 pub fn to_csv(heights: &[SeaHeight]) -> String {
     let mut w = csv::Writer::from_writer(Vec::new());
     for h in heights {
         w.serialize(h.row()).expect("plain numbers serialise");
     }
-    String::from_utf8(w.into_inner().expect("in-memory writer")).expect("CSV is UTF-8")
+    let raw = w.into_inner().expect("in-memory writer");
+    // The header and the fields as serde wrote them, every number rewritten by the one rule.
+    let mut r = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(raw.as_slice());
+    let mut out = csv::Writer::from_writer(Vec::new());
+    for record in r.records() {
+        let record = record.expect("the CSV just written reads back");
+        let fields = record
+            .iter()
+            .map(|f| f.parse::<f64>().map_or(f.to_string(), crate::numbers::csv));
+        out.write_record(fields).expect("in-memory writer");
+    }
+    String::from_utf8(out.into_inner().expect("in-memory writer")).expect("CSV is UTF-8")
 }
 
 /// The transient discarded before the Poisson fit: three decay times 1 / (zeta omega_n) of the

@@ -83,9 +83,9 @@ impl SurvivabilityRow {
         }
     }
 
-    /// The row as CSV fields (shortest round-trip floats).
+    /// The row as CSV fields ([`crate::numbers::csv`]).
     pub fn csv_fields(&self) -> String {
-        self.values().map(|v| v.to_string()).join(",")
+        self.values().map(crate::numbers::csv).join(",")
     }
 }
 

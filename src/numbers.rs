@@ -1,0 +1,63 @@
+//! How numbers are written to CSV files: rounded to 15 significant digits, then in the shortest
+//! form that reads back to that rounded value. 15 digits is what an f64 always carries through a
+//! decimal round trip, so nothing a computation resolves is lost, while the one or two units in
+//! the last place that binary arithmetic adds (0.1 + 0.2 = 0.30000000000000004, 2.76 read back
+//! as 2.7600000000000002) are not written. Every CSV of capsize uses this one rule.
+
+/// `x` for a CSV field: 15 significant digits, shortest round-trip; `NaN`, `inf`, `-inf` as Rust
+/// writes them; -0 as 0.
+pub fn csv(x: f64) -> String {
+    if !x.is_finite() {
+        return x.to_string();
+    }
+    // `{:.14e}` is 15 significant digits; parsing it back gives the nearest f64 of the rounded
+    // decimal, which `Display` writes in its shortest round-trip form.
+    let rounded: f64 = format!("{x:.14e}")
+        .parse()
+        .expect("a formatted finite f64 parses");
+    if rounded == 0.0 {
+        "0".to_string()
+    } else {
+        rounded.to_string()
+    }
+}
+
+/// An optional number: empty when absent.
+pub fn csv_opt(x: Option<f64>) -> String {
+    x.map_or(String::new(), csv)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::csv;
+
+    #[test]
+    fn representation_noise_is_not_written() {
+        // Expected strings: the decimal the computation meant (IEEE 754 sums shown in the
+        // comments) and exact values unchanged.
+        assert_eq!(csv(0.1 + 0.2), "0.3"); // 0.30000000000000004
+        assert_eq!(csv(2.7600000000000002), "2.76");
+        assert_eq!(csv(1.0000000000000002), "1");
+        assert_eq!(csv(3.0 * 1.1), "3.3"); // 3.3000000000000003
+        assert_eq!(csv(0.25), "0.25");
+        assert_eq!(csv(200.0), "200");
+        assert_eq!(csv(-0.0), "0");
+        assert_eq!(csv(-1.5e-7), "-0.00000015");
+        assert_eq!(csv(6.73947e6), "6739470");
+        // 15 significant digits of a genuinely long value are kept.
+        assert_eq!(csv(1.0 / 3.0), "0.333333333333333");
+        assert_eq!(csv(130.18867924528303), "130.188679245283");
+        assert_eq!(csv(f64::NAN), "NaN");
+        assert_eq!(csv(f64::INFINITY), "inf");
+        // What is written reads back within half a unit of the 15th digit.
+        for x in [
+            std::f64::consts::PI,
+            1e-300,
+            123456.789012345678,
+            9.999999999999999e22,
+        ] {
+            let back: f64 = csv(x).parse().unwrap();
+            assert!(((back - x) / x).abs() <= 5e-15, "{x} -> {}", csv(x));
+        }
+    }
+}
