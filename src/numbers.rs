@@ -53,8 +53,8 @@ mod tests {
         for x in [
             std::f64::consts::PI,
             1e-300,
-            123456.789012345678,
-            9.999999999999999e22,
+            123456.78901234567,
+            9.99999999999999e22,
         ] {
             let back: f64 = csv(x).parse().unwrap();
             assert!(((back - x) / x).abs() <= 5e-15, "{x} -> {}", csv(x));
