@@ -1567,7 +1567,17 @@ fn diagram_writes_its_columns_and_the_worst_period() {
         .filter(|r| !r[3].is_empty())
         .map(|r| (r[3].parse::<f64>().unwrap(), r[0].parse::<f64>().unwrap()))
         .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a });
-    assert_eq!((smallest, worst), min);
+    // CSV numbers carry 15 significant digits (docs/cli.md), summary.json every bit.
+    assert!(
+        (smallest - min.0).abs() <= 1e-14 * smallest,
+        "{smallest} vs {}",
+        min.0
+    );
+    assert!(
+        (worst - min.1).abs() <= 1e-14 * worst,
+        "{worst} vs {}",
+        min.1
+    );
     assert_eq!(
         png_size(&dir.path().join("d/diagram.png")),
         capsize::report::plot::CHART_SIZE

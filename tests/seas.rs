@@ -92,7 +92,12 @@ fn simulate_writes_histories_statistics_and_the_prediction() {
         .map(|v| v.parse().unwrap())
         .collect();
     assert_eq!(first[0], 0.0);
-    assert_eq!(first[1], 5f64.to_radians());
+    // CSV numbers carry 15 significant digits (docs/cli.md).
+    assert!(
+        (first[1] - 5f64.to_radians()).abs() <= 1e-15,
+        "{}",
+        first[1]
+    );
     assert_eq!(csv.lines().count(), 1 + 1 + 4000);
     let png = dir.path().join("s/roll.png");
     assert!(std::fs::metadata(png).unwrap().len() > 10_000);
