@@ -51,6 +51,26 @@ impl BasinCache {
         }
     }
 
+    /// A cache for one of several parallel tasks: it knows every basin known here now and
+    /// counts its own requests from zero. [`BasinCache::join`] takes it back.
+    pub fn fork(&self) -> Self {
+        BasinCache {
+            basins: self.basins.clone(),
+            options: self.options,
+            computed: 0,
+            reused: 0,
+        }
+    }
+
+    /// Take back a fork: the basins it computed and the counts of its requests.
+    pub fn join(&mut self, fork: BasinCache) {
+        for (key, basin) in fork.basins {
+            self.basins.entry(key).or_insert(basin);
+        }
+        self.computed += fork.computed;
+        self.reused += fork.reused;
+    }
+
     /// The basin for these inputs, computed if not already known.
     pub fn get(
         &mut self,

@@ -167,17 +167,9 @@ pub fn run(args: DiagramArgs) -> Result<()> {
 
     let progress = Progress::new(0, args.run.quiet);
     let mut cache = BasinCache::with_options(args.run.basin_options());
-    let mut results = Vec::with_capacity(range.len());
-    for (ship, model) in &cases[range.clone()] {
-        match diagram::row(ship, model, &mut cache, &progress, tolerance) {
-            Ok(r) => results.push(DiagramCase::from(&r)),
-            Err(e) => {
-                progress.finish();
-                return Err(e);
-            }
-        }
-    }
+    let rows = diagram::rows(&cases[range.clone()], &mut cache, &progress, tolerance);
     progress.finish();
+    let results: Vec<DiagramCase> = rows?.iter().map(DiagramCase::from).collect();
     crate::cli::progress::check_interrupt()?;
     let partial = Partial {
         header,
@@ -197,7 +189,11 @@ pub fn run(args: DiagramArgs) -> Result<()> {
     }
     let merged = shard::whole(partial)?;
     let done = write_merged(&merged, &out)?;
-    if (done.computed, done.reused) != (cache.computed, cache.reused) {
+    // Periods run in parallel on forks of one cache: every request is counted, and a basin
+    // two periods share (only if they repeat one forcing) may be computed twice, never less.
+    if done.computed + done.reused != cache.computed + cache.reused
+        || done.computed > cache.computed
+    {
         return Err(crate::Error::Internal(format!(
             "the basin keys count ({}, {}) (distinct, reused) but the cache did ({}, {})",
             done.computed, done.reused, cache.computed, cache.reused

@@ -368,6 +368,45 @@ pub fn row(
     })
 }
 
+/// The rows of several periods, in order, each `(ship, model)` built for its period.
+///
+/// The periods are independent searches, so they run in parallel (each period's basins are
+/// themselves computed in parallel; running periods side by side also spreads the serial part
+/// of each basin, the certification of its trapping regions, over the cores). The first period
+/// runs alone and fills `cache` with the calm basins every period shares; the others then work
+/// on forks of it. No two periods share a forced basin (their frequencies differ), so the rows
+/// and the basins are those of a serial run, bit for bit, for any thread count; the counts of
+/// `cache` equal a serial run's too, except where two periods repeat one forcing, which a
+/// serial run would compute once.
+pub fn rows(
+    cases: &[(Ship, RollModel)],
+    cache: &mut BasinCache,
+    monitor: &dyn Monitor,
+    tolerance: f64,
+) -> Result<Vec<DiagramRow>> {
+    use rayon::prelude::*;
+    let Some(((ship, model), rest)) = cases.split_first() else {
+        return Ok(Vec::new());
+    };
+    let first = row(ship, model, cache, monitor, tolerance)?;
+    let seed: &BasinCache = cache;
+    let others: Vec<(DiagramRow, BasinCache)> = rest
+        .par_iter()
+        .map(|(ship, model)| {
+            let mut fork = seed.fork();
+            let r = row(ship, model, &mut fork, monitor, tolerance)?;
+            Ok((r, fork))
+        })
+        .collect::<Result<_>>()?;
+    let mut rows = Vec::with_capacity(cases.len());
+    rows.push(first);
+    for (r, fork) in others {
+        cache.join(fork);
+        rows.push(r);
+    }
+    Ok(rows)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -434,6 +473,46 @@ time_step_s = 0.05
             if let Some(h) = r.limiting_height_m {
                 assert!(h <= r.breaking_height_m);
             }
+        }
+    }
+
+    #[test]
+    fn periods_in_parallel_give_the_serial_rows_and_counts_for_any_thread_count() {
+        // The serial loop over periods is the reference: `rows` must return the same rows bit
+        // for bit (compared through their exact JSON, shortest round-trip floats) and the same
+        // (computed, reused) counts, on 1 and on 3 threads.
+        let (_, base) = cubic_ship(None);
+        let omega_n = base.real.omega_n;
+        let cases: Vec<(Ship, RollModel)> = [0.8, 1.0, 1.2]
+            .iter()
+            .map(|r| cubic_ship(Some(2.0 * std::f64::consts::PI / (r * omega_n))))
+            .collect();
+        let mut serial = BasinCache::new();
+        let expected: Vec<String> = cases
+            .iter()
+            .map(|(s, m)| {
+                let r = row(s, m, &mut serial, &Silent, 0.05).unwrap();
+                serde_json::to_string(&DiagramCase::from(&r)).unwrap()
+            })
+            .collect();
+        for threads in [1, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let mut cache = BasinCache::new();
+            let got: Vec<String> = pool
+                .install(|| rows(&cases, &mut cache, &Silent, 0.05))
+                .unwrap()
+                .iter()
+                .map(|r| serde_json::to_string(&DiagramCase::from(r)).unwrap())
+                .collect();
+            assert_eq!(got, expected, "{threads} threads");
+            assert_eq!(
+                (cache.computed, cache.reused),
+                (serial.computed, serial.reused),
+                "{threads} threads"
+            );
         }
     }
 }
