@@ -1578,6 +1578,18 @@ fn diagram_writes_its_columns_and_the_worst_period() {
         "{worst} vs {}",
         min.1
     );
+    // A worst period at either end of the range is flagged (the limit may be lower beyond it),
+    // one inside the range is not.
+    let periods: Vec<f64> = rows.iter().map(|r| r[0].parse().unwrap()).collect();
+    let at_end = [0, periods.len() - 1]
+        .iter()
+        .any(|&i| (periods[i] - worst).abs() <= 1e-14 * worst);
+    let verdict = summary["verdict"].as_str().unwrap();
+    assert_eq!(
+        verdict.contains("the limit may be lower beyond the range"),
+        at_end,
+        "{verdict}"
+    );
     assert_eq!(
         png_size(&dir.path().join("d/diagram.png")),
         capsize::report::plot::CHART_SIZE

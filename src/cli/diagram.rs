@@ -203,6 +203,27 @@ pub fn run(args: DiagramArgs) -> Result<()> {
     Ok(())
 }
 
+/// A note when the worst period is the shortest or the longest of several computed: the limit
+/// may fall further outside the range, which the user can only learn by extending it.
+fn range_end_note(rows: &[DiagramRow], worst_period: f64) -> String {
+    let periods = || rows.iter().map(|r| r.period_s);
+    let shortest = periods().fold(f64::INFINITY, f64::min);
+    let longest = periods().fold(f64::NEG_INFINITY, f64::max);
+    if rows.len() < 2 {
+        return String::new();
+    }
+    let end = if worst_period == shortest {
+        "shortest"
+    } else if worst_period == longest {
+        "longest"
+    } else {
+        return String::new();
+    };
+    format!(
+        "; this is the {end} period computed, so the limit may be lower beyond the range: extend `--frequency-ratios` or `--periods` to find the worst period"
+    )
+}
+
 /// Write the diagram's files from the rows of every period: `diagram.csv`, `diagram.png`,
 /// `summary.json` (all identical however the study was sharded) and `timings.json`. Used by
 /// the unsharded run and by `capsize merge`.
@@ -221,10 +242,11 @@ pub fn write_merged(
     let worst = diagram::worst(&rows);
     let verdict = match worst {
         Some(w) => format!(
-            "worst period T = {:.2} s (omega_e/omega_n = {:.2}): mean survivability falls below 100 % at H = {:.2} m",
+            "worst period T = {:.2} s (omega_e/omega_n = {:.2}): mean survivability falls below 100 % at H = {:.2} m{}",
             w.period_s,
             w.frequency_ratio,
-            w.limiting_height_m.unwrap_or(f64::NAN)
+            w.limiting_height_m.unwrap_or(f64::NAN),
+            range_end_note(&rows, w.period_s)
         ),
         None => "the ship survives (mean >= 100 %) every non-breaking regular wave at every period computed".to_string(),
     };
@@ -354,4 +376,36 @@ pub fn merge(
     let done = write_merged(&merged, &out)?;
     done.print(json, &out, start.elapsed().as_secs_f64());
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(period_s: f64) -> DiagramRow {
+        let omega = 2.0 * std::f64::consts::PI / period_s;
+        DiagramRow {
+            period_s,
+            omega_rad_s: omega,
+            frequency_ratio: omega,
+            limiting_height_m: Some(2.0),
+            gim50_height_m: None,
+            rest_capsize_height_m: None,
+            melnikov_moment_n_m: None,
+            melnikov_height_m: None,
+            breaking_height_m: 10.0,
+            basin_keys: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_worst_period_at_an_end_of_the_range_is_flagged_and_only_there() {
+        // Periods 9, 7, 5 s in the order of a frequency-ratio axis (longest first).
+        let rows = [row(9.0), row(7.0), row(5.0)];
+        assert!(range_end_note(&rows, 5.0).contains("shortest period computed"));
+        assert!(range_end_note(&rows, 9.0).contains("longest period computed"));
+        assert_eq!(range_end_note(&rows, 7.0), "");
+        // One period is no range.
+        assert_eq!(range_end_note(&rows[..1], 9.0), "");
+    }
 }
