@@ -25,6 +25,7 @@ pub mod monitor;
 pub mod numbers;
 pub mod report;
 pub mod roll;
+pub mod roots;
 pub mod rulebook;
 pub mod ship;
 pub mod stability;

@@ -292,30 +292,7 @@ fn first_crossing(
 ) -> Option<f64> {
     const CELLS: usize = 2000;
     let below = |x: f64| if rising { f(x) < level } else { f(x) > level };
-    if hi <= lo || hi.is_nan() || !below(lo) {
-        return None;
-    }
-    let h = (hi - lo) / CELLS as f64;
-    let mut a = lo;
-    for i in 1..=CELLS {
-        let b = if i == CELLS { hi } else { lo + i as f64 * h };
-        if !below(b) {
-            let (mut a, mut b) = (a, b);
-            loop {
-                let m = 0.5 * (a + b);
-                if m <= a || m >= b {
-                    return Some(b);
-                }
-                if below(m) {
-                    a = m;
-                } else {
-                    b = m;
-                }
-            }
-        }
-        a = b;
-    }
-    None
+    crate::roots::first_change(below, lo, hi, CELLS, (hi - lo) / CELLS as f64)
 }
 
 /// The first x > phi_v at which the restoring acceleration sum c_k x^k falls to `level` (< 0),

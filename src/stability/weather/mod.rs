@@ -289,30 +289,8 @@ impl Lever {
             let f = self.eval(x) - level;
             if rising { f < 0.0 } else { f > 0.0 }
         };
-        if hi <= lo || !below(lo) {
-            return None;
-        }
         let n = ((hi - lo) / STEP).ceil().max(1.0) as usize;
-        let mut x0 = lo;
-        for i in 1..=n {
-            let x1 = if i == n { hi } else { lo + i as f64 * STEP };
-            if !below(x1) {
-                let (mut a, mut b) = (x0, x1);
-                loop {
-                    let m = 0.5 * (a + b);
-                    if m <= a || m >= b {
-                        return Some(b);
-                    }
-                    if below(m) {
-                        a = m;
-                    } else {
-                        b = m;
-                    }
-                }
-            }
-            x0 = x1;
-        }
-        None
+        crate::roots::first_change(below, lo, hi, n, STEP)
     }
 }
 
