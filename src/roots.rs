@@ -19,7 +19,7 @@ pub fn first_change(
     cells: usize,
     step: f64,
 ) -> Option<f64> {
-    if !(hi > lo) || !below(lo) {
+    if hi <= lo || hi.is_nan() || !below(lo) {
         return None;
     }
     let mut a = lo;
