@@ -874,6 +874,104 @@ fn kg_limit_of_a_box_agrees_with_the_wall_sided_formula() {
     );
 }
 
+/// Panics on an externally tagged enum anywhere in `v`: a key spelt like a Rust variant
+/// (capitalised) or an object whose only key is one of `variants` (a snake_case tag).
+fn assert_no_enum_tags(v: &serde_json::Value, variants: &[&str], path: &str) {
+    match v {
+        serde_json::Value::Object(m) => {
+            if m.len() == 1 {
+                let k = m.keys().next().expect("one key");
+                assert!(!variants.contains(&k.as_str()), "tag {k:?} at {path}: {v}");
+            }
+            for (k, x) in m {
+                assert!(
+                    !k.starts_with(|c: char| c.is_ascii_uppercase()),
+                    "{path}.{k}"
+                );
+                assert_no_enum_tags(x, variants, &format!("{path}.{k}"));
+            }
+        }
+        serde_json::Value::Array(a) => a
+            .iter()
+            .for_each(|x| assert_no_enum_tags(x, variants, path)),
+        _ => {}
+    }
+}
+
+#[test]
+fn kg_limit_json_says_not_applicable_in_plain_fields() {
+    // The deep box of the wall-sided test, its table cut at 35 deg and no `[wind]`: the 0-40 and
+    // 30-40 deg areas cannot be evaluated at any KG (docs/cli.md, kg-limit JSON), the 0-30 deg
+    // area and GM limit KG, GZ at 30-35 deg (>= 0.31 m at GM = 0 by the wall-sided formula)
+    // and the angle of maximum GZ (still rising at 35 deg) do not. No weather requirement.
+    let (b, d, depth) = (12.0_f64, 5.5_f64, 11.5_f64);
+    let (kb, bm) = (d / 2.0, b * b / (12.0 * d));
+    let kg_ref = 4.0;
+    let heel: Vec<f64> = (0..=14).map(|k| 2.5 * k as f64).collect();
+    let gz: Vec<String> = heel
+        .iter()
+        .map(|h| format!("{:.9}", wall_sided(h.to_radians(), kb, bm, kg_ref)))
+        .collect();
+    let text = format!(
+        "name = \"short box\"\n[hull]\nlpp_m = 60.0\nbreadth_m = {b}\ndepth_m = {depth}\ndraft_m = {d}\nblock_coefficient = 1.0\nkg_m = {kg_ref}\ngm_m = {}\n[gz]\nheel_deg = {heel:?}\ngz_m = [{}]\n[roll]\nlinear_damping = 1.0e6\nquadratic_damping = 1.0e6\n",
+        kb + bm - kg_ref,
+        gz.join(", ")
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("short_box.toml");
+    std::fs::write(&path, text).unwrap();
+    let o = run(&["kg-limit", path.to_str().unwrap(), "--json"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_no_enum_tags(
+        &v,
+        &[
+            "yes",
+            "no",
+            "not_applicable",
+            "limit",
+            "met_up_to_km",
+            "not_met",
+        ],
+        "",
+    );
+    let limits = v["limits"].as_array().unwrap();
+    let ids: Vec<&str> = limits
+        .iter()
+        .map(|l| l["requirement"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        ids,
+        [
+            "area_0_30",
+            "area_0_40",
+            "area_30_40",
+            "gm",
+            "gz_30",
+            "angle_gz_max"
+        ]
+    );
+    let get = |id: &str| limits.iter().find(|l| l["requirement"] == id).unwrap();
+    for id in ["area_0_40", "area_30_40"] {
+        let l = get(id);
+        assert_eq!(l["status"], "not_applicable", "{id}");
+        assert_eq!(l["limiting_kg_m"], serde_json::Value::Null, "{id}");
+        assert_eq!(l["met_up_to_km"], false, "{id}");
+        assert_eq!(l["note"], "table ends at 35.0 deg", "{id}");
+    }
+    for id in ["area_0_30", "gm"] {
+        assert_eq!(get(id)["status"], "limit", "{id}");
+        assert!(get(id)["limiting_kg_m"].is_f64(), "{id}");
+    }
+    for id in ["gz_30", "angle_gz_max"] {
+        assert_eq!(get(id)["status"], "met_up_to_km", "{id}");
+        assert_eq!(get(id)["met_up_to_km"], true, "{id}");
+    }
+    // A requirement with no limit governs with no KG: the condition cannot meet the set.
+    assert_eq!(v["governing"], "area_0_40");
+    assert_eq!(v["limiting_kg_m"], serde_json::Value::Null);
+}
+
 #[test]
 fn early_exit_changes_no_cell_on_both_coasters() {
     // docs/method.md, "Early exit": the certified trapping regions (and the calm energy exit)

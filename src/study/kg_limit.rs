@@ -28,9 +28,9 @@ pub const KG_TOLERANCE_M: f64 = 0.5e-3;
 /// Smallest GM searched, m: KG is bracketed below KM - this.
 pub const MIN_GM_M: f64 = 1e-3;
 
-/// Whether a loading condition meets a requirement.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(rename_all = "snake_case")]
+/// Whether a loading condition meets a requirement. Not serialised: outputs carry the outcome
+/// of a search as [`KgLimit::status`], a plain string, and the reason in [`KgLimit::note`].
+#[derive(Debug, Clone, PartialEq)]
 pub enum Meets {
     /// Met.
     Yes,
@@ -168,6 +168,21 @@ impl Requirement for Survivability {
     }
 }
 
+/// How a search ended, serialised as a plain snake_case string (`"limit"`, ...).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LimitStatus {
+    /// Met at the bracket's lower end and not at its upper end: `limiting_kg_m` is the limit.
+    Limit,
+    /// Still met at GM = [`MIN_GM_M`]: the requirement does not limit KG.
+    MetUpToKm,
+    /// Not met at any KG searched (down to KG = 0): no limit.
+    NotMet,
+    /// Cannot be evaluated at the file's condition (e.g. the GZ table ends before 40 deg and
+    /// no flooding angle caps the area): no limit, the reason is in `note`.
+    NotApplicable,
+}
+
 /// The result of one search.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct KgLimit {
@@ -175,6 +190,8 @@ pub struct KgLimit {
     pub requirement: String,
     /// What it requires.
     pub description: String,
+    /// How the search ended.
+    pub status: LimitStatus,
     /// Largest KG found to meet it, m (within [`KG_TOLERANCE_M`]); `None` with `note` when none.
     #[serde(rename = "limiting_kg_m")]
     pub limiting_kg: Option<f64>,
@@ -264,13 +281,14 @@ pub fn limiting_kg(
     };
     let hi_end = cond.km - MIN_GM_M;
     let result =
-        |limit: Option<f64>, met_up_to_km: bool, evaluations: usize, note: Option<String>| {
+        |status: LimitStatus, limit: Option<f64>, evaluations: usize, note: Option<String>| {
             KgLimit {
                 requirement: req.id(),
                 description: req.description(),
+                status,
                 limiting_kg: limit,
                 gm_at_limit: limit.map(|kg| cond.km - kg),
-                met_up_to_km,
+                met_up_to_km: status == LimitStatus::MetUpToKm,
                 evaluations,
                 note,
             }
@@ -288,8 +306,8 @@ pub fn limiting_kg(
             if eval(hi_end)? == Meets::Yes {
                 let n = evaluations;
                 return Ok(result(
+                    LimitStatus::MetUpToKm,
                     Some(hi_end),
-                    true,
                     n,
                     Some(format!(
                         "still met at GM = {MIN_GM_M} m (KG = KM - {MIN_GM_M} m): this requirement does not limit KG"
@@ -304,7 +322,7 @@ pub fn limiting_kg(
         }
         Meets::NotApplicable(reason) => {
             let n = evaluations;
-            return Ok(result(None, false, n, Some(reason)));
+            return Ok(result(LimitStatus::NotApplicable, None, n, Some(reason)));
         }
         Meets::No => {
             let mut step = 0.1;
@@ -313,8 +331,8 @@ pub fn limiting_kg(
                 if kg <= 0.0 {
                     let n = evaluations;
                     return Ok(result(
+                        LimitStatus::NotMet,
                         None,
-                        false,
                         n,
                         Some(format!(
                             "not met at any KG searched down to {:.3} m",
@@ -339,7 +357,7 @@ pub fn limiting_kg(
         }
     }
     let n = evaluations;
-    Ok(result(Some(lo), false, n, last_reason))
+    Ok(result(LimitStatus::Limit, Some(lo), n, last_reason))
 }
 
 /// The limits of every requirement and which one governs (the lowest limiting KG).
