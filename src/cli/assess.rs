@@ -18,6 +18,7 @@ use crate::ship::{self, Ship};
 use crate::stability::criteria::CriteriaReport;
 use crate::stability::weather::WeatherReport;
 use crate::study::assess::{self, Assessment};
+use crate::study::shard::{Shard, Timing};
 use crate::{Result, input_err};
 
 /// `summary.json` of `assess`.
@@ -33,8 +34,6 @@ struct Summary<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     condition: Option<&'a str>,
     overrides: &'a BTreeMap<String, String>,
-    threads: usize,
-    run_time_s: f64,
     conventions: Conventions,
     ship: &'a Ship,
     model: &'a RollModel,
@@ -54,6 +53,7 @@ struct Summary<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     calm_water_explanation: Option<String>,
     warnings: Vec<String>,
+    timings: &'static str,
 }
 
 /// The irregular-sea part of `summary.json`.
@@ -81,27 +81,34 @@ fn sea_summary(study: &assess::SeaStudy) -> SeaSummary<'_> {
     }
 }
 
+/// The command name partial results of a spectral assessment carry.
+pub const COMMAND: &str = "assess";
+
 pub fn run(args: cli::AssessArgs) -> Result<()> {
     let search = cli::search_settings(args.no_search, args.height_tolerance)?;
-    let (listed, ships) = load_conditions(
+    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
+    let (listed, conditions) = load_condition_tables(
         &args.ship,
         &args.run,
         args.heights.as_deref(),
         &args.set.set,
         args.condition.as_deref(),
     )?;
+    if let Some(shard) = shard {
+        return super::spectral::run_shard(&args, listed, conditions, shard);
+    }
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| default_out(&args.ship, ""));
     if !listed {
-        let (_, ship, overrides) = ships.into_iter().next().expect("one condition");
-        return assess_one(&args, None, ship, &overrides, out, search);
+        let c = conditions.into_iter().next().expect("one condition");
+        return assess_one(&args, None, c, out, search);
     }
     // One output folder per loading condition, named after it.
     let mut folders: Vec<String> = Vec::new();
-    for (name, ..) in &ships {
-        let f = folder_name(name);
+    for c in &conditions {
+        let f = folder_name(&c.name);
         if folders.contains(&f) {
             return Err(input_err!(
                 "{}: two conditions share the output folder `{f}`; give them names that differ in letters or digits",
@@ -110,18 +117,12 @@ pub fn run(args: cli::AssessArgs) -> Result<()> {
         }
         folders.push(f);
     }
-    for ((name, ship, overrides), folder) in ships.into_iter().zip(folders) {
+    for (c, folder) in conditions.into_iter().zip(folders) {
         if !args.json {
-            println!("== condition \"{name}\" ==");
+            println!("== condition \"{}\" ==", c.name);
         }
-        assess_one(
-            &args,
-            Some(&name),
-            ship,
-            &overrides,
-            out.join(folder),
-            search,
-        )?;
+        let name = c.name.clone();
+        assess_one(&args, Some(&name), c, out.join(folder), search)?;
     }
     Ok(())
 }
@@ -129,14 +130,16 @@ pub fn run(args: cli::AssessArgs) -> Result<()> {
 fn assess_one(
     args: &cli::AssessArgs,
     condition: Option<&str>,
-    ship: Ship,
-    overrides: &BTreeMap<String, String>,
+    c: Condition,
     out: PathBuf,
     search: Option<assess::SearchSettings>,
 ) -> Result<()> {
+    if c.ship.waves.spectrum.is_irregular() {
+        return super::spectral::run(args, condition, c, out, Shard::WHOLE);
+    }
     let start = Instant::now();
+    let (ship, overrides) = (c.ship, c.overrides);
     let model = build_model(&ship, &args.ship)?;
-    let criteria = &model.criteria;
     let _lock = files::lock_dir(&out)?;
     for w in &model.warnings {
         eprintln!("warning: {w}");
@@ -150,34 +153,113 @@ fn assess_one(
     for w in &a.warnings {
         eprintln!("warning: {w}");
     }
+    let timing = Timing {
+        shard: Shard::WHOLE,
+        cases: 1,
+        wall_s: start.elapsed().as_secs_f64(),
+        basins_computed: cache.computed,
+        basins_reused: cache.reused,
+        threads: rayon::current_num_threads(),
+    };
+    let outputs = Outputs {
+        ship_file: &origin(&args.ship),
+        ship_sha256: &ship_sha256(&args.ship)?,
+        condition,
+        overrides: &overrides,
+        ship: &ship,
+        model: &model,
+        a: &a,
+        palette: palette(args.palette),
+        basins_computed: cache.computed,
+        basins_reused: cache.reused,
+        timings: std::slice::from_ref(&timing),
+    };
+    let done = write_outputs(&outputs, &out)?;
+    print_result(
+        &outputs,
+        &done,
+        args.json,
+        &out,
+        start.elapsed().as_secs_f64(),
+    );
+    Ok(())
+}
 
+/// The picture palette of a `--palette` choice.
+pub(crate) fn palette(choice: cli::PaletteChoice) -> plot::Palette {
+    match choice {
+        cli::PaletteChoice::Paper => plot::Palette::Paper,
+        cli::PaletteChoice::Colourblind => plot::Palette::ColourBlind,
+    }
+}
+
+/// Everything the files of `assess` are written from: the same for one process and for the
+/// merge of a sharded spectral assessment.
+pub(crate) struct Outputs<'a> {
+    /// The ship file as named on the command line.
+    pub ship_file: &'a str,
+    /// SHA-256 of its bytes.
+    pub ship_sha256: &'a str,
+    /// The `[[condition]]` assessed.
+    pub condition: Option<&'a str>,
+    /// Command-line overrides.
+    pub overrides: &'a BTreeMap<String, String>,
+    /// The validated ship.
+    pub ship: &'a Ship,
+    /// Its roll model.
+    pub model: &'a RollModel,
+    /// The assessment.
+    pub a: &'a Assessment,
+    /// Colours of the basin pictures.
+    pub palette: plot::Palette,
+    /// Distinct basins of the study.
+    pub basins_computed: usize,
+    /// Basin requests answered by an earlier one.
+    pub basins_reused: usize,
+    /// Wall time of each shard (one for a run in one process).
+    pub timings: &'a [Timing],
+}
+
+/// What [`write_outputs`] wrote.
+pub(crate) struct Done {
+    /// `summary.json`.
+    pub json: String,
+    /// Files written.
+    pub files: usize,
+    /// Pictures of an earlier run's heights removed.
+    pub stale: usize,
+    /// The calm-water explanation, if any.
+    pub calm_explanation: Option<String>,
+}
+
+/// Write every file of `assess` into `out`: the CSVs, pictures, `report.html` and
+/// `summary.json` (none of them depends on how or where the run was made) and `timings.json`.
+pub(crate) fn write_outputs(o: &Outputs, out: &Path) -> Result<Done> {
+    let (ship, model, a) = (o.ship, o.model, o.a);
+    let criteria = &model.criteria;
     let mut files = OutputSet::new();
     files.add(
         out.join("survivability.csv"),
         a.survivability.to_csv().into_bytes(),
     );
     files.add(out.join("criteria.csv"), criteria.to_csv().into_bytes());
-    let palette = match args.palette {
-        cli::PaletteChoice::Paper => plot::Palette::Paper,
-        cli::PaletteChoice::Colourblind => plot::Palette::ColourBlind,
-    };
-    let mut pictures = add_pictures(&mut files, &out, &ship, &model, &a, palette)?;
+    let mut pictures = add_pictures(&mut files, out, ship, model, a, o.palette)?;
     if let Some(study) = &a.sea {
-        pictures.survivability = add_sea_outputs(&mut files, &out, &ship, &model, study)?;
+        pictures.survivability = add_sea_outputs(&mut files, out, ship, model, study)?;
     }
     let warnings: Vec<String> = model.warnings.iter().chain(&a.warnings).cloned().collect();
-    let calm_explanation = assess::calm_water_explanation(&model, &a.survivability);
+    let calm_explanation = assess::calm_water_explanation(model, &a.survivability);
     let report = crate::report::html::report_html(&crate::report::html::ReportInput {
         version: crate::VERSION,
-        ship_file: &origin(&args.ship),
-        condition,
-        overrides,
-        ship: &ship,
-        model: &model,
+        ship_file: o.ship_file,
+        condition: o.condition,
+        overrides: o.overrides,
+        ship,
+        model,
         criteria,
         weather: model.weather.as_ref(),
         no_weather: NO_WIND,
-        grid: assess::grid_of(&ship, &model),
+        grid: assess::grid_of(ship, model),
         survivability: &a.survivability,
         search: a.search.as_ref(),
         calm_explanation: calm_explanation.as_deref(),
@@ -193,16 +275,14 @@ fn assess_one(
     let summary = Summary {
         program: "capsize",
         version: crate::VERSION,
-        command: "assess".into(),
-        ship_file: origin(&args.ship),
-        ship_sha256: ship_sha256(&args.ship)?,
-        condition,
-        overrides,
-        threads: rayon::current_num_threads(),
-        run_time_s: start.elapsed().as_secs_f64(),
+        command: COMMAND.into(),
+        ship_file: o.ship_file.to_string(),
+        ship_sha256: o.ship_sha256.to_string(),
+        condition: o.condition,
+        overrides: o.overrides,
         conventions: conventions(ship.imo.reference),
-        ship: &ship,
-        model: &model,
+        ship,
+        model,
         criteria,
         weather: model.weather.as_ref(),
         survivability: &a.survivability,
@@ -211,82 +291,103 @@ fn assess_one(
         limit_search: a.search.as_ref(),
         verdict: &a.survivability.verdict,
         basins: &a.records,
-        basins_computed: cache.computed,
-        basins_reused: cache.reused,
+        basins_computed: o.basins_computed,
+        basins_reused: o.basins_reused,
         irregular_sea: a.sea.as_ref().map(sea_summary),
         calm_water_explanation: calm_explanation.clone(),
         warnings,
+        timings: "wall times and thread counts are in timings.json beside this file, so that this file is the same however the assessment was run (sharded or not, on any machine)",
     };
     let json = to_json(&summary)?;
     files.add(out.join("summary.json"), json.clone().into_bytes());
+    let (timings, _) = super::merge::timings_json(o.timings)?;
+    files.add(out.join("timings.json"), timings.into_bytes());
     crate::cli::progress::check_interrupt()?;
     let written = files.write()?;
-    let mut stale = files::remove_stale(&out, "basin_H", "m.png", &written)?;
+    let mut stale = files::remove_stale(out, "basin_H", "m.png", &written)?;
     stale.extend(files::remove_stale(
-        &out,
+        out,
         "probability_Hs",
         "m.png",
         &written,
     )?);
+    Ok(Done {
+        json,
+        files: written.len(),
+        stale: stale.len(),
+        calm_explanation,
+    })
+}
 
-    if args.json {
-        print!("{json}");
-    } else {
-        println!("capsize {}: {}", crate::VERSION, ship.name);
-        println!(
-            "IMO 2008 IS Code Part A 2.2: {} ({} of {} criteria pass)",
-            if criteria.all_pass { "PASS" } else { "FAIL" },
-            criteria
-                .results
-                .iter()
-                .filter(|r| r.pass == Some(true))
-                .count(),
-            criteria.results.len()
-        );
-        match &model.weather {
-            Some(w) => println!(
-                "IMO 2008 IS Code Part A 2.3 (weather): {} (b/a = {}, phi0 = {} deg)",
-                if w.all_pass { "PASS" } else { "FAIL" },
-                w.ratio_b_a.map_or("-".into(), |r| format!("{r:.3}")),
-                w.phi0_deg.map_or("-".into(), |p| format!("{p:.2}"))
-            ),
-            None => println!("IMO 2008 IS Code Part A 2.3 (weather): {NO_WIND}"),
-        }
-        println!(
-            "Survivability ({}; {}x{} grid, {} s): {}",
-            reference_label(ship.imo.reference),
-            ship.basin.grid[0],
-            ship.basin.grid[1],
-            ship.basin.duration,
-            a.survivability.verdict
-        );
-        print!(
-            "{}",
-            a.survivability
-                .to_table(reference_label(ship.imo.reference))
-        );
-        if let Some(study) = &a.sea {
-            print!("{}", sea_table(study));
-        }
-        if let Some(why) = &calm_explanation {
-            println!("Calm water: {why}");
-        }
-        println!(
-            "{} files written to {} in {:.1} s{}",
-            written.len(),
-            out.display(),
-            start.elapsed().as_secs_f64(),
-            if stale.is_empty() {
-                String::new()
-            } else {
-                format!(
-                    "; {} basin picture(s) of an earlier run's heights removed",
-                    stale.len()
-                )
-            }
-        );
+/// The human summary on stdout, or `summary.json` with `--json`.
+pub(crate) fn print_result(o: &Outputs, done: &Done, json: bool, out: &Path, seconds: f64) {
+    if json {
+        print!("{}", done.json);
+        return;
     }
-    Ok(())
+    let (ship, model, a) = (o.ship, o.model, o.a);
+    let criteria = &model.criteria;
+    println!("capsize {}: {}", crate::VERSION, ship.name);
+    println!(
+        "IMO 2008 IS Code Part A 2.2: {} ({} of {} criteria pass)",
+        if criteria.all_pass { "PASS" } else { "FAIL" },
+        criteria
+            .results
+            .iter()
+            .filter(|r| r.pass == Some(true))
+            .count(),
+        criteria.results.len()
+    );
+    match &model.weather {
+        Some(w) => println!(
+            "IMO 2008 IS Code Part A 2.3 (weather): {} (b/a = {}, phi0 = {} deg)",
+            if w.all_pass { "PASS" } else { "FAIL" },
+            w.ratio_b_a.map_or("-".into(), |r| format!("{r:.3}")),
+            w.phi0_deg.map_or("-".into(), |p| format!("{p:.2}"))
+        ),
+        None => println!("IMO 2008 IS Code Part A 2.3 (weather): {NO_WIND}"),
+    }
+    println!(
+        "Survivability ({}; {}x{} grid, {} s): {}",
+        reference_label(ship.imo.reference),
+        ship.basin.grid[0],
+        ship.basin.grid[1],
+        ship.basin.duration,
+        a.survivability.verdict
+    );
+    print!(
+        "{}",
+        a.survivability
+            .to_table(reference_label(ship.imo.reference))
+    );
+    if let Some(study) = &a.sea {
+        print!("{}", sea_table(study));
+    }
+    if let Some(why) = &done.calm_explanation {
+        println!("Calm water: {why}");
+    }
+    let shards = if o.timings.len() > 1 {
+        format!(
+            " from {} shards (their wall times add up to {:.1} s)",
+            o.timings.len(),
+            o.timings.iter().map(|t| t.wall_s).sum::<f64>()
+        )
+    } else {
+        String::new()
+    };
+    println!(
+        "{} files written to {}{shards} in {seconds:.1} s{}",
+        done.files,
+        out.display(),
+        if done.stale == 0 {
+            String::new()
+        } else {
+            format!(
+                "; {} basin picture(s) of an earlier run's heights removed",
+                done.stale
+            )
+        }
+    );
 }
 
 /// The irregular-sea table of the human summary.
@@ -434,17 +535,45 @@ fn add_pictures(
             }
         }
     }
-    for ((&h, real), imo) in ship.waves.heights.iter().zip(&a.real).zip(&a.imo) {
+    // (H, real safe cells, IMO safe cells, RK4 step of each): the basins in regular waves, the
+    // first realisation's against the calm IMO basin in an irregular sea.
+    let basins: Vec<(f64, &[bool], &[bool], f64, f64)> = match &a.sea {
+        None => ship
+            .waves
+            .heights
+            .iter()
+            .zip(a.real.iter().zip(&a.imo))
+            .map(|(&h, (r, i))| {
+                let (r, i) = (r.as_ref(), i.as_ref());
+                (
+                    h,
+                    &r.safe[..],
+                    &i.safe[..],
+                    r.integration.dt,
+                    i.integration.dt,
+                )
+            })
+            .collect(),
+        Some(s) => s
+            .heights
+            .iter()
+            .map(|h| {
+                let (r, i) = (&h.first_safe[..], &s.calm_imo_safe[..]);
+                (h.hs, r, i, h.first_dt, s.calm_imo_dt)
+            })
+            .collect(),
+    };
+    for (h, real_safe, imo_safe, real_dt, imo_dt) in basins {
         let forcing = format!(
-            "{forcing}; RK4 step {:.5} s (real), {:.5} s (IMO); {} s",
-            real.integration.dt, imo.integration.dt, real.integration.duration
+            "{forcing}; RK4 step {real_dt:.5} s (real), {imo_dt:.5} s (IMO); {} s",
+            ship.basin.duration
         );
         let png = plot::basin_png(&plot::BasinPicture {
             ship_name: &ship.name,
             wave_height: h,
             grid,
-            real_safe: &real.safe,
-            imo_safe: &imo.safe,
+            real_safe,
+            imo_safe,
             imo_label: &basin_label,
             forcing: &forcing,
             palette,

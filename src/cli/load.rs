@@ -276,19 +276,54 @@ pub fn load_conditions(
     sets: &[String],
     only: Option<&str>,
 ) -> Result<(bool, Vec<(String, Ship, BTreeMap<String, String>)>)> {
+    let (listed, all) = load_condition_tables(path, run, heights, sets, only)?;
+    Ok((
+        listed,
+        all.into_iter()
+            .map(|c| (c.name, c.ship, c.overrides))
+            .collect(),
+    ))
+}
+
+/// One loading condition as [`load_condition_tables`] resolves it.
+pub struct Condition {
+    /// Its name (the file's `name` when it lists no `[[condition]]`).
+    pub name: String,
+    /// The ship-file table with the condition and the overrides applied, as validated.
+    pub table: toml::Table,
+    /// The validated ship.
+    pub ship: Ship,
+    /// The overrides applied (flag -> value as given).
+    pub overrides: BTreeMap<String, String>,
+}
+
+/// [`load_conditions`] with the resolved ship-file table of each condition (what a partial
+/// result records to rebuild the same ship).
+pub fn load_condition_tables(
+    path: &Path,
+    run: &RunFlags,
+    heights: Option<&str>,
+    sets: &[String],
+    only: Option<&str>,
+) -> Result<(bool, Vec<Condition>)> {
     let root = read_table(path)?;
     let listed = root.contains_key("condition");
     let mut out = Vec::new();
     for (name, mut table) in shipfile::condition_tables(&root, &origin(path), only)? {
         let mut applied = apply_overrides(&mut table, run, heights)?;
         apply_sets(&mut table, sets, &mut applied)?;
-        let ship = ship::from_table(table, &origin(path))
+        let ship = ship::from_table(table.clone(), &origin(path))
             .map_err(|e| name_flags(e, &applied))
             .map_err(|e| match e {
                 Error::Input(m) if listed => Error::Input(format!("condition \"{name}\": {m}")),
                 e => e,
             })?;
-        out.push((name, ship, applied));
+        out.push(Condition {
+            name,
+            table,
+            ship,
+            overrides: applied,
+        });
     }
     Ok((listed, out))
 }

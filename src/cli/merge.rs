@@ -169,6 +169,7 @@ pub fn run(args: MergeArgs) -> Result<()> {
         super::sweep::COMMAND => super::sweep::merge(parts, out, args.json),
         super::diagram::COMMAND => super::diagram::merge(parts, out, args.json),
         super::kg_limit::COMMAND => super::kg_limit::merge(parts, out, args.json),
+        super::assess::COMMAND => super::spectral::merge(parts, out, args.json),
         other => Err(input_err!(
             "`{}` holds a partial result of `{other}`, which this capsize cannot merge",
             parts[0].0

@@ -16,6 +16,7 @@ pub mod progress;
 pub mod run;
 pub mod shell;
 pub mod simulate;
+pub mod spectral;
 pub mod sweep;
 
 use std::path::PathBuf;
@@ -184,6 +185,12 @@ pub struct AssessArgs {
     /// Only this `[[condition]]` of the file (by name); default: every condition.
     #[arg(long, value_name = "NAME")]
     pub condition: Option<String>,
+    /// In an irregular sea: compute only block I of N (0-based) of the (Hs, realisation) cases,
+    /// blocks contiguous and balanced by estimated cost, and write a partial result
+    /// (`partial.json`; default directory capsize-out/<file stem>-shard-I-of-N) for
+    /// `capsize merge`.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
 }
 
 /// `capsize criteria`.

@@ -14,7 +14,8 @@ use crate::roll::seaway::Sea;
 use crate::roll::{RollModel, Which};
 use crate::ship::{Range, Reference, Ship};
 use crate::study::limit;
-use crate::study::stochastic::{self, SeaHeight};
+use crate::study::spectral;
+use crate::study::stochastic::SeaHeight;
 use crate::study::survival::{self, Survivability, SurvivabilityRow};
 
 /// One basin of an assessment, for the summary.
@@ -35,7 +36,9 @@ pub struct BasinRecord {
     pub point_steps: u64,
     /// The RK4 step used, s (under waves: a whole number of steps per wave period).
     pub dt_s: f64,
-    /// Wall time, s (0 when reused from the cache).
+    /// Wall time, s (0 when reused from the cache). Not written to the summary, which is the
+    /// same on any machine; `timings.json` has the run's wall time.
+    #[serde(skip)]
     pub seconds: f64,
     /// Whether it came from the cache.
     pub reused: bool,
@@ -127,9 +130,11 @@ pub struct LimitSearch {
 
 /// Everything computed for one ship.
 pub struct Assessment {
-    /// Real ship's basin per configured wave height (same order as the heights).
+    /// Real ship's basin per configured wave height (same order as the heights); empty in an
+    /// irregular sea (see [`SeaStudy`]).
     pub real: Vec<Arc<Basin>>,
-    /// Reference IMO basin per configured wave height (the calm one repeated for `Reference::Calm`).
+    /// Reference IMO basin per configured wave height (the calm one repeated for
+    /// `Reference::Calm`); empty in an irregular sea.
     pub imo: Vec<Arc<Basin>>,
     /// Survivability curves: the configured heights and those the search added, in increasing H.
     pub survivability: Survivability,
@@ -139,8 +144,7 @@ pub struct Assessment {
     pub records: Vec<BasinRecord>,
     /// Time-step and range warnings.
     pub warnings: Vec<String>,
-    /// In an irregular sea (then `real` holds the first realisation's basins and the
-    /// survivability rows are the realisation means).
+    /// In an irregular sea (then the survivability rows are the realisation means).
     pub sea: Option<SeaStudy>,
 }
 
@@ -152,6 +156,10 @@ pub struct SeaStudy {
     pub heights: Vec<SeaHeight>,
     /// The same ship in regular waves of height H = Hs and period T_p, for comparison.
     pub regular: Survivability,
+    /// The IMO minimum ship's calm safe cells (the reference of the basin pictures).
+    pub calm_imo_safe: Vec<bool>,
+    /// The RK4 step of that basin, s.
+    pub calm_imo_dt: f64,
 }
 
 /// Number of basin requests an assessment of `ship` makes at its configured heights (for
@@ -195,7 +203,7 @@ pub fn assess(
         .max(if search.is_some() { breaking } else { 0.0 });
 
     if ship.waves.spectrum.is_irregular() {
-        return assess_sea(ship, model, cache, monitor, search.is_some());
+        return spectral::assess(ship, model, cache, monitor, search.is_some());
     }
     let mut warnings = Vec::new();
     for which in [Which::Real, Which::Imo] {
@@ -355,108 +363,6 @@ pub fn assess(
         records,
         warnings,
         sea: None,
-    })
-}
-
-/// [`assess`] in an irregular sea: the calm basins as usual, then one basin per realisation and
-/// significant height ([`stochastic::run`]); the survivability rows are realisation means.
-///
-/// There is no limit search here (`search_asked` only changes the verdict): every trial Hs would
-/// cost `realisations` basins per ship without the periodic early exit, and the realisation mean
-/// carries a sampling error that a bisection to centimetres would only chase. The limiting Hs is
-/// interpolated between the configured heights (docs/method.md, "Irregular seas and heading").
-fn assess_sea(
-    ship: &Ship,
-    model: &RollModel,
-    cache: &mut BasinCache,
-    monitor: &dyn Monitor,
-    search_asked: bool,
-) -> Result<Assessment> {
-    let grid = grid_of(ship, model);
-    let integ = integration_of(ship);
-    let heights = &ship.waves.heights;
-    let h_max = heights.last().copied().unwrap_or(0.0);
-    let sea = Sea::new(ship, model, h_max)?;
-    let mut warnings = Vec::new();
-    for which in [Which::Real, Which::Imo] {
-        for w in basin::check_time_step(&sea.equation(model, which, h_max), &integ)? {
-            if !warnings.contains(&w) {
-                warnings.push(w);
-            }
-        }
-    }
-    // Significant steepness Hs / lambda_p above 1/15 is beyond the usual limit of wind seas
-    // (ITTC: most observed seas stay below it), and breaking is frequent there.
-    let lambda_p = 2.0 * std::f64::consts::PI * crate::G / sea.unit.omega_p.powi(2);
-    if let Some(&h) = heights.iter().find(|&&h| h / lambda_p > 1.0 / 15.0) {
-        warnings.push(format!(
-            "significant steepness Hs/lambda_p exceeds 1/15 from Hs = {h:.2} m (lambda_p = {lambda_p:.1} m at T_p = {:.2} s): steeper seas are rare and break often, results there are outside the linear wave model's range",
-            sea.peak_period
-        ));
-    }
-    let mut records = Vec::new();
-    let mut calm = |which: Which, cache: &mut BasinCache| -> Result<Arc<Basin>> {
-        monitor.message(&format!("{} ship, calm water", which.id()));
-        let eq = model.equation(which, 0.0);
-        let (b, seconds, reused) = cache.get(&eq, &grid, &integ, monitor)?;
-        records.push(BasinRecord {
-            wave_height_m: 0.0,
-            ship: which.id(),
-            safe_cells: b.safe_cells,
-            cells: b.safe.len(),
-            safe_area: b.safe_area(),
-            point_steps: b.point_steps,
-            dt_s: b.integration.dt,
-            seconds,
-            reused,
-            key: basin::cache::cache_key(&eq, &grid, &integ),
-        });
-        monitor.unit_done();
-        Ok(b)
-    };
-    let imo_calm = calm(Which::Imo, cache)?;
-    let real_calm = calm(Which::Real, cache)?;
-    let results = stochastic::run(
-        model,
-        &sea,
-        heights,
-        ship.imo.reference,
-        &grid,
-        &integ,
-        (&imo_calm, &real_calm),
-        monitor,
-    )?;
-    let rows = results.iter().map(SeaHeight::mean_row).collect();
-    let mut survivability = Survivability::new(rows);
-    survivability.verdict = format!(
-        "realisation means in an irregular sea: {}",
-        survivability.verdict.replace("H = ", "Hs = ")
-    );
-    if search_asked {
-        survivability.verdict.push_str(
-            "; no limit search in an irregular sea (each trial Hs costs `waves.realisations` basins per ship and the mean has a sampling error): the limiting Hs is interpolated between the configured `waves.heights`, add heights there to refine it",
-        );
-    }
-    let real = results.iter().map(|r| Arc::new(r.first.clone())).collect();
-    let imo = heights.iter().map(|_| Arc::clone(&imo_calm)).collect();
-    // The comparison in regular waves: H = Hs at T = T_p, same grid and reference.
-    let mut regular_ship = ship.clone();
-    regular_ship.waves.spectrum = crate::ship::SeaSpectrum::Regular;
-    regular_ship.waves.period = Some(sea.peak_period);
-    let regular_model = RollModel::build(&regular_ship)?;
-    let regular = assess(&regular_ship, &regular_model, cache, monitor, None)?;
-    Ok(Assessment {
-        real,
-        imo,
-        survivability,
-        search: None,
-        records,
-        warnings,
-        sea: Some(SeaStudy {
-            sea,
-            heights: results,
-            regular: regular.survivability,
-        }),
     })
 }
 

@@ -5,22 +5,18 @@
 //! and the probability that the upright ship at rest capsizes within the exposure time, from a
 //! Poisson rate fitted after the start-up transient (Belenky et al.: P = 1 - exp(-r T)).
 //!
-//! Realisations are computed one after another, each basin in parallel over its cells, and
-//! combined by integer counts and in realisation order: the result is the same for any thread
-//! count.
+//! The basins themselves are computed case by case in [`super::spectral`]; here they are
+//! combined by integer counts and in realisation order, so the result is the same for any thread
+//! count and any split of the cases over processes.
 
 use std::f64::consts::PI;
 
 use serde::Serialize;
 
-use crate::Result;
-use crate::basin::{self, Basin, Grid, Integration, Options};
-use crate::monitor::{self, Monitor};
+use crate::roll::RollModel;
 use crate::roll::sea::linear::Prediction;
 use crate::roll::seaway::Sea;
-use crate::roll::{RollModel, Which};
-use crate::ship::Reference;
-use crate::study::survival::{self, SurvivabilityRow};
+use crate::study::survival::SurvivabilityRow;
 
 /// The q-quantile (0..1) of `values` with linear interpolation between order statistics
 /// (Hyndman & Fan type 7, the default of R and numpy). NaN if `values` is empty.
@@ -107,8 +103,11 @@ pub struct SeaHeight {
     pub rate: CapsizeRate,
     /// Linear spectral prediction for the real ship.
     pub prediction: Prediction,
-    /// The basin of the first realisation (for a picture of one wave train).
-    pub first: Basin,
+    /// Safe cells of the real ship's basin in the first realisation (for a picture of one wave
+    /// train), basin cell order.
+    pub first_safe: Vec<bool>,
+    /// The RK4 step that basin used, s.
+    pub first_dt: f64,
 }
 
 /// One row of `stochastic.csv`.
@@ -225,96 +224,6 @@ pub fn transient(model: &RollModel, duration: f64) -> f64 {
     (3.0 * decay).min(0.5 * duration)
 }
 
-/// Basin requests of a stochastic study (for progress): one per realisation and height > 0,
-/// twice with the `same-waves` reference.
-pub fn requests(sea: &Sea, heights: &[f64], reference: Reference) -> usize {
-    let per = match reference {
-        Reference::Calm => 1,
-        Reference::SameWaves => 2,
-    };
-    heights.iter().filter(|&&h| h > 0.0).count() * sea.realisations * per
-}
-
-/// Compute every realisation's basin at every height. `imo_calm` and `real_calm` are the calm
-/// basins (the reference and the GIM denominator); at Hs = 0 every realisation is calm.
-pub fn run(
-    model: &RollModel,
-    sea: &Sea,
-    heights: &[f64],
-    reference: Reference,
-    grid: &Grid,
-    integ: &Integration,
-    calm: (&Basin, &Basin),
-    monitor: &dyn Monitor,
-) -> Result<Vec<SeaHeight>> {
-    let (imo_calm, real_calm) = calm;
-    let phi_scale = model.real.gz.phi_v;
-    let rate_scale = model.real.omega_n * model.real.gz.phi_v;
-    let calm_disc = survival::safe_disc_radius(real_calm, phi_scale, rate_scale);
-    let t0 = transient(model, integ.duration);
-    let opts = Options::default();
-    let mut out = Vec::with_capacity(heights.len());
-    for &hs in heights {
-        let n = sea.realisations;
-        let mut rows = Vec::with_capacity(n);
-        let mut counts = vec![0u32; grid.n_phi * grid.n_rate];
-        let mut upright = Vec::with_capacity(n);
-        let mut first = None;
-        let eq = sea.equation(model, Which::Real, hs);
-        let eq_imo = sea.equation(model, Which::Imo, hs);
-        for j in 0..n {
-            let (b, imo) = if hs == 0.0 {
-                (real_calm.clone(), imo_calm.clone())
-            } else {
-                monitor::check(monitor)?;
-                monitor.message(&format!(
-                    "real ship, Hs = {hs:.3} m, realisation {} of {n}",
-                    j + 1
-                ));
-                let m = sea.moment(model, hs, j);
-                let b = basin::compute_driven(&eq, &m, grid, integ, &opts, monitor)?;
-                monitor.unit_done();
-                let imo = match reference {
-                    Reference::Calm => imo_calm.clone(),
-                    Reference::SameWaves => {
-                        let i = basin::compute_driven(&eq_imo, &m, grid, integ, &opts, monitor)?;
-                        monitor.unit_done();
-                        i
-                    }
-                };
-                upright.push(basin::capsize_time_driven(&eq, &m, 0.0, 0.0, integ)?);
-                (b, imo)
-            };
-            if hs == 0.0 {
-                upright.push(f64::INFINITY);
-            }
-            for (c, &s) in counts.iter_mut().zip(&b.safe) {
-                *c += u32::from(s);
-            }
-            let disc = survival::safe_disc_radius(&b, phi_scale, rate_scale);
-            let lim = if calm_disc > 0.0 {
-                disc / calm_disc
-            } else {
-                0.0
-            };
-            rows.push(survival::row(hs, &b, &imo, real_calm, lim));
-            if first.is_none() {
-                first = Some(b);
-            }
-        }
-        out.push(SeaHeight {
-            hs,
-            rows,
-            probability: counts.iter().map(|&c| c as f64 / n as f64).collect(),
-            rate: capsize_rate(&upright, integ.duration, t0),
-            prediction: sea.prediction(model, Which::Real, hs),
-            upright,
-            first: first.expect("at least one realisation"),
-        });
-    }
-    Ok(out)
-}
-
 /// The significant-wave conventions every stochastic output states.
 pub fn convention(sea: &Sea) -> String {
     format!(
@@ -344,7 +253,8 @@ mod tests {
     use crate::ship::Ship;
     use crate::study::assess as assessment;
 
-    use crate::basin::{Kernel, Options as KernelOptions};
+    use crate::basin::{self, Grid, Integration, Kernel, Options as KernelOptions};
+    use crate::roll::Which;
     use crate::roll::seaway::moment_of;
 
     fn coaster_model(waves: &str) -> (Ship, RollModel) {

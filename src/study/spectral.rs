@@ -1,0 +1,642 @@
+//! An assessment in an irregular sea (docs/method.md, "Irregular seas and heading") as a list of
+//! independent cases, so that `assess --shard I/N` can split it over processes:
+//!
+//! - the (Hs, realisation) pairs, heights outer, realisations inner: one basin of the real ship
+//!   (and one of the IMO minimum ship with the `same-waves` reference) in that realisation of
+//!   the sea, and the capsize time of the upright start;
+//! - then one case per height for the comparison in regular waves, H = Hs at T = T_p.
+//!
+//! Every case starts from the two calm basins (the reference and the GIM denominator), which
+//! each process computes for itself; the first case also records them for the outputs. A case's
+//! result ([`CaseResult`]) holds exactly what the outputs read: its survivability row, the real
+//! ship's safe cells, the upright capsize time and the cache keys of its basins. [`assemble`]
+//! turns the results of every case, in case order, into the [`Assessment`] the writers consume.
+//! A realisation is reproducible from the seed, so a case computed in any shard gives the same
+//! bits as in one process, and [`assess`] (the whole list in one process) is what every library
+//! caller gets.
+
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use super::shard::{self, Exact};
+use crate::basin::{self, Basin, BasinCache, Grid, Integration, Options};
+use crate::monitor::{self, Monitor};
+use crate::roll::equation::{Equation, MomentComponent};
+use crate::roll::seaway::Sea;
+use crate::roll::{RollModel, Which};
+use crate::ship::{Reference, SeaSpectrum, Ship};
+use crate::study::assess::{Assessment, BasinRecord, SeaStudy, grid_of, integration_of};
+use crate::study::limit;
+use crate::study::stochastic::{self, SeaHeight};
+use crate::study::survival::{self, Survivability, SurvivabilityRow};
+use crate::{Result, input_err};
+
+/// One case of a spectral assessment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Case {
+    /// Realisation `realisation` (0-based) of the sea at the `height`-th significant height of
+    /// `waves.heights_m`.
+    Realisation {
+        /// Index into the heights.
+        height: usize,
+        /// Realisation, 0-based.
+        realisation: usize,
+    },
+    /// The regular wave H = Hs of the `height`-th height at T = T_p, for comparison.
+    Regular {
+        /// Index into the heights.
+        height: usize,
+    },
+}
+
+/// The cases of `ship`'s spectral assessment, in order.
+pub fn cases(ship: &Ship) -> Vec<Case> {
+    let n = ship.waves.heights.len();
+    let mut cases = Vec::with_capacity(n * (ship.waves.realisations + 1));
+    for height in 0..n {
+        for realisation in 0..ship.waves.realisations {
+            cases.push(Case::Realisation {
+                height,
+                realisation,
+            });
+        }
+    }
+    cases.extend((0..n).map(|height| Case::Regular { height }));
+    cases
+}
+
+/// Basins per ship and case: the real ship, and the IMO minimum ship with `same-waves`.
+fn per_case(reference: Reference) -> u128 {
+    match reference {
+        Reference::Calm => 1,
+        Reference::SameWaves => 2,
+    }
+}
+
+/// Estimated cost of a case, to balance shards: basins times grid cells times RK4 steps, plus
+/// the upright trajectory of a realisation. At H = 0 the basins are the calm ones every shard
+/// computes anyway, so the case costs nothing (counted as 1). A regular wave is counted in full
+/// although its periodic early exit usually makes it cheaper.
+pub fn cost(ship: &Ship, case: Case) -> u128 {
+    let (Case::Realisation { height, .. } | Case::Regular { height }) = case;
+    if ship.waves.heights[height] == 0.0 {
+        return 1;
+    }
+    let steps = (ship.basin.duration / ship.basin.time_step).ceil().max(1.0) as u128;
+    let cells = ship.basin.grid[0] as u128 * ship.basin.grid[1] as u128;
+    let basins = per_case(ship.imo.reference) * cells * steps;
+    match case {
+        Case::Realisation { .. } => basins + steps,
+        Case::Regular { .. } => basins,
+    }
+}
+
+/// Basin requests of `case` (for progress).
+pub fn requests(ship: &Ship, case: Case) -> usize {
+    let (Case::Realisation { height, .. } | Case::Regular { height }) = case;
+    if ship.waves.heights[height] == 0.0 {
+        0
+    } else {
+        per_case(ship.imo.reference) as usize
+    }
+}
+
+/// What every case of one ship's spectral assessment shares, found without computing a basin.
+pub struct Setup {
+    /// The sea.
+    pub sea: Sea,
+    /// The basin grid.
+    pub grid: Grid,
+    /// The integration settings.
+    pub integ: Integration,
+    /// Time-step and steepness warnings.
+    pub warnings: Vec<String>,
+    /// The same ship in regular waves of period T_p (the comparison).
+    pub regular_ship: Ship,
+    /// Its roll model.
+    pub regular_model: RollModel,
+}
+
+/// The sea, grid, warnings and regular-wave comparison model of `ship`.
+pub fn setup(ship: &Ship, model: &RollModel) -> Result<Setup> {
+    let grid = grid_of(ship, model);
+    let integ = integration_of(ship);
+    let heights = &ship.waves.heights;
+    let h_max = heights.last().copied().unwrap_or(0.0);
+    let sea = Sea::new(ship, model, h_max)?;
+    let mut warnings = Vec::new();
+    for which in [Which::Real, Which::Imo] {
+        for w in basin::check_time_step(&sea.equation(model, which, h_max), &integ)? {
+            if !warnings.contains(&w) {
+                warnings.push(w);
+            }
+        }
+    }
+    // Significant steepness Hs / lambda_p above 1/15 is beyond the usual limit of wind seas
+    // (ITTC: most observed seas stay below it), and breaking is frequent there.
+    let lambda_p = 2.0 * std::f64::consts::PI * crate::G / sea.unit.omega_p.powi(2);
+    if let Some(&h) = heights.iter().find(|&&h| h / lambda_p > 1.0 / 15.0) {
+        warnings.push(format!(
+            "significant steepness Hs/lambda_p exceeds 1/15 from Hs = {h:.2} m (lambda_p = {lambda_p:.1} m at T_p = {:.2} s): steeper seas are rare and break often, results there are outside the linear wave model's range",
+            sea.peak_period
+        ));
+    }
+    let mut regular_ship = ship.clone();
+    regular_ship.waves.spectrum = SeaSpectrum::Regular;
+    regular_ship.waves.period = Some(sea.peak_period);
+    let regular_model = RollModel::build(&regular_ship)?;
+    Ok(Setup {
+        sea,
+        grid,
+        integ,
+        warnings,
+        regular_ship,
+        regular_model,
+    })
+}
+
+/// The calm basins every case starts from, with their records.
+pub struct Calm {
+    /// The IMO minimum ship's.
+    pub imo: Arc<Basin>,
+    /// The real ship's.
+    pub real: Arc<Basin>,
+    /// One record each (IMO first).
+    pub records: Vec<BasinRecord>,
+}
+
+/// Compute (or take from `cache`) the calm basins of both ships.
+pub fn calm(
+    model: &RollModel,
+    setup: &Setup,
+    cache: &mut BasinCache,
+    monitor: &dyn Monitor,
+) -> Result<Calm> {
+    let mut records = Vec::with_capacity(2);
+    let mut get = |which: Which| -> Result<Arc<Basin>> {
+        monitor.message(&format!("{} ship, calm water", which.id()));
+        let eq = model.equation(which, 0.0);
+        let (b, seconds, reused) = cache.get(&eq, &setup.grid, &setup.integ, monitor)?;
+        records.push(BasinRecord {
+            wave_height_m: 0.0,
+            ship: which.id(),
+            safe_cells: b.safe_cells,
+            cells: b.safe.len(),
+            safe_area: b.safe_area(),
+            point_steps: b.point_steps,
+            dt_s: b.integration.dt,
+            seconds,
+            reused,
+            key: basin::cache::cache_key(&eq, &setup.grid, &setup.integ),
+        });
+        monitor.unit_done();
+        Ok(b)
+    };
+    let imo = get(Which::Imo)?;
+    let real = get(Which::Real)?;
+    Ok(Calm { imo, real, records })
+}
+
+/// A calm basin's record as a partial result stores it.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CalmRecord {
+    /// "real" or "imo".
+    pub ship: String,
+    /// Safe cells.
+    pub safe_cells: usize,
+    /// All cells.
+    pub cells: usize,
+    /// Safe area, rad^2/s.
+    pub safe_area_rad2_s: Exact,
+    /// RK4 point-steps integrated.
+    pub point_steps: u64,
+    /// RK4 step, s.
+    pub dt_s: Exact,
+    /// Wall time of this shard's computation, s (not written to the merged files).
+    pub seconds: Exact,
+    /// Whether this shard's cache already held it.
+    pub reused: bool,
+    /// Its cache key.
+    pub key: String,
+}
+
+/// The calm basins as the first case's result records them.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CalmResult {
+    /// The records, IMO first.
+    pub records: Vec<CalmRecord>,
+    /// The IMO minimum ship's safe cells ([`mask_hex`]), the reference of the basin pictures.
+    pub imo_safe: String,
+}
+
+/// One case's result: everything the outputs read, every number exactly.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseResult {
+    /// Its survivability row, in the order of [`survival::COLUMNS`].
+    pub row: Vec<Exact>,
+    /// A realisation's real-ship safe cells ([`mask_hex`]); `None` for a regular wave.
+    pub safe: Option<String>,
+    /// The RK4 step of that basin, s.
+    pub dt_s: Option<Exact>,
+    /// A realisation's capsize time of the upright start at rest, s ("inf": survived).
+    pub upright_capsize_s: Option<Exact>,
+    /// SHA-256 of the cache key of each basin the case computed (none at H = 0, where the
+    /// calm basins serve), so that the distinct basins are counted alike however the study
+    /// was split.
+    pub basin_keys: Vec<String>,
+    /// The calm basins (the first case of the study only).
+    pub calm: Option<CalmResult>,
+}
+
+/// Safe cells as hexadecimal text, four cells per digit, the first cell in the highest bit.
+pub fn mask_hex(safe: &[bool]) -> String {
+    safe.chunks(4)
+        .map(|c| {
+            let v = c
+                .iter()
+                .enumerate()
+                .fold(0u32, |v, (i, &s)| v | (u32::from(s) << (3 - i)));
+            char::from_digit(v, 16).expect("four bits are one hex digit")
+        })
+        .collect()
+}
+
+/// The `cells` safe flags of [`mask_hex`] text.
+pub fn mask_from_hex(text: &str, cells: usize) -> Result<Vec<bool>> {
+    if text.len() != cells.div_ceil(4) {
+        return Err(input_err!(
+            "a safe-cell mask has {} digits for {cells} cells: the partial result is damaged",
+            text.len()
+        ));
+    }
+    let mut out = Vec::with_capacity(cells);
+    for c in text.chars() {
+        let v = c.to_digit(16).ok_or_else(|| {
+            input_err!("a safe-cell mask holds `{c}`: the partial result is damaged")
+        })?;
+        for i in 0..4 {
+            if out.len() < cells {
+                out.push(v >> (3 - i) & 1 == 1);
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The cache key of a basin driven by the moment `m` of a realisation: the equation, grid and
+/// integration as the cache keys them, and every component.
+fn driven_key(eq: &Equation, m: &[MomentComponent], grid: &Grid, integ: &Integration) -> String {
+    let key = format!(
+        "{}|{}",
+        basin::cache::cache_key(eq, grid, integ),
+        serde_json::to_string(m).expect("plain numbers serialise")
+    );
+    shard::sha256_hex(key.as_bytes())
+}
+
+/// LIM of a basin: its largest safe disc around upright over the real ship's calm one.
+fn lim(model: &RollModel, b: &Basin, real_calm: &Basin) -> f64 {
+    let phi_scale = model.real.gz.phi_v;
+    let rate_scale = model.real.omega_n * model.real.gz.phi_v;
+    let calm_disc = survival::safe_disc_radius(real_calm, phi_scale, rate_scale);
+    let disc = survival::safe_disc_radius(b, phi_scale, rate_scale);
+    if calm_disc > 0.0 {
+        disc / calm_disc
+    } else {
+        0.0
+    }
+}
+
+/// Compute the cases `range` of [`cases`] (the calm basins first). Also returns the basins
+/// computed outside `cache` (the realisations').
+pub fn compute(
+    ship: &Ship,
+    model: &RollModel,
+    setup: &Setup,
+    range: std::ops::Range<usize>,
+    cache: &mut BasinCache,
+    monitor: &dyn Monitor,
+) -> Result<(Vec<CaseResult>, usize)> {
+    let calm = calm(model, setup, cache, monitor)?;
+    let all = cases(ship);
+    let mut out = Vec::with_capacity(range.len());
+    let mut driven = 0;
+    for i in range {
+        let mut r = match all[i] {
+            Case::Realisation {
+                height,
+                realisation,
+            } => realisation_case(ship, model, setup, &calm, height, realisation, monitor)?,
+            Case::Regular { height } => regular_case(ship, setup, cache, height, monitor)?,
+        };
+        if matches!(all[i], Case::Realisation { .. }) {
+            driven += r.basin_keys.len();
+        }
+        if i == 0 {
+            r.calm = Some(CalmResult {
+                records: calm
+                    .records
+                    .iter()
+                    .map(|b| CalmRecord {
+                        ship: b.ship.to_string(),
+                        safe_cells: b.safe_cells,
+                        cells: b.cells,
+                        safe_area_rad2_s: Exact(b.safe_area),
+                        point_steps: b.point_steps,
+                        dt_s: Exact(b.dt_s),
+                        seconds: Exact(b.seconds),
+                        reused: b.reused,
+                        key: b.key.clone(),
+                    })
+                    .collect(),
+                imo_safe: mask_hex(&calm.imo.safe),
+            });
+        }
+        out.push(r);
+    }
+    Ok((out, driven))
+}
+
+/// One realisation at one significant height.
+fn realisation_case(
+    ship: &Ship,
+    model: &RollModel,
+    setup: &Setup,
+    calm: &Calm,
+    height: usize,
+    j: usize,
+    monitor: &dyn Monitor,
+) -> Result<CaseResult> {
+    let hs = ship.waves.heights[height];
+    let (grid, integ, sea) = (&setup.grid, &setup.integ, &setup.sea);
+    let mut keys = Vec::new();
+    let (b, imo, upright) = if hs == 0.0 {
+        (Arc::clone(&calm.real), Arc::clone(&calm.imo), f64::INFINITY)
+    } else {
+        monitor::check(monitor)?;
+        monitor.message(&format!(
+            "real ship, Hs = {hs:.3} m, realisation {} of {}",
+            j + 1,
+            ship.waves.realisations
+        ));
+        let opts = Options::default();
+        let eq = sea.equation(model, Which::Real, hs);
+        let m = sea.moment(model, hs, j);
+        let b = basin::compute_driven(&eq, &m, grid, integ, &opts, monitor)?;
+        keys.push(driven_key(&eq, &m, grid, integ));
+        monitor.unit_done();
+        let imo = match ship.imo.reference {
+            Reference::Calm => Arc::clone(&calm.imo),
+            Reference::SameWaves => {
+                let eq_imo = sea.equation(model, Which::Imo, hs);
+                let i = basin::compute_driven(&eq_imo, &m, grid, integ, &opts, monitor)?;
+                keys.push(driven_key(&eq_imo, &m, grid, integ));
+                monitor.unit_done();
+                Arc::new(i)
+            }
+        };
+        let upright = basin::capsize_time_driven(&eq, &m, 0.0, 0.0, integ)?;
+        (Arc::new(b), imo, upright)
+    };
+    let row = survival::row(hs, &b, &imo, &calm.real, lim(model, &b, &calm.real));
+    Ok(CaseResult {
+        row: row.values().into_iter().map(Exact).collect(),
+        safe: Some(mask_hex(&b.safe)),
+        dt_s: Some(Exact(b.integration.dt)),
+        upright_capsize_s: Some(Exact(upright)),
+        basin_keys: keys,
+        calm: None,
+    })
+}
+
+/// The regular wave H = Hs at T = T_p: the row [`crate::study::assess::assess`] computes there.
+fn regular_case(
+    ship: &Ship,
+    setup: &Setup,
+    cache: &mut BasinCache,
+    height: usize,
+    monitor: &dyn Monitor,
+) -> Result<CaseResult> {
+    let h = ship.waves.heights[height];
+    let (rship, rmodel) = (&setup.regular_ship, &setup.regular_model);
+    let grid = grid_of(rship, rmodel);
+    let integ = integration_of(rship);
+    let mut keys = Vec::new();
+    let mut get = |which: Which, h: f64, cache: &mut BasinCache| -> Result<Arc<Basin>> {
+        let eq = rmodel.equation(which, h);
+        if h > 0.0 {
+            monitor.message(&format!(
+                "{} ship, regular wave H = {h:.3} m at T_p",
+                which.id()
+            ));
+        }
+        let (b, _, _) = cache.get(&eq, &grid, &integ, monitor)?;
+        if h > 0.0 {
+            keys.push(shard::sha256_hex(
+                basin::cache::cache_key(&eq, &grid, &integ).as_bytes(),
+            ));
+            monitor.unit_done();
+        }
+        Ok(b)
+    };
+    // The calm basins of the comparison are the same basins as the sea's (equal cache keys).
+    let imo_calm = get(Which::Imo, 0.0, cache)?;
+    let real_calm = get(Which::Real, 0.0, cache)?;
+    let real = if h == 0.0 {
+        Arc::clone(&real_calm)
+    } else {
+        get(Which::Real, h, cache)?
+    };
+    let imo = match rship.imo.reference {
+        Reference::SameWaves if h > 0.0 => get(Which::Imo, h, cache)?,
+        _ => Arc::clone(&imo_calm),
+    };
+    let row = survival::row(h, &real, &imo, &real_calm, lim(rmodel, &real, &real_calm));
+    Ok(CaseResult {
+        row: row.values().into_iter().map(Exact).collect(),
+        safe: None,
+        dt_s: None,
+        upright_capsize_s: None,
+        basin_keys: keys,
+        calm: None,
+    })
+}
+
+/// The assessment from the results of every case, in case order; `search_asked` only changes
+/// the verdict (there is no limit search in an irregular sea, see [`assess`]).
+pub fn assemble(
+    ship: &Ship,
+    model: &RollModel,
+    setup: Setup,
+    results: &[CaseResult],
+    search_asked: bool,
+) -> Result<Assessment> {
+    let all = cases(ship);
+    if results.len() != all.len() {
+        return Err(input_err!(
+            "a spectral assessment of {} cases has {} results: the partial results are damaged",
+            all.len(),
+            results.len()
+        ));
+    }
+    let damaged = |what: &str| input_err!("a case has no {what}: the partial results are damaged");
+    let calm = results[0]
+        .calm
+        .as_ref()
+        .ok_or_else(|| damaged("calm basins"))?;
+    let records = calm
+        .records
+        .iter()
+        .map(|r| {
+            let ship = match r.ship.as_str() {
+                "real" => Which::Real.id(),
+                "imo" => Which::Imo.id(),
+                _ => return Err(damaged("known ship")),
+            };
+            Ok(BasinRecord {
+                wave_height_m: 0.0,
+                ship,
+                safe_cells: r.safe_cells,
+                cells: r.cells,
+                safe_area: r.safe_area_rad2_s.0,
+                point_steps: r.point_steps,
+                dt_s: r.dt_s.0,
+                seconds: r.seconds.0,
+                reused: r.reused,
+                key: r.key.clone(),
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let cells = setup.grid.n_phi * setup.grid.n_rate;
+    let calm_imo_safe = mask_from_hex(&calm.imo_safe, cells)?;
+    let row_of = |r: &CaseResult| -> Result<SurvivabilityRow> {
+        let v: [f64; 9] = r
+            .row
+            .iter()
+            .map(|x| x.0)
+            .collect::<Vec<_>>()
+            .try_into()
+            .map_err(|_| damaged("survivability row of 9 values"))?;
+        Ok(SurvivabilityRow::from_values(v))
+    };
+
+    let n = ship.waves.realisations;
+    let integ = &setup.integ;
+    let t0 = stochastic::transient(model, integ.duration);
+    let mut heights = Vec::with_capacity(ship.waves.heights.len());
+    for (i, &hs) in ship.waves.heights.iter().enumerate() {
+        let block = &results[i * n..(i + 1) * n];
+        let mut rows = Vec::with_capacity(n);
+        let mut counts = vec![0u32; cells];
+        let mut upright = Vec::with_capacity(n);
+        let mut first = None;
+        for r in block {
+            rows.push(row_of(r)?);
+            let safe = mask_from_hex(
+                r.safe.as_deref().ok_or_else(|| damaged("safe cells"))?,
+                cells,
+            )?;
+            for (c, &s) in counts.iter_mut().zip(&safe) {
+                *c += u32::from(s);
+            }
+            upright.push(
+                r.upright_capsize_s
+                    .ok_or_else(|| damaged("upright capsize time"))?
+                    .0,
+            );
+            if first.is_none() {
+                first = Some((safe, r.dt_s.ok_or_else(|| damaged("time step"))?.0));
+            }
+        }
+        let (first_safe, first_dt) = first.ok_or_else(|| damaged("realisation"))?;
+        heights.push(SeaHeight {
+            hs,
+            rows,
+            probability: counts.iter().map(|&c| c as f64 / n as f64).collect(),
+            rate: stochastic::capsize_rate(&upright, integ.duration, t0),
+            prediction: setup.sea.prediction(model, Which::Real, hs),
+            upright,
+            first_safe,
+            first_dt,
+        });
+    }
+
+    let mut survivability = Survivability::new(heights.iter().map(SeaHeight::mean_row).collect());
+    survivability.verdict = format!(
+        "realisation means in an irregular sea: {}",
+        survivability.verdict.replace("H = ", "Hs = ")
+    );
+    if search_asked {
+        survivability.verdict.push_str(
+            "; no limit search in an irregular sea (each trial Hs costs `waves.realisations` basins per ship and the mean has a sampling error): the limiting Hs is interpolated between the configured `waves.heights`, add heights there to refine it",
+        );
+    }
+    let regular_rows = results[ship.waves.heights.len() * n..]
+        .iter()
+        .map(row_of)
+        .collect::<Result<Vec<_>>>()?;
+    let mut regular = Survivability::new(regular_rows);
+    // As `assess` words a regular-wave curve without a limit search.
+    let breaking = limit::breaking_height(setup.regular_model.excitation.wave_frequency);
+    regular.verdict.push_str(&format!(
+        " (regular waves of this period break at about H = lambda/7 = {breaking:.1} m)"
+    ));
+    Ok(Assessment {
+        real: Vec::new(),
+        imo: Vec::new(),
+        survivability,
+        search: None,
+        records,
+        warnings: setup.warnings,
+        sea: Some(SeaStudy {
+            sea: setup.sea,
+            heights,
+            regular,
+            calm_imo_safe,
+            calm_imo_dt: calm
+                .records
+                .iter()
+                .find(|r| r.ship == "imo")
+                .map_or(f64::NAN, |r| r.dt_s.0),
+        }),
+    })
+}
+
+/// [`crate::study::assess::assess`] in an irregular sea: every case in one process.
+///
+/// There is no limit search here (`search_asked` only changes the verdict): every trial Hs would
+/// cost `realisations` basins per ship without the periodic early exit, and the realisation mean
+/// carries a sampling error that a bisection to centimetres would only chase. The limiting Hs is
+/// interpolated between the configured heights (docs/method.md, "Irregular seas and heading").
+pub fn assess(
+    ship: &Ship,
+    model: &RollModel,
+    cache: &mut BasinCache,
+    monitor: &dyn Monitor,
+    search_asked: bool,
+) -> Result<Assessment> {
+    let setup = setup(ship, model)?;
+    let (results, _) = compute(ship, model, &setup, 0..cases(ship).len(), cache, monitor)?;
+    assemble(ship, model, setup, &results, search_asked)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn masks_survive_hex_exactly() {
+        // 6 cells: 1011 -> b, 01(00) -> 4.
+        let m = [true, false, true, true, false, true];
+        assert_eq!(mask_hex(&m), "b4");
+        assert_eq!(mask_from_hex("b4", 6).unwrap(), m);
+        assert!(mask_from_hex("b4", 9).is_err());
+        assert!(mask_from_hex("bx", 6).is_err());
+        let long: Vec<bool> = (0..37).map(|i| (i * 7) % 3 == 0).collect();
+        assert_eq!(mask_from_hex(&mask_hex(&long), 37).unwrap(), long);
+    }
+}
