@@ -439,3 +439,225 @@ fn kg_limit_shards_merged_are_the_unsharded_search_byte_for_byte() {
     assert!(stderr(&o).contains("not one study"), "{}", stderr(&o));
     assert!(!d.join("mixed").exists());
 }
+
+fn jonswap() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("ships/coaster52_jonswap.toml")
+}
+
+/// A spectral assessment on a tiny grid: 3 heights x 3 realisations and the regular-wave
+/// comparison at the 3 heights, 12 cases.
+const SPECTRAL: [&str; 10] = [
+    "--grid",
+    "12",
+    "--duration",
+    "60",
+    "--heights",
+    "0,1,2",
+    "--set",
+    "waves.realisations=3",
+    "--palette",
+    "colourblind",
+];
+
+/// Every file of `dir` but timings.json, by name.
+fn files_but_timings(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n != "timings.json")
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn spectral_assess_shards_merged_are_the_unsharded_assessment_byte_for_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let ship = jonswap();
+    let mut study = vec!["assess", ship.to_str().unwrap()];
+    study.extend(SPECTRAL);
+    let parts = unsharded_and_shards(d, &study, 3, "1");
+    // Estimated costs: 1 for each realisation at Hs = 0 (the calm basins, which every shard
+    // computes anyway), cells x steps + steps = 144 x 1200 + 1200 for each of the 6 others,
+    // 1 and 144 x 1200 for the regular waves at 0, 1 and 2 m. The case midpoints fall in the
+    // thirds 0 (cases 0..6), 1 (6..8) and 2 (8..12) of the total.
+    assert_eq!(blocks(d, &parts), vec![(0, 6), (6, 8), (8, 12)]);
+
+    let o = run(
+        &["merge", &parts[1], &parts[2], &parts[0], "--out", "merged"],
+        d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Every file, pictures and report.html included: they are drawn from the same numbers.
+    let names = files_but_timings(&d.join("whole"));
+    assert_eq!(names, files_but_timings(&d.join("merged")));
+    for must in [
+        "survivability.csv",
+        "stochastic.csv",
+        "criteria.csv",
+        "summary.json",
+        "report.html",
+        "probability_Hs2.00m.png",
+        "basin_H1.00m.png",
+    ] {
+        assert!(names.iter().any(|n| n == must), "{must} in {names:?}");
+    }
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    same_files(&d.join("whole"), &d.join("merged"), &names);
+
+    let read = |p: &str| -> serde_json::Value {
+        serde_json::from_slice(&std::fs::read(d.join(p)).unwrap()).unwrap()
+    };
+    let summary = read("merged/summary.json");
+    assert!(summary.get("run_time_s").is_none() && summary.get("threads").is_none());
+    assert!(summary["basins"][0].get("seconds").is_none());
+    // Distinct basins: the calm pair, one per realisation at 1 and 2 m (6), one regular wave
+    // at each of 1 and 2 m (the `calm` reference needs no IMO basin in waves).
+    assert_eq!(summary["basins_computed"].as_u64(), Some(10));
+    assert_eq!(summary["basins_reused"].as_u64(), Some(0));
+    let rows = summary["irregular_sea"]["per_significant_height"]
+        .as_array()
+        .unwrap();
+    assert_eq!(rows.len(), 3);
+    assert_eq!(rows[2]["realisations"].as_u64(), Some(3));
+    let timings = read("merged/timings.json");
+    assert_eq!(timings["shards"].as_array().unwrap().len(), 3);
+    assert_eq!(timings["shards"][1]["threads"].as_u64(), Some(1));
+    // The unsharded run's timings.json: one shard, two threads.
+    assert_eq!(read("whole/timings.json")["shards"][0]["threads"], 2);
+}
+
+#[test]
+fn spectral_merge_refuses_missing_duplicated_and_foreign_shards() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let ship = jonswap();
+    let other = d.join("other.toml");
+    std::fs::write(
+        &other,
+        std::fs::read_to_string(&ship).unwrap() + "\n# the same ship, another file\n",
+    )
+    .unwrap();
+    let shard = |ship: &Path, grid: &str, shard: &str, out: &str| {
+        let mut args = vec!["assess", ship.to_str().unwrap()];
+        // SPECTRAL on another grid.
+        args.extend(SPECTRAL.iter().map(|&a| if a == "12" { grid } else { a }));
+        args.extend(["--shard", shard, "--out", out, "--quiet"]);
+        let o = run(&args, d);
+        assert!(o.status.success(), "{}", stderr(&o));
+    };
+    shard(&ship, "8", "0/2", "a0");
+    shard(&ship, "8", "1/2", "a1");
+    shard(&ship, "10", "1/2", "b1");
+    shard(&other, "8", "1/2", "c1");
+    let refused = |dirs: &[&str], expect: &[&str]| {
+        let mut args = vec!["merge"];
+        args.extend(dirs);
+        args.extend(["--out", "merged"]);
+        let o = run(&args, d);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{dirs:?}: {e}");
+        for x in expect {
+            assert!(e.contains(x), "{dirs:?}: `{x}` not in: {e}");
+        }
+        assert!(!d.join("merged").exists(), "{dirs:?}: nothing written");
+    };
+    refused(&["a0"], &["missing shard 1/2", "0/2 in `a0`"]);
+    refused(&["a0", "a1", "a1"], &["shard 1/2 is given twice", "`a1`"]);
+    refused(
+        &["a0", "b1"],
+        &["different studies", "`a0` and `b1`", "--grid"],
+    );
+    refused(
+        &["a0", "c1"],
+        &[
+            "different ship files",
+            "coaster52_jonswap.toml",
+            "other.toml",
+        ],
+    );
+    let o = run(&["merge", "a1", "a0", "--out", "merged"], d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(d.join("merged/stochastic.csv").is_file());
+}
+
+#[test]
+fn assess_shards_only_one_condition_in_an_irregular_sea() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let refused = |ship: &Path, extra: &[&str], expect: &[&str]| {
+        let mut args = vec!["assess", ship.to_str().unwrap(), "--shard", "0/2"];
+        args.extend(extra);
+        args.extend(["--out", "o", "--quiet"]);
+        let o = run(&args, d);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{e}");
+        for x in expect {
+            assert!(e.contains(x), "`{x}` not in: {e}");
+        }
+        assert!(!d.join("o").exists(), "nothing written");
+    };
+    // Regular waves: the flag and the commands that shard them are named.
+    refused(
+        &coaster(),
+        &[],
+        &[
+            "`--shard`",
+            "regular waves",
+            "`sweep`",
+            "`diagram`",
+            "`kg-limit`",
+        ],
+    );
+    // Three loading conditions: choose one.
+    let barge = Path::new(env!("CARGO_MANIFEST_DIR")).join("ships/box_barge.toml");
+    refused(
+        &barge,
+        &[],
+        &["`--shard`", "3 loading conditions", "`--condition NAME`"],
+    );
+    // One condition of an irregular sea shards, and its merge writes into the condition's
+    // folder as the unsharded run does.
+    let text = std::fs::read_to_string(&barge).unwrap().replace(
+        "[waves]\n",
+        "[waves]\nspectrum = \"jonswap\"\nrealisations = 2\ncomponents = 40\n",
+    );
+    std::fs::write(d.join("sea_barge.toml"), text).unwrap();
+    let study = [
+        "assess",
+        "sea_barge.toml",
+        "--condition",
+        "Half load",
+        "--grid",
+        "8",
+        "--duration",
+        "30",
+        "--heights",
+        "0,1",
+        "--quiet",
+    ];
+    let mut args = study.to_vec();
+    args.extend(["--out", "whole"]);
+    let o = run(&args, d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for i in 0..2 {
+        let (shard, out) = (format!("{i}/2"), format!("s{i}"));
+        let mut args = study.to_vec();
+        args.extend(["--shard", &shard, "--out", &out]);
+        let o = run(&args, d);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let o = run(&["merge", "s0", "s1", "--out", "merged"], d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    same_files(
+        &d.join("whole/half_load"),
+        &d.join("merged/half_load"),
+        &[
+            "survivability.csv",
+            "stochastic.csv",
+            "summary.json",
+            "report.html",
+        ],
+    );
+}

@@ -535,45 +535,44 @@ fn add_pictures(
             }
         }
     }
-    // (H, real safe cells, IMO safe cells, RK4 step of each): the basins in regular waves, the
-    // first realisation's against the calm IMO basin in an irregular sea.
-    let basins: Vec<(f64, &[bool], &[bool], f64, f64)> = match &a.sea {
+    let basins: Vec<BasinView> = match &a.sea {
         None => ship
             .waves
             .heights
             .iter()
             .zip(a.real.iter().zip(&a.imo))
-            .map(|(&h, (r, i))| {
-                let (r, i) = (r.as_ref(), i.as_ref());
-                (
-                    h,
-                    &r.safe[..],
-                    &i.safe[..],
-                    r.integration.dt,
-                    i.integration.dt,
-                )
+            .map(|(&h, (r, i))| BasinView {
+                h,
+                real_safe: &r.safe,
+                imo_safe: &i.safe,
+                real_dt: r.integration.dt,
+                imo_dt: i.integration.dt,
             })
             .collect(),
         Some(s) => s
             .heights
             .iter()
-            .map(|h| {
-                let (r, i) = (&h.first_safe[..], &s.calm_imo_safe[..]);
-                (h.hs, r, i, h.first_dt, s.calm_imo_dt)
+            .map(|h| BasinView {
+                h: h.hs,
+                real_safe: &h.first_safe,
+                imo_safe: &s.calm_imo_safe,
+                real_dt: h.first_dt,
+                imo_dt: s.calm_imo_dt,
             })
             .collect(),
     };
-    for (h, real_safe, imo_safe, real_dt, imo_dt) in basins {
+    for b in basins {
+        let h = b.h;
         let forcing = format!(
-            "{forcing}; RK4 step {real_dt:.5} s (real), {imo_dt:.5} s (IMO); {} s",
-            ship.basin.duration
+            "{forcing}; RK4 step {:.5} s (real), {:.5} s (IMO); {} s",
+            b.real_dt, b.imo_dt, ship.basin.duration
         );
         let png = plot::basin_png(&plot::BasinPicture {
             ship_name: &ship.name,
             wave_height: h,
             grid,
-            real_safe,
-            imo_safe,
+            real_safe: b.real_safe,
+            imo_safe: b.imo_safe,
             imo_label: &basin_label,
             forcing: &forcing,
             palette,
@@ -633,6 +632,18 @@ fn add_pictures(
         pictures.weather = Some(png);
     }
     Ok(pictures)
+}
+
+/// One basin picture's data: the basins in regular waves, the first realisation's against the
+/// calm IMO basin in an irregular sea.
+struct BasinView<'a> {
+    /// Wave height (significant height in an irregular sea), m.
+    h: f64,
+    real_safe: &'a [bool],
+    imo_safe: &'a [bool],
+    /// RK4 steps of the two basins, s.
+    real_dt: f64,
+    imo_dt: f64,
 }
 
 /// The PNG bytes of the pictures, for `report.html`.
