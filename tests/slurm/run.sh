@@ -173,13 +173,16 @@ state=$(sinfo -h -n localhost -o %T)
 [ "$state" = idle ] || fail "node localhost is '$state', not idle, 20 s after slurmd started"
 sinfo
 
-# The studies: a sweep of 3 cases and a diagram of 3 periods, each run as 3 shards, and the
-# same studies unsharded.
+# The studies: a sweep of 3 cases and a diagram of 3 periods, each run as 3 shards, a spectral
+# assessment of 2 heights x 3 realisations (and the regular-wave comparison) as 2 shards, and
+# the same studies unsharded.
 work=$tmp/work
 cd "$work"
 study=(sweep "$root/ships/coaster45.toml" --set bilge_keel.breadth_ratio=0,0.02,0.04
     --heights 0:2:1 --grid 16 --duration 60)
 diagram=(diagram "$root/ships/coaster45.toml" --frequency-ratios 0.8,1,1.2 --grid 16 --duration 60)
+sea=(assess "$root/ships/coaster52_jonswap.toml" --grid 12 --duration 60 --heights 0,1,2
+    --set waves.realisations=3)
 n=3
 echo "== sbatch: a job array of $n shards and a dependent merge, for a sweep and for a diagram"
 ids=$(SBATCH_ARGS="--cpus-per-task=1" "$root/scripts/slurm/submit.sh" "$n" "$work/parts" \
@@ -190,16 +193,21 @@ ids=$(SBATCH_ARGS="--cpus-per-task=1" "$root/scripts/slurm/submit.sh" "$n" "$wor
     "$work/merged-diagram" "$capsize" "${diagram[@]}")
 read -r array_d merge_d <<< "$ids"
 jobs="$jobs $array_d $merge_d"
-echo "sweep: array job $array, merge job $merge; diagram: array job $array_d, merge job $merge_d"
+ids=$(SBATCH_ARGS="--cpus-per-task=1" "$root/scripts/slurm/submit.sh" 2 "$work/parts-sea" \
+    "$work/merged-sea" "$capsize" "${sea[@]}")
+read -r array_s merge_s <<< "$ids"
+jobs="$jobs $array_s $merge_s"
+echo "sweep: array job $array, merge job $merge; diagram: array job $array_d, merge job $merge_d; spectral assess: array job $array_s, merge job $merge_s"
 
 "$capsize" "${study[@]}" --out "$work/whole" --quiet > /dev/null
 "$capsize" "${diagram[@]}" --out "$work/whole-diagram" --quiet > /dev/null
+"$capsize" "${sea[@]}" --out "$work/whole-sea" --quiet > /dev/null 2>&1
 
 job_state() {
     scontrol show job -o "$1" 2> /dev/null | grep -o 'JobState=[A-Z_]*' | head -n 1 | cut -d= -f2
 }
 deadline=$((SECONDS + limit_s))
-for job in "$merge" "$merge_d"; do
+for job in "$merge" "$merge_d" "$merge_s"; do
     while :; do
         state=$(job_state "$job")
         case "$state" in
@@ -224,5 +232,16 @@ done
 for f in diagram.csv diagram.png summary.json; do
     cmp "$work/whole-diagram/$f" "$work/merged-diagram/$f" || fail "$f of the merged job array differs from the unsharded diagram"
 done
-echo "slurm test passed: $n shards on Slurm, merged, byte-identical to the unsharded sweep (sweep.csv, sweep_limits.csv, summary.json, sweep.png) and diagram (diagram.csv, diagram.png, summary.json)"
+for i in 0 1; do
+    [ -f "$work/parts-sea/shard-$i/partial.json" ] || fail "spectral assess shard $i wrote no partial.json"
+done
+sea_files=0
+for path in "$work/whole-sea"/*; do
+    f=$(basename "$path")
+    [ "$f" = timings.json ] && continue
+    cmp "$path" "$work/merged-sea/$f" || fail "$f of the merged job array differs from the unsharded spectral assess"
+    sea_files=$((sea_files + 1))
+done
+[ "$sea_files" -ge 12 ] || fail "the unsharded spectral assess wrote only $sea_files files"
+echo "slurm test passed: $n shards on Slurm, merged, byte-identical to the unsharded sweep (sweep.csv, sweep_limits.csv, summary.json, sweep.png) diagram (diagram.csv, diagram.png, summary.json) and spectral assess ($sea_files files: CSVs, summary.json, pictures, report.html)"
 echo "slurm: 1 passed, 0 failed"
