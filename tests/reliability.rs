@@ -676,8 +676,8 @@ fn interrupt_keeps_earlier_results() {
         let before = snapshot(&out);
         assert_eq!(
             before.len(),
-            18,
-            "11 basin pictures and 7 other files (report.html; weather.png: the ship gives `[wind]`)"
+            19,
+            "11 basin pictures and 8 other files (report.html, timings.json; weather.png: the ship gives `[wind]`)"
         );
 
         // The paper's grid and duration: tens of seconds of work, far more than the wait below.
@@ -781,8 +781,8 @@ fn full_disk_is_exit_2_and_keeps_earlier_results() {
     let before = snapshot(&out);
     assert_eq!(
         before.len(),
-        8,
-        "one basin picture and 7 other files (report.html; weather.png: the ship gives `[wind]`)"
+        9,
+        "one basin picture and 8 other files (report.html, timings.json; weather.png: the ship gives `[wind]`)"
     );
 
     let o = small_assess(&ship, &out, &grid);
