@@ -184,7 +184,7 @@ diagram=(diagram "$root/ships/coaster45.toml" --frequency-ratios 0.8,1,1.2 --gri
 sea=(assess "$root/ships/coaster52_jonswap.toml" --grid 12 --duration 60 --heights 0,1,2
     --set waves.realisations=3)
 n=3
-echo "== sbatch: a job array of $n shards and a dependent merge, for a sweep and for a diagram"
+echo "== sbatch: a job array of $n shards and a dependent merge, for a sweep and for a diagram; 2 shards for a spectral assessment"
 ids=$(SBATCH_ARGS="--cpus-per-task=1" "$root/scripts/slurm/submit.sh" "$n" "$work/parts" \
     "$work/merged" "$capsize" "${study[@]}")
 read -r array merge <<< "$ids"
@@ -243,5 +243,5 @@ for path in "$work/whole-sea"/*; do
     sea_files=$((sea_files + 1))
 done
 [ "$sea_files" -ge 12 ] || fail "the unsharded spectral assess wrote only $sea_files files"
-echo "slurm test passed: $n shards on Slurm, merged, byte-identical to the unsharded sweep (sweep.csv, sweep_limits.csv, summary.json, sweep.png) diagram (diagram.csv, diagram.png, summary.json) and spectral assess ($sea_files files: CSVs, summary.json, pictures, report.html)"
+echo "slurm test passed: $n shards on Slurm, merged, byte-identical to the unsharded sweep (sweep.csv, sweep_limits.csv, summary.json, sweep.png), diagram (diagram.csv, diagram.png, summary.json) and spectral assess ($sea_files files: CSVs, summary.json, pictures, report.html)"
 echo "slurm: 1 passed, 0 failed"
