@@ -3,6 +3,7 @@
 //! integration settings, then the survivability rows and limiting heights.
 //! Used by `assess`, `sweep` (where the cache reuses basins across cases) and `check`.
 
+use std::cell::RefCell;
 use std::sync::Arc;
 
 use serde::Serialize;
@@ -224,12 +225,12 @@ pub fn assess(
         ));
     }
 
-    let mut records = Vec::new();
-    let mut request = |which: Which, h: f64, cache: &mut BasinCache| -> Result<Arc<Basin>> {
+    let records = RefCell::new(Vec::new());
+    let request = |which: Which, h: f64, cache: &mut BasinCache| -> Result<Arc<Basin>> {
         monitor.message(&format!("{} ship, H = {h:.3} m", which.id()));
         let eq = model.equation(which, h);
         let (b, seconds, reused) = cache.get(&eq, &grid, &integ, monitor)?;
-        records.push(BasinRecord {
+        records.borrow_mut().push(BasinRecord {
             wave_height_m: h,
             ship: which.id(),
             safe_cells: b.safe_cells,
@@ -285,7 +286,7 @@ pub fn assess(
     let found = match search {
         None => None,
         Some(settings) => {
-            let before = cache.computed;
+            let before = records.borrow().len();
             let per_height = match ship.imo.reference {
                 Reference::Calm => 1,
                 Reference::SameWaves => 2,
@@ -326,7 +327,7 @@ pub fn assess(
                 lower_m: limit.lower,
                 upper_m: limit.upper,
                 tolerance_m: tol,
-                basins: cache.computed - before,
+                basins: new_basins(&records.borrow(), before),
                 breaking_height_m: breaking,
                 scan_step_m: step,
                 zero_lower_m: zero.lower,
@@ -360,10 +361,25 @@ pub fn assess(
         imo,
         survivability,
         search: found,
-        records,
+        records: records.into_inner(),
         warnings,
         sea: None,
     })
+}
+
+/// The distinct basins requested from `records[before..]` that none of `records[..before]` is:
+/// the basins a limit search added to an assessment. Counted from the requests themselves, not
+/// from what a cache happened to hold, so a case of a sweep counts the same alone, after other
+/// cases, in a shard or in parallel.
+fn new_basins(records: &[BasinRecord], before: usize) -> usize {
+    let (old, new) = records.split_at(before.min(records.len()));
+    let old: std::collections::HashSet<&str> = old.iter().map(|r| r.key.as_str()).collect();
+    let new: std::collections::HashSet<&str> = new
+        .iter()
+        .map(|r| r.key.as_str())
+        .filter(|k| !old.contains(k))
+        .collect();
+    new.len()
 }
 
 /// Why a ship that passes IS Code 2.2 keeps less than 100 % in calm water (H = 0), or `None`

@@ -211,61 +211,96 @@ impl CaseResult {
     }
 }
 
-/// Assess every case in order, sharing `cache`, with the limit search of `study` (if any).
+/// Assess every case, with the limit search of `study` (if any); the results in case order.
+///
+/// The cases are independent, so they run in parallel (each case's basins are themselves
+/// computed in parallel, and side by side the cases also spread the serial part of each basin
+/// over the cores). The first case runs alone and leaves in `cache` what many cases share (the
+/// IMO minimum ship's calm basin); the others work on forks of it. Nothing of a result depends
+/// on which basins a cache already held (the search counts the basins it asked for itself), so
+/// the results are those of one case after the other, bit for bit, for any thread count. A
+/// basin two later cases share is computed by both (the counts of `cache` can exceed a serial
+/// run's, never fall short of them); the study's own counts come from the basin keys.
 pub fn compute(
     study: &SweepStudy,
     cases: &[Case],
     cache: &mut BasinCache,
     monitor: &dyn Monitor,
 ) -> Result<Vec<CaseResult>> {
+    use rayon::prelude::*;
     let search = study
         .height_tolerance_m
         .map(|tolerance| assess::SearchSettings { tolerance });
+    let Some((first, rest)) = cases.split_first() else {
+        return Ok(Vec::new());
+    };
+    let first = case_result(first, cache, monitor, search)?;
+    let seed: &BasinCache = cache;
+    let others: Vec<(CaseResult, BasinCache)> = rest
+        .par_iter()
+        .map(|case| {
+            let mut fork = seed.fork();
+            let r = case_result(case, &mut fork, monitor, search)?;
+            Ok((r, fork))
+        })
+        .collect::<Result<_>>()?;
     let mut results = Vec::with_capacity(cases.len());
-    for case in cases {
-        monitor.message(&case.label);
-        let a = assess::assess(&case.ship, &case.model, cache, monitor, search)?;
-        let s = &a.survivability;
-        results.push(CaseResult {
-            values: case.values.clone(),
-            label: case.label.clone(),
-            rows: s
-                .rows
-                .iter()
-                .map(|r| r.values().into_iter().map(Exact).collect())
-                .collect(),
-            limiting_wave_height_m: s.limiting_height,
-            zero_survivability_height_m: s.zero_height,
-            verdict: s.verdict.clone(),
-            criteria_pass: case.model.criteria.all_pass,
-            b1: case.model.damping.b1.value,
-            b2: case.model.damping.b2.value,
-            omega_n: case.model.real.omega_n,
-            search: a.search.as_ref().map(CaseSearch::from),
-            warnings: case
-                .model
-                .warnings
-                .iter()
-                .chain(&a.warnings)
-                .cloned()
-                .collect(),
-            basins: a
-                .records
-                .iter()
-                .map(|r| CaseBasin {
-                    wave_height_m: r.wave_height_m,
-                    ship: r.ship.to_string(),
-                    safe_cells: r.safe_cells,
-                    cells: r.cells,
-                    safe_area_rad2_s: r.safe_area,
-                    point_steps: r.point_steps,
-                    dt_s: r.dt_s,
-                    key_sha256: shard::sha256_hex(r.key.as_bytes()),
-                })
-                .collect(),
-        });
+    results.push(first);
+    for (r, fork) in others {
+        cache.join(fork);
+        results.push(r);
     }
     Ok(results)
+}
+
+/// One case assessed, as the sweep's outputs need it.
+fn case_result(
+    case: &Case,
+    cache: &mut BasinCache,
+    monitor: &dyn Monitor,
+    search: Option<assess::SearchSettings>,
+) -> Result<CaseResult> {
+    monitor.message(&case.label);
+    let a = assess::assess(&case.ship, &case.model, cache, monitor, search)?;
+    let s = &a.survivability;
+    Ok(CaseResult {
+        values: case.values.clone(),
+        label: case.label.clone(),
+        rows: s
+            .rows
+            .iter()
+            .map(|r| r.values().into_iter().map(Exact).collect())
+            .collect(),
+        limiting_wave_height_m: s.limiting_height,
+        zero_survivability_height_m: s.zero_height,
+        verdict: s.verdict.clone(),
+        criteria_pass: case.model.criteria.all_pass,
+        b1: case.model.damping.b1.value,
+        b2: case.model.damping.b2.value,
+        omega_n: case.model.real.omega_n,
+        search: a.search.as_ref().map(CaseSearch::from),
+        warnings: case
+            .model
+            .warnings
+            .iter()
+            .chain(&a.warnings)
+            .cloned()
+            .collect(),
+        basins: a
+            .records
+            .iter()
+            .map(|r| CaseBasin {
+                wave_height_m: r.wave_height_m,
+                ship: r.ship.to_string(),
+                safe_cells: r.safe_cells,
+                cells: r.cells,
+                safe_area_rad2_s: r.safe_area,
+                point_steps: r.point_steps,
+                dt_s: r.dt_s,
+                key_sha256: shard::sha256_hex(r.key.as_bytes()),
+            })
+            .collect(),
+    })
 }
 
 /// Which basin requests of the whole study, in case order, one cache would have answered from
@@ -334,5 +369,103 @@ mod tests {
         let r = reuse(&[case(&["i", "a", "a"]), case(&["i", "b"])]);
         assert_eq!(r, vec![vec![false, false, true], vec![true, false]]);
         assert_eq!(reuse_counts(&r), (3, 2));
+    }
+
+    /// A softening cubic ship GZ = c1 phi - 0.5 phi^3 on the 45 m coaster's hull, small grid.
+    fn cubic_case(c1: f64) -> Case {
+        let text = format!(
+            r#"
+name = "cubic {c1}"
+[hull]
+lpp_m = 45.0
+breadth_m = 9.0
+depth_m = 4.0
+draft_m = 2.6
+block_coefficient = 0.64
+midship_coefficient = 0.98
+displacement_t = 687.0
+kg_m = 2.9
+gm_m = {c1}
+[gz]
+polynomial = [{c1}, -0.5]
+[waves]
+heights_m = [0.0, 2.0, 4.0]
+[basin]
+grid = [16, 16]
+roll_range_rad = [-2.0, 2.0]
+rate_range_rad_s = [-2.0, 2.0]
+duration_s = 150.0
+time_step_s = 0.05
+"#
+        );
+        let ship = crate::ship::parse_str(&text, "cubic.toml").expect("valid test ship");
+        let model = RollModel::build(&ship).expect("model");
+        Case {
+            values: vec![c1],
+            label: format!("c1={c1}"),
+            ship,
+            model,
+        }
+    }
+
+    #[test]
+    fn cases_in_parallel_give_the_serial_results_for_any_thread_count() {
+        // The reference is one case after the other on one cache. The last two cases are the
+        // same ship, so a serial run answers the third entirely from the cache while the
+        // parallel run computes it on its own fork: the results (compared through their exact
+        // JSON) must not show it, the search's basin count included.
+        use crate::monitor::Silent;
+        let cases: Vec<Case> = [0.9, 0.7, 0.7].into_iter().map(cubic_case).collect();
+        let study = SweepStudy {
+            axes: vec![SweepAxis {
+                key: "gz.c1".into(),
+                values: vec![0.9, 0.7, 0.7],
+            }],
+            overrides: BTreeMap::new(),
+            ship_name: "cubic".into(),
+            reference: Reference::Calm,
+            height_tolerance_m: Some(0.05),
+        };
+        let search = Some(assess::SearchSettings { tolerance: 0.05 });
+        let mut serial = BasinCache::new();
+        let expected: Vec<String> = cases
+            .iter()
+            .map(|c| {
+                let r = case_result(c, &mut serial, &Silent, search).unwrap();
+                serde_json::to_string(&r).unwrap()
+            })
+            .collect();
+        assert_eq!(expected[1], expected[2], "the same ship twice");
+        let counted = reuse_counts(&reuse(
+            &cases
+                .iter()
+                .map(|c| case_result(c, &mut BasinCache::new(), &Silent, search).unwrap())
+                .collect::<Vec<_>>(),
+        ));
+        assert_eq!(counted, (serial.computed, serial.reused));
+        for threads in [1, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let mut cache = BasinCache::new();
+            let got: Vec<String> = pool
+                .install(|| compute(&study, &cases, &mut cache, &Silent))
+                .unwrap()
+                .iter()
+                .map(|r| serde_json::to_string(r).unwrap())
+                .collect();
+            assert_eq!(got, expected, "{threads} threads");
+            // Every request counted; the duplicate case computed on its fork, not reused.
+            assert_eq!(
+                cache.computed + cache.reused,
+                serial.computed + serial.reused
+            );
+            assert!(
+                cache.computed > serial.computed,
+                "{} computed",
+                cache.computed
+            );
+        }
     }
 }
