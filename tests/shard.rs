@@ -61,6 +61,46 @@ fn unsharded_and_shards(dir: &Path, study: &[&str], n: usize, threads: &str) -> 
 }
 
 #[test]
+fn a_sweep_whose_cases_share_search_basins_merges_byte_for_byte() {
+    // The same case twice, split over two shards: the unsharded run answers the second case's
+    // search from its cache, each shard computes it. `search_basins` counts the distinct basins
+    // a case's search asked for itself, so it is the same number in both rows and in both runs.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = coaster();
+    let study = [
+        "sweep",
+        ship.to_str().unwrap(),
+        "--set",
+        "bilge_keel.breadth_ratio=0,0",
+        "--heights",
+        "0:2:1",
+        "--grid",
+        "14",
+        "--duration",
+        "200",
+    ];
+    let parts = unsharded_and_shards(dir.path(), &study, 2, "1");
+    let o = run(
+        &["merge", &parts[0], &parts[1], "--out", "merged"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    same_files(
+        &dir.path().join("whole"),
+        &dir.path().join("merged"),
+        &SWEEP_FILES,
+    );
+    let limits = std::fs::read_to_string(dir.path().join("whole/sweep_limits.csv")).unwrap();
+    let column = |line: &str| line.split(',').nth(7).unwrap().to_string();
+    let mut lines = limits.lines();
+    assert_eq!(column(lines.next().unwrap()), "search_basins");
+    let counts: Vec<String> = lines.map(column).collect();
+    assert_eq!(counts.len(), 2);
+    assert_eq!(counts[0], counts[1], "{limits}");
+    assert!(counts[0].parse::<usize>().unwrap() > 0, "{limits}");
+}
+
+#[test]
 fn sweep_shards_merged_are_the_unsharded_sweep_byte_for_byte() {
     let dir = tempfile::tempdir().unwrap();
     let ship = coaster();
