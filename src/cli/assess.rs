@@ -503,7 +503,7 @@ fn add_pictures(
             model.excitation.heading * 180.0 / PI
         ),
         Some(s) => format!(
-            "one wave train (realisation 1, seed {}) of the irregular sea, T_p = {:.3} s, H = Hs; heading {:.0} deg",
+            "sea realisation 1 (seed {}), Hs = H, T_p = {:.3} s, heading {:.0} deg",
             s.sea.seed,
             s.sea.peak_period,
             model.excitation.heading * 180.0 / PI
@@ -552,12 +552,20 @@ fn add_pictures(
         Some(s) => s
             .heights
             .iter()
-            .map(|h| BasinView {
-                h: h.hs,
-                real_safe: &h.first_safe,
-                imo_safe: &s.calm_imo_safe,
-                real_dt: h.first_dt,
-                imo_dt: s.calm_imo_dt,
+            .map(|h| {
+                // The reference the survivability rows use: the same wave train with
+                // `same-waves`, calm water otherwise.
+                let (imo_safe, imo_dt) = match &h.first_imo {
+                    Some((safe, dt)) => (&safe[..], *dt),
+                    None => (&s.calm_imo_safe[..], s.calm_imo_dt),
+                };
+                BasinView {
+                    h: h.hs,
+                    real_safe: &h.first_safe,
+                    imo_safe,
+                    real_dt: h.first_dt,
+                    imo_dt,
+                }
             })
             .collect(),
     };

@@ -242,6 +242,9 @@ pub struct CaseResult {
     pub safe: Option<String>,
     /// The RK4 step of that basin, s.
     pub dt_s: Option<Exact>,
+    /// With the `same-waves` reference at Hs > 0: the IMO minimum ship's safe cells in this
+    /// realisation and the RK4 step of its basin, s.
+    pub imo: Option<(String, Exact)>,
     /// A realisation's capsize time of the upright start at rest, s ("inf": survived).
     pub upright_capsize_s: Option<Exact>,
     /// SHA-256 of the cache key of each basin the case computed (none at H = 0, where the
@@ -374,6 +377,7 @@ fn realisation_case(
     let hs = ship.waves.heights[height];
     let (grid, integ, sea) = (&setup.grid, &setup.integ, &setup.sea);
     let mut keys = Vec::new();
+    let mut imo_waves = None;
     let (b, imo, upright) = if hs == 0.0 {
         (Arc::clone(&calm.real), Arc::clone(&calm.imo), f64::INFINITY)
     } else {
@@ -396,6 +400,7 @@ fn realisation_case(
                 let i = basin::compute_driven(&eq_imo, &m, grid, integ, &opts, monitor)?;
                 keys.push(driven_key(&eq_imo, &m, grid, integ));
                 monitor.unit_done();
+                imo_waves = Some((mask_hex(&i.safe), Exact(i.integration.dt)));
                 Arc::new(i)
             }
         };
@@ -407,6 +412,7 @@ fn realisation_case(
         row: row.values().into_iter().map(Exact).collect(),
         safe: Some(mask_hex(&b.safe)),
         dt_s: Some(Exact(b.integration.dt)),
+        imo: imo_waves,
         upright_capsize_s: Some(Exact(upright)),
         basin_keys: keys,
         calm: None,
@@ -460,6 +466,7 @@ fn regular_case(
         row: row.values().into_iter().map(Exact).collect(),
         safe: None,
         dt_s: None,
+        imo: None,
         upright_capsize_s: None,
         basin_keys: keys,
         calm: None,
@@ -549,10 +556,14 @@ pub fn assemble(
                     .0,
             );
             if first.is_none() {
-                first = Some((safe, r.dt_s.ok_or_else(|| damaged("time step"))?.0));
+                let imo = match &r.imo {
+                    Some((mask, dt)) => Some((mask_from_hex(mask, cells)?, dt.0)),
+                    None => None,
+                };
+                first = Some((safe, r.dt_s.ok_or_else(|| damaged("time step"))?.0, imo));
             }
         }
-        let (first_safe, first_dt) = first.ok_or_else(|| damaged("realisation"))?;
+        let (first_safe, first_dt, first_imo) = first.ok_or_else(|| damaged("realisation"))?;
         heights.push(SeaHeight {
             hs,
             rows,
@@ -562,6 +573,7 @@ pub fn assemble(
             upright,
             first_safe,
             first_dt,
+            first_imo,
         });
     }
 
@@ -627,6 +639,88 @@ pub fn assess(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::monitor::Silent;
+
+    /// The 45 m coaster in a JONSWAP sea, `same-waves` reference, on a tiny grid.
+    fn sea_ship() -> Ship {
+        let text = format!(
+            "{}\n[waves]\nheights_m = [0.0, 2.0, 3.0]\nspectrum = \"jonswap\"\nrealisations = 2\nseed = 4\ncomponents = 60\n[imo]\nreference = \"same-waves\"\n[basin]\ngrid = [10, 10]\nduration_s = 60.0\n",
+            include_str!("../../ships/coaster45.toml")
+                .split("[waves]")
+                .next()
+                .expect("text before [waves]")
+        );
+        crate::ship::parse_str(&text, "sea.toml").expect("valid ship")
+    }
+
+    #[test]
+    fn cases_are_the_realisations_then_the_regular_waves_costed_by_their_basins() {
+        let ship = sea_ship();
+        let all = cases(&ship);
+        assert_eq!(all.len(), 3 * 2 + 3);
+        assert_eq!(
+            all[3],
+            Case::Realisation {
+                height: 1,
+                realisation: 1
+            }
+        );
+        assert_eq!(all[6], Case::Regular { height: 0 });
+        // Two basins (same-waves) of 100 cells x 1200 steps, plus the upright trajectory's
+        // 1200 steps; at Hs = 0 nothing but the calm basins, counted as 1.
+        assert_eq!(cost(&ship, all[0]), 1);
+        assert_eq!(cost(&ship, all[2]), 2 * 100 * 1200 + 1200);
+        assert_eq!(cost(&ship, all[7]), 2 * 100 * 1200);
+        assert_eq!(requests(&ship, all[7]), 2);
+    }
+
+    /// Every number an output reads, as bits.
+    fn bits(a: &Assessment) -> Vec<u64> {
+        let s = a.sea.as_ref().expect("an irregular sea");
+        let mut v: Vec<u64> = a
+            .survivability
+            .rows
+            .iter()
+            .chain(&s.regular.rows)
+            .flat_map(|r| r.values())
+            .map(f64::to_bits)
+            .collect();
+        for h in &s.heights {
+            v.extend(h.probability.iter().map(|p| p.to_bits()));
+            v.extend(h.upright.iter().map(|t| t.to_bits()));
+            v.extend(h.first_safe.iter().map(|&c| u64::from(c)));
+            if let Some((imo, dt)) = &h.first_imo {
+                v.extend(imo.iter().map(|&c| u64::from(c)));
+                v.push(dt.to_bits());
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn cases_computed_in_separate_blocks_assemble_to_the_whole_assessment() {
+        let ship = sea_ship();
+        let model = RollModel::build(&ship).unwrap();
+        let whole = assess(&ship, &model, &mut BasinCache::new(), &Silent, true).unwrap();
+        // Three blocks, each in its own process (a fresh cache), one of them empty.
+        let mut results = Vec::new();
+        for range in [0..4, 4..4, 4..9] {
+            let st = setup(&ship, &model).unwrap();
+            let (r, _) =
+                compute(&ship, &model, &st, range, &mut BasinCache::new(), &Silent).unwrap();
+            results.extend(r);
+        }
+        let st = setup(&ship, &model).unwrap();
+        let merged = assemble(&ship, &model, st, &results, true).unwrap();
+        assert_eq!(bits(&whole), bits(&merged));
+        assert_eq!(whole.survivability.verdict, merged.survivability.verdict);
+        let s = merged.sea.as_ref().unwrap();
+        // With `same-waves` the pictures compare against the IMO basin in the same wave train.
+        assert!(s.heights[0].first_imo.is_none() && s.heights[1].first_imo.is_some());
+        // A block that lacks the first case has no calm basins to give the outputs.
+        let st = setup(&ship, &model).unwrap();
+        assert!(assemble(&ship, &model, st, &results[1..], true).is_err());
+    }
 
     #[test]
     fn masks_survive_hex_exactly() {

@@ -108,6 +108,9 @@ pub struct SeaHeight {
     pub first_safe: Vec<bool>,
     /// The RK4 step that basin used, s.
     pub first_dt: f64,
+    /// With the `same-waves` reference at Hs > 0: the IMO minimum ship's safe cells in the first
+    /// realisation and the RK4 step of its basin, s.
+    pub first_imo: Option<(Vec<bool>, f64)>,
 }
 
 /// One row of `stochastic.csv`.
