@@ -266,3 +266,81 @@ fn polar_rescales_the_beam_limit_at_zero_speed_and_flags_the_invalid_cases() {
         assert!(!dir.path().join("bad").exists());
     }
 }
+
+#[test]
+fn spectral_report_embeds_the_probability_maps_and_the_sea_statistics() {
+    // coaster52 in a JONSWAP sea of 3 realisations, Hs = 0, 2, 4 m on a 12 x 12 grid: report.html
+    // carries, besides the realisation-mean survivability, the sea in words (seed 1, the
+    // default, and 3 realisations), one statistics row per Hs whose capsize counts are those of
+    // stochastic.csv, and the survival-probability map of each positive Hs as the very bytes of
+    // probability_Hs*.png; its caveat is the irregular-sea one.
+    use base64::Engine as _;
+    let dir = tempfile::tempdir().unwrap();
+    let ship = jonswap_coaster(dir.path(), 3);
+    let o = run(
+        &[
+            "assess",
+            ship.to_str().unwrap(),
+            "--grid",
+            "12",
+            "--duration",
+            "60",
+            "--heights",
+            "0,2,4",
+            "--out",
+            "a",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.path().join("a");
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("<h3>Irregular sea</h3>"));
+    assert!(html.contains("(ChaCha8, seed 1), 3 realisations per significant height"));
+    assert!(html.contains("<h3>Survival-probability maps</h3>"));
+    assert!(html.contains("share of the 3 realisations (seed 1)"));
+    assert!(
+        !html.contains("Regular waves of one period"),
+        "regular caveat"
+    );
+    assert!(html.contains("long-crested irregular sea"));
+    for hs in ["2.00", "4.00"] {
+        let png = std::fs::read(out.join(format!("probability_Hs{hs}m.png"))).unwrap();
+        let uri = base64::engine::general_purpose::STANDARD.encode(&png);
+        assert!(
+            html.contains(&uri),
+            "probability_Hs{hs}m.png is not embedded"
+        );
+        assert!(html.contains(&format!("alt=\"survival probability at Hs = {hs} m\"")));
+    }
+    assert_eq!(
+        html.matches("alt=\"survival probability at Hs = ").count(),
+        2
+    );
+    assert!(html.contains("Hs = 2.00 m, realisation 1</figcaption>"));
+    let csv = std::fs::read_to_string(out.join("stochastic.csv")).unwrap();
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    assert_eq!(rows.len(), 3, "{csv}");
+    for r in &rows {
+        let hs: f64 = r[col("significant_height_m")].parse().unwrap();
+        let cell = format!("<tr><td class=\"num\">{hs:.3}</td>");
+        let row = html
+            .split(&cell)
+            .last()
+            .filter(|_| html.matches(&cell).count() == 2)
+            .unwrap_or_else(|| panic!("Hs {hs}: a survivability row and a sea row"));
+        let row = &row[..row.find("</tr>").unwrap()];
+        let capsized = format!(
+            "<td class=\"num\">{}/{}</td>",
+            r[col("upright_capsized")],
+            r[col("realisations")]
+        );
+        assert!(row.contains(&capsized), "Hs {hs}: {row} lacks {capsized}");
+    }
+}

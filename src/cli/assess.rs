@@ -163,8 +163,13 @@ fn assess_one(
     };
     let mut pictures = add_pictures(&mut files, &out, &ship, &model, &a, palette)?;
     if let Some(study) = &a.sea {
-        pictures.survivability = add_sea_outputs(&mut files, &out, &ship, &model, study)?;
+        (pictures.survivability, pictures.probability) =
+            add_sea_outputs(&mut files, &out, &ship, &model, study)?;
     }
+    let sea_convention = a
+        .sea
+        .as_ref()
+        .map(|study| crate::study::stochastic::convention(&study.sea));
     let warnings: Vec<String> = model.warnings.iter().chain(&a.warnings).cloned().collect();
     let calm_explanation = assess::calm_water_explanation(&model, &a.survivability);
     let report = crate::report::html::report_html(&crate::report::html::ReportInput {
@@ -180,6 +185,15 @@ fn assess_one(
         grid: assess::grid_of(&ship, &model),
         survivability: &a.survivability,
         search: a.search.as_ref(),
+        sea: a
+            .sea
+            .as_ref()
+            .zip(sea_convention.as_deref())
+            .map(|(study, convention)| crate::report::html::SeaReport {
+                study,
+                convention,
+                probability_pngs: &pictures.probability,
+            }),
         calm_explanation: calm_explanation.as_deref(),
         reference: reference_label(ship.imo.reference),
         conventions: FORCING_CONVENTION,
@@ -330,14 +344,15 @@ fn sea_table(study: &assess::SeaStudy) -> String {
     s
 }
 
-/// `stochastic.csv`, the probability maps and the irregular-sea survivability picture.
+/// `stochastic.csv`, the probability maps and the irregular-sea survivability picture; returns
+/// the picture and the maps (Hs m, PNG) for the report.
 fn add_sea_outputs(
     files: &mut OutputSet,
     out: &Path,
     ship: &Ship,
     model: &RollModel,
     study: &assess::SeaStudy,
-) -> Result<Vec<u8>> {
+) -> Result<(Vec<u8>, PerHeight)> {
     files.add(
         out.join("stochastic.csv"),
         crate::study::stochastic::to_csv(&study.heights).into_bytes(),
@@ -353,6 +368,7 @@ fn add_sea_outputs(
         study.sea.seed,
         study.sea.components
     );
+    let mut maps = Vec::new();
     for h in study.heights.iter().filter(|h| h.hs > 0.0) {
         let png = plot::sea::probability_png(&plot::sea::ProbabilityMap {
             ship_name: &ship.name,
@@ -362,7 +378,11 @@ fn add_sea_outputs(
             realisations: h.rows.len(),
             caption: &caption,
         })?;
-        files.add(out.join(format!("probability_Hs{:.2}m.png", h.hs)), png);
+        files.add(
+            out.join(format!("probability_Hs{:.2}m.png", h.hs)),
+            png.clone(),
+        );
+        maps.push((h.hs, png));
     }
     let curve: Vec<(f64, f64, f64, f64)> = study
         .heights
@@ -382,7 +402,7 @@ fn add_sea_outputs(
         ),
     })?;
     files.add(out.join("survivability.png"), png.clone());
-    Ok(png)
+    Ok((png, maps))
 }
 
 fn add_pictures(
@@ -513,4 +533,9 @@ struct Pictures {
     weather: Option<Vec<u8>>,
     survivability: Vec<u8>,
     basins: Vec<(f64, Vec<u8>)>,
+    /// Survival-probability maps of an irregular sea.
+    probability: PerHeight,
 }
+
+/// One picture per (significant) wave height: (height m, PNG).
+type PerHeight = Vec<(f64, Vec<u8>)>;

@@ -6,7 +6,8 @@
 //! Sections: inputs and their provenance (loading condition, `--set` and other command-line
 //! overrides), the IS Code 2.2 criteria with margins, the GZ picture, the 2.3 weather criterion
 //! when `[wind]` is given, the roll model, survivability with its caveats, the limit search and
-//! the calm-water explanation, the basin pictures, every warning.
+//! the calm-water explanation, in an irregular sea the realisation statistics and the
+//! survival-probability maps, the basin pictures, every warning.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -18,7 +19,7 @@ use crate::roll::RollModel;
 use crate::ship::{GzInput, Ship};
 use crate::stability::criteria::CriteriaReport;
 use crate::stability::weather::WeatherReport;
-use crate::study::assess::LimitSearch;
+use crate::study::assess::{LimitSearch, SeaStudy};
 use crate::study::survival::Survivability;
 
 /// Everything the report shows; built by the `assess` command from its results.
@@ -47,6 +48,8 @@ pub struct ReportInput<'a> {
     pub survivability: &'a Survivability,
     /// The limit search past the configured heights, when it ran.
     pub search: Option<&'a LimitSearch>,
+    /// The irregular-sea study, when `[waves]` gives a spectrum.
+    pub sea: Option<SeaReport<'a>>,
     /// Why the ship loses area in calm water although it passes the criteria, if it does.
     pub calm_explanation: Option<&'a str>,
     /// What the percentages are measured against.
@@ -63,6 +66,16 @@ pub struct ReportInput<'a> {
     pub survivability_png: &'a [u8],
     /// (wave height m, `basin_H*.png`) per height.
     pub basin_pngs: &'a [(f64, Vec<u8>)],
+}
+
+/// The irregular-sea part of the report (docs/method.md 11).
+pub struct SeaReport<'a> {
+    /// Every realisation per significant height.
+    pub study: &'a SeaStudy,
+    /// The sea in words: spectrum, peak period, components, seed, realisations, heading.
+    pub convention: &'a str,
+    /// (Hs m, `probability_Hs*.png`) per positive significant height.
+    pub probability_pngs: &'a [(f64, Vec<u8>)],
 }
 
 /// Escape text for HTML.
@@ -495,12 +508,30 @@ pub fn report_html(r: &ReportInput) -> String {
     if let Some(search) = r.search {
         search_table(&mut s, search, surv.limiting_height, surv.zero_height);
     }
+    let (caption, height) = match &r.sea {
+        None => ("Survivability against wave height.", "H"),
+        Some(_) => (
+            "Mean survivability over the realisations against the significant height Hs, its 10 \
+             and 90 % quantiles, and the same ship in regular waves of height H = Hs and period \
+             T = T_p.",
+            "Hs",
+        ),
+    };
     let _ = writeln!(
         s,
-        "<figure>{}<figcaption>Survivability against wave height.</figcaption></figure>",
+        "<figure>{}<figcaption>{caption}</figcaption></figure>",
         img(r.survivability_png, "survivability curves")
     );
-    s.push_str("<table>\n<tr><th>H (m)</th><th>A ship (rad&sup2;/s)</th><th>A IMO</th><th>A covered</th><th>total %</th><th>covered %</th><th>mean %</th><th>GIM</th><th>LIM</th></tr>\n");
+    if r.sea.is_some() {
+        s.push_str(
+            "<p>In an irregular sea each row is the mean over the realisations \
+             (<code>survivability.csv</code>); their spread is in the next table.</p>\n",
+        );
+    }
+    let _ = write!(
+        s,
+        "<table>\n<tr><th>{height} (m)</th><th>A ship (rad&sup2;/s)</th><th>A IMO</th><th>A covered</th><th>total %</th><th>covered %</th><th>mean %</th><th>GIM</th><th>LIM</th></tr>\n"
+    );
     for row in &surv.rows {
         let _ = writeln!(
             s,
@@ -519,26 +550,14 @@ pub fn report_html(r: &ReportInput) -> String {
         );
     }
     s.push_str("</table>\n");
-    s.push_str(
-        "<p class=\"caveat\"><b>Caveats.</b> Regular waves of one period and heading, a \
-         one-degree-of-freedom roll model with estimated (equivalent-linearised) damping and a \
-         long-wave excitation: the result compares this ship with the IMO minimum ship under the \
-         same conditions; it is not a probability of capsize in a real sea. Heights beyond the \
-         breaking limit (about one seventh of the wave length) mean the ship survives every \
-         regular wave of this period, not survival in a storm. Safe basins depend on the forcing \
-         phase at t = 0 and on the grid; their eroded edges are fractal.</p>\n</section>\n",
-    );
-
-    // Basins.
-    s.push_str("<section class=\"newpage\">\n<h2>5. Safe basins</h2>\n<p>White: capsize for both ships; green (or yellow): safe for the real ship only; blue: safe for both; red (or vermillion): safe for the IMO minimum ship only. Axes in deg and deg/s.</p>\n<div class=\"basins\">\n");
-    for (height, png) in r.basin_pngs {
-        let _ = writeln!(
-            s,
-            "<figure>{}<figcaption>H = {height:.2} m</figcaption></figure>",
-            img(png, &format!("safe basins at H = {height:.2} m"))
-        );
+    if let Some(sea) = &r.sea {
+        sea_section(&mut s, sea);
+        s.push_str(SEA_CAVEAT);
+    } else {
+        s.push_str(REGULAR_CAVEAT);
     }
-    s.push_str("</div>\n</section>\n");
+    s.push_str("</section>\n");
+    basins_section(&mut s, r);
 
     // Warnings.
     s.push_str("<section>\n<h2>6. Warnings</h2>\n");
@@ -553,6 +572,128 @@ pub fn report_html(r: &ReportInput) -> String {
     }
     s.push_str("</section>\n</body>\n</html>\n");
     s
+}
+
+const REGULAR_CAVEAT: &str = "<p class=\"caveat\"><b>Caveats.</b> Regular waves of one period and heading, a \
+         one-degree-of-freedom roll model with estimated (equivalent-linearised) damping and a \
+         long-wave excitation: the result compares this ship with the IMO minimum ship under the \
+         same conditions; it is not a probability of capsize in a real sea. Heights beyond the \
+         breaking limit (about one seventh of the wave length) mean the ship survives every \
+         regular wave of this period, not survival in a storm. Safe basins depend on the forcing \
+         phase at t = 0 and on the grid; their eroded edges are fractal.</p>\n";
+
+const SEA_CAVEAT: &str = "<p class=\"caveat\"><b>Caveats.</b> A long-crested irregular sea of \
+     one spectrum, peak period and heading, sampled by a finite number of realisations: the \
+     realisation mean, its quantiles and the capsize counts carry a sampling error (the mean's of \
+     order (p90 - p10)/sqrt(R) for R realisations), and the limiting Hs is interpolated between \
+     the configured heights, not searched. A one-degree-of-freedom roll model with estimated \
+     (equivalent-linearised) damping and a long-wave excitation; every start begins at t = 0 of \
+     its wave train. The survivability compares this ship with the IMO minimum ship under the \
+     same conditions; P<sub>c</sub>(T) is the probability that the upright ship at rest capsizes \
+     within the simulated time T in this sea, not over a voyage or a ship's life. Safe basins \
+     depend on the grid; their eroded edges are fractal.</p>\n";
+
+/// The basin pictures, one per height; in an irregular sea those of one wave train.
+fn basins_section(s: &mut String, r: &ReportInput) {
+    s.push_str("<section class=\"newpage\">\n<h2>5. Safe basins</h2>\n<p>White: capsize for both ships; green (or yellow): safe for the real ship only; blue: safe for both; red (or vermillion): safe for the IMO minimum ship only. Axes in deg and deg/s.");
+    let (height, train) = match &r.sea {
+        None => ("H", String::new()),
+        Some(sea) => {
+            let _ = write!(
+                s,
+                " In the irregular sea each picture is the basin of one wave train (realisation 1, \
+                 seed {}) of that significant height; the survival-probability maps of section 4 \
+                 combine all {}.",
+                sea.study.sea.seed, sea.study.sea.realisations
+            );
+            ("Hs", ", realisation 1".to_string())
+        }
+    };
+    s.push_str("</p>\n<div class=\"basins\">\n");
+    for (h, png) in r.basin_pngs {
+        let _ = writeln!(
+            s,
+            "<figure>{}<figcaption>{height} = {h:.2} m{train}</figcaption></figure>",
+            img(png, &format!("safe basins at {height} = {h:.2} m"))
+        );
+    }
+    s.push_str("</div>\n</section>\n");
+}
+
+/// The irregular sea (docs/method.md 11): the sea in words, per significant height the spread of
+/// survivability over the realisations and the upright ship's capsizes, then the
+/// survival-probability maps with what they mean.
+fn sea_section(s: &mut String, sea: &SeaReport) {
+    let study = sea.study;
+    let n = study.sea.realisations;
+    let _ = writeln!(
+        s,
+        "<h3>Irregular sea</h3>\n<p>{}.</p>\n<table>\n<tr><th>Hs (m)</th><th>mean %</th>\
+         <th>p10 %</th><th>p50 %</th><th>p90 %</th><th>GIM</th><th>GIM p10</th><th>GIM p90</th>\
+         <th>upright capsized</th><th>rate (1/h)</th><th>P<sub>c</sub>(T)</th>\
+         <th>&sigma;<sub>&phi;</sub> linear (deg)</th></tr>",
+        esc(sea.convention)
+    );
+    for h in &study.heights {
+        let r = h.row();
+        let rate = match h.rate.rate_upper95_per_h {
+            Some(u) => format!("{:.3} (&lt; {u:.3})", r.capsize_rate_per_h),
+            None => format!("{:.3}", r.capsize_rate_per_h),
+        };
+        let _ = writeln!(
+            s,
+            "<tr><td class=\"num\">{:.3}</td><td class=\"num\">{:.2}</td><td class=\"num\">{:.2}</td>\
+             <td class=\"num\">{:.2}</td><td class=\"num\">{:.2}</td><td class=\"num\">{:.3}</td>\
+             <td class=\"num\">{:.3}</td><td class=\"num\">{:.3}</td><td class=\"num\">{}/{}</td>\
+             <td class=\"num\">{rate}</td><td class=\"num\">{:.4}</td><td class=\"num\">{:.2}</td></tr>",
+            r.significant_height_m,
+            r.mean_pct,
+            r.mean_pct_p10,
+            r.mean_pct_p50,
+            r.mean_pct_p90,
+            r.gim,
+            r.gim_p10,
+            r.gim_p90,
+            r.upright_capsized,
+            r.realisations,
+            r.capsize_probability,
+            r.sigma_phi_spectral_rad.to_degrees(),
+        );
+    }
+    let (exposure, transient) = study.heights.first().map_or((f64::NAN, f64::NAN), |h| {
+        (h.rate.exposure, h.rate.transient)
+    });
+    let _ = writeln!(
+        s,
+        "</table>\n<p><code>mean %</code> and GIM (the real ship's safe area over its calm-water \
+         area) over the {n} realisations, with their 10, 50 and 90 % quantiles. <code>upright \
+         capsized</code>: realisations in which the upright ship at rest at t = 0 capsized within \
+         T = {exposure:.0} s (<code>basin.duration_s</code>); rate: the Poisson capsize rate fitted \
+         to the capsizes after the start-up transient of {transient:.0} s over the time at risk, \
+         in brackets its one-sided 95 % upper bound when none was seen; P<sub>c</sub>(T) = 1 - \
+         exp(-rate T) (Belenky et al.). &sigma;<sub>&phi;</sub>: the roll standard deviation of \
+         the linear spectral prediction (equivalent stochastic linearisation).</p>"
+    );
+    let _ = writeln!(
+        s,
+        "<div class=\"newpage\"><h3>Survival-probability maps</h3>\n<p>At each cell of the basin \
+         grid (initial roll angle in deg, initial roll rate in deg/s, at t = 0 of the wave train) \
+         P<sub>s</sub> is the share of the {n} realisations (seed {seed}) in which the real ship \
+         started there does not capsize within T = {exposure:.0} s: white 0 % (capsizes in every \
+         wave train) to dark blue 100 % (survives every one). With {n} realisations a cell's \
+         P<sub>s</sub> has the standard error sqrt(P<sub>s</sub> (1 - P<sub>s</sub>) / {n}), \
+         {se:.1} percentage points at P<sub>s</sub> = 50 %.</p>\n<div class=\"basins\">",
+        seed = study.sea.seed,
+        se = 50.0 / (n.max(1) as f64).sqrt(),
+    );
+    for (hs, png) in sea.probability_pngs {
+        let _ = writeln!(
+            s,
+            "<figure>{}<figcaption>Hs = {hs:.2} m, P<sub>s</sub> over {n} realisations</figcaption></figure>",
+            img(png, &format!("survival probability at Hs = {hs:.2} m"))
+        );
+    }
+    s.push_str("</div>\n</div>\n");
 }
 
 /// The IS Code 2008 A 2.3 weather criterion: its verdicts with margins, then the whole working
@@ -722,6 +863,7 @@ mod tests {
             grid: crate::study::assess::grid_of(&ship, &model),
             survivability: &survivability,
             search: Some(&search),
+            sea: None,
             calm_explanation: Some("phi_v < IMO"),
             reference: "calm",
             conventions: "c",
@@ -765,6 +907,7 @@ mod tests {
             grid: crate::study::assess::grid_of(&ship, &model),
             survivability: &survivability,
             search: None,
+            sea: None,
             calm_explanation: None,
             reference: "calm",
             conventions: "c",

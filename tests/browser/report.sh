@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Renders report.html of a small assessment in a real headless browser (Chromium from the
-# system packages) to a PNG screenshot and to PDF, and checks that the screenshot is not blank
-# (at least 50 distinct colours: text, tables and the embedded pictures) and that the PDF has
+# Renders report.html of two small assessments, one in regular waves and one in a spectral sea
+# (with its survival-probability maps), in a real headless browser (Chromium from the system
+# packages) to a PNG screenshot and to PDF, and checks that each screenshot is not blank (at
+# least 50 distinct colours: text, tables and the embedded pictures) and that each PDF has
 # pages. Skips, with a message saying why, where Chromium cannot be installed.
 #   bash tests/browser/report.sh [OUT_DIR]      (from the repository root; .ci/run calls it)
 set -euo pipefail
@@ -29,18 +30,19 @@ fi
 
 cargo run --release --quiet -- assess ships/coaster45.toml --grid 40 --duration 200 --set hull.kg_m=2.95 \
     --out "$out/assess" --quiet > /dev/null
-report="$out/assess/report.html"
-test -s "$report"
+cargo run --release --quiet -- assess ships/coaster52_jonswap.toml --grid 16 --duration 60 --heights 0,2,4 \
+    --out "$out/sea" --quiet > /dev/null
+# The spectral report holds the sea's statistics and one embedded map per positive Hs.
+grep -q '<h3>Irregular sea</h3>' "$out/sea/report.html"
+test "$(grep -o 'alt="survival probability at Hs = ' "$out/sea/report.html" | wc -l)" -eq 2
 
 flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run
        --disable-background-networking --disable-component-update --disable-sync
        --hide-scrollbars)
-"$browser" "${flags[@]}" --user-data-dir="$(mktemp -d)" --window-size=1200,2400 \
-    --screenshot="$out/report.png" "file://$(realpath "$report")" > /dev/null 2>&1
-"$browser" "${flags[@]}" --user-data-dir="$(mktemp -d)" --no-pdf-header-footer \
-    --print-to-pdf="$out/report.pdf" "file://$(realpath "$report")" > /dev/null 2>&1
 
-python3 - "$out/report.png" "$out/report.pdf" <<'PY'
+# check SCREENSHOT.png REPORT.pdf: not blank, and pages.
+check() {
+    python3 - "$1" "$2" <<'PY'
 import struct, sys, zlib
 
 def pixels(path):
@@ -92,4 +94,17 @@ print(f"screenshot {w}x{h}: {len(colours)} distinct colours; pdf: {len(pdf)} byt
 assert len(colours) >= 50, "the screenshot is (nearly) blank"
 assert pdf[:5] == b"%PDF-" and pages >= 3, "the PDF is missing or has too few pages"
 PY
-echo "report rendered: $out/report.png, $out/report.pdf"
+}
+
+# The regular-wave report keeps its screenshot's name, report.png; the spectral one is report_sea.
+for run in assess:report sea:report_sea; do
+    report="$out/${run%%:*}/report.html"
+    shot="$out/${run##*:}"
+    test -s "$report"
+    "$browser" "${flags[@]}" --user-data-dir="$(mktemp -d)" --window-size=1200,2400 \
+        --screenshot="$shot.png" "file://$(realpath "$report")" > /dev/null 2>&1
+    "$browser" "${flags[@]}" --user-data-dir="$(mktemp -d)" --no-pdf-header-footer \
+        --print-to-pdf="$shot.pdf" "file://$(realpath "$report")" > /dev/null 2>&1
+    check "$shot.png" "$shot.pdf"
+    echo "report rendered: $shot.png, $shot.pdf"
+done
