@@ -388,7 +388,8 @@ fn result(
 }
 
 /// `+x` / `-x` to `dec` decimals, with no `-0.000` for a margin that rounds to zero.
-fn signed(x: f64, dec: usize) -> String {
+/// `+x` to `dec` decimals, with no `-0.000` (a margin of a criteria table).
+pub(crate) fn signed(x: f64, dec: usize) -> String {
     let s = format!("{x:+.dec$}");
     if s[1..].chars().all(|ch| ch == '0' || ch == '.') {
         format!("+{}", &s[1..])
@@ -397,12 +398,46 @@ fn signed(x: f64, dec: usize) -> String {
     }
 }
 
-fn verdict_word(pass: Option<bool>) -> &'static str {
+/// PASS, FAIL or N/A (not evaluated) in the criteria tables.
+pub(crate) fn verdict_word(pass: Option<bool>) -> &'static str {
     match pass {
         Some(true) => "PASS",
         Some(false) => "FAIL",
         None => "N/A",
     }
+}
+
+/// The lines of an aligned text table, the header first: cells two spaces apart, the `numeric`
+/// columns right-aligned and the others left-aligned, each as wide as its widest cell, trailing
+/// blanks cut. The criteria tables of 2.2 and 2.3 are written with it.
+pub(crate) fn aligned_lines<const N: usize>(
+    header: [&str; N],
+    rows: &[[String; N]],
+    numeric: [bool; N],
+) -> Vec<String> {
+    let mut width = header.map(str::len);
+    for row in rows {
+        for (w, cell) in width.iter_mut().zip(row) {
+            *w = (*w).max(cell.len());
+        }
+    }
+    let line = |cells: &[String; N]| {
+        let parts: Vec<String> = cells
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                if numeric[i] {
+                    format!("{s:>w$}", w = width[i])
+                } else {
+                    format!("{s:<w$}", w = width[i])
+                }
+            })
+            .collect();
+        parts.join("  ").trim_end().to_string()
+    };
+    std::iter::once(line(&header.map(String::from)))
+        .chain(rows.iter().map(line))
+        .collect()
 }
 
 impl CriteriaReport {
@@ -428,36 +463,14 @@ impl CriteriaReport {
                 ]
             })
             .collect();
-        let mut width = header.map(str::len);
-        for row in &rows {
-            for (w, cell) in width.iter_mut().zip(row) {
-                *w = (*w).max(cell.len());
-            }
-        }
         // Text columns left-aligned, numbers right-aligned.
         let numeric = [false, false, true, true, false, false, true];
-        let line = |cells: &[String]| {
-            let parts: Vec<String> = cells
-                .iter()
-                .enumerate()
-                .map(|(i, s)| {
-                    if numeric[i] {
-                        format!("{s:>w$}", w = width[i])
-                    } else {
-                        format!("{s:<w$}", w = width[i])
-                    }
-                })
-                .collect();
-            parts.join("  ").trim_end().to_string()
-        };
         let mut out = String::new();
         out.push_str("IMO 2008 IS Code Part A 2.2 intact stability criteria\n");
         out.push_str(&format!("method: {}\n", self.method));
         out.push_str("units: areas in m rad, GZ and GM in m, angles in deg\n\n");
-        out.push_str(&line(&header.map(String::from)));
-        out.push('\n');
-        for row in &rows {
-            out.push_str(&line(row));
+        for line in aligned_lines(header, &rows, numeric) {
+            out.push_str(&line);
             out.push('\n');
         }
         let notes: Vec<String> = self

@@ -4,16 +4,7 @@ use std::fmt::Write as _;
 
 use super::{Rules, WeatherReport};
 use crate::ship::Bilge;
-
-/// `+x` to `dec` decimals, with no `-0.000`.
-fn signed(x: f64, dec: usize) -> String {
-    let s = format!("{x:+.dec$}");
-    if s[1..].chars().all(|ch| ch == '0' || ch == '.') {
-        format!("+{}", &s[1..])
-    } else {
-        s
-    }
-}
+use crate::stability::criteria::{aligned_lines, signed, verdict_word};
 
 impl WeatherReport {
     /// The report as text: levers, every factor, the angles, the areas and the verdict table.
@@ -164,40 +155,14 @@ impl WeatherReport {
                     what,
                     v.actual.map_or("-".into(), |a| format!("{a:.dec$}")),
                     v.unit.to_string(),
-                    match v.pass {
-                        Some(true) => "PASS",
-                        Some(false) => "FAIL",
-                        None => "N/A",
-                    }
-                    .to_string(),
+                    verdict_word(v.pass).to_string(),
                     v.margin.map_or("-".into(), |m| signed(m, dec)),
                 ]
             })
             .collect();
-        let mut width = header.map(str::len);
-        for row in &rows {
-            for (wd, cell) in width.iter_mut().zip(row) {
-                *wd = (*wd).max(cell.len());
-            }
-        }
         let numeric = [false, false, false, true, false, false, true];
-        let line = |cells: &[String]| {
-            let parts: Vec<String> = cells
-                .iter()
-                .enumerate()
-                .map(|(i, c)| {
-                    if numeric[i] {
-                        format!("{c:>w$}", w = width[i])
-                    } else {
-                        format!("{c:<w$}", w = width[i])
-                    }
-                })
-                .collect();
-            parts.join("  ").trim_end().to_string()
-        };
-        let _ = writeln!(s, "{}", line(&header.map(String::from)));
-        for row in &rows {
-            let _ = writeln!(s, "{}", line(row));
+        for line in aligned_lines(header, &rows, numeric) {
+            let _ = writeln!(s, "{line}");
         }
         let _ = writeln!(
             s,
