@@ -82,13 +82,13 @@ fn sea_summary(study: &assess::SeaStudy) -> SeaSummary<'_> {
 }
 
 pub fn run(args: cli::AssessArgs) -> Result<()> {
-    let search = cli::search_settings(args.no_search, args.height_tolerance)?;
+    let search = args.search.settings()?;
     let (listed, ships) = load_conditions(
         &args.ship,
         &args.run,
         args.heights.as_deref(),
         &args.set.set,
-        args.condition.as_deref(),
+        args.condition.name(),
     )?;
     let out = args
         .out

@@ -38,7 +38,7 @@ pub fn run(args: cli::CriteriaArgs) -> Result<()> {
         &RunFlags::default(),
         None,
         &args.set.set,
-        args.condition.as_deref(),
+        args.condition.name(),
     )?;
     if listed {
         return criteria_of_conditions(&args, &ships);

@@ -109,7 +109,7 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
     let mut applied = apply_overrides(&mut root, &args.run, None)?;
     let listed = root.contains_key("condition");
     let mut cases = Vec::new();
-    for (cname, mut t) in shipfile::condition_tables(&root, &name, args.condition.as_deref())? {
+    for (cname, mut t) in shipfile::condition_tables(&root, &name, args.condition.name())? {
         apply_sets(&mut t, &args.set.set, &mut applied)?;
         let ship = ship::from_table(t.clone(), &name)
             .map_err(|e| name_flags(e, &applied))

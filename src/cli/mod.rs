@@ -152,6 +152,40 @@ pub struct SetFlags {
     pub set: Vec<String>,
 }
 
+/// `--no-search` and `--height-tolerance`: the limit search past the configured heights
+/// (docs/method.md 13).
+#[derive(Debug, Clone, Args)]
+pub struct SearchFlags {
+    /// Do not search past the configured heights for the limiting and zero-survivability heights.
+    #[arg(long)]
+    pub no_search: bool,
+    /// Width to which the limit search bisects the limiting and zero heights, m.
+    #[arg(long, value_name = "M", default_value_t = crate::study::assess::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
+    pub height_tolerance: f64,
+}
+
+impl SearchFlags {
+    /// The limit-search settings; `None` with `--no-search`.
+    pub fn settings(&self) -> crate::Result<Option<crate::study::assess::SearchSettings>> {
+        search_settings(self.no_search, self.height_tolerance)
+    }
+}
+
+/// `--condition NAME`: one `[[condition]]` of the ship file.
+#[derive(Debug, Clone, Args)]
+pub struct ConditionFlag {
+    /// Only this `[[condition]]` of the file (by name); default: every condition.
+    #[arg(long, value_name = "NAME")]
+    pub condition: Option<String>,
+}
+
+impl ConditionFlag {
+    /// The condition asked for, if any.
+    pub fn name(&self) -> Option<&str> {
+        self.condition.as_deref()
+    }
+}
+
 /// `capsize assess`.
 #[derive(Debug, Args)]
 pub struct AssessArgs {
@@ -163,12 +197,9 @@ pub struct AssessArgs {
     /// Wave heights, `start:stop:step` or a list `0,0.5,1` (m); overrides `waves.heights_m`.
     #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
     pub heights: Option<String>,
-    /// Do not search past the configured heights for the limiting and zero-survivability heights.
-    #[arg(long)]
-    pub no_search: bool,
-    /// Width to which the limit search bisects the limiting and zero heights, m.
-    #[arg(long, value_name = "M", default_value_t = crate::study::assess::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
-    pub height_tolerance: f64,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub search: SearchFlags,
     /// Print summary.json to stdout instead of the short human summary.
     #[arg(long)]
     pub json: bool,
@@ -181,9 +212,9 @@ pub struct AssessArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub set: SetFlags,
-    /// Only this `[[condition]]` of the file (by name); default: every condition.
-    #[arg(long, value_name = "NAME")]
-    pub condition: Option<String>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub condition: ConditionFlag,
 }
 
 /// `capsize criteria`.
@@ -197,9 +228,9 @@ pub struct CriteriaArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub set: SetFlags,
-    /// Only this `[[condition]]` of the file (by name); default: every condition.
-    #[arg(long, value_name = "NAME")]
-    pub condition: Option<String>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub condition: ConditionFlag,
     /// Which rules the weather criterion follows: IS Code 2008 A 2.3, or the SGISC dead-ship
     /// Level 1 check (MSC.1/Circ.1627: the same chain with the extended steepness table).
     #[arg(long, value_enum, default_value_t = WeatherRules::IsCode2008)]
@@ -276,6 +307,9 @@ pub struct BasinArgs {
 
 /// `capsize sweep`.
 #[derive(Debug, Args)]
+#[command(mut_arg("no_search", |a| a.help(
+    "Do not search past the configured heights for each case's limiting and zero-survivability heights"
+)))]
 pub struct SweepArgs {
     /// Ship file.
     pub ship: PathBuf,
@@ -297,13 +331,9 @@ pub struct SweepArgs {
     /// JSON on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
-    /// Do not search past the configured heights for each case's limiting and
-    /// zero-survivability heights.
-    #[arg(long)]
-    pub no_search: bool,
-    /// Width to which the limit search bisects the limiting and zero heights, m.
-    #[arg(long, value_name = "M", default_value_t = crate::study::assess::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
-    pub height_tolerance: f64,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub search: SearchFlags,
     /// Compute only block I of N (0-based) of the cases, blocks contiguous and balanced by
     /// estimated cost, and write a partial result (`partial.json`; default directory
     /// capsize-out/<file stem>-sweep-shard-I-of-N) for `capsize merge`.
@@ -456,6 +486,7 @@ pub struct CheckArgs {
 
 /// `capsize kg-limit`.
 #[derive(Debug, Args)]
+#[command(mut_arg("condition", |a| a.help("Only this `[[condition]]` of the file (by name)")))]
 pub struct KgLimitArgs {
     /// Ship file.
     pub ship: PathBuf,
@@ -463,9 +494,9 @@ pub struct KgLimitArgs {
     /// (two basins per step: the ship file's grid and duration apply).
     #[arg(long, value_name = "H", allow_negative_numbers = true)]
     pub height: Option<f64>,
-    /// Only this `[[condition]]` of the file (by name).
-    #[arg(long, value_name = "NAME")]
-    pub condition: Option<String>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub condition: ConditionFlag,
     /// Output directory of the limiting-KG curve of a `[cross_curves]` file
     /// (default: capsize-out/<file stem>-kg-limit).
     #[arg(long, value_name = "DIR")]

@@ -92,7 +92,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
             model,
         });
     }
-    let search = cli::search_settings(args.no_search, args.height_tolerance)?;
+    let search = args.search.settings()?;
     let first = &cases.first().expect("`--set` has at least one value").ship;
     let study = SweepStudy {
         axes,
