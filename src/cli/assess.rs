@@ -85,14 +85,14 @@ fn sea_summary(study: &assess::SeaStudy) -> SeaSummary<'_> {
 pub const COMMAND: &str = "assess";
 
 pub fn run(args: cli::AssessArgs) -> Result<()> {
-    let search = cli::search_settings(args.no_search, args.height_tolerance)?;
+    let search = args.search.settings()?;
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let (listed, conditions) = load_condition_tables(
         &args.ship,
         &args.run,
         args.heights.as_deref(),
         &args.set.set,
-        args.condition.as_deref(),
+        args.condition.name(),
     )?;
     if let Some(shard) = shard {
         return super::spectral::run_shard(&args, listed, conditions, shard);
@@ -245,8 +245,13 @@ pub(crate) fn write_outputs(o: &Outputs, out: &Path) -> Result<Done> {
     files.add(out.join("criteria.csv"), criteria.to_csv().into_bytes());
     let mut pictures = add_pictures(&mut files, out, ship, model, a, o.palette)?;
     if let Some(study) = &a.sea {
-        pictures.survivability = add_sea_outputs(&mut files, out, ship, model, study)?;
+        (pictures.survivability, pictures.probability) =
+            add_sea_outputs(&mut files, out, ship, model, study)?;
     }
+    let sea_convention = a
+        .sea
+        .as_ref()
+        .map(|study| crate::study::stochastic::convention(&study.sea));
     let warnings: Vec<String> = model.warnings.iter().chain(&a.warnings).cloned().collect();
     let calm_explanation = assess::calm_water_explanation(model, &a.survivability);
     let report = crate::report::html::report_html(&crate::report::html::ReportInput {
@@ -262,6 +267,15 @@ pub(crate) fn write_outputs(o: &Outputs, out: &Path) -> Result<Done> {
         grid: assess::grid_of(ship, model),
         survivability: &a.survivability,
         search: a.search.as_ref(),
+        sea: a
+            .sea
+            .as_ref()
+            .zip(sea_convention.as_deref())
+            .map(|(study, convention)| crate::report::html::SeaReport {
+                study,
+                convention,
+                probability_pngs: &pictures.probability,
+            }),
         calm_explanation: calm_explanation.as_deref(),
         reference: reference_label(ship.imo.reference),
         conventions: FORCING_CONVENTION,
@@ -431,14 +445,15 @@ fn sea_table(study: &assess::SeaStudy) -> String {
     s
 }
 
-/// `stochastic.csv`, the probability maps and the irregular-sea survivability picture.
+/// `stochastic.csv`, the probability maps and the irregular-sea survivability picture; returns
+/// the picture and the maps (Hs m, PNG) for the report.
 fn add_sea_outputs(
     files: &mut OutputSet,
     out: &Path,
     ship: &Ship,
     model: &RollModel,
     study: &assess::SeaStudy,
-) -> Result<Vec<u8>> {
+) -> Result<(Vec<u8>, PerHeight)> {
     files.add(
         out.join("stochastic.csv"),
         crate::study::stochastic::to_csv(&study.heights).into_bytes(),
@@ -454,6 +469,7 @@ fn add_sea_outputs(
         study.sea.seed,
         study.sea.components
     );
+    let mut maps = Vec::new();
     for h in study.heights.iter().filter(|h| h.hs > 0.0) {
         let png = plot::sea::probability_png(&plot::sea::ProbabilityMap {
             ship_name: &ship.name,
@@ -463,7 +479,11 @@ fn add_sea_outputs(
             realisations: h.rows.len(),
             caption: &caption,
         })?;
-        files.add(out.join(format!("probability_Hs{:.2}m.png", h.hs)), png);
+        files.add(
+            out.join(format!("probability_Hs{:.2}m.png", h.hs)),
+            png.clone(),
+        );
+        maps.push((h.hs, png));
     }
     let curve: Vec<(f64, f64, f64, f64)> = study
         .heights
@@ -483,7 +503,7 @@ fn add_sea_outputs(
         ),
     })?;
     files.add(out.join("survivability.png"), png.clone());
-    Ok(png)
+    Ok((png, maps))
 }
 
 fn add_pictures(
@@ -503,7 +523,7 @@ fn add_pictures(
             model.excitation.heading * 180.0 / PI
         ),
         Some(s) => format!(
-            "one wave train (realisation 1, seed {}) of the irregular sea, T_p = {:.3} s, H = Hs; heading {:.0} deg",
+            "sea realisation 1 (seed {}), Hs = H, T_p = {:.3} s, heading {:.0} deg",
             s.sea.seed,
             s.sea.peak_period,
             model.excitation.heading * 180.0 / PI
@@ -552,12 +572,20 @@ fn add_pictures(
         Some(s) => s
             .heights
             .iter()
-            .map(|h| BasinView {
-                h: h.hs,
-                real_safe: &h.first_safe,
-                imo_safe: &s.calm_imo_safe,
-                real_dt: h.first_dt,
-                imo_dt: s.calm_imo_dt,
+            .map(|h| {
+                // The reference the survivability rows use: the same wave train with
+                // `same-waves`, calm water otherwise.
+                let (imo_safe, imo_dt) = match &h.first_imo {
+                    Some((safe, dt)) => (&safe[..], *dt),
+                    None => (&s.calm_imo_safe[..], s.calm_imo_dt),
+                };
+                BasinView {
+                    h: h.hs,
+                    real_safe: &h.first_safe,
+                    imo_safe,
+                    real_dt: h.first_dt,
+                    imo_dt,
+                }
             })
             .collect(),
     };
@@ -653,4 +681,9 @@ struct Pictures {
     weather: Option<Vec<u8>>,
     survivability: Vec<u8>,
     basins: Vec<(f64, Vec<u8>)>,
+    /// Survival-probability maps of an irregular sea.
+    probability: PerHeight,
 }
+
+/// One picture per (significant) wave height: (height m, PNG).
+type PerHeight = Vec<(f64, Vec<u8>)>;

@@ -108,7 +108,7 @@ pub fn run(
         overrides: c.overrides,
         significant_heights_m: ship.waves.heights.clone(),
         realisations: ship.waves.realisations,
-        search_asked: !args.no_search,
+        search_asked: !args.search.no_search,
         palette: match args.palette {
             cli::PaletteChoice::Paper => "paper",
             cli::PaletteChoice::Colourblind => "colourblind",
