@@ -302,7 +302,6 @@ pub fn write_merged(
         timings: "wall times and thread counts are in timings.json beside this file, so that this file is the same however the diagram was run (sharded or not, on any machine)",
     };
     let json = to_json(&summary)?;
-    let (timings, wall_s_sum) = merge::timings_json(&merged.timings)?;
     let mut set = OutputSet::new();
     set.add(out.join("diagram.csv"), diagram::to_csv(&rows).into_bytes());
     set.add(
@@ -314,10 +313,6 @@ pub fn write_merged(
             worst.map(|w| w.period_s),
         )?,
     );
-    set.add(out.join("summary.json"), json.clone().into_bytes());
-    set.add(out.join("timings.json"), timings.into_bytes());
-    crate::cli::progress::check_interrupt()?;
-    let written = set.write()?;
 
     let mut t = format!(
         "Capsize diagram of {} (T_n = {:.3} s; heights in m, empty = not reached below breaking)\n",
@@ -345,15 +340,7 @@ pub fn write_merged(
         );
     }
     let _ = writeln!(t, "{verdict}");
-    Ok(merge::Written {
-        table: t,
-        json,
-        files: written.len(),
-        computed,
-        reused,
-        shards: merged.timings.len(),
-        wall_s_sum,
-    })
+    merge::write_study(set, out, json, &merged.timings, t, (computed, reused))
 }
 
 /// `capsize merge` of diagram shards: check them, then write what the unsharded diagram writes.

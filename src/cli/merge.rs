@@ -91,6 +91,33 @@ pub fn timings_json(timings: &[Timing]) -> Result<(String, f64)> {
     Ok((text, wall_s_sum))
 }
 
+/// The common end of a study's `write_merged` (sweep, diagram): add `summary` as `summary.json`
+/// and the shards' `timings.json` to `files`, write them all in `out` (unless interrupted) and
+/// say what was written; `table` is the text for stdout, `basins` the (computed, reused) counts.
+pub fn write_study(
+    mut files: OutputSet,
+    out: &Path,
+    summary: String,
+    timings: &[Timing],
+    table: String,
+    (computed, reused): (usize, usize),
+) -> Result<Written> {
+    let (timings_text, wall_s_sum) = timings_json(timings)?;
+    files.add(out.join("summary.json"), summary.clone().into_bytes());
+    files.add(out.join("timings.json"), timings_text.into_bytes());
+    crate::cli::progress::check_interrupt()?;
+    let written = files.write()?;
+    Ok(Written {
+        table,
+        json: summary,
+        files: written.len(),
+        computed,
+        reused,
+        shards: timings.len(),
+        wall_s_sum,
+    })
+}
+
 /// What a command's `write_merged` wrote, for the message on stdout.
 pub struct Written {
     /// The table for stdout (ending in a newline).

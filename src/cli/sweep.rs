@@ -377,7 +377,6 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
         timings: "wall times are in timings.json beside this file, so that this file is the same however the study was run (sharded or not, on any machine)",
     };
     let json = to_json(&summary)?;
-    let (timings, wall_s_sum) = merge::timings_json(&merged.timings)?;
     let mut files = OutputSet::new();
     files.add(out.join("sweep.csv"), long.into_bytes());
     files.add(out.join("sweep_limits.csv"), limits.into_bytes());
@@ -385,19 +384,7 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
         out.join("sweep.png"),
         plot::sweep_png(&title, reference, &curves)?,
     );
-    files.add(out.join("summary.json"), json.clone().into_bytes());
-    files.add(out.join("timings.json"), timings.into_bytes());
-    crate::cli::progress::check_interrupt()?;
-    let written = files.write()?;
-    Ok(merge::Written {
-        table,
-        json,
-        files: written.len(),
-        computed,
-        reused,
-        shards: merged.timings.len(),
-        wall_s_sum,
-    })
+    merge::write_study(files, out, json, &merged.timings, table, (computed, reused))
 }
 
 /// `capsize merge` of sweep shards: check them, then write what the unsharded sweep writes.

@@ -919,6 +919,9 @@ mod tests {
         });
         assert!(html.contains("not evaluated: no `[wind]`."));
         assert!(!html.contains("Limit search") && !html.contains("Calm water."));
+        // Regular waves: their caveats, and no irregular-sea statistics or probability maps.
+        assert!(html.contains("Regular waves of one period"));
+        assert!(!html.contains("Irregular sea") && !html.contains("Survival-probability maps"));
         assert!(!html.contains("loading condition"));
         assert!(html.contains("<p>None.</p>"), "no warnings");
     }
