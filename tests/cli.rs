@@ -1990,3 +1990,82 @@ fn coefficients_print_the_ikeda_total_beside_its_components() {
         );
     }
 }
+
+#[test]
+fn one_condition_commands_take_a_condition_by_name() {
+    // `basin`, `coefficients`, `simulate`, `sweep` and `diagram` compute one loading condition:
+    // the file's own `[hull]` by default, or the `[[condition]]` named by `--condition`. The
+    // expected displacement and GM of each condition are those `criteria` reports for it (the
+    // same loader, so equal to rounding).
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("box_barge.toml");
+    let ship = ship.to_str().unwrap();
+    let o = run(&["criteria", ship, "--json"], dir.path());
+    let criteria: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let conditions = criteria["conditions"].as_array().unwrap();
+    assert_eq!(conditions.len(), 3);
+    for c in conditions {
+        let name = c["name"].as_str().unwrap();
+        let o = run(
+            &["coefficients", ship, "--condition", name, "--json"],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let delta = v["model"]["displacement_kg"].as_f64().unwrap();
+        let gm = v["model"]["gm_m"].as_f64().unwrap();
+        let want_delta = c["displacement_t"].as_f64().unwrap() * 1000.0;
+        let want_gm = c["gm_m"].as_f64().unwrap();
+        assert!(
+            (delta - want_delta).abs() <= 1e-9 * want_delta,
+            "{name}: {delta}"
+        );
+        assert!(
+            (gm - want_gm).abs() <= 1e-12,
+            "{name}: GM {gm} vs {want_gm}"
+        );
+    }
+    // The default output folder names the condition, so two conditions do not share one.
+    let o = run(
+        &[
+            "diagram",
+            ship,
+            "--condition",
+            "Full load",
+            "--frequency-ratios",
+            "1.0",
+            "--grid",
+            "8",
+            "--duration",
+            "40",
+            "--height-tolerance",
+            "0.5",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.path().join("capsize-out/box_barge-full_load-diagram");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["overrides"]["--condition"], "Full load");
+    // An unknown name: exit 1, the names the file has, nothing written.
+    let o = run(
+        &[
+            "sweep",
+            ship,
+            "--condition",
+            "Ballast",
+            "--set",
+            "hull.kg_m=4,4.2",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(
+        err.contains("`--condition Ballast`") && err.contains("\"Half load\""),
+        "{err}"
+    );
+    assert!(!dir.path().join("capsize-out/box_barge-sweep").exists());
+}

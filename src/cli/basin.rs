@@ -55,7 +55,13 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
             args.height
         ));
     }
-    let (ship, _) = load_ship(&args.ship, &args.run, None, &args.set.set)?;
+    let (ship, _) = load_ship(
+        &args.ship,
+        &args.run,
+        None,
+        &args.set.set,
+        args.condition.name(),
+    )?;
     let model = build_model(&ship, &args.ship)?;
     let which = match args.ship_kind {
         ShipChoice::Real => Which::Real,

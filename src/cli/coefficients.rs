@@ -44,7 +44,13 @@ fn melnikov_onset(model: &RollModel) -> Option<crate::roll::melnikov::Onset> {
 }
 
 pub fn run(args: cli::CoefficientsArgs) -> Result<()> {
-    let (ship, _) = load_ship(&args.ship, &RunFlags::default(), None, &args.set.set)?;
+    let (ship, _) = load_ship(
+        &args.ship,
+        &RunFlags::default(),
+        None,
+        &args.set.set,
+        args.condition.name(),
+    )?;
     let model = build_model(&ship, &args.ship)?;
     let at = match (args.roll_amplitude_deg, args.frequency_rad_s) {
         (None, None) => None,

@@ -14,7 +14,10 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::load::{apply_overrides, apply_sets, build_model, default_out, origin, to_json};
+use super::load::{
+    apply_overrides, apply_sets, build_model, condition_suffix, default_out, origin,
+    select_condition, to_json,
+};
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
 use crate::cli::{self, DiagramArgs, merge};
@@ -68,8 +71,14 @@ pub fn run(args: DiagramArgs) -> Result<()> {
     }
     let name = origin(&args.ship);
     let text = ship::read_text(&args.ship)?;
-    let mut base = shipfile::parse_table(&text, &name)?;
-    let mut overrides = apply_overrides(&mut base, &args.run, None)?;
+    let mut overrides = BTreeMap::new();
+    let mut base = select_condition(
+        shipfile::parse_table(&text, &name)?,
+        &name,
+        args.condition.name(),
+        &mut overrides,
+    )?;
+    overrides.extend(apply_overrides(&mut base, &args.run, None)?);
     apply_sets(&mut base, &args.set.set, &mut overrides)?;
     let ship0 = ship::from_table(base.clone(), &name)?;
     let model0 = build_model(&ship0, &args.ship)?;
@@ -153,12 +162,13 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         ship_sha256: shard::sha256_hex(text.as_bytes()),
         inputs_sha256: diagram::inputs_sha256(&study, &ships),
     };
+    let cond = condition_suffix(&study.overrides);
     let out = args.out.clone().unwrap_or_else(|| match shard {
         Some(s) => default_out(
             &args.ship,
-            &format!("-diagram-shard-{}-of-{}", s.index, s.count),
+            &format!("{cond}-diagram-shard-{}-of-{}", s.index, s.count),
         ),
-        None => default_out(&args.ship, "-diagram"),
+        None => default_out(&args.ship, &format!("{cond}-diagram")),
     });
     let _lock = files::lock_dir(&out)?;
     for w in &study.warnings {
@@ -356,7 +366,13 @@ pub fn merge(
         eprintln!("warning: {w}");
     }
     let out = out.map_or_else(
-        || default_out(Path::new(&merged.header.ship_file), "-diagram"),
+        || {
+            let cond = condition_suffix(&merged.study.overrides);
+            default_out(
+                Path::new(&merged.header.ship_file),
+                &format!("{cond}-diagram"),
+            )
+        },
         Path::to_path_buf,
     );
     let _lock = files::lock_dir(&out)?;

@@ -133,12 +133,34 @@ pub fn load_ship(
     run: &RunFlags,
     heights: Option<&str>,
     sets: &[String],
+    condition: Option<&str>,
 ) -> Result<(Ship, BTreeMap<String, String>)> {
-    let mut table = read_table(path)?;
-    let mut applied = apply_overrides(&mut table, run, heights)?;
+    let mut applied = BTreeMap::new();
+    let mut table = select_condition(read_table(path)?, &origin(path), condition, &mut applied)?;
+    applied.extend(apply_overrides(&mut table, run, heights)?);
     apply_sets(&mut table, sets, &mut applied)?;
     let ship = ship::from_table(table, &origin(path)).map_err(|e| name_flags(e, &applied))?;
     Ok((ship, applied))
+}
+
+/// The ship-file table of the loading condition `only` (a `[[condition]]` by name, recorded in
+/// `applied` as `--condition`), or the file's own condition, its `[hull]`, when `only` is None.
+/// Overrides and `--set` apply on top of it.
+pub fn select_condition(
+    table: toml::Table,
+    origin: &str,
+    only: Option<&str>,
+    applied: &mut BTreeMap<String, String>,
+) -> Result<toml::Table> {
+    let Some(name) = only else {
+        return Ok(table);
+    };
+    let (_, t) = shipfile::condition_tables(&table, origin, Some(name))?
+        .into_iter()
+        .next()
+        .ok_or_else(|| crate::input_err!("{origin}: `--condition {name}` names no condition"))?;
+    applied.insert("--condition".to_string(), name.to_string());
+    Ok(t)
 }
 
 /// The ship-file key each override flag sets.
@@ -244,6 +266,14 @@ pub(crate) fn conventions(reference: Reference) -> Conventions {
         g_m_s2: crate::G,
         survival_rule: "the ship survives at H while mean_pct = (total_pct + covered_pct)/2 >= 100 (docs/method.md section 5)",
     }
+}
+
+/// `-<condition>` for a default output directory when `--condition` chose a loading condition
+/// (so that two conditions of one file do not write to one folder), else empty.
+pub(crate) fn condition_suffix(applied: &BTreeMap<String, String>) -> String {
+    applied
+        .get("--condition")
+        .map_or(String::new(), |n| format!("-{}", folder_name(n)))
 }
 
 /// A condition name as a folder name: letters and digits kept, everything else `_`.

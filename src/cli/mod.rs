@@ -187,6 +187,22 @@ impl ConditionFlag {
     }
 }
 
+/// `--condition NAME` for a command that computes one loading condition.
+#[derive(Debug, Clone, Args, Default)]
+pub struct OneConditionFlag {
+    /// Compute this `[[condition]]` of the file (by name) instead of the file's own loading
+    /// condition (its `[hull]`); `--set` applies on top of it.
+    #[arg(long, value_name = "NAME")]
+    pub condition: Option<String>,
+}
+
+impl OneConditionFlag {
+    /// The condition asked for, if any.
+    pub fn name(&self) -> Option<&str> {
+        self.condition.as_deref()
+    }
+}
+
 /// `capsize assess`.
 #[derive(Debug, Args)]
 pub struct AssessArgs {
@@ -275,6 +291,9 @@ pub struct CoefficientsArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub set: SetFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub condition: OneConditionFlag,
 }
 
 /// Which ship of the method.
@@ -310,6 +329,9 @@ pub struct BasinArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub set: SetFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub condition: OneConditionFlag,
 }
 
 /// `capsize sweep`.
@@ -349,6 +371,9 @@ pub struct SweepArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub condition: OneConditionFlag,
 }
 
 /// `capsize diagram`.
@@ -388,6 +413,9 @@ pub struct DiagramArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub set: SetFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub condition: OneConditionFlag,
 }
 
 /// `capsize simulate`.
@@ -417,6 +445,9 @@ pub struct SimulateArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub set: SetFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub condition: OneConditionFlag,
 }
 
 /// `capsize polar`.

@@ -10,7 +10,10 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::load::{Conventions, build_model, conventions, default_out, load_ship, origin, to_json};
+use super::load::{
+    Conventions, build_model, condition_suffix, conventions, default_out, load_ship, origin,
+    to_json,
+};
 use crate::basin::{self, CellCentres, Grid, Integration};
 use crate::cli::progress::Progress;
 use crate::cli::{self, SimulateArgs};
@@ -93,7 +96,13 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         None => [0.0, 0.0],
         Some(s) => parse_initial(s)?,
     };
-    let (ship, overrides) = load_ship(&args.ship, &args.run, None, &args.set.set)?;
+    let (ship, overrides) = load_ship(
+        &args.ship,
+        &args.run,
+        None,
+        &args.set.set,
+        args.condition.name(),
+    )?;
     let model = build_model(&ship, &args.ship)?;
     let irregular = ship.waves.spectrum.is_irregular();
     let realisations = match (irregular, args.realisations) {
@@ -121,10 +130,12 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     let integ = assess::integration_of(&ship);
     let mut warnings: Vec<String> = model.warnings.clone();
     warnings.extend(basin::check_time_step(&eq, &integ)?);
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| default_out(&args.ship, "-simulate"));
+    let out = args.out.clone().unwrap_or_else(|| {
+        default_out(
+            &args.ship,
+            &format!("{}-simulate", condition_suffix(&overrides)),
+        )
+    });
     let _lock = files::lock_dir(&out)?;
     for w in &warnings {
         eprintln!("warning: {w}");

@@ -14,7 +14,10 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::load::{apply_overrides, default_out, origin, reference_label, to_json};
+use super::load::{
+    apply_overrides, condition_suffix, default_out, origin, reference_label, select_condition,
+    to_json,
+};
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
 use crate::cli::{self, SweepArgs, merge};
@@ -69,8 +72,18 @@ pub fn run(args: SweepArgs) -> Result<()> {
     shipfile::check_condition_keys(axes.iter().map(|a| a.key.as_str()))?;
     let name = origin(&args.ship);
     let text = ship::read_text(&args.ship)?;
-    let mut base = shipfile::parse_table(&text, &name)?;
-    let overrides = apply_overrides(&mut base, &args.run, args.heights.as_deref())?;
+    let mut overrides = BTreeMap::new();
+    let mut base = select_condition(
+        shipfile::parse_table(&text, &name)?,
+        &name,
+        args.condition.name(),
+        &mut overrides,
+    )?;
+    overrides.extend(apply_overrides(
+        &mut base,
+        &args.run,
+        args.heights.as_deref(),
+    )?);
 
     // Validate every case before computing any basin, so a bad value fails at once (in every
     // shard: each also needs every case's cost to find its block).
@@ -120,12 +133,13 @@ pub fn run(args: SweepArgs) -> Result<()> {
     let costs: Vec<u128> = cases.iter().map(|c| sweep::cost(&c.ship)).collect();
     let range = shard::partition(&costs, this.count)[this.index].clone();
     let header = header_of(this, &range);
+    let cond = condition_suffix(&study.overrides);
     let out = args.out.clone().unwrap_or_else(|| match shard {
         Some(s) => default_out(
             &args.ship,
-            &format!("-sweep-shard-{}-of-{}", s.index, s.count),
+            &format!("{cond}-sweep-shard-{}-of-{}", s.index, s.count),
         ),
-        None => default_out(&args.ship, "-sweep"),
+        None => default_out(&args.ship, &format!("{cond}-sweep")),
     });
     let _lock = files::lock_dir(&out)?;
 
@@ -400,7 +414,13 @@ pub fn merge(
     let merged = shard::merge(parts)?;
     print_warnings(&merged.results, merged.results.len());
     let out = out.map_or_else(
-        || default_out(Path::new(&merged.header.ship_file), "-sweep"),
+        || {
+            let cond = condition_suffix(&merged.study.overrides);
+            default_out(
+                Path::new(&merged.header.ship_file),
+                &format!("{cond}-sweep"),
+            )
+        },
         Path::to_path_buf,
     );
     let _lock = files::lock_dir(&out)?;
