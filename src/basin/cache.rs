@@ -71,6 +71,40 @@ impl BasinCache {
         self.reused += fork.reused;
     }
 
+    /// `f` on every item, results in order: the first item alone on this cache (it leaves there
+    /// what the items share, such as the calm basins), the others in parallel, each on a fork
+    /// of it, taken back in order. For items that are independent searches (the periods of a
+    /// diagram, the cases of a sweep): each item's basins are exact whatever cache it ran on,
+    /// so the results are those of one item after the other, for any thread count; a basin two
+    /// later items share is computed by both, so `computed` can exceed a serial run's.
+    pub fn map_forked<T: Sync, R: Send>(
+        &mut self,
+        items: &[T],
+        f: impl Fn(&T, &mut BasinCache) -> Result<R> + Sync,
+    ) -> Result<Vec<R>> {
+        use rayon::prelude::*;
+        let Some((first, rest)) = items.split_first() else {
+            return Ok(Vec::new());
+        };
+        let first = f(first, self)?;
+        let seed: &BasinCache = self;
+        let others: Vec<(R, BasinCache)> = rest
+            .par_iter()
+            .map(|item| {
+                let mut fork = seed.fork();
+                let r = f(item, &mut fork)?;
+                Ok((r, fork))
+            })
+            .collect::<Result<_>>()?;
+        let mut results = Vec::with_capacity(items.len());
+        results.push(first);
+        for (r, fork) in others {
+            self.join(fork);
+            results.push(r);
+        }
+        Ok(results)
+    }
+
     /// The basin for these inputs, computed if not already known.
     pub fn get(
         &mut self,

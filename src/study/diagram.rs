@@ -384,27 +384,9 @@ pub fn rows(
     monitor: &dyn Monitor,
     tolerance: f64,
 ) -> Result<Vec<DiagramRow>> {
-    use rayon::prelude::*;
-    let Some(((ship, model), rest)) = cases.split_first() else {
-        return Ok(Vec::new());
-    };
-    let first = row(ship, model, cache, monitor, tolerance)?;
-    let seed: &BasinCache = cache;
-    let others: Vec<(DiagramRow, BasinCache)> = rest
-        .par_iter()
-        .map(|(ship, model)| {
-            let mut fork = seed.fork();
-            let r = row(ship, model, &mut fork, monitor, tolerance)?;
-            Ok((r, fork))
-        })
-        .collect::<Result<_>>()?;
-    let mut rows = Vec::with_capacity(cases.len());
-    rows.push(first);
-    for (r, fork) in others {
-        cache.join(fork);
-        rows.push(r);
-    }
-    Ok(rows)
+    cache.map_forked(cases, |(ship, model), c| {
+        row(ship, model, c, monitor, tolerance)
+    })
 }
 
 #[cfg(test)]

@@ -227,30 +227,10 @@ pub fn compute(
     cache: &mut BasinCache,
     monitor: &dyn Monitor,
 ) -> Result<Vec<CaseResult>> {
-    use rayon::prelude::*;
     let search = study
         .height_tolerance_m
         .map(|tolerance| assess::SearchSettings { tolerance });
-    let Some((first, rest)) = cases.split_first() else {
-        return Ok(Vec::new());
-    };
-    let first = case_result(first, cache, monitor, search)?;
-    let seed: &BasinCache = cache;
-    let others: Vec<(CaseResult, BasinCache)> = rest
-        .par_iter()
-        .map(|case| {
-            let mut fork = seed.fork();
-            let r = case_result(case, &mut fork, monitor, search)?;
-            Ok((r, fork))
-        })
-        .collect::<Result<_>>()?;
-    let mut results = Vec::with_capacity(cases.len());
-    results.push(first);
-    for (r, fork) in others {
-        cache.join(fork);
-        results.push(r);
-    }
-    Ok(results)
+    cache.map_forked(cases, |case, c| case_result(case, c, monitor, search))
 }
 
 /// One case assessed, as the sweep's outputs need it.
