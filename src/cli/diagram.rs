@@ -26,7 +26,7 @@ use crate::report::plot;
 use crate::roll::wave_frequency_for_encounter;
 use crate::ship::{self, file as shipfile};
 use crate::study::diagram::{self, Axis, DiagramCase, DiagramRow, DiagramStudy};
-use crate::study::shard::{self, Cases, Header, Merged, Partial, Shard, Timing};
+use crate::study::shard::{self, Header, Merged, Partial, Shard, Timing};
 use crate::{Result, input_err};
 
 /// Default frequency ratios omega_e / omega_n: 0.6 to 1.4 in steps of 0.05 (17 periods).
@@ -147,21 +147,15 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         .collect();
     let range = shard::partition(&costs, this.count)[this.index].clone();
     let ships: Vec<&ship::Ship> = cases.iter().map(|(s, _)| s).collect();
-    let header = Header {
-        format: shard::FORMAT.into(),
-        program: "capsize".into(),
-        version: crate::VERSION.into(),
-        command: COMMAND.into(),
-        shard: this,
-        cases: Cases {
-            start: range.start,
-            end: range.end,
-            total: cases.len(),
-        },
-        ship_file: name.clone(),
-        ship_sha256: shard::sha256_hex(text.as_bytes()),
-        inputs_sha256: diagram::inputs_sha256(&study, &ships),
-    };
+    let header = Header::new(
+        COMMAND,
+        this,
+        &range,
+        cases.len(),
+        &name,
+        &text,
+        diagram::inputs_sha256(&study, &ships),
+    );
     let cond = condition_suffix(&study.overrides);
     let out = args.out.clone().unwrap_or_else(|| match shard {
         Some(s) => default_out(
@@ -185,14 +179,7 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         header,
         study,
         results,
-        timing: Timing {
-            shard: this,
-            cases: range.len(),
-            wall_s: start.elapsed().as_secs_f64(),
-            basins_computed: cache.computed,
-            basins_reused: cache.reused,
-            threads: rayon::current_num_threads(),
-        },
+        timing: Timing::new(this, range.len(), start, cache.computed, cache.reused),
     };
     if shard.is_some() {
         return merge::finish_shard(&out, &partial, &costs, args.json);

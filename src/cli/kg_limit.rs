@@ -23,7 +23,7 @@ use crate::ship::{self, file as shipfile};
 use crate::study::kg_limit::{
     self, Condition, IsCodeCriterion, KG_TOLERANCE_M, KgLimits, Requirement, Survivability,
 };
-use crate::study::shard::{self, Cases, Header, Merged, Partial, Shard, Timing};
+use crate::study::shard::{self, Header, Merged, Partial, Shard, Timing};
 use crate::{Result, input_err};
 
 /// The command name partial results of kg-limit carry.
@@ -204,21 +204,15 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
     let tables: Vec<&toml::Table> = all.iter().map(|(_, t, _)| *t).collect();
     let inputs = serde_json::to_string(&(crate::VERSION, &study, &tables))
         .map_err(|e| crate::Error::Internal(format!("cannot serialise the inputs: {e}")))?;
-    let header = Header {
-        format: shard::FORMAT.into(),
-        program: "capsize".into(),
-        version: crate::VERSION.into(),
-        command: COMMAND.into(),
-        shard: this,
-        cases: Cases {
-            start: range.start,
-            end: range.end,
-            total: all.len(),
-        },
-        ship_file: name.clone(),
-        ship_sha256: shard::sha256_hex(text.as_bytes()),
-        inputs_sha256: shard::sha256_hex(inputs.as_bytes()),
-    };
+    let header = Header::new(
+        COMMAND,
+        this,
+        &range,
+        all.len(),
+        &name,
+        &text,
+        shard::sha256_hex(inputs.as_bytes()),
+    );
     let shard_out = shard.map(|s| {
         args.out.clone().unwrap_or_else(|| {
             default_out(
@@ -262,15 +256,8 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
         header,
         study,
         results,
-        timing: Timing {
-            shard: this,
-            cases: range.len(),
-            wall_s: start.elapsed().as_secs_f64(),
-            // Each survivability evaluation uses its own basin cache; basins are not counted.
-            basins_computed: 0,
-            basins_reused: 0,
-            threads: rayon::current_num_threads(),
-        },
+        // Each survivability evaluation uses its own basin cache; basins are not counted.
+        timing: Timing::new(this, range.len(), start, 0, 0),
     };
     if let Some(out) = shard_out {
         let json = merge::write_partial(&out, &partial)?;

@@ -19,7 +19,7 @@ use crate::cli::progress::Progress;
 use crate::cli::{self, merge};
 use crate::report::files;
 use crate::ship::{self, Ship, file as shipfile};
-use crate::study::shard::{self, Cases, Header, Merged, Partial, Shard, Timing};
+use crate::study::shard::{self, Header, Merged, Partial, Shard, Timing};
 use crate::study::spectral::{self, CaseResult};
 use crate::{Result, input_err};
 
@@ -121,21 +121,15 @@ pub fn run(
     let cases = spectral::cases(&ship);
     let costs: Vec<u128> = cases.iter().map(|&k| spectral::cost(&ship, k)).collect();
     let range = shard::partition(&costs, this.count)[this.index].clone();
-    let header = Header {
-        format: shard::FORMAT.into(),
-        program: "capsize".into(),
-        version: crate::VERSION.into(),
-        command: COMMAND.into(),
-        shard: this,
-        cases: Cases {
-            start: range.start,
-            end: range.end,
-            total: cases.len(),
-        },
-        ship_file: name,
-        ship_sha256: shard::sha256_hex(text.as_bytes()),
-        inputs_sha256: inputs_sha256(&study, &ship),
-    };
+    let header = Header::new(
+        COMMAND,
+        this,
+        &range,
+        cases.len(),
+        &name,
+        &text,
+        inputs_sha256(&study, &ship),
+    );
     let _lock = files::lock_dir(&out)?;
     for w in &model.warnings {
         eprintln!("warning: {w}");
@@ -158,14 +152,13 @@ pub fn run(
         header,
         study,
         results,
-        timing: Timing {
-            shard: this,
-            cases: range.len(),
-            wall_s: start.elapsed().as_secs_f64(),
-            basins_computed: cache.computed + driven,
-            basins_reused: cache.reused,
-            threads: rayon::current_num_threads(),
-        },
+        timing: Timing::new(
+            this,
+            range.len(),
+            start,
+            cache.computed + driven,
+            cache.reused,
+        ),
     };
     if this != Shard::WHOLE {
         return merge::finish_shard(&out, &partial, &costs, args.json);

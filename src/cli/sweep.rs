@@ -24,7 +24,7 @@ use crate::cli::{self, SweepArgs, merge};
 use crate::report::files::{self, OutputSet};
 use crate::report::plot;
 use crate::ship::{self, file as shipfile};
-use crate::study::shard::{self, Cases, Header, Merged, Partial, Shard, Timing};
+use crate::study::shard::{self, Header, Merged, Partial, Shard, Timing};
 use crate::study::sweep::{self, Case, CaseResult, SweepAxis, SweepStudy};
 use crate::study::{assess, survival};
 use crate::{Result, input_err};
@@ -114,20 +114,16 @@ pub fn run(args: SweepArgs) -> Result<()> {
         reference: first.imo.reference,
         height_tolerance_m: search.map(|s| s.tolerance),
     };
-    let header_of = |shard: Shard, range: &std::ops::Range<usize>| Header {
-        format: shard::FORMAT.into(),
-        program: "capsize".into(),
-        version: crate::VERSION.into(),
-        command: COMMAND.into(),
-        shard,
-        cases: Cases {
-            start: range.start,
-            end: range.end,
-            total: cases.len(),
-        },
-        ship_file: name.clone(),
-        ship_sha256: shard::sha256_hex(text.as_bytes()),
-        inputs_sha256: sweep::inputs_sha256(&study, &cases),
+    let header_of = |shard: Shard, range: &std::ops::Range<usize>| {
+        Header::new(
+            COMMAND,
+            shard,
+            range,
+            cases.len(),
+            &name,
+            &text,
+            sweep::inputs_sha256(&study, &cases),
+        )
     };
     let this = shard.unwrap_or(Shard::WHOLE);
     let costs: Vec<u128> = cases.iter().map(|c| sweep::cost(&c.ship)).collect();
@@ -155,14 +151,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         header,
         study,
         results,
-        timing: Timing {
-            shard: this,
-            cases: range.len(),
-            wall_s: start.elapsed().as_secs_f64(),
-            basins_computed: cache.computed,
-            basins_reused: cache.reused,
-            threads: rayon::current_num_threads(),
-        },
+        timing: Timing::new(this, range.len(), start, cache.computed, cache.reused),
     };
     if shard.is_some() {
         return merge::finish_shard(&out, &partial, &costs, args.json);

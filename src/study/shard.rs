@@ -145,6 +145,36 @@ pub struct Header {
     pub inputs_sha256: String,
 }
 
+impl Header {
+    /// The header of block `range` of a study of `total` cases of `command`, run on the ship
+    /// file named `ship_file` with bytes `ship_text`.
+    pub fn new(
+        command: &str,
+        shard: Shard,
+        range: &std::ops::Range<usize>,
+        total: usize,
+        ship_file: &str,
+        ship_text: &str,
+        inputs_sha256: String,
+    ) -> Header {
+        Header {
+            format: FORMAT.into(),
+            program: "capsize".into(),
+            version: crate::VERSION.into(),
+            command: command.into(),
+            shard,
+            cases: Cases {
+                start: range.start,
+                end: range.end,
+                total,
+            },
+            ship_file: ship_file.into(),
+            ship_sha256: sha256_hex(ship_text.as_bytes()),
+            inputs_sha256,
+        }
+    }
+}
+
 /// Wall time and basin counts of one shard: written to `timings.json`, never to the files that
 /// must be identical whatever the sharding.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -162,6 +192,27 @@ pub struct Timing {
     pub basins_reused: usize,
     /// Worker threads of its basin grids (results do not depend on it).
     pub threads: usize,
+}
+
+impl Timing {
+    /// The timing of `shard`'s `cases` cases, run since `start`, with the basin counts of its
+    /// cache, on the current thread pool.
+    pub fn new(
+        shard: Shard,
+        cases: usize,
+        start: std::time::Instant,
+        basins_computed: usize,
+        basins_reused: usize,
+    ) -> Timing {
+        Timing {
+            shard,
+            cases,
+            wall_s: start.elapsed().as_secs_f64(),
+            basins_computed,
+            basins_reused,
+            threads: rayon::current_num_threads(),
+        }
+    }
 }
 
 /// One shard's results: `partial.json` of a `--shard` run.
