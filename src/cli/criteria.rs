@@ -10,8 +10,10 @@ use serde::Serialize;
 use super::load::*;
 use crate::cli::{self, RunFlags};
 use crate::ship::Ship;
+use crate::stability::criteria::{aligned_lines, verdict_word};
 use crate::stability::criteria::CriteriaReport;
-use crate::stability::weather::{self, Rules, WeatherReport};
+use crate::stability::intact::IntactStability;
+use crate::stability::weather::{Rules, WeatherReport};
 use crate::{Error, Result};
 
 /// `capsize criteria --json`: what made it (`program`, `version`, `ship`, `ship_file`, as every
@@ -40,50 +42,66 @@ pub fn run(args: cli::CriteriaArgs) -> Result<()> {
         &args.set.set,
         args.condition.name(),
     )?;
-    if listed {
-        return criteria_of_conditions(&args, &ships);
-    }
-    let (_, ship, _) = ships.into_iter().next().expect("one condition");
-    // 2.2 reads the table (or the polynomial) itself; no roll model is needed.
-    let report = &criteria_of(&ship, &args.ship)?;
-    for w in &ship.warnings {
-        eprintln!("warning: {w}");
-    }
     let rules = match args.rules {
         cli::WeatherRules::IsCode2008 => Rules::IsCode2008,
         cli::WeatherRules::SgiscDeadShipL1 => Rules::SgiscDeadShipL1,
     };
-    let weather = match rules {
-        Rules::IsCode2008 | Rules::SgiscDeadShipL1 => weather::check(&ship, rules)?,
-    };
-    if args.json {
-        let out = CriteriaOut {
-            program: "capsize",
-            version: crate::VERSION,
-            ship: &ship.name,
-            ship_file: origin(&args.ship),
-            is_code_2_2: report,
-            weather: weather.as_ref(),
-            weather_note: weather.is_none().then_some(NO_WIND),
-        };
-        print!("{}", to_json(&out)?);
+    // Every condition's criteria, by the one code path `assess` and `kg-limit` use too.
+    let mut verdicts = Vec::new();
+    for (name, ship, _) in &ships {
+        let v = intact_of(ship, &args.ship, rules).map_err(|e| match e {
+            Error::Input(m) if listed => Error::Input(format!("condition \"{name}\": {m}")),
+            e => e,
+        })?;
+        for w in &ship.warnings {
+            if listed {
+                eprintln!("warning: condition \"{name}\": {w}");
+            } else {
+                eprintln!("warning: {w}");
+            }
+        }
+        verdicts.push(v);
+    }
+    if listed {
+        criteria_of_conditions(&args, &ships, &verdicts, rules)?;
     } else {
-        println!("{} ({})", ship.name, origin(&args.ship));
-        print!("{}", report.to_table());
-        println!();
-        match &weather {
-            Some(w) => print!("{}", w.to_table()),
-            None => println!("{}: {NO_WIND}", rules.title()),
+        let (_, ship, _) = ships.first().expect("one condition");
+        let v = verdicts.first().expect("one verdict");
+        if args.json {
+            let out = CriteriaOut {
+                program: "capsize",
+                version: crate::VERSION,
+                ship: &ship.name,
+                ship_file: origin(&args.ship),
+                is_code_2_2: &v.is_code_2_2,
+                weather: v.weather.as_ref(),
+                weather_note: v.weather.is_none().then_some(NO_WIND),
+            };
+            print!("{}", to_json(&out)?);
+        } else {
+            println!("{} ({})", ship.name, origin(&args.ship));
+            print!("{}", v.is_code_2_2.to_table());
+            println!();
+            match &v.weather {
+                Some(w) => print!("{}", w.to_table()),
+                None => println!("{}: {NO_WIND}", rules.title()),
+            }
         }
     }
     if args.fail_on_criteria {
-        let mut failed = Vec::new();
-        if !report.all_pass {
-            failed.push(report.verdict());
-        }
-        if let Some(w) = weather.as_ref().filter(|w| !w.all_pass) {
-            failed.push(w.verdict());
-        }
+        let failed: Vec<String> = ships
+            .iter()
+            .zip(&verdicts)
+            .flat_map(|((name, _, _), v)| {
+                v.failures().into_iter().map(move |f| {
+                    if listed {
+                        format!("condition \"{name}\": {f}")
+                    } else {
+                        f
+                    }
+                })
+            })
+            .collect();
         if !failed.is_empty() {
             return Err(Error::CriteriaFailed(format!(
                 "criteria not met (--fail-on-criteria): {}",
@@ -102,48 +120,42 @@ struct ConditionCriteria<'a> {
     free_surface_correction_m: f64,
     gm_m: f64,
     criteria: &'a CriteriaReport,
+    /// 2.3 (or SGISC Level 1) of this condition, `null` without `[wind]`.
+    weather: Option<&'a WeatherReport>,
+    /// Why `weather` is null.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    weather_note: Option<&'static str>,
 }
 
-/// IS Code 2.2 on `ship` at its loading condition; input errors name the file.
-fn criteria_of(ship: &Ship, path: &Path) -> Result<CriteriaReport> {
-    crate::stability::criteria::check_ship(ship).map_err(|e| match e {
+/// The criteria of `ship` at its loading condition; input errors name the file.
+fn intact_of(ship: &Ship, path: &Path, rules: Rules) -> Result<IntactStability> {
+    IntactStability::evaluate(ship, rules).map_err(|e| match e {
         Error::Input(msg) => Error::Input(format!("{}: {msg}", origin(path))),
         other => other,
     })
 }
 
-/// One condition's criteria (named like the model's field, so rows read `m.criteria`).
-struct Criteria {
-    criteria: CriteriaReport,
-}
-
-/// `criteria` of a file with `[[condition]]`: one row per condition.
+/// `criteria` of a file with `[[condition]]`: one 2.2 row and one weather-criterion row per
+/// condition.
 fn criteria_of_conditions(
     args: &cli::CriteriaArgs,
     ships: &[(String, Ship, BTreeMap<String, String>)],
+    models: &[IntactStability],
+    rules: Rules,
 ) -> Result<()> {
-    let mut models = Vec::new();
-    for (name, ship, _) in ships {
-        let criteria = criteria_of(ship, &args.ship).map_err(|e| match e {
-            Error::Input(m) => Error::Input(format!("condition \"{name}\": {m}")),
-            e => e,
-        })?;
-        for w in &ship.warnings {
-            eprintln!("warning: condition \"{name}\": {w}");
-        }
-        models.push(Criteria { criteria });
-    }
     if args.json {
         let rows: Vec<ConditionCriteria> = ships
             .iter()
-            .zip(&models)
+            .zip(models)
             .map(|((name, ship, _), m)| ConditionCriteria {
                 name,
                 displacement_t: ship.hull.displacement / 1000.0,
                 kg_m: ship.hull.kg,
                 free_surface_correction_m: ship.hull.free_surface_correction,
                 gm_m: ship.hull.gm,
-                criteria: &m.criteria,
+                criteria: &m.is_code_2_2,
+                weather: m.weather.as_ref(),
+                weather_note: m.weather.is_none().then_some(NO_WIND),
             })
             .collect();
         print!(
@@ -175,7 +187,7 @@ fn criteria_of_conditions(
         let _ = std::fmt::Write::write_fmt(&mut header, format_args!(" {id:>12}"));
     }
     println!("{header} {:>8}", "verdict");
-    for ((cname, ship, _), m) in ships.iter().zip(&models) {
+    for ((cname, ship, _), m) in ships.iter().zip(models) {
         let mut row = format!(
             "{:<24} {:>9.1} {:>7.3} {:>6.3} {:>7.3}",
             cname,
@@ -184,7 +196,7 @@ fn criteria_of_conditions(
             ship.hull.free_surface_correction,
             ship.hull.gm
         );
-        for r in &m.criteria.results {
+        for r in &m.is_code_2_2.results {
             let cell = match (r.actual, r.pass) {
                 (Some(a), Some(true)) => format!("{a:.3}"),
                 (Some(a), Some(false)) => format!("{a:.3}!"),
@@ -194,7 +206,7 @@ fn criteria_of_conditions(
         }
         println!(
             "{row} {:>8}",
-            if m.criteria.all_pass { "PASS" } else { "FAIL" }
+            if m.is_code_2_2.all_pass { "PASS" } else { "FAIL" }
         );
     }
     println!("(`!` marks a failed criterion; required: {})", {
@@ -204,5 +216,41 @@ fn criteria_of_conditions(
             .collect::<Vec<_>>()
             .join(", ")
     });
+    println!();
+    println!("{} per loading condition:", rules.title());
+    let rows: Vec<[String; 6]> = ships
+        .iter()
+        .zip(models)
+        .map(|((cname, _, _), m)| match &m.weather {
+            Some(w) => [
+                cname.clone(),
+                format!("{:.4}", w.lw1_m),
+                w.phi0_deg.map_or("-".into(), |p| format!("{p:.2}")),
+                w.ratio_b_a.map_or("-".into(), |r| format!("{r:.3}")),
+                if w.all_pass { "PASS" } else { "FAIL" }.to_string(),
+                w.verdicts
+                    .iter()
+                    .filter(|v| v.pass != Some(true))
+                    .map(|v| format!("{} {}", v.id, verdict_word(v.pass)))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            ],
+            None => [
+                cname.clone(),
+                "-".into(),
+                "-".into(),
+                "-".into(),
+                "N/A".into(),
+                NO_WIND.into(),
+            ],
+        })
+        .collect();
+    for line in aligned_lines(
+        ["condition", "lw1 m", "phi0 deg", "b/a", "verdict", "not met"],
+        &rows,
+        [false, true, true, true, false, false],
+    ) {
+        println!("{line}");
+    }
     Ok(())
 }

@@ -15,8 +15,7 @@ use crate::{Error, Result, input_err};
 /// The forcing-phase convention, written into every output that depends on it.
 pub const FORCING_CONVENTION: &str = "M0 cos(omega_e t), phase 0 at t = 0; initial conditions at cell centres; capsize when |phi| > phi_v after any RK4 step (the initial state itself is not tested: docs/method.md section 4, the convention of the independent C safe-basin solver capsize is validated against, section 12); with `waves.wind = \"steady\"` the constant heeling moment W lw1 (heel positive to leeward) is added to the right side and the windward capsize angle is the windward unstable equilibrium, beyond -phi_v";
 
-/// Said when the ship file has no `[wind]`.
-pub const NO_WIND: &str = "not evaluated: the ship file has no `[wind]` table (`wind.lateral_area_m2` and `wind.lever_m` or `wind.centroid_height_m`)";
+pub use crate::stability::intact::NO_WIND;
 
 pub(crate) fn origin(path: &Path) -> String {
     path.display().to_string()

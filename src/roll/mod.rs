@@ -17,6 +17,7 @@ use crate::rulebook::Criterion;
 use crate::ship::{GzInput, Ship, WindMode};
 use crate::stability::criteria;
 use crate::stability::gz::{self, GzCurve};
+use crate::stability::intact::IntactStability;
 use crate::stability::weather::{self, Rules, WeatherReport};
 use crate::{G, Result};
 use equation::Equation;
@@ -254,13 +255,9 @@ impl RollModel {
         let real_gz = gz::real_ship_curve(&ship.gz, hull.gm, ship.kg_shift())?;
         let imo_gz = gz::imo_minimum_curve(&ship.imo.criteria)?;
         warnings.extend(imo_curve_findings(&imo_gz, &ship.imo.criteria));
-        let criteria = criteria::check_at(
-            &ship.gz,
-            &real_gz,
-            hull.gm,
-            hull.flooding_angle,
-            ship.kg_shift(),
-        );
+        // The criteria of this loading condition as every command reports them.
+        let intact = IntactStability::evaluate(ship, Rules::IsCode2008)?;
+        let criteria = intact.is_code_2_2;
         warnings.extend(fit_against_table(ship, &real_gz, &criteria));
         if let GzInput::Table {
             heel, gz: table, ..
@@ -269,7 +266,7 @@ impl RollModel {
             let moved = gz::shifted_table(heel, table, ship.kg_shift());
             warnings.extend(gz::fit_findings(heel, &moved, &real_gz));
         }
-        let weather = weather::check(ship, Rules::IsCode2008)?;
+        let weather = intact.weather;
         if let Some(w) = &weather {
             warnings.extend(w.warnings.iter().cloned());
         }

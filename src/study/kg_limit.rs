@@ -18,7 +18,9 @@ use crate::monitor::{self, Monitor};
 use crate::roll::RollModel;
 use crate::rulebook::Criterion;
 use crate::ship::{self, Ship, file as shipfile};
-use crate::stability::criteria::{self, CriteriaReport};
+use crate::stability::criteria::CriteriaReport;
+use crate::stability::intact::IntactStability;
+use crate::stability::weather::Rules;
 use crate::study::assess;
 use crate::{Error, Result, input_err};
 
@@ -79,7 +81,7 @@ impl Requirement for IsCodeCriterion {
     }
 
     fn meets(&self, ship: &Ship, _monitor: &dyn Monitor) -> Result<Meets> {
-        let report = criteria::check_ship(ship)?;
+        let report = IntactStability::evaluate(ship, Rules::IsCode2008)?.is_code_2_2;
         Ok(criterion_meets(&report, self.0))
     }
 }
@@ -116,8 +118,7 @@ impl Requirement for WeatherCriterion {
     }
 
     fn meets(&self, ship: &Ship, _monitor: &dyn Monitor) -> Result<Meets> {
-        use crate::stability::weather::{self, Rules};
-        Ok(match weather::check(ship, Rules::IsCode2008)? {
+        Ok(match IntactStability::evaluate(ship, Rules::IsCode2008)?.weather {
             None => Meets::NotApplicable("the ship file has no `[wind]` table".to_string()),
             Some(r) if r.all_pass => Meets::Yes,
             Some(_) => Meets::No,

@@ -1,0 +1,176 @@
+//! Verdicts a naval architect can sign: every command that states whether a loading condition
+//! meets the criteria states the same, conditions or not; impossible inputs give no PASS and no
+//! limit without `--allow-implausible`; the capsize angle rule is stated and applied.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_capsize"))
+}
+
+fn run(args: &[&str], cwd: &Path) -> Output {
+    bin()
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn ships() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("ships")
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    serde_json::from_slice(&o.stdout)
+        .unwrap_or_else(|e| panic!("JSON ({e}): {}\n{}", stdout(o), stderr(o)))
+}
+
+/// ships/coaster45.toml with 420 m^2 of windage (2.36 times its own) and two loading conditions:
+/// at KG 2.8 m it meets 2.3 (b/a = 1.49), at KG 3.1 m it fails it (b/a = 0.70), and both meet 2.2
+/// (the file's 2.2 limit is KG 3.31 m, `gz_30`). The same windage without conditions, at the
+/// file's KG 2.9 m, is also written, to compare the two code paths.
+fn windy_files(dir: &Path) -> (PathBuf, PathBuf) {
+    let text = std::fs::read_to_string(ships().join("coaster45.toml"))
+        .unwrap()
+        .replace("lateral_area_m2 = 178.0", "lateral_area_m2 = 420.0");
+    let plain = dir.join("windy.toml");
+    std::fs::write(&plain, &text).unwrap();
+    let listed = dir.join("windy_conditions.toml");
+    std::fs::write(
+        &listed,
+        format!(
+            "{text}\n[[condition]]\nname = \"Ballast\"\nkg_m = 2.8\n\n[[condition]]\nname = \"Loaded\"\nkg_m = 3.1\n"
+        ),
+    )
+    .unwrap();
+    (plain, listed)
+}
+
+#[test]
+fn criteria_assess_and_kg_limit_agree_on_every_condition_weather_included() {
+    let dir = tempfile::tempdir().unwrap();
+    let (plain, listed) = windy_files(dir.path());
+    let listed_s = listed.to_str().unwrap();
+
+    // `criteria --json`: per condition, 2.2 and the weather criterion.
+    let c = json(&run(&["criteria", listed_s, "--json"], dir.path()));
+    let rows = c["conditions"].as_array().expect("conditions");
+    assert_eq!(rows.len(), 2);
+    let verdict = |r: &serde_json::Value| {
+        (
+            r["name"].as_str().unwrap().to_string(),
+            r["criteria"]["all_pass"].as_bool().unwrap(),
+            r["weather"]["all_pass"].as_bool().expect("weather per condition"),
+        )
+    };
+    let from_criteria: Vec<_> = rows.iter().map(verdict).collect();
+    assert_eq!(
+        from_criteria,
+        vec![
+            ("Ballast".to_string(), true, true),
+            ("Loaded".to_string(), true, false)
+        ]
+    );
+    // b/a by the independent route of the file without conditions at the same KG (`--set`).
+    let loaded = json(&run(
+        &["criteria", plain.to_str().unwrap(), "--json", "--set", "hull.kg_m=3.1"],
+        dir.path(),
+    ));
+    let ba = |v: &serde_json::Value| v["ratio_b_a"].as_f64().unwrap();
+    assert_eq!(ba(&loaded["weather"]), ba(&rows[1]["weather"]));
+
+    // The text names the 2.3 verdict per condition.
+    let o = run(&["criteria", listed_s], dir.path());
+    let text = stdout(&o);
+    assert!(text.contains("2.3 severe wind"), "{text}");
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("Loaded") && l.contains("weather_area_b_a"))
+        .unwrap_or_else(|| panic!("a weather row for Loaded: {text}"));
+    assert!(line.contains("FAIL"), "{line}");
+
+    // --fail-on-criteria counts the failing condition (exit 4), with and without --condition.
+    let o = run(&["criteria", listed_s, "--fail-on-criteria"], dir.path());
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    assert!(stderr(&o).contains("condition \"Loaded\""), "{}", stderr(&o));
+    let o = run(
+        &["criteria", listed_s, "--condition", "Loaded", "--fail-on-criteria"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    let o = run(
+        &["criteria", listed_s, "--condition", "Ballast", "--fail-on-criteria"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = run(
+        &["criteria", listed_s, "--condition", "Loaded", "--json"],
+        dir.path(),
+    );
+    assert_eq!(json(&o)["conditions"][0]["weather"]["all_pass"], false);
+
+    // `assess`: each condition's summary states the same verdicts.
+    let out = dir.path().join("a");
+    let o = run(
+        &[
+            "assess",
+            listed_s,
+            "--grid",
+            "8",
+            "--duration",
+            "10",
+            "--heights",
+            "0",
+            "--no-search",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    for (name, p22, p23) in &from_criteria {
+        let folder = out.join(name.to_lowercase());
+        let s: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(folder.join("summary.json")).unwrap()).unwrap();
+        assert_eq!(s["criteria"]["all_pass"], *p22, "{name}");
+        assert_eq!(s["weather"]["all_pass"], *p23, "{name}");
+    }
+
+    // `kg-limit`: a condition meets a requirement exactly when its KG is at or below the
+    // requirement's limiting KG.
+    let k = json(&run(&["kg-limit", listed_s, "--json"], dir.path()));
+    for (row, (name, p22, p23)) in k["conditions"].as_array().unwrap().iter().zip(&from_criteria) {
+        assert_eq!(row["name"], name.as_str());
+        let kg = row["file_kg_m"].as_f64().unwrap();
+        let limit_of = |id: &str| {
+            row["limits"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|l| l["requirement"] == id)
+                .and_then(|l| l["limiting_kg_m"].as_f64())
+                .unwrap()
+        };
+        let ids22 = [
+            "area_0_30",
+            "area_0_40",
+            "area_30_40",
+            "gm",
+            "gz_30",
+            "angle_gz_max",
+        ];
+        let meets22 = ids22.iter().all(|id| kg <= limit_of(id));
+        assert_eq!(meets22, *p22, "{name}: 2.2 at KG {kg}");
+        assert_eq!(kg <= limit_of("weather_2_3"), *p23, "{name}: 2.3 at KG {kg}");
+    }
+}
