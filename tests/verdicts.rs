@@ -69,7 +69,9 @@ fn criteria_assess_and_kg_limit_agree_on_every_condition_weather_included() {
         (
             r["name"].as_str().unwrap().to_string(),
             r["criteria"]["all_pass"].as_bool().unwrap(),
-            r["weather"]["all_pass"].as_bool().expect("weather per condition"),
+            r["weather"]["all_pass"]
+                .as_bool()
+                .expect("weather per condition"),
         )
     };
     let from_criteria: Vec<_> = rows.iter().map(verdict).collect();
@@ -82,7 +84,13 @@ fn criteria_assess_and_kg_limit_agree_on_every_condition_weather_included() {
     );
     // b/a by the independent route of the file without conditions at the same KG (`--set`).
     let loaded = json(&run(
-        &["criteria", plain.to_str().unwrap(), "--json", "--set", "hull.kg_m=3.1"],
+        &[
+            "criteria",
+            plain.to_str().unwrap(),
+            "--json",
+            "--set",
+            "hull.kg_m=3.1",
+        ],
         dir.path(),
     ));
     let ba = |v: &serde_json::Value| v["ratio_b_a"].as_f64().unwrap();
@@ -101,14 +109,30 @@ fn criteria_assess_and_kg_limit_agree_on_every_condition_weather_included() {
     // --fail-on-criteria counts the failing condition (exit 4), with and without --condition.
     let o = run(&["criteria", listed_s, "--fail-on-criteria"], dir.path());
     assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
-    assert!(stderr(&o).contains("condition \"Loaded\""), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("condition \"Loaded\""),
+        "{}",
+        stderr(&o)
+    );
     let o = run(
-        &["criteria", listed_s, "--condition", "Loaded", "--fail-on-criteria"],
+        &[
+            "criteria",
+            listed_s,
+            "--condition",
+            "Loaded",
+            "--fail-on-criteria",
+        ],
         dir.path(),
     );
     assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
     let o = run(
-        &["criteria", listed_s, "--condition", "Ballast", "--fail-on-criteria"],
+        &[
+            "criteria",
+            listed_s,
+            "--condition",
+            "Ballast",
+            "--fail-on-criteria",
+        ],
         dir.path(),
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
@@ -149,7 +173,12 @@ fn criteria_assess_and_kg_limit_agree_on_every_condition_weather_included() {
     // `kg-limit`: a condition meets a requirement exactly when its KG is at or below the
     // requirement's limiting KG.
     let k = json(&run(&["kg-limit", listed_s, "--json"], dir.path()));
-    for (row, (name, p22, p23)) in k["conditions"].as_array().unwrap().iter().zip(&from_criteria) {
+    for (row, (name, p22, p23)) in k["conditions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(&from_criteria)
+    {
         assert_eq!(row["name"], name.as_str());
         let kg = row["file_kg_m"].as_f64().unwrap();
         let limit_of = |id: &str| {
@@ -171,6 +200,157 @@ fn criteria_assess_and_kg_limit_agree_on_every_condition_weather_included() {
         ];
         let meets22 = ids22.iter().all(|id| kg <= limit_of(id));
         assert_eq!(meets22, *p22, "{name}: 2.2 at KG {kg}");
-        assert_eq!(kg <= limit_of("weather_2_3"), *p23, "{name}: 2.3 at KG {kg}");
+        assert_eq!(
+            kg <= limit_of("weather_2_3"),
+            *p23,
+            "{name}: 2.3 at KG {kg}"
+        );
     }
+}
+
+/// ships/coaster45.toml with one unit mistake (`from` replaced by `to`).
+fn mistaken(dir: &Path, file: &str, from: &str, to: &str) -> PathBuf {
+    let text = std::fs::read_to_string(ships().join("coaster45.toml")).unwrap();
+    assert!(text.contains(from), "{from}");
+    let p = dir.join(file);
+    std::fs::write(&p, text.replace(from, to)).unwrap();
+    p
+}
+
+#[test]
+fn impossible_inputs_give_no_pass_and_no_limit_without_allow_implausible() {
+    let dir = tempfile::tempdir().unwrap();
+    let heel_rad: Vec<String> = (0..=8)
+        .map(|k| format!("{:.4}", (10.0 * k as f64).to_radians()))
+        .collect();
+    // Each mistake, the key the error must name and the likely cause it must give.
+    let cases = [
+        (
+            mistaken(
+                dir.path(),
+                "cm.toml",
+                "gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]",
+                "gz_m = [0.0, 15.5, 30.0, 40.5, 44.5, 40.0, 27.0, 9.0, -12.0]",
+            ),
+            "`gz.gz_m` reaches 44.500 m",
+            "cm",
+        ),
+        (
+            mistaken(
+                dir.path(),
+                "rad.toml",
+                "heel_deg = [0, 10, 20, 30, 40, 50, 60, 70, 80]",
+                &format!("heel_deg = [{}]", heel_rad.join(", ")),
+            ),
+            "`gz.heel_deg` ends at 1.396 deg",
+            "radians",
+        ),
+        (
+            mistaken(
+                dir.path(),
+                "kg.toml",
+                "displacement_t = 687.0",
+                "displacement_t = 687000.0",
+            ),
+            "`hull.displacement_t` = 687000.0 t",
+            "in kg",
+        ),
+    ];
+    for (file, key, cause) in &cases {
+        let f = file.to_str().unwrap();
+        for args in [
+            vec!["criteria", f],
+            vec!["criteria", f, "--fail-on-criteria", "--json"],
+            vec!["coefficients", f],
+            vec!["kg-limit", f],
+        ] {
+            let o = run(&args, dir.path());
+            assert_eq!(o.status.code(), Some(1), "{args:?}: {}", stdout(&o));
+            let e = stderr(&o);
+            assert!(
+                e.contains(key) && e.contains(cause) && e.contains("--allow-implausible"),
+                "{args:?}: {e}"
+            );
+            assert!(!stdout(&o).contains("PASS"), "{args:?}");
+        }
+        let out = dir.path().join("out");
+        let o = run(
+            &[
+                "assess",
+                f,
+                "--grid",
+                "8",
+                "--duration",
+                "10",
+                "--heights",
+                "0",
+                "--quiet",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            dir.path(),
+        );
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        assert!(!out.exists(), "nothing written for an impossible input");
+    }
+
+    // With the flag: a result, and the flag recorded beside the verdict.
+    let f = cases[0].0.to_str().unwrap();
+    let o = run(&["criteria", f, "--allow-implausible"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let last = text.lines().last().unwrap();
+    assert!(
+        last.contains("PASS, with 3 warnings")
+            && last.contains("accepted with `--allow-implausible`"),
+        "{last}"
+    );
+    let j = json(&run(
+        &["criteria", f, "--allow-implausible", "--json"],
+        dir.path(),
+    ));
+    assert_eq!(j["allow_implausible"], true);
+    assert_eq!(j["warnings"].as_array().unwrap().len(), 3);
+    let out = dir.path().join("allowed");
+    let o = run(
+        &[
+            "assess",
+            f,
+            "--allow-implausible",
+            "--grid",
+            "8",
+            "--duration",
+            "10",
+            "--heights",
+            "0",
+            "--no-search",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["overrides"]["--allow-implausible"], "true");
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        html.contains("--allow-implausible"),
+        "the report records it"
+    );
+
+    // A ship file cannot set the flag for itself.
+    let sneaky = dir.path().join("sneaky.toml");
+    std::fs::write(
+        &sneaky,
+        format!(
+            "\"--allow-implausible\" = true\n{}",
+            std::fs::read_to_string(&cases[0].0).unwrap()
+        ),
+    )
+    .unwrap();
+    let o = run(&["criteria", sneaky.to_str().unwrap()], dir.path());
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("command-line flag"), "{}", stderr(&o));
 }

@@ -16,6 +16,7 @@ use crate::report::plot;
 use crate::roll::RollModel;
 use crate::ship::{self, Ship};
 use crate::stability::criteria::CriteriaReport;
+use crate::stability::intact::with_warnings;
 use crate::stability::weather::WeatherReport;
 use crate::study::assess::{self, Assessment};
 use crate::study::shard::{Shard, Timing};
@@ -91,7 +92,7 @@ pub fn run(args: cli::AssessArgs) -> Result<()> {
         &args.ship,
         &args.run,
         args.heights.as_deref(),
-        &args.set.set,
+        &args.set,
         args.condition.name(),
     )?;
     if let Some(shard) = shard {
@@ -343,14 +344,20 @@ pub(crate) fn print_result(o: &Outputs, done: &Done, json: bool, out: &Path, sec
     let criteria = &model.criteria;
     println!("capsize {}: {}", crate::VERSION, ship.name);
     println!(
-        "IMO 2008 IS Code Part A 2.2: {} ({} of {} criteria pass)",
-        if criteria.all_pass { "PASS" } else { "FAIL" },
-        criteria
-            .results
-            .iter()
-            .filter(|r| r.pass == Some(true))
-            .count(),
-        criteria.results.len()
+        "{}",
+        with_warnings(
+            format!(
+                "IMO 2008 IS Code Part A 2.2: {} ({} of {} criteria pass)",
+                if criteria.all_pass { "PASS" } else { "FAIL" },
+                criteria
+                    .results
+                    .iter()
+                    .filter(|r| r.pass == Some(true))
+                    .count(),
+                criteria.results.len()
+            ),
+            &ship.warnings
+        )
     );
     match &model.weather {
         Some(w) => println!(
@@ -361,13 +368,21 @@ pub(crate) fn print_result(o: &Outputs, done: &Done, json: bool, out: &Path, sec
         ),
         None => println!("IMO 2008 IS Code Part A 2.3 (weather): {NO_WIND}"),
     }
+    // The model's and the run's own warnings (the ship file's stand beside the criteria).
+    let model_warnings: Vec<String> = model
+        .warnings
+        .iter()
+        .skip(ship.warnings.len())
+        .chain(&a.warnings)
+        .cloned()
+        .collect();
     println!(
         "Survivability ({}; {}x{} grid, {} s): {}",
         reference_label(ship.imo.reference),
         ship.basin.grid[0],
         ship.basin.grid[1],
         ship.basin.duration,
-        a.survivability.verdict
+        with_warnings(a.survivability.verdict.clone(), &model_warnings)
     );
     print!(
         "{}",

@@ -59,7 +59,7 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
         &args.ship,
         &args.run,
         None,
-        &args.set.set,
+        &args.set,
         args.condition.name(),
     )?;
     let model = build_model(&ship, &args.ship)?;

@@ -291,7 +291,7 @@ pub fn run(args: CheckArgs) -> Result<()> {
         _ => "the ship file (no summary.json beside the baseline; flags override)",
     };
     let mut applied = apply_overrides(&mut table, &args.run, None)?;
-    super::load::apply_sets(&mut table, &args.set.set, &mut applied)?;
+    super::load::apply_sets(&mut table, &args.set, &mut applied)?;
     let ship = ship::from_table(table, &origin(&args.ship))
         .map_err(|e| super::load::name_flags(e, &applied))?;
     let ship_heights = &ship.waves.heights;

@@ -48,7 +48,7 @@ pub fn run(args: cli::CoefficientsArgs) -> Result<()> {
         &args.ship,
         &RunFlags::default(),
         None,
-        &args.set.set,
+        &args.set,
         args.condition.name(),
     )?;
     let model = build_model(&ship, &args.ship)?;

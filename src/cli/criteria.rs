@@ -10,8 +10,8 @@ use serde::Serialize;
 use super::load::*;
 use crate::cli::{self, RunFlags};
 use crate::ship::Ship;
-use crate::stability::criteria::{aligned_lines, verdict_word};
 use crate::stability::criteria::CriteriaReport;
+use crate::stability::criteria::{aligned_lines, verdict_word};
 use crate::stability::intact::IntactStability;
 use crate::stability::weather::{Rules, WeatherReport};
 use crate::{Error, Result};
@@ -32,6 +32,10 @@ struct CriteriaOut<'a> {
     /// Why `weather` is null.
     #[serde(skip_serializing_if = "Option::is_none")]
     weather_note: Option<&'static str>,
+    /// The ship file's plausibility warnings, which belong beside the verdict.
+    warnings: &'a [String],
+    /// Impossible inputs were accepted as warnings (`--allow-implausible`).
+    allow_implausible: bool,
 }
 
 pub fn run(args: cli::CriteriaArgs) -> Result<()> {
@@ -39,7 +43,7 @@ pub fn run(args: cli::CriteriaArgs) -> Result<()> {
         &args.ship,
         &RunFlags::default(),
         None,
-        &args.set.set,
+        &args.set,
         args.condition.name(),
     )?;
     let rules = match args.rules {
@@ -76,6 +80,8 @@ pub fn run(args: cli::CriteriaArgs) -> Result<()> {
                 is_code_2_2: &v.is_code_2_2,
                 weather: v.weather.as_ref(),
                 weather_note: v.weather.is_none().then_some(NO_WIND),
+                warnings: &ship.warnings,
+                allow_implausible: ship.allow_implausible,
             };
             print!("{}", to_json(&out)?);
         } else {
@@ -86,6 +92,7 @@ pub fn run(args: cli::CriteriaArgs) -> Result<()> {
                 Some(w) => print!("{}", w.to_table()),
                 None => println!("{}: {NO_WIND}", rules.title()),
             }
+            println!("\n{}", v.overall_line(&ship.warnings));
         }
     }
     if args.fail_on_criteria {
@@ -125,6 +132,8 @@ struct ConditionCriteria<'a> {
     /// Why `weather` is null.
     #[serde(skip_serializing_if = "Option::is_none")]
     weather_note: Option<&'static str>,
+    /// This condition's plausibility warnings.
+    warnings: &'a [String],
 }
 
 /// The criteria of `ship` at its loading condition; input errors name the file.
@@ -156,6 +165,7 @@ fn criteria_of_conditions(
                 criteria: &m.is_code_2_2,
                 weather: m.weather.as_ref(),
                 weather_note: m.weather.is_none().then_some(NO_WIND),
+                warnings: &ship.warnings,
             })
             .collect();
         print!(
@@ -165,6 +175,7 @@ fn criteria_of_conditions(
                 "version": crate::VERSION,
                 "ship": ships.first().map(|(_, s, _)| s.name.as_str()),
                 "ship_file": origin(&args.ship),
+                "allow_implausible": ships.iter().any(|(_, s, _)| s.allow_implausible),
                 "conditions": rows,
             }))?
         );
@@ -206,7 +217,11 @@ fn criteria_of_conditions(
         }
         println!(
             "{row} {:>8}",
-            if m.is_code_2_2.all_pass { "PASS" } else { "FAIL" }
+            if m.is_code_2_2.all_pass {
+                "PASS"
+            } else {
+                "FAIL"
+            }
         );
     }
     println!("(`!` marks a failed criterion; required: {})", {
@@ -246,11 +261,22 @@ fn criteria_of_conditions(
         })
         .collect();
     for line in aligned_lines(
-        ["condition", "lw1 m", "phi0 deg", "b/a", "verdict", "not met"],
+        [
+            "condition",
+            "lw1 m",
+            "phi0 deg",
+            "b/a",
+            "verdict",
+            "not met",
+        ],
         &rows,
         [false, true, true, true, false, false],
     ) {
         println!("{line}");
+    }
+    println!();
+    for ((cname, ship, _), m) in ships.iter().zip(models) {
+        println!("{cname}: {}", m.overall_line(&ship.warnings));
     }
     Ok(())
 }

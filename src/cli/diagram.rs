@@ -73,13 +73,13 @@ pub fn run(args: DiagramArgs) -> Result<()> {
     let text = ship::read_text(&args.ship)?;
     let mut overrides = BTreeMap::new();
     let mut base = select_condition(
-        shipfile::parse_table(&text, &name)?,
+        shipfile::parse_file_table(&text, &name)?,
         &name,
         args.condition.name(),
         &mut overrides,
     )?;
     overrides.extend(apply_overrides(&mut base, &args.run, None)?);
-    apply_sets(&mut base, &args.set.set, &mut overrides)?;
+    apply_sets(&mut base, &args.set, &mut overrides)?;
     let ship0 = ship::from_table(base.clone(), &name)?;
     let model0 = build_model(&ship0, &args.ship)?;
     let omega_n = model0.real.omega_n;

@@ -105,12 +105,12 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let name = origin(&args.ship);
     let text = ship::read_text(&args.ship)?;
-    let mut root = shipfile::parse_table(&text, &name)?;
+    let mut root = shipfile::parse_file_table(&text, &name)?;
     let mut applied = apply_overrides(&mut root, &args.run, None)?;
     let listed = root.contains_key("condition");
     let mut cases = Vec::new();
     for (cname, mut t) in shipfile::condition_tables(&root, &name, args.condition.name())? {
-        apply_sets(&mut t, &args.set.set, &mut applied)?;
+        apply_sets(&mut t, &args.set, &mut applied)?;
         let ship = ship::from_table(t.clone(), &name)
             .map_err(|e| name_flags(e, &applied))
             .map_err(|e| in_condition(e, listed.then_some(cname.as_str())))?;

@@ -32,7 +32,20 @@ pub fn ship_sha256(path: &Path) -> Result<String> {
 
 pub fn read_table(path: &Path) -> Result<toml::Table> {
     let text = ship::read_text(path)?;
-    shipfile::parse_table(&text, &origin(path))
+    shipfile::parse_file_table(&text, &origin(path))
+}
+
+/// `--allow-implausible`: mark the table (see [`shipfile::ALLOW_IMPLAUSIBLE_KEY`]) and record
+/// the flag among the overrides.
+pub fn apply_allow_implausible(
+    table: &mut toml::Table,
+    allow: bool,
+    applied: &mut BTreeMap<String, String>,
+) {
+    if allow {
+        shipfile::allow_implausible(table);
+        applied.insert("--allow-implausible".into(), "true".into());
+    }
 }
 
 /// Apply command-line overrides to the ship-file table, so the ship file's own validation checks
@@ -104,13 +117,16 @@ pub fn parse_single_set(s: &str) -> Result<(String, f64)> {
 }
 
 /// Apply `--set KEY=VALUE` flags to the ship-file table (each key once; `hull.kg_m` and
-/// `hull.gm_m` not both), recording them in `applied` as `--set KEY`.
+/// `hull.gm_m` not both), recording them in `applied` as `--set KEY`, and
+/// `--allow-implausible`.
 pub fn apply_sets(
     table: &mut toml::Table,
-    sets: &[String],
+    flags: &cli::SetFlags,
     applied: &mut BTreeMap<String, String>,
 ) -> Result<()> {
-    let parsed: Vec<(String, f64)> = sets
+    apply_allow_implausible(table, flags.allow_implausible, applied);
+    let parsed: Vec<(String, f64)> = flags
+        .set
         .iter()
         .map(|s| parse_single_set(s))
         .collect::<Result<_>>()?;
@@ -131,7 +147,7 @@ pub fn load_ship(
     path: &Path,
     run: &RunFlags,
     heights: Option<&str>,
-    sets: &[String],
+    sets: &cli::SetFlags,
     condition: Option<&str>,
 ) -> Result<(Ship, BTreeMap<String, String>)> {
     let mut applied = BTreeMap::new();
@@ -302,7 +318,7 @@ pub fn load_conditions(
     path: &Path,
     run: &RunFlags,
     heights: Option<&str>,
-    sets: &[String],
+    sets: &cli::SetFlags,
     only: Option<&str>,
 ) -> Result<(bool, Vec<(String, Ship, BTreeMap<String, String>)>)> {
     let (listed, all) = load_condition_tables(path, run, heights, sets, only)?;
@@ -332,7 +348,7 @@ pub fn load_condition_tables(
     path: &Path,
     run: &RunFlags,
     heights: Option<&str>,
-    sets: &[String],
+    sets: &cli::SetFlags,
     only: Option<&str>,
 ) -> Result<(bool, Vec<Condition>)> {
     let root = read_table(path)?;

@@ -151,6 +151,10 @@ pub struct SetFlags {
     /// condition: setting one moves the other (GM = GM0 - (KG - KG0)) and the GZ curve follows.
     #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
     pub set: Vec<String>,
+    /// Accept inputs that no ship can have (GZ above half the breadth, a heel table in radians,
+    /// a displacement in kg) as warnings instead of errors; recorded with every verdict.
+    #[arg(long)]
+    pub allow_implausible: bool,
 }
 
 /// `--no-search` and `--height-tolerance`: the limit search past the configured heights
@@ -351,6 +355,10 @@ pub struct SweepArgs {
         allow_hyphen_values = true
     )]
     pub set: Vec<String>,
+    /// Accept inputs that no ship can have (GZ above half the breadth, a heel table in radians,
+    /// a displacement in kg) as warnings instead of errors; recorded with every verdict.
+    #[arg(long)]
+    pub allow_implausible: bool,
     /// Output directory (default: capsize-out/<file stem>-sweep).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,

@@ -74,7 +74,7 @@ pub fn run(args: PolarArgs) -> Result<()> {
     }
     let mut base = read_table(&args.ship)?;
     let mut overrides = apply_overrides(&mut base, &args.run, None)?;
-    apply_sets(&mut base, &args.set.set, &mut overrides)?;
+    apply_sets(&mut base, &args.set, &mut overrides)?;
     let name = origin(&args.ship);
     let ship0 = ship::from_table(base.clone(), &name)?;
     let speeds = match &args.speeds_kn {

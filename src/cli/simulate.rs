@@ -100,7 +100,7 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         &args.ship,
         &args.run,
         None,
-        &args.set.set,
+        &args.set,
         args.condition.name(),
     )?;
     let model = build_model(&ship, &args.ship)?;

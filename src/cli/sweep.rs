@@ -74,7 +74,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
     let text = ship::read_text(&args.ship)?;
     let mut overrides = BTreeMap::new();
     let mut base = select_condition(
-        shipfile::parse_table(&text, &name)?,
+        shipfile::parse_file_table(&text, &name)?,
         &name,
         args.condition.name(),
         &mut overrides,
@@ -84,6 +84,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         &args.run,
         args.heights.as_deref(),
     )?);
+    super::load::apply_allow_implausible(&mut base, args.allow_implausible, &mut overrides);
 
     // Validate every case before computing any basin, so a bad value fails at once (in every
     // shard: each also needs every case's cost to find its block).

@@ -39,6 +39,9 @@ pub struct ShipFile {
     pub basin: Option<BasinFile>,
     /// `[wind]`: windage for the weather criterion and the steady wind heel.
     pub wind: Option<WindFile>,
+    /// `--allow-implausible` on the command line (never read from a file).
+    #[serde(skip)]
+    pub allow_implausible: bool,
 }
 
 /// `[hull]`, units as in the key names.
@@ -543,6 +546,32 @@ pub fn condition_tables(
     Ok(out)
 }
 
+/// The key under which `--allow-implausible` travels in a ship-file table from the command line
+/// to validation (as `--grid` travels in `basin.grid`), so every case built from the table (sweep
+/// cases, kg-limit displacements, shards) carries it. A ship file cannot set it: accepting an
+/// impossible input is a choice made on the command line, where it is recorded.
+pub const ALLOW_IMPLAUSIBLE_KEY: &str = "--allow-implausible";
+
+/// Mark a table so that impossible inputs are accepted as warnings (`--allow-implausible`).
+pub fn allow_implausible(table: &mut toml::Table) {
+    table.insert(
+        ALLOW_IMPLAUSIBLE_KEY.to_string(),
+        toml::Value::Boolean(true),
+    );
+}
+
+/// Parse the text of a ship file (as a user wrote it) into a raw table: [`parse_table`], and the
+/// command-line-only key [`ALLOW_IMPLAUSIBLE_KEY`] refused.
+pub fn parse_file_table(text: &str, origin: &str) -> Result<toml::Table> {
+    let table = parse_table(text, origin)?;
+    if table.contains_key(ALLOW_IMPLAUSIBLE_KEY) {
+        return Err(input_err!(
+            "{origin}: `{ALLOW_IMPLAUSIBLE_KEY}` is a command-line flag, not a ship-file key: remove it from the file and pass it on the command line"
+        ));
+    }
+    Ok(table)
+}
+
 /// Parse TOML text into a raw table. Syntax errors carry `origin` and toml's line and column.
 pub fn parse_table(text: &str, origin: &str) -> Result<toml::Table> {
     text.parse::<toml::Table>()
@@ -557,11 +586,16 @@ pub fn parse_ship_file(text: &str, origin: &str) -> Result<ShipFile> {
 }
 
 /// Deserialize a raw table (possibly edited with [`set_key`]) into a [`ShipFile`].
-pub fn ship_file_from_table(table: toml::Table, origin: &str) -> Result<ShipFile> {
+pub fn ship_file_from_table(mut table: toml::Table, origin: &str) -> Result<ShipFile> {
+    let allow = table
+        .remove(ALLOW_IMPLAUSIBLE_KEY)
+        .is_some_and(|v| v.as_bool() == Some(true));
     // toml's Display of a value-deserialization error is "message\nin `key.path`".
-    table
+    let mut file = table
         .try_into::<ShipFile>()
-        .map_err(|e| input_err!("{origin}: {}", e.to_string().trim_end().replace('\n', " ")))
+        .map_err(|e| input_err!("{origin}: {}", e.to_string().trim_end().replace('\n', " ")))?;
+    file.allow_implausible = allow;
+    Ok(file)
 }
 
 /// Look up `table.key` in [`SCHEMA`]; the error names the key and lists the valid ones.

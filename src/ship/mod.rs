@@ -51,6 +51,10 @@ pub struct Ship {
     pub warnings: Vec<String>,
     /// Windage for the weather criterion and the steady wind heel, if the file gives it.
     pub wind: Option<Wind>,
+    /// Impossible inputs were accepted as warnings by `--allow-implausible` (recorded with every
+    /// verdict; written only when set).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub allow_implausible: bool,
 }
 
 /// `[wind]` (SI): the steady beam wind of IS Code 2008 A 2.3.2.
@@ -481,9 +485,23 @@ impl Ship {
             imo: imo(&c, file.imo.as_ref())?,
             basin: basin(&c, file.basin.as_ref())?,
             warnings: Vec::new(),
+            allow_implausible: false,
             wind,
         };
-        ship.warnings = plausibility::warnings(&ship);
+        let found = plausibility::findings(&ship);
+        if !found.impossible.is_empty() && !file.allow_implausible {
+            return Err(input_err!(
+                "{origin}: impossible input: {}; if these values are really meant, pass `--allow-implausible` (it is recorded with every verdict)",
+                found.impossible.join("; ")
+            ));
+        }
+        ship.allow_implausible = file.allow_implausible;
+        ship.warnings = found
+            .impossible
+            .into_iter()
+            .map(|w| format!("{w} (accepted with `--allow-implausible`)"))
+            .chain(found.suspect)
+            .collect();
         Ok(ship)
     }
 }

@@ -1,7 +1,12 @@
 //! Plausibility of a validated ship: values that are each valid on their own but together point
-//! to wrong units or a mixed-up loading condition (GZ in cm, heel in radians, a displacement ten
-//! times too large). These are warnings, not errors: each names the key and the likely cause,
-//! and reaches stderr and `summary.json`.
+//! to wrong units or a mixed-up loading condition. Two kinds, each naming the key, the value and
+//! the likely cause:
+//! - impossible: no ship can have them (GZ above half the breadth, a heel table in radians, a
+//!   displacement a factor of 3 or more from rho CB Lpp B d, which is kg, lb or cubic feet, not a
+//!   block coefficient). They are input errors; `--allow-implausible` turns them into warnings
+//!   and is recorded wherever the verdict is printed.
+//! - suspect: possible but likely wrong (a GM of another condition, 10 % off the displacement,
+//!   head seas in a beam-sea model). They are warnings, printed next to the verdict.
 
 use std::f64::consts::PI;
 
@@ -9,6 +14,9 @@ use super::{GzInput, Ship};
 
 /// Displacement and rho CB Lpp B d further apart than this (relative) are flagged.
 pub const DISPLACEMENT_TOLERANCE: f64 = 0.10;
+/// Displacement and rho CB Lpp B d a factor of this or more apart are impossible: a block
+/// coefficient between 0.35 and 1 cannot explain it, a unit can (kg 1000, lb 2205, ft^3 35).
+pub const DISPLACEMENT_IMPOSSIBLE_FACTOR: f64 = 3.0;
 /// GM and the GZ table's initial slope further apart than this (relative) are flagged.
 pub const GM_SLOPE_TOLERANCE: f64 = 0.15;
 /// The table's first point above 0 must lie at or below this heel (deg) to estimate the slope.
@@ -17,21 +25,44 @@ const SLOPE_HEEL_MAX_DEG: f64 = 15.0;
 /// 30 deg gives 0.13 B.
 const AREA_0_30_PER_BREADTH: f64 = 0.15;
 
-/// Every plausibility warning of `ship`, in a fixed order.
-pub fn warnings(ship: &Ship) -> Vec<String> {
-    let mut out = Vec::new();
+/// What the plausibility checks found in one ship, each list in a fixed order.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Findings {
+    /// Values no ship can have: input errors unless `--allow-implausible`.
+    pub impossible: Vec<String>,
+    /// Possible but likely wrong: warnings.
+    pub suspect: Vec<String>,
+}
+
+/// Every plausibility finding of `ship`.
+pub fn findings(ship: &Ship) -> Findings {
+    let mut found = Findings::default();
+    let out = &mut found.suspect;
+    let mut impossible = Vec::new();
     let h = &ship.hull;
     let deg = |r: f64| r.to_degrees();
 
     let hull_volume = h.block_coefficient * h.lpp * h.breadth * h.draft;
     let implied = h.water_density * hull_volume;
     let ratio = h.displacement / implied;
+    let far =
+        !(1.0 / DISPLACEMENT_IMPOSSIBLE_FACTOR..DISPLACEMENT_IMPOSSIBLE_FACTOR).contains(&ratio);
     if (ratio - 1.0).abs() > DISPLACEMENT_TOLERANCE {
-        out.push(format!(
-            "plausibility: `hull.displacement_t` = {:.1} t is {ratio:.2} times rho CB Lpp B d = {:.1} t (more than {:.0} % apart): likely a displacement in kg or long tons, dimensions in feet, or a wrong `hull.block_coefficient`",
+        let list = if far { &mut impossible } else { &mut *out };
+        list.push(format!(
+            "plausibility: `hull.displacement_t` = {:.1} t is {ratio:.2} times rho CB Lpp B d = {:.1} t ({}): {}",
             h.displacement / 1000.0,
             implied / 1000.0,
-            100.0 * DISPLACEMENT_TOLERANCE
+            if far {
+                format!("a factor of {DISPLACEMENT_IMPOSSIBLE_FACTOR} or more, which no block coefficient explains")
+            } else {
+                format!("more than {:.0} % apart", 100.0 * DISPLACEMENT_TOLERANCE)
+            },
+            if far {
+                "likely a displacement in kg or lb, or dimensions in feet"
+            } else {
+                "likely a displacement in long tons, a wrong `hull.block_coefficient`, or a draught of another condition"
+            }
         ));
     }
 
@@ -59,7 +90,12 @@ pub fn warnings(ship: &Ship) -> Vec<String> {
         let last = heel.last().copied().unwrap_or(0.0);
         if deg(last) < 10.0 {
             let looks_radians = last > 0.0 && deg(last) <= PI + 1e-9;
-            out.push(format!(
+            let list = if looks_radians {
+                &mut impossible
+            } else {
+                &mut *out
+            };
+            list.push(format!(
                 "plausibility: `gz.heel_deg` ends at {:.3} deg, below 10 deg{}",
                 deg(last),
                 if looks_radians {
@@ -83,7 +119,7 @@ pub fn warnings(ship: &Ship) -> Vec<String> {
             .collect();
         let gz_max = moved.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         if gz_max > h.breadth / 2.0 {
-            out.push(format!(
+            impossible.push(format!(
                 "plausibility: `gz.gz_m` reaches {gz_max:.3} m, more than half the breadth (B/2 = {:.3} m), which no upright hull can: likely GZ in cm or mm",
                 h.breadth / 2.0
             ));
@@ -92,7 +128,7 @@ pub fn warnings(ship: &Ship) -> Vec<String> {
         if let Some(a) = area
             && a > AREA_0_30_PER_BREADTH * h.breadth
         {
-            out.push(format!(
+            impossible.push(format!(
                 "plausibility: `gz.gz_m` gives an area 0-30 deg of {a:.3} m rad, absurd for a breadth of {:.2} m (at most about {:.2} m rad): likely GZ in cm or mm",
                 h.breadth,
                 AREA_0_30_PER_BREADTH * h.breadth
@@ -119,7 +155,8 @@ pub fn warnings(ship: &Ship) -> Vec<String> {
             }
         }
     }
-    out
+    found.impossible = impossible;
+    found
 }
 
 /// Trapezoidal area of the table from 0 to `to` (rad), if the table reaches it; (0, 0) is the
@@ -167,10 +204,21 @@ heel_deg = [0, 10, 20, 30, 40, 50, 60, 70, 80]
 gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
 "#;
 
+    /// Every finding, impossible ones first (the ship is built with `--allow-implausible`).
     fn warnings_of(text: &str) -> Vec<String> {
+        let mut table = crate::ship::file::parse_table(text, "t.toml").unwrap();
+        crate::ship::file::allow_implausible(&mut table);
+        let ship = crate::ship::from_table(table, "t.toml").unwrap_or_else(|e| panic!("{e}"));
+        let f = super::findings(&ship);
+        f.impossible.into_iter().chain(f.suspect).collect()
+    }
+
+    /// The error without `--allow-implausible`.
+    fn refused(text: &str) -> String {
         parse_str(text, "t.toml")
-            .unwrap_or_else(|e| panic!("{e}"))
-            .warnings
+            .map(|_| ())
+            .expect_err("an impossible input is an error")
+            .to_string()
     }
 
     /// Exactly one warning, naming `key` and containing `cause`.
@@ -195,6 +243,21 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
             "`hull.displacement_t`",
             "9.95 times",
         );
+        let e = refused(&GOOD.replace("displacement_t = 687.0", "displacement_t = 6870.0"));
+        assert!(
+            e.contains("`hull.displacement_t`") && e.contains("--allow-implausible"),
+            "{e}"
+        );
+        // In kg: 687000 "t" is 994.55 times, refused; 15 % off (a wrong CB) is a warning only.
+        let e = refused(&GOOD.replace("displacement_t = 687.0", "displacement_t = 687000.0"));
+        assert!(e.contains("994.55 times") && e.contains("in kg"), "{e}");
+        let w = parse_str(
+            &GOOD.replace("displacement_t = 687.0", "displacement_t = 790.0"),
+            "t.toml",
+        )
+        .unwrap()
+        .warnings;
+        assert!(w.len() == 1 && w[0].contains("1.14 times"), "{w:?}");
     }
 
     #[test]
@@ -227,6 +290,11 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
                 .any(|w| w.contains("area 0-30 deg") && w.contains("absurd")),
             "{w:?}"
         );
+        let e = refused(&text);
+        assert!(
+            e.contains("`gz.gz_m` reaches 44.500 m") && e.contains("--allow-implausible"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -245,6 +313,7 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
                 .any(|w| w.contains("`gz.heel_deg` ends at 1.396 deg") && w.contains("radians")),
             "{w:?}"
         );
+        assert!(refused(&text).contains("`gz.heel_deg` ends at 1.396 deg"));
     }
 
     #[test]

@@ -63,3 +63,32 @@ impl IntactStability {
         }
     }
 }
+
+impl IntactStability {
+    /// The condition's verdict in one line: `IS Code 2.2 PASS; weather criterion (2.3) FAIL`,
+    /// with `warnings` (the ship file's plausibility warnings) beside it.
+    pub fn overall_line(&self, warnings: &[String]) -> String {
+        let word = |pass: bool| if pass { "PASS" } else { "FAIL" };
+        let weather = match &self.weather {
+            Some(w) => format!("{}: {}", self.rules.title(), word(w.all_pass)),
+            None => format!("{}: not evaluated (no `[wind]`)", self.rules.title()),
+        };
+        with_warnings(
+            format!(
+                "IMO 2008 IS Code Part A 2.2: {}; {weather}",
+                word(self.is_code_2_2.all_pass)
+            ),
+            warnings,
+        )
+    }
+}
+
+/// `verdict`, then `, with N warnings: w1; w2` when there are any: a verdict is never printed
+/// apart from what casts doubt on it.
+pub fn with_warnings(verdict: String, warnings: &[String]) -> String {
+    match warnings.len() {
+        0 => verdict,
+        1 => format!("{verdict}, with 1 warning: {}", warnings[0]),
+        n => format!("{verdict}, with {n} warnings: {}", warnings.join("; ")),
+    }
+}

@@ -118,11 +118,13 @@ impl Requirement for WeatherCriterion {
     }
 
     fn meets(&self, ship: &Ship, _monitor: &dyn Monitor) -> Result<Meets> {
-        Ok(match IntactStability::evaluate(ship, Rules::IsCode2008)?.weather {
-            None => Meets::NotApplicable("the ship file has no `[wind]` table".to_string()),
-            Some(r) if r.all_pass => Meets::Yes,
-            Some(_) => Meets::No,
-        })
+        Ok(
+            match IntactStability::evaluate(ship, Rules::IsCode2008)?.weather {
+                None => Meets::NotApplicable("the ship file has no `[wind]` table".to_string()),
+                Some(r) if r.all_pass => Meets::Yes,
+                Some(_) => Meets::No,
+            },
+        )
     }
 }
 
