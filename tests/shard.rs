@@ -5,8 +5,11 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+/// Every run writes report.html with the same time (`SOURCE_DATE_EPOCH`), so that a merged
+/// report can equal the unsharded one byte for byte.
 fn run(args: &[&str], cwd: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_capsize"))
+        .env("SOURCE_DATE_EPOCH", "1797638400")
         .args(args)
         .current_dir(cwd)
         .output()

@@ -174,6 +174,7 @@ fn assess_one(
         basins_computed: cache.computed,
         basins_reused: cache.reused,
         timings: std::slice::from_ref(&timing),
+        signoff: &Signoff::of(args),
     };
     let done = write_outputs(&outputs, &out)?;
     print_result(
@@ -219,6 +220,28 @@ pub(crate) struct Outputs<'a> {
     pub basins_reused: usize,
     /// Wall time of each shard (one for a run in one process).
     pub timings: &'a [Timing],
+    /// The names for report.html's signature block.
+    pub signoff: &'a Signoff,
+}
+
+/// `--prepared-by` and `--checked-by`: the names in report.html's signature block (blank lines
+/// to sign by hand when not given).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, serde::Deserialize)]
+pub struct Signoff {
+    /// Who prepared the assessment.
+    pub prepared_by: Option<String>,
+    /// Who checked it.
+    pub checked_by: Option<String>,
+}
+
+impl Signoff {
+    /// The names of `assess`'s flags.
+    pub fn of(args: &cli::AssessArgs) -> Signoff {
+        Signoff {
+            prepared_by: args.prepared_by.clone(),
+            checked_by: args.checked_by.clone(),
+        }
+    }
 }
 
 /// What [`write_outputs`] wrote.
@@ -257,6 +280,10 @@ pub(crate) fn write_outputs(o: &Outputs, out: &Path) -> Result<Done> {
     let calm_explanation = assess::calm_water_explanation(model, &a.survivability);
     let report = crate::report::html::report_html(&crate::report::html::ReportInput {
         version: crate::VERSION,
+        generated_utc: &crate::report::html::generated_utc(),
+        ship_sha256: o.ship_sha256,
+        prepared_by: o.signoff.prepared_by.as_deref(),
+        checked_by: o.signoff.checked_by.as_deref(),
         ship_file: o.ship_file,
         condition: o.condition,
         overrides: o.overrides,

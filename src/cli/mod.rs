@@ -227,6 +227,12 @@ pub struct AssessArgs {
     /// Colours of the basin pictures.
     #[arg(long, value_enum, default_value_t = PaletteChoice::Paper)]
     pub palette: PaletteChoice,
+    /// Name for the "prepared by" line of report.html's signature block.
+    #[arg(long, value_name = "NAME")]
+    pub prepared_by: Option<String>,
+    /// Name for the "checked by" line of report.html's signature block.
+    #[arg(long, value_name = "NAME")]
+    pub checked_by: Option<String>,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub run: RunFlags,

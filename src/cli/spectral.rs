@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use super::assess::{COMMAND, Outputs, palette, print_result, write_outputs};
+use super::assess::{COMMAND, Outputs, Signoff, palette, print_result, write_outputs};
 use super::load::{Condition, build_model, default_out, folder_name, origin};
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
@@ -41,6 +41,8 @@ pub struct SpectralStudy {
     pub search_asked: bool,
     /// Colours of the basin pictures ("paper" or "colourblind").
     pub palette: String,
+    /// The names for report.html's signature block.
+    pub signoff: Signoff,
     /// The ship-file table with the condition and the overrides applied (TOML), from which a
     /// merge rebuilds the ship the shards computed.
     pub ship_table: String,
@@ -114,6 +116,7 @@ pub fn run(
             cli::PaletteChoice::Colourblind => "colourblind",
         }
         .to_string(),
+        signoff: Signoff::of(args),
         ship_table: toml::to_string(&c.table).map_err(|e| {
             crate::Error::Internal(format!("cannot write the ship-file table: {e}"))
         })?,
@@ -182,6 +185,7 @@ pub(crate) struct Rebuilt {
     computed: usize,
     reused: usize,
     timings: Vec<Timing>,
+    signoff: Signoff,
 }
 
 impl Rebuilt {
@@ -198,6 +202,7 @@ impl Rebuilt {
             basins_computed: self.computed,
             basins_reused: self.reused,
             timings: &self.timings,
+            signoff: &self.signoff,
         }
     }
 
@@ -253,6 +258,7 @@ pub(crate) fn write_merged(
         computed,
         reused,
         timings: merged.timings.clone(),
+        signoff: study.signoff.clone(),
     };
     let done = write_outputs(&rebuilt.outputs(), out)?;
     Ok((done, rebuilt))

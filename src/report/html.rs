@@ -26,6 +26,14 @@ use crate::study::survival::Survivability;
 pub struct ReportInput<'a> {
     /// Program version.
     pub version: &'a str,
+    /// When the report was written, UTC (RFC 3339; [`generated_utc`]).
+    pub generated_utc: &'a str,
+    /// SHA-256 of the ship file's bytes.
+    pub ship_sha256: &'a str,
+    /// `--prepared-by`, for the signature block.
+    pub prepared_by: Option<&'a str>,
+    /// `--checked-by`, for the signature block.
+    pub checked_by: Option<&'a str>,
     /// The ship file as given on the command line.
     pub ship_file: &'a str,
     /// The `[[condition]]` assessed, when the file lists conditions.
@@ -130,6 +138,8 @@ figcaption { color: var(--muted); font-size: .9em; }
 .basins { display: grid; grid-template-columns: 1fr 1fr; gap: .6em; }
 .basins figure { margin: 0; }
 ul.warnings li { margin: .2em 0; }
+table.document th { text-align: left; padding-right: 1em; }
+.signatures td.blank { min-width: 12em; height: 2.6em; border-bottom: 1px solid var(--ink, #000); }
 .caveat { background: #fff8e1; border: 1px solid #e6c200; padding: .5em .8em; }
 code { font-family: 'DejaVu Sans Mono', monospace; font-size: .92em; }
 pre.working { font: .78em/1.35 'DejaVu Sans Mono', monospace; white-space: pre-wrap;
@@ -148,6 +158,19 @@ h2, h3 { break-after: avoid; page-break-after: avoid; }
 ";
 
 /// The whole page.
+/// The time a report is written, UTC, to the second (RFC 3339): now, or `SOURCE_DATE_EPOCH`
+/// (seconds since 1970, the reproducible-builds convention) when it is set, so that two runs
+/// can give byte-identical reports.
+pub fn generated_utc() -> String {
+    let at = std::env::var("SOURCE_DATE_EPOCH")
+        .ok()
+        .and_then(|s| s.trim().parse::<u64>().ok())
+        .map_or_else(std::time::SystemTime::now, |secs| {
+            std::time::UNIX_EPOCH + std::time::Duration::from_secs(secs)
+        });
+    humantime::format_rfc3339_seconds(at).to_string()
+}
+
 pub fn report_html(r: &ReportInput) -> String {
     let ship = r.ship;
     let m = r.model;
@@ -166,16 +189,41 @@ pub fn report_html(r: &ReportInput) -> String {
         version = esc(r.version),
         file = esc(r.ship_file),
     );
-    let all_pass = r.criteria.all_pass;
+    document_table(&mut s, r);
+    let weather_pass = r.weather.is_none_or(|w| w.all_pass);
+    let all_pass = r.criteria.all_pass && weather_pass;
+    let weather_line = match r.weather {
+        Some(w) => w.verdict(),
+        None => r.no_weather.to_string(),
+    };
     let _ = writeln!(
         s,
         "<p class=\"verdict {cls}\"><b>IS Code 2008 Part A 2.2:</b> {crit}<br>\
-         <b>Survivability</b> ({reference}): {verdict}</p>",
+         <b>IS Code 2008 Part A 2.3:</b> {weather}<br>\
+         <b>Survivability</b> ({reference}): {verdict}{warned}</p>",
         cls = if all_pass { "pass" } else { "fail" },
         crit = esc(&r.criteria.verdict()),
+        weather = esc(&weather_line),
         reference = esc(r.reference),
         verdict = esc(&r.survivability.verdict),
+        warned = match r.warnings.len() {
+            0 => String::new(),
+            1 => "<br><b>With 1 warning</b>, listed below.".to_string(),
+            n => format!("<br><b>With {n} warnings</b>, listed below."),
+        },
     );
+    // Warnings first: a reader meets them with the verdict, not after it.
+    s.push_str("<section>\n<h2>Warnings</h2>\n");
+    if r.warnings.is_empty() {
+        s.push_str("<p>None.</p>\n");
+    } else {
+        s.push_str("<ul class=\"warnings\">\n");
+        for w in r.warnings {
+            let _ = writeln!(s, "<li>{}</li>", esc(w));
+        }
+        s.push_str("</ul>\n");
+    }
+    s.push_str("</section>\n");
 
     // Inputs and provenance.
     s.push_str("<section>\n<h2>1. Inputs and their provenance</h2>\n<table>\n<tr><th>quantity</th><th>value</th><th>unit</th><th>source</th></tr>\n");
@@ -380,6 +428,7 @@ pub fn report_html(r: &ReportInput) -> String {
          and angles of vanishing stability marked.</figcaption></figure>\n</section>",
         img(r.gz_png, "GZ curves")
     );
+    gz_table(&mut s, ship);
     weather_section(&mut s, r.weather, r.no_weather, r.weather_png);
 
     // Roll model.
@@ -559,19 +608,80 @@ pub fn report_html(r: &ReportInput) -> String {
     s.push_str("</section>\n");
     basins_section(&mut s, r);
 
-    // Warnings.
-    s.push_str("<section>\n<h2>6. Warnings</h2>\n");
-    if r.warnings.is_empty() {
-        s.push_str("<p>None.</p>\n");
-    } else {
-        s.push_str("<ul class=\"warnings\">\n");
-        for w in r.warnings {
-            let _ = writeln!(s, "<li>{}</li>", esc(w));
-        }
-        s.push_str("</ul>\n");
-    }
-    s.push_str("</section>\n</body>\n</html>\n");
+    signature_block(&mut s, r);
+    s.push_str("</body>\n</html>\n");
     s
+}
+
+/// What the report is about and how it was made: the ship file and its SHA-256, the loading
+/// condition, the program version and the time it was written.
+fn document_table(s: &mut String, r: &ReportInput) {
+    s.push_str("<table class=\"document\">\n");
+    let mut row = |k: &str, v: String| {
+        let _ = writeln!(s, "<tr><th>{}</th><td>{v}</td></tr>", esc(k));
+    };
+    row("ship file", format!("<code>{}</code>", esc(r.ship_file)));
+    row(
+        "SHA-256 of the ship file",
+        format!("<code>{}</code>", esc(r.ship_sha256)),
+    );
+    if let Some(c) = r.condition {
+        row("loading condition", esc(c));
+    }
+    row("program", format!("capsize {}", esc(r.version)));
+    row("written (UTC)", esc(r.generated_utc));
+    if r.ship.allow_implausible {
+        row(
+            "impossible inputs",
+            "accepted as warnings by <code>--allow-implausible</code> (see Warnings)".into(),
+        );
+    }
+    s.push_str("</table>\n");
+}
+
+/// The GZ table as the ship file gives it and as the criteria and the fit use it at this
+/// loading condition's KG: GZ - (KG - KG_ref) sin(phi) (docs/method.md section 7).
+fn gz_table(s: &mut String, ship: &Ship) {
+    let GzInput::Table { heel, gz, .. } = &ship.gz else {
+        return;
+    };
+    let shift = ship.kg_shift();
+    let given = if ship.cross_curves.is_some() {
+        "KN of the cross curves at this displacement"
+    } else {
+        "as given"
+    };
+    let _ = writeln!(
+        s,
+        "<h3>GZ table</h3>\n<p>The lever given for KG<sub>ref</sub> = {:.3} m, used at this \
+         condition's KG = {:.3} m (solid; free-surface correction {:.3} m): GZ used = GZ given \
+         - ({shift:+.4} m) sin(&phi;), the shift being the rise of G with the free-surface \
+         correction as a virtual rise.</p>\n<table>\n<tr><th>heel (deg)</th>\
+         <th>GZ, {given} (m)</th><th>GZ used (m)</th></tr>",
+        ship.gz_reference_kg, ship.hull.kg, ship.hull.free_surface_correction
+    );
+    for (&p, &g) in heel.iter().zip(gz) {
+        let _ = writeln!(
+            s,
+            "<tr><td class=\"num\">{:.1}</td><td class=\"num\">{g:.4}</td><td class=\"num\">{:.4}</td></tr>",
+            p.to_degrees(),
+            g - shift * p.sin()
+        );
+    }
+    s.push_str("</table>\n");
+}
+
+/// Prepared by / checked by, with the names given on the command line or blank lines to sign.
+fn signature_block(s: &mut String, r: &ReportInput) {
+    s.push_str("<section class=\"signatures\">\n<h2>Signatures</h2>\n<table>\n<tr><th></th><th>name</th><th>date</th><th>signature</th></tr>\n");
+    for (role, name) in [("Prepared by", r.prepared_by), ("Checked by", r.checked_by)] {
+        let _ = writeln!(
+            s,
+            "<tr><td>{role}</td><td>{}</td><td class=\"blank\"></td><td class=\"blank\"></td></tr>",
+            name.map_or_else(String::new, esc)
+        );
+    }
+    s.push_str("</table>\n</section>\n");
 }
 
 const REGULAR_CAVEAT: &str = "<p class=\"caveat\"><b>Caveats.</b> Regular waves of one period and heading, a \
@@ -712,6 +822,29 @@ fn weather_section(
         );
         return;
     };
+    let wi = &w.input;
+    let _ = writeln!(
+        s,
+        "<p>Wind inputs: lateral windage area A = {:.1} m<sup>2</sup>, lever Z = {:.3} m{}, \
+         wind pressure P = {:.0} Pa; displacement {:.1} t, B = {:.3} m, d = {:.3} m, Lwl = \
+         {:.3} m, CB = {:.3}, KG = {:.3} m, GM = {:.3} m, bilge keel area {:.2} m<sup>2</sup>.</p>",
+        wi.wind.lateral_area,
+        wi.wind.lever,
+        wi.wind
+            .centroid_height
+            .map_or_else(String::new, |z| format!(
+                " (centroid {z:.3} m above the base line less half the draught)"
+            )),
+        wi.wind.pressure,
+        wi.displacement / 1000.0,
+        wi.breadth,
+        wi.draft,
+        wi.lwl,
+        wi.block_coefficient,
+        wi.kg,
+        wi.gm,
+        wi.bilge_keel_area
+    );
     let _ = writeln!(
         s,
         "<h3>{} <span class=\"{cls}\">{word}</span></h3>\n<table>\n<tr><th>id</th><th>clause</th><th>criterion</th><th>required</th><th>actual</th><th>unit</th><th>result</th><th>margin</th></tr>",
@@ -852,6 +985,10 @@ mod tests {
         let warnings = vec!["`hull.kg_m` <high> & odd".to_string()];
         let html = report_html(&ReportInput {
             version: "0",
+            generated_utc: "2026-12-18T00:00:00Z",
+            ship_sha256: "abc",
+            prepared_by: Some("A <Surveyor>"),
+            checked_by: None,
             ship_file: "coaster52.toml",
             condition: Some("Arrival & 10 %"),
             overrides: &overrides,
@@ -890,12 +1027,32 @@ mod tests {
             "2.750, 3.000; 9",
             "<b>Calm water.</b> phi_v &lt; IMO",
             "<li>`hull.kg_m` &lt;high&gt; &amp; odd</li>",
+            // The surveyor's items: the file's hash, the time, the signature block, the GZ
+            // table at the condition's KG (3.1 m against the file's 2.9 m: 0.405 - 0.2 sin 30
+            // deg = 0.3050 m at 30 deg), the wind inputs and the 2.3 verdict in the headline.
+            "<tr><th>SHA-256 of the ship file</th><td><code>abc</code></td></tr>",
+            "<tr><th>written (UTC)</th><td>2026-12-18T00:00:00Z</td></tr>",
+            "<tr><td>Prepared by</td><td>A &lt;Surveyor&gt;</td>",
+            "<tr><td>Checked by</td><td></td>",
+            "<th>GZ used (m)</th>",
+            "Wind inputs: lateral windage area A =",
+            "<b>IS Code 2008 Part A 2.3:</b> verdict weather criterion",
+            "<b>With 1 warning</b>, listed below.",
         ] {
             assert!(html.contains(needle), "missing {needle}");
         }
+        let (warn, inputs) = (
+            html.find("<h2>Warnings</h2>").unwrap(),
+            html.find("<h2>1. Inputs").unwrap(),
+        );
+        assert!(warn < inputs, "warnings come before the inputs");
         // Without `[wind]` the section says why.
         let html = report_html(&ReportInput {
             version: "0",
+            generated_utc: "2026-12-18T00:00:00Z",
+            ship_sha256: "abc",
+            prepared_by: Some("A <Surveyor>"),
+            checked_by: None,
             ship_file: "coaster52.toml",
             condition: None,
             overrides: &BTreeMap::new(),

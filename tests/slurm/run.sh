@@ -51,6 +51,9 @@ capsize=$(cd "$(dirname "$capsize")" && pwd)/$(basename "$capsize")
 tmp=$(mktemp -d /tmp/capsize-slurm.XXXXXX)
 chmod 755 "$tmp"
 export SLURM_CONF=$tmp/slurm.conf
+# report.html records when it was written: one fixed time, so that merged and unsharded reports
+# can be compared byte for byte.
+export SOURCE_DATE_EPOCH=1797638400
 munge_socket=$tmp/munge/munge.socket
 jobs=""
 
