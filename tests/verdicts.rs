@@ -354,3 +354,106 @@ fn impossible_inputs_give_no_pass_and_no_limit_without_allow_implausible() {
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("command-line flag"), "{}", stderr(&o));
 }
+
+#[test]
+fn the_capsize_angle_rule_is_stated_and_applied_to_both_ships() {
+    let dir = tempfile::tempdir().unwrap();
+    // coaster45 with a flooding angle of 45 deg, below its phi_v (73.7 deg for the degree-7 fit; the IMO minimum ship 69.6 deg).
+    let flood = mistaken(
+        dir.path(),
+        "flood.toml",
+        "gm_m = 0.9 ",
+        "flooding_angle_deg = 45.0\ngm_m = 0.9 ",
+    );
+    let flooding = dir.path().join("flooding.toml");
+    std::fs::write(
+        &flooding,
+        std::fs::read_to_string(&flood).unwrap().replace(
+            "time_step_s = 0.05",
+            "time_step_s = 0.05\ncapsize_angle = \"flooding\"",
+        ),
+    )
+    .unwrap();
+    let assess = |file: &Path, out: &str| {
+        let out = dir.path().join(out);
+        let o = run(
+            &[
+                "assess",
+                file.to_str().unwrap(),
+                "--grid",
+                "24",
+                "--duration",
+                "40",
+                "--heights",
+                "0",
+                "--no-search",
+                "--quiet",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        let s: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+        (stdout(&o), s)
+    };
+    // Default: phi_v, and the verdict says the flooding angle is lower and names the key.
+    let (text, s) = assess(&flood, "v");
+    let verdict = s["verdict"].as_str().unwrap();
+    assert!(
+        verdict.contains("flooding angle 45.0 deg is lower")
+            && verdict.contains("`basin.capsize_angle = \"flooding\"`"),
+        "{verdict}"
+    );
+    assert!(text.contains("flooding angle 45.0 deg is lower"), "{text}");
+    // "flooding": both ships lose their cells past 45 deg, so both calm-water areas shrink, and
+    // the summary records the angle.
+    let (_, f) = assess(&flooding, "f");
+    assert_eq!(f["model"]["flooding_capsize_angle_rad"], 45f64.to_radians());
+    assert_eq!(f["ship"]["basin"]["capsize_angle"], "flooding");
+    let area = |s: &serde_json::Value, ship: &str| {
+        s["basins"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|b| b["ship"] == ship && b["wave_height_m"] == 0.0)
+            .and_then(|b| b["safe_cells"].as_u64())
+            .unwrap()
+    };
+    for ship in ["real", "imo"] {
+        assert!(
+            area(&f, ship) < area(&s, ship),
+            "{ship}: {} flooding vs {} vanishing",
+            area(&f, ship),
+            area(&s, ship)
+        );
+    }
+    assert!(
+        f["verdict"]
+            .as_str()
+            .unwrap()
+            .contains("capsize angle: the flooding angle 45.0 deg")
+    );
+
+    // "flooding" without a flooding angle, and an unknown rule, are errors naming the key.
+    let none = dir.path().join("none.toml");
+    std::fs::write(
+        &none,
+        std::fs::read_to_string(ships().join("coaster45.toml"))
+            .unwrap()
+            .replace(
+                "time_step_s = 0.05",
+                "time_step_s = 0.05\ncapsize_angle = \"flooding\"",
+            ),
+    )
+    .unwrap();
+    let o = run(&["criteria", none.to_str().unwrap()], dir.path());
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("`basin.capsize_angle`")
+            && stderr(&o).contains("hull.flooding_angle_deg"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -293,6 +293,7 @@ mod tests {
             m0: 0.08,
             omega: 0.85,
             heel_moment: 0.0,
+            flooding_angle: None,
         }
     }
 

@@ -174,17 +174,22 @@ impl Prepared {
         let tilt = eq.heel_moment * inv;
         let forcing =
             ForcingTable::harmonic(0.5 * dt * eq.m0 * inv, eq.omega, 0.5 * dt * tilt, time);
-        let phi_low = if tilt == 0.0 {
+        let windward = if tilt == 0.0 {
             -eq.phi_v
         } else {
             -restoring_root(&coef, -tilt, eq.phi_v).unwrap_or(eq.phi_v)
         };
+        // A flooding angle below the vanishing angles ends the safe range on both sides; every
+        // exit below (energy well, trapping regions) is then bounded by it as well.
+        let cap = eq.flooding_angle.unwrap_or(f64::INFINITY);
+        let phi_v = eq.phi_v.min(cap);
+        let phi_low = windward.max(-cap);
         let mut prepared = Prepared {
             coef,
             pot,
             half: Terms::new(eq, 0.5 * dt),
             full: Terms::new(eq, dt),
-            phi_v: eq.phi_v,
+            phi_v,
             phi_low,
             tilt,
             calm_upper: f64::INFINITY,
@@ -200,7 +205,7 @@ impl Prepared {
         // docs/method.md section 6: unforced, non-negative damping => dE/dt = -(b1 + b2|v|) v^2 <= 0,
         // so a cell inside |phi| < phi_v with E < P(phi_v) can never reach |phi| = phi_v.
         if calm_exit && eq.m0 == 0.0 && eq.b1 >= 0.0 && eq.b2 >= 0.0 && tilt == 0.0 {
-            let barrier = prepared.potential(eq.phi_v);
+            let barrier = prepared.potential(phi_v);
             let margin = calm_margin(&prepared.coef, eq.phi_v, dt);
             if barrier > 0.0 && barrier.is_finite() && margin < 1.0 {
                 prepared.calm_limit = Some(barrier * (1.0 - margin));
@@ -216,8 +221,12 @@ impl Prepared {
             let c = &prepared.coef;
             let rest = |x: f64| x * c.iter().rev().fold(0.0, |g, &ck| g * x * x + ck);
             let bottom = first_crossing(&rest, tilt, 0.0, eq.phi_v, true);
-            let rim = bottom.and_then(|b| first_crossing(&rest, tilt, b + 1e-9, eq.phi_v, false));
-            if let (Some(bottom), Some(upper)) = (bottom, rim) {
+            let rim = bottom
+                .and_then(|b| first_crossing(&rest, tilt, b + 1e-9, eq.phi_v, false))
+                .map(|r| r.min(phi_v));
+            if let (Some(bottom), Some(upper)) = (bottom, rim)
+                && bottom < upper
+            {
                 let well = |x: f64| prepared.potential(x) - tilt * x;
                 let floor = well(bottom);
                 let barrier = well(upper).min(well(phi_low));

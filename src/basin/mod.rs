@@ -137,6 +137,7 @@ pub fn canonical_case(m0: f64) -> (Equation, Grid, Integration) {
             m0,
             omega: 0.5254,
             heel_moment: 0.0,
+            flooding_angle: None,
         },
         Grid {
             n_phi: 200,

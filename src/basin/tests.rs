@@ -17,6 +17,7 @@ fn cubic_undamped() -> Equation {
         m0: 0.0,
         omega: 0.0,
         heel_moment: 0.0,
+        flooding_angle: None,
     }
 }
 
@@ -527,6 +528,7 @@ fn arb_case() -> impl Strategy<Value = (Equation, Grid, Integration)> {
                 m0,
                 omega,
                 heel_moment: 0.0,
+                flooding_angle: None,
             };
             let tn = 2.0 * std::f64::consts::PI * (i / w).sqrt();
             let tf = 2.0 * std::f64::consts::PI / omega;
@@ -605,6 +607,7 @@ fn nondim(b1: f64, b2: f64, gz: Vec<f64>, phi_v: f64, f: f64, omega: f64) -> Equ
         m0: f,
         omega,
         heel_moment: 0.0,
+        flooding_angle: None,
     }
 }
 
@@ -726,6 +729,7 @@ fn windy(b1: f64) -> Equation {
     Equation {
         b1,
         heel_moment: 0.2,
+        flooding_angle: None,
         ..cubic_undamped()
     }
 }
@@ -797,6 +801,7 @@ fn steady_heel_moment_sets_the_equilibrium_and_the_windward_capsize_angle() {
     let calm = with(
         &Equation {
             heel_moment: 0.0,
+            flooding_angle: None,
             ..heavy.clone()
         },
         &grid,
@@ -842,6 +847,7 @@ fn subharmonic_and_coexisting_responses_are_certified_each() {
     };
     let heeled = |f: f64, omega: f64| Equation {
         heel_moment: 0.05,
+        flooding_angle: None,
         ..nondim(0.1, 0.0, vec![1.0, -1.0], 1.0, f, omega)
     };
     let periods = |eq: &Equation| -> Vec<usize> {
@@ -856,4 +862,57 @@ fn subharmonic_and_coexisting_responses_are_certified_each() {
     assert!(p.len() >= 3, "coexisting responses: {p:?}");
     assert!(p.iter().filter(|&&q| q == 1).count() >= 2, "{p:?}");
     assert!(p.contains(&3), "period-3 response not certified: {p:?}");
+}
+
+/// The flooding rule (`basin.capsize_angle = "flooding"`) against a plain reading of it: a cell
+/// is safe exactly when the RK4 trajectory from its centre (the same steps, no capsize test)
+/// stays within both capsize ranges, the vanishing angles' and |phi| <= the flooding angle, at
+/// every step. Checked in calm water (the energy exit), in resonant waves (the trapping
+/// regions) and under a steady heeling moment (the tilted well), with the exits on.
+#[test]
+fn a_flooding_angle_ends_the_safe_range_on_both_sides() {
+    let grid = canonical_grid(24, 24);
+    let integ = Integration {
+        duration: 120.0,
+        dt: 0.1,
+    };
+    let windy_grid = Grid {
+        n_phi: 24,
+        n_rate: 20,
+        phi_range: [-1.2, 1.2],
+        rate_range: [-1.0, 1.0],
+    };
+    let cases = [
+        ("calm", canonical(0.0), grid, 0.8),
+        ("resonant", canonical(2.0e6), grid, 0.8),
+        ("wind", windy(0.1), windy_grid, 0.6),
+    ];
+    for (what, eq, grid, flooding) in cases {
+        let flooded = Equation {
+            flooding_angle: Some(flooding),
+            ..eq.clone()
+        };
+        let basin = with(&flooded, &grid, &integ, Kernel::Auto, true);
+        let vanishing = with(&eq, &grid, &integ, Kernel::Auto, true);
+        let k = kernel::Prepared::new(&eq, &time_grid(&eq, &integ).unwrap(), false);
+        let layout = CellCentres::new(&grid);
+        let mut lost_to_flooding = 0;
+        for id in 0..grid.n_phi * grid.n_rate {
+            let (x0, v0) = layout.centre(id);
+            let states = rk4_trajectory(&eq, x0, v0, &integ).unwrap();
+            let safe = states
+                .iter()
+                .all(|&[x, _]| x <= k.phi_v && x >= k.phi_low && x.abs() <= flooding);
+            assert_eq!(basin.safe[id], safe, "{what}: cell {id} at ({x0}, {v0})");
+            if vanishing.safe[id] && !safe {
+                lost_to_flooding += 1;
+            }
+        }
+        assert!(
+            lost_to_flooding > 0,
+            "{what}: the flooding angle must cost cells"
+        );
+        let full = with(&flooded, &grid, &integ, Kernel::Scalar, false);
+        assert_same(&basin, &full, &format!("{what}: exits and kernels"));
+    }
 }

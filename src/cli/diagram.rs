@@ -139,6 +139,7 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         omega_n_rad_s: omega_n,
         height_tolerance_m: tolerance,
         warnings: model0.warnings.clone(),
+        capsize_note: model0.capsize_note(),
     };
     let this = shard.unwrap_or(Shard::WHOLE);
     let costs: Vec<u128> = cases
@@ -246,6 +247,10 @@ pub fn write_merged(
             range_end_note(&rows, w.period_s)
         ),
         None => "the ship survives (mean >= 100 %) every non-breaking regular wave at every period computed".to_string(),
+    };
+    let verdict = match &study.capsize_note {
+        Some(note) => format!("{verdict}; {note}"),
+        None => verdict,
     };
     let levels = BTreeMap::from([
         (

@@ -36,6 +36,14 @@ pub struct Equation {
     /// docs/method.md, "Weather criterion").
     #[serde(rename = "heel_moment_n_m")]
     pub heel_moment: f64,
+    /// A capsize angle below the vanishing angles, rad: a cell is also lost when |phi| exceeds
+    /// it, to either side (the flooding angle under `basin.capsize_angle = "flooding"`; `None`:
+    /// the vanishing angles alone, written only when set).
+    #[serde(
+        rename = "flooding_capsize_angle_rad",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub flooding_angle: Option<f64>,
 }
 
 /// One harmonic of a roll moment, `amplitude cos(omega t + phase)`: the regular wave of an

@@ -14,7 +14,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use crate::rulebook::Criterion;
-use crate::ship::{GzInput, Ship, WindMode};
+use crate::ship::{CapsizeAngle, GzInput, Ship, WindMode};
 use crate::stability::criteria;
 use crate::stability::gz::{self, GzCurve};
 use crate::stability::intact::IntactStability;
@@ -208,6 +208,16 @@ pub struct RollModel {
     pub weather: Option<WeatherReport>,
     /// The steady beam wind on the right side of the roll equation (`waves.wind = "steady"`).
     pub wind: Option<WindHeel>,
+    /// The flooding angle as a capsize angle (`basin.capsize_angle = "flooding"`), rad; the
+    /// basins of each ship end at the lower of it and that ship's phi_v. Written only when set.
+    #[serde(
+        rename = "flooding_capsize_angle_rad",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub flooding_angle: Option<f64>,
+    /// The file's flooding angle, rad, whatever the capsize rule (for [`RollModel::capsize_note`]).
+    #[serde(skip)]
+    pub hull_flooding_angle: Option<f64>,
 }
 
 /// The steady wind heeling moment of the roll equation, the same for both ships
@@ -380,7 +390,34 @@ impl RollModel {
             criteria,
             weather,
             wind,
+            flooding_angle: match ship.basin.capsize_angle {
+                CapsizeAngle::Flooding => hull.flooding_angle,
+                CapsizeAngle::Vanishing => None,
+            },
+            hull_flooding_angle: hull.flooding_angle,
         })
+    }
+
+    /// Which capsize angle the basins use, in words for every verdict: the vanishing angle by
+    /// default, and when the flooding angle lies below it, that downflooding is then not counted
+    /// and which key counts it; or the flooding angle under `basin.capsize_angle = "flooding"`.
+    pub fn capsize_note(&self) -> Option<String> {
+        let deg = f64::to_degrees;
+        let phi_v = self.real.gz.phi_v;
+        match (self.flooding_angle, self.hull_flooding_angle) {
+            (Some(f), _) => Some(format!(
+                "capsize angle: the flooding angle {:.1} deg (`basin.capsize_angle = \"flooding\"`) where it lies below phi_v (real ship {:.1} deg, IMO minimum ship {:.1} deg)",
+                deg(f),
+                deg(phi_v),
+                deg(self.imo.gz.phi_v)
+            )),
+            (None, Some(f)) if f < phi_v => Some(format!(
+                "capsize angle: phi_v = {:.1} deg, although the flooding angle {:.1} deg is lower: water entering the hull between the two is not counted as a loss; `basin.capsize_angle = \"flooding\"` counts it",
+                deg(phi_v),
+                deg(f)
+            )),
+            _ => None,
+        }
     }
 
     /// The restoring model of `which` ship.
@@ -404,7 +441,22 @@ impl RollModel {
             m0: self.excitation.moment_per_height.value * height,
             omega: self.excitation.encounter_frequency,
             heel_moment: self.wind.as_ref().map_or(0.0, |w| w.moment),
+            flooding_angle: self.flooding_capsize_angle(which),
         }
+    }
+
+    /// The flooding angle where it ends the basins of `which` ship: under
+    /// `basin.capsize_angle = "flooding"`, when it lies below that ship's vanishing angle.
+    pub fn flooding_capsize_angle(&self, which: Which) -> Option<f64> {
+        let f = self.flooding_angle?;
+        (f < self.restoring(which).gz.phi_v).then_some(f)
+    }
+
+    /// The roll angle at which `which` ship's basin cells are lost to leeward, rad.
+    pub fn capsize_angle(&self, which: Which) -> f64 {
+        let phi_v = self.restoring(which).gz.phi_v;
+        self.flooding_capsize_angle(which)
+            .map_or(phi_v, |f| f.min(phi_v))
     }
 
     /// Evaluate the Ikeda components at a chosen amplitude (rad) and frequency (rad/s), for

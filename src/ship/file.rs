@@ -302,6 +302,8 @@ pub struct BasinFile {
     pub duration_s: Option<f64>,
     /// `time_step_s`, s.
     pub time_step_s: Option<f64>,
+    /// `capsize_angle`: "vanishing" (default) or "flooding".
+    pub capsize_angle: Option<String>,
 }
 
 /// What kind of value a key holds, for [`set_key`] and [`set_value`].
@@ -406,6 +408,7 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
                 ("rate_range_rad_s", O),
                 ("duration_s", N),
                 ("time_step_s", N),
+                ("capsize_angle", O),
             ],
         ),
         (

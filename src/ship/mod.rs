@@ -355,6 +355,21 @@ pub struct BasinSettings {
     /// RK4 time step, s.
     #[serde(rename = "time_step_s")]
     pub time_step: f64,
+    /// Where a basin cell is lost (`basin.capsize_angle`).
+    pub capsize_angle: CapsizeAngle,
+}
+
+/// `basin.capsize_angle`: the roll angle past which a basin cell counts as lost.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CapsizeAngle {
+    /// The angle of vanishing stability phi_v of each ship's GZ curve (Hasanudin & Chen 2015):
+    /// past it the righting lever is negative and the ship capsizes.
+    #[default]
+    Vanishing,
+    /// The flooding angle `hull.flooding_angle_deg` where it is below phi_v: past it water
+    /// enters the hull, which the roll model does not follow, so the cell counts as lost.
+    Flooding,
 }
 
 /// A basin window along one axis.
@@ -473,6 +488,7 @@ impl Ship {
                 "= \"steady\" needs a `[wind]` table (`wind.lateral_area_m2` and `wind.lever_m` or `wind.centroid_height_m`); found none",
             ));
         }
+        let basin_settings = basin(&c, file.basin.as_ref(), hull.flooding_angle)?;
         let mut ship = Ship {
             name: file.name,
             hull,
@@ -483,7 +499,7 @@ impl Ship {
             roll: roll(&c, file.roll.as_ref())?,
             waves,
             imo: imo(&c, file.imo.as_ref())?,
-            basin: basin(&c, file.basin.as_ref())?,
+            basin: basin_settings,
             warnings: Vec::new(),
             allow_implausible: false,
             wind,
@@ -1287,7 +1303,7 @@ fn imo(c: &Check, i: Option<&ImoFile>) -> Result<ImoSettings> {
     })
 }
 
-fn basin(c: &Check, b: Option<&BasinFile>) -> Result<BasinSettings> {
+fn basin(c: &Check, b: Option<&BasinFile>, flooding_angle: Option<f64>) -> Result<BasinSettings> {
     let grid = match b.and_then(|b| b.grid.as_deref()) {
         None => DEFAULT_GRID,
         Some(g) => {
@@ -1348,12 +1364,29 @@ fn basin(c: &Check, b: Option<&BasinFile>) -> Result<BasinSettings> {
             format_args!("must not exceed `basin.duration_s` ({duration}); found {time_step}"),
         ));
     }
+    let capsize_angle = match b.and_then(|b| b.capsize_angle.as_deref()) {
+        None | Some("vanishing") => CapsizeAngle::Vanishing,
+        Some("flooding") if flooding_angle.is_some() => CapsizeAngle::Flooding,
+        Some("flooding") => {
+            return Err(c.err(
+                "basin.capsize_angle",
+                "is \"flooding\" but the file gives no `hull.flooding_angle_deg`",
+            ));
+        }
+        Some(other) => {
+            return Err(c.err(
+                "basin.capsize_angle",
+                format_args!("must be \"vanishing\" or \"flooding\"; found \"{other}\""),
+            ));
+        }
+    };
     Ok(BasinSettings {
         grid,
         roll_range,
         rate_range,
         duration,
         time_step,
+        capsize_angle,
     })
 }
 

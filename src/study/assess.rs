@@ -356,6 +356,9 @@ pub fn assess(
             " (regular waves of this period break at about H = lambda/7 = {breaking:.1} m)"
         )),
     }
+    if let Some(note) = model.capsize_note() {
+        survivability.verdict.push_str(&format!("; {note}"));
+    }
     Ok(Assessment {
         real,
         imo,

@@ -83,6 +83,9 @@ pub struct DiagramStudy {
     pub height_tolerance_m: f64,
     /// Warnings of the roll model (the same at every period).
     pub warnings: Vec<String>,
+    /// Which capsize angle the basins use, when it needs saying
+    /// ([`crate::roll::RollModel::capsize_note`]).
+    pub capsize_note: Option<String>,
 }
 
 /// SHA-256 of the study definition and every period's validated ship, as the program resolved

@@ -582,6 +582,9 @@ pub fn assemble(
         "realisation means in an irregular sea: {}",
         survivability.verdict.replace("H = ", "Hs = ")
     );
+    if let Some(note) = model.capsize_note() {
+        survivability.verdict.push_str(&format!("; {note}"));
+    }
     if search_asked {
         survivability.verdict.push_str(
             "; no limit search in an irregular sea (each trial Hs costs `waves.realisations` basins per ship and the mean has a sampling error): the limiting Hs is interpolated between the configured `waves.heights`, add heights there to refine it",
