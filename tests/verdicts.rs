@@ -457,3 +457,104 @@ fn the_capsize_angle_rule_is_stated_and_applied_to_both_ships() {
         stderr(&o)
     );
 }
+
+/// Significant digits of a CSV number as written (`0.49999999999999994` has 17).
+fn digits(field: &str) -> usize {
+    let mantissa = field.split(['e', 'E']).next().unwrap_or("");
+    mantissa
+        .chars()
+        .filter(char::is_ascii_digit)
+        .collect::<String>()
+        .trim_start_matches('0')
+        .len()
+}
+
+#[test]
+fn small_things_polar_without_float_noise_merge_quiet_kg_limit_out() {
+    let dir = tempfile::tempdir().unwrap();
+    let coaster52 = ships().join("coaster52.toml");
+    let c52 = coaster52.to_str().unwrap();
+    // polar.csv: no number carries the binary noise of its computation (15 significant digits
+    // at most; before, sin 45 deg and 135 deg came out as 0.7071067811865475 and ...476).
+    let p = dir.path().join("p");
+    let o = run(
+        &[
+            "polar",
+            c52,
+            "--headings",
+            "0:180:45",
+            "--speeds-kn",
+            "0",
+            "--grid",
+            "12",
+            "--duration",
+            "60",
+            "--height-tolerance",
+            "0.5",
+            "--quiet",
+            "--out",
+            p.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(p.join("polar.csv")).unwrap();
+    for line in csv.lines().skip(1) {
+        for field in line.split(',') {
+            if field.parse::<f64>().is_ok() {
+                assert!(digits(field) <= 15, "{field} in {line}");
+            }
+        }
+    }
+    assert!(!csv.contains("0.7071067811865475"), "{csv}");
+
+    // merge --quiet: the files, nothing on stdout.
+    let s = dir.path().join("s0");
+    let o = run(
+        &[
+            "sweep",
+            c52,
+            "--set",
+            "hull.kg_m=3.0",
+            "--heights",
+            "0,1",
+            "--grid",
+            "8",
+            "--duration",
+            "20",
+            "--no-search",
+            "--quiet",
+            "--shard",
+            "0/1",
+            "--out",
+            s.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let m = dir.path().join("m");
+    let o = run(
+        &[
+            "merge",
+            s.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            m.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stdout(&o), "", "merge --quiet prints nothing");
+    assert!(m.join("sweep.csv").is_file());
+
+    // kg-limit --out on a `[gz]` file says why nothing is written there.
+    let k = dir.path().join("k");
+    let o = run(&["kg-limit", c52, "--out", k.to_str().unwrap()], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("needs `[cross_curves]`"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!k.exists());
+}

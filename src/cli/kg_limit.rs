@@ -282,18 +282,29 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| default_out(&args.ship, "-kg-limit"));
-    write_merged(&merged, &out, args.json)
+    if args.out.is_some() && merged.results.len() == merged.study.conditions.len() {
+        eprintln!(
+            "note: `--out {}`: nothing to write there: the limiting-KG curve (kg_limit.csv, kg_limit.png) needs `[cross_curves]`, KN over displacement; a `[gz]` table belongs to one displacement, so the result is the table below",
+            out.display()
+        );
+    }
+    write_merged(&merged, &out, args.json, false)
 }
 
 /// Write the limiting-KG curve's files (`kg_limit.csv`, `kg_limit.png`, when the file has
 /// cross curves) from the results of every case, and print the table or the JSON, the same
 /// however the run was sharded. Used by the unsharded run and by `capsize merge`.
-fn write_merged(merged: &Merged<KgStudy, CaseOut>, out: &Path, json: bool) -> Result<()> {
+fn write_merged(
+    merged: &Merged<KgStudy, CaseOut>,
+    out: &Path,
+    json: bool,
+    quiet: bool,
+) -> Result<()> {
     let study = &merged.study;
     let (conds, curve) = merged.results.split_at(study.conditions.len());
     if !curve.is_empty() {
         write_curve(out, &study.ship_name, &study.requirements, curve, conds)?;
-        if !json {
+        if !json && !quiet {
             println!(
                 "limiting-KG curve at {} displacements written to {} (kg_limit.csv, kg_limit.png)",
                 curve.len(),
@@ -319,7 +330,7 @@ fn write_merged(merged: &Merged<KgStudy, CaseOut>, out: &Path, json: bool) -> Re
                 warnings: &study.warnings,
             })?
         );
-    } else {
+    } else if !quiet {
         for c in conds {
             print!("{}", text(&study.ship_name, study.listed, c));
         }
@@ -333,6 +344,7 @@ pub fn merge(
     parts: Vec<(String, serde_json::Value)>,
     out: Option<&Path>,
     json: bool,
+    quiet: bool,
 ) -> Result<()> {
     let parts: Vec<(String, Partial<KgStudy, CaseOut>)> = merge::typed(parts)?;
     let merged = shard::merge(parts)?;
@@ -353,7 +365,7 @@ pub fn merge(
         || default_out(Path::new(&merged.header.ship_file), "-kg-limit"),
         Path::to_path_buf,
     );
-    write_merged(&merged, &out, json)
+    write_merged(&merged, &out, json, quiet)
 }
 
 /// Name the condition in an input error about it.

@@ -193,10 +193,10 @@ pub fn run(args: MergeArgs) -> Result<()> {
     };
     let out = args.out.as_deref();
     match command.as_str() {
-        super::sweep::COMMAND => super::sweep::merge(parts, out, args.json),
-        super::diagram::COMMAND => super::diagram::merge(parts, out, args.json),
-        super::kg_limit::COMMAND => super::kg_limit::merge(parts, out, args.json),
-        super::assess::COMMAND => super::spectral::merge(parts, out, args.json),
+        super::sweep::COMMAND => super::sweep::merge(parts, out, args.json, args.quiet),
+        super::diagram::COMMAND => super::diagram::merge(parts, out, args.json, args.quiet),
+        super::kg_limit::COMMAND => super::kg_limit::merge(parts, out, args.json, args.quiet),
+        super::assess::COMMAND => super::spectral::merge(parts, out, args.json, args.quiet),
         other => Err(input_err!(
             "`{}` holds a partial result of `{other}`, which this capsize cannot merge",
             parts[0].0

@@ -506,6 +506,9 @@ pub struct MergeArgs {
     /// Print the merged summary.json to stdout instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Nothing on stdout but the JSON of `--json` (errors and warnings still go to stderr).
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// `capsize check`.

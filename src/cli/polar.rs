@@ -120,7 +120,13 @@ pub fn run(args: PolarArgs) -> Result<()> {
         let mut t = base.clone();
         shipfile::set_key(&mut t, "hull.speed_kn", speed)?;
         shipfile::set_key(&mut t, "waves.heading_deg", heading)?;
-        let case = |e: crate::Error| input_err!("speed {speed} kn, heading {heading} deg: {e}");
+        let case = |e: crate::Error| {
+            input_err!(
+                "speed {} kn, heading {} deg: {e}",
+                crate::numbers::csv(speed),
+                crate::numbers::csv(heading)
+            )
+        };
         let s = ship::from_table(t, &name).map_err(case)?;
         let m = build_model(&s, &args.ship).map_err(case)?;
         Ok((s, m))

@@ -271,6 +271,7 @@ pub fn merge(
     parts: Vec<(String, serde_json::Value)>,
     out: Option<&Path>,
     json: bool,
+    quiet: bool,
 ) -> Result<()> {
     let start = Instant::now();
     let parts: Vec<(String, Partial<SpectralStudy, CaseResult>)> = merge::typed(parts)?;
@@ -287,6 +288,8 @@ pub fn merge(
     for w in rebuilt.model.warnings.iter().chain(&rebuilt.a.warnings) {
         eprintln!("warning: {w}");
     }
-    rebuilt.print(&done, json, &out, start.elapsed().as_secs_f64());
+    if json || !quiet {
+        rebuilt.print(&done, json, &out, start.elapsed().as_secs_f64());
+    }
     Ok(())
 }

@@ -398,6 +398,7 @@ pub fn merge(
     parts: Vec<(String, serde_json::Value)>,
     out: Option<&Path>,
     json: bool,
+    quiet: bool,
 ) -> Result<()> {
     let start = Instant::now();
     let parts: Vec<(String, Partial<SweepStudy, CaseResult>)> = merge::typed(parts)?;
@@ -415,7 +416,9 @@ pub fn merge(
     );
     let _lock = files::lock_dir(&out)?;
     let done = write_merged(&merged, &out)?;
-    done.print(json, &out, start.elapsed().as_secs_f64());
+    if json || !quiet {
+        done.print(json, &out, start.elapsed().as_secs_f64());
+    }
     Ok(())
 }
 

@@ -130,7 +130,7 @@ impl PolarRow {
     /// The CSV line (same order as [`CSV_HEADER`]).
     pub fn csv_line(&self) -> String {
         let s = &self.screening;
-        let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+        let (num, opt) = (crate::numbers::csv, crate::numbers::csv_opt);
         let method = match self.method {
             Method::BeamRescaling => "beam-rescaling",
             Method::Direct => "direct",
@@ -139,14 +139,14 @@ impl PolarRow {
         };
         format!(
             "{},{},{},{},{},{},{},{},{},{},{},{},{},\"{}\"",
-            self.speed_kn,
-            self.heading_deg,
-            s.encounter_frequency_rad_s,
-            s.encounter_period_s,
-            s.beam_slope_factor,
-            s.froude_number,
-            s.wave_length_over_lpp,
-            s.roll_over_encounter_period,
+            num(self.speed_kn),
+            num(self.heading_deg),
+            num(s.encounter_frequency_rad_s),
+            num(s.encounter_period_s),
+            num(s.beam_slope_factor),
+            num(s.froude_number),
+            num(s.wave_length_over_lpp),
+            num(s.roll_over_encounter_period),
             opt(self.limiting_height_m),
             method,
             s.parametric_roll,
