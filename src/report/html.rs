@@ -193,7 +193,18 @@ pub fn report_html(r: &ReportInput) -> String {
     let weather_pass = r.weather.is_none_or(|w| w.all_pass);
     let all_pass = r.criteria.all_pass && weather_pass;
     let weather_line = match r.weather {
-        Some(w) => w.verdict(),
+        Some(w) => {
+            let mut line = format!(
+                "{} (b/a = {}, phi0 = {} deg)",
+                if w.all_pass { "PASS" } else { "FAIL" },
+                w.ratio_b_a.map_or("-".into(), |x| format!("{x:.3}")),
+                w.phi0_deg.map_or("-".into(), |x| format!("{x:.2}"))
+            );
+            if !w.all_pass {
+                line = format!("{line}; {}", w.verdict());
+            }
+            line
+        }
         None => r.no_weather.to_string(),
     };
     let _ = writeln!(
@@ -1036,7 +1047,7 @@ mod tests {
             "<tr><td>Checked by</td><td></td>",
             "<th>GZ used (m)</th>",
             "Wind inputs: lateral windage area A =",
-            "<b>IS Code 2008 Part A 2.3:</b> verdict weather criterion",
+            "<b>IS Code 2008 Part A 2.3:</b> PASS (b/a = ",
             "<b>With 1 warning</b>, listed below.",
         ] {
             assert!(html.contains(needle), "missing {needle}");
