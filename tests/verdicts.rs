@@ -170,6 +170,61 @@ fn criteria_assess_and_kg_limit_agree_on_every_condition_weather_included() {
         assert_eq!(s["weather"]["all_pass"], *p23, "{name}");
     }
 
+    // SGISC dead-ship Level 1 per condition too.
+    let l1 = json(&run(
+        &[
+            "criteria",
+            listed_s,
+            "--json",
+            "--rules",
+            "sgisc-dead-ship-l1",
+        ],
+        dir.path(),
+    ));
+    for row in l1["conditions"].as_array().unwrap() {
+        assert_eq!(row["weather"]["rules"], "sgisc-dead-ship-l1", "{row}");
+    }
+
+    // The file without conditions (KG 2.9 m): the three commands agree there as well.
+    let plain_s = plain.to_str().unwrap();
+    let c = json(&run(&["criteria", plain_s, "--json"], dir.path()));
+    let out_plain = dir.path().join("p");
+    let o = run(
+        &[
+            "assess",
+            plain_s,
+            "--grid",
+            "8",
+            "--duration",
+            "10",
+            "--heights",
+            "0",
+            "--no-search",
+            "--quiet",
+            "--out",
+            out_plain.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out_plain.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["criteria"]["all_pass"], c["all_pass"]);
+    assert_eq!(s["weather"]["all_pass"], c["weather"]["all_pass"]);
+    let k = json(&run(&["kg-limit", plain_s, "--json"], dir.path()));
+    let weather_limit = k["limits"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|l| l["requirement"] == "weather_2_3")
+        .and_then(|l| l["limiting_kg_m"].as_f64())
+        .unwrap();
+    assert_eq!(
+        2.9 <= weather_limit,
+        c["weather"]["all_pass"].as_bool().unwrap(),
+        "plain file: 2.3 at KG 2.9 m against the limit {weather_limit}"
+    );
+
     // `kg-limit`: a condition meets a requirement exactly when its KG is at or below the
     // requirement's limiting KG.
     let k = json(&run(&["kg-limit", listed_s, "--json"], dir.path()));
