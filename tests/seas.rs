@@ -344,3 +344,51 @@ fn spectral_report_embeds_the_probability_maps_and_the_sea_statistics() {
         assert!(row.contains(&capsized), "Hs {hs}: {row} lacks {capsized}");
     }
 }
+
+/// `coefficients --json` of `ships/coaster52.toml` at `heading_deg`: (M0 per metre, length factor).
+fn moment_at(heading_deg: f64) -> (f64, f64) {
+    let dir = tempfile::tempdir().unwrap();
+    let ship = Path::new(env!("CARGO_MANIFEST_DIR")).join("ships/coaster52.toml");
+    let set = format!("waves.heading_deg={heading_deg}");
+    let o = run(
+        &[
+            "coefficients",
+            ship.to_str().unwrap(),
+            "--json",
+            "--set",
+            &set,
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let e = &v["model"]["excitation"];
+    (
+        e["moment_per_height"]["value"].as_f64().unwrap(),
+        e["length_factor"].as_f64().unwrap(),
+    )
+}
+
+#[test]
+fn oblique_moments_carry_the_ship_length_factor() {
+    // The 52 m coaster in its resonant wave (T = T_n = 5.54 s, lambda = 47.97 m, Lwl = 49.547 m,
+    // k = 0.13097 rad/m). By hand: X = k Lwl cos(mu) / 2 = 1.6223 at 60 deg and 2.2943 at 45 deg,
+    // sin(X)/X = 0.6156 and 0.3267, so M0(mu) / M0(beam) = sin(mu) sin(X)/X = 0.533 and 0.231
+    // (sin mu alone: 0.866 and 0.707).
+    let (beam, one) = moment_at(90.0);
+    assert_eq!(one, 1.0);
+    for (mu, ratio, factor) in [(60.0, 0.533, 0.6156), (45.0, 0.231, 0.3267)] {
+        let (m, f) = moment_at(mu);
+        assert!((f - factor).abs() < 5e-4, "{mu} deg: factor {f}");
+        assert!(
+            (m / beam - ratio).abs() < 1e-3,
+            "{mu} deg: ratio {}",
+            m / beam
+        );
+        let rad = f64::to_radians(mu);
+        assert!(
+            (m / beam - rad.sin() * f).abs() < 1e-12,
+            "{mu} deg: M0 = sin(mu) f M0_beam"
+        );
+    }
+}

@@ -1,6 +1,7 @@
 //! `capsize polar`: the limiting (significant) wave height against heading at each speed
 //! (docs/method.md 11.2), `polar.csv`, `polar.png` and `summary.json`. At zero speed every
-//! heading is the beam-sea limit rescaled by 1/|sin mu| (exact, no new basin) where that holds;
+//! heading is the beam-sea limit rescaled by the beam-sea moment over the moment at that heading,
+//! 1/|sin(mu) sin(X)/X| with the ship-length factor (exact, no new basin) where that holds;
 //! at speed each heading is its own assessment. The wave period is the same for every case: the
 //! ship file's `waves.period_s`, or the resonant period of beam seas (the natural roll period);
 //! in an irregular sea the peak period.
@@ -112,7 +113,7 @@ pub fn run(args: PolarArgs) -> Result<()> {
     }
     let omega = 2.0 * PI / period;
     let breaking = (!irregular).then(|| limit::breaking_height(omega));
-    let lpp = ship0.hull.lpp;
+    let (lpp, lwl) = (ship0.hull.lpp, ship0.hull.lwl);
     let t_roll = beam_model.real.period_n;
     let wind = beam_model.wind.is_some();
 
@@ -136,12 +137,12 @@ pub fn run(args: PolarArgs) -> Result<()> {
     for &u in &speeds {
         for &mu_deg in &headings {
             let mu = mu_deg.to_radians();
-            let s = polar::screen(omega, mu, u * KNOT, lpp, t_roll);
+            let s = polar::screen(omega, mu, u * KNOT, lpp, lwl, t_roll);
             let method = if s.overtaking {
                 Method::Overtaking
-            } else if s.beam_slope_factor.abs() <= polar::NO_EXCITATION {
+            } else if s.moment_factor().abs() <= polar::NO_EXCITATION {
                 Method::NoExcitation
-            } else if u == 0.0 && polar::rescaling_applies(s.beam_slope_factor, wind) {
+            } else if u == 0.0 && polar::rescaling_applies(s.moment_factor(), wind) {
                 Method::BeamRescaling
             } else {
                 Method::Direct
@@ -176,7 +177,7 @@ pub fn run(args: PolarArgs) -> Result<()> {
         for (u, mu_deg, s, method, built) in &plan {
             let limit = match (method, built) {
                 (Method::BeamRescaling, _) => {
-                    polar::rescaled(beam_limit, s.beam_slope_factor, breaking)
+                    polar::rescaled(beam_limit, s.moment_factor(), breaking)
                 }
                 (Method::Direct, Some((ship, model))) => {
                     polar::limit_of(ship, model, &mut cache, &progress, tolerance)?
@@ -297,7 +298,7 @@ fn table(name: &str, rows: &[PolarRow], irregular: bool, period: f64) -> String 
     let _ = writeln!(
         t,
         "{:>7} {:>8} {:>9} {:>8} {:>6} {:>9} {:>15}  flags",
-        "U [kn]", "mu [deg]", "we [r/s]", "sin mu", "Fn", "limit [m]", "method"
+        "U [kn]", "mu [deg]", "we [r/s]", "M0/M0b", "Fn", "limit [m]", "method"
     );
     for r in rows {
         let s = &r.screening;
@@ -309,7 +310,7 @@ fn table(name: &str, rows: &[PolarRow], irregular: bool, period: f64) -> String 
             flags.push("surf-riding");
         }
         let method = match r.method {
-            Method::BeamRescaling => "beam/|sin mu|",
+            Method::BeamRescaling => "beam/|M0/M0b|",
             Method::Direct => "direct",
             Method::NoExcitation => "no excitation",
             Method::Overtaking => "overtaking",
@@ -320,7 +321,7 @@ fn table(name: &str, rows: &[PolarRow], irregular: bool, period: f64) -> String 
             r.speed_kn,
             r.heading_deg,
             s.encounter_frequency_rad_s,
-            s.beam_slope_factor,
+            s.moment_factor(),
             s.froude_number,
             r.limiting_height_m
                 .map_or("-".to_string(), |v| format!("{v:.3}")),

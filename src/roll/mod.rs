@@ -7,6 +7,7 @@ pub mod ikeda;
 pub mod melnikov;
 pub mod sea;
 pub mod seaway;
+pub mod wave_slope;
 
 use std::f64::consts::PI;
 use std::fmt::Write as _;
@@ -135,6 +136,13 @@ pub struct Excitation {
     pub encounter_frequency: f64,
     /// Effective wave slope coefficient r = 0.73 + 0.6 (KG - d)/d.
     pub effective_slope_coefficient: f64,
+    /// Waterline length L of the ship-length factor, m.
+    #[serde(rename = "waterline_length_m")]
+    pub waterline_length: f64,
+    /// The ship-length factor sin(X)/X, X = k L cos(mu) / 2, of this wave (1 in beam seas;
+    /// docs/method.md 3.3), with its sign: M0 is negative (the moment in antiphase with the
+    /// wave amidships) where sin(mu) sin(X)/X is.
+    pub length_factor: f64,
     /// M0 per metre of wave height, N m/m.
     pub moment_per_height: Sourced,
     /// W GM r (the part of M0 / (k H/2 sin mu) that does not depend on the wave), or `None`
@@ -145,13 +153,20 @@ pub struct Excitation {
 
 impl Excitation {
     /// M0 per metre of wave height for a deep-water wave of frequency `omega` (rad/s) at this
-    /// heading: W GM r k / 2 sin(mu), k = omega^2 / g (docs/method.md, wave excitation). With
-    /// `waves.excitation_per_height` given, that value scaled by the wave slope k / k0. At the
-    /// regular wave's own frequency it is [`Excitation::moment_per_height`] to the last bit.
+    /// heading: W GM r k / 2 sin(mu) sin(X)/X, k = omega^2 / g, X = k L cos(mu) / 2
+    /// (docs/method.md 3.3), signed: negative where sin(mu) sin(X)/X is (the moment in antiphase
+    /// with the wave amidships). With `waves.excitation_per_height` given, that value scaled by
+    /// the wave slope k / k0 (the length factor is then the user's). At the regular wave's own
+    /// frequency it is [`Excitation::moment_per_height`] to the last bit.
     pub fn moment_per_height_at(&self, omega: f64) -> f64 {
         let k = omega * omega / G;
         match self.slope_moment {
-            Some(wgr) => wgr * k * 0.5 * self.heading.sin(),
+            Some(wgr) => {
+                wgr * k
+                    * 0.5
+                    * self.heading.sin()
+                    * wave_slope::length_factor(k, self.waterline_length, self.heading)
+            }
             None => self.moment_per_height.value * (k / self.wave_number),
         }
     }
@@ -667,6 +682,18 @@ impl RollModel {
         );
         let _ = writeln!(
             s,
+            "  ship-length factor      {:>14.4}   sin(X)/X, X = k Lwl cos(mu) / 2 = {:.4} (Lwl = {:.2} m; 1 in beam seas){}",
+            e.length_factor,
+            0.5 * e.wave_number * e.waterline_length * e.heading.cos(),
+            e.waterline_length,
+            if e.slope_moment.is_none() {
+                "; not applied: `waves.excitation_per_height` is given"
+            } else {
+                ""
+            }
+        );
+        let _ = writeln!(
+            s,
             "  M0 per metre of H       {:>14.5e} N m/m   {}",
             e.moment_per_height.value, e.moment_per_height.source
         );
@@ -1068,6 +1095,7 @@ fn resolve_excitation(
         .excitation_per_height
         .is_none()
         .then_some(weight * hull.gm * r);
+    let length_factor = wave_slope::length_factor(wave_number, hull.lwl, heading);
     let moment_per_height = match waves.excitation_per_height {
         Some(m) => Sourced::new(
             m,
@@ -1075,10 +1103,11 @@ fn resolve_excitation(
             "given in the ship file (`waves.excitation_per_height`)",
         ),
         None => Sourced::new(
-            weight * hull.gm * r * wave_number * 0.5 * heading.sin(),
+            weight * hull.gm * r * wave_number * 0.5 * heading.sin() * length_factor,
             "N m/m",
             format!(
-                "M0 = W GM r k (H/2) sin mu with r = {r:.4}, k = {wave_number:.5} rad/m (long-wave Froude-Krylov, docs/method.md 3.3)"
+                "M0 = W GM r k (H/2) sin(mu) sin(X)/X with r = {r:.4}, k = {wave_number:.5} rad/m, ship-length factor sin(X)/X = {length_factor:.4} (X = k Lwl cos mu / 2, Lwl = {:.2} m; docs/method.md 3.3)",
+                hull.lwl
             ),
         ),
     };
@@ -1090,6 +1119,8 @@ fn resolve_excitation(
         heading,
         encounter_frequency,
         effective_slope_coefficient: r,
+        waterline_length: hull.lwl,
+        length_factor,
         moment_per_height,
         slope_moment,
     })

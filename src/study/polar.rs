@@ -5,11 +5,12 @@
 //! (parametric roll, surf-riding).
 //!
 //! At zero speed the encounter frequency and the damping do not depend on the heading, and the
-//! heading enters only through the moment amplitude M0 proportional to H sin(mu): the equation at
-//! (H, mu) is the beam-sea equation at H |sin mu|, so S(H, mu) = S_beam(H |sin mu|) and
-//! limit(mu) = limit_beam / |sin mu| exactly, with no new basin. That holds for sin(mu) > 0, and
-//! for sin(mu) < 0 too when nothing else breaks the port-starboard symmetry (no steady wind:
-//! the moment's sign only mirrors the basin). Everywhere else the limit is computed directly.
+//! heading enters only through the moment amplitude M0 proportional to H sin(mu) sin(X)/X (the
+//! ship-length factor, X = k Lwl cos(mu) / 2): with f(mu) = sin(mu) sin(X)/X the equation at
+//! (H, mu) is the beam-sea equation at H |f|, so S(H, mu) = S_beam(H |f|) and
+//! limit(mu) = limit_beam / |f| exactly, with no new basin. That holds for f > 0, and for f < 0
+//! too when nothing else breaks the port-starboard symmetry (no steady wind: the moment's sign
+//! only mirrors the basin). Everywhere else the limit is computed directly.
 
 use serde::Serialize;
 
@@ -43,7 +44,7 @@ pub mod thresholds {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Method {
-    /// limit_beam / |sin mu| at zero speed (exact).
+    /// limit_beam / |sin(mu) sin(X)/X| at zero speed (exact).
     BeamRescaling,
     /// A limit search (regular waves) or the configured heights (irregular sea) at this case.
     Direct,
@@ -62,8 +63,11 @@ pub struct Screening {
     pub encounter_period_s: f64,
     /// The ship overtakes the wave (omega - k U cos mu <= 0): the 1-DOF model is not applied.
     pub overtaking: bool,
-    /// sin(mu): the beam component of the wave slope (M0 is proportional to it).
+    /// sin(mu): the beam component of the wave slope.
     pub beam_slope_factor: f64,
+    /// The ship-length factor sin(X)/X, X = k Lwl cos(mu) / 2 (docs/method.md 3.3): M0 is
+    /// proportional to sin(mu) times it.
+    pub length_factor: f64,
     /// Froude number U / sqrt(g L_pp).
     pub froude_number: f64,
     /// Wave length of the wave (or the spectral peak) over L_pp.
@@ -77,8 +81,9 @@ pub struct Screening {
 }
 
 /// Screen one case: wave frequency `omega` (rad/s), heading `mu` (rad, 0 following, 90 deg beam,
-/// 180 deg head seas), speed `u` (m/s), ship length `lpp` (m) and natural roll period `t_roll` (s).
-pub fn screen(omega: f64, mu: f64, u: f64, lpp: f64, t_roll: f64) -> Screening {
+/// 180 deg head seas), speed `u` (m/s), ship length `lpp` (m), waterline length `lwl` (m) and
+/// natural roll period `t_roll` (s).
+pub fn screen(omega: f64, mu: f64, u: f64, lpp: f64, lwl: f64, t_roll: f64) -> Screening {
     use thresholds::*;
     let k = omega * omega / crate::G;
     let signed = omega - k * u * mu.cos();
@@ -98,6 +103,7 @@ pub fn screen(omega: f64, mu: f64, u: f64, lpp: f64, t_roll: f64) -> Screening {
         encounter_period_s: te,
         overtaking: signed <= 0.0,
         beam_slope_factor: mu.sin(),
+        length_factor: crate::roll::wave_slope::length_factor(k, lwl, mu),
         froude_number: u / (crate::G * lpp).sqrt(),
         wave_length_over_lpp: wl,
         roll_over_encounter_period: ratio,
@@ -126,6 +132,13 @@ pub struct PolarRow {
     pub note: String,
 }
 
+impl Screening {
+    /// M0 at this heading over M0 in beam seas, at the same wave: sin(mu) sin(X)/X.
+    pub fn moment_factor(&self) -> f64 {
+        self.beam_slope_factor * self.length_factor
+    }
+}
+
 impl PolarRow {
     /// The CSV line (same order as [`CSV_HEADER`]).
     pub fn csv_line(&self) -> String {
@@ -138,12 +151,13 @@ impl PolarRow {
             Method::Overtaking => "overtaking",
         };
         format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},\"{}\"",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},\"{}\"",
             num(self.speed_kn),
             num(self.heading_deg),
             num(s.encounter_frequency_rad_s),
             num(s.encounter_period_s),
             num(s.beam_slope_factor),
+            num(s.length_factor),
             num(s.froude_number),
             num(s.wave_length_over_lpp),
             num(s.roll_over_encounter_period),
@@ -158,7 +172,7 @@ impl PolarRow {
 }
 
 /// The header of `polar.csv`.
-pub const CSV_HEADER: &str = "speed_kn,heading_deg,encounter_frequency_rad_s,encounter_period_s,beam_slope_factor,froude_number,wave_length_over_lpp,roll_over_encounter_period,limiting_height_m,method,parametric_roll,surf_riding,model_valid,note";
+pub const CSV_HEADER: &str = "speed_kn,heading_deg,encounter_frequency_rad_s,encounter_period_s,beam_slope_factor,length_factor,froude_number,wave_length_over_lpp,roll_over_encounter_period,limiting_height_m,method,parametric_roll,surf_riding,model_valid,note";
 
 /// `polar.csv`.
 pub fn to_csv(rows: &[PolarRow]) -> String {
@@ -190,7 +204,7 @@ pub fn limit_of(
     Ok(a.survivability.limiting_height)
 }
 
-/// limit_beam / |sin mu| (exact at zero speed, docs/method.md 11.2), `None` where the beam limit
+/// limit_beam / |f|, f = M0(mu) / M0(beam) (exact at zero speed, docs/method.md 11.2), `None` where the beam limit
 /// is not reached or the rescaled one lies above `ceiling` (the breaking height of regular waves).
 pub fn rescaled(beam: Option<f64>, sin_mu: f64, ceiling: Option<f64>) -> Option<f64> {
     let l = beam? / sin_mu.abs();
@@ -211,12 +225,12 @@ pub fn note_of(s: &Screening, method: Method, limit: Option<f64>, irregular: boo
     let mut parts: Vec<String> = Vec::new();
     match method {
         Method::NoExcitation => parts.push(
-            "head or following seas: no beam component of the wave slope, no roll moment in the 1-DOF model".into(),
+            "no roll moment in the 1-DOF model: head or following seas (no beam component of the wave slope), or a wave whose length along the ship equals its waterline length (ship-length factor 0)".into(),
         ),
         Method::Overtaking => {
             parts.push("the ship overtakes the waves (encounter frequency <= 0): not modelled".into())
         }
-        Method::BeamRescaling => parts.push("beam-sea limit / |sin mu| (zero speed, exact)".into()),
+        Method::BeamRescaling => parts.push("beam-sea limit / |sin(mu) sin(X)/X| (zero speed, exact)".into()),
         Method::Direct => {}
     }
     if limit.is_none() && matches!(method, Method::BeamRescaling | Method::Direct) {
@@ -249,13 +263,13 @@ mod tests {
     #[test]
     fn encounter_frequency_follows_the_deep_water_formula() {
         // omega = 0.8 rad/s, U = 5 m/s, head seas: omega_e = 0.8 + 0.8^2/9.81 * 5 (Lloyd 1989).
-        let s = screen(0.8, PI, 5.0, 45.0, 8.0);
+        let s = screen(0.8, PI, 5.0, 45.0, 45.0, 8.0);
         let we = 0.8 + 0.64 / crate::G * 5.0;
         assert!((s.encounter_frequency_rad_s - we).abs() < 1e-15);
         assert!((s.encounter_period_s - 2.0 * PI / we).abs() < 1e-12);
         assert!(s.beam_slope_factor.abs() < 1e-15);
         // Beam seas: no Doppler shift, full slope.
-        let s = screen(0.8, PI / 2.0, 5.0, 45.0, 8.0);
+        let s = screen(0.8, PI / 2.0, 5.0, 45.0, 45.0, 8.0);
         assert!((s.encounter_frequency_rad_s - 0.8).abs() < 1e-15);
         assert_eq!(s.beam_slope_factor, 1.0);
     }
@@ -268,20 +282,20 @@ mod tests {
         let omega = (2.0 * PI * crate::G / lpp).sqrt();
         let k = omega * omega / crate::G;
         let u = (4.0 * PI / 8.2 - omega) / k;
-        let s = screen(omega, PI, u, lpp, 8.2);
+        let s = screen(omega, PI, u, lpp, lpp, 8.2);
         assert!((s.wave_length_over_lpp - 1.0).abs() < 1e-12);
         assert!((s.roll_over_encounter_period - 2.0).abs() < 1e-12);
         assert!(s.parametric_roll && !s.surf_riding);
         // The same wave on the beam: no parametric flag.
-        assert!(!screen(omega, PI / 2.0, u, lpp, 8.2).parametric_roll);
+        assert!(!screen(omega, PI / 2.0, u, lpp, lpp, 8.2).parametric_roll);
         // Following seas at 1.8 sqrt(45) = 12.07 kn: flagged just above, not just below.
         let limit = 1.8 * lpp.sqrt() * KNOT;
-        assert!(screen(0.5, 0.0, 1.01 * limit, lpp, 8.2).surf_riding);
-        assert!(!screen(0.5, 0.0, 0.99 * limit, lpp, 8.2).surf_riding);
+        assert!(screen(0.5, 0.0, 1.01 * limit, lpp, lpp, 8.2).surf_riding);
+        assert!(!screen(0.5, 0.0, 0.99 * limit, lpp, lpp, 8.2).surf_riding);
         // 45 deg off following at U: the along-wave speed U cos 45 counts.
-        assert!(!screen(0.5, PI / 4.0, 1.2 * limit, lpp, 8.2).surf_riding);
-        assert!(screen(0.5, PI / 4.0, 1.5 * limit, lpp, 8.2).surf_riding);
-        assert!(!screen(0.5, PI / 2.0, 3.0 * limit, lpp, 8.2).surf_riding);
+        assert!(!screen(0.5, PI / 4.0, 1.2 * limit, lpp, lpp, 8.2).surf_riding);
+        assert!(screen(0.5, PI / 4.0, 1.5 * limit, lpp, lpp, 8.2).surf_riding);
+        assert!(!screen(0.5, PI / 2.0, 3.0 * limit, lpp, lpp, 8.2).surf_riding);
     }
 
     #[test]
@@ -308,13 +322,17 @@ mod tests {
 
     #[test]
     fn at_zero_speed_a_heading_is_the_beam_sea_at_a_lower_height() {
-        // The equation at (H, 30 deg) is the beam-sea equation at H sin 30 deg: the same omega_e,
-        // damping and restoring, and M0 equal to the last bits of sin(30 deg) = 0.5 (1e-15).
+        // The equation at (H, 30 deg) is the beam-sea equation at H f, f = sin(30 deg) sin(X)/X
+        // (X = k Lwl cos(30 deg) / 2, the ship-length factor): the same omega_e, damping and
+        // restoring, and M0 equal to the last bits (1e-15).
         let (_, beam) = coaster("heading_deg = 90.0\nperiod_s = 8.0", 0.0);
         let (_, oblique) = coaster("heading_deg = 30.0\nperiod_s = 8.0", 0.0);
+        let mu = PI / 6.0;
+        let k = (2.0 * PI / 8.0f64).powi(2) / crate::G;
+        let f = mu.sin() * crate::roll::wave_slope::length_factor(k, 45.0, mu);
         let (b, o) = (
-            beam.equation(crate::roll::Which::Real, 1.0),
-            oblique.equation(crate::roll::Which::Real, 2.0),
+            beam.equation(crate::roll::Which::Real, f),
+            oblique.equation(crate::roll::Which::Real, 1.0),
         );
         assert_eq!(b.omega.to_bits(), o.omega.to_bits());
         assert_eq!((b.b1, b.b2), (o.b1, o.b2));
@@ -322,7 +340,7 @@ mod tests {
         assert!((o.m0 / b.m0 - 1.0).abs() < 1e-15, "{} {}", o.m0, b.m0);
         // At speed the heading also moves the encounter frequency: no rescaling.
         let (_, fast) = coaster("heading_deg = 30.0\nperiod_s = 8.0", 8.0);
-        assert!(fast.equation(crate::roll::Which::Real, 2.0).omega < 0.99 * b.omega);
+        assert!(fast.equation(crate::roll::Which::Real, 1.0).omega < 0.99 * b.omega);
     }
 
     #[test]
