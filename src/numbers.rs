@@ -22,6 +22,21 @@ pub fn csv(x: f64) -> String {
     }
 }
 
+/// `x` for a message: rounded to `decimals` places, trailing zeros cut (0.9 stays "0.9",
+/// 0.17994228634059933 becomes "0.1799" with 4).
+pub fn short(x: f64, decimals: usize) -> String {
+    if !x.is_finite() {
+        return x.to_string();
+    }
+    let s = format!("{x:.decimals$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
+    if s == "-0" { "0".to_string() } else { s }
+}
+
 /// An optional number: empty when absent.
 pub fn csv_opt(x: Option<f64>) -> String {
     x.map_or(String::new(), csv)
@@ -30,6 +45,15 @@ pub fn csv_opt(x: Option<f64>) -> String {
 #[cfg(test)]
 mod tests {
     use super::csv;
+
+    #[test]
+    fn short_numbers_for_messages() {
+        use super::short;
+        assert_eq!(short(0.9, 4), "0.9");
+        assert_eq!(short(0.17994228634059933, 4), "0.1799");
+        assert_eq!(short(2.0, 4), "2");
+        assert_eq!(short(-0.00001, 4), "0");
+    }
 
     #[test]
     fn representation_noise_is_not_written() {

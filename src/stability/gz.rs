@@ -7,6 +7,7 @@ use serde::Serialize;
 
 use crate::Result;
 use crate::input_err;
+use crate::numbers::short;
 use crate::rulebook::Criterion;
 use crate::ship::GzInput;
 
@@ -271,9 +272,10 @@ fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzC
     let phi_v = polynomial.vanishing_angle().ok_or_else(|| {
         input_err!(
             "the degree-{fit_degree} fit of the GZ table (c1 pinned to GM = {gm:.4} m) never returns \
-             to GZ = 0 below 180 deg; the table ends at {:.1} deg with GZ = {last_gz:.4} m: extend \
+             to GZ = 0 below 180 deg; the table ends at {:.1} deg with GZ = {} m: extend \
              `gz.heel_deg` and `gz.gz_m` up to the angle where GZ vanishes",
-            deg(last)
+            deg(last),
+            short(last_gz, 4)
         )
     })?;
 
@@ -294,9 +296,10 @@ fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzC
     {
         return Err(input_err!(
             "the degree-{fit_degree} fit of the GZ table vanishes at {:.1} deg, but the \
-             table still has GZ = {g:.4} m at {:.1} deg; try another `gz.fit_degree` or add \
+             table still has GZ = {} m at {:.1} deg; try another `gz.fit_degree` or add \
              points to `gz.heel_deg`/`gz.gz_m` where GZ falls to zero",
             deg(phi_v),
+            short(g, 4),
             deg(h)
         ));
     }
@@ -315,10 +318,11 @@ fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzC
         None if phi_v > MAX_EXTRAPOLATION_FACTOR * last => {
             return Err(input_err!(
                 "the degree-{fit_degree} fit of the GZ table vanishes at {:.1} deg, far beyond \
-                 the table's last angle {:.1} deg (GZ = {last_gz:.4} m there); extend \
+                 the table's last angle {:.1} deg (GZ = {} m there); extend \
                  `gz.heel_deg` and `gz.gz_m` up to the angle where GZ vanishes",
                 deg(phi_v),
-                deg(last)
+                deg(last),
+                short(last_gz, 4)
             ));
         }
         _ => {}
@@ -349,10 +353,11 @@ pub fn fit_findings(heel: &[f64], gz: &[f64], curve: &GzCurve) -> Vec<String> {
     let phi_v = curve.phi_v;
     if table_crossing(heel, gz).is_none() && phi_v > last {
         out.push(format!(
-            "gz fit: phi_v = {:.2} deg lies {:.2} deg beyond the table's last point ({:.1} deg, GZ = {last_gz:.4} m): it is extrapolated by the fit, and phi_v decides capsize; extend `gz.heel_deg`/`gz.gz_m` to where GZ vanishes",
+            "gz fit: phi_v = {:.2} deg lies {:.2} deg beyond the table's last point ({:.1} deg, GZ = {} m): it is extrapolated by the fit, and phi_v decides capsize; extend `gz.heel_deg`/`gz.gz_m` to where GZ vanishes",
             deg(phi_v),
             deg(phi_v - last),
-            deg(last)
+            deg(last),
+            short(last_gz, 4)
         ));
     }
     let last_positive = heel
@@ -365,10 +370,11 @@ pub fn fit_findings(heel: &[f64], gz: &[f64], curve: &GzCurve) -> Vec<String> {
         && phi_v < h
     {
         out.push(format!(
-            "gz fit: phi_v = {:.2} deg falls {:.2} deg short of the table's last positive point ({:.1} deg, GZ = {g:.4} m); within {:.0} deg this is accepted",
+            "gz fit: phi_v = {:.2} deg falls {:.2} deg short of the table's last positive point ({:.1} deg, GZ = {} m); within {:.0} deg this is accepted",
             deg(phi_v),
             deg(h - phi_v),
             deg(h),
+            short(g, 4),
             deg(VANISHING_SLACK)
         ));
     }
