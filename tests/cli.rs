@@ -2069,3 +2069,124 @@ fn one_condition_commands_take_a_condition_by_name() {
     );
     assert!(!dir.path().join("capsize-out/box_barge-sweep").exists());
 }
+
+/// `sweep_limits.csv` as (header, rows of fields).
+fn read_fields(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).expect("csv exists");
+    let mut lines = text.lines();
+    let split = |l: &str| l.split(',').map(str::to_string).collect::<Vec<_>>();
+    let header = split(lines.next().expect("header"));
+    (header, lines.map(split).collect())
+}
+
+#[test]
+fn no_limit_above_the_breaking_height() {
+    // Issue 21 item 4. The 52 m coaster in waves of T = 3.1 s (breaking height lambda/7 =
+    // 9.81 * 3.1^2 / (2 pi 7) = 2.143 m), configured heights 1.5 and 3 m: mean >= 100 % at 1.5
+    // m and < 100 % at 3 m. On main the bisection between the configured heights gave a limit of
+    // 2.326 m, above breaking. Expected now: no limit ("none < H_b", empty column), the search's
+    // lower end exactly the breaking height (evaluated there), and no added height above it.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52.toml");
+    let o = run(
+        &[
+            "sweep",
+            ship.to_str().unwrap(),
+            "--set",
+            "waves.period_s=3.1",
+            "--heights",
+            "1.5,3",
+            "--grid",
+            "30",
+            "--duration",
+            "150",
+            "--out",
+            "w",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("none < H_b"), "{}", stdout(&o));
+    let (h, rows) = read_fields(&dir.path().join("w/sweep_limits.csv"));
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    let r = &rows[0];
+    let breaking: f64 = r[col("breaking_height_m")].parse().unwrap();
+    let expected = 9.81 * 3.1 * 3.1 / (2.0 * std::f64::consts::PI * 7.0);
+    assert!((breaking - expected).abs() < 1e-9, "{breaking}");
+    assert_eq!(r[col("limiting_wave_height_m")], "", "{r:?}");
+    assert_eq!(r[col("search_upper_m")], "", "{r:?}");
+    assert_eq!(r[col("search_lower_m")], r[col("breaking_height_m")]);
+    // The same through `assess`: no limit, the verdict says so, nothing bisected above breaking.
+    let o = run(
+        &[
+            "assess",
+            ship.to_str().unwrap(),
+            "--set",
+            "waves.period_s=3.1",
+            "--heights",
+            "1.5,3",
+            "--grid",
+            "30",
+            "--duration",
+            "150",
+            "--out",
+            "a",
+            "--quiet",
+            "--json",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("a/summary.json")).unwrap())
+            .unwrap();
+    assert!(
+        s["limiting_wave_height_m"].is_null(),
+        "{}",
+        s["limiting_wave_height_m"]
+    );
+    let added = s["limit_search"]["added_heights_m"].as_array().unwrap();
+    assert!(
+        added.iter().all(|v| v.as_f64().unwrap() <= breaking),
+        "{added:?}"
+    );
+    assert!(
+        s["verdict"]
+            .as_str()
+            .unwrap()
+            .contains("survives every non-breaking"),
+        "{}",
+        s["verdict"]
+    );
+    // Without the search the interpolated crossing between 1.5 and 3 m is above breaking too:
+    // no limit either.
+    let o = run(
+        &[
+            "assess",
+            ship.to_str().unwrap(),
+            "--set",
+            "waves.period_s=3.1",
+            "--heights",
+            "1.5,3",
+            "--grid",
+            "30",
+            "--duration",
+            "150",
+            "--out",
+            "n",
+            "--quiet",
+            "--no-search",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("n/summary.json")).unwrap())
+            .unwrap();
+    assert!(
+        s["limiting_wave_height_m"].is_null(),
+        "{}",
+        s["limiting_wave_height_m"]
+    );
+}

@@ -951,8 +951,15 @@ fn resolve_damping(
 /// roll decays in about one cycle.
 pub const MAX_PLAUSIBLE_DAMPING_RATIO: f64 = 0.3;
 
-/// Limiting steepness of a regular deep-water wave, H / lambda (Michell's 0.142, about 1/7).
-pub const BREAKING_STEEPNESS: f64 = 0.142;
+/// Limiting steepness of a regular deep-water wave, H / lambda: 1/7 (Michell 1893 gives 0.142).
+/// The one value of every breaking height capsize prints (`study::limit::breaking_height`).
+pub const BREAKING_STEEPNESS: f64 = 1.0 / 7.0;
+
+/// The breaking height lambda/7 of deep-water regular waves of wave (not encounter) frequency
+/// `omega` (rad/s): lambda = 2 pi g / omega^2.
+pub fn breaking_height(omega: f64) -> f64 {
+    2.0 * PI * crate::G / (omega * omega) * BREAKING_STEEPNESS
+}
 
 /// Plausibility of the resolved damping and waves: each warning names the key and the likely
 /// cause.
@@ -969,7 +976,7 @@ fn roll_plausibility(ship: &Ship, damping: &DampingModel, e: &Excitation) -> Vec
             damping.reference_amplitude.to_degrees()
         ));
     }
-    let breaking = BREAKING_STEEPNESS * e.wave_length;
+    let breaking = breaking_height(e.wave_frequency);
     let highest = ship.waves.heights.iter().copied().fold(0.0, f64::max);
     if highest > breaking {
         let key = if ship.waves.period.is_some() {
@@ -978,7 +985,7 @@ fn roll_plausibility(ship: &Ship, damping: &DampingModel, e: &Excitation) -> Vec
             "the default wave period (the natural roll period)"
         };
         out.push(format!(
-            "plausibility: {key} = {:.3} s gives waves of length {:.2} m that break above H = {breaking:.3} m (steepness 1/7), but `waves.heights_m` goes up to {highest} m: those waves cannot exist; likely a period in the wrong unit or heights in feet",
+            "plausibility: {key} = {:.3} s gives waves of length {:.2} m that break above H = lambda/7 = {breaking:.2} m, but `waves.heights_m` goes up to {highest} m: those waves cannot exist; likely a period in the wrong unit or heights in feet",
             e.wave_period.value, e.wave_length
         ));
     }
@@ -1354,13 +1361,13 @@ heights_m = [0.0, 1.0]
             "{:?}",
             m.warnings
         );
-        // T = 1 s: lambda = g T^2 / (2 pi) = 1.561 m, breaking at 0.142 lambda = 0.222 m, but
+        // T = 1 s: lambda = g T^2 / (2 pi) = 1.561 m, breaking at lambda/7 = 0.223 m, but
         // the heights go to 1 m.
         let m = RollModel::build(&ship("", "", "period_s = 1.0")).unwrap();
         assert!(
             m.warnings
                 .iter()
-                .any(|w| w.contains("`waves.period_s`") && w.contains("0.222 m")),
+                .any(|w| w.contains("`waves.period_s`") && w.contains("lambda/7 = 0.22 m")),
             "{:?}",
             m.warnings
         );

@@ -220,7 +220,7 @@ pub fn assess(
     let lambda = model.excitation.wave_length;
     if let Some(&h) = heights.iter().find(|&&h| h > breaking) {
         warnings.push(format!(
-            "wave steepness H/lambda exceeds the breaking limit 1/7 from H = {h:.2} m (lambda = {lambda:.1} m at T = {:.2} s): such regular waves do not exist, results there are outside the model's range",
+            "wave steepness H/lambda exceeds the breaking limit 1/7 from H = {h:.2} m (breaking height lambda/7 = {breaking:.2} m, lambda = {lambda:.1} m at T = {:.2} s): such regular waves do not exist, results there are outside the model's range and never bracket a limit",
             model.excitation.wave_period.value
         ));
     }
@@ -339,7 +339,7 @@ pub fn assess(
                 limiting_height: refined,
                 zero_height: zero.interpolated(&points, 0.0),
                 rule: format!(
-                    "the limiting height is the first crossing of mean = 100 % found by scanning upward from the configured heights in steps of {step:.3} m to the breaking height lambda/7 = {breaking:.3} m, then bisecting that bracket to {tol} m and interpolating linearly inside it; survivability is not always monotone in H, so a higher crossing can exist"
+                    "the limiting height is the first crossing of mean = 100 % found by scanning upward from the configured heights in steps of {step:.3} m to the breaking height lambda/7 = {breaking:.2} m, then bisecting that bracket to {tol} m and interpolating linearly inside it; survivability is not always monotone in H, so a higher crossing can exist"
                 ),
             })
         }
@@ -352,9 +352,21 @@ pub fn assess(
             survivability.zero_height = s.zero_height;
             survivability.verdict = search_verdict(s, &survivability);
         }
-        None => survivability.verdict.push_str(&format!(
-            " (regular waves of this period break at about H = lambda/7 = {breaking:.1} m)"
-        )),
+        None => {
+            // Without the search the crossing is interpolated between configured heights; one
+            // above the breaking height is not a limit (such waves do not exist).
+            if let Some(h) = survivability.limiting_height.filter(|&h| h > breaking) {
+                survivability.limiting_height = None;
+                survivability.zero_height = None;
+                survivability.verdict = format!(
+                    "no limit below the breaking height: mean >= 100 % at every configured height up to H = lambda/7 = {breaking:.2} m; the first crossing of 100 % interpolated between the configured heights, H = {h:.2} m, lies above it, where such regular waves do not exist (run without `--no-search` to search up to the breaking height)"
+                );
+            } else {
+                survivability.verdict.push_str(&format!(
+                    " (regular waves of this period break at H = lambda/7 = {breaking:.2} m)"
+                ));
+            }
+        }
     }
     Ok(Assessment {
         real,

@@ -155,6 +155,15 @@ impl Requirement for Survivability {
             Err(Error::Input(msg)) => return Ok(Meets::NotApplicable(msg)),
             Err(e) => return Err(e),
         };
+        // Regular waves higher than lambda/7 break: no survivability to meet there (the period
+        // may follow the natural period, so the breaking height moves with KG).
+        let breaking = crate::study::limit::breaking_height(model.excitation.wave_frequency);
+        if !at.waves.spectrum.is_irregular() && self.height > breaking {
+            return Ok(Meets::NotApplicable(format!(
+                "H = {} m is above the breaking height lambda/7 = {breaking:.2} m of regular waves of period {:.2} s: such waves do not exist",
+                self.height, model.excitation.wave_period.value
+            )));
+        }
         let a = assess::assess(&at, &model, &mut BasinCache::new(), monitor, None)?;
         let mean = a.survivability.rows.first().map(|r| r.mean_pct);
         Ok(match mean {

@@ -12,18 +12,13 @@ use serde::Serialize;
 
 use crate::Result;
 
-/// Steepness at which deep-water regular waves break, H/lambda (Michell 1893).
-pub const BREAKING_STEEPNESS: f64 = 1.0 / 7.0;
+/// Steepness at which deep-water regular waves break, H/lambda = 1/7 (Michell 1893), and the
+/// breaking height lambda/7 of a wave frequency: one definition, in the roll model.
+pub use crate::roll::{BREAKING_STEEPNESS, breaking_height};
 
 /// Most scan steps between the lowest height and the breaking height: the scan step is at least
 /// the breaking height divided by this.
 pub const MAX_SCAN_STEPS: f64 = 32.0;
-
-/// The breaking height lambda/7 of deep-water regular waves of wave (not encounter) frequency
-/// `omega` (rad/s): lambda = 2 pi g / omega^2.
-pub fn breaking_height(omega: f64) -> f64 {
-    2.0 * std::f64::consts::PI * crate::G / (omega * omega) * BREAKING_STEEPNESS
-}
 
 /// The scan step past the configured heights: their last spacing, but at least
 /// `ceiling / MAX_SCAN_STEPS` so a scan to the breaking height stays affordable.
@@ -72,6 +67,11 @@ impl Bracket {
 /// none is crossed yet, then bisect it until the bracket is at most `tolerance` wide. `eval`
 /// computes a value; every evaluation is added to `points` (kept sorted by height). Values that
 /// are NaN (undefined) are skipped by the scan and end the bisection.
+///
+/// The ceiling is the breaking height of the waves: points above it (configured heights of
+/// waves that cannot exist) are kept in `points` but never bracket a crossing, so a limit is
+/// never above the ceiling. When no point at or below it is crossed, the scan runs to the
+/// ceiling itself even if a configured height above it was crossed.
 pub fn first_crossing(
     points: &mut Vec<(f64, f64)>,
     crossed: impl Fn(f64) -> bool,
@@ -90,10 +90,23 @@ pub fn first_crossing(
         Ok(v)
     };
     points.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let first = |points: &[(f64, f64)]| points.iter().position(|p| p.1.is_finite() && crossed(p.1));
+    let below_ceiling = |points: &[(f64, f64)]| points.partition_point(|p| p.0 <= ceiling);
+    let first = |points: &[(f64, f64)]| {
+        points[..below_ceiling(points)]
+            .iter()
+            .position(|p| p.1.is_finite() && crossed(p.1))
+    };
     let mut at = first(points);
     if at.is_none() && step > 0.0 {
-        let mut h = points.last().map_or(0.0, |p| p.0);
+        let n = below_ceiling(points);
+        let mut h = if n == 0 { 0.0 } else { points[n - 1].0 };
+        if n == 0 {
+            // Nothing computed at or below the ceiling yet: start at the bottom.
+            let v = add(points, 0.0)?;
+            if v.is_finite() && crossed(v) {
+                h = ceiling;
+            }
+        }
         while h < ceiling {
             // Whole steps from the last height, the ceiling itself as the last point.
             h = (h + step).min(ceiling);
@@ -108,8 +121,13 @@ pub fn first_crossing(
         at = first(points);
     }
     let Some(i) = at else {
+        let n = below_ceiling(points);
         return Ok(Bracket {
-            lower: points.iter().rev().find(|p| p.1.is_finite()).map(|p| p.0),
+            lower: points[..n]
+                .iter()
+                .rev()
+                .find(|p| p.1.is_finite())
+                .map(|p| p.0),
             upper: None,
         });
     };
@@ -243,6 +261,54 @@ mod tests {
         // Back above 100 higher up: said by `recoveries`.
         pts.push((2.0, f(2.0)));
         assert_eq!(recoveries(&pts, 1.3, |v| v < 100.0), vec![2.0]);
+    }
+
+    #[test]
+    fn heights_above_the_ceiling_never_bracket_a_crossing() {
+        // Issue 21 item 4: configured heights 16 and 20 m, breaking at 18.42 m; the measure
+        // 100 + 10 (18.49 - H) crosses 100 at 18.49 m, above breaking. Expected: no crossing
+        // (upper None), the scan evaluates the ceiling 18.42 exactly, nothing in (18.42, 20)
+        // is evaluated, and the lower end is the ceiling.
+        let f = |h: f64| 100.0 + 10.0 * (18.49 - h);
+        let mut pts = vec![(16.0, f(16.0)), (20.0, f(20.0))];
+        let mut evaluated = Vec::new();
+        let b = first_crossing(
+            &mut pts,
+            |v| v < 100.0,
+            4.0,
+            18.42,
+            0.01,
+            |h| {
+                evaluated.push(h);
+                Ok(f(h))
+            },
+        )
+        .unwrap();
+        assert_eq!(
+            b,
+            Bracket {
+                lower: Some(18.42),
+                upper: None
+            }
+        );
+        assert_eq!(evaluated, vec![18.42]);
+        // Crossing at 18.0 m, below breaking: bracketed by 16 and the ceiling 18.42, never by
+        // 20, and bisected to within 0.01 m of 18.0 (exact for this linear measure).
+        let g = |h: f64| 100.0 + 10.0 * (18.0 - h);
+        let mut pts = vec![(16.0, g(16.0)), (20.0, g(20.0))];
+        let b = first_crossing(&mut pts, |v| v < 100.0, 4.0, 18.42, 0.01, |h| Ok(g(h))).unwrap();
+        let (lo, up) = (b.lower.unwrap(), b.upper.unwrap());
+        assert!(
+            up <= 18.42 && lo < 18.0 && 18.0 <= up && up - lo <= 0.01,
+            "{b:?}"
+        );
+        let h = b.interpolated(&pts, 100.0).unwrap();
+        assert!((h - 18.0).abs() < 1e-9, "{h}");
+        // Only heights above the ceiling computed: the scan starts at 0.
+        let mut pts = vec![(20.0, 50.0)];
+        let b = first_crossing(&mut pts, |v| v < 100.0, 10.0, 18.42, 0.01, |_| Ok(120.0)).unwrap();
+        assert_eq!(b.upper, None);
+        assert_eq!(b.lower, Some(18.42));
     }
 
     #[test]

@@ -595,7 +595,7 @@ pub fn assemble(
     // As `assess` words a regular-wave curve without a limit search.
     let breaking = limit::breaking_height(setup.regular_model.excitation.wave_frequency);
     regular.verdict.push_str(&format!(
-        " (regular waves of this period break at about H = lambda/7 = {breaking:.1} m)"
+        " (regular waves of this period break at H = lambda/7 = {breaking:.2} m)"
     ));
     Ok(Assessment {
         real: Vec::new(),
