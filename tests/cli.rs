@@ -2190,3 +2190,202 @@ fn no_limit_above_the_breaking_height() {
         s["limiting_wave_height_m"]
     );
 }
+
+/// Every `survivability.csv` under `dir` (one per loading condition), sorted.
+fn baselines_under(dir: &Path) -> Vec<PathBuf> {
+    let top = dir.join("survivability.csv");
+    if top.exists() {
+        return vec![top];
+    }
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path().join("survivability.csv"))
+        .filter(|p| p.exists())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn assess_then_check_at_tolerance_zero_passes_on_every_ship() {
+    // Issue 21 item 2, issue 23 item 7. For every ship in ships/ and two small grids, `check
+    // --tolerance 0` against the survivability.csv that `assess` has just written exits 0: the
+    // limit search's heights (bisection heights closer than picture names allow) are recomputed
+    // as search heights, and a file with `[[condition]]` is checked at the condition its
+    // baseline's summary records. Expected deviation: exactly 0 (the same inputs give the same
+    // bits). The irregular-sea ship has no limit search (only its configured Hs rows, which it
+    // recomputes); it runs on two heights to keep the suite fast.
+    let dir = tempfile::tempdir().unwrap();
+    let mut ship_files: Vec<PathBuf> = std::fs::read_dir(ships())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    ship_files.sort();
+    assert!(ship_files.len() >= 5, "{ship_files:?}");
+    let mut checked = 0;
+    let mut with_search_rows = 0;
+    for ship in &ship_files {
+        let stem = ship.file_stem().unwrap().to_str().unwrap().to_string();
+        let irregular = std::fs::read_to_string(ship).unwrap().contains("spectrum");
+        for grid in ["12", "16"] {
+            let out = format!("{stem}-{grid}");
+            let mut args = vec![
+                "assess",
+                ship.to_str().unwrap(),
+                "--grid",
+                grid,
+                "--duration",
+                "100",
+                "--out",
+                &out,
+                "--quiet",
+            ];
+            if irregular {
+                args.extend(["--heights", "0,1.5"]);
+            }
+            let o = run(&args, dir.path());
+            assert!(o.status.success(), "{stem} {grid}: {}", stderr(&o));
+            let baselines = baselines_under(&dir.path().join(&out));
+            assert!(!baselines.is_empty(), "{stem}");
+            for b in baselines {
+                let o = run(
+                    &[
+                        "check",
+                        ship.to_str().unwrap(),
+                        "--baseline",
+                        b.to_str().unwrap(),
+                        "--tolerance",
+                        "0",
+                        "--quiet",
+                        "--json",
+                    ],
+                    dir.path(),
+                );
+                assert!(
+                    o.status.success(),
+                    "{stem} grid {grid} {}: exit {:?}\n{}\n{}",
+                    b.display(),
+                    o.status.code(),
+                    stdout(&o),
+                    stderr(&o)
+                );
+                let j: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+                let (_, rows) = read_csv(&b);
+                let searched = j["search_heights_m"].as_array().unwrap().len();
+                let configured = j["configured_heights_m"].as_array().unwrap().len();
+                // Every row of the baseline compared, 8 columns each (lim included).
+                assert_eq!(configured + searched, rows.len(), "{stem} {}", b.display());
+                assert_eq!(j["deviations"].as_array().unwrap().len(), 8 * rows.len());
+                assert_eq!(j["failures"], 0);
+                with_search_rows += usize::from(searched > 0);
+                checked += 1;
+            }
+        }
+    }
+    // 4 regular-wave ships (box_barge with 3 conditions) and the irregular one, on 2 grids.
+    assert_eq!(checked, 2 * (3 + 4), "{checked}");
+    assert!(with_search_rows >= 2 * 6, "{with_search_rows}");
+}
+
+#[test]
+fn check_accepts_the_bisection_heights_of_the_issue_and_follows_the_condition() {
+    // Issue 21 item 2 as reported: `assess ships/coaster52.toml --grid 30 --heights 0:1:0.5
+    // --duration 150` bisects to 2.40625 and 2.4140625 m (which would share the picture name
+    // basin_H2.41m.png as configured heights); `check` exited 1 on main. Expected: exit 0 and the
+    // report names the configured and the search heights it compared.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52.toml");
+    let s = ship.to_str().unwrap();
+    let o = run(
+        &[
+            "assess",
+            s,
+            "--grid",
+            "30",
+            "--heights",
+            "0:1:0.5",
+            "--duration",
+            "150",
+            "--out",
+            "a",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(
+        &["check", s, "--baseline", "a/survivability.csv", "--quiet"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}\n{}", stdout(&o), stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains("3 configured height(s) (0.000, 0.500, 1.000 m)"),
+        "{text}"
+    );
+    assert!(text.contains("2.406, 2.414"), "{text}");
+    // Issue 23 item 7: box_barge's conditions. By default the condition recorded in the
+    // baseline's summary (exit 0); `--condition` with another condition recomputes that one,
+    // and its survivability differs (exit 3, deviations); `--condition` naming none is exit 1.
+    let barge = ships().join("box_barge.toml");
+    let b = barge.to_str().unwrap();
+    let o = run(
+        &[
+            "assess",
+            b,
+            "--grid",
+            "12",
+            "--duration",
+            "100",
+            "--out",
+            "bb",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let light = "bb/light/survivability.csv";
+    let o = run(&["check", b, "--baseline", light, "--quiet"], dir.path());
+    assert!(o.status.success(), "{}", stdout(&o));
+    assert!(stdout(&o).contains("loading condition \"Light\" (from the baseline's summary.json)"));
+    let o = run(
+        &[
+            "check",
+            b,
+            "--baseline",
+            light,
+            "--quiet",
+            "--condition",
+            "Light",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stdout(&o));
+    let o = run(
+        &[
+            "check",
+            b,
+            "--baseline",
+            light,
+            "--quiet",
+            "--condition",
+            "Full load",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(3), "{}\n{}", stdout(&o), stderr(&o));
+    let o = run(
+        &[
+            "check",
+            b,
+            "--baseline",
+            light,
+            "--quiet",
+            "--condition",
+            "nope",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+}

@@ -8,7 +8,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::load::{apply_overrides, origin, read_table, ship_sha256, to_json};
+use super::load::{apply_overrides, origin, read_table, select_condition, ship_sha256, to_json};
 use crate::basin::BasinCache;
 use crate::cli::CheckArgs;
 use crate::cli::progress::Progress;
@@ -138,6 +138,8 @@ struct CheckOut<'a> {
     ship_file_changed: bool,
     tolerance_pct_points: f64,
     settings_from: &'a str,
+    #[serde(flatten)]
+    compared: &'a Compared<'a>,
     deviations: &'a [Deviation],
     failures: usize,
     /// No value beyond the tolerance (the exit code is 0).
@@ -150,6 +152,8 @@ struct Provenance<'a> {
     ship: Option<&'a str>,
     ship_file: Option<&'a str>,
     ship_sha256: Option<&'a str>,
+    /// The `[[condition]]` the baseline was computed for.
+    condition: Option<&'a str>,
 }
 
 impl<'a> Provenance<'a> {
@@ -159,6 +163,7 @@ impl<'a> Provenance<'a> {
             ship: text(summary.get("ship").and_then(|s| s.get("name"))),
             ship_file: text(summary.get("ship_file")),
             ship_sha256: text(summary.get("ship_sha256")),
+            condition: text(summary.get("condition")),
         }
     }
 }
@@ -177,10 +182,15 @@ fn same_ship(base: &Provenance, baseline: &str, ship: &str, file: &str, sha: &st
     }
 }
 
-/// Copy the grid and integration settings recorded in a `summary.json` into the ship table.
-fn settings_from_summary(table: &mut toml::Table, summary: &serde_json::Value) -> Result<bool> {
+/// Copy the grid and integration settings recorded in a `summary.json` into the ship table;
+/// `None` when it records none, else the heights its limit search added (exactly as computed),
+/// which are not configured heights and stay out of `waves.heights_m`.
+fn settings_from_summary(
+    table: &mut toml::Table,
+    summary: &serde_json::Value,
+) -> Result<Option<Vec<f64>>> {
     let Some(basin) = summary.get("ship").and_then(|s| s.get("basin")) else {
-        return Ok(false);
+        return Ok(None);
     };
     // The `--set KEY=VALUE` of the run that wrote the baseline: the same loading condition.
     if let Some(o) = summary.get("overrides").and_then(|o| o.as_object()) {
@@ -225,8 +235,9 @@ fn settings_from_summary(table: &mut toml::Table, summary: &serde_json::Value) -
             shipfile::set_key(table, key, v)?;
         }
     }
-    // The heights the baseline was computed for (they may have come from `--heights`), with
-    // those its limit search added (recomputed here as plain heights, no search).
+    // The heights the baseline was computed for (they may have come from `--heights`); those its
+    // limit search added are returned apart: bisection heights can be closer than the configured
+    // heights may be (two of them would share a picture name).
     let list = |v: Option<&serde_json::Value>| {
         v.and_then(|h| h.as_array()).and_then(|h| {
             h.iter()
@@ -240,22 +251,93 @@ fn settings_from_summary(table: &mut toml::Table, summary: &serde_json::Value) -
             .and_then(|s| s.get("waves"))
             .and_then(|w| w.get("heights_m")),
     );
-    if let Some(mut values) = heights {
-        let added = list(
-            summary
-                .get("limit_search")
-                .and_then(|s| s.get("added_heights_m")),
-        );
-        values.extend(added.unwrap_or_default());
-        values.sort_by(f64::total_cmp);
-        values.dedup();
+    if let Some(values) = heights {
         shipfile::set_value(
             table,
             "waves.heights_m",
             toml::Value::Array(values.into_iter().map(toml::Value::Float).collect()),
         )?;
     }
-    Ok(true)
+    let added = list(
+        summary
+            .get("limit_search")
+            .and_then(|s| s.get("added_heights_m")),
+    );
+    Ok(Some(added.unwrap_or_default()))
+}
+
+/// Two wave heights are one row: equal to 1e-9 relative (the CSV keeps 15 significant digits).
+fn same_height(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+}
+
+/// `[a, b]` of heights, m, to 3 decimals (all digits when 3 would merge two).
+fn height_list(h: &[f64]) -> String {
+    let short: Vec<String> = h.iter().map(|v| format!("{v:.3}")).collect();
+    let distinct = short.windows(2).all(|w| w[0] != w[1]);
+    if distinct {
+        short.join(", ")
+    } else {
+        h.iter()
+            .map(|v| v.to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
+/// Where the settings come from without a summary.json.
+const NO_SUMMARY: &str = "the ship file (no summary.json beside the baseline; flags override)";
+
+/// Which rows and which loading condition were compared (the JSON output and the report).
+#[derive(Debug, Serialize)]
+struct Compared<'a> {
+    /// The `[[condition]]` recomputed (`None`: the file's own `[hull]`).
+    condition: Option<&'a str>,
+    /// Where the condition came from.
+    condition_from: &'static str,
+    /// The configured heights, m (every one has a row in the baseline).
+    configured_heights_m: Vec<f64>,
+    /// The baseline's other rows, the heights of its limit search, m, recomputed as such.
+    search_heights_m: Vec<f64>,
+    /// Rows of the baseline that cannot be recomputed (search heights in an irregular sea), m.
+    not_compared_heights_m: Vec<f64>,
+}
+
+impl Compared<'_> {
+    fn describe(&self) -> String {
+        let mut s = format!(
+            "compared the rows at the {} configured height(s) ({} m)",
+            self.configured_heights_m.len(),
+            height_list(&self.configured_heights_m)
+        );
+        if !self.search_heights_m.is_empty() {
+            let _ = write!(
+                s,
+                " and at the {} limit-search height(s) of the baseline ({} m)",
+                self.search_heights_m.len(),
+                height_list(&self.search_heights_m)
+            );
+        }
+        if !self.not_compared_heights_m.is_empty() {
+            let _ = write!(
+                s,
+                "; not compared: the {} row(s) at {} m, which are not configured heights and cannot be recomputed in an irregular sea (no limit search there)",
+                self.not_compared_heights_m.len(),
+                height_list(&self.not_compared_heights_m)
+            );
+        }
+        match self.condition {
+            Some(c) => {
+                let _ = write!(
+                    s,
+                    "; loading condition \"{c}\" (from {})",
+                    self.condition_from
+                );
+            }
+            None => s.push_str("; loading condition: the ship file's own `[hull]`"),
+        }
+        s
+    }
 }
 
 /// Run the check.
@@ -273,8 +355,8 @@ pub fn run(args: CheckArgs) -> Result<()> {
         .column("wave_height_m")
         .expect("checked by parse_baseline");
 
-    let mut table = read_table(&args.ship)?;
-    let ship_name = table
+    let root = read_table(&args.ship)?;
+    let ship_name = root
         .get("name")
         .and_then(|v| v.as_str())
         .unwrap_or("ship")
@@ -284,34 +366,67 @@ pub fn run(args: CheckArgs) -> Result<()> {
     let summary = read_summary(&summary_path)?;
     let base = summary.as_ref().map(Provenance::of).unwrap_or_default();
     let changed = same_ship(&base, &name, &ship_name, &origin(&args.ship), &sha)?;
-    let settings_from = match &summary {
-        Some(s) if settings_from_summary(&mut table, s)? => {
-            "the baseline's summary.json (flags override)"
-        }
-        _ => "the ship file (no summary.json beside the baseline; flags override)",
+    // The loading condition: `--condition`, else the one the baseline's summary records.
+    let (condition, condition_from) = match (args.condition.name(), base.condition) {
+        (Some(c), _) => (Some(c), "`--condition`"),
+        (None, Some(c)) => (Some(c), "the baseline's summary.json"),
+        (None, None) => (None, "the ship file"),
     };
-    let mut applied = apply_overrides(&mut table, &args.run, None)?;
+    let mut applied = std::collections::BTreeMap::new();
+    let mut table = select_condition(root, &origin(&args.ship), condition, &mut applied)?;
+    let (settings_from, added) = match &summary {
+        Some(s) => match settings_from_summary(&mut table, s)? {
+            Some(added) => ("the baseline's summary.json (flags override)", added),
+            None => (NO_SUMMARY, Vec::new()),
+        },
+        _ => (NO_SUMMARY, Vec::new()),
+    };
+    applied.extend(apply_overrides(&mut table, &args.run, None)?);
     super::load::apply_sets(&mut table, &args.set.set, &mut applied)?;
     let ship = ship::from_table(table, &origin(&args.ship))
         .map_err(|e| super::load::name_flags(e, &applied))?;
-    let ship_heights = &ship.waves.heights;
-    if ship_heights.len() != heights.len()
-        || ship_heights
-            .iter()
-            .zip(&heights)
-            .any(|(a, b)| (a - b).abs() > 1e-9)
+    let configured = ship.waves.heights.clone();
+    if let Some(&h) = configured
+        .iter()
+        .find(|&&c| !heights.iter().any(|&b| same_height(b, c)))
     {
         return Err(input_err!(
-            "`{name}` has wave heights {heights:?} m but the settings ({settings_from}) give {ship_heights:?} m; a baseline must be for the same heights"
+            "`{name}` has no row at the configured wave height {h} m: it has wave heights {heights:?} m but the settings ({settings_from}) give {configured:?} m; a baseline must be for the same heights"
         ));
     }
+    // The baseline's other rows are limit-search heights: recomputed as the search computed
+    // them (at the exact heights summary.json records) in regular waves; an irregular sea has
+    // no search, so such rows cannot be recomputed there and are only listed.
+    let irregular = ship.waves.spectrum.is_irregular();
+    let mut search_heights = Vec::new();
+    let mut not_compared = Vec::new();
+    for &b in heights
+        .iter()
+        .filter(|&&b| !configured.iter().any(|&c| same_height(b, c)))
+    {
+        if irregular {
+            not_compared.push(b);
+        } else {
+            let exact = added.iter().copied().find(|&a| same_height(a, b));
+            search_heights.push(exact.unwrap_or(b));
+        }
+    }
     let model = super::load::build_model(&ship, &args.ship)?;
-    let progress = Progress::new(assess::basin_requests(&ship) as u64, args.run.quiet);
+    let progress = Progress::new(
+        (assess::basin_requests(&ship) + search_heights.len()) as u64,
+        args.run.quiet,
+    );
     let mut cache = BasinCache::with_options(args.run.basin_options());
-    let result = assess::assess(&ship, &model, &mut cache, &progress, None);
+    let result = assess::assess_at(&ship, &model, &mut cache, &progress, &search_heights);
     progress.finish();
     let a = result?;
-
+    let compared = Compared {
+        condition,
+        condition_from,
+        configured_heights_m: configured,
+        search_heights_m: search_heights,
+        not_compared_heights_m: not_compared,
+    };
     let deviations = compare(&baseline, &a.survivability, args.tolerance);
     let failures = deviations.iter().filter(|d| !d.ok).count();
     if args.json {
@@ -329,6 +444,7 @@ pub fn run(args: CheckArgs) -> Result<()> {
                 ship_file_changed: changed,
                 tolerance_pct_points: args.tolerance,
                 settings_from,
+                compared: &compared,
                 deviations: &deviations,
                 failures,
                 pass: failures == 0,
@@ -343,6 +459,7 @@ pub fn run(args: CheckArgs) -> Result<()> {
             );
         }
         print!("{}", report(&deviations, args.tolerance, settings_from));
+        println!("{}", compared.describe());
     }
     if failures > 0 {
         return Err(Error::Deviation(format!(
@@ -382,8 +499,16 @@ pub fn compare(
 ) -> Vec<Deviation> {
     let columns: Vec<Option<Vec<f64>>> = COLUMNS.iter().map(|c| baseline.column(c)).collect();
     let imo_area = baseline.column("safe_area_imo").unwrap_or_default();
+    let heights = baseline.column("wave_height_m").unwrap_or_default();
     let mut out = Vec::new();
-    for (i, r) in now.rows.iter().enumerate() {
+    for r in &now.rows {
+        // The baseline's row at this height (rows are matched by height, not position).
+        let Some(i) = heights
+            .iter()
+            .position(|&h| same_height(h, r.wave_height_m))
+        else {
+            continue;
+        };
         for (k, (column, current)) in COLUMNS.iter().zip(r.values()).enumerate().skip(1) {
             let Some(base) = columns[k].as_ref().map(|c| c[i]) else {
                 continue;

@@ -496,6 +496,7 @@ pub struct MergeArgs {
 
 /// `capsize check`.
 #[derive(Debug, Args)]
+#[command(mut_arg("condition", |a| a.help("Recompute this `[[condition]]` of the file (by name); default: the condition recorded in the baseline's summary.json, else the file's own `[hull]`")))]
 pub struct CheckArgs {
     /// Ship file.
     pub ship: PathBuf,
@@ -520,6 +521,9 @@ pub struct CheckArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub set: SetFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub condition: OneConditionFlag,
 }
 
 /// `capsize kg-limit`.

@@ -193,6 +193,37 @@ pub fn assess(
     monitor: &dyn Monitor,
     search: Option<SearchSettings>,
 ) -> Result<Assessment> {
+    assess_with(ship, model, cache, monitor, search, &[])
+}
+
+/// [`assess`] without a search, with survivability rows also at `extra` heights (regular waves
+/// only): the heights a limit search of an earlier run added, computed exactly as that search
+/// computed them (`check` recomputes a baseline this way). An irregular sea has no search
+/// heights; `extra` must then be empty.
+pub fn assess_at(
+    ship: &Ship,
+    model: &RollModel,
+    cache: &mut BasinCache,
+    monitor: &dyn Monitor,
+    extra: &[f64],
+) -> Result<Assessment> {
+    if !extra.is_empty() && ship.waves.spectrum.is_irregular() {
+        return Err(crate::input_err!(
+            "an irregular sea has no limit-search heights to recompute ({} given)",
+            extra.len()
+        ));
+    }
+    assess_with(ship, model, cache, monitor, None, extra)
+}
+
+fn assess_with(
+    ship: &Ship,
+    model: &RollModel,
+    cache: &mut BasinCache,
+    monitor: &dyn Monitor,
+    search: Option<SearchSettings>,
+    extra: &[f64],
+) -> Result<Assessment> {
     let grid = grid_of(ship, model);
     let integ = integration_of(ship);
     let heights = &ship.waves.heights;
@@ -201,7 +232,8 @@ pub fn assess(
         .last()
         .copied()
         .unwrap_or(0.0)
-        .max(if search.is_some() { breaking } else { 0.0 });
+        .max(if search.is_some() { breaking } else { 0.0 })
+        .max(extra.iter().copied().fold(0.0, f64::max));
 
     if ship.waves.spectrum.is_irregular() {
         return spectral::assess(ship, model, cache, monitor, search.is_some());
@@ -282,6 +314,19 @@ pub fn assess(
         .zip(real.iter().zip(&imo))
         .map(|(&h, (r, i))| row_of(h, r, i))
         .collect();
+    for &h in extra.iter().filter(|h| !heights.contains(h)) {
+        monitor.more_units(match ship.imo.reference {
+            Reference::Calm => 1,
+            Reference::SameWaves => 2,
+        });
+        let r = request(Which::Real, h, cache)?;
+        let i = match ship.imo.reference {
+            Reference::Calm => Arc::clone(&imo_calm),
+            Reference::SameWaves => request(Which::Imo, h, cache)?,
+        };
+        rows.push(row_of(h, &r, &i));
+    }
+    rows.sort_by(|a, b| a.wave_height_m.total_cmp(&b.wave_height_m));
 
     let found = match search {
         None => None,
