@@ -42,6 +42,8 @@ struct Summary<'a> {
     weather: Option<&'a WeatherReport>,
     survivability: &'a crate::study::survival::Survivability,
     limiting_wave_height_m: Option<f64>,
+    /// How far the limit can move with the grid, m (`limit_search.limit_uncertainty_m`).
+    limit_uncertainty_m: Option<f64>,
     zero_survivability_height_m: Option<f64>,
     limit_search: Option<&'a assess::LimitSearch>,
     verdict: &'a str,
@@ -301,6 +303,7 @@ pub(crate) fn write_outputs(o: &Outputs, out: &Path) -> Result<Done> {
         weather: model.weather.as_ref(),
         survivability: &a.survivability,
         limiting_wave_height_m: a.survivability.limiting_height,
+        limit_uncertainty_m: a.search.as_ref().and_then(|s| s.limit_uncertainty_m),
         zero_survivability_height_m: a.survivability.zero_height,
         limit_search: a.search.as_ref(),
         verdict: &a.survivability.verdict,

@@ -26,11 +26,11 @@ use crate::report::plot;
 use crate::ship::{self, file as shipfile};
 use crate::study::shard::{self, Header, Merged, Partial, Shard, Timing};
 use crate::study::sweep::{self, Case, CaseResult, SweepAxis, SweepStudy};
-use crate::study::{assess, survival};
+use crate::study::{assess, limit, survival};
 use crate::{Result, input_err};
 
 /// The columns of `sweep_limits.csv` after the swept keys.
-pub const LIMIT_COLUMNS: &str = "limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m";
+pub const LIMIT_COLUMNS: &str = "limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m,limit_uncertainty_m";
 
 /// The command name partial results of a sweep carry.
 pub const COMMAND: &str = "sweep";
@@ -295,7 +295,7 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
         let s = c.search.as_ref();
         let _ = writeln!(
             limits,
-            "{values}{},{},{},{},{},{},{},{}",
+            "{values}{},{},{},{},{},{},{},{},{}",
             fmt(c.limiting_wave_height_m),
             fmt(c.zero_survivability_height_m),
             c.criteria_pass,
@@ -304,11 +304,21 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
             fmt(s.map(|s| s.tolerance_m)),
             s.map_or(String::new(), |s| s.basins.to_string()),
             fmt(s.map(|s| s.breaking_height_m)),
+            fmt(s.and_then(|s| s.limit_uncertainty_m)),
         );
         // Without a level: "breaks" when the search reached the breaking height, else "not
         // reached" (within the configured heights).
+        let undefined = s.and_then(|s| s.undefined_from_m);
+        let uncertainty = s.and_then(|s| s.limit_uncertainty_m);
+        let shown_limit = |h: Option<f64>| match h {
+            Some(h) if uncertainty.is_some() => limit::with_uncertainty(h, uncertainty),
+            _ => String::new(),
+        };
         let shown = |h: Option<f64>| match (h, searched) {
             (Some(h), _) => format!("{h:.3}"),
+            (None, true) if undefined.is_some() => {
+                format!("undef >= {:.2}", undefined.unwrap_or_default())
+            }
             (None, true) => "none < H_b".to_string(),
             (None, false) => "not reached".to_string(),
         };
@@ -316,7 +326,10 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
             table,
             "{:<48} {:>14} {:>12} {:>12} {:>9}",
             c.label,
-            shown(c.limiting_wave_height_m),
+            match shown_limit(c.limiting_wave_height_m) {
+                l if l.is_empty() => shown(c.limiting_wave_height_m),
+                l => l,
+            },
             shown(c.zero_survivability_height_m),
             s.map_or("-".to_string(), |s| format!("{:.2}", s.breaking_height_m)),
             if c.criteria_pass { "PASS" } else { "FAIL" }

@@ -117,8 +117,23 @@ pub struct LimitSearch {
     pub zero_upper_m: Option<f64>,
     /// Heights above the limit where mean is back at >= 100 % (survivability not monotone in H).
     pub recoveries_m: Vec<f64>,
+    /// No crossing found, and survivability undefined (the IMO minimum ship has no safe cell)
+    /// from this height, where the scan stopped, m: no verdict from there up.
+    pub undefined_from_m: Option<f64>,
     /// Heights the search added to the configured ones, m, in increasing order.
     pub added_heights_m: Vec<f64>,
+    /// How far the limit can move with the grid, m (docs/method.md, "Resolution of a limit"):
+    /// the mean at the limit recomputed on a grid with half the cells along each axis differs
+    /// from 100 % by delta; this is the distance from the limit to where the mean curve leaves
+    /// 100 +- delta. `None` without a limit (or when the coarse mean is undefined).
+    pub limit_uncertainty_m: Option<f64>,
+    /// The mean survivability at the limit on the coarse grid, %.
+    pub resolution_coarse_mean_pct: Option<f64>,
+    /// The error delta given to every mean of the curve, percentage points: |coarse mean -
+    /// 100| plus 100 / (IMO safe cells on the coarse grid).
+    pub resolution_delta_pct: Option<f64>,
+    /// The coarse grid (roll x rate cells).
+    pub resolution_coarse_grid: Option<[usize; 2]>,
     /// How the limit is defined.
     pub rule: String,
     /// The refined limiting height (interpolated inside the bracket), m.
@@ -279,6 +294,9 @@ fn assess_with(
     };
 
     let imo_calm = request(Which::Imo, 0.0, cache)?;
+    if let Some(why) = survival::undefined_reference(&imo_calm, &grid, model) {
+        return Err(crate::input_err!("{why}"));
+    }
     let real_calm = request(Which::Real, 0.0, cache)?;
     let mut real = Vec::with_capacity(heights.len());
     let mut imo = Vec::with_capacity(heights.len());
@@ -361,14 +379,49 @@ fn assess_with(
                 limit::Bracket {
                     lower: limit.lower,
                     upper: None,
+                    undefined: limit.undefined,
                 }
+            };
+            // The limit's resolution: the mean at the limit on a grid twice as coarse; its
+            // distance from 100 % is the grid error, carried to heights along the fine curve.
+            let refined = limit.interpolated(&points, 100.0);
+            let resolution = match refined {
+                Some(l) => {
+                    let coarse = limit::coarse_grid(&grid);
+                    let get = |which: Which, h: f64, cache: &mut BasinCache| {
+                        coarse_request(&records, model, which, h, &coarse, &integ, cache, monitor)
+                    };
+                    monitor.more_units(2);
+                    let real_c = get(Which::Real, l, cache)?;
+                    let imo_c = match ship.imo.reference {
+                        Reference::Calm => get(Which::Imo, 0.0, cache)?,
+                        Reference::SameWaves => get(Which::Imo, l, cache)?,
+                    };
+                    let mean_c = survival::row(l, &real_c, &imo_c, &real_c, 0.0).mean_pct;
+                    // Plus one coarse cell's share of the reference: the coarse mean cannot
+                    // resolve less, so a coarse mean that happens to equal 100 % is no proof.
+                    let delta = (mean_c - 100.0).abs() + 100.0 / imo_c.safe_cells as f64;
+                    let half = 0.5 * (limit.upper.unwrap_or(l) - limit.lower.unwrap_or(l));
+                    Some(Resolution {
+                        coarse_mean_pct: mean_c,
+                        delta_pct: delta,
+                        uncertainty_m: delta
+                            .is_finite()
+                            .then(|| limit::uncertainty(&points, l, 100.0, delta, breaking, half)),
+                        coarse_grid: [coarse.n_phi, coarse.n_rate],
+                    })
+                }
+                None => None,
             };
             let mut added: Vec<f64> = extra.iter().map(|r| r.wave_height_m).collect();
             added.sort_by(f64::total_cmp);
             rows.extend(extra);
             rows.sort_by(|a, b| a.wave_height_m.total_cmp(&b.wave_height_m));
-            let refined = limit.interpolated(&points, 100.0);
             Some(LimitSearch {
+                limit_uncertainty_m: resolution.as_ref().and_then(|r| r.uncertainty_m),
+                resolution_coarse_mean_pct: resolution.as_ref().map(|r| r.coarse_mean_pct),
+                resolution_delta_pct: resolution.as_ref().map(|r| r.delta_pct),
+                resolution_coarse_grid: resolution.as_ref().map(|r| r.coarse_grid),
                 lower_m: limit.lower,
                 upper_m: limit.upper,
                 tolerance_m: tol,
@@ -377,6 +430,7 @@ fn assess_with(
                 scan_step_m: step,
                 zero_lower_m: zero.lower,
                 zero_upper_m: zero.upper,
+                undefined_from_m: limit.undefined,
                 recoveries_m: refined
                     .map(|l| limit::recoveries(&points, l, below))
                     .unwrap_or_default(),
@@ -390,6 +444,23 @@ fn assess_with(
         }
     };
 
+    if let Some(s) = &found {
+        if let (Some(u), Some(h)) = (s.limit_uncertainty_m, s.limiting_height) {
+            if u > 10.0 * s.tolerance_m {
+                warnings.push(format!(
+                    "the limiting height {} m is resolved only to +- {u:.2} m by the {}x{} grid (more than 10 times `--height-tolerance` {} m): on a grid of {}x{} cells the mean at the limit is {:.2} % instead of 100 % (with one coarse cell, an error of {:.2} percentage points), and the mean curve stays within that distance of 100 % over this range of heights; refine `basin.grid` before relying on the limit",
+                    limit::with_uncertainty(h, Some(u)),
+                    grid.n_phi,
+                    grid.n_rate,
+                    s.tolerance_m,
+                    s.resolution_coarse_grid.map_or(0, |g| g[0]),
+                    s.resolution_coarse_grid.map_or(0, |g| g[1]),
+                    s.resolution_coarse_mean_pct.unwrap_or(f64::NAN),
+                    s.resolution_delta_pct.unwrap_or(f64::NAN),
+                ));
+            }
+        }
+    }
     let mut survivability = Survivability::new(rows);
     match &found {
         Some(s) => {
@@ -422,6 +493,49 @@ fn assess_with(
         warnings,
         sea: None,
     })
+}
+
+/// The resolution estimate of a limit.
+struct Resolution {
+    coarse_mean_pct: f64,
+    delta_pct: f64,
+    uncertainty_m: Option<f64>,
+    coarse_grid: [usize; 2],
+}
+
+/// A basin of the resolution estimate, on the coarse grid, recorded like every other basin
+/// (ship "real-coarse" or "imo-coarse").
+#[allow(clippy::too_many_arguments)]
+fn coarse_request(
+    records: &RefCell<Vec<BasinRecord>>,
+    model: &RollModel,
+    which: Which,
+    h: f64,
+    grid: &Grid,
+    integ: &Integration,
+    cache: &mut BasinCache,
+    monitor: &dyn Monitor,
+) -> Result<Arc<Basin>> {
+    monitor.message(&format!("{} ship, H = {h:.3} m, coarse grid", which.id()));
+    let eq = model.equation(which, h);
+    let (b, seconds, reused) = cache.get(&eq, grid, integ, monitor)?;
+    records.borrow_mut().push(BasinRecord {
+        wave_height_m: h,
+        ship: match which {
+            Which::Real => "real-coarse",
+            Which::Imo => "imo-coarse",
+        },
+        safe_cells: b.safe_cells,
+        cells: b.safe.len(),
+        safe_area: b.safe_area(),
+        point_steps: b.point_steps,
+        dt_s: b.integration.dt,
+        seconds,
+        reused,
+        key: basin::cache::cache_key(&eq, grid, integ),
+    });
+    monitor.unit_done();
+    Ok(b)
 }
 
 /// The distinct basins requested from `records[before..]` that none of `records[..before]` is:
@@ -485,6 +599,13 @@ pub fn calm_water_explanation(model: &RollModel, survivability: &Survivability) 
 fn search_verdict(s: &LimitSearch, surv: &Survivability) -> String {
     let b = s.breaking_height_m;
     let mut v = match (s.lower_m, s.upper_m, surv.limiting_height) {
+        (lower, None, _) if s.undefined_from_m.is_some() => format!(
+            "undefined: survivability cannot be computed from H = {:.3} m, where the IMO minimum ship (the reference) has no safe cell, so no verdict is given from there up{}; regular waves of this period break at H = lambda/7 = {b:.2} m",
+            s.undefined_from_m.unwrap_or_default(),
+            lower.map_or(String::new(), |l| format!(
+                " (mean >= 100 % up to H = {l:.3} m)"
+            ))
+        ),
         (_, None, _) => format!(
             "survives every non-breaking regular wave of this period: mean >= 100 % up to the breaking height H = lambda/7 = {b:.2} m"
         ),
@@ -492,8 +613,13 @@ fn search_verdict(s: &LimitSearch, surv: &Survivability) -> String {
             "mean survivability is below 100 % already at the lowest height computed (H = {u:.3} m)"
         ),
         (Some(lo), Some(up), Some(h)) => format!(
-            "survives (mean >= 100 %) up to H = {h:.2} m (first crossing of 100 % in an upward scan, bisected to {} m: >= 100 % at {lo:.3} m, < 100 % at {up:.3} m); regular waves of this period break at H = lambda/7 = {b:.2} m",
-            s.tolerance_m
+            "survives (mean >= 100 %) up to H = {} m (first crossing of 100 % in an upward scan, bisected to {} m: >= 100 % at {lo:.3} m, < 100 % at {up:.3} m{}); regular waves of this period break at H = lambda/7 = {b:.2} m",
+            limit::with_uncertainty(h, s.limit_uncertainty_m),
+            s.tolerance_m,
+            s.limit_uncertainty_m.map_or(String::new(), |u| format!(
+                "; +- {u:.*} m is how far the limit can move with the grid",
+                limit::decimals(Some(u))
+            ))
         ),
         (Some(_), Some(up), None) => format!("mean falls below 100 % at H = {up:.3} m"),
     };

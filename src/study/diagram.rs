@@ -289,6 +289,9 @@ pub fn row(
         Ok(b)
     };
     let imo_calm = get(Which::Imo, 0.0, cache)?;
+    if let Some(why) = survival::undefined_reference(&imo_calm, &grid, model) {
+        return Err(crate::input_err!("{why}"));
+    }
     let real_calm = get(Which::Real, 0.0, cache)?;
     // (mean %, GIM) at H.
     let measure = |h: f64, cache: &mut BasinCache| -> Result<(f64, f64)> {

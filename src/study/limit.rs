@@ -41,6 +41,11 @@ pub struct Bracket {
     /// Lowest height where it was crossed, m (`None` when not crossed up to the ceiling).
     #[serde(rename = "upper_m")]
     pub upper: Option<f64>,
+    /// With no crossing: the lowest height where the value is undefined (NaN), where the scan
+    /// stopped, m. The search then says nothing from there up: "not crossed up to the
+    /// ceiling" would be a verdict read from NaN.
+    #[serde(rename = "undefined_from_m")]
+    pub undefined: Option<f64>,
 }
 
 impl Bracket {
@@ -114,7 +119,8 @@ pub fn first_crossing(
                 h = ceiling;
             }
             let v = add(points, h)?;
-            if v.is_finite() && crossed(v) {
+            // An undefined value ends the scan: nothing above it can be claimed.
+            if !v.is_finite() || crossed(v) {
                 break;
             }
         }
@@ -122,13 +128,17 @@ pub fn first_crossing(
     }
     let Some(i) = at else {
         let n = below_ceiling(points);
+        // The lowest undefined height: no claim at or above it.
+        let undefined = points[..n].iter().find(|p| !p.1.is_finite()).map(|p| p.0);
+        let lower = points[..n]
+            .iter()
+            .rev()
+            .find(|p| p.1.is_finite() && undefined.is_none_or(|u| p.0 < u))
+            .map(|p| p.0);
         return Ok(Bracket {
-            lower: points[..n]
-                .iter()
-                .rev()
-                .find(|p| p.1.is_finite())
-                .map(|p| p.0),
+            lower,
             upper: None,
+            undefined,
         });
     };
     let mut upper = points[i].0;
@@ -141,6 +151,7 @@ pub fn first_crossing(
         return Ok(Bracket {
             lower: None,
             upper: Some(upper),
+            undefined: None,
         });
     };
     while upper - lower > tolerance {
@@ -161,7 +172,91 @@ pub fn first_crossing(
     Ok(Bracket {
         lower: Some(lower),
         upper: Some(upper),
+        undefined: None,
     })
+}
+
+/// Coarsening factor of the grid that estimates a limit's resolution: half the cells along
+/// each axis (docs/method.md, "Resolution of a limit").
+pub const COARSE_FACTOR: usize = 2;
+
+/// The grid of the resolution estimate: `grid` with [`COARSE_FACTOR`] times fewer cells along
+/// each axis (at least 2), over the same window.
+pub fn coarse_grid(grid: &crate::basin::Grid) -> crate::basin::Grid {
+    crate::basin::Grid {
+        n_phi: (grid.n_phi / COARSE_FACTOR).max(2),
+        n_rate: (grid.n_rate / COARSE_FACTOR).max(2),
+        ..*grid
+    }
+}
+
+/// How far a crossing of `level` at `limit` can move when every value of the curve carries an
+/// error of `delta` (docs/method.md, "Resolution of a limit"): the curve through `points`
+/// (piecewise linear, undefined values skipped) is followed from `limit` downward until it
+/// rises above `level + delta` and upward until it falls below `level - delta`; the
+/// uncertainty is the larger distance from `limit` to those heights, at least `half_bracket`.
+/// A curve that never leaves the band below the limit gives the distance to the lowest height
+/// computed, one that never leaves it above gives the distance to `ceiling` (the breaking
+/// height): a flat curve near the level puts the limit anywhere along it.
+pub fn uncertainty(
+    points: &[(f64, f64)],
+    limit: f64,
+    level: f64,
+    delta: f64,
+    ceiling: f64,
+    half_bracket: f64,
+) -> f64 {
+    let finite: Vec<(f64, f64)> = points
+        .iter()
+        .copied()
+        .filter(|p| p.1.is_finite() && p.0 <= ceiling)
+        .collect();
+    let cross = |a: (f64, f64), b: (f64, f64), v: f64| {
+        if a.1 == b.1 {
+            b.0
+        } else {
+            a.0 + ((v - a.1) / (b.1 - a.1)).clamp(0.0, 1.0) * (b.0 - a.0)
+        }
+    };
+    // Downward from (limit, level).
+    let mut prev = (limit, level);
+    let mut low = finite.first().map_or(limit, |p| p.0.min(limit));
+    for &p in finite.iter().rev().filter(|p| p.0 < limit) {
+        if p.1 > level + delta {
+            low = cross(prev, p, level + delta);
+            break;
+        }
+        prev = p;
+    }
+    // Upward.
+    let mut prev = (limit, level);
+    let mut high = ceiling.max(limit);
+    for &p in finite.iter().filter(|p| p.0 > limit) {
+        if p.1 < level - delta {
+            high = cross(prev, p, level - delta);
+            break;
+        }
+        prev = p;
+    }
+    (limit - low).max(high - limit).max(half_bracket)
+}
+
+/// Decimals to print a height with an uncertainty `u`, m: down to the uncertainty's first
+/// significant digit, at most 2 (centimetres) and at least 0.
+pub fn decimals(u: Option<f64>) -> usize {
+    match u {
+        Some(u) if u.is_finite() && u > 0.0 => (-u.log10().floor()).clamp(0.0, 2.0) as usize,
+        _ => 2,
+    }
+}
+
+/// `h` m, with its uncertainty when known: "5.0 +- 0.7" (decimals from [`decimals`]).
+pub fn with_uncertainty(h: f64, u: Option<f64>) -> String {
+    let d = decimals(u);
+    match u {
+        Some(u) if u.is_finite() => format!("{h:.d$} +- {u:.d$}"),
+        _ => format!("{h:.d$}"),
+    }
 }
 
 /// Heights above `limit` where the measure is back on the uncrossed side: survivability that is
@@ -236,7 +331,8 @@ mod tests {
             b,
             Bracket {
                 lower: Some(3.5),
-                upper: None
+                upper: None,
+                undefined: None
             }
         );
         assert_eq!(
@@ -288,7 +384,8 @@ mod tests {
             b,
             Bracket {
                 lower: Some(18.42),
-                upper: None
+                upper: None,
+                undefined: None
             }
         );
         assert_eq!(evaluated, vec![18.42]);
@@ -309,6 +406,58 @@ mod tests {
         let b = first_crossing(&mut pts, |v| v < 100.0, 10.0, 18.42, 0.01, |_| Ok(120.0)).unwrap();
         assert_eq!(b.upper, None);
         assert_eq!(b.lower, Some(18.42));
+    }
+
+    #[test]
+    fn an_undefined_value_ends_the_scan_without_a_verdict() {
+        // Issue 23 item 2: the measure is 120 (never crossed) up to 2.5 and undefined (NaN, an
+        // empty reference basin) from 3; the scan in steps of 1 from 1 evaluates 2 and 3 and
+        // stops. Expected: no crossing, lower 2, undefined from 3, nothing above 3 evaluated.
+        let f = |h: f64| if h < 2.5 { 120.0 } else { f64::NAN };
+        let mut pts = vec![(0.0, 150.0), (1.0, 140.0)];
+        let b = first_crossing(&mut pts, |v| v < 100.0, 1.0, 10.0, 0.1, |h| Ok(f(h))).unwrap();
+        assert_eq!(
+            b,
+            Bracket {
+                lower: Some(2.0),
+                upper: None,
+                undefined: Some(3.0)
+            }
+        );
+        assert_eq!(pts.last().unwrap().0, 3.0);
+    }
+
+    #[test]
+    fn the_uncertainty_of_a_limit_follows_the_slope_and_the_flatness_of_the_curve() {
+        // A straight curve 150 - 20 H crosses 100 at 2.5 with slope -20 %/m: an error of 1 % in
+        // the values moves the limit by 1/20 = 0.05 m either way (expected 0.05, to 1e-12).
+        let pts: Vec<(f64, f64)> = [0.0, 1.0, 2.0, 3.0, 4.0]
+            .iter()
+            .map(|&h| (h, 150.0 - 20.0 * h))
+            .collect();
+        let u = uncertainty(&pts, 2.5, 100.0, 1.0, 7.0, 0.005);
+        assert!((u - 0.05).abs() < 1e-12, "{u}");
+        // Flat near 100 %: within 0.6 points of 100 from 0 to 6 m, then falling 10 %/m; limit
+        // at 6 m, error 1 %. Downward the curve never leaves 100 +- 1: the limit can be anywhere
+        // down to 0 (6 m); upward it leaves 99 at 6.1 m. Expected 6 m.
+        let flat = vec![
+            (0.0, 100.6),
+            (2.0, 100.4),
+            (4.0, 100.5),
+            (6.0, 100.0),
+            (8.0, 80.0),
+        ];
+        let u = uncertainty(&flat, 6.0, 100.0, 1.0, 14.0, 0.005);
+        assert!((u - 6.0).abs() < 1e-12, "{u}");
+        // No error: half the bracket.
+        assert_eq!(uncertainty(&pts, 2.5, 100.0, 0.0, 7.0, 0.005), 0.005);
+        // Never leaving the band above: up to the ceiling 3.0 (0.5 m above the limit).
+        let u = uncertainty(&pts[..3], 2.5, 100.0, 100.0, 3.0, 0.0);
+        assert!((u - 2.5).abs() < 1e-12, "{u}"); // down to 0: 2.5 m
+        assert_eq!(with_uncertainty(5.004, Some(0.7)), "5.0 +- 0.7");
+        assert_eq!(with_uncertainty(2.4871, Some(0.03)), "2.49 +- 0.03");
+        assert_eq!(with_uncertainty(12.4, Some(3.2)), "12 +- 3");
+        assert_eq!(with_uncertainty(2.4871, None), "2.49");
     }
 
     #[test]

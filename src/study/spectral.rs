@@ -194,6 +194,9 @@ pub fn calm(
         Ok(b)
     };
     let imo = get(Which::Imo)?;
+    if let Some(why) = survival::undefined_reference(&imo, &setup.grid, model) {
+        return Err(crate::input_err!("{why}"));
+    }
     let real = get(Which::Real)?;
     Ok(Calm { imo, real, records })
 }

@@ -145,6 +145,35 @@ pub fn row(
     }
 }
 
+/// Why every survivability percentage is undefined, or `None` when it is not: the reference, the
+/// IMO minimum ship's calm basin, has no safe cell, so each A(S_ship) / A(S_imo) is 0/0. Such a
+/// run must end in an error naming the cause and the key (issue: NaN never becomes a verdict);
+/// a reference that is empty only in waves (`same-waves`) leaves its heights undefined instead.
+pub fn undefined_reference(
+    imo_calm: &Basin,
+    grid: &basin::Grid,
+    model: &crate::roll::RollModel,
+) -> Option<String> {
+    if imo_calm.safe_cells > 0 {
+        return None;
+    }
+    let [p0, p1] = grid.phi_range;
+    let [r0, r1] = grid.rate_range;
+    let cause = if !(p0 <= 0.0 && 0.0 <= p1) || !(r0 <= 0.0 && 0.0 <= r1) {
+        format!(
+            "the basin window, roll [{p0}, {p1}] rad x rate [{r0}, {r1}] rad/s (`basin.roll_range_rad`, `basin.rate_range_rad_s`), does not contain the upright state (0, 0), so no cell of it can stay upright; give ranges around 0 (or \"auto\")"
+        )
+    } else {
+        let (b1, b2) = (model.damping.b1.value, model.damping.b2.value);
+        format!(
+            "every cell of the window roll [{p0}, {p1}] rad x rate [{r0}, {r1}] rad/s capsizes in calm water, which a ship with positive stability does not do; the roll damping B1 = {b1:e} N m s/rad, B2 = {b2:e} N m s^2/rad^2 (`roll.linear_damping`, `roll.quadratic_damping`, `roll.damping_ratio`, or the Ikeda estimate from `hull`) is the likely cause: a damping this large makes the RK4 step unstable (`basin.time_step_s`) or the arithmetic overflow"
+        )
+    };
+    Some(format!(
+        "survivability is undefined: the IMO minimum ship has no safe cell in calm water, so every percentage of its safe area is 0/0; {cause}"
+    ))
+}
+
 /// Radius of the largest disc around the upright state (0, 0) that touches no capsized cell, in
 /// normalised coordinates (phi / phi_scale, rate / rate_scale): the distance to the nearest
 /// point of any capsized cell, so 0 when a cell at the origin capsizes (and for an empty basin).

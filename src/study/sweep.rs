@@ -174,6 +174,12 @@ pub struct CaseSearch {
     pub breaking_height_m: f64,
     /// Heights above the limit where mean is back at >= 100 % (not monotone in H), m.
     pub recoveries_m: Vec<f64>,
+    /// No crossing, and survivability undefined from this height (an empty reference basin), m.
+    #[serde(default)]
+    pub undefined_from_m: Option<f64>,
+    /// How far the limit can move with the grid, m (`limit_uncertainty_m` of `assess`).
+    #[serde(default)]
+    pub limit_uncertainty_m: Option<f64>,
 }
 
 impl From<&assess::LimitSearch> for CaseSearch {
@@ -185,6 +191,8 @@ impl From<&assess::LimitSearch> for CaseSearch {
             basins: s.basins,
             breaking_height_m: s.breaking_height_m,
             recoveries_m: s.recoveries_m.clone(),
+            undefined_from_m: s.undefined_from_m,
+            limit_uncertainty_m: s.limit_uncertainty_m,
         }
     }
 }
