@@ -616,7 +616,12 @@ fn sweep_with_an_empty_reference_reports_undefined_survivability() {
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let csv = std::fs::read_to_string(dir.path().join("w/sweep.csv")).unwrap();
-    assert!(csv.lines().nth(1).unwrap().contains("NaN"), "{csv}");
+    // The rows at the configured 50 and 80 m (above the breaking height, so the limit search
+    // scans from 0 to it and adds those rows first) are the undefined ones.
+    assert!(
+        csv.lines().filter(|l| l.contains("NaN")).count() == 2,
+        "{csv}"
+    );
     assert_eq!(
         png_size(&dir.path().join("w/sweep.png")),
         capsize::report::plot::CHART_SIZE
@@ -2388,4 +2393,234 @@ fn check_accepts_the_bisection_heights_of_the_issue_and_follows_the_condition() 
         dir.path(),
     );
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+}
+
+#[test]
+fn undefined_survivability_is_never_a_verdict() {
+    // Issue 23 item 2. Each trigger empties the IMO minimum ship's calm basin, so every
+    // percentage is 0/0. On main `assess` said "survives (mean >= 100 %)", `sweep` "none < H_b"
+    // and `diagram` "survives every non-breaking regular wave", exit 0. Expected now: exit 1, the
+    // message says survivability is undefined and names the key of the cause, and nothing says
+    // "survives".
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster45.toml");
+    let s = ship.to_str().unwrap();
+    let window = std::fs::read_to_string(&ship).unwrap().replace(
+        "roll_range_rad = [-2.0, 2.0]",
+        "roll_range_rad = [1.4, 2.0]",
+    );
+    assert!(window.contains("[1.4, 2.0]"));
+    let shifted = dir.path().join("window.toml");
+    std::fs::write(&shifted, window).unwrap();
+    let small = ["--grid", "12", "--duration", "100", "--quiet"];
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec![
+                "assess",
+                s,
+                "--set",
+                "roll.linear_damping=1e300",
+                "--out",
+                "a1",
+            ],
+            "`roll.linear_damping`",
+        ),
+        (
+            vec![
+                "assess",
+                s,
+                "--set",
+                "roll.quadratic_damping=1e12",
+                "--out",
+                "a2",
+            ],
+            "`roll.quadratic_damping`",
+        ),
+        (
+            vec!["assess", shifted.to_str().unwrap(), "--out", "a3"],
+            "`basin.roll_range_rad`",
+        ),
+        (
+            vec![
+                "sweep",
+                s,
+                "--set",
+                "roll.quadratic_damping=1e12",
+                "--out",
+                "s1",
+            ],
+            "`roll.quadratic_damping`",
+        ),
+        (
+            vec![
+                "diagram",
+                s,
+                "--set",
+                "roll.linear_damping=1e300",
+                "--periods",
+                "5,6",
+                "--out",
+                "d1",
+            ],
+            "`roll.linear_damping`",
+        ),
+    ];
+    for (mut args, key) in cases {
+        args.extend(small);
+        let o = run(&args, dir.path());
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(e.contains("survivability is undefined"), "{args:?}: {e}");
+        assert!(e.contains(key), "{args:?}: {e}");
+        assert!(!stdout(&o).contains("survives"), "{args:?}: {}", stdout(&o));
+    }
+}
+
+#[test]
+fn the_diagram_ranks_periods_relative_to_breaking_and_marks_breaking_limited_ones() {
+    // Issue 21 item 5. The 52 m coaster on a 30 x 30 grid: at T = 3.0 and 3.1 s it survives
+    // every non-breaking wave (H_b = 2.01, 2.14 m), at 3.2 s its limit (about 2.24 m) lies
+    // within its uncertainty (about 0.27 m) of breaking (2.28 m). On main the worst period was
+    // 3.2 s, an artefact. Expected: `breaking_limited` 1, 1, 1 and 0 at 5.5 s (limit about
+    // 2.4 m, a third of breaking), worst period 5.5 s; without 5.5 s every period is
+    // breaking-limited and `worst_period_s` is null.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52.toml");
+    let s = ship.to_str().unwrap();
+    let diagram = |periods: &str, out: &str| {
+        let o = run(
+            &[
+                "diagram",
+                s,
+                "--periods",
+                periods,
+                "--grid",
+                "30",
+                "--duration",
+                "150",
+                "--out",
+                out,
+                "--quiet",
+            ],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        let j: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.path().join(out).join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        (
+            stdout(&o),
+            read_fields(&dir.path().join(out).join("diagram.csv")),
+            j,
+        )
+    };
+    let (_, (h, rows), j) = diagram("3.0,3.1,3.2,5.5", "d1");
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    let limited: Vec<&str> = rows
+        .iter()
+        .map(|r| r[col("breaking_limited")].as_str())
+        .collect();
+    assert_eq!(limited, ["1", "1", "1", "0"]);
+    // The rule, from the CSV alone: limit + uncertainty >= breaking, or no limit.
+    for r in &rows {
+        let num = |c: &str| r[col(c)].parse::<f64>().ok();
+        let b = num("breaking_height_m").unwrap();
+        let expected = match (num("limiting_height_m"), num("limit_uncertainty_m")) {
+            (Some(l), Some(u)) => l + u >= b,
+            (None, _) => true,
+            (Some(_), None) => false,
+        };
+        assert_eq!(r[col("breaking_limited")] == "1", expected, "{r:?}");
+        if let (Some(l), Some(ratio)) = (num("limiting_height_m"), num("limit_over_breaking")) {
+            assert!((ratio - l / b).abs() < 1e-12, "{r:?}");
+        }
+    }
+    assert_eq!(j["worst_period_s"], 5.5);
+    assert_eq!(j["all_breaking_limited"], false);
+    let (text, _, j) = diagram("3.0,3.1,3.2", "d2");
+    assert!(j["worst_period_s"].is_null(), "{}", j["worst_period_s"]);
+    assert_eq!(j["all_breaking_limited"], true);
+    assert!(
+        text.contains("every period computed is breaking-limited"),
+        "{text}"
+    );
+    assert!(
+        j["verdict"]
+            .as_str()
+            .unwrap()
+            .contains("no dangerous period below breaking"),
+        "{}",
+        j["verdict"]
+    );
+}
+
+#[test]
+fn a_limit_on_a_flat_mean_curve_carries_its_uncertainty_and_a_warning() {
+    // Issue 21 item 6. The comparison case (the IMO 3-degree minimum ship against itself) on a
+    // 40 x 40 grid: mean survivability stays within 1.3 points of 100 % from 0 to 0.25 m, and
+    // the limit is about 0.03 m; main printed it to 0.01 m with no word about sensitivity.
+    // Expected: `limit_uncertainty_m` equal, to 1e-9 m, to an independent recomputation from
+    // survivability.csv and the summary's delta (where the mean curve, followed from the limit,
+    // leaves 100 +- delta; the lowest height 0 below, a linear crossing above), larger than 10
+    // times the 0.01 m tolerance, hence a warning, and the verdict prints the limit to 0.1 m.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("imo3_exact.toml");
+    let o = run(
+        &[
+            "assess",
+            ship.to_str().unwrap(),
+            "--grid",
+            "40",
+            "--duration",
+            "150",
+            "--out",
+            "f",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("f/summary.json")).unwrap())
+            .unwrap();
+    let l = j["limiting_wave_height_m"].as_f64().unwrap();
+    let u = j["limit_uncertainty_m"].as_f64().unwrap();
+    let delta = j["limit_search"]["resolution_delta_pct"].as_f64().unwrap();
+    assert_eq!(
+        j["limit_search"]["limit_uncertainty_m"],
+        j["limit_uncertainty_m"]
+    );
+    let (_, rows) = read_csv(&dir.path().join("f/survivability.csv"));
+    let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r[0], r[6])).collect();
+    // Below the limit the curve stays under 100 + delta down to H = 0?
+    assert!(pts.iter().filter(|p| p.0 < l).all(|p| p.1 <= 100.0 + delta));
+    let low = 0.0;
+    // Above: the first computed point under 100 - delta, crossed linearly from the point before
+    // (or from (l, 100)).
+    let i = pts
+        .iter()
+        .position(|p| p.0 > l && p.1 < 100.0 - delta)
+        .unwrap();
+    let (a, b) = if pts[i - 1].0 > l {
+        (pts[i - 1], pts[i])
+    } else {
+        ((l, 100.0), pts[i])
+    };
+    let high = a.0 + (100.0 - delta - a.1) / (b.1 - a.1) * (b.0 - a.0);
+    let expected = (l - low).max(high - l);
+    assert!((u - expected).abs() < 1e-9, "{u} vs {expected}");
+    assert!(u > 0.1, "{u}");
+    let warnings = j["warnings"].as_array().unwrap();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("is resolved only to")),
+        "{warnings:?}"
+    );
+    let verdict = j["verdict"].as_str().unwrap();
+    assert!(
+        verdict.contains(&format!("up to H = {l:.1} +- {u:.1} m")),
+        "{verdict}"
+    );
 }

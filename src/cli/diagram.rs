@@ -50,9 +50,23 @@ struct Summary<'a> {
     height_tolerance_m: f64,
     levels: BTreeMap<&'static str, &'static str>,
     rows: &'a [DiagramRow],
+    /// The period with the smallest limit relative to breaking among those not
+    /// breaking-limited; `null` when every period is breaking-limited.
     worst_period_s: Option<f64>,
     worst_frequency_ratio: Option<f64>,
+    /// The worst period's limiting height, m.
     smallest_limiting_height_m: Option<f64>,
+    /// Its resolution, m.
+    limit_uncertainty_m: Option<f64>,
+    /// Periods with no limit below breaking or a limit within its uncertainty of breaking, s.
+    breaking_limited_periods_s: Vec<f64>,
+    /// Every period is breaking-limited: no dangerous period below breaking in the range.
+    all_breaking_limited: bool,
+    /// Periods whose survivability became undefined before a limit was found, s.
+    undefined_periods_s: Vec<f64>,
+    /// A warning per period whose limit is resolved more coarsely than 10 times
+    /// `--height-tolerance` by the grid.
+    resolution_warnings: Vec<String>,
     verdict: String,
     basins_computed: usize,
     basins_reused: usize,
@@ -237,16 +251,80 @@ pub fn write_merged(
     let reuse = shard::reuse(rows.iter().map(|r| r.basin_keys.iter().map(String::as_str)));
     let (computed, reused) = shard::reuse_counts(&reuse);
     let worst = diagram::worst(&rows);
-    let verdict = match worst {
+    let limited: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.breaking_limited)
+        .map(|r| r.period_s)
+        .collect();
+    let undefined: Vec<&DiagramRow> = rows
+        .iter()
+        .filter(|r| r.limit_undefined_from_m.is_some())
+        .collect();
+    let all_limited = !rows.is_empty() && limited.len() == rows.len();
+    let mut verdict = match worst {
         Some(w) => format!(
-            "worst period T = {:.2} s (omega_e/omega_n = {:.2}): mean survivability falls below 100 % at H = {:.2} m{}",
+            "worst period T = {:.2} s (omega_e/omega_n = {:.2}): mean survivability falls below 100 % at H = {} m, {:.0} % of the breaking height lambda/7 = {:.2} m of that period (periods ranked by limit over breaking height){}",
             w.period_s,
             w.frequency_ratio,
-            w.limiting_height_m.unwrap_or(f64::NAN),
+            crate::study::limit::with_uncertainty(
+                w.limiting_height_m.unwrap_or(f64::NAN),
+                w.limit_uncertainty_m
+            ),
+            100.0 * w.limit_over_breaking.unwrap_or(f64::NAN),
+            w.breaking_height_m,
             range_end_note(&rows, w.period_s)
         ),
-        None => "the ship survives (mean >= 100 %) every non-breaking regular wave at every period computed".to_string(),
+        None if all_limited => format!(
+            "every period computed is breaking-limited: at each of the {} periods the ship survives (mean >= 100 %) every non-breaking regular wave or its limit lies within its uncertainty of the breaking height lambda/7, so there is no dangerous period below breaking in this range (no worst period)",
+            rows.len()
+        ),
+        None if undefined.is_empty() => {
+            "no period has a limit below breaking that can be ranked".to_string()
+        }
+        None => {
+            "no worst period: survivability is undefined at the periods without a limit (see below)"
+                .to_string()
+        }
     };
+    if worst.is_some() && !limited.is_empty() {
+        let list: Vec<String> = limited.iter().map(|t| format!("{t:.2}")).collect();
+        verdict.push_str(&format!(
+            "; {} of {} periods are breaking-limited (no limit below breaking, or the limit within its uncertainty of it) and not ranked: T = {} s",
+            limited.len(),
+            rows.len(),
+            list.join(", ")
+        ));
+    }
+    if !undefined.is_empty() {
+        let list: Vec<String> = undefined
+            .iter()
+            .map(|r| {
+                format!(
+                    "T = {:.2} s from H = {:.2} m",
+                    r.period_s,
+                    r.limit_undefined_from_m.unwrap_or_default()
+                )
+            })
+            .collect();
+        verdict.push_str(&format!(
+            "; undefined (the IMO minimum ship has no safe cell, no verdict): {}",
+            list.join(", ")
+        ));
+    }
+    let resolution_warnings: Vec<String> = rows
+        .iter()
+        .filter_map(|r| {
+            let (h, u) = (r.limiting_height_m?, r.limit_uncertainty_m?);
+            (u > 10.0 * study.height_tolerance_m).then(|| {
+                format!(
+                    "T = {:.2} s: the limiting height {} m is resolved only to +- {u:.2} m by the grid (more than 10 times `--height-tolerance` {} m); refine `basin.grid` before relying on it",
+                    r.period_s,
+                    crate::study::limit::with_uncertainty(h, Some(u)),
+                    study.height_tolerance_m
+                )
+            })
+        })
+        .collect();
     let levels = BTreeMap::from([
         (
             "limiting_height_m",
@@ -272,6 +350,22 @@ pub fn write_merged(
             "breaking_height_m",
             "lambda/7, lambda = 2 pi g/omega^2 of the wave frequency",
         ),
+        (
+            "limit_uncertainty_m",
+            "how far the limiting height can move with the grid: the mean at the limit on a grid twice as coarse, carried along the mean curve (docs/method.md, Resolution of a limit)",
+        ),
+        (
+            "limit_over_breaking",
+            "limiting height over breaking height: the periods are ranked by it",
+        ),
+        (
+            "breaking_limited",
+            "1 when there is no limit below breaking or the limit lies within limit_uncertainty_m of the breaking height (never the worst period), else 0",
+        ),
+        (
+            "limit_undefined_from_m",
+            "no limit found and survivability undefined from this height (the IMO minimum ship has no safe cell): no verdict above it",
+        ),
         ("empty", "a level not reached below the breaking height"),
     ]);
     let summary = Summary {
@@ -290,6 +384,11 @@ pub fn write_merged(
         worst_period_s: worst.map(|w| w.period_s),
         worst_frequency_ratio: worst.map(|w| w.frequency_ratio),
         smallest_limiting_height_m: worst.and_then(|w| w.limiting_height_m),
+        limit_uncertainty_m: worst.and_then(|w| w.limit_uncertainty_m),
+        breaking_limited_periods_s: limited.clone(),
+        all_breaking_limited: all_limited,
+        undefined_periods_s: undefined.iter().map(|r| r.period_s).collect(),
+        resolution_warnings: resolution_warnings.clone(),
         verdict: verdict.clone(),
         basins_computed: computed,
         basins_reused: reused,
@@ -317,24 +416,46 @@ pub fn write_merged(
     );
     let _ = writeln!(
         t,
-        "{:>8} {:>7} {:>9} {:>9} {:>9} {:>12} {:>9} {:>9}",
-        "T [s]", "we/wn", "limit", "GIM 50%", "rest", "M0c [N m]", "Melnikov", "breaking"
+        "{:>8} {:>7} {:>9} {:>7} {:>9} {:>9} {:>12} {:>9} {:>9} {:>5}",
+        "T [s]",
+        "we/wn",
+        "limit",
+        "+-",
+        "GIM 50%",
+        "rest",
+        "M0c [N m]",
+        "Melnikov",
+        "breaking",
+        "b-lim"
     );
     let f = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.2}"));
     for r in &rows {
         let _ = writeln!(
             t,
-            "{:>8.3} {:>7.3} {:>9} {:>9} {:>9} {:>12} {:>9} {:>9.2}",
+            "{:>8.3} {:>7.3} {:>9} {:>7} {:>9} {:>9} {:>12} {:>9} {:>9.2} {:>5}",
             r.period_s,
             r.frequency_ratio,
-            f(r.limiting_height_m),
+            r.limiting_height_m.map_or("-".to_string(), |h| {
+                format!(
+                    "{h:.*}",
+                    crate::study::limit::decimals(r.limit_uncertainty_m)
+                )
+            }),
+            r.limit_uncertainty_m.map_or("-".to_string(), |u| format!(
+                "{u:.*}",
+                crate::study::limit::decimals(Some(u))
+            )),
             f(r.gim50_height_m),
             f(r.rest_capsize_height_m),
             r.melnikov_moment_n_m
                 .map_or("-".to_string(), |m| format!("{m:.4e}")),
             f(r.melnikov_height_m),
-            r.breaking_height_m
+            r.breaking_height_m,
+            if r.breaking_limited { "yes" } else { "no" }
         );
+    }
+    for w in &resolution_warnings {
+        let _ = writeln!(t, "warning: {w}");
     }
     let _ = writeln!(t, "{verdict}");
     merge::write_study(set, out, json, &merged.timings, t, (computed, reused))
@@ -384,6 +505,10 @@ mod tests {
             melnikov_moment_n_m: None,
             melnikov_height_m: None,
             breaking_height_m: 10.0,
+            limit_uncertainty_m: Some(0.1),
+            limit_over_breaking: Some(0.2),
+            breaking_limited: false,
+            limit_undefined_from_m: None,
             basin_keys: Vec::new(),
         }
     }

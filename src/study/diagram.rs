@@ -38,7 +38,7 @@ pub const REST_SCAN_STEPS: f64 = 128.0;
 pub const GIM_LEVEL: f64 = 0.5;
 
 /// The columns of `diagram.csv`, in order.
-pub const COLUMNS: [&str; 9] = [
+pub const COLUMNS: [&str; 13] = [
     "period_s",
     "omega_rad_s",
     "frequency_ratio",
@@ -48,6 +48,10 @@ pub const COLUMNS: [&str; 9] = [
     "melnikov_moment_n_m",
     "melnikov_height_m",
     "breaking_height_m",
+    "limit_uncertainty_m",
+    "limit_over_breaking",
+    "breaking_limited",
+    "limit_undefined_from_m",
 ];
 
 /// The x axis of the diagram: what the user gave.
@@ -135,6 +139,10 @@ impl From<&DiagramRow> for DiagramCase {
             r.melnikov_moment_n_m,
             r.melnikov_height_m,
             Some(r.breaking_height_m),
+            r.limit_uncertainty_m,
+            r.limit_over_breaking,
+            Some(if r.breaking_limited { 1.0 } else { 0.0 }),
+            r.limit_undefined_from_m,
         ];
         DiagramCase {
             values: values.iter().map(|v| v.map(Exact)).collect(),
@@ -148,14 +156,27 @@ impl DiagramCase {
     /// check); a damaged one is refused here.
     pub fn row(&self) -> Result<DiagramRow> {
         let v: Vec<Option<f64>> = self.values.iter().map(|v| v.map(|x| x.0)).collect();
-        let [t, w, ratio, limiting, gim50, rest, m0c, melnikov, breaking]: [Option<f64>; 9] =
-            v.try_into().map_err(|v: Vec<Option<f64>>| {
-                crate::input_err!(
-                    "a diagram row has {} values, not {}",
-                    v.len(),
-                    COLUMNS.len()
-                )
-            })?;
+        let [
+            t,
+            w,
+            ratio,
+            limiting,
+            gim50,
+            rest,
+            m0c,
+            melnikov,
+            breaking,
+            uncertainty,
+            over_breaking,
+            breaking_limited,
+            undefined,
+        ]: [Option<f64>; 13] = v.try_into().map_err(|v: Vec<Option<f64>>| {
+            crate::input_err!(
+                "a diagram row has {} values, not {}",
+                v.len(),
+                COLUMNS.len()
+            )
+        })?;
         let need = |x: Option<f64>, column: &str| {
             x.ok_or_else(|| crate::input_err!("a diagram row has no `{column}`"))
         };
@@ -169,6 +190,10 @@ impl DiagramCase {
             melnikov_moment_n_m: m0c,
             melnikov_height_m: melnikov,
             breaking_height_m: need(breaking, COLUMNS[8])?,
+            limit_uncertainty_m: uncertainty,
+            limit_over_breaking: over_breaking,
+            breaking_limited: need(breaking_limited, COLUMNS[11])? != 0.0,
+            limit_undefined_from_m: undefined,
             basin_keys: self.basin_keys.clone(),
         })
     }
@@ -196,6 +221,17 @@ pub struct DiagramRow {
     pub melnikov_height_m: Option<f64>,
     /// lambda / 7, m.
     pub breaking_height_m: f64,
+    /// How far the limiting height can move with the grid, m (docs/method.md, "Resolution of
+    /// a limit"); empty without a limit.
+    pub limit_uncertainty_m: Option<f64>,
+    /// The limiting height over the breaking height, the measure the periods are ranked by.
+    pub limit_over_breaking: Option<f64>,
+    /// No limit below breaking, or the limit within its uncertainty of breaking: the period
+    /// is limited by breaking, not by the ship, and is never the worst period.
+    pub breaking_limited: bool,
+    /// No limit found and survivability undefined (the IMO minimum ship has no safe cell) from
+    /// this height, m: no verdict for the period from there up.
+    pub limit_undefined_from_m: Option<f64>,
     /// SHA-256 of the cache key of every basin request of this period, in order (not in the
     /// CSV or the summary): the study counts its distinct basins from them.
     #[serde(skip)]
@@ -216,6 +252,10 @@ impl DiagramRow {
             f(self.melnikov_moment_n_m),
             f(self.melnikov_height_m),
             csv(self.breaking_height_m),
+            f(self.limit_uncertainty_m),
+            f(self.limit_over_breaking),
+            (if self.breaking_limited { "1" } else { "0" }).to_string(),
+            f(self.limit_undefined_from_m),
         ]
         .join(",")
     }
@@ -232,12 +272,14 @@ pub fn to_csv(rows: &[DiagramRow]) -> String {
     s
 }
 
-/// The row with the smallest limiting height (the worst period), if any period has one.
+/// The worst period: the row with the smallest limiting height relative to its breaking
+/// height among the periods not limited by breaking; `None` when every period is
+/// breaking-limited (no dangerous period below breaking in the range) or undefined.
 pub fn worst(rows: &[DiagramRow]) -> Option<&DiagramRow> {
     rows.iter()
-        .filter(|r| r.limiting_height_m.is_some())
+        .filter(|r| !r.breaking_limited && r.limit_over_breaking.is_some())
         .min_by(|a, b| {
-            let h = |r: &DiagramRow| r.limiting_height_m.unwrap_or(f64::INFINITY);
+            let h = |r: &DiagramRow| r.limit_over_breaking.unwrap_or(f64::INFINITY);
             h(a).total_cmp(&h(b))
         })
 }
@@ -319,14 +361,27 @@ pub fn row(
             Ok(m)
         },
     )?;
+    let mut more_means = Vec::new();
     let gim50 = limit::first_crossing(
         &mut gims,
         |v| v < GIM_LEVEL,
         step,
         breaking,
         tolerance,
-        |h| Ok(measure(h, cache)?.1),
+        |h| {
+            let (m, g) = measure(h, cache)?;
+            more_means.push((h, m));
+            Ok(g)
+        },
     )?;
+    // The means the GIM search computed (higher up) sample the curve past the limit too, which
+    // the resolution estimate follows.
+    for p in more_means {
+        if !means.iter().any(|q| q.0 == p.0) {
+            means.push(p);
+        }
+    }
+    means.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut rest = vec![(0.0, 0.0)];
     let from_rest = limit::first_crossing(
         &mut rest,
@@ -343,6 +398,41 @@ pub fn row(
             })
         },
     )?;
+    // The limit's resolution, as in `assess`: the mean at the limit on a grid twice as
+    // coarse, and where the fine curve leaves 100 % +- that error.
+    let limiting = limit.interpolated(&means, 100.0);
+    let uncertainty = match limiting {
+        Some(l) => {
+            let coarse = limit::coarse_grid(&grid);
+            let get_coarse = |which: Which, h: f64, cache: &mut BasinCache| -> Result<Arc<Basin>> {
+                monitor.more_units(1);
+                let eq = model.equation(which, h);
+                keys.borrow_mut().push(shard::sha256_hex(
+                    cache_key(&eq, &coarse, &integ).as_bytes(),
+                ));
+                let (b, _, _) = cache.get(&eq, &coarse, &integ, monitor)?;
+                monitor.unit_done();
+                Ok(b)
+            };
+            let real_c = get_coarse(Which::Real, l, cache)?;
+            let imo_c = match ship.imo.reference {
+                Reference::Calm => get_coarse(Which::Imo, 0.0, cache)?,
+                Reference::SameWaves => get_coarse(Which::Imo, l, cache)?,
+            };
+            let mean_c = survival::row(l, &real_c, &imo_c, &real_c, 0.0).mean_pct;
+            let delta = (mean_c - 100.0).abs() + 100.0 / imo_c.safe_cells as f64;
+            let half = 0.5 * (limit.upper.unwrap_or(l) - limit.lower.unwrap_or(l));
+            delta
+                .is_finite()
+                .then(|| limit::uncertainty(&means, l, 100.0, delta, breaking, half))
+        }
+        None => None,
+    };
+    let breaking_limited = match (limiting, limit.undefined) {
+        (_, Some(_)) => false,
+        (None, None) => true,
+        (Some(l), None) => l + uncertainty.unwrap_or(0.0) >= breaking,
+    };
     let onset = melnikov::onset(
         model.inertia.value,
         model.weight,
@@ -357,7 +447,11 @@ pub fn row(
         period_s: model.excitation.wave_period.value,
         omega_rad_s: omega,
         frequency_ratio: model.excitation.encounter_frequency / model.real.omega_n,
-        limiting_height_m: limit.interpolated(&means, 100.0),
+        limiting_height_m: limiting,
+        limit_uncertainty_m: uncertainty,
+        limit_over_breaking: limiting.map(|l| l / breaking),
+        breaking_limited,
+        limit_undefined_from_m: limit.undefined,
         gim50_height_m: gim50.interpolated(&gims, GIM_LEVEL),
         // A step function: the crossing is the bracket's upper end (first capsize computed).
         rest_capsize_height_m: from_rest.upper,
