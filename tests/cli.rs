@@ -2624,3 +2624,109 @@ fn a_limit_on_a_flat_mean_curve_carries_its_uncertainty_and_a_warning() {
         "{verdict}"
     );
 }
+
+#[test]
+fn a_sweep_that_changes_gm_says_the_period_follows_each_case() {
+    // Issue 21 (small). coaster45.toml sets no `waves.period_s`, so each KG case meets waves of
+    // its own natural roll period. Expected: the note lists one period per case, each equal to
+    // 2 pi / omega_n of that case (summary.json, to 1e-9 s), and the periods differ.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster45.toml");
+    let o = run(
+        &[
+            "sweep",
+            ship.to_str().unwrap(),
+            "--set",
+            "hull.kg_m=2.8,3.0",
+            "--grid",
+            "12",
+            "--duration",
+            "100",
+            "--out",
+            "w",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains("the wave period follows each case's natural roll period"),
+        "{text}"
+    );
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("w/summary.json")).unwrap())
+            .unwrap();
+    let cases = j["cases"].as_array().unwrap();
+    let periods: Vec<f64> = cases
+        .iter()
+        .map(|c| {
+            let t = c["wave_period_s"].as_f64().unwrap();
+            let tn = 2.0 * std::f64::consts::PI / c["omega_n"].as_f64().unwrap();
+            assert!((t - tn).abs() < 1e-9, "{t} vs {tn}");
+            assert!(
+                text.contains(&format!("{} s (hull.kg_m=", (t * 1e3).round() / 1e3)),
+                "{text}"
+            );
+            t
+        })
+        .collect();
+    assert!((periods[0] - periods[1]).abs() > 0.1, "{periods:?}");
+    // With `waves.period_s` set, no note.
+    let o = run(
+        &[
+            "sweep",
+            ship.to_str().unwrap(),
+            "--set",
+            "hull.kg_m=2.8,3.0",
+            "--set",
+            "waves.period_s=7",
+            "--grid",
+            "12",
+            "--duration",
+            "100",
+            "--out",
+            "w2",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        !stdout(&o).contains("follows each case's natural"),
+        "{}",
+        stdout(&o)
+    );
+}
+
+#[test]
+fn kg_limit_refuses_a_height_above_breaking() {
+    // Issue 21 item 4 for `kg-limit --height`. T = 5.5 s: H_b = 9.81 * 5.5^2 / (2 pi 7) = 6.747
+    // m, so H = 9 m regular waves do not exist and no limiting KG can be read from them (main
+    // searched one). Expected: exit 1 naming the breaking height to 0.01 m.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52.toml");
+    let o = run(
+        &[
+            "kg-limit",
+            ship.to_str().unwrap(),
+            "--height",
+            "9",
+            "--set",
+            "waves.period_s=5.5",
+            "--grid",
+            "12",
+            "--duration",
+            "100",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1), "{}\n{}", stdout(&o), stderr(&o));
+    let hb = 9.81 * 5.5 * 5.5 / (2.0 * std::f64::consts::PI * 7.0);
+    assert!(
+        stderr(&o).contains(&format!("above the breaking height lambda/7 = {hb:.2} m")),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -210,6 +210,8 @@ struct CaseSummary<'a> {
     b1: f64,
     b2: f64,
     omega_n: f64,
+    /// The wave period of the case, s.
+    wave_period_s: f64,
     warnings: &'a [String],
     basins: Vec<BasinSummary<'a>>,
 }
@@ -353,6 +355,7 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
             b1: c.b1,
             b2: c.b2,
             omega_n: c.omega_n,
+            wave_period_s: c.wave_period_s,
             warnings: &c.warnings,
             basins: c
                 .basins
@@ -370,6 +373,29 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
                 })
                 .collect(),
         });
+    }
+    // Cases that change GM (or anything else of the natural period) without `waves.period_s`
+    // meet waves of different periods: said, with the period per case.
+    let periods: Vec<f64> = merged.results.iter().map(|c| c.wave_period_s).collect();
+    let spread = periods.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        - periods.iter().copied().fold(f64::INFINITY, f64::min);
+    if merged.results.iter().any(|c| c.period_follows_natural) && spread > 1e-9 {
+        let list: Vec<String> = merged
+            .results
+            .iter()
+            .map(|c| {
+                format!(
+                    "{} s ({})",
+                    crate::numbers::csv((c.wave_period_s * 1e3).round() / 1e3),
+                    c.label
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            table,
+            "note: the ship file sets no `waves.period_s`, so the wave period follows each case's natural roll period (the cases change GM and with it T_n): the cases are compared at different periods, T = {}; set `waves.period_s` to compare them in one wave",
+            list.join(", ")
+        );
     }
     let title = format!(
         "{}: sweep of {}",

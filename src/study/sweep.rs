@@ -150,6 +150,13 @@ pub struct CaseResult {
     pub omega_n: f64,
     /// Model and assessment warnings.
     pub warnings: Vec<String>,
+    /// The wave period of the case, s (the natural roll period of the case's real ship when
+    /// the file sets no `waves.period_s`).
+    #[serde(default)]
+    pub wave_period_s: f64,
+    /// The file sets no `waves.period_s`: the period follows the case's natural period.
+    #[serde(default)]
+    pub period_follows_natural: bool,
     /// What the limit search found (`None` with `--no-search`).
     pub search: Option<CaseSearch>,
     /// Every basin request of the case, in order.
@@ -266,6 +273,8 @@ fn case_result(
         b1: case.model.damping.b1.value,
         b2: case.model.damping.b2.value,
         omega_n: case.model.real.omega_n,
+        wave_period_s: case.model.excitation.wave_period.value,
+        period_follows_natural: case.ship.waves.period.is_none(),
         search: a.search.as_ref().map(CaseSearch::from),
         warnings: case
             .model
@@ -349,6 +358,8 @@ mod tests {
             b1: 0.0,
             b2: 0.0,
             omega_n: 1.0,
+            wave_period_s: 6.0,
+            period_follows_natural: false,
             search: None,
             warnings: vec![],
             basins: keys.iter().map(|k| basin(k)).collect(),
