@@ -779,6 +779,8 @@ fn search_table(s: &mut String, l: &LimitSearch, limit: Option<f64>, zero: Optio
         s,
         "<h3>Limit search</h3>\n<p>{}.</p>\n<table>\n<tr><th>quantity</th><th>value</th><th>unit</th></tr>\n\
          <tr><td>limiting wave height <code>limiting_wave_height_m</code> (mean &lt; 100 % above it)</td><td class=\"num\">{}</td><td>m</td></tr>\n\
+         <tr><td>how far the limit can move with the grid <code>limit_uncertainty_m</code> (a grid with half the cells)</td><td class=\"num\">{}</td><td>m</td></tr>\n\
+         <tr><td>survivability undefined from (empty reference basin)</td><td class=\"num\">{}</td><td>m</td></tr>\n\
          <tr><td>bracket: mean &ge; 100 % computed at <code>lower_m</code></td><td class=\"num\">{}</td><td>m</td></tr>\n\
          <tr><td>bracket: mean &lt; 100 % computed at <code>upper_m</code></td><td class=\"num\">{}</td><td>m</td></tr>\n\
          <tr><td>bisection tolerance</td><td class=\"num\">{:.3}</td><td>m</td></tr>\n\
@@ -789,7 +791,12 @@ fn search_table(s: &mut String, l: &LimitSearch, limit: Option<f64>, zero: Optio
          <tr><td>heights above the limit where mean is back at &ge; 100 %</td><td class=\"num\">{}</td><td>m</td></tr>\n\
          <tr><td>heights the search added; basins it computed</td><td class=\"num\">{}; {}</td><td>m; -</td></tr>\n</table>",
         esc(&l.rule),
-        m(limit),
+        limit.map_or_else(
+            || m(None),
+            |h| crate::study::limit::with_uncertainty(h, l.limit_uncertainty_m)
+        ),
+        m(l.limit_uncertainty_m),
+        m(l.undefined_from_m),
         m(l.lower_m),
         m(l.upper_m),
         l.tolerance_m,
@@ -888,7 +895,9 @@ mod tests {
             "<code>weather_phi0_deck_edge</code>",
             "lw2 = 1.5 lw1",
             "<code>limiting_wave_height_m</code>",
-            "<td class=\"num\">2.487</td>",
+            // The limit to the first digit of its uncertainty (0.02 m in this input).
+            "<td class=\"num\">2.49 +- 0.02</td>",
+            "<code>limit_uncertainty_m</code>",
             "<td class=\"num\">2.484</td>",
             "<td class=\"num\">2.492</td>",
             "<td class=\"num\">6.851</td>",
