@@ -159,7 +159,8 @@ pub fn undefined_reference(
     }
     let [p0, p1] = grid.phi_range;
     let [r0, r1] = grid.rate_range;
-    let cause = if !(p0 <= 0.0 && 0.0 <= p1) || !(r0 <= 0.0 && 0.0 <= r1) {
+    let contains_upright = p0 <= 0.0 && 0.0 <= p1 && r0 <= 0.0 && 0.0 <= r1;
+    let cause = if !contains_upright {
         format!(
             "the basin window, roll [{p0}, {p1}] rad x rate [{r0}, {r1}] rad/s (`basin.roll_range_rad`, `basin.rate_range_rad_s`), does not contain the upright state (0, 0), so no cell of it can stay upright; give ranges around 0 (or \"auto\")"
         )
