@@ -347,7 +347,7 @@ fn sweep_and_check_round_trip() {
     let lines: Vec<&str> = limits.lines().collect();
     assert_eq!(
         lines[0],
-        "bilge_keel.breadth_ratio,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m"
+        "bilge_keel.breadth_ratio,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m,limit_uncertainty_m"
     );
     assert_eq!(lines.len(), 3, "one row per case: {limits}");
     assert!(lines[1].starts_with("0,") && lines[2].starts_with("0.04,"));
@@ -785,11 +785,11 @@ fn the_limiting_wave_height_falls_with_kg() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "hull.kg_m,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m"
+        "hull.kg_m,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m,limit_uncertainty_m"
     );
     for (line, &limit) in lines.zip(&limits) {
         let f: Vec<&str> = line.split(',').collect();
-        assert_eq!(f.len(), 9, "{line}");
+        assert_eq!(f.len(), 10, "{line}");
         assert_eq!(f[6], "0.01", "{line}");
         let breaking: f64 = f[8].parse().unwrap();
         if limit.is_finite() {
@@ -1578,8 +1578,11 @@ fn the_limit_search_bracket_holds_when_its_heights_are_computed_directly() {
         assert!(lo < up && up - lo <= 0.01 + 1e-12, "{s}");
         assert!((lo..=up).contains(&limit), "{limit} outside {s}");
         assert!(up <= s["breaking_height_m"].as_f64().unwrap());
+        // Printed to the first digit of its uncertainty (at most 0.01 m).
+        let u = summary["limit_uncertainty_m"].as_f64().unwrap();
+        let d = (-u.log10().floor()).clamp(0.0, 2.0) as usize;
         assert!(
-            stdout(&o).contains(&format!("up to H = {limit:.2} m")),
+            stdout(&o).contains(&format!("up to H = {limit:.d$} +- {u:.d$} m")),
             "{}",
             stdout(&o)
         );
@@ -1638,7 +1641,7 @@ fn diagram_writes_its_columns_and_the_worst_period() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "period_s,omega_rad_s,frequency_ratio,limiting_height_m,gim50_height_m,rest_capsize_height_m,melnikov_moment_n_m,melnikov_height_m,breaking_height_m"
+        "period_s,omega_rad_s,frequency_ratio,limiting_height_m,gim50_height_m,rest_capsize_height_m,melnikov_moment_n_m,melnikov_height_m,breaking_height_m,limit_uncertainty_m,limit_over_breaking,breaking_limited,limit_undefined_from_m"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 3);

@@ -385,7 +385,9 @@ fn assess_with(
             // The limit's resolution: the mean at the limit on a grid twice as coarse; its
             // distance from 100 % is the grid error, carried to heights along the fine curve.
             let refined = limit.interpolated(&points, 100.0);
-            let resolution = match refined {
+            // Only for a crossing between two computed heights: the fine mean is then 100 % at
+            // the limit by construction (below 100 % already at the lowest height, it is not).
+            let resolution = match refined.filter(|_| limit.lower.is_some()) {
                 Some(l) => {
                     let coarse = limit::coarse_grid(&grid);
                     let get = |which: Which, h: f64, cache: &mut BasinCache| {

@@ -401,7 +401,7 @@ pub fn row(
     // The limit's resolution, as in `assess`: the mean at the limit on a grid twice as
     // coarse, and where the fine curve leaves 100 % +- that error.
     let limiting = limit.interpolated(&means, 100.0);
-    let uncertainty = match limiting {
+    let uncertainty = match limiting.filter(|_| limit.lower.is_some()) {
         Some(l) => {
             let coarse = limit::coarse_grid(&grid);
             let get_coarse = |which: Which, h: f64, cache: &mut BasinCache| -> Result<Arc<Basin>> {
