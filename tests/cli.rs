@@ -347,7 +347,7 @@ fn sweep_and_check_round_trip() {
     let lines: Vec<&str> = limits.lines().collect();
     assert_eq!(
         lines[0],
-        "bilge_keel.breadth_ratio,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m"
+        "bilge_keel.breadth_ratio,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m,limit_uncertainty_m"
     );
     assert_eq!(lines.len(), 3, "one row per case: {limits}");
     assert!(lines[1].starts_with("0,") && lines[2].starts_with("0.04,"));
@@ -616,7 +616,12 @@ fn sweep_with_an_empty_reference_reports_undefined_survivability() {
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let csv = std::fs::read_to_string(dir.path().join("w/sweep.csv")).unwrap();
-    assert!(csv.lines().nth(1).unwrap().contains("NaN"), "{csv}");
+    // The rows at the configured 50 and 80 m (above the breaking height, so the limit search
+    // scans from 0 to it and adds those rows first) are the undefined ones.
+    assert!(
+        csv.lines().filter(|l| l.contains("NaN")).count() == 2,
+        "{csv}"
+    );
     assert_eq!(
         png_size(&dir.path().join("w/sweep.png")),
         capsize::report::plot::CHART_SIZE
@@ -780,11 +785,11 @@ fn the_limiting_wave_height_falls_with_kg() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "hull.kg_m,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m"
+        "hull.kg_m,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m,limit_uncertainty_m"
     );
     for (line, &limit) in lines.zip(&limits) {
         let f: Vec<&str> = line.split(',').collect();
-        assert_eq!(f.len(), 9, "{line}");
+        assert_eq!(f.len(), 10, "{line}");
         assert_eq!(f[6], "0.01", "{line}");
         let breaking: f64 = f[8].parse().unwrap();
         if limit.is_finite() {
@@ -1573,8 +1578,11 @@ fn the_limit_search_bracket_holds_when_its_heights_are_computed_directly() {
         assert!(lo < up && up - lo <= 0.01 + 1e-12, "{s}");
         assert!((lo..=up).contains(&limit), "{limit} outside {s}");
         assert!(up <= s["breaking_height_m"].as_f64().unwrap());
+        // Printed to the first digit of its uncertainty (at most 0.01 m).
+        let u = summary["limit_uncertainty_m"].as_f64().unwrap();
+        let d = (-u.log10().floor()).clamp(0.0, 2.0) as usize;
         assert!(
-            stdout(&o).contains(&format!("up to H = {limit:.2} m")),
+            stdout(&o).contains(&format!("up to H = {limit:.d$} +- {u:.d$} m")),
             "{}",
             stdout(&o)
         );
@@ -1633,7 +1641,7 @@ fn diagram_writes_its_columns_and_the_worst_period() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "period_s,omega_rad_s,frequency_ratio,limiting_height_m,gim50_height_m,rest_capsize_height_m,melnikov_moment_n_m,melnikov_height_m,breaking_height_m"
+        "period_s,omega_rad_s,frequency_ratio,limiting_height_m,gim50_height_m,rest_capsize_height_m,melnikov_moment_n_m,melnikov_height_m,breaking_height_m,limit_uncertainty_m,limit_over_breaking,breaking_limited,limit_undefined_from_m"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 3);
@@ -2068,4 +2076,660 @@ fn one_condition_commands_take_a_condition_by_name() {
         "{err}"
     );
     assert!(!dir.path().join("capsize-out/box_barge-sweep").exists());
+}
+
+/// `sweep_limits.csv` as (header, rows of fields).
+fn read_fields(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).expect("csv exists");
+    let mut lines = text.lines();
+    let split = |l: &str| l.split(',').map(str::to_string).collect::<Vec<_>>();
+    let header = split(lines.next().expect("header"));
+    (header, lines.map(split).collect())
+}
+
+#[test]
+fn no_limit_above_the_breaking_height() {
+    // Issue 21 item 4. The 52 m coaster in waves of T = 3.1 s (breaking height lambda/7 =
+    // 9.81 * 3.1^2 / (2 pi 7) = 2.143 m), configured heights 1.5 and 3 m: mean >= 100 % at 1.5
+    // m and < 100 % at 3 m. On main the bisection between the configured heights gave a limit of
+    // 2.326 m, above breaking. Expected now: no limit ("none < H_b", empty column), the search's
+    // lower end exactly the breaking height (evaluated there), and no added height above it.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52.toml");
+    let o = run(
+        &[
+            "sweep",
+            ship.to_str().unwrap(),
+            "--set",
+            "waves.period_s=3.1",
+            "--heights",
+            "1.5,3",
+            "--grid",
+            "30",
+            "--duration",
+            "150",
+            "--out",
+            "w",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("none < H_b"), "{}", stdout(&o));
+    let (h, rows) = read_fields(&dir.path().join("w/sweep_limits.csv"));
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    let r = &rows[0];
+    let breaking: f64 = r[col("breaking_height_m")].parse().unwrap();
+    let expected = 9.81 * 3.1 * 3.1 / (2.0 * std::f64::consts::PI * 7.0);
+    assert!((breaking - expected).abs() < 1e-9, "{breaking}");
+    assert_eq!(r[col("limiting_wave_height_m")], "", "{r:?}");
+    assert_eq!(r[col("search_upper_m")], "", "{r:?}");
+    assert_eq!(r[col("search_lower_m")], r[col("breaking_height_m")]);
+    // The same through `assess`: no limit, the verdict says so, nothing bisected above breaking.
+    let o = run(
+        &[
+            "assess",
+            ship.to_str().unwrap(),
+            "--set",
+            "waves.period_s=3.1",
+            "--heights",
+            "1.5,3",
+            "--grid",
+            "30",
+            "--duration",
+            "150",
+            "--out",
+            "a",
+            "--quiet",
+            "--json",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("a/summary.json")).unwrap())
+            .unwrap();
+    assert!(
+        s["limiting_wave_height_m"].is_null(),
+        "{}",
+        s["limiting_wave_height_m"]
+    );
+    let added = s["limit_search"]["added_heights_m"].as_array().unwrap();
+    assert!(
+        added.iter().all(|v| v.as_f64().unwrap() <= breaking),
+        "{added:?}"
+    );
+    assert!(
+        s["verdict"]
+            .as_str()
+            .unwrap()
+            .contains("survives every non-breaking"),
+        "{}",
+        s["verdict"]
+    );
+    // Without the search the interpolated crossing between 1.5 and 3 m is above breaking too:
+    // no limit either.
+    let o = run(
+        &[
+            "assess",
+            ship.to_str().unwrap(),
+            "--set",
+            "waves.period_s=3.1",
+            "--heights",
+            "1.5,3",
+            "--grid",
+            "30",
+            "--duration",
+            "150",
+            "--out",
+            "n",
+            "--quiet",
+            "--no-search",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("n/summary.json")).unwrap())
+            .unwrap();
+    assert!(
+        s["limiting_wave_height_m"].is_null(),
+        "{}",
+        s["limiting_wave_height_m"]
+    );
+}
+
+/// Every `survivability.csv` under `dir` (one per loading condition), sorted.
+fn baselines_under(dir: &Path) -> Vec<PathBuf> {
+    let top = dir.join("survivability.csv");
+    if top.exists() {
+        return vec![top];
+    }
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path().join("survivability.csv"))
+        .filter(|p| p.exists())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn assess_then_check_at_tolerance_zero_passes_on_every_ship() {
+    // Issue 21 item 2, issue 23 item 7. For every ship in ships/ and two small grids, `check
+    // --tolerance 0` against the survivability.csv that `assess` has just written exits 0: the
+    // limit search's heights (bisection heights closer than picture names allow) are recomputed
+    // as search heights, and a file with `[[condition]]` is checked at the condition its
+    // baseline's summary records. Expected deviation: exactly 0 (the same inputs give the same
+    // bits). The irregular-sea ship has no limit search (only its configured Hs rows, which it
+    // recomputes); it runs on two heights to keep the suite fast.
+    let dir = tempfile::tempdir().unwrap();
+    let mut ship_files: Vec<PathBuf> = std::fs::read_dir(ships())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    ship_files.sort();
+    assert!(ship_files.len() >= 5, "{ship_files:?}");
+    let mut checked = 0;
+    let mut with_search_rows = 0;
+    for ship in &ship_files {
+        let stem = ship.file_stem().unwrap().to_str().unwrap().to_string();
+        let irregular = std::fs::read_to_string(ship).unwrap().contains("spectrum");
+        for grid in ["12", "16"] {
+            let out = format!("{stem}-{grid}");
+            let mut args = vec![
+                "assess",
+                ship.to_str().unwrap(),
+                "--grid",
+                grid,
+                "--duration",
+                "100",
+                "--out",
+                &out,
+                "--quiet",
+            ];
+            if irregular {
+                args.extend(["--heights", "0,1.5"]);
+            }
+            let o = run(&args, dir.path());
+            assert!(o.status.success(), "{stem} {grid}: {}", stderr(&o));
+            let baselines = baselines_under(&dir.path().join(&out));
+            assert!(!baselines.is_empty(), "{stem}");
+            for b in baselines {
+                let o = run(
+                    &[
+                        "check",
+                        ship.to_str().unwrap(),
+                        "--baseline",
+                        b.to_str().unwrap(),
+                        "--tolerance",
+                        "0",
+                        "--quiet",
+                        "--json",
+                    ],
+                    dir.path(),
+                );
+                assert!(
+                    o.status.success(),
+                    "{stem} grid {grid} {}: exit {:?}\n{}\n{}",
+                    b.display(),
+                    o.status.code(),
+                    stdout(&o),
+                    stderr(&o)
+                );
+                let j: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+                let (_, rows) = read_csv(&b);
+                let searched = j["search_heights_m"].as_array().unwrap().len();
+                let configured = j["configured_heights_m"].as_array().unwrap().len();
+                // Every row of the baseline compared, 8 columns each (lim included).
+                assert_eq!(configured + searched, rows.len(), "{stem} {}", b.display());
+                assert_eq!(j["deviations"].as_array().unwrap().len(), 8 * rows.len());
+                assert_eq!(j["failures"], 0);
+                with_search_rows += usize::from(searched > 0);
+                checked += 1;
+            }
+        }
+    }
+    // 4 regular-wave ships (box_barge with 3 conditions) and the irregular one, on 2 grids.
+    assert_eq!(checked, 2 * (3 + 4), "{checked}");
+    assert!(with_search_rows >= 2 * 6, "{with_search_rows}");
+}
+
+#[test]
+fn check_accepts_the_bisection_heights_of_the_issue_and_follows_the_condition() {
+    // Issue 21 item 2 as reported: `assess ships/coaster52.toml --grid 30 --heights 0:1:0.5
+    // --duration 150` bisects to 2.40625 and 2.4140625 m (which would share the picture name
+    // basin_H2.41m.png as configured heights); `check` exited 1 on main. Expected: exit 0 and the
+    // report names the configured and the search heights it compared.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52.toml");
+    let s = ship.to_str().unwrap();
+    let o = run(
+        &[
+            "assess",
+            s,
+            "--grid",
+            "30",
+            "--heights",
+            "0:1:0.5",
+            "--duration",
+            "150",
+            "--out",
+            "a",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(
+        &["check", s, "--baseline", "a/survivability.csv", "--quiet"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}\n{}", stdout(&o), stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains("3 configured height(s) (0.000, 0.500, 1.000 m)"),
+        "{text}"
+    );
+    assert!(text.contains("2.406, 2.414"), "{text}");
+    // Issue 23 item 7: box_barge's conditions. By default the condition recorded in the
+    // baseline's summary (exit 0); `--condition` with another condition recomputes that one,
+    // and its survivability differs (exit 3, deviations); `--condition` naming none is exit 1.
+    let barge = ships().join("box_barge.toml");
+    let b = barge.to_str().unwrap();
+    let o = run(
+        &[
+            "assess",
+            b,
+            "--grid",
+            "12",
+            "--duration",
+            "100",
+            "--out",
+            "bb",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let light = "bb/light/survivability.csv";
+    let o = run(&["check", b, "--baseline", light, "--quiet"], dir.path());
+    assert!(o.status.success(), "{}", stdout(&o));
+    assert!(stdout(&o).contains("loading condition \"Light\" (from the baseline's summary.json)"));
+    let o = run(
+        &[
+            "check",
+            b,
+            "--baseline",
+            light,
+            "--quiet",
+            "--condition",
+            "Light",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stdout(&o));
+    let o = run(
+        &[
+            "check",
+            b,
+            "--baseline",
+            light,
+            "--quiet",
+            "--condition",
+            "Full load",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(3), "{}\n{}", stdout(&o), stderr(&o));
+    let o = run(
+        &[
+            "check",
+            b,
+            "--baseline",
+            light,
+            "--quiet",
+            "--condition",
+            "nope",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+}
+
+#[test]
+fn undefined_survivability_is_never_a_verdict() {
+    // Issue 23 item 2. Each trigger empties the IMO minimum ship's calm basin, so every
+    // percentage is 0/0. On main `assess` said "survives (mean >= 100 %)", `sweep` "none < H_b"
+    // and `diagram` "survives every non-breaking regular wave", exit 0. Expected now: exit 1, the
+    // message says survivability is undefined and names the key of the cause, and nothing says
+    // "survives".
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster45.toml");
+    let s = ship.to_str().unwrap();
+    let window = std::fs::read_to_string(&ship).unwrap().replace(
+        "roll_range_rad = [-2.0, 2.0]",
+        "roll_range_rad = [1.4, 2.0]",
+    );
+    assert!(window.contains("[1.4, 2.0]"));
+    let shifted = dir.path().join("window.toml");
+    std::fs::write(&shifted, window).unwrap();
+    let small = ["--grid", "12", "--duration", "100", "--quiet"];
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec![
+                "assess",
+                s,
+                "--set",
+                "roll.linear_damping=1e300",
+                "--out",
+                "a1",
+            ],
+            "`roll.linear_damping`",
+        ),
+        (
+            vec![
+                "assess",
+                s,
+                "--set",
+                "roll.quadratic_damping=1e12",
+                "--out",
+                "a2",
+            ],
+            "`roll.quadratic_damping`",
+        ),
+        (
+            vec!["assess", shifted.to_str().unwrap(), "--out", "a3"],
+            "`basin.roll_range_rad`",
+        ),
+        (
+            vec![
+                "sweep",
+                s,
+                "--set",
+                "roll.quadratic_damping=1e12",
+                "--out",
+                "s1",
+            ],
+            "`roll.quadratic_damping`",
+        ),
+        (
+            vec![
+                "diagram",
+                s,
+                "--set",
+                "roll.linear_damping=1e300",
+                "--periods",
+                "5,6",
+                "--out",
+                "d1",
+            ],
+            "`roll.linear_damping`",
+        ),
+    ];
+    for (mut args, key) in cases {
+        args.extend(small);
+        let o = run(&args, dir.path());
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(e.contains("survivability is undefined"), "{args:?}: {e}");
+        assert!(e.contains(key), "{args:?}: {e}");
+        assert!(!stdout(&o).contains("survives"), "{args:?}: {}", stdout(&o));
+    }
+}
+
+#[test]
+fn the_diagram_ranks_periods_relative_to_breaking_and_marks_breaking_limited_ones() {
+    // Issue 21 item 5. The 52 m coaster on a 30 x 30 grid: at T = 3.0 and 3.1 s it survives
+    // every non-breaking wave (H_b = 2.01, 2.14 m), at 3.2 s its limit (about 2.24 m) lies
+    // within its uncertainty (about 0.27 m) of breaking (2.28 m). On main the worst period was
+    // 3.2 s, an artefact. Expected: `breaking_limited` 1, 1, 1 and 0 at 5.5 s (limit about
+    // 2.4 m, a third of breaking), worst period 5.5 s; without 5.5 s every period is
+    // breaking-limited and `worst_period_s` is null.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52.toml");
+    let s = ship.to_str().unwrap();
+    let diagram = |periods: &str, out: &str| {
+        let o = run(
+            &[
+                "diagram",
+                s,
+                "--periods",
+                periods,
+                "--grid",
+                "30",
+                "--duration",
+                "150",
+                "--out",
+                out,
+                "--quiet",
+            ],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        let j: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.path().join(out).join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        (
+            stdout(&o),
+            read_fields(&dir.path().join(out).join("diagram.csv")),
+            j,
+        )
+    };
+    let (_, (h, rows), j) = diagram("3.0,3.1,3.2,5.5", "d1");
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    let limited: Vec<&str> = rows
+        .iter()
+        .map(|r| r[col("breaking_limited")].as_str())
+        .collect();
+    assert_eq!(limited, ["1", "1", "1", "0"]);
+    // The rule, from the CSV alone: limit + uncertainty >= breaking, or no limit.
+    for r in &rows {
+        let num = |c: &str| r[col(c)].parse::<f64>().ok();
+        let b = num("breaking_height_m").unwrap();
+        let expected = match (num("limiting_height_m"), num("limit_uncertainty_m")) {
+            (Some(l), Some(u)) => l + u >= b,
+            (None, _) => true,
+            (Some(_), None) => false,
+        };
+        assert_eq!(r[col("breaking_limited")] == "1", expected, "{r:?}");
+        if let (Some(l), Some(ratio)) = (num("limiting_height_m"), num("limit_over_breaking")) {
+            assert!((ratio - l / b).abs() < 1e-12, "{r:?}");
+        }
+    }
+    assert_eq!(j["worst_period_s"], 5.5);
+    assert_eq!(j["all_breaking_limited"], false);
+    let (text, _, j) = diagram("3.0,3.1,3.2", "d2");
+    assert!(j["worst_period_s"].is_null(), "{}", j["worst_period_s"]);
+    assert_eq!(j["all_breaking_limited"], true);
+    assert!(
+        text.contains("every period computed is breaking-limited"),
+        "{text}"
+    );
+    assert!(
+        j["verdict"]
+            .as_str()
+            .unwrap()
+            .contains("no dangerous period below breaking"),
+        "{}",
+        j["verdict"]
+    );
+}
+
+#[test]
+fn a_limit_on_a_flat_mean_curve_carries_its_uncertainty_and_a_warning() {
+    // Issue 21 item 6. The comparison case (the IMO 3-degree minimum ship against itself) on a
+    // 40 x 40 grid: mean survivability stays within 1.3 points of 100 % from 0 to 0.25 m, and
+    // the limit is about 0.03 m; main printed it to 0.01 m with no word about sensitivity.
+    // Expected: `limit_uncertainty_m` equal, to 1e-9 m, to an independent recomputation from
+    // survivability.csv and the summary's delta (where the mean curve, followed from the limit,
+    // leaves 100 +- delta; the lowest height 0 below, a linear crossing above), larger than 10
+    // times the 0.01 m tolerance, hence a warning, and the verdict prints the limit to 0.1 m.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("imo3_exact.toml");
+    let o = run(
+        &[
+            "assess",
+            ship.to_str().unwrap(),
+            "--grid",
+            "40",
+            "--duration",
+            "150",
+            "--out",
+            "f",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("f/summary.json")).unwrap())
+            .unwrap();
+    let l = j["limiting_wave_height_m"].as_f64().unwrap();
+    let u = j["limit_uncertainty_m"].as_f64().unwrap();
+    let delta = j["limit_search"]["resolution_delta_pct"].as_f64().unwrap();
+    assert_eq!(
+        j["limit_search"]["limit_uncertainty_m"],
+        j["limit_uncertainty_m"]
+    );
+    let (_, rows) = read_csv(&dir.path().join("f/survivability.csv"));
+    let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r[0], r[6])).collect();
+    // Below the limit the curve stays under 100 + delta down to H = 0?
+    assert!(pts.iter().filter(|p| p.0 < l).all(|p| p.1 <= 100.0 + delta));
+    let low = 0.0;
+    // Above: the first computed point under 100 - delta, crossed linearly from the point before
+    // (or from (l, 100)).
+    let i = pts
+        .iter()
+        .position(|p| p.0 > l && p.1 < 100.0 - delta)
+        .unwrap();
+    let (a, b) = if pts[i - 1].0 > l {
+        (pts[i - 1], pts[i])
+    } else {
+        ((l, 100.0), pts[i])
+    };
+    let high = a.0 + (100.0 - delta - a.1) / (b.1 - a.1) * (b.0 - a.0);
+    let expected = (l - low).max(high - l);
+    assert!((u - expected).abs() < 1e-9, "{u} vs {expected}");
+    assert!(u > 0.1, "{u}");
+    let warnings = j["warnings"].as_array().unwrap();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("is resolved only to")),
+        "{warnings:?}"
+    );
+    let verdict = j["verdict"].as_str().unwrap();
+    assert!(
+        verdict.contains(&format!("up to H = {l:.1} +- {u:.1} m")),
+        "{verdict}"
+    );
+}
+
+#[test]
+fn a_sweep_that_changes_gm_says_the_period_follows_each_case() {
+    // Issue 21 (small). coaster45.toml sets no `waves.period_s`, so each KG case meets waves of
+    // its own natural roll period. Expected: the note lists one period per case, each equal to
+    // 2 pi / omega_n of that case (summary.json, to 1e-9 s), and the periods differ.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster45.toml");
+    let o = run(
+        &[
+            "sweep",
+            ship.to_str().unwrap(),
+            "--set",
+            "hull.kg_m=2.8,3.0",
+            "--grid",
+            "12",
+            "--duration",
+            "100",
+            "--out",
+            "w",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains("the wave period follows each case's natural roll period"),
+        "{text}"
+    );
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("w/summary.json")).unwrap())
+            .unwrap();
+    let cases = j["cases"].as_array().unwrap();
+    let periods: Vec<f64> = cases
+        .iter()
+        .map(|c| {
+            let t = c["wave_period_s"].as_f64().unwrap();
+            let tn = 2.0 * std::f64::consts::PI / c["omega_n"].as_f64().unwrap();
+            assert!((t - tn).abs() < 1e-9, "{t} vs {tn}");
+            assert!(
+                text.contains(&format!("{} s (hull.kg_m=", (t * 1e3).round() / 1e3)),
+                "{text}"
+            );
+            t
+        })
+        .collect();
+    assert!((periods[0] - periods[1]).abs() > 0.1, "{periods:?}");
+    // With `waves.period_s` set, no note.
+    let o = run(
+        &[
+            "sweep",
+            ship.to_str().unwrap(),
+            "--set",
+            "hull.kg_m=2.8,3.0",
+            "--set",
+            "waves.period_s=7",
+            "--grid",
+            "12",
+            "--duration",
+            "100",
+            "--out",
+            "w2",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        !stdout(&o).contains("follows each case's natural"),
+        "{}",
+        stdout(&o)
+    );
+}
+
+#[test]
+fn kg_limit_refuses_a_height_above_breaking() {
+    // Issue 21 item 4 for `kg-limit --height`. T = 5.5 s: H_b = 9.81 * 5.5^2 / (2 pi 7) = 6.747
+    // m, so H = 9 m regular waves do not exist and no limiting KG can be read from them (main
+    // searched one). Expected: exit 1 naming the breaking height to 0.01 m.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52.toml");
+    let o = run(
+        &[
+            "kg-limit",
+            ship.to_str().unwrap(),
+            "--height",
+            "9",
+            "--set",
+            "waves.period_s=5.5",
+            "--grid",
+            "12",
+            "--duration",
+            "100",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1), "{}\n{}", stdout(&o), stderr(&o));
+    let hb = 9.81 * 5.5 * 5.5 / (2.0 * std::f64::consts::PI * 7.0);
+    assert!(
+        stderr(&o).contains(&format!("above the breaking height lambda/7 = {hb:.2} m")),
+        "{}",
+        stderr(&o)
+    );
 }

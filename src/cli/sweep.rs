@@ -26,11 +26,11 @@ use crate::report::plot;
 use crate::ship::{self, file as shipfile};
 use crate::study::shard::{self, Header, Merged, Partial, Shard, Timing};
 use crate::study::sweep::{self, Case, CaseResult, SweepAxis, SweepStudy};
-use crate::study::{assess, survival};
+use crate::study::{assess, limit, survival};
 use crate::{Result, input_err};
 
 /// The columns of `sweep_limits.csv` after the swept keys.
-pub const LIMIT_COLUMNS: &str = "limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m";
+pub const LIMIT_COLUMNS: &str = "limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m,limit_uncertainty_m";
 
 /// The command name partial results of a sweep carry.
 pub const COMMAND: &str = "sweep";
@@ -211,6 +211,8 @@ struct CaseSummary<'a> {
     b1: f64,
     b2: f64,
     omega_n: f64,
+    /// The wave period of the case, s.
+    wave_period_s: f64,
     warnings: &'a [String],
     basins: Vec<BasinSummary<'a>>,
 }
@@ -296,7 +298,7 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
         let s = c.search.as_ref();
         let _ = writeln!(
             limits,
-            "{values}{},{},{},{},{},{},{},{}",
+            "{values}{},{},{},{},{},{},{},{},{}",
             fmt(c.limiting_wave_height_m),
             fmt(c.zero_survivability_height_m),
             c.criteria_pass,
@@ -305,11 +307,21 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
             fmt(s.map(|s| s.tolerance_m)),
             s.map_or(String::new(), |s| s.basins.to_string()),
             fmt(s.map(|s| s.breaking_height_m)),
+            fmt(s.and_then(|s| s.limit_uncertainty_m)),
         );
         // Without a level: "breaks" when the search reached the breaking height, else "not
         // reached" (within the configured heights).
+        let undefined = s.and_then(|s| s.undefined_from_m);
+        let uncertainty = s.and_then(|s| s.limit_uncertainty_m);
+        let shown_limit = |h: Option<f64>| match h {
+            Some(h) if uncertainty.is_some() => limit::with_uncertainty(h, uncertainty),
+            _ => String::new(),
+        };
         let shown = |h: Option<f64>| match (h, searched) {
             (Some(h), _) => format!("{h:.3}"),
+            (None, true) if undefined.is_some() => {
+                format!("undef >= {:.2}", undefined.unwrap_or_default())
+            }
             (None, true) => "none < H_b".to_string(),
             (None, false) => "not reached".to_string(),
         };
@@ -317,7 +329,10 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
             table,
             "{:<48} {:>14} {:>12} {:>12} {:>9}",
             c.label,
-            shown(c.limiting_wave_height_m),
+            match shown_limit(c.limiting_wave_height_m) {
+                l if l.is_empty() => shown(c.limiting_wave_height_m),
+                l => l,
+            },
             shown(c.zero_survivability_height_m),
             s.map_or("-".to_string(), |s| format!("{:.2}", s.breaking_height_m)),
             if c.criteria_pass { "PASS" } else { "FAIL" }
@@ -341,6 +356,7 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
             b1: c.b1,
             b2: c.b2,
             omega_n: c.omega_n,
+            wave_period_s: c.wave_period_s,
             warnings: &c.warnings,
             basins: c
                 .basins
@@ -358,6 +374,29 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
                 })
                 .collect(),
         });
+    }
+    // Cases that change GM (or anything else of the natural period) without `waves.period_s`
+    // meet waves of different periods: said, with the period per case.
+    let periods: Vec<f64> = merged.results.iter().map(|c| c.wave_period_s).collect();
+    let spread = periods.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        - periods.iter().copied().fold(f64::INFINITY, f64::min);
+    if merged.results.iter().any(|c| c.period_follows_natural) && spread > 1e-9 {
+        let list: Vec<String> = merged
+            .results
+            .iter()
+            .map(|c| {
+                format!(
+                    "{} s ({})",
+                    crate::numbers::csv((c.wave_period_s * 1e3).round() / 1e3),
+                    c.label
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            table,
+            "note: the ship file sets no `waves.period_s`, so the wave period follows each case's natural roll period (the cases change GM and with it T_n): the cases are compared at different periods, T = {}; set `waves.period_s` to compare them in one wave",
+            list.join(", ")
+        );
     }
     let title = format!(
         "{}: sweep of {}",
