@@ -27,6 +27,9 @@ pub enum Error {
     /// The run was interrupted (SIGINT or SIGTERM) before it finished; nothing was written.
     #[error("interrupted; no output was written")]
     Interrupted,
+    /// The same, with what the run was doing and which results are therefore as they were.
+    #[error("interrupted {0}")]
+    InterruptedIn(String),
     /// `capsize check` found deviations beyond the tolerance.
     #[error("{0}")]
     Deviation(String),
@@ -45,7 +48,7 @@ impl Error {
             Error::Input(_) => 1,
             Error::Io { .. } | Error::Internal(_) => 2,
             // The shell's SIGINT status; the binary reports 143 after SIGTERM.
-            Error::Interrupted => 130,
+            Error::Interrupted | Error::InterruptedIn(_) => 130,
             Error::Deviation(_) => 3,
             Error::CriteriaFailed(_) => 4,
         }

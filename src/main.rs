@@ -34,7 +34,9 @@ fn main() {
         eprintln!("error: {e}");
         let code = match e {
             // The shell convention: 128 + the signal number (130 SIGINT, 143 SIGTERM).
-            capsize::Error::Interrupted => capsize::cli::progress::interrupted_exit_code(),
+            capsize::Error::Interrupted | capsize::Error::InterruptedIn(_) => {
+                capsize::cli::progress::interrupted_exit_code()
+            }
             _ => e.exit_code(),
         };
         std::process::exit(code);

@@ -201,11 +201,28 @@ fn assess_writes_every_output_consistently() {
             "{w}"
         );
     }
-    // No temporary or lock files are left behind.
+    // No staging folder or lock file is left behind; the only hidden file is the manifest of
+    // what this run wrote (docs/cli.md), which lists exactly the other files.
+    let mut written = Vec::new();
     for e in std::fs::read_dir(&out).unwrap() {
         let name = e.unwrap().file_name().to_string_lossy().into_owned();
+        if name == ".capsize-manifest.json" {
+            continue;
+        }
         assert!(!name.starts_with('.'), "left over: {name}");
+        written.push(name);
     }
+    written.sort();
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join(".capsize-manifest.json")).unwrap())
+            .unwrap();
+    let listed: Vec<&str> = manifest["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    assert_eq!(listed, written, "the manifest lists the files written");
 }
 
 #[test]

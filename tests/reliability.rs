@@ -655,11 +655,15 @@ fn small_assess(ship: &Path, out: &Path, extra: &[&str]) -> Output {
     bin().args(&args).output().expect("the binary runs")
 }
 
-/// No file whose name starts with '.' (the temporaries of the atomic writer) in `dir`.
+/// No file whose name starts with '.' (the staging folders of the writer) in `dir` but the
+/// manifest of `assess`.
 fn assert_no_temporaries(dir: &Path) {
     for e in fs::read_dir(dir).expect("read dir") {
         let name = e.expect("entry").file_name().to_string_lossy().into_owned();
-        assert!(!name.starts_with('.'), "temporary left: {name}");
+        assert!(
+            !name.starts_with('.') || name == ".capsize-manifest.json",
+            "temporary left: {name}"
+        );
     }
 }
 
@@ -676,8 +680,8 @@ fn interrupt_keeps_earlier_results() {
         let before = snapshot(&out);
         assert_eq!(
             before.len(),
-            19,
-            "11 basin pictures and 8 other files (report.html, timings.json; weather.png: the ship gives `[wind]`)"
+            20,
+            "11 basin pictures, 8 other files (report.html, timings.json; weather.png: the ship gives `[wind]`) and the manifest"
         );
 
         // The paper's grid and duration: tens of seconds of work, far more than the wait below.
@@ -781,8 +785,8 @@ fn full_disk_is_exit_2_and_keeps_earlier_results() {
     let before = snapshot(&out);
     assert_eq!(
         before.len(),
-        9,
-        "one basin picture and 8 other files (report.html, timings.json; weather.png: the ship gives `[wind]`)"
+        10,
+        "one basin picture, 8 other files (report.html, timings.json; weather.png: the ship gives `[wind]`) and the manifest"
     );
 
     let o = small_assess(&ship, &out, &grid);
@@ -1071,4 +1075,329 @@ proptest! {
             }
         }
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Issue 23: outputs as one transaction, bounded inputs, refused impossible models.
+
+/// The small multi-condition run of these tests: ships/box_barge.toml lists three
+/// `[[condition]]`, each written into its own folder (about 0.5 s on the 2-core machine).
+fn barge_run(ship: &Path, out: &Path, heights: &str, extra: &[&str]) -> Command {
+    let mut c = bin();
+    c.arg("assess")
+        .arg(ship)
+        .arg("--out")
+        .arg(out)
+        .args([
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+            "--heights",
+            heights,
+            "--no-search",
+            "--quiet",
+        ])
+        .args(extra)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    c
+}
+
+/// A snapshot without `timings.json` (wall times differ between two runs of the same inputs by
+/// design, docs/cli.md) and without capsize's own staging folders.
+fn results(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    snapshot(dir)
+        .into_iter()
+        .filter(|(k, _)| {
+            !k.ends_with("timings.json")
+                && !k.ends_with(".capsize.lock")
+                && !k.contains(".capsize-staging-")
+        })
+        .collect()
+}
+
+/// The staging folders (`.capsize-staging-*`) anywhere under `dir`.
+fn stagings(dir: &Path) -> Vec<PathBuf> {
+    let mut found = Vec::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        let Ok(entries) = fs::read_dir(&d) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                if e.file_name()
+                    .to_string_lossy()
+                    .starts_with(".capsize-staging-")
+                {
+                    found.push(p);
+                } else {
+                    todo.push(p);
+                }
+            }
+        }
+    }
+    found
+}
+
+const BARGE_FOLDERS: [&str; 3] = ["light", "half_load", "full_load"];
+
+/// Issue 23 item 1: an error in a later condition of a multi-condition `assess` (here `--set
+/// hull.kg_m=4.1`, which the second condition's GZ fit refuses) used to leave the first
+/// folder with the new results; now all conditions are written together or not at all, so every
+/// file is byte-identical to the earlier run, and the message says so.
+#[test]
+fn later_condition_error_leaves_every_earlier_result() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let out = tmp.path().join("out");
+    let ship = ship_path("box_barge.toml");
+    let first = barge_run(&ship, &out, "0,1", &[]).output().expect("runs");
+    assert!(first.status.success(), "{}", stderr(&first));
+    let before = snapshot(&out);
+    let o = barge_run(&ship, &out, "0,1.5", &["--set", "hull.kg_m=4.1"])
+        .output()
+        .expect("runs");
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("condition \"Half load\""), "{err}");
+    assert!(
+        err.contains("no output was written: the 3 conditions are written together"),
+        "{err}"
+    );
+    assert!(o.stdout.is_empty(), "nothing printed as if written");
+    assert_same(&snapshot(&out), &before, "kg_m=4.1");
+}
+
+/// Issue 23 item 1: a condition name whose folder would pass the 255-byte limit of file names
+/// failed with exit 2 at write time, after the first conditions' folders had been replaced. Now it
+/// is an input error (exit 1) naming `condition.name`, found before any work; nothing changes.
+#[test]
+fn overlong_condition_name_is_refused_before_any_work() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let out = tmp.path().join("out");
+    let text = fs::read_to_string(ship_path("box_barge.toml")).expect("box_barge");
+    assert!(text.contains("name = \"Full load\""));
+    let long = "F".repeat(300);
+    let ship = tmp.path().join("barge.toml");
+    fs::write(
+        &ship,
+        text.replacen("name = \"Full load\"", &format!("name = \"{long}\""), 1),
+    )
+    .expect("write ship");
+    let first = barge_run(&ship_path("box_barge.toml"), &out, "0,1", &[])
+        .output()
+        .expect("runs");
+    assert!(first.status.success(), "{}", stderr(&first));
+    let before = snapshot(&out);
+    let o = barge_run(&ship, &out, "0,1.5", &[]).output().expect("runs");
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("`condition.name`"), "{err}");
+    assert!(err.contains("300 bytes"), "{err}");
+    assert_same(&snapshot(&out), &before, "long condition name");
+}
+
+/// Issue 23 items 1 and 9: fault injection. A multi-condition `assess` over an earlier result is
+/// killed at 6 moments spread over its run (computation, rendering, staging, renaming) by SIGINT,
+/// SIGTERM and SIGKILL. Every time, each folder holds either exactly the earlier results or
+/// exactly the new ones, and all three folders agree (one transaction). SIGINT/SIGTERM before the
+/// end exit 130/143 with every earlier file byte-identical and no staging folder left. After a
+/// SIGKILL a staging folder may remain; the next run completes or removes it before it works, and
+/// then leaves none. Heights differ between the two runs (0,1 then 0,1.5) so that the old and
+/// new results differ in every folder.
+#[test]
+fn killed_multi_condition_assess_keeps_results_whole() {
+    let ship = ship_path("box_barge.toml");
+    let tmp = tempfile::tempdir().expect("temp dir");
+    // The two complete states, for reference.
+    let old_dir = tmp.path().join("old");
+    let new_dir = tmp.path().join("new");
+    let o = barge_run(&ship, &old_dir, "0,1", &[])
+        .output()
+        .expect("runs");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let start = std::time::Instant::now();
+    let o = barge_run(&ship, &new_dir, "0,1.5", &[])
+        .output()
+        .expect("runs");
+    let run_ms = start.elapsed().as_millis() as u64;
+    assert!(o.status.success(), "{}", stderr(&o));
+    let old = results(&old_dir);
+    let new = results(&new_dir);
+    let folder = |all: &BTreeMap<String, Vec<u8>>, f: &str| -> BTreeMap<String, Vec<u8>> {
+        all.iter()
+            .filter(|(k, _)| k.starts_with(&format!("{f}/")))
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .collect()
+    };
+    for f in BARGE_FOLDERS {
+        assert_ne!(folder(&old, f), folder(&new, f), "{f}: the runs differ");
+    }
+    let mut outcomes: BTreeMap<&str, usize> = BTreeMap::new();
+    for (signal, code) in [("-INT", 130), ("-TERM", 143), ("-KILL", -1)] {
+        for k in 0..6u64 {
+            let out = tmp.path().join(format!("out{signal}{k}"));
+            fs::create_dir(&out).expect("out");
+            for f in BARGE_FOLDERS {
+                fs::create_dir(out.join(f)).expect("folder");
+            }
+            for (name, bytes) in snapshot(&old_dir) {
+                fs::write(out.join(name), bytes).expect("copy");
+            }
+            let child = barge_run(&ship, &out, "0,1.5", &[]).spawn().expect("spawn");
+            std::thread::sleep(Duration::from_millis(10 + k * run_ms / 8));
+            let _ = Command::new("kill")
+                .args([signal, &child.id().to_string()])
+                .status();
+            let o = child.wait_with_output().expect("wait");
+            let err = stderr(&o);
+            assert!(!err.contains("panicked"), "{signal} {k}: {err}");
+            let now = results(&out);
+            let whole_old = now == old;
+            let whole_new = now == new;
+            let state = match (o.status.code(), signal) {
+                (Some(0), _) => {
+                    assert!(whole_new, "{signal} {k}: finished, so the new results");
+                    "finished"
+                }
+                (Some(c), "-INT" | "-TERM") => {
+                    assert_eq!(c, code, "{signal} {k}: {err}");
+                    assert!(err.contains("no output was written"), "{err}");
+                    assert!(whole_old, "{signal} {k}: earlier results byte-identical");
+                    assert!(stagings(&out).is_empty(), "{signal} {k}: staging left");
+                    "interrupted"
+                }
+                (None, "-KILL") => {
+                    // Either state whole, or in the middle of the renames with a committed
+                    // journal that the next run completes.
+                    if !(whole_old || whole_new) {
+                        assert!(
+                            !stagings(&out).is_empty(),
+                            "{signal} {k}: mixed folders without a journal to complete them"
+                        );
+                    }
+                    // The next run recovers first, then writes its own results whole.
+                    let again = barge_run(&ship, &out, "0,1.5", &[]).output().expect("runs");
+                    assert!(again.status.success(), "{}", stderr(&again));
+                    assert_eq!(results(&out), new, "{signal} {k}: after the next run");
+                    assert!(stagings(&out).is_empty(), "{signal} {k}: staging left");
+                    "killed"
+                }
+                (c, _) => panic!("{signal} {k}: unexpected status {c:?}: {err}"),
+            };
+            *outcomes.entry(state).or_default() += 1;
+        }
+    }
+    // The kill points are spread over the first 5/8 of the run: most land before its end (a
+    // loaded machine may let a few finish).
+    assert!(
+        outcomes.get("finished").copied().unwrap_or(0) <= 9,
+        "{outcomes:?}"
+    );
+    eprintln!("outcomes: {outcomes:?}");
+}
+
+/// Issue 23 item 6: `assess` removed every `basin_H*m.png` and `probability_Hs*m.png` of its
+/// output folder that it did not write this time, a user's own files included. Now it removes only
+/// the files its manifest says an earlier run wrote: the user's picture and notes stay, the earlier
+/// run's 1 m picture (not computed again) goes.
+#[test]
+fn assess_removes_only_files_it_wrote_before() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let out = tmp.path().join("out");
+    let ship = ship_path("coaster45.toml");
+    let grid = ["--grid", "10", "--duration", "20", "--no-search"];
+    let first = small_assess(&ship, &out, &[&grid[..], &["--heights", "0,1"]].concat());
+    assert!(first.status.success(), "{}", stderr(&first));
+    fs::write(out.join("basin_H9.00m.png"), b"the user's own picture").expect("user file");
+    fs::write(out.join("probability_Hs2.00m.png"), b"another").expect("user file");
+    let o = small_assess(&ship, &out, &[&grid[..], &["--heights", "0"]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        !out.join("basin_H1.00m.png").exists(),
+        "the earlier run's own"
+    );
+    assert_eq!(
+        fs::read(out.join("basin_H9.00m.png")).expect("kept"),
+        b"the user's own picture"
+    );
+    assert!(out.join("probability_Hs2.00m.png").exists());
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(said.contains("basin_H1.00m.png"), "{said}");
+}
+
+/// Issue 23 item 9: a regular-wave run into the folder of an irregular-sea run left its
+/// `stochastic.csv` and probability maps beside results they no longer belong to. The manifest
+/// of the first run lists them, so the second removes them.
+#[test]
+fn a_regular_run_removes_the_earlier_irregular_sea_files() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let out = tmp.path().join("out");
+    let jonswap = ship_path("coaster52_jonswap.toml");
+    let grid = [
+        "--grid",
+        "10",
+        "--duration",
+        "30",
+        "--no-search",
+        "--heights",
+        "0,1",
+    ];
+    let first = small_assess(&jonswap, &out, &grid);
+    assert!(first.status.success(), "{}", stderr(&first));
+    assert!(out.join("stochastic.csv").is_file());
+    assert!(out.join("probability_Hs1.00m.png").is_file());
+    let text = fs::read_to_string(&jonswap).expect("ship");
+    let regular = tmp.path().join("regular.toml");
+    fs::write(
+        &regular,
+        text.replacen("spectrum = \"jonswap\"", "spectrum = \"regular\"", 1)
+            .replacen("gamma = 3.3\n", "", 1)
+            .replacen("realisations = 20\n", "", 1)
+            .replacen("seed = 1\n", "", 1)
+            .replacen("components = 200\n", "", 1),
+    )
+    .expect("write ship");
+    let o = small_assess(&regular, &out, &grid);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!out.join("stochastic.csv").exists(), "stale stochastic.csv");
+    assert!(!out.join("probability_Hs1.00m.png").exists());
+}
+
+/// Issue 23 item 6: a ship file named `.toml` or `..toml` made the default output folder
+/// `capsize-out/.toml` (hidden) or `capsize-out/.` (the parent of every other ship's folder,
+/// whose files the stale-picture removal then deleted). Leading dots are dropped from the stem.
+#[test]
+fn default_output_folder_of_a_dot_named_ship() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    for (file, folder) in [(".toml", "toml"), ("..toml", "ship")] {
+        fs::write(tmp.path().join(file), coaster45()).expect("ship");
+        let o = bin()
+            .args([
+                "assess",
+                file,
+                "--grid",
+                "10",
+                "--duration",
+                "20",
+                "--heights",
+                "0",
+                "--no-search",
+                "--quiet",
+            ])
+            .current_dir(tmp.path())
+            .output()
+            .expect("runs");
+        assert!(o.status.success(), "{}", stderr(&o));
+        let dir = tmp.path().join("capsize-out").join(folder);
+        assert!(
+            dir.join("summary.json").is_file(),
+            "{file}: {}",
+            dir.display()
+        );
+    }
+    assert!(!tmp.path().join("capsize-out/summary.json").exists());
+    assert!(!tmp.path().join("summary.json").exists());
 }

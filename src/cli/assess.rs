@@ -101,46 +101,158 @@ pub fn run(args: cli::AssessArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| default_out(&args.ship, ""));
-    if !listed {
-        let c = conditions.into_iter().next().expect("one condition");
-        return assess_one(&args, None, c, out, search);
-    }
     // One output folder per loading condition, named after it.
-    let mut folders: Vec<String> = Vec::new();
-    for c in &conditions {
-        let f = folder_name(&c.name);
-        if folders.contains(&f) {
-            return Err(input_err!(
-                "{}: two conditions share the output folder `{f}`; give them names that differ in letters or digits",
-                origin(&args.ship)
-            ));
+    let mut targets: Vec<(Option<String>, PathBuf)> = Vec::new();
+    if listed {
+        for c in &conditions {
+            let f = condition_folder(&c.name, &args.ship)?;
+            if targets.iter().any(|(_, d)| d == &out.join(&f)) {
+                return Err(input_err!(
+                    "{}: two conditions share the output folder `{f}`; give them names that differ in letters or digits",
+                    origin(&args.ship)
+                ));
+            }
+            targets.push((Some(c.name.clone()), out.join(f)));
         }
-        folders.push(f);
+    } else {
+        targets.push((None, out.clone()));
     }
-    for (c, folder) in conditions.into_iter().zip(folders) {
-        if !args.json {
-            println!("== condition \"{}\" ==", c.name);
+    // Every folder is locked before any work, so a second run cannot start on one of them
+    // half-way through this one (and what a killed run left there is completed or removed).
+    let mut locks = Vec::with_capacity(targets.len());
+    for (_, dir) in &targets {
+        let lock = files::lock_dir(dir)?;
+        note_recovered(&lock, dir);
+        locks.push(lock);
+    }
+    // Every condition is computed and staged in memory; the files of all of them are written in
+    // one transaction at the end, so an interrupt or an error in a later condition leaves every
+    // folder as the earlier run left it.
+    let n = conditions.len();
+    let mut set = OutputSet::new();
+    let mut texts = Vec::with_capacity(n);
+    for (i, (c, (name, dir))) in conditions.into_iter().zip(&targets).enumerate() {
+        let staged = assess_one(&args, name.as_deref(), c, dir, search)
+            .and_then(|s| crate::cli::progress::check_interrupt().map(|_| s))
+            .map_err(|e| in_condition(e, name.as_deref(), i, n, &out))?;
+        let mut text = String::new();
+        if name.is_some() && !args.json {
+            text.push_str(&format!("== condition \"{}\" ==\n", c_name(name)));
         }
-        let name = c.name.clone();
-        assess_one(&args, Some(&name), c, out.join(folder), search)?;
+        text.push_str(&staged.text);
+        set.append(staged.files);
+        texts.push(text);
+    }
+    crate::cli::progress::check_interrupt().map_err(|e| in_condition(e, None, n, n, &out))?;
+    set.write()?;
+    drop(locks);
+    for t in texts {
+        print!("{t}");
     }
     Ok(())
+}
+
+fn c_name(name: &Option<String>) -> &str {
+    name.as_deref().unwrap_or("")
+}
+
+/// The folder of a `[[condition]]`, refused (exit 1) when the name makes one longer than a file
+/// system allows.
+pub(crate) fn condition_folder(name: &str, ship: &Path) -> Result<String> {
+    let f = folder_name(name);
+    if f.len() > MAX_FOLDER_BYTES {
+        let shown: String = name.chars().take(40).collect();
+        return Err(input_err!(
+            "{}: `condition.name` \"{shown}...\" ({} bytes) makes an output folder name of {} bytes; give a name of at most {MAX_FOLDER_BYTES} letters and digits",
+            origin(ship),
+            name.len(),
+            f.len()
+        ));
+    }
+    Ok(f)
+}
+
+/// Longest folder name of a condition (file systems allow 255 bytes; the rest is headroom).
+const MAX_FOLDER_BYTES: usize = 200;
+
+/// Say on stderr what a lock found of an earlier, killed run.
+pub(crate) fn note_recovered(lock: &files::DirLock, dir: &Path) {
+    let r = &lock.recovered;
+    if r.completed > 0 {
+        eprintln!(
+            "note: `{}`: completed the renames of an earlier run that was killed while writing its results",
+            dir.display()
+        );
+    }
+    if r.discarded > 0 {
+        eprintln!(
+            "note: `{}`: removed {} staging folder(s) of an earlier run that was stopped before writing",
+            dir.display(),
+            r.discarded
+        );
+    }
+}
+
+/// An error of condition `i` of `n`: since nothing is written before every condition has
+/// succeeded, say so, and which folders are therefore untouched.
+fn in_condition(
+    e: crate::Error,
+    name: Option<&str>,
+    i: usize,
+    n: usize,
+    out: &Path,
+) -> crate::Error {
+    let whole = if n > 1 {
+        format!(
+            "no output was written: the {n} conditions are written together, so every file under `{}` is as it was before this run",
+            out.display()
+        )
+    } else {
+        format!(
+            "no output was written: every file in `{}` is as it was before this run",
+            out.display()
+        )
+    };
+    let during = match name {
+        Some(c) => format!("during condition \"{c}\" ({} of {n})", i + 1),
+        None if i >= n => "before writing".to_string(),
+        None => "during the computation".to_string(),
+    };
+    match e {
+        crate::Error::Interrupted => crate::Error::InterruptedIn(format!("{during}; {whole}")),
+        crate::Error::Input(m) => match name {
+            Some(c) if !m.starts_with("condition \"") => {
+                crate::Error::Input(format!("condition \"{c}\": {m}\n{whole}"))
+            }
+            _ => crate::Error::Input(format!("{m}\n{whole}")),
+        },
+        crate::Error::Internal(m) => crate::Error::Internal(format!("{m}; {whole}")),
+        e => e,
+    }
+}
+
+/// One condition computed and its files built, not yet written.
+pub(crate) struct Staged {
+    /// Its files (with the folder's manifest).
+    pub files: OutputSet,
+    /// What to print on stdout once the files are in place.
+    pub text: String,
 }
 
 fn assess_one(
     args: &cli::AssessArgs,
     condition: Option<&str>,
     c: Condition,
-    out: PathBuf,
+    out: &Path,
     search: Option<assess::SearchSettings>,
-) -> Result<()> {
+) -> Result<Staged> {
     if c.ship.waves.spectrum.is_irregular() {
-        return super::spectral::run(args, condition, c, out, Shard::WHOLE);
+        return super::spectral::run(args, condition, c, out.to_path_buf(), Shard::WHOLE)
+            .map(|s| s.expect("an unsharded run stages its files"));
     }
     let start = Instant::now();
     let (ship, overrides) = (c.ship, c.overrides);
     let model = build_model(&ship, &args.ship)?;
-    let _lock = files::lock_dir(&out)?;
     for w in &model.warnings {
         eprintln!("warning: {w}");
     }
@@ -174,15 +286,15 @@ fn assess_one(
         basins_reused: cache.reused,
         timings: std::slice::from_ref(&timing),
     };
-    let done = write_outputs(&outputs, &out)?;
-    print_result(
+    let (files, done) = stage_outputs(&outputs, out)?;
+    let text = render_result(
         &outputs,
         &done,
         args.json,
-        &out,
+        out,
         start.elapsed().as_secs_f64(),
     );
-    Ok(())
+    Ok(Staged { files, text })
 }
 
 /// The picture palette of a `--palette` choice.
@@ -220,21 +332,23 @@ pub(crate) struct Outputs<'a> {
     pub timings: &'a [Timing],
 }
 
-/// What [`write_outputs`] wrote.
+/// What [`stage_outputs`] staged.
 pub(crate) struct Done {
     /// `summary.json`.
     pub json: String,
-    /// Files written.
+    /// Files to write (the manifest not counted).
     pub files: usize,
-    /// Pictures of an earlier run's heights removed.
-    pub stale: usize,
+    /// Files of an earlier run (listed in its manifest) that this one does not write again and
+    /// removes.
+    pub stale: Vec<String>,
     /// The calm-water explanation, if any.
     pub calm_explanation: Option<String>,
 }
 
-/// Write every file of `assess` into `out`: the CSVs, pictures, `report.html` and
-/// `summary.json` (none of them depends on how or where the run was made) and `timings.json`.
-pub(crate) fn write_outputs(o: &Outputs, out: &Path) -> Result<Done> {
+/// Build every file of `assess` for `out`: the CSVs, pictures, `report.html` and
+/// `summary.json` (none of them depends on how or where the run was made), `timings.json` and
+/// the folder's manifest; nothing is written yet.
+pub(crate) fn stage_outputs(o: &Outputs, out: &Path) -> Result<(OutputSet, Done)> {
     let (ship, model, a) = (o.ship, o.model, o.a);
     let criteria = &model.criteria;
     let mut files = OutputSet::new();
@@ -317,32 +431,59 @@ pub(crate) fn write_outputs(o: &Outputs, out: &Path) -> Result<Done> {
     let (timings, _) = super::merge::timings_json(o.timings)?;
     files.add(out.join("timings.json"), timings.into_bytes());
     crate::cli::progress::check_interrupt()?;
-    let written = files.write()?;
-    let mut stale = files::remove_stale(out, "basin_H", "m.png", &written)?;
-    stale.extend(files::remove_stale(
-        out,
-        "probability_Hs",
-        "m.png",
-        &written,
-    )?);
-    Ok(Done {
-        json,
-        files: written.len(),
-        stale: stale.len(),
-        calm_explanation,
-    })
+    let count = files.len();
+    let stale = files.manifest(out, is_assess_output)?;
+    Ok((
+        files,
+        Done {
+            json,
+            files: count,
+            stale,
+            calm_explanation,
+        },
+    ))
 }
 
-/// The human summary on stdout, or `summary.json` with `--json`.
-pub(crate) fn print_result(o: &Outputs, done: &Done, json: bool, out: &Path, seconds: f64) {
+/// Whether `name` is a file `assess` writes: the only files a later run may remove from a
+/// folder (and only when the folder's manifest says an earlier run wrote them).
+pub(crate) fn is_assess_output(name: &str) -> bool {
+    const FIXED: &[&str] = &[
+        "survivability.csv",
+        "criteria.csv",
+        "summary.json",
+        "survivability.png",
+        "gz.png",
+        "weather.png",
+        "report.html",
+        "timings.json",
+        "stochastic.csv",
+    ];
+    let picture = |prefix: &str| {
+        name.strip_prefix(prefix)
+            .and_then(|r| r.strip_suffix("m.png"))
+            .is_some_and(|h| h.parse::<f64>().is_ok())
+    };
+    FIXED.contains(&name) || picture("basin_H") || picture("probability_Hs")
+}
+
+/// The human summary for stdout, or `summary.json` with `--json`.
+pub(crate) fn render_result(
+    o: &Outputs,
+    done: &Done,
+    json: bool,
+    out: &Path,
+    seconds: f64,
+) -> String {
+    use std::fmt::Write as _;
     if json {
-        print!("{}", done.json);
-        return;
+        return done.json.clone();
     }
+    let mut w = String::new();
     let (ship, model, a) = (o.ship, o.model, o.a);
     let criteria = &model.criteria;
-    println!("capsize {}: {}", crate::VERSION, ship.name);
-    println!(
+    let _ = writeln!(w, "capsize {}: {}", crate::VERSION, ship.name);
+    let _ = writeln!(
+        w,
         "IMO 2008 IS Code Part A 2.2: {} ({} of {} criteria pass)",
         if criteria.all_pass { "PASS" } else { "FAIL" },
         criteria
@@ -352,16 +493,18 @@ pub(crate) fn print_result(o: &Outputs, done: &Done, json: bool, out: &Path, sec
             .count(),
         criteria.results.len()
     );
-    match &model.weather {
-        Some(w) => println!(
+    let _ = match &model.weather {
+        Some(weather) => writeln!(
+            w,
             "IMO 2008 IS Code Part A 2.3 (weather): {} (b/a = {}, phi0 = {} deg)",
-            if w.all_pass { "PASS" } else { "FAIL" },
-            w.ratio_b_a.map_or("-".into(), |r| format!("{r:.3}")),
-            w.phi0_deg.map_or("-".into(), |p| format!("{p:.2}"))
+            if weather.all_pass { "PASS" } else { "FAIL" },
+            weather.ratio_b_a.map_or("-".into(), |r| format!("{r:.3}")),
+            weather.phi0_deg.map_or("-".into(), |p| format!("{p:.2}"))
         ),
-        None => println!("IMO 2008 IS Code Part A 2.3 (weather): {NO_WIND}"),
-    }
-    println!(
+        None => writeln!(w, "IMO 2008 IS Code Part A 2.3 (weather): {NO_WIND}"),
+    };
+    let _ = writeln!(
+        w,
         "Survivability ({}; {}x{} grid, {} s): {}",
         reference_label(ship.imo.reference),
         ship.basin.grid[0],
@@ -369,16 +512,17 @@ pub(crate) fn print_result(o: &Outputs, done: &Done, json: bool, out: &Path, sec
         ship.basin.duration,
         a.survivability.verdict
     );
-    print!(
+    let _ = write!(
+        w,
         "{}",
         a.survivability
             .to_table(reference_label(ship.imo.reference))
     );
     if let Some(study) = &a.sea {
-        print!("{}", sea_table(study));
+        w.push_str(&sea_table(study));
     }
     if let Some(why) = &done.calm_explanation {
-        println!("Calm water: {why}");
+        let _ = writeln!(w, "Calm water: {why}");
     }
     let shards = if o.timings.len() > 1 {
         format!(
@@ -389,19 +533,22 @@ pub(crate) fn print_result(o: &Outputs, done: &Done, json: bool, out: &Path, sec
     } else {
         String::new()
     };
-    println!(
+    let _ = writeln!(
+        w,
         "{} files written to {}{shards} in {seconds:.1} s{}",
         done.files,
         out.display(),
-        if done.stale == 0 {
+        if done.stale.is_empty() {
             String::new()
         } else {
             format!(
-                "; {} basin picture(s) of an earlier run's heights removed",
-                done.stale
+                "; {} file(s) of an earlier run that this one does not write again removed ({})",
+                done.stale.len(),
+                done.stale.join(", ")
             )
         }
     );
+    w
 }
 
 /// The irregular-sea table of the human summary.

@@ -223,11 +223,23 @@ pub fn build_model(ship: &Ship, path: &Path) -> Result<RollModel> {
 }
 
 pub(crate) fn default_out(path: &Path, suffix: &str) -> PathBuf {
+    PathBuf::from("capsize-out").join(format!("{}{suffix}", out_stem(path)))
+}
+
+/// The file stem a default output folder is named after: leading dots dropped, so that a ship
+/// file named `.toml` or `..toml` cannot make the folder `capsize-out/.` (the parent of every
+/// other ship's folder) or a hidden one; `ship` when nothing is left.
+fn out_stem(path: &Path) -> String {
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "ship".into());
-    PathBuf::from("capsize-out").join(format!("{stem}{suffix}"))
+        .unwrap_or_default();
+    let stem = stem.trim_start_matches('.');
+    if stem.is_empty() {
+        "ship".to_string()
+    } else {
+        stem.to_string()
+    }
 }
 
 pub(crate) fn to_json<T: Serialize>(value: &T) -> Result<String> {

@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use super::assess::{COMMAND, Outputs, palette, print_result, write_outputs};
+use super::assess::{COMMAND, Outputs, Staged, palette, render_result, stage_outputs};
 use super::load::{Condition, build_model, default_out, folder_name, origin};
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
@@ -85,18 +85,21 @@ pub fn run_shard(
         )
     });
     let condition = listed.then(|| c.name.clone());
-    run(args, condition.as_deref(), c, out, shard)
+    let lock = files::lock_dir(&out)?;
+    super::assess::note_recovered(&lock, &out);
+    run(args, condition.as_deref(), c, out, shard).map(|_| ())
 }
 
-/// Compute block `this` of the cases of a spectral assessment: with `Shard::WHOLE` write the
-/// files of `assess` into `out`, otherwise the partial result.
-pub fn run(
+/// Compute block `this` of the cases of a spectral assessment: with `Shard::WHOLE` stage the
+/// files of `assess` for `out` and return them (the caller writes them), otherwise write the
+/// partial result. The caller holds the lock on `out`.
+pub(crate) fn run(
     args: &cli::AssessArgs,
     condition: Option<&str>,
     c: Condition,
     out: PathBuf,
     this: Shard,
-) -> Result<()> {
+) -> Result<Option<Staged>> {
     let start = Instant::now();
     let name = origin(&args.ship);
     let text = ship::read_text(&args.ship)?;
@@ -130,7 +133,6 @@ pub fn run(
         &text,
         inputs_sha256(&study, &ship),
     );
-    let _lock = files::lock_dir(&out)?;
     for w in &model.warnings {
         eprintln!("warning: {w}");
     }
@@ -161,12 +163,12 @@ pub fn run(
         ),
     };
     if this != Shard::WHOLE {
-        return merge::finish_shard(&out, &partial, &costs, args.json);
+        return merge::finish_shard(&out, &partial, &costs, args.json).map(|_| None);
     }
     let merged = shard::whole(partial)?;
-    let (done, outputs) = write_merged(&merged, &out)?;
-    outputs.print(&done, args.json, &out, start.elapsed().as_secs_f64());
-    Ok(())
+    let (files, done, outputs) = write_merged(&merged, &out)?;
+    let text = outputs.render(&done, args.json, &out, start.elapsed().as_secs_f64());
+    Ok(Some(Staged { files, text }))
 }
 
 /// What [`write_merged`] rebuilt, kept for the summary on stdout.
@@ -201,18 +203,18 @@ impl Rebuilt {
         }
     }
 
-    fn print(&self, done: &super::assess::Done, json: bool, out: &Path, seconds: f64) {
-        print_result(&self.outputs(), done, json, out, seconds);
+    fn render(&self, done: &super::assess::Done, json: bool, out: &Path, seconds: f64) -> String {
+        render_result(&self.outputs(), done, json, out, seconds)
     }
 }
 
 /// Rebuild the ship from the merged study, assemble the assessment from every case's result
-/// and write the files of `assess` into `out`. Used by the run in one process and by
-/// `capsize merge`.
+/// and stage the files of `assess` for `out` (the caller writes them). Used by the run in one
+/// process and by `capsize merge`.
 pub(crate) fn write_merged(
     merged: &Merged<SpectralStudy, CaseResult>,
     out: &Path,
-) -> Result<(super::assess::Done, Rebuilt)> {
+) -> Result<(files::OutputSet, super::assess::Done, Rebuilt)> {
     let study = &merged.study;
     let name = &merged.header.ship_file;
     let table = shipfile::parse_table(&study.ship_table, name)?;
@@ -254,8 +256,8 @@ pub(crate) fn write_merged(
         reused,
         timings: merged.timings.clone(),
     };
-    let done = write_outputs(&rebuilt.outputs(), out)?;
-    Ok((done, rebuilt))
+    let (files, done) = stage_outputs(&rebuilt.outputs(), out)?;
+    Ok((files, done, rebuilt))
 }
 
 /// `capsize merge` of the shards of a spectral assessment: check them, then write what the
@@ -276,11 +278,17 @@ pub fn merge(
     if let Some(c) = &merged.study.condition {
         out = out.join(folder_name(c));
     }
-    let _lock = files::lock_dir(&out)?;
-    let (done, rebuilt) = write_merged(&merged, &out)?;
+    let lock = files::lock_dir(&out)?;
+    super::assess::note_recovered(&lock, &out);
+    let (set, done, rebuilt) = write_merged(&merged, &out)?;
+    crate::cli::progress::check_interrupt()?;
+    set.write()?;
     for w in rebuilt.model.warnings.iter().chain(&rebuilt.a.warnings) {
         eprintln!("warning: {w}");
     }
-    rebuilt.print(&done, json, &out, start.elapsed().as_secs_f64());
+    print!(
+        "{}",
+        rebuilt.render(&done, json, &out, start.elapsed().as_secs_f64())
+    );
     Ok(())
 }

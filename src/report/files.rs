@@ -1,6 +1,8 @@
-//! Writing results: every file is built in memory and written atomically (a temporary file with
-//! an unpredictable name in the same directory, flushed and synced, renamed over the target, the
-//! directory synced), so a failed or interrupted run leaves earlier results whole.
+//! Writing results: every file is built in memory, and a run's files (of every folder it writes)
+//! are written as one transaction ([`OutputSet::write`]: staged in a `.capsize-staging-*`
+//! directory beside the targets, flushed and synced, a journal as the commit point, then renamed
+//! over the targets), so a failed or interrupted run leaves earlier results whole, and a run
+//! killed during the renames is completed by the next run on the folder ([`recover`]).
 //!
 //! An output path that is a symbolic link is written through to the link's target (the link
 //! stays); one that is a FIFO, a device or a socket is written to directly, never replaced. An
@@ -9,8 +11,6 @@
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-
-use tempfile::NamedTempFile;
 
 use crate::{Error, Result};
 
@@ -70,36 +70,6 @@ fn parent_dir(path: &Path) -> PathBuf {
     }
 }
 
-/// Write `bytes` to a new temporary file beside `path`: an unpredictable hidden name in the
-/// same directory (so the final rename stays on one file system), flushed and synced, with the
-/// permissions a newly created file gets (0666 less the umask, not tempfile's 0600). It is
-/// removed when dropped unless persisted.
-fn stage(path: &Path, bytes: &[u8]) -> Result<NamedTempFile> {
-    let dir = parent_dir(path);
-    let name = path.file_name().ok_or_else(|| {
-        Error::Internal(format!("output path `{}` has no file name", path.display()))
-    })?;
-    let prefix = format!(".{}.", name.to_string_lossy());
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(&prefix).suffix(".tmp");
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        builder.permissions(fs::Permissions::from_mode(0o666));
-    }
-    let mut f = builder
-        .tempfile_in(&dir)
-        .map_err(|e| Error::io("cannot create a temporary file in", &dir, e))?;
-    let tmp = f.path().to_path_buf();
-    f.write_all(bytes)
-        .map_err(|e| Error::io("cannot write", &tmp, e))?;
-    f.flush().map_err(|e| Error::io("cannot write", &tmp, e))?;
-    f.as_file()
-        .sync_all()
-        .map_err(|e| Error::io("cannot sync", &tmp, e))?;
-    Ok(f)
-}
-
 /// Sync a directory, so that the renames into it survive a crash.
 fn sync_dir(dir: &Path) -> Result<()> {
     #[cfg(unix)]
@@ -132,6 +102,8 @@ pub struct DirLock {
     file: fs::File,
     path: PathBuf,
     created: Vec<PathBuf>,
+    /// What an earlier, killed run left in the directory and this lock completed or removed.
+    pub recovered: Recovered,
 }
 
 /// Name of the lock file inside an output directory.
@@ -192,11 +164,14 @@ pub fn lock_dir(dir: &Path) -> Result<DirLock> {
             }
         }
         if same_file(&file, &path) {
-            return Ok(DirLock {
+            let mut lock = DirLock {
                 file,
                 path,
                 created,
-            });
+                recovered: Recovered::default(),
+            };
+            lock.recovered = recover(dir)?;
+            return Ok(lock);
         }
     }
     Err(Error::Internal(format!(
@@ -233,11 +208,189 @@ impl Drop for DirLock {
     }
 }
 
-/// A set of files to be written together: everything is computed first, then written in one
-/// quick pass, so an interrupt during the computation writes nothing.
+/// Prefix of the staging directories [`OutputSet::write`] creates beside its targets: a
+/// directory whose name starts with it is capsize's own, and [`recover`] completes or removes it.
+pub const STAGING_PREFIX: &str = ".capsize-staging-";
+
+/// Name of the journal inside a staging directory: once it exists, the set is committed and
+/// every rename it lists must happen (a run killed half-way through the renames is completed by
+/// the next run on that directory, [`recover`]).
+const JOURNAL: &str = "COMMIT";
+
+/// The staged files of one target directory: the staging directory (removed when dropped,
+/// which discards an uncommitted set) and, per staged file, (staged name, target file name).
+struct Staging {
+    dir: PathBuf,
+    tmp: tempfile::TempDir,
+    files: Vec<(String, std::ffi::OsString)>,
+    /// Files of this directory to remove once the renames are done (an earlier run's outputs
+    /// that this one no longer writes, from the manifest).
+    remove: Vec<std::ffi::OsString>,
+}
+
+impl Staging {
+    fn new(dir: &Path) -> Result<Self> {
+        let tmp = tempfile::Builder::new()
+            .prefix(STAGING_PREFIX)
+            .tempdir_in(dir)
+            .map_err(|e| Error::io("cannot create a staging directory in", dir, e))?;
+        Ok(Staging {
+            dir: dir.to_path_buf(),
+            tmp,
+            files: Vec::new(),
+            remove: Vec::new(),
+        })
+    }
+
+    /// Write `bytes` into the staging directory, flushed and synced, with the permissions a
+    /// newly created file gets (0666 less the umask).
+    fn stage(&mut self, name: &std::ffi::OsStr, bytes: &[u8]) -> Result<()> {
+        let staged = self.files.len().to_string();
+        let path = self.tmp.path().join(&staged);
+        let mut opts = fs::OpenOptions::new();
+        opts.write(true).create_new(true);
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::OpenOptionsExt;
+            opts.mode(0o666);
+        }
+        let mut f = opts
+            .open(&path)
+            .map_err(|e| Error::io("cannot create a temporary file in", self.tmp.path(), e))?;
+        f.write_all(bytes)
+            .and_then(|_| f.flush())
+            .map_err(|e| Error::io("cannot write", &path, e))?;
+        f.sync_all()
+            .map_err(|e| Error::io("cannot sync", &path, e))?;
+        self.files.push((staged, name.to_os_string()));
+        Ok(())
+    }
+
+    /// The renames and removals of this directory.
+    fn journal(&self) -> Journal {
+        Journal {
+            format: JOURNAL_FORMAT.into(),
+            rename: self
+                .files
+                .iter()
+                .map(|(s, t)| (s.clone(), t.to_string_lossy().into_owned()))
+                .collect(),
+            remove: self
+                .remove
+                .iter()
+                .map(|n| n.to_string_lossy().into_owned())
+                .collect(),
+        }
+    }
+
+    /// Write the journal (the commit point of this directory) and sync it.
+    fn commit(&self) -> Result<()> {
+        let text = serde_json::to_vec(&self.journal())
+            .map_err(|e| Error::Internal(format!("cannot serialise the journal: {e}")))?;
+        let path = self.tmp.path().join(JOURNAL);
+        let mut f = fs::File::create(&path).map_err(|e| Error::io("cannot write", &path, e))?;
+        f.write_all(&text)
+            .and_then(|_| f.sync_all())
+            .map_err(|e| Error::io("cannot write", &path, e))?;
+        sync_dir(self.tmp.path())
+    }
+}
+
+/// Format tag of a staging journal.
+const JOURNAL_FORMAT: &str = "capsize-journal-1";
+
+/// The journal of a staging directory: the renames (staged name -> target file name in the
+/// parent directory) and removals of a committed set.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Journal {
+    format: String,
+    rename: Vec<(String, String)>,
+    remove: Vec<String>,
+}
+
+/// A plain file name: no separator, not `.` or `..` (a journal or manifest read back from disk
+/// must not name anything outside its directory).
+fn plain_name(name: &str) -> bool {
+    !name.is_empty() && name != "." && name != ".." && !name.contains('/') && !name.contains('\0')
+}
+
+/// Carry out a committed journal in `dir`: the renames not yet done, then the removals.
+fn roll_forward(dir: &Path, staging: &Path, journal: &Journal) -> Result<()> {
+    for (staged, target) in &journal.rename {
+        if !plain_name(staged) || !plain_name(target) {
+            continue;
+        }
+        let from = staging.join(staged);
+        if from.exists() {
+            let to = dir.join(target);
+            fs::rename(&from, &to).map_err(|e| Error::io("cannot rename into", &to, e))?;
+        }
+    }
+    for name in &journal.remove {
+        if plain_name(name) {
+            let p = dir.join(name);
+            if fs::symlink_metadata(&p).is_ok_and(|m| m.is_file()) {
+                fs::remove_file(&p).map_err(|e| Error::io("cannot remove stale", &p, e))?;
+            }
+        }
+    }
+    sync_dir(dir)
+}
+
+/// What [`recover`] found in a directory.
+#[derive(Debug, Default, Clone, PartialEq, Eq)]
+pub struct Recovered {
+    /// Committed sets whose renames were completed (a run killed during its renames).
+    pub completed: usize,
+    /// Uncommitted staging directories removed (a run killed before its commit point).
+    pub discarded: usize,
+}
+
+/// Complete or remove the staging directories an earlier run left in `dir`: one with a journal
+/// was committed and its renames are finished (so the folder holds that run's whole result);
+/// one without was not, and is removed (the folder keeps what it held before). Call it with the
+/// directory's lock held ([`lock_dir`] does).
+pub fn recover(dir: &Path) -> Result<Recovered> {
+    let mut found = Recovered::default();
+    let Ok(entries) = fs::read_dir(dir) else {
+        return Ok(found);
+    };
+    let mut stagings: Vec<PathBuf> = entries
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with(STAGING_PREFIX))
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_dir()))
+        .map(|e| e.path())
+        .collect();
+    stagings.sort();
+    for staging in stagings {
+        let journal = fs::read(staging.join(JOURNAL))
+            .ok()
+            .and_then(|b| serde_json::from_slice::<Journal>(&b).ok())
+            .filter(|j| j.format == JOURNAL_FORMAT);
+        if let Some(j) = journal {
+            roll_forward(dir, &staging, &j)?;
+            found.completed += 1;
+        } else {
+            found.discarded += 1;
+        }
+        fs::remove_dir_all(&staging)
+            .map_err(|e| Error::io("cannot remove the staging directory", &staging, e))?;
+    }
+    if found != Recovered::default() {
+        sync_dir(dir)?;
+    }
+    Ok(found)
+}
+
+/// A set of files to be written together, as one transaction: everything is computed first,
+/// then staged and renamed into place in one quick pass, so an interrupt or an error before
+/// the commit writes nothing. One set may span several directories (the folders of every
+/// loading condition of `assess`).
 #[derive(Debug, Default)]
 pub struct OutputSet {
     files: Vec<(PathBuf, Vec<u8>)>,
+    /// Files to remove after the renames (earlier outputs this run does not write again).
+    remove: Vec<PathBuf>,
 }
 
 impl OutputSet {
@@ -249,14 +402,65 @@ impl OutputSet {
     pub fn add(&mut self, path: PathBuf, bytes: Vec<u8>) {
         self.files.push((path, bytes));
     }
-    /// Create the directories and write every file atomically. (Callers check for an interrupt
-    /// before they call this: once started, a set is written whole.)
+    /// Number of files queued.
+    pub fn len(&self) -> usize {
+        self.files.len()
+    }
+    /// Whether no file is queued.
+    pub fn is_empty(&self) -> bool {
+        self.files.is_empty()
+    }
+    /// Move every file (and removal) of `other` into this set.
+    pub fn append(&mut self, mut other: OutputSet) {
+        self.files.append(&mut other.files);
+        self.remove.append(&mut other.remove);
+    }
+
+    /// Record the files this set writes into `dir` in its manifest ([`MANIFEST`]), and queue for
+    /// removal the files an earlier run listed there that this one does not write again and
+    /// that `ours` accepts as a name this command writes: so a later run removes only its own
+    /// earlier files (pictures of heights no longer computed, `stochastic.csv` of an irregular
+    /// sea), never a file it did not write. Returns the names queued for removal.
+    pub fn manifest(&mut self, dir: &Path, ours: fn(&str) -> bool) -> Result<Vec<String>> {
+        let mut names: Vec<String> = self
+            .files
+            .iter()
+            .filter(|(p, _)| parent_dir(p) == dir)
+            .filter_map(|(p, _)| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+            .collect();
+        names.sort();
+        let earlier = read_manifest(dir);
+        let mut stale: Vec<String> = earlier
+            .into_iter()
+            .filter(|n| plain_name(n) && ours(n) && !names.contains(n))
+            .filter(|n| fs::symlink_metadata(dir.join(n)).is_ok_and(|m| m.is_file()))
+            .collect();
+        stale.sort();
+        stale.dedup();
+        self.remove.extend(stale.iter().map(|n| dir.join(n)));
+        let manifest = Manifest {
+            format: MANIFEST_FORMAT.into(),
+            note: "the files the last capsize run wrote into this folder; the next run removes only those of them it does not write again".into(),
+            files: names,
+        };
+        let mut text = serde_json::to_string_pretty(&manifest)
+            .map_err(|e| Error::Internal(format!("cannot serialise the manifest: {e}")))?;
+        text.push('\n');
+        self.add(dir.join(MANIFEST), text.into_bytes());
+        Ok(stale)
+    }
+
+    /// Create the directories and write every file as one transaction. (Callers check for an
+    /// interrupt before they call this: once started, a set is written whole.)
     ///
-    /// Two phases, so that a full disk cannot leave a mix of new and earlier files: every file is
-    /// first written to its synced temporary; only when all of them exist are they renamed over
-    /// the targets. A failure in the first phase removes the temporaries and changes nothing; the
-    /// renames of the second phase need no space and fail only if the directory itself changes
-    /// under the run. Two files for the same path are refused before anything is written.
+    /// Three phases, like git's lockfile-then-rename. 1: every regular file is written into a
+    /// staging directory beside its target ([`STAGING_PREFIX`]), synced; a failure here (a full
+    /// disk) removes the staging directories and changes nothing. 2: a journal listing the
+    /// renames is written and synced into every staging directory: the commit point. 3: the
+    /// renames (no space needed), the removals, the directory syncs. A run killed in phase 3
+    /// leaves committed journals that the next run on the directory completes ([`recover`]).
+    /// Streams (FIFOs, devices) are written after the renames. Two files for the same path are
+    /// refused before anything is written.
     pub fn write(self) -> Result<Vec<PathBuf>> {
         for (i, (p, _)) in self.files.iter().enumerate() {
             if self.files[..i].iter().any(|(q, _)| q == p) {
@@ -266,34 +470,58 @@ impl OutputSet {
                 )));
             }
         }
-        // Phase 1: resolve every target and stage every regular file. A staged temporary is
-        // removed when dropped, so any early return discards them all.
-        let mut staged: Vec<(NamedTempFile, PathBuf, PathBuf)> = Vec::new();
+        // Phase 1: resolve every target and stage every regular file.
+        let mut stagings: Vec<Staging> = Vec::new();
         let mut streams: Vec<(PathBuf, Vec<u8>, PathBuf)> = Vec::new();
+        let mut written = Vec::with_capacity(self.files.len());
         for (path, bytes) in self.files {
             if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
                 fs::create_dir_all(dir)
                     .map_err(|e| Error::io("cannot create directory", dir, e))?;
             }
             match target(&path)? {
-                Target::Replace(t) => staged.push((stage(&t, &bytes)?, t, path)),
+                Target::Replace(t) => {
+                    let dir = parent_dir(&t);
+                    let name = t.file_name().ok_or_else(|| {
+                        Error::Internal(format!("output path `{}` has no file name", t.display()))
+                    })?;
+                    let i = match stagings.iter().position(|s| s.dir == dir) {
+                        Some(i) => i,
+                        None => {
+                            stagings.push(Staging::new(&dir)?);
+                            stagings.len() - 1
+                        }
+                    };
+                    stagings[i].stage(name, &bytes)?;
+                    written.push(path);
+                }
                 Target::Stream(t) => streams.push((t, bytes, path)),
             }
         }
-        // Phase 2: renames (no space needed), then the directories' syncs, then the streams.
-        let mut written = Vec::with_capacity(staged.len() + streams.len());
-        let mut dirs: Vec<PathBuf> = Vec::new();
-        for (tmp, target, path) in staged {
-            tmp.persist(&target)
-                .map_err(|e| Error::io("cannot rename into", &target, e.error))?;
-            let dir = parent_dir(&target);
-            if !dirs.contains(&dir) {
-                dirs.push(dir);
-            }
-            written.push(path);
+        for p in self.remove {
+            let dir = parent_dir(&p);
+            let Some(name) = p.file_name() else { continue };
+            let i = match stagings.iter().position(|s| s.dir == dir) {
+                Some(i) => i,
+                None => {
+                    stagings.push(Staging::new(&dir)?);
+                    stagings.len() - 1
+                }
+            };
+            stagings[i].remove.push(name.to_os_string());
         }
-        for dir in &dirs {
-            sync_dir(dir)?;
+        // Phase 2: the commit point, in every directory before any rename.
+        for s in &stagings {
+            s.commit()?;
+        }
+        // Phase 3: renames and removals, then the staging directories go.
+        for s in stagings {
+            let journal = s.journal();
+            let staging = s.tmp.keep();
+            roll_forward(&s.dir, &staging, &journal)?;
+            fs::remove_dir_all(&staging)
+                .map_err(|e| Error::io("cannot remove the staging directory", &staging, e))?;
+            sync_dir(&s.dir)?;
         }
         for (target, bytes, path) in streams {
             write_stream(&target, &bytes)?;
@@ -303,27 +531,25 @@ impl OutputSet {
     }
 }
 
-/// Remove the files of `dir` named `prefix*suffix` that are not in `keep`: pictures of an
-/// earlier run's wave heights would otherwise sit beside results they no longer match. Called
-/// only after the new files are all in place.
-pub fn remove_stale(
-    dir: &Path,
-    prefix: &str,
-    suffix: &str,
-    keep: &[PathBuf],
-) -> Result<Vec<PathBuf>> {
-    let mut removed = Vec::new();
-    let entries = fs::read_dir(dir).map_err(|e| Error::io("cannot list", dir, e))?;
-    for entry in entries.flatten() {
-        let name = entry.file_name().to_string_lossy().into_owned();
-        let path = entry.path();
-        if name.starts_with(prefix) && name.ends_with(suffix) && !keep.contains(&path) {
-            fs::remove_file(&path).map_err(|e| Error::io("cannot remove stale", &path, e))?;
-            removed.push(path);
-        }
-    }
-    removed.sort();
-    Ok(removed)
+/// Name of the manifest `assess` keeps in each output folder: the files its last run wrote.
+pub const MANIFEST: &str = ".capsize-manifest.json";
+const MANIFEST_FORMAT: &str = "capsize-manifest-1";
+
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Manifest {
+    format: String,
+    note: String,
+    files: Vec<String>,
+}
+
+/// The file names the manifest in `dir` lists (none without a readable manifest).
+fn read_manifest(dir: &Path) -> Vec<String> {
+    fs::read(dir.join(MANIFEST))
+        .ok()
+        .and_then(|b| serde_json::from_slice::<Manifest>(&b).ok())
+        .filter(|m| m.format == MANIFEST_FORMAT)
+        .map(|m| m.files)
+        .unwrap_or_default()
 }
 
 /// Check up front that `dir` can be created and written, so a long run does not end in an
@@ -380,23 +606,6 @@ mod tests {
         set.add(dir.path().join("a.csv"), b"2".to_vec());
         assert!(set.write().is_err());
         assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 0);
-    }
-
-    #[test]
-    fn stale_pictures_are_removed_and_others_kept() {
-        let dir = tempfile::tempdir().expect("temp dir");
-        for n in [
-            "basin_H0.00m.png",
-            "basin_H2.50m.png",
-            "survivability.png",
-            "notes.txt",
-        ] {
-            fs::write(dir.path().join(n), b"x").unwrap();
-        }
-        let keep = vec![dir.path().join("basin_H0.00m.png")];
-        let removed = remove_stale(dir.path(), "basin_H", "m.png", &keep).unwrap();
-        assert_eq!(removed, vec![dir.path().join("basin_H2.50m.png")]);
-        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 3);
     }
 
     #[test]
@@ -476,21 +685,10 @@ mod tests {
     }
 
     #[test]
-    fn temporaries_have_unpredictable_names_and_normal_permissions() {
+    fn staged_files_get_normal_permissions() {
         use std::os::unix::fs::PermissionsExt;
         let dir = tempfile::tempdir().expect("temp dir");
         let p = dir.path().join("a.csv");
-        let a = stage(&p, b"1").unwrap();
-        let b = stage(&p, b"2").unwrap();
-        assert_ne!(a.path(), b.path());
-        assert!(
-            a.path()
-                .file_name()
-                .unwrap()
-                .to_string_lossy()
-                .starts_with(".a.csv.")
-        );
-        drop((a, b));
         write_atomic(&p, b"x").unwrap();
         // 0666 less the umask: readable by others unless the umask says no, never tempfile's
         // 0600 alone. The test process's umask is usually 022, giving 0644.
@@ -542,5 +740,106 @@ mod tests {
         fs::write(&f, b"").unwrap();
         let e = ensure_writable_dir(&f.join("sub")).unwrap_err();
         assert_eq!(e.exit_code(), 2, "{e}");
+    }
+
+    /// A run killed after its commit point (journal written) but before all its renames: the
+    /// next lock completes the renames and removals, so the folder holds that run's whole result.
+    #[test]
+    fn a_committed_staging_folder_is_rolled_forward() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let d = dir.path();
+        fs::write(d.join("a.csv"), b"old a").unwrap();
+        fs::write(d.join("b.csv"), b"new b").unwrap(); // already renamed before the kill
+        fs::write(d.join("stale.png"), b"old").unwrap();
+        let staging = d.join(format!("{STAGING_PREFIX}x1"));
+        fs::create_dir(&staging).unwrap();
+        fs::write(staging.join("0"), b"new a").unwrap();
+        let journal = Journal {
+            format: JOURNAL_FORMAT.into(),
+            rename: vec![("0".into(), "a.csv".into()), ("1".into(), "b.csv".into())],
+            remove: vec!["stale.png".into(), "../escape".into()],
+        };
+        fs::write(staging.join(JOURNAL), serde_json::to_vec(&journal).unwrap()).unwrap();
+        let lock = lock_dir(d).unwrap();
+        assert_eq!(
+            lock.recovered,
+            Recovered {
+                completed: 1,
+                discarded: 0
+            }
+        );
+        assert_eq!(fs::read(d.join("a.csv")).unwrap(), b"new a");
+        assert_eq!(fs::read(d.join("b.csv")).unwrap(), b"new b");
+        assert!(!d.join("stale.png").exists());
+        assert!(!staging.exists());
+    }
+
+    /// A run killed before its commit point: its staging folder is removed, nothing else moves.
+    #[test]
+    fn an_uncommitted_staging_folder_is_discarded() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let d = dir.path();
+        fs::write(d.join("a.csv"), b"old a").unwrap();
+        let staging = d.join(format!("{STAGING_PREFIX}x2"));
+        fs::create_dir(&staging).unwrap();
+        fs::write(staging.join("0"), b"new a").unwrap();
+        let lock = lock_dir(d).unwrap();
+        assert_eq!(
+            lock.recovered,
+            Recovered {
+                completed: 0,
+                discarded: 1
+            }
+        );
+        assert_eq!(fs::read(d.join("a.csv")).unwrap(), b"old a");
+        assert!(!staging.exists());
+    }
+
+    /// The manifest removes an earlier run's files that this run does not write, only when the
+    /// manifest lists them and they have a name the command writes; a user's file of the same
+    /// pattern that no manifest lists, and names that leave the folder, are never touched.
+    #[test]
+    fn the_manifest_removes_only_our_own_earlier_files() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let d = dir.path();
+        let ours = |n: &str| n.ends_with(".png");
+        let mut first = OutputSet::new();
+        first.add(d.join("a.png"), b"1".to_vec());
+        first.add(d.join("b.png"), b"1".to_vec());
+        assert!(first.manifest(d, ours).unwrap().is_empty());
+        first.write().unwrap();
+        fs::write(d.join("mine.png"), b"user").unwrap();
+        let mut second = OutputSet::new();
+        second.add(d.join("a.png"), b"2".to_vec());
+        assert_eq!(second.manifest(d, ours).unwrap(), vec!["b.png".to_string()]);
+        second.write().unwrap();
+        assert!(!d.join("b.png").exists());
+        assert_eq!(fs::read(d.join("mine.png")).unwrap(), b"user");
+        // A tampered manifest naming files outside the folder or of another kind removes nothing.
+        let m = Manifest {
+            format: MANIFEST_FORMAT.into(),
+            note: String::new(),
+            files: vec![
+                "../victim.png".into(),
+                "notes.txt".into(),
+                "mine.png".into(),
+            ],
+        };
+        fs::write(d.join(MANIFEST), serde_json::to_vec(&m).unwrap()).unwrap();
+        fs::write(d.join("notes.txt"), b"n").unwrap();
+        let mut third = OutputSet::new();
+        third.add(d.join("a.png"), b"3".to_vec());
+        // `mine.png` is now listed (a manifest is trusted for the names it may list), the rest is not.
+        assert_eq!(
+            third.manifest(d, ours).unwrap(),
+            vec!["mine.png".to_string()]
+        );
+        third.write().unwrap();
+        assert!(d.join("notes.txt").exists());
+        let left: Vec<_> = fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(left.len(), 3, "{left:?}: a.png, notes.txt and the manifest");
     }
 }
