@@ -1401,3 +1401,62 @@ fn default_output_folder_of_a_dot_named_ship() {
     assert!(!tmp.path().join("capsize-out/summary.json").exists());
     assert!(!tmp.path().join("summary.json").exists());
 }
+
+/// Issue 23 item 5: `roll.quadratic_damping` = 3e8 / 4e8 / 6e8 at the default 0.05 s step gave
+/// 848 / 651 / 452 safe cells of a 40 x 40 basin at H = 1 m, exit 0 with only a warning, where a
+/// stable step (0.005 s) gives 984 / 1001 / 1002: RK4 was unstable at the basin's larger roll
+/// rates, so decaying trajectories blew up and counted as capsized. Now the run is refused
+/// (exit 1, naming the key and the largest stable step), and at that step the basin agrees with
+/// the fine step to 1 % of its safe cells.
+#[test]
+fn quadratic_damping_past_the_rk4_limit_is_refused() {
+    let ship = ship_path("coaster45.toml");
+    let safe_cells = |q: &str, dt: Option<&str>| -> (Option<i32>, String, Option<u64>) {
+        let mut c = bin();
+        c.arg("basin")
+            .arg(&ship)
+            .args([
+                "--height",
+                "1",
+                "--grid",
+                "40",
+                "--duration",
+                "100",
+                "--json",
+            ])
+            .args([
+                "--out",
+                "-",
+                "--set",
+                &format!("roll.quadratic_damping={q}"),
+            ]);
+        if let Some(dt) = dt {
+            c.args(["--time-step", dt]);
+        }
+        let o = c.output().expect("runs");
+        let cells = serde_json::from_slice::<serde_json::Value>(&o.stdout)
+            .ok()
+            .and_then(|v| v["safe_cells"].as_u64());
+        (o.status.code(), stderr(&o), cells)
+    };
+    for (q, fine) in [("3e8", 984u64), ("4e8", 1001), ("6e8", 1002)] {
+        let (code, err, _) = safe_cells(q, None);
+        assert_eq!(code, Some(1), "{q}: {err}");
+        assert!(err.contains("`roll.quadratic_damping`"), "{err}");
+        let step = err
+            .split("of at most ")
+            .nth(1)
+            .and_then(|r| r.split(' ').next())
+            .expect("the message gives the stable step")
+            .to_string();
+        let (code, err, cells) = safe_cells(q, Some(&step));
+        assert_eq!(code, Some(0), "{q} at {step} s: {err}");
+        let cells = cells.expect("safe_cells");
+        assert!(
+            cells.abs_diff(fine) * 100 <= fine,
+            "{q}: {cells} safe cells at the suggested {step} s, {fine} at 0.005 s"
+        );
+        let (_, _, check) = safe_cells(q, Some("0.005"));
+        assert_eq!(check, Some(fine), "{q}: the fine-step reference");
+    }
+}

@@ -242,7 +242,7 @@ pub fn compute_driven(
     monitor: &dyn Monitor,
 ) -> Result<Basin> {
     validate_grid(grid)?;
-    check_time_step(eq, integ)?;
+    check_time_step_on(eq, integ, grid)?;
     let (time, mut prepared) = prepare(eq, moment, integ, opts.calm_exit)?;
     let cells = CellCentres::new(grid);
     let n = grid.n_phi * grid.n_rate;
@@ -383,6 +383,18 @@ pub fn intersection_cells(a: &Basin, b: &Basin) -> usize {
 /// roll period 2 pi sqrt(I / (W c1)) and the forcing period 2 pi / omega (when forced):
 /// dt > T/20 is an error naming `basin.time_step_s`, dt > T/50 gives a warning (returned).
 pub fn check_time_step(eq: &Equation, integ: &Integration) -> Result<Vec<String>> {
+    check_time_step_to(eq, integ, 0.0)
+}
+
+/// [`check_time_step`] for a basin whose roll rates reach `rate_max` rad/s (the largest |rate|
+/// of its grid): the quadratic damping's stability limit is checked at the larger of that and
+/// omega_n phi_v.
+pub fn check_time_step_on(eq: &Equation, integ: &Integration, grid: &Grid) -> Result<Vec<String>> {
+    let rate = grid.rate_range[0].abs().max(grid.rate_range[1].abs());
+    check_time_step_to(eq, integ, rate)
+}
+
+fn check_time_step_to(eq: &Equation, integ: &Integration, rate_max: f64) -> Result<Vec<String>> {
     validate_equation(eq)?;
     validate_integration(integ)?;
     let c1 = eq.gz.coefficients[0];
@@ -411,7 +423,7 @@ pub fn check_time_step(eq: &Equation, integ: &Integration) -> Result<Vec<String>
         ));
     }
     let mut warnings = Vec::new();
-    rk4_damping_stability(eq, dt, &mut warnings)?;
+    rk4_damping_stability(eq, dt, rate_max)?;
     // A high-degree GZ (e.g. the IMO 9-degree curve) can be far stiffer near phi_v than at
     // upright: its local period 2 pi / omega_max, omega_max^2 = max |W GZ'(phi) / I|, may be
     // several times shorter than T_n.
@@ -484,14 +496,17 @@ fn rk4_stable_step(beta: f64, omega2: f64, dt: f64) -> f64 {
 /// RK4 must be stable for the damped motion about upright: the amplification |R(lambda dt)|
 /// of both eigenvalues of phi'' + (B1/I) phi' + (W GM / I) phi = 0 at most 1 (on the negative
 /// real axis RK4 is stable for |lambda dt| <= 2.785). A heavy linear damping that breaks this
-/// is an error (every trajectory would blow up and count as capsized); quadratic damping,
-/// whose linearisation B1 + 2 B2 |phi'| grows with the rate, is checked at the rate
-/// omega_n phi_v and warned about.
-fn rk4_damping_stability(eq: &Equation, dt: f64, warnings: &mut Vec<String>) -> Result<()> {
+/// is an error (every trajectory would blow up and count as capsized). So is a quadratic damping
+/// whose linearisation B1 + 2 B2 |phi'| breaks it at the largest rate a basin cell starts from
+/// (the grid's rate range, at least omega_n phi_v): there trajectories that should decay blow up
+/// and count as capsized (issue 23: B2 = 3e8 left 848 safe cells of the 986 a stable step gives,
+/// with only a warning). The message gives the largest stable step.
+fn rk4_damping_stability(eq: &Equation, dt: f64, rate_max: f64) -> Result<()> {
     let omega2 = eq.weight * eq.gz.coefficients[0] / eq.inertia;
     let beta = eq.b1 / eq.inertia;
     let growth = rk4_growth(beta, omega2, dt);
-    if growth > 1.0 {
+    // `!(<= 1)`: a NaN growth (overflowing damping) fails closed.
+    if !(growth <= 1.0) {
         return Err(input_err!(
             "`basin.time_step_s` = {dt} s makes RK4 unstable for the linear roll damping B1 = \
              {:e} N m s/rad (`roll.linear_damping` or the Ikeda estimate): B1/I = {beta:.4} 1/s \
@@ -501,20 +516,29 @@ fn rk4_damping_stability(eq: &Equation, dt: f64, warnings: &mut Vec<String>) -> 
             rk4_stable_step(beta, omega2, dt)
         ));
     }
-    let rate = omega2.sqrt() * eq.phi_v;
+    let rate = (omega2.sqrt() * eq.phi_v).max(rate_max);
     let beta_q = beta + 2.0 * eq.b2 / eq.inertia * rate;
     let growth = rk4_growth(beta_q, omega2, dt);
-    if eq.b2 > 0.0 && growth > 1.0 {
-        warnings.push(format!(
-            "`basin.time_step_s` = {dt} s makes RK4 unstable at roll rates near omega_n phi_v = \
-             {rate:.4} rad/s for the quadratic damping B2 = {:e} N m s^2/rad^2: there \
-             (B1 + 2 B2 |rate|)/I = {beta_q:.4} 1/s amplifies the motion by {growth:.4} per \
-             step; below {:.4e} s it would not",
+    if eq.b2 > 0.0 && !(growth <= 1.0) {
+        let stable = rk4_stable_step(beta_q, omega2, dt);
+        return Err(input_err!(
+            "`basin.time_step_s` = {dt} s makes RK4 unstable for the quadratic roll damping B2 = \
+             {:e} N m s^2/rad^2 (`roll.quadratic_damping` or the Ikeda estimate) at the roll rates \
+             of the basin, up to {rate:.4} rad/s: there (B1 + 2 B2 |rate|)/I = {beta_q:.4} 1/s \
+             amplifies the motion by {growth:.4} per step, and cells that should stay safe would \
+             count as capsized; give `basin.time_step_s` (or `--time-step`) of at most {} s, or a \
+             smaller damping",
             eq.b2,
-            rk4_stable_step(beta_q, omega2, dt)
+            crate::numbers::csv(floor_3_digits(stable))
         ));
     }
     Ok(())
+}
+
+/// `x` > 0 rounded down to 3 significant digits (a step to suggest that is still stable).
+fn floor_3_digits(x: f64) -> f64 {
+    let scale = 10f64.powf(x.log10().floor() - 2.0);
+    (x / scale).floor() * scale
 }
 
 /// The states (phi, rate) after each RK4 step from (phi0, rate0), with no capsize test: the

@@ -70,7 +70,7 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
     let eq = model.equation(which, args.height);
     let grid = assess::grid_of(&ship, &model);
     let integ = assess::integration_of(&ship);
-    let warnings = crate::basin::check_time_step(&eq, &integ)?;
+    let warnings = crate::basin::check_time_step_on(&eq, &integ, &grid)?;
     for w in model.warnings.iter().chain(&warnings) {
         eprintln!("warning: {w}");
     }

@@ -129,7 +129,11 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     };
     let integ = assess::integration_of(&ship);
     let mut warnings: Vec<String> = model.warnings.clone();
-    warnings.extend(basin::check_time_step(&eq, &integ)?);
+    warnings.extend(basin::check_time_step_on(
+        &eq,
+        &integ,
+        &assess::grid_of(&ship, &model),
+    )?);
     let out = args.out.clone().unwrap_or_else(|| {
         default_out(
             &args.ship,

@@ -208,7 +208,9 @@ pub fn assess(
     }
     let mut warnings = Vec::new();
     for which in [Which::Real, Which::Imo] {
-        for w in basin::check_time_step(&model.equation(which, h_max), &integ)? {
+        for w in
+            basin::check_time_step_on(&model.equation(which, h_max), &integ, &grid_of(ship, model))?
+        {
             if !warnings.contains(&w) {
                 warnings.push(w);
             }

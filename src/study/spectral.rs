@@ -127,7 +127,7 @@ pub fn setup(ship: &Ship, model: &RollModel) -> Result<Setup> {
     let sea = Sea::new(ship, model, h_max)?;
     let mut warnings = Vec::new();
     for which in [Which::Real, Which::Imo] {
-        for w in basin::check_time_step(&sea.equation(model, which, h_max), &integ)? {
+        for w in basin::check_time_step_on(&sea.equation(model, which, h_max), &integ, &grid)? {
             if !warnings.contains(&w) {
                 warnings.push(w);
             }
