@@ -87,14 +87,19 @@ pub fn run(args: DiagramArgs) -> Result<()> {
     let (axis, periods) = match (&args.periods, &args.frequency_ratios) {
         (Some(p), _) => {
             let values = cli::parse_values("--periods", p)?;
-            if let Some(&t) = values.iter().find(|&&t| t <= 0.0) {
-                return Err(input_err!("`--periods` must be positive (s); found {t}"));
+            let [lo, hi] = crate::ship::WAVE_PERIOD_RANGE_S;
+            if let Some(&t) = values.iter().find(|&&t| !(t >= lo && t <= hi)) {
+                return Err(input_err!(
+                    "`--periods` must be between {lo} and {hi} s (the periods of ocean waves); found {t}"
+                ));
             }
+            cli::no_repeats("--periods", &values)?;
             (Axis::Period, values)
         }
         (None, r) => {
             let ratios =
                 cli::parse_values("--frequency-ratios", r.as_deref().unwrap_or(DEFAULT_RATIOS))?;
+            cli::no_repeats("--frequency-ratios", &ratios)?;
             let mut periods = Vec::with_capacity(ratios.len());
             for ratio in ratios {
                 if ratio <= 0.0 {

@@ -591,6 +591,19 @@ pub fn parse_grid(s: &str) -> crate::Result<[usize; 2]> {
 }
 
 /// Parse a list of numbers `a,b,c` or a range `start:stop:step` (stop included).
+/// Refuse a value listed twice: it would be computed twice and shown as two rows (or two
+/// curves) of one case.
+pub fn no_repeats(flag: &str, values: &[f64]) -> crate::Result<()> {
+    for (i, v) in values.iter().enumerate() {
+        if values[..i].contains(v) {
+            return Err(crate::input_err!(
+                "`{flag}` lists {v} twice; give each value once"
+            ));
+        }
+    }
+    Ok(())
+}
+
 pub fn parse_values(flag: &str, s: &str) -> crate::Result<Vec<f64>> {
     let num = |t: &str| -> crate::Result<f64> {
         let v: f64 = t.trim().parse().map_err(|_| {
@@ -627,6 +640,13 @@ pub fn parse_values(flag: &str, s: &str) -> crate::Result<Vec<f64>> {
         }
         Ok(crate::ship::expand_range(start, stop, step))
     } else {
+        let count = s.split(',').count();
+        if count > crate::ship::MAX_HEIGHTS {
+            return Err(crate::input_err!(
+                "`{flag}` lists {count} values; at most {}",
+                crate::ship::MAX_HEIGHTS
+            ));
+        }
         let v: Vec<f64> = s.split(',').map(num).collect::<crate::Result<_>>()?;
         if v.is_empty() {
             return Err(crate::input_err!("`{flag}` is empty"));

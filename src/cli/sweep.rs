@@ -44,7 +44,9 @@ pub fn parse_set(s: &str) -> Result<SweepAxis> {
     if key.is_empty() {
         return Err(input_err!("`--set` has no key before `=` in `{s}`"));
     }
-    let values = cli::parse_values(&format!("--set {key}"), values)?;
+    let flag = format!("--set {key}");
+    let values = cli::parse_values(&flag, values)?;
+    cli::no_repeats(&flag, &values)?;
     Ok(SweepAxis {
         key: key.to_string(),
         values,

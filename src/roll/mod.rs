@@ -243,6 +243,23 @@ pub fn effective_slope_coefficient(kg: f64, draft: f64) -> f64 {
     weather::effective_slope_coefficient(kg, draft)
 }
 
+/// The IMO roll period coefficient C of `hull`, refused when it is not positive: the formula is
+/// a regression over ordinary hulls, and outside them (`hull.lwl_m` = 5000 m on a 12 m beam gives
+/// C = -1.70) its sign would be dropped by k'^2 and the roll model silently built on nonsense.
+fn checked_period_coefficient(hull: &crate::ship::Hull) -> Result<f64> {
+    let c = imo_period_coefficient(hull.breadth, hull.draft, hull.lwl);
+    if c > 0.0 {
+        return Ok(c);
+    }
+    Err(crate::input_err!(
+        "the IMO roll period coefficient C = 0.373 + 0.023 B/d - 0.043 Lwl/100 (IS Code 2008 A 2.3.4) is {c:.4}, not positive, for `hull.breadth_m` = {}, `hull.draft_m` = {} and `hull.lwl_m` = {}: no roll period or inertia follows from it; check `hull.lwl_m` (C > 0 needs Lwl < {:.1} m at this B/d), or give the roll inertia (`roll.natural_period_s`, `roll.radius_of_gyration_m` or `roll.inertia_kg_m2`)",
+        hull.breadth,
+        hull.draft,
+        hull.lwl,
+        (0.373 + 0.023 * hull.breadth / hull.draft) / 0.043 * 100.0
+    ))
+}
+
 impl RollModel {
     /// Resolve every coefficient of the roll equation for `ship` (docs/method.md section 3).
     pub fn build(ship: &Ship) -> Result<RollModel> {
@@ -268,6 +285,10 @@ impl RollModel {
         {
             let moved = gz::shifted_table(heel, table, ship.kg_shift());
             warnings.extend(gz::fit_findings(heel, &moved, &real_gz));
+        }
+        // The weather criterion's roll period (IS Code 2008 A 2.3.4) uses the same C.
+        if ship.wind.is_some() {
+            checked_period_coefficient(hull)?;
         }
         let weather = weather::check(ship, Rules::IsCode2008)?;
         if let Some(w) = &weather {
@@ -299,7 +320,7 @@ impl RollModel {
                 ),
             ),
             (None, None) => {
-                let c = imo_period_coefficient(hull.breadth, hull.draft, hull.lwl);
+                let c = checked_period_coefficient(hull)?;
                 let k = imo_radius_of_gyration(hull.breadth, hull.draft, hull.lwl);
                 Sourced::new(
                     displacement * k * k,

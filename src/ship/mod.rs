@@ -1091,6 +1091,26 @@ fn distinct_picture_names(c: &Check, key: &str, heights: &[f64]) -> Result<()> {
     Ok(())
 }
 
+/// Shortest and longest wave period accepted, s: ocean wind seas and swell lie between about
+/// 2 and 25 s (the longest swell recorded is near 30 s); a period far outside any sea (1000 s
+/// made a "limiting height" of 117 km, issue 23) is an input error, not a result.
+pub const WAVE_PERIOD_RANGE_S: [f64; 2] = [1.0, 40.0];
+
+/// A wave period given in the ship file: finite and inside [`WAVE_PERIOD_RANGE_S`].
+fn sea_period(c: &Check, key: &str, v: Option<f64>) -> Result<Option<f64>> {
+    let [lo, hi] = WAVE_PERIOD_RANGE_S;
+    match v {
+        None => Ok(None),
+        Some(t) if c.finite(key, t)? >= lo && t <= hi => Ok(Some(t)),
+        Some(t) => Err(c.err(
+            key,
+            format_args!(
+                "must be between {lo} and {hi} s (the periods of ocean waves, wind sea and swell); found {t}"
+            ),
+        )),
+    }
+}
+
 fn waves(c: &Check, w: Option<&WavesFile>) -> Result<Waves> {
     let (s0, s1, ds) = DEFAULT_HEIGHTS_M;
     let heights = match w.and_then(|w| w.heights_m.as_ref()) {
@@ -1100,6 +1120,15 @@ fn waves(c: &Check, w: Option<&WavesFile>) -> Result<Waves> {
             let key = "waves.heights_m";
             if list.is_empty() {
                 return Err(c.err(key, "must list at least one wave height; found []"));
+            }
+            if list.len() > MAX_HEIGHTS {
+                return Err(c.err(
+                    key,
+                    format_args!(
+                        "lists {} heights; at most {MAX_HEIGHTS} are allowed",
+                        list.len()
+                    ),
+                ));
             }
             for (i, &h) in list.iter().enumerate() {
                 c.non_negative(&format!("{key}[{i}]"), h)?;
@@ -1197,12 +1226,12 @@ fn waves(c: &Check, w: Option<&WavesFile>) -> Result<Waves> {
     };
     Ok(Waves {
         heights,
-        period: c.opt_positive("waves.period_s", w.period_s)?,
+        period: sea_period(&c, "waves.period_s", w.period_s)?,
         heading: heading_deg.to_radians(),
         excitation_per_height: c
             .opt_non_negative("waves.excitation_per_height", w.excitation_per_height)?,
         spectrum,
-        peak_period: c.opt_positive("waves.peak_period_s", w.peak_period_s)?,
+        peak_period: sea_period(&c, "waves.peak_period_s", w.peak_period_s)?,
         realisations: count("waves.realisations", w.realisations, DEFAULT_REALISATIONS)?,
         seed,
         components: count("waves.components", w.components, DEFAULT_COMPONENTS)?,
