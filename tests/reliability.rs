@@ -578,6 +578,25 @@ const CASES: &[Case] = &[
         code: 1,
         expect: &["`--periods`", "between 1 and 40 s", "1000"],
     },
+    // Issue 23 item 9: raw control characters in `name` reached the terminal and the HTML.
+    Case {
+        name: "control characters in the ship name",
+        src: Src::Edit(&[("name = \"", "name = \"\\u001b[2J\\u0007")]),
+        args: RUN,
+        code: 1,
+        expect: &["`name` contains the control character U+001B"],
+    },
+    // Issue 23 items 3 and 4: a 1 MB name delayed SIGTERM by 9.8 s in the rendering.
+    Case {
+        name: "overlong ship name",
+        src: Src::Edit(&[(
+            "name = \"",
+            "name = \"xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx",
+        )]),
+        args: RUN,
+        code: 1,
+        expect: &["`name` is ", "bytes long", "at most 200 bytes"],
+    },
     // Issue 23 item 9: a period or a sweep value listed twice was computed twice.
     Case {
         name: "duplicate diagram periods",
@@ -1266,7 +1285,7 @@ fn later_condition_error_leaves_every_earlier_result() {
 
 /// Issue 23 item 1: a condition name whose folder would pass the 255-byte limit of file names
 /// failed with exit 2 at write time, after the first conditions' folders had been replaced. Now it
-/// is an input error (exit 1) naming `condition.name`, found before any work; nothing changes.
+/// is an input error (exit 1) naming `condition[2].name`, found before any work; nothing changes.
 #[test]
 fn overlong_condition_name_is_refused_before_any_work() {
     let tmp = tempfile::tempdir().expect("temp dir");
@@ -1288,8 +1307,10 @@ fn overlong_condition_name_is_refused_before_any_work() {
     let o = barge_run(&ship, &out, "0,1.5", &[]).output().expect("runs");
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(err.contains("`condition.name`"), "{err}");
-    assert!(err.contains("300 bytes"), "{err}");
+    assert!(
+        err.contains("`condition[2].name` is 300 bytes long"),
+        "{err}"
+    );
     assert_same(&snapshot(&out), &before, "long condition name");
 }
 

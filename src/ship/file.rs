@@ -463,6 +463,7 @@ pub fn condition_tables(
                 e.to_string().trim_end().replace('\n', " ")
             )
         })?;
+        crate::ship::check_label(origin, &format!("condition[{i}].name"), &cond.name)?;
         let at = |key: &str| format!("{origin}: `condition[{i}].{key}` (\"{}\")", cond.name);
         if out.iter().any(|(n, _)| *n == cond.name) {
             return Err(input_err!(

@@ -469,6 +469,7 @@ impl Ship {
                 "= \"steady\" needs a `[wind]` table (`wind.lateral_area_m2` and `wind.lever_m` or `wind.centroid_height_m`); found none",
             ));
         }
+        check_label(origin, "name", &file.name)?;
         let mut ship = Ship {
             name: file.name,
             hull,
@@ -514,10 +515,21 @@ pub fn read_text(path: &Path) -> Result<String> {
     if path.is_dir() {
         return Err(input_err!("{shown}: is a directory, not a ship file"));
     }
-    let bytes = std::fs::read(path).map_err(|e| match e.kind() {
+    let file = std::fs::File::open(path).map_err(|e| match e.kind() {
         std::io::ErrorKind::NotFound => input_err!("{shown}: ship file not found"),
         _ => Error::io("cannot read", path, e),
     })?;
+    let mut bytes = Vec::new();
+    use std::io::Read;
+    file.take(MAX_SHIP_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::io("cannot read", path, e))?;
+    if bytes.len() as u64 > MAX_SHIP_FILE_BYTES {
+        return Err(input_err!(
+            "{shown}: larger than {} MiB, which no ship file is; give the ship's TOML file",
+            MAX_SHIP_FILE_BYTES >> 20
+        ));
+    }
     String::from_utf8(bytes).map_err(|e| {
         input_err!(
             "{shown}: ship file is not valid UTF-8 (first bad byte at offset {})",
@@ -525,6 +537,34 @@ pub fn read_text(path: &Path) -> Result<String> {
         )
     })
 }
+
+/// Longest name of a ship or a loading condition, bytes: it is printed on the terminal, in
+/// every picture and in the report, and a condition's names its output folder.
+pub const MAX_LABEL_BYTES: usize = 200;
+
+/// A ship or condition name: at most [`MAX_LABEL_BYTES`] and no control characters (a raw
+/// escape sequence in `name` reached the terminal and the HTML report; a 1 MB name held up the
+/// rendering, and with it an interrupt, for seconds).
+pub fn check_label(origin: &str, key: &str, text: &str) -> Result<()> {
+    let shown: String = text.chars().take(40).flat_map(char::escape_debug).collect();
+    if text.len() > MAX_LABEL_BYTES {
+        return Err(input_err!(
+            "{origin}: `{key}` is {} bytes long (\"{shown}...\"); give at most {MAX_LABEL_BYTES} bytes",
+            text.len()
+        ));
+    }
+    if let Some(ch) = text.chars().find(|c| c.is_control()) {
+        return Err(input_err!(
+            "{origin}: `{key}` contains the control character U+{:04X} (\"{shown}\"); names are printed on terminals and in the report, so give printable text only",
+            ch as u32
+        ));
+    }
+    Ok(())
+}
+
+/// Largest ship file read, bytes: a real ship file is a few kB (a long cross-curve table tens of
+/// kB); anything far larger is not one (a device, a log file given by mistake).
+pub const MAX_SHIP_FILE_BYTES: u64 = 4 << 20;
 
 /// Read, parse and validate a ship file.
 pub fn load(path: &Path) -> Result<Ship> {
