@@ -1,7 +1,84 @@
 //! The `capsize` binary: parse the command line, run the library, report errors with their
 //! exit code (0 success, 1 input, 2 I/O or internal, 3 `check` deviation).
 
+use std::alloc::{GlobalAlloc, Layout, System};
+
 use clap::Parser;
+
+/// The system allocator, but an allocation that fails ends the run with exit code 2 and a
+/// message (docs/cli.md, "Exit codes") instead of Rust's abort (SIGABRT, exit 134). Output files
+/// are only ever replaced by the final renames, so earlier results stay whole.
+struct ExitOnOom;
+
+// SAFETY: every method forwards to `System`; the failure path only writes to stderr and exits.
+unsafe impl GlobalAlloc for ExitOnOom {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        // SAFETY: forwarded with the caller's layout.
+        let p = unsafe { System.alloc(layout) };
+        if p.is_null() {
+            out_of_memory(layout.size());
+        }
+        p
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        // SAFETY: forwarded with the caller's layout.
+        let p = unsafe { System.alloc_zeroed(layout) };
+        if p.is_null() {
+            out_of_memory(layout.size());
+        }
+        p
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: forwarded; `ptr` came from this allocator, i.e. from `System`.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        // SAFETY: forwarded; `ptr` came from `System` with `layout`.
+        let p = unsafe { System.realloc(ptr, layout, new_size) };
+        if p.is_null() {
+            out_of_memory(new_size);
+        }
+        p
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: ExitOnOom = ExitOnOom;
+
+/// Say that memory ran out and exit 2, without allocating (the message is formatted into a
+/// stack buffer and written with one `write`).
+fn out_of_memory(size: usize) -> ! {
+    let mut buf = [0u8; 256];
+    let mut n = 0;
+    let mut put = |b: &[u8]| {
+        let m = b.len().min(buf.len() - n);
+        buf[n..n + m].copy_from_slice(&b[..m]);
+        n += m;
+    };
+    put(b"error: out of memory: could not allocate ");
+    let mut digits = [0u8; 20];
+    let mut i = digits.len();
+    let mut v = size;
+    loop {
+        i -= 1;
+        digits[i] = b'0' + (v % 10) as u8;
+        v /= 10;
+        if v == 0 {
+            break;
+        }
+    }
+    put(&digits[i..]);
+    put(b" bytes; no output was written (use a smaller `--grid`, fewer heights or realisations, or a lower `--max-memory-gb`)\n");
+    #[cfg(unix)]
+    // SAFETY: writing a stack buffer to fd 2, then `_exit`, both async-signal-safe and
+    // allocation-free.
+    unsafe {
+        libc::write(2, buf.as_ptr().cast(), n);
+        libc::_exit(2);
+    }
+    #[cfg(not(unix))]
+    std::process::exit(2);
+}
 
 fn main() {
     let cli = match capsize::cli::Cli::try_parse() {

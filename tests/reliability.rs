@@ -1575,3 +1575,176 @@ fn quadratic_damping_past_the_rk4_limit_is_refused() {
         assert_eq!(check, Some(fine), "{q}: the fine-step reference");
     }
 }
+
+/// Issue 23 item 4: a 100M-cell grid passed the grid check ("about 0.9 GB") although `assess`
+/// keeps every basin of the run (5.2 GB with 4 heights), and exhaustion aborted (exit 134).
+/// Now the whole run is estimated before any work and refused above the bound (exit 1, the
+/// estimate in the message, nothing written); the same run on a small grid passes the same bound.
+#[test]
+fn memory_is_estimated_for_the_whole_run_and_bounded() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let out = tmp.path().join("out");
+    let ship = ship_path("coaster45.toml");
+    let o = small_assess(
+        &ship,
+        &out,
+        &[
+            "--grid",
+            "10000",
+            "--heights",
+            "0,1,2,3",
+            "--max-memory-gb",
+            "4",
+        ],
+    );
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    // 4 real + 1 IMO basins + the search's bound + the one being computed, 10 bytes per cell.
+    assert!(
+        err.contains("10000 x 10000 cells with 4 height(s)"),
+        "{err}"
+    );
+    assert!(err.contains("needs about 70.02 GB"), "{err}");
+    assert!(err.contains("`--max-memory-gb`"), "{err}");
+    assert!(!out.exists(), "nothing written");
+    // Without the search: (5 + 1) basins of 1e8 cells, 10 bytes each, and the pictures.
+    let o = small_assess(
+        &ship,
+        &out,
+        &[
+            "--grid",
+            "10000",
+            "--heights",
+            "0,1,2,3",
+            "--no-search",
+            "--max-memory-gb",
+            "4",
+        ],
+    );
+    assert!(stderr(&o).contains("needs about 6.02 GB"), "{}", stderr(&o));
+    // Three conditions: the largest condition's basins plus every condition's pictures.
+    let o = small_assess(
+        &ship_path("box_barge.toml"),
+        &out,
+        &[
+            "--grid",
+            "5000",
+            "--heights",
+            "0,1",
+            "--no-search",
+            "--max-memory-gb",
+            "1",
+        ],
+    );
+    let err = stderr(&o);
+    assert!(err.contains("`assess` of 3 condition(s)"), "{err}");
+    assert!(err.contains("needs about 1.04 GB"), "{err}");
+    let o = small_assess(
+        &ship,
+        &out,
+        &["--grid", "20", "--duration", "50", "--max-memory-gb", "4"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = small_assess(&ship, &out, &["--grid", "20", "--max-memory-gb", "-1"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("`--max-memory-gb` must be a positive"));
+}
+
+/// Issue 23 item 4: an allocation that fails (here under a 400 MB address-space limit, with the
+/// estimate's bound lifted) ended in Rust's abort (SIGABRT, exit 134). Now it is exit 2 with a
+/// message, and no file is written.
+#[test]
+fn allocation_failure_is_exit_2_with_a_message() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let csv = tmp.path().join("big.csv");
+    let o = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v 400000 && exec {} basin {} --height 1 --grid 6000 --duration 1 --quiet --max-memory-gb 100 --out {}",
+            env!("CARGO_BIN_EXE_capsize"),
+            ship_path("coaster45.toml").display(),
+            csv.display()
+        ))
+        .output()
+        .expect("sh runs");
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("error: out of memory: could not allocate"),
+        "{err}"
+    );
+    assert!(err.contains("no output was written"), "{err}");
+    assert!(!csv.exists());
+}
+
+/// Issue 23 item 4: `simulate --realisations` had no cap (1e8 aborted under a 6 GB limit), and
+/// the height lists and the ship file's size none either. Each is now an input error naming the
+/// flag or key and the limit.
+#[test]
+fn realisations_height_lists_and_file_size_are_capped() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let out = tmp.path().join("out");
+    let jonswap = ship_path("coaster52_jonswap.toml");
+    let run = |args: &[&str]| {
+        let o = bin()
+            .args(args)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .expect("runs");
+        (o.status.code(), stderr(&o))
+    };
+    let j = jonswap.display().to_string();
+    let (code, err) = run(&[
+        "simulate",
+        &j,
+        "--height",
+        "1",
+        "--realisations",
+        "100000000",
+    ]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("`--realisations` must be at most 100000; found 100000000"),
+        "{err}"
+    );
+    // Within the count cap, the memory of roll.csv (steps x runs x 3 numbers) is the bound.
+    let (code, err) = run(&[
+        "simulate",
+        &j,
+        "--height",
+        "1",
+        "--realisations",
+        "100000",
+        "--duration",
+        "10000",
+        "--max-memory-gb",
+        "8",
+    ]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("`simulate` of 100000 run(s)"), "{err}");
+    assert!(err.contains("needs about 1920.01 GB"), "{err}");
+    let c45 = ship_path("coaster45.toml").display().to_string();
+    let many: String = (0..10_001)
+        .map(|i| format!("{}", i as f64 * 0.01))
+        .collect::<Vec<_>>()
+        .join(",");
+    let (code, err) = run(&["assess", &c45, "--heights", &many, "--quiet"]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("`--heights` lists 10001 values; at most 10000"),
+        "{err}"
+    );
+    let big = tmp.path().join("big.toml");
+    let mut text = coaster45();
+    text.push_str(&format!("# {}\n", "x".repeat(5 << 20)));
+    fs::write(&big, text).expect("write");
+    let o = bin()
+        .args(["criteria", &big.display().to_string()])
+        .output()
+        .expect("runs");
+    let (code, err) = (o.status.code(), stderr(&o));
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("larger than 4 MiB"), "{err}");
+    assert!(!out.exists());
+}

@@ -94,6 +94,26 @@ pub fn run(args: cli::AssessArgs) -> Result<()> {
         &args.set.set,
         args.condition.name(),
     )?;
+    let first = &conditions[0].ship;
+    crate::cli::memory::check(
+        crate::study::memory::conditions_bytes(
+            conditions.iter().map(|c| &c.ship),
+            search.is_some(),
+        ),
+        args.run.max_memory_gb,
+        &format!(
+            "`assess` of {} condition(s) on {} x {} cells with {} height(s){}",
+            conditions.len(),
+            first.basin.grid[0],
+            first.basin.grid[1],
+            first.waves.heights.len(),
+            if search.is_some() {
+                " and the limit search"
+            } else {
+                ""
+            }
+        ),
+    )?;
     if let Some(shard) = shard {
         return super::spectral::run_shard(&args, listed, conditions, shard);
     }

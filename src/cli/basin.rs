@@ -62,6 +62,14 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
         &args.set.set,
         args.condition.name(),
     )?;
+    crate::cli::memory::check(
+        crate::study::memory::basin_bytes(&ship),
+        args.run.max_memory_gb,
+        &format!(
+            "`basin` on {} x {} cells",
+            ship.basin.grid[0], ship.basin.grid[1]
+        ),
+    )?;
     let model = build_model(&ship, &args.ship)?;
     let which = match args.ship_kind {
         ShipChoice::Real => Which::Real,

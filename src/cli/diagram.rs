@@ -151,6 +151,19 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         .map(|(s, m)| diagram::cost(s, m, tolerance))
         .collect();
     let range = shard::partition(&costs, this.count)[this.index].clone();
+    crate::cli::memory::check(
+        cases[range.clone()]
+            .iter()
+            .map(|(ship, _)| crate::study::memory::assess_bytes(ship, true))
+            .sum(),
+        args.run.max_memory_gb,
+        &format!(
+            "`diagram` of {} period(s) on {} x {} cells",
+            range.len(),
+            ship0.basin.grid[0],
+            ship0.basin.grid[1]
+        ),
+    )?;
     let ships: Vec<&ship::Ship> = cases.iter().map(|(s, _)| s).collect();
     let header = Header::new(
         COMMAND,

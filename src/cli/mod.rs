@@ -10,6 +10,7 @@ pub mod criteria;
 pub mod diagram;
 pub mod kg_limit;
 pub mod load;
+pub mod memory;
 pub mod merge;
 pub mod polar;
 pub mod progress;
@@ -130,6 +131,11 @@ pub struct RunFlags {
     /// regions (the reference the early exits are exact against; the same results, slower).
     #[arg(long)]
     pub no_early_exit: bool,
+    /// Refuse a run whose estimated memory (grid x basins kept x conditions, realisations,
+    /// pictures) is above this many GB; default half of the physical memory (or of the
+    /// container's limit).
+    #[arg(long, value_name = "GB", allow_negative_numbers = true)]
+    pub max_memory_gb: Option<f64>,
 }
 
 impl RunFlags {

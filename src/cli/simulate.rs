@@ -116,8 +116,22 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         (true, Some(0)) => {
             return Err(input_err!("`--realisations` must be at least 1; found 0"));
         }
+        (true, Some(n)) if n as i64 > crate::ship::MAX_SEA_COUNT => {
+            return Err(input_err!(
+                "`--realisations` must be at most {}; found {n}",
+                crate::ship::MAX_SEA_COUNT
+            ));
+        }
         (true, n) => n.unwrap_or(ship.waves.realisations),
     };
+    crate::cli::memory::check(
+        crate::study::memory::simulate_bytes(&ship, realisations),
+        args.run.max_memory_gb,
+        &format!(
+            "`simulate` of {realisations} run(s) of {} s at {} s steps",
+            ship.basin.duration, ship.basin.time_step
+        ),
+    )?;
     let sea = if irregular {
         Some(Sea::new(&ship, &model, args.height)?)
     } else {

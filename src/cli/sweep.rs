@@ -130,6 +130,19 @@ pub fn run(args: SweepArgs) -> Result<()> {
     let this = shard.unwrap_or(Shard::WHOLE);
     let costs: Vec<u128> = cases.iter().map(|c| sweep::cost(&c.ship)).collect();
     let range = shard::partition(&costs, this.count)[this.index].clone();
+    crate::cli::memory::check(
+        cases[range.clone()]
+            .iter()
+            .map(|c| crate::study::memory::assess_bytes(&c.ship, search.is_some()))
+            .sum(),
+        args.run.max_memory_gb,
+        &format!(
+            "`sweep` of {} case(s) on {} x {} cells",
+            range.len(),
+            first.basin.grid[0],
+            first.basin.grid[1]
+        ),
+    )?;
     let header = header_of(this, &range);
     let cond = condition_suffix(&study.overrides);
     let out = args.out.clone().unwrap_or_else(|| match shard {

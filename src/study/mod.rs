@@ -11,6 +11,7 @@ pub mod assess;
 pub mod diagram;
 pub mod kg_limit;
 pub mod limit;
+pub mod memory;
 pub mod polar;
 pub mod shard;
 pub mod simulate;
