@@ -597,6 +597,46 @@ const CASES: &[Case] = &[
         code: 1,
         expect: &["`name` is ", "bytes long", "at most 200 bytes"],
     },
+    // Issue 23 item 3: the width of [-9e307, 9e307] overflows to infinity; the run was accepted
+    // and looped for ever in the plotting code, and the first SIGTERM was swallowed.
+    Case {
+        name: "roll range whose width overflows",
+        src: Src::Edit(&[(
+            "roll_range_rad = [-2.0, 2.0]",
+            "roll_range_rad = [-9e307, 9e307]",
+        )]),
+        args: RUN,
+        code: 1,
+        expect: &[
+            "`basin.roll_range_rad`",
+            "[-3.1416, 3.1416] rad",
+            "[-9e307, 9e307]",
+        ],
+    },
+    Case {
+        name: "rate range beyond any roll rate",
+        src: Src::Edit(&[(
+            "rate_range_rad_s = [-2.0, 2.0]",
+            "rate_range_rad_s = [-1e300, 1e300]",
+        )]),
+        args: RUN,
+        code: 1,
+        expect: &[
+            "`basin.rate_range_rad_s`",
+            "[-100.0000, 100.0000] rad/s",
+            "[-1e300, 1e300]",
+        ],
+    },
+    Case {
+        name: "roll range too narrow for its cells",
+        src: Src::Edit(&[(
+            "roll_range_rad = [-2.0, 2.0]",
+            "roll_range_rad = [0.5, 0.5000000000001]",
+        )]),
+        args: RUN,
+        code: 1,
+        expect: &["`basin.roll_range_rad`", "too narrow for 20 cells"],
+    },
     // Issue 23 item 9: a period or a sweep value listed twice was computed twice.
     Case {
         name: "duplicate diagram periods",
@@ -1366,7 +1406,14 @@ fn killed_multi_condition_assess_keeps_results_whole() {
             let _ = Command::new("kill")
                 .args([signal, &child.id().to_string()])
                 .status();
+            let sent = std::time::Instant::now();
             let o = child.wait_with_output().expect("wait");
+            // Issue 23 item 3: every signal stops the run within a second, rendering included.
+            let waited = sent.elapsed().as_secs_f64();
+            assert!(
+                waited < 1.0,
+                "{signal} {k}: exit {waited:.3} s after the signal"
+            );
             let err = stderr(&o);
             assert!(!err.contains("panicked"), "{signal} {k}: {err}");
             let now = results(&out);

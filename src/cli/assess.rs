@@ -638,6 +638,8 @@ fn add_sea_outputs(
     );
     let mut maps = Vec::new();
     for h in study.heights.iter().filter(|h| h.hs > 0.0) {
+        // An interrupt stops the run between pictures too (each takes a fraction of a second).
+        crate::cli::progress::check_interrupt()?;
         let png = plot::sea::probability_png(&plot::sea::ProbabilityMap {
             ship_name: &ship.name,
             hs: h.hs,
@@ -660,6 +662,7 @@ fn add_sea_outputs(
             (h.hs, r.mean_pct, r.mean_pct_p10, r.mean_pct_p90)
         })
         .collect();
+    crate::cli::progress::check_interrupt()?;
     let png = plot::sea::sea_survivability_png(&plot::sea::SeaCurves {
         ship_name: &ship.name,
         sea: &curve,
@@ -762,6 +765,7 @@ fn add_pictures(
             "{forcing}; RK4 step {:.5} s (real), {:.5} s (IMO); {} s",
             b.real_dt, b.imo_dt, ship.basin.duration
         );
+        crate::cli::progress::check_interrupt()?;
         let png = plot::basin_png(&plot::BasinPicture {
             ship_name: &ship.name,
             wave_height: h,
@@ -779,6 +783,7 @@ fn add_pictures(
     let surv = &a.survivability;
     // In an irregular sea `add_sea_outputs` draws its own survivability picture.
     if a.sea.is_none() {
+        crate::cli::progress::check_interrupt()?;
         pictures.survivability = plot::survivability_png(
             &ship.name,
             &surv.rows,
@@ -802,6 +807,7 @@ fn add_pictures(
         )),
         ship::GzInput::Polynomial(_) => None,
     };
+    crate::cli::progress::check_interrupt()?;
     pictures.gz = plot::gz_png(&plot::GzPicture {
         ship_name: &ship.name,
         table: table.as_ref().map(|(h, g)| (*h, g.as_slice())),
@@ -818,6 +824,7 @@ fn add_pictures(
     })?;
     files.add(out.join("gz.png"), pictures.gz.clone());
     if let Some(report) = &model.weather {
+        crate::cli::progress::check_interrupt()?;
         let png = plot::weather_png(&plot::WeatherPicture {
             ship_name: &ship.name,
             lever: &crate::stability::weather::ship_lever(ship),

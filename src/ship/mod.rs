@@ -1338,6 +1338,62 @@ fn imo(c: &Check, i: Option<&ImoFile>) -> Result<ImoSettings> {
     })
 }
 
+/// Largest |roll| a basin window may reach, rad: a half turn (no ship rolls further).
+pub const MAX_ROLL_RAD: f64 = std::f64::consts::PI;
+/// Largest |roll rate| a basin window may reach, rad/s (about 5700 deg/s, far beyond any
+/// ship's roll).
+pub const MAX_RATE_RAD_S: f64 = 100.0;
+/// Smallest cell width of a basin window (rad or rad/s): narrower cells than this have no
+/// distinct centres in floating point near the window's ends.
+const MIN_CELL_WIDTH: f64 = 1e-9;
+
+/// A fixed window inside [-max, max] whose cells are wide enough to be distinct: so its width and
+/// every quantity derived from it (cell size, cell area, the plot's axis ticks) are finite and
+/// positive. `[-9e307, 9e307]` overflowed the width and hung the plotting (issue 23).
+fn bounded_window(
+    c: &Check,
+    key: &str,
+    r: &Range,
+    max: f64,
+    unit: &str,
+    cells: usize,
+) -> Result<()> {
+    let Range::Fixed([lo, hi]) = *r else {
+        return Ok(());
+    };
+    if lo < -max || hi > max {
+        return Err(c.err(
+            key,
+            format_args!(
+                "must lie within [-{max:.4}, {max:.4}] {unit}; found [{}, {}]",
+                short(lo),
+                short(hi)
+            ),
+        ));
+    }
+    if !((hi - lo) / cells as f64 >= MIN_CELL_WIDTH) {
+        return Err(c.err(
+            key,
+            format_args!(
+                "[{}, {}] is too narrow for {cells} cells (each must be at least {MIN_CELL_WIDTH} {unit} wide)",
+                short(lo),
+                short(hi)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A number as a message shows it: exponent form when very large or small (`9e307`, not 308
+/// digits).
+fn short(x: f64) -> String {
+    if x != 0.0 && !(1e-4..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 fn basin(c: &Check, b: Option<&BasinFile>) -> Result<BasinSettings> {
     let grid = match b.and_then(|b| b.grid.as_deref()) {
         None => DEFAULT_GRID,
@@ -1386,6 +1442,22 @@ fn basin(c: &Check, b: Option<&BasinFile>) -> Result<BasinSettings> {
         "basin.rate_range_rad_s",
         b.and_then(|b| b.rate_range_rad_s.as_ref()),
         DEFAULT_RATE_RANGE,
+    )?;
+    bounded_window(
+        c,
+        "basin.roll_range_rad",
+        &roll_range,
+        MAX_ROLL_RAD,
+        "rad",
+        grid[0],
+    )?;
+    bounded_window(
+        c,
+        "basin.rate_range_rad_s",
+        &rate_range,
+        MAX_RATE_RAD_S,
+        "rad/s",
+        grid[1],
     )?;
     let duration = c
         .opt_positive("basin.duration_s", b.and_then(|b| b.duration_s))?
