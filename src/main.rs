@@ -105,7 +105,34 @@ fn main() {
     if let Err(e) = capsize::cli::progress::install_signal_handlers() {
         eprintln!("warning: cannot install the interrupt handler: {e}");
     }
-    if let Err(e) = capsize::cli::run::run(cli) {
+    // `println!` panics when stdout cannot be written (`> /dev/full`, a closed pipe is SIGPIPE
+    // above): that is an I/O failure, exit 2 with a message, not a panic (exit 101). The files
+    // of the run are complete by the time anything is printed.
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        if stdout_failure(info.payload()).is_none() {
+            default_hook(info);
+        }
+    }));
+    let result = std::panic::catch_unwind(|| capsize::cli::run::run(cli));
+    let result = match result {
+        Ok(r) => r.and_then(|()| {
+            use std::io::Write;
+            std::io::stdout().flush().map_err(|e| capsize::Error::Io {
+                action: "cannot write to",
+                path: "standard output".into(),
+                source: e,
+            })
+        }),
+        Err(payload) => match stdout_failure(payload.as_ref()) {
+            Some(msg) => {
+                eprintln!("error: cannot write to standard output: {msg}");
+                std::process::exit(2);
+            }
+            None => std::panic::resume_unwind(payload),
+        },
+    };
+    if let Err(e) = result {
         // Printed with `Display`, not as an anyhow chain: every variant's message already ends
         // with its cause (an `Io` error shows the OS error), which a chain would print twice.
         eprintln!("error: {e}");
@@ -118,4 +145,14 @@ fn main() {
         };
         std::process::exit(code);
     }
+}
+
+/// The OS error of `println!`'s panic when stdout cannot be written, if that is the panic.
+fn stdout_failure(payload: &(dyn std::any::Any + Send)) -> Option<String> {
+    let text = payload
+        .downcast_ref::<String>()
+        .map(String::as_str)
+        .or_else(|| payload.downcast_ref::<&str>().copied())?;
+    text.strip_prefix("failed printing to stdout: ")
+        .map(str::to_string)
 }

@@ -637,6 +637,64 @@ const CASES: &[Case] = &[
         code: 1,
         expect: &["`basin.roll_range_rad`", "too narrow for 20 cells"],
     },
+    // Issue 23 item 9: wind values of 1e308 overflowed the wind lever and ended in exit 2
+    // "internal error" from the weather picture.
+    Case {
+        name: "wind pressure that overflows the wind lever",
+        src: Src::Coaster,
+        args: &[
+            "assess",
+            "{ship}",
+            "--out",
+            "{out}",
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+            "--set",
+            "wind.pressure_pa=1e308",
+        ],
+        code: 1,
+        expect: &["`wind.pressure_pa` = 1e308", "not a finite length"],
+    },
+    Case {
+        name: "wind area that overflows the wind lever",
+        src: Src::Coaster,
+        args: &[
+            "assess",
+            "{ship}",
+            "--out",
+            "{out}",
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+            "--set",
+            "wind.lateral_area_m2=1e308",
+        ],
+        code: 1,
+        expect: &["`wind.lateral_area_m2`", "not a finite length"],
+    },
+    // Issue 23 item 9: an overflowing roll moment was named "`excitation moment m0`", a
+    // quantity no ship file has.
+    Case {
+        name: "excitation that overflows the roll moment",
+        src: Src::Coaster,
+        args: &[
+            "assess",
+            "{ship}",
+            "--out",
+            "{out}",
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+            "--set",
+            "waves.excitation_per_height=1e308",
+        ],
+        code: 1,
+        expect: &["`waves.excitation_per_height`", "M0 = inf N m"],
+    },
     // Issue 23 item 9: a period or a sweep value listed twice was computed twice.
     Case {
         name: "duplicate diagram periods",
@@ -1794,4 +1852,70 @@ fn realisations_height_lists_and_file_size_are_capped() {
     assert_eq!(code, Some(1), "{err}");
     assert!(err.contains("larger than 4 MiB"), "{err}");
     assert!(!out.exists());
+}
+
+/// Issue 23 item 9: every command panicked (exit 101) when stdout was `/dev/full`. Writing
+/// stdout is an I/O failure like any other: exit 2 with a message naming standard output.
+#[test]
+fn a_full_stdout_is_exit_2_not_a_panic() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let c45 = ship_path("coaster45.toml").display().to_string();
+    let out = tmp.path().join("out").display().to_string();
+    let small = ["--grid", "10", "--duration", "20", "--quiet"];
+    let commands: Vec<Vec<&str>> = vec![
+        vec!["criteria", &c45],
+        vec!["criteria", &c45, "--json"],
+        vec!["coefficients", &c45],
+        vec!["basin", &c45, "--height", "1", "--out", "-"],
+        vec![
+            "assess",
+            &c45,
+            "--heights",
+            "0",
+            "--no-search",
+            "--out",
+            &out,
+        ],
+        vec!["simulate", &c45, "--height", "1", "--out", &out],
+        vec!["man"],
+        vec!["completions", "bash"],
+    ];
+    for args in commands {
+        let full = fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .expect("/dev/full");
+        let mut c = bin();
+        c.args(&args);
+        if !matches!(args[0], "criteria" | "coefficients" | "man" | "completions") {
+            c.args(small);
+        }
+        let o = c.stdout(full).output().expect("runs");
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(err.contains("No space left on device"), "{args:?}: {err}");
+    }
+}
+
+/// Issue 23 item 9: `coefficients` gave the GZ-fit warnings only inside its table on stdout
+/// (or its JSON), not as the `warning: ` lines on stderr every other command prints, so a
+/// `coefficients --json > model.json` showed none. box_barge's "Full load" fit misses the
+/// table's area 0-30 by 18.5 %.
+#[test]
+fn coefficients_prints_the_gz_fit_warnings_on_stderr() {
+    let o = bin()
+        .arg("coefficients")
+        .arg(ship_path("box_barge.toml"))
+        .args(["--condition", "Full load", "--json"])
+        .output()
+        .expect("runs");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let warnings = stderr_warnings(&o);
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.starts_with("gz fit: for `area_0_30`") && w.contains("-18.5 %")),
+        "{warnings:?}"
+    );
 }

@@ -805,12 +805,17 @@ fn validate_equation(eq: &Equation) -> Result<()> {
     let finite = [
         ("roll.linear_damping", eq.b1),
         ("roll.quadratic_damping", eq.b2),
-        ("excitation moment m0", eq.m0),
     ];
     for (name, value) in finite {
         if !value.is_finite() {
             return Err(input_err!("`{name}` must be finite; found {value}"));
         }
+    }
+    if !eq.m0.is_finite() {
+        return Err(input_err!(
+            "the wave roll moment M0 = {} N m is not finite: `waves.excitation_per_height` x H, or W GM r k H/2 sin(mu) from `hull.*` and `waves.*`, overflows; give realistic values for those keys",
+            eq.m0
+        ));
     }
     if !(eq.omega.is_finite() && eq.omega >= 0.0) {
         return Err(input_err!(

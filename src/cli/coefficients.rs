@@ -52,6 +52,10 @@ pub fn run(args: cli::CoefficientsArgs) -> Result<()> {
         args.condition.name(),
     )?;
     let model = build_model(&ship, &args.ship)?;
+    // On stderr as every command gives them (with `--json` on stdout they are in `model`).
+    for w in &model.warnings {
+        eprintln!("warning: {w}");
+    }
     let at = match (args.roll_amplitude_deg, args.frequency_rad_s) {
         (None, None) => None,
         (a, w) => {

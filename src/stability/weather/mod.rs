@@ -517,6 +517,16 @@ pub fn evaluate(inp: &WeatherInput, lever: &Lever, rules: Rules) -> Result<Weath
     let w = &inp.wind;
     let lw1 = w.pressure * w.lateral_area * w.lever / (G * inp.displacement);
     let lw2 = 1.5 * lw1;
+    // `!(finite)`: wind values near f64::MAX overflow the lever (1e308 Pa gave an "internal
+    // error" from the pictures); name the keys instead.
+    if !(lw2.is_finite() && lw1 >= 0.0) {
+        return Err(crate::input_err!(
+            "the wind heeling lever lw1 = P A Z / (g Delta) = {lw1:e} m is not a finite length for `wind.pressure_pa` = {:e} Pa, `wind.lateral_area_m2` = {} m^2 and Z = {:.3} m (`wind.lever_m`, or from `wind.centroid_height_m`); give the ship's real windage",
+            w.pressure,
+            w.lateral_area,
+            w.lever
+        ));
+    }
 
     let factors = roll_back_factors(inp, rules, &mut warnings)?;
     let (phi1, phi1_source) = match inp.roll_back_angle {
