@@ -1919,3 +1919,70 @@ fn coefficients_prints_the_gz_fit_warnings_on_stderr() {
         "{warnings:?}"
     );
 }
+
+/// Issue 23 item 9: `merge` accepted a partial result whose numbers or case values had been
+/// edited after the shard wrote them (only the study and the inputs were hashed). Each partial
+/// now carries the SHA-256 of its results; an edit anywhere in them is refused (exit 1, naming
+/// the file), and the untouched shards still merge.
+#[test]
+fn merge_refuses_edited_partial_results() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let ship = ship_path("coaster45.toml").display().to_string();
+    let mut parts = Vec::new();
+    for i in 0..2 {
+        let dir = tmp.path().join(format!("s{i}"));
+        let o = bin()
+            .args([
+                "sweep",
+                &ship,
+                "--set",
+                "hull.kg_m=3.0,3.2",
+                "--heights",
+                "0,1",
+            ])
+            .args(["--grid", "10", "--duration", "20", "--no-search", "--quiet"])
+            .args(["--shard", &format!("{i}/2"), "--out"])
+            .arg(&dir)
+            .output()
+            .expect("runs");
+        assert!(o.status.success(), "{}", stderr(&o));
+        parts.push(dir);
+    }
+    let merge = |out: &str| {
+        bin()
+            .arg("merge")
+            .args(&parts)
+            .arg("--out")
+            .arg(tmp.path().join(out))
+            .output()
+            .expect("runs")
+    };
+    let o = merge("whole");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let file = parts[1].join("partial.json");
+    let original = fs::read_to_string(&file).expect("partial");
+    // Change the first number in the results, then (separately) the case's swept value.
+    fn first_number(v: &mut serde_json::Value) -> Option<&mut serde_json::Value> {
+        match v {
+            serde_json::Value::Number(_) => Some(v),
+            serde_json::Value::Array(a) => a.iter_mut().find_map(first_number),
+            serde_json::Value::Object(o) => o.values_mut().find_map(first_number),
+            _ => None,
+        }
+    }
+    let mut edited: serde_json::Value = serde_json::from_str(&original).expect("JSON");
+    let n = first_number(&mut edited["results"]).expect("a number in the results");
+    *n = serde_json::json!(n.as_f64().expect("number") + 1.0);
+    fs::write(&file, edited.to_string()).expect("write");
+    let o = merge("edited");
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("do not match their `results_sha256`"), "{err}");
+    assert!(err.contains("s1/partial.json"), "{err}");
+    assert!(!tmp.path().join("edited").exists());
+    let tampered = original.replacen("3.2", "3.3", 1);
+    assert_ne!(tampered, original);
+    fs::write(&file, &tampered).expect("write");
+    let o = merge("edited");
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+}

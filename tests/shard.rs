@@ -62,8 +62,10 @@ fn unsharded_and_shards(dir: &Path, study: &[&str], n: usize, threads: &str) -> 
 
 #[test]
 fn a_sweep_whose_cases_share_search_basins_merges_byte_for_byte() {
-    // The same case twice, split over two shards: the unsharded run answers the second case's
-    // search from its cache, each shard computes it. `search_basins` counts the distinct basins
+    // Two cases with the same basins, split over two shards (the wind pressure changes only the
+    // weather criterion: `waves.wind` is "none", so the roll equation is the same; a value given
+    // twice is refused): the unsharded run answers the second case's search from its cache,
+    // each shard computes it. `search_basins` counts the distinct basins
     // a case's search asked for itself, so it is the same number in both rows and in both runs.
     let dir = tempfile::tempdir().unwrap();
     let ship = coaster();
@@ -71,7 +73,7 @@ fn a_sweep_whose_cases_share_search_basins_merges_byte_for_byte() {
         "sweep",
         ship.to_str().unwrap(),
         "--set",
-        "bilge_keel.breadth_ratio=0,0",
+        "wind.pressure_pa=504,505",
         "--heights",
         "0:2:1",
         "--grid",

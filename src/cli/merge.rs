@@ -18,11 +18,25 @@ use crate::{Error, Result, input_err};
 pub const PARTIAL_FILE: &str = "partial.json";
 
 /// Write `partial` as `DIR/partial.json` (atomically); returns the JSON written.
+/// Key of the SHA-256 of a partial result's `results` (their JSON, keys sorted), written beside
+/// them and checked by `merge`: an edited number or case value in a partial is refused.
+const RESULTS_SHA256: &str = "results_sha256";
+
+fn results_sha256(results: &serde_json::Value) -> String {
+    crate::study::shard::sha256_hex(results.to_string().as_bytes())
+}
+
 pub fn write_partial<S: Serialize, R: Serialize>(
     dir: &Path,
     partial: &Partial<S, R>,
 ) -> Result<String> {
-    let json = to_json(partial)?;
+    let mut value = serde_json::to_value(partial)
+        .map_err(|e| crate::Error::Internal(format!("cannot serialise the partial result: {e}")))?;
+    let hash = results_sha256(&value["results"]);
+    if let Some(obj) = value.as_object_mut() {
+        obj.insert(RESULTS_SHA256.into(), serde_json::Value::String(hash));
+    }
+    let json = to_json(&value)?;
     let mut files = OutputSet::new();
     files.add(dir.join(PARTIAL_FILE), json.clone().into_bytes());
     crate::cli::progress::check_interrupt()?;
@@ -242,7 +256,24 @@ pub fn typed<S: DeserializeOwned, R: DeserializeOwned>(
 ) -> Result<Vec<(String, Partial<S, R>)>> {
     parts
         .into_iter()
-        .map(|(name, v)| {
+        .map(|(name, mut v)| {
+            let recorded = v
+                .as_object_mut()
+                .and_then(|o| o.remove(RESULTS_SHA256))
+                .and_then(|h| h.as_str().map(str::to_string));
+            let Some(recorded) = recorded else {
+                return Err(input_err!(
+                    "`{name}/{PARTIAL_FILE}` has no `{RESULTS_SHA256}`: it was not written by this capsize, or was edited; recompute the shard"
+                ));
+            };
+            let now = results_sha256(&v["results"]);
+            if now != recorded {
+                return Err(input_err!(
+                    "`{name}/{PARTIAL_FILE}`: its results do not match their `{RESULTS_SHA256}` (recorded {}, now {}): the numbers or case values were changed after the shard wrote them; recompute the shard",
+                    &recorded[..recorded.len().min(12)],
+                    &now[..12]
+                ));
+            }
             serde_json::from_value(v)
                 .map(|p| (name.clone(), p))
                 .map_err(|e| input_err!("`{name}/{PARTIAL_FILE}` is damaged: {e}"))

@@ -21,7 +21,7 @@ use sha2::{Digest, Sha256};
 use crate::{Result, input_err};
 
 /// Names the file layout of a partial result; a merge refuses any other.
-pub const FORMAT: &str = "capsize-partial-1";
+pub const FORMAT: &str = "capsize-partial-2";
 
 /// Most shards one study can be split into.
 pub const MAX_SHARDS: usize = 100_000;
