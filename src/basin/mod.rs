@@ -505,8 +505,8 @@ fn rk4_damping_stability(eq: &Equation, dt: f64, rate_max: f64) -> Result<()> {
     let omega2 = eq.weight * eq.gz.coefficients[0] / eq.inertia;
     let beta = eq.b1 / eq.inertia;
     let growth = rk4_growth(beta, omega2, dt);
-    // `!(<= 1)`: a NaN growth (overflowing damping) fails closed.
-    if !(growth <= 1.0) {
+    // A NaN growth (overflowing damping) fails closed.
+    if growth.is_nan() || growth > 1.0 {
         return Err(input_err!(
             "`basin.time_step_s` = {dt} s makes RK4 unstable for the linear roll damping B1 = \
              {:e} N m s/rad (`roll.linear_damping` or the Ikeda estimate): B1/I = {beta:.4} 1/s \
@@ -519,7 +519,7 @@ fn rk4_damping_stability(eq: &Equation, dt: f64, rate_max: f64) -> Result<()> {
     let rate = (omega2.sqrt() * eq.phi_v).max(rate_max);
     let beta_q = beta + 2.0 * eq.b2 / eq.inertia * rate;
     let growth = rk4_growth(beta_q, omega2, dt);
-    if eq.b2 > 0.0 && !(growth <= 1.0) {
+    if eq.b2 > 0.0 && (growth.is_nan() || growth > 1.0) {
         let stable = rk4_stable_step(beta_q, omega2, dt);
         return Err(input_err!(
             "`basin.time_step_s` = {dt} s makes RK4 unstable for the quadratic roll damping B2 = \

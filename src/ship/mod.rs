@@ -1266,12 +1266,12 @@ fn waves(c: &Check, w: Option<&WavesFile>) -> Result<Waves> {
     };
     Ok(Waves {
         heights,
-        period: sea_period(&c, "waves.period_s", w.period_s)?,
+        period: sea_period(c, "waves.period_s", w.period_s)?,
         heading: heading_deg.to_radians(),
         excitation_per_height: c
             .opt_non_negative("waves.excitation_per_height", w.excitation_per_height)?,
         spectrum,
-        peak_period: sea_period(&c, "waves.peak_period_s", w.peak_period_s)?,
+        peak_period: sea_period(c, "waves.peak_period_s", w.peak_period_s)?,
         realisations: count("waves.realisations", w.realisations, DEFAULT_REALISATIONS)?,
         seed,
         components: count("waves.components", w.components, DEFAULT_COMPONENTS)?,
@@ -1371,7 +1371,8 @@ fn bounded_window(
             ),
         ));
     }
-    if !((hi - lo) / cells as f64 >= MIN_CELL_WIDTH) {
+    let width = (hi - lo) / cells as f64;
+    if !(width.is_finite() && width >= MIN_CELL_WIDTH) {
         return Err(c.err(
             key,
             format_args!(
@@ -1986,7 +1987,17 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
 
     #[test]
     fn waves_rules() {
-        rejects("waves.period_s", 0.0, &["`waves.period_s`", "positive"]);
+        rejects(
+            "waves.period_s",
+            0.0,
+            &["`waves.period_s`", "between 1 and 40 s", "0"],
+        );
+        // Issue 23: a 1000 s "wave" gave a limiting height of 117 km.
+        rejects("waves.period_s", 1000.0, &["`waves.period_s`", "1000"]);
+        assert_eq!(
+            with("waves.period_s", 40.0).unwrap().waves.period,
+            Some(40.0)
+        );
         rejects(
             "waves.heading_deg",
             360.0,
