@@ -1750,6 +1750,37 @@ fn memory_is_estimated_for_the_whole_run_and_bounded() {
         &["--grid", "20", "--duration", "50", "--max-memory-gb", "4"],
     );
     assert!(o.status.success(), "{}", stderr(&o));
+    // Studies keep every case's basins in one cache: the sum over the cases (2 sweep cases and
+    // 17 diagram periods of (11 + 1 + 64) basins of 1e8 cells), plus one basin in work.
+    for (args, expect) in [
+        (
+            vec!["sweep", "--set", "hull.kg_m=3,3.1"],
+            "`sweep` of 2 case(s) on 10000 x 10000 cells needs about 153.00 GB",
+        ),
+        (
+            vec!["diagram"],
+            "`diagram` of 17 period(s) on 10000 x 10000 cells needs about 1293.00 GB",
+        ),
+    ] {
+        let o = bin()
+            .arg(args[0])
+            .arg(&ship)
+            .args(&args[1..])
+            .args([
+                "--grid",
+                "10000",
+                "--max-memory-gb",
+                "1",
+                "--quiet",
+                "--out",
+            ])
+            .arg(tmp.path().join("study"))
+            .output()
+            .expect("runs");
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        assert!(stderr(&o).contains(expect), "{}", stderr(&o));
+    }
+    assert!(!tmp.path().join("study").exists(), "nothing written");
     let o = small_assess(&ship, &out, &["--grid", "20", "--max-memory-gb", "-1"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("`--max-memory-gb` must be a positive"));

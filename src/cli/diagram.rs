@@ -154,8 +154,9 @@ pub fn run(args: DiagramArgs) -> Result<()> {
     crate::cli::memory::check(
         cases[range.clone()]
             .iter()
-            .map(|(ship, _)| crate::study::memory::assess_bytes(ship, true))
-            .sum(),
+            .map(|(ship, _)| crate::study::memory::case_bytes(ship, true))
+            .sum::<u128>()
+            + crate::study::memory::working_bytes(&ship0),
         args.run.max_memory_gb,
         &format!(
             "`diagram` of {} period(s) on {} x {} cells",

@@ -133,8 +133,9 @@ pub fn run(args: SweepArgs) -> Result<()> {
     crate::cli::memory::check(
         cases[range.clone()]
             .iter()
-            .map(|c| crate::study::memory::assess_bytes(&c.ship, search.is_some()))
-            .sum(),
+            .map(|c| crate::study::memory::case_bytes(&c.ship, search.is_some()))
+            .sum::<u128>()
+            + crate::study::memory::working_bytes(first),
         args.run.max_memory_gb,
         &format!(
             "`sweep` of {} case(s) on {} x {} cells",

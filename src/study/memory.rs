@@ -45,6 +45,18 @@ pub fn assess_bytes(ship: &Ship, search: bool) -> u128 {
     (assess_basins(ship, search) + 1) * cells(ship) * BYTES_PER_CELL + pictures * BYTES_PER_PICTURE
 }
 
+/// Estimated memory of the basins one case of a study (`sweep`, `diagram`) keeps in the study's
+/// basin cache, bytes (no pictures: those studies draw one picture for all cases). A study
+/// keeps every case's basins, so its estimate is the sum over its cases plus one basin in work.
+pub fn case_bytes(ship: &Ship, search: bool) -> u128 {
+    assess_basins(ship, search) * cells(ship) * BYTES_PER_CELL
+}
+
+/// One basin being computed, bytes (the work arrays beside the kept basins).
+pub fn working_bytes(ship: &Ship) -> u128 {
+    cells(ship) * BYTES_PER_CELL
+}
+
 /// Estimated peak memory of a multi-condition `assess`, bytes: the largest condition's basins
 /// (each condition's are freed once its files are built) and the files of every condition, all
 /// held until the one transaction writes them.
