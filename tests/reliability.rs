@@ -15,8 +15,12 @@ use std::time::Duration;
 
 use proptest::prelude::*;
 
+/// The binary, with report.html's time fixed (`SOURCE_DATE_EPOCH`) so that two runs of the same
+/// inputs write the same bytes.
 fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_capsize"))
+    let mut c = Command::new(env!("CARGO_BIN_EXE_capsize"));
+    c.env("SOURCE_DATE_EPOCH", "1797638400");
+    c
 }
 
 fn ship_path(name: &str) -> PathBuf {
@@ -521,6 +525,217 @@ const CASES: &[Case] = &[
         code: 2,
         expect: &["cannot write in output directory `/proc/self`"],
     },
+    // Issue 23 item 8: the IMO roll-period coefficient C = 0.373 + 0.023 B/d - 0.043 Lwl/100 is
+    // -1.70 at Lwl = 5000 m; its sign was dropped (T_n = 32 s, "survives up to 77.7 m").
+    Case {
+        name: "negative IMO roll-period coefficient",
+        src: Src::Coaster,
+        args: &[
+            "assess",
+            "{ship}",
+            "--out",
+            "{out}",
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+            "--set",
+            "hull.lwl_m=5000",
+        ],
+        code: 1,
+        expect: &["`hull.lwl_m` = 5000", "-1.6974", "not positive"],
+    },
+    // Issue 23 item 8: a 1000 s wave period gave a limiting height of 117 km.
+    Case {
+        name: "wave period far outside any sea",
+        src: Src::Coaster,
+        args: &[
+            "assess",
+            "{ship}",
+            "--out",
+            "{out}",
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+            "--set",
+            "waves.period_s=1000",
+        ],
+        code: 1,
+        expect: &["`waves.period_s`", "between 1 and 40 s", "1000"],
+    },
+    Case {
+        name: "diagram period far outside any sea",
+        src: Src::Coaster,
+        args: &[
+            "diagram",
+            "{ship}",
+            "--out",
+            "{out}",
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+            "--periods",
+            "5,1000",
+        ],
+        code: 1,
+        expect: &["`--periods`", "between 1 and 40 s", "1000"],
+    },
+    // Issue 23 item 9: raw control characters in `name` reached the terminal and the HTML.
+    Case {
+        name: "control characters in the ship name",
+        src: Src::Edit(&[("name = \"", "name = \"\\u001b[2J\\u0007")]),
+        args: RUN,
+        code: 1,
+        expect: &["`name` contains the control character U+001B"],
+    },
+    // Issue 23 items 3 and 4: a 1 MB name delayed SIGTERM by 9.8 s in the rendering.
+    Case {
+        name: "overlong ship name",
+        src: Src::Edit(&[(
+            "name = \"",
+            "name = \"xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx",
+        )]),
+        args: RUN,
+        code: 1,
+        expect: &["`name` is ", "bytes long", "at most 200 bytes"],
+    },
+    // Issue 23 item 3: the width of [-9e307, 9e307] overflows to infinity; the run was accepted
+    // and looped for ever in the plotting code, and the first SIGTERM was swallowed.
+    Case {
+        name: "roll range whose width overflows",
+        src: Src::Edit(&[(
+            "roll_range_rad = [-2.0, 2.0]",
+            "roll_range_rad = [-9e307, 9e307]",
+        )]),
+        args: RUN,
+        code: 1,
+        expect: &[
+            "`basin.roll_range_rad`",
+            "[-3.1416, 3.1416] rad",
+            "[-9e307, 9e307]",
+        ],
+    },
+    Case {
+        name: "rate range beyond any roll rate",
+        src: Src::Edit(&[(
+            "rate_range_rad_s = [-2.0, 2.0]",
+            "rate_range_rad_s = [-1e300, 1e300]",
+        )]),
+        args: RUN,
+        code: 1,
+        expect: &[
+            "`basin.rate_range_rad_s`",
+            "[-100.0000, 100.0000] rad/s",
+            "[-1e300, 1e300]",
+        ],
+    },
+    Case {
+        name: "roll range too narrow for its cells",
+        src: Src::Edit(&[(
+            "roll_range_rad = [-2.0, 2.0]",
+            "roll_range_rad = [0.5, 0.5000000000001]",
+        )]),
+        args: RUN,
+        code: 1,
+        expect: &["`basin.roll_range_rad`", "too narrow for 20 cells"],
+    },
+    // Issue 23 item 9: wind values of 1e308 overflowed the wind lever and ended in exit 2
+    // "internal error" from the weather picture.
+    Case {
+        name: "wind pressure that overflows the wind lever",
+        src: Src::Coaster,
+        args: &[
+            "assess",
+            "{ship}",
+            "--out",
+            "{out}",
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+            "--set",
+            "wind.pressure_pa=1e308",
+        ],
+        code: 1,
+        expect: &["`wind.pressure_pa` = 1e308", "not a finite length"],
+    },
+    Case {
+        name: "wind area that overflows the wind lever",
+        src: Src::Coaster,
+        args: &[
+            "assess",
+            "{ship}",
+            "--out",
+            "{out}",
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+            "--set",
+            "wind.lateral_area_m2=1e308",
+        ],
+        code: 1,
+        expect: &["`wind.lateral_area_m2`", "not a finite length"],
+    },
+    // Issue 23 item 9: an overflowing roll moment was named "`excitation moment m0`", a
+    // quantity no ship file has.
+    Case {
+        name: "excitation that overflows the roll moment",
+        src: Src::Coaster,
+        args: &[
+            "assess",
+            "{ship}",
+            "--out",
+            "{out}",
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+            "--set",
+            "waves.excitation_per_height=1e308",
+        ],
+        code: 1,
+        expect: &["`waves.excitation_per_height`", "M0 = inf N m"],
+    },
+    // Issue 23 item 9: a period or a sweep value listed twice was computed twice.
+    Case {
+        name: "duplicate diagram periods",
+        src: Src::Coaster,
+        args: &[
+            "diagram",
+            "{ship}",
+            "--out",
+            "{out}",
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+            "--periods",
+            "5,6,5",
+        ],
+        code: 1,
+        expect: &["`--periods` lists 5 twice"],
+    },
+    Case {
+        name: "duplicate sweep values",
+        src: Src::Coaster,
+        args: &[
+            "sweep",
+            "{ship}",
+            "--out",
+            "{out}",
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+            "--set",
+            "hull.kg_m=3,3.2,3",
+        ],
+        code: 1,
+        expect: &["`--set hull.kg_m` lists 3 twice"],
+    },
 ];
 
 /// Write the case's ship file into `tmp` and return its path.
@@ -655,11 +870,15 @@ fn small_assess(ship: &Path, out: &Path, extra: &[&str]) -> Output {
     bin().args(&args).output().expect("the binary runs")
 }
 
-/// No file whose name starts with '.' (the temporaries of the atomic writer) in `dir`.
+/// No file whose name starts with '.' (the staging folders of the writer) in `dir` but the
+/// manifest of `assess`.
 fn assert_no_temporaries(dir: &Path) {
     for e in fs::read_dir(dir).expect("read dir") {
         let name = e.expect("entry").file_name().to_string_lossy().into_owned();
-        assert!(!name.starts_with('.'), "temporary left: {name}");
+        assert!(
+            !name.starts_with('.') || name == ".capsize-manifest.json",
+            "temporary left: {name}"
+        );
     }
 }
 
@@ -676,8 +895,8 @@ fn interrupt_keeps_earlier_results() {
         let before = snapshot(&out);
         assert_eq!(
             before.len(),
-            19,
-            "11 basin pictures and 8 other files (report.html, timings.json; weather.png: the ship gives `[wind]`)"
+            20,
+            "11 basin pictures, 8 other files (report.html, timings.json; weather.png: the ship gives `[wind]`) and the manifest"
         );
 
         // The paper's grid and duration: tens of seconds of work, far more than the wait below.
@@ -781,8 +1000,8 @@ fn full_disk_is_exit_2_and_keeps_earlier_results() {
     let before = snapshot(&out);
     assert_eq!(
         before.len(),
-        9,
-        "one basin picture and 8 other files (report.html, timings.json; weather.png: the ship gives `[wind]`)"
+        10,
+        "one basin picture, 8 other files (report.html, timings.json; weather.png: the ship gives `[wind]`) and the manifest"
     );
 
     let o = small_assess(&ship, &out, &grid);
@@ -1071,4 +1290,734 @@ proptest! {
             }
         }
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Issue 23: outputs as one transaction, bounded inputs, refused impossible models.
+
+/// The small multi-condition run of these tests: ships/box_barge.toml lists three
+/// `[[condition]]`, each written into its own folder (about 0.5 s on the 2-core machine).
+fn barge_run(ship: &Path, out: &Path, heights: &str, extra: &[&str]) -> Command {
+    let mut c = bin();
+    c.arg("assess")
+        .arg(ship)
+        .arg("--out")
+        .arg(out)
+        .args([
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+            "--heights",
+            heights,
+            "--no-search",
+            "--quiet",
+        ])
+        .args(extra)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    c
+}
+
+/// A snapshot without `timings.json` (wall times differ between two runs of the same inputs by
+/// design, docs/cli.md) and without capsize's own staging folders.
+fn results(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    snapshot(dir)
+        .into_iter()
+        .filter(|(k, _)| {
+            !k.ends_with("timings.json")
+                && !k.ends_with(".capsize.lock")
+                && !k.contains(".capsize-staging-")
+        })
+        .collect()
+}
+
+/// The staging folders (`.capsize-staging-*`) anywhere under `dir`.
+fn stagings(dir: &Path) -> Vec<PathBuf> {
+    let mut found = Vec::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        let Ok(entries) = fs::read_dir(&d) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                if e.file_name()
+                    .to_string_lossy()
+                    .starts_with(".capsize-staging-")
+                {
+                    found.push(p);
+                } else {
+                    todo.push(p);
+                }
+            }
+        }
+    }
+    found
+}
+
+const BARGE_FOLDERS: [&str; 3] = ["light", "half_load", "full_load"];
+
+/// Issue 23 item 1: an error in a later condition of a multi-condition `assess` (here `--set
+/// hull.kg_m=4.1`, which the second condition's GZ fit refuses) used to leave the first
+/// folder with the new results; now all conditions are written together or not at all, so every
+/// file is byte-identical to the earlier run, and the message says so.
+#[test]
+fn later_condition_error_leaves_every_earlier_result() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let out = tmp.path().join("out");
+    let ship = ship_path("box_barge.toml");
+    let first = barge_run(&ship, &out, "0,1", &[]).output().expect("runs");
+    assert!(first.status.success(), "{}", stderr(&first));
+    let before = snapshot(&out);
+    let o = barge_run(&ship, &out, "0,1.5", &["--set", "hull.kg_m=4.1"])
+        .output()
+        .expect("runs");
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("condition \"Half load\""), "{err}");
+    assert!(
+        err.contains("no output was written: the 3 conditions are written together"),
+        "{err}"
+    );
+    assert!(o.stdout.is_empty(), "nothing printed as if written");
+    assert_same(&snapshot(&out), &before, "kg_m=4.1");
+}
+
+/// Issue 23 item 1: a condition name whose folder would pass the 255-byte limit of file names
+/// failed with exit 2 at write time, after the first conditions' folders had been replaced. Now it
+/// is an input error (exit 1) naming `condition[2].name`, found before any work; nothing changes.
+#[test]
+fn overlong_condition_name_is_refused_before_any_work() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let out = tmp.path().join("out");
+    let text = fs::read_to_string(ship_path("box_barge.toml")).expect("box_barge");
+    assert!(text.contains("name = \"Full load\""));
+    let long = "F".repeat(300);
+    let ship = tmp.path().join("barge.toml");
+    fs::write(
+        &ship,
+        text.replacen("name = \"Full load\"", &format!("name = \"{long}\""), 1),
+    )
+    .expect("write ship");
+    let first = barge_run(&ship_path("box_barge.toml"), &out, "0,1", &[])
+        .output()
+        .expect("runs");
+    assert!(first.status.success(), "{}", stderr(&first));
+    let before = snapshot(&out);
+    let o = barge_run(&ship, &out, "0,1.5", &[]).output().expect("runs");
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("`condition[2].name` is 300 bytes long"),
+        "{err}"
+    );
+    assert_same(&snapshot(&out), &before, "long condition name");
+}
+
+/// Issue 23 items 1 and 9: fault injection. A multi-condition `assess` over an earlier result is
+/// killed at 6 moments spread over its run (computation, rendering, staging, renaming) by SIGINT,
+/// SIGTERM and SIGKILL. Every time, each folder holds either exactly the earlier results or
+/// exactly the new ones, and all three folders agree (one transaction). SIGINT/SIGTERM before the
+/// end exit 130/143 with every earlier file byte-identical and no staging folder left. After a
+/// SIGKILL a staging folder may remain; the next run completes or removes it before it works, and
+/// then leaves none. Heights differ between the two runs (0,1 then 0,1.5) so that the old and
+/// new results differ in every folder.
+#[test]
+fn killed_multi_condition_assess_keeps_results_whole() {
+    let ship = ship_path("box_barge.toml");
+    let tmp = tempfile::tempdir().expect("temp dir");
+    // The two complete states, for reference.
+    let old_dir = tmp.path().join("old");
+    let new_dir = tmp.path().join("new");
+    let o = barge_run(&ship, &old_dir, "0,1", &[])
+        .output()
+        .expect("runs");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let start = std::time::Instant::now();
+    let o = barge_run(&ship, &new_dir, "0,1.5", &[])
+        .output()
+        .expect("runs");
+    let run_ms = start.elapsed().as_millis() as u64;
+    assert!(o.status.success(), "{}", stderr(&o));
+    let old = results(&old_dir);
+    let new = results(&new_dir);
+    let folder = |all: &BTreeMap<String, Vec<u8>>, f: &str| -> BTreeMap<String, Vec<u8>> {
+        all.iter()
+            .filter(|(k, _)| k.starts_with(&format!("{f}/")))
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .collect()
+    };
+    for f in BARGE_FOLDERS {
+        assert_ne!(folder(&old, f), folder(&new, f), "{f}: the runs differ");
+    }
+    let mut outcomes: BTreeMap<&str, usize> = BTreeMap::new();
+    for (signal, code) in [("-INT", 130), ("-TERM", 143), ("-KILL", -1)] {
+        for k in 0..6u64 {
+            let out = tmp.path().join(format!("out{signal}{k}"));
+            fs::create_dir(&out).expect("out");
+            for f in BARGE_FOLDERS {
+                fs::create_dir(out.join(f)).expect("folder");
+            }
+            for (name, bytes) in snapshot(&old_dir) {
+                fs::write(out.join(name), bytes).expect("copy");
+            }
+            let child = barge_run(&ship, &out, "0,1.5", &[]).spawn().expect("spawn");
+            std::thread::sleep(Duration::from_millis(10 + k * run_ms / 8));
+            let _ = Command::new("kill")
+                .args([signal, &child.id().to_string()])
+                .status();
+            let sent = std::time::Instant::now();
+            let o = child.wait_with_output().expect("wait");
+            // Issue 23 item 3: every signal stops the run within a second, rendering included.
+            let waited = sent.elapsed().as_secs_f64();
+            assert!(
+                waited < 1.0,
+                "{signal} {k}: exit {waited:.3} s after the signal"
+            );
+            let err = stderr(&o);
+            assert!(!err.contains("panicked"), "{signal} {k}: {err}");
+            let now = results(&out);
+            let whole_old = now == old;
+            let whole_new = now == new;
+            let state = match (o.status.code(), signal) {
+                (Some(0), _) => {
+                    assert!(whole_new, "{signal} {k}: finished, so the new results");
+                    "finished"
+                }
+                (Some(c), "-INT" | "-TERM") => {
+                    assert_eq!(c, code, "{signal} {k}: {err}");
+                    assert!(err.contains("no output was written"), "{err}");
+                    assert!(whole_old, "{signal} {k}: earlier results byte-identical");
+                    assert!(stagings(&out).is_empty(), "{signal} {k}: staging left");
+                    "interrupted"
+                }
+                (None, "-KILL") => {
+                    // Either state whole, or in the middle of the renames with a committed
+                    // journal that the next run completes.
+                    if !(whole_old || whole_new) {
+                        assert!(
+                            !stagings(&out).is_empty(),
+                            "{signal} {k}: mixed folders without a journal to complete them"
+                        );
+                    }
+                    // The next run recovers first, then writes its own results whole.
+                    let again = barge_run(&ship, &out, "0,1.5", &[]).output().expect("runs");
+                    assert!(again.status.success(), "{}", stderr(&again));
+                    assert_eq!(results(&out), new, "{signal} {k}: after the next run");
+                    assert!(stagings(&out).is_empty(), "{signal} {k}: staging left");
+                    "killed"
+                }
+                (c, _) => panic!("{signal} {k}: unexpected status {c:?}: {err}"),
+            };
+            *outcomes.entry(state).or_default() += 1;
+        }
+    }
+    // The kill points are spread over the first 5/8 of the run: most land before its end (a
+    // loaded machine may let a few finish).
+    assert!(
+        outcomes.get("finished").copied().unwrap_or(0) <= 9,
+        "{outcomes:?}"
+    );
+    eprintln!("outcomes: {outcomes:?}");
+}
+
+/// Issue 23 item 6: `assess` removed every `basin_H*m.png` and `probability_Hs*m.png` of its
+/// output folder that it did not write this time, a user's own files included. Now it removes only
+/// the files its manifest says an earlier run wrote: the user's picture and notes stay, the earlier
+/// run's 1 m picture (not computed again) goes.
+#[test]
+fn assess_removes_only_files_it_wrote_before() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let out = tmp.path().join("out");
+    let ship = ship_path("coaster45.toml");
+    let grid = ["--grid", "10", "--duration", "20", "--no-search"];
+    let first = small_assess(&ship, &out, &[&grid[..], &["--heights", "0,1"]].concat());
+    assert!(first.status.success(), "{}", stderr(&first));
+    fs::write(out.join("basin_H9.00m.png"), b"the user's own picture").expect("user file");
+    fs::write(out.join("probability_Hs2.00m.png"), b"another").expect("user file");
+    let o = small_assess(&ship, &out, &[&grid[..], &["--heights", "0"]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        !out.join("basin_H1.00m.png").exists(),
+        "the earlier run's own"
+    );
+    assert_eq!(
+        fs::read(out.join("basin_H9.00m.png")).expect("kept"),
+        b"the user's own picture"
+    );
+    assert!(out.join("probability_Hs2.00m.png").exists());
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(said.contains("basin_H1.00m.png"), "{said}");
+}
+
+/// Issue 23 item 9: a regular-wave run into the folder of an irregular-sea run left its
+/// `stochastic.csv` and probability maps beside results they no longer belong to. The manifest
+/// of the first run lists them, so the second removes them.
+#[test]
+fn a_regular_run_removes_the_earlier_irregular_sea_files() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let out = tmp.path().join("out");
+    let jonswap = ship_path("coaster52_jonswap.toml");
+    let grid = [
+        "--grid",
+        "10",
+        "--duration",
+        "30",
+        "--no-search",
+        "--heights",
+        "0,1",
+    ];
+    let first = small_assess(&jonswap, &out, &grid);
+    assert!(first.status.success(), "{}", stderr(&first));
+    assert!(out.join("stochastic.csv").is_file());
+    assert!(out.join("probability_Hs1.00m.png").is_file());
+    let text = fs::read_to_string(&jonswap).expect("ship");
+    let regular = tmp.path().join("regular.toml");
+    fs::write(
+        &regular,
+        text.replacen("spectrum = \"jonswap\"", "spectrum = \"regular\"", 1)
+            .replacen("gamma = 3.3\n", "", 1)
+            .replacen("realisations = 20\n", "", 1)
+            .replacen("seed = 1\n", "", 1)
+            .replacen("components = 200\n", "", 1),
+    )
+    .expect("write ship");
+    let o = small_assess(&regular, &out, &grid);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!out.join("stochastic.csv").exists(), "stale stochastic.csv");
+    assert!(!out.join("probability_Hs1.00m.png").exists());
+}
+
+/// Issue 23 item 6: a ship file named `.toml` or `..toml` made the default output folder
+/// `capsize-out/.toml` (hidden) or `capsize-out/.` (the parent of every other ship's folder,
+/// whose files the stale-picture removal then deleted). Leading dots are dropped from the stem.
+#[test]
+fn default_output_folder_of_a_dot_named_ship() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    for (file, folder) in [(".toml", "toml"), ("..toml", "ship")] {
+        fs::write(tmp.path().join(file), coaster45()).expect("ship");
+        let o = bin()
+            .args([
+                "assess",
+                file,
+                "--grid",
+                "10",
+                "--duration",
+                "20",
+                "--heights",
+                "0",
+                "--no-search",
+                "--quiet",
+            ])
+            .current_dir(tmp.path())
+            .output()
+            .expect("runs");
+        assert!(o.status.success(), "{}", stderr(&o));
+        let dir = tmp.path().join("capsize-out").join(folder);
+        assert!(
+            dir.join("summary.json").is_file(),
+            "{file}: {}",
+            dir.display()
+        );
+    }
+    assert!(!tmp.path().join("capsize-out/summary.json").exists());
+    assert!(!tmp.path().join("summary.json").exists());
+}
+
+/// Issue 23 item 5: `roll.quadratic_damping` = 3e8 / 4e8 / 6e8 at the default 0.05 s step gave
+/// 848 / 651 / 452 safe cells of a 40 x 40 basin at H = 1 m, exit 0 with only a warning, where a
+/// stable step (0.005 s) gives 984 / 1001 / 1002: RK4 was unstable at the basin's larger roll
+/// rates, so decaying trajectories blew up and counted as capsized. Now the run is refused
+/// (exit 1, naming the key and the largest stable step), and at that step the basin agrees with
+/// the fine step to 1 % of its safe cells.
+#[test]
+fn quadratic_damping_past_the_rk4_limit_is_refused() {
+    let ship = ship_path("coaster45.toml");
+    let safe_cells = |q: &str, dt: Option<&str>| -> (Option<i32>, String, Option<u64>) {
+        let mut c = bin();
+        c.arg("basin")
+            .arg(&ship)
+            .args([
+                "--height",
+                "1",
+                "--grid",
+                "40",
+                "--duration",
+                "100",
+                "--json",
+            ])
+            .args([
+                "--out",
+                "-",
+                "--set",
+                &format!("roll.quadratic_damping={q}"),
+            ]);
+        if let Some(dt) = dt {
+            c.args(["--time-step", dt]);
+        }
+        let o = c.output().expect("runs");
+        let cells = serde_json::from_slice::<serde_json::Value>(&o.stdout)
+            .ok()
+            .and_then(|v| v["safe_cells"].as_u64());
+        (o.status.code(), stderr(&o), cells)
+    };
+    for (q, fine) in [("3e8", 984u64), ("4e8", 1001), ("6e8", 1002)] {
+        let (code, err, _) = safe_cells(q, None);
+        assert_eq!(code, Some(1), "{q}: {err}");
+        assert!(err.contains("`roll.quadratic_damping`"), "{err}");
+        let step = err
+            .split("of at most ")
+            .nth(1)
+            .and_then(|r| r.split(' ').next())
+            .expect("the message gives the stable step")
+            .to_string();
+        let (code, err, cells) = safe_cells(q, Some(&step));
+        assert_eq!(code, Some(0), "{q} at {step} s: {err}");
+        let cells = cells.expect("safe_cells");
+        assert!(
+            cells.abs_diff(fine) * 100 <= fine,
+            "{q}: {cells} safe cells at the suggested {step} s, {fine} at 0.005 s"
+        );
+        let (_, _, check) = safe_cells(q, Some("0.005"));
+        assert_eq!(check, Some(fine), "{q}: the fine-step reference");
+    }
+}
+
+/// Issue 23 item 4: a 100M-cell grid passed the grid check ("about 0.9 GB") although `assess`
+/// keeps every basin of the run (5.2 GB with 4 heights), and exhaustion aborted (exit 134).
+/// Now the whole run is estimated before any work and refused above the bound (exit 1, the
+/// estimate in the message, nothing written); the same run on a small grid passes the same bound.
+#[test]
+fn memory_is_estimated_for_the_whole_run_and_bounded() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let out = tmp.path().join("out");
+    let ship = ship_path("coaster45.toml");
+    let o = small_assess(
+        &ship,
+        &out,
+        &[
+            "--grid",
+            "10000",
+            "--heights",
+            "0,1,2,3",
+            "--max-memory-gb",
+            "4",
+        ],
+    );
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    // 4 real + 1 IMO basins + the search's bound + the one being computed, 10 bytes per cell.
+    assert!(
+        err.contains("10000 x 10000 cells with 4 height(s)"),
+        "{err}"
+    );
+    assert!(err.contains("needs about 70.02 GB"), "{err}");
+    assert!(err.contains("`--max-memory-gb`"), "{err}");
+    assert!(!out.exists(), "nothing written");
+    // Without the search: (5 + 1) basins of 1e8 cells, 10 bytes each, and the pictures.
+    let o = small_assess(
+        &ship,
+        &out,
+        &[
+            "--grid",
+            "10000",
+            "--heights",
+            "0,1,2,3",
+            "--no-search",
+            "--max-memory-gb",
+            "4",
+        ],
+    );
+    assert!(stderr(&o).contains("needs about 6.02 GB"), "{}", stderr(&o));
+    // Three conditions: the largest condition's basins plus every condition's pictures.
+    let o = small_assess(
+        &ship_path("box_barge.toml"),
+        &out,
+        &[
+            "--grid",
+            "5000",
+            "--heights",
+            "0,1",
+            "--no-search",
+            "--max-memory-gb",
+            "1",
+        ],
+    );
+    let err = stderr(&o);
+    assert!(err.contains("`assess` of 3 condition(s)"), "{err}");
+    assert!(err.contains("needs about 1.04 GB"), "{err}");
+    let o = small_assess(
+        &ship,
+        &out,
+        &["--grid", "20", "--duration", "50", "--max-memory-gb", "4"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Studies keep every case's basins in one cache: the sum over the cases (2 sweep cases and
+    // 17 diagram periods of (11 + 1 + 64) basins of 1e8 cells), plus one basin in work.
+    for (args, expect) in [
+        (
+            vec!["sweep", "--set", "hull.kg_m=3,3.1"],
+            "`sweep` of 2 case(s) on 10000 x 10000 cells needs about 153.00 GB",
+        ),
+        (
+            vec!["diagram"],
+            "`diagram` of 17 period(s) on 10000 x 10000 cells needs about 1293.00 GB",
+        ),
+    ] {
+        let o = bin()
+            .arg(args[0])
+            .arg(&ship)
+            .args(&args[1..])
+            .args([
+                "--grid",
+                "10000",
+                "--max-memory-gb",
+                "1",
+                "--quiet",
+                "--out",
+            ])
+            .arg(tmp.path().join("study"))
+            .output()
+            .expect("runs");
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        assert!(stderr(&o).contains(expect), "{}", stderr(&o));
+    }
+    assert!(!tmp.path().join("study").exists(), "nothing written");
+    let o = small_assess(&ship, &out, &["--grid", "20", "--max-memory-gb", "-1"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("`--max-memory-gb` must be a positive"));
+}
+
+/// Issue 23 item 4: an allocation that fails (here under a 400 MB address-space limit, with the
+/// estimate's bound lifted) ended in Rust's abort (SIGABRT, exit 134). Now it is exit 2 with a
+/// message, and no file is written.
+#[test]
+fn allocation_failure_is_exit_2_with_a_message() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let csv = tmp.path().join("big.csv");
+    let o = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v 400000 && exec {} basin {} --height 1 --grid 6000 --duration 1 --quiet --max-memory-gb 100 --out {}",
+            env!("CARGO_BIN_EXE_capsize"),
+            ship_path("coaster45.toml").display(),
+            csv.display()
+        ))
+        .output()
+        .expect("sh runs");
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("error: out of memory: could not allocate"),
+        "{err}"
+    );
+    assert!(err.contains("no output was written"), "{err}");
+    assert!(!csv.exists());
+}
+
+/// Issue 23 item 4: `simulate --realisations` had no cap (1e8 aborted under a 6 GB limit), and
+/// the height lists and the ship file's size none either. Each is now an input error naming the
+/// flag or key and the limit.
+#[test]
+fn realisations_height_lists_and_file_size_are_capped() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let out = tmp.path().join("out");
+    let jonswap = ship_path("coaster52_jonswap.toml");
+    let run = |args: &[&str]| {
+        let o = bin()
+            .args(args)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .expect("runs");
+        (o.status.code(), stderr(&o))
+    };
+    let j = jonswap.display().to_string();
+    let (code, err) = run(&[
+        "simulate",
+        &j,
+        "--height",
+        "1",
+        "--realisations",
+        "100000000",
+    ]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("`--realisations` must be at most 100000; found 100000000"),
+        "{err}"
+    );
+    // Within the count cap, the memory of roll.csv (steps x runs x 3 numbers) is the bound.
+    let (code, err) = run(&[
+        "simulate",
+        &j,
+        "--height",
+        "1",
+        "--realisations",
+        "100000",
+        "--duration",
+        "10000",
+        "--max-memory-gb",
+        "8",
+    ]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("`simulate` of 100000 run(s)"), "{err}");
+    assert!(err.contains("needs about 1920.01 GB"), "{err}");
+    let c45 = ship_path("coaster45.toml").display().to_string();
+    let many: String = (0..10_001)
+        .map(|i| format!("{}", i as f64 * 0.01))
+        .collect::<Vec<_>>()
+        .join(",");
+    let (code, err) = run(&["assess", &c45, "--heights", &many, "--quiet"]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("`--heights` lists 10001 values; at most 10000"),
+        "{err}"
+    );
+    let big = tmp.path().join("big.toml");
+    let mut text = coaster45();
+    text.push_str(&format!("# {}\n", "x".repeat(5 << 20)));
+    fs::write(&big, text).expect("write");
+    let o = bin()
+        .args(["criteria", &big.display().to_string()])
+        .output()
+        .expect("runs");
+    let (code, err) = (o.status.code(), stderr(&o));
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("larger than 4 MiB"), "{err}");
+    assert!(!out.exists());
+}
+
+/// Issue 23 item 9: every command panicked (exit 101) when stdout was `/dev/full`. Writing
+/// stdout is an I/O failure like any other: exit 2 with a message naming standard output.
+#[test]
+fn a_full_stdout_is_exit_2_not_a_panic() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let c45 = ship_path("coaster45.toml").display().to_string();
+    let out = tmp.path().join("out").display().to_string();
+    let small = ["--grid", "10", "--duration", "20", "--quiet"];
+    let commands: Vec<Vec<&str>> = vec![
+        vec!["criteria", &c45],
+        vec!["criteria", &c45, "--json"],
+        vec!["coefficients", &c45],
+        vec!["basin", &c45, "--height", "1", "--out", "-"],
+        vec![
+            "assess",
+            &c45,
+            "--heights",
+            "0",
+            "--no-search",
+            "--out",
+            &out,
+        ],
+        vec!["simulate", &c45, "--height", "1", "--out", &out],
+        vec!["man"],
+        vec!["completions", "bash"],
+    ];
+    for args in commands {
+        let full = fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .expect("/dev/full");
+        let mut c = bin();
+        c.args(&args);
+        if !matches!(args[0], "criteria" | "coefficients" | "man" | "completions") {
+            c.args(small);
+        }
+        let o = c.stdout(full).output().expect("runs");
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(err.contains("No space left on device"), "{args:?}: {err}");
+    }
+}
+
+/// Issue 23 item 9: `coefficients` gave the GZ-fit warnings only inside its table on stdout
+/// (or its JSON), not as the `warning: ` lines on stderr every other command prints, so a
+/// `coefficients --json > model.json` showed none. box_barge's "Full load" fit misses the
+/// table's area 0-30 by 18.5 %.
+#[test]
+fn coefficients_prints_the_gz_fit_warnings_on_stderr() {
+    let o = bin()
+        .arg("coefficients")
+        .arg(ship_path("box_barge.toml"))
+        .args(["--condition", "Full load", "--json"])
+        .output()
+        .expect("runs");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let warnings = stderr_warnings(&o);
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.starts_with("gz fit: for `area_0_30`") && w.contains("-18.5 %")),
+        "{warnings:?}"
+    );
+}
+
+/// Issue 23 item 9: `merge` accepted a partial result whose numbers or case values had been
+/// edited after the shard wrote them (only the study and the inputs were hashed). Each partial
+/// now carries the SHA-256 of its results; an edit anywhere in them is refused (exit 1, naming
+/// the file), and the untouched shards still merge.
+#[test]
+fn merge_refuses_edited_partial_results() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let ship = ship_path("coaster45.toml").display().to_string();
+    let mut parts = Vec::new();
+    for i in 0..2 {
+        let dir = tmp.path().join(format!("s{i}"));
+        let o = bin()
+            .args([
+                "sweep",
+                &ship,
+                "--set",
+                "hull.kg_m=3.0,3.2",
+                "--heights",
+                "0,1",
+            ])
+            .args(["--grid", "10", "--duration", "20", "--no-search", "--quiet"])
+            .args(["--shard", &format!("{i}/2"), "--out"])
+            .arg(&dir)
+            .output()
+            .expect("runs");
+        assert!(o.status.success(), "{}", stderr(&o));
+        parts.push(dir);
+    }
+    let merge = |out: &str| {
+        bin()
+            .arg("merge")
+            .args(&parts)
+            .arg("--out")
+            .arg(tmp.path().join(out))
+            .output()
+            .expect("runs")
+    };
+    let o = merge("whole");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let file = parts[1].join("partial.json");
+    let original = fs::read_to_string(&file).expect("partial");
+    // Change the first number in the results, then (separately) the case's swept value.
+    fn first_number(v: &mut serde_json::Value) -> Option<&mut serde_json::Value> {
+        match v {
+            serde_json::Value::Number(_) => Some(v),
+            serde_json::Value::Array(a) => a.iter_mut().find_map(first_number),
+            serde_json::Value::Object(o) => o.values_mut().find_map(first_number),
+            _ => None,
+        }
+    }
+    let mut edited: serde_json::Value = serde_json::from_str(&original).expect("JSON");
+    let n = first_number(&mut edited["results"]).expect("a number in the results");
+    *n = serde_json::json!(n.as_f64().expect("number") + 1.0);
+    fs::write(&file, edited.to_string()).expect("write");
+    let o = merge("edited");
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("do not match their `results_sha256`"), "{err}");
+    assert!(err.contains("s1/partial.json"), "{err}");
+    assert!(!tmp.path().join("edited").exists());
+    let tampered = original.replacen("3.2", "3.3", 1);
+    assert_ne!(tampered, original);
+    fs::write(&file, &tampered).expect("write");
+    let o = merge("edited");
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
 }

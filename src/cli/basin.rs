@@ -62,6 +62,14 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
         &args.set,
         args.condition.name(),
     )?;
+    crate::cli::memory::check(
+        crate::study::memory::basin_bytes(&ship),
+        args.run.max_memory_gb,
+        &format!(
+            "`basin` on {} x {} cells",
+            ship.basin.grid[0], ship.basin.grid[1]
+        ),
+    )?;
     let model = build_model(&ship, &args.ship)?;
     let which = match args.ship_kind {
         ShipChoice::Real => Which::Real,
@@ -70,7 +78,7 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
     let eq = model.equation(which, args.height);
     let grid = assess::grid_of(&ship, &model);
     let integ = assess::integration_of(&ship);
-    let warnings = crate::basin::check_time_step(&eq, &integ)?;
+    let warnings = crate::basin::check_time_step_on(&eq, &integ, &grid)?;
     for w in model.warnings.iter().chain(&warnings) {
         eprintln!("warning: {w}");
     }

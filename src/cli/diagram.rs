@@ -101,14 +101,19 @@ pub fn run(args: DiagramArgs) -> Result<()> {
     let (axis, periods) = match (&args.periods, &args.frequency_ratios) {
         (Some(p), _) => {
             let values = cli::parse_values("--periods", p)?;
-            if let Some(&t) = values.iter().find(|&&t| t <= 0.0) {
-                return Err(input_err!("`--periods` must be positive (s); found {t}"));
+            let [lo, hi] = crate::ship::WAVE_PERIOD_RANGE_S;
+            if let Some(&t) = values.iter().find(|&&t| !(t >= lo && t <= hi)) {
+                return Err(input_err!(
+                    "`--periods` must be between {lo} and {hi} s (the periods of ocean waves); found {t}"
+                ));
             }
+            cli::no_repeats("--periods", &values)?;
             (Axis::Period, values)
         }
         (None, r) => {
             let ratios =
                 cli::parse_values("--frequency-ratios", r.as_deref().unwrap_or(DEFAULT_RATIOS))?;
+            cli::no_repeats("--frequency-ratios", &ratios)?;
             let mut periods = Vec::with_capacity(ratios.len());
             for ratio in ratios {
                 if ratio <= 0.0 {
@@ -161,6 +166,20 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         .map(|(s, m)| diagram::cost(s, m, tolerance))
         .collect();
     let range = shard::partition(&costs, this.count)[this.index].clone();
+    crate::cli::memory::check(
+        cases[range.clone()]
+            .iter()
+            .map(|(ship, _)| crate::study::memory::case_bytes(ship, true))
+            .sum::<u128>()
+            + crate::study::memory::working_bytes(&ship0),
+        args.run.max_memory_gb,
+        &format!(
+            "`diagram` of {} period(s) on {} x {} cells",
+            range.len(),
+            ship0.basin.grid[0],
+            ship0.basin.grid[1]
+        ),
+    )?;
     let ships: Vec<&ship::Ship> = cases.iter().map(|(s, _)| s).collect();
     let header = Header::new(
         COMMAND,

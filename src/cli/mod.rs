@@ -10,6 +10,7 @@ pub mod criteria;
 pub mod diagram;
 pub mod kg_limit;
 pub mod load;
+pub mod memory;
 pub mod merge;
 pub mod polar;
 pub mod progress;
@@ -130,6 +131,11 @@ pub struct RunFlags {
     /// regions (the reference the early exits are exact against; the same results, slower).
     #[arg(long)]
     pub no_early_exit: bool,
+    /// Refuse a run whose estimated memory (grid x basins kept x conditions, realisations,
+    /// pictures) is above this many GB; default half of the physical memory (or of the
+    /// container's limit).
+    #[arg(long, value_name = "GB", allow_negative_numbers = true)]
+    pub max_memory_gb: Option<f64>,
 }
 
 impl RunFlags {
@@ -612,6 +618,19 @@ pub fn parse_grid(s: &str) -> crate::Result<[usize; 2]> {
 }
 
 /// Parse a list of numbers `a,b,c` or a range `start:stop:step` (stop included).
+/// Refuse a value listed twice: it would be computed twice and shown as two rows (or two
+/// curves) of one case.
+pub fn no_repeats(flag: &str, values: &[f64]) -> crate::Result<()> {
+    for (i, v) in values.iter().enumerate() {
+        if values[..i].contains(v) {
+            return Err(crate::input_err!(
+                "`{flag}` lists {v} twice; give each value once"
+            ));
+        }
+    }
+    Ok(())
+}
+
 pub fn parse_values(flag: &str, s: &str) -> crate::Result<Vec<f64>> {
     let num = |t: &str| -> crate::Result<f64> {
         let v: f64 = t.trim().parse().map_err(|_| {
@@ -648,6 +667,13 @@ pub fn parse_values(flag: &str, s: &str) -> crate::Result<Vec<f64>> {
         }
         Ok(crate::ship::expand_range(start, stop, step))
     } else {
+        let count = s.split(',').count();
+        if count > crate::ship::MAX_HEIGHTS {
+            return Err(crate::input_err!(
+                "`{flag}` lists {count} values; at most {}",
+                crate::ship::MAX_HEIGHTS
+            ));
+        }
         let v: Vec<f64> = s.split(',').map(num).collect::<crate::Result<_>>()?;
         if v.is_empty() {
             return Err(crate::input_err!("`{flag}` is empty"));

@@ -44,7 +44,9 @@ pub fn parse_set(s: &str) -> Result<SweepAxis> {
     if key.is_empty() {
         return Err(input_err!("`--set` has no key before `=` in `{s}`"));
     }
-    let values = cli::parse_values(&format!("--set {key}"), values)?;
+    let flag = format!("--set {key}");
+    let values = cli::parse_values(&flag, values)?;
+    cli::no_repeats(&flag, &values)?;
     Ok(SweepAxis {
         key: key.to_string(),
         values,
@@ -129,6 +131,20 @@ pub fn run(args: SweepArgs) -> Result<()> {
     let this = shard.unwrap_or(Shard::WHOLE);
     let costs: Vec<u128> = cases.iter().map(|c| sweep::cost(&c.ship)).collect();
     let range = shard::partition(&costs, this.count)[this.index].clone();
+    crate::cli::memory::check(
+        cases[range.clone()]
+            .iter()
+            .map(|c| crate::study::memory::case_bytes(&c.ship, search.is_some()))
+            .sum::<u128>()
+            + crate::study::memory::working_bytes(first),
+        args.run.max_memory_gb,
+        &format!(
+            "`sweep` of {} case(s) on {} x {} cells",
+            range.len(),
+            first.basin.grid[0],
+            first.basin.grid[1]
+        ),
+    )?;
     let header = header_of(this, &range);
     let cond = condition_suffix(&study.overrides);
     let out = args.out.clone().unwrap_or_else(|| match shard {
