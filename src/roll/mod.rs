@@ -269,6 +269,23 @@ pub fn effective_slope_coefficient(kg: f64, draft: f64) -> f64 {
     weather::effective_slope_coefficient(kg, draft)
 }
 
+/// The IMO roll period coefficient C of `hull`, refused when it is not positive: the formula is
+/// a regression over ordinary hulls, and outside them (`hull.lwl_m` = 5000 m on a 12 m beam gives
+/// C = -1.70) its sign would be dropped by k'^2 and the roll model silently built on nonsense.
+fn checked_period_coefficient(hull: &crate::ship::Hull) -> Result<f64> {
+    let c = imo_period_coefficient(hull.breadth, hull.draft, hull.lwl);
+    if c > 0.0 {
+        return Ok(c);
+    }
+    Err(crate::input_err!(
+        "the IMO roll period coefficient C = 0.373 + 0.023 B/d - 0.043 Lwl/100 (IS Code 2008 A 2.3.4) is {c:.4}, not positive, for `hull.breadth_m` = {}, `hull.draft_m` = {} and `hull.lwl_m` = {}: no roll period or inertia follows from it; check `hull.lwl_m` (C > 0 needs Lwl < {:.1} m at this B/d), or give the roll inertia (`roll.natural_period_s`, `roll.radius_of_gyration_m` or `roll.inertia_kg_m2`)",
+        hull.breadth,
+        hull.draft,
+        hull.lwl,
+        (0.373 + 0.023 * hull.breadth / hull.draft) / 0.043 * 100.0
+    ))
+}
+
 impl RollModel {
     /// Resolve every coefficient of the roll equation for `ship` (docs/method.md section 3).
     pub fn build(ship: &Ship) -> Result<RollModel> {
@@ -281,6 +298,10 @@ impl RollModel {
         let imo_gz = gz::imo_minimum_curve(&ship.imo.criteria)?;
         warnings.extend(imo_curve_findings(&imo_gz, &ship.imo.criteria));
         // The criteria of this loading condition as every command reports them.
+        // The weather criterion's roll period (IS Code 2008 A 2.3.4) uses the same C.
+        if ship.wind.is_some() {
+            checked_period_coefficient(hull)?;
+        }
         let intact = IntactStability::evaluate(ship, Rules::IsCode2008)?;
         let criteria = intact.is_code_2_2;
         warnings.extend(fit_against_table(ship, &real_gz, &criteria));
@@ -321,7 +342,7 @@ impl RollModel {
                 ),
             ),
             (None, None) => {
-                let c = imo_period_coefficient(hull.breadth, hull.draft, hull.lwl);
+                let c = checked_period_coefficient(hull)?;
                 let k = imo_radius_of_gyration(hull.breadth, hull.draft, hull.lwl);
                 Sourced::new(
                     displacement * k * k,
@@ -1027,8 +1048,15 @@ fn resolve_damping(
 /// roll decays in about one cycle.
 pub const MAX_PLAUSIBLE_DAMPING_RATIO: f64 = 0.3;
 
-/// Limiting steepness of a regular deep-water wave, H / lambda (Michell's 0.142, about 1/7).
-pub const BREAKING_STEEPNESS: f64 = 0.142;
+/// Limiting steepness of a regular deep-water wave, H / lambda: 1/7 (Michell 1893 gives 0.142).
+/// The one value of every breaking height capsize prints (`study::limit::breaking_height`).
+pub const BREAKING_STEEPNESS: f64 = 1.0 / 7.0;
+
+/// The breaking height lambda/7 of deep-water regular waves of wave (not encounter) frequency
+/// `omega` (rad/s): lambda = 2 pi g / omega^2.
+pub fn breaking_height(omega: f64) -> f64 {
+    2.0 * PI * crate::G / (omega * omega) * BREAKING_STEEPNESS
+}
 
 /// Plausibility of the resolved damping and waves: each warning names the key and the likely
 /// cause.
@@ -1045,7 +1073,7 @@ fn roll_plausibility(ship: &Ship, damping: &DampingModel, e: &Excitation) -> Vec
             damping.reference_amplitude.to_degrees()
         ));
     }
-    let breaking = BREAKING_STEEPNESS * e.wave_length;
+    let breaking = breaking_height(e.wave_frequency);
     let highest = ship.waves.heights.iter().copied().fold(0.0, f64::max);
     if highest > breaking {
         let key = if ship.waves.period.is_some() {
@@ -1054,7 +1082,7 @@ fn roll_plausibility(ship: &Ship, damping: &DampingModel, e: &Excitation) -> Vec
             "the default wave period (the natural roll period)"
         };
         out.push(format!(
-            "plausibility: {key} = {:.3} s gives waves of length {:.2} m that break above H = {breaking:.3} m (steepness 1/7), but `waves.heights_m` goes up to {highest} m: those waves cannot exist; likely a period in the wrong unit or heights in feet",
+            "plausibility: {key} = {:.3} s gives waves of length {:.2} m that break above H = lambda/7 = {breaking:.2} m, but `waves.heights_m` goes up to {highest} m: those waves cannot exist; likely a period in the wrong unit or heights in feet",
             e.wave_period.value, e.wave_length
         ));
     }
@@ -1434,13 +1462,13 @@ heights_m = [0.0, 1.0]
             "{:?}",
             m.warnings
         );
-        // T = 1 s: lambda = g T^2 / (2 pi) = 1.561 m, breaking at 0.142 lambda = 0.222 m, but
+        // T = 1 s: lambda = g T^2 / (2 pi) = 1.561 m, breaking at lambda/7 = 0.223 m, but
         // the heights go to 1 m.
         let m = RollModel::build(&ship("", "", "period_s = 1.0")).unwrap();
         assert!(
             m.warnings
                 .iter()
-                .any(|w| w.contains("`waves.period_s`") && w.contains("0.222 m")),
+                .any(|w| w.contains("`waves.period_s`") && w.contains("lambda/7 = 0.22 m")),
             "{:?}",
             m.warnings
         );

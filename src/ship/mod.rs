@@ -488,6 +488,7 @@ impl Ship {
                 "= \"steady\" needs a `[wind]` table (`wind.lateral_area_m2` and `wind.lever_m` or `wind.centroid_height_m`); found none",
             ));
         }
+        check_label(origin, "name", &file.name)?;
         let basin_settings = basin(&c, file.basin.as_ref(), hull.flooding_angle)?;
         let mut ship = Ship {
             name: file.name,
@@ -548,10 +549,21 @@ pub fn read_text(path: &Path) -> Result<String> {
     if path.is_dir() {
         return Err(input_err!("{shown}: is a directory, not a ship file"));
     }
-    let bytes = std::fs::read(path).map_err(|e| match e.kind() {
+    let file = std::fs::File::open(path).map_err(|e| match e.kind() {
         std::io::ErrorKind::NotFound => input_err!("{shown}: ship file not found"),
         _ => Error::io("cannot read", path, e),
     })?;
+    let mut bytes = Vec::new();
+    use std::io::Read;
+    file.take(MAX_SHIP_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::io("cannot read", path, e))?;
+    if bytes.len() as u64 > MAX_SHIP_FILE_BYTES {
+        return Err(input_err!(
+            "{shown}: larger than {} MiB, which no ship file is; give the ship's TOML file",
+            MAX_SHIP_FILE_BYTES >> 20
+        ));
+    }
     String::from_utf8(bytes).map_err(|e| {
         input_err!(
             "{shown}: ship file is not valid UTF-8 (first bad byte at offset {})",
@@ -559,6 +571,34 @@ pub fn read_text(path: &Path) -> Result<String> {
         )
     })
 }
+
+/// Longest name of a ship or a loading condition, bytes: it is printed on the terminal, in
+/// every picture and in the report, and a condition's names its output folder.
+pub const MAX_LABEL_BYTES: usize = 200;
+
+/// A ship or condition name: at most [`MAX_LABEL_BYTES`] and no control characters (a raw
+/// escape sequence in `name` reached the terminal and the HTML report; a 1 MB name held up the
+/// rendering, and with it an interrupt, for seconds).
+pub fn check_label(origin: &str, key: &str, text: &str) -> Result<()> {
+    let shown: String = text.chars().take(40).flat_map(char::escape_debug).collect();
+    if text.len() > MAX_LABEL_BYTES {
+        return Err(input_err!(
+            "{origin}: `{key}` is {} bytes long (\"{shown}...\"); give at most {MAX_LABEL_BYTES} bytes",
+            text.len()
+        ));
+    }
+    if let Some(ch) = text.chars().find(|c| c.is_control()) {
+        return Err(input_err!(
+            "{origin}: `{key}` contains the control character U+{:04X} (\"{shown}\"); names are printed on terminals and in the report, so give printable text only",
+            ch as u32
+        ));
+    }
+    Ok(())
+}
+
+/// Largest ship file read, bytes: a real ship file is a few kB (a long cross-curve table tens of
+/// kB); anything far larger is not one (a device, a log file given by mistake).
+pub const MAX_SHIP_FILE_BYTES: u64 = 4 << 20;
 
 /// Read, parse and validate a ship file.
 pub fn load(path: &Path) -> Result<Ship> {
@@ -1125,6 +1165,26 @@ fn distinct_picture_names(c: &Check, key: &str, heights: &[f64]) -> Result<()> {
     Ok(())
 }
 
+/// Shortest and longest wave period accepted, s: ocean wind seas and swell lie between about
+/// 2 and 25 s (the longest swell recorded is near 30 s); a period far outside any sea (1000 s
+/// made a "limiting height" of 117 km, issue 23) is an input error, not a result.
+pub const WAVE_PERIOD_RANGE_S: [f64; 2] = [1.0, 40.0];
+
+/// A wave period given in the ship file: finite and inside [`WAVE_PERIOD_RANGE_S`].
+fn sea_period(c: &Check, key: &str, v: Option<f64>) -> Result<Option<f64>> {
+    let [lo, hi] = WAVE_PERIOD_RANGE_S;
+    match v {
+        None => Ok(None),
+        Some(t) if c.finite(key, t)? >= lo && t <= hi => Ok(Some(t)),
+        Some(t) => Err(c.err(
+            key,
+            format_args!(
+                "must be between {lo} and {hi} s (the periods of ocean waves, wind sea and swell); found {t}"
+            ),
+        )),
+    }
+}
+
 fn waves(c: &Check, w: Option<&WavesFile>) -> Result<Waves> {
     let (s0, s1, ds) = DEFAULT_HEIGHTS_M;
     let heights = match w.and_then(|w| w.heights_m.as_ref()) {
@@ -1134,6 +1194,15 @@ fn waves(c: &Check, w: Option<&WavesFile>) -> Result<Waves> {
             let key = "waves.heights_m";
             if list.is_empty() {
                 return Err(c.err(key, "must list at least one wave height; found []"));
+            }
+            if list.len() > MAX_HEIGHTS {
+                return Err(c.err(
+                    key,
+                    format_args!(
+                        "lists {} heights; at most {MAX_HEIGHTS} are allowed",
+                        list.len()
+                    ),
+                ));
             }
             for (i, &h) in list.iter().enumerate() {
                 c.non_negative(&format!("{key}[{i}]"), h)?;
@@ -1231,12 +1300,12 @@ fn waves(c: &Check, w: Option<&WavesFile>) -> Result<Waves> {
     };
     Ok(Waves {
         heights,
-        period: c.opt_positive("waves.period_s", w.period_s)?,
+        period: sea_period(c, "waves.period_s", w.period_s)?,
         heading: heading_deg.to_radians(),
         excitation_per_height: c
             .opt_non_negative("waves.excitation_per_height", w.excitation_per_height)?,
         spectrum,
-        peak_period: c.opt_positive("waves.peak_period_s", w.peak_period_s)?,
+        peak_period: sea_period(c, "waves.peak_period_s", w.peak_period_s)?,
         realisations: count("waves.realisations", w.realisations, DEFAULT_REALISATIONS)?,
         seed,
         components: count("waves.components", w.components, DEFAULT_COMPONENTS)?,
@@ -1303,6 +1372,63 @@ fn imo(c: &Check, i: Option<&ImoFile>) -> Result<ImoSettings> {
     })
 }
 
+/// Largest |roll| a basin window may reach, rad: a half turn (no ship rolls further).
+pub const MAX_ROLL_RAD: f64 = std::f64::consts::PI;
+/// Largest |roll rate| a basin window may reach, rad/s (about 5700 deg/s, far beyond any
+/// ship's roll).
+pub const MAX_RATE_RAD_S: f64 = 100.0;
+/// Smallest cell width of a basin window (rad or rad/s): narrower cells than this have no
+/// distinct centres in floating point near the window's ends.
+const MIN_CELL_WIDTH: f64 = 1e-9;
+
+/// A fixed window inside [-max, max] whose cells are wide enough to be distinct: so its width and
+/// every quantity derived from it (cell size, cell area, the plot's axis ticks) are finite and
+/// positive. `[-9e307, 9e307]` overflowed the width and hung the plotting (issue 23).
+fn bounded_window(
+    c: &Check,
+    key: &str,
+    r: &Range,
+    max: f64,
+    unit: &str,
+    cells: usize,
+) -> Result<()> {
+    let Range::Fixed([lo, hi]) = *r else {
+        return Ok(());
+    };
+    if lo < -max || hi > max {
+        return Err(c.err(
+            key,
+            format_args!(
+                "must lie within [-{max:.4}, {max:.4}] {unit}; found [{}, {}]",
+                short(lo),
+                short(hi)
+            ),
+        ));
+    }
+    let width = (hi - lo) / cells as f64;
+    if !(width.is_finite() && width >= MIN_CELL_WIDTH) {
+        return Err(c.err(
+            key,
+            format_args!(
+                "[{}, {}] is too narrow for {cells} cells (each must be at least {MIN_CELL_WIDTH} {unit} wide)",
+                short(lo),
+                short(hi)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A number as a message shows it: exponent form when very large or small (`9e307`, not 308
+/// digits).
+fn short(x: f64) -> String {
+    if x != 0.0 && !(1e-4..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 fn basin(c: &Check, b: Option<&BasinFile>, flooding_angle: Option<f64>) -> Result<BasinSettings> {
     let grid = match b.and_then(|b| b.grid.as_deref()) {
         None => DEFAULT_GRID,
@@ -1351,6 +1477,22 @@ fn basin(c: &Check, b: Option<&BasinFile>, flooding_angle: Option<f64>) -> Resul
         "basin.rate_range_rad_s",
         b.and_then(|b| b.rate_range_rad_s.as_ref()),
         DEFAULT_RATE_RANGE,
+    )?;
+    bounded_window(
+        c,
+        "basin.roll_range_rad",
+        &roll_range,
+        MAX_ROLL_RAD,
+        "rad",
+        grid[0],
+    )?;
+    bounded_window(
+        c,
+        "basin.rate_range_rad_s",
+        &rate_range,
+        MAX_RATE_RAD_S,
+        "rad/s",
+        grid[1],
     )?;
     let duration = c
         .opt_positive("basin.duration_s", b.and_then(|b| b.duration_s))?
@@ -1896,7 +2038,17 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
 
     #[test]
     fn waves_rules() {
-        rejects("waves.period_s", 0.0, &["`waves.period_s`", "positive"]);
+        rejects(
+            "waves.period_s",
+            0.0,
+            &["`waves.period_s`", "between 1 and 40 s", "0"],
+        );
+        // Issue 23: a 1000 s "wave" gave a limiting height of 117 km.
+        rejects("waves.period_s", 1000.0, &["`waves.period_s`", "1000"]);
+        assert_eq!(
+            with("waves.period_s", 40.0).unwrap().waves.period,
+            Some(40.0)
+        );
         rejects(
             "waves.heading_deg",
             360.0,

@@ -12,18 +12,13 @@ use serde::Serialize;
 
 use crate::Result;
 
-/// Steepness at which deep-water regular waves break, H/lambda (Michell 1893).
-pub const BREAKING_STEEPNESS: f64 = 1.0 / 7.0;
+/// Steepness at which deep-water regular waves break, H/lambda = 1/7 (Michell 1893), and the
+/// breaking height lambda/7 of a wave frequency: one definition, in the roll model.
+pub use crate::roll::{BREAKING_STEEPNESS, breaking_height};
 
 /// Most scan steps between the lowest height and the breaking height: the scan step is at least
 /// the breaking height divided by this.
 pub const MAX_SCAN_STEPS: f64 = 32.0;
-
-/// The breaking height lambda/7 of deep-water regular waves of wave (not encounter) frequency
-/// `omega` (rad/s): lambda = 2 pi g / omega^2.
-pub fn breaking_height(omega: f64) -> f64 {
-    2.0 * std::f64::consts::PI * crate::G / (omega * omega) * BREAKING_STEEPNESS
-}
 
 /// The scan step past the configured heights: their last spacing, but at least
 /// `ceiling / MAX_SCAN_STEPS` so a scan to the breaking height stays affordable.
@@ -46,6 +41,11 @@ pub struct Bracket {
     /// Lowest height where it was crossed, m (`None` when not crossed up to the ceiling).
     #[serde(rename = "upper_m")]
     pub upper: Option<f64>,
+    /// With no crossing: the lowest height where the value is undefined (NaN), where the scan
+    /// stopped, m. The search then says nothing from there up: "not crossed up to the
+    /// ceiling" would be a verdict read from NaN.
+    #[serde(rename = "undefined_from_m")]
+    pub undefined: Option<f64>,
 }
 
 impl Bracket {
@@ -72,6 +72,11 @@ impl Bracket {
 /// none is crossed yet, then bisect it until the bracket is at most `tolerance` wide. `eval`
 /// computes a value; every evaluation is added to `points` (kept sorted by height). Values that
 /// are NaN (undefined) are skipped by the scan and end the bisection.
+///
+/// The ceiling is the breaking height of the waves: points above it (configured heights of
+/// waves that cannot exist) are kept in `points` but never bracket a crossing, so a limit is
+/// never above the ceiling. When no point at or below it is crossed, the scan runs to the
+/// ceiling itself even if a configured height above it was crossed.
 pub fn first_crossing(
     points: &mut Vec<(f64, f64)>,
     crossed: impl Fn(f64) -> bool,
@@ -90,10 +95,23 @@ pub fn first_crossing(
         Ok(v)
     };
     points.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let first = |points: &[(f64, f64)]| points.iter().position(|p| p.1.is_finite() && crossed(p.1));
+    let below_ceiling = |points: &[(f64, f64)]| points.partition_point(|p| p.0 <= ceiling);
+    let first = |points: &[(f64, f64)]| {
+        points[..below_ceiling(points)]
+            .iter()
+            .position(|p| p.1.is_finite() && crossed(p.1))
+    };
     let mut at = first(points);
     if at.is_none() && step > 0.0 {
-        let mut h = points.last().map_or(0.0, |p| p.0);
+        let n = below_ceiling(points);
+        let mut h = if n == 0 { 0.0 } else { points[n - 1].0 };
+        if n == 0 {
+            // Nothing computed at or below the ceiling yet: start at the bottom.
+            let v = add(points, 0.0)?;
+            if v.is_finite() && crossed(v) {
+                h = ceiling;
+            }
+        }
         while h < ceiling {
             // Whole steps from the last height, the ceiling itself as the last point.
             h = (h + step).min(ceiling);
@@ -101,16 +119,26 @@ pub fn first_crossing(
                 h = ceiling;
             }
             let v = add(points, h)?;
-            if v.is_finite() && crossed(v) {
+            // An undefined value ends the scan: nothing above it can be claimed.
+            if !v.is_finite() || crossed(v) {
                 break;
             }
         }
         at = first(points);
     }
     let Some(i) = at else {
+        let n = below_ceiling(points);
+        // The lowest undefined height: no claim at or above it.
+        let undefined = points[..n].iter().find(|p| !p.1.is_finite()).map(|p| p.0);
+        let lower = points[..n]
+            .iter()
+            .rev()
+            .find(|p| p.1.is_finite() && undefined.is_none_or(|u| p.0 < u))
+            .map(|p| p.0);
         return Ok(Bracket {
-            lower: points.iter().rev().find(|p| p.1.is_finite()).map(|p| p.0),
+            lower,
             upper: None,
+            undefined,
         });
     };
     let mut upper = points[i].0;
@@ -123,6 +151,7 @@ pub fn first_crossing(
         return Ok(Bracket {
             lower: None,
             upper: Some(upper),
+            undefined: None,
         });
     };
     while upper - lower > tolerance {
@@ -143,7 +172,91 @@ pub fn first_crossing(
     Ok(Bracket {
         lower: Some(lower),
         upper: Some(upper),
+        undefined: None,
     })
+}
+
+/// Coarsening factor of the grid that estimates a limit's resolution: half the cells along
+/// each axis (docs/method.md, "Resolution of a limit").
+pub const COARSE_FACTOR: usize = 2;
+
+/// The grid of the resolution estimate: `grid` with [`COARSE_FACTOR`] times fewer cells along
+/// each axis (at least 2), over the same window.
+pub fn coarse_grid(grid: &crate::basin::Grid) -> crate::basin::Grid {
+    crate::basin::Grid {
+        n_phi: (grid.n_phi / COARSE_FACTOR).max(2),
+        n_rate: (grid.n_rate / COARSE_FACTOR).max(2),
+        ..*grid
+    }
+}
+
+/// How far a crossing of `level` at `limit` can move when every value of the curve carries an
+/// error of `delta` (docs/method.md, "Resolution of a limit"): the curve through `points`
+/// (piecewise linear, undefined values skipped) is followed from `limit` downward until it
+/// rises above `level + delta` and upward until it falls below `level - delta`; the
+/// uncertainty is the larger distance from `limit` to those heights, at least `half_bracket`.
+/// A curve that never leaves the band below the limit gives the distance to the lowest height
+/// computed, one that never leaves it above gives the distance to `ceiling` (the breaking
+/// height): a flat curve near the level puts the limit anywhere along it.
+pub fn uncertainty(
+    points: &[(f64, f64)],
+    limit: f64,
+    level: f64,
+    delta: f64,
+    ceiling: f64,
+    half_bracket: f64,
+) -> f64 {
+    let finite: Vec<(f64, f64)> = points
+        .iter()
+        .copied()
+        .filter(|p| p.1.is_finite() && p.0 <= ceiling)
+        .collect();
+    let cross = |a: (f64, f64), b: (f64, f64), v: f64| {
+        if a.1 == b.1 {
+            b.0
+        } else {
+            a.0 + ((v - a.1) / (b.1 - a.1)).clamp(0.0, 1.0) * (b.0 - a.0)
+        }
+    };
+    // Downward from (limit, level).
+    let mut prev = (limit, level);
+    let mut low = finite.first().map_or(limit, |p| p.0.min(limit));
+    for &p in finite.iter().rev().filter(|p| p.0 < limit) {
+        if p.1 > level + delta {
+            low = cross(prev, p, level + delta);
+            break;
+        }
+        prev = p;
+    }
+    // Upward.
+    let mut prev = (limit, level);
+    let mut high = ceiling.max(limit);
+    for &p in finite.iter().filter(|p| p.0 > limit) {
+        if p.1 < level - delta {
+            high = cross(prev, p, level - delta);
+            break;
+        }
+        prev = p;
+    }
+    (limit - low).max(high - limit).max(half_bracket)
+}
+
+/// Decimals to print a height with an uncertainty `u`, m: down to the uncertainty's first
+/// significant digit, at most 2 (centimetres) and at least 0.
+pub fn decimals(u: Option<f64>) -> usize {
+    match u {
+        Some(u) if u.is_finite() && u > 0.0 => (-u.log10().floor()).clamp(0.0, 2.0) as usize,
+        _ => 2,
+    }
+}
+
+/// `h` m, with its uncertainty when known: "5.0 +- 0.7" (decimals from [`decimals`]).
+pub fn with_uncertainty(h: f64, u: Option<f64>) -> String {
+    let d = decimals(u);
+    match u {
+        Some(u) if u.is_finite() => format!("{h:.d$} +- {u:.d$}"),
+        _ => format!("{h:.d$}"),
+    }
 }
 
 /// Heights above `limit` where the measure is back on the uncrossed side: survivability that is
@@ -218,7 +331,8 @@ mod tests {
             b,
             Bracket {
                 lower: Some(3.5),
-                upper: None
+                upper: None,
+                undefined: None
             }
         );
         assert_eq!(
@@ -243,6 +357,107 @@ mod tests {
         // Back above 100 higher up: said by `recoveries`.
         pts.push((2.0, f(2.0)));
         assert_eq!(recoveries(&pts, 1.3, |v| v < 100.0), vec![2.0]);
+    }
+
+    #[test]
+    fn heights_above_the_ceiling_never_bracket_a_crossing() {
+        // Issue 21 item 4: configured heights 16 and 20 m, breaking at 18.42 m; the measure
+        // 100 + 10 (18.49 - H) crosses 100 at 18.49 m, above breaking. Expected: no crossing
+        // (upper None), the scan evaluates the ceiling 18.42 exactly, nothing in (18.42, 20)
+        // is evaluated, and the lower end is the ceiling.
+        let f = |h: f64| 100.0 + 10.0 * (18.49 - h);
+        let mut pts = vec![(16.0, f(16.0)), (20.0, f(20.0))];
+        let mut evaluated = Vec::new();
+        let b = first_crossing(
+            &mut pts,
+            |v| v < 100.0,
+            4.0,
+            18.42,
+            0.01,
+            |h| {
+                evaluated.push(h);
+                Ok(f(h))
+            },
+        )
+        .unwrap();
+        assert_eq!(
+            b,
+            Bracket {
+                lower: Some(18.42),
+                upper: None,
+                undefined: None
+            }
+        );
+        assert_eq!(evaluated, vec![18.42]);
+        // Crossing at 18.0 m, below breaking: bracketed by 16 and the ceiling 18.42, never by
+        // 20, and bisected to within 0.01 m of 18.0 (exact for this linear measure).
+        let g = |h: f64| 100.0 + 10.0 * (18.0 - h);
+        let mut pts = vec![(16.0, g(16.0)), (20.0, g(20.0))];
+        let b = first_crossing(&mut pts, |v| v < 100.0, 4.0, 18.42, 0.01, |h| Ok(g(h))).unwrap();
+        let (lo, up) = (b.lower.unwrap(), b.upper.unwrap());
+        assert!(
+            up <= 18.42 && lo < 18.0 && 18.0 <= up && up - lo <= 0.01,
+            "{b:?}"
+        );
+        let h = b.interpolated(&pts, 100.0).unwrap();
+        assert!((h - 18.0).abs() < 1e-9, "{h}");
+        // Only heights above the ceiling computed: the scan starts at 0.
+        let mut pts = vec![(20.0, 50.0)];
+        let b = first_crossing(&mut pts, |v| v < 100.0, 10.0, 18.42, 0.01, |_| Ok(120.0)).unwrap();
+        assert_eq!(b.upper, None);
+        assert_eq!(b.lower, Some(18.42));
+    }
+
+    #[test]
+    fn an_undefined_value_ends_the_scan_without_a_verdict() {
+        // Issue 23 item 2: the measure is 120 (never crossed) up to 2.5 and undefined (NaN, an
+        // empty reference basin) from 3; the scan in steps of 1 from 1 evaluates 2 and 3 and
+        // stops. Expected: no crossing, lower 2, undefined from 3, nothing above 3 evaluated.
+        let f = |h: f64| if h < 2.5 { 120.0 } else { f64::NAN };
+        let mut pts = vec![(0.0, 150.0), (1.0, 140.0)];
+        let b = first_crossing(&mut pts, |v| v < 100.0, 1.0, 10.0, 0.1, |h| Ok(f(h))).unwrap();
+        assert_eq!(
+            b,
+            Bracket {
+                lower: Some(2.0),
+                upper: None,
+                undefined: Some(3.0)
+            }
+        );
+        assert_eq!(pts.last().unwrap().0, 3.0);
+    }
+
+    #[test]
+    fn the_uncertainty_of_a_limit_follows_the_slope_and_the_flatness_of_the_curve() {
+        // A straight curve 150 - 20 H crosses 100 at 2.5 with slope -20 %/m: an error of 1 % in
+        // the values moves the limit by 1/20 = 0.05 m either way (expected 0.05, to 1e-12).
+        let pts: Vec<(f64, f64)> = [0.0, 1.0, 2.0, 3.0, 4.0]
+            .iter()
+            .map(|&h| (h, 150.0 - 20.0 * h))
+            .collect();
+        let u = uncertainty(&pts, 2.5, 100.0, 1.0, 7.0, 0.005);
+        assert!((u - 0.05).abs() < 1e-12, "{u}");
+        // Flat near 100 %: within 0.6 points of 100 from 0 to 6 m, then falling 10 %/m; limit
+        // at 6 m, error 1 %. Downward the curve never leaves 100 +- 1: the limit can be anywhere
+        // down to 0 (6 m); upward it leaves 99 at 6.1 m. Expected 6 m.
+        let flat = vec![
+            (0.0, 100.6),
+            (2.0, 100.4),
+            (4.0, 100.5),
+            (6.0, 100.0),
+            (8.0, 80.0),
+        ];
+        let u = uncertainty(&flat, 6.0, 100.0, 1.0, 14.0, 0.005);
+        assert!((u - 6.0).abs() < 1e-12, "{u}");
+        // No error: half the bracket.
+        assert_eq!(uncertainty(&pts, 2.5, 100.0, 0.0, 7.0, 0.005), 0.005);
+        // Never leaving the band above: up to the ceiling 3.0 (0.5 m above the limit).
+        let u = uncertainty(&pts[..3], 2.5, 100.0, 100.0, 3.0, 0.0);
+        assert!((u - 2.5).abs() < 1e-12, "{u}"); // down to 0: 2.5 m
+        assert_eq!(with_uncertainty(5.004, Some(0.7)), "5.0 +- 0.7");
+        assert_eq!(with_uncertainty(2.4871, Some(0.03)), "2.49 +- 0.03");
+        assert_eq!(with_uncertainty(12.4, Some(3.2)), "12 +- 3");
+        assert_eq!(with_uncertainty(2.4871, None), "2.49");
     }
 
     #[test]

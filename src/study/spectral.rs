@@ -127,7 +127,7 @@ pub fn setup(ship: &Ship, model: &RollModel) -> Result<Setup> {
     let sea = Sea::new(ship, model, h_max)?;
     let mut warnings = Vec::new();
     for which in [Which::Real, Which::Imo] {
-        for w in basin::check_time_step(&sea.equation(model, which, h_max), &integ)? {
+        for w in basin::check_time_step_on(&sea.equation(model, which, h_max), &integ, &grid)? {
             if !warnings.contains(&w) {
                 warnings.push(w);
             }
@@ -194,6 +194,9 @@ pub fn calm(
         Ok(b)
     };
     let imo = get(Which::Imo)?;
+    if let Some(why) = survival::undefined_reference(&imo, &setup.grid, model) {
+        return Err(crate::input_err!("{why}"));
+    }
     let real = get(Which::Real)?;
     Ok(Calm { imo, real, records })
 }
@@ -598,7 +601,7 @@ pub fn assemble(
     // As `assess` words a regular-wave curve without a limit search.
     let breaking = limit::breaking_height(setup.regular_model.excitation.wave_frequency);
     regular.verdict.push_str(&format!(
-        " (regular waves of this period break at about H = lambda/7 = {breaking:.1} m)"
+        " (regular waves of this period break at H = lambda/7 = {breaking:.2} m)"
     ));
     Ok(Assessment {
         real: Vec::new(),
