@@ -204,7 +204,7 @@ fn polar_rescales_the_beam_limit_at_zero_speed_and_flags_the_invalid_cases() {
     let (header, rows) = polar_csv(&dir.path().join("p/polar.csv"));
     assert_eq!(
         header.join(","),
-        "speed_kn,heading_deg,encounter_frequency_rad_s,encounter_period_s,beam_slope_factor,froude_number,wave_length_over_lpp,roll_over_encounter_period,limiting_height_m,method,parametric_roll,surf_riding,model_valid,note"
+        "speed_kn,heading_deg,encounter_frequency_rad_s,encounter_period_s,beam_slope_factor,length_factor,froude_number,wave_length_over_lpp,roll_over_encounter_period,limiting_height_m,method,parametric_roll,surf_riding,model_valid,note"
     );
     assert_eq!(rows.len(), 10);
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
@@ -215,7 +215,8 @@ fn polar_rescales_the_beam_limit_at_zero_speed_and_flags_the_invalid_cases() {
         col("model_valid"),
     );
     // Zero speed: following and head seas have no excitation; 30, 150 and 210 deg are the beam
-    // limit over |sin mu| = 0.5 (to the rounding of sin 30 deg), or all not reached.
+    // limit over |f|, f = sin(mu) sin(X)/X (the ship-length factor, X = k Lwl cos(mu) / 2, here
+    // computed by hand from the wave period), or not reached above the breaking height.
     assert_eq!(rows[0][method], "no-excitation");
     assert_eq!(rows[2][method], "beam-rescaling");
     let beam: f64 = rows[2][lim]
@@ -224,11 +225,19 @@ fn polar_rescales_the_beam_limit_at_zero_speed_and_flags_the_invalid_cases() {
     let breaking = json(&dir.path().join("p/summary.json"))["breaking_height_m"]
         .as_f64()
         .unwrap();
-    for i in [1, 3, 4] {
+    let period = json(&dir.path().join("p/summary.json"))["wave_period_s"]
+        .as_f64()
+        .unwrap();
+    let k = (2.0 * std::f64::consts::PI / period).powi(2) / 9.81;
+    for (i, mu) in [(1, 30f64), (3, 150.0), (4, 210.0)] {
         assert_eq!(rows[i][method], "beam-rescaling");
-        if 2.0 * beam <= breaking {
+        let x = k * 49.547 * mu.to_radians().cos() / 2.0;
+        let f = mu.to_radians().sin() * x.sin() / x;
+        let lf: f64 = rows[i][col("length_factor")].parse().unwrap();
+        assert!((lf - x.sin() / x).abs() < 1e-12, "{:?}", rows[i]);
+        if beam / f.abs() <= breaking {
             let l: f64 = rows[i][lim].parse().unwrap();
-            assert!((l / (2.0 * beam) - 1.0).abs() < 1e-12, "{:?}", rows[i]);
+            assert!((l * f.abs() / beam - 1.0).abs() < 1e-12, "{:?}", rows[i]);
         } else {
             assert_eq!(rows[i][lim], "", "above the breaking height");
         }

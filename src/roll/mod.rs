@@ -143,6 +143,10 @@ pub struct Excitation {
     /// docs/method.md 3.3), with its sign: M0 is negative (the moment in antiphase with the
     /// wave amidships) where sin(mu) sin(X)/X is.
     pub length_factor: f64,
+    /// The short-wave factor of a box section of the ship's B, d and GM at this wave
+    /// ([`wave_slope::section_factor`]): a diagnostic of how far this wave is from the long-wave
+    /// limit the moment formula assumes. Not applied to M0 (docs/method.md 3.3).
+    pub short_wave_factor: f64,
     /// M0 per metre of wave height, N m/m.
     pub moment_per_height: Sourced,
     /// W GM r (the part of M0 / (k H/2 sin mu) that does not depend on the wave), or `None`
@@ -715,6 +719,11 @@ impl RollModel {
         );
         let _ = writeln!(
             s,
+            "  short-wave factor       {:>14.4}   diagnostic, not applied: the Froude-Krylov moment of a box B x d with this GM in this wave over its long-wave limit (docs/method.md 3.3); well below 1, the long-wave M0 overstates the roll moment",
+            e.short_wave_factor
+        );
+        let _ = writeln!(
+            s,
             "  M0 per metre of H       {:>14.5e} N m/m   {}",
             e.moment_per_height.value, e.moment_per_height.source
         );
@@ -1149,6 +1158,13 @@ fn resolve_excitation(
         effective_slope_coefficient: r,
         waterline_length: hull.lwl,
         length_factor,
+        short_wave_factor: wave_slope::section_factor(
+            wave_number,
+            heading,
+            hull.breadth,
+            hull.draft,
+            hull.gm,
+        ),
         moment_per_height,
         slope_moment,
     })
