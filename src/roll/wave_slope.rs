@@ -163,7 +163,7 @@ mod tests {
         // Monotone fall over the range of real seas for the 45 m coaster (T 4 to 12 s).
         let mut last = 1.0;
         for t in [12.0, 10.0, 8.0, 6.0, 5.0, 4.0] {
-            let k = (2.0 * std::f64::consts::PI / t as f64).powi(2) / crate::G;
+            let k = (2.0 * std::f64::consts::PI / t).powi(2) / crate::G;
             let f = section_factor(k, std::f64::consts::FRAC_PI_2, 9.0, 2.6, 0.9);
             assert!(f < last && f > 0.0, "T {t}: {f} after {last}");
             last = f;
