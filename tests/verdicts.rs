@@ -613,3 +613,89 @@ fn small_things_polar_without_float_noise_merge_quiet_kg_limit_out() {
     );
     assert!(!k.exists());
 }
+
+/// Findings of the review of this work, each a way a verdict could still come from an input the
+/// model cannot support.
+#[test]
+fn review_findings_fail_closed() {
+    let dir = tempfile::tempdir().unwrap();
+    // 1. A GZ polynomial in cm (coaster45's lever times 100) is refused like a table in cm.
+    let poly = mistaken(
+        dir.path(),
+        "poly_cm.toml",
+        "heel_deg = [0, 10, 20, 30, 40, 50, 60, 70, 80]\ngz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]\nfit_degree = 7",
+        "polynomial = [90.0, -49.31, -16.734, 8.272]\n#",
+    );
+    for args in [
+        vec!["criteria", poly.to_str().unwrap(), "--fail-on-criteria"],
+        vec!["kg-limit", poly.to_str().unwrap()],
+    ] {
+        let o = run(&args, dir.path());
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {}", stdout(&o));
+        assert!(
+            stderr(&o).contains("`gz.polynomial` reaches GZ ="),
+            "{}",
+            stderr(&o)
+        );
+    }
+    // 2. Without the search, a configured height above breaking (30 m; lambda/7 = 6.85 m)
+    //    brackets no limit: main interpolated "up to H = 5.500 m" between 2 and 30 m.
+    let c52 = ships().join("coaster52.toml");
+    let o = run(
+        &[
+            "assess",
+            c52.to_str().unwrap(),
+            "--no-search",
+            "--heights",
+            "0,2,30",
+            "--grid",
+            "12",
+            "--duration",
+            "60",
+            "--quiet",
+            "--out",
+            "ns",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("ns/summary.json")).unwrap())
+            .unwrap();
+    if let Some(h) = s["limiting_wave_height_m"].as_f64() {
+        assert!(
+            h <= 2.0,
+            "a limit bracketed by a height above breaking: {h}"
+        );
+    }
+    if let Some(z) = s["zero_survivability_height_m"].as_f64() {
+        assert!(z <= 6.85, "a zero height above breaking: {z}");
+    }
+    assert!(
+        s["verdict"].as_str().unwrap().contains("bracket no limit"),
+        "{}",
+        s["verdict"]
+    );
+    // 3. A linear damping so large that the RK4 check overflows (1e120) fails closed: before,
+    //    one root's NaN was dropped by `max` and `basin` reported 0 safe cells, exit 0.
+    let c45 = ships().join("coaster45.toml");
+    let o = run(
+        &[
+            "basin",
+            c45.to_str().unwrap(),
+            "--height",
+            "1",
+            "--set",
+            "roll.linear_damping=1e120",
+            "--grid",
+            "8",
+            "--duration",
+            "10",
+            "--out",
+            "-",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stdout(&o));
+    assert!(stderr(&o).contains("makes RK4 unstable"), "{}", stderr(&o));
+}

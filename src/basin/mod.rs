@@ -477,7 +477,15 @@ fn rk4_growth(beta: f64, omega2: f64, dt: f64) -> f64 {
             }
             sum.0.hypot(sum.1)
         })
-        .fold(0.0, f64::max)
+        // NaN-propagating: `f64::max` would drop an overflowed (NaN) root and keep the other,
+        // so a damping of 1e120 passed the check (an overflow must fail closed).
+        .fold(0.0, |m: f64, g: f64| {
+            if m.is_nan() || g.is_nan() {
+                f64::NAN
+            } else {
+                m.max(g)
+            }
+        })
 }
 
 /// The largest step <= dt at which RK4 is stable for (beta, omega^2) (bisection).

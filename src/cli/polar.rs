@@ -269,6 +269,9 @@ pub fn run(args: PolarArgs) -> Result<()> {
         return Ok(());
     }
     print!("{}", table(&ship0.name, &rows, irregular, period));
+    if let Some(note) = beam_model.capsize_note() {
+        println!("note: {note}");
+    }
     println!(
         "{} basins computed, {} reused; {} files written to {} in {:.1} s",
         cache.computed,

@@ -300,6 +300,7 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
     );
     let mut curves = Vec::new();
     let mut cases = Vec::new();
+    let mut notes: Vec<String> = Vec::new();
     for (c, reused) in merged.results.iter().zip(&reuse) {
         let rows = c.survivability_rows()?;
         let values: String = c
@@ -353,6 +354,13 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
             s.map_or("-".to_string(), |s| format!("{:.2}", s.breaking_height_m)),
             if c.criteria_pass { "PASS" } else { "FAIL" }
         );
+        // The capsize-angle rule, when it needs saying, stands beside the limits too.
+        if let Some(i) = c.verdict.find("capsize angle:") {
+            let note = format!("note ({}): {}\n", c.label, &c.verdict[i..]);
+            if !notes.contains(&note) {
+                notes.push(note);
+            }
+        }
         curves.push((
             c.label.clone(),
             rows.iter().map(|r| (r.wave_height_m, r.mean_pct)).collect(),
@@ -413,6 +421,9 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
             "note: the ship file sets no `waves.period_s`, so the wave period follows each case's natural roll period (the cases change GM and with it T_n): the cases are compared at different periods, T = {}; set `waves.period_s` to compare them in one wave",
             list.join(", ")
         );
+    }
+    for n in &notes {
+        table.push_str(n);
     }
     let title = format!(
         "{}: sweep of {}",

@@ -86,6 +86,40 @@ pub fn findings(ship: &Ship) -> Findings {
         ));
     }
 
+    if let GzInput::Polynomial(c) = &ship.gz {
+        // The polynomial at the loading condition (less the KG shift), sampled each degree to 90:
+        // the same bound as a table's, so GZ in cm cannot pass as a polynomial either.
+        let shift = ship.kg_shift();
+        let gz_at = |p: f64| {
+            let x2 = p * p;
+            p * c.iter().rev().fold(0.0, |g, &ck| g * x2 + ck) - shift * p.sin()
+        };
+        let (at, gz_max) = (0..=90)
+            .map(|d| (d as f64).to_radians())
+            .map(|p| (p, gz_at(p)))
+            .fold(
+                (0.0, f64::NEG_INFINITY),
+                |m, x| if x.1 > m.1 { x } else { m },
+            );
+        if gz_max > h.breadth / 2.0 {
+            impossible.push(format!(
+                "plausibility: `gz.polynomial` reaches GZ = {gz_max:.3} m at {:.0} deg, more than half the breadth (B/2 = {:.3} m), which no upright hull can: likely coefficients for GZ in cm or mm",
+                deg(at),
+                h.breadth / 2.0
+            ));
+        }
+        if let Some(&c1) = c.first()
+            && h.gm > 0.0
+            && ((c1 - h.gm) / h.gm).abs() > GM_SLOPE_TOLERANCE
+        {
+            out.push(format!(
+                "plausibility: `hull.gm_m` = {:.3} m but the first coefficient of `gz.polynomial` (the initial slope, GM) is {c1:.3} m ({:+.0} %, more than {:.0} % apart): likely a GM of another loading condition or coefficients in other units",
+                h.gm,
+                100.0 * (c1 - h.gm) / h.gm,
+                100.0 * GM_SLOPE_TOLERANCE
+            ));
+        }
+    }
     if let GzInput::Table { heel, gz, .. } = &ship.gz {
         let last = heel.last().copied().unwrap_or(0.0);
         if deg(last) < 10.0 {
@@ -294,6 +328,33 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
         assert!(
             e.contains("`gz.gz_m` reaches 44.500 m") && e.contains("--allow-implausible"),
             "{e}"
+        );
+    }
+
+    #[test]
+    fn a_polynomial_in_centimetres() {
+        // coaster45's degree-3 lever times 100: max GZ about 44 "m" on a 9 m beam; with GM kept
+        // at 0.9 m its c1 = 90 is also 99 times GM.
+        let poly = GOOD
+            .replace(
+                "heel_deg = [0, 10, 20, 30, 40, 50, 60, 70, 80]\n",
+                "polynomial = [90.0, -49.31, -16.734, 8.272]\n",
+            )
+            .replace(
+                "gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]\n",
+                "",
+            );
+        let e = refused(&poly);
+        assert!(
+            e.contains("`gz.polynomial` reaches GZ =") && e.contains("cm"),
+            "{e}"
+        );
+        assert!(
+            warnings_of(&poly)
+                .iter()
+                .any(|w| w.contains("first coefficient of `gz.polynomial`")),
+            "{:?}",
+            warnings_of(&poly)
         );
     }
 

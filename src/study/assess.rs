@@ -472,14 +472,24 @@ fn assess_with(
             survivability.verdict = search_verdict(s, &survivability);
         }
         None => {
-            // Without the search the crossing is interpolated between configured heights; one
-            // above the breaking height is not a limit (such waves do not exist).
-            if let Some(h) = survivability.limiting_height.filter(|&h| h > breaking) {
-                survivability.limiting_height = None;
-                survivability.zero_height = None;
-                survivability.verdict = format!(
-                    "no limit below the breaking height: mean >= 100 % at every configured height up to H = lambda/7 = {breaking:.2} m; the first crossing of 100 % interpolated between the configured heights, H = {h:.2} m, lies above it, where such regular waves do not exist (run without `--no-search` to search up to the breaking height)"
-                );
+            // Without the search the crossings are interpolated between configured heights, and
+            // only between heights at or below the breaking height: a height above it (such
+            // regular waves do not exist) is computed and listed but never brackets a limit.
+            let within: Vec<SurvivabilityRow> = survivability
+                .rows
+                .iter()
+                .filter(|r| r.wave_height_m <= breaking)
+                .cloned()
+                .collect();
+            let above = within.len() < survivability.rows.len();
+            let capped = Survivability::new(within);
+            survivability.limiting_height = capped.limiting_height;
+            survivability.zero_height = capped.zero_height;
+            survivability.verdict = capped.verdict;
+            if above {
+                survivability.verdict.push_str(&format!(
+                    "; heights above the breaking height H = lambda/7 = {breaking:.2} m are listed but bracket no limit (such regular waves do not exist; run without `--no-search` to search up to the breaking height)"
+                ));
             } else {
                 survivability.verdict.push_str(&format!(
                     " (regular waves of this period break at H = lambda/7 = {breaking:.2} m)"
@@ -629,6 +639,18 @@ fn search_verdict(s: &LimitSearch, surv: &Survivability) -> String {
         ),
         (Some(_), Some(up), None) => format!("mean falls below 100 % at H = {up:.3} m"),
     };
+    // As the capsize diagram calls such a period breaking-limited: the grid cannot tell the
+    // limit from the breaking height.
+    if let (Some(h), Some(u)) = (surv.limiting_height, s.limit_uncertainty_m)
+        && s.upper_m.is_some()
+        && h + u >= b
+    {
+        v.push_str(&format!(
+            "; within its uncertainty the limit reaches the breaking height ({} + {} >= {b:.2} m): on this grid it cannot be told from \"survives every non-breaking wave\"; refine `basin.grid`",
+            crate::numbers::short(h, 2),
+            crate::numbers::short(u, 2)
+        ));
+    }
     if !s.recoveries_m.is_empty() {
         let list: Vec<String> = s.recoveries_m.iter().map(|h| format!("{h:.3}")).collect();
         v.push_str(&format!(
