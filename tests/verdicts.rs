@@ -491,6 +491,60 @@ fn the_capsize_angle_rule_is_stated_and_applied_to_both_ships() {
             .contains("capsize angle: the flooding angle 45.0 deg")
     );
 
+    // The note stands beside the limits of kg-limit --height, sweep and polar too.
+    let f = flood.to_str().unwrap();
+    for args in [
+        vec![
+            "kg-limit",
+            f,
+            "--height",
+            "1",
+            "--grid",
+            "8",
+            "--duration",
+            "20",
+        ],
+        vec![
+            "sweep",
+            f,
+            "--set",
+            "hull.kg_m=2.9",
+            "--heights",
+            "0,1",
+            "--grid",
+            "8",
+            "--duration",
+            "20",
+            "--no-search",
+            "--quiet",
+            "--out",
+            "sw",
+        ],
+        vec![
+            "polar",
+            f,
+            "--headings",
+            "90",
+            "--grid",
+            "8",
+            "--duration",
+            "20",
+            "--height-tolerance",
+            "0.5",
+            "--quiet",
+            "--out",
+            "po",
+        ],
+    ] {
+        let o = run(&args, dir.path());
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        assert!(
+            stdout(&o).contains("flooding angle 45.0 deg is lower"),
+            "{args:?}: {}",
+            stdout(&o)
+        );
+    }
+
     // "flooding" without a flooding angle, and an unknown rule, are errors naming the key.
     let none = dir.path().join("none.toml");
     std::fs::write(

@@ -288,7 +288,17 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
             out.display()
         );
     }
-    write_merged(&merged, &out, args.json, false)
+    write_merged(&merged, &out, args.json, false)?;
+    // With `--height` the basins decide a limit too: say which capsize angle they use.
+    if args.height.is_some()
+        && !args.json
+        && let Some(note) = crate::roll::RollModel::build(&first_ship)
+            .ok()
+            .and_then(|m| m.capsize_note())
+    {
+        println!("note: {note}");
+    }
+    Ok(())
 }
 
 /// Write the limiting-KG curve's files (`kg_limit.csv`, `kg_limit.png`, when the file has
