@@ -49,6 +49,33 @@ pub struct BasinRecord {
     pub key: String,
 }
 
+impl BasinRecord {
+    /// The record of basin `b` of the equation `eq` on `grid` with `integ`, as the cache
+    /// returned it (`seconds` of wall time, `reused` or computed), at wave height `h` (m).
+    pub fn of(
+        h: f64,
+        ship: &'static str,
+        b: &Basin,
+        (seconds, reused): (f64, bool),
+        eq: &crate::roll::equation::Equation,
+        grid: &Grid,
+        integ: &Integration,
+    ) -> BasinRecord {
+        BasinRecord {
+            wave_height_m: h,
+            ship,
+            safe_cells: b.safe_cells,
+            cells: b.safe.len(),
+            safe_area: b.safe_area(),
+            point_steps: b.point_steps,
+            dt_s: b.integration.dt,
+            seconds,
+            reused,
+            key: basin::cache::cache_key(eq, grid, integ),
+        }
+    }
+}
+
 /// Half-width of an "auto" basin window in units of the larger ship's phi_v (roll) and
 /// omega_n phi_v (rate): the calm safe set lies within |phi| < phi_v and, for a cubic GZ,
 /// |rate| < omega_n phi_v / sqrt 2, so the window holds it with a margin of capsized cells.
@@ -279,18 +306,15 @@ fn assess_with(
         monitor.message(&format!("{} ship, H = {h:.3} m", which.id()));
         let eq = model.equation(which, h);
         let (b, seconds, reused) = cache.get(&eq, &grid, &integ, monitor)?;
-        records.borrow_mut().push(BasinRecord {
-            wave_height_m: h,
-            ship: which.id(),
-            safe_cells: b.safe_cells,
-            cells: b.safe.len(),
-            safe_area: b.safe_area(),
-            point_steps: b.point_steps,
-            dt_s: b.integration.dt,
-            seconds,
-            reused,
-            key: basin::cache::cache_key(&eq, &grid, &integ),
-        });
+        records.borrow_mut().push(BasinRecord::of(
+            h,
+            which.id(),
+            &b,
+            (seconds, reused),
+            &eq,
+            &grid,
+            &integ,
+        ));
         monitor.unit_done();
         Ok(b)
     };
@@ -535,21 +559,19 @@ fn coarse_request(
     monitor.message(&format!("{} ship, H = {h:.3} m, coarse grid", which.id()));
     let eq = model.equation(which, h);
     let (b, seconds, reused) = cache.get(&eq, grid, integ, monitor)?;
-    records.borrow_mut().push(BasinRecord {
-        wave_height_m: h,
-        ship: match which {
-            Which::Real => "real-coarse",
-            Which::Imo => "imo-coarse",
-        },
-        safe_cells: b.safe_cells,
-        cells: b.safe.len(),
-        safe_area: b.safe_area(),
-        point_steps: b.point_steps,
-        dt_s: b.integration.dt,
-        seconds,
-        reused,
-        key: basin::cache::cache_key(&eq, grid, integ),
-    });
+    let ship = match which {
+        Which::Real => "real-coarse",
+        Which::Imo => "imo-coarse",
+    };
+    records.borrow_mut().push(BasinRecord::of(
+        h,
+        ship,
+        &b,
+        (seconds, reused),
+        &eq,
+        grid,
+        integ,
+    ));
     monitor.unit_done();
     Ok(b)
 }

@@ -178,18 +178,15 @@ pub fn calm(
         monitor.message(&format!("{} ship, calm water", which.id()));
         let eq = model.equation(which, 0.0);
         let (b, seconds, reused) = cache.get(&eq, &setup.grid, &setup.integ, monitor)?;
-        records.push(BasinRecord {
-            wave_height_m: 0.0,
-            ship: which.id(),
-            safe_cells: b.safe_cells,
-            cells: b.safe.len(),
-            safe_area: b.safe_area(),
-            point_steps: b.point_steps,
-            dt_s: b.integration.dt,
-            seconds,
-            reused,
-            key: basin::cache::cache_key(&eq, &setup.grid, &setup.integ),
-        });
+        records.push(BasinRecord::of(
+            0.0,
+            which.id(),
+            &b,
+            (seconds, reused),
+            &eq,
+            &setup.grid,
+            &setup.integ,
+        ));
         monitor.unit_done();
         Ok(b)
     };
