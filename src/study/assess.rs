@@ -425,10 +425,7 @@ fn assess_with(
                         Reference::Calm => get(Which::Imo, 0.0, cache)?,
                         Reference::SameWaves => get(Which::Imo, l, cache)?,
                     };
-                    let mean_c = survival::row(l, &real_c, &imo_c, &real_c, 0.0).mean_pct;
-                    // Plus one coarse cell's share of the reference: the coarse mean cannot
-                    // resolve less, so a coarse mean that happens to equal 100 % is no proof.
-                    let delta = (mean_c - 100.0).abs() + 100.0 / imo_c.safe_cells as f64;
+                    let (mean_c, delta) = limit::coarse_error(l, &real_c, &imo_c);
                     let half = 0.5 * (limit.upper.unwrap_or(l) - limit.lower.unwrap_or(l));
                     Some(Resolution {
                         coarse_mean_pct: mean_c,

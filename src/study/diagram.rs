@@ -422,8 +422,7 @@ pub fn row(
                 Reference::Calm => get_coarse(Which::Imo, 0.0, cache)?,
                 Reference::SameWaves => get_coarse(Which::Imo, l, cache)?,
             };
-            let mean_c = survival::row(l, &real_c, &imo_c, &real_c, 0.0).mean_pct;
-            let delta = (mean_c - 100.0).abs() + 100.0 / imo_c.safe_cells as f64;
+            let (_, delta) = limit::coarse_error(l, &real_c, &imo_c);
             let half = 0.5 * (limit.upper.unwrap_or(l) - limit.lower.unwrap_or(l));
             delta
                 .is_finite()

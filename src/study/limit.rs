@@ -190,6 +190,15 @@ pub fn coarse_grid(grid: &crate::basin::Grid) -> crate::basin::Grid {
     }
 }
 
+/// The mean survivability at `h` on the coarse grid (real basin `real`, reference `imo`) and
+/// the error it bounds: its distance from 100 % plus one coarse cell's share of the reference
+/// (the coarse mean cannot resolve less, so a coarse mean that happens to equal 100 % is no
+/// proof). (coarse mean %, error in percentage points).
+pub fn coarse_error(h: f64, real: &crate::basin::Basin, imo: &crate::basin::Basin) -> (f64, f64) {
+    let mean = crate::study::survival::row(h, real, imo, real, 0.0).mean_pct;
+    (mean, (mean - 100.0).abs() + 100.0 / imo.safe_cells as f64)
+}
+
 /// How far a crossing of `level` at `limit` can move when every value of the curve carries an
 /// error of `delta` (docs/method.md, "Resolution of a limit"): the curve through `points`
 /// (piecewise linear, undefined values skipped) is followed from `limit` downward until it
