@@ -1581,7 +1581,11 @@ fn a_regular_run_removes_the_earlier_irregular_sea_files() {
             .replacen("gamma = 3.3\n", "", 1)
             .replacen("realisations = 20\n", "", 1)
             .replacen("seed = 1\n", "", 1)
-            .replacen("components = 200\n", "", 1),
+            .replacen("components = 200\n", "", 1)
+            .lines()
+            .filter(|l| !l.starts_with("peak_period_s"))
+            .collect::<Vec<_>>()
+            .join("\n"),
     )
     .expect("write ship");
     let o = small_assess(&regular, &out, &grid);

@@ -401,3 +401,88 @@ fn oblique_moments_carry_the_ship_length_factor() {
         );
     }
 }
+
+/// Simpson's rule with `n` (even) intervals.
+fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+    let h = (b - a) / n as f64;
+    let mut s = f(a) + f(b);
+    for i in 1..n {
+        s += f(a + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    s * h / 3.0
+}
+
+/// The Froude-Krylov roll moment of a beam wave (unit rho g a) on a box B x d whose G gives it
+/// the metacentric height `gm`, integrated numerically over the bottom and the sides, over the
+/// long-wave moment B d GM k (written for this test, independently of the library's closed form).
+fn box_factor(k: f64, breadth: f64, draft: f64, gm: f64) -> f64 {
+    let b = breadth / 2.0;
+    // KG of the box: KB + BM - GM = d/2 + B^2/(12 d) - GM; z_G is its height above the waterline.
+    let z_g = draft / 2.0 + breadth * breadth / (12.0 * draft) - gm - draft;
+    // p = e^(kz) sin(k y) (the part in phase with the wave slope at y = 0).
+    let bottom = simpson(|y| y * (-k * draft).exp() * (k * y).sin(), -b, b, 2000);
+    let sides = simpson(
+        |z| (z - z_g) * (k * z).exp() * 2.0 * (k * b).sin(),
+        -draft,
+        0.0,
+        2000,
+    );
+    (bottom + sides) / (breadth * draft * gm * k)
+}
+
+#[test]
+fn short_waves_get_the_froude_krylov_share_of_the_resonant_moment() {
+    // The 52 m coaster (B 8.125 m, d 2.35 m, GM 1.598 m) in beam waves of 3, 4, 5.543 (its
+    // natural roll period) and 8 s. S = min(1, F(k) / F(k_R)) with F the box integral above:
+    // 1 at the roll period and in the longer 8 s wave, below 1 in the 3 and 4 s waves; the
+    // moment is the long-wave W GM r k / 2 times S.
+    let (b, d, gm) = (8.125, 2.35, 1.598);
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52.toml");
+    let coefficients = |period: Option<f64>| {
+        let mut args = vec![
+            "coefficients".to_string(),
+            ship.to_str().unwrap().to_string(),
+            "--json".to_string(),
+        ];
+        if let Some(t) = period {
+            args.extend(["--set".to_string(), format!("waves.period_s={t}")]);
+        }
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = run(&a, dir.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        v["model"].clone()
+    };
+    let resonant = coefficients(None);
+    let t_n = resonant["real"]["period_n_s"].as_f64().unwrap();
+    let k_r = (2.0 * std::f64::consts::PI / t_n).powi(2) / 9.81;
+    let f_r = box_factor(k_r, b, d, gm);
+    // By hand for the resonant wave: F_R = 0.696 (docs/method.md 3.3).
+    assert!((f_r - 0.696).abs() < 1e-3, "{f_r}");
+    for (period, expected_s) in [(3.0, Some(0.359)), (4.0, Some(0.692)), (8.0, None)] {
+        let m = coefficients(Some(period));
+        let e = &m["excitation"];
+        let k = (2.0 * std::f64::consts::PI / period).powi(2) / 9.81;
+        let s = e["short_wave_factor"].as_f64().unwrap();
+        let direct = (box_factor(k, b, d, gm) / f_r).min(1.0);
+        assert!((s - direct).abs() < 1e-8, "T {period}: S {s} vs {direct}");
+        match expected_s {
+            Some(x) => assert!((s - x).abs() < 1e-3, "T {period}: S {s}"),
+            None => assert_eq!(s, 1.0, "T {period}"),
+        }
+        let r = e["effective_slope_coefficient"].as_f64().unwrap();
+        let w = m["weight_n"].as_f64().unwrap();
+        let long_wave = w * m["gm_m"].as_f64().unwrap() * r * k / 2.0;
+        let m0 = e["moment_per_height"]["value"].as_f64().unwrap();
+        assert!(
+            (m0 / (long_wave * s) - 1.0).abs() < 1e-9,
+            "T {period}: M0 {m0} vs {}",
+            long_wave * s
+        );
+    }
+    assert_eq!(
+        resonant["excitation"]["short_wave_factor"].as_f64(),
+        Some(1.0)
+    );
+}

@@ -137,12 +137,21 @@ pub fn run(args: PolarArgs) -> Result<()> {
     for &u in &speeds {
         for &mu_deg in &headings {
             let mu = mu_deg.to_radians();
-            let s = polar::screen(omega, mu, u * KNOT, lpp, lwl, t_roll);
+            let k = omega * omega / crate::G;
+            let e = &beam_model.excitation;
+            let s = polar::screen(omega, mu, u * KNOT, lpp, lwl, t_roll)
+                .with_short_wave_ratio(e.short_wave_at(k, mu) / e.short_wave_at(k, PI / 2.0));
             let method = if s.overtaking {
                 Method::Overtaking
-            } else if s.moment_factor().abs() <= polar::NO_EXCITATION {
+            } else if if irregular {
+                // Each component has its own length and short-wave factors: only a heading
+                // without a beam component has no moment at all.
+                mu.sin().abs() <= polar::NO_EXCITATION
+            } else {
+                s.moment_factor().abs() <= polar::NO_EXCITATION
+            } {
                 Method::NoExcitation
-            } else if u == 0.0 && polar::rescaling_applies(s.moment_factor(), wind) {
+            } else if u == 0.0 && !irregular && polar::rescaling_applies(s.moment_factor(), wind) {
                 Method::BeamRescaling
             } else {
                 Method::Direct

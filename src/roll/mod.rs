@@ -9,7 +9,7 @@ pub mod sea;
 pub mod seaway;
 pub mod wave_slope;
 
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 use std::fmt::Write as _;
 
 use serde::Serialize;
@@ -143,10 +143,22 @@ pub struct Excitation {
     /// docs/method.md 3.3), with its sign: M0 is negative (the moment in antiphase with the
     /// wave amidships) where sin(mu) sin(X)/X is.
     pub length_factor: f64,
-    /// The short-wave factor of a box section of the ship's B, d and GM at this wave
-    /// ([`wave_slope::section_factor`]): a diagnostic of how far this wave is from the long-wave
-    /// limit the moment formula assumes. Not applied to M0 (docs/method.md 3.3).
+    /// The Froude-Krylov factor F of a box section of the ship's B, d and GM at this wave
+    /// ([`wave_slope::section_factor`]): its moment over the long-wave moment W GM k a sin(mu).
+    pub section_factor: f64,
+    /// Wave number k_R of the beam wave at the real ship's natural roll period, rad/m: the wave
+    /// the IS Code's r belongs to.
+    #[serde(rename = "reference_wave_number_rad_m")]
+    pub reference_wave_number: f64,
+    /// F at that reference wave in beam seas.
+    pub reference_section_factor: f64,
+    /// The short-wave factor S = min(1, F / F_R) applied to r in M0 (docs/method.md 3.3): 1 at
+    /// the reference wave and longer ones, below 1 for shorter waves; 1 when
+    /// `waves.excitation_per_height` is given.
     pub short_wave_factor: f64,
+    /// B, d and GM of the box section of the short-wave factor, m.
+    #[serde(skip)]
+    section: (f64, f64, f64),
     /// M0 per metre of wave height, N m/m.
     pub moment_per_height: Sourced,
     /// W GM r (the part of M0 / (k H/2 sin mu) that does not depend on the wave), or `None`
@@ -170,9 +182,27 @@ impl Excitation {
                     * 0.5
                     * self.heading.sin()
                     * wave_slope::length_factor(k, self.waterline_length, self.heading)
+                    * self.short_wave_at(k, self.heading)
             }
             None => self.moment_per_height.value * (k / self.wave_number),
         }
+    }
+
+    /// The short-wave factor S(k, mu) = min(1, F(k, mu) / F_R) of a wave of number `k` (rad/m)
+    /// at heading `heading` (rad) for this ship (docs/method.md 3.3).
+    pub fn short_wave_at(&self, k: f64, heading: f64) -> f64 {
+        let (b, d, gm) = self.section;
+        wave_slope::short_wave_factor(k, heading, b, d, gm, self.reference_section_factor)
+    }
+
+    /// M0 at heading `heading` over M0 in beam seas, for the same wave of frequency `omega`
+    /// (rad/s) at zero speed: sin(mu) sin(X)/X S(k, mu) / S(k, 90 deg).
+    pub fn heading_factor(&self, omega: f64, heading: f64) -> f64 {
+        let k = omega * omega / G;
+        heading.sin()
+            * wave_slope::length_factor(k, self.waterline_length, heading)
+            * self.short_wave_at(k, heading)
+            / self.short_wave_at(k, FRAC_PI_2)
     }
 
     /// Encounter frequency omega - k U cos(mu) of a wave of frequency `omega` for a ship at
@@ -719,8 +749,16 @@ impl RollModel {
         );
         let _ = writeln!(
             s,
-            "  short-wave factor       {:>14.4}   diagnostic, not applied: the Froude-Krylov moment of a box B x d with this GM in this wave over its long-wave limit (docs/method.md 3.3); well below 1, the long-wave M0 overstates the roll moment",
-            e.short_wave_factor
+            "  short-wave factor S     {:>14.4}   min(1, F / F_R){}: F = {:.4}, the Froude-Krylov moment of a box B x d with this GM in this wave over its long-wave limit; F_R = {:.4} in the beam wave of the natural roll period (lambda_R = {:.2} m), where r applies (docs/method.md 3.3)",
+            e.short_wave_factor,
+            if e.slope_moment.is_none() {
+                ", not applied: `waves.excitation_per_height` is given"
+            } else {
+                ""
+            },
+            e.section_factor,
+            e.reference_section_factor,
+            2.0 * PI / e.reference_wave_number
         );
         let _ = writeln!(
             s,
@@ -1133,6 +1171,41 @@ fn resolve_excitation(
         .is_none()
         .then_some(weight * hull.gm * r);
     let length_factor = wave_slope::length_factor(wave_number, hull.lwl, heading);
+    let section = (hull.breadth, hull.draft, hull.gm);
+    let reference_wave_number = (2.0 * PI / natural_period).powi(2) / G;
+    let reference_section_factor = wave_slope::section_factor(
+        reference_wave_number,
+        FRAC_PI_2,
+        hull.breadth,
+        hull.draft,
+        hull.gm,
+    );
+    if reference_section_factor < wave_slope::MIN_REFERENCE_SECTION_FACTOR
+        && waves.excitation_per_height.is_none()
+    {
+        warnings.push(format!(
+            "short-wave factor not applied: the Froude-Krylov factor of a box B {:.2} m x d {:.2} m with GM {:.3} m is {reference_section_factor:.3} in the beam wave of the natural roll period ({:.2} s), below {}, so the wave the IS Code's r belongs to is already too short for the box model; M0 uses r at every wave length",
+            hull.breadth,
+            hull.draft,
+            hull.gm,
+            natural_period,
+            wave_slope::MIN_REFERENCE_SECTION_FACTOR
+        ));
+    }
+    let section_factor =
+        wave_slope::section_factor(wave_number, heading, hull.breadth, hull.draft, hull.gm);
+    let short_wave_factor = if waves.excitation_per_height.is_some() {
+        1.0
+    } else {
+        wave_slope::short_wave_factor(
+            wave_number,
+            heading,
+            hull.breadth,
+            hull.draft,
+            hull.gm,
+            reference_section_factor,
+        )
+    };
     let moment_per_height = match waves.excitation_per_height {
         Some(m) => Sourced::new(
             m,
@@ -1140,10 +1213,17 @@ fn resolve_excitation(
             "given in the ship file (`waves.excitation_per_height`)",
         ),
         None => Sourced::new(
-            weight * hull.gm * r * wave_number * 0.5 * heading.sin() * length_factor,
+            weight
+                * hull.gm
+                * r
+                * wave_number
+                * 0.5
+                * heading.sin()
+                * length_factor
+                * short_wave_factor,
             "N m/m",
             format!(
-                "M0 = W GM r k (H/2) sin(mu) sin(X)/X with r = {r:.4}, k = {wave_number:.5} rad/m, ship-length factor sin(X)/X = {length_factor:.4} (X = k Lwl cos mu / 2, Lwl = {:.2} m; docs/method.md 3.3)",
+                "M0 = W GM r S k (H/2) sin(mu) sin(X)/X with r = {r:.4}, short-wave factor S = {short_wave_factor:.4}, k = {wave_number:.5} rad/m, ship-length factor sin(X)/X = {length_factor:.4} (X = k Lwl cos mu / 2, Lwl = {:.2} m; docs/method.md 3.3)",
                 hull.lwl
             ),
         ),
@@ -1158,13 +1238,11 @@ fn resolve_excitation(
         effective_slope_coefficient: r,
         waterline_length: hull.lwl,
         length_factor,
-        short_wave_factor: wave_slope::section_factor(
-            wave_number,
-            heading,
-            hull.breadth,
-            hull.draft,
-            hull.gm,
-        ),
+        section_factor,
+        reference_wave_number,
+        reference_section_factor,
+        short_wave_factor,
+        section,
         moment_per_height,
         slope_moment,
     })

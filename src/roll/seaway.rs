@@ -179,6 +179,29 @@ pub fn linear_roll(model: &RollModel, which: Which) -> (LinearRoll, f64) {
     )
 }
 
+/// The limiting average steepness S_p = 2 pi Hs / (g T_p^2) = Hs / lambda_p of a sea state of
+/// peak period `tp` (s), after DNV-RP-C205 (Environmental conditions and environmental loads,
+/// section 3.5.5 in the 2010 and later editions): 1/15 for T_p <= 8 s, 1/25 for T_p >= 15 s,
+/// and linear in T_p between (docs/method.md 11). Seas steeper than this do not develop: the
+/// waves break first.
+pub fn limiting_steepness(tp: f64) -> f64 {
+    const SHORT: (f64, f64) = (8.0, 1.0 / 15.0);
+    const LONG: (f64, f64) = (15.0, 1.0 / 25.0);
+    if tp <= SHORT.0 {
+        SHORT.1
+    } else if tp >= LONG.0 {
+        LONG.1
+    } else {
+        SHORT.1 + (LONG.1 - SHORT.1) * (tp - SHORT.0) / (LONG.0 - SHORT.0)
+    }
+}
+
+/// The largest significant wave height of a sea of peak period `tp` (s) in deep water that
+/// stays within [`limiting_steepness`], m.
+pub fn limiting_significant_height(tp: f64) -> f64 {
+    limiting_steepness(tp) * crate::G * tp * tp / (2.0 * std::f64::consts::PI)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -212,5 +235,23 @@ mod tests {
         let p1 = sea.prediction(&model, Which::Real, 1.0);
         let p2 = sea.prediction(&model, Which::Real, 2.0);
         assert!(p2.sigma_phi > p1.sigma_phi && p2.sigma_phi < 2.0 * p1.sigma_phi);
+    }
+
+    #[test]
+    fn the_limiting_steepness_follows_dnv_rp_c205() {
+        // The recommended practice's two plateaus and the straight line between them in T_p.
+        assert_eq!(limiting_steepness(5.0), 1.0 / 15.0);
+        assert_eq!(limiting_steepness(8.0), 1.0 / 15.0);
+        assert_eq!(limiting_steepness(15.0), 1.0 / 25.0);
+        assert_eq!(limiting_steepness(20.0), 1.0 / 25.0);
+        let mid = limiting_steepness(11.5);
+        assert!(
+            (mid - 0.5 * (1.0 / 15.0 + 1.0 / 25.0)).abs() < 1e-15,
+            "{mid}"
+        );
+        // By hand: T_p = 5.54 s (the 52 m coaster's roll period), lambda_p = g T^2 / (2 pi)
+        // = 47.92 m, Hs = lambda_p / 15 = 3.195 m.
+        let h = limiting_significant_height(5.54);
+        assert!((h - 3.195).abs() < 1e-3, "{h}");
     }
 }

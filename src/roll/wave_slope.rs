@@ -71,6 +71,35 @@ pub fn section_factor(k: f64, heading: f64, breadth: f64, draft: f64, gm: f64) -
     (bottom + sides) / (breadth * draft * gm)
 }
 
+/// Below this value of the box factor at the reference wave, the short-wave factor is not
+/// normalised (the ship's own resonant beam wave is already so short against its section that the
+/// ratio would be meaningless): [`short_wave_factor`] is then 1.
+pub const MIN_REFERENCE_SECTION_FACTOR: f64 = 0.2;
+
+/// The short-wave factor applied to the effective wave slope coefficient r (docs/method.md 3.3):
+///
+///   S(k, mu) = min(1, F(k, mu) / F(k_R, 90 deg))
+///
+/// with F the Froude-Krylov box factor [`section_factor`] and k_R the wave number of the beam
+/// wave at the ship's natural roll period, the wave for which the IS Code's r was fitted. S = 1 at
+/// that wave and for every longer wave (so the long-wave limit of the moment is today's
+/// W GM r k a), and it falls with F for shorter waves, where the pressure decays over the draught
+/// and averages out over the breadth. A `reference_factor` = F(k_R, 90 deg) below
+/// [`MIN_REFERENCE_SECTION_FACTOR`] gives 1.
+pub fn short_wave_factor(
+    k: f64,
+    heading: f64,
+    breadth: f64,
+    draft: f64,
+    gm: f64,
+    reference_factor: f64,
+) -> f64 {
+    if reference_factor < MIN_REFERENCE_SECTION_FACTOR {
+        return 1.0;
+    }
+    (section_factor(k, heading, breadth, draft, gm) / reference_factor).min(1.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

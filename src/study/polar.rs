@@ -4,13 +4,15 @@
 //! height, and a screening of the cases where a 1-DOF beam-sea roll model is not valid
 //! (parametric roll, surf-riding).
 //!
-//! At zero speed the encounter frequency and the damping do not depend on the heading, and the
-//! heading enters only through the moment amplitude M0 proportional to H sin(mu) sin(X)/X (the
-//! ship-length factor, X = k Lwl cos(mu) / 2): with f(mu) = sin(mu) sin(X)/X the equation at
-//! (H, mu) is the beam-sea equation at H |f|, so S(H, mu) = S_beam(H |f|) and
-//! limit(mu) = limit_beam / |f| exactly, with no new basin. That holds for f > 0, and for f < 0
-//! too when nothing else breaks the port-starboard symmetry (no steady wind: the moment's sign
-//! only mirrors the basin). Everywhere else the limit is computed directly.
+//! In regular waves at zero speed the encounter frequency and the damping do not depend on the
+//! heading, and the heading enters only through the moment amplitude M0 proportional to
+//! H sin(mu) sin(X)/X S(k, mu) (the ship-length factor, X = k Lwl cos(mu) / 2, and the short-wave
+//! factor S, docs/method.md 3.3): with f(mu) = M0(mu) / M0(90 deg) the equation at (H, mu) is the
+//! beam-sea equation at H |f|, so S(H, mu) = S_beam(H |f|) and limit(mu) = limit_beam / |f|
+//! exactly, with no new basin. That holds for f > 0, and for f < 0 too when nothing else breaks
+//! the port-starboard symmetry (no steady wind: the moment's sign only mirrors the basin). In an
+//! irregular sea f differs from component to component, and everywhere else the limit is
+//! computed directly.
 
 use serde::Serialize;
 
@@ -44,7 +46,7 @@ pub mod thresholds {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Method {
-    /// limit_beam / |sin(mu) sin(X)/X| at zero speed (exact).
+    /// limit_beam / |M0(mu) / M0(90 deg)| at zero speed in regular waves (exact).
     BeamRescaling,
     /// A limit search (regular waves) or the configured heights (irregular sea) at this case.
     Direct,
@@ -68,6 +70,10 @@ pub struct Screening {
     /// The ship-length factor sin(X)/X, X = k Lwl cos(mu) / 2 (docs/method.md 3.3): M0 is
     /// proportional to sin(mu) times it.
     pub length_factor: f64,
+    /// The short-wave factor at this heading over its beam-sea value for the same wave,
+    /// S(k, mu) / S(k, 90 deg) (docs/method.md 3.3); 1 until set by
+    /// [`Screening::with_short_wave_ratio`].
+    pub short_wave_ratio: f64,
     /// Froude number U / sqrt(g L_pp).
     pub froude_number: f64,
     /// Wave length of the wave (or the spectral peak) over L_pp.
@@ -104,6 +110,7 @@ pub fn screen(omega: f64, mu: f64, u: f64, lpp: f64, lwl: f64, t_roll: f64) -> S
         overtaking: signed <= 0.0,
         beam_slope_factor: mu.sin(),
         length_factor: crate::roll::wave_slope::length_factor(k, lwl, mu),
+        short_wave_ratio: 1.0,
         froude_number: u / (crate::G * lpp).sqrt(),
         wave_length_over_lpp: wl,
         roll_over_encounter_period: ratio,
@@ -133,9 +140,17 @@ pub struct PolarRow {
 }
 
 impl Screening {
-    /// M0 at this heading over M0 in beam seas, at the same wave: sin(mu) sin(X)/X.
+    /// M0 at this heading over M0 in beam seas, at the same wave:
+    /// sin(mu) sin(X)/X S(k, mu) / S(k, 90 deg).
     pub fn moment_factor(&self) -> f64 {
-        self.beam_slope_factor * self.length_factor
+        self.beam_slope_factor * self.length_factor * self.short_wave_ratio
+    }
+
+    /// The same screening with the short-wave ratio S(k, mu) / S(k, 90 deg) of the ship's
+    /// excitation model.
+    pub fn with_short_wave_ratio(mut self, ratio: f64) -> Self {
+        self.short_wave_ratio = ratio;
+        self
     }
 }
 
@@ -230,7 +245,7 @@ pub fn note_of(s: &Screening, method: Method, limit: Option<f64>, irregular: boo
         Method::Overtaking => {
             parts.push("the ship overtakes the waves (encounter frequency <= 0): not modelled".into())
         }
-        Method::BeamRescaling => parts.push("beam-sea limit / |sin(mu) sin(X)/X| (zero speed, exact)".into()),
+        Method::BeamRescaling => parts.push("beam-sea limit / |M0(mu)/M0(90 deg)| = |sin(mu) sin(X)/X S(k,mu)/S(k,90 deg)| (zero speed, regular waves, exact)".into()),
         Method::Direct => {}
     }
     if limit.is_none() && matches!(method, Method::BeamRescaling | Method::Direct) {
@@ -322,14 +337,20 @@ mod tests {
 
     #[test]
     fn at_zero_speed_a_heading_is_the_beam_sea_at_a_lower_height() {
-        // The equation at (H, 30 deg) is the beam-sea equation at H f, f = sin(30 deg) sin(X)/X
-        // (X = k Lwl cos(30 deg) / 2, the ship-length factor): the same omega_e, damping and
-        // restoring, and M0 equal to the last bits (1e-15).
+        // The equation at (H, 30 deg) is the beam-sea equation at H f,
+        // f = sin(30 deg) sin(X)/X S(k, 30 deg) / S(k, 90 deg) (X = k Lwl cos(30 deg) / 2, the
+        // ship-length factor; S the short-wave factor): the same omega_e, damping and restoring,
+        // and M0 equal to the last bits (1e-15). The 8 s wave is shorter than the 45 m coaster's
+        // resonant one (8.22 s), so S < 1 and the ratio (0.997) is not 1.
         let (_, beam) = coaster("heading_deg = 90.0\nperiod_s = 8.0", 0.0);
         let (_, oblique) = coaster("heading_deg = 30.0\nperiod_s = 8.0", 0.0);
         let mu = PI / 6.0;
         let k = (2.0 * PI / 8.0f64).powi(2) / crate::G;
-        let f = mu.sin() * crate::roll::wave_slope::length_factor(k, 45.0, mu);
+        let e = &beam.excitation;
+        let ratio = e.short_wave_at(k, mu) / e.short_wave_at(k, PI / 2.0);
+        assert!((ratio - 1.0).abs() > 1e-3, "{ratio}");
+        let f = mu.sin() * crate::roll::wave_slope::length_factor(k, 45.0, mu) * ratio;
+        assert!((f - e.heading_factor(2.0 * PI / 8.0, mu)).abs() < 1e-15);
         let (b, o) = (
             beam.equation(crate::roll::Which::Real, f),
             oblique.equation(crate::roll::Which::Real, 1.0),

@@ -133,13 +133,16 @@ pub fn setup(ship: &Ship, model: &RollModel) -> Result<Setup> {
             }
         }
     }
-    // Significant steepness Hs / lambda_p above 1/15 is beyond the usual limit of wind seas
-    // (ITTC: most observed seas stay below it), and breaking is frequent there.
+    // The limiting average steepness of a sea state (DNV-RP-C205, docs/method.md 11): one
+    // warning per significant height above it.
+    let tp = sea.peak_period;
+    let limit = crate::roll::seaway::limiting_steepness(tp);
     let lambda_p = 2.0 * std::f64::consts::PI * crate::G / sea.unit.omega_p.powi(2);
-    if let Some(&h) = heights.iter().find(|&&h| h / lambda_p > 1.0 / 15.0) {
+    for &h in heights.iter().filter(|&&h| h / lambda_p > limit) {
         warnings.push(format!(
-            "significant steepness Hs/lambda_p exceeds 1/15 from Hs = {h:.2} m (lambda_p = {lambda_p:.1} m at T_p = {:.2} s): steeper seas are rare and break often, results there are outside the linear wave model's range",
-            sea.peak_period
+            "sea state Hs = {h:.2} m at T_p = {tp:.2} s has an average steepness S_p = 2 pi Hs/(g T_p^2) = 1/{:.1}, steeper than the limit 1/{:.1} of DNV-RP-C205 (1/15 for T_p <= 8 s, 1/25 for T_p >= 15 s, linear between): such a sea does not develop (it breaks first); its result describes the model, not a sea the ship can meet",
+            lambda_p / h,
+            1.0 / limit
         ));
     }
     let mut regular_ship = ship.clone();
@@ -582,6 +585,19 @@ pub fn assemble(
         "realisation means in an irregular sea: {}",
         survivability.verdict.replace("H = ", "Hs = ")
     );
+    let tp = setup.sea.peak_period;
+    let h_steep = crate::roll::seaway::limiting_significant_height(tp);
+    survivability.verdict.push_str(&match survivability.limiting_height {
+        Some(h) if h > h_steep => format!(
+            "; that Hs lies above Hs = {h_steep:.2} m, the steepest sea state of T_p = {tp:.2} s (DNV-RP-C205): no sea of this peak period that develops is that steep, so in this model the ship survives every realistic sea of this period"
+        ),
+        Some(_) => format!(
+            " (the steepest sea state of T_p = {tp:.2} s has Hs = {h_steep:.2} m, DNV-RP-C205)"
+        ),
+        None => format!(
+            "; the steepest sea state of T_p = {tp:.2} s has Hs = {h_steep:.2} m (DNV-RP-C205)"
+        ),
+    });
     if let Some(note) = model.capsize_note() {
         survivability.verdict.push_str(&format!("; {note}"));
     }
