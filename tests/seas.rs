@@ -486,3 +486,60 @@ fn short_waves_get_the_froude_krylov_share_of_the_resonant_moment() {
         Some(1.0)
     );
 }
+
+#[test]
+fn every_sea_state_steeper_than_dnv_rp_c205_is_named_in_the_output_and_the_summary() {
+    // T_p = 5.543 s (the 52 m coaster's roll period): lambda_p = g T_p^2 / (2 pi) = 47.97 m and
+    // the limit S_p = 1/15 gives Hs = 3.20 m, so 3.5 and 4 m are too steep and 3 m is not. At
+    // T_p = 6.5 s (lambda_p = 65.97 m, Hs up to 4.40 m) none of them is.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52_jonswap.toml");
+    for (tp, too_steep) in [("5.543", vec!["3.50", "4.00"]), ("6.5", vec![])] {
+        let out = dir.path().join(format!("out{tp}"));
+        let set = format!("waves.peak_period_s={tp}");
+        let o = run(
+            &[
+                "assess",
+                ship.to_str().unwrap(),
+                "--grid",
+                "8",
+                "--duration",
+                "20",
+                "--heights",
+                "0,3,3.5,4",
+                "--set",
+                "waves.realisations=2",
+                "--set",
+                &set,
+                "--quiet",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        let summary = json(&out.join("summary.json"));
+        let warned: Vec<String> = summary["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter_map(|w| w.as_str())
+            .filter(|w| w.contains("DNV-RP-C205"))
+            .map(|w| w["sea state Hs = ".len()..][..4].to_string())
+            .collect();
+        assert_eq!(warned, too_steep, "T_p {tp}");
+        for h in &too_steep {
+            assert!(
+                stderr(&o).contains(&format!("sea state Hs = {h} m"))
+                    || String::from_utf8_lossy(&o.stdout)
+                        .contains(&format!("sea state Hs = {h} m"))
+            );
+        }
+        let report = std::fs::read_to_string(out.join("report.html")).unwrap();
+        assert_eq!(
+            report.matches("steeper than the limit").count(),
+            too_steep.len(),
+            "T_p {tp}"
+        );
+    }
+}
