@@ -174,16 +174,26 @@ impl Aff {
 }
 
 /// The roll acceleration of [`super::kernel`]'s `accel` on sets, operation for operation:
-/// f - (b1 + b2 |v|) v - x g(x^2).
+/// f - (b1 + b2 |v|) v - x g(x^2), or with `cubic` f - (b1 + (b2 + b3 |v|) |v|) v - x g(x^2).
 #[inline]
-fn accel(coef: &[f64], b1: f64, b2: f64, x: Aff, v: Aff, f: f64) -> Aff {
+fn accel(coef: &[f64], t: [f64; 3], cubic: bool, x: Aff, v: Aff, f: f64) -> Aff {
+    let [b1, b2, b3] = t;
     let p = x.mul(x);
     let n = coef.len();
     let mut g = Aff::constant(coef[n - 1]);
     for k in (0..n - 1).rev() {
         g = g.mul(p).add(Aff::constant(coef[k]));
     }
-    let damp = v.abs().scale(b2).add(Aff::constant(b1)).mul(v);
+    let damp = if cubic {
+        let a = v.abs();
+        a.scale(b3)
+            .add(Aff::constant(b2))
+            .mul(a)
+            .add(Aff::constant(b1))
+            .mul(v)
+    } else {
+        v.abs().scale(b2).add(Aff::constant(b1)).mul(v)
+    };
     Aff::constant(f).sub(damp).sub(x.mul(g))
 }
 
@@ -259,16 +269,17 @@ pub fn step(k: &Prepared, s: State, step: usize) -> Option<State> {
     let (hf, ff) = (&k.half, &k.full);
     let within = |x: &Aff| x.mag() <= k.phi_v;
     let (x, v) = (s.x, s.v);
-    let a1 = accel(&hf.coef, hf.b1, hf.b2, x, v, f0);
+    let (ht, ft, c) = ([hf.b1, hf.b2, hf.b3], [ff.b1, ff.b2, ff.b3], k.cubic);
+    let a1 = accel(&hf.coef, ht, c, x, v, f0);
     let x2 = x.add(v.scale(k.h2));
     let v2 = v.add(a1);
-    let a2 = accel(&hf.coef, hf.b1, hf.b2, x2, v2, f1);
+    let a2 = accel(&hf.coef, ht, c, x2, v2, f1);
     let x3 = x.add(v2.scale(k.h2));
     let v3 = v.add(a2);
-    let a3 = accel(&ff.coef, ff.b1, ff.b2, x3, v3, f1 + f1);
+    let a3 = accel(&ff.coef, ft, c, x3, v3, f1 + f1);
     let x4 = x.add(v3.scale(k.h));
     let v4 = v.add(a3);
-    let a4 = accel(&hf.coef, hf.b1, hf.b2, x4, v4, f2);
+    let a4 = accel(&hf.coef, ht, c, x4, v4, f2);
     let xn = x.add(v.add(v4).add(v2.add(v3).scale(2.0)).scale(k.h6));
     let vn = v.add(a1.add(a4).add(a3.add(a2.scale(2.0))).scale(k.third));
     (within(&x2) && within(&x3) && within(&x4) && within(&xn) && vn.mag().is_finite())
@@ -287,6 +298,7 @@ mod tests {
             inertia: 1.0,
             b1: 0.1,
             b2: 0.05,
+            b3: 0.0,
             weight: 1.0,
             gz: OddPolynomial::new(vec![1.0, -0.3, -0.2]),
             phi_v: 1.3,

@@ -102,6 +102,8 @@ pub(crate) struct Terms {
     pub b1: f64,
     /// scale B2 / I.
     pub b2: f64,
+    /// scale B3 / I (0: the cubic term is left out of the arithmetic, see [`Prepared::cubic`]).
+    pub b3: f64,
 }
 
 impl Terms {
@@ -116,6 +118,7 @@ impl Terms {
                 .collect(),
             b1: si * eq.b1,
             b2: si * eq.b2,
+            b3: si * eq.b3,
         }
     }
 }
@@ -132,6 +135,10 @@ pub(crate) struct Prepared {
     /// saves one multiplication per stage and lane.
     pub half: Terms,
     pub full: Terms,
+    /// Whether the equation has a cubic damping term (B3 != 0). Without one the kernels run the
+    /// linear-plus-quadratic acceleration, operation for operation the same as before B3
+    /// existed, so their results are bit-identical to it.
+    pub cubic: bool,
     /// Capsize angle to leeward (phi_v), rad: a cell capsizes when phi > phi_v.
     pub phi_v: f64,
     /// Capsize angle to windward, rad (negative): a cell capsizes when phi < phi_low. It is
@@ -189,6 +196,7 @@ impl Prepared {
             pot,
             half: Terms::new(eq, 0.5 * dt),
             full: Terms::new(eq, dt),
+            cubic: eq.b3 != 0.0,
             phi_v,
             phi_low,
             tilt,
@@ -202,9 +210,12 @@ impl Prepared {
             calm_limit: None,
             traps: None,
         };
-        // docs/method.md section 6: unforced, non-negative damping => dE/dt = -(b1 + b2|v|) v^2 <= 0,
-        // so a cell inside |phi| < phi_v with E < P(phi_v) can never reach |phi| = phi_v.
-        if calm_exit && eq.m0 == 0.0 && eq.b1 >= 0.0 && eq.b2 >= 0.0 && tilt == 0.0 {
+        // docs/method.md section 6: unforced, non-negative damping => dE/dt =
+        // -(b1 + b2|v| + b3 v^2) v^2 <= 0 (each of b1, b2, b3 >= 0 makes its term non-positive
+        // for every v), so a cell inside |phi| < phi_v with E < P(phi_v) can never reach
+        // |phi| = phi_v.
+        let dissipative = eq.b1 >= 0.0 && eq.b2 >= 0.0 && eq.b3 >= 0.0;
+        if calm_exit && eq.m0 == 0.0 && dissipative && tilt == 0.0 {
             let barrier = prepared.potential(phi_v);
             let margin = calm_margin(&prepared.coef, eq.phi_v, dt);
             if barrier > 0.0 && barrier.is_finite() && margin < 1.0 {
@@ -217,7 +228,7 @@ impl Prepared {
         // the windward capsize angle phi_low (E is falling in phi all the way from phi_low to
         // phi0, since the restoring stays below tilt there). A cell between phi_low and phic with
         // E below the rim can never leave the well.
-        if calm_exit && eq.m0 == 0.0 && eq.b1 >= 0.0 && eq.b2 >= 0.0 && tilt > 0.0 {
+        if calm_exit && eq.m0 == 0.0 && dissipative && tilt > 0.0 {
             let c = &prepared.coef;
             let rest = |x: f64| x * c.iter().rev().fold(0.0, |g, &ck| g * x * x + ck);
             let bottom = first_crossing(&rest, tilt, 0.0, eq.phi_v, true);
@@ -311,17 +322,28 @@ fn restoring_root(coef: &[f64], level: f64, phi_v: f64) -> Option<f64> {
     first_crossing(&rest, level, phi_v, 4.0 * phi_v, false)
 }
 
-/// Roll acceleration (M0 cos - B1 v - B2 v|v| - W GZ(x)) / I, GZ = x (c1 + p (c3 + ...)),
-/// times the step scale of `coef`, `b1`, `b2` and `f`: a velocity increment.
+/// Roll acceleration (M0 cos - B1 v - B2 v|v| - B3 v^3 - W GZ(x)) / I, GZ = x (c1 + p (c3 + ...)),
+/// times the step scale of `coef`, `b1`, `b2`, `b3` and `f`: a velocity increment.
+///
+/// `CUBIC` false is the linear-plus-quadratic acceleration `f - (b1 + b2 |v|) v - x g` with no
+/// trace of `b3`; `CUBIC` true evaluates the damping as `(b1 + (b2 + b3 |v|) |v|) v` (v^3 =
+/// v |v|^2). Both are plain IEEE operations in a fixed order, never fused, so every target
+/// gives the same bits.
 #[inline(always)]
-fn accel(coef: &[f64], b1: f64, b2: f64, x: f64, v: f64, f: f64) -> f64 {
+fn accel<const CUBIC: bool>(coef: &[f64], t: [f64; 3], x: f64, v: f64, f: f64) -> f64 {
+    let [b1, b2, b3] = t;
     let p = x * x;
     let n = coef.len();
     let mut g = coef[n - 1];
     for k in (0..n - 1).rev() {
         g = g * p + coef[k];
     }
-    f - (b1 + b2 * v.abs()) * v - x * g
+    if CUBIC {
+        let a = v.abs();
+        f - (b1 + (b2 + b3 * a) * a) * v - x * g
+    } else {
+        f - (b1 + b2 * v.abs()) * v - x * g
+    }
 }
 
 /// One classical RK4 step from (x, v) at step index `s` (time s dt). The stage accelerations
@@ -329,19 +351,30 @@ fn accel(coef: &[f64], b1: f64, b2: f64, x: f64, v: f64, f: f64) -> f64 {
 /// v_new = v + (a1 + 2 a2 + a3 + a4) / 3 is the classical dt/6 (k1 + 2 k2 + 2 k3 + k4).
 #[inline(always)]
 pub(crate) fn rk4_step(k: &Prepared, x: f64, v: f64, s: usize) -> (f64, f64) {
+    if k.cubic {
+        rk4_step_with::<true>(k, x, v, s)
+    } else {
+        rk4_step_with::<false>(k, x, v, s)
+    }
+}
+
+/// [`rk4_step`] with the damping form fixed at compile time.
+#[inline(always)]
+fn rk4_step_with<const CUBIC: bool>(k: &Prepared, x: f64, v: f64, s: usize) -> (f64, f64) {
     let f = k.forcing.window(s, s + 1);
     let (f0, f1, f2) = (f[0], f[1], f[2]);
     let (hf, ff) = (&k.half, &k.full);
-    let a1 = accel(&hf.coef, hf.b1, hf.b2, x, v, f0);
+    let (ht, ft) = ([hf.b1, hf.b2, hf.b3], [ff.b1, ff.b2, ff.b3]);
+    let a1 = accel::<CUBIC>(&hf.coef, ht, x, v, f0);
     let x2 = x + k.h2 * v;
     let v2 = v + a1;
-    let a2 = accel(&hf.coef, hf.b1, hf.b2, x2, v2, f1);
+    let a2 = accel::<CUBIC>(&hf.coef, ht, x2, v2, f1);
     let x3 = x + k.h2 * v2;
     let v3 = v + a2;
-    let a3 = accel(&ff.coef, ff.b1, ff.b2, x3, v3, f1 + f1);
+    let a3 = accel::<CUBIC>(&ff.coef, ft, x3, v3, f1 + f1);
     let x4 = x + k.h * v3;
     let v4 = v + a3;
-    let a4 = accel(&hf.coef, hf.b1, hf.b2, x4, v4, f2);
+    let a4 = accel::<CUBIC>(&hf.coef, ht, x4, v4, f2);
     let xn = x + k.h6 * ((v + v4) + 2.0 * (v2 + v3));
     let vn = v + k.third * ((a1 + a4) + (a3 + 2.0 * a2));
     (xn, vn)
@@ -406,7 +439,7 @@ pub(crate) fn scalar_chunk(
 /// `ROUND` (or fewer) steps of L lanes in lockstep from step `s0` to `s1`. `alive` is 1.0 / 0.0;
 /// `cnt` counts the steps each lane survived. Dead lanes are frozen, so they never overflow.
 #[inline(always)]
-fn lanes_round<const L: usize, const NC: usize>(
+fn lanes_round<const L: usize, const NC: usize, const CUBIC: bool>(
     k: &Prepared,
     half: &[f64; NC],
     full: &[f64; NC],
@@ -417,7 +450,8 @@ fn lanes_round<const L: usize, const NC: usize>(
     s0: usize,
     s1: usize,
 ) {
-    let (hb1, hb2, fb1, fb2) = (k.half.b1, k.half.b2, k.full.b1, k.full.b2);
+    let ht = [k.half.b1, k.half.b2, k.half.b3];
+    let ft = [k.full.b1, k.full.b2, k.full.b3];
     let (h, h2, h6, third, phi_v, phi_low) = (k.h, k.h2, k.h6, k.third, k.phi_v, k.phi_low);
     let mut xs = [0.0; L];
     let mut vs = [0.0; L];
@@ -431,24 +465,24 @@ fn lanes_round<const L: usize, const NC: usize>(
         let (f0, f1, f2) = (forcing[2 * s], forcing[2 * s + 1], forcing[2 * s + 2]);
         let f1f = f1 + f1;
         for l in 0..L {
-            a1[l] = accel(half, hb1, hb2, x[l], v[l], f0);
+            a1[l] = accel::<CUBIC>(half, ht, x[l], v[l], f0);
             xs[l] = x[l] + h2 * v[l];
             vs[l] = v[l] + a1[l];
         }
         for l in 0..L {
             v2[l] = vs[l];
-            a2[l] = accel(half, hb1, hb2, xs[l], vs[l], f1);
+            a2[l] = accel::<CUBIC>(half, ht, xs[l], vs[l], f1);
             xs[l] = x[l] + h2 * v2[l];
             vs[l] = v[l] + a2[l];
         }
         for l in 0..L {
             v3[l] = vs[l];
-            a3[l] = accel(full, fb1, fb2, xs[l], vs[l], f1f);
+            a3[l] = accel::<CUBIC>(full, ft, xs[l], vs[l], f1f);
             xs[l] = x[l] + h * v3[l];
             vs[l] = v[l] + a3[l];
         }
         for l in 0..L {
-            let a4 = accel(half, hb1, hb2, xs[l], vs[l], f2);
+            let a4 = accel::<CUBIC>(half, ht, xs[l], vs[l], f2);
             let xn = x[l] + h6 * ((v[l] + vs[l]) + 2.0 * (v2[l] + v3[l]));
             let vn = v[l] + third * ((a1[l] + a4) + (a3[l] + 2.0 * a2[l]));
             let live = alive[l] != 0.0;
@@ -466,7 +500,7 @@ fn lanes_round<const L: usize, const NC: usize>(
 /// integrated in tiles of L lanes, and every [`ROUND`] steps the capsized (and calm-safe) cells
 /// are retired and the survivors compacted, so the tiles stay full.
 #[inline(always)]
-fn lanes_chunk<const L: usize, const NC: usize>(
+fn lanes_chunk<const L: usize, const NC: usize, const CUBIC: bool>(
     k: &Prepared,
     cells: &super::CellCentres,
     start: usize,
@@ -500,7 +534,7 @@ fn lanes_chunk<const L: usize, const NC: usize>(
                 alive[l] = if l < lanes { 1.0 } else { 0.0 };
                 cnt[l] = 0.0;
             }
-            lanes_round::<L, NC>(k, &half, &full, x, v, &mut alive, cnt, s, s1);
+            lanes_round::<L, NC, CUBIC>(k, &half, &full, x, v, &mut alive, cnt, s, s1);
         }
         let full = (s1 - s) as f64;
         let mut w = 0;
@@ -575,39 +609,39 @@ const LBASE: usize = 8;
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
-fn chunk_avx512<const NC: usize>(
+fn chunk_avx512<const NC: usize, const CUBIC: bool>(
     k: &Prepared,
     cells: &super::CellCentres,
     start: usize,
     out: &mut [u64],
     watch: &Watch,
 ) -> u64 {
-    lanes_chunk::<L512, NC>(k, cells, start, out, watch)
+    lanes_chunk::<L512, NC, CUBIC>(k, cells, start, out, watch)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn chunk_avx2<const NC: usize>(
+fn chunk_avx2<const NC: usize, const CUBIC: bool>(
     k: &Prepared,
     cells: &super::CellCentres,
     start: usize,
     out: &mut [u64],
     watch: &Watch,
 ) -> u64 {
-    lanes_chunk::<L256, NC>(k, cells, start, out, watch)
+    lanes_chunk::<L256, NC, CUBIC>(k, cells, start, out, watch)
 }
 
-fn chunk_baseline<const NC: usize>(
+fn chunk_baseline<const NC: usize, const CUBIC: bool>(
     k: &Prepared,
     cells: &super::CellCentres,
     start: usize,
     out: &mut [u64],
     watch: &Watch,
 ) -> u64 {
-    lanes_chunk::<LBASE, NC>(k, cells, start, out, watch)
+    lanes_chunk::<LBASE, NC, CUBIC>(k, cells, start, out, watch)
 }
 
-fn chunk_isa<const NC: usize>(
+fn chunk_isa<const NC: usize, const CUBIC: bool>(
     isa: Isa,
     k: &Prepared,
     cells: &super::CellCentres,
@@ -618,11 +652,11 @@ fn chunk_isa<const NC: usize>(
     match isa {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `isa` is only Avx512 when `Isa::available` confirmed the CPU features.
-        Isa::Avx512 => unsafe { chunk_avx512::<NC>(k, cells, start, out, watch) },
+        Isa::Avx512 => unsafe { chunk_avx512::<NC, CUBIC>(k, cells, start, out, watch) },
         #[cfg(target_arch = "x86_64")]
         // SAFETY: as above, for AVX2.
-        Isa::Avx2 => unsafe { chunk_avx2::<NC>(k, cells, start, out, watch) },
-        _ => chunk_baseline::<NC>(k, cells, start, out, watch),
+        Isa::Avx2 => unsafe { chunk_avx2::<NC, CUBIC>(k, cells, start, out, watch) },
+        _ => chunk_baseline::<NC, CUBIC>(k, cells, start, out, watch),
     }
 }
 
@@ -637,15 +671,31 @@ pub(crate) fn lanes(
     watch: &Watch,
 ) -> u64 {
     debug_assert!(isa.available());
+    if k.cubic {
+        lanes_with::<true>(isa, k, cells, start, out, watch)
+    } else {
+        lanes_with::<false>(isa, k, cells, start, out, watch)
+    }
+}
+
+/// [`lanes`] with the damping form fixed at compile time.
+fn lanes_with<const CUBIC: bool>(
+    isa: Isa,
+    k: &Prepared,
+    cells: &super::CellCentres,
+    start: usize,
+    out: &mut [u64],
+    watch: &Watch,
+) -> u64 {
     match k.coef.len() {
-        1 => chunk_isa::<1>(isa, k, cells, start, out, watch),
-        2 => chunk_isa::<2>(isa, k, cells, start, out, watch),
-        3 => chunk_isa::<3>(isa, k, cells, start, out, watch),
-        4 => chunk_isa::<4>(isa, k, cells, start, out, watch),
-        5 => chunk_isa::<5>(isa, k, cells, start, out, watch),
-        6 => chunk_isa::<6>(isa, k, cells, start, out, watch),
-        7 => chunk_isa::<7>(isa, k, cells, start, out, watch),
-        8 => chunk_isa::<8>(isa, k, cells, start, out, watch),
+        1 => chunk_isa::<1, CUBIC>(isa, k, cells, start, out, watch),
+        2 => chunk_isa::<2, CUBIC>(isa, k, cells, start, out, watch),
+        3 => chunk_isa::<3, CUBIC>(isa, k, cells, start, out, watch),
+        4 => chunk_isa::<4, CUBIC>(isa, k, cells, start, out, watch),
+        5 => chunk_isa::<5, CUBIC>(isa, k, cells, start, out, watch),
+        6 => chunk_isa::<6, CUBIC>(isa, k, cells, start, out, watch),
+        7 => chunk_isa::<7, CUBIC>(isa, k, cells, start, out, watch),
+        8 => chunk_isa::<8, CUBIC>(isa, k, cells, start, out, watch),
         _ => scalar_chunk(k, cells, start, out, watch),
     }
 }

@@ -131,6 +131,7 @@ pub fn canonical_case(m0: f64) -> (Equation, Grid, Integration) {
             inertia: 1.1e7,
             b1: 5.78e5,
             b2: 1.1e6,
+            b3: 0.0,
             weight: 6.867e6,
             gz: OddPolynomial::new(vec![0.44226, -0.29933]),
             phi_v: 1.2155244750478769,
@@ -528,7 +529,7 @@ fn rk4_damping_stability(eq: &Equation, dt: f64, rate_max: f64) -> Result<()> {
     let rate = (omega2.sqrt() * eq.phi_v).max(rate_max);
     let beta_q = beta + 2.0 * eq.b2 / eq.inertia * rate;
     let growth = rk4_growth(beta_q, omega2, dt);
-    if eq.b2 > 0.0 && (growth.is_nan() || growth > 1.0) {
+    if eq.b2 > 0.0 && eq.b3 == 0.0 && (growth.is_nan() || growth > 1.0) {
         let stable = rk4_stable_step(beta_q, omega2, dt);
         return Err(input_err!(
             "`basin.time_step_s` = {dt} s makes RK4 unstable for the quadratic roll damping B2 = \
@@ -538,6 +539,23 @@ fn rk4_damping_stability(eq: &Equation, dt: f64, rate_max: f64) -> Result<()> {
              count as capsized; give `basin.time_step_s` (or `--time-step`) of at most {} s, or a \
              smaller damping",
             eq.b2,
+            crate::numbers::csv(floor_3_digits(stable))
+        ));
+    }
+    // With a cubic term the linearisation at rate |v| is B1 + 2 B2 |v| + 3 B3 v^2.
+    let beta_c = beta_q + 3.0 * eq.b3 / eq.inertia * rate * rate;
+    let growth = rk4_growth(beta_c, omega2, dt);
+    if eq.b3 > 0.0 && (growth.is_nan() || growth > 1.0) {
+        let stable = rk4_stable_step(beta_c, omega2, dt);
+        return Err(input_err!(
+            "`basin.time_step_s` = {dt} s makes RK4 unstable for the roll damping B2 = {:e} N m \
+             s^2/rad^2, B3 = {:e} N m s^3/rad^3 (`roll.quadratic_damping`, `roll.cubic_damping` \
+             or the Ikeda estimate) at the roll rates of the basin, up to {rate:.4} rad/s: there \
+             (B1 + 2 B2 |rate| + 3 B3 rate^2)/I = {beta_c:.4} 1/s amplifies the motion by \
+             {growth:.4} per step, and cells that should stay safe would count as capsized; give \
+             `basin.time_step_s` (or `--time-step`) of at most {} s, or a smaller damping",
+            eq.b2,
+            eq.b3,
             crate::numbers::csv(floor_3_digits(stable))
         ));
     }
@@ -814,6 +832,7 @@ fn validate_equation(eq: &Equation) -> Result<()> {
     let finite = [
         ("roll.linear_damping", eq.b1),
         ("roll.quadratic_damping", eq.b2),
+        ("roll.cubic_damping", eq.b3),
     ];
     for (name, value) in finite {
         if !value.is_finite() {

@@ -11,6 +11,7 @@ fn cubic_undamped() -> Equation {
         inertia: 1.0,
         b1: 0.0,
         b2: 0.0,
+        b3: 0.0,
         weight: 1.0,
         gz: OddPolynomial::new(vec![1.0, -1.0]),
         phi_v: 1.0,
@@ -198,6 +199,12 @@ fn calm_exit_changes_no_result() {
         b1: 0.005,
         ..cubic_undamped()
     };
+    // Cubic damping (B3 phi'^3, docs/method.md 3.2): dE/dt = -(b1 + b2|v| + b3 v^2) v^2 <= 0.
+    let cubic = Equation {
+        b1: 0.002,
+        b3: 0.03,
+        ..cubic_undamped()
+    };
     let grid = Grid {
         n_phi: 48,
         n_rate: 40,
@@ -210,6 +217,7 @@ fn calm_exit_changes_no_result() {
         (cubic_undamped(), t_over_20, grid),
         (light, 0.1, grid),
         (quintic, t_over_20, grid),
+        (cubic, t_over_20, grid),
         (canonical(0.0), 0.1, canonical_grid(40, 40)),
     ];
     for (i, (eq, dt, grid)) in cases.iter().enumerate() {
@@ -513,41 +521,45 @@ fn arb_case() -> impl Strategy<Value = (Equation, Grid, Integration)> {
         prop::collection::vec(-1.0f64..0.5, 0..4), // c3, c5, ...
         0.5f64..1.5,                               // phi_v
         (1usize..24, 1usize..20),
-        20.0f64..60.0, // steps per period
+        20.0f64..60.0,                       // steps per period
+        prop_oneof![Just(0.0), 0.0f64..0.3], // b3 (half the cases without the cubic term)
     )
-        .prop_map(|(i, w, b1, b2, m0, omega, rest, phi_v, (np, nr), per)| {
-            let mut c = vec![1.0];
-            c.extend(rest);
-            let eq = Equation {
-                inertia: i,
-                b1,
-                b2,
-                weight: w,
-                gz: OddPolynomial::new(c),
-                phi_v,
-                m0,
-                omega,
-                heel_moment: 0.0,
-                flooding_angle: None,
-            };
-            let tn = 2.0 * std::f64::consts::PI * (i / w).sqrt();
-            let tf = 2.0 * std::f64::consts::PI / omega;
-            let t = if m0 != 0.0 { tn.min(tf) } else { tn };
-            let grid = Grid {
-                n_phi: np,
-                n_rate: nr,
-                phi_range: [-1.6, 1.5],
-                rate_range: [-1.2, 1.3],
-            };
-            (
-                eq,
-                grid,
-                Integration {
-                    duration: 150.0,
-                    dt: t / per,
-                },
-            )
-        })
+        .prop_map(
+            |(i, w, b1, b2, m0, omega, rest, phi_v, (np, nr), per, b3)| {
+                let mut c = vec![1.0];
+                c.extend(rest);
+                let eq = Equation {
+                    inertia: i,
+                    b1,
+                    b2,
+                    b3,
+                    weight: w,
+                    gz: OddPolynomial::new(c),
+                    phi_v,
+                    m0,
+                    omega,
+                    heel_moment: 0.0,
+                    flooding_angle: None,
+                };
+                let tn = 2.0 * std::f64::consts::PI * (i / w).sqrt();
+                let tf = 2.0 * std::f64::consts::PI / omega;
+                let t = if m0 != 0.0 { tn.min(tf) } else { tn };
+                let grid = Grid {
+                    n_phi: np,
+                    n_rate: nr,
+                    phi_range: [-1.6, 1.5],
+                    rate_range: [-1.2, 1.3],
+                };
+                (
+                    eq,
+                    grid,
+                    Integration {
+                        duration: 150.0,
+                        dt: t / per,
+                    },
+                )
+            },
+        )
 }
 
 proptest! {
@@ -601,6 +613,7 @@ fn nondim(b1: f64, b2: f64, gz: Vec<f64>, phi_v: f64, f: f64, omega: f64) -> Equ
         inertia: 1.0,
         b1,
         b2,
+        b3: 0.0,
         weight: 1.0,
         gz: OddPolynomial::new(gz),
         phi_v,
@@ -683,6 +696,14 @@ fn trapping_regions_change_no_cell_on_kan_taguchi_and_quintic_cases() {
         (
             "quintic",
             nondim(0.1, 0.05, vec![1.0, -0.3, -0.2], phi_v5, 0.1, 0.85),
+            window(2.0, 2.0),
+        ),
+        (
+            "quintic, cubic damping",
+            Equation {
+                b3: 0.08,
+                ..nondim(0.05, 0.03, vec![1.0, -0.3, -0.2], phi_v5, 0.1, 0.85)
+            },
             window(2.0, 2.0),
         ),
     ];
@@ -915,4 +936,50 @@ fn a_flooding_angle_ends_the_safe_range_on_both_sides() {
         let full = with(&flooded, &grid, &integ, Kernel::Scalar, false);
         assert_same(&basin, &full, &format!("{what}: exits and kernels"));
     }
+}
+
+#[test]
+fn cubic_damping_changes_the_basin_and_zero_b3_changes_nothing() {
+    // B3 = 0 (or -0) is the linear-plus-quadratic equation: same cache key and the same
+    // kernel path, so the canonical basin is bit for bit what it was (the peer masks above pin
+    // it). A positive B3 damps large rates more: on the calm canonical case the safe set can
+    // only grow, and it does.
+    let base = canonical(0.0);
+    let key = crate::basin::cache::cache_key(&base, &canonical_grid(20, 20), &unit_step());
+    assert!(!key.contains("b3"), "{key}");
+    let minus = Equation {
+        b3: -0.0,
+        ..base.clone()
+    };
+    let grid = canonical_grid(40, 40);
+    let integ = Integration {
+        duration: 200.0,
+        dt: 0.1,
+    };
+    let a = with(&base, &grid, &integ, Kernel::Auto, true);
+    let b = with(&minus, &grid, &integ, Kernel::Auto, true);
+    assert_same(&a, &b, "b3 = -0");
+    let cubic = Equation { b3: 2.0e6, ..base };
+    let c = with(&cubic, &grid, &integ, Kernel::Auto, true);
+    let s = with(&cubic, &grid, &integ, Kernel::Scalar, false);
+    assert_same(&c, &s, "cubic: lanes with exit vs scalar without");
+    assert!(
+        c.safe_cells > a.safe_cells,
+        "{} vs {}",
+        c.safe_cells,
+        a.safe_cells
+    );
+    assert!(a.safe.iter().zip(&c.safe).all(|(x, y)| !*x || *y));
+}
+
+#[test]
+fn rk4_unstable_cubic_damping_is_refused_naming_the_key() {
+    // (B1 + 2 B2 |rate| + 3 B3 rate^2)/I at the grid's largest rate (2 rad/s) far beyond RK4's
+    // stability at dt = 0.1: an input error naming `roll.cubic_damping`.
+    let (eq, grid, integ) = super::canonical_case(0.0);
+    let heavy = Equation { b3: 3.0e8, ..eq };
+    let msg = compute_with(&heavy, &grid, &integ, &Options::default(), &Silent)
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("`roll.cubic_damping`"), "{msg}");
 }

@@ -42,6 +42,9 @@ struct Summary<'a> {
     /// IS Code 2008 A 2.3 (`null` without `[wind]`).
     weather: Option<&'a WeatherReport>,
     survivability: &'a crate::study::survival::Survivability,
+    /// Largest error (%) of the roll damping against simplified Ikeda over 5 deg to 0.8 phi_v
+    /// (`model.damping.fit_error` has the range; `null` when no coefficient comes from Ikeda).
+    damping_fit_max_error_pct: Option<f64>,
     limiting_wave_height_m: Option<f64>,
     /// How far the limit can move with the grid, m (`limit_search.limit_uncertainty_m`).
     limit_uncertainty_m: Option<f64>,
@@ -464,6 +467,7 @@ pub(crate) fn stage_outputs(o: &Outputs, out: &Path) -> Result<(OutputSet, Done)
         criteria,
         weather: model.weather.as_ref(),
         survivability: &a.survivability,
+        damping_fit_max_error_pct: model.damping.fit_max_error_pct,
         limiting_wave_height_m: a.survivability.limiting_height,
         limit_uncertainty_m: a.search.as_ref().and_then(|s| s.limit_uncertainty_m),
         zero_survivability_height_m: a.survivability.zero_height,
@@ -560,6 +564,13 @@ pub(crate) fn render_result(
         ),
         None => writeln!(w, "IMO 2008 IS Code Part A 2.3 (weather): {NO_WIND}"),
     };
+    if let Some(e) = &model.damping.fit_error {
+        let _ = writeln!(
+            w,
+            "Roll damping: B1 + B2 + B3 within {:.2} % of simplified Ikeda over {:.1} to {:.1} deg (largest at {:.1} deg)",
+            e.max_pct, e.range_deg[0], e.range_deg[1], e.at_deg
+        );
+    }
     // The model's and the run's own warnings (the ship file's stand beside the criteria).
     let model_warnings: Vec<String> = model
         .warnings

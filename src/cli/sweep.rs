@@ -226,6 +226,10 @@ struct CaseSummary<'a> {
     limit_search: Option<&'a sweep::CaseSearch>,
     b1: f64,
     b2: f64,
+    /// Cubic damping B3, N m s^3/rad^3.
+    b3: f64,
+    /// Largest error (%) of the damping against Ikeda over 5 deg to 0.8 phi_v.
+    fit_max_error_pct: Option<f64>,
     omega_n: f64,
     /// The wave period of the case, s.
     wave_period_s: f64,
@@ -379,6 +383,8 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
             limit_search: c.search.as_ref(),
             b1: c.b1,
             b2: c.b2,
+            b3: c.b3,
+            fit_max_error_pct: c.fit_max_error_pct,
             omega_n: c.omega_n,
             wave_period_s: c.wave_period_s,
             warnings: &c.warnings,

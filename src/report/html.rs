@@ -514,6 +514,36 @@ pub fn report_html(r: &ReportInput) -> String {
         &d.b2.source,
     );
     mrow(
+        "cubic damping B3",
+        format!("{:.4e}", d.b3.value),
+        d.b3.unit,
+        &d.b3.source,
+    );
+    match &d.fit_error {
+        Some(e) => mrow(
+            "damping fit: largest error against Ikeda",
+            format!("{:.2}", e.max_pct),
+            "%",
+            &format!(
+                "largest |B_eq(fit) - B_eq(Ikeda)| / B_eq(Ikeda) over {:.1} to {:.1} deg (5 deg to 0.8 phi_v), at {:.1} deg{}",
+                e.range_deg[0],
+                e.range_deg[1],
+                e.at_deg,
+                if e.max_pct > crate::roll::ikeda::FIT_WARNING_PCT {
+                    "; above 15 %, see the warnings"
+                } else {
+                    ""
+                }
+            ),
+        ),
+        None => mrow(
+            "damping fit: largest error against Ikeda",
+            "-".to_string(),
+            "%",
+            "no coefficient from Ikeda (all given or measured)",
+        ),
+    }
+    mrow(
         "damping ratio (real ship)",
         format!("{:.4}", d.damping_ratio),
         "-",

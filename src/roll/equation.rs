@@ -6,7 +6,9 @@ use serde::Serialize;
 use crate::stability::gz::OddPolynomial;
 
 /// The roll equation of docs/method.md section 1, in SI:
-/// `inertia phi'' + b1 phi' + b2 phi'|phi'| + weight GZ(phi) = m0 cos(omega t) + heel_moment`.
+/// `inertia phi'' + b1 phi' + b2 phi'|phi'| + b3 phi'^3 + weight GZ(phi) = m0 cos(omega t) + heel_moment`.
+/// With `b3 == 0` the kernels leave the cubic term out of their arithmetic entirely, so the
+/// results are bit for bit those of the linear-plus-quadratic equation.
 #[derive(Debug, Clone, Serialize)]
 pub struct Equation {
     /// I44 + A44, kg m^2.
@@ -18,6 +20,10 @@ pub struct Equation {
     /// B2, N m s^2/rad^2.
     #[serde(rename = "b2_n_m_s2_rad2")]
     pub b2: f64,
+    /// B3, N m s^3/rad^3 (0: no cubic term; written only when set, so the JSON and cache keys of
+    /// linear-plus-quadratic equations are unchanged).
+    #[serde(rename = "b3_n_m_s3_rad3", skip_serializing_if = "is_zero")]
+    pub b3: f64,
     /// W = Delta g, N.
     #[serde(rename = "weight_n")]
     pub weight: f64,
@@ -44,6 +50,11 @@ pub struct Equation {
         skip_serializing_if = "Option::is_none"
     )]
     pub flooding_angle: Option<f64>,
+}
+
+/// Whether the cubic damping is absent (serde's skip test).
+fn is_zero(b3: &f64) -> bool {
+    *b3 == 0.0
 }
 
 /// One harmonic of a roll moment, `amplitude cos(omega t + phase)`: the regular wave of an

@@ -1,7 +1,8 @@
 //! Roll damping by the simplified Ikeda method (Kawahara, Maekawa & Ikeda 2012), following
 //! its published regressions and original Fortran NLRD.f (docs/method.md 3.2): friction, wave, eddy and bilge keel components,
 //! Ikeda's forward-speed corrections with hull lift, the validity ranges checked per parameter,
-//! and the two-amplitude split of the equivalent linear damping into B1 and B2 (docs/method.md 3.2).
+//! and the fit of the equivalent linear damping by B1 phi' + B2 phi'|phi'| (+ B3 phi'^3 where
+//! needed) over the amplitudes the basin explores, or its two-amplitude split (docs/method.md 3.2).
 //!
 //! Conventions: SI throughout, g = [`crate::G`], exact pi, roll amplitude in radians at the
 //! interface (converted to degrees only where the regression wants degrees). OG is positive
@@ -131,8 +132,8 @@ pub struct IkedaDamping {
     pub warnings: Vec<RangeWarning>,
 }
 
-/// Linear and quadratic roll damping for the time-domain equation, from the equivalent linear
-/// damping at two amplitudes (docs/method.md 3.2).
+/// Linear, quadratic and cubic roll damping for the time-domain equation, from the equivalent
+/// linear damping of simplified Ikeda (docs/method.md 3.2).
 #[derive(Debug, Clone, Serialize)]
 pub struct DampingSplit {
     /// Linear damping B1, N m s/rad.
@@ -141,16 +142,20 @@ pub struct DampingSplit {
     /// Quadratic damping B2, N m s^2/rad^2 (never negative).
     #[serde(rename = "b2_n_m_s2_rad2")]
     pub b2: f64,
+    /// Cubic damping B3, N m s^3/rad^3 (never negative; 0 for the two-amplitude split and
+    /// whenever B1 + B2 alone follow Ikeda to [`EXACT_TWO_TERM`]).
+    #[serde(rename = "b3_n_m_s3_rad3")]
+    pub b3: f64,
     /// The damping at half the reference amplitude.
     pub at_half: IkedaDamping,
     /// The damping at the reference amplitude.
     pub at_full: IkedaDamping,
-    /// How B1 and B2 were obtained.
+    /// How B1, B2 and B3 were obtained.
     pub note: String,
     /// Problems of the split itself (range findings are in `at_half` and `at_full`).
     pub warnings: Vec<String>,
-    /// B_eq(phi_a) of Ikeda and of the fitted B1 + (8/(3 pi)) omega phi_a B2 over the amplitudes
-    /// the fit used (empty for the two-amplitude split).
+    /// B_eq(phi_a) of Ikeda and of the fitted model over the amplitudes the fit used (empty for
+    /// the two-amplitude split).
     pub equivalent_curve: Vec<EquivalentPoint>,
 }
 
@@ -161,82 +166,234 @@ pub struct EquivalentPoint {
     pub amplitude_deg: f64,
     /// Simplified Ikeda B_eq, N m s/rad.
     pub ikeda_n_m_s_rad: f64,
-    /// B1 + (8/(3 pi)) omega phi_a B2 of the fit, N m s/rad.
+    /// B1 + (8/(3 pi)) omega phi_a B2 + (3/4) omega^2 phi_a^2 B3 of the fit, N m s/rad.
     pub fit_n_m_s_rad: f64,
 }
 
-/// Amplitudes of the least-squares split: this many, evenly from [`FIT_FIRST_AMPLITUDE_DEG`] to
-/// the largest amplitude of interest.
+/// Amplitudes of the least-squares fit: this many, evenly from [`FIT_FIRST_AMPLITUDE_DEG`] to
+/// the largest amplitude of interest (0.8 phi_v).
 pub const FIT_POINTS: usize = 12;
-/// Smallest amplitude of the least-squares split, deg.
-pub const FIT_FIRST_AMPLITUDE_DEG: f64 = 2.0;
+/// Smallest amplitude of the least-squares fit and of its error measure, deg: below 5 deg a
+/// roll hardly matters to a safe basin, and the bilge keel regression is least certain there.
+pub const FIT_FIRST_AMPLITUDE_DEG: f64 = 5.0;
+/// Amplitudes at which the error of a damping model against Ikeda is measured: every quarter
+/// of a fit interval, so the largest error between the fit points is seen too.
+pub const ERROR_POINTS: usize = 4 * (FIT_POINTS - 1) + 1;
+/// Largest relative error of B1 + B2 alone at which B3 stays 0: the two-term model is then
+/// Ikeda's own form to rounding (a hull without bilge keels: friction, wave and lift do not
+/// depend on the amplitude and the eddy term is proportional to it), and the roll equation
+/// keeps no cubic term.
+pub const EXACT_TWO_TERM: f64 = 1e-6;
+/// Relative error (%) of a damping model against Ikeda above which capsize warns.
+pub const FIT_WARNING_PCT: f64 = 15.0;
 
-/// B1 and B2 by least squares of `B_eq(phi_a) = B1 + (8/(3 pi)) omega phi_a B2` against Ikeda's
-/// equivalent linear damping at [`FIT_POINTS`] amplitudes from 2 deg to `largest` (rad; the
-/// basin explores rolls up to about 0.8 phi_v), all at `omega`. Both coefficients are kept
-/// non-negative: if the unconstrained fit gives a negative one, it is set to 0 and the other
-/// refitted alone (a warning says so). `reference` (rad) is the amplitude whose components are
-/// reported beside half of it.
+/// (3/4) omega^2 phi_a^2: the equivalent linearisation factor of a cubic damping term
+/// B3 phi'^3 at harmonic roll phi_a cos(omega t) (energy balance over one cycle:
+/// <phi'^4> / <phi'^2> = (3/4) omega^2 phi_a^2).
+pub fn cubic_to_linear(omega: f64, amplitude: f64) -> f64 {
+    0.75 * omega * omega * amplitude * amplitude
+}
+
+/// The amplitude range (rad) of the damping fit and its error measure: [`FIT_FIRST_AMPLITUDE_DEG`]
+/// (or half of `largest` if that is smaller) to `largest`.
+pub fn fit_range(largest: f64) -> [f64; 2] {
+    [
+        FIT_FIRST_AMPLITUDE_DEG.to_radians().min(largest / 2.0),
+        largest,
+    ]
+}
+
+/// `n` amplitudes evenly over `range` (rad), both ends included.
+fn spread(range: [f64; 2], n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|k| range[0] + (range[1] - range[0]) * k as f64 / (n - 1) as f64)
+        .collect()
+}
+
+/// B1, B2, B3 (all >= 0) minimising the sum of squared *relative* errors
+/// sum_i ((B1 + x_i B2 + z_i B3 - y_i) / y_i)^2, x = (8/(3 pi)) omega phi_a,
+/// z = (3/4) omega^2 phi_a^2, over the amplitudes `amplitudes` (rad) with Ikeda values `beq`
+/// (N m s/rad), at `omega` (rad/s). `cubic` false keeps B3 = 0.
+///
+/// Non-negative least squares by enumeration: the solution is the unconstrained least-squares
+/// solution on the set of its positive coefficients (Lawson & Hanson 1974, ch. 23), so of the
+/// subsets of columns whose unconstrained solution is non-negative the one with the smallest
+/// residual is the optimum. Each subset is solved by SVD of the weighted, column-scaled design
+/// matrix. Subsets are tried in a fixed order and a tie keeps the first: deterministic.
+pub fn fit_curve(amplitudes: &[f64], beq: &[f64], omega: f64, cubic: bool) -> [f64; 3] {
+    use nalgebra::{DMatrix, DVector};
+    let columns = |a: f64| {
+        [
+            1.0,
+            QUADRATIC_TO_LINEAR * omega * a,
+            cubic_to_linear(omega, a),
+        ]
+    };
+    let n_cols = if cubic { 3 } else { 2 };
+    let weight = |y: f64| if y != 0.0 { 1.0 / y.abs() } else { 1.0 };
+    let residual = |c: &[f64; 3]| -> f64 {
+        amplitudes
+            .iter()
+            .zip(beq)
+            .map(|(&a, &y)| {
+                let col = columns(a);
+                let model = c[0] * col[0] + c[1] * col[1] + c[2] * col[2];
+                ((model - y) * weight(y)).powi(2)
+            })
+            .sum()
+    };
+    let mut best = ([0.0; 3], residual(&[0.0; 3]));
+    for mask in 1u32..(1 << n_cols) {
+        let used: Vec<usize> = (0..n_cols).filter(|j| mask & (1 << j) != 0).collect();
+        let mut a = DMatrix::<f64>::zeros(amplitudes.len(), used.len());
+        let mut b = DVector::<f64>::zeros(amplitudes.len());
+        for (i, (&amp, &y)) in amplitudes.iter().zip(beq).enumerate() {
+            let col = columns(amp);
+            for (k, &j) in used.iter().enumerate() {
+                a[(i, k)] = col[j] * weight(y);
+            }
+            b[i] = y * weight(y);
+        }
+        // Column scaling: each column to unit norm, so the SVD sees a well-scaled matrix.
+        let norms: Vec<f64> = (0..used.len()).map(|k| a.column(k).norm()).collect();
+        if norms.iter().any(|&s| !(s > 0.0 && s.is_finite())) {
+            continue;
+        }
+        for (k, &s) in norms.iter().enumerate() {
+            a.column_mut(k).scale_mut(1.0 / s);
+        }
+        let Ok(x) = a.svd(true, true).solve(&b, 0.0) else {
+            continue;
+        };
+        let mut c = [0.0; 3];
+        for (k, &j) in used.iter().enumerate() {
+            c[j] = x[k] / norms[k];
+        }
+        if c.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
+            continue;
+        }
+        let r = residual(&c);
+        if r < best.1 {
+            best = (c, r);
+        }
+    }
+    best.0
+}
+
+/// Equivalent linear damping B1 + (8/(3 pi)) omega phi_a B2 + (3/4) omega^2 phi_a^2 B3
+/// (N m s/rad) of the roll equation's damping at frequency `omega` (rad/s) and amplitude
+/// `amplitude` (rad); B3 = 0 contributes nothing (not even rounding).
+pub fn equivalent_cubic(b: [f64; 3], omega: f64, amplitude: f64) -> f64 {
+    let two = equivalent_linear(b[0], b[1], omega, amplitude);
+    if b[2] == 0.0 {
+        two
+    } else {
+        two + cubic_to_linear(omega, amplitude) * b[2]
+    }
+}
+
+/// How far a damping model B1, B2, B3 is from simplified Ikeda over `range` (rad).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct FitError {
+    /// Largest |model - Ikeda| / |Ikeda| over the range, % (`None` in JSON if not finite: Ikeda
+    /// is zero somewhere in the range).
+    #[serde(rename = "max_error_pct")]
+    pub max_pct: f64,
+    /// The amplitude of that largest error, deg.
+    #[serde(rename = "at_deg")]
+    pub at_deg: f64,
+    /// The range the error was measured over, deg.
+    #[serde(rename = "range_deg")]
+    pub range_deg: [f64; 2],
+    /// Whether Ikeda's B_eq is zero or negative somewhere in the range (an extrapolated
+    /// regression; relative errors then mean little).
+    pub ikeda_not_positive: bool,
+}
+
+/// The largest relative error of the damping `b` = [B1, B2, B3] against simplified Ikeda at
+/// [`ERROR_POINTS`] amplitudes evenly over `range` (rad), at `omega`.
+pub fn fit_error(hull: &IkedaHull, b: [f64; 3], omega: f64, range: [f64; 2]) -> FitError {
+    let mut out = FitError {
+        max_pct: 0.0,
+        at_deg: range[0].to_degrees(),
+        range_deg: [range[0].to_degrees(), range[1].to_degrees()],
+        ikeda_not_positive: false,
+    };
+    for a in spread(range, ERROR_POINTS) {
+        let y = damping(hull, a, omega).dimensional.total();
+        out.ikeda_not_positive |= !(y > 0.0);
+        let e = 100.0 * ((equivalent_cubic(b, omega, a) - y) / y).abs();
+        // NaN (y = 0 with a zero model) counts as infinite.
+        let e = if e.is_nan() { f64::INFINITY } else { e };
+        if e > out.max_pct {
+            out.max_pct = e;
+            out.at_deg = a.to_degrees();
+        }
+    }
+    out
+}
+
+/// B1, B2 and, where needed, B3 by the relative least squares of [`fit_curve`] against Ikeda's
+/// equivalent linear damping at [`FIT_POINTS`] amplitudes over [`fit_range`]`(largest)`, i.e.
+/// 5 deg to `largest` (rad; the basin explores rolls up to about 0.8 phi_v), all at `omega`.
+/// First B1 + B2 alone; if they leave a relative error above [`EXACT_TWO_TERM`], B3 is
+/// fitted with them. All three are non-negative (non-negative least squares, not clamping).
+/// `reference` (rad) is the amplitude whose components are reported beside half of it.
 pub fn split_fit(hull: &IkedaHull, largest: f64, reference: f64, omega: f64) -> DampingSplit {
-    let first = FIT_FIRST_AMPLITUDE_DEG.to_radians().min(largest / 2.0);
-    let amplitudes: Vec<f64> = (0..FIT_POINTS)
-        .map(|k| first + (largest - first) * k as f64 / (FIT_POINTS - 1) as f64)
-        .collect();
+    let range = fit_range(largest);
+    let amplitudes = spread(range, FIT_POINTS);
     let beq: Vec<f64> = amplitudes
         .iter()
         .map(|&a| damping(hull, a, omega).dimensional.total())
         .collect();
-    // Columns 1 and x = (8/(3 pi)) omega phi_a; normal equations of a 2 x 2 system, summed in
-    // a fixed order.
-    let x: Vec<f64> = amplitudes
-        .iter()
-        .map(|&a| QUADRATIC_TO_LINEAR * omega * a)
-        .collect();
-    let n = x.len() as f64;
-    let (sx, sxx) = x.iter().fold((0.0, 0.0), |(s, ss), &v| (s + v, ss + v * v));
-    let (sy, sxy) = x
+    let two = fit_curve(&amplitudes, &beq, omega, false);
+    let two_error = amplitudes
         .iter()
         .zip(&beq)
-        .fold((0.0, 0.0), |(s, sp), (&v, &y)| (s + y, sp + v * y));
-    let det = n * sxx - sx * sx;
-    let mut b2 = (n * sxy - sx * sy) / det;
-    let mut b1 = (sy - b2 * sx) / n;
+        .map(|(&a, &y)| ((equivalent_cubic(two, omega, a) - y) / y).abs())
+        .fold(
+            0.0,
+            |m: f64, e| if e.is_nan() { f64::INFINITY } else { m.max(e) },
+        );
+    let cubic = two_error > EXACT_TWO_TERM;
+    let [b1, b2, b3] = if cubic {
+        fit_curve(&amplitudes, &beq, omega, true)
+    } else {
+        two
+    };
     let mut warnings = Vec::new();
-    let range = format!(
+    let range_text = format!(
         "{:.1} to {:.1} deg",
-        first.to_degrees(),
-        largest.to_degrees()
+        range[0].to_degrees(),
+        range[1].to_degrees()
     );
-    if b2 < 0.0 {
-        b2 = 0.0;
-        b1 = sy / n;
+    if let Some(y) = beq.iter().find(|y| !(**y > 0.0)) {
         warnings.push(format!(
-            "ikeda fit: B_eq falls with amplitude over {range}; B2 set to 0 and B1 = mean B_eq = {b1:.6e} N m s/rad"
-        ));
-    } else if b1 < 0.0 {
-        b1 = 0.0;
-        b2 = sxy / sxx;
-        warnings.push(format!(
-            "ikeda fit: B_eq grows faster than linearly over {range}; B1 set to 0 and B2 = {b2:.6e} N m s^2/rad^2 fitted alone"
+            "ikeda fit: the simplified Ikeda B_eq is not positive ({y:.6e} N m s/rad) within {range_text}: the regressions are extrapolated beyond their use; the fit keeps every coefficient >= 0"
         ));
     }
     let equivalent_curve = amplitudes
         .iter()
-        .zip(&x)
         .zip(&beq)
-        .map(|((&a, &xv), &y)| EquivalentPoint {
+        .map(|(&a, &y)| EquivalentPoint {
             amplitude_deg: a.to_degrees(),
             ikeda_n_m_s_rad: y,
-            fit_n_m_s_rad: b1 + b2 * xv,
+            fit_n_m_s_rad: equivalent_cubic([b1, b2, b3], omega, a),
         })
         .collect();
+    let terms = if cubic {
+        "B_eq = B1 + (8/(3 pi)) omega phi_a B2 + (3/4) omega^2 phi_a^2 B3 (B1 + B2 alone left a relative error above 1e-6)"
+    } else {
+        "B_eq = B1 + (8/(3 pi)) omega phi_a B2 (exact to 1e-6, so B3 = 0)"
+    };
     DampingSplit {
         b1,
         b2,
+        b3,
         at_half: damping(hull, reference / 2.0, omega),
         at_full: damping(hull, reference, omega),
         note: format!(
-            "B1, B2 by least squares of B_eq = B1 + (8/(3 pi)) omega phi_a B2 against simplified Ikeda at {FIT_POINTS} amplitudes from {range} (up to 0.8 phi_v, the rolls the basin explores), omega = {omega:.6} rad/s"
+            "non-negative least squares of relative error, {terms}, against simplified Ikeda at {FIT_POINTS} amplitudes from {range_text} (up to 0.8 phi_v, the rolls the basin explores), omega = {omega:.6} rad/s"
         ),
         warnings,
         equivalent_curve,
@@ -441,6 +598,7 @@ pub fn split(hull: &IkedaHull, amplitude: f64, omega: f64) -> DampingSplit {
     DampingSplit {
         b1,
         b2,
+        b3: 0.0,
         at_half,
         at_full,
         note,
@@ -1036,6 +1194,129 @@ mod tests {
             s.warnings.iter().any(|w| w.contains("B1 set to 0")),
             "{:?}",
             s.warnings
+        );
+    }
+
+    #[test]
+    fn fit_recovers_an_exactly_representable_curve() {
+        // If B_eq(phi_a) = a + b phi_a exactly, i.e. B1 = a and B2 = b / ((8/(3 pi)) omega), the
+        // relative least squares reproduces it: a and b to 1e-9 relative, B3 = 0 (the two-term
+        // fit). With a cubic part c phi_a^2, B3 = c / ((3/4) omega^2), the three-term fit
+        // recovers all three to 1e-9. Values of a 45 m coaster's size.
+        let omega = 0.76432;
+        let amplitudes = spread(fit_range(0.8 * 1.286), FIT_POINTS);
+        let (a, b, c) = (1.2e5, 4.1e6, 3.3e6);
+        let line: Vec<f64> = amplitudes.iter().map(|&p| a + b * p).collect();
+        let [b1, b2, b3] = fit_curve(&amplitudes, &line, omega, false);
+        assert_rel(b1, a, 1e-9, "a");
+        assert_rel(b2 * QUADRATIC_TO_LINEAR * omega, b, 1e-9, "b");
+        assert_eq!(b3, 0.0);
+        let [b1, b2, b3] = fit_curve(&amplitudes, &line, omega, true);
+        assert_rel(b1, a, 1e-9, "a (three-term)");
+        assert_rel(b2 * QUADRATIC_TO_LINEAR * omega, b, 1e-9, "b (three-term)");
+        assert!(b3.abs() <= 1e-9 * c, "B3 of a straight line: {b3}");
+        let curve: Vec<f64> = amplitudes.iter().map(|&p| a + b * p + c * p * p).collect();
+        let [b1, b2, b3] = fit_curve(&amplitudes, &curve, omega, true);
+        assert_rel(b1, a, 1e-9, "a (cubic)");
+        assert_rel(b2 * QUADRATIC_TO_LINEAR * omega, b, 1e-9, "b (cubic)");
+        assert_rel(b3 * 0.75 * omega * omega, c, 1e-9, "c (cubic)");
+    }
+
+    #[test]
+    fn fit_is_non_negative_least_squares_not_clamping() {
+        // B_eq = 5e5 - 2e5 phi_a (falling: the unconstrained B2 would be negative). Non-negative
+        // least squares of relative error over B1 alone gives the weighted mean
+        // B1 = sum(1/y) / sum(1/y^2), not the mean of B_eq, and B2 = B3 = 0.
+        let omega = 0.8;
+        let amplitudes = spread([0.1, 0.9], FIT_POINTS);
+        let y: Vec<f64> = amplitudes.iter().map(|&p| 5e5 - 2e5 * p).collect();
+        let [b1, b2, b3] = fit_curve(&amplitudes, &y, omega, true);
+        assert_eq!((b2, b3), (0.0, 0.0));
+        let expected =
+            y.iter().map(|v| 1.0 / v).sum::<f64>() / y.iter().map(|v| 1.0 / (v * v)).sum::<f64>();
+        assert_rel(b1, expected, 1e-12, "B1");
+        // A curve that would need a negative B1 (B_eq = 2e6 phi_a^2 + 1e6 phi_a - 1e4, rising
+        // steeply from near zero): every coefficient stays >= 0.
+        let amplitudes = spread([0.09, 1.0], FIT_POINTS);
+        let y: Vec<f64> = amplitudes
+            .iter()
+            .map(|&p| 2e6 * p * p + 1e6 * p - 1e4)
+            .collect();
+        let c = fit_curve(&amplitudes, &y, omega, true);
+        assert!(c.iter().all(|v| *v >= 0.0), "{c:?}");
+    }
+
+    #[test]
+    fn fit_without_bilge_keels_is_exactly_two_terms() {
+        // Without bilge keels friction and wave do not depend on the amplitude and the eddy
+        // term is proportional to it (reference "Eddy"): B_eq is exactly B1 + B2, so the fit
+        // gives B1 = B_F + B_W, B2 = rho Lpp d^4 CR / 2 (1e-9) and B3 = 0 exactly, with an error
+        // of rounding size.
+        let hull = check_hull(false);
+        let omega = omega_for(50.0, 0.6);
+        let s = split_fit(&hull, 40f64.to_radians(), 10f64.to_radians(), omega);
+        let d = s.at_full.dimensional;
+        assert_rel(s.b1, d.friction + d.wave, 1e-9, "B1");
+        let b2_e = 1025.0 * 300.0 * 12.5f64.powi(4) * 0.931348256575 / 2.0;
+        assert_rel(s.b2, b2_e, 1e-9, "B2");
+        assert_eq!(s.b3, 0.0);
+        let e = fit_error(
+            &hull,
+            [s.b1, s.b2, s.b3],
+            omega,
+            fit_range(40f64.to_radians()),
+        );
+        assert!(e.max_pct < 1e-7, "{e:?}");
+        assert!(!e.ikeda_not_positive);
+    }
+
+    #[test]
+    fn fit_with_bilge_keels_needs_and_gets_the_cubic_term() {
+        // The check hull with its bilge keels (lBK/Lpp 0.2, bBK/B 0.025) fitted from 5 to 50
+        // deg: B_BK grows faster than linearly (FBK2 = 0.00255 phi^2 + ...), B3 > 0, and the
+        // fit is within 10 % of Ikeda everywhere on the range (measured 3.31 %, at 50 deg).
+        let hull = check_hull(true);
+        let omega = omega_for(50.0, 0.6);
+        let s = split_fit(&hull, 50f64.to_radians(), 10f64.to_radians(), omega);
+        assert!(
+            s.b1 >= 0.0 && s.b2 >= 0.0 && s.b3 > 0.0,
+            "{} {} {}",
+            s.b1,
+            s.b2,
+            s.b3
+        );
+        let e = fit_error(
+            &hull,
+            [s.b1, s.b2, s.b3],
+            omega,
+            fit_range(50f64.to_radians()),
+        );
+        assert!(e.max_pct < 10.0, "{e:?}");
+        // The curve reported is the model's: B1 + x B2 + z B3 at each amplitude.
+        for p in &s.equivalent_curve {
+            let a = p.amplitude_deg.to_radians();
+            assert_rel(
+                p.fit_n_m_s_rad,
+                s.b1 + QUADRATIC_TO_LINEAR * omega * a * s.b2 + cubic_to_linear(omega, a) * s.b3,
+                1e-15,
+                "curve",
+            );
+        }
+    }
+
+    #[test]
+    fn equivalent_cubic_leaves_b3_zero_out_of_the_arithmetic() {
+        // B3 = 0 gives bit for bit the two-term value; B3 > 0 adds (3/4) omega^2 phi_a^2 B3.
+        let (b1, b2, w, a) = (1.0e5 / 3.0, 7.7e5, 0.7, 0.31);
+        assert_eq!(
+            equivalent_cubic([b1, b2, 0.0], w, a).to_bits(),
+            equivalent_linear(b1, b2, w, a).to_bits()
+        );
+        assert_rel(
+            equivalent_cubic([b1, b2, 2.0e6], w, a) - equivalent_linear(b1, b2, w, a),
+            0.75 * w * w * a * a * 2.0e6,
+            1e-9,
+            "cubic share",
         );
     }
 

@@ -3,12 +3,13 @@
 //! manifolds of the capsize saddles at +-phi_v first touch and fractal erosion of the safe basin
 //! begins (Guckenheimer & Holmes 1983; for ship roll Kan & Taguchi, Jiang, Troesch & Shaw 1996).
 //!
-//! For `I phi'' + B1 phi' + B2 phi'|phi'| + W GZ(phi) = M0 cos(omega t)` with any odd GZ
+//! For `I phi'' + B1 phi' + B2 phi'|phi'| + B3 phi'^3 + W GZ(phi) = M0 cos(omega t)` with any odd GZ
 //! polynomial, along the undamped, unforced heteroclinic orbit phi0(t) from -phi_v to phi_v:
 //!
 //! ```text
-//! M0c(omega) = (B1 I1 + B2 I3) / J(omega)
+//! M0c(omega) = (B1 I1 + B2 I3 + B3 I4) / J(omega)
 //! I1 = int phi0'^2 dt = 2 int_0^phi_v v dphi,   I3 = int |phi0'|^3 dt = 2 int_0^phi_v v^2 dphi
+//! I4 = int phi0'^4 dt = 2 int_0^phi_v v^3 dphi
 //! J  = int phi0'(t) cos(omega t) dt = 2 int_0^phi_v cos(omega t(phi)) dphi
 //! v(phi) = sqrt(2 (V(phi_v) - V(phi)) / I),  V' = W GZ,  t(phi) = int_0^phi dphi / v
 //! ```
@@ -94,6 +95,9 @@ pub struct Separatrix {
     /// I3 = int |phi0'|^3 dt, rad^3/s^2.
     #[serde(rename = "i3_rad3_s2")]
     pub i3: f64,
+    /// I4 = int phi0'^4 dt, rad^4/s^3 (the cubic damping's integral).
+    #[serde(rename = "i4_rad4_s3")]
+    pub i4: f64,
     /// Quadrature nodes in s: (t(s), weight * 2 phi_v exp(-s)), so J(omega) = sum w cos(omega t).
     #[serde(skip)]
     j_nodes: Vec<(f64, f64)>,
@@ -137,18 +141,21 @@ impl Separatrix {
         };
         let rule = gauss_legendre(GAUSS_NODES);
 
-        // I1 = 2 int_0^phi_v v ddelta, I3 = 2 int_0^phi_v v^2 ddelta.
-        let (mut i1, mut i3) = (0.0, 0.0);
+        // I1 = 2 int_0^phi_v v ddelta, I3 = 2 int_0^phi_v v^2 ddelta, I4 = 2 int v^3 ddelta.
+        let (mut i1, mut i3, mut i4) = (0.0, 0.0, 0.0);
         for (delta, w) in composite(0.0, phi_v, DELTA_PANELS, &rule) {
             let pv = p(delta);
             if pv <= 0.0 {
                 return None;
             }
+            let v = delta * (scale * pv).sqrt();
             i1 += w * delta * (scale * pv).sqrt();
             i3 += w * delta * delta * scale * pv;
+            i4 += w * v * v * v;
         }
         i1 *= 2.0;
         i3 *= 2.0;
+        i4 *= 2.0;
 
         // t(s) = int_0^s delta/v ds' with delta/v = 1/sqrt(scale p(delta)), delta = phi_v e^-s.
         let dtds = |s: f64| {
@@ -178,6 +185,7 @@ impl Separatrix {
             lambda: (weight * a[1] / inertia).sqrt(),
             i1,
             i3,
+            i4,
             j_nodes,
         })
     }
@@ -191,11 +199,13 @@ impl Separatrix {
             .sum()
     }
 
-    /// Melnikov onset moment M0c = (B1 I1 + B2 I3) / J(omega), N m; `None` where J <= 0 (no
-    /// first-order tangency at that frequency).
-    pub fn onset_moment(&self, b1: f64, b2: f64, omega: f64) -> Option<f64> {
+    /// Melnikov onset moment M0c = (B1 I1 + B2 I3 + B3 I4) / J(omega), N m; `None` where
+    /// J <= 0 (no first-order tangency at that frequency). B3 = 0 adds nothing, not even rounding.
+    pub fn onset_moment(&self, b1: f64, b2: f64, b3: f64, omega: f64) -> Option<f64> {
         let j = self.j(omega);
-        (j > 0.0).then(|| (b1 * self.i1 + b2 * self.i3) / j)
+        let work = b1 * self.i1 + b2 * self.i3;
+        let work = if b3 == 0.0 { work } else { work + b3 * self.i4 };
+        (j > 0.0).then(|| work / j)
     }
 }
 
@@ -218,7 +228,7 @@ pub struct Onset {
     pub separatrix: Separatrix,
 }
 
-/// The onset of the roll equation `inertia phi'' + b1 phi' + b2 phi'|phi'| + weight GZ = M0 cos(omega t)`
+/// The onset of the roll equation `inertia phi'' + b1 phi' + b2 phi'|phi'| + b3 phi'^3 + weight GZ = M0 cos(omega t)`
 /// at `omega`, with the wave height that gives M0c for an excitation of `moment_per_height` N m
 /// per metre of wave height. `None` when the GZ curve has no hyperbolic saddle at phi_v.
 pub fn onset(
@@ -226,13 +236,12 @@ pub fn onset(
     weight: f64,
     gz: &OddPolynomial,
     phi_v: f64,
-    b1: f64,
-    b2: f64,
+    [b1, b2, b3]: [f64; 3],
     omega: f64,
     moment_per_height: f64,
 ) -> Option<Onset> {
     let separatrix = Separatrix::new(inertia, weight, gz, phi_v)?;
-    let moment = separatrix.onset_moment(b1, b2, omega);
+    let moment = separatrix.onset_moment(b1, b2, b3, omega);
     Some(Onset {
         omega,
         j: separatrix.j(omega),
@@ -295,13 +304,16 @@ mod tests {
             let rel = |a: f64, b: f64| ((a - b) / b).abs();
             assert!(rel(s.i1, 2.0 * SQRT_2 / 3.0 * phi_v * phi_v * w0) < 1e-6);
             assert!(rel(s.i3, 8.0 / 15.0 * phi_v.powi(3) * w0 * w0) < 1e-6);
+            // I4 = 2 int_0^phi_v v^3 dphi with v = w0 (phi_v^2 - phi^2) / (sqrt 2 phi_v):
+            // (8 sqrt(2) / 35) w0^3 phi_v^4 (int_0^1 (1 - x^2)^3 dx = 16/35).
+            assert!(rel(s.i4, 8.0 * 2f64.sqrt() / 35.0 * phi_v.powi(4) * w0.powi(3)) < 1e-6);
             assert!(rel(s.lambda, SQRT_2 * w0) < 1e-6);
             for ratio in [0.3, 0.6, 0.8, 1.0, 1.2, 1.4, 2.0] {
                 let w = ratio * w0;
                 let j = PI * SQRT_2 * ratio * phi_v / (PI * ratio / SQRT_2).sinh();
                 assert!(rel(s.j(w), j) < 1e-6, "J at {ratio}: {} vs {j}", s.j(w));
                 let (b1, b2) = (0.05 * inertia * w0, 0.1 * inertia);
-                let m = s.onset_moment(b1, b2, w).unwrap();
+                let m = s.onset_moment(b1, b2, 0.0, w).unwrap();
                 let closed = cubic_onset_moment(inertia, weight, c1, c3, b1, b2, w);
                 assert!(rel(m, closed) < 1e-6, "M0c at {ratio}: {m} vs {closed}");
             }
@@ -384,7 +396,7 @@ mod tests {
     #[test]
     fn onset_height_divides_by_the_excitation_per_metre() {
         let gz = OddPolynomial::new(vec![0.9, -1.6]);
-        let o = onset(3.0, 20.0, &gz, 0.75, 0.35, 0.8, 0.8, 0.5).unwrap();
+        let o = onset(3.0, 20.0, &gz, 0.75, [0.35, 0.8, 0.0], 0.8, 0.5).unwrap();
         assert!((o.moment.unwrap() - 1.11525818464).abs() < 1e-6);
         assert!((o.height.unwrap() - 2.0 * 1.11525818464).abs() < 2e-6);
     }

@@ -94,6 +94,15 @@ pub struct DampingModel {
     pub b1: Sourced,
     /// B2, N m s^2/rad^2.
     pub b2: Sourced,
+    /// B3, N m s^3/rad^3 (cubic damping B3 phi'^3; 0 unless the Ikeda fit needs it or the ship
+    /// file gives `roll.cubic_damping`).
+    pub b3: Sourced,
+    /// Largest relative error (%) of B_eq = B1 + (8/(3 pi)) omega phi_a B2 + (3/4) omega^2
+    /// phi_a^2 B3 against simplified Ikeda over 5 deg to 0.8 phi_v at the real ship's omega_n
+    /// (`None` when no coefficient comes from Ikeda; `null` if Ikeda's B_eq is 0 there).
+    pub fit_max_error_pct: Option<f64>,
+    /// Where that error was measured and where it is largest.
+    pub fit_error: Option<ikeda::FitError>,
     /// Reference roll amplitude of the two-amplitude split, rad.
     #[serde(rename = "reference_amplitude_rad")]
     pub reference_amplitude: f64,
@@ -475,6 +484,7 @@ impl RollModel {
             inertia: self.inertia.value,
             b1: self.damping.b1.value,
             b2: self.damping.b2.value,
+            b3: self.damping.b3.value,
             weight: self.weight,
             gz: restoring.gz.polynomial.clone(),
             phi_v: restoring.gz.phi_v,
@@ -651,7 +661,7 @@ impl RollModel {
         if let Some(split) = d.ikeda.as_ref().filter(|s| !s.equivalent_curve.is_empty()) {
             let _ = writeln!(
                 s,
-                "  B_eq(phi_a) [N m s/rad]: simplified Ikeda against the fitted B1 + (8/(3 pi)) omega phi_a B2"
+                "  B_eq(phi_a) [N m s/rad]: simplified Ikeda against the fitted B1 + (8/(3 pi)) omega phi_a B2 + (3/4) omega^2 phi_a^2 B3"
             );
             for p in &split.equivalent_curve {
                 let _ = writeln!(
@@ -674,6 +684,35 @@ impl RollModel {
             "  B2                      {:>14.5e} N m s^2/rad^2   {}",
             d.b2.value, d.b2.source
         );
+        let _ = writeln!(
+            s,
+            "  B3                      {:>14.5e} N m s^3/rad^3   {}",
+            d.b3.value, d.b3.source
+        );
+        match &d.fit_error {
+            Some(e) => {
+                let _ = writeln!(
+                    s,
+                    "  fit max error           {:>14.2} %   largest |B_eq(fit) - B_eq(Ikeda)| / B_eq(Ikeda) over {:.1} to {:.1} deg (5 deg to 0.8 phi_v), at {:.1} deg{}",
+                    e.max_pct,
+                    e.range_deg[0],
+                    e.range_deg[1],
+                    e.at_deg,
+                    if e.max_pct > ikeda::FIT_WARNING_PCT {
+                        " (above 15 %: see the warnings)"
+                    } else {
+                        ""
+                    }
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    s,
+                    "  fit max error           {:>14}     no coefficient from Ikeda (all given or measured)",
+                    "-"
+                );
+            }
+        }
         let _ = writeln!(
             s,
             "  B_eq at {:.1} deg        {:>14.5e} N m s/rad   damping ratio {:.4} (IMO minimum ship at its omega_n: {:.4})",
@@ -1038,13 +1077,70 @@ fn resolve_damping(
             "given in the ship file (B1 and B2)".to_string()
         };
     }
-    let equivalent_linear = ikeda::equivalent_linear(b1.value, b2.value, omega_n, amplitude);
+    // B3: given, or the fit's where Ikeda supplies the damping, else 0 (a file that gives B1
+    // and B2, or a measured damping ratio, describes a linear-plus-quadratic damping).
+    let b3 = match (ship.roll.cubic_damping, &split) {
+        (Some(v), _) => Sourced::new(
+            v,
+            "N m s^3/rad^3",
+            "given in the ship file (`roll.cubic_damping`)",
+        ),
+        (None, Some(s)) if !s.equivalent_curve.is_empty() => Sourced::new(
+            s.b3,
+            "N m s^3/rad^3",
+            format!("simplified Ikeda, {}", s.note),
+        ),
+        (None, Some(_)) => Sourced::new(
+            0.0,
+            "N m s^3/rad^3",
+            "0: the two-amplitude split (`roll.damping_amplitude_deg`) fits B1 and B2 only",
+        ),
+        (None, None) => Sourced::new(0.0, "N m s^3/rad^3", "0: `roll.cubic_damping` not given"),
+    };
+    let coefficients = [b1.value, b2.value, b3.value];
+    // The error of the damping the roll equation uses against Ikeda, wherever Ikeda supplies
+    // any of it, over the amplitudes the basin explores.
+    let fit_error = split.as_ref().map(|_| {
+        ikeda::fit_error(
+            &ikeda_hull(ship),
+            coefficients,
+            omega_n,
+            ikeda::fit_range(DAMPING_FIT_REACH * phi_v),
+        )
+    });
+    if let Some(e) = &fit_error
+        && !(e.max_pct <= ikeda::FIT_WARNING_PCT)
+    {
+        warnings.push(format!(
+            "damping fit: the roll equation's damping B1 + B2 + B3 differs from simplified Ikeda by up to {:.1} % (at {:.1} deg) over {:.1} to {:.1} deg (5 deg to 0.8 phi_v), above {} %; the basins follow the fit, not Ikeda{}",
+            e.max_pct,
+            e.at_deg,
+            e.range_deg[0],
+            e.range_deg[1],
+            ikeda::FIT_WARNING_PCT,
+            if ship.roll.damping_amplitude_given {
+                "; drop `roll.damping_amplitude_deg` for the least-squares fit over the whole range"
+            } else if ship.roll.linear_damping.is_some()
+                || ship.roll.quadratic_damping.is_some()
+                || ship.roll.cubic_damping.is_some()
+                || ship.roll.damping_ratio.is_some()
+            {
+                "; some coefficients are given in the ship file and the rest come from Ikeda"
+            } else {
+                ""
+            }
+        ));
+    }
+    let equivalent_linear = ikeda::equivalent_cubic(coefficients, omega_n, amplitude);
     Ok(DampingModel {
         damping_ratio: equivalent_linear / (2.0 * inertia.value * omega_n),
-        damping_ratio_imo: ikeda::equivalent_linear(b1.value, b2.value, omega_n_imo, amplitude)
+        damping_ratio_imo: ikeda::equivalent_cubic(coefficients, omega_n_imo, amplitude)
             / (2.0 * inertia.value * omega_n_imo),
+        fit_max_error_pct: fit_error.map(|e| e.max_pct),
+        fit_error,
         b1,
         b2,
+        b3,
         reference_amplitude: amplitude,
         frequency: omega_n,
         equivalent_linear,
@@ -1412,25 +1508,27 @@ heights_m = [0.0, 1.0]
     }
 
     #[test]
-    fn the_least_squares_split_follows_ikeda_over_the_explored_range() {
-        // Default: B1, B2 fitted to Ikeda's B_eq at 12 amplitudes from 2 deg to 0.8 phi_v.
+    fn the_least_squares_fit_follows_ikeda_over_the_explored_range() {
+        // Default: B1, B2 (and B3) fitted to Ikeda's B_eq at 12 amplitudes from 5 deg to
+        // 0.8 phi_v, relative errors weighted alike (docs/method.md 3.2).
         let m = RollModel::build(&ship("", "", "")).unwrap();
         let split = m.damping.ikeda.as_ref().unwrap();
         let curve = &split.equivalent_curve;
         assert_eq!(curve.len(), ikeda::FIT_POINTS);
-        assert!((curve[0].amplitude_deg - 2.0).abs() < 1e-12);
+        assert!((curve[0].amplitude_deg - 5.0).abs() < 1e-12);
         let reach = DAMPING_FIT_REACH * m.real.gz.phi_v.to_degrees();
         assert!((curve[curve.len() - 1].amplitude_deg - reach).abs() < 1e-9);
-        // The fit is the least-squares line in x = (8/(3 pi)) omega phi_a (neither coefficient
-        // clamped here): its residuals sum to zero (1e-6 of the largest B_eq) ...
         assert!(split.warnings.is_empty(), "{:?}", split.warnings);
-        let sum: f64 = curve
-            .iter()
-            .map(|p| p.fit_n_m_s_rad - p.ikeda_n_m_s_rad)
-            .sum();
-        let big = curve.iter().map(|p| p.ikeda_n_m_s_rad).fold(0.0, f64::max);
-        assert!(sum.abs() < 1e-6 * big, "{sum}");
-        // ... and over the amplitudes the basin explores it is closer to Ikeda than the
+        // The bilge keels make B_eq grow faster than linearly: B3 > 0, every coefficient >= 0.
+        let d = &m.damping;
+        assert!(d.b1.value >= 0.0 && d.b2.value >= 0.0 && d.b3.value > 0.0);
+        assert!(d.b3.source.contains("simplified Ikeda"), "{}", d.b3.source);
+        // The reported error is that of the model the equation uses, measured over the range.
+        let e = d.fit_error.unwrap();
+        assert_eq!(d.fit_max_error_pct, Some(e.max_pct));
+        assert!((e.range_deg[0] - 5.0).abs() < 1e-12 && (e.range_deg[1] - reach).abs() < 1e-9);
+        assert!(e.max_pct < 10.0, "{e:?}");
+        // Over the amplitudes the basin explores the fit is closer to Ikeda than the
         // two-amplitude split at 5 and 10 deg (the reason for the fit).
         let two = RollModel::build(&ship("", "damping_amplitude_deg = 10.0", "")).unwrap();
         assert!(
@@ -1442,22 +1540,138 @@ heights_m = [0.0, 1.0]
                 .is_empty()
         );
         assert!(two.damping.b1.source.contains("two-amplitude"));
-        let omega = m.damping.frequency;
-        let sq = |b1: f64, b2: f64| -> f64 {
-            curve
-                .iter()
-                .map(|p| {
-                    let a = p.amplitude_deg.to_radians();
-                    (ikeda::equivalent_linear(b1, b2, omega, a) - p.ikeda_n_m_s_rad).powi(2)
-                })
-                .sum()
-        };
-        let fit = sq(m.damping.b1.value, m.damping.b2.value);
-        let old = sq(two.damping.b1.value, two.damping.b2.value);
+        assert_eq!(two.damping.b3.value, 0.0);
+        let two_error = two.damping.fit_max_error_pct.unwrap();
+        assert!(e.max_pct < two_error, "{} vs {two_error}", e.max_pct);
+    }
+
+    /// The fit error of every damping model capsize derives from Ikeda for `path` (relative to
+    /// the crate root), or `None` when the file gives the damping.
+    fn fit_error_of(path: &str) -> Option<f64> {
+        let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
+        let ship = crate::ship::load(&file).unwrap();
+        let m = RollModel::build(&ship).unwrap();
         assert!(
-            fit < old,
-            "least squares {fit:e} against two-amplitude {old:e}"
+            !m.warnings.iter().any(|w| w.starts_with("damping fit")),
+            "{path}: {:?}",
+            m.warnings
         );
+        m.damping.fit_max_error_pct
+    }
+
+    #[test]
+    fn every_shipped_ship_and_the_trawler_fit_ikeda_within_10_pct() {
+        // Issue 22: the damping model follows simplified Ikeda within 10 % over 5 deg to
+        // 0.8 phi_v. Measured (this fit): coaster45 3.67 %, coaster52 0.00 % (no bilge keels:
+        // Ikeda's B_eq is exactly B1 + B2), the 36 m trawler 1.35 %; the former fit (absolute
+        // least squares from 2 deg, B1 clamped to 0) gave 12.6 % and 14.7 % over the same range.
+        // box_barge and imo3_exact give B1 and B2 in the file: no fit, no error.
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("ships");
+        let mut names: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".toml"))
+            .collect();
+        names.sort();
+        assert!(names.len() >= 5, "{names:?}");
+        for name in &names {
+            let error = fit_error_of(&format!("ships/{name}"));
+            match name.as_str() {
+                "box_barge.toml" | "imo3_exact.toml" => assert_eq!(error, None, "{name}"),
+                _ => assert!(error.unwrap() <= 10.0, "{name}: {error:?} %"),
+            }
+        }
+        let trawler = fit_error_of("tests/data/trawler36.toml").unwrap();
+        assert!(trawler <= 10.0, "trawler: {trawler} %");
+        // B3 is needed there: the best two-term model, minimax in relative error, is 10.8 % off
+        // (measured), so B1 + B2 alone cannot meet 10 %.
+        let ship = crate::ship::load(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/trawler36.toml"),
+        )
+        .unwrap();
+        let m = RollModel::build(&ship).unwrap();
+        assert!(m.damping.b3.value > 0.0);
+        let two = ikeda::fit_curve(
+            &m.damping
+                .ikeda
+                .as_ref()
+                .unwrap()
+                .equivalent_curve
+                .iter()
+                .map(|p| p.amplitude_deg.to_radians())
+                .collect::<Vec<_>>(),
+            &m.damping
+                .ikeda
+                .as_ref()
+                .unwrap()
+                .equivalent_curve
+                .iter()
+                .map(|p| p.ikeda_n_m_s_rad)
+                .collect::<Vec<_>>(),
+            m.damping.frequency,
+            false,
+        );
+        let e2 = ikeda::fit_error(
+            &ikeda_hull(&ship),
+            two,
+            m.damping.frequency,
+            ikeda::fit_range(DAMPING_FIT_REACH * m.real.gz.phi_v),
+        );
+        assert!(e2.max_pct > 10.0, "two-term {e2:?}");
+    }
+
+    #[test]
+    fn a_damping_far_from_ikeda_is_warned_beside_the_verdicts() {
+        // The trawler with the two-amplitude split at 5 and 10 deg (`roll.damping_amplitude_deg`):
+        // the line through those two points, extrapolated to 0.8 phi_v = 62.9 deg, is about
+        // 31 % below Ikeda there (measured 30.9 %) (B_eq grows faster than linearly with bilge keels), above the
+        // 15 % of the warning.
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/trawler36.toml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let text = format!("{text}\n[roll]\ndamping_amplitude_deg = 10.0\n");
+        let ship = crate::ship::parse_str(&text, "trawler.toml").unwrap();
+        let m = RollModel::build(&ship).unwrap();
+        let e = m.damping.fit_error.unwrap();
+        assert!(e.max_pct > ikeda::FIT_WARNING_PCT, "{e:?}");
+        let w: Vec<&String> = m
+            .warnings
+            .iter()
+            .filter(|w| w.starts_with("damping fit"))
+            .collect();
+        assert_eq!(w.len(), 1, "{:?}", m.warnings);
+        assert!(w[0].contains("above 15 %"), "{}", w[0]);
+        assert!(w[0].contains("`roll.damping_amplitude_deg`"), "{}", w[0]);
+        assert!(m.to_text(&ship).contains("above 15 %: see the warnings"));
+    }
+
+    #[test]
+    fn a_file_with_b1_and_b2_keeps_its_damping_and_may_add_b3() {
+        // Ship files that give B1 and B2 are unchanged: B3 = 0, no Ikeda, no fit error.
+        let m = RollModel::build(&ship(
+            "",
+            "linear_damping = 3.0e5\nquadratic_damping = 7.0e5",
+            "",
+        ))
+        .unwrap();
+        assert_eq!(m.damping.b3.value, 0.0);
+        assert!(m.damping.ikeda.is_none() && m.damping.fit_max_error_pct.is_none());
+        assert_eq!(m.equation(Which::Real, 1.0).b3, 0.0);
+        // `roll.cubic_damping` is taken as given and reaches the equation.
+        let c = RollModel::build(&ship(
+            "",
+            "linear_damping = 3.0e5\nquadratic_damping = 7.0e5\ncubic_damping = 2.0e6",
+            "",
+        ))
+        .unwrap();
+        assert_eq!(c.damping.b3.value, 2.0e6);
+        assert!(c.damping.b3.source.contains("`roll.cubic_damping`"));
+        assert_eq!(c.equation(Which::Real, 1.0).b3, 2.0e6);
+        // B_eq at the reference amplitude includes (3/4) omega^2 phi_a^2 B3.
+        let w = c.damping.frequency;
+        let a = c.damping.reference_amplitude;
+        let expected = 3.0e5 + 8.0 / (3.0 * PI) * w * a * 7.0e5 + 0.75 * w * w * a * a * 2.0e6;
+        assert!((c.damping.equivalent_linear - expected).abs() < 1e-9 * expected);
     }
 
     #[test]

@@ -173,6 +173,7 @@ pub fn linear_roll(model: &RollModel, which: Which) -> (LinearRoll, f64) {
             inertia: model.inertia.value,
             b1: model.damping.b1.value,
             b2: model.damping.b2.value,
+            b3: model.damping.b3.value,
             stiffness: model.weight * r.gz.polynomial.coefficients[0],
         },
         r.gz.phi_v,

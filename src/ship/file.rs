@@ -162,6 +162,8 @@ pub struct RollFile {
     pub linear_damping: Option<f64>,
     /// `quadratic_damping`: B2, N m s^2/rad^2.
     pub quadratic_damping: Option<f64>,
+    /// `cubic_damping`: B3, N m s^3/rad^3 (optional; 0 when B1 and B2 are given without it).
+    pub cubic_damping: Option<f64>,
     /// `damping_amplitude_deg`: reference amplitude for the Ikeda split, deg.
     pub damping_amplitude_deg: Option<f64>,
     /// `natural_period_s`: measured natural roll period at the lever's reference KG, s.
@@ -377,6 +379,7 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
                 ("inertia_kg_m2", N),
                 ("linear_damping", N),
                 ("quadratic_damping", N),
+                ("cubic_damping", N),
                 ("damping_amplitude_deg", N),
                 ("natural_period_s", N),
                 ("damping_ratio", N),

@@ -239,6 +239,12 @@ pub struct RollOverrides {
     /// B2, N m s^2/rad^2.
     #[serde(rename = "quadratic_damping_n_m_s2_rad2")]
     pub quadratic_damping: Option<f64>,
+    /// B3, N m s^3/rad^3 (cubic damping B3 phi'^3).
+    #[serde(
+        rename = "cubic_damping_n_m_s3_rad3",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub cubic_damping: Option<f64>,
     /// Reference roll amplitude for the Ikeda two-amplitude split, rad (default 10 deg).
     #[serde(rename = "damping_amplitude_rad")]
     pub damping_amplitude: f64,
@@ -1050,6 +1056,7 @@ fn roll(c: &Check, r: Option<&RollFile>) -> Result<RollOverrides> {
             inertia: None,
             linear_damping: None,
             quadratic_damping: None,
+            cubic_damping: None,
             damping_amplitude: DEFAULT_DAMPING_AMPLITUDE_DEG.to_radians(),
             damping_amplitude_given: false,
             natural_period: None,
@@ -1100,6 +1107,7 @@ fn roll(c: &Check, r: Option<&RollFile>) -> Result<RollOverrides> {
         inertia: c.opt_positive("roll.inertia_kg_m2", r.inertia_kg_m2)?,
         linear_damping: c.opt_non_negative("roll.linear_damping", r.linear_damping)?,
         quadratic_damping: c.opt_non_negative("roll.quadratic_damping", r.quadratic_damping)?,
+        cubic_damping: c.opt_non_negative("roll.cubic_damping", r.cubic_damping)?,
         damping_amplitude: amplitude_deg.to_radians(),
         damping_amplitude_given: r.damping_amplitude_deg.is_some(),
         natural_period,
@@ -1918,6 +1926,11 @@ gz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]
             "roll.quadratic_damping",
             -1.0,
             &["`roll.quadratic_damping`", "zero or positive"],
+        );
+        rejects(
+            "roll.cubic_damping",
+            -2.5,
+            &["`roll.cubic_damping`", "zero or positive", "-2.5"],
         );
         assert_eq!(
             with("roll.linear_damping", 0.0)

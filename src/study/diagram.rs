@@ -440,8 +440,11 @@ pub fn row(
         model.weight,
         &model.real.gz.polynomial,
         model.real.gz.phi_v,
-        model.damping.b1.value,
-        model.damping.b2.value,
+        [
+            model.damping.b1.value,
+            model.damping.b2.value,
+            model.damping.b3.value,
+        ],
         model.excitation.encounter_frequency,
         model.excitation.moment_per_height.value,
     );

@@ -165,9 +165,13 @@ pub fn undefined_reference(
             "the basin window, roll [{p0}, {p1}] rad x rate [{r0}, {r1}] rad/s (`basin.roll_range_rad`, `basin.rate_range_rad_s`), does not contain the upright state (0, 0), so no cell of it can stay upright; give ranges around 0 (or \"auto\")"
         )
     } else {
-        let (b1, b2) = (model.damping.b1.value, model.damping.b2.value);
+        let (b1, b2, b3) = (
+            model.damping.b1.value,
+            model.damping.b2.value,
+            model.damping.b3.value,
+        );
         format!(
-            "every cell of the window roll [{p0}, {p1}] rad x rate [{r0}, {r1}] rad/s capsizes in calm water, which a ship with positive stability does not do; the roll damping B1 = {b1:e} N m s/rad, B2 = {b2:e} N m s^2/rad^2 (`roll.linear_damping`, `roll.quadratic_damping`, `roll.damping_ratio`, or the Ikeda estimate from `hull`) is the likely cause: a damping this large makes the RK4 step unstable (`basin.time_step_s`) or the arithmetic overflow"
+            "every cell of the window roll [{p0}, {p1}] rad x rate [{r0}, {r1}] rad/s capsizes in calm water, which a ship with positive stability does not do; the roll damping B1 = {b1:e} N m s/rad, B2 = {b2:e} N m s^2/rad^2, B3 = {b3:e} N m s^3/rad^3 (`roll.linear_damping`, `roll.quadratic_damping`, `roll.cubic_damping`, `roll.damping_ratio`, or the Ikeda estimate from `hull`) is the likely cause: a damping this large makes the RK4 step unstable (`basin.time_step_s`) or the arithmetic overflow"
         )
     };
     Some(format!(

@@ -146,6 +146,13 @@ pub struct CaseResult {
     pub b1: f64,
     /// Quadratic damping B2, N m s^2/rad^2.
     pub b2: f64,
+    /// Cubic damping B3, N m s^3/rad^3 (0 unless the Ikeda fit or the ship file gives one).
+    #[serde(default)]
+    pub b3: f64,
+    /// Largest error (%) of the damping against simplified Ikeda over 5 deg to 0.8 phi_v
+    /// (`None` when no coefficient comes from Ikeda).
+    #[serde(default)]
+    pub fit_max_error_pct: Option<f64>,
     /// Natural roll frequency of the real ship, rad/s.
     pub omega_n: f64,
     /// Model and assessment warnings.
@@ -272,6 +279,8 @@ fn case_result(
         criteria_pass: case.model.criteria.all_pass,
         b1: case.model.damping.b1.value,
         b2: case.model.damping.b2.value,
+        b3: case.model.damping.b3.value,
+        fit_max_error_pct: case.model.damping.fit_max_error_pct,
         omega_n: case.model.real.omega_n,
         wave_period_s: case.model.excitation.wave_period.value,
         period_follows_natural: case.ship.waves.period.is_none(),
@@ -357,6 +366,8 @@ mod tests {
             criteria_pass: true,
             b1: 0.0,
             b2: 0.0,
+            b3: 0.0,
+            fit_max_error_pct: None,
             omega_n: 1.0,
             wave_period_s: 6.0,
             period_follows_natural: false,

@@ -11,7 +11,8 @@
 //! of the wave frequency w (integrating in w keeps following seas, where several w share one
 //! w_e, regular). The quadratic damping is replaced by its equivalent stochastic linearisation
 //! for a Gaussian roll rate (Roberts & Spanos, Random Vibration and Statistical Linearization):
-//! B_eq = B1 + sqrt(8/pi) B2 sigma_phi', solved by bisection since sigma_phi' depends on B_eq.
+//! B_eq = B1 + sqrt(8/pi) B2 sigma_phi' + 3 B3 sigma_phi'^2 (E[phi'^4] / E[phi'^2] = 3 sigma^2 for
+//! the cubic term), solved by bisection since sigma_phi' depends on B_eq.
 //! Mean zero-crossing period of roll T_z = 2 pi sigma_phi / sigma_phi'; Rice's mean up-crossing
 //! rate of a level phi_v: nu = (1 / 2 pi) (sigma_phi' / sigma_phi) exp(-phi_v^2 / (2 sigma_phi^2)).
 
@@ -30,6 +31,8 @@ pub struct LinearRoll {
     pub b1: f64,
     /// B2, N m s^2/rad^2.
     pub b2: f64,
+    /// B3, N m s^3/rad^3.
+    pub b3: f64,
     /// Restoring stiffness W c1 = W GM, N m/rad.
     pub stiffness: f64,
 }
@@ -112,14 +115,25 @@ pub fn predict_density(
 ) -> Prediction {
     let k = (8.0 / PI).sqrt() * roll.b2;
     let rate_at = |b: f64| moments(roll, density, drive, band, b).1.sqrt();
-    // g(B) = B - B1 - k sigma'(B) increases with B; the root lies in [B1, B1 + k sigma'(B1)].
-    let (mut lo, mut hi) = (roll.b1, roll.b1 + k * rate_at(roll.b1));
-    let b_eq = if k == 0.0 || !hi.is_finite() {
+    // The cubic term's share 3 B3 sigma'^2 (exactly nothing when B3 = 0).
+    let cubic = |r: f64| {
+        if roll.b3 == 0.0 {
+            0.0
+        } else {
+            3.0 * roll.b3 * r * r
+        }
+    };
+    // g(B) = B - B1 - k sigma'(B) - 3 B3 sigma'(B)^2 increases with B; the root lies in
+    // [B1, B1 + k sigma'(B1) + 3 B3 sigma'(B1)^2].
+    let r1 = rate_at(roll.b1);
+    let (mut lo, mut hi) = (roll.b1, roll.b1 + k * r1 + cubic(r1));
+    let b_eq = if (k == 0.0 && roll.b3 == 0.0) || !hi.is_finite() {
         roll.b1
     } else {
         for _ in 0..BISECTIONS {
             let mid = 0.5 * (lo + hi);
-            if mid - roll.b1 - k * rate_at(mid) < 0.0 {
+            let r = rate_at(mid);
+            if mid - roll.b1 - k * r - cubic(r) < 0.0 {
                 lo = mid;
             } else {
                 hi = mid;
@@ -140,22 +154,31 @@ pub fn predict_density(
 
 /// The linear prediction in a regular wave M0 cos(omega t): the steady response amplitude
 /// Phi = M0 / sqrt((K - I omega^2)^2 + (B_eq omega)^2) with the equal-energy (Krylov-Bogoliubov)
-/// linearisation of the quadratic damping over one cycle, B_eq = B1 + 8/(3 pi) B2 omega Phi,
-/// solved by bisection; then sigma_phi = Phi / sqrt 2, sigma_phi' = omega Phi / sqrt 2, the
+/// linearisation of the quadratic and cubic damping over one cycle,
+/// B_eq = B1 + 8/(3 pi) B2 omega Phi + (3/4) B3 omega^2 Phi^2, solved by bisection; then sigma_phi = Phi / sqrt 2, sigma_phi' = omega Phi / sqrt 2, the
 /// zero-crossing period is the wave period 2 pi / omega, and a sinusoid up-crosses phi_v once per
 /// period if Phi > phi_v, never otherwise.
 pub fn harmonic(roll: &LinearRoll, m0: f64, omega: f64, phi_v: f64) -> Prediction {
     let k = 8.0 / (3.0 * PI) * roll.b2 * omega;
+    let kc = 0.75 * roll.b3 * omega * omega;
+    // B_eq at amplitude Phi (the cubic term left out of the arithmetic when B3 = 0).
+    let b_at = |phi: f64| {
+        if roll.b3 == 0.0 {
+            roll.b1 + k * phi
+        } else {
+            roll.b1 + k * phi + kc * phi * phi
+        }
+    };
     let re = roll.stiffness - roll.inertia * omega * omega;
     let amplitude_at = |b: f64| m0.abs() / (re * re + (b * omega).powi(2)).sqrt();
-    // h(Phi) = Phi - amplitude(B1 + k Phi) increases with Phi; the root lies in [0, amplitude(B1)].
+    // h(Phi) = Phi - amplitude(B_eq(Phi)) increases with Phi; the root lies in [0, amplitude(B1)].
     let (mut lo, mut hi) = (0.0, amplitude_at(roll.b1));
-    let phi = if k == 0.0 || !hi.is_finite() {
+    let phi = if (k == 0.0 && roll.b3 == 0.0) || !hi.is_finite() {
         hi
     } else {
         for _ in 0..BISECTIONS {
             let mid = 0.5 * (lo + hi);
-            if mid - amplitude_at(roll.b1 + k * mid) < 0.0 {
+            if mid - amplitude_at(b_at(mid)) < 0.0 {
                 lo = mid;
             } else {
                 hi = mid;
@@ -167,7 +190,7 @@ pub fn harmonic(roll: &LinearRoll, m0: f64, omega: f64, phi_v: f64) -> Predictio
     Prediction {
         sigma_phi: s,
         sigma_rate: omega * s,
-        b_eq: roll.b1 + k * phi,
+        b_eq: b_at(phi),
         zero_crossing_period: 2.0 * PI / omega,
         upcrossing_rate: if phi > phi_v { omega / (2.0 * PI) } else { 0.0 },
     }
@@ -219,6 +242,7 @@ mod tests {
             inertia,
             b1: 2.0 * 0.05 * inertia * wn,
             b2,
+            b3: 0.0,
             stiffness: inertia * wn * wn,
         }
     }
