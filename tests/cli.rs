@@ -2755,3 +2755,94 @@ fn kg_limit_refuses_a_height_above_breaking() {
         stderr(&o)
     );
 }
+
+fn trawler() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/trawler36.toml")
+}
+
+#[test]
+fn coefficients_report_the_damping_fit_error() {
+    // Issue 22: the largest relative error of the fitted B1 + B2 + B3 against simplified Ikeda
+    // over 5 deg to 0.8 phi_v, in the text and as `fit_max_error_pct` in the JSON damping
+    // object. The 36 m trawler with bilge keels: measured 1.39 % (within 10 %), with B3 > 0.
+    let dir = tempfile::tempdir().unwrap();
+    let t = trawler();
+    let o = run(&["coefficients", t.to_str().unwrap(), "--json"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let d = &v["model"]["damping"];
+    let e = d["fit_max_error_pct"].as_f64().unwrap();
+    assert!(e > 0.0 && e <= 10.0, "{e}");
+    assert!(d["b3"]["value"].as_f64().unwrap() > 0.0);
+    assert_eq!(d["fit_error"]["range_deg"][0].as_f64().unwrap(), 5.0);
+    let o = run(&["coefficients", t.to_str().unwrap()], dir.path());
+    let text = stdout(&o);
+    assert!(text.contains("fit max error"), "{text}");
+    assert!(text.contains("B3 "), "{text}");
+    assert!(!stderr(&o).contains("damping fit"), "{}", stderr(&o));
+    // A file that gives B1 and B2: no fit, `null`.
+    let ship = ships().join("imo3_exact.toml");
+    let o = run(
+        &["coefficients", ship.to_str().unwrap(), "--json"],
+        dir.path(),
+    );
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["model"]["damping"]["fit_max_error_pct"].is_null());
+    assert_eq!(v["model"]["damping"]["b3"]["value"].as_f64().unwrap(), 0.0);
+}
+
+#[test]
+fn assess_warns_of_a_damping_far_from_ikeda_in_summary_and_report() {
+    // The trawler with the two-amplitude split at 5 and 10 deg: 30.9 % from Ikeda at 63.5 deg
+    // (measured), above the 15 % warning: beside the verdict, in summary.json and report.html.
+    let dir = tempfile::tempdir().unwrap();
+    let t = trawler();
+    let o = run(
+        &[
+            "assess",
+            t.to_str().unwrap(),
+            "--set",
+            "roll.damping_amplitude_deg=10",
+            "--grid",
+            "16",
+            "--duration",
+            "60",
+            "--heights",
+            "0,0.5",
+            "--no-search",
+            "--out",
+            "o",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let verdict = stdout(&o);
+    assert!(
+        verdict.lines().any(|l| l.starts_with("Survivability")
+            && l.contains("damping fit:")
+            && l.contains("above 15 %")),
+        "{verdict}"
+    );
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("o/summary.json")).unwrap()).unwrap();
+    let e = v["damping_fit_max_error_pct"].as_f64().unwrap();
+    assert!(e > 15.0, "{e}");
+    assert_eq!(
+        v["model"]["damping"]["fit_max_error_pct"].as_f64().unwrap(),
+        e
+    );
+    assert!(
+        v["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().starts_with("damping fit"))
+    );
+    let html = std::fs::read_to_string(dir.path().join("o/report.html")).unwrap();
+    assert!(
+        html.contains("damping fit: largest error against Ikeda"),
+        "report"
+    );
+    assert!(html.contains("above 15 %"), "report");
+}

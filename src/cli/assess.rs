@@ -567,7 +567,7 @@ pub(crate) fn render_result(
     if let Some(e) = &model.damping.fit_error {
         let _ = writeln!(
             w,
-            "Roll damping: B1 + B2 + B3 within {:.2} % of simplified Ikeda over {:.1} to {:.1} deg (largest at {:.1} deg)",
+            "Roll damping: largest error of B1 + B2 + B3 against simplified Ikeda {:.2} % over {:.1} to {:.1} deg (at {:.1} deg)",
             e.max_pct, e.range_deg[0], e.range_deg[1], e.at_deg
         );
     }

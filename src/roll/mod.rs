@@ -1563,8 +1563,8 @@ heights_m = [0.0, 1.0]
     fn every_shipped_ship_and_the_trawler_fit_ikeda_within_10_pct() {
         // Issue 22: the damping model follows simplified Ikeda within 10 % over 5 deg to
         // 0.8 phi_v. Measured (this fit): coaster45 3.67 %, coaster52 0.00 % (no bilge keels:
-        // Ikeda's B_eq is exactly B1 + B2), the 36 m trawler 1.35 %; the former fit (absolute
-        // least squares from 2 deg, B1 clamped to 0) gave 12.6 % and 14.7 % over the same range.
+        // Ikeda's B_eq is exactly B1 + B2), the 36 m trawler 1.39 %; the former fit (absolute
+        // least squares from 2 deg, B1 clamped to 0) gave 12.6 % on coaster45 and 14.7 % on the trawler over the same range (and -49 % at 2 deg).
         // box_barge and imo3_exact give B1 and B2 in the file: no fit, no error.
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("ships");
         let mut names: Vec<String> = std::fs::read_dir(&dir)
@@ -1584,7 +1584,8 @@ heights_m = [0.0, 1.0]
         let trawler = fit_error_of("tests/data/trawler36.toml").unwrap();
         assert!(trawler <= 10.0, "trawler: {trawler} %");
         // B3 is needed there: the best two-term model, minimax in relative error, is 10.8 % off
-        // (measured), so B1 + B2 alone cannot meet 10 %.
+        // (measured with a scan over B1 >= 0), so B1 + B2 alone cannot meet 10 %; the two-term
+        // relative least squares is 15 % off.
         let ship = crate::ship::load(
             &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/trawler36.toml"),
         )
@@ -1623,7 +1624,7 @@ heights_m = [0.0, 1.0]
     #[test]
     fn a_damping_far_from_ikeda_is_warned_beside_the_verdicts() {
         // The trawler with the two-amplitude split at 5 and 10 deg (`roll.damping_amplitude_deg`):
-        // the line through those two points, extrapolated to 0.8 phi_v = 62.9 deg, is about
+        // the line through those two points, extrapolated to 0.8 phi_v = 63.5 deg, is about
         // 31 % below Ikeda there (measured 30.9 %) (B_eq grows faster than linearly with bilge keels), above the
         // 15 % of the warning.
         let path =
