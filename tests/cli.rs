@@ -811,9 +811,12 @@ fn the_limiting_wave_height_falls_with_kg() {
         let breaking: f64 = f[8].parse().unwrap();
         if limit.is_finite() {
             let (lo, up) = (f[4].parse::<f64>(), f[5].parse::<f64>().unwrap());
-            assert!(limit <= up && up <= breaking, "{line}");
+            // The CSV carries 15 significant digits (`numbers::csv`), the JSON every bit: a limit
+            // on a bracket end may differ from the CSV's rounding of it by 5e-15 relative.
+            let digits = 1e-14 * limit;
+            assert!(limit <= up + digits && up <= breaking, "{line}");
             if let Ok(lo) = lo {
-                assert!(lo <= limit && up - lo <= 0.01 + 1e-12, "{line}");
+                assert!(lo <= limit + digits && up - lo <= 0.01 + 1e-12, "{line}");
             }
         } else {
             // Survives every non-breaking wave: no upper bracket.

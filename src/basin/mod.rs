@@ -562,6 +562,19 @@ fn rk4_damping_stability(eq: &Equation, dt: f64, rate_max: f64) -> Result<()> {
     Ok(())
 }
 
+/// Whether RK4 with step `dt` is stable for the damping `b` = [B1, B2, B3] of a ship of
+/// inertia `inertia` and natural frequency `omega_n` about upright and at roll rates up to
+/// `rate` (the checks of [`check_time_step`], without an equation): the damping fit uses it
+/// to keep a cubic term that the basin could not integrate out of the model.
+pub fn damping_is_rk4_stable(inertia: f64, omega_n: f64, b: [f64; 3], dt: f64, rate: f64) -> bool {
+    let omega2 = omega_n * omega_n;
+    let beta = b[0] / inertia;
+    let slope = beta + 2.0 * b[1] / inertia * rate + 3.0 * b[2] / inertia * rate * rate;
+    [beta, slope]
+        .iter()
+        .all(|&s| rk4_growth(s, omega2, dt) <= 1.0)
+}
+
 /// `x` > 0 rounded down to 3 significant digits (a step to suggest that is still stable).
 fn floor_3_digits(x: f64) -> f64 {
     let scale = 10f64.powf(x.log10().floor() - 2.0);

@@ -321,7 +321,7 @@ pub fn fit_error(hull: &IkedaHull, b: [f64; 3], omega: f64, range: [f64; 2]) -> 
     };
     for a in spread(range, ERROR_POINTS) {
         let y = damping(hull, a, omega).dimensional.total();
-        out.ikeda_not_positive |= !(y > 0.0);
+        out.ikeda_not_positive |= y <= 0.0 || y.is_nan();
         let e = 100.0 * ((equivalent_cubic(b, omega, a) - y) / y).abs();
         // NaN (y = 0 with a zero model) counts as infinite.
         let e = if e.is_nan() { f64::INFINITY } else { e };
@@ -340,6 +340,17 @@ pub fn fit_error(hull: &IkedaHull, b: [f64; 3], omega: f64, range: [f64; 2]) -> 
 /// fitted with them. All three are non-negative (non-negative least squares, not clamping).
 /// `reference` (rad) is the amplitude whose components are reported beside half of it.
 pub fn split_fit(hull: &IkedaHull, largest: f64, reference: f64, omega: f64) -> DampingSplit {
+    split_fit_with(hull, largest, reference, omega, true)
+}
+
+/// [`split_fit`], with `allow_cubic` false: B1 and B2 alone, B3 = 0 whatever the error.
+pub fn split_fit_with(
+    hull: &IkedaHull,
+    largest: f64,
+    reference: f64,
+    omega: f64,
+    allow_cubic: bool,
+) -> DampingSplit {
     let range = fit_range(largest);
     let amplitudes = spread(range, FIT_POINTS);
     let beq: Vec<f64> = amplitudes
@@ -355,7 +366,7 @@ pub fn split_fit(hull: &IkedaHull, largest: f64, reference: f64, omega: f64) -> 
             0.0,
             |m: f64, e| if e.is_nan() { f64::INFINITY } else { m.max(e) },
         );
-    let cubic = two_error > EXACT_TWO_TERM;
+    let cubic = allow_cubic && two_error > EXACT_TWO_TERM;
     let [b1, b2, b3] = if cubic {
         fit_curve(&amplitudes, &beq, omega, true)
     } else {
@@ -367,7 +378,7 @@ pub fn split_fit(hull: &IkedaHull, largest: f64, reference: f64, omega: f64) -> 
         range[0].to_degrees(),
         range[1].to_degrees()
     );
-    if let Some(y) = beq.iter().find(|y| !(**y > 0.0)) {
+    if let Some(y) = beq.iter().find(|y| **y <= 0.0 || y.is_nan()) {
         warnings.push(format!(
             "ikeda fit: the simplified Ikeda B_eq is not positive ({y:.6e} N m s/rad) within {range_text}: the regressions are extrapolated beyond their use; the fit keeps every coefficient >= 0"
         ));
@@ -383,6 +394,8 @@ pub fn split_fit(hull: &IkedaHull, largest: f64, reference: f64, omega: f64) -> 
         .collect();
     let terms = if cubic {
         "B_eq = B1 + (8/(3 pi)) omega phi_a B2 + (3/4) omega^2 phi_a^2 B3 (B1 + B2 alone left a relative error above 1e-6)"
+    } else if two_error > EXACT_TWO_TERM {
+        "B_eq = B1 + (8/(3 pi)) omega phi_a B2 (B3 = 0: a cubic term would make the basin's RK4 step unstable)"
     } else {
         "B_eq = B1 + (8/(3 pi)) omega phi_a B2 (exact to 1e-6, so B3 = 0)"
     };

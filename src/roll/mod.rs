@@ -407,11 +407,23 @@ impl RollModel {
             _ => None,
         };
         let omega_reference = (weight * gm_reference / inertia.value).sqrt();
+        // The largest roll rate a basin cell of either ship starts from (the grid of
+        // `study::assess::grid_of`), for the damping fit's RK4 check.
+        let reach = [&real, &imo]
+            .iter()
+            .map(|r| r.omega_n * r.gz.phi_v)
+            .fold(0.0, f64::max);
+        let rate_reach = match ship.basin.rate_range {
+            crate::ship::Range::Fixed(r) => r[0].abs().max(r[1].abs()),
+            crate::ship::Range::Auto => crate::study::assess::AUTO_WINDOW * reach,
+        }
+        .max(reach);
         let damping = resolve_damping(
             ship,
             &inertia,
             [real.omega_n, imo.omega_n, omega_reference],
             real.gz.phi_v,
+            rate_reach,
             &mut warnings,
         )?;
         let excitation = resolve_excitation(ship, weight, real.period_n, &mut warnings)?;
@@ -957,6 +969,7 @@ fn resolve_damping(
     inertia: &Sourced,
     [omega_n, omega_n_imo, omega_reference]: [f64; 3],
     phi_v: f64,
+    rate_reach: f64,
     warnings: &mut Vec<String>,
 ) -> Result<DampingModel> {
     let amplitude = ship.roll.damping_amplitude;
@@ -972,7 +985,35 @@ fn resolve_damping(
         Some(if ship.roll.damping_amplitude_given {
             ikeda::split(&hull, amplitude, omega_n)
         } else {
-            ikeda::split_fit(&hull, DAMPING_FIT_REACH * phi_v, amplitude, omega_n)
+            let largest = DAMPING_FIT_REACH * phi_v;
+            let fit = ikeda::split_fit(&hull, largest, amplitude, omega_n);
+            // The cubic term is fitted over rates up to about omega_n 0.8 phi_v; the basin
+            // grid starts cells at up to `rate_reach`, where B3 phi'^3 can make the damping so
+            // stiff that RK4 at `basin.time_step_s` is unstable (a ship near GM = 0 in a KG
+            // search: B3 grows like 1/omega_n^2). Then B1 and B2 are fitted alone and a
+            // warning says so; the fit error reported is that of the two-term model.
+            let stable = |b: [f64; 3]| {
+                [omega_n, omega_n_imo].iter().all(|&w| {
+                    crate::basin::damping_is_rk4_stable(
+                        inertia.value,
+                        w,
+                        b,
+                        ship.basin.time_step,
+                        rate_reach,
+                    )
+                })
+            };
+            if fit.b3 > 0.0 && !stable([fit.b1, fit.b2, fit.b3]) && stable([fit.b1, fit.b2, 0.0]) {
+                warnings.push(format!(
+                    "damping fit: the cubic term B3 = {:.4e} N m s^3/rad^3 fitted to Ikeda over rates up to omega_n 0.8 phi_v = {:.3} rad/s would make RK4 at `basin.time_step_s` = {} s unstable at the basin's roll rates up to {rate_reach:.3} rad/s; B3 set to 0 and B1, B2 fitted alone (a smaller `basin.time_step_s` keeps B3)",
+                    fit.b3,
+                    omega_n * largest,
+                    ship.basin.time_step
+                ));
+                ikeda::split_fit_with(&hull, largest, amplitude, omega_n, false)
+            } else {
+                fit
+            }
         })
     } else {
         None
@@ -1109,7 +1150,8 @@ fn resolve_damping(
         )
     });
     if let Some(e) = &fit_error
-        && !(e.max_pct <= ikeda::FIT_WARNING_PCT)
+        // Never NaN: `fit_error` counts an undefined relative error as infinite.
+        && e.max_pct > ikeda::FIT_WARNING_PCT
     {
         warnings.push(format!(
             "damping fit: the roll equation's damping B1 + B2 + B3 differs from simplified Ikeda by up to {:.1} % (at {:.1} deg) over {:.1} to {:.1} deg (5 deg to 0.8 phi_v), above {} %; the basins follow the fit, not Ikeda{}",
@@ -1644,6 +1686,36 @@ heights_m = [0.0, 1.0]
         assert!(w[0].contains("above 15 %"), "{}", w[0]);
         assert!(w[0].contains("`roll.damping_amplitude_deg`"), "{}", w[0]);
         assert!(m.to_text(&ship).contains("above 15 %: see the warnings"));
+    }
+
+    #[test]
+    fn a_cubic_term_the_basin_step_cannot_integrate_falls_back_to_two_terms() {
+        // The trawler with cells started at up to 3 rad/s and a 0.3 s step: there
+        // (B1 + 2 B2 v + 3 B3 v^2) dt / I is about 3.4, beyond RK4's 2.785 on the real axis,
+        // while B1 + 2 B2 v alone is about 0.7. B3 is then 0, B1 and B2 are the two-term fit,
+        // a warning says why, and the reported error is the two-term model's (15 %, measured).
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/trawler36.toml");
+        let text = std::fs::read_to_string(&path)
+            .unwrap()
+            .replace(
+                "rate_range_rad_s = [-1.0, 1.0]",
+                "rate_range_rad_s = [-3.0, 3.0]",
+            )
+            .replace("time_step_s = 0.05", "time_step_s = 0.3");
+        let ship = crate::ship::parse_str(&text, "trawler.toml").unwrap();
+        let m = RollModel::build(&ship).unwrap();
+        assert_eq!(m.damping.b3.value, 0.0);
+        assert!(
+            m.warnings.iter().any(|w| w.contains("B3 set to 0")),
+            "{:?}",
+            m.warnings
+        );
+        let e = m.damping.fit_max_error_pct.unwrap();
+        assert!(e > 10.0 && e < 20.0, "{e}");
+        // At the file's own step and rates the cubic term stays.
+        let ship = crate::ship::load(&path).unwrap();
+        assert!(RollModel::build(&ship).unwrap().damping.b3.value > 0.0);
     }
 
     #[test]
