@@ -204,7 +204,7 @@ fn polar_rescales_the_beam_limit_at_zero_speed_and_flags_the_invalid_cases() {
     let (header, rows) = polar_csv(&dir.path().join("p/polar.csv"));
     assert_eq!(
         header.join(","),
-        "speed_kn,heading_deg,encounter_frequency_rad_s,encounter_period_s,beam_slope_factor,length_factor,froude_number,wave_length_over_lpp,roll_over_encounter_period,limiting_height_m,method,parametric_roll,surf_riding,model_valid,note"
+        "speed_kn,heading_deg,encounter_frequency_rad_s,encounter_period_s,beam_slope_factor,length_factor,froude_number,wave_length_over_lpp,roll_over_encounter_period,limiting_height_m,method,encounter_angle_deg,mean_wave_period_s,mean_wave_length_over_lpp,encounter_over_mean_wave_period,surf_riding_speed_kn,screened_height_m,screen_tolerance,synchronous_roll,parametric_roll,surf_riding,high_wave_attack,model_valid,note"
     );
     assert_eq!(rows.len(), 10);
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
@@ -242,12 +242,36 @@ fn polar_rescales_the_beam_limit_at_zero_speed_and_flags_the_invalid_cases() {
             assert_eq!(rows[i][lim], "", "above the breaking height");
         }
     }
-    // 14 kn in following seas: U cos 0 = 14 kn > 1.8 sqrt(50 m) = 12.7 kn, surf-riding flagged;
-    // at 30 deg off following 14 cos 30 = 12.1 kn is not. Beam and head seas are never flagged.
-    assert_eq!(rows[5][surf], "true");
+    // MSC.1/Circ.1228 4.2.1 (alpha = 180 - mu): 14 kn in following seas (alpha 180) is above
+    // 1.8 sqrt(L_pp) = 1.8 sqrt(49.547 m) = 12.67 kn, surf-riding flagged; at 30 deg off following
+    // (alpha 150) the rule is 12.67 / cos 30 deg = 14.63 kn > 14, not flagged. Beam and head seas never.
+    assert_eq!(rows[5][surf], "1");
     assert_eq!(rows[5][valid], "false");
-    assert_eq!(rows[6][surf], "false");
-    assert_eq!(rows[7][surf], "false");
+    assert_eq!(rows[6][surf], "0");
+    assert_eq!(rows[7][surf], "0");
+    assert_eq!(rows[6][col("encounter_angle_deg")], "150");
+    let v30: f64 = rows[6][col("surf_riding_speed_kn")].parse().unwrap();
+    assert!(
+        (v30 - 1.8 * 49.547f64.sqrt() / 30f64.to_radians().cos()).abs() < 1e-9,
+        "{v30}"
+    );
+    // 4.2.3 at every heading: the resonant wave at zero speed meets the ship at T_E = T_R
+    // (synchronous) whatever the heading, and the 15 % tolerance is capsize's default.
+    let sync = col("synchronous_roll");
+    for r in &rows[..5] {
+        assert_eq!(r[sync], "1", "{r:?}");
+        assert_eq!(r[col("screen_tolerance")], "0.15");
+    }
+    let s = json(&dir.path().join("p/summary.json"));
+    assert_eq!(s["screen_tolerance"], 0.15);
+    assert!(
+        s["screen_tolerance_source"]
+            .as_str()
+            .unwrap()
+            .contains("capsize's default"),
+        "{}",
+        s["screen_tolerance_source"]
+    );
     assert_eq!(rows[7][method], "direct");
     assert!(rows[7][lim].parse::<f64>().is_ok(), "{:?}", rows[7]);
     // Encounter frequency at 14 kn, 150 deg: omega + omega^2/g U cos 30 deg.
@@ -264,7 +288,13 @@ fn polar_rescales_the_beam_limit_at_zero_speed_and_flags_the_invalid_cases() {
             > 10_000
     );
     // Bad input: exit 1, the flag named, nothing written.
-    for (flag, value) in [("--headings", "0,360"), ("--speeds-kn", "-2")] {
+    for (flag, value) in [
+        ("--headings", "0,360"),
+        ("--speeds-kn", "-2"),
+        ("--screen-tolerance", "0"),
+        ("--screen-tolerance", "1"),
+        ("--screen-tolerance", "-0.1"),
+    ] {
         let mut args = vec!["polar", ship.to_str().unwrap(), flag, value, "--out", "bad"];
         if flag != "--headings" {
             args.extend(["--headings", "90"]);
@@ -400,4 +430,101 @@ fn oblique_moments_carry_the_ship_length_factor() {
             "{mu} deg: M0 = sin(mu) f M0_beam"
         );
     }
+}
+
+#[test]
+fn polar_screen_tolerance_from_the_ship_file_or_the_flag_and_the_sea_mean_period() {
+    // `[polar] screen_tolerance` sets the MSC.1/Circ.1228 4.2.3 closeness; `--screen-tolerance`
+    // wins over it; a value outside (0, 1) is refused naming the key and the value, nothing
+    // written. In an irregular sea 4.2.2's T_W is the spectrum's zero-crossing period T_z
+    // (JONSWAP gamma 3.3: T_z / T_p = 0.78, within 1 % of Goda's 0.779 for gamma 3.3).
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(ships().join("coaster52.toml")).unwrap();
+    let write = |name: &str, extra: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, format!("{text}\n[polar]\n{extra}\n")).unwrap();
+        p
+    };
+    let good = write("tol.toml", "screen_tolerance = 0.05");
+    let args = |ship: &Path, out: &str| -> Vec<String> {
+        [
+            "polar",
+            ship.to_str().unwrap(),
+            "--headings",
+            "90",
+            "--grid",
+            "8",
+            "--duration",
+            "60",
+            "--height-tolerance",
+            "0.5",
+            "--quiet",
+            "--out",
+            out,
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+    };
+    let a = args(&good, "f");
+    let o = run(
+        &a.iter().map(String::as_str).collect::<Vec<_>>(),
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = json(&dir.path().join("f/summary.json"));
+    assert_eq!(s["screen_tolerance"], 0.05);
+    assert_eq!(s["screen_tolerance_source"], "polar.screen_tolerance");
+    assert!(
+        s["thresholds"]["synchronous_roll"]
+            .as_str()
+            .unwrap()
+            .contains("within 5 %")
+    );
+    let mut a = args(&good, "g");
+    a.extend(["--screen-tolerance".into(), "0.2".into()]);
+    let o = run(
+        &a.iter().map(String::as_str).collect::<Vec<_>>(),
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = json(&dir.path().join("g/summary.json"));
+    assert_eq!(s["screen_tolerance"], 0.2);
+    assert_eq!(s["screen_tolerance_source"], "--screen-tolerance");
+    for bad in ["0.0", "1.5", "-0.2"] {
+        let p = write("bad.toml", &format!("screen_tolerance = {bad}"));
+        let a = args(&p, "bad");
+        let o = run(
+            &a.iter().map(String::as_str).collect::<Vec<_>>(),
+            dir.path(),
+        );
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        let e = stderr(&o);
+        assert!(
+            e.contains("polar.screen_tolerance")
+                && e.contains(&format!("found {}", bad.trim_end_matches(".0"))),
+            "{e}"
+        );
+        assert!(!dir.path().join("bad").exists());
+    }
+    // The irregular sea.
+    let sea = jonswap_coaster(dir.path(), 2);
+    let a = args(&sea, "j");
+    let o = run(
+        &a.iter().map(String::as_str).collect::<Vec<_>>(),
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = json(&dir.path().join("j/summary.json"));
+    let (tz, tp) = (
+        s["mean_wave_period_s"].as_f64().unwrap(),
+        s["wave_period_s"].as_f64().unwrap(),
+    );
+    assert!((tz / tp - 0.779).abs() < 0.008, "{tz} {tp}");
+    assert!(
+        s["mean_wave_period_kind"]
+            .as_str()
+            .unwrap()
+            .contains("zero-crossing")
+    );
 }

@@ -488,6 +488,12 @@ pub struct PolarArgs {
     /// Width to which each limiting height of regular waves is bisected, m.
     #[arg(long, value_name = "M", default_value_t = crate::study::assess::DEFAULT_HEIGHT_TOLERANCE, allow_negative_numbers = true)]
     pub height_tolerance: f64,
+    /// Closeness tolerance of the MSC.1/Circ.1228 4.2.3 screens, a fraction in (0, 1): T_E
+    /// counts as close to T_R (synchronous) or T_R/2 (parametric) within this share of it. The
+    /// circular gives no number; the default 0.15 is capsize's choice (overrides
+    /// `polar.screen_tolerance`).
+    #[arg(long, value_name = "FRACTION", allow_negative_numbers = true)]
+    pub screen_tolerance: Option<f64>,
     /// Print summary.json to stdout instead of the table.
     #[arg(long)]
     pub json: bool,

@@ -47,6 +47,13 @@ struct Summary<'a> {
     natural_roll_period_s: f64,
     lpp_m: f64,
     height_tolerance_m: f64,
+    /// Closeness tolerance of the MSC.1/Circ.1228 4.2.3 screens (fraction).
+    screen_tolerance: f64,
+    /// Where it came from; the default is capsize's choice, not the circular's.
+    screen_tolerance_source: String,
+    /// T_W of Circ.1228 4.2.2, s: the regular wave's period, or T_z of the sea.
+    mean_wave_period_s: f64,
+    mean_wave_period_kind: &'static str,
     thresholds: BTreeMap<&'static str, String>,
     rows: &'a [PolarRow],
     basins_computed: usize,
@@ -66,6 +73,9 @@ pub fn run(args: PolarArgs) -> Result<()> {
         return Err(input_err!(
             "`--height-tolerance` must be a positive height in m; found {tolerance}"
         ));
+    }
+    if let Some(t) = args.screen_tolerance {
+        ship::check_screen_tolerance("--screen-tolerance", t)?;
     }
     let headings = cli::parse_values("--headings", &args.headings)?;
     if let Some(h) = headings.iter().find(|h| !(0.0..360.0).contains(*h)) {
@@ -93,20 +103,34 @@ pub fn run(args: PolarArgs) -> Result<()> {
         ));
     }
     let irregular = ship0.waves.spectrum.is_irregular();
+    let (screen_tolerance, screen_tolerance_source) =
+        match (args.screen_tolerance, ship0.polar.screen_tolerance) {
+            (Some(t), _) => (t, "--screen-tolerance".to_string()),
+            (None, Some(t)) => (t, "polar.screen_tolerance".to_string()),
+            (None, None) => (
+                polar::DEFAULT_SCREEN_TOLERANCE,
+                "capsize's default (MSC.1/Circ.1228 gives no number)".to_string(),
+            ),
+        };
     // One wave period for every case: the beam-sea one of the ship file (its resonant period
     // when `waves.period_s` is not given, which at 90 deg does not depend on speed).
     let mut beam_table = base.clone();
     shipfile::set_key(&mut beam_table, "waves.heading_deg", 90.0)?;
     let beam_ship = ship::from_table(beam_table, &name)?;
     let beam_model = build_model(&beam_ship, &args.ship)?;
-    let (period, sea_text) = if irregular {
+    // T_W of Circ.1228 4.2.2: the wave itself, or the sea's mean zero-crossing period T_z (the
+    // period an observer counts between zero up-crossings, which is what the master's guidance
+    // describes; docs/method.md 11.2).
+    let (period, sea_text, mean_period) = if irregular {
         let sea = Sea::new(&beam_ship, &beam_model, 1.0)?;
-        (sea.peak_period, crate::study::stochastic::convention(&sea))
-    } else {
         (
-            beam_model.excitation.wave_period.value,
-            "regular waves".to_string(),
+            sea.peak_period,
+            crate::study::stochastic::convention(&sea),
+            sea.unit.zero_crossing_period(),
         )
+    } else {
+        let t = beam_model.excitation.wave_period.value;
+        (t, "regular waves".to_string(), t)
     };
     if !irregular {
         shipfile::set_key(&mut base, "waves.period_s", period)?;
@@ -115,6 +139,13 @@ pub fn run(args: PolarArgs) -> Result<()> {
     let breaking = (!irregular).then(|| limit::breaking_height(omega));
     let (lpp, lwl) = (ship0.hull.lpp, ship0.hull.lwl);
     let t_roll = beam_model.real.period_n;
+    // 4.2.2 is screened at the row's limit, or where there is none at the largest height
+    // studied: the breaking height of a regular wave, the largest configured Hs of a sea.
+    let ceiling = if irregular {
+        ship0.waves.heights.last().copied()
+    } else {
+        breaking
+    };
     let wind = beam_model.wind.is_some();
 
     let build = |speed: f64, heading: f64| -> Result<(Ship, RollModel)> {
@@ -136,8 +167,16 @@ pub fn run(args: PolarArgs) -> Result<()> {
     let mut plan = Vec::new();
     for &u in &speeds {
         for &mu_deg in &headings {
-            let mu = mu_deg.to_radians();
-            let s = polar::screen(omega, mu, u * KNOT, lpp, lwl, t_roll);
+            let s = polar::screen(&polar::ScreenInput {
+                omega,
+                mean_omega: 2.0 * PI / mean_period,
+                heading_deg: mu_deg,
+                speed: u * KNOT,
+                lpp,
+                lwl,
+                t_roll,
+                tolerance: screen_tolerance,
+            });
             let method = if s.overtaking {
                 Method::Overtaking
             } else if s.moment_factor().abs() <= polar::NO_EXCITATION {
@@ -184,17 +223,17 @@ pub fn run(args: PolarArgs) -> Result<()> {
                 }
                 _ => None,
             };
-            let valid = !(s.parametric_roll
-                || s.surf_riding
-                || matches!(method, Method::NoExcitation | Method::Overtaking));
+            let s = s.at_height(limit.or(ceiling), lpp);
+            let valid =
+                !(s.outside_model() || matches!(method, Method::NoExcitation | Method::Overtaking));
             rows.push(PolarRow {
                 speed_kn: *u,
                 heading_deg: *mu_deg,
-                screening: *s,
+                screening: s,
                 limiting_height_m: limit,
                 method: *method,
                 model_valid: valid,
-                note: polar::note_of(s, *method, limit, irregular),
+                note: polar::note_of(&s, *method, limit, irregular),
             });
         }
         Ok(rows)
@@ -203,25 +242,7 @@ pub fn run(args: PolarArgs) -> Result<()> {
     let rows = result?;
     crate::cli::progress::check_interrupt()?;
 
-    let thresholds = BTreeMap::from([
-        (
-            "parametric_roll",
-            format!(
-                "|cos mu| >= {}, lambda/L_pp in [{}, {}], T_roll/T_e within {} % of 2 (screening, not a rule)",
-                polar::thresholds::PARAMETRIC_COS,
-                polar::thresholds::PARAMETRIC_WAVELENGTH[0],
-                polar::thresholds::PARAMETRIC_WAVELENGTH[1],
-                100.0 * polar::thresholds::PARAMETRIC_RATIO_BAND
-            ),
-        ),
-        (
-            "surf_riding",
-            format!(
-                "following and quartering seas (cos mu >= cos 45 deg) with U cos mu > {} sqrt(L_pp) kn (MSC.1/Circ.1228; Fn about 0.3)",
-                polar::thresholds::SURF_KNOTS_PER_SQRT_M
-            ),
-        ),
-    ]);
+    let thresholds = thresholds(screen_tolerance, &screen_tolerance_source, lpp, irregular);
     let wave_length = 2.0 * PI * crate::G / (omega * omega);
     let summary = Summary {
         program: "capsize",
@@ -238,6 +259,14 @@ pub fn run(args: PolarArgs) -> Result<()> {
         natural_roll_period_s: t_roll,
         lpp_m: lpp,
         height_tolerance_m: tolerance,
+        screen_tolerance,
+        screen_tolerance_source: screen_tolerance_source.clone(),
+        mean_wave_period_s: mean_period,
+        mean_wave_period_kind: if irregular {
+            "zero-crossing period T_z = 2 pi sqrt(m0/m2) of the spectrum"
+        } else {
+            "the regular wave's period"
+        },
         thresholds,
         rows: &rows,
         basins_computed: cache.computed,
@@ -269,6 +298,11 @@ pub fn run(args: PolarArgs) -> Result<()> {
         return Ok(());
     }
     print!("{}", table(&ship0.name, &rows, irregular, period));
+    println!(
+        "screens: MSC.1/Circ.1228 4.2.1 surf-riding, 4.2.2 high-wave attack (T_W = {mean_period:.2} s{}), 4.2.3 synchronous and parametric rolling (T_R = {t_roll:.2} s, closeness tolerance {:.0} %, {screen_tolerance_source}); synchronous rolling is the resonance the model computes, the others lie outside the 1-DOF model",
+        if irregular { ", T_z of the sea" } else { "" },
+        100.0 * screen_tolerance
+    );
     if let Some(note) = beam_model.capsize_note() {
         println!("note: {note}");
     }
@@ -305,13 +339,7 @@ fn table(name: &str, rows: &[PolarRow], irregular: bool, period: f64) -> String 
     );
     for r in rows {
         let s = &r.screening;
-        let mut flags = Vec::new();
-        if s.parametric_roll {
-            flags.push("parametric roll");
-        }
-        if s.surf_riding {
-            flags.push("surf-riding");
-        }
+        let flags = s.fired();
         let method = match r.method {
             Method::BeamRescaling => "beam/|M0/M0b|",
             Method::Direct => "direct",
@@ -331,10 +359,61 @@ fn table(name: &str, rows: &[PolarRow], irregular: bool, period: f64) -> String 
             method,
             if flags.is_empty() {
                 String::new()
+            } else if s.outside_model() {
+                format!("{} (outside the 1-DOF model)", flags.join(", "))
             } else {
-                format!("{}: 1-DOF not valid", flags.join(", "))
+                flags.join(", ")
             }
         );
     }
     t
+}
+
+/// The screens as `summary.json` states them, with their paragraphs of MSC.1/Circ.1228.
+fn thresholds(
+    tolerance: f64,
+    source: &str,
+    lpp: f64,
+    irregular: bool,
+) -> BTreeMap<&'static str, String> {
+    use polar::circ1228::*;
+    let pct = 100.0 * tolerance;
+    BTreeMap::from([
+        (
+            "synchronous_roll",
+            format!(
+                "MSC.1/Circ.1228 4.2.3: T_E close to T_R, at every heading; close = within {pct} % of T_R ({source}; the circular gives no number)"
+            ),
+        ),
+        (
+            "parametric_roll",
+            format!(
+                "MSC.1/Circ.1228 4.2.3: T_E close to T_R/2, at every heading; close = within {pct} % of T_R/2 ({source}; the circular gives no number)"
+            ),
+        ),
+        (
+            "surf_riding",
+            format!(
+                "MSC.1/Circ.1228 4.2.1: {} < alpha < {} deg (strict; alpha = 180 - mu, 0 head seas) and V > {} sqrt(L) / cos(180 - alpha) kn, L = L_pp = {lpp} m",
+                SURF_ALPHA_DEG[0], SURF_ALPHA_DEG[1], SURF_KNOTS_PER_SQRT_M
+            ),
+        ),
+        (
+            "high_wave_attack",
+            format!(
+                "MSC.1/Circ.1228 4.2.2: average wave length > {} L, {} > {} L = {} m and T_E within {}-{} T_W; {}; screened at the row's limiting height, or the largest height studied where none",
+                HIGH_WAVE_LENGTH_OVER_L,
+                if irregular { "Hs" } else { "H" },
+                HIGH_WAVE_HEIGHT_OVER_L,
+                crate::numbers::csv(HIGH_WAVE_HEIGHT_OVER_L * lpp),
+                HIGH_WAVE_PERIOD_RATIO[0],
+                HIGH_WAVE_PERIOD_RATIO[1],
+                if irregular {
+                    "T_W = T_z of the spectrum, average wave length g T_z^2/(2 pi)"
+                } else {
+                    "T_W and the wave length of the regular wave itself"
+                }
+            ),
+        ),
+    ])
 }

@@ -39,6 +39,8 @@ pub struct ShipFile {
     pub basin: Option<BasinFile>,
     /// `[wind]`: windage for the weather criterion and the steady wind heel.
     pub wind: Option<WindFile>,
+    /// `[polar]`: settings of `capsize polar`.
+    pub polar: Option<PolarFile>,
     /// `--allow-implausible` on the command line (never read from a file).
     #[serde(skip)]
     pub allow_implausible: bool,
@@ -306,6 +308,14 @@ pub struct BasinFile {
     pub capsize_angle: Option<String>,
 }
 
+/// `[polar]`: settings of `capsize polar`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolarFile {
+    /// `screen_tolerance`: closeness tolerance of the MSC.1/Circ.1228 4.2.3 screens (fraction).
+    pub screen_tolerance: Option<f64>,
+}
+
 /// What kind of value a key holds, for [`set_key`] and [`set_value`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum KeyKind {
@@ -420,6 +430,7 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
                 ("pressure_pa", N),
             ],
         ),
+        ("polar", &[("screen_tolerance", N)]),
     ]
 };
 

@@ -18,7 +18,8 @@ use crate::rulebook::Criterion;
 use crate::{Error, Result, input_err};
 use cross_curves::{CrossCurves, Hydrostatics};
 use file::{
-    BasinFile, GzFile, Heights, HullFile, ImoFile, RollFile, ShipFile, WavesFile, WindFile,
+    BasinFile, GzFile, Heights, HullFile, ImoFile, PolarFile, RollFile, ShipFile, WavesFile,
+    WindFile,
 };
 
 /// A ship, validated and in SI units.
@@ -51,6 +52,9 @@ pub struct Ship {
     pub warnings: Vec<String>,
     /// Windage for the weather criterion and the steady wind heel, if the file gives it.
     pub wind: Option<Wind>,
+    /// `[polar]` settings (written only when the file gives them).
+    #[serde(skip_serializing_if = "PolarSettings::is_unset")]
+    pub polar: PolarSettings,
     /// Impossible inputs were accepted as warnings by `--allow-implausible` (recorded with every
     /// verdict; written only when set).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
@@ -504,6 +508,7 @@ impl Ship {
             warnings: Vec::new(),
             allow_implausible: false,
             wind,
+            polar: polar(&c, file.polar.as_ref())?,
         };
         let found = plausibility::findings(&ship);
         if !found.impossible.is_empty() && !file.allow_implausible {
@@ -1320,6 +1325,43 @@ fn waves(c: &Check, w: Option<&WavesFile>) -> Result<Waves> {
             }
         },
     })
+}
+
+/// `[polar]` (validated).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct PolarSettings {
+    /// `polar.screen_tolerance`: closeness tolerance of the MSC.1/Circ.1228 4.2.3 screens,
+    /// 0 < tol < 1; `None`: capsize's default.
+    pub screen_tolerance: Option<f64>,
+}
+
+impl PolarSettings {
+    fn is_unset(&self) -> bool {
+        self.screen_tolerance.is_none()
+    }
+}
+
+/// A closeness tolerance of the Circ.1228 4.2.3 screens: a fraction strictly between 0 and 1.
+/// `key` names where it came from (`polar.screen_tolerance` or `--screen-tolerance`).
+pub fn check_screen_tolerance(key: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && v > 0.0 && v < 1.0 {
+        Ok(v)
+    } else {
+        Err(input_err!(
+            "`{key}` must be a fraction between 0 and 1 (exclusive), e.g. 0.15 for T_E within 15 % of T_R; found {v}"
+        ))
+    }
+}
+
+fn polar(c: &Check, p: Option<&PolarFile>) -> Result<PolarSettings> {
+    let screen_tolerance = p
+        .and_then(|p| p.screen_tolerance)
+        .map(|v| {
+            check_screen_tolerance("polar.screen_tolerance", v)
+                .map_err(|e| input_err!("{}: {e}", c.origin))
+        })
+        .transpose()?;
+    Ok(PolarSettings { screen_tolerance })
 }
 
 fn imo(c: &Check, i: Option<&ImoFile>) -> Result<ImoSettings> {

@@ -24,20 +24,36 @@ use crate::study::assess::{self, SearchSettings};
 /// |sin mu| below which a heading has no beam excitation (head or following seas).
 pub const NO_EXCITATION: f64 = 1e-9;
 
-/// Screening thresholds of the 1-DOF model's validity (docs/method.md 11.2): they flag, they do
-/// not decide.
-pub mod thresholds {
-    /// Head or following enough for a restoring variation along the hull: |cos mu| >= this.
-    pub const PARAMETRIC_COS: f64 = 0.5;
-    /// Wave length over ship length where the restoring varies most.
-    pub const PARAMETRIC_WAVELENGTH: [f64; 2] = [0.8, 1.2];
-    /// T_roll / T_e near 2 (the principal parametric resonance) within this relative band.
-    pub const PARAMETRIC_RATIO_BAND: f64 = 0.15;
-    /// Following and quartering seas: cos mu >= cos 45 deg.
-    pub const SURF_COS: f64 = std::f64::consts::FRAC_1_SQRT_2;
-    /// Surf-riding speed coefficient: U cos(mu) > 1.8 sqrt(L) knots (L in m), MSC.1/Circ.1228;
-    /// 1.8 kn / sqrt(m) is a Froude number of 0.30.
+/// The closeness tolerance of the MSC.1/Circ.1228 4.2.3 screens when neither `--screen-tolerance`
+/// nor `polar.screen_tolerance` gives one: T_E counts as "close to" T_R (or T_R / 2) within this
+/// fraction of it. The circular gives no number; 0.15 is capsize's choice (docs/method.md 11.2:
+/// the band in which a linear roll response at a damping ratio of 0.087 exceeds half its resonant
+/// amplitude, 1 +- sqrt(3) zeta, and the first-order width of the principal parametric region
+/// 2 omega_n (1 +- h/4) at a restoring variation h = 0.6).
+pub const DEFAULT_SCREEN_TOLERANCE: f64 = 0.15;
+
+/// The numbers of MSC.1/Circ.1228 (Revised guidance to the master for avoiding dangerous
+/// situations in adverse weather and sea conditions), paragraphs 4.2.1 to 4.2.3, as written there.
+/// They flag a case, they do not change the computed limit.
+pub mod circ1228 {
+    /// 4.2.1: surf-riding and broaching-to may occur for 135 deg < alpha < 225 deg (strict),
+    /// alpha the encounter angle (0 deg head seas).
+    pub const SURF_ALPHA_DEG: [f64; 2] = [135.0, 225.0];
+    /// 4.2.1: ... when V > 1.8 sqrt(L) / cos(180 deg - alpha), V in knots, L = L_pp in m.
     pub const SURF_KNOTS_PER_SQRT_M: f64 = 1.8;
+    /// 4.2.2: average wave length larger than 0.8 L.
+    pub const HIGH_WAVE_LENGTH_OVER_L: f64 = 0.8;
+    /// 4.2.2: significant wave height larger than 0.04 L.
+    pub const HIGH_WAVE_HEIGHT_OVER_L: f64 = 0.04;
+    /// 4.2.2: T_E "nearly equal to double (i.e. about 1.8-3.0 times)" the wave period T_W.
+    pub const HIGH_WAVE_PERIOD_RATIO: [f64; 2] = [1.8, 3.0];
+}
+
+/// MSC.1/Circ.1228's encounter angle alpha, deg in [0, 360): 0 head seas, 90 seas from
+/// starboard, 180 following seas. capsize's heading mu (0 following, 90 beam seas from
+/// starboard, 180 head seas) maps to alpha = 180 - mu (mod 360).
+pub fn encounter_angle_deg(mu_deg: f64) -> f64 {
+    (180.0 - mu_deg).rem_euclid(360.0)
 }
 
 /// How one row's limit was found.
@@ -52,6 +68,29 @@ pub enum Method {
     NoExcitation,
     /// The ship overtakes the waves (encounter frequency <= 0): not modelled.
     Overtaking,
+}
+
+/// What one (speed, heading) is screened with.
+#[derive(Debug, Clone, Copy)]
+pub struct ScreenInput {
+    /// Frequency of the regular wave, or of the spectral peak of an irregular sea, rad/s: its
+    /// encounter period is T_E of 4.2.3.
+    pub omega: f64,
+    /// Frequency of the wave of period T_W and of "average wave length" of 4.2.2, rad/s: the
+    /// regular wave itself, or 2 pi / T_z (zero-crossing period) of an irregular sea.
+    pub mean_omega: f64,
+    /// Heading mu, deg (0 following, 90 beam from starboard, 180 head seas).
+    pub heading_deg: f64,
+    /// Ship speed, m/s.
+    pub speed: f64,
+    /// Length between perpendiculars, m (L of Circ.1228).
+    pub lpp: f64,
+    /// Waterline length, m (the ship-length factor).
+    pub lwl: f64,
+    /// Natural roll period T_R, s.
+    pub t_roll: f64,
+    /// Closeness tolerance of 4.2.3 (fraction, 0 < tol < 1).
+    pub tolerance: f64,
 }
 
 /// The screening of one (speed, heading).
@@ -74,41 +113,115 @@ pub struct Screening {
     pub wave_length_over_lpp: f64,
     /// Natural roll period over the encounter period.
     pub roll_over_encounter_period: f64,
-    /// Parametric roll possible (the 1-DOF moment model is not valid).
+    /// MSC.1/Circ.1228 encounter angle alpha = 180 - mu (mod 360), deg (0 head seas).
+    pub encounter_angle_deg: f64,
+    /// T_W of 4.2.2: the regular wave's period, or the zero-crossing period T_z of the sea, s.
+    pub mean_wave_period_s: f64,
+    /// The average wave length of 4.2.2 (g T_W^2 / (2 pi), deep water) over L_pp.
+    pub mean_wave_length_over_lpp: f64,
+    /// T_E / T_W of 4.2.2: the encounter period of the T_W wave over T_W.
+    pub encounter_over_mean_wave_period: f64,
+    /// 4.2.1 speed 1.8 sqrt(L) / cos(180 - alpha), kn, inside 135 < alpha < 225 (else `None`).
+    pub surf_riding_speed_kn: Option<f64>,
+    /// The height (H, or Hs of an irregular sea) at which 4.2.2 is screened, m: the row's
+    /// limiting height, or the largest height studied where no limit was found.
+    pub screened_height_m: Option<f64>,
+    /// Closeness tolerance used for 4.2.3 (capsize's choice, not the circular's).
+    pub screen_tolerance: f64,
+    /// 4.2.3 synchronous rolling: T_E within the tolerance of T_R. The 1-DOF model computes
+    /// this resonance; the flag marks the danger, not a model limit.
+    pub synchronous_roll: bool,
+    /// 4.2.3 parametric rolling: T_E within the tolerance of T_R / 2 (the 1-DOF model has no
+    /// restoring variation, so it cannot say whether parametric roll develops).
     pub parametric_roll: bool,
-    /// Surf-riding possible (the 1-DOF moment model is not valid).
+    /// 4.2.1 surf-riding and broaching-to (outside a roll-only model).
     pub surf_riding: bool,
+    /// 4.2.2 successive high-wave attack at the screened height (loss of stability on crests
+    /// is outside this model).
+    pub high_wave_attack: bool,
 }
 
-/// Screen one case: wave frequency `omega` (rad/s), heading `mu` (rad, 0 following, 90 deg beam,
-/// 180 deg head seas), speed `u` (m/s), ship length `lpp` (m), waterline length `lwl` (m) and
-/// natural roll period `t_roll` (s).
-pub fn screen(omega: f64, mu: f64, u: f64, lpp: f64, lwl: f64, t_roll: f64) -> Screening {
-    use thresholds::*;
-    let k = omega * omega / crate::G;
-    let signed = omega - k * u * mu.cos();
+/// Screen one case against MSC.1/Circ.1228 4.2.1 and 4.2.3; 4.2.2 needs the wave height and is
+/// completed by [`Screening::at_height`] (until then it is `false`).
+pub fn screen(c: &ScreenInput) -> Screening {
+    use circ1228::*;
+    let mu = c.heading_deg.to_radians();
+    let k = c.omega * c.omega / crate::G;
+    let signed = c.omega - k * c.speed * mu.cos();
     let we = signed.abs();
     let te = 2.0 * std::f64::consts::PI / we;
     let lambda = 2.0 * std::f64::consts::PI / k;
-    let ratio = t_roll / te;
-    let near = |target: f64| (ratio / target - 1.0).abs() <= PARAMETRIC_RATIO_BAND;
-    let wl = lambda / lpp;
-    let parametric = mu.cos().abs() >= PARAMETRIC_COS
-        && (PARAMETRIC_WAVELENGTH[0]..=PARAMETRIC_WAVELENGTH[1]).contains(&wl)
-        && near(2.0);
-    let surf =
-        mu.cos() >= SURF_COS - 1e-12 && u * mu.cos() / KNOT > SURF_KNOTS_PER_SQRT_M * lpp.sqrt();
+    let ratio = c.t_roll / te;
+    // 4.2.3: T_E close to T_R, or to T_R / 2, as a fraction of the target period.
+    let close = |target: f64| (te / target - 1.0).abs() <= c.tolerance;
+    // 4.2.1 with the circular's alpha and its strict bounds.
+    let alpha = encounter_angle_deg(c.heading_deg);
+    let surf_speed = (SURF_ALPHA_DEG[0] < alpha && alpha < SURF_ALPHA_DEG[1])
+        .then(|| SURF_KNOTS_PER_SQRT_M * c.lpp.sqrt() / (180.0 - alpha).to_radians().cos());
+    let surf = surf_speed.is_some_and(|v| c.speed / KNOT > v);
+    // 4.2.2's wave: T_W and the deep-water length of that period.
+    let km = c.mean_omega * c.mean_omega / crate::G;
+    let tw = 2.0 * std::f64::consts::PI / c.mean_omega;
+    let wem = (c.mean_omega - km * c.speed * mu.cos()).abs();
     Screening {
         encounter_frequency_rad_s: we,
         encounter_period_s: te,
         overtaking: signed <= 0.0,
         beam_slope_factor: mu.sin(),
-        length_factor: crate::roll::wave_slope::length_factor(k, lwl, mu),
-        froude_number: u / (crate::G * lpp).sqrt(),
-        wave_length_over_lpp: wl,
+        length_factor: crate::roll::wave_slope::length_factor(k, c.lwl, mu),
+        froude_number: c.speed / (crate::G * c.lpp).sqrt(),
+        wave_length_over_lpp: lambda / c.lpp,
         roll_over_encounter_period: ratio,
-        parametric_roll: parametric,
+        encounter_angle_deg: alpha,
+        mean_wave_period_s: tw,
+        mean_wave_length_over_lpp: 2.0 * std::f64::consts::PI / km / c.lpp,
+        encounter_over_mean_wave_period: (2.0 * std::f64::consts::PI / wem) / tw,
+        surf_riding_speed_kn: surf_speed,
+        screened_height_m: None,
+        screen_tolerance: c.tolerance,
+        synchronous_roll: close(c.t_roll),
+        parametric_roll: close(c.t_roll / 2.0),
         surf_riding: surf,
+        high_wave_attack: false,
+    }
+}
+
+impl Screening {
+    /// M0 at this heading over M0 in beam seas, at the same wave: sin(mu) sin(X)/X.
+    pub fn moment_factor(&self) -> f64 {
+        self.beam_slope_factor * self.length_factor
+    }
+
+    /// 4.2.2 at wave height `height` (H of a regular wave, Hs of an irregular sea), m, for a
+    /// ship of length `lpp`: average wave length > 0.8 L, height > 0.04 L and T_E within
+    /// 1.8-3.0 T_W (both ends included: "about").
+    pub fn at_height(mut self, height: Option<f64>, lpp: f64) -> Screening {
+        use circ1228::*;
+        self.screened_height_m = height;
+        let r = self.encounter_over_mean_wave_period;
+        self.high_wave_attack = height.is_some_and(|h| h > HIGH_WAVE_HEIGHT_OVER_L * lpp)
+            && self.mean_wave_length_over_lpp > HIGH_WAVE_LENGTH_OVER_L
+            && (HIGH_WAVE_PERIOD_RATIO[0]..=HIGH_WAVE_PERIOD_RATIO[1]).contains(&r);
+        self
+    }
+
+    /// A screen whose mechanism is outside the 1-DOF roll model fired (4.2.1, 4.2.2 or the
+    /// parametric case of 4.2.3; synchronous rolling is the resonance the model computes).
+    pub fn outside_model(&self) -> bool {
+        self.parametric_roll || self.surf_riding || self.high_wave_attack
+    }
+
+    /// The names of the screens that fire, in the order of the CSV columns.
+    pub fn fired(&self) -> Vec<&'static str> {
+        [
+            (self.synchronous_roll, "synchronous roll"),
+            (self.parametric_roll, "parametric roll"),
+            (self.surf_riding, "surf-riding"),
+            (self.high_wave_attack, "high-wave attack"),
+        ]
+        .into_iter()
+        .filter_map(|(on, name)| on.then_some(name))
+        .collect()
     }
 }
 
@@ -132,13 +245,6 @@ pub struct PolarRow {
     pub note: String,
 }
 
-impl Screening {
-    /// M0 at this heading over M0 in beam seas, at the same wave: sin(mu) sin(X)/X.
-    pub fn moment_factor(&self) -> f64 {
-        self.beam_slope_factor * self.length_factor
-    }
-}
-
 impl PolarRow {
     /// The CSV line (same order as [`CSV_HEADER`]).
     pub fn csv_line(&self) -> String {
@@ -150,8 +256,9 @@ impl PolarRow {
             Method::NoExcitation => "no-excitation",
             Method::Overtaking => "overtaking",
         };
+        let bit = |b: bool| if b { "1" } else { "0" };
         format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},\"{}\"",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},\"{}\"",
             num(self.speed_kn),
             num(self.heading_deg),
             num(s.encounter_frequency_rad_s),
@@ -163,8 +270,17 @@ impl PolarRow {
             num(s.roll_over_encounter_period),
             opt(self.limiting_height_m),
             method,
-            s.parametric_roll,
-            s.surf_riding,
+            num(s.encounter_angle_deg),
+            num(s.mean_wave_period_s),
+            num(s.mean_wave_length_over_lpp),
+            num(s.encounter_over_mean_wave_period),
+            opt(s.surf_riding_speed_kn),
+            opt(s.screened_height_m),
+            num(s.screen_tolerance),
+            bit(s.synchronous_roll),
+            bit(s.parametric_roll),
+            bit(s.surf_riding),
+            bit(s.high_wave_attack),
             self.model_valid,
             self.note.replace('"', "'")
         )
@@ -172,7 +288,7 @@ impl PolarRow {
 }
 
 /// The header of `polar.csv`.
-pub const CSV_HEADER: &str = "speed_kn,heading_deg,encounter_frequency_rad_s,encounter_period_s,beam_slope_factor,length_factor,froude_number,wave_length_over_lpp,roll_over_encounter_period,limiting_height_m,method,parametric_roll,surf_riding,model_valid,note";
+pub const CSV_HEADER: &str = "speed_kn,heading_deg,encounter_frequency_rad_s,encounter_period_s,beam_slope_factor,length_factor,froude_number,wave_length_over_lpp,roll_over_encounter_period,limiting_height_m,method,encounter_angle_deg,mean_wave_period_s,mean_wave_length_over_lpp,encounter_over_mean_wave_period,surf_riding_speed_kn,screened_height_m,screen_tolerance,synchronous_roll,parametric_roll,surf_riding,high_wave_attack,model_valid,note";
 
 /// `polar.csv`.
 pub fn to_csv(rows: &[PolarRow]) -> String {
@@ -240,16 +356,37 @@ pub fn note_of(s: &Screening, method: Method, limit: Option<f64>, irregular: boo
             "limit not reached below the breaking height".into()
         });
     }
+    let tol = 100.0 * s.screen_tolerance;
+    if s.synchronous_roll {
+        parts.push(format!(
+            "MSC.1/Circ.1228 4.2.3 synchronous rolling: T_E = {:.2} s within {tol:.0} % (capsize's tolerance) of T_R = {:.2} s; this is the roll resonance the 1-DOF model computes",
+            s.encounter_period_s,
+            s.encounter_period_s * s.roll_over_encounter_period
+        ));
+    }
     if s.parametric_roll {
         parts.push(format!(
-            "parametric roll possible (T_roll/T_e = {:.2}, lambda/L = {:.2}): 1-DOF moment model not valid",
-            s.roll_over_encounter_period, s.wave_length_over_lpp
+            "MSC.1/Circ.1228 4.2.3 parametric rolling: T_E = {:.2} s within {tol:.0} % (capsize's tolerance) of T_R/2 = {:.2} s (lambda/L = {:.2}); the 1-DOF model has no restoring that varies in waves, so it cannot say whether parametric roll develops",
+            s.encounter_period_s,
+            s.encounter_period_s * s.roll_over_encounter_period / 2.0,
+            s.wave_length_over_lpp
         ));
     }
     if s.surf_riding {
         parts.push(format!(
-            "surf-riding possible (following seas, Fn = {:.3}): 1-DOF moment model not valid",
+            "MSC.1/Circ.1228 4.2.1 surf-riding and broaching-to: alpha = {:.1} deg in (135, 225) and V above 1.8 sqrt(L)/cos(180 - alpha) = {:.2} kn (Fn = {:.3}); surge and yaw are outside the roll-only model",
+            s.encounter_angle_deg,
+            s.surf_riding_speed_kn.unwrap_or(f64::NAN),
             s.froude_number
+        ));
+    }
+    if s.high_wave_attack {
+        parts.push(format!(
+            "MSC.1/Circ.1228 4.2.2 successive high-wave attack: {} = {:.2} m > 0.04 L, mean wave length {:.2} L > 0.8 L, T_E/T_W = {:.2} in 1.8-3.0; the ship stays long on crests, where its GZ is reduced, which the 1-DOF model (GZ of calm water) does not contain",
+            if irregular { "Hs" } else { "H" },
+            s.screened_height_m.unwrap_or(f64::NAN),
+            s.mean_wave_length_over_lpp,
+            s.encounter_over_mean_wave_period
         ));
     }
     parts.join("; ")
@@ -260,42 +397,189 @@ mod tests {
     use super::*;
     use std::f64::consts::PI;
 
+    /// A 45 m ship (L_pp = L_wl) with T_R = 8.2 s, screened at the default tolerance.
+    fn case(omega: f64, heading_deg: f64, speed: f64) -> ScreenInput {
+        ScreenInput {
+            omega,
+            mean_omega: omega,
+            heading_deg,
+            speed,
+            lpp: 45.0,
+            lwl: 45.0,
+            t_roll: 8.2,
+            tolerance: DEFAULT_SCREEN_TOLERANCE,
+        }
+    }
+
     #[test]
     fn encounter_frequency_follows_the_deep_water_formula() {
         // omega = 0.8 rad/s, U = 5 m/s, head seas: omega_e = 0.8 + 0.8^2/9.81 * 5 (Lloyd 1989).
-        let s = screen(0.8, PI, 5.0, 45.0, 45.0, 8.0);
+        let s = screen(&case(0.8, 180.0, 5.0));
         let we = 0.8 + 0.64 / crate::G * 5.0;
         assert!((s.encounter_frequency_rad_s - we).abs() < 1e-15);
         assert!((s.encounter_period_s - 2.0 * PI / we).abs() < 1e-12);
         assert!(s.beam_slope_factor.abs() < 1e-15);
         // Beam seas: no Doppler shift, full slope.
-        let s = screen(0.8, PI / 2.0, 5.0, 45.0, 45.0, 8.0);
+        let s = screen(&case(0.8, 90.0, 5.0));
         assert!((s.encounter_frequency_rad_s - 0.8).abs() < 1e-15);
         assert_eq!(s.beam_slope_factor, 1.0);
     }
 
     #[test]
-    fn screening_flags_parametric_roll_and_surf_riding() {
-        // A 45 m ship, T_roll = 8.2 s, in head seas of lambda = L (omega = sqrt(2 pi g / L)) at
-        // U such that T_e = T_roll / 2: omega_e = 4 pi / 8.2 = omega + k U.
+    fn circ1228_encounter_angle_counts_from_head_seas() {
+        // Circ.1228: alpha = 0 head seas, 90 seas from starboard; capsize: mu = 0 following,
+        // 90 starboard beam, 180 head, 270 port beam. Exact for whole degrees.
+        for (mu, alpha) in [
+            (180.0, 0.0),
+            (90.0, 90.0),
+            (0.0, 180.0),
+            (270.0, 270.0),
+            (45.0, 135.0),
+            (315.0, 225.0),
+            (30.0, 150.0),
+        ] {
+            assert_eq!(encounter_angle_deg(mu), alpha, "mu = {mu}");
+        }
+    }
+
+    #[test]
+    fn circ1228_4_2_1_surf_riding_strict_sector_and_speed_rule() {
+        // 4.2.1: 135 < alpha < 225 deg (strict) and V > 1.8 sqrt(L) / cos(180 - alpha) kn,
+        // L = L_pp = 45 m: 1.8 sqrt(45) = 12.075 kn in following seas (alpha = 180).
+        let v0 = 1.8 * 45f64.sqrt();
+        assert!((v0 - 12.0748).abs() < 1e-4);
+        let at = |mu: f64, kn: f64| screen(&case(0.5, mu, kn * KNOT));
+        // Following seas: just above and just below the rule (0.1 % either side).
+        assert!(at(0.0, 1.001 * v0).surf_riding);
+        assert!(!at(0.0, 0.999 * v0).surf_riding);
+        assert!((at(0.0, 10.0).surf_riding_speed_kn.unwrap() - v0).abs() < 1e-12);
+        // alpha = 150 deg (mu = 30): V > 1.8 sqrt(L) / cos 30 deg = 13.943 kn.
+        let v30 = v0 / (30f64).to_radians().cos();
+        assert!((v30 - 13.9428).abs() < 1e-4);
+        assert!(at(30.0, 1.001 * v30).surf_riding);
+        assert!(!at(30.0, 0.999 * v30).surf_riding);
+        // The same on the port side, alpha = 210 deg (mu = 330).
+        assert!(at(330.0, 1.001 * v30).surf_riding);
+        assert!(!at(330.0, 0.999 * v30).surf_riding);
+        // The bounds are strict: alpha = 135 (mu = 45) and 225 (mu = 315) never flag, however fast;
+        // 0.01 deg inside they do at a speed above 1.8 sqrt(L) / cos(44.99 deg) = 17.07 kn.
+        for mu in [45.0, 315.0] {
+            let s = at(mu, 100.0);
+            assert!(
+                !s.surf_riding && s.surf_riding_speed_kn.is_none(),
+                "mu = {mu}"
+            );
+        }
+        assert!(at(44.99, 17.1).surf_riding);
+        assert!(!at(44.99, 17.0).surf_riding);
+        assert!(at(315.01, 17.1).surf_riding);
+        // Beam and head seas never.
+        assert!(!at(90.0, 100.0).surf_riding && !at(180.0, 100.0).surf_riding);
+    }
+
+    #[test]
+    fn circ1228_4_2_2_high_wave_attack_needs_length_height_and_period_band() {
+        // 4.2.2: average wave length > 0.8 L, significant height > 0.04 L, T_E about 1.8-3.0 T_W.
+        // L = 45 m: lambda > 36 m, H > 1.8 m. Following seas, lambda = 45 m (T_W = 5.368 s),
+        // speed chosen for T_E / T_W = r: omega_e = omega / r = omega - k U, U = omega (1 - 1/r) / k.
+        let g = crate::G;
         let lpp = 45.0;
-        let omega = (2.0 * PI * crate::G / lpp).sqrt();
-        let k = omega * omega / crate::G;
-        let u = (4.0 * PI / 8.2 - omega) / k;
-        let s = screen(omega, PI, u, lpp, lpp, 8.2);
-        assert!((s.wave_length_over_lpp - 1.0).abs() < 1e-12);
-        assert!((s.roll_over_encounter_period - 2.0).abs() < 1e-12);
-        assert!(s.parametric_roll && !s.surf_riding);
-        // The same wave on the beam: no parametric flag.
-        assert!(!screen(omega, PI / 2.0, u, lpp, lpp, 8.2).parametric_roll);
-        // Following seas at 1.8 sqrt(45) = 12.07 kn: flagged just above, not just below.
-        let limit = 1.8 * lpp.sqrt() * KNOT;
-        assert!(screen(0.5, 0.0, 1.01 * limit, lpp, lpp, 8.2).surf_riding);
-        assert!(!screen(0.5, 0.0, 0.99 * limit, lpp, lpp, 8.2).surf_riding);
-        // 45 deg off following at U: the along-wave speed U cos 45 counts.
-        assert!(!screen(0.5, PI / 4.0, 1.2 * limit, lpp, lpp, 8.2).surf_riding);
-        assert!(screen(0.5, PI / 4.0, 1.5 * limit, lpp, lpp, 8.2).surf_riding);
-        assert!(!screen(0.5, PI / 2.0, 3.0 * limit, lpp, lpp, 8.2).surf_riding);
+        let omega_of = |lambda: f64| (2.0 * PI * g / lambda).sqrt();
+        let speed_for = |omega: f64, r: f64| omega * (1.0 - 1.0 / r) / (omega * omega / g);
+        let at = |lambda: f64, r: f64, h: f64| {
+            let w = omega_of(lambda);
+            screen(&case(w, 0.0, speed_for(w, r))).at_height(Some(h), lpp)
+        };
+        let s = at(45.0, 2.4, 2.0);
+        assert!((s.encounter_over_mean_wave_period - 2.4).abs() < 1e-12);
+        assert!((s.mean_wave_length_over_lpp - 1.0).abs() < 1e-12);
+        assert!(s.high_wave_attack);
+        // The band 1.8-3.0 (ends included, "about"): 0.1 % inside is flagged, 1 % outside either end is not flagged.
+        assert!(at(45.0, 1.8 * 1.001, 2.0).high_wave_attack);
+        assert!(at(45.0, 3.0 * 0.999, 2.0).high_wave_attack);
+        assert!(!at(45.0, 1.8 * 0.99, 2.0).high_wave_attack);
+        assert!(!at(45.0, 3.0 * 1.01, 2.0).high_wave_attack);
+        // Height: 0.04 L = 1.8 m is strict.
+        assert!(at(45.0, 2.4, 1.8 * 1.001).high_wave_attack);
+        assert!(!at(45.0, 2.4, 1.8).high_wave_attack);
+        // Wave length: 0.8 L = 36 m is strict.
+        assert!(at(36.0 * 1.001, 2.4, 2.0).high_wave_attack);
+        assert!(!at(36.0 * 0.999, 2.4, 2.0).high_wave_attack);
+        // No height known: not flagged. Beam seas: T_E = T_W, never.
+        let w = omega_of(45.0);
+        assert!(
+            !screen(&case(w, 0.0, speed_for(w, 2.4)))
+                .at_height(None, lpp)
+                .high_wave_attack
+        );
+        assert!(
+            !screen(&case(w, 90.0, 5.0))
+                .at_height(Some(3.0), lpp)
+                .high_wave_attack
+        );
+        // An irregular sea screens the T_z wave (mean_omega), not the peak: the same speed with a
+        // peak 1.3 times longer in period still flags through its T_z wave.
+        let mut c = case(w / 1.3, 0.0, speed_for(w, 2.4));
+        c.mean_omega = w;
+        let s = screen(&c).at_height(Some(2.0), lpp);
+        assert!(s.high_wave_attack && (s.encounter_over_mean_wave_period - 2.4).abs() < 1e-12);
+    }
+
+    #[test]
+    fn circ1228_4_2_3_synchronous_and_parametric_at_every_heading() {
+        // 4.2.3: synchronous rolling when T_E is close to T_R, parametric rolling when close to
+        // T_R / 2, in following, quartering, head, bow and beam seas; no lambda/L condition.
+        // T_R = 8.2 s, tolerance 15 % (capsize's): T_E in [6.97, 9.43] s, or [3.485, 4.715] s.
+        let g = crate::G;
+        let tol = DEFAULT_SCREEN_TOLERANCE;
+        // The wave frequency that meets the ship at encounter period te at heading mu, speed u
+        // (the root of omega - omega^2 U cos(mu) / g = 2 pi / te closest to 2 pi / te).
+        let omega_for = |te: f64, mu: f64, u: f64| {
+            let we = 2.0 * PI / te;
+            let c = u * mu.to_radians().cos() / g;
+            if c.abs() < 1e-12 {
+                we
+            } else {
+                (1.0 - (1.0 - 4.0 * c * we).sqrt()) / (2.0 * c)
+            }
+        };
+        for mu in [0.0, 30.0, 90.0, 150.0, 180.0] {
+            // 1.5 m/s: in following seas the fastest encounter is g / (4 U) = 1.64 rad/s, T_E = 3.84 s.
+            for u in [0.0, 1.5] {
+                let at = |te: f64| {
+                    let s = screen(&case(omega_for(te, mu, u), mu, u));
+                    assert!(
+                        (s.encounter_period_s / te - 1.0).abs() < 1e-9,
+                        "{mu} {u} {te}"
+                    );
+                    s
+                };
+                let s = at(8.2);
+                assert!(s.synchronous_roll && !s.parametric_roll, "{mu} {u}");
+                let s = at(4.1);
+                assert!(s.parametric_roll && !s.synchronous_roll, "{mu} {u}");
+                // The tolerance's edges, 0.1 % inside and outside.
+                assert!(at(8.2 * (1.0 + 0.999 * tol)).synchronous_roll);
+                assert!(!at(8.2 * (1.0 + 1.001 * tol)).synchronous_roll);
+                assert!(at(8.2 * (1.0 - 0.999 * tol)).synchronous_roll);
+                assert!(!at(8.2 * (1.0 - 1.001 * tol)).synchronous_roll);
+                assert!(at(4.1 * (1.0 + 0.999 * tol)).parametric_roll);
+                assert!(!at(4.1 * (1.0 + 1.001 * tol)).parametric_roll);
+                // Between the two (6 s): neither.
+                let s = at(6.0);
+                assert!(!s.synchronous_roll && !s.parametric_roll);
+            }
+        }
+        // Parametric at any lambda/L (here a wave of 4.1 s in beam seas: lambda = 26 m = 0.58 L).
+        let s = screen(&case(2.0 * PI / 4.1, 90.0, 0.0));
+        assert!(s.parametric_roll && (s.wave_length_over_lpp - 0.5833).abs() < 1e-3);
+        // A tighter user tolerance: 5 % leaves T_E = 8.9 s (8.5 % off) unflagged.
+        let mut c = case(2.0 * PI / 8.9, 90.0, 0.0);
+        assert!(screen(&c).synchronous_roll);
+        c.tolerance = 0.05;
+        assert!(!screen(&c).synchronous_roll);
+        // Synchronous rolling is the model's own resonance; the others are outside it.
+        assert!(!screen(&c).outside_model());
     }
 
     #[test]

@@ -51,9 +51,20 @@ pub fn polar_png(p: &PolarPicture) -> Result<Vec<u8>> {
     encode_png(&buf, POLAR_SIZE)
 }
 
-/// Parametric roll or surf-riding possible at this row.
-fn flagged(r: &PolarRow) -> bool {
-    r.screening.parametric_roll || r.screening.surf_riding
+/// Marks the headings where only MSC.1/Circ.1228 4.2.3 synchronous rolling fires (the resonance
+/// the model computes).
+const SYNC_COLOUR: RGBColor = RGBColor(255, 145, 0);
+
+/// The colour of a row's screening mark: red where a Circ.1228 screen whose mechanism is outside
+/// the 1-DOF model fires, orange where only synchronous rolling does.
+fn flagged(r: &PolarRow) -> Option<RGBColor> {
+    if r.screening.outside_model() {
+        Some(FLAG_COLOUR)
+    } else if r.screening.synchronous_roll {
+        Some(SYNC_COLOUR)
+    } else {
+        None
+    }
 }
 
 /// A round step giving 3 to 6 rings up to `r`.
@@ -164,7 +175,7 @@ fn render(p: &PolarPicture, buf: &mut [u8]) -> DrawResult<()> {
         }
     }
     let mut entries = Vec::new();
-    let mut any_flag = false;
+    let mut fired: std::collections::BTreeSet<&'static str> = std::collections::BTreeSet::new();
     let mut any_rim = false;
     let mut any_unreached = false;
     for (i, &u) in speeds.iter().enumerate() {
@@ -189,12 +200,12 @@ fn render(p: &PolarPicture, buf: &mut [u8]) -> DrawResult<()> {
                     let rim = r.limiting_height_m.is_some_and(|l| l > rmax);
                     any_unreached |= hollow;
                     any_rim |= rim;
-                    if flagged(r) {
-                        any_flag = true;
+                    if let Some(c) = flagged(r) {
+                        fired.extend(r.screening.fired());
                         chart.draw_series(std::iter::once(Cross::new(
                             xy,
                             11,
-                            FLAG_COLOUR.stroke_width(3),
+                            c.stroke_width(3),
                         )))?;
                     }
                     let style = if hollow || rim {
@@ -208,12 +219,12 @@ fn render(p: &PolarPicture, buf: &mut [u8]) -> DrawResult<()> {
                     if !run.is_empty() {
                         runs.push(std::mem::take(&mut run));
                     }
-                    if flagged(r) {
-                        any_flag = true;
+                    if let Some(c) = flagged(r) {
+                        fired.extend(r.screening.fired());
                         chart.draw_series(std::iter::once(Cross::new(
                             at(rmax, r.heading_deg),
                             11,
-                            FLAG_COLOUR.stroke_width(3),
+                            c.stroke_width(3),
                         )))?;
                     }
                 }
@@ -244,12 +255,26 @@ fn render(p: &PolarPicture, buf: &mut [u8]) -> DrawResult<()> {
         }
         entries.push((Mark::Ring(true), lines));
     }
-    if any_flag {
+    let outside: Vec<&str> = fired
+        .iter()
+        .copied()
+        .filter(|f| *f != "synchronous roll")
+        .collect();
+    if !outside.is_empty() {
+        let mut lines = vec![
+            "MSC.1/Circ.1228 screen,".to_string(),
+            "outside the 1-DOF model:".to_string(),
+        ];
+        lines.extend(outside.iter().map(|f| f.to_string()));
+        entries.push((Mark::Cross(FLAG_COLOUR), lines));
+    }
+    if fired.contains("synchronous roll") {
         entries.push((
-            Mark::Cross(FLAG_COLOUR),
+            Mark::Cross(SYNC_COLOUR),
             vec![
-                "1-DOF model not valid:".to_string(),
-                "parametric roll or surf-riding possible".to_string(),
+                "Circ.1228 4.2.3 synchronous".to_string(),
+                "roll (the resonance the".to_string(),
+                "model computes)".to_string(),
             ],
         ));
     }
