@@ -114,6 +114,27 @@ fn assess_writes_every_output_consistently() {
         );
     }
     assert!(rows.windows(2).all(|w| w[0][0] < w[1][0]), "increasing H");
+    // wave_slope_deg = k H / 2 in deg, k = omega^2 / g of the wave (summary.json), and
+    // linear_range 1 up to 10 deg (docs/method.md 3.3).
+    assert_eq!(&header[9..], ["wave_slope_deg", "linear_range"]);
+    let k = summary["wave_slope"]["wave_number_rad_m"].as_f64().unwrap();
+    let omega = summary["model"]["excitation"]["wave_frequency_rad_s"]
+        .as_f64()
+        .or_else(|| summary["model"]["excitation"]["wave_frequency"].as_f64())
+        .unwrap();
+    assert!((k - omega * omega / 9.81).abs() < 1e-12 * k, "{k} {omega}");
+    for r in &rows {
+        let slope = (k * r[0] / 2.0).to_degrees();
+        assert!((r[9] - slope).abs() <= 1e-12 * slope.max(1.0), "{r:?}");
+        assert_eq!(r[10], if slope <= 10.0 { 1.0 } else { 0.0 }, "{r:?}");
+    }
+    if let Some(h) = summary["limiting_wave_height_m"].as_f64() {
+        let v = summary["wave_slope"]["limiting_wave_slope_deg"]
+            .as_f64()
+            .unwrap();
+        assert!((v - (k * h / 2.0).to_degrees()).abs() < 1e-9);
+        assert_eq!(summary["wave_slope"]["linear_slope_limit_deg"], 10.0);
+    }
     for r in &rows {
         let (total, covered, mean) = (r[4], r[5], r[6]);
         // covered <= min(total, 100), mean = average (docs/method.md section 5), to rounding.
@@ -364,9 +385,29 @@ fn sweep_and_check_round_trip() {
     let lines: Vec<&str> = limits.lines().collect();
     assert_eq!(
         lines[0],
-        "bilge_keel.breadth_ratio,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m,limit_uncertainty_m"
+        "bilge_keel.breadth_ratio,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m,limit_uncertainty_m,wave_slope_deg,linear_range"
     );
     assert_eq!(lines.len(), 3, "one row per case: {limits}");
+    // wave_slope_deg = k H / 2 (deg) of each case's limit, k = omega^2 / g of its period
+    // (summary.json), empty without a limit (docs/method.md 3.3).
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("sw/summary.json")).unwrap())
+            .unwrap();
+    for (line, case) in lines[1..].iter().zip(summary["cases"].as_array().unwrap()) {
+        let f: Vec<&str> = line.split(',').collect();
+        match case["limiting_wave_height_m"].as_f64() {
+            Some(h) => {
+                let k = (2.0 * std::f64::consts::PI / case["wave_period_s"].as_f64().unwrap())
+                    .powi(2)
+                    / 9.81;
+                let v: f64 = f[10].parse().unwrap();
+                assert!((v - (k * h / 2.0).to_degrees()).abs() < 1e-9, "{line}");
+                assert_eq!(f[11], if v <= 10.0 { "1" } else { "0" });
+                assert_eq!(case["limiting_wave_slope_deg"].as_f64().unwrap(), v);
+            }
+            None => assert_eq!((f[10], f[11]), ("", ""), "{line}"),
+        }
+    }
     assert!(lines[1].starts_with("0,") && lines[2].starts_with("0.04,"));
     assert_eq!(
         png_size(&dir.path().join("sw/sweep.png")),
@@ -802,11 +843,11 @@ fn the_limiting_wave_height_falls_with_kg() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "hull.kg_m,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m,limit_uncertainty_m"
+        "hull.kg_m,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m,limit_uncertainty_m,wave_slope_deg,linear_range"
     );
     for (line, &limit) in lines.zip(&limits) {
         let f: Vec<&str> = line.split(',').collect();
-        assert_eq!(f.len(), 10, "{line}");
+        assert_eq!(f.len(), 12, "{line}");
         assert_eq!(f[6], "0.01", "{line}");
         let breaking: f64 = f[8].parse().unwrap();
         if limit.is_finite() {
@@ -1658,7 +1699,7 @@ fn diagram_writes_its_columns_and_the_worst_period() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "period_s,omega_rad_s,frequency_ratio,limiting_height_m,gim50_height_m,rest_capsize_height_m,melnikov_moment_n_m,melnikov_height_m,breaking_height_m,limit_uncertainty_m,limit_over_breaking,breaking_limited,limit_undefined_from_m"
+        "period_s,omega_rad_s,frequency_ratio,limiting_height_m,gim50_height_m,rest_capsize_height_m,melnikov_moment_n_m,melnikov_height_m,breaking_height_m,limit_uncertainty_m,limit_over_breaking,breaking_limited,limit_undefined_from_m,wave_slope_deg,linear_range"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 3);
@@ -1679,6 +1720,17 @@ fn diagram_writes_its_columns_and_the_worst_period() {
             }
         }
         assert!(r[6].parse::<f64>().unwrap() > 0.0, "Melnikov moment: {r:?}");
+        // The wave slope of the limit, k H / 2 in deg with k = omega^2 / g (docs/method.md 3.3),
+        // and its linear-range flag at 10 deg; both empty without a limit.
+        if r[3].is_empty() {
+            assert_eq!((r[13], r[14]), ("", ""), "{r:?}");
+        } else {
+            let h: f64 = r[3].parse().unwrap();
+            let slope = (omega * omega / 9.81 * h / 2.0).to_degrees();
+            let v: f64 = r[13].parse().unwrap();
+            assert!((v - slope).abs() < 1e-9 * slope, "{v} {slope}");
+            assert_eq!(r[14], if slope <= 10.0 { "1" } else { "0" });
+        }
     }
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("d/summary.json")).unwrap())
@@ -2142,6 +2194,7 @@ fn no_limit_above_the_breaking_height() {
     assert_eq!(r[col("limiting_wave_height_m")], "", "{r:?}");
     assert_eq!(r[col("search_upper_m")], "", "{r:?}");
     assert_eq!(r[col("search_lower_m")], r[col("breaking_height_m")]);
+    assert_eq!(r[col("wave_slope_deg")], "", "no limit, no slope: {r:?}");
     // The same through `assess`: no limit, the verdict says so, nothing bisected above breaking.
     let o = run(
         &[
@@ -2183,6 +2236,22 @@ fn no_limit_above_the_breaking_height() {
             .contains("survives every non-breaking"),
         "{}",
         s["verdict"]
+    );
+    // Issue 22 item 3: that verdict describes the model, not the ship. T = 3.1 s: k = (2 pi /
+    // 3.1)^2 / g = 0.4187 rad/m, so the 10 deg slope of the linear range is reached at
+    // H = 2 (10 pi / 180) / k = 0.834 m; breaking (2.14 m) is at 25.7 deg.
+    let v = s["verdict"].as_str().unwrap();
+    assert!(
+        v.contains("this describes the model, not the ship: above H = 0.83 m the wave slope k H/2 exceeds 10 deg (breaking: 25.7 deg)"),
+        "{v}"
+    );
+    assert!(
+        s["warnings"].as_array().unwrap().iter().any(|w| w
+            .as_str()
+            .unwrap()
+            .contains("no limit found, but above H = 0.83 m")),
+        "{}",
+        s["warnings"]
     );
     // Without the search the interpolated crossing between 1.5 and 3 m is above breaking too:
     // no limit either.

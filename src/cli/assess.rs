@@ -47,6 +47,8 @@ struct Summary<'a> {
     limit_uncertainty_m: Option<f64>,
     zero_survivability_height_m: Option<f64>,
     limit_search: Option<&'a assess::LimitSearch>,
+    /// The wave slope of the limit and how it is measured (docs/method.md 3.3).
+    wave_slope: WaveSlope,
     verdict: &'a str,
     basins: &'a [assess::BasinRecord],
     basins_computed: usize,
@@ -57,6 +59,38 @@ struct Summary<'a> {
     calm_water_explanation: Option<String>,
     warnings: Vec<String>,
     timings: &'static str,
+}
+
+/// `summary.json` `wave_slope`: the slope k H / 2 of the limit (k_p Hs / 2 in an irregular sea).
+#[derive(Serialize)]
+pub(crate) struct WaveSlope {
+    /// How the slope is measured.
+    pub basis: &'static str,
+    /// The wave number used, rad/m.
+    pub wave_number_rad_m: f64,
+    /// The largest slope the linear excitation is meant for, deg.
+    pub linear_slope_limit_deg: f64,
+    /// The height at which the slope reaches it, m.
+    pub linear_limit_height_m: f64,
+    /// The slope at the limiting height, deg (`null` without a limit).
+    pub limiting_wave_slope_deg: Option<f64>,
+    /// Whether that slope is within the linear range (`null` without a limit).
+    pub limit_in_linear_range: Option<bool>,
+}
+
+impl WaveSlope {
+    pub(crate) fn of(k: f64, irregular: bool, limit: Option<f64>) -> WaveSlope {
+        use crate::roll::wave_slope as ws;
+        let slope = limit.map(|h| ws::slope_deg(k, h));
+        WaveSlope {
+            basis: ws::slope_basis(irregular),
+            wave_number_rad_m: k,
+            linear_slope_limit_deg: ws::LINEAR_SLOPE_LIMIT_DEG,
+            linear_limit_height_m: ws::linear_limit_height(k),
+            limiting_wave_slope_deg: slope,
+            limit_in_linear_range: slope.map(ws::in_linear_range),
+        }
+    }
 }
 
 /// The irregular-sea part of `summary.json`.
@@ -400,7 +434,9 @@ pub(crate) fn stage_outputs(o: &Outputs, out: &Path) -> Result<(OutputSet, Done)
     let mut files = OutputSet::new();
     files.add(
         out.join("survivability.csv"),
-        a.survivability.to_csv().into_bytes(),
+        a.survivability
+            .to_csv(assess::slope_wave_number(a, model))
+            .into_bytes(),
     );
     files.add(out.join("criteria.csv"), criteria.to_csv().into_bytes());
     let mut pictures = add_pictures(&mut files, out, ship, model, a, o.palette)?;
@@ -431,6 +467,7 @@ pub(crate) fn stage_outputs(o: &Outputs, out: &Path) -> Result<(OutputSet, Done)
         grid: assess::grid_of(ship, model),
         survivability: &a.survivability,
         search: a.search.as_ref(),
+        slope_wave_number: assess::slope_wave_number(a, model),
         sea: a
             .sea
             .as_ref()
@@ -468,6 +505,11 @@ pub(crate) fn stage_outputs(o: &Outputs, out: &Path) -> Result<(OutputSet, Done)
         limit_uncertainty_m: a.search.as_ref().and_then(|s| s.limit_uncertainty_m),
         zero_survivability_height_m: a.survivability.zero_height,
         limit_search: a.search.as_ref(),
+        wave_slope: WaveSlope::of(
+            assess::slope_wave_number(a, model),
+            a.sea.is_some(),
+            a.survivability.limiting_height,
+        ),
         verdict: &a.survivability.verdict,
         basins: &a.records,
         basins_computed: o.basins_computed,
@@ -580,8 +622,10 @@ pub(crate) fn render_result(
     let _ = write!(
         w,
         "{}",
-        a.survivability
-            .to_table(reference_label(ship.imo.reference))
+        a.survivability.to_table(
+            reference_label(ship.imo.reference),
+            assess::slope_wave_number(a, model)
+        )
     );
     if let Some(study) = &a.sea {
         w.push_str(&sea_table(study));

@@ -24,6 +24,7 @@ use crate::cli::{self, DiagramArgs, merge};
 use crate::report::files::{self, OutputSet};
 use crate::report::plot;
 use crate::roll::wave_frequency_for_encounter;
+use crate::roll::wave_slope as ws;
 use crate::ship::{self, file as shipfile};
 use crate::study::diagram::{self, Axis, DiagramCase, DiagramRow, DiagramStudy};
 use crate::study::shard::{self, Header, Merged, Partial, Shard, Timing};
@@ -67,6 +68,8 @@ struct Summary<'a> {
     /// A warning per period whose limit is resolved more coarsely than 10 times
     /// `--height-tolerance` by the grid.
     resolution_warnings: Vec<String>,
+    /// Limits whose wave slope k H/2 leaves the linear range (docs/method.md 3.3).
+    wave_slope_warnings: Vec<String>,
     verdict: String,
     basins_computed: usize,
     basins_reused: usize,
@@ -295,8 +298,9 @@ pub fn write_merged(
             range_end_note(&rows, w.period_s)
         ),
         None if all_limited => format!(
-            "every period computed is breaking-limited: at each of the {} periods the ship survives (mean >= 100 %) every non-breaking regular wave or its limit lies within its uncertainty of the breaking height lambda/7, so there is no dangerous period below breaking in this range (no worst period)",
-            rows.len()
+            "every period computed is breaking-limited: at each of the {} periods the ship survives (mean >= 100 %) every non-breaking regular wave or its limit lies within its uncertainty of the breaking height lambda/7, so there is no dangerous period below breaking in this range (no worst period); this describes the model, not the ship: above a wave slope k H/2 of {} deg (H = lambda/18) the linear wave excitation is outside its range",
+            rows.len(),
+            ws::LINEAR_SLOPE_LIMIT_DEG
         ),
         None if undefined.is_empty() => {
             "no period has a limit below breaking that can be ranked".to_string()
@@ -348,6 +352,20 @@ pub fn write_merged(
             })
         })
         .collect();
+    // A limit whose wave slope leaves the linear range (docs/method.md 3.3).
+    let slope_warnings: Vec<String> = rows
+        .iter()
+        .filter_map(|r| {
+            let (h, v) = (r.limiting_height_m?, r.wave_slope_deg?);
+            (!ws::in_linear_range(v)).then(|| {
+                format!(
+                    "T = {:.2} s: * the limiting height {h:.2} m has a wave slope k H/2 of {v:.1} deg, above the {} deg the linear wave excitation is meant for: it describes the model, not the ship",
+                    r.period_s,
+                    ws::LINEAR_SLOPE_LIMIT_DEG
+                )
+            })
+        })
+        .collect();
     let levels = BTreeMap::from([
         (
             "limiting_height_m",
@@ -389,6 +407,14 @@ pub fn write_merged(
             "limit_undefined_from_m",
             "no limit found and survivability undefined from this height (the IMO minimum ship has no safe cell): no verdict above it",
         ),
+        (
+            "wave_slope_deg",
+            "k H/2 of the limiting height in deg, k = omega^2/g of the period (docs/method.md 3.3)",
+        ),
+        (
+            "linear_range",
+            "1 when wave_slope_deg is at most 10 deg, the range the linear wave excitation is meant for, else 0 (empty without a limit)",
+        ),
         ("empty", "a level not reached below the breaking height"),
     ]);
     let summary = Summary {
@@ -412,6 +438,7 @@ pub fn write_merged(
         all_breaking_limited: all_limited,
         undefined_periods_s: undefined.iter().map(|r| r.period_s).collect(),
         resolution_warnings: resolution_warnings.clone(),
+        wave_slope_warnings: slope_warnings.clone(),
         verdict: verdict.clone(),
         basins_computed: computed,
         basins_reused: reused,
@@ -439,7 +466,7 @@ pub fn write_merged(
     );
     let _ = writeln!(
         t,
-        "{:>8} {:>7} {:>9} {:>7} {:>9} {:>9} {:>12} {:>9} {:>9} {:>5}",
+        "{:>8} {:>7} {:>9} {:>7} {:>9} {:>9} {:>12} {:>9} {:>9} {:>5} {:>11}",
         "T [s]",
         "we/wn",
         "limit",
@@ -449,13 +476,14 @@ pub fn write_merged(
         "M0c [N m]",
         "Melnikov",
         "breaking",
-        "b-lim"
+        "b-lim",
+        "slope [deg]"
     );
     let f = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.2}"));
     for r in &rows {
         let _ = writeln!(
             t,
-            "{:>8.3} {:>7.3} {:>9} {:>7} {:>9} {:>9} {:>12} {:>9} {:>9.2} {:>5}",
+            "{:>8.3} {:>7.3} {:>9} {:>7} {:>9} {:>9} {:>12} {:>9} {:>9.2} {:>5} {:>11}",
             r.period_s,
             r.frequency_ratio,
             r.limiting_height_m.map_or("-".to_string(), |h| {
@@ -474,10 +502,17 @@ pub fn write_merged(
                 .map_or("-".to_string(), |m| format!("{m:.4e}")),
             f(r.melnikov_height_m),
             r.breaking_height_m,
-            if r.breaking_limited { "yes" } else { "no" }
+            if r.breaking_limited { "yes" } else { "no" },
+            r.wave_slope_deg.map_or("-".to_string(), |v| format!(
+                "{v:.1}{}",
+                if ws::in_linear_range(v) { "" } else { "*" }
+            ))
         );
     }
     for w in &resolution_warnings {
+        let _ = writeln!(t, "warning: {w}");
+    }
+    for w in &slope_warnings {
         let _ = writeln!(t, "warning: {w}");
     }
     let _ = writeln!(t, "{verdict}");
@@ -535,6 +570,8 @@ mod tests {
             limit_over_breaking: Some(0.2),
             breaking_limited: false,
             limit_undefined_from_m: None,
+            wave_slope_deg: None,
+            linear_range: None,
             basin_keys: Vec::new(),
         }
     }

@@ -24,6 +24,7 @@ use crate::report::files::{self, OutputSet};
 use crate::report::plot;
 use crate::roll::RollModel;
 use crate::roll::seaway::Sea;
+use crate::roll::wave_slope as ws;
 use crate::ship::{self, KNOT, Ship, file as shipfile};
 use crate::study::limit;
 use crate::study::polar::{self, Method, PolarRow};
@@ -54,6 +55,9 @@ struct Summary<'a> {
     /// T_W of Circ.1228 4.2.2, s: the regular wave's period, or T_z of the sea.
     mean_wave_period_s: f64,
     mean_wave_period_kind: &'static str,
+    /// How `wave_slope_deg` is measured, and the linear range's bound.
+    wave_slope_basis: &'static str,
+    linear_slope_limit_deg: f64,
     thresholds: BTreeMap<&'static str, String>,
     rows: &'a [PolarRow],
     basins_computed: usize,
@@ -224,6 +228,8 @@ pub fn run(args: PolarArgs) -> Result<()> {
                 _ => None,
             };
             let s = s.at_height(limit.or(ceiling), lpp);
+            // k of the wave, or k_p of the peak: omega is the one wave (peak) frequency.
+            let slope = limit.map(|h| ws::slope_deg(omega * omega / crate::G, h));
             let valid =
                 !(s.outside_model() || matches!(method, Method::NoExcitation | Method::Overtaking));
             rows.push(PolarRow {
@@ -231,9 +237,10 @@ pub fn run(args: PolarArgs) -> Result<()> {
                 heading_deg: *mu_deg,
                 screening: s,
                 limiting_height_m: limit,
+                wave_slope_deg: slope,
                 method: *method,
                 model_valid: valid,
-                note: polar::note_of(&s, *method, limit, irregular),
+                note: polar::note_of(&s, *method, limit, slope, irregular),
             });
         }
         Ok(rows)
@@ -267,6 +274,8 @@ pub fn run(args: PolarArgs) -> Result<()> {
         } else {
             "the regular wave's period"
         },
+        wave_slope_basis: ws::slope_basis(irregular),
+        linear_slope_limit_deg: ws::LINEAR_SLOPE_LIMIT_DEG,
         thresholds,
         rows: &rows,
         basins_computed: cache.computed,
@@ -298,6 +307,16 @@ pub fn run(args: PolarArgs) -> Result<()> {
         return Ok(());
     }
     print!("{}", table(&ship0.name, &rows, irregular, period));
+    if rows
+        .iter()
+        .any(|r| r.wave_slope_deg.is_some_and(|v| !ws::in_linear_range(v)))
+    {
+        println!(
+            "warning: * the limit's wave slope {} is above the {} deg the linear wave excitation is meant for (docs/method.md 3.3): those limits describe the model, not the ship",
+            if irregular { "k_p Hs/2" } else { "k H/2" },
+            ws::LINEAR_SLOPE_LIMIT_DEG
+        );
+    }
     println!(
         "screens: MSC.1/Circ.1228 4.2.1 surf-riding, 4.2.2 high-wave attack (T_W = {mean_period:.2} s{}), 4.2.3 synchronous and parametric rolling (T_R = {t_roll:.2} s, closeness tolerance {:.0} %, {screen_tolerance_source}); synchronous rolling is the resonance the model computes, the others lie outside the 1-DOF model",
         if irregular { ", T_z of the sea" } else { "" },
@@ -334,8 +353,8 @@ fn table(name: &str, rows: &[PolarRow], irregular: bool, period: f64) -> String 
     );
     let _ = writeln!(
         t,
-        "{:>7} {:>8} {:>9} {:>8} {:>6} {:>9} {:>15}  flags",
-        "U [kn]", "mu [deg]", "we [r/s]", "M0/M0b", "Fn", "limit [m]", "method"
+        "{:>7} {:>8} {:>9} {:>8} {:>6} {:>9} {:>7} {:>15}  flags",
+        "U [kn]", "mu [deg]", "we [r/s]", "M0/M0b", "Fn", "limit [m]", "slope", "method"
     );
     for r in rows {
         let s = &r.screening;
@@ -348,7 +367,7 @@ fn table(name: &str, rows: &[PolarRow], irregular: bool, period: f64) -> String 
         };
         let _ = writeln!(
             t,
-            "{:>7.2} {:>8.1} {:>9.4} {:>8.4} {:>6.3} {:>9} {:>15}  {}",
+            "{:>7.2} {:>8.1} {:>9.4} {:>8.4} {:>6.3} {:>9} {:>7} {:>15}  {}",
             r.speed_kn,
             r.heading_deg,
             s.encounter_frequency_rad_s,
@@ -356,6 +375,10 @@ fn table(name: &str, rows: &[PolarRow], irregular: bool, period: f64) -> String 
             s.froude_number,
             r.limiting_height_m
                 .map_or("-".to_string(), |v| format!("{v:.3}")),
+            r.wave_slope_deg.map_or("-".to_string(), |v| format!(
+                "{v:.1}{}",
+                if ws::in_linear_range(v) { "" } else { "*" }
+            )),
             method,
             if flags.is_empty() {
                 String::new()

@@ -23,6 +23,7 @@ use crate::cli::progress::Progress;
 use crate::cli::{self, SweepArgs, merge};
 use crate::report::files::{self, OutputSet};
 use crate::report::plot;
+use crate::roll::wave_slope as ws;
 use crate::ship::{self, file as shipfile};
 use crate::study::shard::{self, Header, Merged, Partial, Shard, Timing};
 use crate::study::sweep::{self, Case, CaseResult, SweepAxis, SweepStudy};
@@ -30,7 +31,7 @@ use crate::study::{assess, limit, survival};
 use crate::{Result, input_err};
 
 /// The columns of `sweep_limits.csv` after the swept keys.
-pub const LIMIT_COLUMNS: &str = "limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m,limit_uncertainty_m";
+pub const LIMIT_COLUMNS: &str = "limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m,limit_uncertainty_m,wave_slope_deg,linear_range";
 
 /// The command name partial results of a sweep carry.
 pub const COMMAND: &str = "sweep";
@@ -229,6 +230,9 @@ struct CaseSummary<'a> {
     omega_n: f64,
     /// The wave period of the case, s.
     wave_period_s: f64,
+    /// The wave slope k H / 2 of the limit, deg, and whether it is in the linear range.
+    limiting_wave_slope_deg: Option<f64>,
+    limit_in_linear_range: Option<bool>,
     warnings: &'a [String],
     basins: Vec<BasinSummary<'a>>,
 }
@@ -288,19 +292,20 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
         "Limiting wave height per case (mean survivability >= 100 % of the {reference}; m){}\n",
         match study.height_tolerance_m {
             Some(t) => format!(
-                "; each limit searched past the configured heights up to the breaking height H_b = lambda/7 and bisected to {t} m (\"none < H_b\": the level is not reached in any non-breaking wave of the case's period)"
+                "; each limit searched past the configured heights up to the breaking height H_b = lambda/7 and bisected to {t} m (\"none < H_b\": the level is not reached in any non-breaking wave of the case's period, which describes the model, not the ship: above a wave slope k H/2 of {} deg, H = lambda/18, the linear wave excitation is outside its range)", ws::LINEAR_SLOPE_LIMIT_DEG
             ),
             None => "; no limit search (`--no-search`): \"not reached\" means not within the configured heights".into(),
         }
     );
     let _ = writeln!(
         table,
-        "{:<48} {:>14} {:>12} {:>12} {:>9}",
-        "case", "limit H [m]", "zero H [m]", "breaking [m]", "criteria"
+        "{:<48} {:>14} {:>12} {:>12} {:>9} {:>11}",
+        "case", "limit H [m]", "zero H [m]", "breaking [m]", "criteria", "slope [deg]"
     );
     let mut curves = Vec::new();
     let mut cases = Vec::new();
     let mut notes: Vec<String> = Vec::new();
+    let mut outside: Vec<String> = Vec::new();
     for (c, reused) in merged.results.iter().zip(&reuse) {
         let rows = c.survivability_rows()?;
         let values: String = c
@@ -313,9 +318,16 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
         }
         let fmt = crate::numbers::csv_opt;
         let s = c.search.as_ref();
+        // The wave slope k H / 2 of the limit (docs/method.md 3.3).
+        let slope = c
+            .limiting_wave_height_m
+            .map(|h| ws::slope_deg(c.wave_number_rad_m, h));
+        if let Some(v) = slope.filter(|v| !ws::in_linear_range(*v)) {
+            outside.push(format!("{} ({v:.1} deg)", c.label));
+        }
         let _ = writeln!(
             limits,
-            "{values}{},{},{},{},{},{},{},{},{}",
+            "{values}{},{},{},{},{},{},{},{},{},{},{}",
             fmt(c.limiting_wave_height_m),
             fmt(c.zero_survivability_height_m),
             c.criteria_pass,
@@ -325,6 +337,9 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
             s.map_or(String::new(), |s| s.basins.to_string()),
             fmt(s.map(|s| s.breaking_height_m)),
             fmt(s.and_then(|s| s.limit_uncertainty_m)),
+            fmt(slope),
+            slope.map_or(String::new(), |v| u8::from(ws::in_linear_range(v))
+                .to_string()),
         );
         // Without a level: "breaks" when the search reached the breaking height, else "not
         // reached" (within the configured heights).
@@ -344,7 +359,7 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
         };
         let _ = writeln!(
             table,
-            "{:<48} {:>14} {:>12} {:>12} {:>9}",
+            "{:<48} {:>14} {:>12} {:>12} {:>9} {:>11}",
             c.label,
             match shown_limit(c.limiting_wave_height_m) {
                 l if l.is_empty() => shown(c.limiting_wave_height_m),
@@ -352,7 +367,11 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
             },
             shown(c.zero_survivability_height_m),
             s.map_or("-".to_string(), |s| format!("{:.2}", s.breaking_height_m)),
-            if c.criteria_pass { "PASS" } else { "FAIL" }
+            if c.criteria_pass { "PASS" } else { "FAIL" },
+            slope.map_or("-".to_string(), |v| format!(
+                "{v:.1}{}",
+                if ws::in_linear_range(v) { "" } else { "*" }
+            ))
         );
         // The capsize-angle rule, when it needs saying, stands beside the limits too.
         if let Some(i) = c.verdict.find("capsize angle:") {
@@ -381,6 +400,8 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
             b2: c.b2,
             omega_n: c.omega_n,
             wave_period_s: c.wave_period_s,
+            limiting_wave_slope_deg: slope,
+            limit_in_linear_range: slope.map(ws::in_linear_range),
             warnings: &c.warnings,
             basins: c
                 .basins
@@ -424,6 +445,14 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
     }
     for n in &notes {
         table.push_str(n);
+    }
+    if !outside.is_empty() {
+        let _ = writeln!(
+            table,
+            "warning: * the limit's wave slope k H/2 is above the {} deg the linear wave excitation is meant for (docs/method.md 3.3), so it describes the model, not the ship: {}",
+            ws::LINEAR_SLOPE_LIMIT_DEG,
+            outside.join(", ")
+        );
     }
     let title = format!(
         "{}: sweep of {}",

@@ -56,6 +56,9 @@ pub struct ReportInput<'a> {
     pub survivability: &'a Survivability,
     /// The limit search past the configured heights, when it ran.
     pub search: Option<&'a LimitSearch>,
+    /// The wave number the wave slopes k H / 2 are measured with, rad/m (k_p in an irregular
+    /// sea; docs/method.md 3.3).
+    pub slope_wave_number: f64,
     /// The irregular-sea study, when `[waves]` gives a spectrum.
     pub sea: Option<SeaReport<'a>>,
     /// Why the ship loses area in calm water although it passes the criteria, if it does.
@@ -562,6 +565,45 @@ pub fn report_html(r: &ReportInput) -> String {
         esc(&surv.verdict),
         esc(r.reference)
     );
+    {
+        use crate::roll::wave_slope as ws;
+        let k = r.slope_wave_number;
+        let basis = ws::slope_basis(r.sea.is_some());
+        let limit = ws::LINEAR_SLOPE_LIMIT_DEG;
+        let (class, text) = match surv.limiting_height {
+            Some(h) => {
+                let v = ws::slope_deg(k, h);
+                if ws::in_linear_range(v) {
+                    (
+                        "",
+                        format!(
+                            "{v:.1} deg at the limit, within the {limit} deg the linear wave excitation is meant for"
+                        ),
+                    )
+                } else {
+                    (
+                        " class=\"caveat\"",
+                        format!(
+                            "{v:.1} deg at the limit, above the {limit} deg the linear wave excitation is meant for: the limit describes the model there, not the ship"
+                        ),
+                    )
+                }
+            }
+            None => (
+                " class=\"caveat\"",
+                format!(
+                    "no limit; above a height of {:.2} m the slope exceeds the {limit} deg the linear wave excitation is meant for, so survival there describes the model, not the ship",
+                    ws::linear_limit_height(k)
+                ),
+            ),
+        };
+        let _ = writeln!(
+            s,
+            "<p{class}><b>Wave slope</b> ({}): {}.</p>",
+            esc(basis),
+            esc(&text)
+        );
+    }
     if let Some(why) = r.calm_explanation {
         let _ = writeln!(s, "<p class=\"caveat\"><b>Calm water.</b> {}</p>", esc(why));
     }
@@ -590,14 +632,21 @@ pub fn report_html(r: &ReportInput) -> String {
     }
     let _ = write!(
         s,
-        "<table>\n<tr><th>{height} (m)</th><th>A ship (rad&sup2;/s)</th><th>A IMO</th><th>A covered</th><th>total %</th><th>covered %</th><th>mean %</th><th>GIM</th><th>LIM</th></tr>\n"
+        "<table>\n<tr><th>{height} (m)</th><th>A ship (rad&sup2;/s)</th><th>A IMO</th><th>A covered</th><th>total %</th><th>covered %</th><th>mean %</th><th>GIM</th><th>LIM</th><th>wave slope (deg)</th></tr>\n"
     );
     for row in &surv.rows {
+        let slope = crate::roll::wave_slope::slope_deg(r.slope_wave_number, row.wave_height_m);
+        let mark = if crate::roll::wave_slope::in_linear_range(slope) {
+            ""
+        } else {
+            " *"
+        };
         let _ = writeln!(
             s,
             "<tr><td class=\"num\">{:.3}</td><td class=\"num\">{:.5}</td><td class=\"num\">{:.5}</td>\
              <td class=\"num\">{:.5}</td><td class=\"num\">{:.2}</td><td class=\"num\">{:.2}</td>\
-             <td class=\"num\">{:.2}</td><td class=\"num\">{:.3}</td><td class=\"num\">{:.3}</td></tr>",
+             <td class=\"num\">{:.2}</td><td class=\"num\">{:.3}</td><td class=\"num\">{:.3}</td>\
+             <td class=\"num\">{slope:.2}{mark}</td></tr>",
             row.wave_height_m,
             row.safe_area_ship,
             row.safe_area_imo,
@@ -610,6 +659,11 @@ pub fn report_html(r: &ReportInput) -> String {
         );
     }
     s.push_str("</table>\n");
+    let _ = writeln!(
+        s,
+        "<p>* wave slope above {} deg: beyond the range the linear wave excitation is meant for (docs/method.md 3.3).</p>",
+        crate::roll::wave_slope::LINEAR_SLOPE_LIMIT_DEG
+    );
     if let Some(sea) = &r.sea {
         sea_section(&mut s, sea);
         s.push_str(SEA_CAVEAT);
@@ -698,9 +752,11 @@ fn signature_block(s: &mut String, r: &ReportInput) {
 const REGULAR_CAVEAT: &str = "<p class=\"caveat\"><b>Caveats.</b> Regular waves of one period and heading, a \
          one-degree-of-freedom roll model with estimated (equivalent-linearised) damping and a \
          long-wave excitation: the result compares this ship with the IMO minimum ship under the \
-         same conditions; it is not a probability of capsize in a real sea. Heights beyond the \
-         breaking limit (about one seventh of the wave length) mean the ship survives every \
-         regular wave of this period, not survival in a storm. Safe basins depend on the forcing \
+         same conditions; it is not a probability of capsize in a real sea. A limit beyond the \
+         breaking limit (about one seventh of the wave length) means the model survives every \
+         regular wave of this period, not survival in a storm; and above a wave slope k H/2 of \
+         10 deg (H about one eighteenth of the wave length) the linear excitation is outside the \
+         range it is meant for, so what the model says there describes the model, not the ship. Safe basins depend on the forcing \
          phase at t = 0 and on the grid; their eroded edges are fractal.</p>\n";
 
 const SEA_CAVEAT: &str = "<p class=\"caveat\"><b>Caveats.</b> A long-crested irregular sea of \
@@ -1023,6 +1079,7 @@ mod tests {
             grid: crate::study::assess::grid_of(&ship, &model),
             survivability: &survivability,
             search: Some(&search),
+            slope_wave_number: 0.1309,
             sea: None,
             calm_explanation: Some("phi_v < IMO"),
             reference: "calm",
@@ -1089,6 +1146,7 @@ mod tests {
             grid: crate::study::assess::grid_of(&ship, &model),
             survivability: &survivability,
             search: None,
+            slope_wave_number: 0.1309,
             sea: None,
             calm_explanation: None,
             reference: "calm",

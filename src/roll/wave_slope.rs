@@ -22,6 +22,61 @@ pub fn length_factor(k: f64, length: f64, heading: f64) -> f64 {
     sinc(0.5 * k * length * heading.cos())
 }
 
+/// The largest wave slope k H / 2 for which capsize treats its wave excitation as within the
+/// range it is meant for, deg (docs/method.md 3.3): 10 deg, k H / 2 = 0.175 rad, a steepness
+/// H / lambda = 1/18. The moment is linear in the wave amplitude (first-order Stokes waves,
+/// linear Froude-Krylov pressure); the second-order Stokes harmonic has k a / 2 of the first
+/// one's amplitude, 8.7 % at this slope, so above it the linear wave is off by more than about a
+/// tenth, and the breaking limit H = lambda / 7 (25.7 deg) is not far.
+pub const LINEAR_SLOPE_LIMIT_DEG: f64 = 10.0;
+
+/// The wave slope k H / 2 of a wave of number `k` (rad/m) and height `height` (m; Hs with k_p
+/// for an irregular sea), deg.
+pub fn slope_deg(k: f64, height: f64) -> f64 {
+    (0.5 * k * height).to_degrees()
+}
+
+/// Whether a wave slope (deg) lies in the range the linear excitation is meant for.
+pub fn in_linear_range(slope_deg: f64) -> bool {
+    slope_deg <= LINEAR_SLOPE_LIMIT_DEG
+}
+
+/// The height at which the wave slope of waves of number `k` reaches [`LINEAR_SLOPE_LIMIT_DEG`], m.
+pub fn linear_limit_height(k: f64) -> f64 {
+    2.0 * LINEAR_SLOPE_LIMIT_DEG.to_radians() / k
+}
+
+/// The wave number the slopes of a study are measured with, rad/m: the deep-water k = omega^2 / g
+/// of the regular wave, or, in an irregular sea of peak period `peak_period` (s), that of the peak,
+/// k_p = (2 pi / T_p)^2 / g (the slope is then k_p Hs / 2).
+pub fn study_wave_number(regular_k: f64, peak_period: Option<f64>) -> f64 {
+    match peak_period {
+        Some(tp) => (2.0 * std::f64::consts::PI / tp).powi(2) / crate::G,
+        None => regular_k,
+    }
+}
+
+/// What a slope is measured from, in words.
+pub fn slope_basis(irregular: bool) -> &'static str {
+    if irregular {
+        "k_p Hs / 2, k_p = (2 pi / T_p)^2 / g of the spectral peak (deep water), in deg"
+    } else {
+        "k H / 2, k = 2 pi / lambda of the regular wave (deep water), in deg"
+    }
+}
+
+/// The slope of a limit in words beside it: "wave slope 7.1 deg" or, outside the linear range,
+/// with the caveat.
+pub fn slope_note(slope: f64) -> String {
+    if in_linear_range(slope) {
+        format!("wave slope {slope:.1} deg")
+    } else {
+        format!(
+            "wave slope {slope:.1} deg, above the {LINEAR_SLOPE_LIMIT_DEG} deg the linear wave excitation is meant for: the limit describes the model there, not the ship"
+        )
+    }
+}
+
 /// (sin u - u cos u) / u^3, 1/3 at 0.
 fn cubic_kernel(u: f64) -> f64 {
     if u.abs() < 1e-2 {
@@ -168,5 +223,20 @@ mod tests {
             assert!(f < last && f > 0.0, "T {t}: {f} after {last}");
             last = f;
         }
+    }
+
+    #[test]
+    fn wave_slope_is_k_h_over_2_in_degrees() {
+        // lambda = 48 m, H = 2.53 m: k = 2 pi / 48 = 0.1309 rad/m, k H / 2 = 0.16559 rad = 9.4875 deg.
+        let k = 2.0 * std::f64::consts::PI / 48.0;
+        assert!((super::slope_deg(k, 2.53) - 9.4875).abs() < 1e-9);
+        assert!(super::in_linear_range(9.49) && !super::in_linear_range(10.01));
+        // The breaking wave H = lambda / 7 has slope pi / 7 rad = 25.71 deg whatever lambda.
+        assert!((super::slope_deg(k, 48.0 / 7.0) - 180.0 / 7.0).abs() < 1e-12);
+        // 10 deg is H / lambda = 10 pi / 180 / pi = 1/18.
+        let h = super::linear_limit_height(k);
+        assert!((h / 48.0 - 1.0 / 18.0).abs() < 1e-12);
+        // Irregular: k_p of T_p = 5.54 s is 0.13112 rad/m (lambda_p = 47.9 m).
+        assert!((super::study_wave_number(0.0, Some(5.54)) - 0.131_120).abs() < 1e-6);
     }
 }

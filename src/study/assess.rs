@@ -12,6 +12,7 @@ use crate::Result;
 use crate::basin::{self, Basin, BasinCache, Grid, Integration};
 use crate::monitor::Monitor;
 use crate::roll::seaway::Sea;
+use crate::roll::wave_slope;
 use crate::roll::{RollModel, Which};
 use crate::ship::{Range, Reference, Ship};
 use crate::study::limit;
@@ -259,6 +260,68 @@ pub fn assess_at(
 }
 
 fn assess_with(
+    ship: &Ship,
+    model: &RollModel,
+    cache: &mut BasinCache,
+    monitor: &dyn Monitor,
+    search: Option<SearchSettings>,
+    extra: &[f64],
+) -> Result<Assessment> {
+    let mut a = assess_heights(ship, model, cache, monitor, search, extra)?;
+    if let Some(w) = slope_warning(&a, model) {
+        a.warnings.push(w);
+    }
+    Ok(a)
+}
+
+/// The wave number the wave slopes of an assessment are measured with, rad/m: k of the regular
+/// wave, or k_p of the spectral peak (docs/method.md 3.3).
+pub fn slope_wave_number(a: &Assessment, model: &RollModel) -> f64 {
+    wave_slope::study_wave_number(
+        model.excitation.wave_number,
+        a.sea.as_ref().map(|s| s.sea.peak_period),
+    )
+}
+
+/// The wave slope at the limit, or where there is none at the largest height computed, when it
+/// leaves the range the linear wave excitation is meant for.
+fn slope_warning(a: &Assessment, model: &RollModel) -> Option<String> {
+    let k = slope_wave_number(a, model);
+    let irregular = a.sea.is_some();
+    let (what, basis) = if irregular {
+        ("Hs", "k_p Hs/2")
+    } else {
+        ("H", "k H/2")
+    };
+    let limit = wave_slope::LINEAR_SLOPE_LIMIT_DEG;
+    match a.survivability.limiting_height {
+        Some(h) => {
+            let slope = wave_slope::slope_deg(k, h);
+            (!wave_slope::in_linear_range(slope)).then(|| {
+                format!(
+                    "the limiting height {what} = {h:.2} m has a wave slope {basis} = {slope:.1} deg, above the {limit} deg the linear wave excitation is meant for (docs/method.md 3.3): the limit describes the model there, not the ship"
+                )
+            })
+        }
+        None => {
+            let top = a
+                .survivability
+                .rows
+                .iter()
+                .map(|r| r.wave_height_m)
+                .fold(0.0, f64::max);
+            let slope = wave_slope::slope_deg(k, top);
+            (!wave_slope::in_linear_range(slope)).then(|| {
+                format!(
+                    "no limit found, but above {what} = {:.2} m the wave slope {basis} exceeds the {limit} deg the linear wave excitation is meant for ({slope:.1} deg at {top:.2} m; docs/method.md 3.3): survival there describes the model, not the ship",
+                    wave_slope::linear_limit_height(k)
+                )
+            })
+        }
+    }
+}
+
+fn assess_heights(
     ship: &Ship,
     model: &RollModel,
     cache: &mut BasinCache,
@@ -633,6 +696,8 @@ pub fn calm_water_explanation(model: &RollModel, survivability: &Survivability) 
 /// The verdict in words when the limit search ran.
 fn search_verdict(s: &LimitSearch, surv: &Survivability) -> String {
     let b = s.breaking_height_m;
+    // The wave of the breaking height b = lambda / 7: k = 2 pi / lambda = 2 pi / (7 b).
+    let k = 2.0 * std::f64::consts::PI / (7.0 * b);
     let mut v = match (s.lower_m, s.upper_m, surv.limiting_height) {
         (lower, None, _) if s.undefined_from_m.is_some() => format!(
             "undefined: survivability cannot be computed from H = {:.3} m, where the IMO minimum ship (the reference) has no safe cell, so no verdict is given from there up{}; regular waves of this period break at H = lambda/7 = {b:.2} m",
@@ -642,20 +707,28 @@ fn search_verdict(s: &LimitSearch, surv: &Survivability) -> String {
             ))
         ),
         (_, None, _) => format!(
-            "survives every non-breaking regular wave of this period: mean >= 100 % up to the breaking height H = lambda/7 = {b:.2} m"
+            "survives every non-breaking regular wave of this period: mean >= 100 % up to the breaking height H = lambda/7 = {b:.2} m; this describes the model, not the ship: above H = {:.2} m the wave slope k H/2 exceeds {} deg (breaking: {:.1} deg), beyond the range the linear wave excitation is meant for",
+            wave_slope::linear_limit_height(k),
+            wave_slope::LINEAR_SLOPE_LIMIT_DEG,
+            wave_slope::slope_deg(k, b)
         ),
         (None, Some(u), _) => format!(
             "mean survivability is below 100 % already at the lowest height computed (H = {u:.3} m)"
         ),
-        (Some(lo), Some(up), Some(h)) => format!(
-            "survives (mean >= 100 %) up to H = {} m (first crossing of 100 % in an upward scan, bisected to {} m: >= 100 % at {lo:.3} m, < 100 % at {up:.3} m{}); regular waves of this period break at H = lambda/7 = {b:.2} m",
-            limit::with_uncertainty(h, s.limit_uncertainty_m),
-            s.tolerance_m,
-            s.limit_uncertainty_m.map_or(String::new(), |u| format!(
-                "; +- {u:.*} m is how far the limit can move with the grid",
-                limit::decimals(Some(u))
-            ))
-        ),
+        (Some(lo), Some(up), Some(h)) => {
+            format!(
+                "survives (mean >= 100 %) up to H = {} m (first crossing of 100 % in an upward scan, bisected to {} m: >= 100 % at {lo:.3} m, < 100 % at {up:.3} m{}); regular waves of this period break at H = lambda/7 = {b:.2} m",
+                limit::with_uncertainty(h, s.limit_uncertainty_m),
+                s.tolerance_m,
+                s.limit_uncertainty_m.map_or(String::new(), |u| format!(
+                    "; +- {u:.*} m is how far the limit can move with the grid",
+                    limit::decimals(Some(u))
+                ))
+            ) + &format!(
+                "; at the limit {}",
+                wave_slope::slope_note(wave_slope::slope_deg(k, h))
+            )
+        }
         (Some(_), Some(up), None) => format!("mean falls below 100 % at H = {up:.3} m"),
     };
     // As the capsize diagram calls such a period breaking-limited: the grid cannot tell the

@@ -24,7 +24,7 @@ use crate::Result;
 use crate::basin::cache::cache_key;
 use crate::basin::{self, Basin, BasinCache, Grid};
 use crate::monitor::{self, Monitor};
-use crate::roll::{RollModel, Which, melnikov};
+use crate::roll::{RollModel, Which, melnikov, wave_slope};
 use crate::ship::{Reference, Ship};
 use crate::study::assess::{grid_of, integration_of};
 use crate::study::limit;
@@ -197,6 +197,8 @@ impl DiagramCase {
             limit_over_breaking: over_breaking,
             breaking_limited: need(breaking_limited, COLUMNS[11])? != 0.0,
             limit_undefined_from_m: undefined,
+            wave_slope_deg: slope_of(need(w, COLUMNS[1])?, limiting),
+            linear_range: slope_of(need(w, COLUMNS[1])?, limiting).map(wave_slope::in_linear_range),
             basin_keys: self.basin_keys.clone(),
         })
     }
@@ -235,6 +237,11 @@ pub struct DiagramRow {
     /// No limit found and survivability undefined (the IMO minimum ship has no safe cell) from
     /// this height, m: no verdict for the period from there up.
     pub limit_undefined_from_m: Option<f64>,
+    /// The wave slope k H / 2 of the limiting height, deg (docs/method.md 3.3; derived from
+    /// `omega_rad_s` and `limiting_height_m`, not stored in partial results).
+    pub wave_slope_deg: Option<f64>,
+    /// Whether that slope is within the range the linear wave excitation is meant for.
+    pub linear_range: Option<bool>,
     /// SHA-256 of the cache key of every basin request of this period, in order (not in the
     /// CSV or the summary): the study counts its distinct basins from them.
     #[serde(skip)]
@@ -259,14 +266,24 @@ impl DiagramRow {
             f(self.limit_over_breaking),
             (if self.breaking_limited { "1" } else { "0" }).to_string(),
             f(self.limit_undefined_from_m),
+            f(self.wave_slope_deg),
+            self.linear_range
+                .map_or(String::new(), |b| u8::from(b).to_string()),
         ]
         .join(",")
     }
 }
 
-/// `diagram.csv`.
+/// The wave slope k H / 2 (deg) of a limit `h` in deep-water waves of frequency `omega`.
+pub fn slope_of(omega: f64, h: Option<f64>) -> Option<f64> {
+    h.map(|h| wave_slope::slope_deg(omega * omega / crate::G, h))
+}
+
+/// `diagram.csv`: the columns of [`COLUMNS`], then `wave_slope_deg` and `linear_range` of the
+/// limit (1/0, empty without a limit).
 pub fn to_csv(rows: &[DiagramRow]) -> String {
     let mut s = COLUMNS.join(",");
+    s.push_str(",wave_slope_deg,linear_range");
     s.push('\n');
     for r in rows {
         s.push_str(&r.csv_fields());
@@ -463,6 +480,8 @@ pub fn row(
             .and_then(|o| o.height)
             .filter(|&h| h <= breaking),
         breaking_height_m: breaking,
+        wave_slope_deg: slope_of(omega, limiting),
+        linear_range: slope_of(omega, limiting).map(wave_slope::in_linear_range),
         basin_keys: keys.into_inner(),
     })
 }

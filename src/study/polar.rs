@@ -237,6 +237,8 @@ pub struct PolarRow {
     /// Limiting height (regular H or significant Hs), m; `None`: not reached (below the breaking
     /// height, or at the configured heights of an irregular sea), or not modelled.
     pub limiting_height_m: Option<f64>,
+    /// The wave slope k H / 2 of the limit, deg (k_p Hs / 2 in an irregular sea; docs/method.md 3.3).
+    pub wave_slope_deg: Option<f64>,
     /// How it was found.
     pub method: Method,
     /// False where the 1-DOF model is flagged not valid or has nothing to say.
@@ -258,7 +260,7 @@ impl PolarRow {
         };
         let bit = |b: bool| if b { "1" } else { "0" };
         format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},\"{}\"",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},\"{}\"",
             num(self.speed_kn),
             num(self.heading_deg),
             num(s.encounter_frequency_rad_s),
@@ -269,6 +271,10 @@ impl PolarRow {
             num(s.wave_length_over_lpp),
             num(s.roll_over_encounter_period),
             opt(self.limiting_height_m),
+            opt(self.wave_slope_deg),
+            self.wave_slope_deg.map_or(String::new(), |v| {
+                u8::from(crate::roll::wave_slope::in_linear_range(v)).to_string()
+            }),
             method,
             num(s.encounter_angle_deg),
             num(s.mean_wave_period_s),
@@ -288,7 +294,7 @@ impl PolarRow {
 }
 
 /// The header of `polar.csv`.
-pub const CSV_HEADER: &str = "speed_kn,heading_deg,encounter_frequency_rad_s,encounter_period_s,beam_slope_factor,length_factor,froude_number,wave_length_over_lpp,roll_over_encounter_period,limiting_height_m,method,encounter_angle_deg,mean_wave_period_s,mean_wave_length_over_lpp,encounter_over_mean_wave_period,surf_riding_speed_kn,screened_height_m,screen_tolerance,synchronous_roll,parametric_roll,surf_riding,high_wave_attack,model_valid,note";
+pub const CSV_HEADER: &str = "speed_kn,heading_deg,encounter_frequency_rad_s,encounter_period_s,beam_slope_factor,length_factor,froude_number,wave_length_over_lpp,roll_over_encounter_period,limiting_height_m,wave_slope_deg,linear_range,method,encounter_angle_deg,mean_wave_period_s,mean_wave_length_over_lpp,encounter_over_mean_wave_period,surf_riding_speed_kn,screened_height_m,screen_tolerance,synchronous_roll,parametric_roll,surf_riding,high_wave_attack,model_valid,note";
 
 /// `polar.csv`.
 pub fn to_csv(rows: &[PolarRow]) -> String {
@@ -337,8 +343,17 @@ pub fn rescaling_applies(sin_mu: f64, wind: bool) -> bool {
 }
 
 /// The note of a row.
-pub fn note_of(s: &Screening, method: Method, limit: Option<f64>, irregular: bool) -> String {
+pub fn note_of(
+    s: &Screening,
+    method: Method,
+    limit: Option<f64>,
+    slope: Option<f64>,
+    irregular: bool,
+) -> String {
     let mut parts: Vec<String> = Vec::new();
+    if let Some(v) = slope.filter(|v| !crate::roll::wave_slope::in_linear_range(*v)) {
+        parts.push(crate::roll::wave_slope::slope_note(v));
+    }
     match method {
         Method::NoExcitation => parts.push(
             "no roll moment in the 1-DOF model: head or following seas (no beam component of the wave slope), or a wave whose length along the ship equals its waterline length (ship-length factor 0)".into(),

@@ -90,6 +90,7 @@ impl SurvivabilityRow {
 }
 
 use crate::basin::{self, Basin};
+use crate::roll::wave_slope;
 
 /// The survivability curves of one assessment and what they say.
 #[derive(Debug, Clone, Serialize)]
@@ -270,26 +271,52 @@ impl Survivability {
         }
     }
 
-    /// `survivability.csv`: the columns of docs/cli.md (areas in rad^2/s) plus `lim`.
-    pub fn to_csv(&self) -> String {
+    /// `survivability.csv`: the columns of docs/cli.md (areas in rad^2/s) plus `lim`, then
+    /// `wave_slope_deg` (k H / 2 of each height with the study's wave number `k`, rad/m; k_p and Hs
+    /// in an irregular sea) and `linear_range` (1 where that slope is within the range the linear
+    /// excitation is meant for, docs/method.md 3.3).
+    pub fn to_csv(&self, k: f64) -> String {
         let mut s = COLUMNS.join(",");
-        s.push('\n');
+        s.push_str(",wave_slope_deg,linear_range\n");
         for r in &self.rows {
+            let slope = wave_slope::slope_deg(k, r.wave_height_m);
             s.push_str(&r.csv_fields());
-            s.push('\n');
+            s.push_str(&format!(
+                ",{},{}\n",
+                crate::numbers::csv(slope),
+                u8::from(wave_slope::in_linear_range(slope))
+            ));
         }
         s
     }
 
-    /// A readable table (percentages of the IMO minimum ship's safe area).
-    pub fn to_table(&self, reference: &str) -> String {
+    /// A readable table (percentages of the IMO minimum ship's safe area; the wave slope k H / 2
+    /// of each height with the study's wave number `k`, rad/m, marked `*` outside the linear range).
+    pub fn to_table(&self, reference: &str, k: f64) -> String {
         let mut s = format!(
-            "Survivability against the IMO minimum ship ({reference}); areas in rad^2/s, percentages of the IMO safe area\n{:>8} {:>11} {:>11} {:>11} {:>9} {:>9} {:>9} {:>7} {:>7}\n",
-            "H [m]", "A_ship", "A_imo", "A_covered", "total %", "covered %", "mean %", "GIM", "LIM"
+            "Survivability against the IMO minimum ship ({reference}); areas in rad^2/s, percentages of the IMO safe area\n{:>8} {:>11} {:>11} {:>11} {:>9} {:>9} {:>9} {:>7} {:>7} {:>10}\n",
+            "H [m]",
+            "A_ship",
+            "A_imo",
+            "A_covered",
+            "total %",
+            "covered %",
+            "mean %",
+            "GIM",
+            "LIM",
+            "slope [deg]"
         );
+        let mut outside = false;
         for r in &self.rows {
+            let slope = wave_slope::slope_deg(k, r.wave_height_m);
+            let mark = if wave_slope::in_linear_range(slope) {
+                " "
+            } else {
+                outside = true;
+                "*"
+            };
             s.push_str(&format!(
-                "{:>8.3} {:>11.5} {:>11.5} {:>11.5} {:>9.2} {:>9.2} {:>9.2} {:>7.3} {:>7.3}\n",
+                "{:>8.3} {:>11.5} {:>11.5} {:>11.5} {:>9.2} {:>9.2} {:>9.2} {:>7.3} {:>7.3} {:>10.2}{mark}\n",
                 r.wave_height_m,
                 r.safe_area_ship,
                 r.safe_area_imo,
@@ -298,7 +325,14 @@ impl Survivability {
                 r.covered_pct,
                 r.mean_pct,
                 r.gim,
-                r.lim
+                r.lim,
+                slope
+            ));
+        }
+        if outside {
+            s.push_str(&format!(
+                "* wave slope k H/2 above {} deg: beyond the range the linear wave excitation is meant for (docs/method.md 3.3); those rows describe the model, not the ship\n",
+                wave_slope::LINEAR_SLOPE_LIMIT_DEG
             ));
         }
         s

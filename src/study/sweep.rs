@@ -157,6 +157,10 @@ pub struct CaseResult {
     /// The file sets no `waves.period_s`: the period follows the case's natural period.
     #[serde(default)]
     pub period_follows_natural: bool,
+    /// The wave number the case's wave slopes are measured with, rad/m (k of the regular wave,
+    /// k_p of an irregular sea; docs/method.md 3.3).
+    #[serde(default)]
+    pub wave_number_rad_m: f64,
     /// What the limit search found (`None` with `--no-search`).
     pub search: Option<CaseSearch>,
     /// Every basin request of the case, in order.
@@ -275,6 +279,7 @@ fn case_result(
         omega_n: case.model.real.omega_n,
         wave_period_s: case.model.excitation.wave_period.value,
         period_follows_natural: case.ship.waves.period.is_none(),
+        wave_number_rad_m: assess::slope_wave_number(&a, &case.model),
         search: a.search.as_ref().map(CaseSearch::from),
         warnings: case
             .model
@@ -360,6 +365,7 @@ mod tests {
             omega_n: 1.0,
             wave_period_s: 6.0,
             period_follows_natural: false,
+            wave_number_rad_m: 0.1,
             search: None,
             warnings: vec![],
             basins: keys.iter().map(|k| basin(k)).collect(),

@@ -250,6 +250,7 @@ fn render(p: &PolarPicture, buf: &mut [u8]) -> DrawResult<()> {
         } else {
             "hollow: not reached below breaking".to_string()
         }];
+        lines.push("(in the model, not the ship)".to_string());
         if any_rim {
             lines.push("or beyond the outer ring".to_string());
         }
