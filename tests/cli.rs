@@ -430,6 +430,33 @@ fn sweep_and_check_round_trip() {
         dir.path(),
     );
     assert_eq!(c.status.code(), Some(0), "{}{}", stdout(&c), stderr(&c));
+    // A baseline written before `wave_slope_deg` and `linear_range` (the first 9 columns, its
+    // summary.json beside it) still checks and passes.
+    let text = std::fs::read_to_string(&base).unwrap();
+    let old: String = text
+        .lines()
+        .map(|l| l.split(',').take(9).collect::<Vec<_>>().join(",") + "\n")
+        .collect();
+    assert!(old.starts_with("wave_height_m,") && !old.contains("wave_slope"));
+    let old_dir = dir.path().join("old");
+    std::fs::create_dir(&old_dir).unwrap();
+    std::fs::write(old_dir.join("survivability.csv"), old).unwrap();
+    std::fs::copy(
+        dir.path().join("base/summary.json"),
+        old_dir.join("summary.json"),
+    )
+    .unwrap();
+    let c = run(
+        &[
+            "check",
+            s,
+            "--baseline",
+            old_dir.join("survivability.csv").to_str().unwrap(),
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert_eq!(c.status.code(), Some(0), "{}{}", stdout(&c), stderr(&c));
 
     let text = std::fs::read_to_string(&base).unwrap();
     let mut lines: Vec<String> = text.lines().map(str::to_string).collect();

@@ -65,14 +65,14 @@ pub fn slope_basis(irregular: bool) -> &'static str {
     }
 }
 
-/// The slope of a limit in words beside it: "wave slope 7.1 deg" or, outside the linear range,
-/// with the caveat.
+/// The slope of a limit in words beside it: "the wave slope is 7.1 deg" or, outside the linear
+/// range, with the caveat.
 pub fn slope_note(slope: f64) -> String {
     if in_linear_range(slope) {
-        format!("wave slope {slope:.1} deg")
+        format!("the wave slope is {slope:.1} deg")
     } else {
         format!(
-            "wave slope {slope:.1} deg, above the {LINEAR_SLOPE_LIMIT_DEG} deg the linear wave excitation is meant for: the limit describes the model there, not the ship"
+            "the wave slope is {slope:.1} deg, above the {LINEAR_SLOPE_LIMIT_DEG} deg the linear wave excitation is meant for: the limit describes the model there, not the ship"
         )
     }
 }

@@ -352,7 +352,10 @@ pub fn note_of(
 ) -> String {
     let mut parts: Vec<String> = Vec::new();
     if let Some(v) = slope.filter(|v| !crate::roll::wave_slope::in_linear_range(*v)) {
-        parts.push(crate::roll::wave_slope::slope_note(v));
+        parts.push(format!(
+            "at the limit {}",
+            crate::roll::wave_slope::slope_note(v)
+        ));
     }
     match method {
         Method::NoExcitation => parts.push(
