@@ -36,7 +36,11 @@ fn forced_steps(a: &Assessment) -> u64 {
 
 fn default_assess(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("ships/coaster45.toml");
-    let ship = capsize::ship::load(&path).expect("the default ship loads");
+    let ship = capsize::ship::load(&path, &mut Default::default())
+        .expect("the default ship loads")
+        .conditions
+        .remove(0)
+        .ship;
     let model = RollModel::build(&ship).expect("the default ship has a roll model");
 
     let fast = run(&ship, &model, Options::default());

@@ -90,13 +90,14 @@ pub const COMMAND: &str = "assess";
 pub fn run(args: cli::AssessArgs) -> Result<()> {
     let search = args.search.settings()?;
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
-    let (listed, conditions) = load_condition_tables(
+    let every = Conditions::Every(args.condition.name());
+    let heights = args.heights.as_deref();
+    let loaded = crate::ship::load(
         &args.ship,
-        &args.run,
-        args.heights.as_deref(),
-        &args.set,
-        args.condition.name(),
+        &mut overrides(&args.run, heights, &args.set, every),
     )?;
+    let (listed, conditions) = (loaded.listed, loaded.conditions);
+    let file = (loaded.text.as_str(), loaded.sha256.as_str());
     let first = &conditions[0].ship;
     crate::cli::memory::check(
         crate::study::memory::conditions_bytes(
@@ -118,7 +119,7 @@ pub fn run(args: cli::AssessArgs) -> Result<()> {
         ),
     )?;
     if let Some(shard) = shard {
-        return super::spectral::run_shard(&args, listed, conditions, shard);
+        return super::spectral::run_shard(&args, file, listed, conditions, shard);
     }
     let out = args
         .out
@@ -155,7 +156,7 @@ pub fn run(args: cli::AssessArgs) -> Result<()> {
     let mut set = OutputSet::new();
     let mut texts = Vec::with_capacity(n);
     for (i, (c, (name, dir))) in conditions.into_iter().zip(&targets).enumerate() {
-        let staged = assess_one(&args, name.as_deref(), c, dir, search)
+        let staged = assess_one(&args, file, name.as_deref(), c, dir, search)
             .and_then(|s| crate::cli::progress::check_interrupt().map(|_| s))
             .map_err(|e| in_condition(e, name.as_deref(), i, n, &out))?;
         let mut text = String::new();
@@ -264,17 +265,18 @@ pub(crate) struct Staged {
 
 fn assess_one(
     args: &cli::AssessArgs,
+    (text, sha256): (&str, &str),
     condition: Option<&str>,
     c: Condition,
     out: &Path,
     search: Option<assess::SearchSettings>,
 ) -> Result<Staged> {
     if c.ship.waves.spectrum.is_irregular() {
-        return super::spectral::run(args, condition, c, out.to_path_buf(), Shard::WHOLE)
+        return super::spectral::run(args, text, condition, c, out.to_path_buf(), Shard::WHOLE)
             .map(|s| s.expect("an unsharded run stages its files"));
     }
     let start = Instant::now();
-    let (ship, overrides) = (c.ship, c.overrides);
+    let (ship, overrides) = (c.ship, c.applied);
     let model = build_model(&ship, &args.ship)?;
     for w in &model.warnings {
         eprintln!("warning: {w}");
@@ -298,7 +300,7 @@ fn assess_one(
     };
     let outputs = Outputs {
         ship_file: &origin(&args.ship),
-        ship_sha256: &ship_sha256(&args.ship)?,
+        ship_sha256: sha256,
         condition,
         overrides: &overrides,
         ship: &ship,

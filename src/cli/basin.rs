@@ -55,13 +55,10 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
             args.height
         ));
     }
-    let (ship, _) = load_ship(
-        &args.ship,
-        &args.run,
-        None,
-        &args.set,
-        args.condition.name(),
-    )?;
+    let one = Conditions::One(args.condition.name());
+    let ship = crate::ship::load(&args.ship, &mut overrides(&args.run, None, &args.set, one))?
+        .into_first()
+        .ship;
     crate::cli::memory::check(
         crate::study::memory::basin_bytes(&ship),
         args.run.max_memory_gb,

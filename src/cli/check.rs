@@ -8,7 +8,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::load::{apply_overrides, origin, read_table, select_condition, ship_sha256, to_json};
+use super::load::{Conditions, origin, overrides, to_json};
 use crate::basin::BasinCache;
 use crate::cli::CheckArgs;
 use crate::cli::progress::Progress;
@@ -355,13 +355,14 @@ pub fn run(args: CheckArgs) -> Result<()> {
         .column("wave_height_m")
         .expect("checked by parse_baseline");
 
-    let root = read_table(&args.ship)?;
-    let ship_name = root
+    let source = ship::load::Source::read(&args.ship)?;
+    let ship_name = source
+        .table
         .get("name")
         .and_then(|v| v.as_str())
         .unwrap_or("ship")
         .to_string();
-    let sha = ship_sha256(&args.ship)?;
+    let sha = source.sha256.clone();
     let summary_path = args.baseline.with_file_name("summary.json");
     let summary = read_summary(&summary_path)?;
     let base = summary.as_ref().map(Provenance::of).unwrap_or_default();
@@ -372,19 +373,20 @@ pub fn run(args: CheckArgs) -> Result<()> {
         (None, Some(c)) => (Some(c), "the baseline's summary.json"),
         (None, None) => (None, "the ship file"),
     };
-    let mut applied = std::collections::BTreeMap::new();
-    let mut table = select_condition(root, &origin(&args.ship), condition, &mut applied)?;
-    let (settings_from, added) = match &summary {
-        Some(s) => match settings_from_summary(&mut table, s)? {
-            Some(added) => ("the baseline's summary.json (flags override)", added),
-            None => (NO_SUMMARY, Vec::new()),
-        },
-        _ => (NO_SUMMARY, Vec::new()),
+    // The baseline's settings go in under the flags, which override them.
+    let mut found = (NO_SUMMARY, Vec::new());
+    let mut recorded = |table: &mut toml::Table| -> Result<()> {
+        if let Some(s) = &summary
+            && let Some(added) = settings_from_summary(table, s)?
+        {
+            found = ("the baseline's summary.json (flags override)", added);
+        }
+        Ok(())
     };
-    applied.extend(apply_overrides(&mut table, &args.run, None)?);
-    super::load::apply_sets(&mut table, &args.set, &mut applied)?;
-    let ship = ship::from_table(table, &origin(&args.ship))
-        .map_err(|e| super::load::name_flags(e, &applied))?;
+    let mut o = overrides(&args.run, None, &args.set, Conditions::One(condition));
+    o.recorded = Some(&mut recorded);
+    let ship = source.load(&mut o)?.into_first().ship;
+    let (settings_from, added) = found;
     let configured = ship.waves.heights.clone();
     if let Some(&h) = configured
         .iter()

@@ -44,13 +44,11 @@ fn melnikov_onset(model: &RollModel) -> Option<crate::roll::melnikov::Onset> {
 }
 
 pub fn run(args: cli::CoefficientsArgs) -> Result<()> {
-    let (ship, _) = load_ship(
-        &args.ship,
-        &RunFlags::default(),
-        None,
-        &args.set,
-        args.condition.name(),
-    )?;
+    let run = RunFlags::default();
+    let one = Conditions::One(args.condition.name());
+    let ship = crate::ship::load(&args.ship, &mut overrides(&run, None, &args.set, one))?
+        .into_first()
+        .ship;
     let model = build_model(&ship, &args.ship)?;
     // On stderr as every command gives them (with `--json` on stdout they are in `model`).
     for w in &model.warnings {

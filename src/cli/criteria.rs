@@ -39,13 +39,15 @@ struct CriteriaOut<'a> {
 }
 
 pub fn run(args: cli::CriteriaArgs) -> Result<()> {
-    let (listed, ships) = load_conditions(
-        &args.ship,
-        &RunFlags::default(),
-        None,
-        &args.set,
-        args.condition.name(),
-    )?;
+    let run = RunFlags::default();
+    let every = Conditions::Every(args.condition.name());
+    let loaded = crate::ship::load(&args.ship, &mut overrides(&run, None, &args.set, every))?;
+    let listed = loaded.listed;
+    let ships: Vec<_> = loaded
+        .conditions
+        .into_iter()
+        .map(|c| (c.name, c.ship, c.applied))
+        .collect();
     let rules = match args.rules {
         cli::WeatherRules::IsCode2008 => Rules::IsCode2008,
         cli::WeatherRules::SgiscDeadShipL1 => Rules::SgiscDeadShipL1,

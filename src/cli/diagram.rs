@@ -15,8 +15,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::load::{
-    apply_overrides, apply_sets, build_model, condition_suffix, default_out, origin,
-    select_condition, to_json,
+    self as load, Conditions, build_model, condition_suffix, default_out, origin, to_json,
 };
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
@@ -84,17 +83,13 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         ));
     }
     let name = origin(&args.ship);
-    let text = ship::read_text(&args.ship)?;
-    let mut overrides = BTreeMap::new();
-    let mut base = select_condition(
-        shipfile::parse_file_table(&text, &name)?,
-        &name,
-        args.condition.name(),
-        &mut overrides,
+    let one = Conditions::One(args.condition.name());
+    let mut loaded = ship::load(
+        &args.ship,
+        &mut load::overrides(&args.run, None, &args.set, one),
     )?;
-    overrides.extend(apply_overrides(&mut base, &args.run, None)?);
-    apply_sets(&mut base, &args.set, &mut overrides)?;
-    let ship0 = ship::from_table(base.clone(), &name)?;
+    let c = loaded.conditions.swap_remove(0);
+    let (text, base, overrides, ship0) = (loaded.text, c.table, c.applied, c.ship);
     let model0 = build_model(&ship0, &args.ship)?;
     let omega_n = model0.real.omega_n;
 

@@ -13,7 +13,7 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use super::load::{apply_overrides, apply_sets, default_out, name_flags, origin, to_json};
+use super::load::{Conditions, default_out, origin, overrides, to_json};
 use crate::cli::progress::Progress;
 use crate::cli::{KgLimitArgs, merge};
 use crate::monitor::Monitor;
@@ -104,18 +104,17 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
     }
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let name = origin(&args.ship);
-    let text = ship::read_text(&args.ship)?;
-    let mut root = shipfile::parse_file_table(&text, &name)?;
-    let mut applied = apply_overrides(&mut root, &args.run, None)?;
-    let listed = root.contains_key("condition");
-    let mut cases = Vec::new();
-    for (cname, mut t) in shipfile::condition_tables(&root, &name, args.condition.name())? {
-        apply_sets(&mut t, &args.set, &mut applied)?;
-        let ship = ship::from_table(t.clone(), &name)
-            .map_err(|e| name_flags(e, &applied))
-            .map_err(|e| in_condition(e, listed.then_some(cname.as_str())))?;
-        cases.push((cname, t, ship));
-    }
+    let every = Conditions::Every(args.condition.name());
+    let loaded = ship::load(
+        &args.ship,
+        &mut overrides(&args.run, None, &args.set, every),
+    )?;
+    let (text, listed) = (loaded.text, loaded.listed);
+    // The same flags apply to every condition.
+    let applied = loaded.conditions[0].applied.clone();
+    let cases: Vec<_> = (loaded.conditions.into_iter())
+        .map(|c| (c.name, c.table, c.ship))
+        .collect();
     let first_ship = cases[0].2.clone();
     let mut warnings: Vec<String> = Vec::new();
     for (_, _, s) in &cases {

@@ -1,5 +1,5 @@
-//! What every command does first: read the ship file, apply `--set` overrides, validate, build
-//! the roll model; and the conventions and helpers their outputs share.
+//! What every command does first: its flags as the overrides of [`crate::ship::load`], the roll
+//! model; and the conventions and helpers their outputs share.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -8,216 +8,36 @@ use serde::Serialize;
 
 use crate::cli::{self, RunFlags};
 use crate::roll::RollModel;
-use crate::ship::file as shipfile;
-use crate::ship::{self, Reference, Ship};
-use crate::{Error, Result, input_err};
+pub use crate::ship::load::Condition;
+use crate::ship::{Overrides, Reference, Ship};
+use crate::{Error, Result};
 
 /// The forcing-phase convention, written into every output that depends on it.
 pub const FORCING_CONVENTION: &str = "M0 cos(omega_e t), phase 0 at t = 0; initial conditions at cell centres; capsize when |phi| > phi_v after any RK4 step (the initial state itself is not tested: docs/method.md section 4, the convention of the independent C safe-basin solver capsize is validated against, section 12); with `waves.wind = \"steady\"` the constant heeling moment W lw1 (heel positive to leeward) is added to the right side and the windward capsize angle is the windward unstable equilibrium, beyond -phi_v";
 
+pub use crate::ship::Conditions;
 pub use crate::stability::intact::NO_WIND;
 
 pub(crate) fn origin(path: &Path) -> String {
     path.display().to_string()
 }
 
-/// Read a ship file into a TOML table (the layer where overrides are applied).
-/// Lower-case hex SHA-256 of the ship file's bytes, as `summary.json` records it
-/// (`ship_sha256`) and `check` compares it.
-pub fn ship_sha256(path: &Path) -> Result<String> {
-    Ok(crate::study::shard::sha256_hex(
-        ship::read_text(path)?.as_bytes(),
-    ))
-}
-
-pub fn read_table(path: &Path) -> Result<toml::Table> {
-    let text = ship::read_text(path)?;
-    shipfile::parse_file_table(&text, &origin(path))
-}
-
-/// `--allow-implausible`: mark the table (see [`shipfile::ALLOW_IMPLAUSIBLE_KEY`]) and record
-/// the flag among the overrides.
-pub fn apply_allow_implausible(
-    table: &mut toml::Table,
-    allow: bool,
-    applied: &mut BTreeMap<String, String>,
-) {
-    if allow {
-        shipfile::allow_implausible(table);
-        applied.insert("--allow-implausible".into(), "true".into());
-    }
-}
-
-/// Apply command-line overrides to the ship-file table, so the ship file's own validation checks
-/// them; the flags' formats were checked by the parsers in [`cli`].
-pub fn apply_overrides(
-    table: &mut toml::Table,
-    run: &RunFlags,
-    heights: Option<&str>,
-) -> Result<BTreeMap<String, String>> {
-    let mut applied = BTreeMap::new();
-    if let Some(g) = &run.grid {
-        // The cell-count limit (and the memory it would need) is checked with the ship file's
-        // own `basin.grid` rule.
-        let [a, b] = cli::parse_grid(g)?;
-        shipfile::set_value(
-            table,
-            "basin.grid",
-            toml::Value::Array(vec![(a as i64).into(), (b as i64).into()]),
-        )?;
-        applied.insert("--grid".into(), g.clone());
-    }
-    if let Some(d) = run.duration {
-        if !(d.is_finite() && d > 0.0) {
-            return Err(input_err!(
-                "`--duration` must be a positive number of seconds; found {d}"
-            ));
-        }
-        shipfile::set_key(table, "basin.duration_s", d)?;
-        applied.insert("--duration".into(), d.to_string());
-    }
-    if let Some(dt) = run.time_step {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(input_err!(
-                "`--time-step` must be a positive number of seconds; found {dt}"
-            ));
-        }
-        shipfile::set_key(table, "basin.time_step_s", dt)?;
-        applied.insert("--time-step".into(), dt.to_string());
-    }
-    if let Some(h) = heights {
-        let values = cli::parse_values("--heights", h)?;
-        shipfile::set_value(
-            table,
-            "waves.heights_m",
-            toml::Value::Array(values.into_iter().map(toml::Value::Float).collect()),
-        )?;
-        applied.insert("--heights".into(), h.to_string());
-    }
-    Ok(applied)
-}
-
-/// Parse one `--set KEY=VALUE` of a single-case command.
-pub fn parse_single_set(s: &str) -> Result<(String, f64)> {
-    let (key, value) = s.split_once('=').ok_or_else(|| {
-        input_err!("`--set` must be `KEY=VALUE` (e.g. `hull.kg_m=3.2`); found `{s}`")
-    })?;
-    let key = key.trim();
-    if key.is_empty() {
-        return Err(input_err!("`--set` has no key before `=` in `{s}`"));
-    }
-    if value.contains([',', ':']) {
-        return Err(input_err!(
-            "`--set {key}` takes one value here; found `{}` (several values are a study: `capsize sweep`)",
-            value.trim()
-        ));
-    }
-    let values = cli::parse_values(&format!("--set {key}"), value)?;
-    Ok((key.to_string(), values[0]))
-}
-
-/// Apply `--set KEY=VALUE` flags to the ship-file table (each key once; `hull.kg_m` and
-/// `hull.gm_m` not both), recording them in `applied` as `--set KEY`, and
-/// `--allow-implausible`.
-pub fn apply_sets(
-    table: &mut toml::Table,
-    flags: &cli::SetFlags,
-    applied: &mut BTreeMap<String, String>,
-) -> Result<()> {
-    apply_allow_implausible(table, flags.allow_implausible, applied);
-    let parsed: Vec<(String, f64)> = flags
-        .set
-        .iter()
-        .map(|s| parse_single_set(s))
-        .collect::<Result<_>>()?;
-    for (i, (k, _)) in parsed.iter().enumerate() {
-        if parsed[..i].iter().any(|(j, _)| j == k) {
-            return Err(input_err!("`--set {k}` is given twice"));
-        }
-    }
-    shipfile::set_keys(table, &parsed)?;
-    for (k, v) in parsed {
-        applied.insert(format!("--set {k}"), v.to_string());
-    }
-    Ok(())
-}
-
-/// Load and validate a ship with command-line overrides.
-pub fn load_ship(
-    path: &Path,
-    run: &RunFlags,
-    heights: Option<&str>,
-    sets: &cli::SetFlags,
-    condition: Option<&str>,
-) -> Result<(Ship, BTreeMap<String, String>)> {
-    let mut applied = BTreeMap::new();
-    let mut table = select_condition(read_table(path)?, &origin(path), condition, &mut applied)?;
-    applied.extend(apply_overrides(&mut table, run, heights)?);
-    apply_sets(&mut table, sets, &mut applied)?;
-    let ship = ship::from_table(table, &origin(path)).map_err(|e| name_flags(e, &applied))?;
-    Ok((ship, applied))
-}
-
-/// The ship-file table of the loading condition `only` (a `[[condition]]` by name, recorded in
-/// `applied` as `--condition`), or the file's own condition, its `[hull]`, when `only` is None.
-/// Overrides and `--set` apply on top of it.
-pub fn select_condition(
-    table: toml::Table,
-    origin: &str,
-    only: Option<&str>,
-    applied: &mut BTreeMap<String, String>,
-) -> Result<toml::Table> {
-    let Some(name) = only else {
-        return Ok(table);
-    };
-    let (_, t) = shipfile::condition_tables(&table, origin, Some(name))?
-        .into_iter()
-        .next()
-        .ok_or_else(|| crate::input_err!("{origin}: `--condition {name}` names no condition"))?;
-    applied.insert("--condition".to_string(), name.to_string());
-    Ok(t)
-}
-
-/// The ship-file key each override flag sets.
-const FLAG_KEYS: [(&str, &str); 4] = [
-    ("--grid", "basin.grid"),
-    ("--duration", "basin.duration_s"),
-    ("--time-step", "basin.time_step_s"),
-    ("--heights", "waves.heights_m"),
-];
-
-/// A validation error about a key that a flag set names the flag too, so the user knows which
-/// of their inputs to change.
-pub(crate) fn name_flags(e: Error, applied: &BTreeMap<String, String>) -> Error {
-    match e {
-        Error::Input(mut msg) => {
-            for (flag, key) in FLAG_KEYS {
-                if let Some(value) = applied.get(flag)
-                    && msg.contains(&format!("`{key}"))
-                {
-                    msg.push_str(&format!(" (`{key}` was set by `{flag}` {value})"));
-                }
-            }
-            for (flag, value) in applied {
-                let Some(key) = flag.strip_prefix("--set ") else {
-                    continue;
-                };
-                if msg.contains(&format!("`{key}`")) {
-                    msg.push_str(&format!(" (`{key}` was set by `--set {key}={value}`)"));
-                }
-                let partner = shipfile::CONDITION_KEYS.iter().find(|k| **k != key);
-                if shipfile::CONDITION_KEYS.contains(&key)
-                    && let Some(p) = partner
-                    && msg.contains(&format!("`{p}`"))
-                {
-                    msg.push_str(&format!(
-                        " (`{p}` follows `--set {key}={value}`: GM = GM0 - (KG - KG0))"
-                    ));
-                }
-            }
-            Error::Input(msg)
-        }
-        other => other,
+/// The command line's overrides of a ship file, for [`ship::load`].
+pub fn overrides<'a>(
+    run: &'a RunFlags,
+    heights: Option<&'a str>,
+    sets: &'a cli::SetFlags,
+    conditions: Conditions<'a>,
+) -> Overrides<'a> {
+    Overrides {
+        conditions,
+        recorded: None,
+        grid: run.grid.as_deref(),
+        duration_s: run.duration,
+        time_step_s: run.time_step,
+        heights,
+        sets: &sets.set,
+        allow_implausible: sets.allow_implausible,
     }
 }
 
@@ -321,66 +141,4 @@ pub(crate) fn folder_name(name: &str) -> String {
     } else {
         s
     }
-}
-
-/// Every loading condition of a ship file (or the file itself when it lists none), each with
-/// the command-line overrides applied and validated; `true` when the file lists `[[condition]]`.
-#[allow(clippy::type_complexity)]
-pub fn load_conditions(
-    path: &Path,
-    run: &RunFlags,
-    heights: Option<&str>,
-    sets: &cli::SetFlags,
-    only: Option<&str>,
-) -> Result<(bool, Vec<(String, Ship, BTreeMap<String, String>)>)> {
-    let (listed, all) = load_condition_tables(path, run, heights, sets, only)?;
-    Ok((
-        listed,
-        all.into_iter()
-            .map(|c| (c.name, c.ship, c.overrides))
-            .collect(),
-    ))
-}
-
-/// One loading condition as [`load_condition_tables`] resolves it.
-pub struct Condition {
-    /// Its name (the file's `name` when it lists no `[[condition]]`).
-    pub name: String,
-    /// The ship-file table with the condition and the overrides applied, as validated.
-    pub table: toml::Table,
-    /// The validated ship.
-    pub ship: Ship,
-    /// The overrides applied (flag -> value as given).
-    pub overrides: BTreeMap<String, String>,
-}
-
-/// [`load_conditions`] with the resolved ship-file table of each condition (what a partial
-/// result records to rebuild the same ship).
-pub fn load_condition_tables(
-    path: &Path,
-    run: &RunFlags,
-    heights: Option<&str>,
-    sets: &cli::SetFlags,
-    only: Option<&str>,
-) -> Result<(bool, Vec<Condition>)> {
-    let root = read_table(path)?;
-    let listed = root.contains_key("condition");
-    let mut out = Vec::new();
-    for (name, mut table) in shipfile::condition_tables(&root, &origin(path), only)? {
-        let mut applied = apply_overrides(&mut table, run, heights)?;
-        apply_sets(&mut table, sets, &mut applied)?;
-        let ship = ship::from_table(table.clone(), &origin(path))
-            .map_err(|e| name_flags(e, &applied))
-            .map_err(|e| match e {
-                Error::Input(m) if listed => Error::Input(format!("condition \"{name}\": {m}")),
-                e => e,
-            })?;
-        out.push(Condition {
-            name,
-            table,
-            ship,
-            overrides: applied,
-        });
-    }
-    Ok((listed, out))
 }

@@ -14,8 +14,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::load::{
-    Conventions, apply_overrides, apply_sets, build_model, conventions, default_out, origin,
-    read_table, to_json,
+    self as load, Conditions, Conventions, build_model, conventions, default_out, origin, to_json,
 };
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
@@ -73,11 +72,14 @@ pub fn run(args: PolarArgs) -> Result<()> {
             "`--headings` must lie in [0, 360) deg (0 following, 90 beam, 180 head seas); found {h}"
         ));
     }
-    let mut base = read_table(&args.ship)?;
-    let mut overrides = apply_overrides(&mut base, &args.run, None)?;
-    apply_sets(&mut base, &args.set, &mut overrides)?;
+    let own = Conditions::One(None);
+    let c = ship::load(
+        &args.ship,
+        &mut load::overrides(&args.run, None, &args.set, own),
+    )?
+    .into_first();
+    let (mut base, overrides, ship0) = (c.table, c.applied, c.ship);
     let name = origin(&args.ship);
-    let ship0 = ship::from_table(base.clone(), &name)?;
     let speeds = match &args.speeds_kn {
         Some(s) => cli::parse_values("--speeds-kn", s)?,
         None => vec![ship0.hull.speed / KNOT],

@@ -11,7 +11,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::load::{
-    Conventions, build_model, condition_suffix, conventions, default_out, load_ship, origin,
+    self as load, Conventions, build_model, condition_suffix, conventions, default_out, origin,
     to_json,
 };
 use crate::basin::{self, CellCentres, Grid, Integration};
@@ -22,6 +22,7 @@ use crate::report::plot;
 use crate::roll::Which;
 use crate::roll::sea::linear::Prediction;
 use crate::roll::seaway::Sea;
+use crate::ship::Conditions;
 use crate::study::assess;
 use crate::study::simulate::{self, Settings, Statistics};
 use crate::study::stochastic;
@@ -96,13 +97,13 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         None => [0.0, 0.0],
         Some(s) => parse_initial(s)?,
     };
-    let (ship, overrides) = load_ship(
+    let one = Conditions::One(args.condition.name());
+    let c = crate::ship::load(
         &args.ship,
-        &args.run,
-        None,
-        &args.set,
-        args.condition.name(),
-    )?;
+        &mut load::overrides(&args.run, None, &args.set, one),
+    )?
+    .into_first();
+    let (ship, overrides) = (c.ship, c.applied);
     let model = build_model(&ship, &args.ship)?;
     let irregular = ship.waves.spectrum.is_irregular();
     let realisations = match (irregular, args.realisations) {

@@ -58,6 +58,7 @@ fn inputs_sha256(study: &SpectralStudy, ship: &Ship) -> String {
 /// `assess --shard I/N`: one condition, in an irregular sea, or a clear refusal.
 pub fn run_shard(
     args: &cli::AssessArgs,
+    (text, _): (&str, &str),
     listed: bool,
     conditions: Vec<Condition>,
     shard: Shard,
@@ -89,7 +90,7 @@ pub fn run_shard(
     let condition = listed.then(|| c.name.clone());
     let lock = files::lock_dir(&out)?;
     super::assess::note_recovered(&lock, &out);
-    run(args, condition.as_deref(), c, out, shard).map(|_| ())
+    run(args, text, condition.as_deref(), c, out, shard).map(|_| ())
 }
 
 /// Compute block `this` of the cases of a spectral assessment: with `Shard::WHOLE` stage the
@@ -97,6 +98,7 @@ pub fn run_shard(
 /// partial result. The caller holds the lock on `out`.
 pub(crate) fn run(
     args: &cli::AssessArgs,
+    text: &str,
     condition: Option<&str>,
     c: Condition,
     out: PathBuf,
@@ -104,13 +106,12 @@ pub(crate) fn run(
 ) -> Result<Option<Staged>> {
     let start = Instant::now();
     let name = origin(&args.ship);
-    let text = ship::read_text(&args.ship)?;
     let ship = c.ship;
     let model = build_model(&ship, &args.ship)?;
     let study = SpectralStudy {
         ship_name: ship.name.clone(),
         condition: condition.map(str::to_string),
-        overrides: c.overrides,
+        overrides: c.applied,
         significant_heights_m: ship.waves.heights.clone(),
         realisations: ship.waves.realisations,
         search_asked: !args.search.no_search,
@@ -133,7 +134,7 @@ pub(crate) fn run(
         &range,
         cases.len(),
         &name,
-        &text,
+        text,
         inputs_sha256(&study, &ship),
     );
     for w in &model.warnings {

@@ -14,10 +14,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::load::{
-    apply_overrides, condition_suffix, default_out, origin, reference_label, select_condition,
-    to_json,
-};
+use super::load::{condition_suffix, default_out, origin, reference_label, to_json};
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
 use crate::cli::{self, SweepArgs, merge};
@@ -73,20 +70,19 @@ pub fn run(args: SweepArgs) -> Result<()> {
     }
     shipfile::check_condition_keys(axes.iter().map(|a| a.key.as_str()))?;
     let name = origin(&args.ship);
-    let text = ship::read_text(&args.ship)?;
-    let mut overrides = BTreeMap::new();
-    let mut base = select_condition(
-        shipfile::parse_file_table(&text, &name)?,
-        &name,
-        args.condition.name(),
-        &mut overrides,
-    )?;
-    overrides.extend(apply_overrides(
-        &mut base,
-        &args.run,
-        args.heights.as_deref(),
-    )?);
-    super::load::apply_allow_implausible(&mut base, args.allow_implausible, &mut overrides);
+    // The base table of every case; the axes' `--set` complete it, so it is not validated alone.
+    let source = ship::load::Source::read(&args.ship)?;
+    let mut o = ship::Overrides {
+        conditions: ship::Conditions::One(args.condition.name()),
+        grid: args.run.grid.as_deref(),
+        duration_s: args.run.duration,
+        time_step_s: args.run.time_step,
+        heights: args.heights.as_deref(),
+        allow_implausible: args.allow_implausible,
+        ..Default::default()
+    };
+    let resolved = source.resolve(&mut o)?.swap_remove(0);
+    let (text, base, overrides) = (source.text, resolved.table, resolved.applied);
 
     // Validate every case before computing any basin, so a bad value fails at once (in every
     // shard: each also needs every case's cost to find its block).

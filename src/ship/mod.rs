@@ -8,7 +8,11 @@
 
 pub mod cross_curves;
 pub mod file;
+pub mod flags;
+pub mod load;
 pub mod plausibility;
+
+pub use load::{Conditions, Loaded, Overrides, load};
 
 use std::path::Path;
 
@@ -599,12 +603,6 @@ pub fn check_label(origin: &str, key: &str, text: &str) -> Result<()> {
 /// Largest ship file read, bytes: a real ship file is a few kB (a long cross-curve table tens of
 /// kB); anything far larger is not one (a device, a log file given by mistake).
 pub const MAX_SHIP_FILE_BYTES: u64 = 4 << 20;
-
-/// Read, parse and validate a ship file.
-pub fn load(path: &Path) -> Result<Ship> {
-    let text = read_text(path)?;
-    parse_str(&text, &path.display().to_string())
-}
 
 /// Message builder: every message starts with the origin and names the key path.
 struct Check<'a> {
@@ -1538,6 +1536,12 @@ mod tests {
     use toml::Value;
 
     const ORIGIN: &str = "test.toml";
+
+    /// Read, parse and validate a ship file straight from its text (what `ship::load` was
+    /// before it took overrides): serde's errors carry the TOML line.
+    fn load(path: &Path) -> Result<Ship> {
+        parse_str(&read_text(path)?, &path.display().to_string())
+    }
 
     /// Required keys only: everything else takes its default.
     const MINIMAL: &str = r#"
