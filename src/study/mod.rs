@@ -8,6 +8,7 @@
 //! ([`polar`]).
 
 pub mod assess;
+pub mod assessment;
 pub mod diagram;
 pub mod kg_limit;
 pub mod limit;

@@ -26,7 +26,7 @@ use crate::roll::equation::{Equation, MomentComponent};
 use crate::roll::seaway::Sea;
 use crate::roll::{RollModel, Which};
 use crate::ship::{Reference, SeaSpectrum, Ship};
-use crate::study::assess::{Assessment, BasinRecord, SeaStudy, grid_of, integration_of};
+use crate::study::assessment::{Assessment, BasinRecord, SeaStudy, grid_of, integration_of};
 use crate::study::limit;
 use crate::study::stochastic::{self, SeaHeight};
 use crate::study::survival::{self, Survivability, SurvivabilityRow};
