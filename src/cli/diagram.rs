@@ -19,7 +19,7 @@ use super::load::{
 };
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
-use crate::cli::{self, DiagramArgs, merge};
+use crate::cli::{self, DiagramArgs, partial};
 use crate::report::files::{self, OutputSet};
 use crate::report::plot;
 use crate::roll::wave_frequency_for_encounter;
@@ -211,7 +211,7 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         timing: Timing::new(this, range.len(), start, cache.computed, cache.reused),
     };
     if shard.is_some() {
-        return merge::finish_shard(&out, &partial, &costs, args.json);
+        return partial::finish_shard(&out, &partial, &costs, args.json);
     }
     let merged = shard::whole(partial)?;
     let done = write_merged(&merged, &out)?;
@@ -256,7 +256,7 @@ fn range_end_note(rows: &[DiagramRow], worst_period: f64) -> String {
 pub fn write_merged(
     merged: &Merged<DiagramStudy, DiagramCase>,
     out: &Path,
-) -> Result<merge::Written> {
+) -> Result<partial::Written> {
     let study = &merged.study;
     let rows = merged
         .results
@@ -476,7 +476,7 @@ pub fn write_merged(
         let _ = writeln!(t, "warning: {w}");
     }
     let _ = writeln!(t, "{verdict}");
-    merge::write_study(set, out, json, &merged.timings, t, (computed, reused))
+    partial::write_study(set, out, json, &merged.timings, t, (computed, reused))
 }
 
 /// `capsize merge` of diagram shards: check them, then write what the unsharded diagram writes.
@@ -487,7 +487,7 @@ pub fn merge(
     quiet: bool,
 ) -> Result<()> {
     let start = Instant::now();
-    let parts: Vec<(String, Partial<DiagramStudy, DiagramCase>)> = merge::typed(parts)?;
+    let parts: Vec<(String, Partial<DiagramStudy, DiagramCase>)> = partial::typed(parts)?;
     let merged = shard::merge(parts)?;
     for w in &merged.study.warnings {
         eprintln!("warning: {w}");

@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use super::load::{Conditions, default_out, origin, overrides, to_json};
 use crate::cli::progress::Progress;
-use crate::cli::{KgLimitArgs, merge};
+use crate::cli::{KgLimitArgs, partial};
 use crate::monitor::Monitor;
 use crate::report::files::{self, OutputSet};
 use crate::report::plot;
@@ -259,7 +259,7 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
         timing: Timing::new(this, range.len(), start, 0, 0),
     };
     if let Some(out) = shard_out {
-        let json = merge::write_partial(&out, &partial)?;
+        let json = partial::write_partial(&out, &partial)?;
         if args.json {
             print!("{json}");
         } else {
@@ -271,7 +271,7 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
                 range.end,
                 all.len(),
                 start.elapsed().as_secs_f64(),
-                out.join(merge::PARTIAL_FILE).display()
+                out.join(partial::PARTIAL_FILE).display()
             );
         }
         return Ok(());
@@ -355,7 +355,7 @@ pub fn merge(
     json: bool,
     quiet: bool,
 ) -> Result<()> {
-    let parts: Vec<(String, Partial<KgStudy, CaseOut>)> = merge::typed(parts)?;
+    let parts: Vec<(String, Partial<KgStudy, CaseOut>)> = partial::typed(parts)?;
     let merged = shard::merge(parts)?;
     if merged.study.conditions.is_empty()
         || merged.results.len() != merged.study.conditions.len() + merged.study.displacements.len()

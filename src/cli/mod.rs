@@ -3,6 +3,7 @@
 //! that name the flag.
 
 pub mod assess;
+pub mod assess_files;
 pub mod basin;
 pub mod check;
 pub mod coefficients;
@@ -12,6 +13,7 @@ pub mod kg_limit;
 pub mod load;
 pub mod memory;
 pub mod merge;
+pub mod partial;
 pub mod polar;
 pub mod progress;
 pub mod run;

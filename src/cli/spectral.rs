@@ -12,11 +12,13 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use super::assess::{COMMAND, Outputs, Signoff, Staged, palette, render_result, stage_outputs};
+use super::assess_files::{
+    COMMAND, Done, Outputs, Signoff, Staged, note_recovered, palette, render_result, stage_outputs,
+};
 use super::load::{Condition, build_model, default_out, folder_name, origin};
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
-use crate::cli::{self, merge};
+use crate::cli::{self, partial};
 use crate::report::files;
 use crate::ship::{self, Ship, file as shipfile};
 use crate::study::shard::{self, Header, Merged, Partial, Shard, Timing};
@@ -89,7 +91,7 @@ pub fn run_shard(
     });
     let condition = listed.then(|| c.name.clone());
     let lock = files::lock_dir(&out)?;
-    super::assess::note_recovered(&lock, &out);
+    note_recovered(&lock, &out);
     run(args, text, condition.as_deref(), c, out, shard).map(|_| ())
 }
 
@@ -167,7 +169,7 @@ pub(crate) fn run(
         ),
     };
     if this != Shard::WHOLE {
-        return merge::finish_shard(&out, &partial, &costs, args.json).map(|_| None);
+        return partial::finish_shard(&out, &partial, &costs, args.json).map(|_| None);
     }
     let merged = shard::whole(partial)?;
     let (files, done, outputs) = write_merged(&merged, &out)?;
@@ -209,7 +211,7 @@ impl Rebuilt {
         }
     }
 
-    fn render(&self, done: &super::assess::Done, json: bool, out: &Path, seconds: f64) -> String {
+    fn render(&self, done: &Done, json: bool, out: &Path, seconds: f64) -> String {
         render_result(&self.outputs(), done, json, out, seconds)
     }
 }
@@ -220,7 +222,7 @@ impl Rebuilt {
 pub(crate) fn write_merged(
     merged: &Merged<SpectralStudy, CaseResult>,
     out: &Path,
-) -> Result<(files::OutputSet, super::assess::Done, Rebuilt)> {
+) -> Result<(files::OutputSet, Done, Rebuilt)> {
     let study = &merged.study;
     let name = &merged.header.ship_file;
     let table = shipfile::parse_table(&study.ship_table, name)?;
@@ -277,7 +279,7 @@ pub fn merge(
     quiet: bool,
 ) -> Result<()> {
     let start = Instant::now();
-    let parts: Vec<(String, Partial<SpectralStudy, CaseResult>)> = merge::typed(parts)?;
+    let parts: Vec<(String, Partial<SpectralStudy, CaseResult>)> = partial::typed(parts)?;
     let merged = shard::merge(parts)?;
     let mut out = out.map_or_else(
         || default_out(Path::new(&merged.header.ship_file), ""),
@@ -287,7 +289,7 @@ pub fn merge(
         out = out.join(folder_name(c));
     }
     let lock = files::lock_dir(&out)?;
-    super::assess::note_recovered(&lock, &out);
+    note_recovered(&lock, &out);
     let (set, done, rebuilt) = write_merged(&merged, &out)?;
     crate::cli::progress::check_interrupt()?;
     set.write()?;

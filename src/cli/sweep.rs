@@ -17,7 +17,7 @@ use serde::Serialize;
 use super::load::{condition_suffix, default_out, origin, reference_label, to_json};
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
-use crate::cli::{self, SweepArgs, merge};
+use crate::cli::{self, SweepArgs, partial};
 use crate::report::files::{self, OutputSet};
 use crate::report::plot;
 use crate::ship::{self, file as shipfile};
@@ -167,7 +167,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         timing: Timing::new(this, range.len(), start, cache.computed, cache.reused),
     };
     if shard.is_some() {
-        return merge::finish_shard(&out, &partial, &costs, args.json);
+        return partial::finish_shard(&out, &partial, &costs, args.json);
     }
     let merged = shard::whole(partial)?;
     let counted = sweep::reuse_counts(&sweep::reuse(&merged.results));
@@ -262,7 +262,10 @@ struct SweepSummary<'a> {
 /// Write the sweep's files from the results of every case: `sweep.csv`, `sweep_limits.csv`,
 /// `sweep.png`, `summary.json` (all identical however the study was sharded) and
 /// `timings.json`. Used by the unsharded run and by `capsize merge`.
-pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Result<merge::Written> {
+pub fn write_merged(
+    merged: &Merged<SweepStudy, CaseResult>,
+    out: &Path,
+) -> Result<partial::Written> {
     let study = &merged.study;
     let axes = &study.axes;
     let reference = reference_label(study.reference);
@@ -452,7 +455,7 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
         out.join("sweep.png"),
         plot::sweep_png(&title, reference, &curves)?,
     );
-    merge::write_study(files, out, json, &merged.timings, table, (computed, reused))
+    partial::write_study(files, out, json, &merged.timings, table, (computed, reused))
 }
 
 /// `capsize merge` of sweep shards: check them, then write what the unsharded sweep writes.
@@ -463,7 +466,7 @@ pub fn merge(
     quiet: bool,
 ) -> Result<()> {
     let start = Instant::now();
-    let parts: Vec<(String, Partial<SweepStudy, CaseResult>)> = merge::typed(parts)?;
+    let parts: Vec<(String, Partial<SweepStudy, CaseResult>)> = partial::typed(parts)?;
     let merged = shard::merge(parts)?;
     print_warnings(&merged.results, merged.results.len());
     let out = out.map_or_else(
