@@ -6,4 +6,5 @@
 pub mod criteria;
 pub mod gz;
 pub mod intact;
+pub mod pchip;
 pub mod weather;

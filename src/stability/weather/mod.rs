@@ -18,8 +18,8 @@ use serde::Serialize;
 
 use crate::G;
 use crate::ship::{Bilge, GzInput, Ship, Wind};
-use crate::stability::criteria::Pchip;
 use crate::stability::gz::OddPolynomial;
+use crate::stability::pchip::Pchip;
 use crate::{Result, input_err};
 
 pub use crate::ship::DEFAULT_WIND_PRESSURE_PA as DEFAULT_PRESSURE_PA;
