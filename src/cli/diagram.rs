@@ -486,28 +486,21 @@ pub fn merge(
     json: bool,
     quiet: bool,
 ) -> Result<()> {
-    let start = Instant::now();
-    let parts: Vec<(String, Partial<DiagramStudy, DiagramCase>)> = partial::typed(parts)?;
-    let merged = shard::merge(parts)?;
-    for w in &merged.study.warnings {
-        eprintln!("warning: {w}");
-    }
-    let out = out.map_or_else(
-        || {
-            let cond = condition_suffix(&merged.study.overrides);
-            default_out(
-                Path::new(&merged.header.ship_file),
-                &format!("{cond}-diagram"),
-            )
+    partial::merge_study(
+        parts,
+        out,
+        (json, quiet),
+        |m: &Merged<DiagramStudy, DiagramCase>| {
+            let cond = condition_suffix(&m.study.overrides);
+            default_out(Path::new(&m.header.ship_file), &format!("{cond}-diagram"))
         },
-        Path::to_path_buf,
-    );
-    let _lock = files::lock_dir(&out)?;
-    let done = write_merged(&merged, &out)?;
-    if json || !quiet {
-        done.print(json, &out, start.elapsed().as_secs_f64());
-    }
-    Ok(())
+        |m| {
+            for w in &m.study.warnings {
+                eprintln!("warning: {w}");
+            }
+        },
+        write_merged,
+    )
 }
 
 #[cfg(test)]

@@ -130,6 +130,34 @@ pub fn write_study(
     })
 }
 
+/// `capsize merge` of a study whose merged files one call builds (sweep, diagram): check the
+/// shards, say their warnings (`warn`), lock the output folder (`--out`, else `default_out`),
+/// write what the unsharded command writes and say so unless `--quiet`.
+pub fn merge_study<S, R>(
+    parts: Vec<(String, serde_json::Value)>,
+    out: Option<&Path>,
+    (json, quiet): (bool, bool),
+    default_out: impl Fn(&shard::Merged<S, R>) -> std::path::PathBuf,
+    warn: impl Fn(&shard::Merged<S, R>),
+    write_merged: impl Fn(&shard::Merged<S, R>, &Path) -> Result<Written>,
+) -> Result<()>
+where
+    S: DeserializeOwned + PartialEq + Serialize,
+    R: DeserializeOwned,
+{
+    let start = std::time::Instant::now();
+    let parts: Vec<(String, Partial<S, R>)> = typed(parts)?;
+    let merged = shard::merge(parts)?;
+    warn(&merged);
+    let out = out.map_or_else(|| default_out(&merged), Path::to_path_buf);
+    let _lock = crate::report::files::lock_dir(&out)?;
+    let done = write_merged(&merged, &out)?;
+    if json || !quiet {
+        done.print(json, &out, start.elapsed().as_secs_f64());
+    }
+    Ok(())
+}
+
 /// What a command's `write_merged` wrote, for the message on stdout.
 pub struct Written {
     /// The table for stdout (ending in a newline).

@@ -465,26 +465,17 @@ pub fn merge(
     json: bool,
     quiet: bool,
 ) -> Result<()> {
-    let start = Instant::now();
-    let parts: Vec<(String, Partial<SweepStudy, CaseResult>)> = partial::typed(parts)?;
-    let merged = shard::merge(parts)?;
-    print_warnings(&merged.results, merged.results.len());
-    let out = out.map_or_else(
-        || {
-            let cond = condition_suffix(&merged.study.overrides);
-            default_out(
-                Path::new(&merged.header.ship_file),
-                &format!("{cond}-sweep"),
-            )
+    partial::merge_study(
+        parts,
+        out,
+        (json, quiet),
+        |m: &Merged<SweepStudy, CaseResult>| {
+            let cond = condition_suffix(&m.study.overrides);
+            default_out(Path::new(&m.header.ship_file), &format!("{cond}-sweep"))
         },
-        Path::to_path_buf,
-    );
-    let _lock = files::lock_dir(&out)?;
-    let done = write_merged(&merged, &out)?;
-    if json || !quiet {
-        done.print(json, &out, start.elapsed().as_secs_f64());
-    }
-    Ok(())
+        |m| print_warnings(&m.results, m.results.len()),
+        write_merged,
+    )
 }
 
 #[cfg(test)]
