@@ -289,6 +289,35 @@ type XyChart<'c, 'b> = plotters::chart::ChartContext<
     >,
 >;
 
+/// The chart of a heel-angle picture (gz, weather): whole degrees along x, a lever in m along y
+/// to two decimals (cm, and no "-0.00" from the rounding of the zero tick), on the light grid.
+fn heel_chart<'c, 'b>(
+    area: &'c DrawingArea<BitMapBackend<'b>, Shift>,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    x_desc: &str,
+    y_desc: &str,
+) -> DrawResult<XyChart<'c, 'b>> {
+    let mut chart = ChartBuilder::on(area)
+        .margin(14)
+        .margin_top(36)
+        .x_label_area_size(55)
+        .y_label_area_size(75)
+        .build_cartesian_2d(x, y)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_desc(y_desc)
+        .y_label_formatter(&|v| format!("{:.2}", if v.abs() < 1e-9 { 0.0 } else { *v }))
+        .axis_desc_style(font(AXIS_DESC_PX))
+        .label_style(font(LABEL_PX))
+        .light_line_style(WHITE)
+        .bold_line_style(light_grid())
+        .draw()?;
+    Ok(chart)
+}
+
 /// Vertical dashed markers at the given x over the whole y range, each labelled in the strip
 /// above the plot (never over data): the lower one's label ends at its line, the higher one's
 /// starts at it, and labels are pushed apart when they would still touch.

@@ -5,14 +5,14 @@
 use std::f64::consts::PI;
 
 use plotters::element::Text;
-use plotters::prelude::{BitMapBackend, ChartBuilder, IntoDrawingArea, LineSeries};
-use plotters::style::{BLACK, Color, RGBColor, WHITE};
+use plotters::prelude::{BitMapBackend, IntoDrawingArea, LineSeries};
+use plotters::style::{BLACK, Color, RGBColor};
 
 use super::raster::{self, Clip, Stroke};
 use super::{
-    AREA_ALPHA, AXIS_DESC_PX, CAPTION_PX, CHART_SIZE, DrawResult, FLOODING_COLOUR, FRAME, GREY,
-    LABEL_PX, Mark, REAL_GZ_COLOUR, chart_layout, draw_legend, encode_png, ensure_font, font,
-    internal, light_grid, over_white, raster_frame, rgb, vertical_markers,
+    AREA_ALPHA, CAPTION_PX, CHART_SIZE, DrawResult, FLOODING_COLOUR, FRAME, GREY, Mark,
+    REAL_GZ_COLOUR, chart_layout, draw_legend, encode_png, ensure_font, font, heel_chart, internal,
+    over_white, raster_frame, rgb, vertical_markers,
 };
 use crate::stability::criteria::{self, CriteriaReport};
 use crate::stability::gz::GzCurve;
@@ -197,24 +197,8 @@ fn render_gz(p: &GzPicture) -> DrawResult<(Vec<u8>, GzFrame)> {
     let clip = {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
         let lay = chart_layout(&root, &format!("{}: righting lever GZ", p.ship_name))?;
-        let mut chart = ChartBuilder::on(&lay.chart)
-            .margin(14)
-            .margin_top(36)
-            .x_label_area_size(55)
-            .y_label_area_size(75)
-            .build_cartesian_2d(0.0..x_hi, y_bottom..y_top)?;
-        chart
-            .configure_mesh()
-            .x_desc("heel angle (deg)")
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_desc("GZ (m)")
-            // Two decimals (cm) and no "-0.00" from the rounding of the zero tick.
-            .y_label_formatter(&|v| format!("{:.2}", if v.abs() < 1e-9 { 0.0 } else { *v }))
-            .axis_desc_style(font(AXIS_DESC_PX))
-            .label_style(font(LABEL_PX))
-            .light_line_style(WHITE)
-            .bold_line_style(light_grid())
-            .draw()?;
+        let x = 0.0..x_hi;
+        let mut chart = heel_chart(&lay.chart, x, y_bottom..y_top, "heel angle (deg)", "GZ (m)")?;
         for (pts, colour, _) in &areas {
             if pts.len() >= 2 {
                 let mut polygon = Vec::with_capacity(pts.len() + 2);

@@ -4,14 +4,14 @@
 //! angle to the first intercept) and b (GZ above lw2, from there to phi2) shaded.
 
 use plotters::element::{Polygon, Text};
-use plotters::prelude::{BitMapBackend, ChartBuilder, IntoDrawingArea, LineSeries};
+use plotters::prelude::{BitMapBackend, IntoDrawingArea, LineSeries};
 use plotters::style::{BLACK, Color, RGBColor, WHITE};
 
 use super::raster::{self, Stroke};
 use super::{
-    AREA_ALPHA, AXIS_DESC_PX, CAPTION_PX, CHART_SIZE, DrawResult, FLOODING_COLOUR, GREY, LABEL_PX,
-    Mark, REAL_GZ_COLOUR, chart_layout, draw_legend, encode_png, ensure_font, font, internal,
-    light_grid, over_white, raster_frame, rgb, span, vertical_markers,
+    AREA_ALPHA, CAPTION_PX, CHART_SIZE, DrawResult, FLOODING_COLOUR, GREY, Mark, REAL_GZ_COLOUR,
+    chart_layout, draw_legend, encode_png, ensure_font, font, heel_chart, internal, over_white,
+    raster_frame, rgb, span, vertical_markers,
 };
 use crate::stability::weather::{Lever, Rules, WeatherReport};
 use crate::{Error, Result};
@@ -121,23 +121,8 @@ fn render(p: &WeatherPicture) -> DrawResult<Vec<u8>> {
                 }
             ),
         )?;
-        let mut chart = ChartBuilder::on(&lay.chart)
-            .margin(14)
-            .margin_top(36)
-            .x_label_area_size(55)
-            .y_label_area_size(75)
-            .build_cartesian_2d(span(x0, x1), span(y0, y1))?;
-        chart
-            .configure_mesh()
-            .x_desc("heel angle (deg; + to leeward, - to windward)")
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_desc("lever (m)")
-            .y_label_formatter(&|v| format!("{:.2}", if v.abs() < 1e-9 { 0.0 } else { *v }))
-            .axis_desc_style(font(AXIS_DESC_PX))
-            .label_style(font(LABEL_PX))
-            .light_line_style(WHITE)
-            .bold_line_style(light_grid())
-            .draw()?;
+        let x_desc = "heel angle (deg; + to leeward, - to windward)";
+        let mut chart = heel_chart(&lay.chart, span(x0, x1), span(y0, y1), x_desc, "lever (m)")?;
         for (poly, colour, _) in &shaded {
             chart.draw_series(std::iter::once(Polygon::new(
                 poly.clone(),
