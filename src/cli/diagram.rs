@@ -15,12 +15,11 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::load::{
-    apply_overrides, apply_sets, build_model, condition_suffix, default_out, origin,
-    select_condition, to_json,
+    self as load, Conditions, build_model, condition_suffix, default_out, origin, to_json,
 };
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
-use crate::cli::{self, DiagramArgs, merge};
+use crate::cli::{self, DiagramArgs, partial};
 use crate::report::files::{self, OutputSet};
 use crate::report::plot;
 use crate::roll::wave_frequency_for_encounter;
@@ -87,17 +86,13 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         ));
     }
     let name = origin(&args.ship);
-    let text = ship::read_text(&args.ship)?;
-    let mut overrides = BTreeMap::new();
-    let mut base = select_condition(
-        shipfile::parse_file_table(&text, &name)?,
-        &name,
-        args.condition.name(),
-        &mut overrides,
+    let one = Conditions::One(args.condition.name());
+    let mut loaded = ship::load(
+        &args.ship,
+        &mut load::overrides(&args.run, None, &args.set, one),
     )?;
-    overrides.extend(apply_overrides(&mut base, &args.run, None)?);
-    apply_sets(&mut base, &args.set, &mut overrides)?;
-    let ship0 = ship::from_table(base.clone(), &name)?;
+    let c = loaded.conditions.swap_remove(0);
+    let (text, base, overrides, ship0) = (loaded.text, c.table, c.applied, c.ship);
     let model0 = build_model(&ship0, &args.ship)?;
     let omega_n = model0.real.omega_n;
 
@@ -219,7 +214,7 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         timing: Timing::new(this, range.len(), start, cache.computed, cache.reused),
     };
     if shard.is_some() {
-        return merge::finish_shard(&out, &partial, &costs, args.json);
+        return partial::finish_shard(&out, &partial, &costs, args.json);
     }
     let merged = shard::whole(partial)?;
     let done = write_merged(&merged, &out)?;
@@ -264,7 +259,7 @@ fn range_end_note(rows: &[DiagramRow], worst_period: f64) -> String {
 pub fn write_merged(
     merged: &Merged<DiagramStudy, DiagramCase>,
     out: &Path,
-) -> Result<merge::Written> {
+) -> Result<partial::Written> {
     let study = &merged.study;
     let rows = merged
         .results
@@ -516,7 +511,7 @@ pub fn write_merged(
         let _ = writeln!(t, "warning: {w}");
     }
     let _ = writeln!(t, "{verdict}");
-    merge::write_study(set, out, json, &merged.timings, t, (computed, reused))
+    partial::write_study(set, out, json, &merged.timings, t, (computed, reused))
 }
 
 /// `capsize merge` of diagram shards: check them, then write what the unsharded diagram writes.
@@ -526,28 +521,21 @@ pub fn merge(
     json: bool,
     quiet: bool,
 ) -> Result<()> {
-    let start = Instant::now();
-    let parts: Vec<(String, Partial<DiagramStudy, DiagramCase>)> = merge::typed(parts)?;
-    let merged = shard::merge(parts)?;
-    for w in &merged.study.warnings {
-        eprintln!("warning: {w}");
-    }
-    let out = out.map_or_else(
-        || {
-            let cond = condition_suffix(&merged.study.overrides);
-            default_out(
-                Path::new(&merged.header.ship_file),
-                &format!("{cond}-diagram"),
-            )
+    partial::merge_study(
+        parts,
+        out,
+        (json, quiet),
+        |m: &Merged<DiagramStudy, DiagramCase>| {
+            let cond = condition_suffix(&m.study.overrides);
+            default_out(Path::new(&m.header.ship_file), &format!("{cond}-diagram"))
         },
-        Path::to_path_buf,
-    );
-    let _lock = files::lock_dir(&out)?;
-    let done = write_merged(&merged, &out)?;
-    if json || !quiet {
-        done.print(json, &out, start.elapsed().as_secs_f64());
-    }
-    Ok(())
+        |m| {
+            for w in &m.study.warnings {
+                eprintln!("warning: {w}");
+            }
+        },
+        write_merged,
+    )
 }
 
 #[cfg(test)]

@@ -13,9 +13,9 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use super::load::{apply_overrides, apply_sets, default_out, name_flags, origin, to_json};
+use super::load::{Conditions, default_out, origin, overrides, to_json};
 use crate::cli::progress::Progress;
-use crate::cli::{KgLimitArgs, merge};
+use crate::cli::{KgLimitArgs, partial};
 use crate::monitor::Monitor;
 use crate::report::files::{self, OutputSet};
 use crate::report::plot;
@@ -104,18 +104,17 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
     }
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let name = origin(&args.ship);
-    let text = ship::read_text(&args.ship)?;
-    let mut root = shipfile::parse_file_table(&text, &name)?;
-    let mut applied = apply_overrides(&mut root, &args.run, None)?;
-    let listed = root.contains_key("condition");
-    let mut cases = Vec::new();
-    for (cname, mut t) in shipfile::condition_tables(&root, &name, args.condition.name())? {
-        apply_sets(&mut t, &args.set, &mut applied)?;
-        let ship = ship::from_table(t.clone(), &name)
-            .map_err(|e| name_flags(e, &applied))
-            .map_err(|e| in_condition(e, listed.then_some(cname.as_str())))?;
-        cases.push((cname, t, ship));
-    }
+    let every = Conditions::Every(args.condition.name());
+    let loaded = ship::load(
+        &args.ship,
+        &mut overrides(&args.run, None, &args.set, every),
+    )?;
+    let (text, listed) = (loaded.text, loaded.listed);
+    // The same flags apply to every condition.
+    let applied = loaded.conditions[0].applied.clone();
+    let cases: Vec<_> = (loaded.conditions.into_iter())
+        .map(|c| (c.name, c.table, c.ship))
+        .collect();
     let first_ship = cases[0].2.clone();
     let mut warnings: Vec<String> = Vec::new();
     for (_, _, s) in &cases {
@@ -260,7 +259,7 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
         timing: Timing::new(this, range.len(), start, 0, 0),
     };
     if let Some(out) = shard_out {
-        let json = merge::write_partial(&out, &partial)?;
+        let json = partial::write_partial(&out, &partial)?;
         if args.json {
             print!("{json}");
         } else {
@@ -272,7 +271,7 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
                 range.end,
                 all.len(),
                 start.elapsed().as_secs_f64(),
-                out.join(merge::PARTIAL_FILE).display()
+                out.join(partial::PARTIAL_FILE).display()
             );
         }
         return Ok(());
@@ -356,7 +355,7 @@ pub fn merge(
     json: bool,
     quiet: bool,
 ) -> Result<()> {
-    let parts: Vec<(String, Partial<KgStudy, CaseOut>)> = merge::typed(parts)?;
+    let parts: Vec<(String, Partial<KgStudy, CaseOut>)> = partial::typed(parts)?;
     let merged = shard::merge(parts)?;
     if merged.study.conditions.is_empty()
         || merged.results.len() != merged.study.conditions.len() + merged.study.displacements.len()

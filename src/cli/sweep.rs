@@ -14,13 +14,10 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::load::{
-    apply_overrides, condition_suffix, default_out, origin, reference_label, select_condition,
-    to_json,
-};
+use super::load::{condition_suffix, default_out, origin, reference_label, to_json};
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
-use crate::cli::{self, SweepArgs, merge};
+use crate::cli::{self, SweepArgs, partial};
 use crate::report::files::{self, OutputSet};
 use crate::report::plot;
 use crate::roll::wave_slope as ws;
@@ -74,20 +71,19 @@ pub fn run(args: SweepArgs) -> Result<()> {
     }
     shipfile::check_condition_keys(axes.iter().map(|a| a.key.as_str()))?;
     let name = origin(&args.ship);
-    let text = ship::read_text(&args.ship)?;
-    let mut overrides = BTreeMap::new();
-    let mut base = select_condition(
-        shipfile::parse_file_table(&text, &name)?,
-        &name,
-        args.condition.name(),
-        &mut overrides,
-    )?;
-    overrides.extend(apply_overrides(
-        &mut base,
-        &args.run,
-        args.heights.as_deref(),
-    )?);
-    super::load::apply_allow_implausible(&mut base, args.allow_implausible, &mut overrides);
+    // The base table of every case; the axes' `--set` complete it, so it is not validated alone.
+    let source = ship::load::Source::read(&args.ship)?;
+    let mut o = ship::Overrides {
+        conditions: ship::Conditions::One(args.condition.name()),
+        grid: args.run.grid.as_deref(),
+        duration_s: args.run.duration,
+        time_step_s: args.run.time_step,
+        heights: args.heights.as_deref(),
+        allow_implausible: args.allow_implausible,
+        ..Default::default()
+    };
+    let resolved = source.resolve(&mut o)?.swap_remove(0);
+    let (text, base, overrides) = (source.text, resolved.table, resolved.applied);
 
     // Validate every case before computing any basin, so a bad value fails at once (in every
     // shard: each also needs every case's cost to find its block).
@@ -172,7 +168,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         timing: Timing::new(this, range.len(), start, cache.computed, cache.reused),
     };
     if shard.is_some() {
-        return merge::finish_shard(&out, &partial, &costs, args.json);
+        return partial::finish_shard(&out, &partial, &costs, args.json);
     }
     let merged = shard::whole(partial)?;
     let counted = sweep::reuse_counts(&sweep::reuse(&merged.results));
@@ -274,7 +270,10 @@ struct SweepSummary<'a> {
 /// Write the sweep's files from the results of every case: `sweep.csv`, `sweep_limits.csv`,
 /// `sweep.png`, `summary.json` (all identical however the study was sharded) and
 /// `timings.json`. Used by the unsharded run and by `capsize merge`.
-pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Result<merge::Written> {
+pub fn write_merged(
+    merged: &Merged<SweepStudy, CaseResult>,
+    out: &Path,
+) -> Result<partial::Written> {
     let study = &merged.study;
     let axes = &study.axes;
     let reference = reference_label(study.reference);
@@ -491,7 +490,7 @@ pub fn write_merged(merged: &Merged<SweepStudy, CaseResult>, out: &Path) -> Resu
         out.join("sweep.png"),
         plot::sweep_png(&title, reference, &curves)?,
     );
-    merge::write_study(files, out, json, &merged.timings, table, (computed, reused))
+    partial::write_study(files, out, json, &merged.timings, table, (computed, reused))
 }
 
 /// `capsize merge` of sweep shards: check them, then write what the unsharded sweep writes.
@@ -501,26 +500,17 @@ pub fn merge(
     json: bool,
     quiet: bool,
 ) -> Result<()> {
-    let start = Instant::now();
-    let parts: Vec<(String, Partial<SweepStudy, CaseResult>)> = merge::typed(parts)?;
-    let merged = shard::merge(parts)?;
-    print_warnings(&merged.results, merged.results.len());
-    let out = out.map_or_else(
-        || {
-            let cond = condition_suffix(&merged.study.overrides);
-            default_out(
-                Path::new(&merged.header.ship_file),
-                &format!("{cond}-sweep"),
-            )
+    partial::merge_study(
+        parts,
+        out,
+        (json, quiet),
+        |m: &Merged<SweepStudy, CaseResult>| {
+            let cond = condition_suffix(&m.study.overrides);
+            default_out(Path::new(&m.header.ship_file), &format!("{cond}-sweep"))
         },
-        Path::to_path_buf,
-    );
-    let _lock = files::lock_dir(&out)?;
-    let done = write_merged(&merged, &out)?;
-    if json || !quiet {
-        done.print(json, &out, start.elapsed().as_secs_f64());
-    }
-    Ok(())
+        |m| print_warnings(&m.results, m.results.len()),
+        write_merged,
+    )
 }
 
 #[cfg(test)]

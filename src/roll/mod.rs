@@ -438,14 +438,14 @@ impl RollModel {
         };
         let omega_reference = (weight * gm_reference / inertia.value).sqrt();
         // The largest roll rate a basin cell of either ship starts from (the grid of
-        // `study::assess::grid_of`), for the damping fit's RK4 check.
+        // `study::assessment::grid_of`), for the damping fit's RK4 check.
         let reach = [&real, &imo]
             .iter()
             .map(|r| r.omega_n * r.gz.phi_v)
             .fold(0.0, f64::max);
         let rate_reach = match ship.basin.rate_range {
             crate::ship::Range::Fixed(r) => r[0].abs().max(r[1].abs()),
-            crate::ship::Range::Auto => crate::study::assess::AUTO_WINDOW * reach,
+            crate::ship::Range::Auto => crate::ship::AUTO_WINDOW * reach,
         }
         .max(reach);
         let damping = resolve_damping(
@@ -1390,6 +1390,11 @@ fn resolve_excitation(
 mod tests {
     use super::*;
 
+    /// The ship of the file at `path`, read and validated as `parse_str` does.
+    fn load_ship(path: &std::path::Path) -> Result<Ship> {
+        crate::ship::parse_str(&crate::ship::read_text(path)?, &path.display().to_string())
+    }
+
     /// The paper's coaster (docs/method.md 3.1) with a cubic GZ, so every number is checkable by hand.
     fn ship(extra_hull: &str, roll: &str, waves: &str) -> Ship {
         let text = format!(
@@ -1669,7 +1674,7 @@ heights_m = [0.0, 1.0]
     /// the crate root), or `None` when the file gives the damping.
     fn fit_error_of(path: &str) -> Option<f64> {
         let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
-        let ship = crate::ship::load(&file).unwrap();
+        let ship = load_ship(&file).unwrap();
         let m = RollModel::build(&ship).unwrap();
         assert!(
             !m.warnings.iter().any(|w| w.starts_with("damping fit")),
@@ -1706,7 +1711,7 @@ heights_m = [0.0, 1.0]
         // B3 is needed there: the best two-term model, minimax in relative error, is 10.8 % off
         // (measured with a scan over B1 >= 0), so B1 + B2 alone cannot meet 10 %; the two-term
         // relative least squares is 15 % off.
-        let ship = crate::ship::load(
+        let ship = load_ship(
             &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/trawler36.toml"),
         )
         .unwrap();
@@ -1792,7 +1797,7 @@ heights_m = [0.0, 1.0]
         let e = m.damping.fit_max_error_pct.unwrap();
         assert!(e > 10.0 && e < 20.0, "{e}");
         // At the file's own step and rates the cubic term stays.
-        let ship = crate::ship::load(&path).unwrap();
+        let ship = load_ship(&path).unwrap();
         assert!(RollModel::build(&ship).unwrap().damping.b3.value > 0.0);
     }
 
