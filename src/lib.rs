@@ -21,6 +21,7 @@
 pub mod basin;
 pub mod cli;
 pub mod error;
+pub mod hull;
 pub mod monitor;
 pub mod numbers;
 pub mod report;
