@@ -7,7 +7,7 @@
 //! any dynamic or radiation force are not modelled.
 
 use super::HullError;
-use super::hydrostatics::{Hull, Sweep};
+use super::hydrostatics::{Hull, Sweep, waterplane};
 use super::solve::{brent, newton_bracketed};
 
 /// How the trim is found at each heel and wave position.
@@ -333,19 +333,20 @@ impl Hull {
 
     /// GM upright in calm water or on the wave, m: KB + I_T / V - KG, with I_T = int (2/3) y^3
     /// dx over the half-breadths y at the local waterline of each station (zero where a station
-    /// is dry or wholly immersed); the initial slope of the GZ curve on that wave.
+    /// is dry or wholly immersed), linear between stations as upright; the initial slope of the
+    /// GZ curve on that wave.
     pub fn gm(&self, loading: &Loading, wave: Option<&Wave>) -> Result<f64, HullError> {
         let f = self.float(loading, 0.0, wave)?;
         let xs = self.offsets().stations();
-        let w = self.trapezoid();
-        let mut it = 0.0;
-        for i in 0..xs.len() {
-            let z = f.height_m
-                + f.trim_slope * (xs[i] - self.x_ref_m())
-                + wave.map_or(0.0, |w| w.elevation(xs[i]));
-            let y = self.offsets().half_breadth_at(i, z);
-            it += w[i] * 2.0 / 3.0 * y * y * y;
-        }
+        let y: Vec<f64> = (0..xs.len())
+            .map(|i| {
+                let z = f.height_m
+                    + f.trim_slope * (xs[i] - self.x_ref_m())
+                    + wave.map_or(0.0, |w| w.elevation(xs[i]));
+                self.offsets().half_breadth_at(i, z)
+            })
+            .collect();
+        let (_, _, _, it) = waterplane(xs, &y);
         Ok(f.centre_of_buoyancy_m[2] + it / f.volume_m3 - loading.kg_m)
     }
 

@@ -12,12 +12,13 @@ pub struct Hull {
     offsets: Offsets,
     sections: Vec<Section>,
     weights: Vec<f64>,
+    x_weights: Vec<f64>,
     x_ref: f64,
     capacity: f64,
 }
 
-/// Sums over the stations of one waterline (trapezoidal rule along x): the immersed volume and
-/// its moments, and the waterplane (the chords) with its moment about x = 0.
+/// Sums over the stations of one waterline (section quantities linear in x between stations):
+/// the immersed volume, its moments, and the waterplane area (the chords).
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Sweep {
     pub volume: f64,
@@ -85,16 +86,45 @@ impl Hydrostatics {
     }
 }
 
-/// Trapezoidal weights for the points `x`: the integral of f is sum w_i f(x_i).
-fn trapezoid_weights(x: &[f64]) -> Vec<f64> {
+/// Weights along x for a quantity q known at the stations and linear in x between them (the
+/// hull is the ruled surface through the offsets, docs/hull.md 2): int q dx = sum w_i q_i (the
+/// trapezoidal rule) and int x q dx = sum wx_i q_i, both exact for that piecewise-linear q.
+/// On an interval [a, b] of length h, int x q = h (q_a (2a + b) + q_b (a + 2b)) / 6.
+fn linear_weights(x: &[f64]) -> (Vec<f64>, Vec<f64>) {
     let n = x.len();
-    (0..n)
-        .map(|i| {
-            let left = if i > 0 { x[i] - x[i - 1] } else { 0.0 };
-            let right = if i + 1 < n { x[i + 1] - x[i] } else { 0.0 };
-            0.5 * (left + right)
-        })
-        .collect()
+    let (mut w, mut wx) = (vec![0.0; n], vec![0.0; n]);
+    for i in 0..n - 1 {
+        let (a, b) = (x[i], x[i + 1]);
+        let h = b - a;
+        w[i] += 0.5 * h;
+        w[i + 1] += 0.5 * h;
+        wx[i] += h * (2.0 * a + b) / 6.0;
+        wx[i + 1] += h * (a + 2.0 * b) / 6.0;
+    }
+    (w, wx)
+}
+
+/// The waterplane of half-breadths `y` at stations `x`, linear between stations, integrated
+/// interval by interval: (area, int x dA, int x^2 dA) exactly, I_T = (2/3) int y^3 dx by the
+/// trapezoidal rule.
+pub(crate) fn waterplane(x: &[f64], y: &[f64]) -> (f64, f64, f64, f64) {
+    let (mut area, mut mx, mut mxx, mut it) = (0.0, 0.0, 0.0, 0.0);
+    for i in 0..x.len() - 1 {
+        let (a, b, ya, yb) = (x[i], x[i + 1], y[i], y[i + 1]);
+        let h = b - a;
+        area += h * (ya + yb);
+        mx += 2.0 * h * (ya * (2.0 * a + b) + yb * (a + 2.0 * b)) / 6.0;
+        // int x^2 (ya (b - x) + yb (x - a)) / h dx over [a, b].
+        mxx += 2.0
+            * h
+            * (ya * (3.0 * a * a + 2.0 * a * b + b * b) + yb * (a * a + 2.0 * a * b + 3.0 * b * b))
+            / 12.0;
+        // I_T by the trapezoidal rule on y^3, not exactly for y linear: the heeled sections are
+        // integrated by the trapezoidal rule, and the initial slope of that GZ curve is KB +
+        // (2/3) sum w_i y_i^3 / V - KG, so this keeps GM = KM - KG equal to it.
+        it += 2.0 / 3.0 * h * 0.5 * (ya * ya * ya + yb * yb * yb);
+    }
+    (area, mx, mxx, it)
 }
 
 pub(crate) fn check_density(rho: f64) -> Result<f64, HullError> {
@@ -117,13 +147,14 @@ impl Hull {
             .iter()
             .map(|row| Section::new(offsets.waterlines(), row))
             .collect();
-        let weights = trapezoid_weights(offsets.stations());
+        let (weights, x_weights) = linear_weights(offsets.stations());
         let s = offsets.stations();
         let x_ref = 0.5 * (s[0] + s[s.len() - 1]);
         let mut hull = Self {
             offsets,
             sections,
             weights,
+            x_weights,
             x_ref,
             capacity: 0.0,
         };
@@ -161,10 +192,6 @@ impl Hull {
         w[w.len() - 1]
     }
 
-    pub(crate) fn trapezoid(&self) -> &[f64] {
-        &self.weights
-    }
-
     pub(crate) fn sections(&self) -> &[Section] {
         &self.sections
     }
@@ -172,14 +199,13 @@ impl Hull {
     /// The waterline `ny y + nz z = c0 + offset_i` in station i (an empty `offset` is zero
     /// everywhere), summed along x.
     pub(crate) fn sweep(&self, ny: f64, nz: f64, c0: f64, offset: &[f64]) -> Sweep {
-        let xs = self.offsets.stations();
         let mut s = Sweep::default();
         for (i, section) in self.sections.iter().enumerate() {
             let c = c0 + offset.get(i).copied().unwrap_or(0.0);
             let cut = section.cut(ny, nz, c);
             let w = self.weights[i];
             s.volume += w * cut.area;
-            s.moment_x += w * xs[i] * cut.area;
+            s.moment_x += self.x_weights[i] * cut.area;
             s.moment_y += w * cut.moment_y;
             s.moment_z += w * cut.moment_z;
             s.waterplane += w * cut.chord;
@@ -208,19 +234,13 @@ impl Hull {
                 value: draught_m,
             });
         }
-        // The waterplane from the half-breadths at the draught, same trapezoidal rule along x:
-        // A = int 2y dx, I_T = int (2/3) y^3 dx, I_L = int 2y x^2 dx - A LCF^2.
+        // The waterplane from the half-breadths at the draught, linear between stations.
         let xs = self.offsets.stations();
-        let (mut area, mut mx, mut mxx, mut it, mut ymax) = (0.0, 0.0, 0.0, 0.0, 0.0_f64);
-        for i in 0..xs.len() {
-            let y = self.offsets.half_breadth_at(i, draught_m);
-            let wy = self.weights[i] * y;
-            area += 2.0 * wy;
-            mx += 2.0 * wy * xs[i];
-            mxx += 2.0 * wy * xs[i] * xs[i];
-            it += 2.0 / 3.0 * wy * y * y;
-            ymax = ymax.max(y);
-        }
+        let y: Vec<f64> = (0..xs.len())
+            .map(|i| self.offsets.half_breadth_at(i, draught_m))
+            .collect();
+        let (area, mx, mxx, it) = waterplane(xs, &y);
+        let ymax = y.iter().copied().fold(0.0, f64::max);
         if !(area > 0.0) {
             return Err(HullError::BadParameter {
                 name: "draught",

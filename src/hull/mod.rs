@@ -147,3 +147,6 @@ impl From<HullError> for crate::Error {
         crate::Error::Input(e.to_string())
     }
 }
+
+#[cfg(test)]
+mod tests;
