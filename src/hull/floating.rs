@@ -108,7 +108,11 @@ impl Wave {
             return bad("wave_length", "must be finite and positive (m)", length_m);
         }
         if !(height_m.is_finite() && height_m >= 0.0) {
-            return bad("wave_height", "must be finite and zero or positive (m)", height_m);
+            return bad(
+                "wave_height",
+                "must be finite and zero or positive (m)",
+                height_m,
+            );
         }
         if !crest_x_m.is_finite() {
             return bad("crest_at", "must be finite (m)", crest_x_m);
@@ -194,7 +198,8 @@ fn describe(heel: f64, wave: Option<&Wave>) -> String {
 
 impl Hull {
     /// The waterline height that displaces the loading's volume at `heel` with trim slope
-    /// `slope`, and the sweep there. `eta` is the wave elevation per station.
+    /// `slope`, and the sweep there. `eta` is the wave elevation per station; the search starts
+    /// at `guess` when that lies inside the bracket (NaN: its middle).
     fn balance_heave(
         &self,
         volume: f64,
@@ -203,6 +208,7 @@ impl Hull {
         slope: f64,
         eta: &[f64],
         extents: &[(f64, f64)],
+        guess: f64,
     ) -> (f64, Sweep) {
         let xs = self.offsets().stations();
         let offset: Vec<f64> = (0..xs.len())
@@ -222,7 +228,7 @@ impl Hull {
             },
             lo,
             hi,
-            0.5 * (lo + hi),
+            guess,
             1e-14 * scale,
             1e-14 * volume,
         );
@@ -260,14 +266,18 @@ impl Hull {
             .map(|&x| wave.map_or(0.0, |w| w.elevation(x)))
             .collect();
         let extents: Vec<(f64, f64)> = self.sections().iter().map(|s| s.extent(ny, nz)).collect();
+        // The last height found starts the next search (the trim iteration changes it little).
+        let last = std::cell::Cell::new(f64::NAN);
+        let heave = |slope: f64| {
+            let (c0, s) = self.balance_heave(volume, ny, nz, slope, &eta, &extents, last.get());
+            last.set(c0);
+            (c0, s)
+        };
         let (slope, (c0, s)) = match loading.trim {
-            Trim::Fixed { slope } => (
-                slope,
-                self.balance_heave(volume, ny, nz, slope, &eta, &extents),
-            ),
+            Trim::Fixed { slope } => (slope, heave(slope)),
             Trim::Free { lcg_m } => {
                 let lcb = |slope: f64| -> Result<f64, HullError> {
-                    let (_, s) = self.balance_heave(volume, ny, nz, slope, &eta, &extents);
+                    let (_, s) = heave(slope);
                     Ok(s.moment_x / s.volume - lcg_m)
                 };
                 // Bracket the slope, widening from (depth + beam) / length; LCB moves forward
@@ -298,10 +308,7 @@ impl Hull {
                     });
                 }
                 let slope = brent(lcb, -reach, reach, ga, gb, 1e-13)?;
-                (
-                    slope,
-                    self.balance_heave(volume, ny, nz, slope, &eta, &extents),
-                )
+                (slope, heave(slope))
             }
         };
         let v = s.volume;

@@ -104,7 +104,9 @@ pub enum HullError {
         value: f64,
     },
     /// All sections have zero area: the table encloses no volume.
-    #[error("`geometry.half_breadths_m` encloses no volume (no two adjacent stations with breadth)")]
+    #[error(
+        "`geometry.half_breadths_m` encloses no volume (no two adjacent stations with breadth)"
+    )]
     NoVolume,
     /// The hull cannot displace the required volume with the deck (top waterline) dry.
     #[error(
@@ -129,7 +131,9 @@ pub enum HullError {
         value: f64,
     },
     /// No floating position balances the longitudinal moment (free trim).
-    #[error("no trim balances LCG = {lcg_m} m ({what}); the centre of buoyancy stays within {lcb_lo_m:.4} .. {lcb_hi_m:.4} m")]
+    #[error(
+        "no trim balances LCG = {lcg_m} m ({what}); the centre of buoyancy stays within {lcb_lo_m:.4} .. {lcb_hi_m:.4} m"
+    )]
     NoTrimBalance {
         /// Which condition.
         what: String,

@@ -170,7 +170,11 @@ mod tests {
             "`geometry.waterlines_m` must be strictly increasing; found 1 at index 2 after 2"
         );
         assert_eq!(
-            msg(Offsets::new(s.clone(), vec![0.0, f64::INFINITY, 3.0], h.clone())),
+            msg(Offsets::new(
+                s.clone(),
+                vec![0.0, f64::INFINITY, 3.0],
+                h.clone()
+            )),
             "`geometry.waterlines_m[1]` must be finite; found inf"
         );
         assert_eq!(

@@ -169,7 +169,10 @@ mod tests {
                 let c = lo + f * (hi - lo);
                 let cut = s.cut(ny, nz, c);
                 let (a, my, mz) = clip_shoelace(&rect, ny, nz, c);
-                assert!((cut.area - a).abs() < 1e-12 * 80.0, "{deg} {f}: {cut:?} {a}");
+                assert!(
+                    (cut.area - a).abs() < 1e-12 * 80.0,
+                    "{deg} {f}: {cut:?} {a}"
+                );
                 assert!((cut.moment_y - my).abs() < 1e-11 * 400.0, "{deg} {f}");
                 assert!((cut.moment_z - mz).abs() < 1e-11 * 400.0, "{deg} {f}");
             }

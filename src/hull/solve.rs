@@ -37,7 +37,10 @@ pub(crate) fn newton_bracketed(
             return 0.5 * (lo + hi);
         }
         let newton = x - fx / dfx;
-        let next = if dfx > 0.0 && newton > lo && newton < hi && (2.0 * fx).abs() <= (dx_old * dfx).abs()
+        let next = if dfx > 0.0
+            && newton > lo
+            && newton < hi
+            && (2.0 * fx).abs() <= (dx_old * dfx).abs()
         {
             newton
         } else {
@@ -136,17 +139,20 @@ mod tests {
     fn both_finders_reach_a_known_root() {
         // x^3 = 2 on [0, 3]: the cube root of 2.
         let root = 2f64.cbrt();
-        let x = newton_bracketed(|x| (x * x * x - 2.0, 3.0 * x * x), 0.0, 3.0, 0.0, 1e-15, 0.0);
+        let x = newton_bracketed(
+            |x| (x * x * x - 2.0, 3.0 * x * x),
+            0.0,
+            3.0,
+            0.0,
+            1e-15,
+            0.0,
+        );
         assert!((x - root).abs() < 1e-14, "{x}");
         let x = brent::<()>(|x| Ok(x * x * x - 2.0), 0.0, 3.0, -2.0, 25.0, 1e-15).unwrap();
         assert!((x - root).abs() < 1e-14, "{x}");
         // A flat start (f' = 0 at lo) and a kink: bisection takes over.
         let g = |x: f64| {
-            if x < 1.0 {
-                (-1.0, 0.0)
-            } else {
-                (x - 1.5, 1.0)
-            }
+            if x < 1.0 { (-1.0, 0.0) } else { (x - 1.5, 1.0) }
         };
         let x = newton_bracketed(g, 0.0, 4.0, 0.0, 1e-14, 0.0);
         assert!((x - 1.5).abs() < 1e-13, "{x}");

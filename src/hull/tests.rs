@@ -122,13 +122,18 @@ fn box_barge_upright_hydrostatics_are_exact() {
         close(h.lcf_m, l / 2.0);
         close(h.block_coefficient, 1.0);
         close(h.tpc_t_cm(), RHO * l * b / 1e5);
-        close(h.mct_t_m_cm(), RHO * l * b * t * (l * l / (12.0 * t)) / l / 1e5);
+        close(
+            h.mct_t_m_cm(),
+            RHO * l * b * t * (l * l / (12.0 * t)) / l / 1e5,
+        );
         close(
             h.mct_t_m_cm_with_kg(4.0),
             RHO * l * b * t * (t / 2.0 + l * l / (12.0 * t) - 4.0) / l / 1e5,
         );
         // The draught for the displacement returns the draught.
-        let back = hull.draught_for_displacement(h.displacement_kg, RHO).unwrap();
+        let back = hull
+            .draught_for_displacement(h.displacement_kg, RHO)
+            .unwrap();
         assert!((back - t).abs() < 1e-12, "{back}");
     }
 }
@@ -238,7 +243,9 @@ fn box_barge_kn_at_any_heel_against_closed_forms_and_an_independent_clip() {
         let e = box_kn_shoelace(b, d, t, phi);
         worst = worst.max((f.kn_m - e).abs());
     }
-    println!("box KN: {closed_count} closed-form heels max err {worst_closed:.2e} m; 73 heels vs independent clip max err {worst:.2e} m");
+    println!(
+        "box KN: {closed_count} closed-form heels max err {worst_closed:.2e} m; 73 heels vs independent clip max err {worst:.2e} m"
+    );
     assert!(worst < 1e-9, "{worst}");
 }
 
@@ -437,7 +444,10 @@ fn free_trim_balances_the_longitudinal_moment() {
     // An LCG outside the hull cannot be balanced: an error naming it.
     let bad = Loading::new(free.volume_m3, 3.0, Trim::Free { lcg_m: -30.0 }).unwrap();
     let e = hull.float(&bad, 0.3, None).unwrap_err().to_string();
-    assert!(e.starts_with("no trim balances LCG = -30 m (heel 17.189 deg"), "{e}");
+    assert!(
+        e.starts_with("no trim balances LCG = -30 m (heel 17.189 deg"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -494,7 +504,16 @@ fn bad_conditions_are_errors() {
     let ok = Loading::new(800.0, 3.0, Trim::Fixed { slope: 0.0 }).unwrap();
     assert!(hull.float(&ok, f64::NAN, None).is_err());
     assert!(Loading::new(f64::NAN, 3.0, Trim::Fixed { slope: 0.0 }).is_err());
-    assert!(Loading::new(800.0, 3.0, Trim::Free { lcg_m: f64::INFINITY }).is_err());
+    assert!(
+        Loading::new(
+            800.0,
+            3.0,
+            Trim::Free {
+                lcg_m: f64::INFINITY
+            }
+        )
+        .is_err()
+    );
     assert!(Wave::new(0.0, 1.0, 0.0).is_err());
     assert!(Wave::new(100.0, -1.0, 0.0).is_err());
     assert!(hull.gz_in_waves(&ok, 100.0, 1.0, &[0.1], 0).is_err());
