@@ -160,7 +160,7 @@ impl Hull {
         };
         let top = hull.top();
         hull.capacity = hull.sweep(0.0, 1.0, top, &[]).volume;
-        if !(hull.capacity > 0.0) {
+        if hull.capacity.is_nan() || hull.capacity <= 0.0 {
             return Err(HullError::NoVolume);
         }
         Ok(hull)
@@ -227,7 +227,7 @@ impl Hull {
         }
         let s = self.sweep(0.0, 1.0, draught_m, &[]);
         let v = s.volume;
-        if !(v > 0.0) {
+        if v.is_nan() || v <= 0.0 {
             return Err(HullError::BadParameter {
                 name: "draught",
                 rule: "immerses no volume",
@@ -241,7 +241,7 @@ impl Hull {
             .collect();
         let (area, mx, mxx, it) = waterplane(xs, &y);
         let ymax = y.iter().copied().fold(0.0, f64::max);
-        if !(area > 0.0) {
+        if area.is_nan() || area <= 0.0 {
             return Err(HullError::BadParameter {
                 name: "draught",
                 rule: "has no waterplane (zero breadth at every station)",
