@@ -180,6 +180,48 @@ mod tests {
     }
 
     #[test]
+    fn a_non_convex_section_cut_matches_a_sum_of_clipped_triangles() {
+        // Independent exact area and moments of a non-convex polygon below a line: the signed
+        // fan of triangles (0, 0), p_k, p_k+1 covers the polygon with signs that add up to its
+        // indicator; each triangle is convex, so the explicit clip above applies to it.
+        let zs = [0.0, 1.0, 2.0, 3.0, 4.0];
+        let hb = [2.0, 4.0, 1.0, 4.0, 3.0];
+        let s = Section::new(&zs, &hb);
+        let mut poly: Vec<(f64, f64)> = zs.iter().zip(&hb).map(|(&z, &y)| (y, z)).collect();
+        poly.extend(zs.iter().zip(&hb).rev().map(|(&z, &y)| (-y, z)));
+        for deg in [0.0_f64, 15.0, 40.0, 90.0, 150.0, 200.0, 300.0] {
+            let phi = deg.to_radians();
+            let (ny, nz) = (-phi.sin(), phi.cos());
+            let (lo, hi) = s.extent(ny, nz);
+            for f in [0.2, 0.45, 0.7, 0.95] {
+                let c = lo + f * (hi - lo);
+                let (mut a, mut my, mut mz) = (0.0, 0.0, 0.0);
+                for k in 0..poly.len() {
+                    let (p, q) = (poly[k], poly[(k + 1) % poly.len()]);
+                    let orient = p.0 * q.1 - p.1 * q.0;
+                    if orient == 0.0 {
+                        continue;
+                    }
+                    let tri = if orient > 0.0 {
+                        [(0.0, 0.0), p, q]
+                    } else {
+                        [(0.0, 0.0), q, p]
+                    };
+                    let (ta, ty, tz) = clip_shoelace(&tri, ny, nz, c);
+                    let sign = orient.signum();
+                    a += sign * ta;
+                    my += sign * ty;
+                    mz += sign * tz;
+                }
+                let cut = s.cut(ny, nz, c);
+                assert!((cut.area - a).abs() < 1e-12, "{deg} {f}: {} {a}", cut.area);
+                assert!((cut.moment_y - my).abs() < 1e-11, "{deg} {f}");
+                assert!((cut.moment_z - mz).abs() < 1e-11, "{deg} {f}");
+            }
+        }
+    }
+
+    #[test]
     fn the_chord_is_the_derivative_of_the_area() {
         // A non-convex section (a tumblehome above a narrow waist): the chord must still be the
         // waterline length inside, d(area)/dc, by central differences (area is piecewise
