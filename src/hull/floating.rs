@@ -235,14 +235,80 @@ impl Hull {
         (c0, self.sweep(ny, nz, c0, &offset))
     }
 
+    /// Free trim by Newton's method on (c0, s) together, with the exact Jacobian of the volume
+    /// and its x-moment (the chords, `Sweep`), starting from the heave balance at even keel.
+    /// None when it does not converge within 30 steps (a kink at a deck edge, a singular
+    /// waterplane): the caller then falls back to the nested, bracketed search.
+    fn balance_free_newton(
+        &self,
+        volume: f64,
+        lcg: f64,
+        ny: f64,
+        nz: f64,
+        eta: &[f64],
+        extents: &[(f64, f64)],
+    ) -> Option<(f64, f64, Sweep)> {
+        let xs = self.offsets().stations();
+        let x_ref = self.x_ref_m();
+        let (mut c0, _) = self.balance_heave(volume, ny, nz, 0.0, eta, extents, f64::NAN);
+        let mut s = 0.0;
+        let length = self.length_m();
+        let mut offset = vec![0.0; xs.len()];
+        for _ in 0..30 {
+            for i in 0..xs.len() {
+                offset[i] = eta[i] + s * (xs[i] - x_ref);
+            }
+            let sw = self.sweep(ny, nz, c0, &offset);
+            let f1 = sw.volume - volume;
+            let f2 = sw.moment_x - lcg * volume;
+            if f1.abs() <= 1e-13 * volume && f2.abs() <= 1e-13 * volume * length {
+                return Some((c0, s, sw));
+            }
+            let (a, b, c, d) = (
+                sw.waterplane,
+                sw.waterplane_r,
+                sw.waterplane_x,
+                sw.waterplane_xr,
+            );
+            let det = a * d - b * c;
+            if !(det.is_finite() && det > 0.0) {
+                return None;
+            }
+            let dc = (d * f1 - b * f2) / det;
+            let ds = (a * f2 - c * f1) / det;
+            c0 -= dc;
+            s -= ds;
+            if !(c0.is_finite() && s.is_finite()) {
+                return None;
+            }
+            if dc.abs() <= 1e-15 * (1.0 + c0.abs()) && ds.abs() <= 1e-15 {
+                return Some((c0, s, self.sweep(ny, nz, c0, &offset)));
+            }
+        }
+        None
+    }
+
     /// The hull balanced at `heel_rad` for `loading`, in calm water (`wave` None) or on the
-    /// wave. Heave always; trim as the loading says (fixed slope, or free: LCB = LCG by
-    /// Brent's method on the slope, the heave balanced at every trial slope).
+    /// wave. Heave always; trim as the loading says (fixed slope, or free: LCB = LCG by a joint
+    /// Newton iteration on height and slope with the exact Jacobian, and where that does not
+    /// converge by Brent's method on the slope with the heave balanced at every trial slope).
     pub fn float(
         &self,
         loading: &Loading,
         heel_rad: f64,
         wave: Option<&Wave>,
+    ) -> Result<Floating, HullError> {
+        self.float_with(loading, heel_rad, wave, true)
+    }
+
+    /// [`Hull::float`], with free trim by the joint Newton iteration first (`newton`) or by the
+    /// nested bracketed search alone (the fallback, kept callable so tests compare the two).
+    pub(super) fn float_with(
+        &self,
+        loading: &Loading,
+        heel_rad: f64,
+        wave: Option<&Wave>,
+        newton: bool,
     ) -> Result<Floating, HullError> {
         if !heel_rad.is_finite() {
             return Err(HullError::BadParameter {
@@ -276,6 +342,12 @@ impl Hull {
         let (slope, (c0, s)) = match loading.trim {
             Trim::Fixed { slope } => (slope, heave(slope)),
             Trim::Free { lcg_m } => {
+                if newton
+                    && let Some((c0, slope, s)) =
+                        self.balance_free_newton(volume, lcg_m, ny, nz, &eta, &extents)
+                {
+                    return Ok(self.floating(loading, heel_rad, c0, slope, s));
+                }
                 let lcb = |slope: f64| -> Result<f64, HullError> {
                     let (_, s) = heave(slope);
                     Ok(s.moment_x / s.volume - lcg_m)
@@ -311,10 +383,21 @@ impl Hull {
                 (slope, heave(slope))
             }
         };
+        Ok(self.floating(loading, heel_rad, c0, slope, s))
+    }
+
+    fn floating(
+        &self,
+        loading: &Loading,
+        heel_rad: f64,
+        c0: f64,
+        slope: f64,
+        s: Sweep,
+    ) -> Floating {
         let v = s.volume;
         let centre = [s.moment_x / v, s.moment_y / v, s.moment_z / v];
         let kn = centre[1] * heel_rad.cos() + centre[2] * heel_rad.sin();
-        Ok(Floating {
+        Floating {
             heel_rad,
             height_m: c0,
             trim_slope: slope,
@@ -322,7 +405,7 @@ impl Hull {
             centre_of_buoyancy_m: centre,
             kn_m: kn,
             gz_m: kn - loading.kg_m * heel_rad.sin(),
-        })
+        }
     }
 
     /// GZ at each heel (rad), m, in calm water or on the wave.
@@ -355,6 +438,28 @@ impl Hull {
             .collect();
         let (_, _, _, it) = waterplane(xs, &y);
         Ok(f.centre_of_buoyancy_m[2] + it / f.volume_m3 - loading.kg_m)
+    }
+
+    /// Cross curves: KN (m) for each displaced volume (rows, m^3) and heel (columns, rad) in
+    /// calm water, as a stability booklet tabulates them and `[cross_curves]` reads them. Trim
+    /// fixed at even keel, or free with LCG at the upright even-keel LCB of each volume.
+    pub fn cross_curves(
+        &self,
+        volumes_m3: &[f64],
+        heels_rad: &[f64],
+        free_trim: bool,
+    ) -> Result<Vec<Vec<f64>>, HullError> {
+        volumes_m3
+            .iter()
+            .map(|&v| {
+                let draught = self.draught_for_volume(v)?;
+                let loading = Loading::at_draught(self, draught, 0.0, free_trim)?;
+                heels_rad
+                    .iter()
+                    .map(|&phi| Ok(self.float(&loading, phi, None)?.kn_m))
+                    .collect()
+            })
+            .collect()
     }
 
     /// GZ over `heels_rad` and GM on the regular wave of `wave_length_m` and `wave_height_m`,

@@ -18,7 +18,10 @@ pub struct Hull {
 }
 
 /// Sums over the stations of one waterline (section quantities linear in x between stations):
-/// the immersed volume, its moments, and the waterplane area (the chords).
+/// the immersed volume, its moments, and the waterplane area (the chords) with the moments that
+/// make the Jacobian of (volume, moment_x) in (height, trim slope): with r = x - x_ref,
+/// d volume / d c0 = waterplane, d volume / d s = waterplane_r, d moment_x / d c0 = waterplane_x,
+/// d moment_x / d s = waterplane_xr.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Sweep {
     pub volume: f64,
@@ -26,6 +29,9 @@ pub(crate) struct Sweep {
     pub moment_y: f64,
     pub moment_z: f64,
     pub waterplane: f64,
+    pub waterplane_r: f64,
+    pub waterplane_x: f64,
+    pub waterplane_xr: f64,
 }
 
 /// Upright hydrostatics at one draught, SI. Lengths in m from the aft perpendicular (x = 0 of the
@@ -199,6 +205,7 @@ impl Hull {
     /// The waterline `ny y + nz z = c0 + offset_i` in station i (an empty `offset` is zero
     /// everywhere), summed along x.
     pub(crate) fn sweep(&self, ny: f64, nz: f64, c0: f64, offset: &[f64]) -> Sweep {
+        let xs = self.offsets.stations();
         let mut s = Sweep::default();
         for (i, section) in self.sections.iter().enumerate() {
             let c = c0 + offset.get(i).copied().unwrap_or(0.0);
@@ -209,6 +216,10 @@ impl Hull {
             s.moment_y += w * cut.moment_y;
             s.moment_z += w * cut.moment_z;
             s.waterplane += w * cut.chord;
+            let r = xs[i] - self.x_ref;
+            s.waterplane_r += w * cut.chord * r;
+            s.waterplane_x += self.x_weights[i] * cut.chord;
+            s.waterplane_xr += self.x_weights[i] * cut.chord * r;
         }
         s
     }

@@ -250,6 +250,28 @@ fn box_barge_kn_at_any_heel_against_closed_forms_and_an_independent_clip() {
 }
 
 #[test]
+fn cross_curves_of_a_box_are_the_closed_forms() {
+    // KN by displacement and heel; each row is the box at its draught T = V / (L B), wall-sided
+    // at 10 deg for every draught here (tan 10 deg = 0.18 < 2 min(T, D - T) / B).
+    let (l, b, d) = (20.0, 10.0, 8.0);
+    let hull = box_hull(l, b, d, 2, 2);
+    let volumes = [400.0, 800.0, 1000.0];
+    let heels = [f64::to_radians(10.0), f64::to_radians(40.0), PI / 2.0];
+    for free in [false, true] {
+        let kn = hull.cross_curves(&volumes, &heels, free).unwrap();
+        for (row, &v) in kn.iter().zip(&volumes) {
+            let t = v / (l * b);
+            let e = box_kn_closed_form(b, d, t, heels[0]).unwrap();
+            assert!((row[0] - e).abs() < 1e-10, "{v}: {} {e}", row[0]);
+            assert!((row[1] - box_kn_shoelace(b, d, t, heels[1])).abs() < 1e-10);
+            // On its side KN = D/2 while the immersed width b t / d stays below b.
+            assert!((row[2] - d / 2.0).abs() < 1e-10, "{v}: {}", row[2]);
+        }
+    }
+    assert!(hull.cross_curves(&[2000.0], &heels, false).is_err());
+}
+
+#[test]
 fn gz_is_odd_in_heel() {
     // Port-starboard symmetry: GZ(-phi) = -GZ(phi), calm water and on a wave, fixed and free
     // trim (the Wigley hull is fore-aft symmetric; the wave crest off amidships is not).
@@ -448,6 +470,28 @@ fn free_trim_balances_the_longitudinal_moment() {
         e.starts_with("no trim balances LCG = -30 m (heel 17.189 deg"),
         "{e}"
     );
+}
+
+#[test]
+fn the_joint_newton_trim_balance_agrees_with_the_nested_search() {
+    // Two ways to the same floating position with free trim: Newton on (c0, s) with the exact
+    // Jacobian (the default) and Brent on s around the bracketed heave balance (the fallback).
+    let hull = wigley(100.0, 10.0, 6.25, 41);
+    let free = Loading::at_draught(&hull, 4.5, 3.0, true).unwrap();
+    let wave = Wave::new(120.0, 4.0, 10.0).unwrap();
+    for w in [None, Some(&wave)] {
+        for deg in [0.0, 12.0, 35.0, 70.0, 110.0, 165.0] {
+            let phi = f64::to_radians(deg);
+            let a = hull.float_with(&free, phi, w, true).unwrap();
+            let b = hull.float_with(&free, phi, w, false).unwrap();
+            assert!(
+                (a.trim_slope - b.trim_slope).abs() < 1e-10,
+                "{deg}: {a:?} {b:?}"
+            );
+            assert!((a.height_m - b.height_m).abs() < 1e-9, "{deg}");
+            assert!((a.gz_m - b.gz_m).abs() < 1e-9, "{deg}");
+        }
+    }
 }
 
 #[test]
