@@ -282,6 +282,10 @@ impl Hull {
                 return None;
             }
             if dc.abs() <= 1e-15 * (1.0 + c0.abs()) && ds.abs() <= 1e-15 {
+                // Converged to rounding: the sums at the final (c0, s).
+                for i in 0..xs.len() {
+                    offset[i] = eta[i] + s * (xs[i] - x_ref);
+                }
                 return Some((c0, s, self.sweep(ny, nz, c0, &offset)));
             }
         }

@@ -6,7 +6,7 @@ use super::offsets::Offsets;
 use super::section::Section;
 use super::solve::newton_bracketed;
 
-/// A hull ready for integration: one polygon per station and the trapezoidal weights along x.
+/// A hull ready for integration: one polygon per station and the weights along x.
 #[derive(Debug, Clone)]
 pub struct Hull {
     offsets: Offsets,

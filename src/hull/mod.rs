@@ -6,8 +6,9 @@
 //! version: x forward from the aft perpendicular, y to starboard, z up from the base line; heel
 //! phi positive to starboard (starboard side down, docs/method.md section 1); each station is a
 //! closed polygon (the half-breadths mirrored to port, closed by the deck at the top waterline and
-//! by the bottom at the lowest), clipped exactly by the waterline and integrated along x by the
-//! trapezoidal rule. Everything is SI (m, m^3, kg, rad).
+//! by the bottom at the lowest), clipped exactly by the waterline, and the section quantities are
+//! integrated along x as linear between stations (the trapezoidal rule, with x-moments exact for
+//! that linear variation). Everything is SI (m, m^3, kg, rad).
 //!
 //! | file | owns |
 //! |---|---|
