@@ -164,49 +164,99 @@ fn box_kn_closed_form(b: f64, d: f64, t: f64, phi: f64) -> Option<f64> {
     Some(yb * phi.cos() + zb * phi.sin())
 }
 
-/// Independent KN of a rectangle section: clip the four corners explicitly and solve the
-/// waterline height for the area by bisection (no code shared with the module).
-fn box_kn_shoelace(b: f64, d: f64, t: f64, phi: f64) -> f64 {
+/// Independent clip of a rectangle section of beam b and depth d below n . (y, z) = c: the four
+/// corners clipped explicitly, (area, int y dA, int z dA) by the shoelace formula (no code
+/// shared with the module).
+fn rect_clip(b: f64, d: f64, ny: f64, nz: f64, c: f64) -> (f64, f64, f64) {
     let rect = [(0.5 * b, 0.0), (0.5 * b, d), (-0.5 * b, d), (-0.5 * b, 0.0)];
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    for k in 0..4 {
+        let p = rect[(k + 3) % 4];
+        let q = rect[k];
+        let dp = ny * p.0 + nz * p.1 - c;
+        let dq = ny * q.0 + nz * q.1 - c;
+        let x = |s: f64| (p.0 + s * (q.0 - p.0), p.1 + s * (q.1 - p.1));
+        if dp <= 0.0 && dq <= 0.0 {
+            out.push(q);
+        } else if dp <= 0.0 {
+            out.push(x(dp / (dp - dq)));
+        } else if dq <= 0.0 {
+            out.push(x(dp / (dp - dq)));
+            out.push(q);
+        }
+    }
+    let (mut a, mut my, mut mz) = (0.0, 0.0, 0.0);
+    for k in 0..out.len() {
+        let (p, q) = (out[k], out[(k + 1) % out.len()]);
+        let cr = p.0 * q.1 - q.0 * p.1;
+        a += cr / 2.0;
+        my += (p.0 + q.0) * cr / 6.0;
+        mz += (p.1 + q.1) * cr / 6.0;
+    }
+    (a, my, mz)
+}
+
+/// Independent KN of a box of beam b, depth d, draught t at heel phi: the rectangle clip and a
+/// bisection on the waterline height for the area b t.
+fn box_kn_shoelace(b: f64, d: f64, t: f64, phi: f64) -> f64 {
     let (ny, nz) = (-phi.sin(), phi.cos());
-    let clip = |c: f64| {
-        let mut out: Vec<(f64, f64)> = Vec::new();
-        for k in 0..4 {
-            let p = rect[(k + 3) % 4];
-            let q = rect[k];
-            let dp = ny * p.0 + nz * p.1 - c;
-            let dq = ny * q.0 + nz * q.1 - c;
-            let x = |s: f64| (p.0 + s * (q.0 - p.0), p.1 + s * (q.1 - p.1));
-            if dp <= 0.0 && dq <= 0.0 {
-                out.push(q);
-            } else if dp <= 0.0 {
-                out.push(x(dp / (dp - dq)));
-            } else if dq <= 0.0 {
-                out.push(x(dp / (dp - dq)));
-                out.push(q);
-            }
-        }
-        let (mut a, mut my, mut mz) = (0.0, 0.0, 0.0);
-        for k in 0..out.len() {
-            let (p, q) = (out[k], out[(k + 1) % out.len()]);
-            let cr = p.0 * q.1 - q.0 * p.1;
-            a += cr / 2.0;
-            my += (p.0 + q.0) * cr / 6.0;
-            mz += (p.1 + q.1) * cr / 6.0;
-        }
-        (a, my, mz)
-    };
     let (mut lo, mut hi) = (-b - d, b + d);
     for _ in 0..200 {
         let m = 0.5 * (lo + hi);
-        if clip(m).0 < b * t {
+        if rect_clip(b, d, ny, nz, m).0 < b * t {
             lo = m;
         } else {
             hi = m;
         }
     }
-    let (a, my, mz) = clip(0.5 * (lo + hi));
+    let (a, my, mz) = rect_clip(b, d, ny, nz, 0.5 * (lo + hi));
     (my / a) * phi.cos() + (mz / a) * phi.sin()
+}
+
+#[test]
+fn box_barge_on_a_steep_wave_past_deck_edge_immersion_against_an_independent_sum() {
+    // L 60, B 10, D 6, T 3.5 on a wave 60 m long and 4 m high, crest at 15 m, heels to 60 deg:
+    // deck edges under water and bilges out along parts of the length. The independent model
+    // is the same discrete one built from scratch: each of 31 stations clipped by rect_clip at
+    // c0 + eta(x_i), the trapezoidal rule along x, c0 by bisection on the volume.
+    let (l, b, d, t) = (60.0, 10.0, 6.0, 3.5);
+    let n = 31;
+    let hull = box_hull(l, b, d, n, 2);
+    let kg = 3.0;
+    let loading = Loading::at_draught(&hull, t, kg, false).unwrap();
+    let wave = Wave::new(60.0, 4.0, 15.0).unwrap();
+    let xs: Vec<f64> = (0..n).map(|i| l * i as f64 / (n - 1) as f64).collect();
+    let h = l / (n - 1) as f64;
+    let w = |i: usize| if i == 0 || i == n - 1 { h / 2.0 } else { h };
+    let eta = |x: f64| 2.0 * (2.0 * PI / 60.0 * (x - 15.0)).cos();
+    let v = l * b * t;
+    let mut worst: f64 = 0.0;
+    for deg in [10.0, 25.0, 40.0, 60.0] {
+        let phi = f64::to_radians(deg);
+        let (ny, nz) = (-phi.sin(), phi.cos());
+        let sums = |c0: f64| {
+            (0..n).fold((0.0, 0.0, 0.0), |(a, my, mz), i| {
+                let (sa, sy, sz) = rect_clip(b, d, ny, nz, c0 + eta(xs[i]));
+                (a + w(i) * sa, my + w(i) * sy, mz + w(i) * sz)
+            })
+        };
+        let (mut lo, mut hi) = (-30.0, 30.0);
+        for _ in 0..200 {
+            let m = 0.5 * (lo + hi);
+            if sums(m).0 < v {
+                lo = m;
+            } else {
+                hi = m;
+            }
+        }
+        let (a, my, mz) = sums(0.5 * (lo + hi));
+        let kn = my / a * phi.cos() + mz / a * phi.sin();
+        let f = hull.float(&loading, phi, Some(&wave)).unwrap();
+        worst = worst.max((f.kn_m - kn).abs());
+        assert!((f.kn_m - kn).abs() < 1e-9, "{deg}: {} {kn}", f.kn_m);
+        assert!((f.height_m - 0.5 * (lo + hi)).abs() < 1e-9, "{deg}");
+    }
+    println!("box on a steep wave, 10 .. 60 deg: KN max err {worst:.2e} m");
 }
 
 #[test]
