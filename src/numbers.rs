@@ -4,8 +4,8 @@
 //! the last place that binary arithmetic adds (0.1 + 0.2 = 0.30000000000000004, 2.76 read back
 //! as 2.7600000000000002) are not written. Every CSV of capsize uses this one rule.
 
-/// `x` for a CSV field: 15 significant digits, shortest round-trip; `NaN`, `inf`, `-inf` as Rust
-/// writes them; -0 as 0.
+/// `x` for a CSV field: 15 significant digits, shortest round-trip, with an exponent (`1.25e-126`)
+/// below 1e-9 and from 1e21 in magnitude; `NaN`, `inf`, `-inf` as Rust writes them; -0 as 0.
 pub fn csv(x: f64) -> String {
     if !x.is_finite() {
         return x.to_string();
@@ -17,10 +17,19 @@ pub fn csv(x: f64) -> String {
         .expect("a formatted finite f64 parses");
     if rounded == 0.0 {
         "0".to_string()
+    } else if rounded.abs() < TINY || rounded.abs() >= HUGE {
+        // Positional notation would spell out every zero (a rate of 1e-126 per hour took 130
+        // characters): the same shortest digits with an exponent.
+        format!("{rounded:e}")
     } else {
         rounded.to_string()
     }
 }
+
+/// Below this magnitude (and from [`HUGE`] up) a CSV number is written with an exponent.
+const TINY: f64 = 1e-9;
+/// See [`TINY`].
+const HUGE: f64 = 1e21;
 
 /// `x` for a message: rounded to `decimals` places, trailing zeros cut (0.9 stays "0.9",
 /// 0.17994228634059933 becomes "0.1799" with 4).
@@ -67,6 +76,12 @@ mod tests {
         assert_eq!(csv(200.0), "200");
         assert_eq!(csv(-0.0), "0");
         assert_eq!(csv(-1.5e-7), "-0.00000015");
+        // Tiny and huge magnitudes keep their digits and get an exponent.
+        assert_eq!(csv(1.255503076463981e-126), "1.25550307646398e-126");
+        assert_eq!(csv(-2.5e-10), "-2.5e-10");
+        assert_eq!(csv(3.0e22), "3e22");
+        assert_eq!(csv(1e-9), "0.000000001");
+        assert_eq!(csv(9.99e-10), "9.99e-10");
         assert_eq!(csv(6.73947e6), "6739470");
         // 15 significant digits of a genuinely long value are kept.
         assert_eq!(csv(1.0 / 3.0), "0.333333333333333");
