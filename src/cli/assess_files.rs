@@ -245,7 +245,7 @@ pub(crate) fn stage_outputs(o: &Outputs, out: &Path) -> Result<(OutputSet, Done)
     let calm_explanation = assess::calm_water_explanation(model, &a.survivability);
     let report = crate::report::html::report_html(&crate::report::html::ReportInput {
         version: crate::VERSION,
-        generated_utc: &crate::report::html::generated_utc(),
+        generated_utc: &crate::report::html::generated_utc()?,
         ship_sha256: o.ship_sha256,
         prepared_by: o.signoff.prepared_by.as_deref(),
         checked_by: o.signoff.checked_by.as_deref(),

@@ -168,15 +168,26 @@ h2, h3 { break-after: avoid; page-break-after: avoid; }
 /// The whole page.
 /// The time a report is written, UTC, to the second (RFC 3339): now, or `SOURCE_DATE_EPOCH`
 /// (seconds since 1970, the reproducible-builds convention) when it is set, so that two runs
-/// can give byte-identical reports.
-pub fn generated_utc() -> String {
-    let at = std::env::var("SOURCE_DATE_EPOCH")
-        .ok()
-        .and_then(|s| s.trim().parse::<u64>().ok())
-        .map_or_else(std::time::SystemTime::now, |secs| {
+/// can give byte-identical reports. A set but malformed value is an error (the convention asks
+/// tools not to fall back to the current time silently).
+pub fn generated_utc() -> crate::Result<String> {
+    utc_of(std::env::var("SOURCE_DATE_EPOCH").ok().as_deref())
+}
+
+/// [`generated_utc`] for a given value of `SOURCE_DATE_EPOCH` (`None`: not set).
+fn utc_of(epoch: Option<&str>) -> crate::Result<String> {
+    let at = match epoch {
+        None => std::time::SystemTime::now(),
+        Some(s) => {
+            let secs: u64 = s.trim().parse().map_err(|_| {
+                crate::input_err!(
+                    "the environment variable `SOURCE_DATE_EPOCH` = `{s}` is not a whole number of seconds since 1970-01-01 UTC (the time report.html is dated with); unset it or give e.g. 1700000000"
+                )
+            })?;
             std::time::UNIX_EPOCH + std::time::Duration::from_secs(secs)
-        });
-    humantime::format_rfc3339_seconds(at).to_string()
+        }
+    };
+    Ok(humantime::format_rfc3339_seconds(at).to_string())
 }
 
 pub fn report_html(r: &ReportInput) -> String {
@@ -885,6 +896,21 @@ fn search_table(s: &mut String, l: &LimitSearch, limit: Option<f64>, zero: Optio
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn source_date_epoch_dates_the_report_and_a_malformed_one_is_refused() {
+        // 1700000000 s after 1970-01-01T00:00:00Z is 2023-11-14T22:13:20Z (by hand:
+        // 19675 days = 2023-11-14, remainder 80000 s = 22:13:20).
+        assert_eq!(utc_of(Some("1700000000")).unwrap(), "2023-11-14T22:13:20Z");
+        assert_eq!(utc_of(Some(" 0 ")).unwrap(), "1970-01-01T00:00:00Z");
+        for bad in ["yesterday", "-5", "1.5", ""] {
+            let e = utc_of(Some(bad)).unwrap_err().to_string();
+            assert!(
+                e.contains("SOURCE_DATE_EPOCH") && e.contains(&format!("`{bad}`")),
+                "{e}"
+            );
+        }
+    }
 
     #[test]
     fn text_is_escaped() {
