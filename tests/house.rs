@@ -7,17 +7,9 @@ use std::path::{Path, PathBuf};
 /// Longest file, lines of non-test code (before its `#[cfg(test)]` module).
 const MAX_LINES: usize = 1000;
 
-/// Known exceptions, left for phase 2 of issue 26 (the damping and basin work is changing these
-/// files now): `roll/mod.rs` (model building, damping resolution and the text output) and the
-/// ring of the basin kernel, its forcing table, trap certification and enclosures. Phase 2
-/// empties both lists.
+/// Known exception, left for phase 2 of issue 26: `roll/mod.rs` (model building, damping
+/// resolution and the text output).
 const LONG_FILES_ALLOWED: [&str; 1] = ["roll/mod.rs"];
-const CIRCLE_ALLOWED: [&str; 4] = [
-    "basin/enclose.rs",
-    "basin/forcing.rs",
-    "basin/kernel.rs",
-    "basin/trap.rs",
-];
 
 fn src() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("src")
@@ -238,7 +230,6 @@ fn no_import_circle_between_files() {
     let (_, edges) = graph();
     let bad: Vec<String> = circles(&edges)
         .into_iter()
-        .filter(|c| !c.iter().all(|f| CIRCLE_ALLOWED.contains(&f.as_str())))
         .map(|c| {
             let inside: Vec<String> = c
                 .iter()

@@ -9,7 +9,11 @@
 
 use std::f64::consts::PI;
 
-use super::kernel::ROUND;
+/// Steps between compactions of a tile, "all lanes done" checks and calm-water exit tests, and
+/// the longest window of this table one read asks for ([`ForcingTable::window`]). Capsize is still tested (and the lane frozen) after every step; the round length only bounds
+/// how long a dead lane idles before it is dropped. Results do not depend on it except through
+/// the calm exit schedule, which both kernels share.
+pub const ROUND: usize = 32;
 
 /// Steps, step and forcing period of one basin's integration.
 #[derive(Debug, Clone, Copy, PartialEq)]

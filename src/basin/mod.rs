@@ -4,10 +4,13 @@
 //! thread count, and with an exact early exit for cells trapped below the separatrix energy in
 //! calm water (docs/method.md section 6). The kernels themselves live in [`kernel`].
 
+mod affine;
 pub mod cache;
 mod enclose;
 pub mod forcing;
 pub mod kernel;
+pub mod region;
+pub mod step;
 pub mod trap;
 
 use rayon::prelude::*;
@@ -70,7 +73,7 @@ pub struct Basin {
     /// trajectories that located the trapping regions.
     pub point_steps: u64,
     /// The certified trapping regions used by the early exit, if any.
-    pub traps: Option<trap::Traps>,
+    pub traps: Option<region::Traps>,
 }
 
 /// Which kernel integrates the cells.
@@ -92,7 +95,7 @@ pub struct Options {
     #[serde(skip)]
     pub kernel: Kernel,
     /// Stop integrating calm-water cells whose energy is below the separatrix energy (exact:
-    /// such a cell can never capsize; see [`kernel::CALM_MARGIN`]).
+    /// such a cell can never capsize; see [`step::CALM_MARGIN`]).
     pub calm_exit: bool,
     /// Stop integrating forced cells whose strobe state enters a certified trapping region
     /// (exact: such a cell can never capsize; see [`trap`]).
@@ -320,11 +323,11 @@ pub fn compute_driven(
 /// The certified trapping regions of a forced basin (None if the forcing is not periodic or
 /// no region was certified). Probes cost at most 1 % of the basin's full integration.
 fn find_traps(
-    k: &kernel::Prepared,
+    k: &step::Prepared,
     cells: &CellCentres,
     grid: &Grid,
     time: &TimeGrid,
-) -> Option<trap::Traps> {
+) -> Option<region::Traps> {
     let strobe = time.period_steps?;
     let probes: Vec<(f64, f64)> = trap::probe_cells(grid.n_phi, grid.n_rate)
         .into_iter()
@@ -435,7 +438,7 @@ fn check_time_step_to(eq: &Equation, integ: &Integration, rate_max: f64) -> Resu
         .iter()
         .map(|c| eq.weight / eq.inertia * c)
         .collect();
-    let local = 2.0 * std::f64::consts::PI / kernel::max_stiffness(&coef, eq.phi_v).sqrt();
+    let local = 2.0 * std::f64::consts::PI / step::max_stiffness(&coef, eq.phi_v).sqrt();
     if dt > local / 20.0 {
         warnings.push(format!(
             "`basin.time_step_s` = {dt} s is coarse for the GZ curve's stiffest part: its local \
@@ -599,7 +602,7 @@ fn prepare(
     moment: &[MomentComponent],
     integ: &Integration,
     calm_exit: bool,
-) -> Result<(TimeGrid, kernel::Prepared)> {
+) -> Result<(TimeGrid, step::Prepared)> {
     validate_equation(eq)?;
     validate_integration(integ)?;
     for (i, m) in moment.iter().enumerate() {
@@ -618,7 +621,7 @@ fn prepare(
             ..eq.clone()
         };
         let time = time_grid(&regular, integ)?;
-        let k = kernel::Prepared::new(&regular, &time, calm_exit);
+        let k = step::Prepared::new(&regular, &time, calm_exit);
         return Ok((time, k));
     }
     let unforced = Equation {
@@ -631,7 +634,7 @@ fn prepare(
         ..steps
     };
     let calm = calm_exit && moment.iter().all(|m| m.amplitude == 0.0);
-    let mut k = kernel::Prepared::new(&unforced, &time, calm);
+    let mut k = step::Prepared::new(&unforced, &time, calm);
     let inv = 1.0 / eq.inertia;
     let dt = time.dt;
     let scaled: Vec<(f64, f64, f64)> = moment
@@ -663,7 +666,7 @@ pub fn rk4_trajectory_driven(
     let (mut x, mut v) = (phi0, rate0);
     Ok((0..time.n_steps)
         .map(|s| {
-            (x, v) = kernel::rk4_step(&k, x, v, s);
+            (x, v) = step::rk4_step(&k, x, v, s);
             [x, v]
         })
         .collect())
@@ -708,7 +711,7 @@ pub fn simulate_driven(
     let mut states = Vec::with_capacity(time.n_steps);
     let mut capsize_step = None;
     for s in 0..time.n_steps {
-        (x, v) = kernel::rk4_step(&k, x, v, s);
+        (x, v) = step::rk4_step(&k, x, v, s);
         states.push([x, v]);
         // NaN compares false: an overflowing trajectory counts as capsized, as in the kernel.
         if !(x <= k.phi_v && x >= k.phi_low) {

@@ -240,7 +240,7 @@ fn calm_exit_changes_no_result() {
 
 #[test]
 fn rk4_energy_rise_is_far_below_the_calm_margin() {
-    // Justifies kernel::calm_margin. On undamped orbits up to 1e-4 below the separatrix energy,
+    // Justifies step::calm_margin. On undamped orbits up to 1e-4 below the separatrix energy,
     // at the largest allowed steps and over ~160 natural periods, the discrete energy
     // never rises above any earlier value of the same orbit by more than a twentieth of the
     // margin. (The exit test may see any state of the orbit, so this is the rise that matters.)
@@ -253,8 +253,8 @@ fn rk4_energy_rise_is_far_below_the_calm_margin() {
     // Steps: T_n / 20 (the largest check_time_step allows) and 2 pi / (20 omega_max).
     let t20 = |eq: &Equation| 2.0 * std::f64::consts::PI / eq.gz.coefficients[0].sqrt() / 20.0;
     let stiff = |eq: &Equation| {
-        let k = kernel::Prepared::new(eq, &time_grid(eq, &unit_step()).unwrap(), false);
-        2.0 * std::f64::consts::PI / kernel::max_stiffness(&k.coef, eq.phi_v).sqrt() / 20.0
+        let k = step::Prepared::new(eq, &time_grid(eq, &unit_step()).unwrap(), false);
+        2.0 * std::f64::consts::PI / step::max_stiffness(&k.coef, eq.phi_v).sqrt() / 20.0
     };
     let cases = [
         (cubic_undamped(), t20(&cubic_undamped())),
@@ -267,12 +267,12 @@ fn rk4_energy_rise_is_far_below_the_calm_margin() {
             duration: 160.0 * tn,
             dt,
         };
-        let k = kernel::Prepared::new(
+        let k = step::Prepared::new(
             &eq,
             &time_grid(&eq, &Integration { duration: dt, dt }).unwrap(),
             false,
         );
-        let margin = kernel::calm_margin(&k.coef, eq.phi_v, dt);
+        let margin = step::calm_margin(&k.coef, eq.phi_v, dt);
         let barrier = k.potential(eq.phi_v);
         let mut worst: f64 = 0.0;
         for frac in [0.5f64, 0.9, 0.99, 0.999, 0.9999] {
@@ -388,7 +388,7 @@ fn capsize_time_is_the_end_of_the_first_step_beyond_phi_v() {
     };
     let b = with(&cubic_undamped(), &rest, &integ, Kernel::Auto, true);
     assert_eq!(b.capsize_time, vec![f64::INFINITY]);
-    assert_eq!((b.safe_cells, b.point_steps), (1, kernel::ROUND as u64));
+    assert_eq!((b.safe_cells, b.point_steps), (1, forcing::ROUND as u64));
 }
 
 #[test]
@@ -915,7 +915,7 @@ fn a_flooding_angle_ends_the_safe_range_on_both_sides() {
         };
         let basin = with(&flooded, &grid, &integ, Kernel::Auto, true);
         let vanishing = with(&eq, &grid, &integ, Kernel::Auto, true);
-        let k = kernel::Prepared::new(&eq, &time_grid(&eq, &integ).unwrap(), false);
+        let k = step::Prepared::new(&eq, &time_grid(&eq, &integ).unwrap(), false);
         let layout = CellCentres::new(&grid);
         let mut lost_to_flooding = 0;
         for id in 0..grid.n_phi * grid.n_rate {

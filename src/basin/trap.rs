@@ -16,8 +16,10 @@
 // `!(a <= b)` on purpose throughout: a NaN anywhere must reject, never certify.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use super::enclose::{self, Aff, State, add_up, mul_up, ulp};
-use super::kernel::{Prepared, rk4_step};
+use super::affine::{Aff, State};
+use super::enclose;
+use super::region::{Region, Traps};
+use super::step::{Prepared, rk4_step};
 
 /// Probes per axis of the basin grid.
 const PROBES: usize = 10;
@@ -35,108 +37,6 @@ const MAX_RHO: f64 = 0.98;
 /// Region sizes tried, largest first: `DELTA_MAX` * 0.5^i down to `DELTA_MIN` (rad scale).
 const DELTA_MAX: f64 = 0.25;
 const DELTA_MIN: f64 = 1e-6;
-/// Safety factor below |det| in the membership test.
-const INSIDE: f64 = 1.0 - 1e-9;
-
-/// A certified parallelogram centre + B0 r, |r|_inf <= 1, at the strobe phase.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Region {
-    centre: [f64; 2],
-    /// adj(B0): B0^-1 = adj(B0) / det(B0).
-    adj: [[f64; 2]; 2],
-    /// A rigorous lower bound of |det B0|, times [`INSIDE`].
-    limit: f64,
-    /// Period of the response, in wave periods.
-    pub period: usize,
-    /// Periods p k after which the region maps into itself.
-    pub periods: usize,
-    /// Half-width scale of the region (rad, in the normalised eigenbasis).
-    pub delta: f64,
-}
-
-impl Region {
-    fn new(centre: [f64; 2], b0: [[f64; 2]; 2]) -> Option<Region> {
-        let det = enclose::det_lower(b0);
-        (det > 0.0).then(|| Region {
-            centre,
-            adj: [[b0[1][1], -b0[0][1]], [-b0[1][0], b0[0][0]]],
-            limit: (det * INSIDE).next_down(),
-            period: 0,
-            periods: 0,
-            delta: 0.0,
-        })
-    }
-
-    /// Upper bounds of |adj_j (p - centre)| for a point p, j = 0, 1, with the rounding of the
-    /// differences and products.
-    #[inline]
-    fn offset_bounds(&self, x: f64, v: f64) -> [f64; 2] {
-        let dx = x - self.centre[0];
-        let dv = v - self.centre[1];
-        let (ex, ev) = (ulp(dx), ulp(dv));
-        let mut out = [0.0; 2];
-        for j in 0..2 {
-            let p = self.adj[j][0] * dx;
-            let q = self.adj[j][1] * dv;
-            let u = p + q;
-            let round = add_up(add_up(ulp(p), ulp(q)), ulp(u));
-            let diff = add_up(
-                mul_up(self.adj[j][0].abs(), ex),
-                mul_up(self.adj[j][1].abs(), ev),
-            );
-            out[j] = add_up(add_up(u.abs(), round), diff);
-        }
-        out
-    }
-
-    /// Whether the state (x, v) is certainly inside the region.
-    #[inline]
-    pub fn contains(&self, x: f64, v: f64) -> bool {
-        let b = self.offset_bounds(x, v);
-        b[0] <= self.limit && b[1] <= self.limit
-    }
-
-    /// Whether every state of the set is certainly inside the region.
-    fn contains_set(&self, s: &State) -> bool {
-        let off = self.offset_bounds(s.x.c, s.v.c);
-        let b = s.matrix();
-        (0..2).all(|j| {
-            let mut bound = off[j];
-            for c in 0..2 {
-                let p = self.adj[j][0] * b[0][c];
-                let q = self.adj[j][1] * b[1][c];
-                let z = p + q;
-                let round = add_up(add_up(ulp(p), ulp(q)), ulp(z));
-                bound = add_up(bound, add_up(z.abs(), round));
-            }
-            let rem = add_up(
-                mul_up(self.adj[j][0].abs(), s.x.e),
-                mul_up(self.adj[j][1].abs(), s.v.e),
-            );
-            add_up(bound, rem) <= self.limit
-        })
-    }
-}
-
-/// The certified regions of one basin, tested at every strobe (step index a multiple of
-/// `strobe`, the steps of one wave period).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Traps {
-    /// Steps per wave period.
-    pub strobe: usize,
-    /// The regions.
-    pub regions: Vec<Region>,
-    /// RK4 point-steps spent by the probes (counted in the basin's work).
-    pub probe_steps: u64,
-}
-
-impl Traps {
-    /// Whether the strobe state (x, v) lies in a certified region.
-    #[inline]
-    pub fn contains(&self, x: f64, v: f64) -> bool {
-        self.regions.iter().any(|r| r.contains(x, v))
-    }
-}
 
 /// P^m from (x, v) at the strobe phase: None if it capsizes (|phi| > phi_v after a step, as the
 /// kernel tests) or is not finite.
