@@ -7,10 +7,6 @@ use std::path::{Path, PathBuf};
 /// Longest file, lines of non-test code (before its `#[cfg(test)]` module).
 const MAX_LINES: usize = 1000;
 
-/// Known exception, left for phase 2 of issue 26: `roll/mod.rs` (model building, damping
-/// resolution and the text output).
-const LONG_FILES_ALLOWED: [&str; 1] = ["roll/mod.rs"];
-
 fn src() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("src")
 }
@@ -276,7 +272,7 @@ fn no_file_over_1000_lines_of_code() {
     let (files, _) = graph();
     let mut bad = Vec::new();
     for f in &files {
-        if f.ends_with("tests.rs") || LONG_FILES_ALLOWED.contains(&f.as_str()) {
+        if f.ends_with("tests.rs") {
             continue;
         }
         let text = std::fs::read_to_string(src().join(f)).expect("a source file");
