@@ -53,6 +53,13 @@ run polar-52 polar $s/coaster52.toml --headings 0:180:45 --speeds-kn 0,8 --grid 
     --height-tolerance 0.2 --out "$o/p" --quiet
 for sh in bash zsh fish; do run "completions-$sh" completions "$sh"; done
 run man man
+# Every command's flags and help text, short and long.
+run help --help
+for c in assess criteria coefficients basin sweep check kg-limit diagram simulate polar merge \
+    completions man; do
+    run "help-$c" "$c" --help
+    run "help-$c-short" "$c" -h
+done
 
 # Sharded studies and their merges (tests/slurm/run.sh's studies, without Slurm).
 sweep=(sweep $s/coaster45.toml --set bilge_keel.breadth_ratio=0,0.02,0.04 --heights 0:2:1 --grid 16 --duration 60 --quiet)
