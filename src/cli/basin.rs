@@ -55,13 +55,16 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
             args.height
         ));
     }
-    let one = Conditions::One(args.condition.name());
-    let ship = crate::ship::load(&args.ship, &mut overrides(&args.run, None, &args.set, one))?
-        .into_first()
-        .ship;
+    let one = Conditions::One(args.case.condition.name());
+    let ship = crate::ship::load(
+        &args.ship,
+        &mut overrides(&args.case.run, None, &args.case.set, one),
+    )?
+    .into_first()
+    .ship;
     crate::cli::memory::check(
         crate::study::memory::basin_bytes(&ship),
-        args.run.max_memory_gb,
+        args.case.run.max_memory_gb,
         &format!(
             "`basin` on {} x {} cells",
             ship.basin.grid[0], ship.basin.grid[1]
@@ -94,8 +97,14 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
         }
     }
     let start = Instant::now();
-    let progress = Progress::cells((grid.n_phi * grid.n_rate) as u64, args.run.quiet);
-    let b = crate::basin::compute_with(&eq, &grid, &integ, &args.run.basin_options(), &progress);
+    let progress = Progress::cells((grid.n_phi * grid.n_rate) as u64, args.case.run.quiet);
+    let b = crate::basin::compute_with(
+        &eq,
+        &grid,
+        &integ,
+        &args.case.run.basin_options(),
+        &progress,
+    );
     progress.finish();
     let b = b?;
     let seconds = start.elapsed().as_secs_f64();
@@ -123,7 +132,7 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
             grid,
             integration: b.integration,
             early_exit: EarlyExitOut {
-                enabled: !args.run.no_early_exit,
+                enabled: !args.case.run.no_early_exit,
                 trapping_regions: b.traps.as_ref().map_or(0, |t| t.regions.len()),
                 region_periods: b
                     .traps

@@ -368,7 +368,7 @@ pub fn run(args: CheckArgs) -> Result<()> {
     let base = summary.as_ref().map(Provenance::of).unwrap_or_default();
     let changed = same_ship(&base, &name, &ship_name, &origin(&args.ship), &sha)?;
     // The loading condition: `--condition`, else the one the baseline's summary records.
-    let (condition, condition_from) = match (args.condition.name(), base.condition) {
+    let (condition, condition_from) = match (args.case.condition.name(), base.condition) {
         (Some(c), _) => (Some(c), "`--condition`"),
         (None, Some(c)) => (Some(c), "the baseline's summary.json"),
         (None, None) => (None, "the ship file"),
@@ -383,7 +383,12 @@ pub fn run(args: CheckArgs) -> Result<()> {
         }
         Ok(())
     };
-    let mut o = overrides(&args.run, None, &args.set, Conditions::One(condition));
+    let mut o = overrides(
+        &args.case.run,
+        None,
+        &args.case.set,
+        Conditions::One(condition),
+    );
     o.recorded = Some(&mut recorded);
     let ship = source.load(&mut o)?.into_first().ship;
     let (settings_from, added) = found;
@@ -416,9 +421,9 @@ pub fn run(args: CheckArgs) -> Result<()> {
     let model = super::load::build_model(&ship, &args.ship)?;
     let progress = Progress::new(
         (assess::basin_requests(&ship) + search_heights.len()) as u64,
-        args.run.quiet,
+        args.case.run.quiet,
     );
-    let mut cache = BasinCache::with_options(args.run.basin_options());
+    let mut cache = BasinCache::with_options(args.case.run.basin_options());
     let result = assess::assess_at(&ship, &model, &mut cache, &progress, &search_heights);
     progress.finish();
     let a = result?;

@@ -86,10 +86,10 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         ));
     }
     let name = origin(&args.ship);
-    let one = Conditions::One(args.condition.name());
+    let one = Conditions::One(args.case.condition.name());
     let mut loaded = ship::load(
         &args.ship,
-        &mut load::overrides(&args.run, None, &args.set, one),
+        &mut load::overrides(&args.case.run, None, &args.case.set, one),
     )?;
     let c = loaded.conditions.swap_remove(0);
     let (text, base, overrides, ship0) = (loaded.text, c.table, c.applied, c.ship);
@@ -170,7 +170,7 @@ pub fn run(args: DiagramArgs) -> Result<()> {
             .map(|(ship, _)| crate::study::memory::case_bytes(ship, true))
             .sum::<u128>()
             + crate::study::memory::working_bytes(&ship0),
-        args.run.max_memory_gb,
+        args.case.run.max_memory_gb,
         &format!(
             "`diagram` of {} period(s) on {} x {} cells",
             range.len(),
@@ -201,8 +201,8 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         eprintln!("warning: {w}");
     }
 
-    let progress = Progress::new(0, args.run.quiet);
-    let mut cache = BasinCache::with_options(args.run.basin_options());
+    let progress = Progress::new(0, args.case.run.quiet);
+    let mut cache = BasinCache::with_options(args.case.run.basin_options());
     let rows = diagram::rows(&cases[range.clone()], &mut cache, &progress, tolerance);
     progress.finish();
     let results: Vec<DiagramCase> = rows?.iter().map(DiagramCase::from).collect();

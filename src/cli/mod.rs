@@ -217,6 +217,21 @@ impl OneConditionFlag {
     }
 }
 
+/// How basins are run, `--set` and `--condition NAME`: the flags, in this order, of every
+/// command that computes one loading condition.
+#[derive(Debug, Clone, Args, Default)]
+pub struct CaseFlags {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub run: RunFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub set: SetFlags,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub condition: OneConditionFlag,
+}
+
 /// `capsize assess`.
 #[derive(Debug, Args)]
 pub struct AssessArgs {
@@ -345,13 +360,7 @@ pub struct BasinArgs {
     pub json: bool,
     #[command(flatten)]
     #[allow(missing_docs)]
-    pub run: RunFlags,
-    #[command(flatten)]
-    #[allow(missing_docs)]
-    pub set: SetFlags,
-    #[command(flatten)]
-    #[allow(missing_docs)]
-    pub condition: OneConditionFlag,
+    pub case: CaseFlags,
 }
 
 /// `capsize sweep`.
@@ -433,13 +442,7 @@ pub struct DiagramArgs {
     pub shard: Option<String>,
     #[command(flatten)]
     #[allow(missing_docs)]
-    pub run: RunFlags,
-    #[command(flatten)]
-    #[allow(missing_docs)]
-    pub set: SetFlags,
-    #[command(flatten)]
-    #[allow(missing_docs)]
-    pub condition: OneConditionFlag,
+    pub case: CaseFlags,
 }
 
 /// `capsize simulate`.
@@ -465,13 +468,7 @@ pub struct SimulateArgs {
     pub json: bool,
     #[command(flatten)]
     #[allow(missing_docs)]
-    pub run: RunFlags,
-    #[command(flatten)]
-    #[allow(missing_docs)]
-    pub set: SetFlags,
-    #[command(flatten)]
-    #[allow(missing_docs)]
-    pub condition: OneConditionFlag,
+    pub case: CaseFlags,
 }
 
 /// `capsize polar`.
@@ -550,13 +547,7 @@ pub struct CheckArgs {
     pub json: bool,
     #[command(flatten)]
     #[allow(missing_docs)]
-    pub run: RunFlags,
-    #[command(flatten)]
-    #[allow(missing_docs)]
-    pub set: SetFlags,
-    #[command(flatten)]
-    #[allow(missing_docs)]
-    pub condition: OneConditionFlag,
+    pub case: CaseFlags,
 }
 
 /// `capsize kg-limit`.

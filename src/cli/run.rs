@@ -8,12 +8,12 @@ use crate::{Error, Result, input_err};
 pub fn run(cli: Cli) -> Result<()> {
     let threads = match &cli.command {
         Command::Assess(a) => a.run.threads,
-        Command::Basin(a) => a.run.threads,
+        Command::Basin(a) => a.case.run.threads,
         Command::Sweep(a) => a.run.threads,
-        Command::Check(a) => a.run.threads,
+        Command::Check(a) => a.case.run.threads,
         Command::KgLimit(a) => a.run.threads,
-        Command::Diagram(a) => a.run.threads,
-        Command::Simulate(a) => a.run.threads,
+        Command::Diagram(a) => a.case.run.threads,
+        Command::Simulate(a) => a.case.run.threads,
         Command::Polar(a) => a.run.threads,
         Command::Criteria(_)
         | Command::Coefficients(_)

@@ -97,10 +97,10 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         None => [0.0, 0.0],
         Some(s) => parse_initial(s)?,
     };
-    let one = Conditions::One(args.condition.name());
+    let one = Conditions::One(args.case.condition.name());
     let c = crate::ship::load(
         &args.ship,
-        &mut load::overrides(&args.run, None, &args.set, one),
+        &mut load::overrides(&args.case.run, None, &args.case.set, one),
     )?
     .into_first();
     let (ship, overrides) = (c.ship, c.applied);
@@ -127,7 +127,7 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     };
     crate::cli::memory::check(
         crate::study::memory::simulate_bytes(&ship, realisations),
-        args.run.max_memory_gb,
+        args.case.run.max_memory_gb,
         &format!(
             "`simulate` of {realisations} run(s) of {} s at {} s steps",
             ship.basin.duration, ship.basin.time_step
@@ -171,13 +171,13 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     // own cell is safe exactly when a trajectory from its centre survives.
     let grid = assess::grid_of(&ship, &model);
     let first = sim.runs.first().expect("at least one run");
-    let progress = Progress::cells((grid.n_phi * grid.n_rate) as u64, args.run.quiet);
+    let progress = Progress::cells((grid.n_phi * grid.n_rate) as u64, args.case.run.quiet);
     let b = basin::compute_driven(
         &eq,
         &first.moment,
         &grid,
         &integ,
-        &args.run.basin_options(),
+        &args.case.run.basin_options(),
         &progress,
     );
     progress.finish();
