@@ -15,7 +15,8 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::load::{
-    self as load, Conditions, build_model, condition_suffix, default_out, origin, to_json,
+    self as load, Conditions, build_model, condition_suffix, default_out, origin, study_out,
+    to_json,
 };
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
@@ -189,13 +190,12 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         diagram::inputs_sha256(&study, &ships),
     );
     let cond = condition_suffix(&study.overrides);
-    let out = args.out.clone().unwrap_or_else(|| match shard {
-        Some(s) => default_out(
-            &args.ship,
-            &format!("{cond}-diagram-shard-{}-of-{}", s.index, s.count),
-        ),
-        None => default_out(&args.ship, &format!("{cond}-diagram")),
-    });
+    let out = study_out(
+        args.out.as_deref(),
+        &args.ship,
+        &format!("{cond}-diagram"),
+        shard,
+    );
     let _lock = files::lock_dir(&out)?;
     for w in &study.warnings {
         eprintln!("warning: {w}");

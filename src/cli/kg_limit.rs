@@ -13,7 +13,7 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use super::load::{Conditions, default_out, origin, overrides, to_json};
+use super::load::{Conditions, default_out, origin, overrides, study_out, to_json};
 use crate::cli::progress::Progress;
 use crate::cli::{KgLimitArgs, partial};
 use crate::monitor::Monitor;
@@ -212,14 +212,7 @@ pub fn run(args: KgLimitArgs) -> Result<()> {
         &text,
         shard::sha256_hex(inputs.as_bytes()),
     );
-    let shard_out = shard.map(|s| {
-        args.out.clone().unwrap_or_else(|| {
-            default_out(
-                &args.ship,
-                &format!("-kg-limit-shard-{}-of-{}", s.index, s.count),
-            )
-        })
-    });
+    let shard_out = shard.map(|s| study_out(args.out.as_deref(), &args.ship, "-kg-limit", Some(s)));
     let _lock = shard_out.as_deref().map(files::lock_dir).transpose()?;
 
     let progress = Progress::new(0, args.run.quiet || survival.is_none());

@@ -61,6 +61,23 @@ pub(crate) fn default_out(path: &Path, suffix: &str) -> PathBuf {
     PathBuf::from("capsize-out").join(format!("{}{suffix}", out_stem(path)))
 }
 
+/// The output folder of a command that can run sharded: `--out` when given, else
+/// [`default_out`] with `suffix`, and for block I of N `-shard-I-of-N` after it.
+pub(crate) fn study_out(
+    out: Option<&Path>,
+    path: &Path,
+    suffix: &str,
+    shard: Option<crate::study::shard::Shard>,
+) -> PathBuf {
+    out.map_or_else(
+        || match shard {
+            Some(s) => default_out(path, &format!("{suffix}-shard-{}-of-{}", s.index, s.count)),
+            None => default_out(path, suffix),
+        },
+        Path::to_path_buf,
+    )
+}
+
 /// The file stem a default output folder is named after: leading dots dropped, so that a ship
 /// file named `.toml` or `..toml` cannot make the folder `capsize-out/.` (the parent of every
 /// other ship's folder) or a hidden one; `ship` when nothing is left.

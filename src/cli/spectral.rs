@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use super::assess_files::{
     COMMAND, Done, Outputs, Signoff, Staged, note_recovered, palette, render_result, stage_outputs,
 };
-use super::load::{Condition, build_model, default_out, folder_name, origin};
+use super::load::{Condition, build_model, default_out, folder_name, origin, study_out};
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
 use crate::cli::{self, partial};
@@ -83,12 +83,7 @@ pub fn run_shard(
             "`--shard` on `assess` splits the (Hs, realisation) cases of an irregular sea, but {name} has regular waves (`waves.spectrum` = \"regular\"); shard regular-wave studies with `sweep`, `diagram` or `kg-limit`, which take `--shard I/N` too"
         ));
     }
-    let out = args.out.clone().unwrap_or_else(|| {
-        default_out(
-            &args.ship,
-            &format!("-shard-{}-of-{}", shard.index, shard.count),
-        )
-    });
+    let out = study_out(args.out.as_deref(), &args.ship, "", Some(shard));
     let condition = listed.then(|| c.name.clone());
     let lock = files::lock_dir(&out)?;
     note_recovered(&lock, &out);

@@ -14,7 +14,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::load::{condition_suffix, default_out, origin, reference_label, to_json};
+use super::load::{condition_suffix, default_out, origin, reference_label, study_out, to_json};
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
 use crate::cli::{self, SweepArgs, partial};
@@ -144,13 +144,12 @@ pub fn run(args: SweepArgs) -> Result<()> {
     )?;
     let header = header_of(this, &range);
     let cond = condition_suffix(&study.overrides);
-    let out = args.out.clone().unwrap_or_else(|| match shard {
-        Some(s) => default_out(
-            &args.ship,
-            &format!("{cond}-sweep-shard-{}-of-{}", s.index, s.count),
-        ),
-        None => default_out(&args.ship, &format!("{cond}-sweep")),
-    });
+    let out = study_out(
+        args.out.as_deref(),
+        &args.ship,
+        &format!("{cond}-sweep"),
+        shard,
+    );
     let _lock = files::lock_dir(&out)?;
 
     let mine = &cases[range.clone()];
