@@ -342,12 +342,7 @@ fn write_merged(
 
 /// `capsize merge` of kg-limit shards: check them, then write and print what the unsharded
 /// run does.
-pub fn merge(
-    parts: Vec<(String, serde_json::Value)>,
-    out: Option<&Path>,
-    json: bool,
-    quiet: bool,
-) -> Result<()> {
+pub fn merge(parts: partial::RawParts, out: Option<&Path>, json: bool, quiet: bool) -> Result<()> {
     let parts: Vec<(String, Partial<KgStudy, CaseOut>)> = partial::typed(parts)?;
     let merged = shard::merge(parts)?;
     if merged.study.conditions.is_empty()

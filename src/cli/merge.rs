@@ -5,13 +5,13 @@
 
 use std::path::Path;
 
-use super::partial::read_partial;
+use super::partial::{RawParts, read_partial};
 use crate::cli::MergeArgs;
 use crate::{Result, input_err};
 
 /// How a sharded command merges its partial results: (directory, JSON) of every shard, the
 /// output directory, `--json`, `--quiet`.
-pub type MergeFn = fn(Vec<(String, serde_json::Value)>, Option<&Path>, bool, bool) -> Result<()>;
+pub type MergeFn = fn(RawParts, Option<&Path>, bool, bool) -> Result<()>;
 
 /// The sharded studies, by the command their partial results record.
 pub const STUDIES: [(&str, MergeFn); 4] = [

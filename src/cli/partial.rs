@@ -12,6 +12,10 @@ use crate::report::files::OutputSet;
 use crate::study::shard::{self, Header, Partial, Timing};
 use crate::{Error, Result, input_err};
 
+/// The shards of a merge as read, before their types are known: each directory's name and its
+/// `partial.json`.
+pub type RawParts = Vec<(String, serde_json::Value)>;
+
 /// The file a `--shard` run writes in its output directory.
 pub const PARTIAL_FILE: &str = "partial.json";
 
@@ -134,7 +138,7 @@ pub fn write_study(
 /// shards, say their warnings (`warn`), lock the output folder (`--out`, else `default_out`),
 /// write what the unsharded command writes and say so unless `--quiet`.
 pub fn merge_study<S, R>(
-    parts: Vec<(String, serde_json::Value)>,
+    parts: RawParts,
     out: Option<&Path>,
     (json, quiet): (bool, bool),
     default_out: impl Fn(&shard::Merged<S, R>) -> std::path::PathBuf,
@@ -242,7 +246,7 @@ pub fn read_partial(dir: &Path) -> Result<(String, serde_json::Value, Header)> {
 
 /// The partial results as the command's types; an error names the directory.
 pub fn typed<S: DeserializeOwned, R: DeserializeOwned>(
-    parts: Vec<(String, serde_json::Value)>,
+    parts: RawParts,
 ) -> Result<Vec<(String, Partial<S, R>)>> {
     parts
         .into_iter()

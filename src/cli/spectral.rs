@@ -267,12 +267,7 @@ pub(crate) fn write_merged(
 /// `capsize merge` of the shards of a spectral assessment: check them, then write what the
 /// unsharded `assess` writes (into `--out`, default capsize-out/<file stem>, and there into the
 /// condition's folder when the file lists `[[condition]]`).
-pub fn merge(
-    parts: Vec<(String, serde_json::Value)>,
-    out: Option<&Path>,
-    json: bool,
-    quiet: bool,
-) -> Result<()> {
+pub fn merge(parts: partial::RawParts, out: Option<&Path>, json: bool, quiet: bool) -> Result<()> {
     let start = Instant::now();
     let parts: Vec<(String, Partial<SpectralStudy, CaseResult>)> = partial::typed(parts)?;
     let merged = shard::merge(parts)?;

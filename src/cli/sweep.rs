@@ -493,12 +493,7 @@ pub fn write_merged(
 }
 
 /// `capsize merge` of sweep shards: check them, then write what the unsharded sweep writes.
-pub fn merge(
-    parts: Vec<(String, serde_json::Value)>,
-    out: Option<&Path>,
-    json: bool,
-    quiet: bool,
-) -> Result<()> {
+pub fn merge(parts: partial::RawParts, out: Option<&Path>, json: bool, quiet: bool) -> Result<()> {
     partial::merge_study(
         parts,
         out,
