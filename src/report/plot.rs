@@ -318,6 +318,33 @@ fn heel_chart<'c, 'b>(
     Ok(chart)
 }
 
+/// The chart of a phase-plane picture (basin, sea): roll angle along x and roll rate along y,
+/// both in whole degrees, with no grid over the cells.
+fn phase_chart<'c, 'b>(
+    area: &'c DrawingArea<BitMapBackend<'b>, Shift>,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    x_desc: &str,
+    y_desc: &str,
+) -> DrawResult<XyChart<'c, 'b>> {
+    let mut chart = ChartBuilder::on(area)
+        .margin(12)
+        .x_label_area_size(55)
+        .y_label_area_size(80)
+        .build_cartesian_2d(x, y)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .axis_desc_style(font(AXIS_DESC_PX))
+        .label_style(font(LABEL_PX))
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .draw()?;
+    Ok(chart)
+}
+
 /// Vertical dashed markers at the given x over the whole y range, each labelled in the strip
 /// above the plot (never over data): the lower one's label ends at its line, the higher one's
 /// starts at it, and labels are pushed apart when they would still touch.

@@ -5,12 +5,12 @@
 use std::f64::consts::PI;
 
 use plotters::element::{Circle, Rectangle, Text};
-use plotters::prelude::{BitMapBackend, ChartBuilder, IntoDrawingArea};
+use plotters::prelude::{BitMapBackend, IntoDrawingArea};
 use plotters::style::{BLACK, Color, WHITE};
 
 use super::{
-    AXIS_DESC_PX, CAPTION_PX, DrawResult, FRAME, LABEL_PX, LEGEND_W, Mark, Palette, TITLE_PX,
-    draw_legend, encode_png, ensure_font, font, internal,
+    CAPTION_PX, DrawResult, FRAME, LEGEND_W, Mark, Palette, TITLE_PX, draw_legend, encode_png,
+    ensure_font, font, internal, phase_chart,
 };
 use crate::basin::Grid;
 use crate::{Error, Result};
@@ -127,21 +127,7 @@ fn render_basin(p: &BasinPicture) -> DrawResult<(Vec<u8>, PixelFrame)> {
         let (body, caption) = body.split_vertically(body.dim_in_pixel().1 - 56);
         let (chart_area, legend_area) = body.split_horizontally(w - LEGEND_W);
 
-        let mut chart = ChartBuilder::on(&chart_area)
-            .margin(12)
-            .x_label_area_size(55)
-            .y_label_area_size(80)
-            .build_cartesian_2d(xr, yr)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc("roll angle (deg)")
-            .y_desc("roll rate (deg/s)")
-            .axis_desc_style(font(AXIS_DESC_PX))
-            .label_style(font(LABEL_PX))
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v:.0}"))
-            .draw()?;
+        let chart = phase_chart(&chart_area, xr, yr, "roll angle (deg)", "roll rate (deg/s)")?;
         let (px, py) = chart.plotting_area().get_pixel_range();
 
         let mut entries: Vec<(Mark, Vec<String>)> = (0..4)

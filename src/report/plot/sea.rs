@@ -11,7 +11,7 @@ use plotters::style::{Color, RGBColor, WHITE};
 use super::{
     AXIS_DESC_PX, CAPTION_PX, CHART_SIZE, Curve, DrawResult, FRAME, LABEL_PX, LEGEND_W, Mark,
     PercentChart, SAFE_BOTH, TITLE_PX, draw_legend, encode_png, ensure_font, font, internal,
-    render_percent_chart,
+    phase_chart, render_percent_chart,
 };
 use crate::basin::Grid;
 use crate::study::survival::SurvivabilityRow;
@@ -79,24 +79,13 @@ fn render_map(p: &ProbabilityMap) -> DrawResult<Vec<u8>> {
         let body = root.titled(&title, font(TITLE_PX))?;
         let (body, caption) = body.split_vertically(body.dim_in_pixel().1 - 56);
         let (chart_area, legend_area) = body.split_horizontally(w - LEGEND_W);
-        let mut chart = ChartBuilder::on(&chart_area)
-            .margin(12)
-            .x_label_area_size(55)
-            .y_label_area_size(80)
-            .build_cartesian_2d(
-                (g.phi_range[0] * d)..(g.phi_range[1] * d),
-                (g.rate_range[0] * d)..(g.rate_range[1] * d),
-            )?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc("initial roll angle (deg)")
-            .y_desc("initial roll rate (deg/s)")
-            .axis_desc_style(font(AXIS_DESC_PX))
-            .label_style(font(LABEL_PX))
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v:.0}"))
-            .draw()?;
+        let chart = phase_chart(
+            &chart_area,
+            (g.phi_range[0] * d)..(g.phi_range[1] * d),
+            (g.rate_range[0] * d)..(g.rate_range[1] * d),
+            "initial roll angle (deg)",
+            "initial roll rate (deg/s)",
+        )?;
         let (px, py) = chart.plotting_area().get_pixel_range();
         let mean = p.probability.iter().fold(0.0, |a, b| a + b) / p.probability.len() as f64;
         let mut entries: Vec<(Mark, Vec<String>)> = [1.0, 0.75, 0.5, 0.25, 0.0]
