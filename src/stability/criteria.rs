@@ -408,6 +408,28 @@ pub(crate) fn verdict_word(pass: Option<bool>) -> &'static str {
     }
 }
 
+/// Why a criteria table does not pass, from each criterion's id and result (`None`: not
+/// evaluated): "failed: a, b; not evaluated: c", either part left out when empty.
+pub(crate) fn shortfall(results: &[(&str, Option<bool>)]) -> String {
+    let ids = |want: Option<bool>| -> Vec<&str> {
+        results
+            .iter()
+            .filter(|r| r.1 == want)
+            .map(|r| r.0)
+            .collect()
+    };
+    let mut parts = Vec::new();
+    let failed = ids(Some(false));
+    if !failed.is_empty() {
+        parts.push(format!("failed: {}", failed.join(", ")));
+    }
+    let na = ids(None);
+    if !na.is_empty() {
+        parts.push(format!("not evaluated: {}", na.join(", ")));
+    }
+    parts.join("; ")
+}
+
 /// The lines of an aligned text table, the header first: cells two spaces apart, the `numeric`
 /// columns right-aligned and the others left-aligned, each as wide as its widest cell, trailing
 /// blanks cut. The criteria tables of 2.2 and 2.3 are written with it.
@@ -494,26 +516,15 @@ impl CriteriaReport {
 
     /// One line: PASS when every criterion passes, otherwise which failed or could not be checked.
     pub fn verdict(&self) -> String {
-        let ids = |want: Option<bool>| -> Vec<&str> {
-            self.results
-                .iter()
-                .filter(|r| r.pass == want)
-                .map(|r| r.id.as_str())
-                .collect()
-        };
         if self.all_pass {
             return format!("verdict: PASS, all {} criteria are met", self.results.len());
         }
-        let mut parts = Vec::new();
-        let failed = ids(Some(false));
-        if !failed.is_empty() {
-            parts.push(format!("failed: {}", failed.join(", ")));
-        }
-        let na = ids(None);
-        if !na.is_empty() {
-            parts.push(format!("not evaluated: {}", na.join(", ")));
-        }
-        format!("verdict: FAIL ({})", parts.join("; "))
+        let results: Vec<(&str, Option<bool>)> = self
+            .results
+            .iter()
+            .map(|r| (r.id.as_str(), r.pass))
+            .collect();
+        format!("verdict: FAIL ({})", shortfall(&results))
     }
 
     /// CSV with header `id,clause,description,required,actual,unit,result,margin`; N/A leaves

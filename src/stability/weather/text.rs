@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 
 use super::{Rules, WeatherReport};
 use crate::ship::Bilge;
-use crate::stability::criteria::{aligned_lines, signed, verdict_word};
+use crate::stability::criteria::{aligned_lines, shortfall, signed, verdict_word};
 
 impl WeatherReport {
     /// The report as text: levers, every factor, the angles, the areas and the verdict table.
@@ -196,22 +196,8 @@ impl WeatherReport {
                 self.ratio_b_a.unwrap_or(f64::INFINITY)
             );
         }
-        let ids = |want: Option<bool>| -> Vec<&str> {
-            self.verdicts
-                .iter()
-                .filter(|v| v.pass == want)
-                .map(|v| v.id)
-                .collect()
-        };
-        let mut parts = Vec::new();
-        let failed = ids(Some(false));
-        if !failed.is_empty() {
-            parts.push(format!("failed: {}", failed.join(", ")));
-        }
-        let na = ids(None);
-        if !na.is_empty() {
-            parts.push(format!("not evaluated: {}", na.join(", ")));
-        }
-        format!("verdict {label}: FAIL ({})", parts.join("; "))
+        let results: Vec<(&str, Option<bool>)> =
+            self.verdicts.iter().map(|v| (v.id, v.pass)).collect();
+        format!("verdict {label}: FAIL ({})", shortfall(&results))
     }
 }
