@@ -29,23 +29,6 @@ struct CoefficientsOut<'a> {
 /// Said with the Melnikov onset of a ship rolling about a wind-heeled equilibrium.
 pub const MELNIKOV_WIND_NOTE: &str = "the onset is derived for the symmetric, unheeled equation: the steady wind heel of `waves.wind = \"steady\"` is not in it (docs/method.md 10), so read it as indicative only";
 
-/// The Melnikov onset of the real ship at the model's own wave period.
-fn melnikov_onset(model: &RollModel) -> Option<crate::roll::melnikov::Onset> {
-    crate::roll::melnikov::onset(
-        model.inertia.value,
-        model.weight,
-        &model.real.gz.polynomial,
-        model.real.gz.phi_v,
-        [
-            model.damping.b1.value,
-            model.damping.b2.value,
-            model.damping.b3.value,
-        ],
-        model.excitation.encounter_frequency,
-        model.excitation.moment_per_height.value,
-    )
-}
-
 pub fn run(args: cli::CoefficientsArgs) -> Result<()> {
     let run = RunFlags::default();
     let one = Conditions::One(args.condition.name());
@@ -83,7 +66,7 @@ pub fn run(args: cli::CoefficientsArgs) -> Result<()> {
             conventions: conventions(ship.imo.reference),
             ship: &ship,
             model: &model,
-            melnikov: melnikov_onset(&model),
+            melnikov: crate::roll::melnikov::real_ship_onset(&model),
             melnikov_note: model.wind.is_some().then_some(MELNIKOV_WIND_NOTE),
             ikeda_at_request: at,
         };
@@ -94,7 +77,7 @@ pub fn run(args: cli::CoefficientsArgs) -> Result<()> {
     println!(
         "\nMelnikov onset of basin erosion, real ship (docs/method.md 13; first order in damping and forcing)"
     );
-    match melnikov_onset(&model) {
+    match crate::roll::melnikov::real_ship_onset(&model) {
         Some(o) => {
             let sep = &o.separatrix;
             println!(

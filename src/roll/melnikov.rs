@@ -274,6 +274,24 @@ pub fn cubic_onset_moment(
         / (std::f64::consts::PI * omega)
 }
 
+/// The onset of the real ship of `model` at the model's own wave: its encounter frequency and its
+/// moment per metre of wave height.
+pub fn real_ship_onset(model: &super::RollModel) -> Option<Onset> {
+    onset(
+        model.inertia.value,
+        model.weight,
+        &model.real.gz.polynomial,
+        model.real.gz.phi_v,
+        [
+            model.damping.b1.value,
+            model.damping.b2.value,
+            model.damping.b3.value,
+        ],
+        model.excitation.encounter_frequency,
+        model.excitation.moment_per_height.value,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -452,19 +452,7 @@ pub fn row(
         (None, None) => true,
         (Some(l), None) => l + uncertainty.unwrap_or(0.0) >= breaking,
     };
-    let onset = melnikov::onset(
-        model.inertia.value,
-        model.weight,
-        &model.real.gz.polynomial,
-        model.real.gz.phi_v,
-        [
-            model.damping.b1.value,
-            model.damping.b2.value,
-            model.damping.b3.value,
-        ],
-        model.excitation.encounter_frequency,
-        model.excitation.moment_per_height.value,
-    );
+    let onset = melnikov::real_ship_onset(model);
     Ok(DiagramRow {
         period_s: model.excitation.wave_period.value,
         omega_rad_s: omega,
