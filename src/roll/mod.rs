@@ -530,6 +530,9 @@ fn roll_plausibility(ship: &Ship, damping: &DampingModel, e: &Excitation) -> Vec
 }
 
 #[cfg(test)]
+pub(crate) mod fixtures;
+
+#[cfg(test)]
 mod tests {
     use super::*;
 

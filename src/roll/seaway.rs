@@ -208,16 +208,7 @@ mod tests {
     use super::*;
 
     fn coaster(waves: &str) -> (Ship, RollModel) {
-        let text = format!(
-            "{}\n[waves]\nheights_m = [0.0, 1.0]\n{waves}\n",
-            include_str!("../../ships/coaster45.toml")
-                .split("[waves]")
-                .next()
-                .expect("text before [waves]")
-        );
-        let ship = crate::ship::parse_str(&text, "coaster45.toml").expect("valid ship");
-        let model = RollModel::build(&ship).expect("valid model");
-        (ship, model)
+        crate::roll::fixtures::coaster45("", waves)
     }
 
     #[test]

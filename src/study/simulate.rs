@@ -290,16 +290,7 @@ mod tests {
     /// The 45 m coaster with `extra` appended to its text before `[waves]` and `waves` as its
     /// `[waves]` table.
     fn coaster(extra: &str, waves: &str) -> (Ship, RollModel) {
-        let text = format!(
-            "{}\n{extra}\n[waves]\nheights_m = [0.0, 1.0]\n{waves}\n",
-            include_str!("../../ships/coaster45.toml")
-                .split("[waves]")
-                .next()
-                .expect("text before [waves]")
-        );
-        let ship = crate::ship::parse_str(&text, "coaster45.toml").expect("valid ship");
-        let model = RollModel::build(&ship).expect("valid model");
-        (ship, model)
+        crate::roll::fixtures::coaster45(&format!("{extra}\n"), waves)
     }
 
     fn settings(height: f64, start: [f64; 2], duration: f64, realisations: usize) -> Settings {
