@@ -15,7 +15,8 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::load::{
-    self as load, Conditions, build_model, condition_suffix, default_out, origin, to_json,
+    self as load, Conditions, build_model, condition_suffix, default_out, origin, study_out,
+    to_json,
 };
 use crate::basin::BasinCache;
 use crate::cli::progress::Progress;
@@ -86,10 +87,10 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         ));
     }
     let name = origin(&args.ship);
-    let one = Conditions::One(args.condition.name());
+    let one = Conditions::One(args.case.condition.name());
     let mut loaded = ship::load(
         &args.ship,
-        &mut load::overrides(&args.run, None, &args.set, one),
+        &mut load::overrides(&args.case.run, None, &args.case.set, one),
     )?;
     let c = loaded.conditions.swap_remove(0);
     let (text, base, overrides, ship0) = (loaded.text, c.table, c.applied, c.ship);
@@ -170,7 +171,7 @@ pub fn run(args: DiagramArgs) -> Result<()> {
             .map(|(ship, _)| crate::study::memory::case_bytes(ship, true))
             .sum::<u128>()
             + crate::study::memory::working_bytes(&ship0),
-        args.run.max_memory_gb,
+        args.case.run.max_memory_gb,
         &format!(
             "`diagram` of {} period(s) on {} x {} cells",
             range.len(),
@@ -189,20 +190,19 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         diagram::inputs_sha256(&study, &ships),
     );
     let cond = condition_suffix(&study.overrides);
-    let out = args.out.clone().unwrap_or_else(|| match shard {
-        Some(s) => default_out(
-            &args.ship,
-            &format!("{cond}-diagram-shard-{}-of-{}", s.index, s.count),
-        ),
-        None => default_out(&args.ship, &format!("{cond}-diagram")),
-    });
+    let out = study_out(
+        args.out.as_deref(),
+        &args.ship,
+        &format!("{cond}-diagram"),
+        shard,
+    );
     let _lock = files::lock_dir(&out)?;
     for w in &study.warnings {
         eprintln!("warning: {w}");
     }
 
-    let progress = Progress::new(0, args.run.quiet);
-    let mut cache = BasinCache::with_options(args.run.basin_options());
+    let progress = Progress::new(0, args.case.run.quiet);
+    let mut cache = BasinCache::with_options(args.case.run.basin_options());
     let rows = diagram::rows(&cases[range.clone()], &mut cache, &progress, tolerance);
     progress.finish();
     let results: Vec<DiagramCase> = rows?.iter().map(DiagramCase::from).collect();
@@ -515,12 +515,7 @@ pub fn write_merged(
 }
 
 /// `capsize merge` of diagram shards: check them, then write what the unsharded diagram writes.
-pub fn merge(
-    parts: Vec<(String, serde_json::Value)>,
-    out: Option<&Path>,
-    json: bool,
-    quiet: bool,
-) -> Result<()> {
+pub fn merge(parts: partial::RawParts, out: Option<&Path>, json: bool, quiet: bool) -> Result<()> {
     partial::merge_study(
         parts,
         out,
