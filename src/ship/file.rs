@@ -27,6 +27,9 @@ pub struct ShipFile {
     pub gz: Option<GzFile>,
     /// `[cross_curves]`: KN by heel and displacement with the hydrostatics, instead of `[gz]`.
     pub cross_curves: Option<CrossCurvesFile>,
+    /// `[geometry]`: the hull as an offsets table, instead of `[gz]` or `[cross_curves]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub geometry: Option<GeometryFile>,
     /// `[[condition]]`: named loading conditions, as in a stability booklet.
     pub condition: Option<Vec<ConditionFile>>,
     /// `[roll]` overrides of the estimates.
@@ -133,6 +136,22 @@ pub struct CrossCurvesFile {
     /// `km_m`: KM per displacement, m.
     pub km_m: Vec<f64>,
     /// `fit_degree`: odd degree of the GZ fit (default 5).
+    pub fit_degree: Option<i64>,
+}
+
+/// `[geometry]`: the hull as an offsets table (docs/ship-file.md, docs/hull.md).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeometryFile {
+    /// Station positions x from the aft perpendicular, m, strictly increasing.
+    pub stations_m: Vec<f64>,
+    /// Waterline heights z above the base line, m, strictly increasing up to the deck.
+    pub waterlines_m: Vec<f64>,
+    /// One row per station, one half-breadth per waterline, m.
+    pub half_breadths_m: Vec<Vec<f64>>,
+    /// Heel angles of the computed KN / GZ table, deg (default 0 to 90 every 5).
+    pub heel_deg: Option<Vec<f64>>,
+    /// Odd degree of the GZ fit (default 5).
     pub fit_degree: Option<i64>,
 }
 
@@ -369,6 +388,16 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
             ],
         ),
         (
+            "geometry",
+            &[
+                ("stations_m", O),
+                ("waterlines_m", O),
+                ("half_breadths_m", O),
+                ("heel_deg", O),
+                ("fit_degree", I),
+            ],
+        ),
+        (
             "bilge_keel",
             &[("breadth_ratio", N), ("length_ratio", N), ("area_m2", N)],
         ),
@@ -474,7 +503,8 @@ pub fn condition_tables(
             "{origin}: `[[condition]]` is empty; give at least one condition or none at all"
         ));
     }
-    let cross = root.contains_key("cross_curves");
+    // `[geometry]` gives KN over displacement as `[cross_curves]` do.
+    let cross = root.contains_key("cross_curves") || root.contains_key("geometry");
     let mut out: Vec<(String, toml::Table)> = Vec::new();
     for (i, item) in items.iter().enumerate() {
         let cond: ConditionFile = item.clone().try_into().map_err(|e: toml::de::Error| {
@@ -995,7 +1025,7 @@ polynomial = [0.9, -0.5]
                     // its tables; anything else is a drift.
                     assert!(e.to_string().contains("missing field"), "{dotted}: {e}");
                     assert!(
-                        ["bilge_keel", "wind", "cross_curves"].contains(table),
+                        ["bilge_keel", "wind", "cross_curves", "geometry"].contains(table),
                         "{dotted}: {e}"
                     );
                 }

@@ -11,6 +11,7 @@ mod check;
 pub mod cross_curves;
 pub mod file;
 pub mod flags;
+pub mod geometry;
 mod gz;
 mod hull;
 mod imo;
@@ -80,6 +81,10 @@ pub struct Ship {
     /// verdict; written only when set).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub allow_implausible: bool,
+    /// The hull as an offsets table, when the file gives `[geometry]` (then `cross_curves` and
+    /// `gz` were computed from it; written only when given).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub geometry: Option<geometry::Geometry>,
 }
 
 /// Default wind pressure of the weather criterion, Pa (IS Code 2008 A 2.3.2: 504 Pa, i.e.
@@ -116,7 +121,63 @@ impl Ship {
     /// Validate a parsed ship file and convert it to SI. `origin` names the file in messages.
     pub fn from_file(file: ShipFile, origin: &str) -> Result<Ship> {
         let c = Check { origin };
-        let cross = match (&file.gz, &file.cross_curves) {
+        if let Some(g) = &file.geometry {
+            return Self::from_geometry(file.clone(), g, &c);
+        }
+        Self::assemble(file, &c, None, None, Vec::new())
+    }
+
+    /// A ship whose hull is an offsets table: its hydrostatics and cross curves computed
+    /// ([`geometry`]), then the cross-curve path.
+    fn from_geometry(file: ShipFile, g: &file::GeometryFile, c: &Check) -> Result<Ship> {
+        for (given, key) in [
+            (file.gz.is_some(), "gz"),
+            (file.cross_curves.is_some(), "cross_curves"),
+        ] {
+            if given {
+                return Err(c.err(
+                    key,
+                    "and `[geometry]` both give the righting lever; with `[geometry]` it is computed from the hull, so give one of them",
+                ));
+            }
+        }
+        let (geo, heel, fit_degree) = geometry::validate(c, g)?;
+        let (hull, hydro, cross, warnings) =
+            geometry::condition(c, &file.hull, &geo, heel, fit_degree)?;
+        Self::assemble(
+            file,
+            c,
+            Some((hull, hydro, cross)),
+            Some(geo),
+            warnings,
+        )
+    }
+
+    /// The rest of the validation, with the hull, its hydrostatics and cross curves already
+    /// computed from `[geometry]` (`from_hull`) or to be read from `[hull]` and the lever's table.
+    fn assemble(
+        file: ShipFile,
+        c: &Check,
+        from_hull: Option<(Hull, Hydrostatics, CrossCurves)>,
+        geometry: Option<geometry::Geometry>,
+        hull_warnings: Vec<String>,
+    ) -> Result<Ship> {
+        let origin = c.origin;
+        let c = Check { origin };
+        let (cross, (hull, hydro)) = match from_hull {
+            Some((hull, hydro, cross)) => (Some(cross), (hull, Some(hydro))),
+            None => {
+                let cross = Self::lever_tables(&file, &c)?;
+                let hh = hull(&c, &file.hull, cross.as_ref())?;
+                (cross, hh)
+            }
+        };
+        Self::finish(file, &c, cross, hull, hydro, geometry, hull_warnings)
+    }
+
+    /// `[gz]` or `[cross_curves]`, exactly one; the cross curves validated.
+    fn lever_tables(file: &ShipFile, c: &Check) -> Result<Option<CrossCurves>> {
+        Ok(match (&file.gz, &file.cross_curves) {
             (Some(_), Some(_)) => {
                 return Err(c.err(
                     "gz",
@@ -129,10 +190,22 @@ impl Ship {
                     "is missing: give the righting lever as `[gz]` (a table or a polynomial) or as `[cross_curves]` (KN by displacement)",
                 ));
             }
-            (_, Some(x)) => Some(cross_curves::validate(&c, x)?),
+            (_, Some(x)) => Some(cross_curves::validate(c, x)?),
             (Some(_), None) => None,
-        };
-        let (hull, hydro) = hull(&c, &file.hull, cross.as_ref())?;
+        })
+    }
+
+    fn finish(
+        file: ShipFile,
+        c: &Check,
+        cross: Option<CrossCurves>,
+        hull: Hull,
+        hydro: Option<Hydrostatics>,
+        geometry: Option<geometry::Geometry>,
+        hull_warnings: Vec<String>,
+    ) -> Result<Ship> {
+        let origin = c.origin;
+        let c = Check { origin };
         let bilge_keel = match &file.bilge_keel {
             None => None,
             Some(bk) => {
@@ -199,6 +272,7 @@ impl Ship {
             allow_implausible: false,
             wind,
             polar: polar(&c, file.polar.as_ref())?,
+            geometry,
         };
         let found = plausibility::findings(&ship);
         if !found.impossible.is_empty() && !file.allow_implausible {
@@ -213,6 +287,7 @@ impl Ship {
             .into_iter()
             .map(|w| format!("{w} (accepted with `--allow-implausible`)"))
             .chain(found.suspect)
+            .chain(hull_warnings)
             .collect();
         Ok(ship)
     }
