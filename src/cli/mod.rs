@@ -9,6 +9,8 @@ pub mod check;
 pub mod coefficients;
 pub mod criteria;
 pub mod diagram;
+pub mod gz;
+pub mod hydrostatics;
 pub mod kg_limit;
 pub mod load;
 pub mod memory;
@@ -82,6 +84,10 @@ pub enum Command {
     Completions(CompletionsArgs),
     /// The man page capsize(1) in roff on stdout: `capsize man | man -l -`.
     Man,
+    /// Upright hydrostatics of a `[geometry]` hull per draught: table, CSV and picture.
+    Hydrostatics(hydrostatics::HydrostaticsArgs),
+    /// The GZ curve of the loading condition, in calm water or on a regular wave (`[geometry]`).
+    Gz(gz::GzArgs),
 }
 
 /// `capsize completions`.

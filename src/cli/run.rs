@@ -19,6 +19,8 @@ pub fn run(cli: Cli) -> Result<()> {
         | Command::Coefficients(_)
         | Command::Merge(_)
         | Command::Completions(_)
+        | Command::Hydrostatics(_)
+        | Command::Gz(_)
         | Command::Man => None,
     };
     let pool = thread_pool(threads)?;
@@ -36,6 +38,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Polar(a) => crate::cli::polar::run(a),
         Command::Completions(a) => super::shell::print(&super::shell::completions_text(a.shell)),
         Command::Man => super::shell::print(&super::shell::man_page()?),
+        Command::Hydrostatics(a) => crate::cli::hydrostatics::run(a),
+        Command::Gz(a) => crate::cli::gz::run(a),
     })
 }
 

@@ -22,6 +22,7 @@ use plotters::style::{BLACK, Color, FontStyle, IntoFont, RGBColor, ShapeStyle, T
 mod basin;
 mod diagram;
 mod gz;
+mod hydrostatics;
 mod kg_limit;
 pub mod polar;
 pub mod sea;
@@ -32,6 +33,7 @@ mod weather;
 pub use basin::{BASIN_SIZE, BasinPicture, basin_png};
 pub use diagram::diagram_png;
 pub use gz::{GzPicture, GzWind, gz_png};
+pub use hydrostatics::{HYDROSTATICS_SIZE, HydrostaticsPicture, hydrostatics_png};
 pub use kg_limit::{KgLimitPicture, kg_limit_png};
 pub use survivability::survivability_png;
 pub use sweep::sweep_png;

@@ -80,7 +80,10 @@ pub(super) fn validate(c: &Check, g: &GeometryFile) -> Result<(Geometry, Vec<f64
     if heel_deg[heel_deg.len() - 1] > 180.0 {
         return Err(c.err(
             key,
-            format_args!("must not exceed 180; found {}", heel_deg[heel_deg.len() - 1]),
+            format_args!(
+                "must not exceed 180; found {}",
+                heel_deg[heel_deg.len() - 1]
+            ),
         ));
     }
     let fit_degree = match g.fit_degree {
@@ -162,12 +165,7 @@ pub(super) fn condition(
         (None, Some(t)) => {
             let t = c.positive("hull.displacement_t", t)?;
             hull.draught_for_displacement(t * 1000.0, rho)
-                .map_err(|e| {
-                    c.err(
-                        "hull.displacement_t",
-                        format_args!("= {t} t: {e}"),
-                    )
-                })?
+                .map_err(|e| c.err("hull.displacement_t", format_args!("= {t} t: {e}")))?
         }
         (None, None) => {
             return Err(c.err(

@@ -144,13 +144,7 @@ impl Ship {
         let (geo, heel, fit_degree) = geometry::validate(c, g)?;
         let (hull, hydro, cross, warnings) =
             geometry::condition(c, &file.hull, &geo, heel, fit_degree)?;
-        Self::assemble(
-            file,
-            c,
-            Some((hull, hydro, cross)),
-            Some(geo),
-            warnings,
-        )
+        Self::assemble(file, c, Some((hull, hydro, cross)), Some(geo), warnings)
     }
 
     /// The rest of the validation, with the hull, its hydrostatics and cross curves already
