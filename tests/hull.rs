@@ -1,0 +1,427 @@
+//! End-to-end tests of a ship given by its hull (`[geometry]`, issue 24): `hydrostatics` against
+//! the Wigley closed forms, `gz` and the criteria of a box given as offsets against the exact box
+//! cross curves of ships/box_barge.toml, `assess` of a geometry-only file, and the errors of bad
+//! tables (exit 1, the key, row and value named, nothing written).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn ships() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("ships")
+}
+
+fn run(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_capsize"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    assert!(o.status.success(), "{}", stderr(o));
+    serde_json::from_slice(&o.stdout).expect("json on stdout")
+}
+
+fn list(v: &[f64]) -> String {
+    let s: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
+    format!("[{}]", s.join(", "))
+}
+
+/// A `[geometry]` table (full precision) with heels 0 to 90 every 5 deg.
+fn geometry(xs: &[f64], zs: &[f64], hb: &[Vec<f64>], fit_degree: usize) -> String {
+    let rows: Vec<String> = hb.iter().map(|r| format!("    {},", list(r))).collect();
+    let heels: Vec<f64> = (0..=18).map(|k| 5.0 * k as f64).collect();
+    format!(
+        "[geometry]\nstations_m = {}\nwaterlines_m = {}\nheel_deg = {}\nfit_degree = {fit_degree}\nhalf_breadths_m = [\n{}\n]\n",
+        list(xs),
+        list(zs),
+        list(&heels),
+        rows.join("\n")
+    )
+}
+
+/// The Wigley hull L x B x T on n stations and n waterlines from the keel to the waterline.
+fn wigley(l: f64, b: f64, t: f64, n: usize) -> String {
+    let xs: Vec<f64> = (0..n).map(|i| l * i as f64 / (n - 1) as f64).collect();
+    let zs: Vec<f64> = (0..n).map(|j| t * j as f64 / (n - 1) as f64).collect();
+    let hb: Vec<Vec<f64>> = (0..n)
+        .map(|i| {
+            let xi = (2 * i) as f64 / (n - 1) as f64 - 1.0;
+            zs.iter()
+                .map(|&z| {
+                    let zeta = (t - z) / t;
+                    0.5 * b * (1.0 - xi * xi) * (1.0 - zeta * zeta)
+                })
+                .collect()
+        })
+        .collect();
+    format!(
+        "name = \"Wigley {n} x {n}\"\n[hull]\nlpp_m = {l:?}\nbreadth_m = {b:?}\ndepth_m = {t:?}\ndraft_m = {t:?}\nkg_m = 3.0\n[roll]\nradius_of_gyration_m = 4.0\nlinear_damping = 1.0e6\nquadratic_damping = 1.0e6\n{}",
+        geometry(&xs, &zs, &hb, 5)
+    )
+}
+
+#[test]
+fn hydrostatics_of_a_wigley_hull_are_the_closed_forms_and_quick() {
+    // Closed forms (docs/hull.md; Wigley's analytic form): V = 4 L B T / 9, KB = 5 T / 8 above
+    // the keel, BM = 3 B^2 / (35 T). The 41 x 41 table integrates them with the trapezoidal
+    // rule in both directions: V is low by (h_z^2 + h_xi^2) / 4 = (1/40^2 + 1/20^2) / 4 =
+    // 7.8e-4 relative, KB by 1e-4, BM high by the same 7.8e-4 (I_T is exact to 1e-6):
+    // tolerance 1e-3 relative for each.
+    let dir = tempfile::tempdir().unwrap();
+    let (l, b, t) = (100.0, 10.0, 6.25);
+    let file = dir.path().join("wigley41.toml");
+    std::fs::write(&file, wigley(l, b, t, 41)).unwrap();
+    let start = std::time::Instant::now();
+    let o = run(
+        &[
+            "hydrostatics",
+            file.to_str().unwrap(),
+            "--drafts",
+            "6.25",
+            "--json",
+            "--out",
+            "out",
+        ],
+        dir.path(),
+    );
+    let elapsed = start.elapsed().as_secs_f64();
+    let rows = json(&o);
+    let r = &rows[0];
+    let v = 4.0 * l * b * t / 9.0;
+    let close = |got: f64, want: f64, what: &str| {
+        assert!(
+            (got - want).abs() <= 1e-3 * want,
+            "{what}: {got} against {want}"
+        );
+    };
+    close(r["volume_m3"].as_f64().unwrap(), v, "volume");
+    close(
+        r["displacement_t"].as_f64().unwrap(),
+        1.025 * v,
+        "displacement",
+    );
+    close(r["kb_m"].as_f64().unwrap(), 5.0 * t / 8.0, "KB");
+    close(r["bm_m"].as_f64().unwrap(), 3.0 * b * b / (35.0 * t), "BM");
+    // LCB and LCF amidships by symmetry (to rounding); A_w = 2 L B / 3 (trapezoid: 6.25e-4).
+    assert!((r["lcb_m"].as_f64().unwrap() - 50.0).abs() < 1e-9);
+    assert!((r["lcf_m"].as_f64().unwrap() - 50.0).abs() < 1e-9);
+    close(
+        r["waterplane_area_m2"].as_f64().unwrap(),
+        2.0 * l * b / 3.0,
+        "A_w",
+    );
+    // TPC = rho A_w / 100 in t/cm.
+    close(
+        r["tpc_t_cm"].as_f64().unwrap(),
+        1.025 * r["waterplane_area_m2"].as_f64().unwrap() / 100.0,
+        "TPC",
+    );
+    for f in ["hydrostatics.csv", "hydrostatics.png"] {
+        assert!(dir.path().join("out").join(f).is_file(), "{f}");
+    }
+    // The whole run (load with the cross curves, 1 draught, the picture): measured about
+    // 0.05 s; the issue asks for well under a second.
+    assert!(elapsed < 1.0, "41 x 41 hydrostatics took {elapsed} s");
+
+    // The default: 20 draughts, one CSV row each.
+    let o = run(
+        &["hydrostatics", file.to_str().unwrap(), "--out", "all"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.path().join("all/hydrostatics.csv")).unwrap();
+    assert!(csv.starts_with("draft_m,displacement_t,volume_m3,kb_m,bm_m,km_m,lcb_m,lcf_m,waterplane_area_m2,tpc_t_cm,mct_t_m_cm"));
+    assert_eq!(csv.lines().count(), 21);
+}
+
+/// ships/box_barge.toml as an offsets table: a box 60 x 12 x 7 m (two stations, two
+/// waterlines), its own condition d = 4 m, KG = 4 m, the same roll, waves and basin.
+fn box_geometry() -> String {
+    let text = std::fs::read_to_string(ships().join("box_barge.toml")).unwrap();
+    let roll = &text[text.find("[roll]").unwrap()..];
+    format!(
+        "name = \"Box barge 60 x 12 x 7 m\"\n[hull]\nlpp_m = 60.0\nbreadth_m = 12.0\ndepth_m = 7.0\nmidship_coefficient = 0.99\ndraft_m = 4.0\nkg_m = 4.0\n{}\n{roll}",
+        geometry(
+            &[0.0, 60.0],
+            &[0.0, 7.0],
+            &[vec![6.0, 6.0], vec![6.0, 6.0]],
+            9
+        )
+    )
+}
+
+#[test]
+fn a_box_given_as_offsets_matches_the_box_barge_cross_curves() {
+    // ships/box_barge.toml tabulates the exact box KN to 4 decimals (its header), so the two
+    // files agree to the rounding: GZ within 1e-4 m at every tabulated heel, GM within 1e-4 m
+    // (the file's KM 5.0000 against B^2 / (12 d) + d / 2 = 5 exactly), and every IS Code 2.2
+    // value within 1e-3 relative (areas of a PCHIP through values rounded to 5e-5 m).
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("box_geometry.toml");
+    std::fs::write(&file, box_geometry()).unwrap();
+    let barge = ships().join("box_barge.toml");
+    let a = json(&run(&["gz", file.to_str().unwrap(), "--json"], dir.path()));
+    let b = json(&run(
+        &[
+            "gz",
+            barge.to_str().unwrap(),
+            "--json",
+            "--condition",
+            "Half load",
+            "--set",
+            "hull.free_surface_moment_t_m=0",
+        ],
+        dir.path(),
+    ));
+    assert!(
+        (a["gm_m"].as_f64().unwrap() - 1.0).abs() < 1e-12,
+        "{}",
+        a["gm_m"]
+    );
+    assert!((a["gm_m"].as_f64().unwrap() - b["gm_m"].as_f64().unwrap()).abs() < 1e-4);
+    let (ra, rb) = (a["rows"].as_array().unwrap(), b["rows"].as_array().unwrap());
+    assert_eq!(ra.len(), 19);
+    assert_eq!(ra.len(), rb.len());
+    for (x, y) in ra.iter().zip(rb) {
+        assert_eq!(x["heel_deg"], y["heel_deg"]);
+        let (gx, gy) = (x["gz_m"].as_f64().unwrap(), y["gz_m"].as_f64().unwrap());
+        assert!(
+            (gx - gy).abs() < 1e-4,
+            "heel {}: {gx} against {gy}",
+            x["heel_deg"]
+        );
+    }
+    let ca = json(&run(
+        &["criteria", file.to_str().unwrap(), "--json"],
+        dir.path(),
+    ));
+    let cb = json(&run(
+        &[
+            "criteria",
+            barge.to_str().unwrap(),
+            "--json",
+            "--condition",
+            "Half load",
+            "--set",
+            "hull.free_surface_moment_t_m=0",
+        ],
+        dir.path(),
+    ));
+    let results = |v: &serde_json::Value| -> Vec<(String, f64)> {
+        // A file with `[[condition]]`s reports per condition.
+        let v = v.get("conditions").map_or(v, |c| &c[0]["criteria"]);
+        v["results"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter_map(|r| Some((r["id"].as_str()?.to_string(), r["actual"].as_f64()?)))
+            .collect()
+    };
+    let (xa, xb) = (results(&ca), results(&cb));
+    assert!(xa.len() >= 6, "{xa:?}");
+    assert_eq!(xa.len(), xb.len());
+    for ((ia, va), (ib, vb)) in xa.iter().zip(&xb) {
+        assert_eq!(ia, ib);
+        assert!(
+            (va - vb).abs() <= 1e-3 * vb.abs().max(1e-3),
+            "{ia}: {va} against {vb}"
+        );
+    }
+}
+
+#[test]
+fn a_geometry_only_ship_assesses_end_to_end() {
+    // ships/wigley100.toml has no `[gz]`, no CB, no displacement and no GM: all from the hull.
+    // GM = KM - KG with KM from `hydrostatics` at the file's draught 6 m (to the CSV's 4
+    // decimals); survivability 100 % in calm water (H = 0: real ship and IMO ship keep their
+    // own basins, docs/method.md 5, the total is the ratio, so only covered_pct is fixed): the
+    // run must write every row.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("wigley100.toml");
+    let o = run(
+        &[
+            "assess",
+            ship.to_str().unwrap(),
+            "--grid",
+            "16",
+            "--duration",
+            "40",
+            "--heights",
+            "0,1",
+            "--no-search",
+            "--quiet",
+            "--out",
+            "a",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.path().join("a/survivability.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("a/summary.json")).unwrap()).unwrap();
+    let text = summary.to_string();
+    assert!(
+        text.contains("\"geometry\""),
+        "the summary records the geometry"
+    );
+    let h = json(&run(
+        &[
+            "hydrostatics",
+            ship.to_str().unwrap(),
+            "--drafts",
+            "6",
+            "--json",
+            "--out",
+            "h",
+        ],
+        dir.path(),
+    ));
+    let km = h[0]["km_m"].as_f64().unwrap();
+    let c = json(&run(
+        &["criteria", ship.to_str().unwrap(), "--json"],
+        dir.path(),
+    ));
+    let gm = c["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["id"] == "gm")
+        .and_then(|r| r["actual"].as_f64())
+        .unwrap();
+    assert!(
+        (gm - (km - 5.2)).abs() < 1e-9,
+        "GM {gm} against KM {km} - KG 5.2"
+    );
+    // kg-limit draws a curve over the computed cross curves' displacements.
+    let o = run(
+        &["kg-limit", ship.to_str().unwrap(), "--out", "k", "--quiet"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let curve = std::fs::read_to_string(dir.path().join("k/kg_limit.csv")).unwrap();
+    assert!(curve.lines().count() >= 9, "{curve}");
+}
+
+#[test]
+fn gz_on_a_wave_needs_geometry_and_reports_gm_in_waves() {
+    // A wave as long as the Wigley hull, 5 m high: with the crest amidships the waterplane is
+    // narrowed at the ends and widened nowhere (wall-sided above T only), GM falls; in the
+    // trough (crest at the ends) it rises. So GM_min < GM_calm < GM_max, and h =
+    // (max - min) / (2 GM) is what the JSON says.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("wigley100.toml");
+    let v = json(&run(
+        &[
+            "gz",
+            ship.to_str().unwrap(),
+            "--wave-length",
+            "100",
+            "--wave-height",
+            "5",
+            "--heels",
+            "0:40:10",
+            "--json",
+        ],
+        dir.path(),
+    ));
+    let w = &v["wave"];
+    let (lo, hi, calm) = (
+        w["gm_min_m"].as_f64().unwrap(),
+        w["gm_max_m"].as_f64().unwrap(),
+        v["gm_m"].as_f64().unwrap(),
+    );
+    assert!(lo < calm && calm < hi, "{lo} {calm} {hi}");
+    let h = w["gm_variation_ratio"].as_f64().unwrap();
+    assert!((h - (hi - lo) / (2.0 * calm)).abs() < 1e-12);
+    assert!(w["mathieu"]["threshold_h"].as_f64().unwrap() > 0.0);
+    assert!(w["note"].as_str().unwrap().contains("not included"));
+    assert_eq!(v["rows"].as_array().unwrap().len(), 5);
+    // A table has no hull to put on a wave: a clear error, exit 1.
+    let o = run(
+        &[
+            "gz",
+            ships().join("coaster45.toml").to_str().unwrap(),
+            "--wave-length",
+            "45",
+            "--wave-height",
+            "2",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("needs the hull as `[geometry]`"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// Replace `from` by `to` in the Wigley 5 x 5 file, run `hydrostatics` into `out`: exit 1, every
+/// fragment in the message, nothing written.
+fn refused(from: &str, to: &str, fragments: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let text = wigley(100.0, 10.0, 6.25, 5);
+    assert!(text.contains(from), "{from} not in the file");
+    let file = dir.path().join("bad.toml");
+    std::fs::write(&file, text.replacen(from, to, 1)).unwrap();
+    let o = run(
+        &["hydrostatics", file.to_str().unwrap(), "--out", "out"],
+        dir.path(),
+    );
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    for f in fragments {
+        assert!(e.contains(f), "`{f}` not in: {e}");
+    }
+    assert!(!dir.path().join("out").exists(), "nothing may be written");
+}
+
+#[test]
+fn bad_tables_are_refused_naming_key_row_and_value() {
+    // Wigley 5 x 5: stations 0, 25, 50, 75, 100; waterlines 0, 1.5625, ...; row 1 (x = 25) is
+    // [0.0, 1.640625, 2.8125, 3.515625, 3.75] (B/2 (1 - 0.25) (1 - zeta^2)).
+    refused(
+        "stations_m = [0.0, 25.0, 50.0",
+        "stations_m = [0.0, 25.0, 20.0",
+        &[
+            "`geometry.stations_m`",
+            "strictly increasing",
+            "20",
+            "index 2",
+            "after 25",
+        ],
+    );
+    refused(
+        "[0.0, 1.640625, 2.8125, 3.515625, 3.75]",
+        "[0.0, 1.640625, 2.8125, 3.515625]",
+        &[
+            "`geometry.half_breadths_m[1]`",
+            "x = 25 m",
+            "one value per waterline",
+            "(5)",
+            "found 4",
+        ],
+    );
+    refused(
+        "[0.0, 1.640625, 2.8125, 3.515625, 3.75]",
+        "[0.0, 1.640625, -2.8125, 3.515625, 3.75]",
+        &[
+            "`geometry.half_breadths_m[1][2]`",
+            "-2.8125",
+            "zero or positive",
+        ],
+    );
+    // V = 4 L B T / 9 = 1736 m^3 on this table (less by the trapezoids); 5000 t cannot float.
+    refused(
+        "draft_m = 6.25\n",
+        "displacement_t = 5000.0\n",
+        &["`hull.displacement_t`", "5000", "cannot float"],
+    );
+}
