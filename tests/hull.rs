@@ -161,7 +161,7 @@ fn a_box_given_as_offsets_matches_the_box_barge_cross_curves() {
     // ships/box_barge.toml tabulates the exact box KN to 4 decimals (its header), so the two
     // files agree to the rounding: GZ within 1e-4 m at every tabulated heel, GM within 1e-4 m
     // (the file's KM 5.0000 against B^2 / (12 d) + d / 2 = 5 exactly), and every IS Code 2.2
-    // value within 1e-3 relative (areas of a PCHIP through values rounded to 5e-5 m).
+    // value within 2e-4 relative (measured: GZ 4.6e-5 m, criteria 7e-5; the rounding to 5e-5 m).
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("box_geometry.toml");
     std::fs::write(&file, box_geometry()).unwrap();
@@ -311,10 +311,10 @@ fn a_geometry_only_ship_assesses_end_to_end() {
 
 #[test]
 fn gz_on_a_wave_needs_geometry_and_reports_gm_in_waves() {
-    // A wave as long as the Wigley hull, 5 m high: with the crest amidships the waterplane is
-    // narrowed at the ends and widened nowhere (wall-sided above T only), GM falls; in the
-    // trough (crest at the ends) it rises. So GM_min < GM_calm < GM_max, and h =
-    // (max - min) / (2 GM) is what the JSON says.
+    // A wave as long as the Wigley hull, 5 m high. Where the crest is decides GM (measured:
+    // 0.569 m to 0.816 m with the crest amidships, calm 0.614 m); the calm GM lies within the
+    // range over the 24 crest positions (the mean surface is a crest position's average), and
+    // h = (max - min) / (2 GM) is what the JSON says, to rounding (1e-12).
     let dir = tempfile::tempdir().unwrap();
     let ship = ships().join("wigley100.toml");
     let v = json(&run(
