@@ -308,3 +308,121 @@ fn cross_curves(
         fit_degree,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::parse_str;
+
+    /// A box 60 x 12 x 7 m as offsets (exact: KB = d/2, BM = B^2 / (12 d)), draught 4 m.
+    fn box_file(extra_hull: &str, stations: &str, rows: &str) -> String {
+        format!(
+            "name = \"box\"\n[hull]\nlpp_m = 60.0\nbreadth_m = 12.0\ndepth_m = 7.0\ndraft_m = 4.0\nkg_m = 4.0\n{extra_hull}\n[roll]\nradius_of_gyration_m = 4.8\nlinear_damping = 4.0e6\nquadratic_damping = 2.0e7\n[geometry]\nstations_m = {stations}\nwaterlines_m = [0.0, 7.0]\nhalf_breadths_m = {rows}\n"
+        )
+    }
+
+    const TWO: &str = "[0.0, 60.0]";
+    const ROWS: &str = "[[6.0, 6.0], [6.0, 6.0]]";
+
+    #[test]
+    fn a_box_condition_is_the_closed_form() {
+        // Delta = 1025 * 60 * 12 * 4 = 2 952 000 kg; KM = 2 + 144 / 48 = 5; GM = 1; CB = 1.
+        let s = parse_str(&box_file("", TWO, ROWS), "t.toml").unwrap();
+        assert!((s.hull.displacement - 2_952_000.0).abs() < 1e-6);
+        assert!((s.hull.gm - 1.0).abs() < 1e-12, "{}", s.hull.gm);
+        assert!((s.hull.block_coefficient - 1.0).abs() < 1e-12);
+        assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+        let g = s.geometry.as_ref().unwrap();
+        assert!(!g.free_trim, "a box is symmetric fore and aft");
+        let x = s.cross_curves.as_ref().unwrap();
+        // Rows at 0.7, 1.4, ..., 6.3 m and the condition's 4.0 m: 10, increasing.
+        assert_eq!(x.displacement.len(), 10);
+        assert!(x.displacement.windows(2).all(|w| w[1] > w[0]));
+        assert!(x.displacement.contains(&s.hull.displacement));
+    }
+
+    #[test]
+    fn given_values_that_disagree_are_warnings_naming_both() {
+        let s = parse_str(
+            &box_file(
+                "gm_m = 1.2\ndisplacement_t = 3000.0\nblock_coefficient = 0.9",
+                TWO,
+                ROWS,
+            ),
+            "t.toml",
+        )
+        .unwrap();
+        let all = s.warnings.join("\n");
+        for f in [
+            "`hull.gm_m` = 1.2 m",
+            "1.0000 m",
+            "`hull.displacement_t` = 3000 t",
+            "2952.0 t",
+            "`hull.block_coefficient` = 0.9",
+            "1.0000",
+        ] {
+            assert!(all.contains(f), "`{f}` not in {all}");
+        }
+        // Within 1 %: no warning.
+        let s = parse_str(&box_file("gm_m = 1.005", TWO, ROWS), "t.toml").unwrap();
+        assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+    }
+
+    #[test]
+    fn an_asymmetric_hull_trims_freely() {
+        // Three stations, the aft one narrower: not symmetric fore and aft.
+        let s = parse_str(
+            &box_file(
+                "",
+                "[0.0, 30.0, 60.0]",
+                "[[4.0, 4.0], [6.0, 6.0], [6.0, 6.0]]",
+            ),
+            "t.toml",
+        )
+        .unwrap();
+        assert!(s.geometry.as_ref().unwrap().free_trim);
+    }
+
+    #[test]
+    fn the_condition_and_the_lever_are_checked() {
+        let e = parse_str(
+            &box_file("", TWO, ROWS).replace("draft_m = 4.0\n", ""),
+            "t.toml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("`hull.draft_m` is missing: with `[geometry]`"),
+            "{e}"
+        );
+        let e = parse_str(
+            &format!(
+                "{}[gz]\npolynomial = [1.0, -0.5]\n",
+                box_file("", TWO, ROWS)
+            ),
+            "t.toml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("`gz` and `[geometry]` both give the righting lever"),
+            "{e}"
+        );
+        let e = parse_str(
+            &box_file("", TWO, ROWS).replace("kg_m = 4.0", "kg_m = 5.5"),
+            "t.toml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("`hull.kg_m` = 5.5 gives GM") && e.contains("5.0000 - 5.5"),
+            "{e}"
+        );
+        let e = parse_str(
+            &box_file("", TWO, ROWS).replace("draft_m = 4.0", "draft_m = 7.5"),
+            "t.toml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.starts_with("t.toml: `hull.draft_m` = 7.5 m"), "{e}");
+    }
+}
