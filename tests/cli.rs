@@ -2407,8 +2407,9 @@ fn assess_then_check_at_tolerance_zero_passes_on_every_ship() {
             }
         }
     }
-    // 4 regular-wave ships (box_barge with 3 conditions) and the irregular one, on 2 grids.
-    assert_eq!(checked, 2 * (3 + 4), "{checked}");
+    // 5 regular-wave ships (box_barge with 3 conditions; wigley100 from its hull) and the
+    // irregular one, on 2 grids.
+    assert_eq!(checked, 2 * (3 + 5), "{checked}");
     assert!(with_search_rows >= 2 * 6, "{with_search_rows}");
 }
 
