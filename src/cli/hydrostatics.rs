@@ -194,9 +194,7 @@ fn columns(rows: &[Row]) -> Vec<(&'static str, &'static str, Vec<f64>)> {
 fn to_csv(rows: &[Row]) -> String {
     let mut s = format!("{CSV_HEADER}\n");
     for r in rows {
-        let _ = writeln!(
-            s,
-            "{},{:.3},{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{:.3},{:.4},{:.4},{:.4}",
+        let fields = [
             r.draft_m,
             r.displacement_t,
             r.volume_m3,
@@ -208,8 +206,11 @@ fn to_csv(rows: &[Row]) -> String {
             r.waterplane_area_m2,
             r.tpc_t_cm,
             r.mct_t_m_cm,
-            r.block_coefficient
-        );
+            r.block_coefficient,
+        ];
+        let line: Vec<String> = fields.iter().map(|&v| crate::numbers::csv(v)).collect();
+        s.push_str(&line.join(","));
+        s.push('\n');
     }
     s
 }

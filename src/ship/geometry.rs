@@ -197,21 +197,7 @@ pub(super) fn condition(
             ));
         }
     }
-    let fsm = c
-        .opt_non_negative("hull.free_surface_moment_t_m", h.free_surface_moment_t_m)?
-        .unwrap_or(0.0);
-    let fs = fsm * 1000.0 / displacement;
-    let gm = up.km_m - kg - fs;
-    if gm <= 0.0 || gm.is_nan() {
-        return Err(c.err(
-            "hull.kg_m",
-            format_args!(
-                "= {kg} gives GM = KM - KG - FSM / displacement = {:.4} - {kg} - {fs:.4} = {gm:.4} m at {:.1} t (`[geometry]`); GM must be positive",
-                up.km_m,
-                displacement / 1000.0
-            ),
-        ));
-    }
+    let (gm, fs) = super::hull::condition_gm(c, h, kg, up.km_m, displacement, " (`[geometry]`)")?;
     if let Some(v) = h.gm_m {
         let v = c.positive("hull.gm_m", v)?;
         if (v - gm).abs() > DISAGREE * gm {

@@ -209,21 +209,7 @@ pub(super) fn hull(
             ),
         ));
     }
-    let fsm = c
-        .opt_non_negative("hull.free_surface_moment_t_m", h.free_surface_moment_t_m)?
-        .unwrap_or(0.0);
-    let fs = fsm * 1000.0 / displacement;
-    let gm = hydro.km - kg - fs;
-    if gm <= 0.0 || gm.is_nan() {
-        return Err(c.err(
-            "hull.kg_m",
-            format_args!(
-                "= {kg} gives GM = KM - KG - FSM / displacement = {:.4} - {kg} - {fs:.4} = {gm:.4} m at {:.1} t; GM must be positive",
-                hydro.km,
-                displacement / 1000.0
-            ),
-        ));
-    }
+    let (gm, fs) = condition_gm(c, h, kg, hydro.km, displacement, "")?;
     let draft = hydro.draft;
     let cb = match h.block_coefficient {
         Some(v) => c.in_open_closed("hull.block_coefficient", v, 0.0, 1.0)?,
@@ -248,6 +234,35 @@ pub(super) fn hull(
     )?;
     hull.free_surface_correction = fs;
     Ok((hull, Some(hydro)))
+}
+
+/// GM = KM - KG - FSM / displacement of a loading condition whose KM (m) comes from the cross
+/// curves or the hull (`source`, written after the displacement in the message, e.g.
+/// " (`[geometry]`)"), at `displacement` (kg), with the free-surface correction FSM /
+/// displacement (m): an error naming `hull.kg_m` unless GM is positive.
+pub(super) fn condition_gm(
+    c: &Check,
+    h: &HullFile,
+    kg: f64,
+    km: f64,
+    displacement: f64,
+    source: &str,
+) -> Result<(f64, f64)> {
+    let fsm = c
+        .opt_non_negative("hull.free_surface_moment_t_m", h.free_surface_moment_t_m)?
+        .unwrap_or(0.0);
+    let fs = fsm * 1000.0 / displacement;
+    let gm = km - kg - fs;
+    if gm <= 0.0 || gm.is_nan() {
+        return Err(c.err(
+            "hull.kg_m",
+            format_args!(
+                "= {kg} gives GM = KM - KG - FSM / displacement = {km:.4} - {kg} - {fs:.4} = {gm:.4} m at {:.1} t{source}; GM must be positive",
+                displacement / 1000.0
+            ),
+        ));
+    }
+    Ok((gm, fs))
 }
 
 /// The rest of the hull, once the condition's draught, CB and GM are known.
