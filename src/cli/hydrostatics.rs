@@ -65,6 +65,26 @@ pub struct Row {
     pub block_coefficient: f64,
 }
 
+impl Row {
+    /// The values in the order of [`CSV_HEADER`] and of the text table's columns.
+    fn values(&self) -> [f64; 12] {
+        [
+            self.draft_m,
+            self.displacement_t,
+            self.volume_m3,
+            self.kb_m,
+            self.bm_m,
+            self.km_m,
+            self.lcb_m,
+            self.lcf_m,
+            self.waterplane_area_m2,
+            self.tpc_t_cm,
+            self.mct_t_m_cm,
+            self.block_coefficient,
+        ]
+    }
+}
+
 /// The CSV header (units in the names).
 pub const CSV_HEADER: &str = "draft_m,displacement_t,volume_m3,kb_m,bm_m,km_m,lcb_m,lcf_m,waterplane_area_m2,tpc_t_cm,mct_t_m_cm,block_coefficient";
 
@@ -194,21 +214,7 @@ fn columns(rows: &[Row]) -> Vec<(&'static str, &'static str, Vec<f64>)> {
 fn to_csv(rows: &[Row]) -> String {
     let mut s = format!("{CSV_HEADER}\n");
     for r in rows {
-        let fields = [
-            r.draft_m,
-            r.displacement_t,
-            r.volume_m3,
-            r.kb_m,
-            r.bm_m,
-            r.km_m,
-            r.lcb_m,
-            r.lcf_m,
-            r.waterplane_area_m2,
-            r.tpc_t_cm,
-            r.mct_t_m_cm,
-            r.block_coefficient,
-        ];
-        let line: Vec<String> = fields.iter().map(|&v| crate::numbers::csv(v)).collect();
+        let line: Vec<String> = r.values().iter().map(|&v| crate::numbers::csv(v)).collect();
         s.push_str(&line.join(","));
         s.push('\n');
     }
@@ -230,21 +236,11 @@ fn to_table(ship_name: &str, origin: &str, rows: &[Row]) -> String {
         "m", "t", "m^3", "m", "m", "m", "m", "m", "m^2", "t/cm", "t m/cm", "-"
     );
     for r in rows {
+        let v = r.values();
         let _ = writeln!(
             s,
             "{:>8.3} {:>11.1} {:>11.1} {:>7.3} {:>7.3} {:>7.3} {:>8.3} {:>8.3} {:>9.1} {:>7.3} {:>9.2} {:>6.4}",
-            r.draft_m,
-            r.displacement_t,
-            r.volume_m3,
-            r.kb_m,
-            r.bm_m,
-            r.km_m,
-            r.lcb_m,
-            r.lcf_m,
-            r.waterplane_area_m2,
-            r.tpc_t_cm,
-            r.mct_t_m_cm,
-            r.block_coefficient
+            v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10], v[11]
         );
     }
     s
