@@ -670,3 +670,40 @@ fn polar_screen_tolerance_from_the_ship_file_or_the_flag_and_the_sea_mean_period
             .contains("zero-crossing")
     );
 }
+
+#[test]
+fn polar_computes_directly_where_the_heading_moment_exceeds_the_beam_moment() {
+    // The 45 m coaster in a 1.716 s wave (lambda 4.6 m, about half its 9 m beam): the beam
+    // section factor is near its first zero, so M0 at 56 deg is 9.6 times the beam moment.
+    // Rescaling the beam limit by 1/|f| assumes |f| <= 1; here it would turn a beam "no limit"
+    // into "no limit" at the heading with the larger moment, so that row is computed directly.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster45.toml");
+    let o = run(
+        &[
+            "polar",
+            ship.to_str().unwrap(),
+            "--set",
+            "waves.period_s=1.716",
+            "--headings",
+            "56,90",
+            "--speeds-kn",
+            "0",
+            "--grid",
+            "8",
+            "--duration",
+            "20",
+            "--quiet",
+            "--out",
+            "p",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = polar_csv(&dir.path().join("p/polar.csv"));
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let f: f64 = rows[0][col("short_wave_ratio")].parse().unwrap();
+    assert!(f > 10.0, "short-wave ratio at 56 deg: {f}");
+    assert_eq!(rows[0][col("method")], "direct", "{:?}", rows[0]);
+    assert_eq!(rows[1][col("method")], "beam-rescaling", "{:?}", rows[1]);
+}

@@ -539,10 +539,9 @@ fn rk4_damping_stability(eq: &Equation, dt: f64, rate_max: f64) -> Result<()> {
              {:e} N m s^2/rad^2 (`roll.quadratic_damping` or the Ikeda estimate) at the roll rates \
              of the basin, up to {rate:.4} rad/s: there (B1 + 2 B2 |rate|)/I = {beta_q:.4} 1/s \
              amplifies the motion by {growth:.4} per step, and cells that should stay safe would \
-             count as capsized; give `basin.time_step_s` (or `--time-step`) of at most {} s, or a \
-             smaller damping",
+             count as capsized; {}, or a smaller damping",
             eq.b2,
-            crate::numbers::csv(floor_3_digits(stable))
+            step_advice(stable)
         ));
     }
     // With a cubic term the linearisation at rate |v| is B1 + 2 B2 |v| + 3 B3 v^2.
@@ -555,11 +554,11 @@ fn rk4_damping_stability(eq: &Equation, dt: f64, rate_max: f64) -> Result<()> {
              s^2/rad^2, B3 = {:e} N m s^3/rad^3 (`roll.quadratic_damping`, `roll.cubic_damping` \
              or the Ikeda estimate) at the roll rates of the basin, up to {rate:.4} rad/s: there \
              (B1 + 2 B2 |rate| + 3 B3 rate^2)/I = {beta_c:.4} 1/s amplifies the motion by \
-             {growth:.4} per step, and cells that should stay safe would count as capsized; give \
-             `basin.time_step_s` (or `--time-step`) of at most {} s, or a smaller damping",
+             {growth:.4} per step, and cells that should stay safe would count as capsized; {}, \
+             or a smaller damping",
             eq.b2,
             eq.b3,
-            crate::numbers::csv(floor_3_digits(stable))
+            step_advice(stable)
         ));
     }
     Ok(())
@@ -582,6 +581,20 @@ pub fn damping_is_rk4_stable(inertia: f64, omega_n: f64, b: [f64; 3], dt: f64, r
 fn floor_3_digits(x: f64) -> f64 {
     let scale = 10f64.powf(x.log10().floor() - 2.0);
     (x / scale).floor() * scale
+}
+
+/// The largest stable step `stable` (s) as the time-step advice of an error: "at most X s", or,
+/// where the bisection found none above zero (or none finite), that no usable step exists.
+fn step_advice(stable: f64) -> String {
+    if stable > 0.0 && stable.is_finite() {
+        format!(
+            "give `basin.time_step_s` (or `--time-step`) of at most {} s",
+            crate::numbers::csv(floor_3_digits(stable))
+        )
+    } else {
+        "no usable time step exists (the damping is too large for any step RK4 can take)"
+            .to_string()
+    }
 }
 
 /// The states (phi, rate) after each RK4 step from (phi0, rate0), with no capsize test: the

@@ -66,7 +66,8 @@ pub struct Row {
     /// GZ, m: from the hull at this heel (`[geometry]`, also on the wave), or the table's
     /// interpolant as the criteria read it, or the given polynomial.
     pub gz_m: f64,
-    /// GZ of the odd polynomial the roll equation uses (calm water), m.
+    /// GZ of the odd polynomial the roll equation uses (calm water), m; NaN (`null` in JSON, empty
+    /// in the table) beyond its vanishing angle phi_v, where the equation no longer uses it.
     pub gz_fit_m: f64,
 }
 
@@ -151,7 +152,17 @@ pub fn run(args: GzArgs) -> Result<()> {
             }
             None
         }
-        (Some(l), Some(h)) => Some((l, h)),
+        (Some(l), Some(h)) => {
+            // A regular deep-water wave exists only up to H = lambda/7 (it breaks first).
+            let breaking = l * crate::roll::BREAKING_STEEPNESS;
+            if l.is_finite() && h.is_finite() && h > breaking {
+                return Err(input_err!(
+                    "`--wave-height` = {h} m is above the breaking height lambda/7 = {} m of `--wave-length` = {l} m: such a regular wave does not exist",
+                    crate::numbers::short(breaking, 3)
+                ));
+            }
+            Some((l, h))
+        }
         (Some(_), None) => return Err(input_err!("`--wave-length` needs `--wave-height`")),
         (None, Some(_)) => return Err(input_err!("`--wave-height` needs `--wave-length`")),
     };
@@ -159,6 +170,11 @@ pub fn run(args: GzArgs) -> Result<()> {
         Some(s) => {
             let h = crate::cli::parse_values("--heels", s)?;
             crate::cli::no_repeats("--heels", &h)?;
+            if let Some(x) = h.iter().find(|x| !(0.0..=180.0).contains(*x)) {
+                return Err(input_err!(
+                    "`--heels` must lie in [0, 180] deg (GZ is odd in the heel: negative heels mirror positive ones); found {x}"
+                ));
+            }
             h.iter().map(|d| d.to_radians()).collect()
         }
         None => default_heels(&ship),
@@ -201,12 +217,24 @@ pub fn run(args: GzArgs) -> Result<()> {
         .map(|(&phi, &g)| Row {
             heel_deg: phi.to_degrees(),
             gz_m: g,
-            gz_fit_m: fit.polynomial.eval(phi),
+            // The roll equation uses the polynomial up to phi_v only (a cell capsizes there):
+            // beyond it the polynomial is no GZ curve and is not written.
+            gz_fit_m: if phi <= fit.phi_v {
+                fit.polynomial.eval(phi)
+            } else {
+                f64::NAN
+            },
         })
         .collect();
     let mut csv = String::from("heel_deg,gz_m,gz_fit_m\n");
     for r in &rows {
-        let _ = writeln!(csv, "{},{:.6},{:.6}", r.heel_deg, r.gz_m, r.gz_fit_m);
+        let _ = writeln!(
+            csv,
+            "{},{},{}",
+            crate::numbers::csv(r.heel_deg),
+            crate::numbers::csv(r.gz_m),
+            crate::numbers::csv(r.gz_fit_m)
+        );
     }
     let out = args
         .out

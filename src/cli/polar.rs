@@ -187,6 +187,11 @@ pub fn run(args: PolarArgs) -> Result<()> {
                 tolerance: screen_tolerance,
             })
             .with_short_wave_ratio(e.short_wave_at(k, mu) / e.short_wave_at(k, PI / 2.0));
+            // The beam-sea rescaling needs a beam moment at least as large as this heading's:
+            // |M0(mu)/M0(90 deg)| <= 1. Past the first zero of the beam section factor the
+            // ratio can exceed 1 (or be undefined), and a beam limit that is not reached would
+            // then read as "no limit" at a heading with the larger moment: computed directly.
+            let rescalable = s.moment_factor().abs() <= 1.0;
             let method = if s.overtaking {
                 Method::Overtaking
             } else if if irregular {
@@ -197,7 +202,11 @@ pub fn run(args: PolarArgs) -> Result<()> {
                 s.moment_factor().abs() <= polar::NO_EXCITATION
             } {
                 Method::NoExcitation
-            } else if u == 0.0 && !irregular && polar::rescaling_applies(s.moment_factor(), wind) {
+            } else if u == 0.0
+                && !irregular
+                && rescalable
+                && polar::rescaling_applies(s.moment_factor(), wind)
+            {
                 Method::BeamRescaling
             } else {
                 Method::Direct
