@@ -81,6 +81,7 @@ mod tests {
             omega: 0.85,
             heel_moment: 0.0,
             flooding_angle: None,
+            wave_gz: None,
         }
     }
 

@@ -142,6 +142,7 @@ pub fn canonical_case(m0: f64) -> (Equation, Grid, Integration) {
             omega: 0.5254,
             heel_moment: 0.0,
             flooding_angle: None,
+            wave_gz: None,
         },
         Grid {
             n_phi: 200,

@@ -19,6 +19,7 @@ fn cubic_undamped() -> Equation {
         omega: 0.0,
         heel_moment: 0.0,
         flooding_angle: None,
+        wave_gz: None,
     }
 }
 
@@ -540,6 +541,7 @@ fn arb_case() -> impl Strategy<Value = (Equation, Grid, Integration)> {
                     omega,
                     heel_moment: 0.0,
                     flooding_angle: None,
+                    wave_gz: None,
                 };
                 let tn = 2.0 * std::f64::consts::PI * (i / w).sqrt();
                 let tf = 2.0 * std::f64::consts::PI / omega;
@@ -621,6 +623,7 @@ fn nondim(b1: f64, b2: f64, gz: Vec<f64>, phi_v: f64, f: f64, omega: f64) -> Equ
         omega,
         heel_moment: 0.0,
         flooding_angle: None,
+        wave_gz: None,
     }
 }
 
@@ -751,6 +754,7 @@ fn windy(b1: f64) -> Equation {
         b1,
         heel_moment: 0.2,
         flooding_angle: None,
+        wave_gz: None,
         ..cubic_undamped()
     }
 }
@@ -823,6 +827,7 @@ fn steady_heel_moment_sets_the_equilibrium_and_the_windward_capsize_angle() {
         &Equation {
             heel_moment: 0.0,
             flooding_angle: None,
+            wave_gz: None,
             ..heavy.clone()
         },
         &grid,
@@ -869,6 +874,7 @@ fn subharmonic_and_coexisting_responses_are_certified_each() {
     let heeled = |f: f64, omega: f64| Equation {
         heel_moment: 0.05,
         flooding_angle: None,
+        wave_gz: None,
         ..nondim(0.1, 0.0, vec![1.0, -1.0], 1.0, f, omega)
     };
     let periods = |eq: &Equation| -> Vec<usize> {
@@ -911,6 +917,7 @@ fn a_flooding_angle_ends_the_safe_range_on_both_sides() {
     for (what, eq, grid, flooding) in cases {
         let flooded = Equation {
             flooding_angle: Some(flooding),
+            wave_gz: None,
             ..eq.clone()
         };
         let basin = with(&flooded, &grid, &integ, Kernel::Auto, true);

@@ -50,6 +50,65 @@ pub struct Equation {
         skip_serializing_if = "Option::is_none"
     )]
     pub flooding_angle: Option<f64>,
+    /// The change of the righting lever while a regular wave passes along the hull at the
+    /// encounter frequency `omega` (parametric excitation; docs/method.md, "Restoring in
+    /// waves"). `None`: the calm-water lever at every instant (written only when set, so the JSON
+    /// and cache keys of calm-restoring equations are unchanged).
+    #[serde(rename = "wave_restoring", skip_serializing_if = "Option::is_none")]
+    pub wave_gz: Option<WaveRestoring>,
+}
+
+/// The wave-induced change of the righting lever over one encounter period:
+/// GZ(phi, t) = GZ(phi) + dGZ(phi, theta), theta = omega t (the [`Equation`]'s encounter
+/// frequency), dGZ(phi, theta) = sum_k d_k(theta) phi^(2k+1), the wave crest amidships at
+/// theta = 0 and in every whole period after. The same change applies to the real ship and to
+/// the IMO minimum ship: both are the same hull in the same wave, and at a given displacement a
+/// wave changes KN, not KG sin(phi).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WaveRestoring {
+    /// dGZ odd-polynomial coefficients (m; powers phi, phi^3, ... of phi in rad) at M >= 1
+    /// evenly spaced phases theta_j = 2 pi j / M, j = 0 .. M - 1; between them the
+    /// trigonometric interpolant of degree < M / 2 + 1 ([`WaveRestoring::at`]), exact for a
+    /// lever that varies as a + b cos(theta) once M >= 3.
+    #[serde(rename = "delta_gz_coefficients_m")]
+    pub samples: Vec<Vec<f64>>,
+}
+
+impl WaveRestoring {
+    /// The dGZ coefficients at phase `theta` (rad): the trigonometric interpolant of the
+    /// samples (for even M the Nyquist term is the cosine alone, so the interpolant is real and
+    /// passes through every sample). The result has as many coefficients as the longest sample.
+    pub fn at(&self, theta: f64) -> Vec<f64> {
+        let m = self.samples.len();
+        let nc = self.samples.iter().map(Vec::len).max().unwrap_or(0);
+        let mut out = vec![0.0; nc];
+        if m == 0 {
+            return out;
+        }
+        let coef = |j: usize, k: usize| self.samples[j].get(k).copied().unwrap_or(0.0);
+        let mf = m as f64;
+        // Interpolation weights w_j(theta) = (1/M) [1 + 2 sum_{n=1}^{<M/2} cos(n (theta -
+        // theta_j)) + (even M) cos(M/2 (theta - theta_j))], the Dirichlet kernel.
+        for j in 0..m {
+            let d = theta - 2.0 * std::f64::consts::PI * j as f64 / mf;
+            let mut w = 1.0;
+            let half = m / 2;
+            for n in 1..=half {
+                let c = (n as f64 * d).cos();
+                w += if 2 * n == m { c } else { 2.0 * c };
+            }
+            w /= mf;
+            for (k, o) in out.iter_mut().enumerate() {
+                *o += w * coef(j, k);
+            }
+        }
+        out
+    }
+
+    /// dGZ at heel `phi` (rad) and phase `theta` (rad), m.
+    pub fn delta_gz(&self, phi: f64, theta: f64) -> f64 {
+        OddPolynomial::new(self.at(theta)).eval(phi)
+    }
 }
 
 /// Whether the cubic damping is absent (serde's skip test).

@@ -401,6 +401,7 @@ impl RollModel {
             omega: self.excitation.encounter_frequency,
             heel_moment: self.wind.as_ref().map_or(0.0, |w| w.moment),
             flooding_angle: self.flooding_capsize_angle(which),
+            wave_gz: None,
         }
     }
 
