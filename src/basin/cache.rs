@@ -26,12 +26,12 @@ pub struct BasinCache {
 }
 
 /// The key of a basin: its equation as an ODE (the forcing frequency does not matter without
-/// forcing), the grid and the integration settings, serialised exactly (shortest round-trip
+/// forcing or a lever that changes with the wave), the grid and the integration settings, serialised exactly (shortest round-trip
 /// floats), so equal keys mean bit-identical basins. Public so that a study split over several
 /// processes can count its distinct basins exactly as one process's cache would.
 pub fn cache_key(eq: &Equation, grid: &Grid, integ: &Integration) -> String {
     let mut eq = eq.clone();
-    if eq.m0 == 0.0 {
+    if eq.m0 == 0.0 && eq.wave_gz.is_none() {
         eq.omega = 0.0;
     }
     serde_json::to_string(&(eq, grid, integ)).expect("plain numbers serialise")

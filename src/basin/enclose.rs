@@ -10,7 +10,7 @@
 //! is Lohner's wrapping control).
 
 use super::affine::{Aff, State};
-use super::step::Prepared;
+use super::step::{Prepared, stage_coefficients};
 
 /// The roll acceleration of [`super::step`]'s `accel` on sets, operation for operation:
 /// f - (b1 + b2 |v|) v - x g(x^2), or with `cubic` f - (b1 + (b2 + b3 |v|) |v|) v - x g(x^2).
@@ -45,16 +45,17 @@ pub fn step(k: &Prepared, s: State, step: usize) -> Option<State> {
     let within = |x: &Aff| x.mag() <= k.phi_v;
     let (x, v) = (s.x, s.v);
     let (ht, ft, c) = ([hf.b1, hf.b2, hf.b3], [ff.b1, ff.b2, ff.b3], k.cubic);
-    let a1 = accel(&hf.coef, ht, c, x, v, f0);
+    let [c0, c1, cf, c2] = stage_coefficients(k, step);
+    let a1 = accel(c0, ht, c, x, v, f0);
     let x2 = x.add(v.scale(k.h2));
     let v2 = v.add(a1);
-    let a2 = accel(&hf.coef, ht, c, x2, v2, f1);
+    let a2 = accel(c1, ht, c, x2, v2, f1);
     let x3 = x.add(v2.scale(k.h2));
     let v3 = v.add(a2);
-    let a3 = accel(&ff.coef, ft, c, x3, v3, f1 + f1);
+    let a3 = accel(cf, ft, c, x3, v3, f1 + f1);
     let x4 = x.add(v3.scale(k.h));
     let v4 = v.add(a3);
-    let a4 = accel(&hf.coef, ht, c, x4, v4, f2);
+    let a4 = accel(c2, ht, c, x4, v4, f2);
     let xn = x.add(v.add(v4).add(v2.add(v3).scale(2.0)).scale(k.h6));
     let vn = v.add(a1.add(a4).add(a3.add(a2.scale(2.0))).scale(k.third));
     (within(&x2) && within(&x3) && within(&x4) && within(&xn) && vn.mag().is_finite())

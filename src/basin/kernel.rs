@@ -107,8 +107,12 @@ pub(crate) fn scalar_chunk(
 
 /// `ROUND` (or fewer) steps of L lanes in lockstep from step `s0` to `s1`. `alive` is 1.0 / 0.0;
 /// `cnt` counts the steps each lane survived. Dead lanes are frozen, so they never overflow.
+///
+/// `WAVE` true reads the restoring coefficients of each stage from the basin's
+/// [`RestoringTable`](super::step::RestoringTable) (a lever that changes with the passing
+/// wave, `NC` its width) instead of the constant `half` and `full`.
 #[inline(always)]
-fn lanes_round<const L: usize, const NC: usize, const CUBIC: bool>(
+fn lanes_round<const L: usize, const NC: usize, const CUBIC: bool, const WAVE: bool>(
     k: &Prepared,
     half: &[f64; NC],
     full: &[f64; NC],
@@ -133,25 +137,37 @@ fn lanes_round<const L: usize, const NC: usize, const CUBIC: bool>(
     for s in 0..s1 - s0 {
         let (f0, f1, f2) = (forcing[2 * s], forcing[2 * s + 1], forcing[2 * s + 2]);
         let f1f = f1 + f1;
+        let [c0, c1, cf, c2]: [&[f64; NC]; 4] = if WAVE {
+            let t = k
+                .restoring
+                .as_ref()
+                .expect("WAVE kernels run with a restoring table");
+            t.stage(s0 + s).map(|c| {
+                c.try_into()
+                    .expect("stage coefficients of the table's width")
+            })
+        } else {
+            [half, half, full, half]
+        };
         for l in 0..L {
-            a1[l] = accel::<CUBIC>(half, ht, x[l], v[l], f0);
+            a1[l] = accel::<CUBIC>(c0, ht, x[l], v[l], f0);
             xs[l] = x[l] + h2 * v[l];
             vs[l] = v[l] + a1[l];
         }
         for l in 0..L {
             v2[l] = vs[l];
-            a2[l] = accel::<CUBIC>(half, ht, xs[l], vs[l], f1);
+            a2[l] = accel::<CUBIC>(c1, ht, xs[l], vs[l], f1);
             xs[l] = x[l] + h2 * v2[l];
             vs[l] = v[l] + a2[l];
         }
         for l in 0..L {
             v3[l] = vs[l];
-            a3[l] = accel::<CUBIC>(full, ft, xs[l], vs[l], f1f);
+            a3[l] = accel::<CUBIC>(cf, ft, xs[l], vs[l], f1f);
             xs[l] = x[l] + h * v3[l];
             vs[l] = v[l] + a3[l];
         }
         for l in 0..L {
-            let a4 = accel::<CUBIC>(half, ht, xs[l], vs[l], f2);
+            let a4 = accel::<CUBIC>(c2, ht, xs[l], vs[l], f2);
             let xn = x[l] + h6 * ((v[l] + vs[l]) + 2.0 * (v2[l] + v3[l]));
             let vn = v[l] + third * ((a1[l] + a4) + (a3[l] + 2.0 * a2[l]));
             let live = alive[l] != 0.0;
@@ -169,15 +185,16 @@ fn lanes_round<const L: usize, const NC: usize, const CUBIC: bool>(
 /// integrated in tiles of L lanes, and every [`ROUND`](super::forcing::ROUND) steps the capsized
 /// (and calm-safe) cells are retired and the survivors compacted, so the tiles stay full.
 #[inline(always)]
-fn lanes_chunk<const L: usize, const NC: usize, const CUBIC: bool>(
+fn lanes_chunk<const L: usize, const NC: usize, const CUBIC: bool, const WAVE: bool>(
     k: &Prepared,
     cells: &super::CellCentres,
     start: usize,
     out: &mut [u64],
     watch: &Watch,
 ) -> u64 {
-    let half: [f64; NC] = std::array::from_fn(|i| k.half.coef[i]);
-    let full: [f64; NC] = std::array::from_fn(|i| k.full.coef[i]);
+    // With a restoring table (WAVE) NC is the table's width and these go unused.
+    let half: [f64; NC] = std::array::from_fn(|i| k.half.coef.get(i).copied().unwrap_or(0.0));
+    let full: [f64; NC] = std::array::from_fn(|i| k.full.coef.get(i).copied().unwrap_or(0.0));
     let m = out.len();
     let cap = m.div_ceil(L) * L;
     let mut ids: Vec<usize> = (0..m).collect();
@@ -203,7 +220,7 @@ fn lanes_chunk<const L: usize, const NC: usize, const CUBIC: bool>(
                 alive[l] = if l < lanes { 1.0 } else { 0.0 };
                 cnt[l] = 0.0;
             }
-            lanes_round::<L, NC, CUBIC>(k, &half, &full, x, v, &mut alive, cnt, s, s1);
+            lanes_round::<L, NC, CUBIC, WAVE>(k, &half, &full, x, v, &mut alive, cnt, s, s1);
         }
         let full = (s1 - s) as f64;
         let mut w = 0;
@@ -278,39 +295,39 @@ const LBASE: usize = 8;
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
-fn chunk_avx512<const NC: usize, const CUBIC: bool>(
+fn chunk_avx512<const NC: usize, const CUBIC: bool, const WAVE: bool>(
     k: &Prepared,
     cells: &super::CellCentres,
     start: usize,
     out: &mut [u64],
     watch: &Watch,
 ) -> u64 {
-    lanes_chunk::<L512, NC, CUBIC>(k, cells, start, out, watch)
+    lanes_chunk::<L512, NC, CUBIC, WAVE>(k, cells, start, out, watch)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn chunk_avx2<const NC: usize, const CUBIC: bool>(
+fn chunk_avx2<const NC: usize, const CUBIC: bool, const WAVE: bool>(
     k: &Prepared,
     cells: &super::CellCentres,
     start: usize,
     out: &mut [u64],
     watch: &Watch,
 ) -> u64 {
-    lanes_chunk::<L256, NC, CUBIC>(k, cells, start, out, watch)
+    lanes_chunk::<L256, NC, CUBIC, WAVE>(k, cells, start, out, watch)
 }
 
-fn chunk_baseline<const NC: usize, const CUBIC: bool>(
+fn chunk_baseline<const NC: usize, const CUBIC: bool, const WAVE: bool>(
     k: &Prepared,
     cells: &super::CellCentres,
     start: usize,
     out: &mut [u64],
     watch: &Watch,
 ) -> u64 {
-    lanes_chunk::<LBASE, NC, CUBIC>(k, cells, start, out, watch)
+    lanes_chunk::<LBASE, NC, CUBIC, WAVE>(k, cells, start, out, watch)
 }
 
-fn chunk_isa<const NC: usize, const CUBIC: bool>(
+fn chunk_isa<const NC: usize, const CUBIC: bool, const WAVE: bool>(
     isa: Isa,
     k: &Prepared,
     cells: &super::CellCentres,
@@ -321,11 +338,11 @@ fn chunk_isa<const NC: usize, const CUBIC: bool>(
     match isa {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `isa` is only Avx512 when `Isa::available` confirmed the CPU features.
-        Isa::Avx512 => unsafe { chunk_avx512::<NC, CUBIC>(k, cells, start, out, watch) },
+        Isa::Avx512 => unsafe { chunk_avx512::<NC, CUBIC, WAVE>(k, cells, start, out, watch) },
         #[cfg(target_arch = "x86_64")]
         // SAFETY: as above, for AVX2.
-        Isa::Avx2 => unsafe { chunk_avx2::<NC, CUBIC>(k, cells, start, out, watch) },
-        _ => chunk_baseline::<NC, CUBIC>(k, cells, start, out, watch),
+        Isa::Avx2 => unsafe { chunk_avx2::<NC, CUBIC, WAVE>(k, cells, start, out, watch) },
+        _ => chunk_baseline::<NC, CUBIC, WAVE>(k, cells, start, out, watch),
     }
 }
 
@@ -340,15 +357,16 @@ pub(crate) fn lanes(
     watch: &Watch,
 ) -> u64 {
     debug_assert!(isa.available());
-    if k.cubic {
-        lanes_with::<true>(isa, k, cells, start, out, watch)
-    } else {
-        lanes_with::<false>(isa, k, cells, start, out, watch)
+    match (k.cubic, k.restoring.is_some()) {
+        (true, true) => lanes_with::<true, true>(isa, k, cells, start, out, watch),
+        (true, false) => lanes_with::<true, false>(isa, k, cells, start, out, watch),
+        (false, true) => lanes_with::<false, true>(isa, k, cells, start, out, watch),
+        (false, false) => lanes_with::<false, false>(isa, k, cells, start, out, watch),
     }
 }
 
-/// [`lanes`] with the damping form fixed at compile time.
-fn lanes_with<const CUBIC: bool>(
+/// [`lanes`] with the damping form and the restoring source fixed at compile time.
+fn lanes_with<const CUBIC: bool, const WAVE: bool>(
     isa: Isa,
     k: &Prepared,
     cells: &super::CellCentres,
@@ -356,15 +374,19 @@ fn lanes_with<const CUBIC: bool>(
     out: &mut [u64],
     watch: &Watch,
 ) -> u64 {
-    match k.coef.len() {
-        1 => chunk_isa::<1, CUBIC>(isa, k, cells, start, out, watch),
-        2 => chunk_isa::<2, CUBIC>(isa, k, cells, start, out, watch),
-        3 => chunk_isa::<3, CUBIC>(isa, k, cells, start, out, watch),
-        4 => chunk_isa::<4, CUBIC>(isa, k, cells, start, out, watch),
-        5 => chunk_isa::<5, CUBIC>(isa, k, cells, start, out, watch),
-        6 => chunk_isa::<6, CUBIC>(isa, k, cells, start, out, watch),
-        7 => chunk_isa::<7, CUBIC>(isa, k, cells, start, out, watch),
-        8 => chunk_isa::<8, CUBIC>(isa, k, cells, start, out, watch),
+    let width = match &k.restoring {
+        Some(t) => t.nc,
+        None => k.coef.len(),
+    };
+    match width {
+        1 => chunk_isa::<1, CUBIC, WAVE>(isa, k, cells, start, out, watch),
+        2 => chunk_isa::<2, CUBIC, WAVE>(isa, k, cells, start, out, watch),
+        3 => chunk_isa::<3, CUBIC, WAVE>(isa, k, cells, start, out, watch),
+        4 => chunk_isa::<4, CUBIC, WAVE>(isa, k, cells, start, out, watch),
+        5 => chunk_isa::<5, CUBIC, WAVE>(isa, k, cells, start, out, watch),
+        6 => chunk_isa::<6, CUBIC, WAVE>(isa, k, cells, start, out, watch),
+        7 => chunk_isa::<7, CUBIC, WAVE>(isa, k, cells, start, out, watch),
+        8 => chunk_isa::<8, CUBIC, WAVE>(isa, k, cells, start, out, watch),
         _ => scalar_chunk(k, cells, start, out, watch),
     }
 }

@@ -410,7 +410,7 @@ fn check_time_step_to(eq: &Equation, integ: &Integration, rate_max: f64) -> Resu
         ));
     }
     let natural = 2.0 * std::f64::consts::PI * (eq.inertia / (eq.weight * c1)).sqrt();
-    let (period, what) = if eq.m0 != 0.0 && eq.omega > 0.0 {
+    let (period, what) = if (eq.m0 != 0.0 || eq.wave_gz.is_some()) && eq.omega > 0.0 {
         let forcing = 2.0 * std::f64::consts::PI / eq.omega;
         if forcing < natural {
             (forcing, "wave encounter period")
@@ -775,7 +775,8 @@ pub fn step_used(eq: &Equation, integ: &Integration) -> Result<Integration> {
 
 /// The time grid of `eq` under `integ` (see [`step_used`]).
 pub fn time_grid(eq: &Equation, integ: &Integration) -> Result<TimeGrid> {
-    let omega = (eq.m0 != 0.0).then_some(eq.omega);
+    // A lever that changes with the passing wave is periodic at the encounter frequency too.
+    let omega = (eq.m0 != 0.0 || eq.wave_gz.is_some()).then_some(eq.omega);
     TimeGrid::new(integ.duration, integ.dt, omega, MAX_STEPS).ok_or_else(|| {
         input_err!(
             "`basin.duration_s` / `basin.time_step_s` = {} / {} gives {} steps; it must give \
@@ -888,8 +889,26 @@ fn validate_equation(eq: &Equation) -> Result<()> {
              found {c:?}"
         ));
     }
+    if let Some(w) = &eq.wave_gz {
+        if w.samples.is_empty() || w.samples.iter().flatten().any(|d| !d.is_finite()) {
+            return Err(input_err!(
+                "the change of GZ in waves must have at least one phase sample, every \
+                 coefficient finite; found {:?}",
+                w.samples
+            ));
+        }
+        if eq.omega == 0.0 {
+            return Err(input_err!(
+                "a GZ that changes with the passing wave needs an encounter frequency > 0 rad/s; \
+                 found {} (the ship rides with the wave: no encounter, no change)",
+                eq.omega
+            ));
+        }
+    }
     Ok(())
 }
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod wave_tests;

@@ -113,6 +113,93 @@ pub(crate) struct Prepared {
     pub calm_limit: Option<f64>,
     /// Certified trapping regions of a forced basin, tested at every strobe (None: no exit).
     pub traps: Option<Traps>,
+    /// The restoring coefficients at every half step when the lever changes with the passing
+    /// wave (`Equation::wave_gz`; None: `half.coef` and `full.coef` at every stage).
+    pub restoring: Option<RestoringTable>,
+}
+
+/// The restoring coefficients W (c_k + d_k(omega t)) / I of a lever that changes with the
+/// passing wave ([`super::Equation::wave_gz`]), scaled like [`Terms`] and tabulated at the half
+/// steps the RK4 stages read: one encounter period when the time grid is periodic (dt = T / N,
+/// so every period reads the same values and stays one floating-point map), else the whole run.
+#[derive(Debug, Clone)]
+pub(crate) struct RestoringTable {
+    /// Coefficients per half step (the longer of the calm and the wave polynomial).
+    pub nc: usize,
+    /// Steps per period (None: the table covers the whole run).
+    period_steps: Option<usize>,
+    /// (dt/2) W (c_k + d_k) / I at half steps j = 0 ..= 2 N, `nc` each; in a periodic table
+    /// the last (j = 2 N) is the first again.
+    half: Vec<f64>,
+    /// dt W (c_k + d_k) / I at the step midpoints j = 2 s + 1, s = 0 .. N - 1.
+    full: Vec<f64>,
+}
+
+impl RestoringTable {
+    /// The table of `eq` on `time`, or None when the lever does not change with time.
+    fn new(eq: &super::Equation, time: &TimeGrid) -> Option<RestoringTable> {
+        let wave = eq.wave_gz.as_ref()?;
+        let calm = &eq.gz.coefficients;
+        let (n, periodic) = match time.period_steps {
+            Some(n) => (n, true),
+            None => (time.n_steps, false),
+        };
+        let nc = wave
+            .samples
+            .iter()
+            .map(Vec::len)
+            .chain([calm.len()])
+            .max()
+            .unwrap_or(0);
+        let dt = time.dt;
+        let (sh, sf) = (0.5 * dt / eq.inertia, dt / eq.inertia);
+        // W (c_k + d_k) at half step j, scaled by `si` as Terms::new scales the calm lever.
+        let lever = |j: usize| -> Vec<f64> {
+            let d = wave.at(eq.omega * (0.5 * dt * j as f64));
+            (0..nc)
+                .map(|k| calm.get(k).copied().unwrap_or(0.0) + d.get(k).copied().unwrap_or(0.0))
+                .collect()
+        };
+        let mut half = Vec::with_capacity((2 * n + 1) * nc);
+        let mut full = Vec::with_capacity(n * nc);
+        for j in 0..2 * n {
+            let c = lever(j);
+            half.extend(c.iter().map(|c| sh * eq.weight * c));
+            if j % 2 == 1 {
+                full.extend(c.iter().map(|c| sf * eq.weight * c));
+            }
+        }
+        if periodic {
+            half.extend_from_within(0..nc);
+        } else {
+            let c = lever(2 * n);
+            half.extend(c.iter().map(|c| sh * eq.weight * c));
+        }
+        Some(RestoringTable {
+            nc,
+            period_steps: periodic.then_some(n),
+            half,
+            full,
+        })
+    }
+
+    /// The coefficients of the four RK4 stages of step `s`: (dt/2)-scaled at its start and
+    /// midpoint, dt-scaled at its midpoint, (dt/2)-scaled at its end.
+    #[inline(always)]
+    pub fn stage(&self, s: usize) -> [&[f64]; 4] {
+        let p = match self.period_steps {
+            Some(n) => s % n,
+            None => s,
+        };
+        let nc = self.nc;
+        let at = |j: usize| &self.half[j * nc..(j + 1) * nc];
+        [
+            at(2 * p),
+            at(2 * p + 1),
+            &self.full[p * nc..(p + 1) * nc],
+            at(2 * p + 2),
+        ]
+    }
 }
 
 impl Prepared {
@@ -158,12 +245,15 @@ impl Prepared {
             third: 1.0 / 3.0,
             calm_limit: None,
             traps: None,
+            restoring: RestoringTable::new(eq, time),
         };
         // docs/method.md section 6: unforced, non-negative damping => dE/dt =
         // -(b1 + b2|v| + b3 v^2) v^2 <= 0 (each of b1, b2, b3 >= 0 makes its term non-positive
         // for every v), so a cell inside |phi| < phi_v with E < P(phi_v) can never reach
         // |phi| = phi_v.
-        let dissipative = eq.b1 >= 0.0 && eq.b2 >= 0.0 && eq.b3 >= 0.0;
+        // A lever that changes with time pumps energy in (parametric excitation): no calm exit.
+        let dissipative =
+            eq.b1 >= 0.0 && eq.b2 >= 0.0 && eq.b3 >= 0.0 && prepared.restoring.is_none();
         if calm_exit && eq.m0 == 0.0 && dissipative && tilt == 0.0 {
             let barrier = prepared.potential(phi_v);
             let margin = calm_margin(&prepared.coef, eq.phi_v, dt);
@@ -307,6 +397,17 @@ pub(crate) fn rk4_step(k: &Prepared, x: f64, v: f64, s: usize) -> (f64, f64) {
     }
 }
 
+/// The restoring coefficients of the four RK4 stages of step `s` (see
+/// [`RestoringTable::stage`]): the constant `half`, `half`, `full`, `half` of a calm-water
+/// lever, or the table's values when the lever changes with the passing wave.
+#[inline(always)]
+pub(crate) fn stage_coefficients(k: &Prepared, s: usize) -> [&[f64]; 4] {
+    match &k.restoring {
+        Some(t) => t.stage(s),
+        None => [&k.half.coef, &k.half.coef, &k.full.coef, &k.half.coef],
+    }
+}
+
 /// [`rk4_step`] with the damping form fixed at compile time.
 #[inline(always)]
 fn rk4_step_with<const CUBIC: bool>(k: &Prepared, x: f64, v: f64, s: usize) -> (f64, f64) {
@@ -314,16 +415,17 @@ fn rk4_step_with<const CUBIC: bool>(k: &Prepared, x: f64, v: f64, s: usize) -> (
     let (f0, f1, f2) = (f[0], f[1], f[2]);
     let (hf, ff) = (&k.half, &k.full);
     let (ht, ft) = ([hf.b1, hf.b2, hf.b3], [ff.b1, ff.b2, ff.b3]);
-    let a1 = accel::<CUBIC>(&hf.coef, ht, x, v, f0);
+    let [c0, c1, cf, c2] = stage_coefficients(k, s);
+    let a1 = accel::<CUBIC>(c0, ht, x, v, f0);
     let x2 = x + k.h2 * v;
     let v2 = v + a1;
-    let a2 = accel::<CUBIC>(&hf.coef, ht, x2, v2, f1);
+    let a2 = accel::<CUBIC>(c1, ht, x2, v2, f1);
     let x3 = x + k.h2 * v2;
     let v3 = v + a2;
-    let a3 = accel::<CUBIC>(&ff.coef, ft, x3, v3, f1 + f1);
+    let a3 = accel::<CUBIC>(cf, ft, x3, v3, f1 + f1);
     let x4 = x + k.h * v3;
     let v4 = v + a3;
-    let a4 = accel::<CUBIC>(&hf.coef, ht, x4, v4, f2);
+    let a4 = accel::<CUBIC>(c2, ht, x4, v4, f2);
     let xn = x + k.h6 * ((v + v4) + 2.0 * (v2 + v3));
     let vn = v + k.third * ((a1 + a4) + (a3 + 2.0 * a2));
     (xn, vn)

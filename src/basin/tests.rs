@@ -55,7 +55,7 @@ fn unit_step() -> Integration {
 }
 
 /// Bitwise equality of two basins, capsize times included.
-fn assert_same(a: &Basin, b: &Basin, what: &str) {
+pub(super) fn assert_same(a: &Basin, b: &Basin, what: &str) {
     assert_eq!(a.safe, b.safe, "{what}: safe flags differ");
     let ta: Vec<u64> = a.capsize_time.iter().map(|t| t.to_bits()).collect();
     let tb: Vec<u64> = b.capsize_time.iter().map(|t| t.to_bits()).collect();
@@ -587,7 +587,11 @@ proptest! {
 
 /// A forced case: full integration against the early exit, cell for cell and time for time,
 /// on the lane and scalar kernels; returns (regions, point-steps with exit, without).
-fn exit_matches_full(eq: &Equation, grid: &Grid, integ: &Integration) -> (usize, u64, u64) {
+pub(super) fn exit_matches_full(
+    eq: &Equation,
+    grid: &Grid,
+    integ: &Integration,
+) -> (usize, u64, u64) {
     let full = compute_with(eq, grid, integ, &Options::full(), &Silent).unwrap();
     let fast = compute_with(eq, grid, integ, &Options::default(), &Silent).unwrap();
     assert_same(&fast, &full, "early exit vs full integration");
@@ -610,7 +614,7 @@ fn exit_matches_full(eq: &Equation, grid: &Grid, integ: &Integration) -> (usize,
 
 /// The nondimensional forced oscillator x'' + b1 x' + b2 x'|x'| + GZ(x) = F cos(omega t)
 /// (I = W = 1), capsize at `phi_v`.
-fn nondim(b1: f64, b2: f64, gz: Vec<f64>, phi_v: f64, f: f64, omega: f64) -> Equation {
+pub(super) fn nondim(b1: f64, b2: f64, gz: Vec<f64>, phi_v: f64, f: f64, omega: f64) -> Equation {
     Equation {
         inertia: 1.0,
         b1,
