@@ -2946,3 +2946,38 @@ fn assess_warns_of_a_damping_far_from_ikeda_in_summary_and_report() {
     );
     assert!(html.contains("above 15 %"), "report");
 }
+
+#[test]
+fn the_weather_verdict_carries_its_own_warnings() {
+    // coaster45 at a draught of 2.0 m has B/d = 9.0 / 2.0 = 4.5, outside the B/d < 3.5 of the
+    // IS Code 2008 A 2.3.5 tables: the 2.3 line must say so beside its PASS/FAIL, as the 2.2
+    // line carries the ship file's warnings.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster45.toml");
+    let o = run(
+        &[
+            "assess",
+            ship.to_str().unwrap(),
+            "--grid",
+            "12",
+            "--duration",
+            "60",
+            "--no-search",
+            "--set",
+            "hull.draft_m=2.0",
+            "--out",
+            "o",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("IMO 2008 IS Code Part A 2.3"))
+        .expect("a 2.3 line");
+    assert!(
+        line.contains("with 1 warning: weather: B/d = 4.500"),
+        "{line}"
+    );
+}

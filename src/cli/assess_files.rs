@@ -386,13 +386,27 @@ pub(crate) fn render_result(
             &ship.warnings
         )
     );
+    // The weather criterion's own warnings (table ranges, the roll period) stand beside its
+    // verdict, as the ship file's stand beside 2.2.
+    let weather_warnings: Vec<String> = model
+        .warnings
+        .iter()
+        .filter(|m| m.starts_with("weather: "))
+        .cloned()
+        .collect();
     let _ = match &model.weather {
         Some(weather) => writeln!(
             w,
-            "IMO 2008 IS Code Part A 2.3 (weather): {} (b/a = {}, phi0 = {} deg)",
-            if weather.all_pass { "PASS" } else { "FAIL" },
-            weather.ratio_b_a.map_or("-".into(), |r| format!("{r:.3}")),
-            weather.phi0_deg.map_or("-".into(), |p| format!("{p:.2}"))
+            "{}",
+            with_warnings(
+                format!(
+                    "IMO 2008 IS Code Part A 2.3 (weather): {} (b/a = {}, phi0 = {} deg)",
+                    if weather.all_pass { "PASS" } else { "FAIL" },
+                    weather.ratio_b_a.map_or("-".into(), |r| format!("{r:.3}")),
+                    weather.phi0_deg.map_or("-".into(), |p| format!("{p:.2}"))
+                ),
+                &weather_warnings
+            )
         ),
         None => writeln!(w, "IMO 2008 IS Code Part A 2.3 (weather): {NO_WIND}"),
     };
