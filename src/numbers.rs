@@ -46,6 +46,17 @@ pub fn short(x: f64, decimals: usize) -> String {
     if s == "-0" { "0".to_string() } else { s }
 }
 
+/// A percentage for a message: `decimals` places below 1e4 %, three significant digits in
+/// exponent notation from there (an absurd input can make a relative error of 1e40 %, which
+/// fixed notation writes as 41 digits).
+pub fn percent(x: f64, decimals: usize) -> String {
+    if x.is_finite() && x.abs() >= 1e4 {
+        format!("{x:.2e}")
+    } else {
+        format!("{x:.decimals$}")
+    }
+}
+
 /// An optional number: empty when absent.
 pub fn csv_opt(x: Option<f64>) -> String {
     x.map_or(String::new(), csv)

@@ -413,8 +413,11 @@ pub(crate) fn render_result(
     if let Some(e) = &model.damping.fit_error {
         let _ = writeln!(
             w,
-            "Roll damping: largest error of B1 + B2 + B3 against simplified Ikeda {:.2} % over {:.1} to {:.1} deg (at {:.1} deg)",
-            e.max_pct, e.range_deg[0], e.range_deg[1], e.at_deg
+            "Roll damping: largest error of B1 + B2 + B3 against simplified Ikeda {} % over {:.1} to {:.1} deg (at {:.1} deg)",
+            crate::numbers::percent(e.max_pct, 2),
+            e.range_deg[0],
+            e.range_deg[1],
+            e.at_deg
         );
     }
     // The model's and the run's own warnings (the ship file's stand beside the criteria).

@@ -267,8 +267,8 @@ pub(super) fn resolve_damping(
         && e.max_pct > ikeda::FIT_WARNING_PCT
     {
         warnings.push(format!(
-            "damping fit: the roll equation's damping B1 + B2 + B3 differs from simplified Ikeda by up to {:.1} % (at {:.1} deg) over {:.1} to {:.1} deg (5 deg to 0.8 phi_v), above {} %; the basins follow the fit, not Ikeda{}",
-            e.max_pct,
+            "damping fit: the roll equation's damping B1 + B2 + B3 differs from simplified Ikeda by up to {} % (at {:.1} deg) over {:.1} to {:.1} deg (5 deg to 0.8 phi_v), above {} %; the basins follow the fit, not Ikeda{}",
+            crate::numbers::percent(e.max_pct, 1),
             e.at_deg,
             e.range_deg[0],
             e.range_deg[1],
