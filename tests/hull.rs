@@ -140,6 +140,49 @@ fn hydrostatics_of_a_wigley_hull_are_the_closed_forms_and_quick() {
     assert_eq!(csv.lines().count(), 21);
 }
 
+#[test]
+fn the_series_60_hull_reproduces_its_published_block_coefficient_and_lcb() {
+    // ships/series60.toml: the Series 60 parent CB 0.60 (Todd 1963, DTMB Report 1712, Table 3)
+    // at Lpp 121.92 m, B 16.256 m, T 6.5024 m. Published: CB 0.600, LCB 1.5 % Lpp aft of
+    // amidships. The offsets are tabulated at 0, 0.075, 0.25, 0.5, 0.75 and 1.0 T only, and the
+    // hull is straight between waterlines and between stations (docs/hull.md 2): the chords cut
+    // the convex bilge and ends, so the computed volume is below the fair form's. The midship
+    // section alone integrates to 0.9692 against the published CM 0.977 (-0.8 %) and the ends
+    // lose 0.3 % (CP 0.6122 against 0.614): CB 0.5934, -1.1 %. Tolerance: CB below 0.600 and
+    // within 1.5 % of it (a station read from the wrong column or a row dropped moves it by
+    // more). LCB: computed 1.556 % aft (the source's own sectional-area column gives 1.48 %);
+    // within 0.15 % Lpp of 1.5 % aft, which a table run the wrong way (1.5 % forward) or a
+    // shifted station fails by far. Displacement = rho CB Lpp B T with rho 1.025.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("series60.toml");
+    let rows = json(&run(
+        &[
+            "hydrostatics",
+            ship.to_str().unwrap(),
+            "--drafts",
+            "6.5024",
+            "--json",
+            "--out",
+            "h",
+        ],
+        dir.path(),
+    ));
+    let r = &rows[0];
+    let (l, b, t) = (121.92, 16.256, 6.5024);
+    let cb = r["block_coefficient"].as_f64().unwrap();
+    assert!(cb < 0.600 && cb > 0.600 * (1.0 - 0.015), "CB {cb} against 0.600");
+    let lcb_aft_pct = (l / 2.0 - r["lcb_m"].as_f64().unwrap()) / l * 100.0;
+    assert!(
+        (lcb_aft_pct - 1.5).abs() < 0.15,
+        "LCB {lcb_aft_pct} % Lpp aft against 1.5 %"
+    );
+    let displacement = r["displacement_t"].as_f64().unwrap();
+    assert!(
+        (displacement - 1.025 * cb * l * b * t).abs() < 1e-6 * displacement,
+        "displacement {displacement} t against rho CB L B T"
+    );
+}
+
 /// ships/box_barge.toml as an offsets table: a box 60 x 12 x 7 m (two stations, two
 /// waterlines), its own condition d = 4 m, KG = 4 m, the same roll, waves and basin.
 fn box_geometry() -> String {
