@@ -170,7 +170,10 @@ fn the_series_60_hull_reproduces_its_published_block_coefficient_and_lcb() {
     let r = &rows[0];
     let (l, b, t) = (121.92, 16.256, 6.5024);
     let cb = r["block_coefficient"].as_f64().unwrap();
-    assert!(cb < 0.600 && cb > 0.600 * (1.0 - 0.015), "CB {cb} against 0.600");
+    assert!(
+        cb < 0.600 && cb > 0.600 * (1.0 - 0.015),
+        "CB {cb} against 0.600"
+    );
     let lcb_aft_pct = (l / 2.0 - r["lcb_m"].as_f64().unwrap()) / l * 100.0;
     assert!(
         (lcb_aft_pct - 1.5).abs() < 0.15,
@@ -181,6 +184,40 @@ fn the_series_60_hull_reproduces_its_published_block_coefficient_and_lcb() {
         (displacement - 1.025 * cb * l * b * t).abs() < 1e-6 * displacement,
         "displacement {displacement} t against rho CB L B T"
     );
+}
+
+#[test]
+fn gz_fit_messages_of_a_geometry_ship_name_its_geometry_keys() {
+    // A `[geometry]` file has no `gz.fit_degree`, `gz.heel_deg` or `gz.gz_m`: its GZ table is
+    // computed at `geometry.heel_deg` and fitted to `geometry.fit_degree`, and the warnings and
+    // errors of the fit name those. ships/series60.toml with heels 0 to 70 every 10 deg: degree
+    // 5 misses the areas (warnings), degree 7 never vanishes (error), degree 9 vanishes just
+    // past 70 deg (warning: extrapolated).
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(ships().join("series60.toml")).unwrap();
+    let heels = text.lines().find(|l| l.starts_with("heel_deg = ")).unwrap();
+    let text = text.replace(
+        heels,
+        "heel_deg = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0]",
+    );
+    let file = dir.path().join("s70.toml");
+    for (degree, ok, fragment) in [
+        (5, true, "consider another `geometry.fit_degree`"),
+        (
+            7,
+            false,
+            "extend `geometry.heel_deg` up to the angle where GZ vanishes",
+        ),
+        (9, true, "extend `geometry.heel_deg` to where GZ vanishes"),
+    ] {
+        let t = text.replace("fit_degree = 11", &format!("fit_degree = {degree}"));
+        std::fs::write(&file, t).unwrap();
+        let o = run(&["coefficients", file.to_str().unwrap()], dir.path());
+        let err = stderr(&o);
+        assert_eq!(o.status.success(), ok, "degree {degree}: {err}");
+        assert!(err.contains(fragment), "degree {degree}: {err}");
+        assert!(!err.contains("`gz."), "degree {degree}: {err}");
+    }
 }
 
 /// ships/box_barge.toml as an offsets table: a box 60 x 12 x 7 m (two stations, two

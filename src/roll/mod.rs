@@ -216,11 +216,14 @@ impl RollModel {
         let criteria = intact.is_code_2_2;
         warnings.extend(fit_against_table(ship, &real_gz, &criteria));
         if let GzInput::Table {
-            heel, gz: table, ..
+            heel,
+            gz: table,
+            from,
+            ..
         } = &ship.gz
         {
             let moved = gz::shifted_table(heel, table, ship.kg_shift());
-            warnings.extend(gz::fit_findings(heel, &moved, &real_gz));
+            warnings.extend(gz::fit_findings(heel, &moved, &real_gz, *from));
         }
         let weather = intact.weather;
         if let Some(w) = &weather {
@@ -433,9 +436,9 @@ const FIT_TOLERANCE: f64 = 0.05;
 /// disagree by more than [`FIT_TOLERANCE`] on the quantities that matter for capsizing (areas
 /// and maximum GZ), so a weak or strong fit does not go unnoticed.
 fn fit_against_table(ship: &Ship, fit: &GzCurve, table: &criteria::CriteriaReport) -> Vec<String> {
-    if !matches!(ship.gz, GzInput::Table { .. }) {
+    let GzInput::Table { from, .. } = ship.gz else {
         return Vec::new();
-    }
+    };
     let h = &ship.hull;
     let poly = GzInput::Polynomial(fit.polynomial.coefficients.clone());
     let fitted = criteria::check(&poly, fit, h.gm, h.flooding_angle);
@@ -452,10 +455,11 @@ fn fit_against_table(ship: &Ship, fit: &GzCurve, table: &criteria::CriteriaRepor
             && ((f - t) / t).abs() > FIT_TOLERANCE
         {
             out.push(format!(
-                "gz fit: for `{}` the fitted polynomial that drives the roll equation gives {f:.4} {}, the table {t:.4} ({:+.1} %); consider another `gz.fit_degree`",
+                "gz fit: for `{}` the fitted polynomial that drives the roll equation gives {f:.4} {}, the table {t:.4} ({:+.1} %); consider another `{}`",
                 c.id(),
                 c.unit(),
-                100.0 * (f - t) / t
+                100.0 * (f - t) / t,
+                from.fit_degree_key()
             ));
         }
     }

@@ -14,9 +14,47 @@ pub enum GzInput {
         gz: Vec<f64>,
         /// Odd degree of the fit (default 5).
         fit_degree: usize,
+        /// The ship-file table it came from, for the keys its fit's messages name (not
+        /// serialised).
+        from: TableSource,
     },
     /// Odd coefficients c1, c3, c5, ... (GZ in m, heel in rad; `coefficients`).
     Polynomial(Vec<f64>),
+}
+
+/// The ship-file table a GZ table came from: `[gz]` as given, or computed from `[cross_curves]`
+/// or from the hull (`[geometry]`). Messages about the fit name the keys the user can change.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TableSource {
+    /// `gz.heel_deg` and `gz.gz_m`.
+    Gz,
+    /// KN of `[cross_curves]` at the loading condition.
+    CrossCurves,
+    /// KN computed from the offsets table (`[geometry]`) at the loading condition.
+    Geometry,
+}
+
+impl TableSource {
+    /// The key of the fit's degree: `gz.fit_degree`, `cross_curves.fit_degree` or
+    /// `geometry.fit_degree`.
+    pub fn fit_degree_key(self) -> &'static str {
+        match self {
+            TableSource::Gz => "gz.fit_degree",
+            TableSource::CrossCurves => "cross_curves.fit_degree",
+            TableSource::Geometry => "geometry.fit_degree",
+        }
+    }
+
+    /// The keys that extend the table, quoted: "`gz.heel_deg`/`gz.gz_m`",
+    /// "`cross_curves.heel_deg`/`cross_curves.kn_m`" or "`geometry.heel_deg`" (the hull gives GZ
+    /// at any heel asked for).
+    pub fn table_keys(self) -> &'static str {
+        match self {
+            TableSource::Gz => "`gz.heel_deg`/`gz.gz_m`",
+            TableSource::CrossCurves => "`cross_curves.heel_deg`/`cross_curves.kn_m`",
+            TableSource::Geometry => "`geometry.heel_deg`",
+        }
+    }
 }
 
 impl Serialize for GzInput {
@@ -27,6 +65,7 @@ impl Serialize for GzInput {
                 heel,
                 gz,
                 fit_degree,
+                from: _,
             } => {
                 let mut m = s.serialize_struct("GzInput", 4)?;
                 m.serialize_field("source", "table")?;
@@ -139,6 +178,7 @@ pub(super) fn gz(c: &Check, g: &GzFile) -> Result<GzInput> {
                 heel: heel.iter().map(|h| h.to_radians()).collect(),
                 gz: lever.clone(),
                 fit_degree: degree,
+                from: TableSource::Gz,
             })
         }
     }

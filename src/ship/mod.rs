@@ -236,6 +236,11 @@ impl Ship {
                     heel: x.heel.clone(),
                     gz: h.kn,
                     fit_degree: x.fit_degree,
+                    from: if geometry.is_some() {
+                        TableSource::Geometry
+                    } else {
+                        TableSource::CrossCurves
+                    },
                 },
                 -hull.free_surface_correction,
             ),

@@ -618,6 +618,7 @@ mod tests {
             heel,
             gz,
             fit_degree: 5,
+            from: crate::ship::TableSource::Gz,
         }
     }
 
@@ -790,6 +791,7 @@ mod tests {
             heel,
             gz,
             fit_degree: 5,
+            from: crate::ship::TableSource::Gz,
         };
         let r = check(&input, &dummy_curve(), 1.598, None);
         assert!((get(&r, Criterion::Gz30).actual.unwrap() - 0.598).abs() < 1e-12);

@@ -9,7 +9,7 @@ use crate::Result;
 use crate::input_err;
 use crate::numbers::short;
 use crate::rulebook::Criterion;
-use crate::ship::GzInput;
+use crate::ship::{GzInput, TableSource};
 
 /// Grid cells scanned for the first sign change in (0, pi). Fine enough that two roots of a
 /// degree-9 curve closer than 0.04 deg are the only ones that could slip through together.
@@ -161,14 +161,15 @@ pub fn real_ship_curve(gz: &GzInput, gm: f64, kg_shift: f64) -> Result<GzCurve> 
             heel,
             gz,
             fit_degree,
+            from,
         } => {
             if kg_shift == 0.0 {
-                return fit_table(heel, gz, *fit_degree, gm);
+                return fit_table(heel, gz, *fit_degree, gm, *from);
             }
             // The table moved to the condition's KG point by point, then fitted as if the file
             // had given it so: a file written at the new KG gives the same polynomial.
             let moved = shifted_table(heel, gz, kg_shift);
-            let mut curve = fit_table(heel, &moved, *fit_degree, gm)?;
+            let mut curve = fit_table(heel, &moved, *fit_degree, gm, *from)?;
             curve.source.push_str(&format!(
                 "; table moved to the loading condition's KG: GZ - ({kg_shift:+.4} m) sin(phi)"
             ));
@@ -235,7 +236,15 @@ fn deg(rad: f64) -> f64 {
 }
 
 /// docs/method.md 2.1: odd least-squares fit with c1 = GM, then the plausibility checks on phi_v.
-fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzCurve> {
+/// Messages name the keys of the table the fit came `from`.
+fn fit_table(
+    heel: &[f64],
+    gz: &[f64],
+    fit_degree: usize,
+    gm: f64,
+    from: TableSource,
+) -> Result<GzCurve> {
+    let (degree_key, table_keys) = (from.fit_degree_key(), from.table_keys());
     if heel.len() != gz.len() {
         return Err(input_err!(
             "`gz.heel_deg` has {} values but `gz.gz_m` has {}; give one GZ per heel angle",
@@ -245,7 +254,7 @@ fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzC
     }
     if fit_degree < 3 || fit_degree.is_multiple_of(2) {
         return Err(input_err!(
-            "`gz.fit_degree` must be odd and at least 3 (c1 is pinned to GM, so degree 1 has no \
+            "`{degree_key}` must be odd and at least 3 (c1 is pinned to GM, so degree 1 has no \
              free coefficient and never vanishes); found {fit_degree}"
         ));
     }
@@ -273,7 +282,7 @@ fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzC
         input_err!(
             "the degree-{fit_degree} fit of the GZ table (c1 pinned to GM = {gm:.4} m) never returns \
              to GZ = 0 below 180 deg; the table ends at {:.1} deg with GZ = {} m: extend \
-             `gz.heel_deg` and `gz.gz_m` up to the angle where GZ vanishes",
+             {table_keys} up to the angle where GZ vanishes",
             deg(last),
             short(last_gz, 4)
         )
@@ -296,8 +305,8 @@ fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzC
     {
         return Err(input_err!(
             "the degree-{fit_degree} fit of the GZ table vanishes at {:.1} deg, but the \
-             table still has GZ = {} m at {:.1} deg; try another `gz.fit_degree` or add \
-             points to `gz.heel_deg`/`gz.gz_m` where GZ falls to zero",
+             table still has GZ = {} m at {:.1} deg; try another `{degree_key}` or add \
+             points to {table_keys} where GZ falls to zero",
             deg(phi_v),
             short(g, 4),
             deg(h)
@@ -308,8 +317,7 @@ fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzC
             return Err(input_err!(
                 "the degree-{fit_degree} fit of the GZ table vanishes at {:.1} deg, but the \
                  table's GZ changes sign at {:.1} deg (more than {:.0} deg apart); add points to \
-                 `gz.heel_deg`/`gz.gz_m` around the angle where GZ vanishes or change \
-                 `gz.fit_degree`",
+                 {table_keys} around the angle where GZ vanishes or change `{degree_key}`",
                 deg(phi_v),
                 deg(x),
                 deg(MAX_ROOT_MISMATCH)
@@ -318,8 +326,8 @@ fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzC
         None if phi_v > MAX_EXTRAPOLATION_FACTOR * last => {
             return Err(input_err!(
                 "the degree-{fit_degree} fit of the GZ table vanishes at {:.1} deg, far beyond \
-                 the table's last angle {:.1} deg (GZ = {} m there); extend \
-                 `gz.heel_deg` and `gz.gz_m` up to the angle where GZ vanishes",
+                 the table's last angle {:.1} deg (GZ = {} m there); extend {table_keys} up to \
+                 the angle where GZ vanishes",
                 deg(phi_v),
                 deg(last),
                 short(last_gz, 4)
@@ -344,8 +352,9 @@ fn fit_table(heel: &[f64], gz: &[f64], fit_degree: usize, gm: f64) -> Result<GzC
 
 /// Warnings about where the fitted vanishing angle lies against the table it was fitted to (the
 /// table at the loading condition's KG): beyond the table's last point (extrapolated, and
-/// phi_v decides capsize), or just short of its last positive GZ.
-pub fn fit_findings(heel: &[f64], gz: &[f64], curve: &GzCurve) -> Vec<String> {
+/// phi_v decides capsize), or just short of its last positive GZ. The advice names the keys of
+/// the table the fit came `from`.
+pub fn fit_findings(heel: &[f64], gz: &[f64], curve: &GzCurve, from: TableSource) -> Vec<String> {
     let mut out = Vec::new();
     let (Some(&last), Some(&last_gz)) = (heel.last(), gz.last()) else {
         return out;
@@ -353,11 +362,12 @@ pub fn fit_findings(heel: &[f64], gz: &[f64], curve: &GzCurve) -> Vec<String> {
     let phi_v = curve.phi_v;
     if table_crossing(heel, gz).is_none() && phi_v > last {
         out.push(format!(
-            "gz fit: phi_v = {:.2} deg lies {:.2} deg beyond the table's last point ({:.1} deg, GZ = {} m): it is extrapolated by the fit, and phi_v decides capsize; extend `gz.heel_deg`/`gz.gz_m` to where GZ vanishes",
+            "gz fit: phi_v = {:.2} deg lies {:.2} deg beyond the table's last point ({:.1} deg, GZ = {} m): it is extrapolated by the fit, and phi_v decides capsize; extend {} to where GZ vanishes",
             deg(phi_v),
             deg(phi_v - last),
             deg(last),
-            short(last_gz, 4)
+            short(last_gz, 4),
+            from.table_keys()
         ));
     }
     let last_positive = heel
@@ -738,6 +748,7 @@ mod tests {
             heel,
             gz,
             fit_degree: 5,
+            from: TableSource::Gz,
         };
         let curve = real_ship_curve(&input, 1.0, 0.0).unwrap();
         for (c, e) in curve
@@ -771,6 +782,7 @@ mod tests {
                 heel: heel.clone(),
                 gz: gz.clone(),
                 fit_degree: 5,
+                from: TableSource::Gz,
             },
             1.598,
             0.0,
@@ -812,6 +824,7 @@ mod tests {
                 heel,
                 gz,
                 fit_degree: 5,
+                from: TableSource::Gz,
             },
             1.0,
             0.0,
@@ -876,6 +889,7 @@ mod tests {
             heel: heel.clone(),
             gz,
             fit_degree: 7,
+            from: TableSource::Gz,
         };
         let moved = real_ship_curve(&table(gz.clone()), 0.7, 0.2).unwrap();
         let by_hand = real_ship_curve(&table(shifted_table(&heel, &gz, 0.2)), 0.7, 0.0).unwrap();
@@ -899,10 +913,11 @@ mod tests {
             heel: heel.clone(),
             gz: gz.clone(),
             fit_degree: 3,
+            from: TableSource::Gz,
         };
         let curve = real_ship_curve(&input, 0.9, 0.0).unwrap();
         assert!((curve.phi_v - phi_v).abs() < 0.5_f64.to_radians());
-        let w = fit_findings(&heel, &gz, &curve);
+        let w = fit_findings(&heel, &gz, &curve, TableSource::Gz);
         assert_eq!(w.len(), 1, "{w:?}");
         assert!(
             w[0].contains("short of the table's last positive point (77.2 deg"),
@@ -916,7 +931,58 @@ mod tests {
             heel,
             gz,
             fit_degree: 3,
+            from: TableSource::Gz,
         };
         assert!(real_ship_curve(&input, 0.9, 0.0).is_err());
+    }
+
+    #[test]
+    fn fit_messages_name_the_keys_of_the_table_the_gz_came_from() {
+        // GZ = 0.9 phi - 0.5 phi^3 to 60 deg (vanishes at 76.9 deg): the fit extrapolates past
+        // the table, and an even degree is refused. A `[geometry]` ship's table is computed
+        // at `geometry.heel_deg` and fitted to `geometry.fit_degree`: those are the keys the
+        // user can change, not `gz.*` (which the file does not have).
+        let heel: Vec<f64> = (0..=6).map(|k| (10.0 * k as f64).to_radians()).collect();
+        let p = OddPolynomial::new(vec![0.9, -0.5]);
+        let gz: Vec<f64> = heel.iter().map(|&h| p.eval(h)).collect();
+        let table = |fit_degree, from| GzInput::Table {
+            heel: heel.clone(),
+            gz: gz.clone(),
+            fit_degree,
+            from,
+        };
+        for (from, degree_key, table_key) in [
+            (
+                TableSource::Gz,
+                "`gz.fit_degree`",
+                "`gz.heel_deg`/`gz.gz_m`",
+            ),
+            (
+                TableSource::CrossCurves,
+                "`cross_curves.fit_degree`",
+                "`cross_curves.heel_deg`/`cross_curves.kn_m`",
+            ),
+            (
+                TableSource::Geometry,
+                "`geometry.fit_degree`",
+                "`geometry.heel_deg`",
+            ),
+        ] {
+            let err = real_ship_curve(&table(4, from), 0.9, 0.0)
+                .unwrap_err()
+                .to_string();
+            assert!(err.contains(degree_key), "{err}");
+            let curve = real_ship_curve(&table(3, from), 0.9, 0.0).unwrap();
+            let w = fit_findings(&heel, &gz, &curve, from);
+            assert_eq!(w.len(), 1, "{w:?}");
+            assert!(w[0].contains(&format!("extend {table_key} to")), "{}", w[0]);
+            if from != TableSource::Gz {
+                assert!(
+                    !err.contains("gz.") && !w[0].contains("gz."),
+                    "{err} / {}",
+                    w[0]
+                );
+            }
+        }
     }
 }

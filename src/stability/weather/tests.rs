@@ -57,6 +57,7 @@ fn box_table() -> GzInput {
         heel,
         gz,
         fit_degree: 5,
+        from: crate::ship::TableSource::Gz,
     }
 }
 
