@@ -351,6 +351,21 @@ fn a_geometry_only_ship_assesses_end_to_end() {
         text.contains("\"geometry\""),
         "the summary records the geometry"
     );
+    // The report says where KN, KM and GZ come from: the offsets table, not "cross curves"
+    // (which the file does not have).
+    let html = std::fs::read_to_string(dir.path().join("a/report.html")).unwrap();
+    for said in [
+        "with KN computed from the offsets table ([geometry]) at the displacement",
+        "m computed from the offsets table ([geometry])",
+        "KN computed from the offsets table ([geometry]) at 15 heels, fitted by an odd polynomial of degree 9 (geometry.fit_degree)",
+        "GZ, KN computed from the offsets table ([geometry]) at this displacement (m)",
+    ] {
+        assert!(html.contains(said), "report.html lacks {said:?}");
+    }
+    assert!(
+        !html.contains("cross curves"),
+        "report.html names cross curves"
+    );
     let h = json(&run(
         &[
             "hydrostatics",

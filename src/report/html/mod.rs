@@ -122,6 +122,9 @@ fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "&ndash;".to_string(), |v| format!("{v:.digits$}"))
 }
 
+/// How the report names the hull of a `[geometry]` file, whose KN, KM and GZ are computed from it.
+const OFFSETS: &str = "the offsets table ([geometry])";
+
 const CSS: &str = "
 :root { --ink: #1a1a1a; --rule: #c8c8c8; --pass: #0b6e3a; --fail: #b3261e; --muted: #555; }
 * { box-sizing: border-box; }
@@ -298,7 +301,12 @@ pub fn report_html(r: &ReportInput) -> String {
         "draught d",
         format!("{:.3}", h.draft),
         "m",
-        &if ship.cross_curves.is_some() {
+        &if ship.geometry.is_some() {
+            format!(
+                "{}; with KN computed from {OFFSETS} at the displacement",
+                provenance("hull.draft_m")
+            )
+        } else if ship.cross_curves.is_some() {
             format!(
                 "{}; with cross curves read at the displacement",
                 provenance("hull.draft_m")
@@ -339,6 +347,9 @@ pub fn report_html(r: &ReportInput) -> String {
         );
     }
     let gm_src = match h.km {
+        Some(km) if ship.geometry.is_some() => {
+            format!("KM - KG - FSM / displacement, KM = {km:.3} m computed from {OFFSETS}")
+        }
         Some(km) => format!("KM - KG - FSM / displacement, KM = {km:.3} m from the cross curves"),
         None if ship.kg_shift() != 0.0 => format!(
             "{}; moved with KG: GM and GZ of the ship file less {:+.3} m (KG - reference KG)",
@@ -379,6 +390,13 @@ pub fn report_html(r: &ReportInput) -> String {
         None => row("bilge keels", "none".into(), "-", given),
     }
     let gz_src = match &ship.gz {
+        GzInput::Table {
+            heel, fit_degree, ..
+        } if ship.geometry.is_some() => format!(
+            "KN computed from {OFFSETS} at {} heels, fitted by an odd polynomial of degree \
+             {fit_degree} (geometry.fit_degree) with c1 = GM",
+            heel.len()
+        ),
         GzInput::Table {
             heel, fit_degree, ..
         } => format!(
@@ -757,10 +775,12 @@ fn gz_table(s: &mut String, ship: &Ship) {
         return;
     };
     let shift = ship.kg_shift();
-    let given = if ship.cross_curves.is_some() {
-        "KN of the cross curves at this displacement"
+    let given = if ship.geometry.is_some() {
+        format!("KN computed from {OFFSETS} at this displacement")
+    } else if ship.cross_curves.is_some() {
+        "KN of the cross curves at this displacement".to_string()
     } else {
-        "as given"
+        "as given".to_string()
     };
     let _ = writeln!(
         s,
