@@ -220,6 +220,24 @@ fn gz_fit_messages_of_a_geometry_ship_name_its_geometry_keys() {
     }
 }
 
+#[test]
+fn a_small_computed_gm_is_not_called_a_gm_of_another_condition() {
+    // ships/series60.toml at KG 6.6 m: GM = KM - KG = 0.008 m from the hull, and the hull's
+    // GZ / sin(phi) at 5 deg is 0.011 m (the curve's own rise, BM tan^2(phi) / 2, dominates a
+    // GM this small). Both come from the same offsets: no plausibility warning that the GM
+    // belongs to another loading condition or that `gz.reference_kg_m` should say which.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("series60.toml");
+    let o = run(
+        &["criteria", ship.to_str().unwrap(), "--set", "hull.kg_m=6.6"],
+        dir.path(),
+    );
+    let err = stderr(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(!err.contains("another loading condition"), "{err}");
+    assert!(!err.contains("gz.reference_kg_m"), "{err}");
+}
+
 /// ships/box_barge.toml as an offsets table: a box 60 x 12 x 7 m (two stations, two
 /// waterlines), its own condition d = 4 m, KG = 4 m, the same roll, waves and basin.
 fn box_geometry() -> String {

@@ -10,7 +10,7 @@
 
 use std::f64::consts::PI;
 
-use super::{GzInput, Ship};
+use super::{GzInput, Ship, TableSource};
 
 /// Displacement and rho CB Lpp B d further apart than this (relative) are flagged.
 pub const DISPLACEMENT_TOLERANCE: f64 = 0.10;
@@ -120,7 +120,7 @@ pub fn findings(ship: &Ship) -> Findings {
             ));
         }
     }
-    if let GzInput::Table { heel, gz, .. } = &ship.gz {
+    if let GzInput::Table { heel, gz, from, .. } = &ship.gz {
         let last = heel.last().copied().unwrap_or(0.0);
         if deg(last) < 10.0 {
             let looks_radians = last > 0.0 && deg(last) <= PI + 1e-9;
@@ -168,12 +168,16 @@ pub fn findings(ship: &Ship) -> Findings {
                 AREA_0_30_PER_BREADTH * h.breadth
             ));
         }
+        // A table computed from the hull has GM and GZ from the same offsets (KM - KG is its
+        // exact initial slope, docs/hull.md 2): a difference at the first heel is the curve's
+        // own shape (a small GM), not a GM of another condition.
         if let Some((p, g)) = heel
             .iter()
             .zip(&moved)
             .find(|&(&p, _)| p > 0.0)
             .map(|(&p, &g)| (p, g))
             && deg(p) <= SLOPE_HEEL_MAX_DEG
+            && *from != TableSource::Geometry
         {
             // GZ / sin(phi) is GM plus the wall-sided term BM tan^2(phi)/2, a few per cent at
             // 10 deg: well inside the tolerance.
