@@ -140,6 +140,104 @@ fn hydrostatics_of_a_wigley_hull_are_the_closed_forms_and_quick() {
     assert_eq!(csv.lines().count(), 21);
 }
 
+#[test]
+fn the_series_60_hull_reproduces_its_published_block_coefficient_and_lcb() {
+    // ships/series60.toml: the Series 60 parent CB 0.60 (Todd 1963, DTMB Report 1712, Table 3)
+    // at Lpp 121.92 m, B 16.256 m, T 6.5024 m. Published: CB 0.600, LCB 1.5 % Lpp aft of
+    // amidships. The offsets are tabulated at 0, 0.075, 0.25, 0.5, 0.75 and 1.0 T only, and the
+    // hull is straight between waterlines and between stations (docs/hull.md 2): the chords cut
+    // the convex bilge and ends, so the computed volume is below the fair form's. The midship
+    // section alone integrates to 0.9692 against the published CM 0.977 (-0.8 %) and the ends
+    // lose 0.3 % (CP 0.6122 against 0.614): CB 0.5934, -1.1 %. Tolerance: CB below 0.600 and
+    // within 1.5 % of it (a station read from the wrong column or a row dropped moves it by
+    // more). LCB: computed 1.556 % aft (the source's own sectional-area column gives 1.48 %);
+    // within 0.15 % Lpp of 1.5 % aft, which a table run the wrong way (1.5 % forward) or a
+    // shifted station fails by far. Displacement = rho CB Lpp B T with rho 1.025.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("series60.toml");
+    let rows = json(&run(
+        &[
+            "hydrostatics",
+            ship.to_str().unwrap(),
+            "--drafts",
+            "6.5024",
+            "--json",
+            "--out",
+            "h",
+        ],
+        dir.path(),
+    ));
+    let r = &rows[0];
+    let (l, b, t) = (121.92, 16.256, 6.5024);
+    let cb = r["block_coefficient"].as_f64().unwrap();
+    assert!(
+        cb < 0.600 && cb > 0.600 * (1.0 - 0.015),
+        "CB {cb} against 0.600"
+    );
+    let lcb_aft_pct = (l / 2.0 - r["lcb_m"].as_f64().unwrap()) / l * 100.0;
+    assert!(
+        (lcb_aft_pct - 1.5).abs() < 0.15,
+        "LCB {lcb_aft_pct} % Lpp aft against 1.5 %"
+    );
+    let displacement = r["displacement_t"].as_f64().unwrap();
+    assert!(
+        (displacement - 1.025 * cb * l * b * t).abs() < 1e-6 * displacement,
+        "displacement {displacement} t against rho CB L B T"
+    );
+}
+
+#[test]
+fn gz_fit_messages_of_a_geometry_ship_name_its_geometry_keys() {
+    // A `[geometry]` file has no `gz.fit_degree`, `gz.heel_deg` or `gz.gz_m`: its GZ table is
+    // computed at `geometry.heel_deg` and fitted to `geometry.fit_degree`, and the warnings and
+    // errors of the fit name those. ships/series60.toml with heels 0 to 70 every 10 deg: degree
+    // 5 misses the areas (warnings), degree 7 never vanishes (error), degree 9 vanishes just
+    // past 70 deg (warning: extrapolated).
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(ships().join("series60.toml")).unwrap();
+    let heels = text.lines().find(|l| l.starts_with("heel_deg = ")).unwrap();
+    let text = text.replace(
+        heels,
+        "heel_deg = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0]",
+    );
+    let file = dir.path().join("s70.toml");
+    for (degree, ok, fragment) in [
+        (5, true, "consider another `geometry.fit_degree`"),
+        (
+            7,
+            false,
+            "extend `geometry.heel_deg` up to the angle where GZ vanishes",
+        ),
+        (9, true, "extend `geometry.heel_deg` to where GZ vanishes"),
+    ] {
+        let t = text.replace("fit_degree = 11", &format!("fit_degree = {degree}"));
+        std::fs::write(&file, t).unwrap();
+        let o = run(&["coefficients", file.to_str().unwrap()], dir.path());
+        let err = stderr(&o);
+        assert_eq!(o.status.success(), ok, "degree {degree}: {err}");
+        assert!(err.contains(fragment), "degree {degree}: {err}");
+        assert!(!err.contains("`gz."), "degree {degree}: {err}");
+    }
+}
+
+#[test]
+fn a_small_computed_gm_is_not_called_a_gm_of_another_condition() {
+    // ships/series60.toml at KG 6.6 m: GM = KM - KG = 0.008 m from the hull, and the hull's
+    // GZ / sin(phi) at 5 deg is 0.011 m (the curve's own rise, BM tan^2(phi) / 2, dominates a
+    // GM this small). Both come from the same offsets: no plausibility warning that the GM
+    // belongs to another loading condition or that `gz.reference_kg_m` should say which.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("series60.toml");
+    let o = run(
+        &["criteria", ship.to_str().unwrap(), "--set", "hull.kg_m=6.6"],
+        dir.path(),
+    );
+    let err = stderr(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(!err.contains("another loading condition"), "{err}");
+    assert!(!err.contains("gz.reference_kg_m"), "{err}");
+}
+
 /// ships/box_barge.toml as an offsets table: a box 60 x 12 x 7 m (two stations, two
 /// waterlines), its own condition d = 4 m, KG = 4 m, the same roll, waves and basin.
 fn box_geometry() -> String {
@@ -270,6 +368,21 @@ fn a_geometry_only_ship_assesses_end_to_end() {
     assert!(
         text.contains("\"geometry\""),
         "the summary records the geometry"
+    );
+    // The report says where KN, KM and GZ come from: the offsets table, not "cross curves"
+    // (which the file does not have).
+    let html = std::fs::read_to_string(dir.path().join("a/report.html")).unwrap();
+    for said in [
+        "with KN computed from the offsets table ([geometry]) at the displacement",
+        "m computed from the offsets table ([geometry])",
+        "KN computed from the offsets table ([geometry]) at 15 heels, fitted by an odd polynomial of degree 9 (geometry.fit_degree)",
+        "GZ, KN computed from the offsets table ([geometry]) at this displacement (m)",
+    ] {
+        assert!(html.contains(said), "report.html lacks {said:?}");
+    }
+    assert!(
+        !html.contains("cross curves"),
+        "report.html names cross curves"
     );
     let h = json(&run(
         &[
