@@ -215,26 +215,41 @@ pub fn safe_disc_radius(basin: &Basin, phi_scale: f64, rate_scale: f64) -> f64 {
 /// Heights where `mean_pct` first falls below `level`, linearly interpolated between the last
 /// row at or above it and the first below it. `Some(h0)` if the first row is already below.
 pub fn crossing(rows: &[SurvivabilityRow], level: f64, strict: bool) -> Option<f64> {
+    crossing_bracket(rows, level, strict).map(|(h, _)| h)
+}
+
+/// [`crossing`] with the bracket it was interpolated in: the (height, mean %) of the last row
+/// at or above `level` and of the first below it (`None` when the first row is already below).
+fn crossing_bracket(
+    rows: &[SurvivabilityRow],
+    level: f64,
+    strict: bool,
+) -> Option<(f64, Option<[(f64, f64); 2]>)> {
     // Rows with an empty reference (mean_pct NaN) say nothing about the crossing.
     let rows: Vec<&SurvivabilityRow> = rows.iter().filter(|r| r.mean_pct.is_finite()).collect();
     let below = |m: f64| if strict { m < level } else { m <= level };
     let first = rows.iter().position(|r| below(r.mean_pct))?;
     if first == 0 {
-        return Some(rows[0].wave_height_m);
+        return Some((rows[0].wave_height_m, None));
     }
     let (a, b) = (rows[first - 1], rows[first]);
+    let bracket = Some([(a.wave_height_m, a.mean_pct), (b.wave_height_m, b.mean_pct)]);
     let span = a.mean_pct - b.mean_pct;
     if span <= 0.0 {
-        return Some(b.wave_height_m);
+        return Some((b.wave_height_m, bracket));
     }
     let t = (a.mean_pct - level) / span;
-    Some(a.wave_height_m + t.clamp(0.0, 1.0) * (b.wave_height_m - a.wave_height_m))
+    Some((
+        a.wave_height_m + t.clamp(0.0, 1.0) * (b.wave_height_m - a.wave_height_m),
+        bracket,
+    ))
 }
 
 impl Survivability {
     /// Assemble the curves and read off the limiting heights (docs/method.md section 5).
     pub fn new(rows: Vec<SurvivabilityRow>) -> Survivability {
-        let limiting_height = crossing(&rows, 100.0, true);
+        let limit = crossing_bracket(&rows, 100.0, true);
+        let limiting_height = limit.map(|(h, _)| h);
         let zero_height = crossing(&rows, 0.0, false);
         let last = rows.last().map_or(0.0, |r| r.wave_height_m);
         let first = rows.first().map_or(0.0, |r| r.wave_height_m);
@@ -242,7 +257,14 @@ impl Survivability {
             Some(h) if rows.first().is_some_and(|r| r.mean_pct < 100.0) => format!(
                 "mean survivability is below 100 % already at the lowest height computed (H = {h:.3} m)"
             ),
-            Some(h) => format!("survives (mean >= 100 %) up to H = {h:.3} m"),
+            // Between two computed heights the limit is only known to lie in their bracket:
+            // say which, so the interpolated value is not read as exact.
+            Some(h) => match limit.and_then(|(_, b)| b) {
+                Some([(ha, ma), (hb, mb)]) => format!(
+                    "survives (mean >= 100 %) up to H = {h:.3} m (interpolated linearly between the computed heights {ha:.3} m, mean {ma:.2} %, and {hb:.3} m, mean {mb:.2} %: the limit lies in that bracket)"
+                ),
+                None => format!("survives (mean >= 100 %) up to H = {h:.3} m"),
+            },
             None => format!(
                 "survives (mean >= 100 %) at every height computed, up to H = {last:.3} m; the limit was not reached"
             ),
@@ -375,6 +397,14 @@ mod tests {
         assert!((s.limiting_height.unwrap() - 1.25).abs() < 1e-12);
         // 20 at 2.0 and 0 at 2.5: zero reached at 2.5 exactly.
         assert!((s.zero_height.unwrap() - 2.5).abs() < 1e-12);
+        // The verdict names the bracket the limit was interpolated in.
+        assert!(
+            s.verdict.contains(
+                "up to H = 1.250 m (interpolated linearly between the computed heights 1.000 m, mean 120.00 %, and 1.500 m, mean 80.00 %"
+            ),
+            "{}",
+            s.verdict
+        );
     }
 
     #[test]

@@ -1,0 +1,151 @@
+//! Parametric roll end to end: the linear Mathieu threshold reproduced by `simulate` on a ship
+//! file whose lever changes in head seas through a `[gz_in_waves]` table.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn run(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_capsize"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("the binary runs")
+}
+
+const G: f64 = 9.81;
+/// Displacement 700 t, GM 1 m, I chosen for omega_n = 0.5 rad/s: W GM / omega_n^2.
+const WEIGHT: f64 = 700.0e3 * G;
+const OMEGA_N: f64 = 0.5;
+const ZETA: f64 = 0.05;
+/// The table's wave: lambda = 100 m, H = 2 m, GM 0.5 m with the crest amidships and 1.5 m in
+/// the trough (h = 0.5 at the table's height).
+const LAMBDA: f64 = 100.0;
+const TABLE_H: f64 = 2.0;
+const TABLE_SWING: f64 = 0.5;
+
+/// A ship whose calm lever is GZ = phi - 0.2 phi^3 (phi in rad) and whose GM swings by
+/// +-TABLE_SWING in the table's wave, met in head seas at the speed that makes the encounter
+/// frequency twice the natural one.
+fn ship_file() -> String {
+    let inertia = WEIGHT * 1.0 / (OMEGA_N * OMEGA_N);
+    let b1 = 2.0 * ZETA * inertia * OMEGA_N;
+    let k = 2.0 * std::f64::consts::PI / LAMBDA;
+    let omega = (G * k).sqrt();
+    // Head seas: omega_e = omega + k U.
+    let speed = (2.0 * OMEGA_N - omega) / k;
+    let heels: Vec<f64> = (0..=8).map(|i| 5.0 * i as f64).collect();
+    let lever = |gm: f64| -> Vec<String> {
+        heels
+            .iter()
+            .map(|h| {
+                let p = h.to_radians();
+                format!("{}", gm * p - 0.2 * p * p * p)
+            })
+            .collect()
+    };
+    let list = |v: &[String]| v.join(", ");
+    let heel_list: Vec<String> = heels.iter().map(|h| format!("{h}")).collect();
+    format!(
+        r#"name = "Mathieu test ship"
+[hull]
+lpp_m = 45.0
+breadth_m = 9.0
+depth_m = 4.0
+draft_m = 2.6
+block_coefficient = 0.65
+displacement_t = 700.0
+kg_m = 2.6
+gm_m = 1.0
+speed_kn = {speed_kn}
+[gz]
+polynomial = [1.0, -0.2]
+[gz_in_waves]
+wave_length_m = {LAMBDA}
+wave_height_m = {TABLE_H}
+heel_deg = [{heels}]
+crest_gz_m = [{crest}]
+trough_gz_m = [{trough}]
+[roll]
+inertia_kg_m2 = {inertia}
+linear_damping = {b1}
+quadratic_damping = 0.0
+[waves]
+heights_m = [0.0, 1.0]
+period_s = {period}
+heading_deg = 180.0
+[basin]
+grid = [10, 10]
+duration_s = 450.0
+time_step_s = 0.05
+"#,
+        speed_kn = speed / 0.514444,
+        heels = list(&heel_list),
+        crest = list(&lever(1.0 - TABLE_SWING)),
+        trough = list(&lever(1.0 + TABLE_SWING)),
+        period = 2.0 * std::f64::consts::PI / omega,
+    )
+}
+
+/// Largest |roll| (rad) of roll.csv in the time window [t0, t1).
+fn amplitude(csv: &str, t0: f64, t1: f64) -> f64 {
+    csv.lines()
+        .skip(1)
+        .filter_map(|l| {
+            let mut f = l.split(',');
+            let t: f64 = f.next()?.parse().ok()?;
+            let x: f64 = f.next()?.parse().ok()?;
+            (t0..t1).contains(&t).then_some(x.abs())
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn simulate_reproduces_the_linear_mathieu_threshold_in_head_seas() {
+    // phi'' + 2 zeta omega_n phi' + omega_n^2 (1 - h cos(omega_e t)) phi = 0 at omega_e =
+    // 2 omega_n (the sin(mu) = 0 beam-sea moment vanishes in head seas) grows when h > 4 zeta
+    // = 0.2 and decays below it (first-order Ince-Strutt principal region; the exact Floquet
+    // threshold is within 0.5 % of 4 zeta for zeta <= 0.1). h = TABLE_SWING H / TABLE_H: the
+    // table's change of GZ scales with the wave height. At 1 deg the cubic term is 1e-5 of
+    // the linear one. Growth rate to first order omega_n (h/4 - zeta) = 0.00625 1/s at
+    // h = 0.25 (H = 1.0 m): e^2.5 = 12 in 400 s; h = 0.15 (H = 0.6 m) decays by the same;
+    // checked within a factor 2, and the direction at h = 0.22 and 0.18 (H = 0.88, 0.72 m).
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("mathieu.toml"), ship_file()).unwrap();
+    // The model's encounter frequency is twice its natural frequency.
+    let o = run(&["coefficients", "mathieu.toml", "--json"], dir.path());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let omega_e = json["excitation"]["encounter_frequency_rad_s"]
+        .as_f64()
+        .expect("encounter frequency in the coefficients JSON");
+    assert!((omega_e - 2.0 * OMEGA_N).abs() < 1e-4, "omega_e {omega_e}");
+    for (h, grows) in [(0.25, true), (0.15, false), (0.22, true), (0.18, false)] {
+        let height = h * TABLE_H / TABLE_SWING;
+        let out = format!("h{h}");
+        let o = run(
+            &[
+                "simulate",
+                "mathieu.toml",
+                "--height",
+                &format!("{height}"),
+                "--initial",
+                "1,0",
+                "--out",
+                &out,
+                "-q",
+            ],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let csv = std::fs::read_to_string(dir.path().join(&out).join("roll.csv")).unwrap();
+        let ratio = amplitude(&csv, 400.0, 450.0) / amplitude(&csv, 0.0, 50.0);
+        assert_eq!(ratio > 1.0, grows, "h = {h}: amplitude ratio {ratio}");
+        if (h - 4.0 * ZETA).abs() > 0.03 {
+            let expected = (OMEGA_N * (h / 4.0 - ZETA) * 400.0).exp();
+            assert!(
+                ratio / expected < 2.0 && expected / ratio < 2.0,
+                "h = {h}: ratio {ratio}, first-order theory {expected}"
+            );
+        }
+    }
+}
