@@ -38,5 +38,10 @@ pub use error::{Error, Result};
 /// regressions (docs/method.md, "Units and constants").
 pub const G: f64 = 9.81;
 
+/// Limiting steepness of a regular deep-water wave, H / lambda: 1/7 (Michell 1893 gives 0.142).
+/// The one value of every breaking height capsize prints (`study::limit::breaking_height`) and
+/// the limit of every wave a ship file or a flag gives.
+pub const BREAKING_STEEPNESS: f64 = 1.0 / 7.0;
+
 /// Program version recorded in every summary.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

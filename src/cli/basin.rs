@@ -75,7 +75,7 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
         ShipChoice::Real => Which::Real,
         ShipChoice::Imo => Which::Imo,
     };
-    let eq = model.equation(which, args.height);
+    let eq = model.equation(which, args.height)?;
     let grid = assess::grid_of(&ship, &model);
     let integ = assess::integration_of(&ship);
     let warnings = crate::basin::check_time_step_on(&eq, &integ, &grid)?;

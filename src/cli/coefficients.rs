@@ -24,6 +24,9 @@ struct CoefficientsOut<'a> {
     melnikov_note: Option<&'static str>,
     #[serde(skip_serializing_if = "Option::is_none")]
     ikeda_at_request: Option<crate::roll::ikeda::IkedaDamping>,
+    /// GM in waves and the linear parametric-roll threshold, where the restoring varies in waves.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    restoring_in_waves: Option<crate::roll::wave_gz::WaveChecks>,
 }
 
 /// Said with the Melnikov onset of a ship rolling about a wind-heeled equilibrium.
@@ -59,6 +62,7 @@ pub fn run(args: cli::CoefficientsArgs) -> Result<()> {
             Some(RollModel::ikeda_at(&ship, amplitude, omega))
         }
     };
+    let checks = wave_checks(&ship, &model)?;
     if args.json {
         let out = CoefficientsOut {
             program: "capsize",
@@ -69,11 +73,15 @@ pub fn run(args: cli::CoefficientsArgs) -> Result<()> {
             melnikov: crate::roll::melnikov::real_ship_onset(&model),
             melnikov_note: model.wind.is_some().then_some(MELNIKOV_WIND_NOTE),
             ikeda_at_request: at,
+            restoring_in_waves: checks,
         };
         print!("{}", to_json(&out)?);
         return Ok(());
     }
     print!("{}", model.to_text(&ship));
+    if let Some(c) = &checks {
+        print!("{}", c.text());
+    }
     println!(
         "\nMelnikov onset of basin erosion, real ship (docs/method.md 13; first order in damping and forcing)"
     );
@@ -132,4 +140,26 @@ pub fn run(args: cli::CoefficientsArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The restoring-in-waves checks at the largest of `waves.heights_m`, capped at the breaking
+/// height lambda/7 of the case's wave (`None` without restoring in waves or with no height
+/// above 0).
+fn wave_checks(ship: &Ship, model: &RollModel) -> Result<Option<crate::roll::wave_gz::WaveChecks>> {
+    let highest = ship.waves.heights.iter().copied().fold(0.0, f64::max);
+    let breaking = crate::roll::breaking_height(model.excitation.wave_frequency);
+    let (h, why) = if highest > breaking {
+        (
+            breaking,
+            format!(
+                "the breaking height lambda/7, below the largest of `waves.heights_m` ({highest} m)"
+            ),
+        )
+    } else {
+        (highest, "the largest of `waves.heights_m`".to_string())
+    };
+    if h <= 0.0 {
+        return Ok(None);
+    }
+    model.wave_checks(h, why)
 }

@@ -12,8 +12,9 @@ use serde::Serialize;
 use super::hydrostatics::geometry_hull;
 use super::load::{Conditions, build_model, default_out, origin, overrides, to_json};
 use crate::cli::{OneConditionFlag, RunFlags, SetFlags};
-use crate::hull::{self, Loading, Trim, Wave};
+use crate::hull::{self, Loading, Wave};
 use crate::report::files::{self, OutputSet};
+use crate::roll::wave_gz::{Mathieu, NO_RULES_NOTE};
 use crate::ship::{GzInput, Ship};
 use crate::stability::gz::real_ship_curve;
 use crate::stability::pchip::Pchip;
@@ -21,9 +22,6 @@ use crate::{Result, input_err};
 
 /// Crest positions over one wave length for GM in waves (every 15 deg of wave phase).
 pub const CREST_POSITIONS: usize = 24;
-
-/// Said wherever the parametric-roll quantities are printed.
-pub const NO_RULES_NOTE: &str = "the regulatory check (MSC.1/Circ.1627 Level 1 for pure loss of stability and parametric roll) is not included: these are the physical quantities only";
 
 /// `capsize gz`.
 #[derive(Debug, Args)]
@@ -96,24 +94,6 @@ pub struct WaveOut {
     pub mathieu: Option<Mathieu>,
     /// What is not checked.
     pub note: &'static str,
-}
-
-/// phi'' + 2 zeta omega_n phi' + omega_n^2 (1 + h cos(omega_e t)) phi = 0: the principal
-/// (2:1) region opens at omega_e = 2 omega_n for h > 4 zeta (docs/hull.md).
-#[derive(Debug, Clone, Serialize)]
-pub struct Mathieu {
-    /// Calm-water natural roll frequency, rad/s.
-    pub omega_n_rad_s: f64,
-    /// Encounter frequency of the principal resonance, 2 omega_n, rad/s.
-    pub omega_e_rad_s: f64,
-    /// Linear damping ratio zeta = B1 / (2 (I44 + A44) omega_n).
-    pub zeta: f64,
-    /// The threshold 4 zeta.
-    pub threshold_h: f64,
-    /// h of the wave.
-    pub h: f64,
-    /// Whether h exceeds 4 zeta (linear theory, at exact tuning).
-    pub above_threshold: bool,
 }
 
 #[derive(Serialize)]
@@ -190,16 +170,12 @@ pub fn run(args: GzArgs) -> Result<()> {
             let hull = geometry_hull(&ship, &name, "gz --wave-length")?;
             let (gz, mut w) = on_wave(&ship, hull, &heels, l, h, args.crest_at, &name)?;
             w.mathieu = build_model(&ship, &args.ship).ok().map(|m| {
-                let omega_n = m.real.omega_n;
-                let zeta = m.damping.b1.value / (2.0 * m.inertia.value * omega_n);
-                Mathieu {
-                    omega_n_rad_s: omega_n,
-                    omega_e_rad_s: 2.0 * omega_n,
-                    zeta,
-                    threshold_h: 4.0 * zeta,
-                    h: w.gm_variation_ratio,
-                    above_threshold: w.gm_variation_ratio > 4.0 * zeta,
-                }
+                Mathieu::new(
+                    w.gm_variation_ratio,
+                    m.real.omega_n,
+                    m.damping.b1.value,
+                    m.inertia.value,
+                )
             });
             (
                 format!(
@@ -273,29 +249,20 @@ fn default_heels(ship: &Ship) -> Vec<f64> {
     }
 }
 
-/// The loading condition of a `[geometry]` hull: its volume, KG with the free-surface
-/// correction, and the trim rule (free with LCG at the upright LCB when `free`).
-fn loading(ship: &Ship, hull: &hull::Hull, free: bool) -> Result<Loading> {
-    let h = &ship.hull;
-    let up = hull
-        .upright(h.draft, h.water_density)
-        .map_err(|e| input_err!("{e}"))?;
-    let trim = if free {
-        Trim::Free { lcg_m: up.lcb_m }
-    } else {
-        Trim::Fixed { slope: 0.0 }
-    };
-    Ok(Loading::new(
-        up.volume_m3,
-        h.kg + h.free_surface_correction,
-        trim,
-    )?)
+/// The loading condition of the `[geometry]` hull (trim free with LCG at the upright LCB when
+/// `free`).
+fn loading(ship: &Ship, free: bool) -> Result<Loading> {
+    let g = ship
+        .geometry
+        .as_ref()
+        .expect("the callers checked that the ship has `[geometry]`");
+    g.loading(&ship.hull, free).map_err(|e| input_err!("{e}"))
 }
 
 /// Calm-water GZ at `heels` as the other commands use it.
 fn calm(ship: &Ship, heels: &[f64], name: &str) -> Result<(String, Vec<f64>)> {
     if let Some(g) = &ship.geometry {
-        let l = loading(ship, &g.hull, g.free_trim)?;
+        let l = loading(ship, g.free_trim)?;
         let gz = g
             .hull
             .gz_curve(&l, heels, None)
@@ -361,7 +328,7 @@ fn on_wave(
         input_err!("{name}: `--wave-length {length} --wave-height {height}`: {e}")
     };
     // Trim is always free on a wave: a crest off amidships trims even a symmetric hull.
-    let l = loading(ship, hull, true)?;
+    let l = loading(ship, true)?;
     let x = crest_at.unwrap_or(hull.x_ref_m());
     let wave = Wave::new(length, height, x).map_err(flag)?;
     let gz = hull.gz_curve(&l, heels, Some(&wave)).map_err(flag)?;
@@ -427,23 +394,7 @@ fn text(ship: &Ship, origin: &str, source: &str, rows: &[Row], wave: Option<&Wav
             w.gm_variation_ratio
         );
         match &w.mathieu {
-            Some(m) => {
-                let _ = writeln!(
-                    s,
-                    "  linear Mathieu threshold (principal 2:1 region): h > 4 zeta at omega_e = 2 omega_n\n    omega_n {:.4} rad/s (T_n {:.3} s), omega_e = 2 omega_n = {:.4} rad/s (T_e {:.3} s)\n    zeta = B1 / (2 (I44 + A44) omega_n) = {:.4}, 4 zeta = {:.4}: h {} the threshold",
-                    m.omega_n_rad_s,
-                    2.0 * std::f64::consts::PI / m.omega_n_rad_s,
-                    m.omega_e_rad_s,
-                    std::f64::consts::PI / m.omega_n_rad_s,
-                    m.zeta,
-                    m.threshold_h,
-                    if m.above_threshold {
-                        "exceeds"
-                    } else {
-                        "is below"
-                    }
-                );
-            }
+            Some(m) => s.push_str(&m.text()),
             None => {
                 let _ = writeln!(
                     s,

@@ -140,7 +140,7 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     };
     let eq = match &sea {
         Some(s) => s.equation(&model, Which::Real, args.height),
-        None => model.equation(Which::Real, args.height),
+        None => model.equation(Which::Real, args.height)?,
     };
     let integ = assess::integration_of(&ship);
     let mut warnings: Vec<String> = model.warnings.clone();

@@ -171,9 +171,7 @@ pub fn wave_frequency_for_encounter(omega_e: f64, speed: f64, heading: f64) -> O
     (disc >= 0.0).then(|| 2.0 * omega_e / (1.0 + disc.sqrt()))
 }
 
-/// Limiting steepness of a regular deep-water wave, H / lambda: 1/7 (Michell 1893 gives 0.142).
-/// The one value of every breaking height capsize prints (`study::limit::breaking_height`).
-pub const BREAKING_STEEPNESS: f64 = 1.0 / 7.0;
+pub use crate::BREAKING_STEEPNESS;
 
 /// The breaking height lambda/7 of deep-water regular waves of wave (not encounter) frequency
 /// `omega` (rad/s): lambda = 2 pi g / omega^2.

@@ -12,6 +12,7 @@ pub mod melnikov;
 pub mod sea;
 pub mod seaway;
 mod text;
+pub mod wave_gz;
 pub mod wave_slope;
 
 use std::f64::consts::PI;
@@ -148,6 +149,11 @@ pub struct RollModel {
     /// The file's flooding angle, rad, whatever the capsize rule (for [`RollModel::capsize_note`]).
     #[serde(skip)]
     pub hull_flooding_angle: Option<f64>,
+    /// The restoring in waves of the regular wave case (head, following and oblique seas with
+    /// `[gz_in_waves]` or `[geometry]`; docs/method.md, "Restoring in waves"), the same for both
+    /// ships. Written only when set.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wave_restoring: Option<wave_gz::WaveGzModel>,
 }
 
 /// The steady wind heeling moment of the roll equation, the same for both ships
@@ -324,6 +330,7 @@ impl RollModel {
             &mut warnings,
         )?;
         let excitation = resolve_excitation(ship, weight, real.period_n, &mut warnings)?;
+        let wave_restoring = wave_gz::resolve(ship, &real.gz, &excitation, &mut warnings)?;
         warnings.extend(roll_plausibility(ship, &damping, &excitation));
 
         Ok(RollModel {
@@ -353,6 +360,7 @@ impl RollModel {
                 CapsizeAngle::Vanishing => None,
             },
             hull_flooding_angle: hull.flooding_angle,
+            wave_restoring,
         })
     }
 
@@ -386,10 +394,17 @@ impl RollModel {
         }
     }
 
-    /// The roll equation of `which` ship in regular beam waves of height `height` (m).
-    pub fn equation(&self, which: Which, height: f64) -> Equation {
+    /// The roll equation of `which` ship in regular waves of height `height` (m). In head,
+    /// following and oblique seas with a source of GZ in waves it carries the change of GZ over
+    /// the encounter period, the same for both ships (`None` at H = 0: calm water); computing it
+    /// balances the hull on the wave, which can fail (the hull cannot float there).
+    pub fn equation(&self, which: Which, height: f64) -> Result<Equation> {
         let restoring = self.restoring(which);
-        Equation {
+        let wave_gz = match &self.wave_restoring {
+            Some(w) if height > 0.0 => Some(w.case(height, self.gm)?.restoring.clone()),
+            _ => None,
+        };
+        Ok(Equation {
             inertia: self.inertia.value,
             b1: self.damping.b1.value,
             b2: self.damping.b2.value,
@@ -401,8 +416,42 @@ impl RollModel {
             omega: self.excitation.encounter_frequency,
             heel_moment: self.wind.as_ref().map_or(0.0, |w| w.moment),
             flooding_angle: self.flooding_capsize_angle(which),
-            wave_gz: None,
-        }
+            wave_gz,
+        })
+    }
+
+    /// GM in waves, its variation and the linear parametric-roll threshold at wave height
+    /// `height` (m), with `height_source` saying why that height; `None` without restoring in
+    /// waves.
+    pub fn wave_checks(
+        &self,
+        height: f64,
+        height_source: String,
+    ) -> Result<Option<wave_gz::WaveChecks>> {
+        let Some(w) = &self.wave_restoring else {
+            return Ok(None);
+        };
+        let case = w.case(height, self.gm)?;
+        let (lo, hi) = (case.gm_min_m(), case.gm_max_m());
+        let h = (hi - lo) / (2.0 * self.gm);
+        Ok(Some(wave_gz::WaveChecks {
+            source: w.description.clone(),
+            wave_height_m: height,
+            height_source,
+            gm_calm_m: self.gm,
+            gm_min_m: lo,
+            gm_max_m: hi,
+            gm_variation_ratio: h,
+            fit_max_residual_m: case.fit_max_residual_m,
+            mathieu: wave_gz::Mathieu::new(
+                h,
+                self.real.omega_n,
+                self.damping.b1.value,
+                self.inertia.value,
+            ),
+            frequency_ratio: self.excitation.encounter_frequency / self.real.omega_n,
+            note: wave_gz::NO_RULES_NOTE,
+        }))
     }
 
     /// The flooding angle where it ends the basins of `which` ship: under
@@ -621,7 +670,7 @@ heights_m = [0.0, 1.0]
         );
         assert_eq!(m.excitation.moment_per_height.value, 2.0e5);
         assert!((m.excitation.wave_frequency - 2.0 * PI / 9.0).abs() < 1e-12);
-        let eq = m.equation(Which::Imo, 1.5);
+        let eq = m.equation(Which::Imo, 1.5).unwrap();
         assert_eq!(eq.m0, 3.0e5);
         assert_eq!(eq.inertia, 1.2e7);
         assert_eq!(eq.phi_v, m.imo.gz.phi_v);
@@ -650,7 +699,7 @@ heights_m = [0.0, 1.0]
             (m.excitation.encounter_frequency - omega).abs() < 1e-12,
             "dead ship"
         );
-        assert_eq!(m.equation(Which::Real, 0.0).m0, 0.0);
+        assert_eq!(m.equation(Which::Real, 0.0).unwrap().m0, 0.0);
     }
 
     #[test]
@@ -959,7 +1008,7 @@ heights_m = [0.0, 1.0]
         .unwrap();
         assert_eq!(m.damping.b3.value, 0.0);
         assert!(m.damping.ikeda.is_none() && m.damping.fit_max_error_pct.is_none());
-        assert_eq!(m.equation(Which::Real, 1.0).b3, 0.0);
+        assert_eq!(m.equation(Which::Real, 1.0).unwrap().b3, 0.0);
         // `roll.cubic_damping` is taken as given and reaches the equation.
         let c = RollModel::build(&ship(
             "",
@@ -969,7 +1018,7 @@ heights_m = [0.0, 1.0]
         .unwrap();
         assert_eq!(c.damping.b3.value, 2.0e6);
         assert!(c.damping.b3.source.contains("`roll.cubic_damping`"));
-        assert_eq!(c.equation(Which::Real, 1.0).b3, 2.0e6);
+        assert_eq!(c.equation(Which::Real, 1.0).unwrap().b3, 2.0e6);
         // B_eq at the reference amplitude includes (3/4) omega^2 phi_a^2 B3.
         let w = c.damping.frequency;
         let a = c.damping.reference_amplitude;

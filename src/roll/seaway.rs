@@ -138,7 +138,9 @@ impl Sea {
     /// significant moment amplitude 2 sqrt(m0 of the moment) (so it is 0 exactly when Hs = 0)
     /// and omega = the encounter frequency of the spectral peak.
     pub fn equation(&self, model: &RollModel, which: Which, hs: f64) -> Equation {
-        let mut eq = model.equation(which, 0.0);
+        let mut eq = model
+            .equation(which, 0.0)
+            .expect("at H = 0 no wave is balanced on the hull, so the equation cannot fail");
         let (m, we) = self.drive(model, self.unit.omega_p);
         eq.m0 = m * hs / 2.0;
         eq.omega = we;

@@ -30,6 +30,10 @@ pub struct ShipFile {
     /// `[geometry]`: the hull as an offsets table, instead of `[gz]` or `[cross_curves]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub geometry: Option<GeometryFile>,
+    /// `[gz_in_waves]`: the righting lever with a wave crest and a wave trough amidships, for
+    /// the restoring in head and following seas (with `[gz]`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gz_in_waves: Option<GzInWavesFile>,
     /// `[[condition]]`: named loading conditions, as in a stability booklet.
     pub condition: Option<Vec<ConditionFile>>,
     /// `[roll]` overrides of the estimates.
@@ -153,6 +157,23 @@ pub struct GeometryFile {
     pub heel_deg: Option<Vec<f64>>,
     /// Odd degree of the GZ fit (default 5).
     pub fit_degree: Option<i64>,
+}
+
+/// `[gz_in_waves]`: GZ on one regular wave with the crest and the trough amidships
+/// (docs/ship-file.md, docs/method.md "Restoring in waves").
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GzInWavesFile {
+    /// Length of the wave along the ship, m.
+    pub wave_length_m: f64,
+    /// Height (crest to trough) of that wave, m.
+    pub wave_height_m: f64,
+    /// Heel angles, deg, increasing from 0.
+    pub heel_deg: Vec<f64>,
+    /// GZ with a crest amidships, m, one per heel.
+    pub crest_gz_m: Vec<f64>,
+    /// GZ with a trough amidships, m, one per heel.
+    pub trough_gz_m: Vec<f64>,
 }
 
 /// One `[[condition]]`: a named loading condition.
@@ -395,6 +416,16 @@ pub const SCHEMA: &[(&str, &[(&str, KeyKind)])] = {
                 ("half_breadths_m", O),
                 ("heel_deg", O),
                 ("fit_degree", I),
+            ],
+        ),
+        (
+            "gz_in_waves",
+            &[
+                ("wave_length_m", N),
+                ("wave_height_m", N),
+                ("heel_deg", O),
+                ("crest_gz_m", O),
+                ("trough_gz_m", O),
             ],
         ),
         (
@@ -1025,7 +1056,14 @@ polynomial = [0.9, -0.5]
                     // its tables; anything else is a drift.
                     assert!(e.to_string().contains("missing field"), "{dotted}: {e}");
                     assert!(
-                        ["bilge_keel", "wind", "cross_curves", "geometry"].contains(table),
+                        [
+                            "bilge_keel",
+                            "wind",
+                            "cross_curves",
+                            "geometry",
+                            "gz_in_waves"
+                        ]
+                        .contains(table),
                         "{dotted}: {e}"
                     );
                 }

@@ -40,6 +40,31 @@ pub struct Geometry {
     pub free_trim: bool,
 }
 
+impl Geometry {
+    /// The loading condition `condition` on this hull: its displaced volume at its draught, KG
+    /// with the free-surface correction, and the trim held at even keel or (with `free`) free
+    /// with the centre of gravity along the ship at the upright even-keel LCB.
+    pub fn loading(
+        &self,
+        condition: &Hull,
+        free: bool,
+    ) -> std::result::Result<hull::Loading, HullError> {
+        let up = self
+            .hull
+            .upright(condition.draft, condition.water_density)?;
+        let trim = if free {
+            hull::Trim::Free { lcg_m: up.lcb_m }
+        } else {
+            hull::Trim::Fixed { slope: 0.0 }
+        };
+        hull::Loading::new(
+            up.volume_m3,
+            condition.kg + condition.free_surface_correction,
+            trim,
+        )
+    }
+}
+
 /// An offsets-table error of the core, prefixed by the file name (the message names the key).
 pub(super) fn hull_err(c: &Check, e: HullError) -> Error {
     input_err!("{}: {e}", c.origin)

@@ -13,6 +13,7 @@ pub mod file;
 pub mod flags;
 pub mod geometry;
 mod gz;
+pub mod gz_in_waves;
 mod hull;
 mod imo;
 pub mod load;
@@ -85,6 +86,10 @@ pub struct Ship {
     /// `gz` were computed from it; written only when given).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub geometry: Option<geometry::Geometry>,
+    /// GZ on one regular wave with a crest and a trough amidships (`[gz_in_waves]`, with `[gz]`
+    /// only; written only when given).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gz_in_waves: Option<gz_in_waves::GzInWaves>,
 }
 
 /// Default wind pressure of the weather criterion, Pa (IS Code 2008 A 2.3.2: 504 Pa, i.e.
@@ -130,6 +135,12 @@ impl Ship {
     /// A ship whose hull is an offsets table: its hydrostatics and cross curves computed
     /// ([`geometry`]), then the cross-curve path.
     fn from_geometry(file: ShipFile, g: &file::GeometryFile, c: &Check) -> Result<Ship> {
+        if file.gz_in_waves.is_some() {
+            return Err(c.err(
+                "gz_in_waves",
+                "and `[geometry]` both give the righting lever in waves; with `[geometry]` it is computed from the hull for every wave, so leave `[gz_in_waves]` out (docs/ship-file.md)",
+            ));
+        }
         for (given, key) in [
             (file.gz.is_some(), "gz"),
             (file.cross_curves.is_some(), "cross_curves"),
@@ -241,6 +252,21 @@ impl Ship {
             ),
             (None, _, _) => unreachable!("`[gz]` or `[cross_curves]` was checked above"),
         };
+        let mut hull_warnings = hull_warnings;
+        let in_waves = match (&file.gz_in_waves, &file.gz) {
+            (None, _) => None,
+            (Some(w), Some(_)) => {
+                let (t, found) = gz_in_waves::validate(&c, w, &gz)?;
+                hull_warnings.extend(found);
+                Some(t)
+            }
+            (Some(_), None) => {
+                return Err(c.err(
+                    "gz_in_waves",
+                    "needs the calm lever as `[gz]`: `[cross_curves]` span displacements and a wave table belongs to one; give `[gz]` for that loading condition, or `[geometry]` to compute GZ in waves at any displacement",
+                ));
+            }
+        };
         let wind = wind(&c, file.wind.as_ref(), hull.draft)?;
         let waves = waves(&c, file.waves.as_ref())?;
         if waves.wind == WindMode::Steady && wind.is_none() {
@@ -267,6 +293,7 @@ impl Ship {
             wind,
             polar: polar(&c, file.polar.as_ref())?,
             geometry,
+            gz_in_waves: in_waves,
         };
         let found = plausibility::findings(&ship);
         if !found.impossible.is_empty() && !file.allow_implausible {

@@ -160,9 +160,11 @@ fn assess_heights(
     }
     let mut warnings = Vec::new();
     for which in [Which::Real, Which::Imo] {
-        for w in
-            basin::check_time_step_on(&model.equation(which, h_max), &integ, &grid_of(ship, model))?
-        {
+        for w in basin::check_time_step_on(
+            &model.equation(which, h_max)?,
+            &integ,
+            &grid_of(ship, model),
+        )? {
             if !warnings.contains(&w) {
                 warnings.push(w);
             }
@@ -182,7 +184,7 @@ fn assess_heights(
     let records = RefCell::new(Vec::new());
     let request = |which: Which, h: f64, cache: &mut BasinCache| -> Result<Arc<Basin>> {
         monitor.message(&format!("{} ship, H = {h:.3} m", which.id()));
-        let eq = model.equation(which, h);
+        let eq = model.equation(which, h)?;
         let (b, seconds, reused) = cache.get(&eq, &grid, &integ, monitor)?;
         records.borrow_mut().push(BasinRecord::of(
             h,
@@ -432,7 +434,7 @@ fn coarse_request(
     monitor: &dyn Monitor,
 ) -> Result<Arc<Basin>> {
     monitor.message(&format!("{} ship, H = {h:.3} m, coarse grid", which.id()));
-    let eq = model.equation(which, h);
+    let eq = model.equation(which, h)?;
     let (b, seconds, reused) = cache.get(&eq, grid, integ, monitor)?;
     let ship = match which {
         Which::Real => "real-coarse",

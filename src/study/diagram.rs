@@ -314,7 +314,7 @@ fn rest_capsizes(model: &RollModel, ship: &Ship, h: f64) -> Result<bool> {
         rate_range: [-1e-3, 1e-3],
     };
     let b = basin::compute(
-        &model.equation(Which::Real, h),
+        &model.equation(Which::Real, h)?,
         &grid,
         &integration_of(ship),
     )?;
@@ -343,7 +343,7 @@ pub fn row(
             which.id()
         ));
         monitor.more_units(1);
-        let eq = model.equation(which, h);
+        let eq = model.equation(which, h)?;
         keys.borrow_mut()
             .push(shard::sha256_hex(cache_key(&eq, &grid, &integ).as_bytes()));
         let (b, _, _) = cache.get(&eq, &grid, &integ, monitor)?;
@@ -426,7 +426,7 @@ pub fn row(
             let coarse = limit::coarse_grid(&grid);
             let get_coarse = |which: Which, h: f64, cache: &mut BasinCache| -> Result<Arc<Basin>> {
                 monitor.more_units(1);
-                let eq = model.equation(which, h);
+                let eq = model.equation(which, h)?;
                 keys.borrow_mut().push(shard::sha256_hex(
                     cache_key(&eq, &coarse, &integ).as_bytes(),
                 ));

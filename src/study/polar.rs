@@ -655,8 +655,8 @@ mod tests {
         let f = mu.sin() * crate::roll::wave_slope::length_factor(k, 45.0, mu) * ratio;
         assert!((f - e.heading_factor(2.0 * PI / 8.0, mu)).abs() < 1e-15);
         let (b, o) = (
-            beam.equation(crate::roll::Which::Real, f),
-            oblique.equation(crate::roll::Which::Real, 1.0),
+            beam.equation(crate::roll::Which::Real, f).unwrap(),
+            oblique.equation(crate::roll::Which::Real, 1.0).unwrap(),
         );
         assert_eq!(b.omega.to_bits(), o.omega.to_bits());
         assert_eq!((b.b1, b.b2), (o.b1, o.b2));
@@ -664,7 +664,7 @@ mod tests {
         assert!((o.m0 / b.m0 - 1.0).abs() < 1e-15, "{} {}", o.m0, b.m0);
         // At speed the heading also moves the encounter frequency: no rescaling.
         let (_, fast) = coaster("heading_deg = 30.0\nperiod_s = 8.0", 8.0);
-        assert!(fast.equation(crate::roll::Which::Real, 1.0).omega < 0.99 * b.omega);
+        assert!(fast.equation(crate::roll::Which::Real, 1.0).unwrap().omega < 0.99 * b.omega);
     }
 
     #[test]

@@ -111,7 +111,7 @@ pub fn run(model: &RollModel, sea: Option<&Sea>, s: &Settings) -> Result<Simulat
     };
     let (eq, moments): (_, Vec<(Option<usize>, Vec<MomentComponent>)>) = match sea {
         None => {
-            let eq = model.equation(Which::Real, s.height);
+            let eq = model.equation(Which::Real, s.height)?;
             let m = vec![MomentComponent::regular(&eq)];
             (eq, vec![(None, m)])
         }
@@ -324,7 +324,7 @@ mod tests {
             let sim = run(&model, sea.as_ref(), &s).unwrap();
             let eq = match &sea {
                 Some(sea) => sea.equation(&model, Which::Real, h),
-                None => model.equation(Which::Real, h),
+                None => model.equation(Which::Real, h).unwrap(),
             };
             let r = &sim.runs[0];
             let b = basin::compute_driven(

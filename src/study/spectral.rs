@@ -179,7 +179,7 @@ pub fn calm(
     let mut records = Vec::with_capacity(2);
     let mut get = |which: Which| -> Result<Arc<Basin>> {
         monitor.message(&format!("{} ship, calm water", which.id()));
-        let eq = model.equation(which, 0.0);
+        let eq = model.equation(which, 0.0)?;
         let (b, seconds, reused) = cache.get(&eq, &setup.grid, &setup.integ, monitor)?;
         records.push(BasinRecord::of(
             0.0,
@@ -436,7 +436,7 @@ fn regular_case(
     let integ = integration_of(rship);
     let mut keys = Vec::new();
     let mut get = |which: Which, h: f64, cache: &mut BasinCache| -> Result<Arc<Basin>> {
-        let eq = rmodel.equation(which, h);
+        let eq = rmodel.equation(which, h)?;
         if h > 0.0 {
             monitor.message(&format!(
                 "{} ship, regular wave H = {h:.3} m at T_p",

@@ -271,7 +271,7 @@ mod tests {
         let (ship, model) = coaster_model("heading_deg = 60.0");
         let e = &model.excitation;
         let c = moment_of(&model, ship.hull.speed, e.wave_frequency, 1.7 / 2.0, 0.0);
-        let eq = model.equation(Which::Real, 1.7);
+        let eq = model.equation(Which::Real, 1.7).unwrap();
         assert_eq!(c.amplitude.to_bits(), eq.m0.to_bits());
         assert_eq!(c.omega.to_bits(), eq.omega.to_bits());
         let grid = Grid {

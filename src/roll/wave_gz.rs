@@ -1,0 +1,800 @@
+//! Restoring in waves (docs/method.md, "Restoring in waves"): the sources of the roll equation's
+//! [`WaveRestoring`] in head, following and oblique regular seas, and the linear
+//! parametric-roll (Mathieu) quantities printed beside it.
+//!
+//! Two sources. A `[gz_in_waves]` table (GZ with the crest and with the trough amidships on one
+//! wave) gives GZ(phi, t) = GZ(phi) + (H / H_w) [(mean(phi) - GZ(phi)) + half(phi) cos(theta)];
+//! a `[geometry]` hull is balanced quasi-statically on the wave at evenly spaced crest positions
+//! over one wave length along the ship. Either way the change of GZ is fitted per phase with the
+//! calm fit's odd degree, and the same change applies to the real and the IMO minimum ship.
+
+use std::f64::consts::PI;
+use std::sync::{Arc, Mutex};
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::equation::WaveRestoring;
+use super::excitation::Excitation;
+use crate::hull::{self, Loading, Wave};
+use crate::ship::gz_in_waves::{GzInWaves, fit_degree};
+use crate::ship::{GzInput, Ship};
+use crate::stability::gz::{GzCurve, least_squares_odd};
+use crate::{Result, input_err};
+
+/// Crest positions over one wave length of a `[geometry]` hull, evenly spaced in phase: enough
+/// for the trigonometric interpolant to follow the sharp GM change of a crest passing a
+/// flared bow (harmonics up to the 7th), at 16 balances per heel.
+pub const CREST_SAMPLES: usize = 16;
+
+/// Phases of a `[gz_in_waves]` table: its lever is a + b cos(theta), which the interpolant of
+/// M >= 3 evenly spaced samples reproduces exactly; four keep the crest and trough as samples.
+pub const TABLE_SAMPLES: usize = 4;
+
+/// How closely the wave of a `[gz_in_waves]` table must match the case's wave along the ship
+/// (relative difference of the lengths).
+pub const WAVE_LENGTH_TOLERANCE: f64 = 0.01;
+
+/// |cos(mu)| below which the sea is beam: no wave runs along the ship.
+const BEAM_COS: f64 = 1e-9;
+
+/// |cos(mu)| above which the sea is head or following (within 1e-6 rad of 0 or 180 deg).
+const ALONG_COS: f64 = 1.0 - 5e-13;
+
+/// Said wherever the parametric-roll quantities are printed.
+pub const NO_RULES_NOTE: &str = "the regulatory check (MSC.1/Circ.1627 Level 1 for pure loss of stability and parametric roll) is not included: these are the physical quantities only";
+
+/// The restoring in waves of one ship and wave case: where it comes from, and the change of
+/// GZ per wave height, computed on demand and kept (the same height asked again costs nothing).
+#[derive(Debug, Clone, Serialize)]
+pub struct WaveGzModel {
+    /// `"gz_in_waves"` (the table) or `"geometry"` (the hull).
+    pub source: &'static str,
+    /// How the change of GZ is obtained, in words.
+    pub description: String,
+    /// Length of the wave along the ship lambda / |cos mu|, m.
+    #[serde(rename = "wave_length_along_ship_m")]
+    pub length_along: f64,
+    /// `"aft"` or `"forward"`: where the crests move along the ship.
+    pub crests_move: &'static str,
+    /// Phase samples M of one encounter period.
+    pub phase_samples: usize,
+    /// Heels of the fit of the change of GZ, rad (up to the calm phi_v).
+    #[serde(rename = "fit_heels_rad")]
+    pub heels: Vec<f64>,
+    /// Odd degree of that fit.
+    pub fit_degree: usize,
+    #[serde(skip)]
+    kind: Kind,
+    #[serde(skip)]
+    cache: Cache,
+}
+
+/// One phase sample: dGZ coefficients, GM on the wave (m), and the change of GZ they were
+/// fitted to on the model's heels (m).
+type Sample = (Vec<f64>, f64, Vec<f64>);
+
+/// The cases computed so far, by the bits of their wave height (shared by the model's clones).
+type Cache = Arc<Mutex<Vec<(u64, Arc<WaveCase>)>>>;
+
+#[derive(Debug, Clone)]
+enum Kind {
+    /// dGZ coefficients at the table's height: the mean change a and the half difference b.
+    Table {
+        height: f64,
+        mean: Vec<f64>,
+        half: Vec<f64>,
+        raw: (Vec<f64>, Vec<f64>),
+    },
+    /// The hull on the wave; `calm` is its GZ on `heels` and `gm_calm` its GM in calm water
+    /// with the same loading and trim rule.
+    Hull {
+        hull: Arc<hull::Hull>,
+        loading: Loading,
+        calm: Vec<f64>,
+        gm_calm: f64,
+        x_mid: f64,
+        sign: f64,
+    },
+}
+
+/// The change of GZ at one wave height.
+#[derive(Debug, Clone, Serialize)]
+pub struct WaveCase {
+    /// Wave height, m.
+    pub wave_height_m: f64,
+    /// The roll equation's change of GZ.
+    pub restoring: WaveRestoring,
+    /// GM in the wave at each phase sample, m (the hull's own, as `capsize gz` prints it, or the
+    /// calm GM plus the fitted slope of the table's change).
+    pub gm_m: Vec<f64>,
+    /// Largest difference between the fitted change of GZ and the change it was fitted to, over
+    /// the phase samples and heels, m.
+    pub fit_max_residual_m: f64,
+}
+
+impl WaveCase {
+    /// Smallest GM over the phases, m.
+    pub fn gm_min_m(&self) -> f64 {
+        self.gm_m.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+
+    /// Largest GM over the phases, m.
+    pub fn gm_max_m(&self) -> f64 {
+        self.gm_m.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+    }
+}
+
+/// The restoring in waves of `ship` in the regular wave of `e`, with `real` the real ship's calm
+/// curve (its phi_v bounds the heels of the fit). `None` in beam seas and irregular seas (then
+/// calm restoring, with a warning where a source was given) and for a ship with neither source.
+pub(super) fn resolve(
+    ship: &Ship,
+    real: &GzCurve,
+    e: &Excitation,
+    warnings: &mut Vec<String>,
+) -> Result<Option<WaveGzModel>> {
+    let table = ship.gz_in_waves.as_ref();
+    let cos = e.heading.cos();
+    if table.is_none() && (ship.geometry.is_none() || cos.abs() < BEAM_COS) {
+        return Ok(None);
+    }
+    let what = if table.is_some() {
+        "`[gz_in_waves]`"
+    } else {
+        "the hull's GZ in waves"
+    };
+    if ship.waves.spectrum.is_irregular() {
+        warnings.push(format!(
+            "restoring in waves: {what} is not used in an irregular sea, whose waves have no one length; the calm-water lever is used (docs/method.md, \"Restoring in waves\")"
+        ));
+        return Ok(None);
+    }
+    if cos.abs() < BEAM_COS {
+        warnings.push(format!(
+            "restoring in waves: {what} is not used in beam seas (`waves.heading_deg` = {:.1}): no wave runs along the ship, so the calm-water lever is used",
+            e.heading.to_degrees()
+        ));
+        return Ok(None);
+    }
+    let length_along = e.wave_length / cos.abs();
+    // Crest phase k cos(mu) x - omega_e t (ship frame, x forward): crests move forward where
+    // omega_e cos(mu) > 0 (following seas slower than the wave), aft in head seas.
+    let sign = (e.encounter_frequency * cos).signum();
+    let crests_move = if sign > 0.0 { "forward" } else { "aft" };
+    let phi_v = real.phi_v;
+    if let Some(t) = table {
+        if (length_along / t.wave_length - 1.0).abs() > WAVE_LENGTH_TOLERANCE {
+            let period_of = |l: f64| (2.0 * PI * l / crate::G).sqrt();
+            let along = cos.abs() >= ALONG_COS;
+            let case = format!(
+                "the case's wave along the ship, {length_along:.3} m (lambda = 2 pi g / omega^2 = {:.3} m at the wave period {:.3} s, heading {:.1} deg{})",
+                e.wave_length,
+                e.wave_period.value,
+                e.heading.to_degrees(),
+                if along { "" } else { ", lambda / |cos mu|" }
+            );
+            if along {
+                return Err(input_err!(
+                    "`gz_in_waves.wave_length_m` = {} m does not match {case} within {} %: the table describes another wave; its wave has the period {:.3} s in deep water (set `waves.period_s` to it), or give a table for this wave or the hull as `[geometry]`",
+                    t.wave_length,
+                    100.0 * WAVE_LENGTH_TOLERANCE,
+                    period_of(t.wave_length)
+                ));
+            }
+            warnings.push(format!(
+                "restoring in waves: `[gz_in_waves]` does not apply at this heading: its `gz_in_waves.wave_length_m` = {} m differs from {case} by more than {} %; the calm-water lever is used",
+                t.wave_length,
+                100.0 * WAVE_LENGTH_TOLERANCE
+            ));
+            return Ok(None);
+        }
+        return from_table(ship, t, real, length_along, crests_move).map(Some);
+    }
+    let g = ship
+        .geometry
+        .as_ref()
+        .expect("checked above: a table or a hull");
+    let degree = fit_degree(&ship.gz);
+    let heels: Vec<f64> = match &ship.gz {
+        GzInput::Table { heel, .. } => heel.iter().copied().filter(|&h| h <= phi_v).collect(),
+        GzInput::Polynomial(_) => unreachable!("`[geometry]` gives its lever as a table"),
+    };
+    let needed = (degree - 1) / 2;
+    if heels.iter().filter(|&&h| h > 0.0).count() < needed {
+        return Err(input_err!(
+            "`geometry.heel_deg` has fewer than {needed} angles in (0, phi_v = {:.2} deg]: the change of GZ in waves (odd degree {degree}, `geometry.fit_degree`) cannot be fitted; add angles below phi_v",
+            phi_v.to_degrees()
+        ));
+    }
+    let hull_err = |e: hull::HullError| input_err!("`[geometry]` in calm water: {e}");
+    // Trim free on the wave (a crest off amidships trims even a symmetric hull) and, so that
+    // the difference is the wave's alone, in calm water too.
+    let loading = g.loading(&ship.hull, true).map_err(hull_err)?;
+    let calm = g.hull.gz_curve(&loading, &heels, None).map_err(hull_err)?;
+    let gm_calm = g.hull.gm(&loading, None).map_err(hull_err)?;
+    Ok(Some(WaveGzModel {
+        source: "geometry",
+        description: format!(
+            "the hull (`[geometry]`) balanced in heave and trim on the wave (Froude-Krylov, no Smith effect) at {CREST_SAMPLES} crest positions over one wave length along the ship ({length_along:.3} m), crests moving {crests_move}; dGZ = GZ on the wave - GZ in calm water (same heels and trim rule), fitted per position with odd degree {degree}, c1 = GM on the wave - GM in calm water"
+        ),
+        length_along,
+        crests_move,
+        phase_samples: CREST_SAMPLES,
+        heels,
+        fit_degree: degree,
+        kind: Kind::Hull {
+            hull: Arc::new(g.hull.clone()),
+            loading,
+            calm,
+            gm_calm,
+            x_mid: g.hull.x_ref_m(),
+            sign,
+        },
+        cache: Arc::default(),
+    }))
+}
+
+/// The table source: a = mean - GZ_calm and b = half difference on the table's heels up to the
+/// calm phi_v, fitted by odd least squares with c1 free (a table gives no GM in waves).
+fn from_table(
+    ship: &Ship,
+    t: &GzInWaves,
+    real: &GzCurve,
+    length_along: f64,
+    crests_move: &'static str,
+) -> Result<WaveGzModel> {
+    let degree = fit_degree(&ship.gz);
+    let shift = ship.kg_shift();
+    let (mut heels, mut a, mut b) = (Vec::new(), Vec::new(), Vec::new());
+    for (i, &phi) in t.heel.iter().enumerate() {
+        if phi > real.phi_v {
+            continue;
+        }
+        // The table's levers belong to the KG of `[gz]`: moved to the condition's KG as the
+        // calm curve is, so the difference is the wave's alone.
+        let moved = |g: f64| g - shift * phi.sin();
+        heels.push(phi);
+        a.push(0.5 * (moved(t.crest[i]) + moved(t.trough[i])) - real.polynomial.eval(phi));
+        b.push(0.5 * (t.crest[i] - t.trough[i]));
+    }
+    let unknowns = degree.div_ceil(2);
+    if heels.iter().filter(|&&h| h > 0.0).count() < unknowns {
+        return Err(input_err!(
+            "`gz_in_waves.heel_deg` has fewer than {unknowns} angles in (0, phi_v = {:.2} deg] of the calm lever: the change of GZ in waves (odd degree {degree}, slope free) cannot be fitted there",
+            real.phi_v.to_degrees()
+        ));
+    }
+    let fit = |y: &[f64]| {
+        least_squares_odd(&heels, y, degree, None)
+            .map_err(|e| input_err!("`[gz_in_waves]`: the fit of the change of GZ: {e}"))
+    };
+    let (mean, half) = (fit(&a)?, fit(&b)?);
+    let raw = (a, b);
+    Ok(WaveGzModel {
+        source: "gz_in_waves",
+        description: format!(
+            "`[gz_in_waves]` (wave {} m long, {} m high): GZ = GZ_calm + (H / {} m) [(mean - GZ_calm) + half difference cos(omega_e t)], crest amidships at t = 0, crests moving {crests_move}; mean - GZ_calm and the half difference fitted with odd degree {degree}, c1 free, over {} heels up to the calm phi_v",
+            t.wave_length,
+            t.wave_height,
+            t.wave_height,
+            heels.len()
+        ),
+        length_along,
+        crests_move,
+        phase_samples: TABLE_SAMPLES,
+        heels,
+        fit_degree: degree,
+        kind: Kind::Table {
+            height: t.wave_height,
+            mean,
+            half,
+            raw,
+        },
+        cache: Arc::default(),
+    })
+}
+
+impl WaveGzModel {
+    /// The change of GZ at wave height `height` (m), with GM over the phases; `gm` is the calm
+    /// GM of the real ship (the table's GM in waves is relative to it). Computed once per height.
+    pub fn case(&self, height: f64, gm: f64) -> Result<Arc<WaveCase>> {
+        let key = height.to_bits();
+        let lock = || self.cache.lock().expect("no panic while the cache is held");
+        if let Some((_, c)) = lock().iter().find(|(k, _)| *k == key) {
+            return Ok(Arc::clone(c));
+        }
+        let case = Arc::new(self.compute(height, gm)?);
+        lock().push((key, Arc::clone(&case)));
+        Ok(case)
+    }
+
+    fn compute(&self, height: f64, gm: f64) -> Result<WaveCase> {
+        let m = self.phase_samples;
+        let theta = |j: usize| 2.0 * PI * j as f64 / m as f64;
+        // Per sample: the coefficients, GM and the change fitted (on `self.heels`).
+        let per: Vec<Sample> = match &self.kind {
+            Kind::Table {
+                height: hw,
+                mean,
+                half,
+                raw,
+            } => {
+                let r = height / hw;
+                (0..m)
+                    .map(|j| {
+                        let c = theta(j).cos();
+                        let d: Vec<f64> = mean
+                            .iter()
+                            .zip(half)
+                            .map(|(a, b)| r * (a + b * c))
+                            .collect();
+                        let y = raw.0.iter().zip(&raw.1).map(|(a, b)| r * (a + b * c));
+                        (d.clone(), gm + d[0], y.collect())
+                    })
+                    .collect()
+            }
+            Kind::Hull {
+                hull,
+                loading,
+                calm,
+                gm_calm,
+                x_mid,
+                sign,
+            } => {
+                // One wave per crest position, each independent: in parallel, collected in
+                // phase order, so the result does not depend on the thread count.
+                let per: Vec<Result<Sample>> = (0..m)
+                    .into_par_iter()
+                    .map(|j| {
+                        let x = x_mid + sign * self.length_along * j as f64 / m as f64;
+                        let flag = |e: hull::HullError| {
+                            input_err!(
+                                "`[geometry]` on the wave of height {height} m and length {:.3} m along the ship, crest at x = {x:.3} m: {e}",
+                                self.length_along
+                            )
+                        };
+                        let wave = Wave::new(self.length_along, height, x).map_err(flag)?;
+                        let gz = hull
+                            .gz_curve(loading, &self.heels, Some(&wave))
+                            .map_err(flag)?;
+                        let gm_wave = hull.gm(loading, Some(&wave)).map_err(flag)?;
+                        let d: Vec<f64> = gz.iter().zip(calm).map(|(w, c)| w - c).collect();
+                        let coef = least_squares_odd(
+                            &self.heels,
+                            &d,
+                            self.fit_degree,
+                            Some(gm_wave - gm_calm),
+                        )
+                        .map_err(|e| {
+                            input_err!("`[geometry]`: the fit of the change of GZ in waves: {e}")
+                        })?;
+                        Ok((coef, gm_wave, d))
+                    })
+                    .collect();
+                per.into_iter().collect::<Result<Vec<_>>>()?
+            }
+        };
+        let mut fit_max_residual_m: f64 = 0.0;
+        for (coef, _, y) in &per {
+            let p = crate::stability::gz::OddPolynomial::new(coef.clone());
+            for (&phi, &v) in self.heels.iter().zip(y) {
+                fit_max_residual_m = fit_max_residual_m.max((p.eval(phi) - v).abs());
+            }
+        }
+        let (samples, gm_m): (Vec<Vec<f64>>, Vec<f64>) =
+            per.into_iter().map(|(c, g, _)| (c, g)).unzip();
+        Ok(WaveCase {
+            wave_height_m: height,
+            restoring: WaveRestoring { samples },
+            gm_m,
+            fit_max_residual_m,
+        })
+    }
+}
+
+/// The linear parametric-roll quantities: phi'' + 2 zeta omega_n phi' + omega_n^2 (1 + h
+/// cos(omega_e t)) phi = 0 has its principal (2:1) instability region at omega_e = 2 omega_n,
+/// entered for h > 4 zeta to first order (Ince-Strutt diagram; docs/method.md, "Restoring in
+/// waves").
+#[derive(Debug, Clone, Serialize)]
+pub struct Mathieu {
+    /// Calm-water natural roll frequency, rad/s.
+    pub omega_n_rad_s: f64,
+    /// Encounter frequency of the principal resonance, 2 omega_n, rad/s.
+    pub omega_e_rad_s: f64,
+    /// Linear damping ratio zeta = B1 / (2 (I44 + A44) omega_n).
+    pub zeta: f64,
+    /// The threshold 4 zeta.
+    pub threshold_h: f64,
+    /// h of the wave.
+    pub h: f64,
+    /// Whether h exceeds 4 zeta (linear theory, at exact tuning).
+    pub above_threshold: bool,
+}
+
+impl Mathieu {
+    /// The quantities for a GM variation ratio `h`, natural frequency `omega_n` (rad/s), linear
+    /// damping `b1` (N m s/rad) and inertia `inertia` (kg m^2).
+    pub fn new(h: f64, omega_n: f64, b1: f64, inertia: f64) -> Mathieu {
+        let zeta = b1 / (2.0 * inertia * omega_n);
+        Mathieu {
+            omega_n_rad_s: omega_n,
+            omega_e_rad_s: 2.0 * omega_n,
+            zeta,
+            threshold_h: 4.0 * zeta,
+            h,
+            above_threshold: h > 4.0 * zeta,
+        }
+    }
+
+    /// The lines every command prints, indented by two spaces.
+    pub fn text(&self) -> String {
+        format!(
+            "  linear Mathieu threshold (principal 2:1 region): h > 4 zeta at omega_e = 2 omega_n\n    omega_n {:.4} rad/s (T_n {:.3} s), omega_e = 2 omega_n = {:.4} rad/s (T_e {:.3} s)\n    zeta = B1 / (2 (I44 + A44) omega_n) = {:.4}, 4 zeta = {:.4}: h {} the threshold\n",
+            self.omega_n_rad_s,
+            2.0 * PI / self.omega_n_rad_s,
+            self.omega_e_rad_s,
+            PI / self.omega_n_rad_s,
+            self.zeta,
+            self.threshold_h,
+            if self.above_threshold {
+                "exceeds"
+            } else {
+                "is below"
+            }
+        )
+    }
+}
+
+/// What `capsize coefficients` prints about the restoring in waves at one wave height.
+#[derive(Debug, Clone, Serialize)]
+pub struct WaveChecks {
+    /// Where the change of GZ comes from, in words.
+    pub source: String,
+    /// The wave height of the checks, m.
+    pub wave_height_m: f64,
+    /// Why that height.
+    pub height_source: String,
+    /// Calm-water GM, m.
+    pub gm_calm_m: f64,
+    /// Smallest GM over the phases, m.
+    pub gm_min_m: f64,
+    /// Largest GM over the phases, m.
+    pub gm_max_m: f64,
+    /// h = (GM_max - GM_min) / (2 GM).
+    pub gm_variation_ratio: f64,
+    /// Largest residual of the fit of the change of GZ, m.
+    pub fit_max_residual_m: f64,
+    /// The linear threshold.
+    pub mathieu: Mathieu,
+    /// omega_e / omega_n of the case (2 is the principal parametric resonance).
+    pub frequency_ratio: f64,
+    /// What is not checked.
+    pub note: &'static str,
+}
+
+impl WaveChecks {
+    /// The checks as text lines.
+    pub fn text(&self) -> String {
+        let mut s = format!(
+            "\nRestoring in waves at H = {:.3} m ({})\n  source: {}\n  GM min {:.4} m, max {:.4} m, calm {:.4} m over the encounter period\n  GM variation amplitude h = (max - min) / (2 GM) = {:.4}\n  fit of the change of GZ: largest residual {:.4} m\n",
+            self.wave_height_m,
+            self.height_source,
+            self.source,
+            self.gm_min_m,
+            self.gm_max_m,
+            self.gm_calm_m,
+            self.gm_variation_ratio,
+            self.fit_max_residual_m
+        );
+        s.push_str(&self.mathieu.text());
+        s.push_str(&format!(
+            "  this case: omega_e / omega_n = {:.4} (principal parametric resonance at 2)\n  note: {}\n",
+            self.frequency_ratio, self.note
+        ));
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{RollModel, Which};
+    use super::*;
+    use crate::ship::parse_str;
+
+    /// The deep-water period of a wave of length `l` (m): T = sqrt(2 pi l / g).
+    fn period_of(l: f64) -> f64 {
+        (2.0 * PI * l / crate::G).sqrt()
+    }
+
+    /// The test coaster of `roll::tests` (GZ = 0.9 phi - 0.5 phi^3, phi_v = sqrt(1.8) rad) with
+    /// a `[gz_in_waves]` table on a 45 m wave 2 m high whose levers are cubic: crest = calm +
+    /// a(phi) + b(phi), trough = calm + a(phi) - b(phi) with a = -0.05 phi + 0.02 phi^3 and
+    /// b = -0.1 phi + 0.03 phi^3, so the degree-3 fit of the change is exact.
+    fn table_ship(waves: &str, table: &str) -> Ship {
+        let heels = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0];
+        let f = |c: [f64; 2], p: f64| c[0] * p + c[1] * p.powi(3);
+        let calm = [0.9, -0.5];
+        let (a, b) = ([-0.05, 0.02], [-0.1, 0.03]);
+        let list = |g: &dyn Fn(f64) -> f64| {
+            heels
+                .iter()
+                .map(|&h: &f64| format!("{:?}", g(h.to_radians())))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let crest = list(&|p| f(calm, p) + f(a, p) + f(b, p));
+        let trough = list(&|p| f(calm, p) + f(a, p) - f(b, p));
+        let text = format!(
+            "name = \"t\"\n[hull]\nlpp_m = 45.0\nbreadth_m = 9.0\ndepth_m = 4.0\ndraft_m = 2.6\nblock_coefficient = 0.64\nmidship_coefficient = 0.98\ndisplacement_t = 687.0\nkg_m = 2.9\ngm_m = 0.9\n[gz]\npolynomial = [0.9, -0.5]\n[roll]\nlinear_damping = 3.0e5\nquadratic_damping = 7.0e5\n[waves]\nheights_m = [0.0, 1.0, 2.0]\n{waves}\n[gz_in_waves]\nwave_length_m = 45.0\nwave_height_m = 2.0\nheel_deg = [0, 10, 20, 30, 40, 50, 60]\ncrest_gz_m = [{crest}]\ntrough_gz_m = [{trough}]\n{table}"
+        );
+        parse_str(&text, "t.toml").expect("valid test ship")
+    }
+
+    fn head_seas(l: f64) -> String {
+        format!("heading_deg = 180.0\nperiod_s = {:?}", period_of(l))
+    }
+
+    #[test]
+    fn the_table_gives_a_plus_b_cos_theta_exactly() {
+        // Expected (analytic, the model of docs/method.md "Restoring in waves"): at H = H_w the
+        // change of GZ is a + b at theta = 0 (crest), a at pi/2, a - b at pi (trough); at
+        // H = H_w / 2 half of it. Tolerance 1e-12 m (the fit of an exact cubic and rounding).
+        let m = RollModel::build(&table_ship(&head_seas(45.0), "")).unwrap();
+        let w = m
+            .wave_restoring
+            .as_ref()
+            .expect("head seas: the table applies");
+        assert_eq!(
+            (w.source, w.phase_samples, w.fit_degree),
+            ("gz_in_waves", 4, 3)
+        );
+        assert_eq!(w.crests_move, "aft");
+        let (a, b) = ([-0.05, 0.02], [-0.1, 0.03]);
+        for (h, r) in [(2.0, 1.0), (1.0, 0.5)] {
+            let eq = m.equation(Which::Real, h).unwrap();
+            let dgz = eq.wave_gz.as_ref().unwrap();
+            for (theta, c) in [(0.0, 1.0), (PI / 2.0, 0.0), (PI, -1.0), (1.5 * PI, 0.0)] {
+                let got = dgz.at(theta);
+                for k in 0..2 {
+                    let want = r * (a[k] + b[k] * c);
+                    assert!(
+                        (got[k] - want).abs() < 1e-12,
+                        "H {h} theta {theta}: {got:?}"
+                    );
+                }
+            }
+            // Between the samples too: the interpolant of a + b cos is exact for M = 4.
+            let got = dgz.at(0.3);
+            assert!((got[0] - r * (a[0] + b[0] * 0.3f64.cos())).abs() < 1e-12);
+        }
+        // Crest at t = 0 gives the crest column itself at H = H_w (20 deg: 0.9 p - 0.5 p^3 +
+        // a + b).
+        let eq = m.equation(Which::Real, 2.0).unwrap();
+        let p = 20f64.to_radians();
+        let total = eq.gz.eval(p) + eq.wave_gz.as_ref().unwrap().delta_gz(p, 0.0);
+        let crest = 0.9 * p - 0.5 * p.powi(3) + (a[0] + b[0]) * p + (a[1] + b[1]) * p.powi(3);
+        assert!((total - crest).abs() < 1e-12, "{total} {crest}");
+        // The same change for the IMO minimum ship; calm water has none.
+        assert_eq!(eq.wave_gz, m.equation(Which::Imo, 2.0).unwrap().wave_gz);
+        assert!(m.equation(Which::Real, 0.0).unwrap().wave_gz.is_none());
+        // GM over the phases: GM + a1 +- b1 = 0.9 - 0.05 -+ 0.1; h = 0.1 / 0.9.
+        let c = m.wave_checks(2.0, String::new()).unwrap().unwrap();
+        assert!((c.gm_min_m - 0.75).abs() < 1e-12 && (c.gm_max_m - 0.95).abs() < 1e-12);
+        assert!((c.gm_variation_ratio - 0.1 / 0.9).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_table_of_another_wave_is_an_error_naming_both_lengths() {
+        // T = 6 s: lambda = g T^2 / (2 pi) = 56.206 m, not the table's 45 m (25 % off).
+        let e = RollModel::build(&table_ship("heading_deg = 180.0\nperiod_s = 6.0", ""))
+            .unwrap_err()
+            .to_string();
+        for f in [
+            "`gz_in_waves.wave_length_m` = 45 m",
+            "56.207 m",
+            "within 1 %",
+            "5.369 s",
+        ] {
+            assert!(e.contains(f), "`{f}` not in {e}");
+        }
+        // Within 1 %: 45.4 m applies.
+        assert!(RollModel::build(&table_ship(&head_seas(45.4), "")).is_ok());
+        // Following seas at zero speed: the same check; the crests then move forward.
+        let f = RollModel::build(&table_ship(
+            &format!("heading_deg = 0.0\nperiod_s = {:?}", period_of(45.0)),
+            "",
+        ))
+        .unwrap();
+        assert_eq!(f.wave_restoring.as_ref().unwrap().crests_move, "forward");
+    }
+
+    #[test]
+    fn oblique_and_beam_seas() {
+        // mu = 120 deg: the wave along the ship is lambda / |cos mu| = 2 lambda. A 22.5 m wave
+        // matches the 45 m table; a 45 m one does not (calm restoring and a warning).
+        let ok = RollModel::build(&table_ship(
+            &format!("heading_deg = 120.0\nperiod_s = {:?}", period_of(22.5)),
+            "",
+        ))
+        .unwrap();
+        let w = ok.wave_restoring.as_ref().unwrap();
+        assert!((w.length_along - 45.0).abs() < 1e-9, "{}", w.length_along);
+        let off = RollModel::build(&table_ship(
+            &format!("heading_deg = 120.0\nperiod_s = {:?}", period_of(45.0)),
+            "",
+        ))
+        .unwrap();
+        assert!(off.wave_restoring.is_none());
+        assert!(
+            off.warnings
+                .iter()
+                .any(|w| w.contains("does not apply at this heading") && w.contains("90.000 m")),
+            "{:?}",
+            off.warnings
+        );
+        // Beam seas: no wave along the ship, no restoring in waves.
+        let beam = RollModel::build(&table_ship("heading_deg = 90.0", "")).unwrap();
+        assert!(beam.wave_restoring.is_none());
+        assert!(beam.equation(Which::Real, 1.0).unwrap().wave_gz.is_none());
+        let hull = RollModel::build(&box_ship("heading_deg = 90.0", 11)).unwrap();
+        assert!(hull.wave_restoring.is_none());
+        assert!(
+            !hull
+                .warnings
+                .iter()
+                .any(|w| w.contains("restoring in waves")),
+            "{:?}",
+            hull.warnings
+        );
+    }
+
+    /// A box 60 x 12 x 7 m at draught 4 m, KG 4 m (GM 1 m) as offsets with `stations` evenly
+    /// spaced stations, so the wave profile is resolved along it.
+    fn box_ship(waves: &str, stations: usize) -> Ship {
+        let n = stations - 1;
+        let xs: Vec<String> = (0..=n)
+            .map(|i| format!("{:?}", 60.0 * i as f64 / n as f64))
+            .collect();
+        let rows = vec!["[6.0, 6.0]"; stations].join(", ");
+        let text = format!(
+            "name = \"box\"\n[hull]\nlpp_m = 60.0\nbreadth_m = 12.0\ndepth_m = 7.0\ndraft_m = 4.0\nkg_m = 4.0\n[roll]\nradius_of_gyration_m = 4.8\nlinear_damping = 4.0e6\nquadratic_damping = 2.0e7\n[waves]\nheights_m = [0.0, 3.0]\n{waves}\n[geometry]\nstations_m = [{}]\nwaterlines_m = [0.0, 7.0]\nhalf_breadths_m = [{rows}]\nfit_degree = 9\n",
+            xs.join(", ")
+        );
+        parse_str(&text, "box.toml").expect("valid box")
+    }
+
+    #[test]
+    fn a_box_in_head_seas_against_the_hull_and_the_closed_form() {
+        // Wave 60 m (the box's length) and 3 m high, crest amidships at theta = 0 and trough
+        // at pi. Wall-sided (heel below 14 deg here) on a wave of its own length, a box keeps
+        // its waterplane and its volume, and only KB rises: by a^2 / (4 T cos^2 phi) in the
+        // vertical, so GM rises by a^2 / (4 T) = 2.25 / 16 = 0.140625 m at crest and trough
+        // alike and dGZ = a^2 sin(phi) / (4 T cos^2 phi) (closed form, derived as in the
+        // BoxOnWave of hull/tests.rs with S1 = 0, S2 = L/2).
+        let ship = box_ship(&head_seas(60.0), 121);
+        let m = RollModel::build(&ship).unwrap();
+        let w = m.wave_restoring.as_ref().expect("head seas, [geometry]");
+        assert_eq!((w.source, w.phase_samples), ("geometry", CREST_SAMPLES));
+        let eq = m.equation(Which::Real, 3.0).unwrap();
+        let d = eq.wave_gz.as_ref().unwrap();
+        let g = ship.geometry.as_ref().unwrap();
+        let loading = g.loading(&ship.hull, true).unwrap();
+        // Independent: `Hull::gz_in_waves` straight, crests at x_ref + j lambda / 2.
+        let scan = g
+            .hull
+            .gz_in_waves(&loading, 60.0, 3.0, &w.heels, 2)
+            .unwrap();
+        let calm = g.hull.gz_curve(&loading, &w.heels, None).unwrap();
+        let gm0 = g.hull.gm(&loading, None).unwrap();
+        let dgm = 2.25 / 16.0;
+        let mut worst: f64 = 0.0;
+        for (row, theta) in [(0, 0.0), (1, PI)] {
+            let c = d.at(theta);
+            // c1 is pinned to GM on the wave - GM in calm water: the hull's to 1e-9 m, the
+            // closed form to 2e-4 m (trapezoidal rule on the cosine, 0.5 m stations).
+            assert!((c[0] - (scan.gm_m[row] - gm0)).abs() < 1e-9, "{c:?}");
+            assert!((c[0] - dgm).abs() < 2e-4, "{} vs {dgm}", c[0]);
+            for (i, &phi) in w.heels.iter().enumerate() {
+                let exact = scan.gz_m[row][i] - calm[i];
+                worst = worst.max((d.delta_gz(phi, theta) - exact).abs());
+                if phi > 0.0 && phi < 12f64.to_radians() {
+                    let cf = 2.25 * phi.sin() / (16.0 * phi.cos().powi(2));
+                    assert!((exact - cf).abs() < 1e-4, "{phi}: {exact} vs {cf}");
+                }
+            }
+        }
+        // The degree-9 fit (c1 pinned) follows the hull's dGZ over 0 .. phi_v within 5 cm
+        // (measured 4.2 cm near 15-20 deg, where the deck edge immerses under the crest: a box's
+        // dGZ has a kink there that no odd polynomial follows); the case reports it.
+        assert!(worst < 0.05, "fit error {worst} m");
+        let case = w.case(3.0, m.gm).unwrap();
+        assert!(
+            (case.fit_max_residual_m - worst).abs() < 1e-12,
+            "{}",
+            case.fit_max_residual_m
+        );
+        // H = 0: the hull on a flat wave is the hull in calm water, dGZ = 0 to rounding.
+        let flat = w.compute(0.0, m.gm).unwrap();
+        assert!(
+            flat.restoring
+                .samples
+                .iter()
+                .flatten()
+                .all(|c| c.abs() < 1e-12)
+        );
+        assert!(m.equation(Which::Real, 0.0).unwrap().wave_gz.is_none());
+        // Real and IMO minimum ship share the change.
+        assert_eq!(eq.wave_gz, m.equation(Which::Imo, 3.0).unwrap().wave_gz);
+    }
+
+    #[test]
+    fn crests_move_aft_in_head_seas_and_forward_in_following_seas() {
+        // A hull narrower aft than forward (not symmetric fore and aft), 30 m wave: sample j of
+        // head seas has the crest at x_mid - j lambda / M, of following seas at x_mid +
+        // j lambda / M, i.e. `Hull::gz_in_waves` positions M - j and j (to 1e-9 m).
+        let text = |waves: &str| {
+            format!(
+                "name = \"a\"\n[hull]\nlpp_m = 60.0\nbreadth_m = 12.0\ndepth_m = 7.0\ndraft_m = 4.0\nkg_m = 4.0\n[roll]\nradius_of_gyration_m = 4.8\nlinear_damping = 4.0e6\nquadratic_damping = 2.0e7\n[waves]\nheights_m = [0.0, 2.0]\n{waves}\n[geometry]\nstations_m = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0]\nwaterlines_m = [0.0, 7.0]\nhalf_breadths_m = [[4.0, 4.0], [4.5, 4.5], [5.0, 5.0], [5.5, 5.5], [6.0, 6.0], [6.0, 6.0], [6.0, 6.0]]\n"
+            )
+        };
+        let head = parse_str(&text(&head_seas(30.0)), "a").unwrap();
+        let follow = parse_str(
+            &text(&format!(
+                "heading_deg = 0.0\nperiod_s = {:?}",
+                period_of(30.0)
+            )),
+            "a",
+        )
+        .unwrap();
+        let g = head.geometry.as_ref().unwrap();
+        let loading = g.loading(&head.hull, true).unwrap();
+        let mh = RollModel::build(&head).unwrap();
+        let w = mh.wave_restoring.as_ref().unwrap();
+        let scan = g
+            .hull
+            .gz_in_waves(&loading, 30.0, 2.0, &[], CREST_SAMPLES)
+            .unwrap();
+        let head_case = mh
+            .wave_restoring
+            .as_ref()
+            .unwrap()
+            .case(2.0, mh.gm)
+            .unwrap();
+        let mf = RollModel::build(&follow).unwrap();
+        let follow_case = mf
+            .wave_restoring
+            .as_ref()
+            .unwrap()
+            .case(2.0, mf.gm)
+            .unwrap();
+        assert_eq!(w.crests_move, "aft");
+        assert_eq!(mf.wave_restoring.as_ref().unwrap().crests_move, "forward");
+        for j in 1..CREST_SAMPLES {
+            let back = (CREST_SAMPLES - j) % CREST_SAMPLES;
+            assert!((head_case.gm_m[j] - scan.gm_m[back]).abs() < 1e-9, "{j}");
+            assert!((follow_case.gm_m[j] - scan.gm_m[j]).abs() < 1e-9, "{j}");
+        }
+        // The hull is not symmetric, so the two directions differ.
+        assert!((head_case.gm_m[1] - follow_case.gm_m[1]).abs() > 1e-6);
+    }
+
+    #[test]
+    fn the_hull_samples_do_not_depend_on_the_thread_count() {
+        let ship = box_ship(&head_seas(60.0), 31);
+        let run = |threads: usize| {
+            let m = RollModel::build(&ship).unwrap();
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| m.equation(Which::Real, 3.0).unwrap().wave_gz.unwrap())
+        };
+        let (one, two) = (run(1), run(2));
+        let bits = |w: &WaveRestoring| -> Vec<u64> {
+            w.samples.iter().flatten().map(|c| c.to_bits()).collect()
+        };
+        assert_eq!(bits(&one), bits(&two));
+    }
+}
