@@ -28,12 +28,6 @@ pub struct GzInWaves {
     pub trough: Vec<f64>,
 }
 
-/// Heels up to which a crest lever above the trough lever is called suspicious, deg: there the
-/// ends of a ship immersed by the crests of a trough amidships widen the waterplane, so GZ with
-/// the trough amidships is the larger one for ordinary hull forms (docs/method.md, "Restoring in
-/// waves").
-const SWAP_CHECK_DEG: f64 = 20.0;
-
 /// Validate `[gz_in_waves]` against the `[gz]` lever (`gz`): the fit of the wave-induced change
 /// has the calm fit's degree with c1 free, so it needs (degree + 1) / 2 heels above 0.
 /// Returns the table and its warnings.
@@ -103,16 +97,21 @@ pub(super) fn validate(
         ));
     }
     let mut warnings = Vec::new();
-    if let Some(i) = heel.iter().position(|&h| h > 0.0)
-        && heel[i] <= SWAP_CHECK_DEG
+    // A ship loses stability with a crest amidships (the waterplane narrows where the ends
+    // come out of the water) and gains it in a trough, over most of the heel range; a hull
+    // that is wall-sided amidships may have the crest curve above at small heel (the Wigley
+    // form does up to 15 deg), but a crest curve above the trough curve at every heel points to
+    // exchanged columns.
+    let above: Vec<usize> = (0..heel.len()).filter(|&i| heel[i] > 0.0).collect();
+    if above
+        .iter()
+        .all(|&i| w.crest_gz_m[i] > w.trough_gz_m[i] + 1e-4)
     {
-        let (cr, tr) = (w.crest_gz_m[i], w.trough_gz_m[i]);
-        if cr - tr > 0.01 * tr.abs() + 1e-4 {
-            warnings.push(format!(
-                "gz_in_waves: at {} deg `gz_in_waves.crest_gz_m` = {cr} m lies above `gz_in_waves.trough_gz_m` = {tr} m; for ordinary hull forms GZ with the trough amidships is the larger at small heel (the crests immerse the flared ends): are the two columns swapped?",
-                heel[i]
-            ));
-        }
+        let i = above[0];
+        warnings.push(format!(
+            "gz_in_waves: `gz_in_waves.crest_gz_m` lies above `gz_in_waves.trough_gz_m` at every heel above 0 (at {} deg {} m against {} m); a ship usually loses stability with the crest amidships and gains it in the trough: are the two columns swapped?",
+            heel[i], w.crest_gz_m[i], w.trough_gz_m[i]
+        ));
     }
     Ok((
         GzInWaves {
@@ -131,5 +130,115 @@ pub fn fit_degree(gz: &GzInput) -> usize {
     match gz {
         GzInput::Table { fit_degree, .. } => *fit_degree,
         GzInput::Polynomial(c) => (2 * c.len() - 1).max(3),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::parse_str;
+
+    /// A [gz] ship with a `[gz_in_waves]` table made of `table`'s lines.
+    fn ship(table: &str) -> std::result::Result<super::super::Ship, String> {
+        let text = format!(
+            "name = \"t\"\n[hull]\nlpp_m = 45.0\nbreadth_m = 9.0\ndepth_m = 4.0\ndraft_m = 2.6\nblock_coefficient = 0.64\nkg_m = 2.9\ngm_m = 0.9\n[gz]\nheel_deg = [0, 10, 20, 30, 40, 50, 60, 70, 80]\ngz_m = [0.0, 0.155, 0.300, 0.405, 0.445, 0.400, 0.270, 0.090, -0.120]\n[gz_in_waves]\n{table}\n"
+        );
+        parse_str(&text, "t.toml").map_err(|e| e.to_string())
+    }
+
+    const OK: &str = "wave_length_m = 45.0\nwave_height_m = 2.0\nheel_deg = [0, 10, 20, 30, 40]\ncrest_gz_m = [0.0, 0.12, 0.24, 0.33, 0.36]\ntrough_gz_m = [0.0, 0.18, 0.35, 0.46, 0.50]";
+
+    #[test]
+    fn a_valid_table_is_read_in_si() {
+        let s = ship(OK).unwrap();
+        let t = s.gz_in_waves.as_ref().unwrap();
+        assert_eq!((t.wave_length, t.wave_height), (45.0, 2.0));
+        assert!((t.heel[2] - 20f64.to_radians()).abs() < 1e-15);
+        assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+    }
+
+    #[test]
+    fn errors_name_the_key_and_the_value() {
+        for (from, to, want) in [
+            (
+                "crest_gz_m = [0.0, 0.12, 0.24, 0.33, 0.36]",
+                "crest_gz_m = [0.0, 0.12]",
+                "`gz_in_waves.crest_gz_m` must have as many values as `gz_in_waves.heel_deg` (5); found 2",
+            ),
+            (
+                "trough_gz_m = [0.0, 0.18, 0.35, 0.46, 0.50]",
+                "trough_gz_m = [0.0, 0.18, nan, 0.46, 0.50]",
+                "`gz_in_waves.trough_gz_m[2]` must be a finite number; found NaN",
+            ),
+            (
+                "heel_deg = [0, 10, 20, 30, 40]",
+                "heel_deg = [0, 10, 30, 20, 40]",
+                "`gz_in_waves.heel_deg` must be strictly increasing; found 20 after 30",
+            ),
+            (
+                "heel_deg = [0, 10, 20, 30, 40]",
+                "heel_deg = [-5, 10, 20, 30, 40]",
+                "`gz_in_waves.heel_deg` must start at 0 or above; found -5",
+            ),
+            (
+                "wave_length_m = 45.0",
+                "wave_length_m = 0.0",
+                "`gz_in_waves.wave_length_m` must be positive; found 0",
+            ),
+            (
+                "wave_height_m = 2.0",
+                "wave_height_m = 7.0",
+                "`gz_in_waves.wave_height_m` = 7 m is above the breaking height lambda/7 = 6.429 m",
+            ),
+            (
+                "heel_deg = [0, 10, 20, 30, 40]\ncrest_gz_m = [0.0, 0.12, 0.24, 0.33, 0.36]\ntrough_gz_m = [0.0, 0.18, 0.35, 0.46, 0.50]",
+                "heel_deg = [0, 10, 20]\ncrest_gz_m = [0.0, 0.12, 0.24]\ntrough_gz_m = [0.0, 0.18, 0.35]",
+                "`gz_in_waves.heel_deg` has 2 angles above 0 deg; the change of GZ in waves is fitted with the calm lever's degree 5 and a free slope, which needs at least 3",
+            ),
+        ] {
+            let e = ship(&OK.replace(from, to)).unwrap_err();
+            assert!(e.starts_with("t.toml: ") && e.contains(want), "{want}\n{e}");
+        }
+        let e = ship(&format!("{OK}\nwave_period_s = 5.0")).unwrap_err();
+        assert!(e.contains("wave_period_s"), "{e}");
+    }
+
+    #[test]
+    fn swapped_columns_are_warned() {
+        // The columns of OK exchanged: the crest curve above the trough curve at every heel.
+        let swapped = OK
+            .replace("crest_gz_m", "x")
+            .replace("trough_gz_m", "crest_gz_m")
+            .replace("x =", "trough_gz_m =");
+        let s = ship(&swapped).unwrap();
+        assert!(
+            s.warnings
+                .iter()
+                .any(|w| w.contains("swapped") && w.contains("at 10 deg 0.18 m against 0.12 m")),
+            "{:?}",
+            s.warnings
+        );
+    }
+
+    #[test]
+    fn one_source_of_gz_in_waves() {
+        let geometry = "name = \"b\"\n[hull]\nlpp_m = 60.0\nbreadth_m = 12.0\ndepth_m = 7.0\ndraft_m = 4.0\nkg_m = 4.0\n[geometry]\nstations_m = [0.0, 60.0]\nwaterlines_m = [0.0, 7.0]\nhalf_breadths_m = [[6.0, 6.0], [6.0, 6.0]]\n[gz_in_waves]\n";
+        let e = parse_str(&format!("{geometry}{OK}\n"), "b.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("`gz_in_waves` and `[geometry]` both give the righting lever in waves"),
+            "{e}"
+        );
+        let cross = std::fs::read_to_string(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("ships/box_barge.toml"),
+        )
+        .unwrap();
+        let e = parse_str(&format!("{cross}\n[gz_in_waves]\n{OK}\n"), "x.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("`gz_in_waves` needs the calm lever as `[gz]`"),
+            "{e}"
+        );
     }
 }
