@@ -163,6 +163,12 @@ pub(super) fn resolve(
     let sign = (e.encounter_frequency * cos).signum();
     let crests_move = if sign > 0.0 { "forward" } else { "aft" };
     let phi_v = real.phi_v;
+    if cos.abs() >= ALONG_COS && ship.waves.excitation_per_height.is_none() {
+        warnings.push(format!(
+            "heading: `waves.heading_deg` = {:.0} deg is head or following seas: the wave gives no roll moment (M0 ~ sin mu = 0), only the righting lever varies with it (parametric excitation, docs/method.md \"Restoring in waves\"), so the upright ship at rest stays upright and only cells started off upright can be lost",
+            e.heading.to_degrees()
+        ));
+    }
     if let Some(t) = table {
         if (length_along / t.wave_length - 1.0).abs() > WAVE_LENGTH_TOLERANCE {
             let period_of = |l: f64| (2.0 * PI * l / crate::G).sqrt();

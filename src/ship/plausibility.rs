@@ -81,17 +81,15 @@ pub fn findings(ship: &Ship) -> Findings {
     if ship.waves.excitation_per_height.is_none()
         && ((heading - 0.0).abs() < 1e-9 || (heading - 180.0).abs() < 1e-9)
     {
+        // With a restoring that varies in waves the ship is still excited, parametrically: the
+        // roll model says so (`roll::wave_gz`), this is no plausibility finding then.
         let varies = (ship.geometry.is_some() || ship.gz_in_waves.is_some())
             && !ship.waves.spectrum.is_irregular();
-        out.push(if varies {
-            format!(
-                "heading: `waves.heading_deg` = {heading:.0} deg is head or following seas: the wave gives no roll moment (M0 ~ sin mu = 0), only the righting lever varies with it (parametric excitation, docs/method.md \"Restoring in waves\"), so the upright ship at rest stays upright and only cells started off upright can be lost"
-            )
-        } else {
-            format!(
+        if !varies {
+            out.push(format!(
                 "plausibility: `waves.heading_deg` = {heading:.0} deg is head or following seas, but the roll excitation is a beam-sea model (M0 ~ sin mu = 0): the ship gets no roll moment at all; likely meant 90 (beam seas)"
-            )
-        });
+            ));
+        }
     }
 
     if let GzInput::Polynomial(c) = &ship.gz {
