@@ -2946,3 +2946,46 @@ fn assess_warns_of_a_damping_far_from_ikeda_in_summary_and_report() {
     );
     assert!(html.contains("above 15 %"), "report");
 }
+
+#[test]
+fn coefficients_prints_the_restoring_in_waves_of_head_seas() {
+    // ships/wigley100_head_seas.toml: the `[gz_in_waves]` table of the 100 m wave 4 m high.
+    // At H = 4 m the table's GM (calm 0.6136 m plus the fitted slope of the change) spans
+    // 0.6091 .. 0.7848 m (measured; the hull itself gives 0.626 .. 0.745 m, the free slope of
+    // the table fit is less exact), so h = 0.1432 (to 1e-3), above 4 zeta = 0.010.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("wigley100_head_seas.toml");
+    let o = run(
+        &["coefficients", ship.to_str().unwrap(), "--json"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let r = &v["restoring_in_waves"];
+    assert_eq!(r["wave_height_m"].as_f64().unwrap(), 4.0);
+    let h = r["gm_variation_ratio"].as_f64().unwrap();
+    assert!((h - 0.1432).abs() < 1e-3, "{h}");
+    assert_eq!(r["mathieu"]["above_threshold"], true);
+    assert!(r["note"].as_str().unwrap().contains("MSC.1/Circ.1627"));
+    assert_eq!(v["model"]["wave_restoring"]["source"], "gz_in_waves");
+    let t = run(&["coefficients", ship.to_str().unwrap()], dir.path());
+    let s = stdout(&t);
+    assert!(s.contains("Restoring in waves at H = 4.000 m"), "{s}");
+    assert!(s.contains("omega_e / omega_n = 1.5360"), "{s}");
+    // Another wave period: the table describes another wave, exit 1 naming both lengths.
+    let e = run(
+        &[
+            "coefficients",
+            ship.to_str().unwrap(),
+            "--set",
+            "waves.period_s=9",
+        ],
+        dir.path(),
+    );
+    assert_eq!(e.status.code(), Some(1));
+    let msg = stderr(&e);
+    assert!(
+        msg.contains("`gz_in_waves.wave_length_m` = 100 m") && msg.contains("126.466 m"),
+        "{msg}"
+    );
+}

@@ -659,16 +659,19 @@ mod tests {
     /// A box 60 x 12 x 7 m at draught 4 m, KG 4 m (GM 1 m) as offsets with `stations` evenly
     /// spaced stations, so the wave profile is resolved along it.
     fn box_ship(waves: &str, stations: usize) -> Ship {
+        parse_str(&box_text(waves, stations), "box.toml").expect("valid box")
+    }
+
+    fn box_text(waves: &str, stations: usize) -> String {
         let n = stations - 1;
         let xs: Vec<String> = (0..=n)
             .map(|i| format!("{:?}", 60.0 * i as f64 / n as f64))
             .collect();
         let rows = vec!["[6.0, 6.0]"; stations].join(", ");
-        let text = format!(
+        format!(
             "name = \"box\"\n[hull]\nlpp_m = 60.0\nbreadth_m = 12.0\ndepth_m = 7.0\ndraft_m = 4.0\nkg_m = 4.0\n[roll]\nradius_of_gyration_m = 4.8\nlinear_damping = 4.0e6\nquadratic_damping = 2.0e7\n[waves]\nheights_m = [0.0, 3.0]\n{waves}\n[geometry]\nstations_m = [{}]\nwaterlines_m = [0.0, 7.0]\nhalf_breadths_m = [{rows}]\nfit_degree = 9\n",
             xs.join(", ")
-        );
-        parse_str(&text, "box.toml").expect("valid box")
+        )
     }
 
     #[test]
@@ -733,6 +736,34 @@ mod tests {
         assert!(m.equation(Which::Real, 0.0).unwrap().wave_gz.is_none());
         // Real and IMO minimum ship share the change.
         assert_eq!(eq.wave_gz, m.equation(Which::Imo, 3.0).unwrap().wave_gz);
+        // Each loading condition its own: at draught 3 m the KB rise is a^2 / (4 T) = 2.25 / 12
+        // = 0.1875 m (closed form as above, tolerance 2e-4 m).
+        let light = parse_str(
+            &box_text(&head_seas(60.0), 121)
+                .replace("draft_m = 4.0\nkg_m = 4.0", "draft_m = 3.0\nkg_m = 3.5"),
+            "l",
+        )
+        .unwrap();
+        let ml = RollModel::build(&light).unwrap();
+        let c = ml
+            .equation(Which::Real, 3.0)
+            .unwrap()
+            .wave_gz
+            .unwrap()
+            .at(0.0);
+        assert!((c[0] - 2.25 / 12.0).abs() < 2e-4, "{c:?}");
+        let high = parse_str(
+            &box_text(&head_seas(60.0), 121).replace("kg_m = 4.0", "kg_m = 4.3"),
+            "h",
+        )
+        .unwrap();
+        let mh = RollModel::build(&high).unwrap();
+        // A higher KG changes phi_v and with it the heels of the fit, not the change itself:
+        // dGM (c1) is the same to rounding at every phase.
+        let dh = mh.equation(Which::Real, 3.0).unwrap().wave_gz.unwrap();
+        for (a, b) in dh.samples.iter().zip(&eq.wave_gz.as_ref().unwrap().samples) {
+            assert!((a[0] - b[0]).abs() < 1e-9, "{} {}", a[0], b[0]);
+        }
     }
 
     #[test]
