@@ -2407,9 +2407,9 @@ fn assess_then_check_at_tolerance_zero_passes_on_every_ship() {
             }
         }
     }
-    // 5 regular-wave ships (box_barge with 3 conditions; wigley100 from its hull) and the
-    // irregular one, on 2 grids.
-    assert_eq!(checked, 2 * (3 + 5), "{checked}");
+    // 6 regular-wave ships (box_barge with 3 conditions; wigley100 from its hull;
+    // wigley100_head_seas with its restoring in waves) and the irregular one, on 2 grids.
+    assert_eq!(checked, 2 * (3 + 6), "{checked}");
     assert!(with_search_rows >= 2 * 6, "{with_search_rows}");
 }
 

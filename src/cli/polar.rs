@@ -153,6 +153,11 @@ pub fn run(args: PolarArgs) -> Result<()> {
         breaking
     };
     let wind = beam_model.wind.is_some();
+    // A righting lever that varies in waves (`[geometry]` or `[gz_in_waves]`, regular seas)
+    // makes every heading with a wave along the ship its own equation (docs/method.md 14.1):
+    // the beam-sea rescaling does not hold there, and head and following seas are excited
+    // parametrically although M0 = 0.
+    let varies = !irregular && (ship0.geometry.is_some() || ship0.gz_in_waves.is_some());
 
     let build = |speed: f64, heading: f64| -> Result<(Ship, RollModel)> {
         let mut t = base.clone();
@@ -194,6 +199,8 @@ pub fn run(args: PolarArgs) -> Result<()> {
             let rescalable = s.moment_factor().abs() <= 1.0;
             let method = if s.overtaking {
                 Method::Overtaking
+            } else if varies && crate::roll::wave_gz::along_ship(mu) {
+                Method::Direct
             } else if if irregular {
                 // Each component has its own length and short-wave factors: only a heading
                 // without a beam component has no moment at all.

@@ -38,6 +38,12 @@ pub const WAVE_LENGTH_TOLERANCE: f64 = 0.01;
 /// |cos(mu)| below which the sea is beam: no wave runs along the ship.
 const BEAM_COS: f64 = 1e-9;
 
+/// Whether a regular wave at heading `heading` (rad) runs along the ship, so that a restoring
+/// in waves applies: every heading but beam seas.
+pub fn along_ship(heading: f64) -> bool {
+    heading.cos().abs() >= BEAM_COS
+}
+
 /// |cos(mu)| above which the sea is head or following (within 1e-6 rad of 0 or 180 deg).
 const ALONG_COS: f64 = 1.0 - 5e-13;
 
@@ -136,7 +142,7 @@ pub(super) fn resolve(
 ) -> Result<Option<WaveGzModel>> {
     let table = ship.gz_in_waves.as_ref();
     let cos = e.heading.cos();
-    if table.is_none() && (ship.geometry.is_none() || cos.abs() < BEAM_COS) {
+    if table.is_none() && (ship.geometry.is_none() || !along_ship(e.heading)) {
         return Ok(None);
     }
     let what = if table.is_some() {
@@ -150,7 +156,7 @@ pub(super) fn resolve(
         ));
         return Ok(None);
     }
-    if cos.abs() < BEAM_COS {
+    if !along_ship(e.heading) {
         warnings.push(format!(
             "restoring in waves: {what} is not used in beam seas (`waves.heading_deg` = {:.1}): no wave runs along the ship, so the calm-water lever is used",
             e.heading.to_degrees()
