@@ -2979,6 +2979,10 @@ fn the_weather_verdict_carries_its_own_warnings() {
     assert!(
         line.contains("with 1 warning: weather: B/d = 4.500"),
         "{line}"
+    );
+}
+
+#[test]
 fn coefficients_prints_the_restoring_in_waves_of_head_seas() {
     // ships/wigley100_head_seas.toml: the `[gz_in_waves]` table of the 100 m wave 4 m high.
     // At H = 4 m the table's GM (calm 0.6136 m plus the fitted slope of the change) spans

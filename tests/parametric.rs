@@ -115,7 +115,7 @@ fn simulate_reproduces_the_linear_mathieu_threshold_in_head_seas() {
     let o = run(&["coefficients", "mathieu.toml", "--json"], dir.path());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    let omega_e = json["excitation"]["encounter_frequency_rad_s"]
+    let omega_e = json["model"]["excitation"]["encounter_frequency_rad_s"]
         .as_f64()
         .expect("encounter frequency in the coefficients JSON");
     assert!((omega_e - 2.0 * OMEGA_N).abs() < 1e-4, "omega_e {omega_e}");
@@ -139,9 +139,10 @@ fn simulate_reproduces_the_linear_mathieu_threshold_in_head_seas() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let csv = std::fs::read_to_string(dir.path().join(&out).join("roll.csv")).unwrap();
         let ratio = amplitude(&csv, 400.0, 450.0) / amplitude(&csv, 0.0, 50.0);
+        let expected = (OMEGA_N * (h / 4.0 - ZETA) * 400.0).exp();
+        eprintln!("h = {h}: amplitude ratio {ratio:.4}, first-order theory {expected:.4}");
         assert_eq!(ratio > 1.0, grows, "h = {h}: amplitude ratio {ratio}");
         if (h - 4.0 * ZETA).abs() > 0.03 {
-            let expected = (OMEGA_N * (h / 4.0 - ZETA) * 400.0).exp();
             assert!(
                 ratio / expected < 2.0 && expected / ratio < 2.0,
                 "h = {h}: ratio {ratio}, first-order theory {expected}"
