@@ -119,6 +119,14 @@ fn simulate_reproduces_the_linear_mathieu_threshold_in_head_seas() {
         .as_f64()
         .expect("encounter frequency in the coefficients JSON");
     assert!((omega_e - 2.0 * OMEGA_N).abs() < 1e-4, "omega_e {omega_e}");
+    // The forcing-only Melnikov onset gives no height for a parametric case (M0 is ~1e-16 of
+    // the beam-sea value here, which would put the onset at an absurd 1e20 m or so).
+    let m = &json["melnikov"];
+    assert!(m["height_m"].is_null(), "{m}");
+    assert!(
+        m["not_applicable"].as_str().unwrap().contains("parametric"),
+        "{m}"
+    );
     for (h, grows) in [(0.25, true), (0.15, false), (0.22, true), (0.18, false)] {
         let height = h * TABLE_H / TABLE_SWING;
         let out = format!("h{h}");

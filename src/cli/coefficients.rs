@@ -98,8 +98,11 @@ pub fn run(args: cli::CoefficientsArgs) -> Result<()> {
                 o.j,
                 o.moment
                     .map_or("undefined (J <= 0)".to_string(), |m| format!("{m:.5e} N m")),
-                o.height
-                    .map_or("undefined".to_string(), |h| format!("{h:.3} m")),
+                match (o.height, o.not_applicable) {
+                    (_, Some(why)) => why.to_string(),
+                    (Some(h), None) => format!("{h:.3} m"),
+                    (None, None) => "undefined".to_string(),
+                },
             );
         }
         None => println!(

@@ -226,7 +226,18 @@ pub struct Onset {
     pub height: Option<f64>,
     /// The separatrix integrals behind it.
     pub separatrix: Separatrix,
+    /// Why the onset says nothing about this case, when it does not (a lever that changes with
+    /// the wave, or no wave moment in head and following seas); `height` is then `None`.
+    #[serde(rename = "not_applicable", skip_serializing_if = "Option::is_none")]
+    pub not_applicable: Option<&'static str>,
 }
+
+/// The onset theory here is the forcing-only one: a lever that varies with the wave is a
+/// parametric excitation it does not contain.
+pub const PARAMETRIC_NOTE: &str = "not applicable: the righting lever changes with the passing wave (parametric excitation), which this forcing-only Melnikov integral does not contain; the basins include it";
+
+/// In head and following seas the beam-sea moment vanishes (sin mu = 0): no onset height.
+pub const NO_MOMENT_NOTE: &str = "not applicable: no wave roll moment at this heading (M0 ~ sin mu = 0), so no height reaches M0c";
 
 /// The onset of the roll equation `inertia phi'' + b1 phi' + b2 phi'|phi'| + b3 phi'^3 + weight GZ = M0 cos(omega t)`
 /// at `omega`, with the wave height that gives M0c for an excitation of `moment_per_height` N m
@@ -250,6 +261,7 @@ pub fn onset(
             .filter(|_| moment_per_height > 0.0)
             .map(|m| m / moment_per_height),
         separatrix,
+        not_applicable: None,
     })
 }
 
@@ -290,6 +302,22 @@ pub fn real_ship_onset(model: &super::RollModel) -> Option<Onset> {
         model.excitation.encounter_frequency,
         model.excitation.moment_per_height.value,
     )
+    .map(|mut o| {
+        // A moment below 1e-9 of W GM per metre of height is sin(mu) rounding at 0 or 180 deg.
+        let negligible =
+            model.excitation.moment_per_height.value.abs() <= 1e-9 * model.weight * model.gm;
+        o.not_applicable = if model.wave_restoring.is_some() {
+            Some(PARAMETRIC_NOTE)
+        } else if negligible {
+            Some(NO_MOMENT_NOTE)
+        } else {
+            None
+        };
+        if o.not_applicable.is_some() {
+            o.height = None;
+        }
+        o
+    })
 }
 
 #[cfg(test)]
