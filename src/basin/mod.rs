@@ -162,6 +162,11 @@ pub fn canonical_case(m0: f64) -> (Equation, Grid, Integration) {
 /// table holds one period.
 const MAX_STEPS: f64 = 1e7;
 
+/// Smallest basin whose trapping regions are certified: below it the probes and the certificate
+/// cost more than integrating the cells themselves (a 1 x 1 basin, the diagram's capsize from
+/// rest, is one trajectory, and its probe was that trajectory again).
+const TRAP_MIN_CELLS: usize = 64;
+
 /// Largest number of cells of one basin.
 const MAX_CELLS: usize = 1 << 30;
 
@@ -254,7 +259,7 @@ pub fn compute_driven(
     let n = grid.n_phi * grid.n_rate;
     // Certified trapping regions need a periodic map: only the regular path (one harmonic of
     // phase 0) has `period_steps`; an irregular sea keeps the capsize exit alone.
-    if opts.trap_exit && time.period_steps.is_some() {
+    if opts.trap_exit && time.period_steps.is_some() && n >= TRAP_MIN_CELLS {
         prepared.traps = find_traps(&prepared, &cells, grid, &time);
     }
 

@@ -32,6 +32,13 @@ const MAX_PERIOD: usize = 8;
 const CONVERGED: f64 = 1e-10;
 /// Strobe points of a p-periodic response are at least this far apart.
 const DISTINCT: f64 = 1e-6;
+/// Strobe states closer than this p periods apart start a Newton refinement of the p-periodic
+/// response ([`refine`]): weakly damped responses contract by only a few per cent per period,
+/// and would not reach `CONVERGED` within the run.
+const NEWTON_START: f64 = 1e-3;
+/// Newton iterations per refinement, and refinements per probe.
+const NEWTON_ITERATIONS: usize = 6;
+const NEWTON_TRIES: usize = 3;
 /// Largest spectral radius of DP^p accepted (slower contraction needs too many periods).
 const MAX_RHO: f64 = 0.98;
 /// Region sizes tried, largest first: `DELTA_MAX` * 0.5^i down to `DELTA_MIN` (rad scale).
@@ -107,6 +114,53 @@ fn basis(k: &Prepared, strobe: usize, p: usize, s: [f64; 2]) -> Option<([[f64; 2
         v
     };
     rho.is_finite().then_some((v, rho))
+}
+
+/// Newton's method on P^p(s) - s = 0 from s (Jacobian by central differences): the p-periodic
+/// strobe point to within `CONVERGED`, and the point-steps spent, or None (with the steps) if
+/// it does not converge. Only where the certificate is centred depends on it: the certificate
+/// itself is checked by the enclosures, however accurate the point is.
+fn refine(k: &Prepared, strobe: usize, p: usize, s: [f64; 2]) -> (Option<[f64; 2]>, u64) {
+    let per = (strobe * p) as u64;
+    let mut steps = 0;
+    let mut s = s;
+    for _ in 0..NEWTON_ITERATIONS {
+        steps += 5 * per;
+        let Some(f) = periods(k, strobe, p, s[0], s[1]) else {
+            return (None, steps);
+        };
+        let r = [f[0] - s[0], f[1] - s[1]];
+        if r[0].abs().max(r[1].abs()) < CONVERGED {
+            return (Some(f), steps);
+        }
+        let h = 1e-7;
+        let mut a = [[0.0; 2]; 2];
+        for j in 0..2 {
+            let (mut plus, mut minus) = (s, s);
+            plus[j] += h;
+            minus[j] -= h;
+            let (Some(fp), Some(fm)) = (
+                periods(k, strobe, p, plus[0], plus[1]),
+                periods(k, strobe, p, minus[0], minus[1]),
+            ) else {
+                return (None, steps);
+            };
+            for i in 0..2 {
+                a[i][j] = (fp[i] - fm[i]) / (2.0 * h) - if i == j { 1.0 } else { 0.0 };
+            }
+        }
+        let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+        if !(det.abs() > 1e-12) {
+            return (None, steps);
+        }
+        let dx = (a[1][1] * r[0] - a[0][1] * r[1]) / det;
+        let dv = (a[0][0] * r[1] - a[1][0] * r[0]) / det;
+        s = [s[0] - dx, s[1] - dv];
+        if !(s[0].abs() <= k.phi_v && s[1].is_finite()) {
+            return (None, steps);
+        }
+    }
+    (None, steps)
 }
 
 /// Try to certify the parallelogram s* + delta V r: its image after `periods` wave periods must
@@ -196,6 +250,7 @@ pub(crate) fn discover(
         }
         let mut ring = [[f64::NAN; 2]; MAX_PERIOD + 1];
         let mut s = [x0, v0];
+        let mut tries = 0;
         for m in 1..=max_periods {
             if traps.probe_steps + per > budget {
                 break 'probe;
@@ -215,13 +270,43 @@ pub(crate) fn discover(
             };
             // A p-periodic response has p distinct strobe points; a slowly decaying transient
             // near a multiple of the natural period can pass the p-test before the 1-test.
-            let found = (1..=MAX_PERIOD.min(m - 1))
-                .find(|&p| dist(p) < CONVERGED && (1..p).all(|q| dist(q) > DISTINCT));
-            if let Some(p) = found {
+            let periodic = |tol: f64| {
+                (1..=MAX_PERIOD.min(m - 1))
+                    .find(|&p| dist(p) < tol && (1..p).all(|q| dist(q) > DISTINCT))
+            };
+            let mut found = periodic(CONVERGED).map(|p| (p, s));
+            if found.is_none()
+                && tries < NEWTON_TRIES
+                && let Some(p) = periodic(NEWTON_START)
+            {
+                tries += 1;
+                let (point, spent) = refine(k, strobe, p, s);
+                traps.probe_steps += spent;
+                // The refined point may be a response of a shorter period q dividing p (a
+                // slow rotation about a 1-periodic point passes the p-test): refine for q.
+                if let Some(f) = point {
+                    let q = (1..p)
+                        .filter(|q| p.is_multiple_of(*q))
+                        .find(|&q| {
+                            periods(k, strobe, q, f[0], f[1]).is_some_and(|g| {
+                                (g[0] - f[0]).abs().max((g[1] - f[1]).abs()) < DISTINCT
+                            })
+                        })
+                        .unwrap_or(p);
+                    found = if q == p {
+                        Some((p, f))
+                    } else {
+                        let (again, spent) = refine(k, strobe, q, f);
+                        traps.probe_steps += spent;
+                        again.map(|g| (q, g))
+                    };
+                }
+            }
+            if let Some((p, s)) = found {
                 let known = failed
                     .iter()
                     .any(|f| (s[0] - f[0]).abs().max((s[1] - f[1]).abs()) < 1e-6);
-                if !known {
+                if !known && !traps.contains(s[0], s[1]) {
                     match certify_attractor(k, strobe, p, s) {
                         Some(r) => traps.regions.push(r),
                         None => failed.push(s),
