@@ -7,6 +7,7 @@
 //! certified early exit of [`super::trap`] exact. Aperiodic forcing (an irregular sea) is a
 //! table over the whole run.
 
+use rayon::prelude::*;
 use std::f64::consts::PI;
 
 /// Steps between compactions of a tile, "all lanes done" checks and calm-water exit tests, and
@@ -92,10 +93,12 @@ impl ForcingTable {
     }
 
     /// An aperiodic table over `n_steps` steps; `value(j)` is the forcing at half step
-    /// j = 0 ..= 2 n_steps.
-    pub fn aperiodic(n_steps: usize, value: impl Fn(usize) -> f64) -> ForcingTable {
+    /// j = 0 ..= 2 n_steps. The values are independent of each other, so they are computed on
+    /// the rayon pool (an irregular sea sums hundreds of harmonics per value: serial, that
+    /// was most of an irregular-sea basin); each is the same number on any thread.
+    pub fn aperiodic(n_steps: usize, value: impl Fn(usize) -> f64 + Sync + Send) -> ForcingTable {
         ForcingTable {
-            values: (0..=2 * n_steps).map(value).collect(),
+            values: (0..=2 * n_steps).into_par_iter().map(value).collect(),
             period_steps: None,
         }
     }

@@ -252,9 +252,41 @@ pub fn compute_driven(
     opts: &Options,
     monitor: &dyn Monitor,
 ) -> Result<Basin> {
+    compute_driven_with_start(eq, moment, grid, integ, opts, monitor, None).map(|(b, _)| b)
+}
+
+/// [`compute_driven`], and with `start` = (phi0, rate0) also [`capsize_time_driven`] of that
+/// start, on the one forcing table both need (an irregular sea's table sums every harmonic at
+/// every half step: tabulating it once for the basin and its upright start halves that work).
+/// The capsize time is `f64::INFINITY` without a start or if it survives.
+pub fn compute_driven_with_start(
+    eq: &Equation,
+    moment: &[MomentComponent],
+    grid: &Grid,
+    integ: &Integration,
+    opts: &Options,
+    monitor: &dyn Monitor,
+    start: Option<(f64, f64)>,
+) -> Result<(Basin, f64)> {
     validate_grid(grid)?;
     check_time_step_on(eq, integ, grid)?;
     let (time, mut prepared) = prepare(eq, moment, integ, opts.calm_exit)?;
+    // The start as `capsize_time_driven` integrates it: no early exit (the calm exit is the
+    // only one that `prepare` can have set here; the trapping regions come below).
+    let start_time = start.map_or(f64::INFINITY, |(x0, v0)| {
+        let r = if prepared.calm_limit.is_none() {
+            kernel::scalar_cell(&prepared, x0, v0)
+        } else {
+            let mut k = prepared.clone();
+            k.calm_limit = None;
+            kernel::scalar_cell(&k, x0, v0)
+        };
+        if r.capsize_step == 0 {
+            f64::INFINITY
+        } else {
+            r.capsize_step as f64 * time.dt
+        }
+    });
     let cells = CellCentres::new(grid);
     let n = grid.n_phi * grid.n_rate;
     // Certified trapping regions need a periodic map: only the regular path (one harmonic of
@@ -312,7 +344,7 @@ pub fn compute_driven(
         })
         .collect();
     let safe_cells = safe.iter().filter(|&&s| s).count();
-    Ok(Basin {
+    let basin = Basin {
         grid: *grid,
         integration: Integration {
             duration: integ.duration,
@@ -323,7 +355,8 @@ pub fn compute_driven(
         safe_cells,
         point_steps,
         traps: prepared.traps,
-    })
+    };
+    Ok((basin, start_time))
 }
 
 /// The certified trapping regions of a forced basin (None if the forcing is not periodic or

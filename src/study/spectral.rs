@@ -17,6 +17,7 @@
 
 use std::sync::Arc;
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::shard::{self, Exact};
@@ -331,13 +332,33 @@ pub fn compute(
     let all = cases(ship);
     let mut out = Vec::with_capacity(range.len());
     let mut driven = 0;
-    for i in range {
-        let mut r = match all[i] {
+    // The realisations are independent basins outside the cache: computed side by side, so the
+    // serial parts of each (its forcing table's share, its upright start) overlap with the
+    // lanes of another; collected in case order, so every result is the serial run's.
+    let realisations: Vec<Option<Result<CaseResult>>> = range
+        .clone()
+        .into_par_iter()
+        .map(|i| match all[i] {
             Case::Realisation {
                 height,
                 realisation,
-            } => realisation_case(ship, model, setup, &calm, height, realisation, monitor)?,
-            Case::Regular { height } => regular_case(ship, setup, cache, height, monitor)?,
+            } => Some(realisation_case(
+                ship,
+                model,
+                setup,
+                &calm,
+                height,
+                realisation,
+                monitor,
+            )),
+            Case::Regular { .. } => None,
+        })
+        .collect();
+    for (i, done) in range.zip(realisations) {
+        let mut r = match (done, &all[i]) {
+            (Some(r), _) => r?,
+            (None, Case::Regular { height }) => regular_case(ship, setup, cache, *height, monitor)?,
+            (None, Case::Realisation { .. }) => unreachable!("realisations are computed above"),
         };
         if matches!(all[i], Case::Realisation { .. }) {
             driven += r.basin_keys.len();
@@ -393,7 +414,16 @@ fn realisation_case(
         let opts = Options::default();
         let eq = sea.equation(model, Which::Real, hs);
         let m = sea.moment(model, hs, j);
-        let b = basin::compute_driven(&eq, &m, grid, integ, &opts, monitor)?;
+        // The upright start at rest on the basin's own forcing table.
+        let (b, upright) = basin::compute_driven_with_start(
+            &eq,
+            &m,
+            grid,
+            integ,
+            &opts,
+            monitor,
+            Some((0.0, 0.0)),
+        )?;
         keys.push(driven_key(&eq, &m, grid, integ));
         monitor.unit_done();
         let imo = match ship.imo.reference {
@@ -407,7 +437,6 @@ fn realisation_case(
                 Arc::new(i)
             }
         };
-        let upright = basin::capsize_time_driven(&eq, &m, 0.0, 0.0, integ)?;
         (Arc::new(b), imo, upright)
     };
     let row = survival::row(hs, &b, &imo, &calm.real, lim(model, &b, &calm.real));
