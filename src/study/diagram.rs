@@ -506,6 +506,11 @@ mod tests {
     /// A softening cubic ship: GZ = 0.9 phi - 0.5 phi^3 (phi_v = 1.342 rad), the 45 m coaster's
     /// hull and Ikeda damping, on a small grid and a short run.
     fn cubic_ship(period: Option<f64>) -> (Ship, RollModel) {
+        cubic_ship_on(period, 24)
+    }
+
+    /// [`cubic_ship`] on an n x n grid.
+    fn cubic_ship_on(period: Option<f64>, n: usize) -> (Ship, RollModel) {
         let period = period.map_or(String::new(), |t| format!("period_s = {t}"));
         let text = format!(
             r#"
@@ -526,7 +531,7 @@ polynomial = [0.9, -0.5]
 heights_m = [0.0]
 {period}
 [basin]
-grid = [24, 24]
+grid = [{n}, {n}]
 roll_range_rad = [-2.0, 2.0]
 rate_range_rad_s = [-2.0, 2.0]
 duration_s = 250.0
@@ -603,6 +608,49 @@ time_step_s = 0.05
                 (cache.computed, cache.reused),
                 (serial.computed, serial.reused),
                 "{threads} threads"
+            );
+        }
+    }
+
+    #[test]
+    fn a_two_period_diagram_is_the_same_without_early_exits() {
+        // The early exits (calm energy, certified trapping regions with their Newton-refined
+        // centres) only stop cells whose label is known: every row and every basin mask must
+        // be those of full integration, on a 60 x 60 grid at two periods.
+        let (_, base) = cubic_ship(None);
+        let omega_n = base.real.omega_n;
+        let cases: Vec<(Ship, RollModel)> = [0.8, 1.0]
+            .iter()
+            .map(|r| cubic_ship_on(Some(2.0 * std::f64::consts::PI / (r * omega_n)), 60))
+            .collect();
+        let run = |opts: crate::basin::Options| {
+            let mut cache = BasinCache::with_options(opts);
+            let got = rows(&cases, &mut cache, &Silent, 0.05).unwrap();
+            let json: Vec<String> = got
+                .iter()
+                .map(|r| serde_json::to_string(&DiagramCase::from(r)).unwrap())
+                .collect();
+            (got, json)
+        };
+        let (fast, fast_json) = run(crate::basin::Options::default());
+        let (full, full_json) = run(crate::basin::Options::full());
+        assert_eq!(fast_json, full_json);
+        assert!(fast.iter().any(|r| r.limiting_height_m.is_some()));
+        // The basins at each limit, both ways, cell for cell.
+        for ((ship, model), r) in cases.iter().zip(&full) {
+            let h = r.limiting_height_m.unwrap_or(0.5 * r.breaking_height_m);
+            let eq = model.equation(Which::Real, h);
+            let (grid, integ) = (grid_of(ship, model), integration_of(ship));
+            let mask = |opts| {
+                crate::basin::compute_with(&eq, &grid, &integ, &opts, &Silent)
+                    .unwrap()
+                    .safe
+            };
+            assert_eq!(
+                mask(crate::basin::Options::default()),
+                mask(crate::basin::Options::full()),
+                "T = {} s, H = {h} m",
+                r.period_s
             );
         }
     }
