@@ -5,6 +5,10 @@
 //! basins in both modes and their ratio, and checks that both give the same safe cells.
 //! (The configured heights only: the limit search, which `assess` adds by default, is not
 //! part of it.)
+//! Then the wall time of three whole commands, run as the binary (`interactive_studies`): the
+//! default capsize `diagram` of `ships/coaster45.toml` (17 periods), the JONSWAP `assess` of
+//! `ships/coaster52_jonswap.toml` on a 60 x 60 grid over 600 s, and the README's default
+//! bilge-keel `sweep`.
 //! Run with `cargo bench --bench assess`.
 
 use std::path::Path;
@@ -71,10 +75,71 @@ fn default_assess(c: &mut Criterion) {
     group.finish();
 }
 
+/// The commands of `interactive_studies`, as run from the repository root (`--out` and
+/// `--quiet` added).
+const COMMANDS: [(&str, &[&str]); 3] = [
+    (
+        "diagram_coaster45_default",
+        &["diagram", "ships/coaster45.toml"],
+    ),
+    (
+        "assess_coaster52_jonswap_60x60_600s",
+        &[
+            "assess",
+            "ships/coaster52_jonswap.toml",
+            "--grid",
+            "60",
+            "--duration",
+            "600",
+        ],
+    ),
+    (
+        "sweep_readme_bilge_keel",
+        &[
+            "sweep",
+            "ships/coaster45.toml",
+            "--set",
+            "bilge_keel.breadth_ratio=0,0.02,0.04,0.06",
+            "--heights",
+            "0:20:2",
+        ],
+    ),
+];
+
+fn interactive_studies(c: &mut Criterion) {
+    let bin = env!("CARGO_BIN_EXE_capsize");
+    let root = env!("CARGO_MANIFEST_DIR");
+    let out = tempfile::tempdir().expect("a temporary output directory");
+    let mut group = c.benchmark_group("studies");
+    // Tens of seconds each: criterion's minimum of 10 samples, one run per sample.
+    group.sample_size(10);
+    group.sampling_mode(criterion::SamplingMode::Flat);
+    group.measurement_time(std::time::Duration::from_secs(1));
+    for (name, args) in COMMANDS {
+        let dir = out.path().join(name);
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let status = std::process::Command::new(bin)
+                    .args(args)
+                    .arg("--out")
+                    .arg(&dir)
+                    .arg("--quiet")
+                    .current_dir(root)
+                    .stdout(std::process::Stdio::null())
+                    .stderr(std::process::Stdio::null())
+                    .status()
+                    .expect("the binary runs");
+                assert!(status.success(), "{name} failed");
+            })
+        });
+    }
+    group.finish();
+}
+
 // No plots: criterion's plotters backend needs system fonts, which a CI machine may lack.
 criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
-    targets = default_assess
+    targets = default_assess, interactive_studies
 }
 criterion_main!(benches);
