@@ -162,6 +162,11 @@ pub fn canonical_case(m0: f64) -> (Equation, Grid, Integration) {
 /// table holds one period.
 const MAX_STEPS: f64 = 1e7;
 
+/// Smallest basin whose trapping regions are certified: below it the probes and the certificate
+/// cost more than integrating the cells themselves (a 1 x 1 basin, the diagram's capsize from
+/// rest, is one trajectory, and its probe was that trajectory again).
+const TRAP_MIN_CELLS: usize = 64;
+
 /// Largest number of cells of one basin.
 const MAX_CELLS: usize = 1 << 30;
 
@@ -247,14 +252,46 @@ pub fn compute_driven(
     opts: &Options,
     monitor: &dyn Monitor,
 ) -> Result<Basin> {
+    compute_driven_with_start(eq, moment, grid, integ, opts, monitor, None).map(|(b, _)| b)
+}
+
+/// [`compute_driven`], and with `start` = (phi0, rate0) also [`capsize_time_driven`] of that
+/// start, on the one forcing table both need (an irregular sea's table sums every harmonic at
+/// every half step: tabulating it once for the basin and its upright start halves that work).
+/// The capsize time is `f64::INFINITY` without a start or if it survives.
+pub fn compute_driven_with_start(
+    eq: &Equation,
+    moment: &[MomentComponent],
+    grid: &Grid,
+    integ: &Integration,
+    opts: &Options,
+    monitor: &dyn Monitor,
+    start: Option<(f64, f64)>,
+) -> Result<(Basin, f64)> {
     validate_grid(grid)?;
     check_time_step_on(eq, integ, grid)?;
     let (time, mut prepared) = prepare(eq, moment, integ, opts.calm_exit)?;
+    // The start as `capsize_time_driven` integrates it: no early exit (the calm exit is the
+    // only one that `prepare` can have set here; the trapping regions come below).
+    let start_time = start.map_or(f64::INFINITY, |(x0, v0)| {
+        let r = if prepared.calm_limit.is_none() {
+            kernel::scalar_cell(&prepared, x0, v0)
+        } else {
+            let mut k = prepared.clone();
+            k.calm_limit = None;
+            kernel::scalar_cell(&k, x0, v0)
+        };
+        if r.capsize_step == 0 {
+            f64::INFINITY
+        } else {
+            r.capsize_step as f64 * time.dt
+        }
+    });
     let cells = CellCentres::new(grid);
     let n = grid.n_phi * grid.n_rate;
     // Certified trapping regions need a periodic map: only the regular path (one harmonic of
     // phase 0) has `period_steps`; an irregular sea keeps the capsize exit alone.
-    if opts.trap_exit && time.period_steps.is_some() {
+    if opts.trap_exit && time.period_steps.is_some() && n >= TRAP_MIN_CELLS {
         prepared.traps = find_traps(&prepared, &cells, grid, &time);
     }
 
@@ -307,7 +344,7 @@ pub fn compute_driven(
         })
         .collect();
     let safe_cells = safe.iter().filter(|&&s| s).count();
-    Ok(Basin {
+    let basin = Basin {
         grid: *grid,
         integration: Integration {
             duration: integ.duration,
@@ -318,7 +355,8 @@ pub fn compute_driven(
         safe_cells,
         point_steps,
         traps: prepared.traps,
-    })
+    };
+    Ok((basin, start_time))
 }
 
 /// The certified trapping regions of a forced basin (None if the forcing is not periodic or
