@@ -171,7 +171,8 @@ pub fn run(args: GzArgs) -> Result<()> {
             let (gz, mut w) = on_wave(&ship, hull, &heels, l, h, args.crest_at, &name)?;
             w.mathieu = build_model(&ship, &args.ship).ok().map(|m| {
                 Mathieu::new(
-                    w.gm_variation_ratio,
+                    &w.gm_positions_m,
+                    m.gm,
                     m.real.omega_n,
                     m.damping.b1.value,
                     m.inertia.value,
@@ -394,7 +395,7 @@ fn text(ship: &Ship, origin: &str, source: &str, rows: &[Row], wave: Option<&Wav
             w.gm_variation_ratio
         );
         match &w.mathieu {
-            Some(m) => s.push_str(&m.text()),
+            Some(m) => s.push_str(&m.text(None)),
             None => {
                 let _ = writeln!(
                     s,

@@ -447,7 +447,8 @@ impl RollModel {
             gm_variation_ratio: h,
             fit_max_residual_m: case.fit_max_residual_m,
             mathieu: wave_gz::Mathieu::new(
-                h,
+                &case.gm_m,
+                self.gm,
                 self.real.omega_n,
                 self.damping.b1.value,
                 self.inertia.value,

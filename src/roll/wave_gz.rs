@@ -405,57 +405,95 @@ impl WaveGzModel {
     }
 }
 
-/// The linear parametric-roll quantities: phi'' + 2 zeta omega_n phi' + omega_n^2 (1 + h
-/// cos(omega_e t)) phi = 0 has its principal (2:1) instability region at omega_e = 2 omega_n,
-/// entered for h > 4 zeta to first order (Ince-Strutt diagram; docs/method.md, "Restoring in
-/// waves").
+/// The linear parametric-roll quantities. Over one encounter period GM(t) = GM_w (1 + h_w
+/// cos(omega_e t)) to first order, GM_w the mean GM in the wave (the average over the evenly
+/// spaced phase samples) and h_w = (GM_max - GM_min) / (2 GM_w), so phi'' + 2 zeta_w omega_w
+/// phi' + omega_w^2 (1 + h_w cos(omega_e t)) phi = 0 with omega_w = omega_n sqrt(GM_w / GM):
+/// the principal (2:1) instability region lies at omega_e = 2 omega_w, entered for h_w >
+/// 4 zeta_w to first order (Ince-Strutt diagram; docs/method.md, "Restoring in waves"). The
+/// mean GM in a wave can differ much from the calm one (a hull with wall sides amidships and
+/// fine ends gains GM in most crest positions), and then so does the tuning: the calm omega_n
+/// alone would put the resonance at the wrong encounter frequency.
 #[derive(Debug, Clone, Serialize)]
 pub struct Mathieu {
     /// Calm-water natural roll frequency, rad/s.
     pub omega_n_rad_s: f64,
-    /// Encounter frequency of the principal resonance, 2 omega_n, rad/s.
-    pub omega_e_rad_s: f64,
-    /// Linear damping ratio zeta = B1 / (2 (I44 + A44) omega_n).
-    pub zeta: f64,
-    /// The threshold 4 zeta.
-    pub threshold_h: f64,
-    /// h of the wave.
-    pub h: f64,
-    /// Whether h exceeds 4 zeta (linear theory, at exact tuning).
+    /// Mean GM over the encounter period in the wave, m.
+    pub gm_mean_m: f64,
+    /// The natural frequency at the mean GM in the wave, omega_n sqrt(GM_w / GM), rad/s
+    /// (`None` when the mean GM is not positive: the ship is unstable on average).
+    pub omega_wave_rad_s: Option<f64>,
+    /// Encounter frequency of the principal resonance, 2 omega_w, rad/s.
+    pub omega_e_rad_s: Option<f64>,
+    /// Linear damping ratio at the mean GM, zeta_w = B1 / (2 (I44 + A44) omega_w).
+    pub zeta: Option<f64>,
+    /// The threshold 4 zeta_w.
+    pub threshold_h: Option<f64>,
+    /// h_w = (GM_max - GM_min) / (2 GM_w).
+    pub h: Option<f64>,
+    /// Whether h_w exceeds 4 zeta_w (linear theory, at exact tuning).
     pub above_threshold: bool,
 }
 
 impl Mathieu {
-    /// The quantities for a GM variation ratio `h`, natural frequency `omega_n` (rad/s), linear
-    /// damping `b1` (N m s/rad) and inertia `inertia` (kg m^2).
-    pub fn new(h: f64, omega_n: f64, b1: f64, inertia: f64) -> Mathieu {
-        let zeta = b1 / (2.0 * inertia * omega_n);
+    /// The quantities for GM samples `gm` (m) evenly spaced over one encounter period, the
+    /// calm GM `gm_calm` (m) and natural frequency `omega_n` (rad/s), linear damping `b1`
+    /// (N m s/rad) and inertia `inertia` (kg m^2).
+    pub fn new(gm: &[f64], gm_calm: f64, omega_n: f64, b1: f64, inertia: f64) -> Mathieu {
+        let n = gm.len().max(1) as f64;
+        let mean = gm.iter().sum::<f64>() / n;
+        let lo = gm.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = gm.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let stable = mean > 0.0 && gm_calm > 0.0;
+        let omega = stable.then(|| omega_n * (mean / gm_calm).sqrt());
+        let zeta = omega.map(|w| b1 / (2.0 * inertia * w));
+        let h = stable.then(|| (hi - lo) / (2.0 * mean));
         Mathieu {
             omega_n_rad_s: omega_n,
-            omega_e_rad_s: 2.0 * omega_n,
+            gm_mean_m: mean,
+            omega_wave_rad_s: omega,
+            omega_e_rad_s: omega.map(|w| 2.0 * w),
             zeta,
-            threshold_h: 4.0 * zeta,
+            threshold_h: zeta.map(|z| 4.0 * z),
             h,
-            above_threshold: h > 4.0 * zeta,
+            above_threshold: matches!((h, zeta), (Some(h), Some(z)) if h > 4.0 * z),
         }
     }
 
-    /// The lines every command prints, indented by two spaces.
-    pub fn text(&self) -> String {
-        format!(
-            "  linear Mathieu threshold (principal 2:1 region): h > 4 zeta at omega_e = 2 omega_n\n    omega_n {:.4} rad/s (T_n {:.3} s), omega_e = 2 omega_n = {:.4} rad/s (T_e {:.3} s)\n    zeta = B1 / (2 (I44 + A44) omega_n) = {:.4}, 4 zeta = {:.4}: h {} the threshold\n",
+    /// The lines every command prints, indented by two spaces; `omega_e` (rad/s) the case's
+    /// encounter frequency when there is one.
+    pub fn text(&self, omega_e: Option<f64>) -> String {
+        let (Some(w), Some(z), Some(h)) = (self.omega_wave_rad_s, self.zeta, self.h) else {
+            return format!(
+                "  linear Mathieu threshold: undefined, the mean GM over the encounter period is {:.4} m (not positive: the ship is unstable on average in this wave)\n",
+                self.gm_mean_m
+            );
+        };
+        let mut s = format!(
+            "  linear Mathieu threshold (principal 2:1 region): h_w > 4 zeta_w at omega_e = 2 omega_w, with the mean GM in the wave\n    mean GM {:.4} m: omega_w = {:.4} rad/s (T {:.3} s; calm omega_n {:.4} rad/s), omega_e = 2 omega_w = {:.4} rad/s (T_e {:.3} s)\n    h_w = (max - min) / (2 mean GM) = {:.4}; zeta_w = B1 / (2 (I44 + A44) omega_w) = {:.4}, 4 zeta_w = {:.4}: h_w {} the threshold\n",
+            self.gm_mean_m,
+            w,
+            2.0 * PI / w,
             self.omega_n_rad_s,
-            2.0 * PI / self.omega_n_rad_s,
-            self.omega_e_rad_s,
-            PI / self.omega_n_rad_s,
-            self.zeta,
-            self.threshold_h,
+            2.0 * w,
+            PI / w,
+            h,
+            z,
+            4.0 * z,
             if self.above_threshold {
                 "exceeds"
             } else {
                 "is below"
             }
-        )
+        );
+        if let Some(e) = omega_e {
+            s.push_str(&format!(
+                "    this case: omega_e / omega_w = {:.4} (omega_e / omega_n = {:.4}); the principal resonance is at 2, and the first-order region spans about 2 (1 +- h_w / 4)\n",
+                e / w,
+                e / self.omega_n_rad_s
+            ));
+        }
+        s
     }
 }
 
@@ -480,7 +518,8 @@ pub struct WaveChecks {
     pub fit_max_residual_m: f64,
     /// The linear threshold.
     pub mathieu: Mathieu,
-    /// omega_e / omega_n of the case (2 is the principal parametric resonance).
+    /// omega_e / omega_n of the case, calm omega_n (2 is the principal parametric resonance
+    /// of the calm GM; `mathieu` gives it at the mean GM in the wave).
     pub frequency_ratio: f64,
     /// What is not checked.
     pub note: &'static str,
@@ -500,11 +539,9 @@ impl WaveChecks {
             self.gm_variation_ratio,
             self.fit_max_residual_m
         );
-        s.push_str(&self.mathieu.text());
-        s.push_str(&format!(
-            "  this case: omega_e / omega_n = {:.4} (principal parametric resonance at 2)\n  note: {}\n",
-            self.frequency_ratio, self.note
-        ));
+        let omega_e = self.frequency_ratio * self.mathieu.omega_n_rad_s;
+        s.push_str(&self.mathieu.text(Some(omega_e)));
+        s.push_str(&format!("  note: {}\n", self.note));
         s
     }
 }
@@ -546,6 +583,27 @@ mod tests {
 
     fn head_seas(l: f64) -> String {
         format!("heading_deg = 180.0\nperiod_s = {:?}", period_of(l))
+    }
+
+    #[test]
+    fn the_mathieu_tuning_uses_the_mean_gm_in_the_wave() {
+        // GM over the period 1.0, 1.5, 2.0, 1.5 m against a calm 1.0 m: mean 1.5 m, so omega_w
+        // = omega_n sqrt(1.5), h_w = (2.0 - 1.0) / (2 x 1.5) = 1/3 and zeta_w = B1 / (2 I
+        // omega_w) (analytic). With omega_n = 0.5 rad/s, I = 1e7 kg m^2, B1 = 5e5 N m s/rad:
+        // zeta_w = 5e5 / (2e7 x 0.61237) = 0.040825, 4 zeta_w = 0.1633 < 1/3.
+        let m = Mathieu::new(&[1.0, 1.5, 2.0, 1.5], 1.0, 0.5, 5e5, 1e7);
+        let w = 0.5 * 1.5f64.sqrt();
+        assert!((m.gm_mean_m - 1.5).abs() < 1e-15);
+        assert!((m.omega_wave_rad_s.unwrap() - w).abs() < 1e-15);
+        assert!((m.h.unwrap() - 1.0 / 3.0).abs() < 1e-15);
+        assert!((m.zeta.unwrap() - 5e5 / (2e7 * w)).abs() < 1e-15);
+        assert!(m.above_threshold);
+        let t = m.text(Some(2.0 * w));
+        assert!(t.contains("omega_e / omega_w = 2.0000"), "{t}");
+        // Unstable on average: no threshold, said so.
+        let u = Mathieu::new(&[-0.2, 0.1], 1.0, 0.5, 5e5, 1e7);
+        assert!(!u.above_threshold && u.h.is_none());
+        assert!(u.text(None).contains("undefined"));
     }
 
     #[test]

@@ -639,7 +639,7 @@ time_step_s = 0.05
         // The basins at each limit, both ways, cell for cell.
         for ((ship, model), r) in cases.iter().zip(&full) {
             let h = r.limiting_height_m.unwrap_or(0.5 * r.breaking_height_m);
-            let eq = model.equation(Which::Real, h);
+            let eq = model.equation(Which::Real, h).unwrap();
             let (grid, integ) = (grid_of(ship, model), integration_of(ship));
             let mask = |opts| {
                 crate::basin::compute_with(&eq, &grid, &integ, &opts, &Silent)
