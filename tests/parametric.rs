@@ -158,3 +158,50 @@ fn simulate_reproduces_the_linear_mathieu_threshold_in_head_seas() {
         }
     }
 }
+
+#[test]
+fn head_seas_without_a_lever_in_waves_give_no_verdict_and_with_one_a_verdict() {
+    // coaster45 met in head seas: the beam-sea moment is ~sin(180 deg) = 1.2e-16 of the beam
+    // value and the file has no GZ in waves, so every basin is the calm one; "survives every
+    // non-breaking wave" would be a verdict with nothing behind it. The Series 60 hull in the
+    // same seas has its lever in waves from `[geometry]`: parametric roll is modelled and the
+    // verdict is given.
+    let dir = tempfile::tempdir().unwrap();
+    let ships = Path::new(env!("CARGO_MANIFEST_DIR")).join("ships");
+    for (file, modelled) in [("coaster45.toml", false), ("series60.toml", true)] {
+        let ship = ships.join(file);
+        let o = run(
+            &[
+                "assess",
+                ship.to_str().unwrap(),
+                "--grid",
+                "16",
+                "--duration",
+                "100",
+                "--set",
+                "waves.heading_deg=180",
+                "--set",
+                "hull.speed_kn=10",
+                "--out",
+                file,
+                "-q",
+            ],
+            dir.path(),
+        );
+        assert!(
+            o.status.success(),
+            "{file}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let json: serde_json::Value = serde_json::from_slice(
+            &std::fs::read(dir.path().join(file).join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        let verdict = json["verdict"].as_str().unwrap();
+        assert_eq!(
+            verdict.starts_with("no verdict: at this heading nothing in the model excites roll"),
+            !modelled,
+            "{file}: {verdict}"
+        );
+    }
+}

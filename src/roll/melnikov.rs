@@ -303,12 +303,9 @@ pub fn real_ship_onset(model: &super::RollModel) -> Option<Onset> {
         model.excitation.moment_per_height.value,
     )
     .map(|mut o| {
-        // A moment below 1e-9 of W GM per metre of height is sin(mu) rounding at 0 or 180 deg.
-        let negligible =
-            model.excitation.moment_per_height.value.abs() <= 1e-9 * model.weight * model.gm;
         o.not_applicable = if model.wave_restoring.is_some() {
             Some(PARAMETRIC_NOTE)
-        } else if negligible {
+        } else if model.roll_unexcited() {
             Some(NO_MOMENT_NOTE)
         } else {
             None

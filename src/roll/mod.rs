@@ -423,6 +423,15 @@ impl RollModel {
         })
     }
 
+    /// Whether nothing in the waves excites roll: no wave roll moment (below 1e-9 of W GM per
+    /// metre of height, the rounding of sin(mu) at 0 and 180 deg) and a lever that does not
+    /// change with the wave. Every basin is then the calm-water one, and a survivability
+    /// verdict would only restate the calm basin.
+    pub fn roll_unexcited(&self) -> bool {
+        self.wave_restoring.is_none()
+            && self.excitation.moment_per_height.value.abs() <= 1e-9 * self.weight * self.gm.abs()
+    }
+
     /// GM in waves, its variation and the linear parametric-roll threshold at wave height
     /// `height` (m), with `height_source` saying why that height; `None` without restoring in
     /// waves.

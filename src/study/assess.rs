@@ -398,6 +398,9 @@ fn assess_heights(
             }
         }
     }
+    if model.roll_unexcited() {
+        survivability.verdict = crate::study::assessment::unexcited_verdict(&survivability.verdict);
+    }
     if let Some(note) = model.capsize_note() {
         survivability.verdict.push_str(&format!("; {note}"));
     }

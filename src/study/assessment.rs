@@ -195,3 +195,12 @@ pub struct SeaStudy {
     /// The RK4 step of that basin, s.
     pub calm_imo_dt: f64,
 }
+
+/// The verdict of a case in which nothing excites roll ([`crate::roll::RollModel::roll_unexcited`]): no
+/// verdict, since "survives every wave" would only restate the calm-water basin; what the
+/// basins computed follows, for the record.
+pub fn unexcited_verdict(computed: &str) -> String {
+    format!(
+        "no verdict: at this heading nothing in the model excites roll: the beam-sea wave moment vanishes (M0 ~ sin mu = 0 in head and following seas) and the file gives no righting lever in waves (`[geometry]` or `[gz_in_waves]`), so parametric roll is not modelled and every basin is the calm-water one (the basins computed: {computed})"
+    )
+}

@@ -627,6 +627,9 @@ pub fn assemble(
             "; the steepest sea state of T_p = {tp:.2} s has Hs = {h_steep:.2} m (DNV-RP-C205)"
         ),
     });
+    if model.roll_unexcited() {
+        survivability.verdict = super::assessment::unexcited_verdict(&survivability.verdict);
+    }
     if let Some(note) = model.capsize_note() {
         survivability.verdict.push_str(&format!("; {note}"));
     }
