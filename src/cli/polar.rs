@@ -268,7 +268,16 @@ pub fn run(args: PolarArgs) -> Result<()> {
                 wave_slope_deg: slope,
                 method: *method,
                 model_valid: valid,
-                note: polar::note_of(&s, *method, limit, slope, irregular),
+                note: polar::note_of(
+                    &s,
+                    *method,
+                    limit,
+                    slope,
+                    irregular,
+                    built
+                        .as_ref()
+                        .is_some_and(|(_, m)| m.wave_restoring.is_some()),
+                ),
             });
         }
         Ok(rows)

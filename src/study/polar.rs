@@ -137,8 +137,9 @@ pub struct Screening {
     /// 4.2.3 synchronous rolling: T_E within the tolerance of T_R. The 1-DOF model computes
     /// this resonance; the flag marks the danger, not a model limit.
     pub synchronous_roll: bool,
-    /// 4.2.3 parametric rolling: T_E within the tolerance of T_R / 2 (the 1-DOF model has no
-    /// restoring variation, so it cannot say whether parametric roll develops).
+    /// 4.2.3 parametric rolling: T_E within the tolerance of T_R / 2 (without a righting lever
+    /// in waves the roll equation cannot say whether parametric roll develops; with one the
+    /// basins include it).
     pub parametric_roll: bool,
     /// 4.2.1 surf-riding and broaching-to (outside a roll-only model).
     pub surf_riding: bool,
@@ -358,13 +359,15 @@ pub fn rescaling_applies(sin_mu: f64, wind: bool) -> bool {
     sin_mu.abs() > NO_EXCITATION && (sin_mu > 0.0 || !wind)
 }
 
-/// The note of a row.
+/// The note of a row; `wave_lever` when the row's roll equation has the righting lever in
+/// waves (`[geometry]` or `[gz_in_waves]`), so parametric roll is in its basins.
 pub fn note_of(
     s: &Screening,
     method: Method,
     limit: Option<f64>,
     slope: Option<f64>,
     irregular: bool,
+    wave_lever: bool,
 ) -> String {
     let mut parts: Vec<String> = Vec::new();
     if let Some(v) = slope.filter(|v| !crate::roll::wave_slope::in_linear_range(*v)) {
@@ -400,10 +403,15 @@ pub fn note_of(
     }
     if s.parametric_roll {
         parts.push(format!(
-            "MSC.1/Circ.1228 4.2.3 parametric rolling: T_E = {:.2} s within {tol:.0} % (capsize's tolerance) of T_R/2 = {:.2} s (lambda/L = {:.2}); the 1-DOF model has no restoring that varies in waves, so it cannot say whether parametric roll develops",
+            "MSC.1/Circ.1228 4.2.3 parametric rolling: T_E = {:.2} s within {tol:.0} % (capsize's tolerance) of T_R/2 = {:.2} s (lambda/L = {:.2}); {}",
             s.encounter_period_s,
             s.encounter_period_s * s.roll_over_encounter_period / 2.0,
-            s.wave_length_over_lpp
+            s.wave_length_over_lpp,
+            if wave_lever {
+                "the righting lever in waves is in this row's roll equation (docs/method.md, \"Restoring in waves\"), so its basins include parametric roll (tuned to the mean GM in the wave, which can lie away from the calm T_R/2)"
+            } else {
+                "this ship file gives no righting lever in waves (`[geometry]` or `[gz_in_waves]`), so the roll equation cannot say whether parametric roll develops"
+            }
         ));
     }
     if s.surf_riding {
