@@ -205,3 +205,46 @@ fn head_seas_without_a_lever_in_waves_give_no_verdict_and_with_one_a_verdict() {
         );
     }
 }
+
+#[test]
+fn polar_counts_parametric_roll_inside_the_model_when_the_hull_gives_the_lever() {
+    // Series 60 at 11.15 kn in head seas of T = 8.838 s (lambda = Lpp): T_E = 6.24 s lies
+    // within 15 % of T_R / 2 = 6.84 s, so the Circ.1228 4.2.3 parametric screen fires; with
+    // the hull's lever in waves in the roll equation the row is inside the model (valid), and
+    // its note says the basins include parametric roll.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = Path::new(env!("CARGO_MANIFEST_DIR")).join("ships/series60.toml");
+    let o = run(
+        &[
+            "polar",
+            ship.to_str().unwrap(),
+            "--headings",
+            "180",
+            "--speeds-kn",
+            "11.15",
+            "--set",
+            "waves.period_s=8.838",
+            "--grid",
+            "16",
+            "--duration",
+            "100",
+            "--out",
+            "p",
+            "--json",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let row = &json["rows"][0];
+    assert_eq!(row["screening"]["parametric_roll"], true, "{row}");
+    assert_eq!(row["screening"]["wave_lever"], true, "{row}");
+    assert_eq!(row["model_valid"], true, "{row}");
+    assert!(
+        row["note"]
+            .as_str()
+            .unwrap()
+            .contains("its basins include parametric roll"),
+        "{row}"
+    );
+}

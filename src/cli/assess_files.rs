@@ -594,6 +594,11 @@ fn add_pictures(
     let mut pictures = Pictures::default();
     let grid = assess::grid_of(ship, model);
     let forcing = match &a.sea {
+        None if model.wave_restoring.is_some() => format!(
+            "M0 cos(omega_e t) and the lever in waves W GZ(phi, t) (crest amidships at t = 0), T = {:.3} s, heading {:.0} deg",
+            model.excitation.wave_period.value,
+            model.excitation.heading * 180.0 / PI
+        ),
         None => format!(
             "M0 cos(omega_e t), phase 0 at t = 0, T = {:.3} s, heading {:.0} deg",
             model.excitation.wave_period.value,

@@ -255,7 +255,10 @@ pub fn run(args: PolarArgs) -> Result<()> {
                 }
                 _ => None,
             };
-            let s = s.at_height(limit.or(ceiling), lpp);
+            let mut s = s.at_height(limit.or(ceiling), lpp);
+            s.wave_lever = built
+                .as_ref()
+                .is_some_and(|(_, m)| m.wave_restoring.is_some());
             // k of the wave, or k_p of the peak: omega is the one wave (peak) frequency.
             let slope = limit.map(|h| ws::slope_deg(omega * omega / crate::G, h));
             let valid =
@@ -355,9 +358,14 @@ pub fn run(args: PolarArgs) -> Result<()> {
         );
     }
     println!(
-        "screens: MSC.1/Circ.1228 4.2.1 surf-riding, 4.2.2 high-wave attack (T_W = {mean_period:.2} s{}), 4.2.3 synchronous and parametric rolling (T_R = {t_roll:.2} s, closeness tolerance {:.0} %, {screen_tolerance_source}); synchronous rolling is the resonance the model computes, the others lie outside the 1-DOF model",
+        "screens: MSC.1/Circ.1228 4.2.1 surf-riding, 4.2.2 high-wave attack (T_W = {mean_period:.2} s{}), 4.2.3 synchronous and parametric rolling (T_R = {t_roll:.2} s, closeness tolerance {:.0} %, {screen_tolerance_source}); synchronous rolling is the resonance the model computes{}",
         if irregular { ", T_z of the sea" } else { "" },
-        100.0 * screen_tolerance
+        100.0 * screen_tolerance,
+        if rows.iter().any(|r| r.screening.wave_lever) {
+            "; with the file's righting lever in waves so is parametric rolling, and the others lie outside the 1-DOF model"
+        } else {
+            ", the others lie outside the 1-DOF model"
+        }
     );
     if let Some(note) = beam_model.capsize_note() {
         println!("note: {note}");

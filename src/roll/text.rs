@@ -17,7 +17,17 @@ impl RollModel {
         let _ = writeln!(s, "Roll model of {}", self.ship_name);
         let _ = writeln!(
             s,
-            "  equation: (I44 + A44) phi'' + B1 phi' + B2 phi'|phi'| + W GZ(phi) = M0 cos(omega_e t), phase 0 at t = 0; SI units, angles in rad"
+            "  equation: (I44 + A44) phi'' + B1 phi' + B2 phi'|phi'| + W GZ(phi{}) = M0 cos(omega_e t), phase 0 at t = 0; SI units, angles in rad{}",
+            if self.wave_restoring.is_some() {
+                ", t"
+            } else {
+                ""
+            },
+            if self.wave_restoring.is_some() {
+                "; GZ(phi, t) = GZ(phi) + dGZ(phi, omega_e t), the lever on the passing wave, crest amidships at t = 0 (docs/method.md, \"Restoring in waves\")"
+            } else {
+                ""
+            }
         );
         let h = &ship.hull;
         let _ = writeln!(s, "\nInputs as used (after defaults)");

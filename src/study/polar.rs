@@ -146,6 +146,10 @@ pub struct Screening {
     /// 4.2.2 successive high-wave attack at the screened height (loss of stability on crests
     /// is outside this model).
     pub high_wave_attack: bool,
+    /// The row's roll equation has the righting lever in waves (`[geometry]` or
+    /// `[gz_in_waves]`): parametric roll is then inside the model (written only when set).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub wave_lever: bool,
 }
 
 /// Screen one case against MSC.1/Circ.1228 4.2.1 and 4.2.3; 4.2.2 needs the wave height and is
@@ -191,6 +195,7 @@ pub fn screen(c: &ScreenInput) -> Screening {
         parametric_roll: close(c.t_roll / 2.0),
         surf_riding: surf,
         high_wave_attack: false,
+        wave_lever: false,
     }
 }
 
@@ -222,9 +227,10 @@ impl Screening {
     }
 
     /// A screen whose mechanism is outside the 1-DOF roll model fired (4.2.1, 4.2.2 or the
-    /// parametric case of 4.2.3; synchronous rolling is the resonance the model computes).
+    /// parametric case of 4.2.3 without the lever in waves; synchronous rolling is the
+    /// resonance the model computes, and with the lever in waves so is parametric roll).
     pub fn outside_model(&self) -> bool {
-        self.parametric_roll || self.surf_riding || self.high_wave_attack
+        (self.parametric_roll && !self.wave_lever) || self.surf_riding || self.high_wave_attack
     }
 
     /// The names of the screens that fire, in the order of the CSV columns.
