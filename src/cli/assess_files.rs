@@ -595,7 +595,7 @@ fn add_pictures(
     let grid = assess::grid_of(ship, model);
     let forcing = match &a.sea {
         None if model.wave_restoring.is_some() => format!(
-            "M0 cos(omega_e t) and the lever in waves W GZ(phi, t) (crest amidships at t = 0), T = {:.3} s, heading {:.0} deg",
+            "M0 cos(omega_e t), wave GZ(phi, t), T = {:.3} s, heading {:.0} deg",
             model.excitation.wave_period.value,
             model.excitation.heading * 180.0 / PI
         ),
