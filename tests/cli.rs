@@ -2986,8 +2986,9 @@ fn the_weather_verdict_carries_its_own_warnings() {
 fn coefficients_prints_the_restoring_in_waves_of_head_seas() {
     // ships/wigley100_head_seas.toml: the `[gz_in_waves]` table of the 100 m wave 4 m high.
     // At H = 4 m the table's GM (calm 0.6136 m plus the fitted slope of the change) spans
-    // 0.6091 .. 0.7848 m (measured; the hull itself gives 0.626 .. 0.745 m, the free slope of
-    // the table fit is less exact), so h = 0.1432 (to 1e-3), above 4 zeta = 0.010.
+    // 0.5987 .. 0.7420 m (measured; the hull itself gives 0.626 .. 0.745 m: the free slope of
+    // the table fit, over the heels up to the IMO minimum ship's phi_v of 69.6 deg, is less
+    // exact), so h = 0.1168 (to 1e-3), above 4 zeta = 0.010.
     let dir = tempfile::tempdir().unwrap();
     let ship = ships().join("wigley100_head_seas.toml");
     let o = run(
@@ -2999,7 +3000,7 @@ fn coefficients_prints_the_restoring_in_waves_of_head_seas() {
     let r = &v["restoring_in_waves"];
     assert_eq!(r["wave_height_m"].as_f64().unwrap(), 4.0);
     let h = r["gm_variation_ratio"].as_f64().unwrap();
-    assert!((h - 0.1432).abs() < 1e-3, "{h}");
+    assert!((h - 0.1168).abs() < 1e-3, "{h}");
     assert_eq!(r["mathieu"]["above_threshold"], true);
     assert!(r["note"].as_str().unwrap().contains("MSC.1/Circ.1627"));
     assert_eq!(v["model"]["wave_restoring"]["source"], "gz_in_waves");

@@ -248,3 +248,44 @@ fn polar_counts_parametric_roll_inside_the_model_when_the_hull_gives_the_lever()
         "{row}"
     );
 }
+
+#[test]
+fn the_imo_minimum_ship_gets_a_change_of_gz_fitted_over_its_own_range() {
+    // ships/wigley100_head_seas.toml: the real ship vanishes at 53.4 deg, the IMO minimum ship
+    // at 69.6 deg, and both get the same dGZ. Fitted only up to the real ship's phi_v, the
+    // degree-9 dGZ on the crest grew to +3.3 m at 69.6 deg (against a calm GZ of 0.001 m) and
+    // the IMO ship's basin grew with the wave (58 -> 156 safe cells from H = 0 to 10 m on
+    // 24 x 24 cells, 200 s). Fitted up to the larger phi_v it erodes (measured 58 -> 42): a
+    // higher wave must not enlarge the reference basin.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = Path::new(env!("CARGO_MANIFEST_DIR")).join("ships/wigley100_head_seas.toml");
+    let safe = |h: &str| -> u64 {
+        let out = format!("b{h}.csv");
+        let o = run(
+            &[
+                "basin",
+                ship.to_str().unwrap(),
+                "--ship",
+                "imo",
+                "--height",
+                h,
+                "--grid",
+                "24",
+                "--duration",
+                "200",
+                "--json",
+                "--out",
+                &out,
+            ],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        json["safe_cells"].as_u64().expect("safe_cells")
+    };
+    let (calm, wave) = (safe("0"), safe("10"));
+    assert!(
+        wave <= calm,
+        "IMO safe cells {calm} at H = 0, {wave} at H = 10 m"
+    );
+}

@@ -158,6 +158,7 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         height_tolerance_m: tolerance,
         warnings: model0.warnings.clone(),
         capsize_note: model0.capsize_note(),
+        unexcited: model0.roll_unexcited(),
     };
     let this = shard.unwrap_or(Shard::WHOLE);
     let costs: Vec<u128> = cases
@@ -329,6 +330,9 @@ pub fn write_merged(
             "; undefined (the IMO minimum ship has no safe cell, no verdict): {}",
             list.join(", ")
         ));
+    }
+    if study.unexcited {
+        verdict = crate::study::assessment::unexcited_verdict(&verdict);
     }
     if let Some(note) = &study.capsize_note {
         verdict.push_str(&format!("; {note}"));

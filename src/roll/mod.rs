@@ -333,7 +333,8 @@ impl RollModel {
             &mut warnings,
         )?;
         let excitation = resolve_excitation(ship, weight, real.period_n, &mut warnings)?;
-        let wave_restoring = wave_gz::resolve(ship, &real.gz, &excitation, &mut warnings)?;
+        let reach = real.gz.phi_v.max(imo.gz.phi_v);
+        let wave_restoring = wave_gz::resolve(ship, &real.gz, reach, &excitation, &mut warnings)?;
         warnings.extend(roll_plausibility(ship, &damping, &excitation));
 
         Ok(RollModel {

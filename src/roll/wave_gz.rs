@@ -137,6 +137,7 @@ impl WaveCase {
 pub(super) fn resolve(
     ship: &Ship,
     real: &GzCurve,
+    reach: f64,
     e: &Excitation,
     warnings: &mut Vec<String>,
 ) -> Result<Option<WaveGzModel>> {
@@ -168,7 +169,9 @@ pub(super) fn resolve(
     // omega_e cos(mu) > 0 (following seas slower than the wave), aft in head seas.
     let sign = (e.encounter_frequency * cos).signum();
     let crests_move = if sign > 0.0 { "forward" } else { "aft" };
-    let phi_v = real.phi_v;
+    // The fit covers both ships' safe ranges: the IMO minimum ship gets the same change of GZ
+    // and may vanish later than the real ship (`reach`, the larger phi_v).
+    let phi_v = reach.max(real.phi_v);
     if cos.abs() >= ALONG_COS && ship.waves.excitation_per_height.is_none() {
         warnings.push(format!(
             "heading: `waves.heading_deg` = {:.0} deg is head or following seas: the wave gives no roll moment (M0 ~ sin mu = 0), only the righting lever varies with it (parametric excitation, docs/method.md \"Restoring in waves\"), so the upright ship at rest stays upright and only cells started off upright can be lost",
@@ -201,7 +204,7 @@ pub(super) fn resolve(
             ));
             return Ok(None);
         }
-        return from_table(ship, t, real, length_along, crests_move).map(Some);
+        return from_table(ship, t, real, phi_v, length_along, crests_move, warnings).map(Some);
     }
     let g = ship
         .geometry
@@ -212,6 +215,9 @@ pub(super) fn resolve(
         GzInput::Table { heel, .. } => heel.iter().copied().filter(|&h| h <= phi_v).collect(),
         GzInput::Polynomial(_) => unreachable!("`[geometry]` gives its lever as a table"),
     };
+    if let GzInput::Table { heel, .. } = &ship.gz {
+        short_of_reach("geometry.heel_deg", heel, phi_v, warnings);
+    }
     let needed = (degree - 1) / 2;
     if heels.iter().filter(|&&h| h > 0.0).count() < needed {
         return Err(input_err!(
@@ -247,20 +253,35 @@ pub(super) fn resolve(
     }))
 }
 
+/// Warn when the heels of a table stop short of `reach` (the larger vanishing angle of the two
+/// ships): between them the fitted change of GZ would be extrapolated.
+fn short_of_reach(key: &str, heels: &[f64], reach: f64, warnings: &mut Vec<String>) {
+    let last = heels.iter().copied().fold(0.0, f64::max);
+    if last < reach - 1e-9 {
+        warnings.push(format!(
+            "restoring in waves: `{key}` ends at {:.1} deg, below phi_v = {:.1} deg (the larger of the real and the IMO minimum ship's): between the two the fitted change of GZ is extrapolated; extend `{key}`",
+            last.to_degrees(),
+            reach.to_degrees()
+        ));
+    }
+}
+
 /// The table source: a = mean - GZ_calm and b = half difference on the table's heels up to the
 /// calm phi_v, fitted by odd least squares with c1 free (a table gives no GM in waves).
 fn from_table(
     ship: &Ship,
     t: &GzInWaves,
     real: &GzCurve,
+    reach: f64,
     length_along: f64,
     crests_move: &'static str,
+    warnings: &mut Vec<String>,
 ) -> Result<WaveGzModel> {
     let degree = fit_degree(&ship.gz);
     let shift = ship.kg_shift();
     let (mut heels, mut a, mut b) = (Vec::new(), Vec::new(), Vec::new());
     for (i, &phi) in t.heel.iter().enumerate() {
-        if phi > real.phi_v {
+        if phi > reach {
             continue;
         }
         // The table's levers belong to the KG of `[gz]`: moved to the condition's KG as the
@@ -269,6 +290,13 @@ fn from_table(
         heels.push(phi);
         a.push(0.5 * (moved(t.crest[i]) + moved(t.trough[i])) - real.polynomial.eval(phi));
         b.push(0.5 * (t.crest[i] - t.trough[i]));
+    }
+    short_of_reach("gz_in_waves.heel_deg", &t.heel, reach, warnings);
+    if t.wave_height > 0.0 {
+        warnings.push(format!(
+            "restoring in waves: `[gz_in_waves]` was computed for H = {} m; at other heights its change of GZ is scaled linearly with H, which misses the nonlinear loss of GM on steep crests (a hull balanced on a wave three times higher can lose all its GM on the crest): well above {} m the scaled lever is an extrapolation; `[geometry]` computes every height",
+            t.wave_height, t.wave_height
+        ));
     }
     let unknowns = degree.div_ceil(2);
     if heels.iter().filter(|&&h| h > 0.0).count() < unknowns {
@@ -286,7 +314,7 @@ fn from_table(
     Ok(WaveGzModel {
         source: "gz_in_waves",
         description: format!(
-            "`[gz_in_waves]` (wave {} m long, {} m high): GZ = GZ_calm + (H / {} m) [(mean - GZ_calm) + half difference cos(omega_e t)], crest amidships at t = 0, crests moving {crests_move}; mean - GZ_calm and the half difference fitted with odd degree {degree}, c1 free, over {} heels up to the calm phi_v",
+            "`[gz_in_waves]` (wave {} m long, {} m high): GZ = GZ_calm + (H / {} m) [(mean - GZ_calm) + half difference cos(omega_e t)], crest amidships at t = 0, crests moving {crests_move}; mean - GZ_calm and the half difference fitted with odd degree {degree}, c1 free, over {} heels up to the larger phi_v of the two ships",
             t.wave_length,
             t.wave_height,
             t.wave_height,

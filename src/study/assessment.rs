@@ -201,6 +201,6 @@ pub struct SeaStudy {
 /// basins computed follows, for the record.
 pub fn unexcited_verdict(computed: &str) -> String {
     format!(
-        "no verdict: at this heading nothing in the model excites roll: the beam-sea wave moment vanishes (M0 ~ sin mu = 0 in head and following seas) and the file gives no righting lever in waves (`[geometry]` or `[gz_in_waves]`), so parametric roll is not modelled and every basin is the calm-water one (the basins computed: {computed})"
+        "no verdict: at this heading nothing in the model excites roll: the beam-sea wave moment vanishes (M0 ~ sin mu = 0 in head and following seas) and no righting lever in waves applies (the file gives none, `[geometry]` or `[gz_in_waves]`, or the sea is irregular, where the calm lever is used), so parametric roll is not modelled and every basin is the calm-water one (the basins computed: {computed})"
     )
 }

@@ -90,6 +90,10 @@ pub struct DiagramStudy {
     /// Which capsize angle the basins use, when it needs saying
     /// ([`crate::roll::RollModel::capsize_note`]).
     pub capsize_note: Option<String>,
+    /// Nothing excites roll at the study's heading ([`crate::roll::RollModel::roll_unexcited`]):
+    /// no verdict (written only when set).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub unexcited: bool,
 }
 
 /// SHA-256 of the study definition and every period's validated ship, as the program resolved

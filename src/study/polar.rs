@@ -416,7 +416,7 @@ pub fn note_of(
             if wave_lever {
                 "the righting lever in waves is in this row's roll equation (docs/method.md, \"Restoring in waves\"), so its basins include parametric roll (tuned to the mean GM in the wave, which can lie away from the calm T_R/2)"
             } else {
-                "this ship file gives no righting lever in waves (`[geometry]` or `[gz_in_waves]`), so the roll equation cannot say whether parametric roll develops"
+                "no righting lever in waves applies to this row (the file gives none, `[geometry]` or `[gz_in_waves]`; the sea is irregular; or the table's wave is not this row's), so the roll equation cannot say whether parametric roll develops"
             }
         ));
     }

@@ -218,13 +218,16 @@ pub fn crossing(rows: &[SurvivabilityRow], level: f64, strict: bool) -> Option<f
     crossing_bracket(rows, level, strict).map(|(h, _)| h)
 }
 
+/// The (height, mean %) of the two computed rows a crossing was interpolated between.
+type Bracket = [(f64, f64); 2];
+
 /// [`crossing`] with the bracket it was interpolated in: the (height, mean %) of the last row
 /// at or above `level` and of the first below it (`None` when the first row is already below).
 fn crossing_bracket(
     rows: &[SurvivabilityRow],
     level: f64,
     strict: bool,
-) -> Option<(f64, Option<[(f64, f64); 2]>)> {
+) -> Option<(f64, Option<Bracket>)> {
     // Rows with an empty reference (mean_pct NaN) say nothing about the crossing.
     let rows: Vec<&SurvivabilityRow> = rows.iter().filter(|r| r.mean_pct.is_finite()).collect();
     let below = |m: f64| if strict { m < level } else { m <= level };
