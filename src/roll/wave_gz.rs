@@ -133,6 +133,16 @@ impl WaveCase {
 
 /// The restoring in waves of `ship` in the regular wave of `e`, with `real` the real ship's calm
 /// curve (its phi_v bounds the heels of the fit). `None` in beam seas and irregular seas (then
+
+/// The warning of an oblique heading with a lever in waves: the wave moment and the lever act
+/// together with a simplified relative phase (docs/method.md 14.1).
+pub(super) fn oblique_phase_warning(heading: f64) -> Option<String> {
+    (heading.cos().abs() < ALONG_COS).then(|| format!(
+        "restoring in waves: at `waves.heading_deg` = {:.1} deg the wave moment and the lever in waves act together, and their relative phase is simplified (the crest amidships when the moment is largest, a quarter period off the wave slope's; docs/method.md 14.1): results that combine the two carry that simplification",
+        heading.to_degrees()
+    ))
+}
+
 /// calm restoring, with a warning where a source was given) and for a ship with neither source.
 pub(super) fn resolve(
     ship: &Ship,
