@@ -131,9 +131,6 @@ impl WaveCase {
     }
 }
 
-/// The restoring in waves of `ship` in the regular wave of `e`, with `real` the real ship's calm
-/// curve (its phi_v bounds the heels of the fit). `None` in beam seas and irregular seas (then
-
 /// The warning of an oblique heading with a lever in waves: the wave moment and the lever act
 /// together with a simplified relative phase (docs/method.md 14.1).
 pub(super) fn oblique_phase_warning(heading: f64) -> Option<String> {
@@ -143,6 +140,9 @@ pub(super) fn oblique_phase_warning(heading: f64) -> Option<String> {
     ))
 }
 
+/// The restoring in waves of `ship` in the regular wave of `e`, with `real` the real ship's calm
+/// curve and `reach` the larger phi_v of the two ships (the heels of the fit). `None` in beam
+/// seas and irregular seas (then
 /// calm restoring, with a warning where a source was given) and for a ship with neither source.
 pub(super) fn resolve(
     ship: &Ship,
