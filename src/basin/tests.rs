@@ -37,7 +37,13 @@ fn canonical_grid(n_phi: usize, n_rate: usize) -> Grid {
     }
 }
 
-fn with(eq: &Equation, grid: &Grid, integ: &Integration, kernel: Kernel, calm: bool) -> Basin {
+pub(super) fn with(
+    eq: &Equation,
+    grid: &Grid,
+    integ: &Integration,
+    kernel: Kernel,
+    calm: bool,
+) -> Basin {
     let opts = Options {
         kernel,
         calm_exit: calm,

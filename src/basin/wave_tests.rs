@@ -1,7 +1,7 @@
 //! Tests of a lever that changes with the passing wave (`Equation::wave_gz`): the linear
 //! Mathieu threshold, kernel agreement, and the certified early exit on parametric basins.
 
-use super::tests::{assert_same, exit_matches_full, nondim};
+use super::tests::{assert_same, exit_matches_full, nondim, with};
 use super::*;
 use crate::roll::equation::WaveRestoring;
 
@@ -145,30 +145,11 @@ fn parametric_basins_keep_the_early_exit_exact_and_the_kernels_equal() {
                 "{gz:?}: periods {periods:?}, expected {p}"
             );
         }
-        let scalar = compute_with(
-            &eq,
-            &grid,
-            &integ,
-            &Options {
-                kernel: Kernel::Scalar,
-                ..Options::full()
-            },
-            &Silent,
-        )
-        .unwrap();
+        // Full integration (no exits) on every kernel: the basins' `with` helper.
+        let scalar = with(&eq, &grid, &integ, Kernel::Scalar, false);
         for isa in [Isa::Avx512, Isa::Avx2, Isa::Baseline] {
             if isa.available() {
-                let lanes = compute_with(
-                    &eq,
-                    &grid,
-                    &integ,
-                    &Options {
-                        kernel: Kernel::Lanes(isa),
-                        ..Options::full()
-                    },
-                    &Silent,
-                )
-                .unwrap();
+                let lanes = with(&eq, &grid, &integ, Kernel::Lanes(isa), false);
                 assert_same(&scalar, &lanes, "lanes vs scalar, parametric");
             }
         }
