@@ -17,7 +17,7 @@ use super::step::{Prepared, stage_coefficients};
 #[inline]
 fn accel(coef: &[f64], t: [f64; 3], cubic: bool, x: Aff, v: Aff, f: f64) -> Aff {
     let [b1, b2, b3] = t;
-    let p = x.mul(x);
+    let p = x.square();
     let n = coef.len();
     let mut g = Aff::constant(coef[n - 1]);
     for k in (0..n - 1).rev() {

@@ -60,6 +60,14 @@ impl Region {
     /// Whether the state (x, v) is certainly inside the region.
     #[inline]
     pub fn contains(&self, x: f64, v: f64) -> bool {
+        // Most states tested are far outside: |adj_j (p - centre)| as computed is at most the
+        // rigorous upper bound of `offset_bounds` (the same operations), so a state whose
+        // computed value already exceeds the limit is outside by that test too.
+        let (dx, dv) = (x - self.centre[0], v - self.centre[1]);
+        let near = |j: usize| (self.adj[j][0] * dx + self.adj[j][1] * dv).abs() <= self.limit;
+        if !(near(0) && near(1)) {
+            return false;
+        }
         let b = self.offset_bounds(x, v);
         b[0] <= self.limit && b[1] <= self.limit
     }

@@ -213,13 +213,36 @@ fn certify_attractor(k: &Prepared, strobe: usize, p: usize, s: [f64; 2]) -> Opti
     // norm of the j-th power is at most sqrt 2 rho^j).
     let j = ((0.8f64 / 1.5).ln() / rho.ln()).floor() as usize + 1;
     let periods = p * j.max(1);
-    let mut delta = DELTA_MAX;
-    while delta >= DELTA_MIN {
-        if let Some(mut r) = certify(k, strobe, s, v, delta, periods) {
+    let attempt = |delta: f64| {
+        certify(k, strobe, s, v, delta, periods).map(|mut r| {
             r.period = p;
             r.periods = periods;
             r.delta = delta;
-            return Some(r);
+            r
+        })
+    };
+    let mut delta = DELTA_MAX;
+    while delta >= DELTA_MIN {
+        if let Some(found) = attempt(delta) {
+            // Twice this size failed (or this is the largest): refine between delta and
+            // 2 delta to a quarter octave, two more attempts (the rung's size is all that
+            // changes; every region is certified on its own).
+            if delta == DELTA_MAX {
+                return Some(found);
+            }
+            let fine = 2f64.powf(0.25);
+            let mut best = found;
+            let last = match attempt(delta * fine * fine) {
+                Some(r) => {
+                    best = r;
+                    delta * fine * fine * fine
+                }
+                None => delta * fine,
+            };
+            if let Some(r) = attempt(last) {
+                best = r;
+            }
+            return Some(best);
         }
         delta *= 0.5;
     }
