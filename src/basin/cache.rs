@@ -23,6 +23,9 @@ pub struct BasinCache {
     pub computed: usize,
     /// Requests answered from the cache.
     pub reused: usize,
+    /// Basins computed ahead by [`BasinCache::prefetch`] and not yet asked for, with their
+    /// compute times: counted as computed when first asked for, as a serial run counts them.
+    ahead: HashMap<String, (Arc<Basin>, f64)>,
 }
 
 /// The key of a basin: its equation as an ODE (the forcing frequency does not matter without
@@ -59,6 +62,7 @@ impl BasinCache {
             options: self.options,
             computed: 0,
             reused: 0,
+            ahead: HashMap::new(),
         }
     }
 
@@ -105,6 +109,44 @@ impl BasinCache {
         Ok(results)
     }
 
+    /// Compute ahead, side by side, the basins of `eqs` not yet known, for the [`BasinCache::get`]
+    /// requests that follow: a serial part of one basin (finding and certifying its trapping
+    /// regions) then overlaps another's lanes. Each basin is exact whatever ran beside it, and
+    /// the requests see the results and counts of computing them one after the other.
+    pub fn prefetch(
+        &mut self,
+        eqs: &[Equation],
+        grid: &Grid,
+        integ: &Integration,
+        monitor: &dyn Monitor,
+    ) -> Result<()> {
+        use rayon::prelude::*;
+        let mut todo: Vec<(String, &Equation)> = Vec::new();
+        for eq in eqs {
+            let key = cache_key(eq, grid, integ);
+            if !self.basins.contains_key(&key)
+                && !self.ahead.contains_key(&key)
+                && !todo.iter().any(|(k, _)| *k == key)
+            {
+                todo.push((key, eq));
+            }
+        }
+        monitor::check(monitor)?;
+        let options = self.options;
+        let done: Vec<(Arc<Basin>, f64)> = todo
+            .par_iter()
+            .map(|(_, eq)| {
+                let start = Instant::now();
+                let b = super::compute_with(eq, grid, integ, &options, monitor)?;
+                Ok((Arc::new(b), start.elapsed().as_secs_f64()))
+            })
+            .collect::<Result<_>>()?;
+        for ((key, _), d) in todo.into_iter().zip(done) {
+            self.ahead.insert(key, d);
+        }
+        Ok(())
+    }
+
     /// The basin for these inputs, computed if not already known.
     pub fn get(
         &mut self,
@@ -117,6 +159,11 @@ impl BasinCache {
         if let Some(b) = self.basins.get(&key) {
             self.reused += 1;
             return Ok((Arc::clone(b), 0.0, true));
+        }
+        if let Some((b, seconds)) = self.ahead.remove(&key) {
+            self.computed += 1;
+            self.basins.insert(key, Arc::clone(&b));
+            return Ok((b, seconds, false));
         }
         monitor::check(monitor)?;
         let start = Instant::now();

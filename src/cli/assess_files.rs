@@ -1,6 +1,7 @@
 //! The files and text of one assessment (summary.json, the survivability CSV, the pictures,
 //! report.html, the table on stdout), staged for one transaction; shared by the regular-wave
 //! `assess` and the spectral assessment, which does not import `assess`.
+use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::path::Path;
@@ -671,24 +672,31 @@ fn add_pictures(
             })
             .collect(),
     };
-    for b in basins {
-        let h = b.h;
-        let forcing = format!(
-            "{forcing}; RK4 step {:.5} s (real), {:.5} s (IMO); {} s",
-            b.real_dt, b.imo_dt, ship.basin.duration
-        );
-        crate::cli::progress::check_interrupt()?;
-        let png = plot::basin_png(&plot::BasinPicture {
-            ship_name: &ship.name,
-            wave_height: h,
-            grid,
-            real_safe: b.real_safe,
-            imo_safe: b.imo_safe,
-            imo_label: &basin_label,
-            forcing: &forcing,
-            palette,
-            equilibria: &equilibria,
-        })?;
+    // The pictures are independent: encoded side by side (PNG compression is most of their
+    // cost), then added in order, so the files are the same bytes as one at a time.
+    let rendered: Vec<Result<Vec<u8>>> = basins
+        .par_iter()
+        .map(|b| {
+            let forcing = format!(
+                "{forcing}; RK4 step {:.5} s (real), {:.5} s (IMO); {} s",
+                b.real_dt, b.imo_dt, ship.basin.duration
+            );
+            crate::cli::progress::check_interrupt()?;
+            plot::basin_png(&plot::BasinPicture {
+                ship_name: &ship.name,
+                wave_height: b.h,
+                grid,
+                real_safe: b.real_safe,
+                imo_safe: b.imo_safe,
+                imo_label: &basin_label,
+                forcing: &forcing,
+                palette,
+                equilibria: &equilibria,
+            })
+        })
+        .collect();
+    for (b, png) in basins.iter().zip(rendered) {
+        let (h, png) = (b.h, png?);
         files.add(out.join(format!("basin_H{h:.2}m.png")), png.clone());
         pictures.basins.push((h, png));
     }

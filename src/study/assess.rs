@@ -199,6 +199,15 @@ fn assess_heights(
         Ok(b)
     };
 
+    // The configured heights' basins side by side, requested below in the serial order.
+    let mut ahead = vec![model.equation(Which::Imo, 0.0)?];
+    for &h in heights {
+        ahead.push(model.equation(Which::Real, h)?);
+        if ship.imo.reference == Reference::SameWaves {
+            ahead.push(model.equation(Which::Imo, h)?);
+        }
+    }
+    cache.prefetch(&ahead, &grid, &integ, monitor)?;
     let imo_calm = request(Which::Imo, 0.0, cache)?;
     if let Some(why) = survival::undefined_reference(&imo_calm, &grid, model) {
         return Err(crate::input_err!("{why}"));
