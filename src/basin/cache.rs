@@ -215,4 +215,39 @@ mod tests {
         assert!(!reused, "with forcing the frequency matters");
         assert_eq!((cache.computed, cache.reused), (3, 1));
     }
+
+    #[test]
+    fn prefetched_basins_are_counted_and_equal_as_if_computed_on_request() {
+        let (base, grid, _) = crate::basin::canonical_case(0.0);
+        let eq = |m0: f64| Equation { m0, ..base.clone() };
+        let grid = Grid {
+            n_phi: 12,
+            n_rate: 12,
+            ..grid
+        };
+        let integ = Integration {
+            duration: 30.0,
+            dt: 0.1,
+        };
+        let mut serial = BasinCache::new();
+        let mut ahead = BasinCache::new();
+        // Three requests, one of them twice: prefetched together, then asked for in order.
+        let order = [eq(1e5), eq(2e5), eq(1e5), eq(3e5)];
+        ahead.prefetch(&order[..3], &grid, &integ, &Silent).unwrap();
+        assert_eq!(
+            (ahead.computed, ahead.reused),
+            (0, 0),
+            "nothing counted before asked"
+        );
+        for e in &order {
+            let (a, _, ra) = serial.get(e, &grid, &integ, &Silent).unwrap();
+            let (b, _, rb) = ahead.get(e, &grid, &integ, &Silent).unwrap();
+            assert_eq!(
+                (a.safe.clone(), a.point_steps, ra),
+                (b.safe.clone(), b.point_steps, rb)
+            );
+        }
+        assert_eq!((ahead.computed, ahead.reused), (3, 1));
+        assert_eq!((serial.computed, serial.reused), (3, 1));
+    }
 }
