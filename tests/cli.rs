@@ -385,7 +385,7 @@ fn sweep_and_check_round_trip() {
     let lines: Vec<&str> = limits.lines().collect();
     assert_eq!(
         lines[0],
-        "bilge_keel.breadth_ratio,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m,limit_uncertainty_m,wave_slope_deg,linear_range"
+        "bilge_keel.breadth_ratio,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m,limit_uncertainty_m,wave_slope_deg,linear_range,no_verdict"
     );
     assert_eq!(lines.len(), 3, "one row per case: {limits}");
     // wave_slope_deg = k H / 2 (deg) of each case's limit, k = omega^2 / g of its period
@@ -870,11 +870,12 @@ fn the_limiting_wave_height_falls_with_kg() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "hull.kg_m,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m,limit_uncertainty_m,wave_slope_deg,linear_range"
+        "hull.kg_m,limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m,limit_uncertainty_m,wave_slope_deg,linear_range,no_verdict"
     );
     for (line, &limit) in lines.zip(&limits) {
         let f: Vec<&str> = line.split(',').collect();
-        assert_eq!(f.len(), 12, "{line}");
+        assert_eq!(f.len(), 13, "{line}");
+        assert_eq!(f[12], "", "a verdict in beam seas: {line}");
         assert_eq!(f[6], "0.01", "{line}");
         let breaking: f64 = f[8].parse().unwrap();
         if limit.is_finite() {

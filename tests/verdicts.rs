@@ -753,3 +753,228 @@ fn review_findings_fail_closed() {
     assert_eq!(o.status.code(), Some(1), "{}", stdout(&o));
     assert!(stderr(&o).contains("makes RK4 unstable"), "{}", stderr(&o));
 }
+
+/// The reason every output gives where nothing excites roll (`study::assessment::UNEXCITED`).
+const UNEXCITED: &str = "nothing excites roll at this heading (no beam-sea wave moment and no righting lever in waves): every basin is the calm-water one";
+
+/// The fields of one `sweep_limits.csv` row by column name.
+fn csv_row<'a>(header: &'a str, line: &'a str) -> std::collections::HashMap<&'a str, &'a str> {
+    header.split(',').zip(line.split(',')).collect()
+}
+
+#[test]
+fn sweep_gives_no_verdict_where_nothing_excites_roll() {
+    // ships/coaster52.toml on a 20 x 20 grid over 100 s, at 90 and 180 deg. In beam seas the
+    // case has a limit (2.957 m measured on this grid, +- 0.01 m the bisection tolerance; the
+    // README's 2.49 m is on 200 x 200 cells over 2000 s). In head seas the file has neither
+    // `[geometry]` nor `[gz_in_waves]`, so every basin is the calm one: before, the table said
+    // "none < H_b" (survives every non-breaking wave); now no limit and no zero height, and the
+    // reason in the `no_verdict` column, the summary and the text.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52.toml");
+    let out = dir.path().join("sw");
+    let o = run(
+        &[
+            "sweep",
+            ship.to_str().unwrap(),
+            "--set",
+            "waves.heading_deg=90,180",
+            "--grid",
+            "20",
+            "--duration",
+            "100",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("sweep_limits.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 3, "{csv}");
+    assert!(lines[0].ends_with(",linear_range,no_verdict"), "{csv}");
+    let beam = csv_row(lines[0], lines[1]);
+    let head = csv_row(lines[0], lines[2]);
+    let limit: f64 = beam["limiting_wave_height_m"].parse().unwrap();
+    assert!((limit - 2.957).abs() < 0.01, "{limit}");
+    assert_eq!(beam["no_verdict"], "");
+    assert_eq!(head["limiting_wave_height_m"], "");
+    assert_eq!(head["zero_survivability_height_m"], "");
+    assert_eq!(head["wave_slope_deg"], "");
+    assert_eq!(head["limit_uncertainty_m"], "");
+    assert_eq!(head["no_verdict"], UNEXCITED);
+    // The calm-water criteria are a verdict of their own and stay.
+    assert_eq!(head["criteria_pass"], "true");
+
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    let cases = s["cases"].as_array().unwrap();
+    assert!(cases[0].get("no_verdict").is_none(), "{}", cases[0]);
+    assert_eq!(cases[1]["no_verdict"], UNEXCITED);
+    assert!(cases[1]["limiting_wave_height_m"].is_null());
+    assert!(
+        cases[1]["verdict"]
+            .as_str()
+            .unwrap()
+            .starts_with("no verdict: at this heading nothing in the model excites roll"),
+        "{}",
+        cases[1]["verdict"]
+    );
+    let text = stdout(&o);
+    let row = text
+        .lines()
+        .find(|l| l.starts_with("waves.heading_deg=180 "))
+        .unwrap_or_else(|| panic!("{text}"));
+    assert_eq!(row.matches("no verdict").count(), 2, "{row}");
+    assert!(
+        text.contains(&format!(
+            "note (waves.heading_deg=180): no verdict: {UNEXCITED}"
+        )),
+        "{text}"
+    );
+}
+
+#[test]
+fn kg_limit_gives_no_survivability_verdict_where_nothing_excites_roll() {
+    let dir = tempfile::tempdir().unwrap();
+    let kg_limit = |ship: &str, height: &str, extra: &[&str]| {
+        let path = ships().join(ship);
+        let mut args = vec![
+            "kg-limit",
+            path.to_str().unwrap(),
+            "--height",
+            height,
+            "--grid",
+            "16",
+            "--duration",
+            "100",
+            "--quiet",
+        ];
+        args.extend_from_slice(extra);
+        let o = run(&args, dir.path());
+        assert!(o.status.success(), "{ship}: {}", stderr(&o));
+        o
+    };
+    // coaster45 in head seas: before, survivability at H = 1 m "governed" at KG 3.144 m, the
+    // KG where the calm basin falls below the IMO minimum ship's calm basin. Now it has no
+    // verdict, the set has no limiting KG, and the 2.2 limits stand on their own: 3.310 m from
+    // `gz_30` (README, the file's 2.2 limit; to the 0.5 mm bisection).
+    let head = ["--set", "waves.heading_deg=180"];
+    let v = json(&kg_limit(
+        "coaster45.toml",
+        "1",
+        &[&head[..], &["--json"]].concat(),
+    ));
+    let surv = v["limits"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|l| l["requirement"] == "survivability_H1.00m")
+        .expect("the survivability requirement");
+    assert_eq!(surv["status"], "no_verdict");
+    assert!(surv["limiting_kg_m"].is_null());
+    assert_eq!(surv["note"], UNEXCITED);
+    assert_eq!(surv["evaluations"], 1, "decided at the file's KG");
+    assert!(v["limiting_kg_m"].is_null(), "{}", v["limiting_kg_m"]);
+    assert!(v["governing"].is_null(), "{}", v["governing"]);
+    assert_eq!(
+        v["no_verdict"],
+        format!("`survivability_H1.00m` has no verdict: {UNEXCITED}")
+    );
+    let gz30 = v["limits"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|l| l["requirement"] == "gz_30")
+        .unwrap();
+    assert!((gz30["limiting_kg_m"].as_f64().unwrap() - 3.310).abs() < 1e-3);
+    let text = stdout(&kg_limit("coaster45.toml", "1", &head));
+    assert!(
+        text.contains("survivability_H1.00m         no verdict"),
+        "{text}"
+    );
+    assert!(
+        text.contains(&format!(
+            "Limiting KG: none stated: `survivability_H1.00m` has no verdict: {UNEXCITED}; the other requirements alone limit KG to 3.310 m, governed by `gz_30`"
+        )),
+        "{text}"
+    );
+
+    // The box barge's limiting-KG curve in head seas: the survivability column and the
+    // envelope empty at every displacement, the reason in `no_verdict`.
+    let k = dir.path().join("k");
+    kg_limit(
+        "box_barge.toml",
+        "1",
+        &[&head[..], &["--out", k.to_str().unwrap()]].concat(),
+    );
+    let csv = std::fs::read_to_string(k.join("kg_limit.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 6, "five displacements: {csv}");
+    for line in &lines[1..] {
+        let r = csv_row(lines[0], line);
+        assert_eq!(r["limiting_kg_survivability_H1.00m_m"], "", "{line}");
+        assert_eq!(r["limiting_kg_m"], "", "{line}");
+        assert_eq!(r["governing"], "", "{line}");
+        assert_eq!(
+            r["no_verdict"],
+            format!("`survivability_H1.00m` has no verdict: {UNEXCITED}")
+        );
+    }
+
+    // With a lever in waves the head-sea basins model parametric roll, and the verdict is
+    // given: ships/wigley100_head_seas.toml (`[gz_in_waves]`, heading 180) at H = 4 m limits
+    // KG to 5.007 m (measured on this 16 x 16 grid over 100 s, to the bisection's 0.5 mm and
+    // the grid: +- 0.01 m), below the file's 5.2 m.
+    let v = json(&kg_limit("wigley100_head_seas.toml", "4", &["--json"]));
+    assert!(v.get("no_verdict").is_none(), "{v}");
+    assert_eq!(v["governing"], "survivability_H4.00m");
+    let kg = v["limiting_kg_m"].as_f64().unwrap();
+    assert!((kg - 5.007).abs() < 0.01, "{kg}");
+}
+
+#[test]
+fn assess_states_no_limit_where_nothing_excites_roll() {
+    // coaster45 at KG 3.2 m in head seas: its calm basin is 81.8 % of the IMO minimum ship's
+    // on 16 x 16 cells, so the calm curve is below 100 % from H = 0 and `summary.json` gave
+    // `limiting_wave_height_m` = 0 beside "no verdict". Now both heights are null.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster45.toml");
+    let o = run(
+        &[
+            "assess",
+            ship.to_str().unwrap(),
+            "--grid",
+            "16",
+            "--duration",
+            "100",
+            "--set",
+            "waves.heading_deg=180",
+            "--set",
+            "hull.kg_m=3.2",
+            "--out",
+            "a",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("a/summary.json")).unwrap()).unwrap();
+    let mean = s["survivability"]["rows"][0]["mean_pct"].as_f64().unwrap();
+    assert!((mean - 81.82).abs() < 0.01, "{mean}");
+    assert!(
+        s["limiting_wave_height_m"].is_null(),
+        "{}",
+        s["limiting_wave_height_m"]
+    );
+    assert!(s["zero_survivability_height_m"].is_null());
+    assert!(s["limit_uncertainty_m"].is_null());
+    assert!(
+        s["verdict"]
+            .as_str()
+            .unwrap()
+            .starts_with("no verdict: at this heading nothing in the model excites roll")
+    );
+}

@@ -406,6 +406,9 @@ fn text(ship_name: &str, listed: bool, c: &CaseOut) -> String {
     );
     for l in &r.limits {
         let (kg, gm) = match (l.limiting_kg, l.gm_at_limit) {
+            _ if l.status == kg_limit::LimitStatus::NoVerdict => {
+                ("no verdict".to_string(), "-".to_string())
+            }
             (Some(_), Some(_)) if l.met_up_to_km => ("none below KM".to_string(), "-".to_string()),
             (Some(kg), Some(gm)) => (format!("{kg:.3}"), format!("{gm:.3}")),
             _ => ("not met".to_string(), "-".to_string()),
@@ -422,6 +425,27 @@ fn text(ship_name: &str, listed: bool, c: &CaseOut) -> String {
         }
     }
     match (&r.governing, r.limiting_kg) {
+        _ if r.no_verdict.is_some() => {
+            let why = r.no_verdict.as_deref().unwrap_or_default();
+            // What the requirements with a verdict give on their own, named as such.
+            let others = kg_limit::governing(
+                r.limits
+                    .iter()
+                    .filter(|l| l.status != kg_limit::LimitStatus::NoVerdict)
+                    .cloned()
+                    .collect(),
+            );
+            let rest = match (&others.governing, others.limiting_kg) {
+                (Some(g), Some(kg)) => format!(
+                    "; the other requirements alone limit KG to {kg:.3} m, governed by `{g}`"
+                ),
+                (Some(g), None) => {
+                    format!("; of the other requirements `{g}` is not met at any KG searched")
+                }
+                _ => "; no other requirement limits KG below KM".to_string(),
+            };
+            let _ = writeln!(s, "Limiting KG: none stated: {why}{rest}");
+        }
         (Some(g), Some(kg)) => {
             let _ = writeln!(
                 s,
@@ -461,7 +485,7 @@ fn write_curve(
     for id in ids {
         let _ = write!(csv, ",limiting_kg_{id}_m");
     }
-    csv.push_str(",limiting_kg_m,governing\n");
+    csv.push_str(",limiting_kg_m,governing,no_verdict\n");
     let fmt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.4}"));
     for c in curve {
         let _ = write!(csv, "{},{:.4}", c.displacement, c.km_m);
@@ -469,11 +493,17 @@ fn write_curve(
             let v = if l.met_up_to_km { None } else { l.limiting_kg };
             let _ = write!(csv, ",{}", fmt(v));
         }
+        // The reason, without its commas (a CSV field).
         let _ = writeln!(
             csv,
-            ",{},{}",
+            ",{},{},{}",
             fmt(c.result.limiting_kg),
-            c.result.governing.as_deref().unwrap_or("")
+            c.result.governing.as_deref().unwrap_or(""),
+            c.result
+                .no_verdict
+                .as_deref()
+                .unwrap_or("")
+                .replace(',', ";")
         );
     }
     let displacement: Vec<f64> = curve.iter().map(|c| c.displacement).collect();

@@ -28,7 +28,7 @@ use crate::study::{assess, limit, survival};
 use crate::{Result, input_err};
 
 /// The columns of `sweep_limits.csv` after the swept keys.
-pub const LIMIT_COLUMNS: &str = "limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m,limit_uncertainty_m,wave_slope_deg,linear_range";
+pub const LIMIT_COLUMNS: &str = "limiting_wave_height_m,zero_survivability_height_m,criteria_pass,search_lower_m,search_upper_m,search_tolerance_m,search_basins,breaking_height_m,limit_uncertainty_m,wave_slope_deg,linear_range,no_verdict";
 
 /// The command name partial results of a sweep carry.
 pub const COMMAND: &str = "sweep";
@@ -217,6 +217,9 @@ struct CaseSummary<'a> {
     limiting_wave_height_m: Option<f64>,
     zero_survivability_height_m: Option<f64>,
     verdict: &'a str,
+    /// Why the case has no survivability verdict (absent when it has one).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    no_verdict: Option<&'a str>,
     criteria_pass: bool,
     /// The limit search (`null` with `--no-search`).
     limit_search: Option<&'a sweep::CaseSearch>,
@@ -329,7 +332,7 @@ pub fn write_merged(
         }
         let _ = writeln!(
             limits,
-            "{values}{},{},{},{},{},{},{},{},{},{},{}",
+            "{values}{},{},{},{},{},{},{},{},{},{},{},{}",
             fmt(c.limiting_wave_height_m),
             fmt(c.zero_survivability_height_m),
             c.criteria_pass,
@@ -342,6 +345,7 @@ pub fn write_merged(
             fmt(slope),
             slope.map_or(String::new(), |v| u8::from(ws::in_linear_range(v))
                 .to_string()),
+            c.no_verdict.as_deref().unwrap_or(""),
         );
         // Without a level: "breaks" when the search reached the breaking height, else "not
         // reached" (within the configured heights).
@@ -352,6 +356,7 @@ pub fn write_merged(
             _ => String::new(),
         };
         let shown = |h: Option<f64>| match (h, searched) {
+            _ if c.no_verdict.is_some() => "no verdict".to_string(),
             (Some(h), _) => format!("{h:.3}"),
             (None, true) if undefined.is_some() => {
                 format!("undef >= {:.2}", undefined.unwrap_or_default())
@@ -375,6 +380,12 @@ pub fn write_merged(
                 if ws::in_linear_range(v) { "" } else { "*" }
             ))
         );
+        if let Some(why) = &c.no_verdict {
+            let note = format!("note ({}): no verdict: {why}\n", c.label);
+            if !notes.contains(&note) {
+                notes.push(note);
+            }
+        }
         // The capsize-angle rule, when it needs saying, stands beside the limits too.
         if let Some(i) = c.verdict.find("capsize angle:") {
             let note = format!("note ({}): {}\n", c.label, &c.verdict[i..]);
@@ -396,6 +407,7 @@ pub fn write_merged(
             limiting_wave_height_m: c.limiting_wave_height_m,
             zero_survivability_height_m: c.zero_survivability_height_m,
             verdict: &c.verdict,
+            no_verdict: c.no_verdict.as_deref(),
             criteria_pass: c.criteria_pass,
             limit_search: c.search.as_ref(),
             b1: c.b1,

@@ -252,7 +252,7 @@ fn assess_heights(
     }
     rows.sort_by(|a, b| a.wave_height_m.total_cmp(&b.wave_height_m));
 
-    let found = match search {
+    let mut found = match search {
         None => None,
         Some(settings) => {
             let before = records.borrow().len();
@@ -399,7 +399,14 @@ fn assess_heights(
         }
     }
     if model.roll_unexcited() {
-        survivability.verdict = crate::study::assessment::unexcited_verdict(&survivability.verdict);
+        crate::study::assessment::withhold_unexcited(&mut survivability);
+        // The search's record stays (its bracket is what the basins computed); the resolution
+        // of a limit that is withheld is not a number to report.
+        if let Some(s) = &mut found {
+            s.limiting_height = None;
+            s.zero_height = None;
+            s.limit_uncertainty_m = None;
+        }
     }
     if let Some(note) = model.capsize_note() {
         survivability.verdict.push_str(&format!("; {note}"));

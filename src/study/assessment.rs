@@ -196,6 +196,11 @@ pub struct SeaStudy {
     pub calm_imo_dt: f64,
 }
 
+/// Why a case in which nothing excites roll ([`crate::roll::RollModel::roll_unexcited`]) has no
+/// verdict, short and without commas: the `no_verdict` column of `sweep_limits.csv` and
+/// `kg_limit.csv`, and the note of `kg-limit`'s survivability requirement.
+pub const UNEXCITED: &str = "nothing excites roll at this heading (no beam-sea wave moment and no righting lever in waves): every basin is the calm-water one";
+
 /// The verdict of a case in which nothing excites roll ([`crate::roll::RollModel::roll_unexcited`]): no
 /// verdict, since "survives every wave" would only restate the calm-water basin; what the
 /// basins computed follows, for the record.
@@ -203,4 +208,13 @@ pub fn unexcited_verdict(computed: &str) -> String {
     format!(
         "no verdict: at this heading nothing in the model excites roll: the beam-sea wave moment vanishes (M0 ~ sin mu = 0 in head and following seas) and no righting lever in waves applies (the file gives none, `[geometry]` or `[gz_in_waves]`, or the sea is irregular, where the calm lever is used), so parametric roll is not modelled and every basin is the calm-water one (the basins computed: {computed})"
     )
+}
+
+/// Withhold the verdict of a case in which nothing excites roll: [`unexcited_verdict`] in words,
+/// and no limiting or zero-survivability height, since the calm basins' crossing of 100 % (or
+/// none) is not a wave height the ship can meet; the rows stay, as what the basins computed.
+pub fn withhold_unexcited(survivability: &mut Survivability) {
+    survivability.verdict = unexcited_verdict(&survivability.verdict);
+    survivability.limiting_height = None;
+    survivability.zero_height = None;
 }

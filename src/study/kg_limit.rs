@@ -41,6 +41,9 @@ pub enum Meets {
     /// Cannot be evaluated at this condition, with the reason (e.g. the GZ table ends before
     /// 40 deg): no KG can make it pass.
     NotApplicable(String),
+    /// Evaluated, but the model gives no verdict, with the reason (survivability where nothing
+    /// excites roll: every basin is the calm one): no limit is stated.
+    NoVerdict(String),
 }
 
 /// One requirement a loading condition must meet.
@@ -167,6 +170,13 @@ impl Requirement for Survivability {
                 self.height, model.excitation.wave_period.value
             )));
         }
+        // Nothing excites roll at this heading (it does not depend on KG): the basins would be
+        // the calm ones, and a limit from them no verdict.
+        if model.roll_unexcited() {
+            return Ok(Meets::NoVerdict(
+                crate::study::assessment::UNEXCITED.to_string(),
+            ));
+        }
         let a = assess::assess(&at, &model, &mut BasinCache::new(), monitor, None)?;
         let mean = a.survivability.rows.first().map(|r| r.mean_pct);
         Ok(match mean {
@@ -193,6 +203,9 @@ pub enum LimitStatus {
     /// Cannot be evaluated at the file's condition (e.g. the GZ table ends before 40 deg and
     /// no flooding angle caps the area): no limit, the reason is in `note`.
     NotApplicable,
+    /// Evaluated, but the model gives no verdict (survivability where nothing excites roll):
+    /// no limit, the reason is in `note`.
+    NoVerdict,
 }
 
 /// The result of one search.
@@ -313,9 +326,23 @@ pub fn limiting_kg(
         ));
     }
     let start = cond.kg.min(hi_end);
+    // A verdict withheld at any KG evaluated ends the search without a limit.
+    let no_verdict = |kg: f64, why: String, n: usize| {
+        let at = if kg == start {
+            String::new()
+        } else {
+            format!(" (at KG = {kg:.4} m)")
+        };
+        result(LimitStatus::NoVerdict, None, n, Some(format!("{why}{at}")))
+    };
     let (mut lo, mut hi) = match eval(start)? {
+        Meets::NoVerdict(why) => return Ok(no_verdict(start, why, evaluations)),
         Meets::Yes => {
-            if eval(hi_end)? == Meets::Yes {
+            let top = eval(hi_end)?;
+            if let Meets::NoVerdict(why) = top {
+                return Ok(no_verdict(hi_end, why, evaluations));
+            }
+            if top == Meets::Yes {
                 let n = evaluations;
                 return Ok(result(
                     LimitStatus::MetUpToKm,
@@ -352,8 +379,10 @@ pub fn limiting_kg(
                         )),
                     ));
                 }
-                if eval(kg)? == Meets::Yes {
-                    break (kg, kg + step);
+                match eval(kg)? {
+                    Meets::Yes => break (kg, kg + step),
+                    Meets::NoVerdict(why) => return Ok(no_verdict(kg, why, evaluations)),
+                    _ => {}
                 }
                 step *= 2.0;
                 kg -= step;
@@ -362,10 +391,10 @@ pub fn limiting_kg(
     };
     while hi - lo > KG_TOLERANCE_M {
         let mid = 0.5 * (lo + hi);
-        if eval(mid)? == Meets::Yes {
-            lo = mid;
-        } else {
-            hi = mid;
+        match eval(mid)? {
+            Meets::Yes => lo = mid,
+            Meets::NoVerdict(why) => return Ok(no_verdict(mid, why, evaluations)),
+            _ => hi = mid,
         }
     }
     let n = evaluations;
@@ -377,11 +406,15 @@ pub fn limiting_kg(
 pub struct KgLimits {
     /// One search per requirement, in the order given.
     pub limits: Vec<KgLimit>,
-    /// The requirement with the lowest limiting KG, if any has one.
+    /// The requirement with the lowest limiting KG, if any has one (`None` with `no_verdict`).
     pub governing: Option<String>,
     /// Its limiting KG, m.
     #[serde(rename = "limiting_kg_m")]
     pub limiting_kg: Option<f64>,
+    /// Why there is no limiting KG of the set: a requirement has no verdict (its id and the
+    /// reason); absent when every requirement has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub no_verdict: Option<String>,
 }
 
 /// Search every requirement (each an independent case) and name the one that governs.
@@ -400,8 +433,22 @@ pub fn limiting_kgs(
 }
 
 /// Combine independent searches: the lowest limit governs; a requirement that cannot be met
-/// at all governs with no KG.
+/// at all governs with no KG. A requirement without a verdict leaves the set without one: no
+/// requirement governs and no KG is the limit (`no_verdict` says why).
 pub fn governing(limits: Vec<KgLimit>) -> KgLimits {
+    if let Some(l) = limits.iter().find(|l| l.status == LimitStatus::NoVerdict) {
+        let why = format!(
+            "`{}` has no verdict: {}",
+            l.requirement,
+            l.note.as_deref().unwrap_or("no reason recorded")
+        );
+        return KgLimits {
+            limits,
+            governing: None,
+            limiting_kg: None,
+            no_verdict: Some(why),
+        };
+    }
     let unmet = limits.iter().find(|l| l.limiting_kg.is_none());
     let (governing, limiting_kg) = match unmet {
         Some(l) => (Some(l.requirement.clone()), None),
@@ -420,5 +467,6 @@ pub fn governing(limits: Vec<KgLimit>) -> KgLimits {
         limits,
         governing,
         limiting_kg,
+        no_verdict: None,
     }
 }

@@ -628,7 +628,7 @@ pub fn assemble(
         ),
     });
     if model.roll_unexcited() {
-        survivability.verdict = super::assessment::unexcited_verdict(&survivability.verdict);
+        super::assessment::withhold_unexcited(&mut survivability);
     }
     if let Some(note) = model.capsize_note() {
         survivability.verdict.push_str(&format!("; {note}"));

@@ -140,6 +140,11 @@ pub struct CaseResult {
     pub zero_survivability_height_m: Option<f64>,
     /// The verdict in words.
     pub verdict: String,
+    /// Why the case has no survivability verdict (then `limiting_wave_height_m` and
+    /// `zero_survivability_height_m` are `None`): nothing excites roll at its heading
+    /// ([`crate::roll::RollModel::roll_unexcited`]); `None` when the verdict stands.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub no_verdict: Option<String>,
     /// Whether every IS Code 2.2 criterion passes.
     pub criteria_pass: bool,
     /// Linear damping B1, N m s/rad.
@@ -280,6 +285,10 @@ fn case_result(
         limiting_wave_height_m: s.limiting_height,
         zero_survivability_height_m: s.zero_height,
         verdict: s.verdict.clone(),
+        no_verdict: case
+            .model
+            .roll_unexcited()
+            .then(|| super::assessment::UNEXCITED.to_string()),
         criteria_pass: case.model.criteria.all_pass,
         b1: case.model.damping.b1.value,
         b2: case.model.damping.b2.value,
@@ -368,6 +377,7 @@ mod tests {
             limiting_wave_height_m: None,
             zero_survivability_height_m: None,
             verdict: String::new(),
+            no_verdict: None,
             criteria_pass: true,
             b1: 0.0,
             b2: 0.0,
