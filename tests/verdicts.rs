@@ -978,3 +978,71 @@ fn assess_states_no_limit_where_nothing_excites_roll() {
             .starts_with("no verdict: at this heading nothing in the model excites roll")
     );
 }
+
+#[test]
+fn assess_warns_when_the_encounter_period_is_longer_than_the_run() {
+    // coaster45 in quartering following seas, mu = 15 deg at 22 kn, T = 8 s: omega_e = omega -
+    // (omega^2 / g) U cos(mu) = 0.0980 rad/s (g = 9.81), T_e = 64.1 s. A run of 60 s sees less
+    // than one encounter period; one of 100 s does not.
+    let omega = 2.0 * std::f64::consts::PI / 8.0;
+    let u = 22.0 * 1852.0 / 3600.0 * 15f64.to_radians().cos();
+    let te = 2.0 * std::f64::consts::PI / (omega - omega * omega / 9.81 * u);
+    assert!((te - 64.1).abs() < 0.05, "{te}");
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster45.toml");
+    let assess = |duration: &str| {
+        let out = format!("a{duration}");
+        let o = run(
+            &[
+                "assess",
+                ship.to_str().unwrap(),
+                "--set",
+                "waves.heading_deg=15",
+                "--set",
+                "hull.speed_kn=22",
+                "--set",
+                "waves.period_s=8",
+                "--grid",
+                "8",
+                "--duration",
+                duration,
+                "--no-search",
+                "--out",
+                &out,
+                "--quiet",
+            ],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        let s: serde_json::Value = serde_json::from_slice(
+            &std::fs::read(dir.path().join(&out).join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        let warned: Vec<String> = s["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter_map(|w| w.as_str())
+            .filter(|w| w.starts_with("the encounter period"))
+            .map(str::to_string)
+            .collect();
+        (o, warned)
+    };
+    let (o, warned) = assess("60");
+    assert_eq!(warned.len(), 1, "{warned:?}");
+    let w = &warned[0];
+    for part in [
+        &format!("T_e = 2 pi / omega_e = {te:.1} s") as &str,
+        "`basin.duration_s` = 60 s",
+        "less than one encounter period",
+        "a following sea (`waves.heading_deg` = 15.0) at nearly the waves' speed",
+    ] {
+        assert!(w.contains(part), "{part}: {w}");
+    }
+    assert!(
+        stderr(&o).contains(&format!("warning: {w}")),
+        "{}",
+        stderr(&o)
+    );
+    assert!(assess("100").1.is_empty());
+}

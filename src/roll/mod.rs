@@ -339,6 +339,7 @@ impl RollModel {
             warnings.extend(wave_gz::oblique_phase_warning(excitation.heading));
         }
         warnings.extend(roll_plausibility(ship, &damping, &excitation));
+        warnings.extend(encounter_period_warning(ship, &excitation));
 
         Ok(RollModel {
             ship_name: ship.name.clone(),
@@ -597,6 +598,45 @@ fn roll_plausibility(ship: &Ship, damping: &DampingModel, e: &Excitation) -> Vec
     out
 }
 
+/// A warning when one encounter period of a regular wave is longer than the run
+/// (`basin.duration_s`): every trajectory then sees less than one period of the forcing, so a
+/// cell that would capsize later in the cycle counts as safe. Its usual cause is a following
+/// sea at nearly the waves' speed, where the encounter slows down (docs/method.md 9 and 11.2);
+/// otherwise the run is short for the wave period itself.
+fn encounter_period_warning(ship: &Ship, e: &Excitation) -> Option<String> {
+    let waved = ship.waves.heights.iter().any(|&h| h > 0.0);
+    if ship.waves.spectrum.is_irregular() || !waved || e.encounter_frequency <= 0.0 {
+        return None;
+    }
+    let period = 2.0 * PI / e.encounter_frequency;
+    let duration = ship.basin.duration;
+    if period <= duration {
+        return None;
+    }
+    let kn = 3600.0 / 1852.0;
+    // The ship's speed along the wave's direction against the wave's phase speed g / omega.
+    let along = ship.hull.speed * e.heading.cos();
+    let celerity = G / e.wave_frequency;
+    let cause = if along > 0.0 && e.encounter_frequency < 0.5 * e.wave_frequency {
+        format!(
+            "likely cause: a following sea (`waves.heading_deg` = {:.1}) at nearly the waves' speed: the ship runs at {:.2} kn along them, the waves at g / omega = {:.2} kn, so a wave of period {:.3} s is met only every {period:.1} s",
+            e.heading.to_degrees(),
+            along * kn,
+            celerity * kn,
+            e.wave_period.value
+        )
+    } else {
+        format!(
+            "likely cause: a run short for the wave period itself ({:.3} s)",
+            e.wave_period.value
+        )
+    };
+    Some(format!(
+        "the encounter period T_e = 2 pi / omega_e = {period:.1} s (omega_e = {:.4} rad/s) is longer than the run, `basin.duration_s` = {duration} s: each basin sees less than one encounter period of the forcing, so a cell that would capsize later in the cycle counts as safe; {cause}; make `basin.duration_s` (or `--duration`) several encounter periods long",
+        e.encounter_frequency
+    ))
+}
+
 #[cfg(test)]
 pub(crate) mod fixtures;
 
@@ -638,6 +678,57 @@ heights_m = [0.0, 1.0]
 "#
         );
         crate::ship::parse_str(&text, "test.toml").expect("test ship is valid")
+    }
+
+    #[test]
+    fn an_encounter_period_longer_than_the_run_is_warned_with_its_cause() {
+        // T = 8 s, 22 kn in following seas (mu = 0): omega = 2 pi / 8, k = omega^2 / g,
+        // omega_e = omega - k U = 0.0737 rad/s (g = 9.81, U = 22 * 1852 / 3600 m/s), so
+        // T_e = 85.2 s: longer than a run of 60 s, shorter than one of 100 s.
+        let omega = 2.0 * PI / 8.0;
+        let u = 22.0 * 1852.0 / 3600.0;
+        let te = 2.0 * PI / (omega - omega * omega / G * u);
+        assert!((te - 85.2).abs() < 0.05, "{te}");
+        let warned = |speed: &str, waves: &str| {
+            let m = RollModel::build(&ship(speed, "", waves)).unwrap();
+            m.warnings
+                .into_iter()
+                .filter(|w| w.starts_with("the encounter period"))
+                .collect::<Vec<_>>()
+        };
+        let following = "period_s = 8.0\nheading_deg = 0.0\n[basin]\nduration_s =";
+        let w = warned("speed_kn = 22.0", &format!("{following} 60.0"));
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(
+            w[0].contains(&format!("T_e = 2 pi / omega_e = {te:.1} s"))
+                && w[0].contains("`basin.duration_s` = 60 s")
+                && w[0].contains(
+                    "a following sea (`waves.heading_deg` = 0.0) at nearly the waves' speed"
+                )
+                && w[0].contains("the waves at g / omega = 24.28 kn"),
+            "{}",
+            w[0]
+        );
+        assert!(warned("speed_kn = 22.0", &format!("{following} 100.0")).is_empty());
+        // Beam seas at zero speed: T_e = T = 8 s against a run of 5 s, the run is short.
+        let w = warned("", "period_s = 8.0\n[basin]\nduration_s = 5.0");
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(
+            w[0].contains("T_e = 2 pi / omega_e = 8.0 s")
+                && w[0].contains("a run short for the wave period itself (8.000 s)"),
+            "{}",
+            w[0]
+        );
+        // Calm water only: no forcing, no warning.
+        let calm = "period_s = 8.0\n[basin]\nduration_s = 5.0";
+        let mut s = ship("", "", calm);
+        s.waves.heights = vec![0.0];
+        let m = RollModel::build(&s).unwrap();
+        assert!(
+            !m.warnings
+                .iter()
+                .any(|w| w.starts_with("the encounter period"))
+        );
     }
 
     #[test]
