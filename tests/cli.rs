@@ -3000,6 +3000,10 @@ fn coefficients_prints_the_restoring_in_waves_of_head_seas() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let r = &v["restoring_in_waves"];
     assert_eq!(r["wave_height_m"].as_f64().unwrap(), 4.0);
+    // The table's lever a + b cos(theta) is sampled at 4 phases (roll::wave_gz::TABLE_SAMPLES),
+    // and GM min and max are taken over those.
+    assert_eq!(r["phase_samples"], 4);
+    assert!(r["samples"].as_str().unwrap().starts_with("the 4 phases"));
     let h = r["gm_variation_ratio"].as_f64().unwrap();
     assert!((h - 0.1168).abs() < 1e-3, "{h}");
     assert_eq!(r["mathieu"]["above_threshold"], true);

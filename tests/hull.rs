@@ -423,10 +423,99 @@ fn a_geometry_only_ship_assesses_end_to_end() {
 }
 
 #[test]
+fn gz_and_coefficients_print_gm_in_waves_over_the_same_crest_positions() {
+    // The Series 60 hull in head seas of T = 8.838 s, H = 6 m (the README's case). `coefficients`
+    // prints GM in waves from the roll model's own samples (16 crest positions, the lever the
+    // basins use); `gz` took 24 positions and printed a larger maximum (1.5457 m on the 121.92 m
+    // wave, against 1.5022 m). Now it samples the same 16 positions (starting from amidships, in the
+    // other order in head seas), so both print the same extremes, to the rounding of the crest
+    // positions (1e-9 m; the unit test of roll::wave_gz compares the samples themselves).
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("series60.toml");
+    let c = json(&run(
+        &[
+            "coefficients",
+            ship.to_str().unwrap(),
+            "--set",
+            "waves.heading_deg=180",
+            "--set",
+            "hull.speed_kn=11.15",
+            "--set",
+            "waves.period_s=8.838",
+            "--json",
+        ],
+        dir.path(),
+    ));
+    let r = &c["restoring_in_waves"];
+    assert_eq!(r["phase_samples"], 16);
+    assert_eq!(c["model"]["wave_restoring"]["phase_samples"], 16);
+    assert_eq!(r["wave_height_m"].as_f64().unwrap(), 6.0);
+    let (lo, hi) = (
+        r["gm_min_m"].as_f64().unwrap(),
+        r["gm_max_m"].as_f64().unwrap(),
+    );
+    // Measured, as the README prints them (0.8722 and 1.5022 m).
+    assert!(
+        (lo - 0.8722).abs() < 5e-5 && (hi - 1.5022).abs() < 5e-5,
+        "{lo} {hi}"
+    );
+    let length = c["model"]["wave_restoring"]["wave_length_along_ship_m"]
+        .as_f64()
+        .unwrap();
+    let g = json(&run(
+        &[
+            "gz",
+            ship.to_str().unwrap(),
+            "--wave-length",
+            &format!("{length:?}"),
+            "--wave-height",
+            "6",
+            "--set",
+            "hull.speed_kn=11.15",
+            "--heels",
+            "0:40:20",
+            "--json",
+            "--out",
+            "g",
+        ],
+        dir.path(),
+    ));
+    let w = &g["wave"];
+    assert_eq!(w["crest_positions_m"].as_array().unwrap().len(), 16);
+    assert!((w["gm_min_m"].as_f64().unwrap() - lo).abs() < 1e-9, "{w}");
+    assert!((w["gm_max_m"].as_f64().unwrap() - hi).abs() < 1e-9, "{w}");
+    let mean = |m: &serde_json::Value| m["mathieu"]["gm_mean_m"].as_f64().unwrap();
+    assert!((mean(w) - mean(r)).abs() < 1e-9, "{} {}", mean(w), mean(r));
+    let text = String::from_utf8_lossy(
+        &run(
+            &[
+                "gz",
+                ship.to_str().unwrap(),
+                "--wave-length",
+                &format!("{length:?}"),
+                "--wave-height",
+                "6",
+                "--heels",
+                "0:40:20",
+                "--out",
+                "g",
+            ],
+            dir.path(),
+        )
+        .stdout,
+    )
+    .into_owned();
+    assert!(
+        text.contains("16 crest positions over one wave length, those the roll equation's lever in waves is sampled at"),
+        "{text}"
+    );
+}
+
+#[test]
 fn gz_on_a_wave_needs_geometry_and_reports_gm_in_waves() {
     // A wave as long as the Wigley hull, 5 m high. Where the crest is decides GM (measured:
     // 0.569 m to 0.816 m with the crest amidships, calm 0.614 m); the calm GM lies within the
-    // range over the 24 crest positions (the mean surface is a crest position's average), and
+    // range over the 16 crest positions (the mean surface is a crest position's average), and
     // h = (max - min) / (2 GM) is what the JSON says, to rounding (1e-12).
     let dir = tempfile::tempdir().unwrap();
     let ship = ships().join("wigley100.toml");

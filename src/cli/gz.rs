@@ -14,14 +14,11 @@ use super::load::{Conditions, build_model, default_out, origin, overrides, to_js
 use crate::cli::{OneConditionFlag, RunFlags, SetFlags};
 use crate::hull::{self, Loading, Wave};
 use crate::report::files::{self, OutputSet};
-use crate::roll::wave_gz::{Mathieu, NO_RULES_NOTE};
+use crate::roll::wave_gz::{CREST_SAMPLES, Mathieu, NO_RULES_NOTE};
 use crate::ship::{GzInput, Ship};
 use crate::stability::gz::real_ship_curve;
 use crate::stability::pchip::Pchip;
 use crate::{Result, input_err};
-
-/// Crest positions over one wave length for GM in waves (every 15 deg of wave phase).
-pub const CREST_POSITIONS: usize = 24;
 
 /// `capsize gz`.
 #[derive(Debug, Args)]
@@ -315,7 +312,9 @@ fn calm(ship: &Ship, heels: &[f64], name: &str) -> Result<(String, Vec<f64>)> {
     }
 }
 
-/// GZ on the wave with the crest at `crest_at`, and GM over [`CREST_POSITIONS`] crests.
+/// GZ on the wave with the crest at `crest_at`, and GM over the [`CREST_SAMPLES`] crest positions
+/// the roll equation's lever in waves samples (the same positions, from amidships, so the
+/// extremes printed are those of the lever the basins use; docs/method.md 14.1).
 fn on_wave(
     ship: &Ship,
     hull: &hull::Hull,
@@ -335,7 +334,7 @@ fn on_wave(
     let gz = hull.gz_curve(&l, heels, Some(&wave)).map_err(flag)?;
     let gm_at = hull.gm(&l, Some(&wave)).map_err(flag)?;
     let scan = hull
-        .gz_in_waves(&l, length, height, &[], CREST_POSITIONS)
+        .gz_in_waves(&l, length, height, &[], CREST_SAMPLES)
         .map_err(flag)?;
     let gm_calm = ship.hull.gm;
     let (gm_min, gm_max) = (scan.gm_min_m(), scan.gm_max_m());
@@ -376,8 +375,8 @@ fn text(ship: &Ship, origin: &str, source: &str, rows: &[Row], wave: Option<&Wav
     if let Some(w) = wave {
         let _ = writeln!(
             s,
-            "\nGM in waves (wave length {} m, height {} m; {} crest positions over one wave length)",
-            w.wave_length_m, w.wave_height_m, CREST_POSITIONS
+            "\nGM in waves (wave length {} m, height {} m; {} crest positions over one wave length, those the roll equation's lever in waves is sampled at, docs/method.md 14.1)",
+            w.wave_length_m, w.wave_height_m, CREST_SAMPLES
         );
         let _ = writeln!(
             s,
@@ -386,7 +385,7 @@ fn text(ship: &Ship, origin: &str, source: &str, rows: &[Row], wave: Option<&Wav
         );
         let _ = writeln!(
             s,
-            "  minimum {:.4} m, maximum {:.4} m, calm {:.4} m",
+            "  minimum {:.4} m, maximum {:.4} m over those positions, calm {:.4} m",
             w.gm_min_m, w.gm_max_m, ship.hull.gm
         );
         let _ = writeln!(

@@ -451,6 +451,15 @@ impl RollModel {
         let case = w.case(height, self.gm)?;
         let (lo, hi) = (case.gm_min_m(), case.gm_max_m());
         let h = (hi - lo) / (2.0 * self.gm);
+        let n = case.gm_m.len();
+        let samples = match w.source {
+            "geometry" => format!(
+                "the {n} crest positions along one wave length that the roll equation's lever in waves is sampled at (and interpolated between)"
+            ),
+            _ => format!(
+                "the {n} phases of one encounter period that the roll equation's lever in waves is sampled at (crest, trough and the two between; exact for the table's a + b cos(theta))"
+            ),
+        };
         Ok(Some(wave_gz::WaveChecks {
             source: w.description.clone(),
             wave_height_m: height,
@@ -458,6 +467,8 @@ impl RollModel {
             gm_calm_m: self.gm,
             gm_min_m: lo,
             gm_max_m: hi,
+            phase_samples: n,
+            samples,
             gm_variation_ratio: h,
             fit_max_residual_m: case.fit_max_residual_m,
             mathieu: wave_gz::Mathieu::new(

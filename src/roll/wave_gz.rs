@@ -550,6 +550,12 @@ pub struct WaveChecks {
     pub gm_min_m: f64,
     /// Largest GM over the phases, m.
     pub gm_max_m: f64,
+    /// The phase samples of one encounter period that GM min and max are taken over: those the
+    /// roll equation's lever in waves is interpolated between ([`CREST_SAMPLES`] crest
+    /// positions of a `[geometry]` hull, [`TABLE_SAMPLES`] of a table).
+    pub phase_samples: usize,
+    /// What the samples are, in words.
+    pub samples: String,
     /// h = (GM_max - GM_min) / (2 GM).
     pub gm_variation_ratio: f64,
     /// Largest residual of the fit of the change of GZ, m.
@@ -567,13 +573,14 @@ impl WaveChecks {
     /// The checks as text lines.
     pub fn text(&self) -> String {
         let mut s = format!(
-            "\nRestoring in waves at H = {:.3} m ({})\n  source: {}\n  GM min {:.4} m, max {:.4} m, calm {:.4} m over the encounter period\n  GM variation amplitude h = (max - min) / (2 GM) = {:.4}\n  fit of the change of GZ: largest residual {:.4} m\n",
+            "\nRestoring in waves at H = {:.3} m ({})\n  source: {}\n  GM min {:.4} m, max {:.4} m, calm {:.4} m at {}\n  GM variation amplitude h = (max - min) / (2 GM) = {:.4}\n  fit of the change of GZ: largest residual {:.4} m\n",
             self.wave_height_m,
             self.height_source,
             self.source,
             self.gm_min_m,
             self.gm_max_m,
             self.gm_calm_m,
+            self.samples,
             self.gm_variation_ratio,
             self.fit_max_residual_m
         );
