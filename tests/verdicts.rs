@@ -1046,3 +1046,69 @@ fn assess_warns_when_the_encounter_period_is_longer_than_the_run() {
     );
     assert!(assess("100").1.is_empty());
 }
+
+#[test]
+fn diagram_gives_no_limit_where_nothing_excites_roll() {
+    // ships/coaster52.toml in head seas (no `[geometry]`, no `[gz_in_waves]`): every basin is the
+    // calm one at every period, so no limit, GIM 50 % height, wave slope or breaking-limited flag
+    // is given, and no worst period; the breaking height lambda/7 (2 pi g / omega^2 / 7) and
+    // the Melnikov column stay, as computed.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52.toml");
+    let o = run(
+        &[
+            "diagram",
+            ship.to_str().unwrap(),
+            "--set",
+            "waves.heading_deg=180",
+            "--frequency-ratios",
+            "0.8,1.0",
+            "--grid",
+            "20",
+            "--duration",
+            "100",
+            "--height-tolerance",
+            "0.1",
+            "--quiet",
+            "--out",
+            "dg",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.path().join("dg/diagram.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 3, "{csv}");
+    for line in &lines[1..] {
+        let r = csv_row(lines[0], line);
+        for c in [
+            "limiting_height_m",
+            "gim50_height_m",
+            "limit_uncertainty_m",
+            "limit_over_breaking",
+            "breaking_limited",
+            "wave_slope_deg",
+            "linear_range",
+        ] {
+            assert_eq!(r[c], "", "{c}: {line}");
+        }
+        let omega: f64 = r["omega_rad_s"].parse().unwrap();
+        let hb: f64 = r["breaking_height_m"].parse().unwrap();
+        assert!((hb - 2.0 * std::f64::consts::PI * 9.81 / (omega * omega) / 7.0).abs() < 1e-9);
+    }
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("dg/summary.json")).unwrap())
+            .unwrap();
+    assert!(s["worst_period_s"].is_null(), "{}", s["worst_period_s"]);
+    assert_eq!(s["all_breaking_limited"], false);
+    assert!(
+        s["verdict"]
+            .as_str()
+            .unwrap()
+            .starts_with("no verdict: at this heading nothing in the model excites roll"),
+        "{}",
+        s["verdict"]
+    );
+    let text = stdout(&o);
+    assert!(!text.contains(" yes "), "{text}");
+}

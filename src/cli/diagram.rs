@@ -265,14 +265,17 @@ pub fn write_merged(
     let rows = merged
         .results
         .iter()
-        .map(DiagramCase::row)
+        .map(|c| {
+            c.row()
+                .map(|r| if study.unexcited { r.withheld() } else { r })
+        })
         .collect::<Result<Vec<_>>>()?;
     let reuse = shard::reuse(rows.iter().map(|r| r.basin_keys.iter().map(String::as_str)));
     let (computed, reused) = shard::reuse_counts(&reuse);
     let worst = diagram::worst(&rows);
     let limited: Vec<f64> = rows
         .iter()
-        .filter(|r| r.breaking_limited)
+        .filter(|r| r.breaking_limited == Some(true))
         .map(|r| r.period_s)
         .collect();
     let undefined: Vec<&DiagramRow> = rows
@@ -400,7 +403,7 @@ pub fn write_merged(
         ),
         (
             "breaking_limited",
-            "1 when there is no limit below breaking or the limit lies within limit_uncertainty_m of the breaking height (never the worst period), else 0",
+            "1 when there is no limit below breaking or the limit lies within limit_uncertainty_m of the breaking height (never the worst period), else 0; empty, with the limit columns, where nothing excites roll (no verdict)",
         ),
         (
             "limit_undefined_from_m",
@@ -501,7 +504,11 @@ pub fn write_merged(
                 .map_or("-".to_string(), |m| format!("{m:.4e}")),
             f(r.melnikov_height_m),
             r.breaking_height_m,
-            if r.breaking_limited { "yes" } else { "no" },
+            match r.breaking_limited {
+                Some(true) => "yes",
+                Some(false) => "no",
+                None => "-",
+            },
             r.wave_slope_deg.map_or("-".to_string(), |v| format!(
                 "{v:.1}{}",
                 if ws::in_linear_range(v) { "" } else { "*" }
@@ -555,7 +562,7 @@ mod tests {
             breaking_height_m: 10.0,
             limit_uncertainty_m: Some(0.1),
             limit_over_breaking: Some(0.2),
-            breaking_limited: false,
+            breaking_limited: Some(false),
             limit_undefined_from_m: None,
             wave_slope_deg: None,
             linear_range: None,

@@ -148,7 +148,7 @@ impl From<&DiagramRow> for DiagramCase {
             Some(r.breaking_height_m),
             r.limit_uncertainty_m,
             r.limit_over_breaking,
-            Some(if r.breaking_limited { 1.0 } else { 0.0 }),
+            r.breaking_limited.map(|b| if b { 1.0 } else { 0.0 }),
             r.limit_undefined_from_m,
         ];
         DiagramCase {
@@ -199,7 +199,7 @@ impl DiagramCase {
             breaking_height_m: need(breaking, COLUMNS[8])?,
             limit_uncertainty_m: uncertainty,
             limit_over_breaking: over_breaking,
-            breaking_limited: need(breaking_limited, COLUMNS[11])? != 0.0,
+            breaking_limited: Some(need(breaking_limited, COLUMNS[11])? != 0.0),
             limit_undefined_from_m: undefined,
             wave_slope_deg: slope_of(need(w, COLUMNS[1])?, limiting),
             linear_range: slope_of(need(w, COLUMNS[1])?, limiting).map(wave_slope::in_linear_range),
@@ -236,8 +236,9 @@ pub struct DiagramRow {
     /// The limiting height over the breaking height, the measure the periods are ranked by.
     pub limit_over_breaking: Option<f64>,
     /// No limit below breaking, or the limit within its uncertainty of breaking: the period
-    /// is limited by breaking, not by the ship, and is never the worst period.
-    pub breaking_limited: bool,
+    /// is limited by breaking, not by the ship, and is never the worst period. `None` where
+    /// nothing excites roll ([`DiagramRow::withheld`]).
+    pub breaking_limited: Option<bool>,
     /// No limit found and survivability undefined (the IMO minimum ship has no safe cell) from
     /// this height, m: no verdict for the period from there up.
     pub limit_undefined_from_m: Option<f64>,
@@ -253,6 +254,23 @@ pub struct DiagramRow {
 }
 
 impl DiagramRow {
+    /// This row where nothing excites roll ([`crate::roll::RollModel::roll_unexcited`]): the
+    /// heights its calm-water basins crossed are no wave heights the ship can meet, so the
+    /// limit, the GIM 50 % height and what follows from them are left empty; the breaking
+    /// height, the Melnikov columns and the capsize from rest stay, as computed.
+    pub fn withheld(self) -> DiagramRow {
+        DiagramRow {
+            limiting_height_m: None,
+            limit_uncertainty_m: None,
+            limit_over_breaking: None,
+            breaking_limited: None,
+            gim50_height_m: None,
+            wave_slope_deg: None,
+            linear_range: None,
+            ..self
+        }
+    }
+
     /// The row as CSV fields ([`crate::numbers::csv`], empty for `None`).
     pub fn csv_fields(&self) -> String {
         use crate::numbers::{csv, csv_opt as f};
@@ -268,7 +286,8 @@ impl DiagramRow {
             csv(self.breaking_height_m),
             f(self.limit_uncertainty_m),
             f(self.limit_over_breaking),
-            (if self.breaking_limited { "1" } else { "0" }).to_string(),
+            self.breaking_limited
+                .map_or(String::new(), |b| u8::from(b).to_string()),
             f(self.limit_undefined_from_m),
             f(self.wave_slope_deg),
             self.linear_range
@@ -301,7 +320,7 @@ pub fn to_csv(rows: &[DiagramRow]) -> String {
 /// breaking-limited (no dangerous period below breaking in the range) or undefined.
 pub fn worst(rows: &[DiagramRow]) -> Option<&DiagramRow> {
     rows.iter()
-        .filter(|r| !r.breaking_limited && r.limit_over_breaking.is_some())
+        .filter(|r| r.breaking_limited == Some(false) && r.limit_over_breaking.is_some())
         .min_by(|a, b| {
             let h = |r: &DiagramRow| r.limit_over_breaking.unwrap_or(f64::INFINITY);
             h(a).total_cmp(&h(b))
@@ -464,7 +483,7 @@ pub fn row(
         limiting_height_m: limiting,
         limit_uncertainty_m: uncertainty,
         limit_over_breaking: limiting.map(|l| l / breaking),
-        breaking_limited,
+        breaking_limited: Some(breaking_limited),
         limit_undefined_from_m: limit.undefined,
         gim50_height_m: gim50.interpolated(&gims, GIM_LEVEL),
         // A step function: the crossing is the bracket's upper end (first capsize computed).
