@@ -185,7 +185,14 @@ fn assess_one(
         eprintln!("warning: {w}");
     }
 
-    let progress = Progress::new(assess::basin_requests(&ship) as u64, args.run.quiet);
+    let progress = match search {
+        Some(s) => Progress::estimated(
+            assess::expected_requests(&ship, &model, s.tolerance),
+            assess::basin_requests(&ship) as u64,
+            args.run.quiet,
+        ),
+        None => Progress::new(assess::basin_requests(&ship) as u64, args.run.quiet),
+    };
     let mut cache = BasinCache::with_options(args.run.basin_options());
     let result = assess::assess(&ship, &model, &mut cache, &progress, search);
     progress.finish();

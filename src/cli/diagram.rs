@@ -202,7 +202,11 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         eprintln!("warning: {w}");
     }
 
-    let progress = Progress::new(0, args.case.run.quiet);
+    let estimate = cases[range.clone()]
+        .iter()
+        .map(|(s, m)| diagram::expected_requests(s, m, tolerance))
+        .sum();
+    let progress = Progress::estimated(estimate, 0, args.case.run.quiet);
     let mut cache = BasinCache::with_options(args.case.run.basin_options());
     let rows = diagram::rows(&cases[range.clone()], &mut cache, &progress, tolerance);
     progress.finish();

@@ -234,7 +234,25 @@ pub fn run(args: PolarArgs) -> Result<()> {
         eprintln!("warning: {w}");
     }
 
-    let progress = Progress::new(0, args.run.quiet);
+    // Each direct case is an assessment with its limit search (the rescaled ones reuse the beam
+    // case's): the estimate the bar starts from, and the configured basins it will not announce.
+    let mut assessed: Vec<(&Ship, &RollModel)> = plan
+        .iter()
+        .filter(|p| p.3 == Method::Direct)
+        .filter_map(|p| p.4.as_ref().map(|(s, m)| (s, m)))
+        .collect();
+    if plan.iter().any(|p| p.3 == Method::BeamRescaling) {
+        assessed.push((&beam_ship, &beam_model));
+    }
+    let estimate = assessed
+        .iter()
+        .map(|(s, m)| crate::study::assess::expected_requests(s, m, tolerance))
+        .sum();
+    let known = assessed
+        .iter()
+        .map(|(s, _)| crate::study::assess::basin_requests(s) as u64)
+        .sum();
+    let progress = Progress::estimated(estimate, known, args.run.quiet);
     let mut cache = BasinCache::with_options(args.run.basin_options());
     let result = (|| -> Result<Vec<PolarRow>> {
         let needs_beam = plan.iter().any(|p| p.3 == Method::BeamRescaling);

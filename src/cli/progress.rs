@@ -80,6 +80,9 @@ pub struct Progress {
     bar: Option<indicatif::ProgressBar>,
     /// Whether the bar counts the cells of one basin rather than basins.
     cells: bool,
+    /// Basins announced so far (the first total and every [`Monitor::more_units`]): the bar's
+    /// length is the larger of this and its estimate.
+    announced: std::sync::atomic::AtomicU64,
 }
 
 impl Progress {
@@ -88,6 +91,19 @@ impl Progress {
         Progress {
             bar: Self::bar(total, quiet, "basins"),
             cells: false,
+            announced: total.into(),
+        }
+    }
+
+    /// A progress display for a study whose basins are only known as it goes (searches): the
+    /// bar starts at the `estimate`, so its ETA means something from the start, and grows if
+    /// more are announced than estimated: `known` basins the study will not announce (its
+    /// configured ones) and every [`Monitor::more_units`].
+    pub fn estimated(estimate: u64, known: u64, quiet: bool) -> Self {
+        Progress {
+            bar: Self::bar(estimate.max(known), quiet, "basins (estimated)"),
+            cells: false,
+            announced: known.into(),
         }
     }
 
@@ -97,6 +113,7 @@ impl Progress {
         Progress {
             bar: Self::bar(total, quiet, "cells decided"),
             cells: true,
+            announced: 0.into(),
         }
     }
 
@@ -147,8 +164,12 @@ impl Monitor for Progress {
         }
     }
     fn more_units(&self, n: u64) {
-        if let Some(b) = &self.bar {
-            b.inc_length(n);
+        use std::sync::atomic::Ordering;
+        let announced = self.announced.fetch_add(n, Ordering::Relaxed) + n;
+        if let Some(b) = &self.bar
+            && b.length().is_some_and(|len| announced > len)
+        {
+            b.set_length(announced);
         }
     }
 }

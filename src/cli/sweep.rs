@@ -153,8 +153,23 @@ pub fn run(args: SweepArgs) -> Result<()> {
     let _lock = files::lock_dir(&out)?;
 
     let mine = &cases[range.clone()];
-    let total: usize = mine.iter().map(|c| assess::basin_requests(&c.ship)).sum();
-    let progress = Progress::new(total as u64, args.run.quiet);
+    let progress = match study.height_tolerance_m {
+        Some(tol) => Progress::estimated(
+            mine.iter()
+                .map(|c| assess::expected_requests(&c.ship, &c.model, tol))
+                .sum(),
+            mine.iter()
+                .map(|c| assess::basin_requests(&c.ship) as u64)
+                .sum(),
+            args.run.quiet,
+        ),
+        None => Progress::new(
+            mine.iter()
+                .map(|c| assess::basin_requests(&c.ship) as u64)
+                .sum(),
+            args.run.quiet,
+        ),
+    };
     let mut cache = BasinCache::with_options(args.run.basin_options());
     let results = sweep::compute(&study, mine, &mut cache, &progress);
     progress.finish();

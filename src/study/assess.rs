@@ -42,6 +42,25 @@ pub fn basin_requests(ship: &Ship) -> usize {
     n + usize::from(!calm_in) + imo
 }
 
+/// Basin requests an assessment with the limit search is expected to make: the configured ones
+/// ([`basin_requests`]) and, in regular waves, an estimate of the search's
+/// ([`limit::expected_search_requests`]); for progress bars only.
+pub fn expected_requests(ship: &Ship, model: &RollModel, tolerance: f64) -> u64 {
+    let configured = basin_requests(ship) as u64;
+    if ship.waves.spectrum.is_irregular() {
+        return configured;
+    }
+    let breaking = limit::breaking_height(model.excitation.wave_frequency);
+    let heights = &ship.waves.heights;
+    let per_height = match ship.imo.reference {
+        Reference::Calm => 1,
+        Reference::SameWaves => 2,
+    };
+    let from = heights.last().copied().unwrap_or(0.0);
+    let step = limit::scan_step(heights, breaking);
+    configured + limit::expected_search_requests(from, step, breaking, tolerance, per_height)
+}
+
 /// Compute every basin of the method for `ship` and the survivability curves; with `search`,
 /// continue past the configured heights to the limiting and zero-survivability heights.
 pub fn assess(

@@ -123,6 +123,18 @@ pub fn cost(ship: &Ship, model: &RollModel, tolerance: f64) -> u128 {
     (2 + per_height * scan) * cells * steps + rest * steps
 }
 
+/// Basin requests one period's row is expected to make, for progress bars only: the calm pair,
+/// H = 0, half the scan of [`SCAN_STEPS`] heights, the bisections of the limit and of the GIM
+/// 50 % height, and the two coarse basins of the resolution.
+pub fn expected_requests(ship: &Ship, model: &RollModel, tolerance: f64) -> u64 {
+    let breaking = limit::breaking_height(model.excitation.wave_frequency);
+    let per_height = match ship.imo.reference {
+        Reference::Calm => 1,
+        Reference::SameWaves => 2,
+    };
+    3 + limit::expected_search_requests(0.0, breaking / SCAN_STEPS, breaking, tolerance, per_height)
+}
+
 /// One period of the diagram as a partial result stores it: every number exactly (NaN and
 /// infinities included) and the cache key of every basin the row asked for.
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -20,6 +20,25 @@ pub use crate::roll::{BREAKING_STEEPNESS, breaking_height};
 /// the breaking height divided by this.
 pub const MAX_SCAN_STEPS: f64 = 32.0;
 
+/// Basin requests a limit search is expected to add past heights up to `from` (m): half the
+/// scan steps to the `ceiling`, the bisections of the limit and of the zero height to
+/// `tolerance`, each `per_height` requests, and the two basins of the resolution estimate. An
+/// estimate for progress bars (the search decides as it goes), never used for a result.
+pub fn expected_search_requests(
+    from: f64,
+    step: f64,
+    ceiling: f64,
+    tolerance: f64,
+    per_height: u64,
+) -> u64 {
+    if !(step > 0.0 && tolerance > 0.0 && ceiling > from) {
+        return 0;
+    }
+    let scan = ((ceiling - from) / step / 2.0).ceil() as u64;
+    let halvings = (step / tolerance).log2().ceil().max(0.0) as u64;
+    per_height * (scan + 2 * halvings) + 2
+}
+
 /// The scan step past the configured heights: their last spacing, but at least
 /// `ceiling / MAX_SCAN_STEPS` so a scan to the breaking height stays affordable.
 pub fn scan_step(heights: &[f64], ceiling: f64) -> f64 {
