@@ -26,6 +26,9 @@ pub struct BasinCache {
     /// Basins computed ahead by [`BasinCache::prefetch`] and not yet asked for, with their
     /// compute times: counted as computed when first asked for, as a serial run counts them.
     ahead: HashMap<String, (Arc<Basin>, f64)>,
+    /// Keys of the basins this cache computed itself, in order (a fork's, for
+    /// [`BasinCache::join`]).
+    fresh: Vec<String>,
 }
 
 /// The key of a basin: its equation as an ODE (the forcing frequency does not matter without
@@ -63,24 +66,35 @@ impl BasinCache {
             computed: 0,
             reused: 0,
             ahead: HashMap::new(),
+            fresh: Vec::new(),
         }
     }
 
-    /// Take back a fork: the basins it computed and the counts of its requests.
-    pub fn join(&mut self, fork: BasinCache) {
-        for (key, basin) in fork.basins {
-            self.basins.entry(key).or_insert(basin);
+    /// Take back a fork: the basins it computed and the counts of its requests. A basin the
+    /// fork computed that is known here already (another fork, taken back earlier, computed it
+    /// too) counts as reused, so forks taken back in the order of their items count exactly as
+    /// the items run one after the other would.
+    pub fn join(&mut self, mut fork: BasinCache) {
+        let mut again = 0;
+        for key in std::mem::take(&mut fork.fresh) {
+            if self.basins.contains_key(&key) {
+                again += 1;
+            } else if let Some(b) = fork.basins.get(&key) {
+                self.basins.insert(key.clone(), Arc::clone(b));
+                self.fresh.push(key);
+            }
         }
-        self.computed += fork.computed;
-        self.reused += fork.reused;
+        self.computed += fork.computed - again;
+        self.reused += fork.reused + again;
     }
 
     /// `f` on every item, results in order: the first item alone on this cache (it leaves there
     /// what the items share, such as the calm basins), the others in parallel, each on a fork
     /// of it, taken back in order. For items that are independent searches (the periods of a
     /// diagram, the cases of a sweep): each item's basins are exact whatever cache it ran on,
-    /// so the results are those of one item after the other, for any thread count; a basin two
-    /// later items share is computed by both, so `computed` can exceed a serial run's.
+    /// so the results, and the counts ([`BasinCache::join`]), are those of one item after the
+    /// other, for any thread count; a basin two later items share is computed by both, once in
+    /// vain.
     pub fn map_forked<T: Sync, R: Send>(
         &mut self,
         items: &[T],
@@ -162,6 +176,7 @@ impl BasinCache {
         }
         if let Some((b, seconds)) = self.ahead.remove(&key) {
             self.computed += 1;
+            self.fresh.push(key.clone());
             self.basins.insert(key, Arc::clone(&b));
             return Ok((b, seconds, false));
         }
@@ -176,6 +191,7 @@ impl BasinCache {
         )?);
         let seconds = start.elapsed().as_secs_f64();
         self.computed += 1;
+        self.fresh.push(key.clone());
         self.basins.insert(key, Arc::clone(&b));
         Ok((b, seconds, false))
     }

@@ -223,11 +223,8 @@ pub fn run(args: DiagramArgs) -> Result<()> {
     }
     let merged = shard::whole(partial)?;
     let done = write_merged(&merged, &out)?;
-    // Periods run in parallel on forks of one cache: every request is counted, and a basin
-    // two periods share (only if they repeat one forcing) may be computed twice, never less.
-    if done.computed + done.reused != cache.computed + cache.reused
-        || done.computed > cache.computed
-    {
+    // Periods run in parallel on forks of one cache, which counts as a serial run would.
+    if (done.computed, done.reused) != (cache.computed, cache.reused) {
         return Err(crate::Error::Internal(format!(
             "the basin keys count ({}, {}) (distinct, reused) but the cache did ({}, {})",
             done.computed, done.reused, cache.computed, cache.reused

@@ -68,6 +68,16 @@ struct Summary<'a> {
 /// The heading convention every output states.
 pub const HEADING_CONVENTION: &str = "mu = heading of the ship relative to the waves, deg: 0 following seas, 90 beam seas from starboard, 180 head seas, 270 beam seas from port; encounter frequency omega_e = |omega - (omega^2/g) U cos mu| (deep water)";
 
+/// The cases of the plan computed directly (an assessment with its limit search each), in order.
+fn direct_cases<A, B, C>(
+    plan: &[(A, B, C, Method, Option<(Ship, RollModel)>)],
+) -> Vec<(&Ship, &RollModel)> {
+    plan.iter()
+        .filter(|p| p.3 == Method::Direct)
+        .filter_map(|p| p.4.as_ref().map(|(s, m)| (s, m)))
+        .collect()
+}
+
 /// Run the polar.
 pub fn run(args: PolarArgs) -> Result<()> {
     let start = Instant::now();
@@ -236,11 +246,7 @@ pub fn run(args: PolarArgs) -> Result<()> {
 
     // Each direct case is an assessment with its limit search (the rescaled ones reuse the beam
     // case's): the estimate the bar starts from, and the configured basins it will not announce.
-    let mut assessed: Vec<(&Ship, &RollModel)> = plan
-        .iter()
-        .filter(|p| p.3 == Method::Direct)
-        .filter_map(|p| p.4.as_ref().map(|(s, m)| (s, m)))
-        .collect();
+    let mut assessed = direct_cases(&plan);
     if plan.iter().any(|p| p.3 == Method::BeamRescaling) {
         assessed.push((&beam_ship, &beam_model));
     }
@@ -262,15 +268,21 @@ pub fn run(args: PolarArgs) -> Result<()> {
         } else {
             None
         };
+        // The direct cases side by side, each on a fork of the cache (results and counts as
+        // one after the other, `BasinCache::map_forked`).
+        let direct = direct_cases(&plan);
+        let mut limits = cache
+            .map_forked(&direct, |(ship, model), c| {
+                polar::limit_of(ship, model, c, &progress, tolerance)
+            })?
+            .into_iter();
         let mut rows = Vec::with_capacity(plan.len());
         for (u, mu_deg, s, method, built) in &plan {
             let limit = match (method, built) {
                 (Method::BeamRescaling, _) => {
                     polar::rescaled(beam_limit, s.moment_factor(), breaking)
                 }
-                (Method::Direct, Some((ship, model))) => {
-                    polar::limit_of(ship, model, &mut cache, &progress, tolerance)?
-                }
+                (Method::Direct, Some(_)) => limits.next().flatten(),
                 _ => None,
             };
             let mut s = s.at_height(limit.or(ceiling), lpp);

@@ -186,9 +186,8 @@ pub fn run(args: SweepArgs) -> Result<()> {
     }
     let merged = shard::whole(partial)?;
     let counted = sweep::reuse_counts(&sweep::reuse(&merged.results));
-    // Cases run in parallel on forks of one cache: every request is counted, and a basin two
-    // cases share may be computed by both, never less often than once.
-    if counted.0 + counted.1 != cache.computed + cache.reused || counted.0 > cache.computed {
+    // Cases run in parallel on forks of one cache, which counts as a serial run would.
+    if counted != (cache.computed, cache.reused) {
         return Err(crate::Error::Internal(format!(
             "the basin keys count {counted:?} (distinct, reused) but the cache did ({}, {})",
             cache.computed, cache.reused

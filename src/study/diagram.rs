@@ -519,9 +519,8 @@ pub fn row(
 /// of each basin, the certification of its trapping regions, over the cores). The first period
 /// runs alone and fills `cache` with the calm basins every period shares; the others then work
 /// on forks of it. No two periods share a forced basin (their frequencies differ), so the rows
-/// and the basins are those of a serial run, bit for bit, for any thread count; the counts of
-/// `cache` equal a serial run's too, except where two periods repeat one forcing, which a
-/// serial run would compute once.
+/// and the basins are those of a serial run, bit for bit, for any thread count; so are the
+/// counts of `cache` ([`BasinCache::join`]).
 pub fn rows(
     cases: &[(Ship, RollModel)],
     cache: &mut BasinCache,

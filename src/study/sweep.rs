@@ -249,9 +249,9 @@ impl CaseResult {
 /// over the cores). The first case runs alone and leaves in `cache` what many cases share (the
 /// IMO minimum ship's calm basin); the others work on forks of it. Nothing of a result depends
 /// on which basins a cache already held (the search counts the basins it asked for itself), so
-/// the results are those of one case after the other, bit for bit, for any thread count. A
-/// basin two later cases share is computed by both (the counts of `cache` can exceed a serial
-/// run's, never fall short of them); the study's own counts come from the basin keys.
+/// the results are those of one case after the other, bit for bit, for any thread count, and
+/// so are the counts of `cache` ([`BasinCache::join`]); the study's own counts come from the
+/// basin keys.
 pub fn compute(
     study: &SweepStudy,
     cases: &[Case],
