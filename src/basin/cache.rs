@@ -65,7 +65,9 @@ impl BasinCache {
             options: self.options,
             computed: 0,
             reused: 0,
-            ahead: HashMap::new(),
+            // What was computed ahead here is there for every fork; each counts it at its first
+            // request, and `join` counts it once.
+            ahead: self.ahead.clone(),
             fresh: Vec::new(),
         }
     }
@@ -80,6 +82,7 @@ impl BasinCache {
             if self.basins.contains_key(&key) {
                 again += 1;
             } else if let Some(b) = fork.basins.get(&key) {
+                self.ahead.remove(&key);
                 self.basins.insert(key.clone(), Arc::clone(b));
                 self.fresh.push(key);
             }
@@ -159,6 +162,32 @@ impl BasinCache {
             self.ahead.insert(key, d);
         }
         Ok(())
+    }
+
+    /// [`BasinCache::map_forked`] with every item on a fork, the first too: for items whose
+    /// shared basins were computed ahead ([`BasinCache::prefetch`]), so that nothing waits for
+    /// the first item. Results and counts as one item after the other.
+    pub fn map_all_forked<T: Sync, R: Send>(
+        &mut self,
+        items: &[T],
+        f: impl Fn(&T, &mut BasinCache) -> Result<R> + Sync,
+    ) -> Result<Vec<R>> {
+        use rayon::prelude::*;
+        let seed: &BasinCache = self;
+        let done: Vec<(R, BasinCache)> = items
+            .par_iter()
+            .map(|item| {
+                let mut fork = seed.fork();
+                let r = f(item, &mut fork)?;
+                Ok((r, fork))
+            })
+            .collect::<Result<_>>()?;
+        let mut results = Vec::with_capacity(items.len());
+        for (r, fork) in done {
+            self.join(fork);
+            results.push(r);
+        }
+        Ok(results)
     }
 
     /// The basin for these inputs, computed if not already known.

@@ -516,9 +516,9 @@ pub fn row(
 ///
 /// The periods are independent searches, so they run in parallel (each period's basins are
 /// themselves computed in parallel; running periods side by side also spreads the serial part
-/// of each basin, the certification of its trapping regions, over the cores). The first period
-/// runs alone and fills `cache` with the calm basins every period shares; the others then work
-/// on forks of it. No two periods share a forced basin (their frequencies differ), so the rows
+/// of each basin, the certification of its trapping regions, over the cores). The calm basins
+/// every period shares are computed first, ahead ([`BasinCache::prefetch`]); then every period
+/// works on a fork of the cache. No two periods share a forced basin (their frequencies differ), so the rows
 /// and the basins are those of a serial run, bit for bit, for any thread count; so are the
 /// counts of `cache` ([`BasinCache::join`]).
 pub fn rows(
@@ -527,7 +527,16 @@ pub fn rows(
     monitor: &dyn Monitor,
     tolerance: f64,
 ) -> Result<Vec<DiagramRow>> {
-    cache.map_forked(cases, |(ship, model), c| {
+    // The calm basins every period shares (the IMO reference and the real ship's calm basin:
+    // no forcing, so one key for all periods), computed ahead; then every period at once.
+    for (ship, model) in cases {
+        let pair = [
+            model.equation(Which::Imo, 0.0)?,
+            model.equation(Which::Real, 0.0)?,
+        ];
+        cache.prefetch(&pair, &grid_of(ship, model), &integration_of(ship), monitor)?;
+    }
+    cache.map_all_forked(cases, |(ship, model), c| {
         row(ship, model, c, monitor, tolerance)
     })
 }
