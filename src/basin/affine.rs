@@ -285,12 +285,13 @@ mod tests {
     /// the remainders tested are of order R^2 >> 1e-15).
     fn encloses(h: &Aff, f: &Aff, g: &Aff, op: impl Fn(f64, f64) -> f64) -> bool {
         let margin = 16.0 * U * (f.mag() + 1.0) * (g.mag() + 1.0) * 4.0;
+        let pts = points(f, g);
         let mut k = 0;
         for i in 0..=6 {
             for j in 0..=6 {
                 let r = [i as f64 / 3.0 - 1.0, j as f64 / 3.0 - 1.0];
                 for _ in 0..3 {
-                    let (x, y) = points(f, g)[k];
+                    let (x, y) = pts[k];
                     k += 1;
                     let z = op(x, y);
                     let lin = h.c + h.a[0] * r[0] + h.a[1] * r[1];
@@ -325,6 +326,54 @@ mod tests {
             let mag = f.mag();
             for (x, _) in points(&f, &g) {
                 prop_assert!(x.abs() <= mag);
+            }
+        }
+    }
+
+    #[test]
+    fn the_rounding_terms_cover_the_kernel_on_exact_intervals() {
+        // Intervals c +- e (no linear part) with e up to a few ulps of c in [1, 1.9): their ends
+        // are floats, every kernel result z lies within a factor 2 of the enclosure's centre,
+        // so z - c is computed exactly (Sterbenz) and the test resolves the rounding terms
+        // themselves: bounds with a quarter of them fail here (checked by hand).
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut uniform = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut interval = |uniform: &mut dyn FnMut() -> f64| {
+            let c = 1.0 + 0.9 * uniform();
+            let e = 8.0 * U * c * uniform();
+            let (lo, hi) = (c - e, c + e);
+            // The set's half-width: the larger distance of the rounded ends (exact).
+            let e = (hi - c).max(c - lo);
+            (Aff { c, a: [0.0; 2], e }, [lo, c, hi])
+        };
+        for _ in 0..20_000 {
+            let (f, xs) = interval(&mut uniform);
+            let (g, ys) = interval(&mut uniform);
+            let k = 0.5 + uniform();
+            let ops: [(Aff, &dyn Fn(f64, f64) -> f64); 5] = [
+                (f.add(g), &|x, y| x + y),
+                (f.sub(g), &|x, y| x - y),
+                (f.mul(g), &|x, y| x * y),
+                (f.scale(k), &|x, _| k * x),
+                (f.square(), &|x, _| x * x),
+            ];
+            for (i, (h, op)) in ops.iter().enumerate() {
+                for &x in &xs {
+                    for &y in &ys {
+                        let z = op(x, y);
+                        assert!(
+                            (z - h.c).abs() <= h.e,
+                            "operation {i} at ({x:e}, {y:e}): |{z:e} - {:e}| > {:e}",
+                            h.c,
+                            h.e
+                        );
+                    }
+                }
             }
         }
     }

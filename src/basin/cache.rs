@@ -109,14 +109,16 @@ impl BasinCache {
         };
         let first = f(first, self)?;
         let seed: &BasinCache = self;
-        let others: Vec<(R, BasinCache)> = rest
+        let others: Vec<Result<(R, BasinCache)>> = rest
             .par_iter()
             .map(|item| {
                 let mut fork = seed.fork();
                 let r = f(item, &mut fork)?;
                 Ok((r, fork))
             })
-            .collect::<Result<_>>()?;
+            .collect();
+        // The first error in item order, whichever thread met one first.
+        let others = others.into_iter().collect::<Result<Vec<_>>>()?;
         let mut results = Vec::with_capacity(items.len());
         results.push(first);
         for (r, fork) in others {
@@ -150,14 +152,16 @@ impl BasinCache {
         }
         monitor::check(monitor)?;
         let options = self.options;
-        let done: Vec<(Arc<Basin>, f64)> = todo
+        let done: Vec<Result<(Arc<Basin>, f64)>> = todo
             .par_iter()
             .map(|(_, eq)| {
                 let start = Instant::now();
                 let b = super::compute_with(eq, grid, integ, &options, monitor)?;
                 Ok((Arc::new(b), start.elapsed().as_secs_f64()))
             })
-            .collect::<Result<_>>()?;
+            .collect();
+        // The first error in request order, whichever thread met one first.
+        let done = done.into_iter().collect::<Result<Vec<_>>>()?;
         for ((key, _), d) in todo.into_iter().zip(done) {
             self.ahead.insert(key, d);
         }
@@ -174,14 +178,15 @@ impl BasinCache {
     ) -> Result<Vec<R>> {
         use rayon::prelude::*;
         let seed: &BasinCache = self;
-        let done: Vec<(R, BasinCache)> = items
+        let done: Vec<Result<(R, BasinCache)>> = items
             .par_iter()
             .map(|item| {
                 let mut fork = seed.fork();
                 let r = f(item, &mut fork)?;
                 Ok((r, fork))
             })
-            .collect::<Result<_>>()?;
+            .collect();
+        let done = done.into_iter().collect::<Result<Vec<_>>>()?;
         let mut results = Vec::with_capacity(items.len());
         for (r, fork) in done {
             self.join(fork);

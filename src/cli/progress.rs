@@ -82,7 +82,7 @@ pub struct Progress {
     cells: bool,
     /// Basins announced so far (the first total and every [`Monitor::more_units`]): the bar's
     /// length is the larger of this and its estimate.
-    announced: std::sync::atomic::AtomicU64,
+    announced: std::sync::Mutex<u64>,
 }
 
 impl Progress {
@@ -91,7 +91,7 @@ impl Progress {
         Progress {
             bar: Self::bar(total, quiet, "basins"),
             cells: false,
-            announced: total.into(),
+            announced: std::sync::Mutex::new(total),
         }
     }
 
@@ -103,7 +103,7 @@ impl Progress {
         Progress {
             bar: Self::bar(estimate.max(known), quiet, "basins (estimated)"),
             cells: false,
-            announced: known.into(),
+            announced: std::sync::Mutex::new(known),
         }
     }
 
@@ -113,7 +113,7 @@ impl Progress {
         Progress {
             bar: Self::bar(total, quiet, "cells decided"),
             cells: true,
-            announced: 0.into(),
+            announced: std::sync::Mutex::new(0),
         }
     }
 
@@ -164,12 +164,17 @@ impl Monitor for Progress {
         }
     }
     fn more_units(&self, n: u64) {
-        use std::sync::atomic::Ordering;
-        let announced = self.announced.fetch_add(n, Ordering::Relaxed) + n;
+        // One lock for the count and the length: parallel studies announce at once, and the
+        // bar must never be shortened below what was announced.
+        let mut announced = self
+            .announced
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        *announced += n;
         if let Some(b) = &self.bar
-            && b.length().is_some_and(|len| announced > len)
+            && b.length().is_some_and(|len| *announced > len)
         {
-            b.set_length(announced);
+            b.set_length(*announced);
         }
     }
 }

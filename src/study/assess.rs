@@ -218,8 +218,13 @@ fn assess_heights(
         Ok(b)
     };
 
-    // The configured heights' basins side by side, requested below in the serial order.
-    let mut ahead = vec![model.equation(Which::Imo, 0.0)?];
+    let imo_calm = request(Which::Imo, 0.0, cache)?;
+    if let Some(why) = survival::undefined_reference(&imo_calm, &grid, model) {
+        return Err(crate::input_err!("{why}"));
+    }
+    // The other basins of the configured heights side by side, requested below in the serial
+    // order (so are the records and counts).
+    let mut ahead = vec![model.equation(Which::Real, 0.0)?];
     for &h in heights {
         ahead.push(model.equation(Which::Real, h)?);
         if ship.imo.reference == Reference::SameWaves {
@@ -227,10 +232,6 @@ fn assess_heights(
         }
     }
     cache.prefetch(&ahead, &grid, &integ, monitor)?;
-    let imo_calm = request(Which::Imo, 0.0, cache)?;
-    if let Some(why) = survival::undefined_reference(&imo_calm, &grid, model) {
-        return Err(crate::input_err!("{why}"));
-    }
     let real_calm = request(Which::Real, 0.0, cache)?;
     let mut real = Vec::with_capacity(heights.len());
     let mut imo = Vec::with_capacity(heights.len());

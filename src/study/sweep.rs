@@ -482,15 +482,12 @@ time_step_s = 0.05
                 .map(|r| serde_json::to_string(r).unwrap())
                 .collect();
             assert_eq!(got, expected, "{threads} threads");
-            // Every request counted; the duplicate case computed on its fork, not reused.
+            // Every request counted as a serial run counts it: the duplicate case computed on
+            // its fork too, but taken back as reused (`BasinCache::join`).
             assert_eq!(
-                cache.computed + cache.reused,
-                serial.computed + serial.reused
-            );
-            assert!(
-                cache.computed > serial.computed,
-                "{} computed",
-                cache.computed
+                (cache.computed, cache.reused),
+                (serial.computed, serial.reused),
+                "{threads} threads"
             );
         }
     }
