@@ -61,7 +61,8 @@ pub struct Equation {
 /// The wave-induced change of the righting lever over one encounter period:
 /// GZ(phi, t) = GZ(phi) + dGZ(phi, theta), theta = omega t (the [`Equation`]'s encounter
 /// frequency), dGZ(phi, theta) = sum_k d_k(theta) phi^(2k+1), the wave crest amidships at
-/// theta = 0 and in every whole period after. The same change applies to the real ship and to
+/// theta = 0 in head and following seas and at theta = -pi/2 where there is a wave moment
+/// (`WaveGzModel::crest_phase`, docs/method.md 14.1). The same change applies to the real ship and to
 /// the IMO minimum ship: both are the same hull in the same wave, and at a given displacement a
 /// wave changes KN, not KG sin(phi).
 #[derive(Debug, Clone, PartialEq, Serialize)]

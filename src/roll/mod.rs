@@ -335,9 +335,6 @@ impl RollModel {
         let excitation = resolve_excitation(ship, weight, real.period_n, &mut warnings)?;
         let reach = real.gz.phi_v.max(imo.gz.phi_v);
         let wave_restoring = wave_gz::resolve(ship, &real.gz, reach, &excitation, &mut warnings)?;
-        if wave_restoring.is_some() {
-            warnings.extend(wave_gz::oblique_phase_warning(excitation.heading));
-        }
         warnings.extend(roll_plausibility(ship, &damping, &excitation));
         warnings.extend(encounter_period_warning(ship, &excitation));
 

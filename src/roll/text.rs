@@ -23,10 +23,14 @@ impl RollModel {
             } else {
                 ""
             },
-            if self.wave_restoring.is_some() {
-                "; GZ(phi, t) = GZ(phi) + dGZ(phi, omega_e t), the lever on the passing wave, crest amidships at t = 0 (docs/method.md, \"Restoring in waves\")"
-            } else {
-                ""
+            match &self.wave_restoring {
+                Some(w) if w.crest_phase != 0.0 => {
+                    "; GZ(phi, t) = GZ(phi) + dGZ(phi, omega_e t), the lever on the passing wave, crest amidships a quarter encounter period before t = 0 (omega_e t = -pi/2), the moment's peak at t = 0 being the wave slope's (docs/method.md, \"Restoring in waves\")"
+                }
+                Some(_) => {
+                    "; GZ(phi, t) = GZ(phi) + dGZ(phi, omega_e t), the lever on the passing wave, crest amidships at t = 0 (docs/method.md, \"Restoring in waves\")"
+                }
+                None => "",
             }
         );
         let h = &ship.hull;

@@ -65,6 +65,13 @@ pub struct WaveGzModel {
     pub crests_move: &'static str,
     /// Phase samples M of one encounter period.
     pub phase_samples: usize,
+    /// The encounter phase omega_e t (rad) at which a crest is amidships: -pi/2 (a quarter
+    /// encounter period before t = 0) where the equation has a wave moment, whose peak
+    /// M0 cos(omega_e t) at t = 0 is that of the wave slope amidships, a quarter period after
+    /// the elevation's ([`crest_phase`]); 0 in head and following seas without one, where only
+    /// the lever varies and t = 0 is put at the crest.
+    #[serde(rename = "crest_amidships_phase_rad")]
+    pub crest_phase: f64,
     /// Heels of the fit of the change of GZ, rad (up to the calm phi_v).
     #[serde(rename = "fit_heels_rad")]
     pub heels: Vec<f64>,
@@ -131,14 +138,31 @@ impl WaveCase {
     }
 }
 
-/// The warning of an oblique heading with a lever in waves: the wave moment and the lever act
-/// together with a simplified relative phase (docs/method.md 14.1).
-pub(super) fn oblique_phase_warning(heading: f64) -> Option<String> {
-    (heading.cos().abs() < ALONG_COS).then(|| format!(
-        "restoring in waves: at `waves.heading_deg` = {:.1} deg the wave moment and the lever in waves act together, and their relative phase is simplified (the crest amidships when the moment is largest, a quarter period off the wave slope's; docs/method.md 14.1): results that combine the two carry that simplification",
-        heading.to_degrees()
-    ))
+/// The encounter phase omega_e t (rad) at which a wave crest is amidships, at heading `heading`
+/// (rad), `user_moment` when the file gives the moment (`waves.excitation_per_height`);
+/// docs/method.md 14.1, *Phase*. With mu = 90 deg a sea from starboard (the wave runs towards
+/// (cos mu, -sin mu); x forward, y to starboard) and the roll positive starboard down, the
+/// moment W GM r alpha follows the beam slope alpha = -d(zeta)/dy, so the M0 cos(omega_e t) of
+/// 3.3 (M0 = W GM r k a sin(mu) sin(X)/X) is that of the wave zeta = a sin(k (x cos mu -
+/// y sin mu) - omega_e t): amidships zeta = -a sin(omega_e t), the crest at omega_e t = -pi/2,
+/// on either side and for either sign of sin(X)/X (M0 carries those). Head and following seas
+/// without a moment: 0, the crest at t = 0 (nothing else fixes the time origin there).
+pub fn crest_phase(heading: f64, user_moment: bool) -> f64 {
+    if heading.cos().abs() >= ALONG_COS && !user_moment {
+        0.0
+    } else {
+        -0.5 * PI
+    }
 }
+
+/// By how many of `m` phase samples the lever's samples, taken at omega_e t = 2 pi j / m, lie
+/// ahead of the crest positions counted from a crest amidships (`crest_phase` 0 or -pi/2:
+/// sample j is crest position j + m/4, exact for m a multiple of 4).
+fn sample_shift(crest_phase: f64, m: usize) -> usize {
+    if crest_phase == 0.0 { 0 } else { m / 4 }
+}
+
+const _: () = assert!(CREST_SAMPLES % 4 == 0 && TABLE_SAMPLES % 4 == 0);
 
 /// The restoring in waves of `ship` in the regular wave of `e`, with `real` the real ship's calm
 /// curve and `reach` the larger phi_v of the two ships (the heels of the fit). `None` in beam
@@ -179,6 +203,7 @@ pub(super) fn resolve(
     // omega_e cos(mu) > 0 (following seas slower than the wave), aft in head seas.
     let sign = (e.encounter_frequency * cos).signum();
     let crests_move = if sign > 0.0 { "forward" } else { "aft" };
+    let crest = crest_phase(e.heading, ship.waves.excitation_per_height.is_some());
     // The fit covers both ships' safe ranges: the IMO minimum ship gets the same change of GZ
     // and may vanish later than the real ship (`reach`, the larger phi_v).
     let phi_v = reach.max(real.phi_v);
@@ -214,7 +239,8 @@ pub(super) fn resolve(
             ));
             return Ok(None);
         }
-        return from_table(ship, t, real, phi_v, length_along, crests_move, warnings).map(Some);
+        let along = (length_along, crests_move, crest);
+        return from_table(ship, t, real, phi_v, along, warnings).map(Some);
     }
     let g = ship
         .geometry
@@ -244,11 +270,13 @@ pub(super) fn resolve(
     Ok(Some(WaveGzModel {
         source: "geometry",
         description: format!(
-            "the hull (`[geometry]`) balanced in heave and trim on the wave (Froude-Krylov, no Smith effect) at {CREST_SAMPLES} crest positions over one wave length along the ship ({length_along:.3} m), crests moving {crests_move}; dGZ = GZ on the wave - GZ in calm water (same heels and trim rule), fitted per position with odd degree {degree}, c1 = GM on the wave - GM in calm water"
+            "the hull (`[geometry]`) balanced in heave and trim on the wave (Froude-Krylov, no Smith effect) at {CREST_SAMPLES} crest positions over one wave length along the ship ({length_along:.3} m), crests moving {crests_move}{}; dGZ = GZ on the wave - GZ in calm water (same heels and trim rule), fitted per position with odd degree {degree}, c1 = GM on the wave - GM in calm water",
+            phase_words(crest)
         ),
         length_along,
         crests_move,
         phase_samples: CREST_SAMPLES,
+        crest_phase: crest,
         heels,
         fit_degree: degree,
         kind: Kind::Hull {
@@ -261,6 +289,15 @@ pub(super) fn resolve(
         },
         cache: Arc::default(),
     }))
+}
+
+/// The phase in words for a description: nothing where the crest is amidships at t = 0.
+fn phase_words(crest: f64) -> &'static str {
+    if crest == 0.0 {
+        ""
+    } else {
+        ", the crest amidships a quarter encounter period before t = 0 (the wave moment's peak at t = 0 is the wave slope's)"
+    }
 }
 
 /// Warn when the heels of a table stop short of `reach` (the larger vanishing angle of the two
@@ -283,8 +320,7 @@ fn from_table(
     t: &GzInWaves,
     real: &GzCurve,
     reach: f64,
-    length_along: f64,
-    crests_move: &'static str,
+    (length_along, crests_move, crest): (f64, &'static str, f64),
     warnings: &mut Vec<String>,
 ) -> Result<WaveGzModel> {
     let degree = fit_degree(&ship.gz);
@@ -324,15 +360,26 @@ fn from_table(
     Ok(WaveGzModel {
         source: "gz_in_waves",
         description: format!(
-            "`[gz_in_waves]` (wave {} m long, {} m high): GZ = GZ_calm + (H / {} m) [(mean - GZ_calm) + half difference cos(omega_e t)], crest amidships at t = 0, crests moving {crests_move}; mean - GZ_calm and the half difference fitted with odd degree {degree}, c1 free, over {} heels up to the larger phi_v of the two ships",
+            "`[gz_in_waves]` (wave {} m long, {} m high): GZ = GZ_calm + (H / {} m) [(mean - GZ_calm) + half difference cos({})], {}, crests moving {crests_move}; mean - GZ_calm and the half difference fitted with odd degree {degree}, c1 free, over {} heels up to the larger phi_v of the two ships",
             t.wave_length,
             t.wave_height,
             t.wave_height,
+            if crest == 0.0 {
+                "omega_e t"
+            } else {
+                "omega_e t + pi/2"
+            },
+            if crest == 0.0 {
+                "crest amidships at t = 0"
+            } else {
+                "crest amidships at omega_e t = -pi/2"
+            },
             heels.len()
         ),
         length_along,
         crests_move,
         phase_samples: TABLE_SAMPLES,
+        crest_phase: crest,
         heels,
         fit_degree: degree,
         kind: Kind::Table {
@@ -361,7 +408,10 @@ impl WaveGzModel {
 
     fn compute(&self, height: f64, gm: f64) -> Result<WaveCase> {
         let m = self.phase_samples;
-        let theta = |j: usize| 2.0 * PI * j as f64 / m as f64;
+        // Sample j (omega_e t = 2 pi j / m) holds crest position j + shift, counted in crest
+        // phase from a crest amidships.
+        let shift = sample_shift(self.crest_phase, m);
+        let theta = |j: usize| 2.0 * PI * ((j + shift) % m) as f64 / m as f64;
         // Per sample: the coefficients, GM and the change fitted (on `self.heels`).
         let per: Vec<Sample> = match &self.kind {
             Kind::Table {
@@ -397,7 +447,8 @@ impl WaveGzModel {
                 let per: Vec<Result<Sample>> = (0..m)
                     .into_par_iter()
                     .map(|j| {
-                        let x = x_mid + sign * self.length_along * j as f64 / m as f64;
+                        let pos = (j + shift) % m;
+                        let x = x_mid + sign * self.length_along * pos as f64 / m as f64;
                         let flag = |e: hull::HullError| {
                             input_err!(
                                 "`[geometry]` on the wave of height {height} m and length {:.3} m along the ship, crest at x = {x:.3} m: {e}",
@@ -924,6 +975,108 @@ mod tests {
         }
         // The hull is not symmetric, so the two directions differ.
         assert!((head_case.gm_m[1] - follow_case.gm_m[1]).abs() > 1e-6);
+    }
+
+    #[test]
+    fn in_oblique_seas_the_crest_passes_amidships_a_quarter_period_before_the_moment_peak() {
+        // docs/method.md 14.1, *Phase*: mu = 90 deg a sea from starboard, roll positive starboard
+        // down, M = W GM r alpha with alpha = -d(zeta)/dy the beam slope; M0 cos(omega_e t) (3.3)
+        // is then the wave zeta = a sin(k (x cos mu - y sin mu) - omega_e t), amidships
+        // -a sin(omega_e t): the crest is amidships at omega_e t = -pi/2 (3 pi/2), the trough at
+        // pi/2, and at t = 0 the elevation amidships is zero (the crest a quarter wave length
+        // from amidships), so the table's lever a + b cos(theta) (theta the crest phase, 0 with
+        // the crest amidships) is a + b cos(omega_e t + pi/2) = a - b sin(omega_e t).
+        // mu = 120 deg with a 22.5 m wave: 45 m along the ship, the table's wave. Expected at
+        // H = H_w: a at t = 0, a + b (the crest column) at omega_e t = 3 pi/2, a - b at pi/2;
+        // tolerance 1e-12 m (the fit of an exact cubic, rounding of cos(pi/2) = 6e-17).
+        let m = RollModel::build(&table_ship(
+            &format!("heading_deg = 120.0\nperiod_s = {:?}", period_of(22.5)),
+            "",
+        ))
+        .unwrap();
+        let w = m.wave_restoring.as_ref().unwrap();
+        assert_eq!(w.crest_phase, -0.5 * PI);
+        assert!(
+            w.description
+                .contains("crest amidships at omega_e t = -pi/2")
+        );
+        assert!(
+            !m.warnings.iter().any(|w| w.contains("phase")),
+            "{:?}",
+            m.warnings
+        );
+        let eq = m.equation(Which::Real, 2.0).unwrap();
+        assert!(eq.m0 != 0.0);
+        let dgz = eq.wave_gz.as_ref().unwrap();
+        let (a, b) = ([-0.05, 0.02], [-0.1, 0.03]);
+        for (theta, c) in [(0.0, 0.0), (0.5 * PI, -1.0), (PI, 0.0), (1.5 * PI, 1.0)] {
+            let got = dgz.at(theta);
+            for k in 0..2 {
+                let want = a[k] + b[k] * c;
+                assert!((got[k] - want).abs() < 1e-12, "omega_e t {theta}: {got:?}");
+            }
+        }
+        // The moment when the crest is amidships: M0 cos(3 pi/2), zero to rounding.
+        assert!((eq.m0 * (1.5 * PI).cos()).abs() < 1e-15 * eq.m0.abs());
+        // Head seas keep the crest amidships at t = 0 (M0 = 0: only the lever varies, the
+        // existing convention); a moment given by the file (`waves.excitation_per_height`)
+        // there follows the same slope convention as the computed one.
+        let head = RollModel::build(&table_ship(&head_seas(45.0), "")).unwrap();
+        assert_eq!(head.wave_restoring.as_ref().unwrap().crest_phase, 0.0);
+        let given = RollModel::build(&table_ship(
+            &format!("{}\nexcitation_per_height = 1.0e4", head_seas(45.0)),
+            "",
+        ))
+        .unwrap();
+        assert_eq!(
+            given.wave_restoring.as_ref().unwrap().crest_phase,
+            -0.5 * PI
+        );
+    }
+
+    #[test]
+    fn an_oblique_hull_sample_at_t_zero_has_the_crest_a_quarter_wave_from_amidships() {
+        // The hull of `crests_move_aft...` (not symmetric fore and aft) on a wave 30 m along the
+        // ship (lambda = 30 cos 45 deg = 21.21 m) at mu = 135 deg (bow seas, crests moving aft)
+        // and 45 deg (quartering, forward). With the crest amidships at omega_e t = -pi/2
+        // (docs/method.md 14.1) the crest at omega_e t = theta_j = 2 pi j / M is at x_mid +
+        // sgn(cos mu) lambda_x (j + M/4) / M: at t = 0 a quarter wave length (7.5 m) aft of
+        // amidships in bow seas and forward in quartering seas, i.e. `Hull::gz_in_waves`
+        // position M - (j + 4) and j + 4 (mod M); GM to 1e-9 m (rounding of the balance).
+        let text = |mu: f64| {
+            format!(
+                "name = \"a\"\n[hull]\nlpp_m = 60.0\nbreadth_m = 12.0\ndepth_m = 7.0\ndraft_m = 4.0\nkg_m = 4.0\n[roll]\nradius_of_gyration_m = 4.8\nlinear_damping = 4.0e6\nquadratic_damping = 2.0e7\n[waves]\nheights_m = [0.0, 2.0]\nheading_deg = {mu:?}\nperiod_s = {:?}\n[geometry]\nstations_m = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0]\nwaterlines_m = [0.0, 7.0]\nhalf_breadths_m = [[4.0, 4.0], [4.5, 4.5], [5.0, 5.0], [5.5, 5.5], [6.0, 6.0], [6.0, 6.0], [6.0, 6.0]]\n",
+                period_of(30.0 * mu.to_radians().cos().abs())
+            )
+        };
+        let bow = parse_str(&text(135.0), "a").unwrap();
+        let g = bow.geometry.as_ref().unwrap();
+        let loading = g.loading(&bow.hull, true).unwrap();
+        let scan = g
+            .hull
+            .gz_in_waves(&loading, 30.0, 2.0, &[], CREST_SAMPLES)
+            .unwrap();
+        let m = CREST_SAMPLES;
+        for (mu, moves) in [(135.0, "aft"), (45.0, "forward")] {
+            let model = RollModel::build(&parse_str(&text(mu), "a").unwrap()).unwrap();
+            let w = model.wave_restoring.as_ref().unwrap();
+            assert_eq!((w.crests_move, w.crest_phase), (moves, -0.5 * PI));
+            assert!((w.length_along - 30.0).abs() < 1e-9);
+            let case = w.case(2.0, model.gm).unwrap();
+            for j in 0..m {
+                let pos = if moves == "aft" {
+                    (m - (j + m / 4) % m) % m
+                } else {
+                    (j + m / 4) % m
+                };
+                assert!(
+                    (case.gm_m[j] - scan.gm_m[pos]).abs() < 1e-9,
+                    "mu {mu}, sample {j}: {} vs {}",
+                    case.gm_m[j],
+                    scan.gm_m[pos]
+                );
+            }
+        }
     }
 
     #[test]
