@@ -1,5 +1,6 @@
 //! Tests of a lever that changes with the passing wave (`Equation::wave_gz`): the linear
-//! Mathieu threshold, kernel agreement, and the certified early exit on parametric basins.
+//! Mathieu threshold, kernel agreement, and the certified early exit on parametric basins, in
+//! head seas and in an oblique sea with a wave moment too.
 
 use super::tests::{assert_same, exit_matches_full, nondim, with};
 use super::*;
@@ -186,4 +187,94 @@ fn the_gz_change_makes_a_head_sea_basin_erode_where_the_calm_lever_is_safe() {
     );
     let mid = (grid.n_rate / 2) * grid.n_phi + grid.n_phi / 2;
     assert!(a.safe[mid]);
+}
+
+/// The roll equation of the Series 60 hull (`ships/series60.toml`, its lever in waves from
+/// `[geometry]`) in bow seas, mu = 150 deg, at 12.9 kn in waves of T = 8.838 s (lambda = Lpp,
+/// 140.8 m along the ship), H = 8 m: omega_e = 1.007 rad/s = 1.985 omega_w (the principal
+/// parametric region, h_w = 0.288 > 4 zeta_w = 0.119; `capsize coefficients`), with a wave
+/// moment M0 = 4.77e5 N m (ship-length factor 0.15).
+fn series60_bow_seas() -> Equation {
+    let text = include_str!("../../ships/series60.toml")
+        .replace("speed_kn = 0.0 ", "speed_kn = 12.9 ")
+        .replace(
+            "heading_deg = 90.0",
+            "heading_deg = 150.0\nperiod_s = 8.838",
+        );
+    let ship = crate::ship::parse_str(&text, "series60.toml").expect("the ship file");
+    let model = crate::roll::RollModel::build(&ship).expect("its roll model");
+    assert_eq!(
+        model.wave_restoring.as_ref().map(|w| w.crest_phase),
+        Some(-std::f64::consts::FRAC_PI_2)
+    );
+    model
+        .equation(crate::roll::Which::Real, 8.0)
+        .expect("the hull floats on the wave")
+}
+
+#[test]
+fn an_oblique_sea_with_a_lever_keeps_the_exit_exact_and_the_sign_of_the_quarter_period_matters() {
+    // Series 60 in bow seas (above), 24 x 32 cells of 0.125 rad x 0.0625 rad/s (dyadic, so
+    // mirrored centres are exact negatives), 200 s.
+    // 1. The certified early exit equals full integration cell for cell (lane and scalar
+    //    kernels) with the moment and the lever in waves acting together, for the crest
+    //    amidships at omega_e t = -pi/2 (the physical phase, docs/method.md 14.1) and at +pi/2
+    //    (the other sign: the 16 samples rotated by 8, half a period).
+    // 2. The claim that the safe area does not depend on that sign (a mirror argument) fails:
+    //    phi -> -phi maps the equation with +M0 to the one with -M0 and the same lever, which is
+    //    the other sign's equation half an encounter period later; the basin is taken at t = 0,
+    //    so the two signs' basins are mirror images only of each other at starting phases half
+    //    a period apart. Measured: 490 safe cells of 768 at -pi/2, 424 at +pi/2 (and 458 with the
+    //    crest amidships at t = 0, the phase before the correction). Checked: the counts within
+    //    5 cells of those, the two signs more than 50 apart, and the mirror identity itself
+    //    exactly (the -M0 basin is the mirror of the +M0 one, cell for cell).
+    let eq = series60_bow_seas();
+    assert!(eq.m0 > 4.0e5 && eq.m0 < 5.5e5, "M0 {}", eq.m0);
+    let grid = Grid {
+        n_phi: 24,
+        n_rate: 32,
+        phi_range: [-1.5, 1.5],
+        rate_range: [-1.0, 1.0],
+    };
+    let integ = Integration {
+        duration: 200.0,
+        dt: 0.05,
+    };
+    let rotated = |by: usize| {
+        let mut w = eq.wave_gz.clone().expect("a lever in waves");
+        w.samples.rotate_left(by);
+        Equation {
+            wave_gz: Some(w),
+            ..eq.clone()
+        }
+    };
+    let other = rotated(8);
+    let before = rotated(12);
+    let full = |e: &Equation| compute_with(e, &grid, &integ, &Options::full(), &Silent).unwrap();
+    let mut counts = Vec::new();
+    for (what, e) in [
+        ("-pi/2", &eq),
+        ("+pi/2", &other),
+        ("crest at t = 0", &before),
+    ] {
+        let (regions, fast, slow) = exit_matches_full(e, &grid, &integ);
+        eprintln!("crest amidships at {what}: {regions} regions, point-steps {fast} / {slow}");
+        counts.push(full(e).safe_cells);
+    }
+    eprintln!("safe cells {counts:?}");
+    // Within 5 cells of the measured counts (a libm of another platform may move a cell or two
+    // of the fractal boundary); the two signs differ by 66, far beyond that.
+    for (got, want) in counts.iter().zip([490usize, 424, 458]) {
+        assert!(got.abs_diff(want) <= 5, "safe cells {counts:?}");
+    }
+    assert!(counts[0].abs_diff(counts[1]) > 50, "safe cells {counts:?}");
+    // The mirror identity: -M0 with the same lever is the +M0 basin turned by (phi, rate) ->
+    // (-phi, -rate), exactly.
+    let a = full(&eq);
+    let b = full(&Equation {
+        m0: -eq.m0,
+        ..eq.clone()
+    });
+    let n = a.safe.len();
+    assert!((0..n).all(|i| a.safe[i] == b.safe[n - 1 - i]));
 }
