@@ -1,5 +1,7 @@
 //! Parametric roll end to end: the linear Mathieu threshold reproduced by `simulate` on a ship
-//! file whose lever changes in head seas through a `[gz_in_waves]` table.
+//! file whose lever changes in head seas through a `[gz_in_waves]` table, verdicts and polar
+//! rows with a lever in waves, and an oblique sea where the hull's lever and the wave moment act
+//! together.
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -288,4 +290,68 @@ fn the_imo_minimum_ship_gets_a_change_of_gz_fitted_over_its_own_range() {
         wave <= calm,
         "IMO safe cells {calm} at H = 0, {wave} at H = 10 m"
     );
+}
+
+#[test]
+fn bow_seas_with_the_hull_lever_give_the_same_basin_with_and_without_the_early_exit() {
+    // Series 60 at mu = 150 deg, 12.9 kn, T = 8.838 s, H = 8 m: the wave moment (ship-length
+    // factor 0.15) and the hull's lever in waves act together, the crest amidships a quarter
+    // encounter period before the moment's peak (docs/method.md 14.1): the model says so in its
+    // JSON (crest_amidships_phase_rad = -pi/2) and no longer warns of a simplified phase. The
+    // certified early exit gives the same grid, byte for byte, as `--no-early-exit`.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = Path::new(env!("CARGO_MANIFEST_DIR")).join("ships/series60.toml");
+    let case = [
+        "--set",
+        "waves.heading_deg=150",
+        "--set",
+        "hull.speed_kn=12.9",
+        "--set",
+        "waves.period_s=8.838",
+    ];
+    let mut args = vec!["coefficients", ship.to_str().unwrap(), "--json"];
+    args.extend(case);
+    let o = run(&args, dir.path());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let phase = json["model"]["wave_restoring"]["crest_amidships_phase_rad"]
+        .as_f64()
+        .expect("the crest phase in the model JSON");
+    assert!(
+        (phase + std::f64::consts::FRAC_PI_2).abs() < 1e-15,
+        "{phase}"
+    );
+    let basin = |out: &str, exit: bool| -> (String, u64, String) {
+        let mut args = vec![
+            "basin",
+            ship.to_str().unwrap(),
+            "--height",
+            "8",
+            "--grid",
+            "16",
+            "--duration",
+            "100",
+            "--json",
+            "--out",
+            out,
+        ];
+        args.extend(case);
+        if !exit {
+            args.push("--no-early-exit");
+        }
+        let o = run(&args, dir.path());
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        (
+            std::fs::read_to_string(dir.path().join(out)).unwrap(),
+            json["safe_cells"].as_u64().expect("safe_cells"),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let (fast, n_fast, err) = basin("exit.csv", true);
+    let (full, n_full, _) = basin("full.csv", false);
+    assert_eq!(fast, full);
+    assert_eq!(n_fast, n_full);
+    assert!(n_full > 0 && n_full < 256, "{n_full} safe cells of 256");
+    assert!(!err.contains("phase is simplified"), "{err}");
 }
