@@ -162,7 +162,7 @@ fn sample_shift(crest_phase: f64, m: usize) -> usize {
     if crest_phase == 0.0 { 0 } else { m / 4 }
 }
 
-const _: () = assert!(CREST_SAMPLES % 4 == 0 && TABLE_SAMPLES % 4 == 0);
+const _: () = assert!(CREST_SAMPLES.is_multiple_of(4) && TABLE_SAMPLES.is_multiple_of(4));
 
 /// The restoring in waves of `ship` in the regular wave of `e`, with `real` the real ship's calm
 /// curve and `reach` the larger phi_v of the two ships (the heels of the fit). `None` in beam
