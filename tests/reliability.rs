@@ -899,11 +899,19 @@ fn interrupt_keeps_earlier_results() {
             "11 basin pictures, 8 other files (report.html, timings.json; weather.png: the ship gives `[wind]`) and the manifest"
         );
 
-        // The paper's grid and duration: tens of seconds of work, far more than the wait below.
+        // The paper's grid and duration without the early exit: tens of seconds of work, far
+        // more than the wait below (with the exit the whole assessment takes under a second).
         let child = bin()
             .args(["assess", &ship.display().to_string(), "--out"])
             .arg(&out)
-            .args(["--grid", "200", "--duration", "2000", "--quiet"])
+            .args([
+                "--grid",
+                "200",
+                "--duration",
+                "2000",
+                "--no-early-exit",
+                "--quiet",
+            ])
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
