@@ -330,6 +330,9 @@ mod tests {
         }
     }
 
+    /// One of the kernel's floating-point operations on two operands.
+    type KernelOp<'a> = dyn Fn(f64, f64) -> f64 + 'a;
+
     #[test]
     fn the_rounding_terms_cover_the_kernel_on_exact_intervals() {
         // Intervals c +- e (no linear part) with e up to a few ulps of c in [1, 1.9): their ends
@@ -343,7 +346,7 @@ mod tests {
             state ^= state << 17;
             (state >> 11) as f64 / (1u64 << 53) as f64
         };
-        let mut interval = |uniform: &mut dyn FnMut() -> f64| {
+        let interval = |uniform: &mut dyn FnMut() -> f64| {
             let c = 1.0 + 0.9 * uniform();
             let e = 8.0 * U * c * uniform();
             let (lo, hi) = (c - e, c + e);
@@ -355,7 +358,7 @@ mod tests {
             let (f, xs) = interval(&mut uniform);
             let (g, ys) = interval(&mut uniform);
             let k = 0.5 + uniform();
-            let ops: [(Aff, &dyn Fn(f64, f64) -> f64); 5] = [
+            let ops: [(Aff, &KernelOp<'_>); 5] = [
                 (f.add(g), &|x, y| x + y),
                 (f.sub(g), &|x, y| x - y),
                 (f.mul(g), &|x, y| x * y),

@@ -68,10 +68,11 @@ struct Summary<'a> {
 /// The heading convention every output states.
 pub const HEADING_CONVENTION: &str = "mu = heading of the ship relative to the waves, deg: 0 following seas, 90 beam seas from starboard, 180 head seas, 270 beam seas from port; encounter frequency omega_e = |omega - (omega^2/g) U cos mu| (deep water)";
 
+/// A case of the plan: its values, how it is computed, and its ship and model where it is built.
+type PlanCase<A, B, C> = (A, B, C, Method, Option<(Ship, RollModel)>);
+
 /// The cases of the plan computed directly (an assessment with its limit search each), in order.
-fn direct_cases<A, B, C>(
-    plan: &[(A, B, C, Method, Option<(Ship, RollModel)>)],
-) -> Vec<(&Ship, &RollModel)> {
+fn direct_cases<A, B, C>(plan: &[PlanCase<A, B, C>]) -> Vec<(&Ship, &RollModel)> {
     plan.iter()
         .filter(|p| p.3 == Method::Direct)
         .filter_map(|p| p.4.as_ref().map(|(s, m)| (s, m)))
