@@ -103,28 +103,11 @@ impl BasinCache {
         items: &[T],
         f: impl Fn(&T, &mut BasinCache) -> Result<R> + Sync,
     ) -> Result<Vec<R>> {
-        use rayon::prelude::*;
         let Some((first, rest)) = items.split_first() else {
             return Ok(Vec::new());
         };
-        let first = f(first, self)?;
-        let seed: &BasinCache = self;
-        let others: Vec<Result<(R, BasinCache)>> = rest
-            .par_iter()
-            .map(|item| {
-                let mut fork = seed.fork();
-                let r = f(item, &mut fork)?;
-                Ok((r, fork))
-            })
-            .collect();
-        // The first error in item order, whichever thread met one first.
-        let others = others.into_iter().collect::<Result<Vec<_>>>()?;
-        let mut results = Vec::with_capacity(items.len());
-        results.push(first);
-        for (r, fork) in others {
-            self.join(fork);
-            results.push(r);
-        }
+        let mut results = vec![f(first, self)?];
+        results.extend(self.map_all_forked(rest, f)?);
         Ok(results)
     }
 
