@@ -137,11 +137,7 @@ impl BasinCache {
         let options = self.options;
         let done: Vec<Result<(Arc<Basin>, f64)>> = todo
             .par_iter()
-            .map(|(_, eq)| {
-                let start = Instant::now();
-                let b = super::compute_with(eq, grid, integ, &options, monitor)?;
-                Ok((Arc::new(b), start.elapsed().as_secs_f64()))
-            })
+            .map(|(_, eq)| timed(eq, grid, integ, &options, monitor))
             .collect();
         // The first error in request order, whichever thread met one first.
         let done = done.into_iter().collect::<Result<Vec<_>>>()?;
@@ -191,22 +187,13 @@ impl BasinCache {
             self.reused += 1;
             return Ok((Arc::clone(b), 0.0, true));
         }
-        if let Some((b, seconds)) = self.ahead.remove(&key) {
-            self.computed += 1;
-            self.fresh.push(key.clone());
-            self.basins.insert(key, Arc::clone(&b));
-            return Ok((b, seconds, false));
-        }
-        monitor::check(monitor)?;
-        let start = Instant::now();
-        let b = Arc::new(super::compute_with(
-            eq,
-            grid,
-            integ,
-            &self.options,
-            monitor,
-        )?);
-        let seconds = start.elapsed().as_secs_f64();
+        let (b, seconds) = match self.ahead.remove(&key) {
+            Some(done) => done,
+            None => {
+                monitor::check(monitor)?;
+                timed(eq, grid, integ, &self.options, monitor)?
+            }
+        };
         self.computed += 1;
         self.fresh.push(key.clone());
         self.basins.insert(key, Arc::clone(&b));
@@ -214,28 +201,42 @@ impl BasinCache {
     }
 }
 
+/// A basin computed, and its compute time in s.
+fn timed(
+    eq: &Equation,
+    grid: &Grid,
+    integ: &Integration,
+    options: &super::Options,
+    monitor: &dyn Monitor,
+) -> Result<(Arc<Basin>, f64)> {
+    let start = Instant::now();
+    let b = super::compute_with(eq, grid, integ, options, monitor)?;
+    Ok((Arc::new(b), start.elapsed().as_secs_f64()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::monitor::Silent;
 
+    /// The canonical case on an n x n grid and a short run at dt 0.1 s.
+    fn small_case(n: usize, duration: f64) -> (Equation, Grid, Integration) {
+        let (base, grid, _) = crate::basin::canonical_case(0.0);
+        let grid = Grid {
+            n_phi: n,
+            n_rate: n,
+            ..grid
+        };
+        (base, grid, Integration { duration, dt: 0.1 })
+    }
+
     #[test]
     fn calm_basins_are_shared_whatever_the_wave_frequency() {
-        // The canonical case on a small grid and a short run.
-        let (base, grid, _) = crate::basin::canonical_case(0.0);
+        let (base, grid, integ) = small_case(8, 20.0);
         let eq = |m0: f64, omega: f64| Equation {
             m0,
             omega,
             ..base.clone()
-        };
-        let grid = Grid {
-            n_phi: 8,
-            n_rate: 8,
-            ..grid
-        };
-        let integ = Integration {
-            duration: 20.0,
-            dt: 0.1,
         };
         let mut cache = BasinCache::new();
         let (a, _, _) = cache.get(&eq(0.0, 0.5), &grid, &integ, &Silent).unwrap();
@@ -251,17 +252,8 @@ mod tests {
 
     #[test]
     fn prefetched_basins_are_counted_and_equal_as_if_computed_on_request() {
-        let (base, grid, _) = crate::basin::canonical_case(0.0);
+        let (base, grid, integ) = small_case(12, 30.0);
         let eq = |m0: f64| Equation { m0, ..base.clone() };
-        let grid = Grid {
-            n_phi: 12,
-            n_rate: 12,
-            ..grid
-        };
-        let integ = Integration {
-            duration: 30.0,
-            dt: 0.1,
-        };
         let mut serial = BasinCache::new();
         let mut ahead = BasinCache::new();
         // Three requests, one of them twice: prefetched together, then asked for in order.
