@@ -568,6 +568,11 @@ fn arb_case() -> impl Strategy<Value = (Equation, Grid, Integration)> {
                 )
             },
         )
+        // Negative B2 with a small B3 can make the step unstable at the basin's rates, which
+        // the basin refuses (`check_time_step_on`): such draws are no kernel comparison.
+        .prop_filter("a step the basin accepts", |(eq, grid, integ)| {
+            check_time_step_on(eq, integ, grid).is_ok()
+        })
 }
 
 proptest! {
@@ -645,6 +650,50 @@ fn trapping_regions_change_no_cell_on_the_canonical_case() {
     assert!(regions >= 1, "no region certified");
     eprintln!("canonical: {regions} regions, {fast} vs {full} point-steps");
     assert!(fast * 3 < full, "{fast} vs {full}");
+}
+
+#[test]
+fn grown_regions_map_into_themselves_under_the_kernel() {
+    // The rings that grow a region (trap.rs, `grow`) are certified by enclosures; here a
+    // 41 x 41 lattice of each region's states (its border included) is mapped by the kernel's
+    // own RK4 step for the region's `periods` wave periods: every state stays within phi_v and
+    // lands back inside. The canonical case at three wave moments, its own probes: with the
+    // rings the largest region is at least twice the whole-region ladder's (measured: 0.105 ->
+    // 0.210, 0.088 -> 0.177, 0.026 -> 0.105).
+    for m0 in [1e5, 3e5, 1e6] {
+        let (eq, _, integ) = super::canonical_case(m0);
+        let grid = canonical_grid(60, 60);
+        let time = time_grid(&eq, &integ).unwrap();
+        let k = step::Prepared::new(&eq, &time, false);
+        let cells = CellCentres::new(&grid);
+        let probes: Vec<(f64, f64)> = trap::probe_cells(60, 60)
+            .into_iter()
+            .map(|id| cells.centre(id))
+            .collect();
+        let strobe = time.period_steps.unwrap();
+        let max = time.n_steps / strobe;
+        let traps = trap::discover(&k, strobe, &probes, max, u64::MAX, true);
+        let whole = trap::discover(&k, strobe, &probes, max, u64::MAX, false);
+        let largest = |t: &region::Traps| t.regions.iter().map(|r| r.delta).fold(0.0, f64::max);
+        assert!(
+            largest(&traps) >= 2.0 * largest(&whole),
+            "m0 {m0:e}: {} vs {}",
+            largest(&traps),
+            largest(&whole)
+        );
+        for r in &traps.regions {
+            for i in 0..=40 {
+                for j in 0..=40 {
+                    let (mut x, mut v) = r.point([i as f64 / 20.0 - 1.0, j as f64 / 20.0 - 1.0]);
+                    for s in 0..r.periods * strobe {
+                        (x, v) = step::rk4_step(&k, x, v, s % strobe);
+                        assert!(x.abs() <= k.phi_v, "left phi_v from {i}, {j} of {r:?}");
+                    }
+                    assert!(r.contains(x, v), "({x}, {v}) from {i}, {j} outside {r:?}");
+                }
+            }
+        }
+    }
 }
 
 #[test]
@@ -742,6 +791,9 @@ fn arb_forced() -> impl Strategy<Value = (Equation, Grid, Integration)> {
                 dt,
             },
         )
+    })
+    .prop_filter("a step the basin accepts", |(eq, grid, integ)| {
+        check_time_step_on(eq, integ, grid).is_ok()
     })
 }
 
