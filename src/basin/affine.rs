@@ -27,82 +27,256 @@ const GROW: f64 = 1.0 + 1.0 / (1u64 << 40) as f64;
 /// needed once per operation only.
 const TINY: f64 = f64::MIN_POSITIVE;
 
+/// The numbers an affine form is made of: one f64, or a [`Lanes`] of them, so that several
+/// independent sets (the pieces of a subdivided region) are enclosed together, lane by lane,
+/// with the operations of one set each. Every operation is the f64 operation per lane.
+pub trait Num:
+    Copy
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::Div<Output = Self>
+    + std::ops::Neg<Output = Self>
+{
+    /// Every lane `x`.
+    fn splat(x: f64) -> Self;
+    /// |x|.
+    fn abs(self) -> Self;
+    /// The next float up ([`f64::next_up`]).
+    fn next_up(self) -> Self;
+    /// The next float down ([`f64::next_down`]).
+    fn next_down(self) -> Self;
+    /// -self where `sign` < 0, else self.
+    fn flip_if_negative(self, sign: Self) -> Self;
+    /// `then` where self > 0, else `otherwise` (NaN: `otherwise`).
+    fn positive_or(self, then: Self, otherwise: Self) -> Self;
+    /// 1 where self <= `limit`, NaN elsewhere (NaN included): multiplied into a form, it
+    /// poisons the lanes that fail a test, and a poisoned lane fails every later test.
+    fn within(self, limit: f64) -> Self;
+}
+
+impl Num for f64 {
+    #[inline(always)]
+    fn splat(x: f64) -> f64 {
+        x
+    }
+    #[inline(always)]
+    fn abs(self) -> f64 {
+        f64::abs(self)
+    }
+    #[inline(always)]
+    fn next_up(self) -> f64 {
+        f64::next_up(self)
+    }
+    #[inline(always)]
+    fn next_down(self) -> f64 {
+        f64::next_down(self)
+    }
+    #[inline(always)]
+    fn flip_if_negative(self, sign: f64) -> f64 {
+        if sign < 0.0 { -self } else { self }
+    }
+    #[inline(always)]
+    fn positive_or(self, then: f64, otherwise: f64) -> f64 {
+        if self > 0.0 { then } else { otherwise }
+    }
+    #[inline(always)]
+    fn within(self, limit: f64) -> f64 {
+        if self <= limit { 1.0 } else { f64::NAN }
+    }
+}
+
+/// L independent f64 lanes: [`Num`] lane by lane (the loops vectorise).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lanes<const L: usize>(pub [f64; L]);
+
+macro_rules! lanes_op {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl<const L: usize> std::ops::$tr for Lanes<L> {
+            type Output = Lanes<L>;
+            #[inline(always)]
+            fn $f(self, o: Lanes<L>) -> Lanes<L> {
+                let mut r = [0.0; L];
+                for l in 0..L {
+                    r[l] = self.0[l] $op o.0[l];
+                }
+                Lanes(r)
+            }
+        }
+    };
+}
+lanes_op!(Add, add, +);
+lanes_op!(Sub, sub, -);
+lanes_op!(Mul, mul, *);
+lanes_op!(Div, div, /);
+
+impl<const L: usize> std::ops::Neg for Lanes<L> {
+    type Output = Lanes<L>;
+    #[inline(always)]
+    fn neg(self) -> Lanes<L> {
+        self.map(|x| -x)
+    }
+}
+
+impl<const L: usize> Lanes<L> {
+    /// f applied lane by lane.
+    #[inline(always)]
+    fn map(self, f: impl Fn(f64) -> f64) -> Self {
+        let mut r = [0.0; L];
+        for l in 0..L {
+            r[l] = f(self.0[l]);
+        }
+        Lanes(r)
+    }
+
+    /// f applied lane by lane to (self, a, b).
+    #[inline(always)]
+    fn zip3(self, a: Self, b: Self, f: impl Fn(f64, f64, f64) -> f64) -> Self {
+        let mut r = [0.0; L];
+        for l in 0..L {
+            r[l] = f(self.0[l], a.0[l], b.0[l]);
+        }
+        Lanes(r)
+    }
+}
+
+/// [`f64::next_up`] without branches, so that it vectorises: the bits step up by one for
+/// x >= +0, down by one for x < 0; -0 and +0 give the smallest subnormal; NaN and +inf stay.
+#[inline(always)]
+fn next_up_bits(x: f64) -> f64 {
+    const TINY_BITS: u64 = 1;
+    let b = x.to_bits();
+    let abs = b & !(1 << 63);
+    let stepped = if b >> 63 == 0 {
+        b.wrapping_add(1)
+    } else {
+        b.wrapping_sub(1)
+    };
+    let r = if abs == 0 { TINY_BITS } else { stepped };
+    // NaN (abs above the infinity's bits) and +inf keep their bits.
+    let keep = abs > 0x7ff0_0000_0000_0000 || b == 0x7ff0_0000_0000_0000;
+    f64::from_bits(if keep { b } else { r })
+}
+
+impl<const L: usize> Num for Lanes<L> {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        Lanes([x; L])
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        self.map(f64::abs)
+    }
+    #[inline(always)]
+    fn next_up(self) -> Self {
+        self.map(next_up_bits)
+    }
+    #[inline(always)]
+    fn next_down(self) -> Self {
+        self.map(|x| -next_up_bits(-x))
+    }
+    #[inline(always)]
+    fn flip_if_negative(self, sign: Self) -> Self {
+        self.zip3(sign, sign, |x, s, _| if s < 0.0 { -x } else { x })
+    }
+    #[inline(always)]
+    fn positive_or(self, then: Self, otherwise: Self) -> Self {
+        self.zip3(then, otherwise, |x, t, o| if x > 0.0 { t } else { o })
+    }
+    #[inline(always)]
+    fn within(self, limit: f64) -> Self {
+        self.map(|x| if x <= limit { 1.0 } else { f64::NAN })
+    }
+}
+
 /// An upper bound of a non-negative sum computed in round to nearest (see [`GROW`]).
-#[inline]
-fn up(x: f64) -> f64 {
-    x * GROW
+#[inline(always)]
+fn up<T: Num>(x: T) -> T {
+    x * T::splat(GROW)
 }
 
 /// An upper bound of a remainder computed in round to nearest: the floor [`TINY`] added, then
 /// widened by [`GROW`].
-#[inline]
-fn remainder(x: f64) -> f64 {
-    (x + TINY) * GROW
+#[inline(always)]
+fn remainder<T: Num>(x: T) -> T {
+    (x + T::splat(TINY)) * T::splat(GROW)
 }
 
 /// An upper bound of |fl(w) - w| for any real w that rounds to the float z (round to nearest):
 /// the spacing of the floats just above |z|. Infinite or NaN for z infinite or NaN.
-#[inline]
-pub fn ulp(z: f64) -> f64 {
+#[inline(always)]
+pub fn ulp<T: Num>(z: T) -> T {
     let a = z.abs();
     a.next_up() - a
 }
 
 /// a + b rounded up (a, b >= 0).
-#[inline]
-pub fn add_up(a: f64, b: f64) -> f64 {
+#[inline(always)]
+pub fn add_up<T: Num>(a: T, b: T) -> T {
     (a + b).next_up()
 }
 
 /// a * b rounded up (a, b >= 0).
-#[inline]
-pub fn mul_up(a: f64, b: f64) -> f64 {
+#[inline(always)]
+pub fn mul_up<T: Num>(a: T, b: T) -> T {
     (a * b).next_up()
 }
 
 /// a / b rounded up (a >= 0, b > 0).
-#[inline]
-pub fn div_up(a: f64, b: f64) -> f64 {
+#[inline(always)]
+pub fn div_up<T: Num>(a: T, b: T) -> T {
     (a / b).next_up()
 }
 
-/// An affine form c + a[0] r1 + a[1] r2 + [-e, e].
+/// An affine form c + a[0] r1 + a[1] r2 + [-e, e] (of one set, or of one set per lane).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Aff {
-    pub c: f64,
-    pub a: [f64; 2],
-    pub e: f64,
+pub struct Aff<T = f64> {
+    pub c: T,
+    pub a: [T; 2],
+    pub e: T,
 }
 
-impl Aff {
+impl<T: Num> Aff<T> {
     /// A constant (an exact float).
-    pub fn constant(c: f64) -> Aff {
+    #[inline(always)]
+    pub fn constant(c: f64) -> Aff<T> {
+        let z = T::splat(0.0);
         Aff {
-            c,
-            a: [0.0; 2],
-            e: 0.0,
+            c: T::splat(c),
+            a: [z; 2],
+            e: z,
         }
     }
 
     /// Radius of the noise part, an upper bound.
-    #[inline]
-    pub fn radius(&self) -> f64 {
+    #[inline(always)]
+    pub fn radius(&self) -> T {
         up(self.a[0].abs() + self.a[1].abs() + self.e)
     }
 
     /// An upper bound of |x| over the set.
-    #[inline]
-    pub fn mag(&self) -> f64 {
+    #[inline(always)]
+    pub fn mag(&self) -> T {
         up(self.c.abs() + self.a[0].abs() + self.a[1].abs() + self.e)
     }
 
     /// Exact negation.
-    #[inline]
-    pub fn neg(self) -> Aff {
+    #[inline(always)]
+    pub fn neg(self) -> Aff<T> {
         Aff {
             c: -self.c,
             a: [-self.a[0], -self.a[1]],
             e: self.e,
+        }
+    }
+
+    /// The form times `m` lane by lane (1 keeps a lane, NaN poisons it; see [`Num::within`]).
+    #[inline(always)]
+    pub fn poison(self, m: T) -> Aff<T> {
+        Aff {
+            c: self.c * m,
+            a: [self.a[0] * m, self.a[1] * m],
+            e: self.e * m,
         }
     }
 
@@ -112,42 +286,43 @@ impl Aff {
     /// U s covers the rounding of the form's own floats (c, a and the products in `terms`, each
     /// within u of its value), the other U (s + prop) the kernel's own rounding of its result,
     /// whose exact value the form encloses (within u |z|, z bounded by the form's magnitude).
-    #[inline]
-    fn with_rounding(c: f64, a: [f64; 2], prop: f64, terms: f64) -> Aff {
+    #[inline(always)]
+    fn with_rounding(c: T, a: [T; 2], prop: T, terms: T) -> Aff<T> {
         let s = c.abs() + a[0].abs() + a[1].abs() + terms;
         Aff {
             c,
             a,
-            e: remainder(prop + U * (prop + s + s)),
+            e: remainder(prop + T::splat(U) * (prop + s + s)),
         }
     }
 
     /// The kernel's fl(x + y).
-    #[inline]
-    pub fn add(self, o: Aff) -> Aff {
+    #[inline(always)]
+    pub fn add(self, o: Aff<T>) -> Aff<T> {
         let c = self.c + o.c;
         let a = [self.a[0] + o.a[0], self.a[1] + o.a[1]];
-        Aff::with_rounding(c, a, self.e + o.e, 0.0)
+        Aff::with_rounding(c, a, self.e + o.e, T::splat(0.0))
     }
 
     /// The kernel's fl(x - y).
-    #[inline]
-    pub fn sub(self, o: Aff) -> Aff {
+    #[inline(always)]
+    pub fn sub(self, o: Aff<T>) -> Aff<T> {
         self.add(o.neg())
     }
 
     /// The kernel's fl(k x) for a float constant k.
-    #[inline]
-    pub fn scale(self, k: f64) -> Aff {
-        let c = k * self.c;
-        let a = [k * self.a[0], k * self.a[1]];
-        Aff::with_rounding(c, a, k.abs() * self.e, 0.0)
+    #[inline(always)]
+    pub fn scale(self, k: f64) -> Aff<T> {
+        let kk = T::splat(k);
+        let c = kk * self.c;
+        let a = [kk * self.a[0], kk * self.a[1]];
+        Aff::with_rounding(c, a, T::splat(k.abs()) * self.e, T::splat(0.0))
     }
 
     /// The kernel's fl(x y): linear part cx ay + cy ax, remainder
     /// |cx| ey + |cy| ex + (Rx + ex)(Ry + ey) (R: radius of the linear part).
-    #[inline]
-    pub fn mul(self, o: Aff) -> Aff {
+    #[inline(always)]
+    pub fn mul(self, o: Aff<T>) -> Aff<T> {
         let c = self.c * o.c;
         let p = [self.c * o.a[0], self.c * o.a[1]];
         let q = [o.c * self.a[0], o.c * self.a[1]];
@@ -162,72 +337,86 @@ impl Aff {
     /// The kernel's fl(x x), tighter than `mul(x, x)`: with A = a r, |A| <= R, the square A^2
     /// lies in [0, R^2], so it is enclosed as R^2 / 2 +- R^2 / 2 (the centre moves by R^2 / 2)
     /// instead of +- R^2; the remainder is R^2 / 2 + 2 (|c| + R) e + e^2.
-    #[inline]
-    pub fn square(self) -> Aff {
+    #[inline(always)]
+    pub fn square(self) -> Aff<T> {
         let cc = self.c * self.c;
         let r = up(self.a[0].abs() + self.a[1].abs());
-        let h = 0.5 * (r * r);
+        let h = T::splat(0.5) * (r * r);
         let c = cc + h;
-        let twice = 2.0 * self.c;
+        let twice = T::splat(2.0) * self.c;
         let a = [twice * self.a[0], twice * self.a[1]];
-        let prop = h + (2.0 * (self.c.abs() + r) * self.e + self.e * self.e);
+        let prop = h + (T::splat(2.0) * (self.c.abs() + r) * self.e + self.e * self.e);
         Aff::with_rounding(c, a, prop, cc + h)
     }
 
     /// |x| (exact in the kernel, no rounding): x itself where the set has one sign; across 0,
     /// |x| in sgn(c) x + [0, 2 d], d = radius - |c|, enclosed as sgn(c) x + d + [-d, d].
-    #[inline]
-    pub fn abs(self) -> Aff {
+    #[inline(always)]
+    pub fn abs(self) -> Aff<T> {
         let m = self.radius();
-        let s = if self.c < 0.0 { self.neg() } else { self };
+        let s = Aff {
+            c: self.c.flip_if_negative(self.c),
+            a: [
+                self.a[0].flip_if_negative(self.c),
+                self.a[1].flip_if_negative(self.c),
+            ],
+            e: self.e,
+        };
         let d = (m - s.c).next_up();
-        if !(d > 0.0) {
-            return s;
-        }
         let c = s.c + d;
+        let e = add_up(add_up(s.e, d), ulp(c));
         Aff {
-            c,
+            c: d.positive_or(c, s.c),
             a: s.a,
-            e: add_up(add_up(s.e, d), ulp(c)),
+            e: d.positive_or(e, s.e),
         }
     }
 }
 
 /// A set of states: the two components share the noise symbols.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct State {
-    pub x: Aff,
-    pub v: Aff,
+pub struct State<T = f64> {
+    pub x: Aff<T>,
+    pub v: Aff<T>,
 }
 
 /// Rigorous lower bound of |det| of the 2 x 2 matrix [[a, b], [c, d]] (0 when not certain).
-#[inline]
-pub fn det_lower(m: [[f64; 2]; 2]) -> f64 {
+#[inline(always)]
+pub fn det_lower<T: Num>(m: [[T; 2]; 2]) -> T {
     let p = m[0][0] * m[1][1];
     let q = m[0][1] * m[1][0];
     let d = p - q;
     let err = add_up(add_up(ulp(p), ulp(q)), ulp(d));
     let lo = (d.abs() - err).next_down();
-    if lo > 0.0 { lo } else { 0.0 }
+    lo.positive_or(lo, T::splat(0.0))
 }
 
-impl State {
+impl<T: Num> State<T> {
     /// The linear part [[x.a], [v.a]].
-    pub fn matrix(&self) -> [[f64; 2]; 2] {
+    #[inline(always)]
+    pub fn matrix(&self) -> [[T; 2]; 2] {
         [self.x.a, self.v.a]
+    }
+
+    /// Both components times `m` (see [`Aff::poison`]).
+    #[inline(always)]
+    pub fn poison(self, m: T) -> State<T> {
+        State {
+            x: self.x.poison(m),
+            v: self.v.poison(m),
+        }
     }
 
     /// Lohner's step: absorb the interval remainders into the parallelogram, c + B r + t with
     /// |t| <= e lies in c + B diag(1 + w) r', w = |B^-1| e; the rounding of the rescaled B is
-    /// the new (tiny) remainder. None if B is not certainly invertible.
-    pub fn absorb(self) -> Option<State> {
+    /// the new (tiny) remainder. A set whose B is not certainly invertible comes out NaN
+    /// (poisoned, [`Num::within`]): it fails every later test.
+    #[inline(always)]
+    pub fn absorb_lanes(self) -> State<T> {
         let b = self.matrix();
         let det = det_lower(b);
-        if !(det > 0.0) {
-            return None;
-        }
         let (ex, ev) = (self.x.e, self.v.e);
-        // adj B = [[b11, -b01], [-b10, b00]].
+        // adj B = [[b11, -b01], [-b10, b00]]. A det of 0 makes w infinite (or NaN).
         let w = [
             div_up(
                 add_up(mul_up(b[1][1].abs(), ex), mul_up(b[0][1].abs(), ev)),
@@ -238,11 +427,11 @@ impl State {
                 det,
             ),
         ];
-        let s = [add_up(1.0, w[0]), add_up(1.0, w[1])];
-        if !(s[0].is_finite() && s[1].is_finite()) {
-            return None;
-        }
-        let row = |c: f64, a: [f64; 2]| {
+        let one = T::splat(1.0);
+        let s = [add_up(one, w[0]), add_up(one, w[1])];
+        // Finite scale factors pass; infinite or NaN ones poison the lane.
+        let ok = (s[0] + s[1]).within(f64::MAX);
+        let row = |c: T, a: [T; 2]| {
             let a = [a[0] * s[0], a[1] * s[1]];
             Aff {
                 c,
@@ -250,10 +439,35 @@ impl State {
                 e: add_up(ulp(a[0]), ulp(a[1])),
             }
         };
-        Some(State {
+        State {
             x: row(self.x.c, b[0]),
             v: row(self.v.c, b[1]),
-        })
+        }
+        .poison(ok)
+    }
+}
+
+impl State {
+    /// [`State::absorb_lanes`] of one set: None if B is not certainly invertible.
+    #[cfg(test)]
+    pub fn absorb(self) -> Option<State> {
+        let t = self.absorb_lanes();
+        t.x.e.is_finite().then_some(t)
+    }
+}
+
+impl<const L: usize> State<Lanes<L>> {
+    /// The set of lane `l`.
+    pub fn lane(&self, l: usize) -> State {
+        let one = |f: &Aff<Lanes<L>>| Aff {
+            c: f.c.0[l],
+            a: [f.a[0].0[l], f.a[1].0[l]],
+            e: f.e.0[l],
+        };
+        State {
+            x: one(&self.x),
+            v: one(&self.v),
+        }
     }
 }
 
@@ -398,7 +612,7 @@ mod tests {
             "{s:?}"
         );
         // A point: the enclosure of 3^2 is 9 within rounding (a few ulps of 9).
-        let q = Aff::constant(3.0).square();
+        let q = Aff::<f64>::constant(3.0).square();
         assert!(q.c == 9.0 && q.e < 1e-14, "{q:?}");
     }
 }

@@ -9,13 +9,13 @@
 //! with the remainder of de Figueiredo & Stolfi's AA; the parallelogram update after each step
 //! is Lohner's wrapping control).
 
-use super::affine::{Aff, State};
+use super::affine::{Aff, Num, State};
 use super::step::{Prepared, stage_coefficients};
 
 /// The roll acceleration of [`super::step`]'s `accel` on sets, operation for operation:
 /// f - (b1 + b2 |v|) v - x g(x^2), or with `cubic` f - (b1 + (b2 + b3 |v|) |v|) v - x g(x^2).
-#[inline]
-fn accel(coef: &[f64], t: [f64; 3], cubic: bool, x: Aff, v: Aff, f: f64) -> Aff {
+#[inline(always)]
+fn accel<T: Num>(coef: &[f64], t: [f64; 3], cubic: bool, x: Aff<T>, v: Aff<T>, f: f64) -> Aff<T> {
     let [b1, b2, b3] = t;
     let p = x.square();
     let n = coef.len();
@@ -38,11 +38,19 @@ fn accel(coef: &[f64], t: [f64; 3], cubic: bool, x: Aff, v: Aff, f: f64) -> Aff 
 
 /// Enclosure of one kernel RK4 step from the set `s` at step index `step`, or None if some
 /// stage position may leave |phi| <= phi_v (or anything is not finite).
+#[cfg(test)]
 pub fn step(k: &Prepared, s: State, step: usize) -> Option<State> {
+    let t = step_lanes(k, s, step);
+    t.x.e.is_finite().then_some(t)
+}
+
+/// [`step`] of several sets at once, one per lane of `T`: a lane that may leave
+/// |phi| <= phi_v (or is not finite) comes out poisoned (NaN, [`Num::within`]).
+#[inline(always)]
+pub fn step_lanes<T: Num>(k: &Prepared, s: State<T>, step: usize) -> State<T> {
     let f = k.forcing.window(step, step + 1);
     let (f0, f1, f2) = (f[0], f[1], f[2]);
     let (hf, ff) = (&k.half, &k.full);
-    let within = |x: &Aff| x.mag() <= k.phi_v;
     let (x, v) = (s.x, s.v);
     let (ht, ft, c) = ([hf.b1, hf.b2, hf.b3], [ff.b1, ff.b2, ff.b3], k.cubic);
     let [c0, c1, cf, c2] = stage_coefficients(k, step);
@@ -58,8 +66,13 @@ pub fn step(k: &Prepared, s: State, step: usize) -> Option<State> {
     let a4 = accel(c2, ht, c, x4, v4, f2);
     let xn = x.add(v.add(v4).add(v2.add(v3).scale(2.0)).scale(k.h6));
     let vn = v.add(a1.add(a4).add(a3.add(a2.scale(2.0))).scale(k.third));
-    (within(&x2) && within(&x3) && within(&x4) && within(&xn) && vn.mag().is_finite())
-        .then_some(State { x: xn, v: vn })
+    // Each stage position within phi_v and the new rate finite, else the lane is poisoned.
+    let ok = x2.mag().within(k.phi_v)
+        * x3.mag().within(k.phi_v)
+        * x4.mag().within(k.phi_v)
+        * xn.mag().within(k.phi_v)
+        * vn.mag().within(f64::MAX);
+    State { x: xn, v: vn }.poison(ok)
 }
 
 #[cfg(test)]

@@ -374,7 +374,7 @@ fn find_traps(
         .collect();
     let cells_total = (grid.n_phi * grid.n_rate) as u64;
     let budget = (cells_total * time.n_steps as u64 / 100).max(time.n_steps as u64);
-    let traps = trap::discover(k, strobe, &probes, time.n_steps / strobe, budget);
+    let traps = trap::discover(k, strobe, &probes, time.n_steps / strobe, budget, true);
     (!traps.regions.is_empty()).then_some(traps)
 }
 

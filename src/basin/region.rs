@@ -72,6 +72,20 @@ impl Region {
         b[0] <= self.limit && b[1] <= self.limit
     }
 
+    /// The state centre + B0 r (as computed; for tests that sample the region).
+    #[cfg(test)]
+    pub(super) fn point(&self, r: [f64; 2]) -> (f64, f64) {
+        // B0 = [[adj11, -adj01], [-adj10, adj00]], exactly (negations).
+        let b0 = [
+            [self.adj[1][1], -self.adj[0][1]],
+            [-self.adj[1][0], self.adj[0][0]],
+        ];
+        (
+            self.centre[0] + (b0[0][0] * r[0] + b0[0][1] * r[1]),
+            self.centre[1] + (b0[1][0] * r[0] + b0[1][1] * r[1]),
+        )
+    }
+
     /// Whether every state of the set is certainly inside the region.
     pub(super) fn contains_set(&self, s: &State) -> bool {
         let off = self.offset_bounds(s.x.c, s.v.c);

@@ -16,8 +16,9 @@
 // `!(a <= b)` on purpose throughout: a NaN anywhere must reject, never certify.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use super::affine::{Aff, State};
+use super::affine::{Aff, Lanes, Num, State, add_up, ulp};
 use super::enclose;
+use super::kernel::Isa;
 use super::region::{Region, Traps};
 use super::step::{Prepared, rk4_step};
 
@@ -163,8 +164,167 @@ fn refine(k: &Prepared, strobe: usize, p: usize, s: [f64; 2]) -> (Option<[f64; 2
     (None, steps)
 }
 
-/// Try to certify the parallelogram s* + delta V r: its image after `periods` wave periods must
-/// lie inside it with every RK4 stage within |phi| <= phi_v.
+/// A region X = s + B0 r, |r| <= 1, to certify over `periods` wave periods of `strobe` steps.
+struct Job<'a> {
+    k: &'a Prepared,
+    strobe: usize,
+    s: [f64; 2],
+    b0: [[f64; 2]; 2],
+    periods: usize,
+    region: &'a Region,
+}
+
+/// Pieces enclosed side by side: a vector of f64 of AVX-512 holds 8, of AVX2 4; the baseline
+/// build does best with 4 too (measured: 0.08, 0.12 and 0.25 us per piece and RK4 step on the
+/// 2-core AVX-512 machine, against 0.32 us for one piece alone).
+fn piece_lanes() -> usize {
+    match Isa::detect() {
+        Isa::Avx512 => 8,
+        _ => 4,
+    }
+}
+
+/// Whether each piece s + B0 (rc + hw r'), |r'| <= 1, of `pieces` (their centres rc in the
+/// region's own coordinates) maps inside the job's region after its periods, every RK4 stage
+/// within |phi| <= phi_v; `None` when some piece's centre maps outside the region (no
+/// subdivision can then certify it). At most [`piece_lanes`] pieces; a single one is enclosed
+/// alone, several side by side on the best instruction set of this CPU (the same operations
+/// on every one, so the same answers).
+fn pieces_inside(job: &Job, pieces: &[[f64; 2]], hw: f64) -> Option<Vec<bool>> {
+    if pieces.len() == 1 {
+        return pieces_in::<1>(job, pieces, hw);
+    }
+    match Isa::detect() {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `detect` returned Avx512 only after checking the CPU features.
+        Isa::Avx512 => unsafe { pieces_avx512(job, pieces, hw) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above, for AVX2.
+        Isa::Avx2 => unsafe { pieces_avx2(job, pieces, hw) },
+        _ => pieces_in::<4>(job, pieces, hw),
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+fn pieces_avx512(job: &Job, pieces: &[[f64; 2]], hw: f64) -> Option<Vec<bool>> {
+    pieces_in::<8>(job, pieces, hw)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn pieces_avx2(job: &Job, pieces: &[[f64; 2]], hw: f64) -> Option<Vec<bool>> {
+    pieces_in::<4>(job, pieces, hw)
+}
+
+/// [`pieces_inside`] on L lanes (the last piece repeated in the lanes left over).
+#[inline(always)]
+fn pieces_in<const L: usize>(job: &Job, pieces: &[[f64; 2]], hw: f64) -> Option<Vec<bool>> {
+    let Job {
+        k,
+        strobe,
+        s,
+        b0,
+        periods,
+        region,
+    } = *job;
+    let rc = |l: usize| pieces[l.min(pieces.len() - 1)];
+    // The piece's centre s + B0 rc as computed, and a bound of its rounding (two products, a
+    // sum and the shift by s, each within an ulp of its value); hw is a power of two, so
+    // B0 hw is exact (the ulps added cover an underflow).
+    let row = |i: usize| {
+        let mut c = [0.0; L];
+        let mut e = [0.0; L];
+        for (l, (c, e)) in c.iter_mut().zip(e.iter_mut()).enumerate() {
+            let r = rc(l);
+            let (p, q) = (b0[i][0] * r[0], b0[i][1] * r[1]);
+            let sum = p + q;
+            *c = s[i] + sum;
+            *e = add_up(add_up(ulp(p), ulp(q)), add_up(ulp(sum), ulp(*c)));
+        }
+        let a = [b0[i][0] * hw, b0[i][1] * hw];
+        let e = e.map(|e| add_up(e, add_up(ulp(a[0]), ulp(a[1]))));
+        Aff {
+            c: Lanes(c),
+            a: [Lanes::splat(a[0]), Lanes::splat(a[1])],
+            e: Lanes(e),
+        }
+    };
+    let mut set = State {
+        x: row(0),
+        v: row(1),
+    };
+    let start = set.x.radius().0[0].max(set.v.radius().0[0]);
+    for _ in 0..periods {
+        for step in 0..strobe {
+            set = enclose::step_lanes(k, set, step).absorb_lanes();
+        }
+        // A set that has grown tenfold will not come back inside: poison it.
+        let (rx, rv) = (set.x.radius().0, set.v.radius().0);
+        let size = Lanes(std::array::from_fn(|l| rx[l].max(rv[l])));
+        set = set.poison(size.within(10.0 * start));
+        if set.x.e.0.iter().all(|e| e.is_nan()) {
+            break;
+        }
+    }
+    let mut ok = Vec::with_capacity(pieces.len());
+    for l in 0..pieces.len() {
+        let one = set.lane(l);
+        if one.x.c.is_finite() && !region.contains(one.x.c, one.v.c) {
+            return None;
+        }
+        ok.push(region.contains_set(&one));
+    }
+    Some(ok)
+}
+
+/// Whether the pieces s + B0 (rc + hw r') of `level` (and, where one fails, its quarters, down
+/// to `depth` halvings) all map inside the job's region. The remainder of an enclosure grows
+/// with the square of the set's size, so a piece too coarse to certify can have quarters that
+/// do.
+fn cover(job: &Job, mut level: Vec<[f64; 2]>, mut hw: f64, depth: usize) -> bool {
+    let width = piece_lanes();
+    for d in 0..=depth {
+        let mut failed = Vec::new();
+        for chunk in level.chunks(width) {
+            let Some(ok) = pieces_inside(job, chunk, hw) else {
+                return false;
+            };
+            for (rc, ok) in chunk.iter().zip(ok) {
+                if !ok {
+                    if d == depth {
+                        return false;
+                    }
+                    failed.push(*rc);
+                }
+            }
+        }
+        if failed.is_empty() {
+            return true;
+        }
+        hw *= 0.5;
+        level = failed
+            .iter()
+            .flat_map(|c| {
+                [[-1.0, -1.0], [1.0, -1.0], [-1.0, 1.0], [1.0, 1.0]]
+                    .map(|q| [c[0] + q[0] * hw, c[1] + q[1] * hw])
+            })
+            .collect();
+    }
+    false
+}
+
+/// The parallelogram s + delta V r, |r| <= 1: its matrix B0 = delta V and its region.
+fn parallelogram(s: [f64; 2], v: [[f64; 2]; 2], delta: f64) -> Option<([[f64; 2]; 2], Region)> {
+    let b0 = [
+        [delta * v[0][0], delta * v[0][1]],
+        [delta * v[1][0], delta * v[1][1]],
+    ];
+    Some((b0, Region::new(s, b0)?))
+}
+
+/// Try to certify the parallelogram X = s* + delta V r whole: its image after `periods` wave
+/// periods must lie inside it with every RK4 stage within |phi| <= phi_v.
 fn certify(
     k: &Prepared,
     strobe: usize,
@@ -173,38 +333,70 @@ fn certify(
     delta: f64,
     periods: usize,
 ) -> Option<Region> {
-    let b0 = [
-        [delta * v[0][0], delta * v[0][1]],
-        [delta * v[1][0], delta * v[1][1]],
-    ];
-    let region = Region::new(s, b0)?;
-    let mut set = State {
-        x: Aff {
-            c: s[0],
-            a: b0[0],
-            e: 0.0,
-        },
-        v: Aff {
-            c: s[1],
-            a: b0[1],
-            e: 0.0,
-        },
+    let (b0, region) = parallelogram(s, v, delta)?;
+    let job = Job {
+        k,
+        strobe,
+        s,
+        b0,
+        periods,
+        region: &region,
     };
-    let start = set.x.radius().max(set.v.radius());
-    for _ in 0..periods {
-        for step in 0..strobe {
-            set = enclose::step(k, set, step)?.absorb()?;
-        }
-        // A set that has grown tenfold will not come back inside: stop early.
-        if !(set.x.radius().max(set.v.radius()) < 10.0 * start) {
-            return None;
-        }
-    }
-    region.contains_set(&set).then_some(region)
+    cover(&job, vec![[0.0, 0.0]], 1.0, 0).then_some(region)
+}
+
+/// The twelve quarters of [-1, 1]^2 outside [-1/2, 1/2]^2: their centres (half-width 1/4).
+const RING: [[f64; 2]; 12] = [
+    [-0.75, -0.75],
+    [-0.25, -0.75],
+    [0.25, -0.75],
+    [0.75, -0.75],
+    [-0.75, -0.25],
+    [0.75, -0.25],
+    [-0.75, 0.25],
+    [0.75, 0.25],
+    [-0.75, 0.75],
+    [-0.25, 0.75],
+    [0.25, 0.75],
+    [0.75, 0.75],
+];
+/// Halvings of a ring quarter that fails whole.
+const RING_DEPTH: usize = 1;
+/// Largest region grown by rings (rad scale).
+const GROWN_MAX: f64 = 2.0;
+
+/// Grow the certified region X = s + delta V r (mapping into itself after `periods` periods) to
+/// twice its size: the doubled region X' maps into itself when the ring X' \ X does, because X
+/// already maps into X. The ring is enclosed as the twelve quarters of X' outside X (X is the
+/// inner four, exactly: 2 delta V = 2 (delta V) in floating point).
+fn grow(
+    k: &Prepared,
+    strobe: usize,
+    s: [f64; 2],
+    v: [[f64; 2]; 2],
+    delta: f64,
+    periods: usize,
+) -> Option<Region> {
+    let (b0, region) = parallelogram(s, v, 2.0 * delta)?;
+    let job = Job {
+        k,
+        strobe,
+        s,
+        b0,
+        periods,
+        region: &region,
+    };
+    cover(&job, RING.to_vec(), 0.25, RING_DEPTH).then_some(region)
 }
 
 /// Certify the largest region the size ladder allows around the p-periodic strobe point s.
-fn certify_attractor(k: &Prepared, strobe: usize, p: usize, s: [f64; 2]) -> Option<Region> {
+fn certify_attractor(
+    k: &Prepared,
+    strobe: usize,
+    p: usize,
+    s: [f64; 2],
+    rings: bool,
+) -> Option<Region> {
     let (v, rho) = basis(k, strobe, p, s)?;
     if !(rho < MAX_RHO) {
         return None;
@@ -224,23 +416,33 @@ fn certify_attractor(k: &Prepared, strobe: usize, p: usize, s: [f64; 2]) -> Opti
     let mut delta = DELTA_MAX;
     while delta >= DELTA_MIN {
         if let Some(found) = attempt(delta) {
-            // Twice this size failed (or this is the largest): refine between delta and
-            // 2 delta to a quarter octave, two more attempts (the rung's size is all that
-            // changes; every region is certified on its own).
-            if delta == DELTA_MAX {
-                return Some(found);
-            }
-            let fine = 2f64.powf(0.25);
             let mut best = found;
-            let last = match attempt(delta * fine * fine) {
-                Some(r) => {
+            if delta < DELTA_MAX {
+                // Twice this size failed: refine between delta and 2 delta to a quarter
+                // octave, two more attempts (every region is certified on its own).
+                let fine = 2f64.powf(0.25);
+                let last = match attempt(delta * fine * fine) {
+                    Some(r) => {
+                        best = r;
+                        delta * fine * fine * fine
+                    }
+                    None => delta * fine,
+                };
+                if let Some(r) = attempt(last) {
                     best = r;
-                    delta * fine * fine * fine
                 }
-                None => delta * fine,
-            };
-            if let Some(r) = attempt(last) {
-                best = r;
+            }
+            // Then grow it ring by ring while the rings certify.
+            while rings && 2.0 * best.delta <= GROWN_MAX {
+                match grow(k, strobe, s, v, best.delta, periods) {
+                    Some(mut r) => {
+                        r.period = p;
+                        r.periods = periods;
+                        r.delta = 2.0 * best.delta;
+                        best = r;
+                    }
+                    None => break,
+                }
             }
             return Some(best);
         }
@@ -258,6 +460,7 @@ pub(crate) fn discover(
     probes: &[(f64, f64)],
     max_periods: usize,
     budget: u64,
+    rings: bool,
 ) -> Traps {
     let mut traps = Traps {
         strobe,
@@ -330,7 +533,7 @@ pub(crate) fn discover(
                     .iter()
                     .any(|f| (s[0] - f[0]).abs().max((s[1] - f[1]).abs()) < 1e-6);
                 if !known && !traps.contains(s[0], s[1]) {
-                    match certify_attractor(k, strobe, p, s) {
+                    match certify_attractor(k, strobe, p, s, rings) {
                         Some(r) => traps.regions.push(r),
                         None => failed.push(s),
                     }
