@@ -128,6 +128,11 @@ impl ForcingTable {
         }
     }
 
+    /// Values held (half steps of one period and the wrap-around, or of the whole run).
+    pub fn values_held(&self) -> usize {
+        self.values.len()
+    }
+
     /// Steps per period, if periodic.
     pub fn period_steps(&self) -> Option<usize> {
         self.period_steps

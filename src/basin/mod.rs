@@ -5,6 +5,7 @@
 //! calm water (docs/method.md section 6). The kernels themselves live in [`kernel`].
 
 mod affine;
+mod batch;
 pub mod cache;
 mod enclose;
 pub mod forcing;
@@ -22,6 +23,7 @@ use crate::monitor::{Monitor, Silent};
 pub use crate::roll::equation::{Equation, MomentComponent};
 use crate::stability::gz::OddPolynomial;
 
+pub use batch::one_cell_steps;
 pub use cache::BasinCache;
 pub use forcing::TimeGrid;
 pub use kernel::Isa;
@@ -295,16 +297,7 @@ pub fn compute_driven_with_start(
         prepared.traps = find_traps(&prepared, &cells, grid, &time);
     }
 
-    let isa = match opts.kernel {
-        Kernel::Auto => Some(Isa::detect()),
-        Kernel::Scalar => None,
-        Kernel::Lanes(isa) if isa.available() => Some(isa),
-        Kernel::Lanes(isa) => {
-            return Err(input_err!(
-                "kernel `{isa:?}` is not available on this CPU; use `Auto`"
-            ));
-        }
-    };
+    let isa = kernel_isa(opts.kernel)?;
     // Chunks: about 16 per thread for load balance (rows differ wildly in cost), at least a few
     // tiles each so the compaction keeps tiles full. The size never changes a result.
     let lanes = isa.map_or(8, kernel::lane_width);
@@ -357,6 +350,19 @@ pub fn compute_driven_with_start(
         traps: prepared.traps,
     };
     Ok((basin, start_time))
+}
+
+/// The instruction set of the lane kernel `kernel` asks for (None: the scalar kernel), or an
+/// error when this CPU lacks it.
+fn kernel_isa(kernel: Kernel) -> Result<Option<Isa>> {
+    match kernel {
+        Kernel::Auto => Ok(Some(Isa::detect())),
+        Kernel::Scalar => Ok(None),
+        Kernel::Lanes(isa) if isa.available() => Ok(Some(isa)),
+        Kernel::Lanes(isa) => Err(input_err!(
+            "kernel `{isa:?}` is not available on this CPU; use `Auto`"
+        )),
+    }
 }
 
 /// The certified trapping regions of a forced basin (None if the forcing is not periodic or

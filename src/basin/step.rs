@@ -290,6 +290,54 @@ impl Prepared {
         prepared
     }
 
+    /// Whether `self` and `other` are the same equation on the same time grid but for the
+    /// values of their wave forcing: every constant the kernels read (compared bit for bit, so
+    /// that -0 and 0 or two NaNs are never taken for one another), no trapping regions, and
+    /// forcing tables of the same shape. Under that condition a lane that reads `other`'s
+    /// forcing with `self`'s constants runs `other`'s arithmetic exactly
+    /// ([`super::kernel::lanes_batch`]).
+    pub(crate) fn same_but_forcing(&self, other: &Prepared) -> bool {
+        let same = |a: &[f64], b: &[f64]| bits(a).eq(bits(b));
+        let terms = |a: &Terms, b: &Terms| {
+            same(&a.coef, &b.coef) && same(&[a.b1, a.b2, a.b3], &[b.b1, b.b2, b.b3])
+        };
+        let restoring = match (&self.restoring, &other.restoring) {
+            (None, None) => true,
+            (Some(a), Some(b)) => {
+                a.nc == b.nc
+                    && a.period_steps == b.period_steps
+                    && same(&a.half, &b.half)
+                    && same(&a.full, &b.full)
+            }
+            _ => false,
+        };
+        let scalars = |k: &Prepared| {
+            [
+                k.phi_v,
+                k.phi_low,
+                k.tilt,
+                k.calm_upper,
+                k.h,
+                k.h2,
+                k.h6,
+                k.third,
+            ]
+        };
+        same(&self.coef, &other.coef)
+            && same(&self.pot, &other.pot)
+            && terms(&self.half, &other.half)
+            && terms(&self.full, &other.full)
+            && self.cubic == other.cubic
+            && same(&scalars(self), &scalars(other))
+            && self.n_steps == other.n_steps
+            && self.calm_limit.map(f64::to_bits) == other.calm_limit.map(f64::to_bits)
+            && self.traps.is_none()
+            && other.traps.is_none()
+            && restoring
+            && self.forcing.period_steps() == other.forcing.period_steps()
+            && self.forcing.values_held() == other.forcing.values_held()
+    }
+
     /// Potential energy per unit inertia, W P(phi) / I, P(phi) = sum c_k phi^(k+1) / (k+1).
     #[inline(always)]
     pub fn potential(&self, x: f64) -> f64 {
@@ -338,6 +386,11 @@ impl Prepared {
         }
         end
     }
+}
+
+/// The bit patterns of `values`.
+fn bits(values: &[f64]) -> impl Iterator<Item = u64> + '_ {
+    values.iter().map(|v| v.to_bits())
 }
 
 /// The first x in (lo, hi] where f(x) - level changes sign in the given direction, by a scan
