@@ -102,17 +102,59 @@ pub fn first_crossing(
     step: f64,
     ceiling: f64,
     tolerance: f64,
+    eval: impl FnMut(f64) -> Result<f64>,
+) -> Result<Bracket> {
+    first_crossing_ahead(points, crossed, step, ceiling, tolerance, 0, |_| {}, eval)
+}
+
+/// [`first_crossing`], announcing ahead of every evaluation the heights it may evaluate next:
+/// `announce` gets the height about to be evaluated first, then up to `ahead - 1` more in the
+/// order the search would ask for them (the next scan heights; in the bisection the midpoints
+/// of the bracket's halves, quarters, ... breadth first, down to the tolerance), none of them
+/// already in `points`. A caller whose evaluations are cheaper together (the diagram's capsize
+/// from rest: one trajectory per height, many trajectories per run of the lane kernel) computes
+/// them in one batch and answers `eval` from it. The search itself is unchanged, height for
+/// height: only `eval` decides, and a height announced but never evaluated is never in
+/// `points`. `ahead` 0 announces nothing.
+pub fn first_crossing_ahead(
+    points: &mut Vec<(f64, f64)>,
+    crossed: impl Fn(f64) -> bool,
+    step: f64,
+    ceiling: f64,
+    tolerance: f64,
+    ahead: usize,
+    mut announce: impl FnMut(&[f64]),
     mut eval: impl FnMut(f64) -> Result<f64>,
 ) -> Result<Bracket> {
-    let mut add = |points: &mut Vec<(f64, f64)>, h: f64| -> Result<f64> {
-        if let Some(p) = points.iter().find(|p| p.0 == h) {
-            return Ok(p.1);
+    // The scan height after `h`: a whole step up, the ceiling itself as the last point.
+    let next_scan = |h: f64| {
+        let h = (h + step).min(ceiling);
+        if (ceiling - h) < 1e-9 * ceiling {
+            ceiling
+        } else {
+            h
         }
-        let v = eval(h)?;
-        let at = points.partition_point(|p| p.0 < h);
-        points.insert(at, (h, v));
-        Ok(v)
     };
+    let scan_from = |h: f64| {
+        std::iter::successors(Some(h), |&h| (h < ceiling).then(|| next_scan(h)))
+            .take(ahead)
+            .collect::<Vec<f64>>()
+    };
+    let mut add =
+        |points: &mut Vec<(f64, f64)>, h: f64, next: &dyn Fn() -> Vec<f64>| -> Result<f64> {
+            if let Some(p) = points.iter().find(|p| p.0 == h) {
+                return Ok(p.1);
+            }
+            if ahead > 0 {
+                let mut heights = next();
+                heights.retain(|&g| !points.iter().any(|p| p.0 == g));
+                announce(&heights);
+            }
+            let v = eval(h)?;
+            let at = points.partition_point(|p| p.0 < h);
+            points.insert(at, (h, v));
+            Ok(v)
+        };
     points.sort_by(|a, b| a.0.total_cmp(&b.0));
     let below_ceiling = |points: &[(f64, f64)]| points.partition_point(|p| p.0 <= ceiling);
     let first = |points: &[(f64, f64)]| {
@@ -126,18 +168,14 @@ pub fn first_crossing(
         let mut h = if n == 0 { 0.0 } else { points[n - 1].0 };
         if n == 0 {
             // Nothing computed at or below the ceiling yet: start at the bottom.
-            let v = add(points, 0.0)?;
+            let v = add(points, 0.0, &|| scan_from(0.0))?;
             if v.is_finite() && crossed(v) {
                 h = ceiling;
             }
         }
         while h < ceiling {
-            // Whole steps from the last height, the ceiling itself as the last point.
-            h = (h + step).min(ceiling);
-            if (ceiling - h) < 1e-9 * ceiling {
-                h = ceiling;
-            }
-            let v = add(points, h)?;
+            h = next_scan(h);
+            let v = add(points, h, &|| scan_from(h))?;
             // An undefined value ends the scan: nothing above it can be claimed.
             if !v.is_finite() || crossed(v) {
                 break;
@@ -178,7 +216,7 @@ pub fn first_crossing(
         if mid <= lower || mid >= upper {
             break;
         }
-        let v = add(points, mid)?;
+        let v = add(points, mid, &|| midpoints(lower, upper, tolerance, ahead))?;
         if !v.is_finite() {
             break;
         }
@@ -193,6 +231,25 @@ pub fn first_crossing(
         upper: Some(upper),
         undefined: None,
     })
+}
+
+/// The midpoints the bisection of `[lower, upper]` to `tolerance` may evaluate, breadth first
+/// (the middle, then the middles of both halves, ...), at most `count`: each by the bisection's
+/// own formula 0.5 (lo + up) and test, so every height it evaluates is one of these, bit for bit.
+fn midpoints(lower: f64, upper: f64, tolerance: f64, count: usize) -> Vec<f64> {
+    let mut brackets = std::collections::VecDeque::from([(lower, upper)]);
+    let mut out = Vec::new();
+    while out.len() < count
+        && let Some((lo, up)) = brackets.pop_front()
+    {
+        let mid = 0.5 * (lo + up);
+        if up - lo > tolerance && mid > lo && mid < up {
+            out.push(mid);
+            brackets.push_back((lo, mid));
+            brackets.push_back((mid, up));
+        }
+    }
+    out
 }
 
 /// Coarsening factor of the grid that estimates a limit's resolution: half the cells along
@@ -493,5 +550,79 @@ mod tests {
         assert_eq!(scan_step(&[0.0, 0.25, 0.5], 4.0), 0.25);
         assert_eq!(scan_step(&[0.0, 0.25, 0.5], 16.0), 0.5);
         assert_eq!(scan_step(&[0.0], 16.0), 0.5);
+    }
+
+    #[test]
+    fn announcing_ahead_changes_no_evaluation_and_announces_every_one() {
+        // The searches of the tests above (a crossing in the scan, none up to the ceiling, a
+        // non-monotone measure, a crossing among given points), run with announcements of 1, 3,
+        // 8 and 32 heights and answered from a memo of every announced height: expected the
+        // same bracket and the same points, bit for bit, as without, and every evaluated height
+        // announced just before it is evaluated, first in its announcement.
+        // (given points, scan step, ceiling, tolerance, measure).
+        type Case = (Vec<(f64, f64)>, f64, f64, f64, fn(f64) -> f64);
+        let cases: Vec<Case> = vec![
+            (vec![(0.0, 150.0), (1.0, 140.0)], 1.0, 10.0, 0.1, |h| {
+                if h < 4.2 { 120.0 } else { 80.0 }
+            }),
+            (vec![(0.0, 150.0), (1.0, 140.0)], 1.0, 3.5, 0.1, |_| 120.0),
+            (vec![(0.0, 120.0)], 0.5, 5.0, 0.01, |h| {
+                if (1.3..1.6).contains(&h) || h > 3.0 {
+                    50.0
+                } else {
+                    120.0
+                }
+            }),
+            (vec![(0.0, 150.0), (3.0, 90.0)], 1.0, 10.0, 0.001, |h| {
+                150.0 - 20.0 * h
+            }),
+            (
+                vec![],
+                0.3,
+                7.7,
+                1e-6,
+                |h| if h > 5.55 { 50.0 } else { 120.0 },
+            ),
+        ];
+        for (start, step, ceiling, tol, f) in cases {
+            let mut plain = start.clone();
+            let expected =
+                first_crossing(&mut plain, |v| v < 100.0, step, ceiling, tol, |h| Ok(f(h)))
+                    .unwrap();
+            for ahead in [1, 3, 8, 32] {
+                let memo = std::cell::RefCell::new(std::collections::HashMap::new());
+                let head = std::cell::Cell::new(None);
+                let mut pts = start.clone();
+                let got = first_crossing_ahead(
+                    &mut pts,
+                    |v| v < 100.0,
+                    step,
+                    ceiling,
+                    tol,
+                    ahead,
+                    |hs: &[f64]| {
+                        assert!(!hs.is_empty() && hs.len() <= ahead, "{hs:?}");
+                        head.set(Some(hs[0].to_bits()));
+                        for &h in hs {
+                            memo.borrow_mut().insert(h.to_bits(), f(h));
+                        }
+                    },
+                    |h| {
+                        assert_eq!(
+                            head.take(),
+                            Some(h.to_bits()),
+                            "announced first, just before"
+                        );
+                        let v = memo.borrow_mut().remove(&h.to_bits());
+                        Ok(v.expect("announced before it is evaluated"))
+                    },
+                )
+                .unwrap();
+                assert_eq!(got, expected, "ahead {ahead}");
+                let bits =
+                    |p: &[(f64, f64)]| -> Vec<u64> { p.iter().map(|q| q.0.to_bits()).collect() };
+                assert_eq!(bits(&pts), bits(&plain), "ahead {ahead}");
+            }
+        }
     }
 }
