@@ -14,7 +14,7 @@
 //! it lies below resonance, where the large-amplitude backbone of the roll response sits.
 
 use std::cell::RefCell;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
@@ -339,21 +339,82 @@ pub fn worst(rows: &[DiagramRow]) -> Option<&DiagramRow> {
         })
 }
 
+/// The 1 x 1 grid centred on the origin of the capsize from rest.
+const REST_GRID: Grid = Grid {
+    n_phi: 1,
+    n_rate: 1,
+    phi_range: [-1e-3, 1e-3],
+    rate_range: [-1e-3, 1e-3],
+};
+
 /// Whether the upright ship at rest capsizes in waves of height `h`: one trajectory from (0, 0),
 /// integrated and tested exactly like a basin cell (a 1 x 1 grid centred on the origin).
 fn rest_capsizes(model: &RollModel, ship: &Ship, h: f64) -> Result<bool> {
-    let grid = Grid {
-        n_phi: 1,
-        n_rate: 1,
-        phi_range: [-1e-3, 1e-3],
-        rate_range: [-1e-3, 1e-3],
-    };
     let b = basin::compute(
         &model.equation(Which::Real, h)?,
-        &grid,
+        &REST_GRID,
         &integration_of(ship),
     )?;
     Ok(b.safe_cells == 0)
+}
+
+/// The capsize-from-rest search of one period: the scan of [`REST_SCAN_STEPS`] heights to the
+/// breaking height and the bisection of the first capsize, with every height evaluated (1
+/// capsized, 0 safe). The search announces the heights it may ask for next (a lane tile of
+/// them, [`limit::first_crossing_ahead`]); those are integrated together, one per lane
+/// ([`basin::one_cell_steps`], the same bits as [`rest_capsizes`] height by height), and each
+/// evaluation reads its answer from them. A height whose equation or integration fails is left
+/// out of the batch, so its evaluation runs [`rest_capsizes`] and fails as it always did; the
+/// heights computed ahead and never asked for are dropped with the memo.
+fn rest_search(
+    model: &RollModel,
+    ship: &Ship,
+    breaking: f64,
+    tolerance: f64,
+    monitor: &dyn Monitor,
+) -> Result<(limit::Bracket, Vec<(f64, f64)>)> {
+    let integ = integration_of(ship);
+    let memo = RefCell::new(HashMap::<u64, bool>::new());
+    let announce = |heights: &[f64]| {
+        let mut memo = memo.borrow_mut();
+        if heights
+            .first()
+            .is_none_or(|h| memo.contains_key(&h.to_bits()))
+        {
+            return;
+        }
+        let (hs, eqs): (Vec<f64>, Vec<_>) = heights
+            .iter()
+            .filter(|h| !memo.contains_key(&h.to_bits()))
+            .filter_map(|&h| Some((h, model.equation(Which::Real, h).ok()?)))
+            .unzip();
+        let steps = basin::one_cell_steps(&eqs, &REST_GRID, &integ, &basin::Options::default());
+        for (h, step) in hs.iter().zip(steps) {
+            if let Ok(step) = step {
+                memo.insert(h.to_bits(), step != 0);
+            }
+        }
+    };
+    let mut rest = vec![(0.0, 0.0)];
+    let from_rest = limit::first_crossing_ahead(
+        &mut rest,
+        |v| v > 0.5,
+        breaking / REST_SCAN_STEPS,
+        breaking,
+        tolerance,
+        basin::kernel::lane_width(basin::Isa::detect()),
+        announce,
+        |h| {
+            monitor::check(monitor)?;
+            let known = memo.borrow().get(&h.to_bits()).copied();
+            let capsized = match known {
+                Some(c) => c,
+                None => rest_capsizes(model, ship, h)?,
+            };
+            Ok(if capsized { 1.0 } else { 0.0 })
+        },
+    )?;
+    Ok((from_rest, rest))
 }
 
 /// One row of the diagram: `ship` and `model` are built for the wave period of the row.
@@ -437,22 +498,7 @@ pub fn row(
         }
     }
     means.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut rest = vec![(0.0, 0.0)];
-    let from_rest = limit::first_crossing(
-        &mut rest,
-        |v| v > 0.5,
-        breaking / REST_SCAN_STEPS,
-        breaking,
-        tolerance,
-        |h| {
-            monitor::check(monitor)?;
-            Ok(if rest_capsizes(model, ship, h)? {
-                1.0
-            } else {
-                0.0
-            })
-        },
-    )?;
+    let (from_rest, _) = rest_search(model, ship, breaking, tolerance, monitor)?;
     // The limit's resolution, as in `assess`: the mean at the limit on a grid twice as
     // coarse, and where the fine curve leaves 100 % +- that error.
     let limiting = limit.interpolated(&means, 100.0);
@@ -696,5 +742,49 @@ time_step_s = 0.05
                 r.period_s
             );
         }
+    }
+
+    #[test]
+    fn the_batched_rest_search_is_the_height_by_height_search() {
+        // The search from rest with its heights integrated a lane tile at a time must be the
+        // old search, one `rest_capsizes` per height: the same bracket (so the same
+        // `rest_capsize_height_m`) and the same heights evaluated with the same answers, bit for
+        // bit, with none of the heights computed ahead among them. Periods at 0.6 .. 1.4 of the
+        // natural frequency: some capsize from rest below breaking, some never do.
+        let (_, base) = cubic_ship(None);
+        let omega_n = base.real.omega_n;
+        let mut crossed = 0;
+        let mut safe = 0;
+        for ratio in [0.6, 0.8, 1.0, 1.4] {
+            let (ship, model) = cubic_ship(Some(2.0 * std::f64::consts::PI / (ratio * omega_n)));
+            let breaking = limit::breaking_height(model.excitation.wave_frequency);
+            let (bracket, points) = rest_search(&model, &ship, breaking, 0.05, &Silent).unwrap();
+            let mut old = vec![(0.0, 0.0)];
+            let old_bracket = limit::first_crossing(
+                &mut old,
+                |v| v > 0.5,
+                breaking / REST_SCAN_STEPS,
+                breaking,
+                0.05,
+                |h| {
+                    Ok(if rest_capsizes(&model, &ship, h)? {
+                        1.0
+                    } else {
+                        0.0
+                    })
+                },
+            )
+            .unwrap();
+            assert_eq!(bracket, old_bracket, "ratio {ratio}");
+            let bits = |p: &[(f64, f64)]| -> Vec<(u64, u64)> {
+                p.iter().map(|q| (q.0.to_bits(), q.1.to_bits())).collect()
+            };
+            assert_eq!(bits(&points), bits(&old), "ratio {ratio}");
+            match bracket.upper {
+                Some(_) => crossed += 1,
+                None => safe += 1,
+            }
+        }
+        assert!(crossed > 0 && safe > 0, "{crossed} crossed, {safe} safe");
     }
 }
