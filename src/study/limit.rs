@@ -555,10 +555,11 @@ mod tests {
     #[test]
     fn announcing_ahead_changes_no_evaluation_and_announces_every_one() {
         // The searches of the tests above (a crossing in the scan, none up to the ceiling, a
-        // non-monotone measure, a crossing among given points), run with announcements of 1, 3,
-        // 8 and 32 heights and answered from a memo of every announced height: expected the
-        // same bracket and the same points, bit for bit, as without, and every evaluated height
-        // announced just before it is evaluated, first in its announcement.
+        // non-monotone measure, a crossing among given points, a scan from no points at all), run
+        // with announcements of 1, 3, 8 and 32 heights and answered from a memo of every
+        // announced height: expected the same bracket and the same points, bit for bit, as
+        // without, and every evaluated height announced just before it is evaluated, first in
+        // its announcement.
         // (given points, scan step, ceiling, tolerance, measure).
         type Case = (Vec<(f64, f64)>, f64, f64, f64, fn(f64) -> f64);
         let cases: Vec<Case> = vec![
