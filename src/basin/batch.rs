@@ -32,7 +32,47 @@ pub fn one_cell_steps(
     opts: &Options,
 ) -> Vec<Result<u64>> {
     let cells = CellCentres::new(grid);
-    let prepared: Vec<Result<(Option<Isa>, Prepared)>> = eqs
+    steps_together(eqs, grid, integ, opts)
+        .into_iter()
+        .map(|(p, step)| {
+            let (isa, k) = p?;
+            Ok(step.unwrap_or_else(|| alone(isa, &k, &cells)))
+        })
+        .collect()
+}
+
+/// [`one_cell_steps`] for the equations that share the lanes only: `None` for a valid
+/// equation that would have to be integrated on its own. For a caller that computes ahead
+/// (the diagram's capsize from rest), where a trajectory on its own is worth computing only
+/// when it is asked for.
+pub fn one_cell_steps_together(
+    eqs: &[Equation],
+    grid: &Grid,
+    integ: &Integration,
+    opts: &Options,
+) -> Vec<Option<Result<u64>>> {
+    steps_together(eqs, grid, integ, opts)
+        .into_iter()
+        .map(|(p, step)| match p {
+            Err(e) => Some(Err(e)),
+            Ok(_) => step.map(Ok),
+        })
+        .collect()
+}
+
+/// A validated equation: the kernel `compute_with` would run (None: scalar) and its constants.
+type Checked = Result<(Option<Isa>, Prepared)>;
+
+/// Every equation checked as `compute_with` checks it, with its capsize step where it shared
+/// the lanes of the first valid one.
+fn steps_together(
+    eqs: &[Equation],
+    grid: &Grid,
+    integ: &Integration,
+    opts: &Options,
+) -> Vec<(Checked, Option<u64>)> {
+    let cells = CellCentres::new(grid);
+    let prepared: Vec<Checked> = eqs
         .iter()
         .map(|eq| {
             validate_grid(grid)?;
@@ -74,14 +114,7 @@ pub fn one_cell_steps(
             }
         }
     }
-    prepared
-        .into_iter()
-        .zip(together)
-        .map(|(p, step)| {
-            let (isa, k) = p?;
-            Ok(step.unwrap_or_else(|| alone(isa, &k, &cells)))
-        })
-        .collect()
+    prepared.into_iter().zip(together).collect()
 }
 
 /// The capsize step of the one cell of `cells` under `k` alone, on the kernel `compute_with`
@@ -162,6 +195,21 @@ mod tests {
             let steps: std::collections::BTreeSet<u64> =
                 got.iter().filter_map(|r| r.clone().ok()).collect();
             assert!(steps.contains(&0) && steps.len() > 3, "{steps:?}");
+        }
+        // Together only, from m0 = 0.1e6 on (the first valid equation leads): the same steps
+        // for those that share its lanes, the same errors, and nothing for the other damping.
+        let opts = Options::default();
+        let together = one_cell_steps_together(&eqs[1..], &ORIGIN, &integ, &opts);
+        let all = one_cell_steps(&eqs[1..], &ORIGIN, &integ, &opts);
+        for (i, (t, a)) in together.iter().zip(&all).enumerate() {
+            match (i + 1, t) {
+                (40, None) => {}
+                (_, Some(Ok(s))) => assert_eq!(s, a.as_ref().unwrap(), "{i}"),
+                (50, Some(Err(e))) => {
+                    assert_eq!(e.to_string(), a.as_ref().unwrap_err().to_string())
+                }
+                _ => panic!("equation {}: {t:?}", i + 1),
+            }
         }
         // The amplitudes share the lanes (only their forcing differs); calm water, the other
         // damping and a different time step do not.

@@ -23,7 +23,7 @@ use crate::monitor::{Monitor, Silent};
 pub use crate::roll::equation::{Equation, MomentComponent};
 use crate::stability::gz::OddPolynomial;
 
-pub use batch::one_cell_steps;
+pub use batch::{one_cell_steps, one_cell_steps_together};
 pub use cache::BasinCache;
 pub use forcing::TimeGrid;
 pub use kernel::Isa;

@@ -362,10 +362,11 @@ fn rest_capsizes(model: &RollModel, ship: &Ship, h: f64) -> Result<bool> {
 /// breaking height and the bisection of the first capsize, with every height evaluated (1
 /// capsized, 0 safe). The search announces the heights it may ask for next (a lane tile of
 /// them, [`limit::first_crossing_ahead`]); those are integrated together, one per lane
-/// ([`basin::one_cell_steps`], the same bits as [`rest_capsizes`] height by height), and each
-/// evaluation reads its answer from them. A height whose equation or integration fails is left
-/// out of the batch, so its evaluation runs [`rest_capsizes`] and fails as it always did; the
-/// heights computed ahead and never asked for are dropped with the memo.
+/// ([`basin::one_cell_steps_together`], the same bits as [`rest_capsizes`] height by height),
+/// and each evaluation reads its answer from them. A height whose equation or integration fails
+/// is left out of the batch, so its evaluation runs [`rest_capsizes`] and fails as it always
+/// did; so does every height of a model whose heights cannot share the lanes (a lever in
+/// waves). The heights computed ahead and never asked for are dropped with the memo.
 fn rest_search(
     model: &RollModel,
     ship: &Ship,
@@ -375,11 +376,15 @@ fn rest_search(
 ) -> Result<(limit::Bracket, Vec<(f64, f64)>)> {
     let integ = integration_of(ship);
     let memo = RefCell::new(HashMap::<u64, bool>::new());
+    // Off once a batch leaves a height out: its equations differ in more than the forcing (a
+    // lever in waves changes with H), so every trajectory runs on its own, only when asked for.
+    let mut batching = true;
     let announce = |heights: &[f64]| {
         let mut memo = memo.borrow_mut();
-        if heights
-            .first()
-            .is_none_or(|h| memo.contains_key(&h.to_bits()))
+        if !batching
+            || heights
+                .first()
+                .is_none_or(|h| memo.contains_key(&h.to_bits()))
         {
             return;
         }
@@ -388,10 +393,15 @@ fn rest_search(
             .filter(|h| !memo.contains_key(&h.to_bits()))
             .filter_map(|&h| Some((h, model.equation(Which::Real, h).ok()?)))
             .unzip();
-        let steps = basin::one_cell_steps(&eqs, &REST_GRID, &integ, &basin::Options::default());
+        let opts = basin::Options::default();
+        let steps = basin::one_cell_steps_together(&eqs, &REST_GRID, &integ, &opts);
         for (h, step) in hs.iter().zip(steps) {
-            if let Ok(step) = step {
-                memo.insert(h.to_bits(), step != 0);
+            match step {
+                Some(Ok(step)) => {
+                    memo.insert(h.to_bits(), step != 0);
+                }
+                Some(Err(_)) => {}
+                None => batching = false,
             }
         }
     };
