@@ -168,6 +168,8 @@ const MAX_STEPS: f64 = 1e7;
 /// cost more than integrating the cells themselves (a 1 x 1 basin, the diagram's capsize from
 /// rest, is one trajectory, and its probe was that trajectory again).
 const TRAP_MIN_CELLS: usize = 64;
+/// Fewest cells for which certified regions are also grown by rings (docs/method.md 9.1).
+const RING_MIN_CELLS: u64 = 10_000;
 
 /// Largest number of cells of one basin.
 const MAX_CELLS: usize = 1 << 30;
@@ -380,7 +382,10 @@ fn find_traps(
         .collect();
     let cells_total = (grid.n_phi * grid.n_rate) as u64;
     let budget = (cells_total * time.n_steps as u64 / 100).max(time.n_steps as u64);
-    let traps = trap::discover(k, strobe, &probes, time.n_steps / strobe, budget, true);
+    // Rings grow a region at a cost per basin that pays back only over many safe cells: on 60 x
+    // 60 grids they made the README's polar 1.7x slower, on 200 x 200 the diagram 1.7x faster.
+    let rings = cells_total >= RING_MIN_CELLS;
+    let traps = trap::discover(k, strobe, &probes, time.n_steps / strobe, budget, rings);
     (!traps.regions.is_empty()).then_some(traps)
 }
 

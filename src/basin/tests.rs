@@ -644,8 +644,29 @@ pub(super) fn nondim(b1: f64, b2: f64, gz: Vec<f64>, phi_v: f64, f: f64, omega: 
 
 #[test]
 fn trapping_regions_change_no_cell_on_the_canonical_case() {
-    // The canonical peer case (m0 = 1e6 N m, resonant), 60 x 60 cells of its window, 2000 s.
+    // The canonical peer case (m0 = 1e6 N m, resonant), 60 x 60 cells of its window, 2000 s;
+    // and 100 x 100, where the regions are also grown by rings (RING_MIN_CELLS).
     let (eq, _, integ) = super::canonical_case(1e6);
+    let (regions, fast, full) = exit_matches_full(&eq, &canonical_grid(100, 100), &integ);
+    assert!(
+        regions >= 1 && fast * 3 < full,
+        "{regions} regions: {fast} vs {full}"
+    );
+    let grown = compute_with(
+        &eq,
+        &canonical_grid(100, 100),
+        &integ,
+        &Options::default(),
+        &Silent,
+    )
+    .unwrap()
+    .traps
+    .unwrap();
+    assert!(
+        grown.regions.iter().any(|r| r.delta > 0.1),
+        "{:?}",
+        grown.regions
+    );
     let (regions, fast, full) = exit_matches_full(&eq, &canonical_grid(60, 60), &integ);
     assert!(regions >= 1, "no region certified");
     eprintln!("canonical: {regions} regions, {fast} vs {full} point-steps");
@@ -778,23 +799,24 @@ fn trapping_regions_change_no_cell_on_kan_taguchi_and_quintic_cases() {
 
 /// Random forced equations (the kernel-equality generator with forcing always on).
 fn arb_forced() -> impl Strategy<Value = (Equation, Grid, Integration)> {
-    (arb_case(), 0.02f64..0.5, any::<bool>()).prop_map(|((eq, grid, integ), f, neg)| {
-        let m0 = if neg { -f } else { f } * eq.weight;
-        // At least 20 steps per forcing period (the generator sized the step for the natural
-        // period when it drew no forcing).
-        let dt = integ.dt.min(2.0 * std::f64::consts::PI / eq.omega / 20.5);
-        (
-            Equation { m0, ..eq },
-            grid,
-            Integration {
-                duration: 400.0,
-                dt,
-            },
-        )
-    })
-    .prop_filter("a step the basin accepts", |(eq, grid, integ)| {
-        check_time_step_on(eq, integ, grid).is_ok()
-    })
+    (arb_case(), 0.02f64..0.5, any::<bool>())
+        .prop_map(|((eq, grid, integ), f, neg)| {
+            let m0 = if neg { -f } else { f } * eq.weight;
+            // At least 20 steps per forcing period (the generator sized the step for the natural
+            // period when it drew no forcing).
+            let dt = integ.dt.min(2.0 * std::f64::consts::PI / eq.omega / 20.5);
+            (
+                Equation { m0, ..eq },
+                grid,
+                Integration {
+                    duration: 400.0,
+                    dt,
+                },
+            )
+        })
+        .prop_filter("a step the basin accepts", |(eq, grid, integ)| {
+            check_time_step_on(eq, integ, grid).is_ok()
+        })
 }
 
 proptest! {
