@@ -333,6 +333,21 @@ fn certify(
     delta: f64,
     periods: usize,
 ) -> Option<Region> {
+    certify_pieces(k, strobe, (s, v, delta), periods, vec![[0.0, 0.0]], 1.0, 0)
+}
+
+/// Whether the parallelogram s + delta V r maps into itself after `periods` periods, enclosed
+/// as the pieces `level` of half-width `hw` (and their quarters, down to `depth` halvings;
+/// [`cover`]): the region if so.
+fn certify_pieces(
+    k: &Prepared,
+    strobe: usize,
+    (s, v, delta): ([f64; 2], [[f64; 2]; 2], f64),
+    periods: usize,
+    level: Vec<[f64; 2]>,
+    hw: f64,
+    depth: usize,
+) -> Option<Region> {
     let (b0, region) = parallelogram(s, v, delta)?;
     let job = Job {
         k,
@@ -342,7 +357,7 @@ fn certify(
         periods,
         region: &region,
     };
-    cover(&job, vec![[0.0, 0.0]], 1.0, 0).then_some(region)
+    cover(&job, level, hw, depth).then_some(region)
 }
 
 /// The twelve quarters of [-1, 1]^2 outside [-1/2, 1/2]^2: their centres (half-width 1/4).
@@ -377,16 +392,15 @@ fn grow(
     delta: f64,
     periods: usize,
 ) -> Option<Region> {
-    let (b0, region) = parallelogram(s, v, 2.0 * delta)?;
-    let job = Job {
+    certify_pieces(
         k,
         strobe,
-        s,
-        b0,
+        (s, v, 2.0 * delta),
         periods,
-        region: &region,
-    };
-    cover(&job, RING.to_vec(), 0.25, RING_DEPTH).then_some(region)
+        RING.to_vec(),
+        0.25,
+        RING_DEPTH,
+    )
 }
 
 /// Certify the largest region the size ladder allows around the p-periodic strobe point s.
