@@ -111,6 +111,12 @@ impl BasinCache {
         Ok(results)
     }
 
+    /// Whether the basin of these inputs is known here (computed, or computed ahead).
+    pub fn knows(&self, eq: &Equation, grid: &Grid, integ: &Integration) -> bool {
+        let key = cache_key(eq, grid, integ);
+        self.basins.contains_key(&key) || self.ahead.contains_key(&key)
+    }
+
     /// Compute ahead, side by side, the basins of `eqs` not yet known, for the [`BasinCache::get`]
     /// requests that follow: a serial part of one basin (finding and certifying its trapping
     /// regions) then overlaps another's lanes. Each basin is exact whatever ran beside it, and

@@ -672,53 +672,7 @@ fn add_pictures(
             })
             .collect(),
     };
-    // The pictures are independent: encoded side by side (PNG compression is most of their
-    // cost), then added in order, so the files are the same bytes as one at a time.
-    let rendered: Vec<Result<Vec<u8>>> = basins
-        .par_iter()
-        .map(|b| {
-            let forcing = format!(
-                "{forcing}; RK4 step {:.5} s (real), {:.5} s (IMO); {} s",
-                b.real_dt, b.imo_dt, ship.basin.duration
-            );
-            crate::cli::progress::check_interrupt()?;
-            plot::basin_png(&plot::BasinPicture {
-                ship_name: &ship.name,
-                wave_height: b.h,
-                grid,
-                real_safe: b.real_safe,
-                imo_safe: b.imo_safe,
-                imo_label: &basin_label,
-                forcing: &forcing,
-                palette,
-                equilibria: &equilibria,
-            })
-        })
-        .collect();
-    for (b, png) in basins.iter().zip(rendered) {
-        let (h, png) = (b.h, png?);
-        files.add(out.join(format!("basin_H{h:.2}m.png")), png.clone());
-        pictures.basins.push((h, png));
-    }
     let surv = &a.survivability;
-    // In an irregular sea `add_sea_outputs` draws its own survivability picture.
-    if a.sea.is_none() {
-        crate::cli::progress::check_interrupt()?;
-        pictures.survivability = plot::survivability_png(
-            &ship.name,
-            &surv.rows,
-            surv.limiting_height,
-            surv.zero_height,
-            Some(crate::study::limit::breaking_height(
-                model.excitation.wave_frequency,
-            )),
-            imo_label,
-        )?;
-        files.add(
-            out.join("survivability.png"),
-            pictures.survivability.clone(),
-        );
-    }
     // The table at the loading condition's KG, as the fit and the criteria see it.
     let table = match &ship.gz {
         ship::GzInput::Table { heel, gz, .. } => Some((
@@ -727,29 +681,95 @@ fn add_pictures(
         )),
         ship::GzInput::Polynomial(_) => None,
     };
-    crate::cli::progress::check_interrupt()?;
-    pictures.gz = plot::gz_png(&plot::GzPicture {
-        ship_name: &ship.name,
-        table: table.as_ref().map(|(h, g)| (*h, g.as_slice())),
-        real: &model.real.gz,
-        imo: &model.imo.gz,
-        gm: ship.hull.gm,
-        flooding_angle: ship.hull.flooding_angle,
-        criteria: Some(&model.criteria),
-        wind: model.weather.as_ref().map(|w| plot::GzWind {
-            lw1: w.lw1_m,
-            lw2: w.lw2_m,
-            phi0: w.phi0_deg.map(f64::to_radians),
-        }),
-    })?;
-    files.add(out.join("gz.png"), pictures.gz.clone());
-    if let Some(report) = &model.weather {
+    // The survivability, GZ and weather pictures, drawn side by side with the basins below
+    // and added after them in this order.
+    let survivability = || -> Result<Option<Vec<u8>>> {
+        // In an irregular sea `add_sea_outputs` draws its own survivability picture.
+        if a.sea.is_some() {
+            return Ok(None);
+        }
         crate::cli::progress::check_interrupt()?;
-        let png = plot::weather_png(&plot::WeatherPicture {
+        plot::survivability_png(
+            &ship.name,
+            &surv.rows,
+            surv.limiting_height,
+            surv.zero_height,
+            Some(crate::study::limit::breaking_height(
+                model.excitation.wave_frequency,
+            )),
+            imo_label,
+        )
+        .map(Some)
+    };
+    let gz = || -> Result<Vec<u8>> {
+        crate::cli::progress::check_interrupt()?;
+        plot::gz_png(&plot::GzPicture {
+            ship_name: &ship.name,
+            table: table.as_ref().map(|(h, g)| (*h, g.as_slice())),
+            real: &model.real.gz,
+            imo: &model.imo.gz,
+            gm: ship.hull.gm,
+            flooding_angle: ship.hull.flooding_angle,
+            criteria: Some(&model.criteria),
+            wind: model.weather.as_ref().map(|w| plot::GzWind {
+                lw1: w.lw1_m,
+                lw2: w.lw2_m,
+                phi0: w.phi0_deg.map(f64::to_radians),
+            }),
+        })
+    };
+    let weather = || -> Result<Option<Vec<u8>>> {
+        let Some(report) = &model.weather else {
+            return Ok(None);
+        };
+        crate::cli::progress::check_interrupt()?;
+        plot::weather_png(&plot::WeatherPicture {
             ship_name: &ship.name,
             lever: &crate::stability::weather::ship_lever(ship),
             report,
-        })?;
+        })
+        .map(Some)
+    };
+    // The pictures are independent: encoded side by side (PNG compression is most of their
+    // cost), then added in order, so the files are the same bytes as one at a time.
+    let basin_pictures = || -> Vec<Result<Vec<u8>>> {
+        basins
+            .par_iter()
+            .map(|b| {
+                let forcing = format!(
+                    "{forcing}; RK4 step {:.5} s (real), {:.5} s (IMO); {} s",
+                    b.real_dt, b.imo_dt, ship.basin.duration
+                );
+                crate::cli::progress::check_interrupt()?;
+                plot::basin_png(&plot::BasinPicture {
+                    ship_name: &ship.name,
+                    wave_height: b.h,
+                    grid,
+                    real_safe: b.real_safe,
+                    imo_safe: b.imo_safe,
+                    imo_label: &basin_label,
+                    forcing: &forcing,
+                    palette,
+                    equilibria: &equilibria,
+                })
+            })
+            .collect()
+    };
+    let (rendered, (survivability, (gz, weather))) = rayon::join(basin_pictures, || {
+        rayon::join(survivability, || rayon::join(gz, weather))
+    });
+    for (b, png) in basins.iter().zip(rendered) {
+        let (h, png) = (b.h, png?);
+        files.add(out.join(format!("basin_H{h:.2}m.png")), png.clone());
+        pictures.basins.push((h, png));
+    }
+    if let Some(png) = survivability? {
+        files.add(out.join("survivability.png"), png.clone());
+        pictures.survivability = png;
+    }
+    pictures.gz = gz?;
+    files.add(out.join("gz.png"), pictures.gz.clone());
+    if let Some(png) = weather? {
         files.add(out.join("weather.png"), png.clone());
         pictures.weather = Some(png);
     }

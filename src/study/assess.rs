@@ -9,6 +9,7 @@ use std::sync::Arc;
 use crate::Result;
 use crate::basin::{self, Basin, BasinCache, Grid, Integration};
 use crate::monitor::Monitor;
+use crate::roll::equation::Equation;
 use crate::roll::wave_slope;
 use crate::roll::{RollModel, Which};
 use crate::ship::{Reference, Ship};
@@ -290,12 +291,14 @@ fn assess_heights(
                 Reference::SameWaves => 2,
             };
             let mut extra: Vec<SurvivabilityRow> = Vec::new();
+            // The search's requests and its basins computed ahead share the cache.
+            let shared = RefCell::new(&mut *cache);
             let mut eval = |h: f64| -> Result<f64> {
                 monitor.more_units(per_height);
-                let r = request(Which::Real, h, cache)?;
+                let r = request(Which::Real, h, &mut shared.borrow_mut())?;
                 let i = match ship.imo.reference {
                     Reference::Calm => Arc::clone(&imo_calm),
-                    Reference::SameWaves => request(Which::Imo, h, cache)?,
+                    Reference::SameWaves => request(Which::Imo, h, &mut shared.borrow_mut())?,
                 };
                 let row = row_of(h, &r, &i);
                 let mean = row.mean_pct;
@@ -307,9 +310,55 @@ fn assess_heights(
             let step = limit::scan_step(heights, breaking);
             let tol = settings.tolerance;
             let below = |v: f64| v < 100.0;
-            let limit = limit::first_crossing(&mut points, below, step, breaking, tol, &mut eval)?;
+            // The scan's heights are computed two at a time (so one basin's serial part, its
+            // trapping regions, overlaps the other's lanes): when the search announces a scan
+            // height not computed yet and the next one above it, both are computed ahead
+            // together. The bisection asks for one height at a time. Heights, results and
+            // counts are the serial search's: a basin computed ahead is counted when asked for,
+            // and one never asked for (above the crossing) only cost time.
+            let mut ahead = |heights: &[f64]| {
+                let [h, next, ..] = heights else { return };
+                if next <= h {
+                    return;
+                }
+                let eqs = |h: f64| -> Result<Vec<Equation>> {
+                    let mut eqs = vec![model.equation(Which::Real, h)?];
+                    if ship.imo.reference == Reference::SameWaves {
+                        eqs.push(model.equation(Which::Imo, h)?);
+                    }
+                    Ok(eqs)
+                };
+                let mut cache = shared.borrow_mut();
+                // An error here is met again, in order, when the search asks for the height.
+                let (Ok(first), Ok(second)) = (eqs(*h), eqs(*next)) else {
+                    return;
+                };
+                if first.iter().all(|eq| !cache.knows(eq, &grid, &integ)) {
+                    let both: Vec<Equation> = first.into_iter().chain(second).collect();
+                    let _ = cache.prefetch(&both, &grid, &integ, monitor);
+                }
+            };
+            let limit = limit::first_crossing_ahead(
+                &mut points,
+                below,
+                step,
+                breaking,
+                tol,
+                2,
+                &mut ahead,
+                &mut eval,
+            )?;
             let zero = if limit.upper.is_some() {
-                limit::first_crossing(&mut points, |v| v <= 0.0, step, breaking, tol, &mut eval)?
+                limit::first_crossing_ahead(
+                    &mut points,
+                    |v| v <= 0.0,
+                    step,
+                    breaking,
+                    tol,
+                    2,
+                    &mut ahead,
+                    &mut eval,
+                )?
             } else {
                 limit::Bracket {
                     lower: limit.lower,
@@ -627,4 +676,105 @@ fn search_verdict(s: &LimitSearch, surv: &Survivability) -> String {
         ));
     }
     v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::monitor::Silent;
+
+    /// The 45 m coaster at T = 10.3 s (about 0.8 omega_n, where its limit lies below the
+    /// breaking height) on a small grid, with the IMO reference `reference`.
+    fn coaster(reference: &str) -> (Ship, RollModel) {
+        let text = include_str!("../../ships/coaster45.toml")
+            .replace("heading_deg = 90.0", "heading_deg = 90.0\nperiod_s = 10.3")
+            .replace(
+                "reference = \"calm\"",
+                &format!("reference = \"{reference}\""),
+            )
+            .replace("grid = [200, 200]", "grid = [30, 30]")
+            .replace("duration_s = 2000.0", "duration_s = 200.0");
+        assert!(text.contains("period_s = 10.3") && text.contains("grid = [30, 30]"));
+        let ship = crate::ship::parse_str(&text, "coaster45.toml").expect("valid ship");
+        let model = RollModel::build(&ship).expect("valid model");
+        (ship, model)
+    }
+
+    #[test]
+    fn the_scan_computed_two_heights_at_a_time_is_the_serial_search() {
+        // The scan computes two heights ahead at a time; the search must still be the serial
+        // one: `limit::first_crossing` driven by the means the assessment reports, from the
+        // configured rows, evaluates exactly the heights the assessment added and brackets the
+        // same crossings. Every basin is counted once, when asked for (the count is that of the
+        // distinct requests the records list).
+        for reference in ["calm", "same-waves"] {
+            let (ship, model) = coaster(reference);
+            let mut cache = BasinCache::new();
+            let tol = 0.01;
+            let a = assess(
+                &ship,
+                &model,
+                &mut cache,
+                &Silent,
+                Some(SearchSettings { tolerance: tol }),
+            )
+            .unwrap();
+            let s = a.search.as_ref().unwrap();
+            let upper = s
+                .upper_m
+                .expect("the limit lies below breaking at T = 10.3 s");
+            let mean = |h: f64| {
+                a.survivability
+                    .rows
+                    .iter()
+                    .find(|r| r.wave_height_m == h)
+                    .map(|r| r.mean_pct)
+                    .unwrap()
+            };
+            let mut points: Vec<(f64, f64)> =
+                ship.waves.heights.iter().map(|&h| (h, mean(h))).collect();
+            let breaking = limit::breaking_height(model.excitation.wave_frequency);
+            let step = limit::scan_step(&ship.waves.heights, breaking);
+            let mut asked = Vec::new();
+            let mut eval = |h: f64| {
+                asked.push(h);
+                Ok(mean(h))
+            };
+            let lim =
+                limit::first_crossing(&mut points, |v| v < 100.0, step, breaking, tol, &mut eval)
+                    .unwrap();
+            let zero =
+                limit::first_crossing(&mut points, |v| v <= 0.0, step, breaking, tol, &mut eval)
+                    .unwrap();
+            assert_eq!(
+                (lim.lower, lim.upper),
+                (s.lower_m, Some(upper)),
+                "{reference}"
+            );
+            assert_eq!((zero.lower, zero.upper), (s.zero_lower_m, s.zero_upper_m));
+            // (`added_heights_m` lists them by height.)
+            let mut by_height = asked.clone();
+            by_height.sort_by(f64::total_cmp);
+            assert_eq!(by_height, s.added_heights_m, "{reference}");
+            // Basins: one per distinct request, as the records say.
+            let fresh = a.records.iter().filter(|r| !r.reused).count();
+            assert_eq!(cache.computed, fresh, "{reference}");
+            let mut keys: Vec<&str> = a.records.iter().map(|r| r.key.as_str()).collect();
+            keys.sort();
+            keys.dedup();
+            assert_eq!(keys.len(), fresh, "{reference}");
+            // The scan stopped at the first height it found below 100 %; the next scan height
+            // was computed ahead with it (the cache knows its basin), whether or not a later
+            // scan (of the zero height) asked for it.
+            let stop = *asked.iter().find(|&&h| mean(h) < 100.0).unwrap();
+            let above = (stop + step).min(breaking);
+            let grid = grid_of(&ship, &model);
+            let integ = integration_of(&ship);
+            let eq = model.equation(Which::Real, above).unwrap();
+            assert!(
+                cache.knows(&eq, &grid, &integ),
+                "{reference}: {above} not computed ahead"
+            );
+        }
+    }
 }
