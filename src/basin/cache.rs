@@ -23,6 +23,14 @@ pub struct BasinCache {
     pub computed: usize,
     /// Requests answered from the cache.
     pub reused: usize,
+    /// Whether a limit search on this cache asks for its scan heights one at a time instead of
+    /// two at a time (`study::assess`): set on a fork, whose search already runs beside
+    /// others, where a basin computed ahead in vain would take a core from them. Never changes
+    /// a result or a count.
+    pub serial_scan: bool,
+    /// Basins [`BasinCache::prefetch`] computed (each counted in `computed` only when asked
+    /// for), on this cache, not its forks.
+    pub computed_ahead: usize,
     /// Basins computed ahead by [`BasinCache::prefetch`] and not yet asked for, with their
     /// compute times: counted as computed when first asked for, as a serial run counts them.
     ahead: HashMap<String, (Arc<Basin>, f64)>,
@@ -65,6 +73,8 @@ impl BasinCache {
             options: self.options,
             computed: 0,
             reused: 0,
+            serial_scan: true,
+            computed_ahead: 0,
             // What was computed ahead here is there for every fork; each counts it at its first
             // request, and `join` counts it once.
             ahead: self.ahead.clone(),
@@ -147,6 +157,7 @@ impl BasinCache {
             .collect();
         // The first error in request order, whichever thread met one first.
         let done = done.into_iter().collect::<Result<Vec<_>>>()?;
+        self.computed_ahead += done.len();
         for ((key, _), d) in todo.into_iter().zip(done) {
             self.ahead.insert(key, d);
         }

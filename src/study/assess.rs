@@ -312,13 +312,15 @@ fn assess_heights(
             let below = |v: f64| v < 100.0;
             // The scan's heights are computed two at a time (so one basin's serial part, its
             // trapping regions, overlaps the other's lanes): when the search announces a scan
-            // height not computed yet and the next one above it, both are computed ahead
-            // together. The bisection asks for one height at a time. Heights, results and
-            // counts are the serial search's: a basin computed ahead is counted when asked for,
-            // and one never asked for (above the crossing) only cost time.
+            // height not computed yet and then the scan height after it, both are computed
+            // ahead together. Anything else (the bisection's midpoints) is asked for one
+            // height at a time, and so is every height on a fork of the cache (a search beside
+            // others: `serial_scan`). Heights, results and counts are the serial search's: a
+            // basin computed ahead is counted when asked for, and one never asked for (above
+            // the crossing) only cost time.
             let mut ahead = |heights: &[f64]| {
                 let [h, next, ..] = heights else { return };
-                if next <= h {
+                if *next != limit::next_scan_height(*h, step, breaking) {
                     return;
                 }
                 let eqs = |h: f64| -> Result<Vec<Equation>> {
@@ -329,6 +331,9 @@ fn assess_heights(
                     Ok(eqs)
                 };
                 let mut cache = shared.borrow_mut();
+                if cache.serial_scan {
+                    return;
+                }
                 // An error here is met again, in order, when the search asks for the height.
                 let (Ok(first), Ok(second)) = (eqs(*h), eqs(*next)) else {
                     return;
@@ -702,27 +707,56 @@ mod tests {
 
     #[test]
     fn the_scan_computed_two_heights_at_a_time_is_the_serial_search() {
-        // The scan computes two heights ahead at a time; the search must still be the serial
-        // one: `limit::first_crossing` driven by the means the assessment reports, from the
-        // configured rows, evaluates exactly the heights the assessment added and brackets the
-        // same crossings. Every basin is counted once, when asked for (the count is that of the
-        // distinct requests the records list).
+        // The scans compute two heights ahead at a time; the assessment must be the one a
+        // cache asking for one height at a time gives (`serial_scan`), bit for bit: every
+        // survivability row, every basin record in order (key, reused, safe cells, work) and
+        // the counts (that a basin computed ahead and never asked for is not counted is
+        // `basin::cache`'s test). The scans did compute basins ahead. And the serial search
+        // itself, `limit::first_crossing` on the assessment's means from its configured rows,
+        // evaluates the heights the assessment added.
         for reference in ["calm", "same-waves"] {
             let (ship, model) = coaster(reference);
-            let mut cache = BasinCache::new();
+            assert_eq!(
+                ship.imo.reference == Reference::SameWaves,
+                reference == "same-waves"
+            );
             let tol = 0.01;
-            let a = assess(
-                &ship,
-                &model,
-                &mut cache,
-                &Silent,
-                Some(SearchSettings { tolerance: tol }),
-            )
-            .unwrap();
+            let search = Some(SearchSettings { tolerance: tol });
+            let mut ahead = BasinCache::new();
+            let a = assess(&ship, &model, &mut ahead, &Silent, search).unwrap();
+            let mut serial = BasinCache::new();
+            serial.serial_scan = true;
+            let b = assess(&ship, &model, &mut serial, &Silent, search).unwrap();
+            let json = |a: &Assessment| serde_json::to_string(&a.survivability.rows).unwrap();
+            assert_eq!(json(&a), json(&b), "{reference}");
+            let records = |a: &Assessment| -> Vec<(String, bool, usize, u64, u64)> {
+                a.records
+                    .iter()
+                    .map(|r| {
+                        (
+                            r.key.clone(),
+                            r.reused,
+                            r.safe_cells,
+                            r.point_steps,
+                            r.wave_height_m.to_bits(),
+                        )
+                    })
+                    .collect()
+            };
+            assert_eq!(records(&a), records(&b), "{reference}");
+            assert_eq!(
+                (ahead.computed, ahead.reused),
+                (serial.computed, serial.reused)
+            );
+            // (Both compute the configured heights side by side; only one the scans.)
+            let scanned_ahead = ahead.computed_ahead - serial.computed_ahead;
+            assert!(scanned_ahead >= 10, "{reference}: {scanned_ahead}");
+
             let s = a.search.as_ref().unwrap();
-            let upper = s
-                .upper_m
-                .expect("the limit lies below breaking at T = 10.3 s");
+            assert!(
+                s.upper_m.is_some(),
+                "the limit lies below breaking at T = 10.3 s"
+            );
             let mean = |h: f64| {
                 a.survivability
                     .rows
@@ -748,33 +782,13 @@ mod tests {
                     .unwrap();
             assert_eq!(
                 (lim.lower, lim.upper),
-                (s.lower_m, Some(upper)),
+                (s.lower_m, s.upper_m),
                 "{reference}"
             );
             assert_eq!((zero.lower, zero.upper), (s.zero_lower_m, s.zero_upper_m));
             // (`added_heights_m` lists them by height.)
-            let mut by_height = asked.clone();
-            by_height.sort_by(f64::total_cmp);
-            assert_eq!(by_height, s.added_heights_m, "{reference}");
-            // Basins: one per distinct request, as the records say.
-            let fresh = a.records.iter().filter(|r| !r.reused).count();
-            assert_eq!(cache.computed, fresh, "{reference}");
-            let mut keys: Vec<&str> = a.records.iter().map(|r| r.key.as_str()).collect();
-            keys.sort();
-            keys.dedup();
-            assert_eq!(keys.len(), fresh, "{reference}");
-            // The scan stopped at the first height it found below 100 %; the next scan height
-            // was computed ahead with it (the cache knows its basin), whether or not a later
-            // scan (of the zero height) asked for it.
-            let stop = *asked.iter().find(|&&h| mean(h) < 100.0).unwrap();
-            let above = (stop + step).min(breaking);
-            let grid = grid_of(&ship, &model);
-            let integ = integration_of(&ship);
-            let eq = model.equation(Which::Real, above).unwrap();
-            assert!(
-                cache.knows(&eq, &grid, &integ),
-                "{reference}: {above} not computed ahead"
-            );
+            asked.sort_by(f64::total_cmp);
+            assert_eq!(asked, s.added_heights_m, "{reference}");
         }
     }
 }

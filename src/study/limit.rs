@@ -86,6 +86,17 @@ impl Bracket {
     }
 }
 
+/// The scan height after `h` in steps of `step` up to `ceiling`: a whole step up, the ceiling
+/// itself as the last point (a height within 1e-9 of it relative is the ceiling).
+pub fn next_scan_height(h: f64, step: f64, ceiling: f64) -> f64 {
+    let h = (h + step).min(ceiling);
+    if (ceiling - h) < 1e-9 * ceiling {
+        ceiling
+    } else {
+        h
+    }
+}
+
 /// Find the first crossing of `crossed` among `points` (height, value), extending them by an
 /// upward scan in steps of `step` up to `ceiling` (evaluated exactly as the last scan point) if
 /// none is crossed yet, then bisect it until the bracket is at most `tolerance` wide. `eval`
@@ -127,14 +138,7 @@ pub fn first_crossing_ahead(
     mut eval: impl FnMut(f64) -> Result<f64>,
 ) -> Result<Bracket> {
     // The scan height after `h`: a whole step up, the ceiling itself as the last point.
-    let next_scan = |h: f64| {
-        let h = (h + step).min(ceiling);
-        if (ceiling - h) < 1e-9 * ceiling {
-            ceiling
-        } else {
-            h
-        }
-    };
+    let next_scan = |h: f64| next_scan_height(h, step, ceiling);
     let scan_from = |h: f64| {
         std::iter::successors(Some(h), |&h| (h < ceiling).then(|| next_scan(h)))
             .take(ahead)
