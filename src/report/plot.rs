@@ -461,6 +461,25 @@ fn chart_layout<'a>(
     })
 }
 
+/// Consecutive runs of defined points, one polyline each: an undefined value (None or not
+/// finite: a level not reached, a requirement that does not limit) leaves a gap, never a line
+/// across it.
+fn runs(points: &[(f64, Option<f64>)]) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for &(x, y) in points {
+        match y.filter(|v| v.is_finite()) {
+            Some(y) => out.last_mut().expect("never empty").push((x, y)),
+            None => {
+                if !out.last().expect("never empty").is_empty() {
+                    out.push(Vec::new());
+                }
+            }
+        }
+    }
+    out.retain(|r| !r.is_empty());
+    out
+}
+
 fn light_grid() -> ShapeStyle {
     RGBColor(225, 225, 225).stroke_width(1)
 }

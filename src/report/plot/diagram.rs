@@ -10,7 +10,7 @@ use plotters::style::{Color, RGBColor, WHITE};
 use super::{
     AXIS_DESC_PX, BREAKING_COLOUR, CAPTION_PX, CHART_SIZE, DrawResult, GREY, LABEL_PX,
     LIMIT_COLOUR, Mark, chart_layout, draw_legend, encode_png, ensure_font, finite_extent, font,
-    internal, light_grid, span, vertical_markers,
+    internal, light_grid, runs, span, vertical_markers,
 };
 use crate::Result;
 use crate::study::diagram::DiagramRow;
@@ -21,23 +21,6 @@ type Level = fn(&DiagramRow) -> Option<f64>;
 const GIM_COLOUR: RGBColor = RGBColor(0, 114, 178);
 const REST_COLOUR: RGBColor = RGBColor(204, 121, 167);
 const MELNIKOV_COLOUR: RGBColor = RGBColor(110, 110, 110);
-
-/// Consecutive runs of defined points (a level not reached leaves a gap).
-fn runs(points: &[(f64, Option<f64>)]) -> Vec<Vec<(f64, f64)>> {
-    let mut out: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
-    for &(x, y) in points {
-        match y.filter(|v| v.is_finite()) {
-            Some(y) => out.last_mut().expect("never empty").push((x, y)),
-            None => {
-                if !out.last().expect("never empty").is_empty() {
-                    out.push(Vec::new());
-                }
-            }
-        }
-    }
-    out.retain(|r| !r.is_empty());
-    out
-}
 
 fn render(
     ship_name: &str,

@@ -8,7 +8,7 @@ use plotters::style::{BLACK, Color, WHITE};
 
 use super::{
     AXIS_DESC_PX, CAPTION_PX, CHART_SIZE, DrawResult, GREY, LABEL_PX, Mark, PALETTE, chart_layout,
-    draw_legend, encode_png, ensure_font, font, internal, light_grid, span,
+    draw_legend, encode_png, ensure_font, font, internal, light_grid, runs, span,
 };
 use crate::Result;
 
@@ -79,29 +79,30 @@ fn render(p: &KgLimitPicture) -> DrawResult<Vec<u8>> {
             .bold_line_style(light_grid())
             .draw()?;
         let mut entries = Vec::new();
-        let line = |values: &[f64]| -> Vec<(f64, f64)> {
-            xs.iter()
-                .zip(values)
-                .filter(|(_, v)| v.is_finite())
-                .map(|(&x, &v)| (x, v))
-                .collect()
+        // A requirement that does not limit below KM at a displacement has no limit there: its
+        // line stops and starts again (runs), never bridging the gap with a limit it does not
+        // have; a dot marks every defined value, a lone one included.
+        let segments = |values: &[f64]| -> Vec<Vec<(f64, f64)>> {
+            let points: Vec<(f64, Option<f64>)> =
+                xs.iter().zip(values).map(|(&x, &v)| (x, Some(v))).collect();
+            runs(&points)
         };
-        chart.draw_series(LineSeries::new(line(p.km_m), GREY.stroke_width(2)))?;
+        for run in segments(p.km_m) {
+            chart.draw_series(LineSeries::new(run, GREY.stroke_width(2)))?;
+        }
         entries.push((Mark::Line(GREY, false), vec!["KM".to_string()]));
         for (k, (id, values)) in p.limits.iter().enumerate() {
             let colour = PALETTE[k % PALETTE.len()];
-            chart.draw_series(LineSeries::new(line(values), colour.stroke_width(2)))?;
-            // Dots too: a requirement that limits at one displacement only has no segment.
-            chart.draw_series(
-                line(values)
-                    .into_iter()
-                    .map(|q| Circle::new(q, 3, colour.filled())),
-            )?;
+            for run in segments(values) {
+                chart.draw_series(LineSeries::new(run.clone(), colour.stroke_width(2)))?;
+                chart.draw_series(run.into_iter().map(|q| Circle::new(q, 3, colour.filled())))?;
+            }
             entries.push((Mark::Line(colour, false), vec![format!("limit: {id}")]));
         }
-        let env = line(p.envelope);
-        chart.draw_series(LineSeries::new(env.iter().copied(), BLACK.stroke_width(5)))?;
-        chart.draw_series(env.iter().map(|&q| Circle::new(q, 5, BLACK.filled())))?;
+        for run in segments(p.envelope) {
+            chart.draw_series(LineSeries::new(run.clone(), BLACK.stroke_width(5)))?;
+            chart.draw_series(run.into_iter().map(|q| Circle::new(q, 5, BLACK.filled())))?;
+        }
         entries.push((
             Mark::LineDot(BLACK),
             vec![
@@ -137,11 +138,78 @@ fn render(p: &KgLimitPicture) -> DrawResult<Vec<u8>> {
         let (_, py) = chart.plotting_area().get_pixel_range();
         draw_legend(&lay.legend, py.start, &entries)?;
         lay.caption.draw(&Text::new(
-            "IMO 2008 IS Code Part A 2.2 (and any --height survivability); KG by bisection to 0.5 mm at each displacement of the cross curves",
+            "IS Code 2008 A 2.2 (and any --height survivability); KG by bisection to 0.5 mm at each cross-curve displacement; no line: no limit below KM",
             (20, 6),
             font(CAPTION_PX),
         ))?;
         root.present()?;
     }
     Ok(buf)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_png::{decode, pixel};
+    use super::*;
+
+    /// Whether some pixel of the band has exactly `colour`.
+    fn has(rgb: &[u8], colour: plotters::style::RGBColor, x: std::ops::Range<i32>) -> bool {
+        (63..547).any(|j| x.clone().any(|i| pixel(rgb, CHART_SIZE.0, i, j) == colour))
+    }
+
+    #[test]
+    fn a_requirement_without_a_limit_at_some_displacements_leaves_a_gap() {
+        // One requirement limits at 1000, 2000 and 5000 t and not at 3000 and 4000 t (no limit
+        // below KM there). Data x 2600..4400 t lies between the runs: with the padding of 3 %
+        // the axis spans 880..5120 t over the plot's 88..725 px, so pixels 400..560 are inside
+        // the gap (2850..4240 t). The old single polyline crossed it; now nothing of the
+        // requirement's colour may be there. Control: with the two values defined the same band
+        // holds the line's colour, so the check can fail.
+        let d = [1000.0, 2000.0, 3000.0, 4000.0, 5000.0];
+        let km = [9.0; 5];
+        let picture = |limit: Vec<f64>| {
+            // The envelope 1.5 m below, so that it does not cover the requirement's line.
+            let envelope: Vec<f64> = limit.iter().map(|v| v - 1.5).collect();
+            let limits = vec![("gz_30".to_string(), limit)];
+            let png = kg_limit_png(&KgLimitPicture {
+                ship_name: "gap test",
+                displacement_t: &d,
+                km_m: &km,
+                limits: &limits,
+                envelope: &envelope,
+                conditions: &[],
+            })
+            .expect("picture");
+            let (w, h, rgb) = decode(&png);
+            assert_eq!((w, h), CHART_SIZE);
+            rgb
+        };
+        let nan = f64::NAN;
+        let gap = picture(vec![6.0, 6.5, nan, nan, 7.0]);
+        let whole = picture(vec![6.0, 6.5, 6.7, 6.8, 7.0]);
+        // The requirement's line and the governing envelope (black) alike.
+        for colour in [PALETTE[0], BLACK] {
+            assert!(
+                has(&whole, colour, 400..560),
+                "control: {colour:?} crosses the band"
+            );
+            assert!(!has(&gap, colour, 400..560), "{colour:?} bridges the gap");
+        }
+    }
+
+    #[test]
+    fn runs_split_at_undefined_values() {
+        let pts = [
+            (1.0, Some(1.0)),
+            (2.0, Some(f64::NAN)),
+            (3.0, None),
+            (4.0, Some(4.0)),
+            (5.0, Some(5.0)),
+        ];
+        assert_eq!(
+            runs(&pts),
+            vec![vec![(1.0, 1.0)], vec![(4.0, 4.0), (5.0, 5.0)]]
+        );
+        assert!(runs(&[(1.0, None)]).is_empty());
+    }
 }
