@@ -160,11 +160,11 @@ mod tests {
     #[test]
     fn a_requirement_without_a_limit_at_some_displacements_leaves_a_gap() {
         // One requirement limits at 1000, 2000 and 5000 t and not at 3000 and 4000 t (no limit
-        // below KM there). Data x 2600..4400 t lies between the runs: with the padding of 3 %
-        // the axis spans 880..5120 t over the plot's 88..725 px, so pixels 400..560 are inside
-        // the gap (2850..4240 t). The old single polyline crossed it; now nothing of the
-        // requirement's colour may be there. Control: with the two values defined the same band
-        // holds the line's colour, so the check can fail.
+        // below KM there). With the padding of 3 % the axis spans 880..5120 t over the plot's
+        // 88..725 px, so pixels 400..560 show 2957..4022 t, inside the gap between the runs
+        // (their dots, at most 5 px, stay out of it). The old single polyline crossed it; now
+        // nothing of the requirement's colour may be there. Control: with the two values
+        // defined the same band holds the line's colour, so the check can fail.
         let d = [1000.0, 2000.0, 3000.0, 4000.0, 5000.0];
         let km = [9.0; 5];
         let picture = |limit: Vec<f64>| {
