@@ -79,9 +79,9 @@ fn render(p: &KgLimitPicture) -> DrawResult<Vec<u8>> {
             .bold_line_style(light_grid())
             .draw()?;
         let mut entries = Vec::new();
-        // A requirement that does not limit below KM at a displacement has no limit there: its
-        // line stops and starts again (runs), never bridging the gap with a limit it does not
-        // have; a dot marks every defined value, a lone one included.
+        // Where a requirement has no limiting KG (met up to KM, or no verdict: an empty cell of
+        // kg_limit.csv) its line stops and starts again after (runs), never bridging the gap
+        // with a limit it does not have; a dot marks every defined value, a lone one included.
         let segments = |values: &[f64]| -> Vec<Vec<(f64, f64)>> {
             let points: Vec<(f64, Option<f64>)> =
                 xs.iter().zip(values).map(|(&x, &v)| (x, Some(v))).collect();
@@ -138,7 +138,7 @@ fn render(p: &KgLimitPicture) -> DrawResult<Vec<u8>> {
         let (_, py) = chart.plotting_area().get_pixel_range();
         draw_legend(&lay.legend, py.start, &entries)?;
         lay.caption.draw(&Text::new(
-            "IS Code 2008 A 2.2 (and any --height survivability); KG by bisection to 0.5 mm at each cross-curve displacement; no line: no limit below KM",
+            "IS Code 2008 A 2.2 (and any --height survivability); bisection to 0.5 mm at each cross-curve displacement; a gap: no limiting KG there",
             (20, 6),
             font(CAPTION_PX),
         ))?;
