@@ -1432,6 +1432,11 @@ fn overlong_condition_name_is_refused_before_any_work() {
 /// SIGKILL a staging folder may remain; the next run completes or removes it before it works, and
 /// then leaves none. Heights differ between the two runs (0,1 then 0,1.5) so that the old and
 /// new results differ in every folder.
+///
+/// The kill moments are fractions of a reference run's wall time. Other tests of this binary run
+/// beside it, so a later run can be much faster than the reference one (a CI run had 11 of 18
+/// finish before their signal): a run that finishes first halves the fractions that follow and is
+/// tried again, up to three times per signal, so that every signal interrupts at least three runs.
 #[test]
 fn killed_multi_condition_assess_keeps_results_whole() {
     let ship = ship_path("box_barge.toml");
@@ -1462,8 +1467,15 @@ fn killed_multi_condition_assess_keeps_results_whole() {
     }
     let mut outcomes: BTreeMap<&str, usize> = BTreeMap::new();
     for (signal, code) in [("-INT", 130), ("-TERM", 143), ("-KILL", -1)] {
-        for k in 0..6u64 {
-            let out = tmp.path().join(format!("out{signal}{k}"));
+        // Delays are 10 ms + k/8 of the reference run, times `scale`.
+        let mut scale = 1.0f64;
+        let mut retries = 0;
+        let mut stopped = 0;
+        let mut k = 0u64;
+        let mut attempt = 0;
+        while k < 6 {
+            attempt += 1;
+            let out = tmp.path().join(format!("out{signal}{attempt}"));
             fs::create_dir(&out).expect("out");
             for f in BARGE_FOLDERS {
                 fs::create_dir(out.join(f)).expect("folder");
@@ -1472,7 +1484,8 @@ fn killed_multi_condition_assess_keeps_results_whole() {
                 fs::write(out.join(name), bytes).expect("copy");
             }
             let child = barge_run(&ship, &out, "0,1.5", &[]).spawn().expect("spawn");
-            std::thread::sleep(Duration::from_millis(10 + k * run_ms / 8));
+            let delay = 10 + (k as f64 * run_ms as f64 * scale / 8.0) as u64;
+            std::thread::sleep(Duration::from_millis(delay));
             let _ = Command::new("kill")
                 .args([signal, &child.id().to_string()])
                 .status();
@@ -1520,14 +1533,24 @@ fn killed_multi_condition_assess_keeps_results_whole() {
                 (c, _) => panic!("{signal} {k}: unexpected status {c:?}: {err}"),
             };
             *outcomes.entry(state).or_default() += 1;
+            if state == "finished" && retries < 3 {
+                // The signal came after the end: this run was faster than the reference one.
+                // Try the same kill point again, earlier in the run.
+                retries += 1;
+                scale *= 0.5;
+                continue;
+            }
+            if state != "finished" {
+                stopped += 1;
+            }
+            k += 1;
         }
+        // The kill points are spread over the first 5/8 of the run: most land before its end.
+        assert!(
+            stopped >= 3,
+            "{signal}: only {stopped} of {attempt} runs stopped by the signal: {outcomes:?}"
+        );
     }
-    // The kill points are spread over the first 5/8 of the run: most land before its end (a
-    // loaded machine may let a few finish).
-    assert!(
-        outcomes.get("finished").copied().unwrap_or(0) <= 9,
-        "{outcomes:?}"
-    );
     eprintln!("outcomes: {outcomes:?}");
 }
 
