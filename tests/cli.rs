@@ -968,6 +968,55 @@ fn kg_limit_of_a_box_agrees_with_the_wall_sided_formula() {
     );
 }
 
+/// The IMO 3-degree minimum ship (KG 2.6 m) sits on A 2.2.1's 0-30 deg area at its own KG:
+/// `criteria` prints `area_0_30` with a margin of 0.0000 and FAIL, so its limiting KG lies
+/// within the 0.5 mm bisection tolerance below 2.6 m. Printed to 1 mm, limit and condition both read 2.600 while the text said "ABOVE it";
+/// now one more digit shows the side, and the verdict names the requirement evaluated at the
+/// condition's KG.
+#[test]
+fn kg_limit_on_the_boundary_shows_which_side_the_condition_is_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("imo3_exact.toml");
+    let o = run(&["kg-limit", ship.to_str().unwrap(), "--json"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["governing"], "area_0_30");
+    let limit = v["limiting_kg_m"].as_f64().unwrap();
+    // Within one bisection tolerance (0.5 mm) below the file's KG, and below it (FAIL there).
+    assert!(limit < 2.6 && limit >= 2.6 - 0.5e-3, "{limit}");
+    // `criteria` at the file's KG: the area falls short of 0.055 m rad by 4.7e-7 m rad (the
+    // GZ 0.44226 phi - 0.29933 phi^3 of docs/method.md 12.1 is the minimum ship with its
+    // coefficients rounded to 5 digits), so the condition lies above its limit.
+    let c = criteria_json(dir.path(), &ship, &[]);
+    let row = c["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["id"] == "area_0_30")
+        .expect("area_0_30 row");
+    assert_eq!(row["pass"], false, "{row}");
+    let t = run(&["kg-limit", ship.to_str().unwrap()], dir.path());
+    let text = stdout(&t);
+    let want = format!(
+        "Limiting KG {limit:.4} m (GM {:.3} m), governed by `area_0_30`; the condition's KG 2.6000 m is ABOVE it: `area_0_30` is not met at that KG",
+        v["limits"][0]["gm_at_limit_m"].as_f64().unwrap()
+    );
+    assert!(text.contains(&want), "{text}");
+    assert!(text.contains("Limiting KG 2.5996 m"), "{text}");
+    // A condition clear of its limit keeps 1 mm (coaster45: KG 2.9 m, limit above 3 m).
+    let t = run(
+        &["kg-limit", ships().join("coaster45.toml").to_str().unwrap()],
+        dir.path(),
+    );
+    let text = stdout(&t);
+    assert!(
+        text.contains(
+            "the condition's KG 2.900 m is within it: every requirement is met at that KG"
+        ),
+        "{text}"
+    );
+}
+
 /// Panics on an externally tagged enum anywhere in `v`: a key spelt like a Rust variant
 /// (capitalised) or an object whose only key is one of `variants` (a snake_case tag).
 fn assert_no_enum_tags(v: &serde_json::Value, variants: &[&str], path: &str) {

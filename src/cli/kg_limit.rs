@@ -447,16 +447,30 @@ fn text(ship_name: &str, listed: bool, c: &CaseOut) -> String {
             let _ = writeln!(s, "Limiting KG: none stated: {why}{rest}");
         }
         (Some(g), Some(kg)) => {
+            // Every search starts at the condition's own KG, so the comparison is a verdict
+            // evaluated there, not read off the rounded limit. When the two print alike at
+            // 1 mm, one more digit shows which side the condition is on.
+            let file = c.file_kg_m;
+            let d = if format!("{kg:.3}") == format!("{file:.3}") && kg != file {
+                4
+            } else {
+                3
+            };
+            let top = c.km_m - c.free_surface_correction_m - kg_limit::MIN_GM_M;
+            let verdict = if file <= kg {
+                "within it: every requirement is met at that KG".to_string()
+            } else if file <= top {
+                format!("ABOVE it: `{g}` is not met at that KG")
+            } else {
+                format!(
+                    "ABOVE it: its GM is below the {} m at which every search stops",
+                    kg_limit::MIN_GM_M
+                )
+            };
             let _ = writeln!(
                 s,
-                "Limiting KG {kg:.3} m (GM {:.3} m), governed by `{g}`; the condition's KG {:.3} m is {}",
+                "Limiting KG {kg:.d$} m (GM {:.3} m), governed by `{g}`; the condition's KG {file:.d$} m is {verdict}",
                 c.km_m - c.free_surface_correction_m - kg,
-                c.file_kg_m,
-                if c.file_kg_m <= kg {
-                    "within it"
-                } else {
-                    "ABOVE it"
-                }
             );
         }
         (Some(g), None) => {
