@@ -983,7 +983,7 @@ fn kg_limit_on_the_boundary_shows_which_side_the_condition_is_on() {
     assert_eq!(v["governing"], "area_0_30");
     let limit = v["limiting_kg_m"].as_f64().unwrap();
     // Within one bisection tolerance (0.5 mm) below the file's KG, and below it (FAIL there).
-    assert!(limit < 2.6 && limit >= 2.6 - 0.5e-3, "{limit}");
+    assert!((2.6 - 0.5e-3..2.6).contains(&limit), "{limit}");
     // `criteria` at the file's KG: the area falls short of 0.055 m rad by 4.7e-7 m rad (the
     // GZ 0.44226 phi - 0.29933 phi^3 of docs/method.md 12.1 is the minimum ship with its
     // coefficients rounded to 5 digits), so the condition lies above its limit.
