@@ -25,7 +25,7 @@ fn run(ship: &Ship, model: &RollModel, options: Options) -> Assessment {
     // A fresh cache each time: every basin is computed, nothing reused.
     let mut cache = BasinCache::with_options(options);
     let a = assess::assess(ship, model, &mut cache, &Silent, None).expect("assessment runs");
-    assert_eq!(cache.computed, 12);
+    assert_eq!(cache.computed(), 12);
     a
 }
 

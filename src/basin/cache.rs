@@ -19,8 +19,6 @@ pub struct BasinCache {
     /// How the basins are computed (the early exits); never changes a result, so it is not
     /// part of the key.
     pub options: super::Options,
-    /// Basins computed.
-    pub computed: usize,
     /// Requests answered from the cache.
     pub reused: usize,
     /// Whether a limit search on this cache asks for its scan heights one at a time instead of
@@ -28,7 +26,7 @@ pub struct BasinCache {
     /// others, where a basin computed ahead in vain would take a core from them. Never changes
     /// a result or a count.
     pub serial_scan: bool,
-    /// Basins [`BasinCache::prefetch`] computed (each counted in `computed` only when asked
+    /// Basins [`BasinCache::prefetch`] computed (each counted in [`BasinCache::computed`] only when asked
     /// for), on this cache, not its forks.
     pub computed_ahead: usize,
     /// Basins computed ahead by [`BasinCache::prefetch`] and not yet asked for, with their
@@ -52,6 +50,12 @@ pub fn cache_key(eq: &Equation, grid: &Grid, integ: &Integration) -> String {
 }
 
 impl BasinCache {
+    /// Basins this cache computed (its forks' once taken back), each counted at its first
+    /// request.
+    pub fn computed(&self) -> usize {
+        self.fresh.len()
+    }
+
     /// A new, empty cache.
     pub fn new() -> Self {
         Self::default()
@@ -71,7 +75,6 @@ impl BasinCache {
         BasinCache {
             basins: self.basins.clone(),
             options: self.options,
-            computed: 0,
             reused: 0,
             serial_scan: true,
             computed_ahead: 0,
@@ -97,7 +100,6 @@ impl BasinCache {
                 self.fresh.push(key);
             }
         }
-        self.computed += fork.computed - again;
         self.reused += fork.reused + again;
     }
 
@@ -211,7 +213,6 @@ impl BasinCache {
                 timed(eq, grid, integ, &self.options, monitor)?
             }
         };
-        self.computed += 1;
         self.fresh.push(key.clone());
         self.basins.insert(key, Arc::clone(&b));
         Ok((b, seconds, false))
@@ -264,7 +265,7 @@ mod tests {
         assert!(!reused);
         let (_, _, reused) = cache.get(&eq(1e5, 0.5), &grid, &integ, &Silent).unwrap();
         assert!(!reused, "with forcing the frequency matters");
-        assert_eq!((cache.computed, cache.reused), (3, 1));
+        assert_eq!((cache.computed(), cache.reused), (3, 1));
     }
 
     #[test]
@@ -277,7 +278,7 @@ mod tests {
         let order = [eq(1e5), eq(2e5), eq(1e5), eq(3e5)];
         ahead.prefetch(&order[..3], &grid, &integ, &Silent).unwrap();
         assert_eq!(
-            (ahead.computed, ahead.reused),
+            (ahead.computed(), ahead.reused),
             (0, 0),
             "nothing counted before asked"
         );
@@ -289,7 +290,7 @@ mod tests {
                 (b.safe.clone(), b.point_steps, rb)
             );
         }
-        assert_eq!((ahead.computed, ahead.reused), (3, 1));
-        assert_eq!((serial.computed, serial.reused), (3, 1));
+        assert_eq!((ahead.computed(), ahead.reused), (3, 1));
+        assert_eq!((serial.computed(), serial.reused), (3, 1));
     }
 }

@@ -204,7 +204,7 @@ fn assess_one(
         shard: Shard::WHOLE,
         cases: 1,
         wall_s: start.elapsed().as_secs_f64(),
-        basins_computed: cache.computed,
+        basins_computed: cache.computed(),
         basins_reused: cache.reused,
         threads: rayon::current_num_threads(),
     };
@@ -217,7 +217,7 @@ fn assess_one(
         model: &model,
         a: &a,
         palette: palette(args.palette),
-        basins_computed: cache.computed,
+        basins_computed: cache.computed(),
         basins_reused: cache.reused,
         timings: std::slice::from_ref(&timing),
         signoff: &Signoff::of(args),

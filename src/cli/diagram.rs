@@ -216,7 +216,7 @@ pub fn run(args: DiagramArgs) -> Result<()> {
         header,
         study,
         results,
-        timing: Timing::new(this, range.len(), start, cache.computed, cache.reused),
+        timing: Timing::new(this, range.len(), start, cache.computed(), cache.reused),
     };
     if shard.is_some() {
         return partial::finish_shard(&out, &partial, &costs, args.json);
@@ -224,10 +224,13 @@ pub fn run(args: DiagramArgs) -> Result<()> {
     let merged = shard::whole(partial)?;
     let done = write_merged(&merged, &out)?;
     // Periods run in parallel on forks of one cache, which counts as a serial run would.
-    if (done.computed, done.reused) != (cache.computed, cache.reused) {
+    if (done.computed, done.reused) != (cache.computed(), cache.reused) {
         return Err(crate::Error::Internal(format!(
             "the basin keys count ({}, {}) (distinct, reused) but the cache did ({}, {})",
-            done.computed, done.reused, cache.computed, cache.reused
+            done.computed,
+            done.reused,
+            cache.computed(),
+            cache.reused
         )));
     }
     done.print(args.json, &out, start.elapsed().as_secs_f64());

@@ -349,7 +349,7 @@ pub fn run(args: PolarArgs) -> Result<()> {
         linear_slope_limit_deg: ws::LINEAR_SLOPE_LIMIT_DEG,
         thresholds,
         rows: &rows,
-        basins_computed: cache.computed,
+        basins_computed: cache.computed(),
         basins_reused: cache.reused,
         threads: rayon::current_num_threads(),
         run_time_s: start.elapsed().as_secs_f64(),
@@ -403,7 +403,7 @@ pub fn run(args: PolarArgs) -> Result<()> {
     }
     println!(
         "{} basins computed, {} reused; {} files written to {} in {:.1} s",
-        cache.computed,
+        cache.computed(),
         cache.reused,
         written.len(),
         out.display(),

@@ -159,7 +159,7 @@ pub(crate) fn run(
             this,
             range.len(),
             start,
-            cache.computed + driven,
+            cache.computed() + driven,
             cache.reused,
         ),
     };

@@ -179,7 +179,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         header,
         study,
         results,
-        timing: Timing::new(this, range.len(), start, cache.computed, cache.reused),
+        timing: Timing::new(this, range.len(), start, cache.computed(), cache.reused),
     };
     if shard.is_some() {
         return partial::finish_shard(&out, &partial, &costs, args.json);
@@ -187,10 +187,11 @@ pub fn run(args: SweepArgs) -> Result<()> {
     let merged = shard::whole(partial)?;
     let counted = sweep::reuse_counts(&sweep::reuse(&merged.results));
     // Cases run in parallel on forks of one cache, which counts as a serial run would.
-    if counted != (cache.computed, cache.reused) {
+    if counted != (cache.computed(), cache.reused) {
         return Err(crate::Error::Internal(format!(
             "the basin keys count {counted:?} (distinct, reused) but the cache did ({}, {})",
-            cache.computed, cache.reused
+            cache.computed(),
+            cache.reused
         )));
     }
     let done = write_merged(&merged, &out)?;

@@ -745,8 +745,8 @@ mod tests {
             };
             assert_eq!(records(&a), records(&b), "{reference}");
             assert_eq!(
-                (ahead.computed, ahead.reused),
-                (serial.computed, serial.reused)
+                (ahead.computed(), ahead.reused),
+                (serial.computed(), serial.reused)
             );
             // (Both compute the configured heights side by side; only one the scans.)
             let scanned_ahead = ahead.computed_ahead - serial.computed_ahead;

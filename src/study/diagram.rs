@@ -704,8 +704,8 @@ time_step_s = 0.05
                 .collect();
             assert_eq!(got, expected, "{threads} threads");
             assert_eq!(
-                (cache.computed, cache.reused),
-                (serial.computed, serial.reused),
+                (cache.computed(), cache.reused),
+                (serial.computed(), serial.reused),
                 "{threads} threads"
             );
         }

@@ -468,7 +468,7 @@ time_step_s = 0.05
                 .map(|c| case_result(c, &mut BasinCache::new(), &Silent, search).unwrap())
                 .collect::<Vec<_>>(),
         ));
-        assert_eq!(counted, (serial.computed, serial.reused));
+        assert_eq!(counted, (serial.computed(), serial.reused));
         for threads in [1, 3] {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
@@ -485,8 +485,8 @@ time_step_s = 0.05
             // Every request counted as a serial run counts it: the duplicate case computed on
             // its fork too, but taken back as reused (`BasinCache::join`).
             assert_eq!(
-                (cache.computed, cache.reused),
-                (serial.computed, serial.reused),
+                (cache.computed(), cache.reused),
+                (serial.computed(), serial.reused),
                 "{threads} threads"
             );
         }
