@@ -206,7 +206,7 @@ impl Source<'_> {
 
     /// When `x` is an interior table angle (a discrete maximum of the table), the vertex of the
     /// parabola through it and its two neighbours, kept within the neighbours.
-    fn parabolic_peak(&self, x: f64) -> Option<f64> {
+    fn parabolic_peak(&self, x: f64) -> Option<(f64, f64)> {
         let Source::Table(p, shift) = self else {
             return None;
         };
@@ -215,8 +215,12 @@ impl Source<'_> {
             p.x.iter().position(|&t| t == x)?
         } else {
             // Moved by a KG shift the interpolant's flat top no longer sits on a knot: take the
-            // highest moved table point, if the continuous maximum lies next to it.
-            let k = (0..p.x.len()).max_by(|&i, &j| y(i).total_cmp(&y(j)))?;
+            // highest moved table point within the range of positive stability, if the
+            // continuous maximum lies next to it.
+            let range = self.vanishing();
+            let k = (0..p.x.len())
+                .filter(|&i| p.x[i] <= range)
+                .max_by(|&i, &j| y(i).total_cmp(&y(j)))?;
             let near = k > 0 && k + 1 < p.x.len() && x > p.x[k - 1] && x < p.x[k + 1];
             if !near {
                 return None;
@@ -233,18 +237,79 @@ impl Source<'_> {
         let d12 = (y2 - y1) / (x2 - x1);
         let curvature = (d12 - d01) / (x2 - x0);
         if curvature >= 0.0 {
-            return Some(x1);
+            return Some((x1, x1));
         }
         let vertex = 0.5 * (x0 + x1) - d01 / (2.0 * curvature);
-        Some(vertex.clamp(x0, x2))
+        Some((vertex.clamp(x0, x2), x1))
     }
 
-    /// The natural end of the GZ range for maxima: table end, or phi_v for a polynomial.
+    /// The natural end of the GZ range for maxima: the end of the range of positive stability
+    /// from upright ([`Source::vanishing`]), within the table for a table.
     fn max_end(&self) -> f64 {
+        self.vanishing()
+    }
+
+    /// Whether GZ is positive again somewhere past `vanish`, within the known range (a second
+    /// hump beyond the angle of vanishing stability).
+    fn positive_again(&self, vanish: f64) -> bool {
+        let end = self.end().min(std::f64::consts::PI);
+        let n = 2000;
+        (1..=n).any(|i| self.gz(vanish + (end - vanish) * i as f64 / n as f64) > 0.0)
+    }
+
+    /// GZ at heel `phi` (rad), m, at the condition's KG.
+    fn gz(&self, phi: f64) -> f64 {
         match self {
-            Source::Table(p, _) => p.end(),
-            Source::Polynomial(_, phi_v) => *phi_v,
+            Source::Table(p, shift) => p.eval(phi) - shift * phi.sin(),
+            Source::Polynomial(p, _) => p.eval(phi),
         }
+    }
+
+    /// The end of the range of positive stability from upright, rad: the first heel above 0 at
+    /// which GZ is no longer positive (phi_v for a polynomial; the table's end when its GZ
+    /// stays positive to there; 0 when GZ is not positive at the table's first angle above
+    /// upright). A GZ that turns positive again further on (a second hump) lies beyond the
+    /// angle of vanishing stability: the ship capsizes before it reaches it, so no criterion
+    /// reads it as a maximum. Below the table's first angle the interpolant's end slope, not
+    /// data, sets the sign; GM speaks for that range, so the search starts at the first angle.
+    fn vanishing(&self) -> f64 {
+        match self {
+            Source::Polynomial(_, phi_v) => *phi_v,
+            Source::Table(p, _) => {
+                let end = self.end();
+                let Some(&lo) = p.x.iter().find(|&&x| x > 0.0) else {
+                    return 0.0;
+                };
+                if self.gz(lo) <= 0.0 || self.gz(lo).is_nan() {
+                    return 0.0;
+                }
+                // 2000 scan cells of at most 0.05 deg on a table to 90 deg: finer than any
+                // table spacing, so no two sign changes share a cell.
+                let cells = 2000;
+                crate::roots::first_change(
+                    |x| self.gz(x) > 0.0,
+                    lo,
+                    end,
+                    cells,
+                    (end - lo) / cells as f64,
+                )
+                .unwrap_or(end)
+            }
+        }
+    }
+}
+
+/// Where the range of positive stability from upright ends ([`Source::vanishing`]), in words.
+fn positive_range_note(vanish: f64) -> String {
+    if vanish <= 0.0 {
+        "GZ is not positive at the table's first angle above upright: no range of positive \
+         stability (the GZ contradicts a positive GM, or the ship lolls)"
+            .to_string()
+    } else {
+        format!(
+            "GZ vanishes at {}, the end of the range of positive stability from upright",
+            fmt_deg(vanish)
+        )
     }
 }
 
@@ -264,18 +329,38 @@ fn evaluate(c: Criterion, src: &Source, gm: f64, flooding: Option<f64>) -> Crite
     let capped_note =
         || (upper < d40).then(|| format!("capped at the flooding angle {}", fmt_deg(upper)));
 
+    // An area reaching past the angle of vanishing stability counts the negative GZ there
+    // against itself (the integral of GZ as the Code defines it); the note says so.
+    let area_note = |b: f64, note: Option<String>| -> Option<String> {
+        let vanish = src.vanishing();
+        if vanish >= b.min(end) - REACH_SLACK {
+            return note;
+        }
+        let v = format!(
+            "{}; the negative GZ from there to {} counts against the area",
+            positive_range_note(vanish),
+            fmt_deg(b.min(end))
+        );
+        Some(match note {
+            Some(n) => format!("{n}; {v}"),
+            None => v,
+        })
+    };
     let (actual_si, note): (Option<f64>, Option<String>) = match c {
         Criterion::Gm => (Some(gm), None),
         Criterion::Area0To30 => {
             if reaches(d30) {
-                (Some(src.area(0.0, d30)), None)
+                (Some(src.area(0.0, d30)), area_note(d30, None))
             } else {
                 (None, Some(ends_note()))
             }
         }
         Criterion::Area0To40 => {
             if reaches(upper) {
-                (Some(src.area(0.0, upper.min(end))), capped_note())
+                (
+                    Some(src.area(0.0, upper.min(end))),
+                    area_note(upper, capped_note()),
+                )
             } else {
                 (None, Some(ends_note()))
             }
@@ -290,7 +375,10 @@ fn evaluate(c: Criterion, src: &Source, gm: f64, flooding: Option<f64>) -> Crite
                     )),
                 )
             } else if reaches(upper) {
-                (Some(src.area(d30, upper.min(end))), capped_note())
+                (
+                    Some(src.area(d30, upper.min(end))),
+                    area_note(upper, capped_note()),
+                )
             } else {
                 (None, Some(ends_note()))
             }
@@ -309,8 +397,23 @@ fn evaluate(c: Criterion, src: &Source, gm: f64, flooding: Option<f64>) -> Crite
                     )),
                 );
             }
+            let vanish = src.vanishing();
             if !reaches(d30) {
                 (None, Some(ends_note()))
+            } else if vanish < d30 {
+                return result(
+                    c,
+                    None,
+                    Some(false),
+                    Some(if vanish <= 0.0 {
+                        positive_range_note(vanish)
+                    } else {
+                        format!(
+                            "{}, below 30 deg: no GZ at 30 deg or more lies within it",
+                            positive_range_note(vanish)
+                        )
+                    }),
+                );
             } else {
                 let hi = src.max_end().max(d30).min(flood_end).min(end);
                 let (x, y) = src.max_on(d30, hi);
@@ -326,6 +429,12 @@ fn evaluate(c: Criterion, src: &Source, gm: f64, flooding: Option<f64>) -> Crite
                         "GZ still rises where the table ends ({}): a lower bound",
                         fmt_deg(end)
                     ))
+                } else if vanish < end - REACH_SLACK && src.positive_again(vanish) {
+                    Some(format!(
+                        "maximum at {}, within the range of positive stability ({}; GZ beyond it is not counted)",
+                        fmt_deg(x),
+                        positive_range_note(vanish)
+                    ))
                 } else {
                     Some(format!("maximum at {}", fmt_deg(x)))
                 };
@@ -333,8 +442,18 @@ fn evaluate(c: Criterion, src: &Source, gm: f64, flooding: Option<f64>) -> Crite
             }
         }
         Criterion::AngleGzMax => {
+            let vanish = src.vanishing();
+            if vanish <= 0.0 {
+                return result(c, None, Some(false), Some(positive_range_note(vanish)));
+            }
             let (x, _) = src.max_on(0.0, src.max_end());
-            if x >= end - REACH_SLACK && src.rising_at_end() {
+            let beyond = (vanish < end - REACH_SLACK && src.positive_again(vanish)).then(|| {
+                format!(
+                    "maximum within the range of positive stability ({}; GZ beyond it is not counted)",
+                    positive_range_note(vanish)
+                )
+            });
+            let (actual, note) = if x >= end - REACH_SLACK && src.rising_at_end() {
                 let note = format!(
                     "GZ still rises where the table ends ({}): the maximum is at or beyond it",
                     fmt_deg(end)
@@ -344,7 +463,7 @@ fn evaluate(c: Criterion, src: &Source, gm: f64, flooding: Option<f64>) -> Crite
                 } else {
                     (None, Some(note))
                 }
-            } else if let Some(vertex) = src.parabolic_peak(x) {
+            } else if let Some((vertex, knot)) = src.parabolic_peak(x) {
                 // PCHIP sets the slope to zero at a discrete local maximum of the data, so its
                 // maximum always sits on a table angle. The parabola through that point and its
                 // two neighbours places the peak between table angles, as a booklet's finer
@@ -354,12 +473,17 @@ fn evaluate(c: Criterion, src: &Source, gm: f64, flooding: Option<f64>) -> Crite
                     Some(format!(
                         "refined by the parabola through the highest table point ({}) and its \
                          neighbours; only as good as the table spacing there",
-                        fmt_deg(x)
+                        fmt_deg(knot)
                     )),
                 )
             } else {
                 (Some(x), None)
-            }
+            };
+            let note = match (beyond, note) {
+                (Some(b), Some(n)) => Some(format!("{b}; {n}")),
+                (b, n) => b.or(n),
+            };
+            (actual, note)
         }
     };
     let pass = actual_si.map(|a| a >= c.required() - PASS_SLACK * c.required().abs());
@@ -706,6 +830,77 @@ mod tests {
         assert!((gz30.actual.unwrap() - A * 70f64.to_radians().sin()).abs() < 1e-12);
         // 0-30 deg is not capped: still A/4.
         assert!(rel(get(&r, Criterion::Area0To30).actual.unwrap(), A / 4.0) < 5e-4);
+    }
+
+    fn deg_table(gz: &[f64]) -> GzInput {
+        GzInput::Table {
+            heel: (0..gz.len())
+                .map(|k| (10.0 * k as f64).to_radians())
+                .collect(),
+            gz: gz.to_vec(),
+            fit_degree: 5,
+            from: crate::ship::TableSource::Gz,
+        }
+    }
+
+    #[test]
+    fn gz_beyond_the_angle_of_vanishing_stability_is_not_a_maximum() {
+        // GZ turns negative between 40 and 50 deg and rises again to 0.40 m at 60 deg (a second
+        // hump). The ship capsizes at the first vanishing angle, so A 2.2.2 and 2.2.3 read the
+        // curve up to there only. GZ falls monotonically from 20 to 50 deg (PCHIP keeps it
+        // monotone), so the largest GZ at 30 deg or more within the range is the table's
+        // 0.195 m at 30 deg (FAIL); the peak is the vertex of the parabola through
+        // (10, 0.20), (20, 0.36), (30, 0.195): 15 - 0.016 / (2 (-0.001625)) = 19.923 deg (FAIL).
+        // Before the range was respected both read the second hump: 0.400 m and 61 deg, PASS.
+        let t = deg_table(&[0.0, 0.20, 0.36, 0.195, 0.17, -0.10, 0.40, 0.10, -0.10]);
+        // (checked to fail before the range was respected: gz_30 read 0.400 m, PASS)
+        let r = check(&t, &dummy_curve(), 1.15, None);
+        let gz = get(&r, Criterion::Gz30);
+        assert!((gz.actual.unwrap() - 0.195).abs() < 1e-12, "{gz:?}");
+        assert_eq!(gz.pass, Some(false));
+        let note = gz.note.as_deref().unwrap();
+        assert!(note.contains("GZ vanishes at 4"), "{note}");
+        let ang = get(&r, Criterion::AngleGzMax);
+        assert!((ang.actual.unwrap() - 19.923).abs() < 1e-3, "{ang:?}");
+        assert_eq!(ang.pass, Some(false));
+        // The vanishing angle itself: PCHIP is monotone on [40, 50] deg between 0.17 and -0.10.
+        let heel: Vec<f64> = (0..9).map(|k| (10.0 * k as f64).to_radians()).collect();
+        let gz = [0.0, 0.20, 0.36, 0.195, 0.17, -0.10, 0.40, 0.10, -0.10];
+        let src = Source::Table(Pchip::with_origin(&heel, &gz), 0.0);
+        let v = src.vanishing().to_degrees();
+        assert!(v > 40.0 && v < 50.0, "{v}");
+        assert!(src.gz(v.to_radians()).abs() < 1e-12 && src.gz((v - 1e-6).to_radians()) > 0.0);
+        // A table that stays positive is read to its end as before.
+        let plain = check(&sine_table(90), &dummy_curve(), 1.6, None);
+        assert!((get(&plain, Criterion::AngleGzMax).actual.unwrap() - 45.0).abs() < 0.5);
+    }
+
+    #[test]
+    fn gz_not_positive_above_upright_has_no_range_to_read() {
+        // GZ -0.01 m at 5 deg with GM 0.9 m declared: no range of positive stability from
+        // upright, so the GZ-range criteria fail with the reason instead of reading the loll.
+        let t = GzInput::Table {
+            heel: [0.0, 5.0, 10.0, 20.0, 30.0, 40.0, 50.0]
+                .iter()
+                .map(|d: &f64| d.to_radians())
+                .collect(),
+            gz: vec![0.0, -0.01, 0.02, 0.25, 0.405, 0.445, 0.400],
+            fit_degree: 5,
+            from: crate::ship::TableSource::Gz,
+        };
+        let r = check(&t, &dummy_curve(), 0.9, None);
+        for c in [Criterion::Gz30, Criterion::AngleGzMax] {
+            let x = get(&r, c);
+            assert_eq!((x.actual, x.pass), (None, Some(false)), "{c:?}");
+            assert!(
+                x.note
+                    .as_deref()
+                    .unwrap()
+                    .contains("GZ is not positive at the table's first angle above upright"),
+                "{x:?}"
+            );
+        }
+        assert!(!r.all_pass);
     }
 
     #[test]
