@@ -1113,6 +1113,73 @@ fn kg_limit_json_says_not_applicable_in_plain_fields() {
     // A requirement with no limit governs with no KG: the condition cannot meet the set.
     assert_eq!(v["governing"], "area_0_40");
     assert_eq!(v["limiting_kg_m"], serde_json::Value::Null);
+    // The text says the same as the JSON: not evaluated, so no verdict (it said "not met" and
+    // "No KG meets every requirement", a verdict the JSON's not_applicable does not give).
+    let t = run(&["kg-limit", path.to_str().unwrap()], dir.path());
+    let text = stdout(&t);
+    for id in ["area_0_40", "area_30_40"] {
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(id))
+            .unwrap_or_else(|| panic!("{id}: {text}"));
+        assert!(line.contains("not evaluated"), "{line}");
+    }
+    assert!(!text.contains("not met"), "{text}");
+    assert!(
+        text.contains(
+            "Limiting KG: none stated: `area_0_40` cannot be evaluated (table ends at 35.0 deg), so the set has no verdict"
+        ),
+        "{text}"
+    );
+}
+
+#[test]
+fn kg_limit_curve_says_why_an_empty_limit_has_no_verdict() {
+    // box_barge with its cross curves cut at 35 deg: the 0-40 deg area cannot be evaluated at
+    // any displacement, so no row has a limiting KG. An empty `limiting_kg_<id>_m` cell alone
+    // reads "does not limit below KM" (docs/cli.md); `no_verdict` now says the governing
+    // requirement cannot be evaluated, as the JSON's `not_applicable` does.
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(ships().join("box_barge.toml")).unwrap();
+    let mut cut = String::new();
+    for line in text.lines() {
+        if line.starts_with("heel_deg = [0, 5, 10") {
+            cut.push_str("heel_deg = [0, 5, 10, 15, 20, 25, 30, 35]\n");
+        } else if let Some(rest) = line.strip_prefix("    [0.0000,") {
+            let (values, comment) = rest.split_once(']').expect("a KN row");
+            let kept: Vec<&str> = values.split(',').take(7).collect();
+            cut.push_str(&format!("    [0.0000,{}]{comment}\n", kept.join(",")));
+        } else if line == "fit_degree = 9" {
+            cut.push_str("fit_degree = 5\n");
+        } else {
+            cut.push_str(line);
+            cut.push('\n');
+        }
+    }
+    assert!(cut.contains("3.5024],  # d = 3.0 m"), "{cut}");
+    let path = dir.path().join("barge35.toml");
+    std::fs::write(&path, cut).unwrap();
+    let o = run(
+        &["kg-limit", path.to_str().unwrap(), "--out", "k", "--quiet"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.path().join("k/kg_limit.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    assert_eq!(rows.len(), 5);
+    for r in &rows {
+        assert_eq!(r[col("limiting_kg_area_0_40_m")], "", "{r:?}");
+        assert_eq!(r[col("limiting_kg_m")], "", "{r:?}");
+        assert_eq!(r[col("governing")], "area_0_40", "{r:?}");
+        assert_eq!(
+            r[col("no_verdict")],
+            "`area_0_40` cannot be evaluated: table ends at 35.0 deg",
+            "{r:?}"
+        );
+    }
 }
 
 #[test]

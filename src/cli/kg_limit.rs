@@ -411,6 +411,9 @@ fn text(ship_name: &str, listed: bool, c: &CaseOut) -> String {
             }
             (Some(_), Some(_)) if l.met_up_to_km => ("none below KM".to_string(), "-".to_string()),
             (Some(kg), Some(gm)) => (format!("{kg:.3}"), format!("{gm:.3}")),
+            _ if l.status == kg_limit::LimitStatus::NotApplicable => {
+                ("not evaluated".to_string(), "-".to_string())
+            }
             _ => ("not met".to_string(), "-".to_string()),
         };
         let _ = writeln!(
@@ -474,16 +477,48 @@ fn text(ship_name: &str, listed: bool, c: &CaseOut) -> String {
             );
         }
         (Some(g), None) => {
-            let _ = writeln!(
-                s,
-                "No KG meets every requirement: `{g}` is not met at any KG searched"
-            );
+            let _ = writeln!(s, "{}", unmet_line(r, g));
         }
         _ => {
             let _ = writeln!(s, "No requirement limits KG below KM");
         }
     }
     s
+}
+
+/// Why a set whose governing requirement `g` has no limit has no limiting KG: `g` is met at no
+/// KG searched (a verdict), or cannot be evaluated (none).
+fn unmet_line(r: &kg_limit::KgLimits, g: &str) -> String {
+    match r.limits.iter().find(|l| l.requirement == g) {
+        Some(l) if l.status == kg_limit::LimitStatus::NotApplicable => format!(
+            "Limiting KG: none stated: `{g}` cannot be evaluated ({}), so the set has no verdict",
+            l.note.as_deref().unwrap_or("no reason recorded")
+        ),
+        _ => format!("No KG meets every requirement: `{g}` is not met at any KG searched"),
+    }
+}
+
+/// The `no_verdict` field of a `kg_limit.csv` row: the set's own reason, or that its governing
+/// requirement cannot be evaluated there (an empty limit then means no verdict, not "no limit
+/// below KM").
+fn no_verdict_field(r: &kg_limit::KgLimits) -> String {
+    if let Some(why) = &r.no_verdict {
+        return why.clone();
+    }
+    match (&r.governing, r.limiting_kg) {
+        (Some(g), None) => r
+            .limits
+            .iter()
+            .find(|l| &l.requirement == g && l.status == kg_limit::LimitStatus::NotApplicable)
+            .map(|l| {
+                format!(
+                    "`{g}` cannot be evaluated: {}",
+                    l.note.as_deref().unwrap_or("no reason recorded")
+                )
+            })
+            .unwrap_or_default(),
+        _ => String::new(),
+    }
 }
 
 /// kg_limit.csv and kg_limit.png of the displacement curve.
@@ -513,11 +548,7 @@ fn write_curve(
             ",{},{},{}",
             fmt(c.result.limiting_kg),
             c.result.governing.as_deref().unwrap_or(""),
-            c.result
-                .no_verdict
-                .as_deref()
-                .unwrap_or("")
-                .replace(',', ";")
+            no_verdict_field(&c.result).replace(',', ";")
         );
     }
     let displacement: Vec<f64> = curve.iter().map(|c| c.displacement).collect();
