@@ -598,7 +598,19 @@ impl CriteriaReport {
             .results
             .iter()
             .map(|r| {
-                let dec = Criterion::from_id(&r.id).map_or(4, Criterion::decimals);
+                let mut dec = Criterion::from_id(&r.id).map_or(4, Criterion::decimals);
+                // A FAIL whose shortfall rounds to zero (KG 3.311 m on the 45 m coaster: GZ
+                // 0.1995 m against 0.2) gets up to four more digits, so that actual and
+                // required differ and the margin shows its sign.
+                if let (Some(false), Some(m), Some(a)) = (r.pass, r.margin, r.actual) {
+                    let shown = |d: usize| {
+                        signed(m, d).starts_with('-')
+                            && format!("{a:.d$}") != format!("{:.d$}", r.required)
+                    };
+                    if let Some(d) = (dec..=dec + 4).find(|&d| shown(d)) {
+                        dec = d;
+                    }
+                }
                 [
                     r.id.clone(),
                     r.clause.clone(),
@@ -1040,6 +1052,29 @@ mod tests {
         assert_eq!(signed(-4e-6, 4), "+0.0000");
         assert_eq!(signed(-0.0012, 3), "-0.001");
         assert_eq!(signed(0.0271, 4), "+0.0271");
+    }
+
+    #[test]
+    fn a_fail_by_less_than_the_last_digit_shows_more_digits() {
+        // GZ 0.1995 m at 30 deg against 0.2 m (the 45 m coaster at KG 3.311 m): at 3 decimals
+        // both read 0.200 with margin +0.000 beside FAIL; one more digit shows the shortfall.
+        let mut r = check(&sine_table(90), &dummy_curve(), 1.6, None);
+        let k = r.results.iter().position(|x| x.id == "gz_30").unwrap();
+        r.results[k].actual = Some(0.1995);
+        r.results[k].margin = Some(-0.0005);
+        r.results[k].pass = Some(false);
+        let t = r.to_table();
+        let line = t.lines().find(|l| l.starts_with("gz_30")).unwrap();
+        assert!(
+            line.contains("0.2000") && line.contains("0.1995") && line.contains("-0.0005"),
+            "{line}"
+        );
+        // A PASS keeps the criterion's own decimals.
+        let line = t.lines().find(|l| l.starts_with("area_0_30")).unwrap();
+        assert!(
+            line.contains(" 0.0550 ") && !line.contains("0.05500"),
+            "{line}"
+        );
     }
 
     #[test]
