@@ -969,7 +969,7 @@ fn kg_limit_of_a_box_agrees_with_the_wall_sided_formula() {
 }
 
 /// The IMO 3-degree minimum ship (KG 2.6 m) sits on A 2.2.1's 0-30 deg area at its own KG:
-/// `criteria` prints `area_0_30` with a margin of 0.0000 and FAIL, so its limiting KG lies
+/// `criteria` prints `area_0_30` FAIL by 0.0000005 m rad, so its limiting KG lies
 /// within the 0.5 mm bisection tolerance below 2.6 m. Printed to 1 mm, limit and condition both read 2.600 while the text said "ABOVE it";
 /// now one more digit shows the side, and the verdict names the requirement evaluated at the
 /// condition's KG.

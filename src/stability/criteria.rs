@@ -252,7 +252,11 @@ impl Source<'_> {
     /// Whether GZ is positive again somewhere past `vanish`, within the known range (a second
     /// hump beyond the angle of vanishing stability).
     fn positive_again(&self, vanish: f64) -> bool {
-        let end = self.end().min(std::f64::consts::PI);
+        // A polynomial's GZ past phi_v is the fit's extrapolation, not the ship's.
+        if let Source::Polynomial(..) = self {
+            return false;
+        }
+        let end = self.end();
         let n = 2000;
         (1..=n).any(|i| self.gz(vanish + (end - vanish) * i as f64 / n as f64) > 0.0)
     }
@@ -336,11 +340,15 @@ fn evaluate(c: Criterion, src: &Source, gm: f64, flooding: Option<f64>) -> Crite
         if vanish >= b.min(end) - REACH_SLACK {
             return note;
         }
-        let v = format!(
-            "{}; the negative GZ from there to {} counts against the area",
-            positive_range_note(vanish),
-            fmt_deg(b.min(end))
-        );
+        let v = if vanish <= 0.0 {
+            positive_range_note(vanish)
+        } else {
+            format!(
+                "{}; GZ from there to {} is integrated as it is (negative GZ counts against the area)",
+                positive_range_note(vanish),
+                fmt_deg(b.min(end))
+            )
+        };
         Some(match note {
             Some(n) => format!("{n}; {v}"),
             None => v,
@@ -398,9 +406,9 @@ fn evaluate(c: Criterion, src: &Source, gm: f64, flooding: Option<f64>) -> Crite
                 );
             }
             let vanish = src.vanishing();
-            if !reaches(d30) {
-                (None, Some(ends_note()))
-            } else if vanish < d30 {
+            // Known to fail once GZ vanishes inside the table below 30 deg, wherever it ends.
+            let vanishes_early = vanish < d30 && (vanish < end - REACH_SLACK || reaches(d30));
+            if vanishes_early {
                 return result(
                     c,
                     None,
@@ -414,6 +422,8 @@ fn evaluate(c: Criterion, src: &Source, gm: f64, flooding: Option<f64>) -> Crite
                         )
                     }),
                 );
+            } else if !reaches(d30) {
+                (None, Some(ends_note()))
             } else {
                 let hi = src.max_end().max(d30).min(flood_end).min(end);
                 let (x, y) = src.max_on(d30, hi);
@@ -885,6 +895,30 @@ mod tests {
         // A table that stays positive is read to its end as before.
         let plain = check(&sine_table(90), &dummy_curve(), 1.6, None);
         assert!((get(&plain, Criterion::AngleGzMax).actual.unwrap() - 45.0).abs() < 0.5);
+    }
+
+    #[test]
+    fn gz_30_fails_when_gz_vanishes_below_30_deg_in_a_short_table() {
+        // GZ vanishes between 10 and 20 deg and the table ends at 25 deg: before 30 deg is
+        // reached, so "table ends" (N/A) would hide a known FAIL: no GZ at 30 deg or more lies
+        // within the range of positive stability. The 0-30 deg area stays N/A (not reached).
+        let t = GzInput::Table {
+            heel: [0.0, 10.0, 20.0, 25.0]
+                .iter()
+                .map(|d: &f64| d.to_radians())
+                .collect(),
+            gz: vec![0.0, 0.05, -0.02, -0.05],
+            fit_degree: 3,
+            from: crate::ship::TableSource::Gz,
+        };
+        let r = check(&t, &dummy_curve(), 0.3, None);
+        let gz = get(&r, Criterion::Gz30);
+        assert_eq!((gz.actual, gz.pass), (None, Some(false)), "{gz:?}");
+        assert!(
+            gz.note.as_deref().unwrap().contains("below 30 deg"),
+            "{gz:?}"
+        );
+        assert_eq!(get(&r, Criterion::Area0To30).pass, None);
     }
 
     #[test]

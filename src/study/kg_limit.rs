@@ -449,7 +449,12 @@ pub fn governing(limits: Vec<KgLimit>) -> KgLimits {
             no_verdict: Some(why),
         };
     }
-    let unmet = limits.iter().find(|l| l.limiting_kg.is_none());
+    // A requirement met at no KG decides the set (it fails at every KG) before one that
+    // cannot be evaluated (which alone would leave the set without a verdict).
+    let unmet = limits
+        .iter()
+        .find(|l| l.status == LimitStatus::NotMet)
+        .or_else(|| limits.iter().find(|l| l.limiting_kg.is_none()));
     let (governing, limiting_kg) = match unmet {
         Some(l) => (Some(l.requirement.clone()), None),
         None => limits
@@ -468,5 +473,54 @@ pub fn governing(limits: Vec<KgLimit>) -> KgLimits {
         governing,
         limiting_kg,
         no_verdict: None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn limit(id: &str, status: LimitStatus, kg: Option<f64>) -> KgLimit {
+        KgLimit {
+            requirement: id.into(),
+            description: String::new(),
+            status,
+            limiting_kg: kg,
+            gm_at_limit: None,
+            met_up_to_km: status == LimitStatus::MetUpToKm,
+            evaluations: 1,
+            note: None,
+        }
+    }
+
+    #[test]
+    fn a_requirement_met_at_no_kg_governs_before_one_not_evaluated() {
+        // A table ending at 35 deg (area_0_40 not applicable) whose gz_30 is met at no KG: the
+        // set fails at every KG, whatever the order of the requirements; it governed by order
+        // before, as "cannot be evaluated", which reads as no verdict.
+        let set = governing(vec![
+            limit("area_0_30", LimitStatus::Limit, Some(3.2)),
+            limit("area_0_40", LimitStatus::NotApplicable, None),
+            limit("gz_30", LimitStatus::NotMet, None),
+        ]);
+        assert_eq!(set.governing.as_deref(), Some("gz_30"));
+        assert_eq!(set.limiting_kg, None);
+        // Without a requirement met at no KG, the one not evaluated governs with no KG.
+        let set = governing(vec![
+            limit("area_0_30", LimitStatus::Limit, Some(3.2)),
+            limit("area_0_40", LimitStatus::NotApplicable, None),
+        ]);
+        assert_eq!(set.governing.as_deref(), Some("area_0_40"));
+        assert_eq!(set.limiting_kg, None);
+        // Limits alone: the lowest.
+        let set = governing(vec![
+            limit("area_0_30", LimitStatus::Limit, Some(3.2)),
+            limit("gm", LimitStatus::Limit, Some(3.1)),
+            limit("gz_30", LimitStatus::MetUpToKm, Some(3.8)),
+        ]);
+        assert_eq!(
+            (set.governing.as_deref(), set.limiting_kg),
+            (Some("gm"), Some(3.1))
+        );
     }
 }
