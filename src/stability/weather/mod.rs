@@ -266,6 +266,31 @@ impl Lever {
         if phi < 0.0 { -v } else { v }
     }
 
+    /// End of the range of positive stability from upright, rad: the first heel above
+    /// upright where GZ is no longer positive, found from the table's first angle above
+    /// upright (a polynomial: from 1e-4 rad) by a scan of 2000 cells and bisection; the end of
+    /// the lever where GZ stays positive, and also where GZ is not positive at that first
+    /// angle (GM <= 0 after the KG shift, which fails the criterion on its own).
+    pub fn positive_end(&self) -> f64 {
+        let end = self.end();
+        let lo = match &self.base {
+            Base::Table(p) => p.x.iter().copied().find(|&x| x > 0.0).unwrap_or(end),
+            Base::Polynomial(_) => 1e-4f64.min(end),
+        };
+        if !(self.eval(lo) > 0.0) {
+            return end;
+        }
+        let cells = 2000;
+        crate::roots::first_change(
+            |x| self.eval(x) > 0.0,
+            lo,
+            end,
+            cells,
+            (end - lo) / cells as f64,
+        )
+        .unwrap_or(end)
+    }
+
     /// Integral of GZ from 0 to phi, m rad: even in phi, since GZ is odd.
     pub fn primitive(&self, phi: f64) -> f64 {
         let y = phi.abs();
@@ -552,8 +577,20 @@ pub fn evaluate(inp: &WeatherInput, lever: &Lever, rules: Rules) -> Result<Weath
     };
 
     let end = lever.end();
-    let phi0 = lever.crossing(lw1, 0.0, end, true);
-    let phi_c1 = lever.crossing(lw2, 0.0, end, true);
+    // The heel under steady wind and the first intercept of lw2 lie on the curve's rise from
+    // upright: a table that rises again past its angle of vanishing stability (a second hump)
+    // offers no equilibrium there, since the ship capsizes on the way.
+    let positive_end = lever.positive_end();
+    let phi0 = lever.crossing(lw1, 0.0, positive_end, true);
+    let phi_c1 = lever.crossing(lw2, 0.0, positive_end, true);
+    let over = if positive_end < end {
+        format!(
+            "up to the angle of vanishing stability {:.1} deg",
+            deg(positive_end)
+        )
+    } else {
+        "over the whole curve".to_string()
+    };
     // From just past phic1, where GZ - lw2 is zero to rounding.
     let phi_c = phi_c1.and_then(|c1| lever.crossing(lw2, c1 + 1e-9, end, false));
     let d50 = 50f64.to_radians();
@@ -612,7 +649,7 @@ pub fn evaluate(inp: &WeatherInput, lever: &Lever, rules: Rules) -> Result<Weath
 
     let no_equilibrium = || {
         Outcome::Fail(format!(
-            "no equilibrium under steady wind: lw1 = {lw1:.4} m exceeds GZ over the whole curve"
+            "no equilibrium under steady wind: lw1 = {lw1:.4} m exceeds GZ {over}"
         ))
     };
     let area_outcome = if phi1.is_none() {
@@ -620,9 +657,7 @@ pub fn evaluate(inp: &WeatherInput, lever: &Lever, rules: Rules) -> Result<Weath
     } else if phi0.is_none() {
         no_equilibrium()
     } else if phi_c1.is_none() {
-        Outcome::Fail(format!(
-            "lw2 = {lw2:.4} m exceeds GZ over the whole curve: no area b"
-        ))
+        Outcome::Fail(format!("lw2 = {lw2:.4} m exceeds GZ {over}: no area b"))
     } else if let (Some(b), Some(_)) = (area_b, area_a) {
         let note = (phi2 <= phi_c1.unwrap_or(0.0))
             .then(|| format!("phi2 (set by {limited_by}) is below phic1: no area b"));

@@ -392,3 +392,49 @@ fn verdict_margins_and_text() {
     assert!((json["factors"]["x1"].as_f64().unwrap() - 0.833_333_333).abs() < 1e-9);
     assert_eq!(json["rules"], "is-code-2008");
 }
+
+#[test]
+fn a_second_hump_past_the_vanishing_angle_offers_no_equilibrium() {
+    // GZ rises to 0.08 m at 20 deg, vanishes between 30 and 40 deg (0.04 m to -0.05 m: the
+    // monotone interpolant crosses zero once there) and rises again to 0.40 m at 70 deg. Read
+    // over the whole table, lw1 = 0.10 m and lw2 = 0.09 m meet that second rise near 52 deg; the
+    // ship capsizes long before it gets there.
+    let deg = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0];
+    let gz = [0.0, 0.05, 0.08, 0.04, -0.05, 0.05, 0.30, 0.40];
+    let table = GzInput::Table {
+        heel: deg.iter().map(|d: &f64| d.to_radians()).collect(),
+        gz: gz.to_vec(),
+        fit_degree: 5,
+        from: crate::ship::TableSource::Gz,
+    };
+    let lever = Lever::new(&table);
+    let v = lever.positive_end().to_degrees();
+    assert!(v > 30.0 && v < 40.0, "vanishing angle {v} deg");
+    assert!(lever.eval(v.to_radians()).abs() < 1e-12);
+
+    // lw1 = 0.10 m is above the first hump: no equilibrium, and the reason names the range.
+    let mut inp = cubic_input(0.10);
+    inp.gm = 0.3;
+    let r = evaluate(&inp, &lever, Rules::IsCode2008).unwrap();
+    assert!(r.phi0_deg.is_none() && r.phi_c1_deg.is_none(), "{r:?}");
+    assert!(r.verdicts.iter().all(|v| v.pass == Some(false)));
+    let note = r.verdicts[1].note.as_deref().unwrap();
+    assert!(
+        note.contains("no equilibrium") && note.contains("angle of vanishing stability 3"),
+        "{note}"
+    );
+
+    // lw1 = 0.06 m heels the ship on the first rise (between 10 and 20 deg, where the
+    // interpolant passes 0.06 m once); lw2 = 0.09 m exceeds the first hump: no area b.
+    let r = evaluate(&cubic_input(0.06), &lever, Rules::IsCode2008).unwrap();
+    let phi0 = r.phi0_deg.unwrap();
+    assert!(phi0 > 10.0 && phi0 < 20.0, "phi0 {phi0} deg");
+    assert!((lever.eval(phi0.to_radians()) - 0.06).abs() < 1e-12);
+    assert!(r.phi_c1_deg.is_none());
+    assert_eq!(r.verdicts[0].pass, Some(false));
+    let note = r.verdicts[0].note.as_deref().unwrap();
+    assert!(
+        note.contains("exceeds GZ up to the angle of vanishing"),
+        "{note}"
+    );
+}
