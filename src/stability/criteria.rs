@@ -35,6 +35,24 @@ pub struct CriterionResult {
     pub note: Option<String>,
 }
 
+impl CriterionResult {
+    /// Decimals to print this result with, `dec` the usual ones: a FAIL whose shortfall rounds
+    /// to zero (KG 3.311 m on the 45 m coaster: GZ 0.1995 m against 0.2) gets up to four more
+    /// digits, so that actual and required differ and the margin shows its sign.
+    pub fn decimals(&self, dec: usize) -> usize {
+        if let (Some(false), Some(m), Some(a)) = (self.pass, self.margin, self.actual) {
+            let shown = |d: usize| {
+                signed(m, d).starts_with('-')
+                    && format!("{a:.d$}") != format!("{:.d$}", self.required)
+            };
+            if let Some(d) = (dec..=dec + 4).find(|&d| shown(d)) {
+                return d;
+            }
+        }
+        dec
+    }
+}
+
 /// The criteria check of the real ship (docs/method.md 2.3).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CriteriaReport {
@@ -608,19 +626,7 @@ impl CriteriaReport {
             .results
             .iter()
             .map(|r| {
-                let mut dec = Criterion::from_id(&r.id).map_or(4, Criterion::decimals);
-                // A FAIL whose shortfall rounds to zero (KG 3.311 m on the 45 m coaster: GZ
-                // 0.1995 m against 0.2) gets up to four more digits, so that actual and
-                // required differ and the margin shows its sign.
-                if let (Some(false), Some(m), Some(a)) = (r.pass, r.margin, r.actual) {
-                    let shown = |d: usize| {
-                        signed(m, d).starts_with('-')
-                            && format!("{a:.d$}") != format!("{:.d$}", r.required)
-                    };
-                    if let Some(d) = (dec..=dec + 4).find(|&d| shown(d)) {
-                        dec = d;
-                    }
-                }
+                let dec = r.decimals(Criterion::from_id(&r.id).map_or(4, Criterion::decimals));
                 [
                     r.id.clone(),
                     r.clause.clone(),
@@ -677,7 +683,7 @@ impl CriteriaReport {
     /// `actual` and `margin` empty and writes `N/A` as the result.
     pub fn to_csv(&self) -> String {
         let mut w = csv::Writer::from_writer(Vec::new());
-        let num = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6}"));
+        let num = |v: Option<f64>, d: usize| v.map_or(String::new(), |x| format!("{x:.d$}"));
         w.write_record([
             "id",
             "clause",
@@ -690,15 +696,16 @@ impl CriteriaReport {
         ])
         .expect("writing to memory cannot fail");
         for r in &self.results {
+            let d = r.decimals(6);
             w.write_record([
                 r.id.as_str(),
                 r.clause.as_str(),
                 r.description.as_str(),
-                &num(Some(r.required)),
-                &num(r.actual),
+                &num(Some(r.required), d),
+                &num(r.actual, d),
                 r.unit.as_str(),
                 verdict_word(r.pass),
-                &num(r.margin),
+                &num(r.margin, d),
             ])
             .expect("writing to memory cannot fail");
         }
@@ -1109,6 +1116,29 @@ mod tests {
             line.contains(" 0.0550 ") && !line.contains("0.05500"),
             "{line}"
         );
+    }
+
+    #[test]
+    fn the_csv_shows_a_fail_by_less_than_its_sixth_decimal() {
+        // Area 0.05499995 m rad against 0.055 (5e-8 short): at the CSV's 6 decimals both read
+        // 0.055000 and the margin -0.000000; one more digit shows the shortfall (0.0549999 and
+        // -0.0000001). A PASS and the other rows keep 6 decimals.
+        let mut r = check(&sine_table(90), &dummy_curve(), 1.6, None);
+        let k = r.results.iter().position(|x| x.id == "area_0_30").unwrap();
+        r.results[k].actual = Some(0.05499995);
+        r.results[k].margin = Some(0.05499995 - 0.055);
+        r.results[k].pass = Some(false);
+        let csv = r.to_csv();
+        let line = csv.lines().find(|l| l.starts_with("area_0_30")).unwrap();
+        assert!(
+            line.contains(",0.0550000,0.0549999,m rad,FAIL,-0.0000001"),
+            "{line}"
+        );
+        let line = csv.lines().find(|l| l.starts_with("area_0_40")).unwrap();
+        assert!(line.contains(",0.090000,"), "{line}");
+        assert_eq!(r.results[k].decimals(6), 7);
+        // At the text table's 4 decimals: 0.0550 / 0.0550 / -0.0000 until 7 decimals too.
+        assert_eq!(r.results[k].decimals(4), 7);
     }
 
     #[test]

@@ -445,7 +445,7 @@ pub fn report_html(r: &ReportInput) -> String {
             Some(false) => ("FAIL", "FAIL"),
             None => ("NA", "N/A"),
         };
-        let digits = if c.unit == "deg" { 1 } else { 4 };
+        let digits = c.decimals(if c.unit == "deg" { 1 } else { 4 });
         let _ = writeln!(
             s,
             "<tr><td><code>{}</code></td><td>{}</td><td>{}{}</td><td class=\"num\">{:.digits$}</td>\
