@@ -1003,6 +1003,13 @@ fn kg_limit_on_the_boundary_shows_which_side_the_condition_is_on() {
     );
     assert!(text.contains(&want), "{text}");
     assert!(text.contains("Limiting KG 2.5996 m"), "{text}");
+    // The table's row prints the limit with the summary's digits (it read 2.600 beside the
+    // summary's 2.5996).
+    let row = text
+        .lines()
+        .find(|l| l.starts_with("area_0_30 "))
+        .expect("area_0_30 row");
+    assert!(row.contains(&format!(" {limit:.4} ")), "{row}");
     // A condition clear of its limit keeps 1 mm (coaster45: KG 2.9 m, limit above 3 m).
     let t = run(
         &["kg-limit", ships().join("coaster45.toml").to_str().unwrap()],

@@ -375,6 +375,16 @@ fn in_condition(e: crate::Error, condition: Option<&str>) -> crate::Error {
     }
 }
 
+/// Decimals for a limiting KG (and its GM): 3, or 4 where the limit and the condition's KG
+/// would print alike at 1 mm but differ, so the reader sees which side the condition is on.
+fn kg_decimals(kg: f64, file_kg: f64) -> usize {
+    if format!("{kg:.3}") == format!("{file_kg:.3}") && kg != file_kg {
+        4
+    } else {
+        3
+    }
+}
+
 fn text(ship_name: &str, listed: bool, c: &CaseOut) -> String {
     let mut s = String::new();
     let r = &c.result;
@@ -410,7 +420,10 @@ fn text(ship_name: &str, listed: bool, c: &CaseOut) -> String {
                 ("no verdict".to_string(), "-".to_string())
             }
             (Some(_), Some(_)) if l.met_up_to_km => ("none below KM".to_string(), "-".to_string()),
-            (Some(kg), Some(gm)) => (format!("{kg:.3}"), format!("{gm:.3}")),
+            (Some(kg), Some(gm)) => {
+                let d = kg_decimals(kg, c.file_kg_m);
+                (format!("{kg:.d$}"), format!("{gm:.d$}"))
+            }
             _ if l.status == kg_limit::LimitStatus::NotApplicable => {
                 ("not evaluated".to_string(), "-".to_string())
             }
@@ -454,11 +467,7 @@ fn text(ship_name: &str, listed: bool, c: &CaseOut) -> String {
             // evaluated there, not read off the rounded limit. When the two print alike at
             // 1 mm, one more digit shows which side the condition is on.
             let file = c.file_kg_m;
-            let d = if format!("{kg:.3}") == format!("{file:.3}") && kg != file {
-                4
-            } else {
-                3
-            };
+            let d = kg_decimals(kg, file);
             let top = c.km_m - c.free_surface_correction_m - kg_limit::MIN_GM_M;
             let verdict = if file <= kg {
                 "within it: every requirement is met at that KG".to_string()
