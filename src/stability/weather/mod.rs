@@ -277,7 +277,8 @@ impl Lever {
             Base::Table(p) => p.x.iter().copied().find(|&x| x > 0.0).unwrap_or(end),
             Base::Polynomial(_) => 1e-4f64.min(end),
         };
-        if !(self.eval(lo) > 0.0) {
+        let g = self.eval(lo);
+        if g.is_nan() || g <= 0.0 {
             return end;
         }
         let cells = 2000;
