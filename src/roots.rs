@@ -44,6 +44,15 @@ pub fn first_change(
     None
 }
 
+/// The first x in (lo, hi] where `f` is no longer positive, for an `f` positive at lo (None
+/// otherwise, or when it stays positive up to hi): [`first_change`] over 2000 scan cells, at
+/// most 0.05 deg on a GZ curve to 90 deg, finer than any table spacing, so no two sign changes
+/// share a cell. The end of the range of positive stability of a GZ curve.
+pub fn first_non_positive(f: impl Fn(f64) -> f64, lo: f64, hi: f64) -> Option<f64> {
+    const CELLS: usize = 2000;
+    first_change(|x| f(x) > 0.0, lo, hi, CELLS, (hi - lo) / CELLS as f64)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -305,17 +305,7 @@ impl Source<'_> {
                 if self.gz(lo) <= 0.0 || self.gz(lo).is_nan() {
                     return 0.0;
                 }
-                // 2000 scan cells of at most 0.05 deg on a table to 90 deg: finer than any
-                // table spacing, so no two sign changes share a cell.
-                let cells = 2000;
-                crate::roots::first_change(
-                    |x| self.gz(x) > 0.0,
-                    lo,
-                    end,
-                    cells,
-                    (end - lo) / cells as f64,
-                )
-                .unwrap_or(end)
+                crate::roots::first_non_positive(|x| self.gz(x), lo, end).unwrap_or(end)
             }
         }
     }

@@ -281,15 +281,7 @@ impl Lever {
         if g.is_nan() || g <= 0.0 {
             return end;
         }
-        let cells = 2000;
-        crate::roots::first_change(
-            |x| self.eval(x) > 0.0,
-            lo,
-            end,
-            cells,
-            (end - lo) / cells as f64,
-        )
-        .unwrap_or(end)
+        crate::roots::first_non_positive(|x| self.eval(x), lo, end).unwrap_or(end)
     }
 
     /// Integral of GZ from 0 to phi, m rad: even in phi, since GZ is odd.
