@@ -482,7 +482,7 @@ pub(crate) fn render_result(
 /// The irregular-sea table of the human summary.
 fn sea_table(study: &assess::SeaStudy) -> String {
     let mut s = format!(
-        "{}\n{:>7} {:>9} {:>9} {:>9} {:>9} {:>6} {:>6} {:>6} {:>9} {:>10} {:>10} {:>9}\n",
+        "{}\n{:>7} {:>9} {:>9} {:>9} {:>9} {:>6} {:>6} {:>6} {:>9} {:>18} {:>10} {:>9}\n",
         crate::study::stochastic::convention(&study.sea),
         "Hs [m]",
         "mean %",
@@ -500,7 +500,7 @@ fn sea_table(study: &assess::SeaStudy) -> String {
     for h in &study.heights {
         let r = h.row();
         s.push_str(&format!(
-            "{:>7.3} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>6.3} {:>6.3} {:>6.3} {:>6}/{:<2} {:>10.3} {:>10.4} {:>6.2} deg\n",
+            "{:>7.3} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>6.3} {:>6.3} {:>6.3} {:>6}/{:<2} {:>18} {:>10} {:>6.2} deg\n",
             r.significant_height_m,
             r.mean_pct,
             r.mean_pct_p10,
@@ -511,12 +511,12 @@ fn sea_table(study: &assess::SeaStudy) -> String {
             r.gim_p90,
             r.upright_capsized,
             r.realisations,
-            r.capsize_rate_per_h,
-            r.capsize_probability,
+            h.rate.rate_text(),
+            h.rate.probability_text(),
             r.sigma_phi_spectral_rad.to_degrees(),
         ));
     }
-    s.push_str("capsized: upright starts at rest that capsized within T; rate: Poisson rate after the transient; P_c(T) = 1 - exp(-rate T), T = basin.duration_s; sig_phi: linear spectral prediction\n");
+    s.push_str("capsized: upright starts at rest that capsized within T; rate: Poisson rate after the transient (with no capsize after it, 0 and its 95 % upper bound; undefined with no time at risk); P_c(T) = 1 - exp(-rate T), T = basin.duration_s; sig_phi: linear spectral prediction\n");
     s
 }
 

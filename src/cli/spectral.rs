@@ -168,6 +168,16 @@ pub(crate) fn run(
     }
     let merged = shard::whole(partial)?;
     let (files, done, outputs) = write_merged(&merged, &out)?;
+    // What only the combined results show (capsizes within the transient); the setup's warnings
+    // were printed above.
+    for w in outputs
+        .a
+        .warnings
+        .iter()
+        .filter(|w| !setup.warnings.contains(w))
+    {
+        eprintln!("warning: {w}");
+    }
     let text = outputs.render(&done, args.json, &out, start.elapsed().as_secs_f64());
     Ok(Some(Staged { files, text }))
 }

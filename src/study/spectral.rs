@@ -648,13 +648,15 @@ pub fn assemble(
     regular.verdict.push_str(&format!(
         " (regular waves of this period break at H = lambda/7 = {breaking:.2} m)"
     ));
+    let mut warnings = setup.warnings;
+    warnings.extend(heights.iter().filter_map(|h| h.rate.warning(h.hs, n)));
     Ok(Assessment {
         real: Vec::new(),
         imo: Vec::new(),
         survivability,
         search: None,
         records,
-        warnings: setup.warnings,
+        warnings,
         sea: Some(SeaStudy {
             sea: setup.sea,
             heights,

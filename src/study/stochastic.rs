@@ -51,13 +51,61 @@ pub struct CapsizeRate {
     /// Time at risk after the transient summed over the realisations still upright then, s.
     #[serde(rename = "time_at_risk_s")]
     pub time_at_risk: f64,
-    /// Maximum-likelihood Poisson rate (events / time at risk), 1/h.
+    /// Maximum-likelihood Poisson rate (events / time at risk), 1/h; NaN (undefined) when there
+    /// is no time at risk, every run having capsized within the transient.
     pub rate_per_h: f64,
     /// One-sided 95 % upper bound of the rate when no capsize was seen (-ln 0.05 / time at
     /// risk), 1/h; `None` when capsizes were counted.
     pub rate_upper95_per_h: Option<f64>,
-    /// P_c(T) = 1 - exp(-r T) over the exposure time T.
+    /// P_c(T) = 1 - exp(-r T) over the exposure time T (NaN with the rate).
     pub probability: f64,
+}
+
+impl CapsizeRate {
+    /// Capsizes within the start-up transient, which the rate and P_c(T) leave out.
+    pub fn in_transient(&self) -> usize {
+        self.capsized - self.capsized_after_transient
+    }
+
+    /// The rate as the tables print it (1/h, 3 decimals): "undefined" without time at risk,
+    /// and with no capsize after the transient the estimate 0 with its 95 % upper bound.
+    pub fn rate_text(&self) -> String {
+        match self.rate_upper95_per_h {
+            _ if self.rate_per_h.is_nan() => "undefined".to_string(),
+            Some(u) => format!("{:.3} (< {u:.3})", self.rate_per_h),
+            None => format!("{:.3}", self.rate_per_h),
+        }
+    }
+
+    /// P_c(T) as the tables print it (4 decimals, "undefined" with the rate).
+    pub fn probability_text(&self) -> String {
+        if self.probability.is_nan() {
+            "undefined".to_string()
+        } else {
+            format!("{:.4}", self.probability)
+        }
+    }
+
+    /// Why the rate or P_c(T) at `hs` must not be read as the capsize risk, when they must not:
+    /// upright starts that capsized within the transient are real capsizes within T that the
+    /// fit leaves out.
+    pub fn warning(&self, hs: f64, realisations: usize) -> Option<String> {
+        let k = self.in_transient();
+        if k == 0 {
+            return None;
+        }
+        Some(if self.rate_per_h.is_nan() {
+            format!(
+                "Hs = {hs:.2} m: every one of the {realisations} upright starts capsized within the {:.1} s start-up transient, so no time at risk is left after it: the Poisson capsize rate and P_c(T) are undefined (not 0); {k} of {realisations} capsized within T = {:.0} s",
+                self.transient, self.exposure
+            )
+        } else {
+            format!(
+                "Hs = {hs:.2} m: {k} of {realisations} upright starts capsized within the {:.1} s start-up transient, which the Poisson capsize rate and P_c(T) = {:.4} leave out: P_c(T) understates the risk ({} of {realisations} capsized within T = {:.0} s)",
+                self.transient, self.probability, self.capsized, self.exposure
+            )
+        })
+    }
 }
 
 /// Fit the Poisson rate to capsize times `times` (s, `INFINITY` = survived) of runs of length
@@ -70,10 +118,12 @@ pub fn capsize_rate(times: &[f64], exposure: f64, transient: f64) -> CapsizeRate
         .iter()
         .map(|&t| t.min(exposure) - transient)
         .fold(0.0, |a, b| a + b);
+    // No time at risk (every run capsized within the transient): 0 events over 0 s is no
+    // rate at all, and neither is P_c(T); NaN (null in JSON, "undefined" in the tables), never 0.
     let rate = if time_at_risk > 0.0 {
         events as f64 / time_at_risk
     } else {
-        0.0
+        f64::NAN
     };
     CapsizeRate {
         transient,
@@ -432,5 +482,40 @@ mod tests {
         assert_eq!(r.probability, 0.0);
         let ub = 3600.0 * 2.995732273553991 / 1800.0;
         assert!((r.rate_upper95_per_h.unwrap() - ub).abs() < 1e-9);
+        assert_eq!(r.rate_text(), "0.000 (< 5.991)");
+        assert!(r.warning(3.0, 2).is_none());
+    }
+
+    #[test]
+    fn no_time_at_risk_leaves_the_rate_undefined_not_zero() {
+        // Both runs capsize within the 121 s transient (at 40 s and 90 s): 0 events over 0 s at
+        // risk is no estimate, so rate and P_c(T) are NaN, printed "undefined", with a warning
+        // naming the cause; they were 0 / 0.0000 ("no capsize risk") before.
+        let r = capsize_rate(&[40.0, 90.0], 2000.0, 121.0);
+        assert_eq!((r.capsized, r.capsized_after_transient), (2, 0));
+        assert_eq!(r.time_at_risk, 0.0);
+        assert!(r.rate_per_h.is_nan() && r.probability.is_nan());
+        assert_eq!(r.rate_upper95_per_h, None);
+        assert_eq!(
+            (r.rate_text(), r.probability_text()),
+            ("undefined".into(), "undefined".into())
+        );
+        let w = r.warning(4.25, 2).expect("a warning");
+        assert!(
+            w.contains("undefined (not 0)") && w.contains("121.0 s"),
+            "{w}"
+        );
+        assert_eq!(
+            serde_json::to_value(r).unwrap()["rate_per_h"],
+            serde_json::Value::Null
+        );
+        // Three of four in the transient, one survivor: the rate is 0 with an upper bound over
+        // the survivor's 1879 s at risk, and the warning says P_c(T) = 0 understates the risk.
+        let r = capsize_rate(&[40.0, 90.0, 100.0, f64::INFINITY], 2000.0, 121.0);
+        assert_eq!(r.rate_per_h, 0.0);
+        let ub = 3600.0 * 2.995732273553991 / 1879.0;
+        assert!((r.rate_upper95_per_h.unwrap() - ub).abs() < 1e-9);
+        let w = r.warning(5.0, 4).expect("a warning");
+        assert!(w.contains("3 of 4") && w.contains("understates"), "{w}");
     }
 }

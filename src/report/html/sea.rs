@@ -19,16 +19,13 @@ pub(super) fn sea_section(s: &mut String, sea: &SeaReport) {
     );
     for h in &study.heights {
         let r = h.row();
-        let rate = match h.rate.rate_upper95_per_h {
-            Some(u) => format!("{:.3} (&lt; {u:.3})", r.capsize_rate_per_h),
-            None => format!("{:.3}", r.capsize_rate_per_h),
-        };
+        let rate = esc(&h.rate.rate_text());
         let _ = writeln!(
             s,
             "<tr><td class=\"num\">{:.3}</td><td class=\"num\">{:.2}</td><td class=\"num\">{:.2}</td>\
              <td class=\"num\">{:.2}</td><td class=\"num\">{:.2}</td><td class=\"num\">{:.3}</td>\
              <td class=\"num\">{:.3}</td><td class=\"num\">{:.3}</td><td class=\"num\">{}/{}</td>\
-             <td class=\"num\">{rate}</td><td class=\"num\">{:.4}</td><td class=\"num\">{:.2}</td></tr>",
+             <td class=\"num\">{rate}</td><td class=\"num\">{}</td><td class=\"num\">{:.2}</td></tr>",
             r.significant_height_m,
             r.mean_pct,
             r.mean_pct_p10,
@@ -39,7 +36,7 @@ pub(super) fn sea_section(s: &mut String, sea: &SeaReport) {
             r.gim_p90,
             r.upright_capsized,
             r.realisations,
-            r.capsize_probability,
+            h.rate.probability_text(),
             r.sigma_phi_spectral_rad.to_degrees(),
         );
     }
