@@ -2771,12 +2771,13 @@ fn the_diagram_ranks_periods_relative_to_breaking_and_marks_breaking_limited_one
         .map(|r| r[col("breaking_limited")].as_str())
         .collect();
     assert_eq!(limited, ["1", "1", "1", "0"]);
-    // The rule, from the CSV alone: limit + uncertainty >= breaking, or no limit.
+    // The rule, from the CSV alone: limit + uncertainty >= breaking for a resolved limit
+    // (uncertainty at most half the limit), or no limit.
     for r in &rows {
         let num = |c: &str| r[col(c)].parse::<f64>().ok();
         let b = num("breaking_height_m").unwrap();
         let expected = match (num("limiting_height_m"), num("limit_uncertainty_m")) {
-            (Some(l), Some(u)) => l + u >= b,
+            (Some(l), Some(u)) => l + u >= b && u <= 0.5 * l,
             (None, _) => true,
             (Some(_), None) => false,
         };
@@ -2802,6 +2803,103 @@ fn the_diagram_ranks_periods_relative_to_breaking_and_marks_breaking_limited_one
         "{}",
         j["verdict"]
     );
+}
+
+#[test]
+fn a_diagram_limit_the_grid_cannot_place_is_neither_breaking_limited_nor_ranked() {
+    // Audit finding (session 22): the 52 m coaster at omega_e/omega_n = 1.2 on a 28 x 28 grid
+    // has a limit of about 2.4 m with an uncertainty of about 2.4 m, half the 4.76 m breaking
+    // height. Limit + uncertainty reached breaking, so the period was called breaking-limited
+    // and the verdict read "no dangerous period below breaking", while a 30 x 30 grid gives
+    // 2.9 +- 0.9 m, ranked. Expected: uncertainty above half the limit (the rule checked from
+    // the CSV), `breaking_limited` 0, no worst period, the period in `unresolved_periods_s` and
+    // named "unresolved" in the verdict, never "no dangerous period".
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52.toml");
+    let o = run(
+        &[
+            "diagram",
+            ship.to_str().unwrap(),
+            "--grid",
+            "28",
+            "--frequency-ratios",
+            "1.2",
+            "--out",
+            "d",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (h, rows) = read_fields(&dir.path().join("d/diagram.csv"));
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    let num = |c: &str| rows[0][col(c)].parse::<f64>().unwrap();
+    let (l, u, b) = (
+        num("limiting_height_m"),
+        num("limit_uncertainty_m"),
+        num("breaking_height_m"),
+    );
+    assert!(
+        u > 0.5 * l && l + u >= b && l < 0.6 * b,
+        "{l} +- {u}, H_b {b}"
+    );
+    assert_eq!(rows[0][col("breaking_limited")], "0");
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("d/summary.json")).unwrap())
+            .unwrap();
+    assert!(j["worst_period_s"].is_null());
+    assert_eq!(j["all_breaking_limited"], false);
+    assert_eq!(j["unresolved_periods_s"][0].as_f64(), Some(num("period_s")));
+    let verdict = j["verdict"].as_str().unwrap();
+    assert!(verdict.contains("unresolved"), "{verdict}");
+    assert!(!verdict.contains("no dangerous period"), "{verdict}");
+}
+
+#[test]
+fn an_irregular_sea_rate_with_no_time_at_risk_is_undefined_not_zero() {
+    // Audit finding (session 22): both upright starts capsize within the 121 s start-up
+    // transient at Hs = 4.25 m (a sea that can exist: the DNV limit is 4.40 m), so the Poisson
+    // rate is 0 events over 0 s. It was printed as rate 0.000 and P_c(T) 0.0000. Expected:
+    // "undefined" in the table, NaN in stochastic.csv, null in summary.json, and a warning
+    // naming the cause.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52_jonswap.toml");
+    let o = run(
+        &[
+            "assess",
+            ship.to_str().unwrap(),
+            "--grid",
+            "10",
+            "--set",
+            "waves.realisations=2",
+            "--set",
+            "waves.seed=1",
+            "--heights",
+            "0,4.25",
+            "--out",
+            "a",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (h, rows) = read_fields(&dir.path().join("a/stochastic.csv"));
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    assert_eq!(rows[1][col("upright_capsized")], "2");
+    assert_eq!(rows[1][col("capsize_rate_per_h")], "NaN");
+    assert_eq!(rows[1][col("capsize_probability")], "NaN");
+    let line = stdout(&o)
+        .lines()
+        .find(|l| l.trim_start().starts_with("4.250") && l.contains("2/2"))
+        .map(str::to_string)
+        .unwrap_or_default();
+    assert!(line.contains("undefined  undefined"), "{line}");
+    assert!(stderr(&o).contains("undefined (not 0)"), "{}", stderr(&o));
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("a/summary.json")).unwrap())
+            .unwrap();
+    let text = j.to_string();
+    assert!(text.contains("\"capsize_rate_per_h\":null"), "{text}");
 }
 
 #[test]

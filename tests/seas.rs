@@ -204,7 +204,7 @@ fn polar_rescales_the_beam_limit_at_zero_speed_and_flags_the_invalid_cases() {
     let (header, rows) = polar_csv(&dir.path().join("p/polar.csv"));
     assert_eq!(
         header.join(","),
-        "speed_kn,heading_deg,encounter_frequency_rad_s,encounter_period_s,beam_slope_factor,length_factor,short_wave_ratio,froude_number,wave_length_over_lpp,roll_over_encounter_period,limiting_height_m,wave_slope_deg,linear_range,method,encounter_angle_deg,mean_wave_period_s,mean_wave_length_over_lpp,encounter_over_mean_wave_period,surf_riding_speed_kn,screened_height_m,screen_tolerance,synchronous_roll,parametric_roll,surf_riding,high_wave_attack,model_valid,note"
+        "speed_kn,heading_deg,encounter_frequency_rad_s,encounter_period_s,beam_slope_factor,length_factor,short_wave_ratio,froude_number,wave_length_over_lpp,roll_over_encounter_period,limiting_height_m,wave_slope_deg,linear_range,method,encounter_angle_deg,mean_wave_period_s,mean_wave_length_over_lpp,encounter_over_mean_wave_period,surf_riding_speed_kn,screened_height_m,screen_tolerance,synchronous_roll,parametric_roll,surf_riding,high_wave_attack,model_valid,note,limit_uncertainty_m"
     );
     assert_eq!(rows.len(), 10);
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
@@ -238,6 +238,11 @@ fn polar_rescales_the_beam_limit_at_zero_speed_and_flags_the_invalid_cases() {
         if beam / f.abs() <= breaking {
             let l: f64 = rows[i][lim].parse().unwrap();
             assert!((l * f.abs() / beam - 1.0).abs() < 1e-12, "{:?}", rows[i]);
+            // The beam limit's uncertainty scales as the limit: u_mu = u_beam / |f| (session
+            // 22: polar printed limits to the millimetre with no resolution at all).
+            let u: f64 = rows[i][col("limit_uncertainty_m")].parse().unwrap();
+            let u_beam: f64 = rows[2][col("limit_uncertainty_m")].parse().unwrap();
+            assert!((u * f.abs() / u_beam - 1.0).abs() < 1e-12, "{:?}", rows[i]);
         } else {
             assert_eq!(rows[i][lim], "", "above the breaking height");
         }

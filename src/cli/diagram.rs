@@ -65,11 +65,16 @@ struct Summary<'a> {
     all_breaking_limited: bool,
     /// Periods whose survivability became undefined before a limit was found, s.
     undefined_periods_s: Vec<f64>,
+    /// Periods whose limit is unresolved (its uncertainty above half the limit):
+    /// neither ranked nor breaking-limited, s.
+    unresolved_periods_s: Vec<f64>,
     /// A warning per period whose limit is resolved more coarsely than 10 times
     /// `--height-tolerance` by the grid.
     resolution_warnings: Vec<String>,
     /// Limits whose wave slope k H/2 leaves the linear range (docs/method.md 3.3).
     wave_slope_warnings: Vec<String>,
+    /// The ship file's and the roll model's warnings (the same at every period).
+    warnings: &'a [String],
     verdict: String,
     basins_computed: usize,
     basins_reused: usize,
@@ -277,6 +282,7 @@ pub fn write_merged(
     let reuse = shard::reuse(rows.iter().map(|r| r.basin_keys.iter().map(String::as_str)));
     let (computed, reused) = shard::reuse_counts(&reuse);
     let worst = diagram::worst(&rows);
+    let unresolved: Vec<&DiagramRow> = rows.iter().filter(|r| diagram::unresolved(r)).collect();
     let limited: Vec<f64> = rows
         .iter()
         .filter(|r| r.breaking_limited == Some(true))
@@ -305,8 +311,11 @@ pub fn write_merged(
             rows.len(),
             ws::LINEAR_SLOPE_LIMIT_DEG
         ),
-        None if undefined.is_empty() => {
+        None if undefined.is_empty() && unresolved.is_empty() => {
             "no period has a limit below breaking that can be ranked".to_string()
+        }
+        None if undefined.is_empty() => {
+            "no worst period: no period has a resolved limit below breaking that can be ranked (see the unresolved periods below)".to_string()
         }
         None => {
             "no worst period: survivability is undefined at the periods without a limit (see below)"
@@ -319,6 +328,26 @@ pub fn write_merged(
             "; {} of {} periods are breaking-limited (no limit below breaking, or the limit within its uncertainty of it) and not ranked: T = {} s",
             limited.len(),
             rows.len(),
+            list.join(", ")
+        ));
+    }
+    if !unresolved.is_empty() {
+        let list: Vec<String> = unresolved
+            .iter()
+            .map(|r| {
+                format!(
+                    "T = {:.2} s (H = {} m)",
+                    r.period_s,
+                    crate::study::limit::with_uncertainty(
+                        r.limiting_height_m.unwrap_or(f64::NAN),
+                        r.limit_uncertainty_m
+                    )
+                )
+            })
+            .collect();
+        verdict.push_str(&format!(
+            "; unresolved (the limit's uncertainty exceeds {:.0} % of the limit, so the grid, not the ship, places it: not ranked, not breaking-limited, no verdict; refine `basin.grid`): {}",
+            100.0 * crate::study::limit::UNRESOLVED_FRACTION,
             list.join(", ")
         ));
     }
@@ -348,7 +377,7 @@ pub fn write_merged(
         .iter()
         .filter_map(|r| {
             let (h, u) = (r.limiting_height_m?, r.limit_uncertainty_m?);
-            (u > 10.0 * study.height_tolerance_m).then(|| {
+            crate::study::limit::coarse(u, study.height_tolerance_m).then(|| {
                 format!(
                     "T = {:.2} s: the limiting height {} m is resolved only to +- {u:.2} m by the grid (more than 10 times `--height-tolerance` {} m); refine `basin.grid` before relying on it",
                     r.period_s,
@@ -407,7 +436,7 @@ pub fn write_merged(
         ),
         (
             "breaking_limited",
-            "1 when there is no limit below breaking or the limit lies within limit_uncertainty_m of the breaking height (never the worst period), else 0; empty, with the limit columns, where nothing excites roll (no verdict)",
+            "1 when there is no limit below breaking or the limit lies within limit_uncertainty_m of the breaking height (never the worst period), else 0 (also for an unresolved limit, one whose uncertainty exceeds half of it, which is not ranked either); empty, with the limit columns, where nothing excites roll (no verdict)",
         ),
         (
             "limit_undefined_from_m",
@@ -443,8 +472,10 @@ pub fn write_merged(
         breaking_limited_periods_s: limited.clone(),
         all_breaking_limited: all_limited,
         undefined_periods_s: undefined.iter().map(|r| r.period_s).collect(),
+        unresolved_periods_s: unresolved.iter().map(|r| r.period_s).collect(),
         resolution_warnings: resolution_warnings.clone(),
         wave_slope_warnings: slope_warnings.clone(),
+        warnings: &study.warnings,
         verdict: verdict.clone(),
         basins_computed: computed,
         basins_reused: reused,

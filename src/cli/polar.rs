@@ -27,6 +27,7 @@ use crate::roll::wave_slope as ws;
 use crate::ship::{self, KNOT, Ship, file as shipfile};
 use crate::study::limit;
 use crate::study::polar::{self, Method, PolarRow};
+use crate::study::shard::{Shard, Timing};
 use crate::{Result, input_err};
 
 #[derive(Serialize)]
@@ -61,9 +62,14 @@ struct Summary<'a> {
     rows: &'a [PolarRow],
     basins_computed: usize,
     basins_reused: usize,
-    threads: usize,
-    run_time_s: f64,
+    /// The ship file's and the roll model's warnings.
+    warnings: &'a [String],
+    /// Where the wall time and thread count went.
+    timings: &'static str,
 }
+
+/// What `summary.json` says of the wall time and thread count, which `timings.json` holds.
+const TIMINGS_NOTE: &str = "wall time and thread count are in timings.json beside this file, so that this file is the same however the polar was run";
 
 /// The heading convention every output states.
 pub const HEADING_CONVENTION: &str = "mu = heading of the ship relative to the waves, deg: 0 following seas, 90 beam seas from starboard, 180 head seas, 270 beam seas from port; encounter frequency omega_e = |omega - (omega^2/g) U cos mu| (deep water)";
@@ -267,7 +273,7 @@ pub fn run(args: PolarArgs) -> Result<()> {
             let (s, m) = build(0.0, 90.0)?;
             polar::limit_of(&s, &m, &mut cache, &progress, tolerance)?
         } else {
-            None
+            (None, None)
         };
         // The direct cases side by side, each on a fork of the cache (results and counts as
         // one after the other, `BasinCache::map_forked`).
@@ -279,12 +285,18 @@ pub fn run(args: PolarArgs) -> Result<()> {
             .into_iter();
         let mut rows = Vec::with_capacity(plan.len());
         for (u, mu_deg, s, method, built) in &plan {
-            let limit = match (method, built) {
+            let (limit, uncertainty) = match (method, built) {
                 (Method::BeamRescaling, _) => {
-                    polar::rescaled(beam_limit, s.moment_factor(), breaking)
+                    let l = polar::rescaled(beam_limit.0, s.moment_factor(), breaking);
+                    // H_mu = H_beam / |f|: the beam limit's uncertainty scales the same way.
+                    let u = beam_limit
+                        .1
+                        .filter(|_| l.is_some())
+                        .map(|u| u / s.moment_factor().abs());
+                    (l, u)
                 }
-                (Method::Direct, Some(_)) => limits.next().flatten(),
-                _ => None,
+                (Method::Direct, Some(_)) => limits.next().unwrap_or((None, None)),
+                _ => (None, None),
             };
             let mut s = s.at_height(limit.or(ceiling), lpp);
             s.wave_lever = built
@@ -299,6 +311,7 @@ pub fn run(args: PolarArgs) -> Result<()> {
                 heading_deg: *mu_deg,
                 screening: s,
                 limiting_height_m: limit,
+                limit_uncertainty_m: uncertainty,
                 wave_slope_deg: slope,
                 method: *method,
                 model_valid: valid,
@@ -319,6 +332,21 @@ pub fn run(args: PolarArgs) -> Result<()> {
     progress.finish();
     let rows = result?;
     crate::cli::progress::check_interrupt()?;
+    // As the diagram warns: a limit the grid cannot place is shown with its uncertainty, and
+    // said to be unresolved.
+    for r in &rows {
+        if let (Some(h), Some(u)) = (r.limiting_height_m, r.limit_uncertainty_m)
+            && crate::study::limit::coarse(u, tolerance)
+        {
+            eprintln!(
+                "warning: U = {:.2} kn, mu = {:.1} deg: the limiting height {} m is resolved only to +- {u:.2} m by the grid (more than {} times `--height-tolerance` {tolerance} m); refine `basin.grid` before relying on it",
+                r.speed_kn,
+                r.heading_deg,
+                crate::study::limit::with_uncertainty(h, Some(u)),
+                crate::study::limit::RESOLUTION_FACTOR
+            );
+        }
+    }
 
     let thresholds = thresholds(screen_tolerance, &screen_tolerance_source, lpp, irregular);
     let wave_length = 2.0 * PI * crate::G / (omega * omega);
@@ -351,11 +379,22 @@ pub fn run(args: PolarArgs) -> Result<()> {
         rows: &rows,
         basins_computed: cache.computed(),
         basins_reused: cache.reused,
-        threads: rayon::current_num_threads(),
-        run_time_s: start.elapsed().as_secs_f64(),
+        warnings: &beam_model.warnings,
+        timings: TIMINGS_NOTE,
     };
     let json = to_json(&summary)?;
     let mut set = OutputSet::new();
+    let timing = Timing::new(
+        Shard::WHOLE,
+        rows.len(),
+        start,
+        cache.computed(),
+        cache.reused,
+    );
+    set.add(
+        out.join("timings.json"),
+        super::partial::timings_json(&[timing])?.0.into_bytes(),
+    );
     set.add(out.join("polar.csv"), polar::to_csv(&rows).into_bytes());
     set.add(
         out.join("polar.png"),
@@ -429,8 +468,8 @@ fn table(name: &str, rows: &[PolarRow], irregular: bool, period: f64) -> String 
     );
     let _ = writeln!(
         t,
-        "{:>7} {:>8} {:>9} {:>8} {:>6} {:>9} {:>7} {:>15}  flags",
-        "U [kn]", "mu [deg]", "we [r/s]", "M0/M0b", "Fn", "limit [m]", "slope", "method"
+        "{:>7} {:>8} {:>9} {:>8} {:>6} {:>15} {:>11} {:>15}  flags",
+        "U [kn]", "mu [deg]", "we [r/s]", "M0/M0b", "Fn", "limit [m]", "slope [deg]", "method"
     );
     for r in rows {
         let s = &r.screening;
@@ -443,14 +482,18 @@ fn table(name: &str, rows: &[PolarRow], irregular: bool, period: f64) -> String 
         };
         let _ = writeln!(
             t,
-            "{:>7.2} {:>8.1} {:>9.4} {:>8.4} {:>6.3} {:>9} {:>7} {:>15}  {}",
+            "{:>7.2} {:>8.1} {:>9.4} {:>8.4} {:>6.3} {:>15} {:>11} {:>15}  {}",
             r.speed_kn,
             r.heading_deg,
             s.encounter_frequency_rad_s,
             s.moment_factor(),
             s.froude_number,
-            r.limiting_height_m
-                .map_or("-".to_string(), |v| format!("{v:.3}")),
+            r.limiting_height_m.map_or("-".to_string(), |v| {
+                match r.limit_uncertainty_m {
+                    Some(_) => crate::study::limit::with_uncertainty(v, r.limit_uncertainty_m),
+                    None => format!("{v:.3}"),
+                }
+            }),
             r.wave_slope_deg.map_or("-".to_string(), |v| format!(
                 "{v:.1}{}",
                 if ws::in_linear_range(v) { "" } else { "*" }

@@ -327,12 +327,23 @@ pub fn to_csv(rows: &[DiagramRow]) -> String {
     s
 }
 
+/// Whether the limit of `r` is unresolved ([`limit::unresolved`]).
+pub fn unresolved(r: &DiagramRow) -> bool {
+    match (r.limiting_height_m, r.limit_uncertainty_m) {
+        (Some(l), Some(u)) => limit::unresolved(l, u),
+        _ => false,
+    }
+}
+
 /// The worst period: the row with the smallest limiting height relative to its breaking
-/// height among the periods not limited by breaking; `None` when every period is
-/// breaking-limited (no dangerous period below breaking in the range) or undefined.
+/// height among the periods not limited by breaking whose limit is resolved ([`unresolved`]);
+/// `None` when every period is breaking-limited (no dangerous period below breaking in the
+/// range), unresolved or undefined.
 pub fn worst(rows: &[DiagramRow]) -> Option<&DiagramRow> {
     rows.iter()
-        .filter(|r| r.breaking_limited == Some(false) && r.limit_over_breaking.is_some())
+        .filter(|r| {
+            r.breaking_limited == Some(false) && r.limit_over_breaking.is_some() && !unresolved(r)
+        })
         .min_by(|a, b| {
             let h = |r: &DiagramRow| r.limit_over_breaking.unwrap_or(f64::INFINITY);
             h(a).total_cmp(&h(b))
@@ -538,9 +549,13 @@ pub fn row(
         }
         None => None,
     };
+    // An unresolved limit (2.4 +- 2.4 m below a breaking height of 4.8 m) reaches breaking
+    // within its uncertainty only because the grid cannot place it: that is no claim that the
+    // ship survives to breaking, so the period is not breaking-limited (nor ranked, [`worst`]).
     let breaking_limited = match (limiting, limit.undefined) {
         (_, Some(_)) => false,
         (None, None) => true,
+        (Some(l), None) if uncertainty.is_some_and(|u| limit::unresolved(l, u)) => false,
         (Some(l), None) => l + uncertainty.unwrap_or(0.0) >= breaking,
     };
     let onset = melnikov::real_ship_onset(model);

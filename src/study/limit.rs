@@ -256,6 +256,28 @@ fn midpoints(lower: f64, upper: f64, tolerance: f64, count: usize) -> Vec<f64> {
     out
 }
 
+/// A limit whose uncertainty exceeds this many height tolerances is coarsely resolved: it is
+/// printed with its uncertainty and warned about ([`coarse`]).
+pub const RESOLUTION_FACTOR: f64 = 10.0;
+
+/// Whether a limit of uncertainty `u` (m) is resolved more coarsely than [`RESOLUTION_FACTOR`]
+/// height tolerances `tolerance` (m): a warning to refine the grid before relying on it.
+pub fn coarse(u: f64, tolerance: f64) -> bool {
+    u > RESOLUTION_FACTOR * tolerance
+}
+
+/// Largest uncertainty, as a fraction of the limit itself, of a limit a verdict may rest on.
+pub const UNRESOLVED_FRACTION: f64 = 0.5;
+
+/// Whether a limit `l` (m) of uncertainty `u` (m) is unresolved: `u` above
+/// [`UNRESOLVED_FRACTION`] of `l`, so that the grid cannot place it within half its own value
+/// (2.4 +- 2.4 m could lie anywhere from 0 up). No verdict is read from such a limit: a diagram
+/// neither ranks its period nor calls it breaking-limited (that it reaches breaking within its
+/// uncertainty says nothing then). NaN counts as unresolved.
+pub fn unresolved(l: f64, u: f64) -> bool {
+    u.is_nan() || l.is_nan() || u > UNRESOLVED_FRACTION * l
+}
+
 /// Coarsening factor of the grid that estimates a limit's resolution: half the cells along
 /// each axis (docs/method.md, "Resolution of a limit").
 pub const COARSE_FACTOR: usize = 2;

@@ -259,6 +259,10 @@ pub struct PolarRow {
     /// Limiting height (regular H or significant Hs), m; `None`: not reached (below the breaking
     /// height, or at the configured heights of an irregular sea), or not modelled.
     pub limiting_height_m: Option<f64>,
+    /// How far the limit can move with the grid, m (docs/method.md, "Resolution of a limit";
+    /// the beam case's divided by |M0/M0b| for a rescaled row); `None` without a limit or in an
+    /// irregular sea.
+    pub limit_uncertainty_m: Option<f64>,
     /// The wave slope k H / 2 of the limit, deg (k_p Hs / 2 in an irregular sea; docs/method.md 3.3).
     pub wave_slope_deg: Option<f64>,
     /// How it was found.
@@ -282,7 +286,7 @@ impl PolarRow {
         };
         let bit = |b: bool| if b { "1" } else { "0" };
         format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},\"{}\"",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},\"{}\",{}",
             num(self.speed_kn),
             num(self.heading_deg),
             num(s.encounter_frequency_rad_s),
@@ -311,13 +315,14 @@ impl PolarRow {
             bit(s.surf_riding),
             bit(s.high_wave_attack),
             self.model_valid,
-            self.note.replace('"', "'")
+            self.note.replace('"', "'"),
+            opt(self.limit_uncertainty_m)
         )
     }
 }
 
 /// The header of `polar.csv`.
-pub const CSV_HEADER: &str = "speed_kn,heading_deg,encounter_frequency_rad_s,encounter_period_s,beam_slope_factor,length_factor,short_wave_ratio,froude_number,wave_length_over_lpp,roll_over_encounter_period,limiting_height_m,wave_slope_deg,linear_range,method,encounter_angle_deg,mean_wave_period_s,mean_wave_length_over_lpp,encounter_over_mean_wave_period,surf_riding_speed_kn,screened_height_m,screen_tolerance,synchronous_roll,parametric_roll,surf_riding,high_wave_attack,model_valid,note";
+pub const CSV_HEADER: &str = "speed_kn,heading_deg,encounter_frequency_rad_s,encounter_period_s,beam_slope_factor,length_factor,short_wave_ratio,froude_number,wave_length_over_lpp,roll_over_encounter_period,limiting_height_m,wave_slope_deg,linear_range,method,encounter_angle_deg,mean_wave_period_s,mean_wave_length_over_lpp,encounter_over_mean_wave_period,surf_riding_speed_kn,screened_height_m,screen_tolerance,synchronous_roll,parametric_roll,surf_riding,high_wave_attack,model_valid,note,limit_uncertainty_m";
 
 /// `polar.csv`.
 pub fn to_csv(rows: &[PolarRow]) -> String {
@@ -330,15 +335,17 @@ pub fn to_csv(rows: &[PolarRow]) -> String {
     out
 }
 
-/// The limiting height of one built case: the limit search in regular waves (to the breaking
-/// height), the interpolated first crossing of the configured heights in an irregular sea.
+/// The limiting height of one built case and its uncertainty, m: the limit search in regular
+/// waves (to the breaking height) with the resolution estimate of `assess` (docs/method.md,
+/// "Resolution of a limit"), the interpolated first crossing of the configured heights in an
+/// irregular sea (no uncertainty: no search).
 pub fn limit_of(
     ship: &Ship,
     model: &RollModel,
     cache: &mut BasinCache,
     monitor: &dyn Monitor,
     tolerance: f64,
-) -> Result<Option<f64>> {
+) -> Result<(Option<f64>, Option<f64>)> {
     let a = assess::assess(
         ship,
         model,
@@ -346,7 +353,13 @@ pub fn limit_of(
         monitor,
         Some(SearchSettings { tolerance }),
     )?;
-    Ok(a.survivability.limiting_height)
+    let limit = a.survivability.limiting_height;
+    let uncertainty = a
+        .search
+        .as_ref()
+        .and_then(|s| s.limit_uncertainty_m)
+        .filter(|_| limit.is_some());
+    Ok((limit, uncertainty))
 }
 
 /// limit_beam / |f|, f = M0(mu) / M0(beam) (exact at zero speed, docs/method.md 11.2), `None` where the beam limit
