@@ -59,9 +59,9 @@ struct Summary<'a> {
     linear_prediction_method: &'static str,
     per_realisation: Vec<RunOut>,
     basin: BasinOut,
-    threads: usize,
-    run_time_s: f64,
     warnings: &'a [String],
+    /// Where the wall time and thread count went.
+    timings: &'static str,
 }
 
 #[derive(Serialize)]
@@ -149,6 +149,13 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         &integ,
         &assess::grid_of(&ship, &model),
     )?);
+    warnings.extend(implausible_run(
+        &ship,
+        &model,
+        sea.as_ref(),
+        args.height,
+        start,
+    ));
     let out = args.out.clone().unwrap_or_else(|| {
         default_out(
             &args.ship,
@@ -167,6 +174,18 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         realisations,
     };
     let sim = simulate::run(&model, sea.as_ref(), &settings)?;
+    // The capsize angles the runs used (the wind's windward angle and a flooding angle included).
+    let [phi_low, phi_v] = sim.capsize_angles;
+    if start[0].is_nan() || start[0] > phi_v || start[0] < phi_low {
+        let w = format!(
+            "`--initial` roll {:.2} deg lies beyond the capsize angles ({:.2} deg to windward, {:.2} deg to leeward): the run counts as capsized at its first step",
+            start[0].to_degrees(),
+            phi_low.to_degrees(),
+            phi_v.to_degrees()
+        );
+        eprintln!("warning: {w}");
+        warnings.push(w);
+    }
     // The safe basin of the first run's wave train over the same duration: the trajectory's
     // own cell is safe exactly when a trajectory from its centre survives.
     let grid = assess::grid_of(&ship, &model);
@@ -274,12 +293,22 @@ pub fn run(args: SimulateArgs) -> Result<()> {
             start_cell,
             start_cell_safe: start_cell.map(|c| b.safe[c]),
         },
-        threads: rayon::current_num_threads(),
-        run_time_s: t_start.elapsed().as_secs_f64(),
         warnings: &warnings,
+        timings: "wall time and thread count are in timings.json beside this file, so that this file is the same however the simulation was run",
     };
     let json = to_json(&summary)?;
     let mut set = OutputSet::new();
+    let timing = crate::study::shard::Timing::new(
+        crate::study::shard::Shard::WHOLE,
+        realisations,
+        t_start,
+        1,
+        0,
+    );
+    set.add(
+        out.join("timings.json"),
+        super::partial::timings_json(&[timing])?.0.into_bytes(),
+    );
     set.add(out.join("roll.csv"), simulate::to_csv(&sim).into_bytes());
     set.add(out.join("roll.png"), png);
     set.add(out.join("summary.json"), json.clone().into_bytes());
@@ -297,6 +326,54 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         t_start.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+/// What makes a simulation describe the model rather than the ship, as `assess` warns for its
+/// heights: a regular wave above its breaking height lambda/7 (or a sea steeper than the DNV
+/// limit), a start outside the basin window (its cell cannot be shown or looked up).
+fn implausible_run(
+    ship: &crate::ship::Ship,
+    model: &crate::roll::RollModel,
+    sea: Option<&Sea>,
+    height: f64,
+    start: [f64; 2],
+) -> Vec<String> {
+    let mut w = Vec::new();
+    match sea {
+        None => {
+            let breaking = crate::study::limit::breaking_height(model.excitation.wave_frequency);
+            if height > breaking {
+                w.push(format!(
+                    "`--height` {height} m is above the breaking height lambda/7 = {breaking:.2} m of regular waves of period {:.2} s (lambda = {:.1} m): such waves do not exist, and the run describes the model, not the ship",
+                    model.excitation.wave_period.value, model.excitation.wave_length
+                ));
+            }
+        }
+        Some(s) => {
+            let h_steep = crate::roll::seaway::limiting_significant_height(s.peak_period);
+            if height > h_steep {
+                w.push(format!(
+                    "`--height` Hs = {height} m is above Hs = {h_steep:.2} m, the steepest sea state of T_p = {:.2} s (DNV-RP-C205): such a sea does not develop (it breaks first), and the run describes the model, not a sea the ship can meet",
+                    s.peak_period
+                ));
+            }
+        }
+    }
+    let d = 180.0 / PI;
+    let g = assess::grid_of(ship, model);
+    let inside = |x: f64, [a, b]: [f64; 2]| x >= a && x <= b;
+    if !(inside(start[0], g.phi_range) && inside(start[1], g.rate_range)) {
+        w.push(format!(
+            "`--initial` ({:.2} deg, {:.2} deg/s) lies outside the basin window, roll [{:.2}, {:.2}] deg x rate [{:.2}, {:.2}] deg/s: roll.png draws it at the window's edge and summary.json has no start cell",
+            start[0] * d,
+            start[1] * d,
+            g.phi_range[0] * d,
+            g.phi_range[1] * d,
+            g.rate_range[0] * d,
+            g.rate_range[1] * d
+        ));
+    }
+    w
 }
 
 /// `--initial ROLL_DEG,RATE_DEG_S` in rad and rad/s.
@@ -321,30 +398,39 @@ fn table(name: &str, wave: &str, sim: &simulate::Simulation, realisations: usize
         "statistics after the transient ({:.1} s), pooled over {realisations} run(s); linear prediction beside:",
         sim.transient
     );
+    // A statistic with no sample (every run capsized before the window) is undefined: NaN in
+    // the numbers, null in summary.json, "undefined" here.
+    let num = |v: f64, decimals: usize| {
+        if v.is_finite() {
+            format!("{v:.decimals$}")
+        } else {
+            "undefined".to_string()
+        }
+    };
     let _ = writeln!(
         t,
-        "  sigma_phi      {:>9.4} deg    linear {:>9.4} deg",
-        p.sigma_phi_rad * d,
-        lp.sigma_phi * d
+        "  sigma_phi      {:>9} deg    linear {:>9} deg",
+        num(p.sigma_phi_rad * d, 4),
+        num(lp.sigma_phi * d, 4)
     );
     let _ = writeln!(
         t,
-        "  sigma_phi'     {:>9.4} deg/s  linear {:>9.4} deg/s",
-        p.sigma_phi_rate_rad_s * d,
-        lp.sigma_rate * d
+        "  sigma_phi'     {:>9} deg/s  linear {:>9} deg/s",
+        num(p.sigma_phi_rate_rad_s * d, 4),
+        num(lp.sigma_rate * d, 4)
     );
     let _ = writeln!(
         t,
-        "  T_z            {:>9} s      linear {:>9.3} s",
+        "  T_z            {:>9} s      linear {:>9} s",
         p.zero_crossing_period_s
             .map_or("-".to_string(), |v| format!("{v:.3}")),
-        lp.zero_crossing_period
+        num(lp.zero_crossing_period, 3)
     );
     let _ = writeln!(
         t,
-        "  max |phi|      {:>9.3} deg (whole run); mean phi {:.4} deg",
-        p.max_abs_phi_rad * d,
-        p.mean_phi_rad * d
+        "  max |phi|      {:>9} deg (whole run); mean phi {} deg",
+        num(p.max_abs_phi_rad * d, 3),
+        num(p.mean_phi_rad * d, 4)
     );
     let capsized: Vec<String> = sim
         .runs

@@ -268,11 +268,17 @@ impl Survivability {
                 ),
                 None => format!("survives (mean >= 100 %) up to H = {h:.3} m"),
             },
+            // Calm water alone is no wave: "survives up to H = 0.000 m" would be a verdict on
+            // nothing.
+            None if last.is_nan() || last <= 0.0 => format!(
+                "no wave height above 0 was computed (highest H = {last:.3} m): no verdict on survivability in waves; give `waves.heights_m` above 0"
+            ),
             None => format!(
                 "survives (mean >= 100 %) at every height computed, up to H = {last:.3} m; the limit was not reached"
             ),
         };
         match zero_height {
+            None if last.is_nan() || last <= 0.0 => {}
             Some(h) if h <= first && rows.first().is_some_and(|r| r.mean_pct <= 0.0) => {
                 verdict.push_str(&format!("; mean is 0 % already at H = {h:.3} m"))
             }
@@ -475,5 +481,15 @@ mod tests {
         assert_eq!(s.limiting_height, None);
         assert_eq!(s.zero_height, None);
         assert!(s.verdict.contains("not reached"), "{}", s.verdict);
+    }
+
+    #[test]
+    fn calm_water_alone_gives_no_verdict_on_waves() {
+        // Audit finding (session 22): heights [0] read "survives (mean >= 100 %) at every height
+        // computed, up to Hs = 0.000 m". Expected: no "survives", and why.
+        let s = Survivability::new(vec![r(0.0, 130.0)]);
+        assert_eq!(s.limiting_height, None);
+        assert!(!s.verdict.contains("survives"), "{}", s.verdict);
+        assert!(s.verdict.contains("no verdict"), "{}", s.verdict);
     }
 }
