@@ -736,6 +736,45 @@ const CASES: &[Case] = &[
         code: 1,
         expect: &["`--set hull.kg_m` lists 3 twice"],
     },
+    // Session 22 audit: polar wrote duplicate rows for a heading or speed given twice, and a
+    // frequency ratio whose period leaves 1 to 40 s was blamed on `waves.period_s`, a key the
+    // user never wrote.
+    Case {
+        name: "duplicate polar headings",
+        src: Src::Coaster,
+        args: &[
+            "polar",
+            "{ship}",
+            "--out",
+            "{out}",
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+            "--headings",
+            "90,90",
+        ],
+        code: 1,
+        expect: &["`--headings` lists 90 twice"],
+    },
+    Case {
+        name: "a frequency ratio beyond ocean-wave periods",
+        src: Src::Coaster,
+        args: &[
+            "diagram",
+            "{ship}",
+            "--out",
+            "{out}",
+            "--grid",
+            "20",
+            "--duration",
+            "50",
+            "--frequency-ratios",
+            "100",
+        ],
+        code: 1,
+        expect: &["`--frequency-ratios` 100", "outside 1 to 40 s"],
+    },
 ];
 
 /// Write the case's ship file into `tmp` and return its path.

@@ -136,7 +136,15 @@ pub fn run(args: DiagramArgs) -> Result<()> {
                         ratio * omega_n
                     )
                 })?;
-                periods.push(2.0 * std::f64::consts::PI / omega);
+                let t = 2.0 * std::f64::consts::PI / omega;
+                let [lo, hi] = crate::ship::WAVE_PERIOD_RANGE_S;
+                if !(t >= lo && t <= hi) {
+                    return Err(input_err!(
+                        "`--frequency-ratios` {ratio} asks for waves of period {t:.3} s (omega_e = {ratio} x omega_n = {:.4} rad/s), outside {lo} to {hi} s, the periods of ocean waves",
+                        ratio * omega_n
+                    ));
+                }
+                periods.push(t);
             }
             (Axis::FrequencyRatio, periods)
         }

@@ -103,6 +103,7 @@ pub fn run(args: PolarArgs) -> Result<()> {
             "`--headings` must lie in [0, 360) deg (0 following, 90 beam, 180 head seas); found {h}"
         ));
     }
+    cli::no_repeats("--headings", &headings)?;
     let own = Conditions::One(None);
     let c = ship::load(
         &args.ship,
@@ -120,6 +121,7 @@ pub fn run(args: PolarArgs) -> Result<()> {
             "`--speeds-kn` must be speeds >= 0 kn; found {u}"
         ));
     }
+    cli::no_repeats("--speeds-kn", &speeds)?;
     if ship0.waves.excitation_per_height.is_some() {
         return Err(input_err!(
             "{name}: `waves.excitation_per_height` fixes M0 per metre whatever the heading; `polar` needs the excitation estimated from the hull (W GM r k H/2 sin mu), so remove that key"
@@ -169,6 +171,24 @@ pub fn run(args: PolarArgs) -> Result<()> {
     } else {
         breaking
     };
+    if irregular {
+        let n = ship0.waves.realisations;
+        eprintln!(
+            "warning: irregular sea: each limiting Hs is interpolated between the configured `waves.heights_m` from realisation means of {n} wave train(s), with no limit search and no sampling error given{}",
+            if n < 10 {
+                format!(
+                    "; with {n} realisation(s) a limit is the chance of so few trains: raise `waves.realisations`"
+                )
+            } else {
+                String::new()
+            }
+        );
+        if tolerance != crate::study::assess::DEFAULT_HEIGHT_TOLERANCE {
+            eprintln!(
+                "warning: `--height-tolerance` {tolerance} m has no effect in an irregular sea (no limit search; the limits are interpolated between `waves.heights_m`)"
+            );
+        }
+    }
     let wind = beam_model.wind.is_some();
     // A righting lever that varies in waves (`[geometry]` or `[gz_in_waves]`, regular seas)
     // makes every heading with a wave along the ship its own equation (docs/method.md 14.1):
