@@ -58,7 +58,7 @@ pub(super) fn weather_section(
         let digits = if v.unit == "deg" { 2 } else { 4 };
         let _ = writeln!(
             s,
-            "<tr><td><code>{}</code></td><td>{}</td><td>{}{}</td><td class=\"num\">{} {:.digits$}</td>\
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}{}</td><td class=\"num\">{} {}</td>\
              <td class=\"num\">{}</td><td>{}</td><td class=\"{cls}\">{word}</td><td class=\"num\">{}</td></tr>",
             esc(v.id),
             esc(&v.clause),
@@ -68,7 +68,11 @@ pub(super) fn weather_section(
                 .map(|n| format!("<br><small>{}</small>", esc(n)))
                 .unwrap_or_default(),
             esc(v.relation),
-            v.limit,
+            if v.limit.is_nan() {
+                "undefined".to_string()
+            } else {
+                format!("{:.digits$}", v.limit)
+            },
             opt(v.actual, digits),
             esc(v.unit),
             v.margin

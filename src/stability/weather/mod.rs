@@ -359,7 +359,7 @@ pub struct Verdict {
     pub description: String,
     /// `>=` or `<=`.
     pub relation: &'static str,
-    /// The limit, in `unit`.
+    /// The limit, in `unit` (NaN where it is undefined: area a without a first intercept).
     pub limit: f64,
     /// The ship's value, in `unit`; `None` when it cannot be evaluated.
     pub actual: Option<f64>,
@@ -680,7 +680,9 @@ pub fn evaluate(inp: &WeatherInput, lever: &Lever, rules: Rules) -> Result<Weath
             rules.clause("2.3.1.4"),
             "area b (GZ above lw2, phic1 to phi2) at least area a (lw2 above GZ, phiR to phic1)",
             ">=",
-            area_a.unwrap_or(0.0),
+            // No area a (no first intercept phic1): the requirement has no value (NaN, null in
+            // JSON), never a made-up 0.
+            area_a.unwrap_or(f64::NAN),
             "m rad",
             area_outcome,
         ),

@@ -437,4 +437,12 @@ fn a_second_hump_past_the_vanishing_angle_offers_no_equilibrium() {
         note.contains("exceeds GZ up to the angle of vanishing"),
         "{note}"
     );
+    // Without phic1 there is no area a: the requirement is undefined (NaN, null in JSON), and
+    // the table says so instead of "b >= a = 0.0000" (session 22).
+    assert!(r.verdicts[0].limit.is_nan());
+    let table = r.to_table();
+    assert!(table.contains("b >= a (a undefined)"), "{table}");
+    assert!(!table.contains("b >= a = 0.0000"), "{table}");
+    let json = serde_json::to_value(&r.verdicts[0]).unwrap();
+    assert!(json["limit"].is_null(), "{json}");
 }

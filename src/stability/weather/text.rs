@@ -142,6 +142,7 @@ impl WeatherReport {
             .map(|v| {
                 let dec = if v.unit == "deg" { 2 } else { 4 };
                 let what = match v.id {
+                    "weather_area_b_a" if v.limit.is_nan() => "b >= a (a undefined)".to_string(),
                     "weather_area_b_a" => format!("b >= a = {:.dec$}", v.limit),
                     "weather_phi0_16" => format!("phi0 <= {:.dec$}", v.limit),
                     _ => format!(
