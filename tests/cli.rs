@@ -1836,8 +1836,10 @@ fn diagram_writes_its_columns_and_the_worst_period() {
             ship.to_str().unwrap(),
             "--frequency-ratios",
             "0.8,1.0,1.2",
+            // 30 x 30: on 20 x 20 the 1.0 and 1.2 limits are unresolved (3 +- 3 m) and may be
+            // worse than 0.8's, so no worst period is named (session 22).
             "--grid",
-            "20",
+            "30",
             "--duration",
             "150",
             "--height-tolerance",
@@ -1891,11 +1893,23 @@ fn diagram_writes_its_columns_and_the_worst_period() {
             .unwrap();
     let worst = summary["worst_period_s"].as_f64().expect("a worst period");
     let smallest = summary["smallest_limiting_height_m"].as_f64().unwrap();
+    // The worst period is the smallest limit over breaking (`limit_over_breaking`) among the
+    // rows not breaking-limited; `smallest_limiting_height_m` is that period's limit.
     let min = rows
         .iter()
-        .filter(|r| !r[3].is_empty())
-        .map(|r| (r[3].parse::<f64>().unwrap(), r[0].parse::<f64>().unwrap()))
-        .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a });
+        .filter(|r| !r[3].is_empty() && r[11] == "0")
+        .map(|r| {
+            (
+                r[10].parse::<f64>().unwrap(),
+                r[0].parse::<f64>().unwrap(),
+                r[3].parse::<f64>().unwrap(),
+            )
+        })
+        .fold(
+            (f64::INFINITY, 0.0, 0.0),
+            |a, b| if b.0 < a.0 { b } else { a },
+        );
+    let min = (min.2, min.1);
     // CSV numbers carry 15 significant digits (docs/cli.md), summary.json every bit.
     assert!(
         (smallest - min.0).abs() <= 1e-14 * smallest,
@@ -2853,6 +2867,63 @@ fn a_diagram_limit_the_grid_cannot_place_is_neither_breaking_limited_nor_ranked(
     let verdict = j["verdict"].as_str().unwrap();
     assert!(verdict.contains("unresolved"), "{verdict}");
     assert!(!verdict.contains("no dangerous period"), "{verdict}");
+}
+
+#[test]
+fn no_worst_period_is_named_while_an_unresolved_one_may_be_worse() {
+    // Review finding (session 22): the 52 m coaster at nine frequency ratios on a 20 x 20 grid
+    // and 100 s. Dropping unresolved periods from the ranking named T = 6.16 s (3 +- 1 m, 35 % of
+    // breaking) the worst period, while unresolved periods at 9.24, 7.92 and 6.93 s have
+    // limits of 18 to 25 % of breaking. Expected: no worst period, because some unresolved
+    // period's (limit - uncertainty) / breaking lies below the best-ranked one's limit /
+    // breaking (checked from the CSV), and the table marks unresolved rows `unres`.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52.toml");
+    let o = run(
+        &[
+            "diagram",
+            ship.to_str().unwrap(),
+            "--frequency-ratios",
+            "0.6,0.7,0.8,0.9,1.0,1.1,1.2,1.3,1.5",
+            "--grid",
+            "20",
+            "--duration",
+            "100",
+            "--out",
+            "d",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (h, rows) = read_fields(&dir.path().join("d/diagram.csv"));
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    let num = |r: &Vec<String>, c: &str| r[col(c)].parse::<f64>().ok();
+    let (mut best_resolved, mut lowest_unresolved) = (f64::INFINITY, f64::INFINITY);
+    for r in &rows {
+        let (Some(l), Some(u), Some(b)) = (
+            num(r, "limiting_height_m"),
+            num(r, "limit_uncertainty_m"),
+            num(r, "breaking_height_m"),
+        ) else {
+            continue;
+        };
+        if u > 0.5 * l {
+            lowest_unresolved = lowest_unresolved.min((l - u) / b);
+        } else if r[col("breaking_limited")] == "0" {
+            best_resolved = best_resolved.min(l / b);
+        }
+    }
+    assert!(
+        best_resolved.is_finite() && lowest_unresolved < best_resolved,
+        "{best_resolved} {lowest_unresolved}"
+    );
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("d/summary.json")).unwrap())
+            .unwrap();
+    assert!(j["worst_period_s"].is_null(), "{}", j["worst_period_s"]);
+    let verdict = j["verdict"].as_str().unwrap();
+    assert!(verdict.contains("may not be the worst"), "{verdict}");
+    assert!(stdout(&o).contains(" unres "), "{}", stdout(&o));
 }
 
 #[test]

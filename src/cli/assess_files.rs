@@ -107,7 +107,7 @@ struct SeaSummary<'a> {
 }
 
 /// What the capsize probability of an irregular sea means.
-const EXPOSURE_CONVENTION: &str = "upright ship at rest at t = 0 in each realisation; capsize probability P_c = 1 - exp(-r T) over the exposure time T = basin.duration_s, with the Poisson rate r fitted (censored exponential likelihood) to the capsizes after the start-up transient of 3 / (zeta omega_n)";
+const EXPOSURE_CONVENTION: &str = "upright ship at rest at t = 0 in each realisation; capsize probability P_c = 1 - exp(-r T) over the exposure time T = basin.duration_s, with the Poisson rate r fitted (censored exponential likelihood) to the capsizes after the start-up transient of 3 / (zeta omega_n); undefined when every start capsized within the transient (no time at risk)";
 
 fn sea_summary(study: &assess::SeaStudy) -> SeaSummary<'_> {
     SeaSummary {

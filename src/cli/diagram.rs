@@ -51,8 +51,9 @@ struct Summary<'a> {
     height_tolerance_m: f64,
     levels: BTreeMap<&'static str, &'static str>,
     rows: &'a [DiagramRow],
-    /// The period with the smallest limit relative to breaking among those not
-    /// breaking-limited; `null` when every period is breaking-limited.
+    /// The period with the smallest limit relative to breaking among those neither
+    /// breaking-limited nor unresolved; `null` when there is none, or when an unresolved period
+    /// may be worse (docs/method.md 13).
     worst_period_s: Option<f64>,
     worst_frequency_ratio: Option<f64>,
     /// The worst period's limiting height, m.
@@ -289,8 +290,19 @@ pub fn write_merged(
         .collect::<Result<Vec<_>>>()?;
     let reuse = shard::reuse(rows.iter().map(|r| r.basin_keys.iter().map(String::as_str)));
     let (computed, reused) = shard::reuse_counts(&reuse);
-    let worst = diagram::worst(&rows);
     let unresolved: Vec<&DiagramRow> = rows.iter().filter(|r| diagram::unresolved(r)).collect();
+    // The worst resolved period is the worst period only if no unresolved one could lie lower
+    // relative to breaking: an unresolved limit l +- u may be as low as l - u.
+    let ranked = diagram::worst(&rows);
+    let contested = ranked.filter(|w| {
+        unresolved.iter().any(|r| {
+            let low =
+                r.limiting_height_m.unwrap_or(f64::NAN) - r.limit_uncertainty_m.unwrap_or(f64::NAN);
+            let w_ratio = w.limit_over_breaking.unwrap_or(f64::NAN);
+            low.is_nan() || w_ratio.is_nan() || low / r.breaking_height_m < w_ratio
+        })
+    });
+    let worst = ranked.filter(|_| contested.is_none());
     let limited: Vec<f64> = rows
         .iter()
         .filter(|r| r.breaking_limited == Some(true))
@@ -319,11 +331,24 @@ pub fn write_merged(
             rows.len(),
             ws::LINEAR_SLOPE_LIMIT_DEG
         ),
+        None if contested.is_some() => {
+            let w = contested.expect("checked");
+            format!(
+                "no worst period: the worst resolved period, T = {:.2} s with a limit of H = {} m ({:.0} % of its breaking height), may not be the worst, since the limit of an unresolved period (listed below) may lie lower relative to breaking; refine `basin.grid` to rank them",
+                w.period_s,
+                crate::study::limit::with_uncertainty(
+                    w.limiting_height_m.unwrap_or(f64::NAN),
+                    w.limit_uncertainty_m
+                ),
+                100.0 * w.limit_over_breaking.unwrap_or(f64::NAN)
+            )
+        }
         None if undefined.is_empty() && unresolved.is_empty() => {
             "no period has a limit below breaking that can be ranked".to_string()
         }
         None if undefined.is_empty() => {
-            "no worst period: no period has a resolved limit below breaking that can be ranked (see the unresolved periods below)".to_string()
+            "no worst period: no period has a resolved limit below breaking that can be ranked"
+                .to_string()
         }
         None => {
             "no worst period: survivability is undefined at the periods without a limit (see below)"
@@ -548,6 +573,7 @@ pub fn write_merged(
             f(r.melnikov_height_m),
             r.breaking_height_m,
             match r.breaking_limited {
+                _ if diagram::unresolved(r) => "unres",
                 Some(true) => "yes",
                 Some(false) => "no",
                 None => "-",

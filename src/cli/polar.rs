@@ -318,6 +318,15 @@ pub fn run(args: PolarArgs) -> Result<()> {
                 (Method::Direct, Some(_)) => limits.next().unwrap_or((None, None)),
                 _ => (None, None),
             };
+            // No verdict from a limit the grid cannot place (u above half of it): a rescaled
+            // heading inherits the beam limit's, even where l_b/|f| lies above breaking (its
+            // lower end (l_b - u_b)/|f| may not).
+            let unresolved = match method {
+                Method::BeamRescaling => {
+                    matches!(beam_limit, (Some(l), Some(u)) if limit::unresolved(l, u))
+                }
+                _ => matches!((limit, uncertainty), (Some(l), Some(u)) if limit::unresolved(l, u)),
+            };
             let mut s = s.at_height(limit.or(ceiling), lpp);
             s.wave_lever = built
                 .as_ref()
@@ -332,19 +341,34 @@ pub fn run(args: PolarArgs) -> Result<()> {
                 screening: s,
                 limiting_height_m: limit,
                 limit_uncertainty_m: uncertainty,
+                limit_unresolved: unresolved,
                 wave_slope_deg: slope,
                 method: *method,
                 model_valid: valid,
-                note: polar::note_of(
-                    &s,
-                    *method,
-                    limit,
-                    slope,
-                    irregular,
-                    built
-                        .as_ref()
-                        .is_some_and(|(_, m)| m.wave_restoring.is_some()),
-                ),
+                note: {
+                    let note = polar::note_of(
+                        &s,
+                        *method,
+                        limit,
+                        slope,
+                        irregular,
+                        built
+                            .as_ref()
+                            .is_some_and(|(_, m)| m.wave_restoring.is_some()),
+                    );
+                    if unresolved {
+                        format!(
+                            "limit unresolved on this grid ({} uncertainty exceeds half of it): no verdict for this heading, refine basin.grid; {note}",
+                            if *method == Method::BeamRescaling {
+                                "the beam-sea limit it is rescaled from has an"
+                            } else {
+                                "its"
+                            }
+                        )
+                    } else {
+                        note
+                    }
+                },
             });
         }
         Ok(rows)
@@ -488,7 +512,7 @@ fn table(name: &str, rows: &[PolarRow], irregular: bool, period: f64) -> String 
     );
     let _ = writeln!(
         t,
-        "{:>7} {:>8} {:>9} {:>8} {:>6} {:>15} {:>11} {:>15}  flags",
+        "{:>7} {:>8} {:>9} {:>8} {:>6} {:>17} {:>11} {:>15}  flags",
         "U [kn]", "mu [deg]", "we [r/s]", "M0/M0b", "Fn", "limit [m]", "slope [deg]", "method"
     );
     for r in rows {
@@ -502,18 +526,24 @@ fn table(name: &str, rows: &[PolarRow], irregular: bool, period: f64) -> String 
         };
         let _ = writeln!(
             t,
-            "{:>7.2} {:>8.1} {:>9.4} {:>8.4} {:>6.3} {:>15} {:>11} {:>15}  {}",
+            "{:>7.2} {:>8.1} {:>9.4} {:>8.4} {:>6.3} {:>17} {:>11} {:>15}  {}",
             r.speed_kn,
             r.heading_deg,
             s.encounter_frequency_rad_s,
             s.moment_factor(),
             s.froude_number,
-            r.limiting_height_m.map_or("-".to_string(), |v| {
-                match r.limit_uncertainty_m {
-                    Some(_) => crate::study::limit::with_uncertainty(v, r.limit_uncertainty_m),
-                    None => format!("{v:.3}"),
-                }
-            }),
+            match (r.limiting_height_m, r.limit_unresolved) {
+                (None, true) => "unresolved".to_string(),
+                (None, false) => "-".to_string(),
+                (Some(v), unres) => format!(
+                    "{}{}",
+                    match r.limit_uncertainty_m {
+                        Some(_) => crate::study::limit::with_uncertainty(v, r.limit_uncertainty_m),
+                        None => format!("{v:.3}"),
+                    },
+                    if unres { " unres" } else { "" }
+                ),
+            },
             r.wave_slope_deg.map_or("-".to_string(), |v| format!(
                 "{v:.1}{}",
                 if ws::in_linear_range(v) { "" } else { "*" }

@@ -263,6 +263,10 @@ pub struct PolarRow {
     /// the beam case's divided by |M0/M0b| for a rescaled row); `None` without a limit or in an
     /// irregular sea.
     pub limit_uncertainty_m: Option<f64>,
+    /// The limit (for a rescaled heading, the beam limit it comes from) is unresolved: its
+    /// uncertainty exceeds half of it ([`crate::study::limit::unresolved`]), so no verdict is
+    /// read from the row (the note says so).
+    pub limit_unresolved: bool,
     /// The wave slope k H / 2 of the limit, deg (k_p Hs / 2 in an irregular sea; docs/method.md 3.3).
     pub wave_slope_deg: Option<f64>,
     /// How it was found.

@@ -254,7 +254,13 @@ impl Survivability {
         let limit = crossing_bracket(&rows, 100.0, true);
         let limiting_height = limit.map(|(h, _)| h);
         let zero_height = crossing(&rows, 0.0, false);
-        let last = rows.last().map_or(0.0, |r| r.wave_height_m);
+        // The highest height with a defined mean: an undefined row above it supports no
+        // "survives up to" (it is listed as undefined below).
+        let last = rows
+            .iter()
+            .rev()
+            .find(|r| r.mean_pct.is_finite())
+            .map_or(0.0, |r| r.wave_height_m);
         let first = rows.first().map_or(0.0, |r| r.wave_height_m);
         let mut verdict = match limiting_height {
             Some(h) if rows.first().is_some_and(|r| r.mean_pct < 100.0) => format!(
@@ -491,5 +497,12 @@ mod tests {
         assert_eq!(s.limiting_height, None);
         assert!(!s.verdict.contains("survives"), "{}", s.verdict);
         assert!(s.verdict.contains("no verdict"), "{}", s.verdict);
+        // Nor does a row above it whose mean is undefined (an empty same-waves reference):
+        // review finding, session 22 ("survives ... up to H = 2.000 m" rested on the NaN row).
+        let s = Survivability::new(vec![r(0.0, 130.0), r(2.0, f64::NAN)]);
+        assert!(!s.verdict.contains("survives"), "{}", s.verdict);
+        assert!(!s.verdict.contains("2.000 m;"), "{}", s.verdict);
+        let s = Survivability::new(vec![r(0.0, 130.0), r(1.0, 120.0), r(2.0, f64::NAN)]);
+        assert!(s.verdict.contains("up to H = 1.000 m"), "{}", s.verdict);
     }
 }

@@ -185,6 +185,8 @@ fn render(p: &PolarPicture, buf: &mut [u8]) -> DrawResult<()> {
         let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
         for r in &rows {
             let point = match (r.limiting_height_m, r.method) {
+                // No verdict, no point: a gap in the curve (the caption says so).
+                _ if r.limit_unresolved => None,
                 (Some(l), _) => Some(l.min(rmax)),
                 // Not reached below breaking: at least the breaking height.
                 (None, Method::BeamRescaling | Method::Direct) => {
@@ -280,10 +282,12 @@ fn render(p: &PolarPicture, buf: &mut [u8]) -> DrawResult<()> {
         ));
     }
     draw_legend(&legend, 40, &entries)?;
-    let lines = [
-        "head seas (180 deg) at the top, starboard beam (90 deg) to the right; radius: limiting height (m); no point at 0 and 180 deg: no beam excitation".to_string(),
-        p.caption.clone(),
-    ];
+    let first = if p.rows.iter().any(|r| r.limit_unresolved) {
+        "head seas (180 deg) at the top, starboard beam (90 deg) to the right; radius: limiting height (m); no point: unexcited (0, 180 deg) or unresolved limit"
+    } else {
+        "head seas (180 deg) at the top, starboard beam (90 deg) to the right; radius: limiting height (m); no point at 0 and 180 deg: no beam excitation"
+    };
+    let lines = [first.to_string(), p.caption.clone()];
     for (k, line) in lines.iter().enumerate() {
         caption.draw(&Text::new(
             line.clone(),
