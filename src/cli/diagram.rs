@@ -83,6 +83,14 @@ struct Summary<'a> {
     timings: &'static str,
 }
 
+/// A row's limit with its uncertainty, m ("3 +- 1"; NaN without a limit, never printed then).
+fn limit_text(r: &DiagramRow) -> String {
+    crate::study::limit::with_uncertainty(
+        r.limiting_height_m.unwrap_or(f64::NAN),
+        r.limit_uncertainty_m,
+    )
+}
+
 /// Run the diagram.
 pub fn run(args: DiagramArgs) -> Result<()> {
     let start = Instant::now();
@@ -318,10 +326,7 @@ pub fn write_merged(
             "worst period T = {:.2} s (omega_e/omega_n = {:.2}): mean survivability falls below 100 % at H = {} m, {:.0} % of the breaking height lambda/7 = {:.2} m of that period (periods ranked by limit over breaking height){}",
             w.period_s,
             w.frequency_ratio,
-            crate::study::limit::with_uncertainty(
-                w.limiting_height_m.unwrap_or(f64::NAN),
-                w.limit_uncertainty_m
-            ),
+            limit_text(w),
             100.0 * w.limit_over_breaking.unwrap_or(f64::NAN),
             w.breaking_height_m,
             range_end_note(&rows, w.period_s)
@@ -336,10 +341,7 @@ pub fn write_merged(
             format!(
                 "no worst period: the worst resolved period, T = {:.2} s with a limit of H = {} m ({:.0} % of its breaking height), may not be the worst, since the limit of an unresolved period (listed below) may lie lower relative to breaking; refine `basin.grid` to rank them",
                 w.period_s,
-                crate::study::limit::with_uncertainty(
-                    w.limiting_height_m.unwrap_or(f64::NAN),
-                    w.limit_uncertainty_m
-                ),
+                limit_text(w),
                 100.0 * w.limit_over_breaking.unwrap_or(f64::NAN)
             )
         }
@@ -367,16 +369,7 @@ pub fn write_merged(
     if !unresolved.is_empty() {
         let list: Vec<String> = unresolved
             .iter()
-            .map(|r| {
-                format!(
-                    "T = {:.2} s (H = {} m)",
-                    r.period_s,
-                    crate::study::limit::with_uncertainty(
-                        r.limiting_height_m.unwrap_or(f64::NAN),
-                        r.limit_uncertainty_m
-                    )
-                )
-            })
+            .map(|r| format!("T = {:.2} s (H = {} m)", r.period_s, limit_text(r)))
             .collect();
         verdict.push_str(&format!(
             "; unresolved (the limit's uncertainty exceeds {:.0} % of the limit, so the grid, not the ship, places it: not ranked, not breaking-limited, no verdict; refine `basin.grid`): {}",

@@ -434,7 +434,7 @@ fn assess_heights(
 
     if let Some(s) = &found
         && let (Some(u), Some(h)) = (s.limit_uncertainty_m, s.limiting_height)
-        && u > 10.0 * s.tolerance_m
+        && limit::coarse(u, s.tolerance_m)
     {
         warnings.push(format!(
                     "the limiting height {} m is resolved only to +- {u:.2} m by the {}x{} grid (more than 10 times `--height-tolerance` {} m): on a grid of {}x{} cells the mean at the limit is {:.2} % instead of 100 % (with one coarse cell, an error of {:.2} percentage points), and the mean curve stays within that distance of 100 % over this range of heights; refine `basin.grid` before relying on the limit",
