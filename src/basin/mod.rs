@@ -76,6 +76,9 @@ pub struct Basin {
     pub point_steps: u64,
     /// The certified trapping regions used by the early exit, if any.
     pub traps: Option<region::Traps>,
+    /// RK4 point-steps of the probe trajectories that searched for trapping regions (part of
+    /// `point_steps`), spent whether or not a region was certified.
+    pub probe_steps: u64,
 }
 
 /// Which kernel integrates the cells.
@@ -295,8 +298,11 @@ pub fn compute_driven_with_start(
     let n = grid.n_phi * grid.n_rate;
     // Certified trapping regions need a periodic map: only the regular path (one harmonic of
     // phase 0) has `period_steps`; an irregular sea keeps the capsize exit alone.
+    let mut probe_steps = 0;
     if opts.trap_exit && time.period_steps.is_some() && n >= TRAP_MIN_CELLS {
-        prepared.traps = find_traps(&prepared, &cells, grid, &time);
+        let found = find_traps(&prepared, &cells, grid, &time);
+        probe_steps = found.as_ref().map_or(0, |t| t.probe_steps);
+        prepared.traps = found.filter(|t| !t.regions.is_empty());
     }
 
     let isa = kernel_isa(opts.kernel)?;
@@ -325,7 +331,6 @@ pub fn compute_driven_with_start(
         return Err(crate::Error::Interrupted);
     }
 
-    let probe_steps = prepared.traps.as_ref().map_or(0, |t| t.probe_steps);
     let point_steps = point_steps + probe_steps;
     let safe: Vec<bool> = steps.iter().map(|&s| s == 0).collect();
     let capsize_time = steps
@@ -350,6 +355,7 @@ pub fn compute_driven_with_start(
         safe_cells,
         point_steps,
         traps: prepared.traps,
+        probe_steps,
     };
     Ok((basin, start_time))
 }
@@ -367,8 +373,9 @@ fn kernel_isa(kernel: Kernel) -> Result<Option<Isa>> {
     }
 }
 
-/// The certified trapping regions of a forced basin (None if the forcing is not periodic or
-/// no region was certified). Probes cost at most 1 % of the basin's full integration.
+/// The probe search for certified trapping regions of a forced basin, with the probes' point-steps
+/// (None if the forcing is not periodic; no regions if none was certified). Probes cost at most
+/// 1 % of the basin's full integration.
 fn find_traps(
     k: &step::Prepared,
     cells: &CellCentres,
@@ -385,8 +392,14 @@ fn find_traps(
     // Rings grow a region at a cost per basin that pays back only over many safe cells: on 60 x
     // 60 grids they made the README's polar 1.7x slower, on 200 x 200 the diagram 1.7x faster.
     let rings = cells_total >= RING_MIN_CELLS;
-    let traps = trap::discover(k, strobe, &probes, time.n_steps / strobe, budget, rings);
-    (!traps.regions.is_empty()).then_some(traps)
+    Some(trap::discover(
+        k,
+        strobe,
+        &probes,
+        time.n_steps / strobe,
+        budget,
+        rings,
+    ))
 }
 
 impl Basin {

@@ -419,6 +419,7 @@ fn csv_has_the_highest_rate_on_top() {
         safe_cells: 2,
         point_steps: 0,
         traps: None,
+        probe_steps: 0,
     };
     assert_eq!(b.to_csv(), "0,0,1\n1,0,0\n");
     // Cell area (2/3) * (2/2); safe area = 2 cells.
@@ -1073,4 +1074,35 @@ fn rk4_unstable_cubic_damping_is_refused_naming_the_key() {
         .unwrap_err()
         .to_string();
     assert!(msg.contains("`roll.cubic_damping`"), "{msg}");
+}
+
+#[test]
+fn probe_steps_count_when_no_region_is_certified() {
+    // Undamped forced oscillator: every periodic response has |det DP| = 1, so no response
+    // contracts (spectral radius >= 0.98 is refused) and no region can be certified. The probes
+    // still ran: their steps are part of the work, and the kernel did exactly what full
+    // integration does, so point_steps = full integration's + the probes'. (They were dropped
+    // when nothing was certified.)
+    let eq = nondim(0.0, 0.0, vec![1.0, -1.0], 1.0, 0.05, 0.8);
+    let grid = Grid {
+        n_phi: 12,
+        n_rate: 12,
+        phi_range: [-1.2, 1.2],
+        rate_range: [-1.0, 1.0],
+    };
+    let integ = Integration {
+        duration: 200.0,
+        dt: 0.05,
+    };
+    let full = compute_with(&eq, &grid, &integ, &Options::full(), &Silent).unwrap();
+    let fast = compute_with(&eq, &grid, &integ, &Options::default(), &Silent).unwrap();
+    assert_same(&fast, &full, "no region vs full integration");
+    assert!(
+        fast.traps.is_none(),
+        "a region was certified: {:?}",
+        fast.traps
+    );
+    assert_eq!(full.probe_steps, 0);
+    assert!(fast.probe_steps > 0, "no probe steps counted");
+    assert_eq!(fast.point_steps, full.point_steps + fast.probe_steps);
 }

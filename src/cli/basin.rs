@@ -44,7 +44,8 @@ struct EarlyExitOut {
     trapping_regions: usize,
     /// Their periods, in wave periods.
     region_periods: Vec<usize>,
-    /// RK4 point-steps of the probe trajectories that found them (part of `point_steps`).
+    /// RK4 point-steps of the probe trajectories that searched for them (part of
+    /// `point_steps`), also when none was certified.
     probe_point_steps: u64,
 }
 
@@ -139,7 +140,7 @@ pub fn run(args: cli::BasinArgs) -> Result<()> {
                     .iter()
                     .flat_map(|t| t.regions.iter().map(|r| r.period))
                     .collect(),
-                probe_point_steps: b.traps.as_ref().map_or(0, |t| t.probe_steps),
+                probe_point_steps: b.probe_steps,
             },
             conventions: conventions(ship.imo.reference),
             warnings: &warnings,

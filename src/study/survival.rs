@@ -462,6 +462,7 @@ mod tests {
             safe: cells,
             point_steps: 0,
             traps: None,
+            probe_steps: 0,
         }
     }
 
