@@ -712,3 +712,49 @@ fn polar_computes_directly_where_the_heading_moment_exceeds_the_beam_moment() {
     assert_eq!(rows[0][col("method")], "direct", "{:?}", rows[0]);
     assert_eq!(rows[1][col("method")], "beam-rescaling", "{:?}", rows[1]);
 }
+
+#[test]
+fn polar_says_each_case_s_own_warnings_naming_the_case() {
+    // At 10 kn and mu = 30 deg the 5.543 s wave meets coaster52 at omega_e = omega - k U cos mu
+    // = 1.1335 - 0.13098 x 5.1444 x 0.86603 = 0.5500 rad/s: an encounter period of
+    // 2 pi / 0.5500 = 11.4 s, longer than a 10 s run. `assess` of that case warns that every
+    // basin sees less than one encounter period (so "no limit" means little); the polar
+    // dropped its cases' own warnings and printed "-" without a word.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("coaster52.toml");
+    let o = run(
+        &[
+            "polar",
+            ship.to_str().unwrap(),
+            "--headings",
+            "30",
+            "--speeds-kn",
+            "10",
+            "--grid",
+            "16",
+            "--duration",
+            "10",
+            "--out",
+            "p",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    let wanted = "U = 10.00 kn, mu = 30.0 deg: the encounter period T_e = 2 pi / omega_e = 11.4 s (omega_e = 0.5500 rad/s) is longer than the run";
+    assert!(err.contains(&format!("warning: {wanted}")), "{err}");
+    let summary = json(&dir.path().join("p/summary.json"));
+    let warnings: Vec<&str> = summary["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap())
+        .collect();
+    assert!(
+        warnings.iter().any(|w| w.starts_with(wanted)),
+        "{warnings:?}"
+    );
+    // Said once, not once per basin.
+    assert_eq!(err.matches(wanted).count(), 1, "{err}");
+}

@@ -62,7 +62,8 @@ struct Summary<'a> {
     rows: &'a [PolarRow],
     basins_computed: usize,
     basins_reused: usize,
-    /// The ship file's and the roll model's warnings.
+    /// The ship file's and the beam roll model's warnings, the sea's, then each case's (its roll
+    /// model's and assessment's, prefixed by its speed and heading), as printed on stderr.
     warnings: &'a [String],
     /// Where the wall time and thread count went.
     timings: &'static str,
@@ -83,6 +84,29 @@ fn direct_cases<A, B, C>(plan: &[PlanCase<A, B, C>]) -> Vec<(&Ship, &RollModel)>
         .filter(|p| p.3 == Method::Direct)
         .filter_map(|p| p.4.as_ref().map(|(s, m)| (s, m)))
         .collect()
+}
+
+/// The warnings of one case (`what` names it) that the polar has not said already: its roll
+/// model's beyond the beam model's (`said`), then its assessment's, each prefixed by the case.
+fn case_warnings(
+    what: &str,
+    model: &RollModel,
+    assessed: Vec<String>,
+    said: &[String],
+) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for w in model
+        .warnings
+        .iter()
+        .filter(|w| !said.contains(w))
+        .chain(&assessed)
+    {
+        let w = format!("{what}: {w}");
+        if !out.contains(&w) {
+            out.push(w);
+        }
+    }
+    out
 }
 
 /// Run the polar.
@@ -171,10 +195,13 @@ pub fn run(args: PolarArgs) -> Result<()> {
     } else {
         breaking
     };
+    // Warnings of the whole polar (beyond the ship file's and the beam model's): kept for
+    // summary.json as they are printed.
+    let mut sea_warnings: Vec<String> = Vec::new();
     if irregular {
         let n = ship0.waves.realisations;
-        eprintln!(
-            "warning: irregular sea: each limiting Hs is interpolated between the configured `waves.heights_m` from realisation means of {n} wave train(s), with no limit search and no sampling error given{}",
+        sea_warnings.push(format!(
+            "irregular sea: each limiting Hs is interpolated between the configured `waves.heights_m` from realisation means of {n} wave train(s), with no limit search and no sampling error given{}",
             if n < 10 {
                 format!(
                     "; with {n} realisation(s) a limit is the chance of so few trains: raise `waves.realisations`"
@@ -182,11 +209,11 @@ pub fn run(args: PolarArgs) -> Result<()> {
             } else {
                 String::new()
             }
-        );
+        ));
         if tolerance != crate::study::assess::DEFAULT_HEIGHT_TOLERANCE {
-            eprintln!(
-                "warning: `--height-tolerance` {tolerance} m has no effect in an irregular sea (no limit search; the limits are interpolated between `waves.heights_m`)"
-            );
+            sea_warnings.push(format!(
+                "`--height-tolerance` {tolerance} m has no effect in an irregular sea (no limit search; the limits are interpolated between `waves.heights_m`)"
+            ));
         }
     }
     let wind = beam_model.wind.is_some();
@@ -267,7 +294,7 @@ pub fn run(args: PolarArgs) -> Result<()> {
         .clone()
         .unwrap_or_else(|| default_out(&args.ship, "-polar"));
     let _lock = files::lock_dir(&out)?;
-    for w in &beam_model.warnings {
+    for w in beam_model.warnings.iter().chain(&sea_warnings) {
         eprintln!("warning: {w}");
     }
 
@@ -287,14 +314,25 @@ pub fn run(args: PolarArgs) -> Result<()> {
         .sum();
     let progress = Progress::estimated(estimate, known, args.run.quiet);
     let mut cache = BasinCache::with_options(args.run.basin_options());
+    // Warnings of the cases themselves (their roll models and assessments), in plan order.
+    let mut warnings: Vec<String> = Vec::new();
     let result = (|| -> Result<Vec<PolarRow>> {
         let needs_beam = plan.iter().any(|p| p.3 == Method::BeamRescaling);
-        let beam_limit = if needs_beam {
+        let beam = if needs_beam {
             let (s, m) = build(0.0, 90.0)?;
-            polar::limit_of(&s, &m, &mut cache, &progress, tolerance)?
+            let mut c = polar::limit_of(&s, &m, &mut cache, &progress, tolerance)?;
+            c.warnings = case_warnings(
+                "U = 0.00 kn, mu = 90.0 deg (the beam case the zero-speed headings are rescaled from)",
+                &m,
+                c.warnings,
+                &beam_model.warnings,
+            );
+            c
         } else {
-            (None, None)
+            polar::CaseLimit::default()
         };
+        let beam_limit = (beam.limit, beam.uncertainty);
+        warnings.extend(beam.warnings);
         // The direct cases side by side, each on a fork of the cache (results and counts as
         // one after the other, `BasinCache::map_forked`).
         let direct = direct_cases(&plan);
@@ -315,7 +353,16 @@ pub fn run(args: PolarArgs) -> Result<()> {
                         .map(|u| u / s.moment_factor().abs());
                     (l, u)
                 }
-                (Method::Direct, Some(_)) => limits.next().unwrap_or((None, None)),
+                (Method::Direct, Some((_, m))) => {
+                    let c = limits.next().unwrap_or_default();
+                    warnings.extend(case_warnings(
+                        &format!("U = {u:.2} kn, mu = {mu_deg:.1} deg"),
+                        m,
+                        c.warnings,
+                        &beam_model.warnings,
+                    ));
+                    (c.limit, c.uncertainty)
+                }
                 _ => (None, None),
             };
             // No verdict from a limit the grid cannot place (u above half of it): a rescaled
@@ -378,17 +425,27 @@ pub fn run(args: PolarArgs) -> Result<()> {
     crate::cli::progress::check_interrupt()?;
     // As the diagram warns: a limit the grid cannot place is shown with its uncertainty, and
     // said to be unresolved.
-    for r in &rows {
+    // A direct case's own assessment gave its warnings (resolution, slope, run length, ...): say
+    // them, each naming its case, before the rescaled rows' resolution.
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
+    // (Beam-sea rows are the beam case itself, whose warning is said above.)
+    for r in rows
+        .iter()
+        .filter(|r| r.method == Method::BeamRescaling && r.screening.moment_factor().abs() != 1.0)
+    {
         if let (Some(h), Some(u)) = (r.limiting_height_m, r.limit_uncertainty_m)
             && crate::study::limit::coarse(u, tolerance)
         {
-            eprintln!(
-                "warning: U = {:.2} kn, mu = {:.1} deg: the limiting height {} m is resolved only to +- {u:.2} m by the grid (more than {} times `--height-tolerance` {tolerance} m); refine `basin.grid` before relying on it",
+            warnings.push(format!(
+                "U = {:.2} kn, mu = {:.1} deg: the limiting height {} m is resolved only to +- {u:.2} m by the grid (more than {} times `--height-tolerance` {tolerance} m); refine `basin.grid` before relying on it",
                 r.speed_kn,
                 r.heading_deg,
                 crate::study::limit::with_uncertainty(h, Some(u)),
                 crate::study::limit::RESOLUTION_FACTOR
-            );
+            ));
+            eprintln!("warning: {}", warnings[warnings.len() - 1]);
         }
     }
 
@@ -423,7 +480,13 @@ pub fn run(args: PolarArgs) -> Result<()> {
         rows: &rows,
         basins_computed: cache.computed(),
         basins_reused: cache.reused,
-        warnings: &beam_model.warnings,
+        warnings: &beam_model
+            .warnings
+            .iter()
+            .chain(&sea_warnings)
+            .chain(&warnings)
+            .cloned()
+            .collect::<Vec<_>>(),
         timings: TIMINGS_NOTE,
     };
     let json = to_json(&summary)?;

@@ -339,17 +339,26 @@ pub fn to_csv(rows: &[PolarRow]) -> String {
     out
 }
 
+/// The limit of one case: the height and its uncertainty, m, and the warnings of its assessment
+/// (a run shorter than an encounter period, the limit's resolution and wave slope, ...).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CaseLimit {
+    pub limit: Option<f64>,
+    pub uncertainty: Option<f64>,
+    pub warnings: Vec<String>,
+}
+
 /// The limiting height of one built case and its uncertainty, m: the limit search in regular
 /// waves (to the breaking height) with the resolution estimate of `assess` (docs/method.md,
 /// "Resolution of a limit"), the interpolated first crossing of the configured heights in an
-/// irregular sea (no uncertainty: no search).
+/// irregular sea (no uncertainty: no search); with the assessment's warnings.
 pub fn limit_of(
     ship: &Ship,
     model: &RollModel,
     cache: &mut BasinCache,
     monitor: &dyn Monitor,
     tolerance: f64,
-) -> Result<(Option<f64>, Option<f64>)> {
+) -> Result<CaseLimit> {
     let a = assess::assess(
         ship,
         model,
@@ -363,7 +372,11 @@ pub fn limit_of(
         .as_ref()
         .and_then(|s| s.limit_uncertainty_m)
         .filter(|_| limit.is_some());
-    Ok((limit, uncertainty))
+    Ok(CaseLimit {
+        limit,
+        uncertainty,
+        warnings: a.warnings,
+    })
 }
 
 /// limit_beam / |f|, f = M0(mu) / M0(beam) (exact at zero speed, docs/method.md 11.2), `None` where the beam limit
