@@ -1112,3 +1112,73 @@ fn diagram_gives_no_limit_where_nothing_excites_roll() {
     let text = stdout(&o);
     assert!(!text.contains(" yes "), "{text}");
 }
+
+#[test]
+fn a_gm_set_on_a_hull_is_refused_not_ignored() {
+    // ships/series60.toml computes GM from its hull: KM - KG = 0.9077 m at KG 5.7 m. A
+    // `--set hull.gm_m=0.1` used to be warned about and replaced by the hull's 0.908 m, so
+    // `criteria` printed "gm ... 0.908 m PASS" and exited 0 for a GM that fails 2.2.4
+    // (0.10 < 0.15 m). It is now refused, naming the key, and KG is the way to move GM.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("series60.toml");
+    let o = run(
+        &[
+            "criteria",
+            ship.to_str().unwrap(),
+            "--set",
+            "hull.gm_m=0.1",
+            "--fail-on-criteria",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("`hull.gm_m` = 0.1 cannot be set on a ship with `[geometry]`")
+            && err.contains("set `hull.kg_m` instead"),
+        "{err}"
+    );
+    assert!(!stdout(&o).contains("PASS"), "{}", stdout(&o));
+    // The same GM through KG: 5.7 + (0.9077 - 0.1) = 6.5077 m gives GM 0.100 m and 2.2.4 fails
+    // (exit 4), as the hull's KM = 6.6077 m from `hydrostatics` says.
+    let o = run(
+        &[
+            "criteria",
+            ship.to_str().unwrap(),
+            "--set",
+            "hull.kg_m=6.5077",
+            "--json",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    let gm = v["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["id"] == "gm")
+        .unwrap_or_else(|| panic!("{v}"));
+    let actual = gm["actual"].as_f64().unwrap();
+    assert!((actual - 0.100).abs() < 0.001, "{gm}");
+    assert_eq!(gm["pass"], false, "{gm}");
+    // A sweep over GM on that ship is refused the same way (it gave identical rows).
+    let o = run(
+        &[
+            "sweep",
+            ship.to_str().unwrap(),
+            "--set",
+            "hull.gm_m=0.1,0.5",
+            "--grid",
+            "8",
+            "--duration",
+            "20",
+            "--out",
+            "s",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(!dir.path().join("s").exists());
+}

@@ -741,6 +741,13 @@ pub const CONDITION_KEYS: [&str; 2] = ["hull.kg_m", "hull.gm_m"];
 /// the KG it was given for (`gz.reference_kg_m`, if the file does not say), so the GZ curve
 /// follows too. Nothing keeps a stale GM or GZ.
 pub fn set_key(root: &mut toml::Table, dotted: &str, value: f64) -> Result<()> {
+    // A hull's GM is computed (KM - KG - FSM / displacement): a GM set here would only be
+    // warned about and replaced by the hull's, and the run would answer for another GM.
+    if dotted == "hull.gm_m" && root.contains_key("geometry") {
+        return Err(input_err!(
+            "`hull.gm_m` = {value} cannot be set on a ship with `[geometry]`: its GM is computed from the hull as KM - KG - FSM / displacement, so the value would be ignored; set `hull.kg_m` instead (KG = KM - GM - FSM / displacement, with KM from `capsize hydrostatics`)"
+        ));
+    }
     if CONDITION_KEYS.contains(&dotted) && value.is_finite() {
         set_condition(root, dotted, value)?;
     }
