@@ -46,6 +46,17 @@ pub fn short(x: f64, decimals: usize) -> String {
     if s == "-0" { "0".to_string() } else { s }
 }
 
+/// `x` to `decimals` places for a table, with no "-0.0000" where a tiny negative value (a
+/// hull's GZ of -1e-17 upright) rounds to zero.
+pub fn fixed(x: f64, decimals: usize) -> String {
+    let s = format!("{x:.decimals$}");
+    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+        s[1..].to_string()
+    } else {
+        s
+    }
+}
+
 /// A percentage for a message: `decimals` places below 1e4 %, three significant digits in
 /// exponent notation from there (an absurd input can make a relative error of 1e40 %, which
 /// fixed notation writes as 41 digits).
@@ -73,6 +84,9 @@ mod tests {
         assert_eq!(short(0.17994228634059933, 4), "0.1799");
         assert_eq!(short(2.0, 4), "2");
         assert_eq!(short(-0.00001, 4), "0");
+        assert_eq!(super::fixed(-1e-17, 4), "0.0000");
+        assert_eq!(super::fixed(-0.00005001, 4), "-0.0001");
+        assert_eq!(super::fixed(0.5, 2), "0.50");
     }
 
     #[test]

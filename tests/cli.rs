@@ -1116,6 +1116,10 @@ fn kg_limit_json_says_not_applicable_in_plain_fields() {
     for id in ["gz_30", "angle_gz_max"] {
         assert_eq!(get(id)["status"], "met_up_to_km", "{id}");
         assert_eq!(get(id)["met_up_to_km"], true, "{id}");
+        // No limit: null, as documented (it gave KM - 1 mm and GM 0.001 m, which a script
+        // would read as a limit).
+        assert_eq!(get(id)["limiting_kg_m"], serde_json::Value::Null, "{id}");
+        assert_eq!(get(id)["gm_at_limit_m"], serde_json::Value::Null, "{id}");
     }
     // A requirement with no limit governs with no KG: the condition cannot meet the set.
     assert_eq!(v["governing"], "area_0_40");

@@ -627,3 +627,27 @@ fn bad_tables_are_refused_naming_key_row_and_value() {
         &["`hull.displacement_t`", "5000", "cannot float"],
     );
 }
+
+#[test]
+fn gz_beyond_the_fit_s_vanishing_angle_is_a_dash_not_nan() {
+    // wigley100's degree-9 fit vanishes below 55 deg while the hull's GZ goes on to 70 deg: the
+    // fit column printed NaN there (text and gz.csv). Expected: "-" in the table with its
+    // legend, an empty field in the CSV, null in JSON; no "-0.0000" at 0 deg.
+    let dir = tempfile::tempdir().unwrap();
+    let ship = ships().join("wigley100.toml");
+    let o = run(&["gz", ship.to_str().unwrap(), "--out", "g"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(!text.contains("NaN") && !text.contains("-0.0000"), "{text}");
+    assert!(
+        text.contains("-: beyond its vanishing angle phi_v"),
+        "{text}"
+    );
+    let csv = std::fs::read_to_string(dir.path().join("g/gz.csv")).unwrap();
+    assert!(!csv.contains("NaN"), "{csv}");
+    let last = csv.lines().last().unwrap();
+    assert!(last.starts_with("70,") && last.ends_with(','), "{last}");
+    let v = json(&run(&["gz", ship.to_str().unwrap(), "--json"], dir.path()));
+    let rows = v["rows"].as_array().unwrap();
+    assert!(rows.last().unwrap()["gz_fit_m"].is_null(), "{v}");
+}

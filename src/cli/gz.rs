@@ -207,7 +207,7 @@ pub fn run(args: GzArgs) -> Result<()> {
             "{},{},{}",
             crate::numbers::csv(r.heel_deg),
             crate::numbers::csv(r.gz_m),
-            crate::numbers::csv(r.gz_fit_m)
+            crate::numbers::csv_opt(Some(r.gz_fit_m).filter(|g| g.is_finite()))
         );
     }
     let out = args
@@ -362,15 +362,26 @@ fn text(ship: &Ship, origin: &str, source: &str, rows: &[Row], wave: Option<&Wav
     let _ = writeln!(s, "{:>9} {:>9} {:>11}", "heel", "GZ", "GZ fit");
     let _ = writeln!(s, "{:>9} {:>9} {:>11}", "deg", "m", "m (calm)");
     for r in rows {
+        let fit = if r.gz_fit_m.is_finite() {
+            crate::numbers::fixed(r.gz_fit_m, 4)
+        } else {
+            "-".to_string()
+        };
         let _ = writeln!(
             s,
-            "{:>9.2} {:>9.4} {:>11.4}",
-            r.heel_deg, r.gz_m, r.gz_fit_m
+            "{:>9} {:>9} {fit:>11}",
+            crate::numbers::fixed(r.heel_deg, 2),
+            crate::numbers::fixed(r.gz_m, 4)
         );
     }
     let _ = writeln!(
         s,
-        "\nGZ fit: the odd polynomial of the roll equation (calm water; docs/method.md 2.1)"
+        "\nGZ fit: the odd polynomial of the roll equation (calm water; docs/method.md 2.1){}",
+        if rows.iter().any(|r| !r.gz_fit_m.is_finite()) {
+            "; -: beyond its vanishing angle phi_v, where the roll equation no longer uses it (a cell capsizes there)"
+        } else {
+            ""
+        }
     );
     if let Some(w) = wave {
         let _ = writeln!(

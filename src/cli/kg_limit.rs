@@ -419,7 +419,7 @@ fn text(ship_name: &str, listed: bool, c: &CaseOut) -> String {
             _ if l.status == kg_limit::LimitStatus::NoVerdict => {
                 ("no verdict".to_string(), "-".to_string())
             }
-            (Some(_), Some(_)) if l.met_up_to_km => ("none below KM".to_string(), "-".to_string()),
+            _ if l.met_up_to_km => ("none below KM".to_string(), "-".to_string()),
             (Some(kg), Some(gm)) => {
                 let d = kg_decimals(kg, c.file_kg_m);
                 (format!("{kg:.d$}"), format!("{gm:.d$}"))
@@ -436,6 +436,7 @@ fn text(ship_name: &str, listed: bool, c: &CaseOut) -> String {
         );
         if let Some(n) = &l.note
             && l.limiting_kg.is_none()
+            && !l.met_up_to_km
         {
             let _ = writeln!(s, "{:<22} note: {n}", "");
         }

@@ -217,7 +217,8 @@ pub struct KgLimit {
     pub description: String,
     /// How the search ended.
     pub status: LimitStatus,
-    /// Largest KG found to meet it, m (within [`KG_TOLERANCE_M`]); `None` with `note` when none.
+    /// Largest KG found to meet it, m (within [`KG_TOLERANCE_M`]); `None` with `note` when none,
+    /// also when it is met up to KM - [`MIN_GM_M`] (`met_up_to_km`: it does not limit KG).
     #[serde(rename = "limiting_kg_m")]
     pub limiting_kg: Option<f64>,
     /// GM at that KG, m.
@@ -344,9 +345,10 @@ pub fn limiting_kg(
             }
             if top == Meets::Yes {
                 let n = evaluations;
+                // Met up to the end of the search: no limit (null in JSON, not KM - 1 mm).
                 return Ok(result(
                     LimitStatus::MetUpToKm,
-                    Some(hi_end),
+                    None,
                     n,
                     Some(format!(
                         "still met at GM = {MIN_GM_M} m (KG = KM - {MIN_GM_M} m): this requirement does not limit KG"
@@ -454,7 +456,11 @@ pub fn governing(limits: Vec<KgLimit>) -> KgLimits {
     let unmet = limits
         .iter()
         .find(|l| l.status == LimitStatus::NotMet)
-        .or_else(|| limits.iter().find(|l| l.limiting_kg.is_none()));
+        .or_else(|| {
+            limits
+                .iter()
+                .find(|l| l.limiting_kg.is_none() && !l.met_up_to_km)
+        });
     let (governing, limiting_kg) = match unmet {
         Some(l) => (Some(l.requirement.clone()), None),
         None => limits
@@ -516,7 +522,7 @@ mod tests {
         let set = governing(vec![
             limit("area_0_30", LimitStatus::Limit, Some(3.2)),
             limit("gm", LimitStatus::Limit, Some(3.1)),
-            limit("gz_30", LimitStatus::MetUpToKm, Some(3.8)),
+            limit("gz_30", LimitStatus::MetUpToKm, None),
         ]);
         assert_eq!(
             (set.governing.as_deref(), set.limiting_kg),

@@ -117,18 +117,22 @@ pub fn row(
     let cell = ship.cell_area();
     let safe_area_ship = ship.safe_cells as f64 * cell;
     let safe_area_imo = imo.safe_cells as f64 * cell;
-    let covered_area = basin::intersection_cells(ship, imo) as f64 * cell;
+    let covered_cells = basin::intersection_cells(ship, imo);
+    let covered_area = covered_cells as f64 * cell;
     // An empty reference (possible with `same-waves` at large H) makes the percentages
-    // undefined, not zero: the ship is not dead because the reference is.
-    let pct = |a: f64| {
+    // undefined, not zero: the ship is not dead because the reference is. The percentages are
+    // ratios of whole cell counts (the cell area cancels), formed as 100 n / d: a mean of
+    // exactly 100 % (n_ship + n_covered = 2 n_imo) is then exactly 100, not 99.99999999999999
+    // from rounded areas, so a tie is the pass that the rule ">= 100 %" says it is.
+    let pct = |n: usize, d: usize| {
         if imo.safe_cells == 0 {
             f64::NAN
         } else {
-            100.0 * a / safe_area_imo
+            100.0 * n as f64 / d as f64
         }
     };
-    let total_pct = pct(safe_area_ship);
-    let covered_pct = pct(covered_area);
+    let total_pct = pct(ship.safe_cells, imo.safe_cells);
+    let covered_pct = pct(covered_cells, imo.safe_cells);
     SurvivabilityRow {
         wave_height_m: height,
         safe_area_ship,
@@ -136,7 +140,7 @@ pub fn row(
         covered_area,
         total_pct,
         covered_pct,
-        mean_pct: 0.5 * (total_pct + covered_pct),
+        mean_pct: pct(ship.safe_cells + covered_cells, 2 * imo.safe_cells),
         gim: if ship_calm.safe_cells == 0 {
             0.0
         } else {
@@ -479,6 +483,32 @@ mod tests {
         // Scales: halving the rate scale doubles the normalised rate distances.
         let r2 = safe_disc_radius(&basin(40, |p, q| p.hypot(q) < 0.5), 1.0, 0.5);
         assert!((0.45..=0.5).contains(&r2), "limited along roll: {r2}");
+    }
+
+    #[test]
+    fn a_mean_of_exactly_100_percent_is_a_tie_not_a_failure() {
+        // Audit finding (session 23): ship 58 safe cells, IMO 52, both 46, so the mean is
+        // (58/52 + 46/52)/2 = 104/104 = 100 % exactly; from areas of 0.04 rad^2/s cells it came
+        // out 99.99999999999999 and the verdict read "below 100 % already at the lowest height".
+        let with = |range: std::ops::Range<usize>| {
+            let mut b = basin(10, |_, _| false);
+            for i in range {
+                b.safe[i] = true;
+            }
+            b.safe_cells = b.safe.iter().filter(|&&s| s).count();
+            b
+        };
+        let (ship, imo) = (with(0..58), with(12..64));
+        let row = super::row(0.0, &ship, &imo, &ship, f64::NAN);
+        assert_eq!(row.mean_pct, 100.0);
+        assert_eq!(row.total_pct, 100.0 * 58.0 / 52.0);
+        assert_eq!(row.covered_pct, 100.0 * 46.0 / 52.0);
+        // The areas keep the cell area: 58 cells of (2/10)^2.
+        assert_eq!(row.safe_area_ship, 58.0 * ship.cell_area());
+        let mut again = row.clone();
+        again.wave_height_m = 1.0;
+        let s = Survivability::new(vec![row, again]);
+        assert_eq!(s.limiting_height, None, "{}", s.verdict);
     }
 
     #[test]
