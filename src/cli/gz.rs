@@ -61,8 +61,9 @@ pub struct Row {
     /// GZ, m: from the hull at this heel (`[geometry]`, also on the wave), or the table's
     /// interpolant as the criteria read it, or the given polynomial.
     pub gz_m: f64,
-    /// GZ of the odd polynomial the roll equation uses (calm water), m; NaN (`null` in JSON, empty
-    /// in the table) beyond its vanishing angle phi_v, where the equation no longer uses it.
+    /// GZ of the odd polynomial the roll equation uses (calm water), m; NaN (`null` in JSON, `-`
+    /// in the table, empty in gz.csv) beyond its vanishing angle phi_v, where the equation no
+    /// longer uses it.
     pub gz_fit_m: f64,
 }
 

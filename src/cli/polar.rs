@@ -430,10 +430,10 @@ pub fn run(args: PolarArgs) -> Result<()> {
     for w in &warnings {
         eprintln!("warning: {w}");
     }
-    // (Beam-sea rows are the beam case itself, whose warning is said above.)
+    // (The starboard beam-sea row is the beam case itself, whose warning is said above.)
     for r in rows
         .iter()
-        .filter(|r| r.method == Method::BeamRescaling && r.screening.moment_factor().abs() != 1.0)
+        .filter(|r| r.method == Method::BeamRescaling && r.heading_deg != 90.0)
     {
         if let (Some(h), Some(u)) = (r.limiting_height_m, r.limit_uncertainty_m)
             && crate::study::limit::coarse(u, tolerance)
